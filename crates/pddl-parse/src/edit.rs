@@ -1,0 +1,1 @@
+//! Edits on parsed files, written back canonically or span-preserving.

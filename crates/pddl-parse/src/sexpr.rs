@@ -1,0 +1,1 @@
+//! Lossless s-expression layer: atoms, lists, comments, with spans.

@@ -1,0 +1,1 @@
+//! Walks over every span of a tree (span invariants, comparison ignoring spans).
