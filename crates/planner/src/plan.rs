@@ -1,5 +1,22 @@
 //! Plans as sequences of ground action instances, independent of how they
 //! were found or which format they were read from.
+//!
+//! [`Plan::parse`] reads the plan formats of the planners we replace or
+//! compare with, detecting which one it is given:
+//!
+//! | format | step line | surrounding text |
+//! |---|---|---|
+//! | POPF | `0.000: (goto nao wp0 wp2)  [0.001]` | `; Plan found`, `; Time 0.00`, progress lines; only the block after the last `; Time` is read, as ROSPlan does |
+//! | ENHSP | `0.0: (goto nao wp0 wp2)` | log lines, `Found Plan:` header, `Plan-Length:12` summary |
+//! | IPC (VAL) | `(goto nao wp0 wp2)` | `;` comments such as `; cost = 3 (unit cost)` |
+//! | Metric-FF | `step    0: GOTO NAO WP0 WP2`, then `1: ...` | the rest of FF's log |
+//!
+//! The writers ([`Plan::to_popf`], [`Plan::to_ipc`], [`Plan::to_enhsp`],
+//! [`Plan::to_json`]) print names in lower case, separated by single spaces,
+//! because ROSPlan's plan parser splits parameters on single spaces and its
+//! knowledge base lowercases every identifier.
+
+use std::fmt::Write as _;
 
 /// One step of a sequential plan: `(name arg1 ... argn)`.
 #[derive(Clone, Debug, PartialEq)]
@@ -19,4 +36,496 @@ pub struct PlanStep {
 pub struct Plan {
     /// The steps, in execution order.
     pub steps: Vec<PlanStep>,
+}
+
+/// The plan formats [`Plan::parse`] understands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PlanFormat {
+    /// POPF/OPTIC output as ROSPlan's POPF interface reads it.
+    Popf,
+    /// ENHSP's standard output or its `-sp` plan file.
+    Enhsp,
+    /// One `(action args)` per line, as VAL reads it.
+    Ipc,
+    /// Metric-FF's `step N: ACTION ARGS` listing.
+    MetricFf,
+}
+
+/// Why a plan text could not be read. Lines and columns count from 1;
+/// columns count characters.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{line}:{column}: {message}")]
+pub struct PlanParseError {
+    /// Line of the offending text.
+    pub line: usize,
+    /// Column of the offending text.
+    pub column: usize,
+    /// What is wrong, then what was expected.
+    pub message: String,
+}
+
+/// Duration and spacing of steps in POPF output: POPF prints instantaneous
+/// actions with duration 0.001 and ROSPlan dispatches in start-time order.
+const POPF_STEP: f64 = 0.001;
+
+impl PlanStep {
+    /// A step with no time or duration.
+    pub fn new(
+        action: impl Into<String>,
+        args: impl IntoIterator<Item = impl Into<String>>,
+    ) -> Self {
+        PlanStep {
+            action: action.into(),
+            args: args.into_iter().map(Into::into).collect(),
+            time: None,
+            duration: None,
+        }
+    }
+
+    /// `(name arg1 ... argn)` in lower case with single spaces.
+    pub fn to_pddl(&self) -> String {
+        let mut res = format!("({}", self.action.to_ascii_lowercase());
+        for arg in &self.args {
+            res.push(' ');
+            res.push_str(&arg.to_ascii_lowercase());
+        }
+        res.push(')');
+        res
+    }
+
+    /// Whether both steps name the same action instance (case-insensitive,
+    /// times and durations ignored).
+    pub fn same_instance(&self, other: &PlanStep) -> bool {
+        self.action.eq_ignore_ascii_case(&other.action)
+            && self.args.len() == other.args.len()
+            && self
+                .args
+                .iter()
+                .zip(&other.args)
+                .all(|(left, right)| left.eq_ignore_ascii_case(right))
+    }
+}
+
+impl Plan {
+    /// Reads a plan in any of the [`PlanFormat`]s, detecting which.
+    pub fn parse(text: &str) -> Result<Plan, PlanParseError> {
+        Plan::parse_as(text, detect_format(text))
+    }
+
+    /// Reads a plan in the given format.
+    pub fn parse_as(text: &str, format: PlanFormat) -> Result<Plan, PlanParseError> {
+        let lines: Vec<&str> = text.lines().collect();
+        match format {
+            PlanFormat::MetricFf => parse_metric_ff(&lines),
+            PlanFormat::Popf => parse_paren_block(&lines, popf_block(&lines)),
+            PlanFormat::Enhsp => parse_paren_block(&lines, enhsp_block(&lines)),
+            PlanFormat::Ipc => parse_paren_block(
+                &lines,
+                Block {
+                    start: 0,
+                    end: lines.len(),
+                    tolerate_text: false,
+                },
+            ),
+        }
+    }
+
+    /// The number of steps.
+    pub fn len(&self) -> usize {
+        self.steps.len()
+    }
+
+    /// Whether the plan has no step.
+    pub fn is_empty(&self) -> bool {
+        self.steps.is_empty()
+    }
+
+    /// Whether both plans have the same action instances in the same order
+    /// (case-insensitive, times and durations ignored).
+    pub fn same_actions(&self, other: &Plan) -> bool {
+        self.steps.len() == other.steps.len()
+            && self
+                .steps
+                .iter()
+                .zip(&other.steps)
+                .all(|(left, right)| left.same_instance(right))
+    }
+
+    /// The output ROSPlan's POPF planner interface and plan parsers accept:
+    /// `; Plan found`, `; Time <seconds>`, one `0.000: (a x y)  [0.001]` line
+    /// per step at times 0.000, 0.001, ..., then a blank line (the parser
+    /// stops at the first line shorter than two characters).
+    pub fn to_popf(&self, time_secs: f64) -> String {
+        let mut res = String::from("; Plan found\n");
+        let _ = writeln!(res, "; Time {time_secs:.3}");
+        for (idx, step) in self.steps.iter().enumerate() {
+            let start = idx as f64 * POPF_STEP;
+            let _ = writeln!(res, "{start:.3}: {}  [{POPF_STEP:.3}]", step.to_pddl());
+        }
+        res.push('\n');
+        res
+    }
+
+    /// One `(action args)` per line, as VAL reads it.
+    pub fn to_ipc(&self) -> String {
+        let mut res = String::new();
+        for step in &self.steps {
+            res.push_str(&step.to_pddl());
+            res.push('\n');
+        }
+        res
+    }
+
+    /// ENHSP's stdout layout: `Found Plan:`, `0.0: (a x y)` lines counting
+    /// up by one, a blank line and `Plan-Length:N`.
+    pub fn to_enhsp(&self) -> String {
+        let mut res = String::from("Found Plan:\n");
+        for (idx, step) in self.steps.iter().enumerate() {
+            let _ = writeln!(res, "{idx}.0: {}", step.to_pddl());
+        }
+        let _ = write!(res, "\nPlan-Length:{}\n", self.steps.len());
+        res
+    }
+
+    /// `{"steps":[{"action":"goto","args":["nao","wp0","wp2"]}, ...]}`, with
+    /// `time` and `duration` members on steps that have them. Names are
+    /// lower case.
+    pub fn to_json(&self) -> String {
+        let mut res = String::from("{\"steps\":[");
+        for (idx, step) in self.steps.iter().enumerate() {
+            if idx > 0 {
+                res.push(',');
+            }
+            res.push_str("{\"action\":");
+            push_json_string(&mut res, &step.action.to_ascii_lowercase());
+            res.push_str(",\"args\":[");
+            for (arg_idx, arg) in step.args.iter().enumerate() {
+                if arg_idx > 0 {
+                    res.push(',');
+                }
+                push_json_string(&mut res, &arg.to_ascii_lowercase());
+            }
+            res.push(']');
+            if let Some(time) = step.time.filter(|it| it.is_finite()) {
+                let _ = write!(res, ",\"time\":{time}");
+            }
+            if let Some(duration) = step.duration.filter(|it| it.is_finite()) {
+                let _ = write!(res, ",\"duration\":{duration}");
+            }
+            res.push('}');
+        }
+        res.push_str("]}");
+        res
+    }
+}
+
+/// Guesses the format of a plan text from its markers and step lines.
+///
+/// Metric-FF wins when a line looks like `N: NAME` without a parenthesis;
+/// POPF when `; Plan found`/`;;;; Solution Found` appears or a step carries a
+/// `[duration]`; ENHSP when its log markers appear or steps carry times but
+/// no durations; otherwise IPC.
+pub fn detect_format(text: &str) -> PlanFormat {
+    let mut timed_without_duration = false;
+    for line in text.lines() {
+        let trimmed = line.trim();
+        if trimmed.contains("; Plan found") || trimmed.contains(";;;; Solution Found") {
+            return PlanFormat::Popf;
+        }
+        if is_enhsp_marker(trimmed) {
+            return PlanFormat::Enhsp;
+        }
+        if metric_ff_step(trimmed).is_some() {
+            return PlanFormat::MetricFf;
+        }
+        if let Some(after_time) = strip_time_prefix(trimmed) {
+            if after_time.starts_with('(') {
+                if uncommented(after_time).contains('[') {
+                    return PlanFormat::Popf;
+                }
+                timed_without_duration = true;
+            }
+        }
+    }
+    if timed_without_duration {
+        PlanFormat::Enhsp
+    } else {
+        PlanFormat::Ipc
+    }
+}
+
+fn is_enhsp_marker(trimmed: &str) -> bool {
+    [
+        "Found Plan",
+        "Problem Solved",
+        "Plan-Length:",
+        "Domain parsed",
+    ]
+    .iter()
+    .any(|marker| trimmed.starts_with(marker))
+}
+
+/// A range of lines holding the steps, and whether other text in it is log
+/// output to skip rather than an error.
+struct Block {
+    start: usize,
+    end: usize,
+    tolerate_text: bool,
+}
+
+/// ROSPlan's rule: the plan is the lines after the last line containing
+/// `; Time`, up to the first line shorter than two characters. Without a
+/// `; Time` line, every step line counts and other text is skipped only if
+/// the text is a POPF log.
+fn popf_block(lines: &[&str]) -> Block {
+    let is_log = lines
+        .iter()
+        .any(|it| it.contains("; Plan found") || it.contains(";;;; Solution Found"));
+    match lines.iter().rposition(|it| it.contains("; Time")) {
+        Some(time_idx) => {
+            let start = time_idx + 1;
+            let end = lines[start..]
+                .iter()
+                .position(|it| it.trim().len() < 2)
+                .map_or(lines.len(), |offset| start + offset);
+            Block {
+                start,
+                end,
+                tolerate_text: is_log,
+            }
+        }
+        None => Block {
+            start: 0,
+            end: lines.len(),
+            tolerate_text: is_log,
+        },
+    }
+}
+
+/// ENHSP prints its plan after `Found Plan:` and ends it with a blank line;
+/// its `-sp` file holds only the steps.
+fn enhsp_block(lines: &[&str]) -> Block {
+    let is_log = lines.iter().any(|it| is_enhsp_marker(it.trim()));
+    match lines
+        .iter()
+        .position(|it| it.trim().starts_with("Found Plan"))
+    {
+        Some(header_idx) => {
+            let start = header_idx + 1;
+            let end = lines[start..]
+                .iter()
+                .position(|it| it.trim().is_empty() || it.trim().starts_with("Plan-Length"))
+                .map_or(lines.len(), |offset| start + offset);
+            Block {
+                start,
+                end,
+                tolerate_text: true,
+            }
+        }
+        None => Block {
+            start: 0,
+            end: lines.len(),
+            tolerate_text: is_log,
+        },
+    }
+}
+
+fn parse_paren_block(lines: &[&str], block: Block) -> Result<Plan, PlanParseError> {
+    let mut plan = Plan::default();
+    for (idx, line) in lines.iter().enumerate().take(block.end).skip(block.start) {
+        let line_no = idx + 1;
+        let content = uncommented(line);
+        let trimmed = content.trim();
+        if trimmed.is_empty() {
+            continue;
+        }
+        let looks_like_step = trimmed.starts_with('(')
+            || strip_time_prefix(trimmed).is_some_and(|rest| rest.starts_with('('));
+        if !looks_like_step {
+            if block.tolerate_text {
+                continue;
+            }
+            return Err(PlanParseError {
+                line: line_no,
+                column: column_of(line, trimmed),
+                message: format!(
+                    "unexpected `{}`, expected `(action args)`",
+                    first_word(trimmed)
+                ),
+            });
+        }
+        plan.steps.push(parse_paren_step(line, line_no)?);
+    }
+    Ok(plan)
+}
+
+/// Parses `[time:] (name args) [[duration]]` on one line (comment already
+/// allowed after it).
+fn parse_paren_step(line: &str, line_no: usize) -> Result<PlanStep, PlanParseError> {
+    let content = uncommented(line);
+    let error = |at: &str, message: String| PlanParseError {
+        line: line_no,
+        column: column_of(line, at),
+        message,
+    };
+    let trimmed = content.trim_start();
+    let (time, rest) = match trimmed.find(':') {
+        Some(colon) if !trimmed.starts_with('(') => {
+            let time_text = trimmed[..colon].trim();
+            let time = time_text.parse::<f64>().map_err(|_| {
+                error(
+                    trimmed,
+                    format!("invalid time `{time_text}`, expected a number before `:`"),
+                )
+            })?;
+            (Some(time), trimmed[colon + 1..].trim_start())
+        }
+        _ => (None, trimmed),
+    };
+    let Some(inner_and_rest) = rest.strip_prefix('(') else {
+        return Err(error(
+            rest,
+            "missing `(`, expected `(action args)`".to_string(),
+        ));
+    };
+    let Some(close) = inner_and_rest.find(')') else {
+        return Err(error(rest, "unclosed `(`, expected `)`".to_string()));
+    };
+    let inner = &inner_and_rest[..close];
+    if let Some(nested) = inner.find('(') {
+        return Err(error(
+            &inner[nested..],
+            "unexpected `(` inside a step, expected object names".to_string(),
+        ));
+    }
+    let mut words = inner.split_whitespace();
+    let Some(action) = words.next() else {
+        return Err(error(
+            rest,
+            "empty step `()`, expected `(action args)`".to_string(),
+        ));
+    };
+    let args = words.map(str::to_string).collect();
+    let after = inner_and_rest[close + 1..].trim();
+    let duration = if after.is_empty() {
+        None
+    } else if let Some(bracketed) = after.strip_prefix('[') {
+        let Some(end) = bracketed.find(']') else {
+            return Err(error(after, "unclosed `[`, expected `]`".to_string()));
+        };
+        let duration_text = bracketed[..end].trim();
+        let duration = duration_text.parse::<f64>().map_err(|_| {
+            error(
+                after,
+                format!("invalid duration `{duration_text}`, expected a number"),
+            )
+        })?;
+        let trailing = bracketed[end + 1..].trim();
+        if !trailing.is_empty() {
+            return Err(error(
+                trailing,
+                format!(
+                    "unexpected `{}` after the step, expected end of line",
+                    first_word(trailing)
+                ),
+            ));
+        }
+        Some(duration)
+    } else {
+        return Err(error(
+            after,
+            format!(
+                "unexpected `{}` after the step, expected `[duration]` or end of line",
+                first_word(after)
+            ),
+        ));
+    };
+    Ok(PlanStep {
+        action: action.to_string(),
+        args,
+        time,
+        duration,
+    })
+}
+
+fn parse_metric_ff(lines: &[&str]) -> Result<Plan, PlanParseError> {
+    let mut plan = Plan::default();
+    for line in lines {
+        if let Some((index, action_and_args)) = metric_ff_step(line.trim()) {
+            let mut words = action_and_args.split_whitespace();
+            let Some(action) = words.next() else {
+                continue;
+            };
+            plan.steps.push(PlanStep {
+                action: action.to_string(),
+                args: words.map(str::to_string).collect(),
+                time: Some(index),
+                duration: None,
+            });
+        }
+    }
+    Ok(plan)
+}
+
+/// Recognises Metric-FF's `step 0: NAME ARGS` and `1: NAME ARGS` lines: a
+/// step number, a colon, then a name that does not start with `(`.
+fn metric_ff_step(trimmed: &str) -> Option<(f64, &str)> {
+    let without_keyword = trimmed
+        .strip_prefix("step")
+        .map_or(trimmed, str::trim_start);
+    let colon = without_keyword.find(':')?;
+    let number = without_keyword[..colon].trim();
+    if number.is_empty() || !number.bytes().all(|it| it.is_ascii_digit()) {
+        return None;
+    }
+    let rest = without_keyword[colon + 1..].trim();
+    let first = rest.chars().next()?;
+    if !(first.is_ascii_alphabetic() || first == '_') {
+        return None;
+    }
+    Some((number.parse().ok()?, rest))
+}
+
+/// The text after `<number>:` when the line starts with a time stamp.
+fn strip_time_prefix(trimmed: &str) -> Option<&str> {
+    let colon = trimmed.find(':')?;
+    let number = trimmed[..colon].trim();
+    number.parse::<f64>().ok()?;
+    Some(trimmed[colon + 1..].trim_start())
+}
+
+/// The line without a `;` comment.
+fn uncommented(line: &str) -> &str {
+    line.split(';').next().unwrap_or("")
+}
+
+fn first_word(text: &str) -> &str {
+    text.split_whitespace().next().unwrap_or(text)
+}
+
+/// The 1-based character column where `part` (a subslice of `line`) starts.
+fn column_of(line: &str, part: &str) -> usize {
+    let offset = (part.as_ptr() as usize)
+        .checked_sub(line.as_ptr() as usize)
+        .filter(|it| *it <= line.len())
+        .unwrap_or(0);
+    line[..offset].chars().count() + 1
+}
+
+fn push_json_string(out: &mut String, text: &str) {
+    out.push('"');
+    for ch in text.chars() {
+        match ch {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            '\t' => out.push_str("\\t"),
+            ch if (ch as u32) < 0x20 => {
+                let _ = write!(out, "\\u{:04x}", ch as u32);
+            }
+            ch => out.push(ch),
+        }
+    }
+    out.push('"');
 }

@@ -1,0 +1,365 @@
+//! Applying one plan step: argument checks, the precondition, and effects
+//! with PDDL 2.1 semantics as VAL enacts them. Every right-hand side and
+//! every `when` condition reads the pre-state; deletes are applied first,
+//! then adds (so an atom both deleted and added ends true), then numeric
+//! updates.
+
+use std::collections::BTreeMap;
+use std::fmt;
+
+use pddl_parse::ast::{self, AssignOp, EffectKind};
+
+use super::eval::{self, EvalError};
+use super::explain::{self, FailedCondition};
+use super::state::{GroundAtom, State};
+use super::world::{print_type, Bindings, World};
+use crate::plan::PlanStep;
+
+/// Why a step cannot be applied.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepFailure {
+    /// No action of that name.
+    UnknownAction {
+        /// The name in the plan.
+        action: String,
+    },
+    /// The name is a durative action, process, event or derived predicate.
+    NotAnAction {
+        /// The name in the plan.
+        action: String,
+        /// What it is instead.
+        kind: &'static str,
+    },
+    /// The step has the wrong number of arguments.
+    WrongArity {
+        /// The action.
+        action: String,
+        /// Parameters of the action.
+        expected: usize,
+        /// Arguments in the step.
+        found: usize,
+    },
+    /// An argument is not a declared object or constant.
+    UnknownObject {
+        /// The argument.
+        object: String,
+    },
+    /// An argument does not have the parameter's type.
+    WrongType {
+        /// The argument.
+        object: String,
+        /// The parameter, with its `?`.
+        parameter: String,
+        /// The parameter's type, e.g. `robot` or `(either a b)`.
+        expected: String,
+    },
+    /// The precondition does not hold; the failing ground sub-conditions.
+    PreconditionFalse {
+        /// At least one entry.
+        failures: Vec<FailedCondition>,
+    },
+    /// A precondition or effect divides by zero.
+    DivisionByZero {
+        /// The division, printed with objects substituted.
+        expression: String,
+    },
+    /// An effect reads or updates an undefined fluent.
+    UndefinedInEffect {
+        /// The fluent.
+        fluent: GroundAtom,
+    },
+    /// One step writes a fluent in ways that do not commute (assigned
+    /// twice, or assigned and updated, or increased and scaled). The domain
+    /// is at fault, not the plan.
+    ConflictingEffects {
+        /// The fluent.
+        fluent: GroundAtom,
+    },
+    /// An update produced an infinite or NaN value.
+    NonFiniteValue {
+        /// The fluent.
+        fluent: GroundAtom,
+    },
+    /// The action uses a construct the validator does not evaluate.
+    Unsupported {
+        /// What it is.
+        construct: String,
+    },
+}
+
+impl fmt::Display for StepFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StepFailure::UnknownAction { action } => write!(f, "unknown action `{action}`"),
+            StepFailure::NotAnAction { action, kind } => {
+                write!(
+                    f,
+                    "`{action}` is a {kind}, expected an instantaneous action"
+                )
+            }
+            StepFailure::WrongArity {
+                action,
+                expected,
+                found,
+            } => write!(
+                f,
+                "action `{action}` takes {expected} arguments, the step gives {found}"
+            ),
+            StepFailure::UnknownObject { object } => write!(f, "unknown object `{object}`"),
+            StepFailure::WrongType {
+                object,
+                parameter,
+                expected,
+            } => write!(
+                f,
+                "object `{object}` is not of type `{expected}` required by parameter `{parameter}`"
+            ),
+            StepFailure::PreconditionFalse { failures } => {
+                write!(f, "precondition fails: ")?;
+                for (idx, failure) in failures.iter().enumerate() {
+                    if idx > 0 {
+                        write!(f, "; ")?;
+                    }
+                    write!(f, "{failure}")?;
+                }
+                Ok(())
+            }
+            StepFailure::DivisionByZero { expression } => {
+                write!(f, "division by zero in `{expression}`")
+            }
+            StepFailure::UndefinedInEffect { fluent } => {
+                write!(f, "effect reads undefined fluent `{fluent}`")
+            }
+            StepFailure::ConflictingEffects { fluent } => write!(
+                f,
+                "effects write fluent `{fluent}` more than once in ways that do not commute"
+            ),
+            StepFailure::NonFiniteValue { fluent } => {
+                write!(f, "effect makes fluent `{fluent}` infinite or NaN")
+            }
+            StepFailure::Unsupported { construct } => {
+                write!(
+                    f,
+                    "{construct} is not supported by the sequential validator"
+                )
+            }
+        }
+    }
+}
+
+impl From<EvalError> for StepFailure {
+    fn from(error: EvalError) -> StepFailure {
+        match error {
+            EvalError::Undefined(fluent) => StepFailure::UndefinedInEffect { fluent },
+            EvalError::DivisionByZero(expression) => StepFailure::DivisionByZero { expression },
+            EvalError::UnboundVariable(variable) => StepFailure::Unsupported {
+                construct: format!("unbound variable `{variable}`"),
+            },
+            EvalError::Unsupported(construct) => StepFailure::Unsupported { construct },
+        }
+    }
+}
+
+/// What one step changes, computed in the pre-state.
+#[derive(Default)]
+struct EffectRecord {
+    adds: Vec<GroundAtom>,
+    deletes: Vec<GroundAtom>,
+    updates: Vec<(GroundAtom, AssignOp, f64)>,
+}
+
+impl<'a> World<'a> {
+    /// Checks the step's action and arguments and binds its parameters.
+    fn bind_step(&self, step: &PlanStep) -> Result<(&'a ast::Action, Bindings), StepFailure> {
+        let action = self.find_action(&step.action)?;
+        if action.parameters.len() != step.args.len() {
+            return Err(StepFailure::WrongArity {
+                action: action.name.text.clone(),
+                expected: action.parameters.len(),
+                found: step.args.len(),
+            });
+        }
+        let mut bindings = Bindings::default();
+        for (parameter, object) in action.parameters.iter().zip(&step.args) {
+            if !self.has_object(object) {
+                return Err(StepFailure::UnknownObject {
+                    object: object.clone(),
+                });
+            }
+            if !self.has_type(object, parameter.ty.as_ref()) {
+                return Err(StepFailure::WrongType {
+                    object: object.clone(),
+                    parameter: parameter.name.text.clone(),
+                    expected: print_type(parameter.ty.as_ref()),
+                });
+            }
+            bindings.bind(&parameter.name.text, object);
+        }
+        Ok((action, bindings))
+    }
+
+    fn find_action(&self, name: &str) -> Result<&'a ast::Action, StepFailure> {
+        let mut other_kind = None;
+        for structure in &self.domain.structures {
+            match structure {
+                ast::Structure::Action(action) if action.name.is(name) => match action.kind {
+                    ast::ActionKind::Action => return Ok(action),
+                    ast::ActionKind::Process => other_kind = Some("process"),
+                    ast::ActionKind::Event => other_kind = Some("event"),
+                },
+                ast::Structure::Durative(action) if action.name.is(name) => {
+                    other_kind = Some("durative action");
+                }
+                _ => {}
+            }
+        }
+        Err(match other_kind {
+            Some(kind) => StepFailure::NotAnAction {
+                action: name.to_string(),
+                kind,
+            },
+            None => StepFailure::UnknownAction {
+                action: name.to_string(),
+            },
+        })
+    }
+
+    /// Whether `step` can be applied in `state`: `Ok` or the reason why not
+    /// (checked like [`World::apply`], including the effects).
+    pub fn applicable(&self, state: &State, step: &PlanStep) -> Result<(), StepFailure> {
+        self.apply(state, step).map(drop)
+    }
+
+    /// The successor of `state` under `step`.
+    pub fn apply(&self, state: &State, step: &PlanStep) -> Result<State, StepFailure> {
+        let (action, bindings) = self.bind_step(step)?;
+        if let Some(precondition) = &action.precondition {
+            if !eval::truth(self, state, precondition, &bindings)?.is_true() {
+                let failures = explain::failures(self, state, precondition, &bindings)?;
+                return Err(StepFailure::PreconditionFalse { failures });
+            }
+        }
+        let mut record = EffectRecord::default();
+        if let Some(effect) = &action.effect {
+            self.collect_effects(state, effect, &bindings, &mut record)?;
+        }
+        enact(state, record)
+    }
+
+    fn collect_effects(
+        &self,
+        state: &State,
+        effect: &ast::Effect,
+        bindings: &Bindings,
+        record: &mut EffectRecord,
+    ) -> Result<(), StepFailure> {
+        match &effect.kind {
+            EffectKind::Add(atom) => record.adds.push(eval::ground_atom(atom, bindings)?),
+            EffectKind::Delete(atom) => record.deletes.push(eval::ground_atom(atom, bindings)?),
+            EffectKind::And(parts) => {
+                for part in parts {
+                    self.collect_effects(state, part, bindings, record)?;
+                }
+            }
+            EffectKind::Forall(variables, body) => {
+                for instance in self.instantiations(variables, bindings) {
+                    self.collect_effects(state, body, &instance, record)?;
+                }
+            }
+            EffectKind::When(condition, body) => {
+                // An unknown condition (undefined fluent) is false, as in
+                // preconditions.
+                if eval::truth(self, state, condition, bindings)?.is_true() {
+                    self.collect_effects(state, body, bindings, record)?;
+                }
+            }
+            EffectKind::Assign(op, fluent, expr) => {
+                let target = eval::ground_fluent(fluent, bindings)?;
+                let value = eval::eval_num_expr(state, expr, bindings)?;
+                // VAL starts an update of an unset fluent from 0; PDDL 2.1
+                // makes it undefined, and silently inventing a 0 hides a
+                // missing `:init` entry, so we reject it.
+                if *op != AssignOp::Assign && state.value(&target).is_none() {
+                    return Err(StepFailure::UndefinedInEffect { fluent: target });
+                }
+                record.updates.push((target, *op, value));
+            }
+            EffectKind::AssignObject(..) => {
+                return Err(StepFailure::Unsupported {
+                    construct: "object fluent assignment".to_string(),
+                })
+            }
+            EffectKind::Timed(..) => {
+                return Err(StepFailure::Unsupported {
+                    construct: "timed effect".to_string(),
+                })
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Applies deletes, then adds, then numeric updates.
+fn enact(pre_state: &State, record: EffectRecord) -> Result<State, StepFailure> {
+    let mut res = pre_state.clone();
+    for atom in &record.deletes {
+        res.remove_atom(atom);
+    }
+    for atom in record.adds {
+        res.insert_atom(atom);
+    }
+    let mut by_fluent: BTreeMap<GroundAtom, Vec<(AssignOp, f64)>> = BTreeMap::new();
+    for (fluent, op, value) in record.updates {
+        by_fluent.entry(fluent).or_default().push((op, value));
+    }
+    for (fluent, updates) in by_fluent {
+        let value = combine(pre_state.value(&fluent), &updates, &fluent)?;
+        if !value.is_finite() {
+            return Err(StepFailure::NonFiniteValue { fluent });
+        }
+        res.set_value(fluent, value);
+    }
+    Ok(res)
+}
+
+/// The new value of one fluent from all of one step's updates to it.
+/// Additive updates commute with each other, and so do scalings; any other
+/// mix is order-dependent and rejected, as VAL rejects assigning twice.
+fn combine(
+    current: Option<f64>,
+    updates: &[(AssignOp, f64)],
+    fluent: &GroundAtom,
+) -> Result<f64, StepFailure> {
+    let conflict = || StepFailure::ConflictingEffects {
+        fluent: fluent.clone(),
+    };
+    let is_additive = |op: AssignOp| matches!(op, AssignOp::Increase | AssignOp::Decrease);
+    let is_scaling = |op: AssignOp| matches!(op, AssignOp::ScaleUp | AssignOp::ScaleDown);
+    if let [(AssignOp::Assign, value)] = updates {
+        return Ok(*value);
+    }
+    let all_additive = updates.iter().all(|(op, _)| is_additive(*op));
+    let all_scaling = updates.iter().all(|(op, _)| is_scaling(*op));
+    if !(all_additive || all_scaling) {
+        return Err(conflict());
+    }
+    // Checked by the caller: updates only reach here for defined fluents.
+    let mut value = current.ok_or_else(|| StepFailure::UndefinedInEffect {
+        fluent: fluent.clone(),
+    })?;
+    for (op, amount) in updates {
+        match op {
+            AssignOp::Increase => value += amount,
+            AssignOp::Decrease => value -= amount,
+            AssignOp::ScaleUp => value *= amount,
+            AssignOp::ScaleDown if *amount == 0.0 => {
+                return Err(StepFailure::DivisionByZero {
+                    expression: format!("(scale-down {fluent} 0)"),
+                })
+            }
+            AssignOp::ScaleDown => value /= amount,
+            AssignOp::Assign => return Err(conflict()),
+        }
+    }
+    Ok(value)
+}

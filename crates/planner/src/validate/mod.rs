@@ -1,0 +1,356 @@
+//! An independent plan validator working on the lifted AST.
+//!
+//! It deliberately shares nothing with the grounder (`Task`): it exists to
+//! catch grounding and search bugs, so it re-derives every action instance
+//! from the domain text. Semantics follow PDDL 2.1 as VAL implements them
+//! for sequential plans:
+//!
+//! - every right-hand side and every `when` condition reads the pre-state;
+//!   deletes are applied before adds, then numeric updates;
+//! - comparisons use VAL's tolerance [`EPSILON`];
+//! - a condition reading an undefined fluent is false; conditions are
+//!   three-valued so that `(not (> (f) 0))` with `(f)` undefined is false
+//!   too (see [`holds`]);
+//! - division by zero, in a precondition or an effect, makes the step
+//!   inapplicable; an update of an undefined fluent too (VAL would start it
+//!   at 0);
+//! - writing one fluent twice in one step in ways that do not commute is an
+//!   error in the domain;
+//! - `:metric` is evaluated in the final state, with `total-time` equal to
+//!   the number of steps (sequential plans, as IPC-3 did).
+//!
+//! ```
+//! # use planner::validate::{GroundAtom, State};
+//! let mut state = State::default();
+//! state.set_value(GroundAtom::new("battery", &["nao"]), 80.0);
+//! assert_eq!(state.fluent("BATTERY", &["Nao"]), Some(80.0));
+//! ```
+
+mod apply;
+mod eval;
+mod explain;
+mod print;
+mod state;
+mod world;
+
+#[cfg(test)]
+mod tests;
+
+use std::fmt;
+
+use pddl_parse::ast::{self, Domain, GdKind, InitKind, Problem};
+
+pub use apply::StepFailure;
+pub use eval::{compare, eval_num_expr, holds, EvalError, EPSILON};
+pub use explain::FailedCondition;
+pub use state::{GroundAtom, State};
+pub use world::{Bindings, World};
+
+use crate::plan::{Plan, PlanStep};
+
+/// Why a problem's initial state cannot be built.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    /// An `:init` entry the sequential validator does not support.
+    #[error("unsupported `:init` entry: {0}")]
+    UnsupportedInit(String),
+    /// An `:init` value that cannot be computed.
+    #[error("`:init` value of `{fluent}` cannot be computed: {source}")]
+    InitValue {
+        /// The fluent.
+        fluent: String,
+        /// Why.
+        source: EvalError,
+    },
+    /// An `:init` entry with a `?variable`.
+    #[error("`:init` entry `{0}` is not ground")]
+    NotGround(String),
+}
+
+impl<'a> World<'a> {
+    /// The state described by the problem's `:init`.
+    pub fn initial_state(&self) -> Result<State, ModelError> {
+        let mut res = State::default();
+        let no_bindings = Bindings::default();
+        for element in &self.problem.init {
+            match &element.kind {
+                InitKind::Atom(atom) => {
+                    let ground = eval::ground_atom(atom, &no_bindings)
+                        .map_err(|_| ModelError::NotGround(atom.predicate.text.clone()))?;
+                    res.insert_atom(ground);
+                }
+                // Closed world: a negative literal only restates the default.
+                InitKind::Not(_) => {}
+                InitKind::Assign(fluent, expr) => {
+                    let ground = eval::ground_fluent(fluent, &no_bindings)
+                        .map_err(|_| ModelError::NotGround(fluent.function.text.clone()))?;
+                    let value =
+                        eval::eval_num_expr(&res, expr, &no_bindings).map_err(|source| {
+                            ModelError::InitValue {
+                                fluent: ground.to_string(),
+                                source,
+                            }
+                        })?;
+                    res.set_value(ground, value);
+                }
+                InitKind::AssignObject(fluent, _) => {
+                    return Err(ModelError::UnsupportedInit(format!(
+                        "object fluent `{}`",
+                        fluent.function.text
+                    )))
+                }
+                InitKind::At(..) => {
+                    return Err(ModelError::UnsupportedInit(
+                        "timed initial literal".to_string(),
+                    ))
+                }
+            }
+        }
+        Ok(res)
+    }
+
+    /// The goal conjuncts that do not hold in `state` (empty when the goal
+    /// holds).
+    pub fn goal_failures(&self, state: &State) -> Result<Vec<FailedCondition>, EvalError> {
+        match &self.problem.goal {
+            None => Ok(Vec::new()),
+            Some(goal) => explain::failures(self, state, goal, &Bindings::default()),
+        }
+    }
+
+    /// The `:metric` expression's value in `state` after `n_steps` steps,
+    /// `None` without a metric.
+    pub fn metric_value(&self, state: &State, n_steps: usize) -> Option<Result<f64, EvalError>> {
+        let metric = self.problem.metric.as_ref()?;
+        Some(eval::eval_num(
+            state,
+            &metric.expr,
+            &Bindings::default(),
+            Some(n_steps as f64),
+        ))
+    }
+
+    /// Applies the plan step by step and checks the goal.
+    pub fn validate(&self, plan: &Plan) -> ValidationReport {
+        let mut state = match self.initial_state() {
+            Ok(state) => state,
+            Err(error) => return ValidationReport::new(Outcome::BadTask(error), 0),
+        };
+        for (step_idx, step) in plan.steps.iter().enumerate() {
+            match self.apply(&state, step) {
+                Ok(next) => state = next,
+                Err(failure) => {
+                    let outcome = Outcome::StepFailed {
+                        step_idx,
+                        step: step.clone(),
+                        failure,
+                    };
+                    return ValidationReport::new(outcome, step_idx);
+                }
+            }
+        }
+        let n_steps = plan.steps.len();
+        let goal_failures = match self.goal_failures(&state) {
+            Ok(failures) => failures,
+            Err(error) => vec![FailedCondition {
+                condition: "goal".to_string(),
+                reason: error.to_string(),
+            }],
+        };
+        let outcome = if goal_failures.is_empty() {
+            match self.metric_value(&state, n_steps) {
+                None => Outcome::Valid {
+                    cost: n_steps as f64,
+                    metric_error: None,
+                },
+                Some(Ok(value)) => Outcome::Valid {
+                    cost: value,
+                    metric_error: None,
+                },
+                Some(Err(error)) => Outcome::Valid {
+                    cost: n_steps as f64,
+                    metric_error: Some(error),
+                },
+            }
+        } else {
+            Outcome::GoalNotSatisfied {
+                failures: goal_failures,
+            }
+        };
+        let mut report = ValidationReport::new(outcome, n_steps);
+        report.final_state = Some(state);
+        report
+    }
+}
+
+/// What validating a plan found.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    /// Every step applies and the goal holds.
+    Valid {
+        /// The `:metric` value in the final state, or the number of steps
+        /// without a metric (or when the metric cannot be evaluated).
+        cost: f64,
+        /// Why the metric could not be evaluated, if it could not.
+        metric_error: Option<EvalError>,
+    },
+    /// A step cannot be applied.
+    StepFailed {
+        /// 0-based index of the step.
+        step_idx: usize,
+        /// The step.
+        step: PlanStep,
+        /// Why.
+        failure: StepFailure,
+    },
+    /// Every step applies but the goal does not hold.
+    GoalNotSatisfied {
+        /// The failing goal conjuncts.
+        failures: Vec<FailedCondition>,
+    },
+    /// The problem itself cannot be evaluated.
+    BadTask(ModelError),
+}
+
+/// The result of [`validate`], printable as a one-paragraph message.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ValidationReport {
+    outcome: Outcome,
+    n_steps_applied: usize,
+    final_state: Option<State>,
+}
+
+impl ValidationReport {
+    fn new(outcome: Outcome, n_steps_applied: usize) -> ValidationReport {
+        ValidationReport {
+            outcome,
+            n_steps_applied,
+            final_state: None,
+        }
+    }
+
+    /// What was found.
+    pub fn outcome(&self) -> &Outcome {
+        &self.outcome
+    }
+
+    /// Whether the plan is valid.
+    pub fn is_valid(&self) -> bool {
+        matches!(self.outcome, Outcome::Valid { .. })
+    }
+
+    /// The plan's cost when it is valid (see [`Outcome::Valid`]).
+    pub fn cost(&self) -> Option<f64> {
+        match self.outcome {
+            Outcome::Valid { cost, .. } => Some(cost),
+            _ => None,
+        }
+    }
+
+    /// The 0-based index of the first step that cannot be applied.
+    pub fn failing_step(&self) -> Option<usize> {
+        match self.outcome {
+            Outcome::StepFailed { step_idx, .. } => Some(step_idx),
+            _ => None,
+        }
+    }
+
+    /// Why the failing step cannot be applied.
+    pub fn step_failure(&self) -> Option<&StepFailure> {
+        match &self.outcome {
+            Outcome::StepFailed { failure, .. } => Some(failure),
+            _ => None,
+        }
+    }
+
+    /// The goal conjuncts that fail after the last step.
+    pub fn goal_failures(&self) -> &[FailedCondition] {
+        match &self.outcome {
+            Outcome::GoalNotSatisfied { failures } => failures,
+            _ => &[],
+        }
+    }
+
+    /// How many steps were applied successfully.
+    pub fn n_steps_applied(&self) -> usize {
+        self.n_steps_applied
+    }
+
+    /// The state after the last step, when every step applied.
+    pub fn final_state(&self) -> Option<&State> {
+        self.final_state.as_ref()
+    }
+}
+
+impl fmt::Display for ValidationReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.outcome {
+            Outcome::Valid { cost, metric_error } => {
+                write!(f, "valid, cost {}", print::value(*cost))?;
+                if let Some(error) = metric_error {
+                    write!(f, " (plan length; the metric cannot be evaluated: {error})")?;
+                }
+                Ok(())
+            }
+            Outcome::StepFailed {
+                step_idx,
+                step,
+                failure,
+            } => write!(f, "step {} `{}`: {failure}", step_idx + 1, step.to_pddl()),
+            Outcome::GoalNotSatisfied { failures } => {
+                write!(
+                    f,
+                    "goal does not hold after {} steps: ",
+                    self.n_steps_applied
+                )?;
+                for (idx, failure) in failures.iter().enumerate() {
+                    if idx > 0 {
+                        write!(f, "; ")?;
+                    }
+                    write!(f, "{failure}")?;
+                }
+                Ok(())
+            }
+            Outcome::BadTask(error) => write!(f, "cannot validate: {error}"),
+        }
+    }
+}
+
+/// Validates `plan` for `problem` of `domain`.
+pub fn validate(domain: &Domain, problem: &Problem, plan: &Plan) -> ValidationReport {
+    World::new(domain, problem).validate(plan)
+}
+
+/// The initial state of `problem`.
+pub fn initial_state(domain: &Domain, problem: &Problem) -> Result<State, ModelError> {
+    World::new(domain, problem).initial_state()
+}
+
+/// The successor of `state` under `step`. Builds the object table on each
+/// call; keep a [`World`] to apply many steps.
+pub fn apply(
+    domain: &Domain,
+    problem: &Problem,
+    state: &State,
+    step: &PlanStep,
+) -> Result<State, StepFailure> {
+    World::new(domain, problem).apply(state, step)
+}
+
+/// Whether `step` can be applied in `state`, or why not.
+pub fn applicable(
+    domain: &Domain,
+    problem: &Problem,
+    state: &State,
+    step: &PlanStep,
+) -> Result<(), StepFailure> {
+    World::new(domain, problem).applicable(state, step)
+}
+
+/// The conjuncts of a goal, for callers that report per conjunct.
+pub fn goal_conjuncts(goal: &ast::Gd) -> Vec<&ast::Gd> {
+    match &goal.kind {
+        GdKind::And(parts) => parts.iter().flat_map(goal_conjuncts).collect(),
+        _ => vec![goal],
+    }
+}

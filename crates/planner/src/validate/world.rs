@@ -1,0 +1,183 @@
+//! The static part of a task as the validator needs it: objects with their
+//! types, the type hierarchy, and variable bindings.
+
+use std::collections::{HashMap, HashSet};
+
+use pddl_parse::ast::{self, Domain, Problem};
+
+/// Variable bindings: `?x` (key with `?`, lower case) to an object name
+/// (lower case). Later bindings shadow earlier ones, as nested quantifiers
+/// do.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Bindings {
+    pairs: Vec<(String, String)>,
+}
+
+impl Bindings {
+    /// Binds `variable` (with or without its `?`) to `object`.
+    pub fn bind(&mut self, variable: &str, object: &str) {
+        let key = if variable.starts_with('?') {
+            variable.to_ascii_lowercase()
+        } else {
+            format!("?{}", variable.to_ascii_lowercase())
+        };
+        self.pairs.push((key, object.to_ascii_lowercase()));
+    }
+
+    /// The object bound to `variable` (its key, with `?`).
+    pub fn get(&self, variable_key: &str) -> Option<&str> {
+        self.pairs
+            .iter()
+            .rev()
+            .find(|(var, _)| var == variable_key)
+            .map(|(_, object)| object.as_str())
+    }
+
+    /// A copy with one more binding.
+    pub(crate) fn with(&self, variable: &ast::Name, object: &str) -> Bindings {
+        let mut res = self.clone();
+        res.pairs.push((variable.key(), object.to_string()));
+        res
+    }
+}
+
+/// Objects, constants and types of a domain/problem pair.
+#[derive(Clone, Debug)]
+pub struct World<'a> {
+    pub(crate) domain: &'a Domain,
+    pub(crate) problem: &'a Problem,
+    /// Object keys in declaration order (constants first), for
+    /// deterministic quantifier enumeration.
+    object_order: Vec<String>,
+    /// Object key to its declared types (lower case; `object` when none).
+    object_types: HashMap<String, Vec<String>>,
+    /// Type key to its direct supertypes.
+    supertypes: HashMap<String, Vec<String>>,
+}
+
+const ROOT_TYPE: &str = "object";
+
+impl<'a> World<'a> {
+    /// Collects objects and types. Never fails: unknown types simply have
+    /// no supertype but `object`.
+    pub fn new(domain: &'a Domain, problem: &'a Problem) -> World<'a> {
+        let mut supertypes: HashMap<String, Vec<String>> = HashMap::new();
+        for declared in &domain.types {
+            let parents = supertypes.entry(declared.name.key()).or_default();
+            parents.extend(type_keys(declared.ty.as_ref()));
+        }
+        let mut object_order = Vec::new();
+        let mut object_types: HashMap<String, Vec<String>> = HashMap::new();
+        for declared in domain.constants.iter().chain(&problem.objects) {
+            let key = declared.name.key();
+            match object_types.get_mut(&key) {
+                // A name declared twice belongs to both types, as in VAL.
+                Some(types) => types.extend(type_keys(declared.ty.as_ref())),
+                None => {
+                    object_order.push(key.clone());
+                    object_types.insert(key, type_keys(declared.ty.as_ref()));
+                }
+            }
+        }
+        World {
+            domain,
+            problem,
+            object_order,
+            object_types,
+            supertypes,
+        }
+    }
+
+    /// The domain.
+    pub fn domain(&self) -> &'a Domain {
+        self.domain
+    }
+
+    /// The problem.
+    pub fn problem(&self) -> &'a Problem {
+        self.problem
+    }
+
+    /// Whether `object` is a declared object or constant.
+    pub fn has_object(&self, object: &str) -> bool {
+        self.object_types.contains_key(&object.to_ascii_lowercase())
+    }
+
+    /// Whether `object` has type `ty` (`None` means `object`), following
+    /// the type hierarchy; `either` accepts any of its members.
+    pub fn has_type(&self, object: &str, ty: Option<&ast::Type>) -> bool {
+        let wanted = type_keys(ty);
+        if wanted.iter().any(|it| it == ROOT_TYPE) {
+            return self.has_object(object);
+        }
+        let Some(declared) = self.object_types.get(&object.to_ascii_lowercase()) else {
+            return false;
+        };
+        let mut seen: HashSet<&str> = HashSet::new();
+        let mut stack: Vec<&str> = declared.iter().map(String::as_str).collect();
+        while let Some(current) = stack.pop() {
+            if !seen.insert(current) {
+                continue;
+            }
+            if wanted.iter().any(|it| it == current) {
+                return true;
+            }
+            if let Some(parents) = self.supertypes.get(current) {
+                stack.extend(parents.iter().map(String::as_str));
+            }
+        }
+        false
+    }
+
+    /// The objects of type `ty`, in declaration order.
+    pub fn objects_of_type(&self, ty: Option<&ast::Type>) -> Vec<&str> {
+        self.object_order
+            .iter()
+            .map(String::as_str)
+            .filter(|object| self.has_type(object, ty))
+            .collect()
+    }
+
+    /// Every binding of `variables` to objects of their types, extending
+    /// `base`, in lexicographic declaration order.
+    pub(crate) fn instantiations(
+        &self,
+        variables: &[ast::TypedName],
+        base: &Bindings,
+    ) -> Vec<Bindings> {
+        let mut res = vec![base.clone()];
+        for variable in variables {
+            let candidates = self.objects_of_type(variable.ty.as_ref());
+            res = res
+                .iter()
+                .flat_map(|partial| {
+                    candidates
+                        .iter()
+                        .map(|object| partial.with(&variable.name, object))
+                })
+                .collect();
+        }
+        res
+    }
+}
+
+/// The type names of a declaration, lower case; no type means `object`.
+fn type_keys(ty: Option<&ast::Type>) -> Vec<String> {
+    match ty {
+        None => vec![ROOT_TYPE.to_string()],
+        Some(ast::Type::Name(name)) => vec![name.key()],
+        Some(ast::Type::Either(names, _)) => names.iter().map(ast::Name::key).collect(),
+    }
+}
+
+/// `t`, or `(either a b)`, for messages.
+pub(crate) fn print_type(ty: Option<&ast::Type>) -> String {
+    match ty {
+        None => ROOT_TYPE.to_string(),
+        Some(ast::Type::Name(name)) => name.text.clone(),
+        Some(ast::Type::Either(names, _)) => {
+            let members: Vec<&str> = names.iter().map(|it| it.text.as_str()).collect();
+            format!("(either {})", members.join(" "))
+        }
+    }
+}
