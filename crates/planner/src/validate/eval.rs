@@ -91,7 +91,15 @@ pub(crate) fn eval_num(
         NumExprKind::Number(number) => Ok(number.value),
         NumExprKind::Fluent(fluent) => {
             let ground = ground_fluent(fluent, bindings)?;
-            state.value(&ground).ok_or(EvalError::Undefined(ground))
+            match (state.value(&ground), total_time) {
+                (Some(value), _) => Ok(value),
+                // IPC-2002 metrics write `(total-time)` as if it were a
+                // fluent; with no such fluent declared it means the time.
+                (None, Some(time)) if ground.name == "total-time" && ground.args.is_empty() => {
+                    Ok(time)
+                }
+                (None, _) => Err(EvalError::Undefined(ground)),
+            }
         }
         NumExprKind::Neg(inner) => Ok(-eval_num(state, inner, bindings, total_time)?),
         NumExprKind::Op(op, operands) => {

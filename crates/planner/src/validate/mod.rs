@@ -13,7 +13,7 @@
 //!   too (see [`holds`]);
 //! - division by zero, in a precondition or an effect, makes the step
 //!   inapplicable; an update of an undefined fluent too (VAL would start it
-//!   at 0);
+//!   at 0), except that `(total-cost)` starts at 0 when `:init` omits it;
 //! - writing one fluent twice in one step in ways that do not commute is an
 //!   error in the domain;
 //! - `:metric` is evaluated in the final state, with `total-time` equal to
@@ -105,6 +105,16 @@ impl<'a> World<'a> {
                     ))
                 }
             }
+        }
+        // IPC-2008 action costs fix `(total-cost)` at 0 initially, and
+        // generators often leave it out of `:init` (fo-counters p02); VAL and
+        // ENHSP both start it at 0. Other fluents stay undefined.
+        let total_cost = GroundAtom::new("total-cost", &[]);
+        let declares_total_cost = self.domain.functions.iter().any(|it| {
+            it.skeleton.name.is("total-cost") && it.skeleton.params.is_empty()
+        });
+        if declares_total_cost && res.value(&total_cost).is_none() {
+            res.set_value(total_cost, 0.0);
         }
         Ok(res)
     }

@@ -244,3 +244,531 @@ fn state_lookups_ignore_case() {
         "(at nao wp0)"
     );
 }
+
+// --- validator on inline domains -----------------------------------------
+
+use pddl_parse::{parse_domain, parse_problem, FileId, Severity};
+
+fn parse_task(domain_text: &str, problem_text: &str) -> (ast::Domain, ast::Problem) {
+    let domain = parse_domain(domain_text, FileId(0));
+    let problem = parse_problem(problem_text, FileId(1));
+    for diagnostic in domain.diagnostics.iter().chain(&problem.diagnostics) {
+        assert!(
+            diagnostic.severity != Severity::Error,
+            "test task does not parse: {}",
+            diagnostic.message
+        );
+    }
+    (domain.tree, problem.tree)
+}
+
+fn report(domain_text: &str, problem_text: &str, plan_text: &str) -> ValidationReport {
+    let (domain, problem) = parse_task(domain_text, problem_text);
+    let plan = Plan::parse(plan_text).unwrap_or_else(|error| panic!("{error}"));
+    validate(&domain, &problem, &plan)
+}
+
+fn check(domain_text: &str, problem_text: &str, plan_text: &str, expected: &str) {
+    let res = report(domain_text, problem_text, plan_text);
+    assert_eq!(res.to_string(), expected, "plan:\n{plan_text}");
+}
+
+const KITCHEN: &str = r#"
+(define (domain kitchen)
+  (:requirements :strips :typing :numeric-fluents :negative-preconditions :equality
+                 :conditional-effects :universal-preconditions)
+  (:types robot place thing - object waypoint - place)
+  (:constants home - waypoint)
+  (:predicates (at ?r - robot ?w - place) (holding ?r - robot ?t - thing)
+               (on ?t - thing ?w - place) (free ?r - robot) (visited ?w - waypoint))
+  (:functions (dist_to ?a ?b - waypoint) (maxdis ?r - robot) (battery ?r - robot) (moves))
+  (:action goto
+    :parameters (?r - robot ?from ?to - waypoint)
+    :precondition (and (at ?r ?from) (not (= ?from ?to))
+                       (<= (dist_to ?from ?to) (maxdis ?r))
+                       (>= (battery ?r) (/ (dist_to ?from ?to) 10)))
+    :effect (and (not (at ?r ?from)) (at ?r ?to) (visited ?to)
+                 (decrease (battery ?r) (/ (dist_to ?from ?to) 10))
+                 (increase (moves) 1)))
+  (:action grip
+    :parameters (?r - robot ?t - thing ?w - waypoint)
+    :precondition (and (at ?r ?w) (on ?t ?w) (free ?r))
+    :effect (and (holding ?r ?t) (not (on ?t ?w)) (not (free ?r))))
+  (:action drop-all
+    :parameters (?r - robot ?w - waypoint)
+    :precondition (at ?r ?w)
+    :effect (forall (?t - thing)
+              (when (holding ?r ?t) (and (on ?t ?w) (not (holding ?r ?t)) (free ?r))))))
+"#;
+
+const KITCHEN_P1: &str = r#"
+(define (problem fetch) (:domain kitchen)
+  (:objects nao - robot wp0 wp1 wp2 - waypoint ball cup - thing)
+  (:init (at nao wp0) (free nao) (on ball wp2) (on cup wp1)
+         (= (dist_to wp0 wp1) 10) (= (dist_to wp1 wp0) 10)
+         (= (dist_to wp0 wp2) 20) (= (dist_to wp2 wp0) 20)
+         (= (dist_to wp1 wp2) 26) (= (dist_to wp2 wp1) 26)
+         (= (maxdis nao) 23) (= (battery nao) 5) (= (moves) 0))
+  (:goal (and (holding nao ball) (at nao wp2)))
+  (:metric minimize (moves)))
+"#;
+
+#[test]
+fn kitchen_plan_is_valid_with_metric_cost() {
+    check(KITCHEN, KITCHEN_P1, "(goto nao wp0 wp2)\n(grip nao ball wp2)", "valid, cost 1");
+    let res = report(KITCHEN, KITCHEN_P1, "0.000: (GOTO Nao WP0 wp2)  [0.001]\n0.001: (grip nao ball wp2)  [0.001]\n");
+    assert!(res.is_valid());
+    assert_eq!(res.cost(), Some(1.0));
+    let final_state = res.final_state().unwrap();
+    assert_eq!(final_state.fluent("battery", &["nao"]), Some(3.0));
+    assert!(final_state.holds_atom("visited", &["wp2"]));
+    assert!(!final_state.holds_atom("at", &["nao", "wp0"]));
+}
+
+#[test]
+fn failing_comparison_names_the_condition_and_values() {
+    let res = report(KITCHEN, KITCHEN_P1, "(goto nao wp0 wp2)\n(goto nao wp2 wp1)\n");
+    assert_eq!(res.failing_step(), Some(1));
+    assert_eq!(
+        res.to_string(),
+        "step 2 `(goto nao wp2 wp1)`: precondition fails: \
+         `(<= (dist_to wp2 wp1) (maxdis nao))`: 26 > 23"
+    );
+}
+
+#[test]
+fn goal_failures_list_each_conjunct() {
+    check(
+        KITCHEN,
+        KITCHEN_P1,
+        "(goto nao wp0 wp1)",
+        "goal does not hold after 1 steps: `(holding nao ball)`: is false; `(at nao wp2)`: is false",
+    );
+    let res = report(KITCHEN, KITCHEN_P1, "(goto nao wp0 wp1)");
+    assert_eq!(res.goal_failures().len(), 2);
+    assert_eq!(res.failing_step(), None);
+}
+
+#[test]
+fn argument_errors() {
+    check(KITCHEN, KITCHEN_P1, "(fly nao)", "step 1 `(fly nao)`: unknown action `fly`");
+    check(
+        KITCHEN,
+        KITCHEN_P1,
+        "(goto nao wp0)",
+        "step 1 `(goto nao wp0)`: action `goto` takes 3 arguments, the step gives 2",
+    );
+    check(
+        KITCHEN,
+        KITCHEN_P1,
+        "(goto nao wp0 wp9)",
+        "step 1 `(goto nao wp0 wp9)`: unknown object `wp9`",
+    );
+    check(
+        KITCHEN,
+        KITCHEN_P1,
+        "(goto nao wp0 ball)",
+        "step 1 `(goto nao wp0 ball)`: object `ball` is not of type `waypoint` required by parameter `?to`",
+    );
+}
+
+#[test]
+fn equality_constants_and_undefined_fluents() {
+    check(
+        KITCHEN,
+        KITCHEN_P1,
+        "(goto nao wp0 wp0)",
+        "step 1 `(goto nao wp0 wp0)`: precondition fails: `(not (= wp0 wp0))`: the objects are equal; \
+         `(<= (dist_to wp0 wp0) (maxdis nao))`: (dist_to wp0 wp0) is undefined; \
+         `(>= (battery nao) (/ (dist_to wp0 wp0) 10))`: (dist_to wp0 wp0) is undefined",
+    );
+    // `home` is a domain constant of type waypoint: a legal argument.
+    check(
+        KITCHEN,
+        KITCHEN_P1,
+        "(goto nao wp0 home)",
+        "step 1 `(goto nao wp0 home)`: precondition fails: \
+         `(<= (dist_to wp0 home) (maxdis nao))`: (dist_to wp0 home) is undefined; \
+         `(>= (battery nao) (/ (dist_to wp0 home) 10))`: (dist_to wp0 home) is undefined",
+    );
+}
+
+#[test]
+fn conditional_effects_and_forall() {
+    let res = report(
+        KITCHEN,
+        KITCHEN_P1,
+        "(goto nao wp0 wp2)\n(grip nao ball wp2)\n(drop-all nao wp2)\n(grip nao ball wp2)",
+    );
+    assert!(res.is_valid(), "{res}");
+    let res = report(KITCHEN, KITCHEN_P1, "(goto nao wp0 wp2)\n(grip nao ball wp2)\n(drop-all nao wp2)");
+    let final_state = res.final_state().unwrap();
+    assert!(final_state.holds_atom("on", &["ball", "wp2"]));
+    assert!(final_state.holds_atom("free", &["nao"]));
+    // The cup is not held, so its conditional effect does not fire.
+    assert!(!final_state.holds_atom("on", &["cup", "wp2"]));
+}
+
+const NUMERIC: &str = r#"
+(define (domain numeric)
+  (:requirements :typing :fluents :disjunctive-preconditions :existential-preconditions
+                 :universal-preconditions :conditional-effects :negative-preconditions)
+  (:types cat dog - animal rock)
+  (:predicates (p) (q ?x - animal) (fed ?x - animal))
+  (:functions (a) (b) (zero) (undef) (food ?x - animal))
+  (:action swap :parameters () :effect (and (assign (a) (b)) (assign (b) (a))))
+  (:action toggle :parameters () :effect (and (not (p)) (p)))
+  (:action divide :parameters () :precondition (> (/ (a) (zero)) 0) :effect (p))
+  (:action divide-effect :parameters () :effect (assign (a) (/ (a) (zero))))
+  (:action twice :parameters () :effect (and (assign (a) 1) (assign (a) 2)))
+  (:action add-twice :parameters () :effect (and (increase (a) 1) (increase (a) 2)))
+  (:action bump-undef :parameters () :effect (increase (undef) 1))
+  (:action read-undef :parameters () :precondition (not (> (undef) 0)) :effect (p))
+  (:action pet :parameters (?x - (either cat dog))
+    :precondition (or (q ?x) (exists (?y - animal) (fed ?y)))
+    :effect (fed ?x))
+  (:action feed-all :parameters ()
+    :precondition (forall (?x - animal) (imply (q ?x) (>= (food ?x) 1)))
+    :effect (forall (?x - animal) (when (q ?x) (and (fed ?x) (decrease (food ?x) 1))))))
+"#;
+
+const NUMERIC_P1: &str = r#"
+(define (problem n1) (:domain numeric)
+  (:objects tom - cat rex - dog stone - rock)
+  (:init (q tom) (= (a) 1) (= (b) 2) (= (zero) 0) (= (food tom) 1) (= (food rex) 0))
+  (:goal (and))
+  (:metric maximize (+ (a) (b))))
+"#;
+
+fn final_value(plan_text: &str, fluent: &str) -> Option<f64> {
+    let res = report(NUMERIC, NUMERIC_P1, plan_text);
+    assert!(res.is_valid(), "{res}");
+    res.final_state().unwrap().fluent(fluent, &[])
+}
+
+#[test]
+fn right_hand_sides_read_the_pre_state() {
+    assert_eq!(final_value("(swap)", "a"), Some(2.0));
+    assert_eq!(final_value("(swap)", "b"), Some(1.0));
+    check(NUMERIC, NUMERIC_P1, "(swap)", "valid, cost 3");
+}
+
+#[test]
+fn deletes_come_before_adds() {
+    let res = report(NUMERIC, NUMERIC_P1, "(toggle)");
+    assert!(res.final_state().unwrap().holds_atom("p", &[]));
+}
+
+#[test]
+fn numeric_effect_errors() {
+    check(
+        NUMERIC,
+        NUMERIC_P1,
+        "(swap)\n(divide)",
+        "step 2 `(divide)`: division by zero in `(/ (a) (zero))`",
+    );
+    check(
+        NUMERIC,
+        NUMERIC_P1,
+        "(divide-effect)",
+        "step 1 `(divide-effect)`: division by zero in `(/ (a) (zero))`",
+    );
+    check(
+        NUMERIC,
+        NUMERIC_P1,
+        "(twice)",
+        "step 1 `(twice)`: effects write fluent `(a)` more than once in ways that do not commute",
+    );
+    assert_eq!(final_value("(add-twice)", "a"), Some(4.0));
+    check(
+        NUMERIC,
+        NUMERIC_P1,
+        "(bump-undef)",
+        "step 1 `(bump-undef)`: effect reads undefined fluent `(undef)`",
+    );
+    check(
+        NUMERIC,
+        NUMERIC_P1,
+        "(read-undef)",
+        "step 1 `(read-undef)`: precondition fails: `(not (> (undef) 0))`: (undef) is undefined",
+    );
+}
+
+#[test]
+fn either_or_exists_forall_imply() {
+    check(
+        NUMERIC,
+        NUMERIC_P1,
+        "(pet stone)",
+        "step 1 `(pet stone)`: object `stone` is not of type `(either cat dog)` required by parameter `?x`",
+    );
+    check(
+        NUMERIC,
+        NUMERIC_P1,
+        "(pet rex)",
+        "step 1 `(pet rex)`: precondition fails: \
+         `(or (q rex) (exists (?y - animal) (fed ?y)))`: no alternative holds",
+    );
+    assert!(report(NUMERIC, NUMERIC_P1, "(pet tom)\n(pet rex)").is_valid());
+    assert_eq!(final_value("(feed-all)", "a"), Some(1.0));
+    let res = report(NUMERIC, NUMERIC_P1, "(feed-all)");
+    let state = res.final_state().unwrap();
+    assert_eq!(state.fluent("food", &["tom"]), Some(0.0));
+    assert_eq!(state.fluent("food", &["rex"]), Some(0.0));
+    assert!(state.holds_atom("fed", &["tom"]) && !state.holds_atom("fed", &["rex"]));
+    check(
+        NUMERIC,
+        NUMERIC_P1,
+        "(feed-all)\n(feed-all)",
+        "step 2 `(feed-all)`: precondition fails: `(>= (food tom) 1)`: 0 < 1",
+    );
+}
+
+#[test]
+fn metric_defaults_and_total_time() {
+    let no_metric = NUMERIC_P1.replace("(:metric maximize (+ (a) (b)))", "");
+    check(NUMERIC, &no_metric, "(swap)\n(toggle)", "valid, cost 2");
+    let total_time = NUMERIC_P1.replace("maximize (+ (a) (b))", "minimize (total-time)");
+    check(NUMERIC, &total_time, "(swap)\n(toggle)\n(swap)", "valid, cost 3");
+    let goal = NUMERIC_P1.replace("(:goal (and))", "(:goal (and (p) (> (a) 5)))");
+    check(
+        NUMERIC,
+        &goal,
+        "(toggle)",
+        "goal does not hold after 1 steps: `(> (a) 5)`: 1 <= 5",
+    );
+}
+
+#[test]
+fn state_api_applies_steps() {
+    let (domain, problem) = parse_task(NUMERIC, NUMERIC_P1);
+    let world = World::new(&domain, &problem);
+    let init = world.initial_state().unwrap();
+    assert_eq!(init.fluent("b", &[]), Some(2.0));
+    let swap = PlanStep::new("swap", Vec::<String>::new());
+    let next = apply(&domain, &problem, &init, &swap).unwrap();
+    assert_eq!(next.fluent("a", &[]), Some(2.0));
+    assert!(applicable(&domain, &problem, &init, &PlanStep::new("divide", Vec::<String>::new())).is_err());
+    let precondition = domain.action("feed-all").unwrap().precondition.as_ref().unwrap();
+    assert!(holds(&world, &init, precondition, &Bindings::default()).unwrap());
+    let mut bindings = Bindings::default();
+    bindings.bind("?x", "tom");
+    let ast::GdKind::Forall(_, body) = &precondition.kind else {
+        panic!("feed-all's precondition is a forall");
+    };
+    let ast::GdKind::Imply(_, consequent) = &body.kind else {
+        panic!("the forall body is an imply");
+    };
+    let ast::GdKind::Compare(_, lhs, _) = &consequent.kind else {
+        panic!("the consequent is a comparison");
+    };
+    assert_eq!(eval_num_expr(&init, lhs, &bindings), Ok(1.0));
+}
+
+// --- ENHSP plans on benchmark problems -----------------------------------
+
+use std::path::{Path, PathBuf};
+
+fn plans_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/plans")
+}
+
+/// `<workspace root>/../shared/benchmarks/numeric`; a worktree one level
+/// deeper (`/work/wt/NAME`) finds it one more level up.
+fn benchmarks_dir() -> Option<PathBuf> {
+    let workspace_root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let candidates = [
+        workspace_root.join("../shared/benchmarks/numeric"),
+        workspace_root.join("../../shared/benchmarks/numeric"),
+    ];
+    let found = candidates.iter().find(|it| it.is_dir()).cloned();
+    if found.is_none() {
+        eprintln!(
+            "skipping: benchmarks not found at {}",
+            candidates[0].display()
+        );
+    }
+    found
+}
+
+/// The fixture plans: ENHSP `sat-hadd` plans saved with `-sp`, named
+/// `<domain>-<problem>.plan` after the benchmark files they solve.
+fn fixture_plans() -> Vec<(String, String, Plan)> {
+    let mut res = Vec::new();
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(plans_dir())
+        .unwrap()
+        .map(|it| it.unwrap().path())
+        .filter(|it| it.extension().is_some_and(|ext| ext == "plan"))
+        .collect();
+    entries.sort();
+    for path in entries {
+        let stem = path.file_stem().unwrap().to_str().unwrap().to_string();
+        let (domain, problem) = stem.rsplit_once('-').unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let plan = Plan::parse(&text).unwrap_or_else(|error| panic!("{stem}: {error}"));
+        res.push((domain.to_string(), problem.to_string(), plan));
+    }
+    res
+}
+
+fn benchmark_task(benchmarks: &Path, domain: &str, problem: &str) -> (ast::Domain, ast::Problem) {
+    let dir = benchmarks.join(domain);
+    let domain_text = std::fs::read_to_string(dir.join("domain.pddl")).unwrap();
+    let problem_text = std::fs::read_to_string(dir.join(format!("{problem}.pddl"))).unwrap();
+    parse_task(&domain_text, &problem_text)
+}
+
+#[test]
+fn enhsp_plans_are_valid() {
+    let Some(benchmarks) = benchmarks_dir() else {
+        return;
+    };
+    let plans = fixture_plans();
+    assert!(plans.len() >= 10);
+    for (domain_name, problem_name, plan) in plans {
+        let (domain, problem) = benchmark_task(&benchmarks, &domain_name, &problem_name);
+        let res = validate(&domain, &problem, &plan);
+        assert!(res.is_valid(), "{domain_name}/{problem_name}: {res}");
+    }
+}
+
+#[test]
+fn enhsp_costs_follow_the_metric() {
+    let Some(benchmarks) = benchmarks_dir() else {
+        return;
+    };
+    for (domain_name, problem_name, plan) in fixture_plans() {
+        let (domain, problem) = benchmark_task(&benchmarks, &domain_name, &problem_name);
+        let res = validate(&domain, &problem, &plan);
+        let expected = match (domain_name.as_str(), problem_name.as_str()) {
+            // `(:metric minimize (total-cost))`, as ENHSP reported it.
+            ("delivery", "p01") => 34.0,
+            // No metric: plan length.
+            ("counters", "p01") => 12.0,
+            // `(total-cost)` is missing from `:init` and starts at 0.
+            ("fo-counters", "p02") => 5.0,
+            _ => continue,
+        };
+        assert_eq!(res.cost(), Some(expected), "{domain_name}/{problem_name}: {res}");
+    }
+}
+
+#[test]
+fn truncated_enhsp_plans_miss_the_goal() {
+    // Greedy search stops at the first goal state on its path, so no proper
+    // prefix of these plans reaches the goal.
+    let Some(benchmarks) = benchmarks_dir() else {
+        return;
+    };
+    for (domain_name, problem_name, plan) in fixture_plans() {
+        let (domain, problem) = benchmark_task(&benchmarks, &domain_name, &problem_name);
+        let mut prefix = plan.clone();
+        prefix.steps.truncate(plan.len() / 2);
+        let res = validate(&domain, &problem, &prefix);
+        assert!(
+            matches!(res.outcome(), Outcome::GoalNotSatisfied { .. }),
+            "{domain_name}/{problem_name}: {res}"
+        );
+        assert_eq!(res.n_steps_applied(), prefix.len());
+    }
+}
+
+#[test]
+fn mutated_enhsp_plans_fail_at_the_mutated_step() {
+    let Some(benchmarks) = benchmarks_dir() else {
+        return;
+    };
+    for (domain_name, problem_name, plan) in fixture_plans() {
+        let (domain, problem) = benchmark_task(&benchmarks, &domain_name, &problem_name);
+        let world = World::new(&domain, &problem);
+        // Dropping step k leaves steps before k valid, so the failure (if
+        // any step fails) is at k or later.
+        for dropped in [0, plan.len() / 2] {
+            let mut mutated = plan.clone();
+            mutated.steps.remove(dropped);
+            let res = world.validate(&mutated);
+            if let Some(step_idx) = res.failing_step() {
+                assert!(step_idx >= dropped, "{domain_name}/{problem_name}: {res}");
+            }
+        }
+        // Reversing the arguments of the first step with two distinct
+        // arguments must fail exactly there (wrong type or precondition)
+        // unless the reversed step happens to be applicable.
+        let Some(step_idx) = plan.steps.iter().position(|step| {
+            step.args.len() >= 2 && !step.args[0].eq_ignore_ascii_case(&step.args[1])
+        }) else {
+            continue;
+        };
+        let mut mutated = plan.clone();
+        mutated.steps[step_idx].args.reverse();
+        let mut state = world.initial_state().unwrap();
+        for step in &plan.steps[..step_idx] {
+            state = world.apply(&state, step).unwrap();
+        }
+        let reversed_applies = world.applicable(&state, &mutated.steps[step_idx]).is_ok();
+        let res = world.validate(&mutated);
+        if !reversed_applies {
+            assert_eq!(res.failing_step(), Some(step_idx), "{domain_name}/{problem_name}: {res}");
+        }
+    }
+}
+
+#[test]
+fn enhsp_log_reads_as_its_saved_plan() {
+    let log = std::fs::read_to_string(plans_dir().join("counters-p01.enhsp.log")).unwrap();
+    let saved = std::fs::read_to_string(plans_dir().join("counters-p01.plan")).unwrap();
+    assert_eq!(detect_format(&log), PlanFormat::Enhsp);
+    let from_log = Plan::parse(&log).unwrap();
+    assert_eq!(from_log.len(), 12);
+    assert!(from_log.same_actions(&Plan::parse(&saved).unwrap()));
+    // The formats our writers produce read back as the same plan too.
+    for text in [from_log.to_popf(0.1), from_log.to_enhsp(), from_log.to_ipc()] {
+        assert!(Plan::parse(&text).unwrap().same_actions(&from_log));
+    }
+}
+
+#[test]
+fn mutated_benchmark_plans_name_step_and_condition() {
+    let Some(benchmarks) = benchmarks_dir() else {
+        return;
+    };
+    let plans = fixture_plans();
+    let fixture = |domain_name: &str, problem_name: &str| {
+        let (_, _, plan) = plans
+            .iter()
+            .find(|(domain, problem, _)| domain == domain_name && problem == problem_name)
+            .unwrap();
+        let (domain, problem) = benchmark_task(&benchmarks, domain_name, problem_name);
+        (domain, problem, plan.clone())
+    };
+    let (domain, problem, plan) = fixture("ipc2002-driverlog", "p01");
+    let mut swapped = plan.clone();
+    swapped.steps[0].args.swap(0, 1);
+    assert_eq!(
+        validate(&domain, &problem, &swapped).to_string(),
+        "step 1 `(walk s2 driver1 p1-2)`: object `s2` is not of type `driver` required by parameter `?driver`"
+    );
+    let mut dropped = plan.clone();
+    dropped.steps.remove(0);
+    assert_eq!(
+        validate(&domain, &problem, &dropped).to_string(),
+        "step 1 `(walk driver1 p1-2 s1)`: precondition fails: `(at driver1 p1-2)`: is false"
+    );
+    let (domain, problem, plan) = fixture("delivery", "p01");
+    let mut dropped = plan.clone();
+    dropped.steps.remove(1);
+    let res = validate(&domain, &problem, &dropped);
+    assert_eq!(res.failing_step(), Some(3));
+    assert_eq!(
+        res.to_string(),
+        "step 4 `(drop item4 roomb left1 bot1)`: precondition fails: `(at-bot bot1 roomb)`: is false"
+    );
+    let (domain, problem, plan) = fixture("sailing", "p01");
+    let mut dropped = plan.clone();
+    dropped.steps.remove(3);
+    assert_eq!(
+        validate(&domain, &problem, &dropped).to_string(),
+        "step 173 `(save_person b1 p0)`: precondition fails: \
+         `(<= (+ (x b1) (y b1)) (+ (d p0) 25))`: -343 > -345"
+    );
+}
