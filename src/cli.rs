@@ -1,0 +1,128 @@
+//! Command-line flags. These are only parsed and checked here; `cmd` turns
+//! them into library configurations.
+
+use std::ffi::OsString;
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+/// PDDL tooling with an in-process numeric planner that refines its
+/// knowledge from execution.
+#[derive(Debug, Parser)]
+#[command(name = "pddl-refine", version, about, propagate_version = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Parse and check a domain and its problems; exit 1 on errors.
+    Check {
+        /// The domain file.
+        domain: PathBuf,
+        /// Problem files checked against the domain.
+        problems: Vec<PathBuf>,
+    },
+    /// Print files in canonical layout.
+    Fmt {
+        /// Domain or problem files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Print nothing; list the files that would change and exit 1 if any.
+        #[arg(long, conflicts_with = "write")]
+        check: bool,
+        /// Rewrite the files in place (atomically).
+        #[arg(long)]
+        write: bool,
+    },
+}
+
+/// Rewrites ENHSP's single-dash spelling (`-o D -f P -sp F -planner X`) into
+/// `plan D P --plan-file F --preset X`, so a stack configured for ENHSP can
+/// swap binaries without changing its command line.
+pub fn translate_enhsp_spelling(args: impl IntoIterator<Item = OsString>) -> Vec<OsString> {
+    let args: Vec<OsString> = args.into_iter().collect();
+    let is_enhsp = args
+        .iter()
+        .skip(1)
+        .any(|it| it == "-o" || it == "-f" || it == "-planner");
+    if !is_enhsp {
+        return args;
+    }
+    let mut domain = None;
+    let mut problem = None;
+    let mut rest = Vec::new();
+    let mut iter = args.iter().skip(1);
+    while let Some(arg) = iter.next() {
+        let flag = arg.to_string_lossy();
+        match flag.as_ref() {
+            "-o" => domain = iter.next().cloned(),
+            "-f" => problem = iter.next().cloned(),
+            "-sp" => {
+                rest.push(OsString::from("--plan-file"));
+                rest.extend(iter.next().cloned());
+            }
+            "-planner" => {
+                rest.push(OsString::from("--preset"));
+                rest.extend(iter.next().cloned());
+            }
+            _ => rest.push(arg.clone()),
+        }
+    }
+    let mut res = vec![args[0].clone(), OsString::from("plan")];
+    res.extend(domain);
+    res.extend(problem);
+    res.extend(rest);
+    res
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn command_definition_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn enhsp_spelling_becomes_plan_command() {
+        let args = [
+            "pddl-refine",
+            "-o",
+            "d.pddl",
+            "-f",
+            "p.pddl",
+            "-planner",
+            "sat-hmrp",
+            "-sp",
+            "out",
+        ]
+        .map(OsString::from);
+        let res: Vec<String> = translate_enhsp_spelling(args)
+            .into_iter()
+            .map(|it| it.into_string().unwrap())
+            .collect();
+        assert_eq!(
+            res,
+            [
+                "pddl-refine",
+                "plan",
+                "d.pddl",
+                "p.pddl",
+                "--preset",
+                "sat-hmrp",
+                "--plan-file",
+                "out"
+            ]
+        );
+    }
+
+    #[test]
+    fn ordinary_commands_are_left_alone() {
+        let args = ["pddl-refine", "check", "-"].map(OsString::from);
+        assert_eq!(translate_enhsp_spelling(args.clone()), args.to_vec());
+    }
+}

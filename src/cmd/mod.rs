@@ -1,0 +1,82 @@
+//! One module per subcommand; [`run`] dispatches.
+
+mod check;
+mod fmt;
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use crate::cli::{Cli, Command};
+
+/// Exit codes, documented in README.md.
+pub mod exit {
+    /// The input is wrong: diagnostics with errors, an invalid plan, files
+    /// that `fmt --check` would change, unreadable files.
+    pub const INPUT: u8 = 1;
+}
+
+/// A failure that is not a diagnostic.
+#[derive(Debug)]
+pub enum CliError {
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
+    Message {
+        message: String,
+        code: u8,
+    },
+}
+
+impl CliError {
+    pub fn io(path: &Path, source: std::io::Error) -> CliError {
+        CliError::Io {
+            path: path.display().to_string(),
+            source,
+        }
+    }
+
+    pub fn is_broken_pipe(&self) -> bool {
+        matches!(self, CliError::Io { source, .. } if source.kind() == std::io::ErrorKind::BrokenPipe)
+    }
+
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            CliError::Io { .. } => exit::INPUT,
+            CliError::Message { code, .. } => *code,
+        }
+    }
+}
+
+impl std::fmt::Display for CliError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CliError::Io { path, source } => write!(f, "{path}: {source}"),
+            CliError::Message { message, .. } => f.write_str(message),
+        }
+    }
+}
+
+pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
+    match cli.command {
+        Command::Check { domain, problems } => check::run(&domain, &problems),
+        Command::Fmt {
+            files,
+            check,
+            write,
+        } => fmt::run(&files, fmt::Mode::from_flags(check, write)),
+    }
+}
+
+/// Writes to stdout, turning a closed pipe into an error `main` ignores.
+pub fn print_stdout(text: &str) -> Result<(), CliError> {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+        .map_err(|source| CliError::Io {
+            path: "<stdout>".to_owned(),
+            source,
+        })
+}

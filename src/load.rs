@@ -1,0 +1,66 @@
+//! Reading PDDL files into a [`SourceMap`] and parsing them.
+
+use std::path::Path;
+
+use pddl_parse::{ast, Diagnostic, FileId, SourceMap};
+
+use crate::cmd::CliError;
+
+/// Files loaded in one command, with every diagnostic found so far.
+#[derive(Default)]
+pub struct Loaded {
+    pub sources: SourceMap,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl Loaded {
+    /// Reads a file into the source map.
+    pub fn read(&mut self, path: &Path) -> Result<FileId, CliError> {
+        let text = std::fs::read_to_string(path).map_err(|err| CliError::io(path, err))?;
+        Ok(self.sources.add(path.display().to_string(), text))
+    }
+
+    fn text(&self, file: FileId) -> &str {
+        &self.sources.get(file).expect("file was added by read").text
+    }
+
+    /// Reads and parses a domain, keeping its diagnostics.
+    pub fn domain(&mut self, path: &Path) -> Result<(FileId, ast::Domain), CliError> {
+        let file = self.read(path)?;
+        let parse = pddl_parse::parse_domain(self.text(file), file);
+        self.diagnostics.extend(parse.diagnostics);
+        Ok((file, parse.tree))
+    }
+
+    /// Reads and parses a problem, keeping its diagnostics.
+    pub fn problem(&mut self, path: &Path) -> Result<(FileId, ast::Problem), CliError> {
+        let file = self.read(path)?;
+        let parse = pddl_parse::parse_problem(self.text(file), file);
+        self.diagnostics.extend(parse.diagnostics);
+        Ok((file, parse.tree))
+    }
+
+    /// Reads and parses a file of either kind.
+    pub fn any(&mut self, path: &Path) -> Result<(FileId, Option<ast::PddlFile>), CliError> {
+        let file = self.read(path)?;
+        let parse = pddl_parse::parse_file(self.text(file), file);
+        self.diagnostics.extend(parse.diagnostics);
+        Ok((file, parse.tree))
+    }
+
+    /// Whether any error has been found.
+    pub fn has_errors(&self) -> bool {
+        self.diagnostics.iter().any(Diagnostic::is_error)
+    }
+
+    /// Prints the diagnostics found so far to stderr and forgets them.
+    pub fn report(&mut self) {
+        if !self.diagnostics.is_empty() {
+            eprint!(
+                "{}",
+                crate::render::diagnostics(&self.diagnostics, &self.sources)
+            );
+            self.diagnostics.clear();
+        }
+    }
+}
