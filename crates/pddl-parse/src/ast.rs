@@ -507,6 +507,8 @@ pub struct Derived {
 }
 
 /// A structure of a domain. BNF: `<structure-def>`.
+// Boxing would make every match and edit noisier for a few hundred bytes.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum Structure {
     /// `:action`, `:process`, `:event`.
@@ -720,6 +722,7 @@ impl Problem {
 }
 
 /// What a file turned out to be.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum PddlFile {
     /// `(define (domain ...))`.

@@ -1,0 +1,152 @@
+//! Numeric expressions and fluent terms. BNF: `<f-exp>`, `<f-head>`.
+use super::{describe, Lowerer};
+use crate::ast::{ArithOp, FluentTerm, NumExpr, NumExprKind};
+use crate::sexpr::{AtomKind, Sexpr};
+
+pub(crate) const EXPR_HELP: &str = "a numeric expression is a number, a fluent `(f ?x ...)`, `(+ E E ...)`, `(- E E)`, `(- E)`, `(* E E ...)` or `(/ E E)`";
+
+const FLUENT_HELP: &str =
+    "a fluent is written `(f ?x obj ...)`, or `(f)` for one without arguments";
+
+impl Lowerer<'_> {
+    /// BNF `<f-exp>`, plus `?duration`, `#t`, `total-time` and
+    /// `(is-violated NAME)` wherever they occur.
+    pub(crate) fn num_expr(&mut self, node: Sexpr<'_>) -> Option<NumExpr> {
+        let span = node.span();
+        let kind = match node.atom_kind() {
+            Some(AtomKind::Number) => NumExprKind::Number(self.to_number(node)),
+            Some(AtomKind::Variable) if node.is_word("?duration") => NumExprKind::Duration(span),
+            Some(AtomKind::Name) if node.is_word("#t") => NumExprKind::TimeSharp(span),
+            Some(AtomKind::Name) if node.is_word("total-time") => NumExprKind::TotalTime(span),
+            Some(AtomKind::Name) => NumExprKind::Fluent(FluentTerm {
+                function: self.to_name(node),
+                args: Vec::new(),
+                span,
+            }),
+            Some(_) => {
+                return self.fail(
+                    "expected-expression",
+                    span,
+                    format!("expected a numeric expression, found {}", describe(node)),
+                    EXPR_HELP,
+                )
+            }
+            None if node.is_list() => return self.compound_expr(node),
+            None => return None,
+        };
+        Some(NumExpr { kind, span })
+    }
+
+    fn compound_expr(&mut self, node: Sexpr<'_>) -> Option<NumExpr> {
+        let span = node.span();
+        let Some(head) = node.head() else {
+            return self.fail(
+                "expected-expression",
+                span,
+                "expected a numeric expression, found `()`".to_owned(),
+                EXPR_HELP,
+            );
+        };
+        let op = match head.text() {
+            "+" => Some(ArithOp::Add),
+            "-" => Some(ArithOp::Sub),
+            "*" => Some(ArithOp::Mul),
+            "/" => Some(ArithOp::Div),
+            _ => None,
+        };
+        let Some(op) = op else {
+            if head.is_word("is-violated") && head.atom_kind() == Some(AtomKind::Name) {
+                let name = self.name(
+                    node.children().nth(1),
+                    "a preference name after `is-violated`",
+                    "write `(is-violated PREFERENCE-NAME)`",
+                    node,
+                )?;
+                return Some(NumExpr {
+                    kind: NumExprKind::IsViolated(name),
+                    span,
+                });
+            }
+            let fluent = self.fluent_term(node)?;
+            return Some(NumExpr {
+                kind: NumExprKind::Fluent(fluent),
+                span,
+            });
+        };
+        let mut operands = Vec::new();
+        let mut ok = true;
+        for child in node.children().skip(1) {
+            match self.num_expr(child) {
+                Some(it) => operands.push(it),
+                None => ok = false,
+            }
+        }
+        if !ok {
+            return None;
+        }
+        let n_operands = operands.len();
+        let kind = match (op, n_operands) {
+            (ArithOp::Sub, 1) => NumExprKind::Neg(Box::new(operands.remove(0))),
+            (ArithOp::Sub | ArithOp::Div, 2) => NumExprKind::Op(op, operands),
+            (ArithOp::Add | ArithOp::Mul, 2..) => NumExprKind::Op(op, operands),
+            _ => {
+                let expected = match op {
+                    ArithOp::Sub => "one or two operands",
+                    ArithOp::Div => "two operands",
+                    ArithOp::Add | ArithOp::Mul => "at least two operands",
+                };
+                return self.fail(
+                    "wrong-operand-count",
+                    span,
+                    format!(
+                        "`{}` with {n_operands} operands, expected {expected}",
+                        op.symbol()
+                    ),
+                    EXPR_HELP,
+                );
+            }
+        };
+        Some(NumExpr { kind, span })
+    }
+
+    /// BNF `<f-head>`: `(f t1 ... tn)` or a bare `f`.
+    pub(crate) fn fluent_term(&mut self, node: Sexpr<'_>) -> Option<FluentTerm> {
+        if node.atom_kind() == Some(AtomKind::Name) {
+            return Some(FluentTerm {
+                function: self.to_name(node),
+                args: Vec::new(),
+                span: node.span(),
+            });
+        }
+        if !node.is_list() {
+            return self.fail(
+                "expected-fluent",
+                node.span(),
+                format!("expected a fluent `(f ...)`, found {}", describe(node)),
+                FLUENT_HELP,
+            );
+        }
+        let mut children = node.children();
+        let head = children.next();
+        let function = match head {
+            Some(it) if it.atom_kind() == Some(AtomKind::Name) => self.to_name(it),
+            _ => {
+                return self.fail(
+                    "expected-fluent",
+                    head.map_or(node.span(), Sexpr::span),
+                    format!(
+                        "expected a function name, found {}",
+                        super::describe_opt(head)
+                    ),
+                    FLUENT_HELP,
+                )
+            }
+        };
+        let args = self.terms(children, FLUENT_HELP)?;
+        Some(FluentTerm {
+            function,
+            args,
+            span: node.span(),
+        })
+    }
+}

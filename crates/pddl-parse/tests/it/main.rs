@@ -1,0 +1,4 @@
+//! The one integration-test binary of `pddl-parse` (STYLE.md section 6).
+mod corpus;
+mod invalid;
+mod parse;
