@@ -1,4 +1,5 @@
 ; unsolvable
+; domain-file: truth-domain.pddl
 ; cost-model: plan length (no :metric)
 ; reasoning: the angle -27 violates the true -25 < angle < 0, and the angle
 ;   does not depend on the waypoint, so grip is never applicable.

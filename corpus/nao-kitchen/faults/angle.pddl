@@ -1,4 +1,5 @@
 ; optimal-cost: 2
+; domain-file: ../domain.pddl
 ; cost-model: plan length (no :metric)
 ; reasoning: wp2 (18 cm) is the only waypoint with 15 < dist < 23 and the
 ;   angle -27 satisfies the faulty -29 < angle < 0, so the unique plan is

@@ -1,4 +1,5 @@
 ; unsolvable
+; domain-file: truth-domain.pddl
 ; cost-model: plan length (no :metric)
 ; reasoning: only wp2 (21 cm) passes the distance rule, and there the angle
 ;   must exceed -25 + 2.6 * (21 - 15) = -9.4; -20 does not.

@@ -1,4 +1,5 @@
 ; unsolvable
+; domain-file: truth-domain.pddl
 ; cost-model: plan length (no :metric)
 ; reasoning: under the true bound maxdis 23 no waypoint satisfies
 ;   15 < dist < 23 (wp2 25 cm, wp3 12 cm, wp0 60 cm, wp1 0 cm).

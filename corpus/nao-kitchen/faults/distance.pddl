@@ -1,4 +1,5 @@
 ; optimal-cost: 2
+; domain-file: ../domain.pddl
 ; cost-model: plan length (no :metric)
 ; reasoning: wp2 (25 cm) is the only waypoint with 15 < dist < 27 (wp0 60 cm,
 ;   wp3 12 cm, wp1 is the table itself) and -25 < -10 < 0, so the unique plan is

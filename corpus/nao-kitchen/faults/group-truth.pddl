@@ -1,4 +1,5 @@
 ; unsolvable
+; domain-file: truth-domain.pddl
 ; cost-model: plan length (no :metric)
 ; reasoning: 24 cm violates 15 < dist < 23 at wp2 (wp0 60, wp3 12 and wp1 0
 ;   cm fail too), and -26 violates -25 < angle < 0.

@@ -1,4 +1,5 @@
 ; optimal-cost: 2
+; domain-file: ../domain.pddl
 ; cost-model: plan length (no :metric)
 ; reasoning: wp2 (24 cm) is the only waypoint with 15 < dist < 25 and -26
 ;   satisfies the faulty -27 < angle < 0, so the unique plan is
