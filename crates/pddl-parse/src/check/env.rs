@@ -1,0 +1,288 @@
+//! Everything a domain declares, in hash maps keyed by lower-case name,
+//! built once per domain and shared by the checks of all its problems.
+
+use std::collections::HashMap;
+
+use super::names::{lookup_key, skeleton_text, typed_list_text};
+use super::requirements::{Feature, FeatureUse};
+use super::types::{Ty, TypeTable};
+use crate::ast::{Domain, FunctionDecl, FunctionType, Name, Skeleton, Structure, TypedName};
+use crate::diagnostic::Diagnostic;
+
+/// A declared constant or object.
+pub(super) struct Entity<'a> {
+    /// The declaring name (for "declared here").
+    pub name: &'a Name,
+    /// Its type.
+    pub ty: Ty,
+}
+
+/// A declared predicate or function.
+pub(super) struct Signature<'a> {
+    /// The declaration as written, for messages.
+    pub skeleton: &'a Skeleton,
+    /// One resolved type per parameter.
+    pub params: Vec<Ty>,
+    /// For object fluents, the value type; `None` for numeric ones and
+    /// predicates.
+    pub value: Option<Ty>,
+}
+
+/// The declarations of one domain.
+pub(super) struct DomainEnv<'a> {
+    pub domain: &'a Domain,
+    pub types: TypeTable,
+    pub constants: HashMap<String, Entity<'a>>,
+    pub predicates: HashMap<String, Signature<'a>>,
+    pub functions: HashMap<String, Signature<'a>>,
+}
+
+impl<'a> DomainEnv<'a> {
+    /// Indexes `domain`. Problems with the declarations themselves
+    /// (duplicates, unknown types) go to `out`; features the declarations
+    /// use go to `features`.
+    pub(super) fn build(
+        domain: &'a Domain,
+        out: &mut Vec<Diagnostic>,
+        features: &mut FeatureUse,
+    ) -> DomainEnv<'a> {
+        if let Some(first) = domain.types.first() {
+            features.note(Feature::Typing, first.name.span);
+        }
+        let types = TypeTable::build(&domain.types, out);
+        let mut env = DomainEnv {
+            domain,
+            types,
+            constants: HashMap::new(),
+            predicates: HashMap::new(),
+            functions: HashMap::new(),
+        };
+        env.constants = entities(&env.types, &domain.constants, "constant", out, features);
+        for skeleton in &domain.predicates {
+            let signature = env.signature(skeleton, None, out, features);
+            insert_signature(
+                &mut env.predicates,
+                signature,
+                "predicate",
+                ":predicates",
+                out,
+            );
+        }
+        for function in &domain.functions {
+            note_function_features(function, features);
+            let value = match &function.ty {
+                FunctionType::Implicit | FunctionType::Number(_) => None,
+                FunctionType::Object(ty) => Some(env.types.resolve(Some(ty), out)),
+            };
+            let signature = env.signature(&function.skeleton, value, out, features);
+            insert_signature(&mut env.functions, signature, "function", ":functions", out);
+        }
+        check_duplicate_structures(domain, out);
+        env
+    }
+
+    fn signature(
+        &self,
+        skeleton: &'a Skeleton,
+        value: Option<Ty>,
+        out: &mut Vec<Diagnostic>,
+        features: &mut FeatureUse,
+    ) -> Signature<'a> {
+        check_duplicate_parameters(&skeleton.params, out);
+        let params = skeleton
+            .params
+            .iter()
+            .map(|param| {
+                if let Some(ty) = &param.ty {
+                    features.note(Feature::Typing, type_span(ty));
+                }
+                self.types.resolve(param.ty.as_ref(), out)
+            })
+            .collect();
+        Signature {
+            skeleton,
+            params,
+            value,
+        }
+    }
+
+    /// The predicate named `name`, any case.
+    pub(super) fn predicate(&self, name: &str) -> Option<&Signature<'a>> {
+        self.predicates.get(lookup_key(name).as_ref())
+    }
+
+    /// The function named `name`, any case.
+    pub(super) fn function(&self, name: &str) -> Option<&Signature<'a>> {
+        self.functions.get(lookup_key(name).as_ref())
+    }
+
+    /// The constant named `name`, any case.
+    pub(super) fn constant(&self, name: &str) -> Option<&Entity<'a>> {
+        self.constants.get(lookup_key(name).as_ref())
+    }
+}
+
+/// The span of a written type, for pointing at a use of typing.
+pub(super) fn type_span(ty: &crate::ast::Type) -> crate::span::Span {
+    match ty {
+        crate::ast::Type::Name(name) => name.span,
+        crate::ast::Type::Either(_, span) => *span,
+    }
+}
+
+/// `total-cost` alone needs only `:action-costs`; any other function
+/// needs numeric or object fluents.
+fn note_function_features(function: &FunctionDecl, features: &mut FeatureUse) {
+    let span = function.skeleton.span;
+    match function.ty {
+        FunctionType::Object(_) => features.note(Feature::ObjectFluents, span),
+        _ if function.skeleton.name.is("total-cost") && function.skeleton.params.is_empty() => {
+            features.note(Feature::ActionCosts, span)
+        }
+        _ => features.note(Feature::NumericFluents, span),
+    }
+}
+
+/// Indexes constants or objects, reporting duplicates and unknown types.
+pub(super) fn entities<'a>(
+    types: &TypeTable,
+    list: &'a [TypedName],
+    what: &str,
+    out: &mut Vec<Diagnostic>,
+    features: &mut FeatureUse,
+) -> HashMap<String, Entity<'a>> {
+    let mut res: HashMap<String, Entity<'a>> = HashMap::with_capacity(list.len());
+    let section = if what == "object" {
+        ":objects"
+    } else {
+        ":constants"
+    };
+    for entry in list {
+        if let Some(ty) = &entry.ty {
+            features.note(Feature::Typing, type_span(ty));
+        }
+        let ty = types.resolve(entry.ty.as_ref(), out);
+        let key = entry.name.key();
+        if let Some(first) = res.get(&key) {
+            out.push(
+                Diagnostic::error(
+                    if what == "object" {
+                        "duplicate-object"
+                    } else {
+                        "duplicate-constant"
+                    },
+                    entry.name.span,
+                    format!(
+                        "{what} `{}` is declared twice, expected each {what} declared once in `{section}`",
+                        entry.name.text
+                    ),
+                )
+                .with_label("declared again")
+                .with_secondary(first.name.span, "first declared here")
+                .with_help(format!("declare it once: ({section} {} - type ...)", entry.name.text)),
+            );
+            continue;
+        }
+        res.insert(
+            key,
+            Entity {
+                name: &entry.name,
+                ty,
+            },
+        );
+    }
+    res
+}
+
+fn insert_signature<'a>(
+    map: &mut HashMap<String, Signature<'a>>,
+    signature: Signature<'a>,
+    what: &str,
+    section: &str,
+    out: &mut Vec<Diagnostic>,
+) {
+    let name = &signature.skeleton.name;
+    let key = name.key();
+    if let Some(first) = map.get(&key) {
+        out.push(
+            Diagnostic::error(
+                if what == "predicate" {
+                    "duplicate-predicate"
+                } else {
+                    "duplicate-function"
+                },
+                name.span,
+                format!(
+                    "{what} `{}` is declared twice, expected each {what} declared once in `{section}`",
+                    name.text
+                ),
+            )
+            .with_label("declared again")
+            .with_secondary(first.skeleton.name.span, "first declared here")
+            .with_help(format!(
+                "keep one declaration: ({section} {} ...)",
+                skeleton_text(first.skeleton)
+            )),
+        );
+        return;
+    }
+    map.insert(key, signature);
+}
+
+/// Reports a `?variable` listed twice in one parameter list.
+pub(super) fn check_duplicate_parameters(params: &[TypedName], out: &mut Vec<Diagnostic>) {
+    // Parameter lists are short; a quadratic scan beats hashing here.
+    for (idx, param) in params.iter().enumerate() {
+        if let Some(first) = params[..idx]
+            .iter()
+            .find(|earlier| earlier.name.text.eq_ignore_ascii_case(&param.name.text))
+        {
+            out.push(
+                Diagnostic::error(
+                    "duplicate-parameter",
+                    param.name.span,
+                    format!(
+                        "parameter `{}` is listed twice, expected distinct parameter names",
+                        param.name.text
+                    ),
+                )
+                .with_label("listed again")
+                .with_secondary(first.name.span, "first listed here")
+                .with_help(format!(
+                    "rename one: :parameters ({})",
+                    typed_list_text(params)
+                )),
+            );
+        }
+    }
+}
+
+/// Actions, durative actions, processes and events share one name space.
+fn check_duplicate_structures(domain: &Domain, out: &mut Vec<Diagnostic>) {
+    let mut seen: HashMap<String, &Name> = HashMap::new();
+    for structure in &domain.structures {
+        let name = match structure {
+            Structure::Action(action) => &action.name,
+            Structure::Durative(action) => &action.name,
+            // Several `:derived` rules for one predicate are a disjunction.
+            Structure::Derived(_) => continue,
+        };
+        if let Some(first) = seen.get(&name.key()) {
+            out.push(
+                Diagnostic::error(
+                    "duplicate-action",
+                    name.span,
+                    format!(
+                        "action `{}` is defined twice, expected each action name once",
+                        name.text
+                    ),
+                )
+                .with_label("defined again")
+                .with_secondary(first.span, "first defined here")
+                .with_help("rename one: (:action NEW-NAME :parameters (...) :precondition GD :effect EFFECT)"),
+            );
+            continue;
+        }
+        seen.insert(name.key(), name);
+    }
+}

@@ -1,0 +1,197 @@
+//! The checks of a problem against its (already indexed) domain.
+
+use std::collections::HashMap;
+
+use super::env::{entities, DomainEnv};
+use super::formula::Walker;
+use super::names::{lookup_key, placeholder_skeleton};
+use super::requirements::{self, Declared, Feature, FeatureUse};
+use crate::ast::{FluentTerm, InitElement, InitKind, Name, Problem, SectionKind, Term};
+use crate::diagnostic::Diagnostic;
+
+/// A function `:init` assigns although the domain never declares it.
+struct UndeclaredInit<'p> {
+    first: &'p Name,
+    n_assignments: usize,
+}
+
+/// Everything `check_problem` reports, given the domain's index.
+pub(super) fn check(env: &DomainEnv<'_>, problem: &Problem, out: &mut Vec<Diagnostic>) {
+    let domain = env.domain;
+    if !problem.domain.is(&domain.name.text) {
+        out.push(
+            Diagnostic::error(
+                "domain-name-mismatch",
+                problem.domain.span,
+                format!(
+                    "problem is for domain `{}`, expected `{}` (the name of the domain it is checked against)",
+                    problem.domain.text, domain.name.text
+                ),
+            )
+            .with_label("names another domain")
+            .with_secondary(domain.name.span, "the domain is named here")
+            .with_help(format!("(:domain {})", domain.name.text)),
+        );
+    }
+    requirements::check_flags(&problem.requirements, out);
+    let mut features = FeatureUse::default();
+    let objects = entities(&env.types, &problem.objects, "object", out, &mut features);
+    report_redeclared_constants(env, &problem.objects, out);
+    let mut undeclared: HashMap<String, UndeclaredInit<'_>> = HashMap::new();
+    {
+        let mut walker = Walker::new(env, Some(&objects), out, &mut features);
+        walker.enter(String::new(), false);
+        for element in &problem.init {
+            init_element(&mut walker, element, &mut undeclared);
+        }
+        if let Some(goal) = &problem.goal {
+            walker.enter("the goal".to_owned(), false);
+            walker.gd(goal);
+        }
+        if let Some(constraints) = &problem.constraints {
+            walker.features.note(Feature::Constraints, constraints.span);
+            walker.enter("the problem's `:constraints`".to_owned(), false);
+            walker.gd(constraints);
+        }
+        if let Some(metric) = &problem.metric {
+            walker.enter("the metric".to_owned(), false);
+            walker.num(&metric.expr);
+        }
+    }
+    report_undeclared_init(undeclared, out);
+    let domain_section = domain.section(SectionKind::Requirements);
+    let problem_section = problem.section(SectionKind::Requirements);
+    // A domain without `:requirements` already got its one warning from
+    // `check_domain`; repeating it for every problem would be noise.
+    if domain_section.is_some() || problem_section.is_some() {
+        let declared = Declared {
+            flags: domain
+                .requirements
+                .iter()
+                .chain(&problem.requirements)
+                .collect(),
+            section: problem_section.or(domain_section).map(|it| it.span),
+        };
+        requirements::report_missing(&features, &declared, out);
+    }
+}
+
+fn init_element<'p>(
+    walker: &mut Walker<'_>,
+    element: &'p InitElement,
+    undeclared: &mut HashMap<String, UndeclaredInit<'p>>,
+) {
+    match &element.kind {
+        InitKind::Atom(atom) | InitKind::Not(atom) => walker.atom(atom),
+        InitKind::Assign(fluent, value) => {
+            if init_fluent(walker, fluent, undeclared) {
+                walker.num(value);
+            }
+        }
+        InitKind::AssignObject(fluent, value) => {
+            walker.features.note(Feature::ObjectFluents, element.span);
+            if init_fluent(walker, fluent, undeclared) {
+                walker.object_value(fluent, &Term::Name(value.clone()));
+            }
+        }
+        InitKind::At(_, inner) => {
+            walker
+                .features
+                .note(Feature::TimedInitialLiterals, element.span);
+            init_element(walker, inner, undeclared);
+        }
+    }
+}
+
+/// Checks the fluent an init element assigns; `false` when the domain does
+/// not declare it (then the value is not checked either).
+fn init_fluent<'p>(
+    walker: &mut Walker<'_>,
+    fluent: &'p FluentTerm,
+    undeclared: &mut HashMap<String, UndeclaredInit<'p>>,
+) -> bool {
+    if walker.declares_function(&fluent.function.text) {
+        walker.fluent(fluent, false);
+        return true;
+    }
+    // Still make sure the arguments are real objects.
+    for arg in &fluent.args {
+        walker.term(arg);
+    }
+    let key = lookup_key(&fluent.function.text);
+    match undeclared.get_mut(key.as_ref()) {
+        Some(entry) => entry.n_assignments += 1,
+        None => {
+            undeclared.insert(
+                key.into_owned(),
+                UndeclaredInit {
+                    first: &fluent.function,
+                    n_assignments: 1,
+                },
+            );
+        }
+    }
+    false
+}
+
+/// One warning per undeclared function, not one per init element: the
+/// benchmark files that do this assign such functions hundreds of times.
+fn report_undeclared_init(
+    undeclared: HashMap<String, UndeclaredInit<'_>>,
+    out: &mut Vec<Diagnostic>,
+) {
+    let mut entries: Vec<UndeclaredInit<'_>> = undeclared.into_values().collect();
+    entries.sort_by_key(|entry| entry.first.span.start);
+    for entry in entries {
+        let name = entry.first;
+        let mut diagnostic = Diagnostic::warning(
+            "undeclared-init-function",
+            name.span,
+            format!(
+                "`:init` assigns function `{}` that the domain never declares, expected it in the domain's `:functions`",
+                name.text
+            ),
+        )
+        .with_label("not declared in the domain")
+        .with_help(format!(
+            "declare it in the domain: (:functions ... {})",
+            placeholder_skeleton(&name.text, 0)
+        ));
+        if entry.n_assignments > 1 {
+            diagnostic = diagnostic.with_note(format!(
+                "`{}` is assigned {} times in `:init`; only the first is shown",
+                name.text, entry.n_assignments
+            ));
+        }
+        out.push(diagnostic);
+    }
+}
+
+/// An object that repeats a domain constant is harmless when the types
+/// agree (several benchmark problems do it), so this is only a warning.
+fn report_redeclared_constants(
+    env: &DomainEnv<'_>,
+    objects: &[crate::ast::TypedName],
+    out: &mut Vec<Diagnostic>,
+) {
+    if env.constants.is_empty() {
+        return;
+    }
+    for object in objects {
+        if let Some(constant) = env.constant(&object.name.text) {
+            out.push(
+                Diagnostic::warning(
+                    "object-redeclares-constant",
+                    object.name.span,
+                    format!(
+                        "object `{}` repeats a domain constant, expected objects distinct from `:constants`",
+                        object.name.text
+                    ),
+                )
+                .with_label("already a constant")
+                .with_secondary(constant.name.span, "declared as a constant here")
+                .with_help("remove it from (:objects ...); constants are available in every problem"),
+            );
+        }
+    }
+}

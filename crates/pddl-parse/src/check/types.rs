@@ -1,0 +1,237 @@
+//! The type hierarchy of a domain, interned to dense ids so that "is `a` a
+//! subtype of `b`" is one lookup in a precomputed matrix.
+
+use std::collections::HashMap;
+
+use super::names::lookup_key;
+use crate::ast::{Name, Type, TypedName};
+use crate::diagnostic::Diagnostic;
+use crate::span::Span;
+
+/// Dense index of a type; [`OBJECT`] is the root.
+pub(super) type TypeId = u32;
+
+/// The implicit root type `object`.
+pub(super) const OBJECT: TypeId = 0;
+
+/// The resolved type of a value or of a parameter slot.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) enum Ty {
+    /// Unknown (an undeclared type or an unresolvable term): never reported
+    /// as a mismatch, so one mistake does not cascade.
+    Any,
+    /// A single type.
+    One(TypeId),
+    /// `(either t1 t2 ...)`.
+    Either(Vec<TypeId>),
+}
+
+impl Ty {
+    fn alternatives(&self) -> &[TypeId] {
+        match self {
+            Ty::Any => &[],
+            Ty::One(id) => std::slice::from_ref(id),
+            Ty::Either(ids) => ids,
+        }
+    }
+}
+
+/// A declared type.
+struct TypeNode {
+    /// Spelling of the first mention, for messages.
+    name: String,
+    /// Where it was declared as an entry of `:types`; `None` for `object`
+    /// and for supertypes that are only mentioned after a `-`.
+    decl: Option<Span>,
+    parents: Vec<TypeId>,
+}
+
+/// All types of a domain.
+pub(super) struct TypeTable {
+    ids: HashMap<String, TypeId>,
+    nodes: Vec<TypeNode>,
+    /// `subtype[a * n + b]`: `a` is `b` or a descendant of `b`.
+    subtype: Vec<bool>,
+}
+
+impl TypeTable {
+    /// Builds the table from `:types`. Supertypes that are never declared
+    /// themselves (`place vehicle - store` with no entry for `store`) are
+    /// declared implicitly as children of `object`, which is what every
+    /// planner does and what the benchmark domains rely on.
+    pub(super) fn build(types: &[TypedName], out: &mut Vec<Diagnostic>) -> TypeTable {
+        let mut table = TypeTable {
+            ids: HashMap::new(),
+            nodes: Vec::new(),
+            subtype: Vec::new(),
+        };
+        table.intern("object");
+        for entry in types {
+            let id = table.intern(&entry.name.text);
+            if id == OBJECT || entry.name.is("number") {
+                // Redeclaring the built-ins is harmless; `object - x` would
+                // be a cycle and is ignored rather than reported twice.
+                continue;
+            }
+            if let Some(first) = table.nodes[id as usize].decl {
+                out.push(
+                    Diagnostic::error(
+                        "duplicate-type",
+                        entry.name.span,
+                        format!(
+                            "type `{}` is declared twice, expected each type declared once in `:types`",
+                            entry.name.text
+                        ),
+                    )
+                    .with_label("declared again")
+                    .with_secondary(first, "first declared here")
+                    .with_help("declare each type once: (:types child1 child2 - parent ...)"),
+                );
+                continue;
+            }
+            table.nodes[id as usize].decl = Some(entry.name.span);
+            let parents: Vec<&Name> = match &entry.ty {
+                None => Vec::new(),
+                Some(Type::Name(parent)) => vec![parent],
+                Some(Type::Either(alternatives, _)) => alternatives.iter().collect(),
+            };
+            for parent in parents {
+                let parent_id = table.intern(&parent.text);
+                if parent_id != id {
+                    table.nodes[id as usize].parents.push(parent_id);
+                }
+            }
+        }
+        for node in &mut table.nodes[1..] {
+            if node.parents.is_empty() {
+                node.parents.push(OBJECT);
+            }
+        }
+        table.compute_subtypes();
+        table
+    }
+
+    fn intern(&mut self, text: &str) -> TypeId {
+        if let Some(id) = self.ids.get(lookup_key(text).as_ref()) {
+            return *id;
+        }
+        let id = self.nodes.len() as TypeId;
+        self.ids.insert(text.to_ascii_lowercase(), id);
+        self.nodes.push(TypeNode {
+            name: text.to_owned(),
+            decl: None,
+            parents: Vec::new(),
+        });
+        id
+    }
+
+    /// Transitive closure by a walk from every type; the visited marks make
+    /// a cyclic `:types` terminate instead of looping.
+    fn compute_subtypes(&mut self) {
+        let n = self.nodes.len();
+        self.subtype = vec![false; n * n];
+        let mut stack = Vec::new();
+        for start in 0..n {
+            stack.push(start as TypeId);
+            while let Some(current) = stack.pop() {
+                let cell = start * n + current as usize;
+                if self.subtype[cell] {
+                    continue;
+                }
+                self.subtype[cell] = true;
+                stack.extend(self.nodes[current as usize].parents.iter().copied());
+            }
+            // Everything is an object, even in a cyclic hierarchy.
+            self.subtype[start * n] = true;
+        }
+    }
+
+    /// The id of a declared (or implicitly declared) type name.
+    pub(super) fn id(&self, name: &str) -> Option<TypeId> {
+        self.ids.get(lookup_key(name).as_ref()).copied()
+    }
+
+    /// The spelling used in messages.
+    pub(super) fn name(&self, id: TypeId) -> &str {
+        &self.nodes[id as usize].name
+    }
+
+    fn is_subtype(&self, sub: TypeId, sup: TypeId) -> bool {
+        self.subtype[sub as usize * self.nodes.len() + sup as usize]
+    }
+
+    /// Whether a value of type `value` may fill a slot of type `slot`: every
+    /// alternative of the value must be a subtype of some alternative of
+    /// the slot (the sound reading of `either`).
+    pub(super) fn fits(&self, value: &Ty, slot: &Ty) -> bool {
+        if *value == Ty::Any || *slot == Ty::Any {
+            return true;
+        }
+        value.alternatives().iter().all(|sub| {
+            slot.alternatives()
+                .iter()
+                .any(|sup| self.is_subtype(*sub, *sup))
+        })
+    }
+
+    /// `rover`, or `(either a b)`, for messages.
+    pub(super) fn display(&self, ty: &Ty) -> String {
+        match ty {
+            Ty::Any => "object".to_owned(),
+            Ty::One(id) => self.name(*id).to_owned(),
+            Ty::Either(ids) => {
+                let names: Vec<&str> = ids.iter().map(|id| self.name(*id)).collect();
+                format!("(either {})", names.join(" "))
+            }
+        }
+    }
+
+    /// Resolves a written type; an entry without a type is an `object`.
+    /// Unknown names are reported and make the result [`Ty::Any`].
+    pub(super) fn resolve(&self, ty: Option<&Type>, out: &mut Vec<Diagnostic>) -> Ty {
+        match ty {
+            None => Ty::One(OBJECT),
+            Some(Type::Name(name)) => match self.resolve_name(name, out) {
+                Some(id) => Ty::One(id),
+                None => Ty::Any,
+            },
+            Some(Type::Either(names, _)) => {
+                let mut ids = Vec::with_capacity(names.len());
+                let mut all_known = true;
+                for name in names {
+                    match self.resolve_name(name, out) {
+                        Some(id) if !ids.contains(&id) => ids.push(id),
+                        Some(_) => {}
+                        None => all_known = false,
+                    }
+                }
+                if !all_known {
+                    return Ty::Any;
+                }
+                match ids.as_slice() {
+                    [single] => Ty::One(*single),
+                    _ => Ty::Either(ids),
+                }
+            }
+        }
+    }
+
+    fn resolve_name(&self, name: &Name, out: &mut Vec<Diagnostic>) -> Option<TypeId> {
+        let found = self.id(&name.text);
+        if found.is_none() {
+            out.push(
+                Diagnostic::error(
+                    "unknown-type",
+                    name.span,
+                    format!(
+                        "unknown type `{}`, expected a type declared in `:types`",
+                        name.text
+                    ),
+                )
+                .with_label("not declared")
+                .with_help(format!("declare it: (:types ... {} - object)", name.text)),
+            );
+        }
+        found
+    }
+}
