@@ -442,6 +442,8 @@ impl<'e> Walker<'e> {
                 &fluent.args,
                 fluent.span,
             ),
+            // `(total-time)` is how several metrics spell the built-in.
+            None if !assigned && fluent.function.is("total-time") && fluent.args.is_empty() => {}
             None => {
                 self.unknown_function(fluent, assigned);
                 for arg in &fluent.args {

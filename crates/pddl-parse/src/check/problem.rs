@@ -6,7 +6,7 @@ use super::env::{entities, DomainEnv};
 use super::formula::Walker;
 use super::names::{lookup_key, placeholder_skeleton};
 use super::requirements::{self, Declared, Feature, FeatureUse};
-use crate::ast::{FluentTerm, InitElement, InitKind, Name, Problem, SectionKind, Term};
+use crate::ast::{Domain, FluentTerm, InitElement, InitKind, Name, Problem, SectionKind, Term};
 use crate::diagnostic::Diagnostic;
 
 /// A function `:init` assigns although the domain never declares it.
@@ -18,21 +18,7 @@ struct UndeclaredInit<'p> {
 /// Everything `check_problem` reports, given the domain's index.
 pub(super) fn check(env: &DomainEnv<'_>, problem: &Problem, out: &mut Vec<Diagnostic>) {
     let domain = env.domain;
-    if !problem.domain.is(&domain.name.text) {
-        out.push(
-            Diagnostic::error(
-                "domain-name-mismatch",
-                problem.domain.span,
-                format!(
-                    "problem is for domain `{}`, expected `{}` (the name of the domain it is checked against)",
-                    problem.domain.text, domain.name.text
-                ),
-            )
-            .with_label("names another domain")
-            .with_secondary(domain.name.span, "the domain is named here")
-            .with_help(format!("(:domain {})", domain.name.text)),
-        );
-    }
+    check_domain_name(problem, domain, out);
     requirements::check_flags(&problem.requirements, out);
     let mut features = FeatureUse::default();
     let objects = entities(&env.types, &problem.objects, "object", out, &mut features);
@@ -74,6 +60,34 @@ pub(super) fn check(env: &DomainEnv<'_>, problem: &Problem, out: &mut Vec<Diagno
         };
         requirements::report_missing(&features, &declared, out);
     }
+}
+
+/// The problem's `(:domain NAME)` must name the domain. Names that differ
+/// only in `-` versus `_` (`sailing-ln` for `sailing_ln`, as in one
+/// benchmark problem) are surely meant to match, so they get a warning.
+fn check_domain_name(problem: &Problem, domain: &Domain, out: &mut Vec<Diagnostic>) {
+    let wanted = &domain.name.text;
+    let found = &problem.domain;
+    if found.is(wanted) {
+        return;
+    }
+    let normalise = |text: &str| text.to_ascii_lowercase().replace('_', "-");
+    let message = format!(
+        "problem is for domain `{}`, expected `{wanted}` (the name of the domain it is checked against)",
+        found.text
+    );
+    let diagnostic = if normalise(&found.text) == normalise(wanted) {
+        Diagnostic::warning("domain-name-mismatch", found.span, message)
+            .with_note("the names differ only in `-` and `_`")
+    } else {
+        Diagnostic::error("domain-name-mismatch", found.span, message)
+    };
+    out.push(
+        diagnostic
+            .with_label("names another domain")
+            .with_secondary(domain.name.span, "the domain is named here")
+            .with_help(format!("(:domain {wanted})")),
+    );
 }
 
 fn init_element<'p>(

@@ -73,28 +73,16 @@ impl TypeTable {
                 // be a cycle and is ignored rather than reported twice.
                 continue;
             }
-            if let Some(first) = table.nodes[id as usize].decl {
-                out.push(
-                    Diagnostic::error(
-                        "duplicate-type",
-                        entry.name.span,
-                        format!(
-                            "type `{}` is declared twice, expected each type declared once in `:types`",
-                            entry.name.text
-                        ),
-                    )
-                    .with_label("declared again")
-                    .with_secondary(first, "first declared here")
-                    .with_help("declare each type once: (:types child1 child2 - parent ...)"),
-                );
-                continue;
-            }
-            table.nodes[id as usize].decl = Some(entry.name.span);
             let parents: Vec<&Name> = match &entry.ty {
                 None => Vec::new(),
                 Some(Type::Name(parent)) => vec![parent],
                 Some(Type::Either(alternatives, _)) => alternatives.iter().collect(),
             };
+            if let Some(first) = table.nodes[id as usize].decl {
+                out.push(table.duplicate(entry, first, &parents));
+                continue;
+            }
+            table.nodes[id as usize].decl = Some(entry.name.span);
             for parent in parents {
                 let parent_id = table.intern(&parent.text);
                 if parent_id != id {
@@ -109,6 +97,38 @@ impl TypeTable {
         }
         table.compute_subtypes();
         table
+    }
+
+    /// A type declared a second time: harmless (a warning) when it repeats
+    /// the same supertypes, as `rover -object waypoint -object` reads to a
+    /// tokenizer that keeps `-object` as one name; an error when the
+    /// supertypes differ, because then the hierarchy is ambiguous.
+    fn duplicate(&self, entry: &TypedName, first: Span, parents: &[&Name]) -> Diagnostic {
+        let id = self.id(&entry.name.text).unwrap_or(OBJECT);
+        let earlier = &self.nodes[id as usize].parents;
+        let same_parents = if parents.is_empty() {
+            earlier.is_empty() || earlier.as_slice() == [OBJECT]
+        } else {
+            parents.len() == earlier.len()
+                && parents.iter().all(|parent| {
+                    self.id(&parent.text)
+                        .is_some_and(|it| earlier.contains(&it))
+                })
+        };
+        let message = format!(
+            "type `{}` is declared twice, expected each type declared once in `:types`",
+            entry.name.text
+        );
+        let diagnostic = if same_parents {
+            Diagnostic::warning("duplicate-type", entry.name.span, message)
+        } else {
+            Diagnostic::error("duplicate-type", entry.name.span, message)
+                .with_note("the two declarations give different supertypes")
+        };
+        diagnostic
+            .with_label("declared again")
+            .with_secondary(first, "first declared here")
+            .with_help("declare each type once: (:types child1 child2 - parent ...)")
     }
 
     fn intern(&mut self, text: &str) -> TypeId {
