@@ -1,0 +1,145 @@
+use std::path::PathBuf;
+
+use crate::experience::{ExecutionError, ExecutionId, KbVersionId};
+
+use super::{RefinementId, RelationshipId};
+
+/// Everything that can go wrong with an experience store.
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    /// The file exists but is not an experience store (another program's
+    /// SQLite file, a corrupt file, not SQLite at all). It was not modified.
+    #[error("not an experience store: {}: {reason}", path.display())]
+    NotAStore {
+        /// The file.
+        path: PathBuf,
+        /// What it looks like instead.
+        reason: String,
+    },
+    /// The file could not be opened or created.
+    #[error("cannot open experience store {}: {source}", path.display())]
+    Open {
+        /// The file.
+        path: PathBuf,
+        /// What SQLite said.
+        source: rusqlite::Error,
+    },
+    /// The store was written by a newer program.
+    #[error(
+        "experience store {} has schema version {found}, newer than the {supported} this program knows; upgrade pddl-refine",
+        path.display()
+    )]
+    TooNew {
+        /// The file.
+        path: PathBuf,
+        /// The schema version in the file.
+        found: i64,
+        /// The newest schema version this program knows.
+        supported: i64,
+    },
+    /// A schema migration failed; the store stays at the previous version.
+    #[error("migrating the experience store to schema version {version} failed: {source}")]
+    Migration {
+        /// The version the migration would have reached.
+        version: i64,
+        /// What SQLite said.
+        source: rusqlite::Error,
+    },
+    /// A query or update failed.
+    #[error("experience store: {0}")]
+    Sqlite(#[from] rusqlite::Error),
+    /// An execution record is invalid.
+    #[error("invalid execution: {0}")]
+    InvalidExecution(#[from] ExecutionError),
+    /// An execution id that is already taken.
+    #[error("execution {0} already exists")]
+    DuplicateExecution(ExecutionId),
+    /// An execution names a KB version the store does not have.
+    #[error("execution refers to KB version {0}, which this store does not have")]
+    ExecutionKbVersionMissing(KbVersionId),
+    /// No such KB version.
+    #[error("no KB version {0} in the experience store")]
+    UnknownKbVersion(KbVersionId),
+    /// No such refinement.
+    #[error("no refinement {0} in the experience store")]
+    UnknownRefinement(RefinementId),
+    /// No such execution.
+    #[error("no execution {0} in the experience store")]
+    UnknownExecution(ExecutionId),
+    /// No such relationship.
+    #[error("no relationship {0} in the experience store")]
+    UnknownRelationship(RelationshipId),
+    /// The same (action, master, slave, kind) relationship is stored already.
+    #[error(
+        "relationship `{kind}` from `{master}` to `{slave}` of action `{action}` already exists"
+    )]
+    DuplicateRelationship {
+        /// Action name.
+        action: String,
+        /// Master attribute.
+        master: String,
+        /// Slave attribute.
+        slave: String,
+        /// Kind.
+        kind: String,
+    },
+    /// A refinement's old value is not what the KB version it refines holds.
+    #[error(
+        "refinement of `{bound}` expects old value {}, but KB version {kb_version} has {}",
+        describe(*expected), describe(*found)
+    )]
+    BoundMismatch {
+        /// The bound.
+        bound: String,
+        /// The refined version.
+        kb_version: KbVersionId,
+        /// The refinement's old value.
+        expected: Option<f64>,
+        /// The version's value.
+        found: Option<f64>,
+    },
+    /// A bound, attribute or action name that cannot be stored.
+    #[error("invalid {what}: {reason}")]
+    InvalidName {
+        /// What the name is of ("bound", "attribute").
+        what: String,
+        /// Why.
+        reason: String,
+    },
+    /// A value that must be a finite number is not.
+    #[error("{what} is {value}, expected a finite number")]
+    NonFinite {
+        /// What the value is.
+        what: String,
+        /// The value.
+        value: f64,
+    },
+    /// A JSON Lines import failed at this line; nothing was imported.
+    #[error("line {line}{}: {message}", column.map(|it| format!(", column {it}")).unwrap_or_default())]
+    Import {
+        /// 1-based line number.
+        line: usize,
+        /// 1-based column, when known.
+        column: Option<usize>,
+        /// What was wrong and what was expected.
+        message: String,
+    },
+    /// Reading the import or writing the export failed.
+    #[error("{context}: {source}")]
+    Io {
+        /// What was being done.
+        context: String,
+        /// The IO error.
+        source: std::io::Error,
+    },
+    /// A row does not decode (written by something else, or damaged).
+    #[error("experience store holds invalid data: {0}")]
+    InvalidData(String),
+    /// `PRAGMA integrity_check` or `foreign_key_check` found problems.
+    #[error("experience store is damaged: {}", .0.join("; "))]
+    Damaged(Vec<String>),
+}
+
+fn describe(value: Option<f64>) -> String {
+    value.map_or_else(|| "none (a new bound)".to_owned(), |it| it.to_string())
+}

@@ -1,0 +1,358 @@
+//! Executions and their observations: inserting, querying, the training
+//! data view and counts.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt;
+
+use rusqlite::{params, OptionalExtension, Transaction};
+
+use crate::experience::{Execution, ExecutionId, FluentKey, KbVersionId, Outcome};
+
+use super::{canonical_action, ExperienceStore, Result, StoreError};
+
+/// Which executions [`ExperienceStore::executions`] returns; `None` matches all.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ExecutionFilter {
+    /// Only this action (matched case-insensitively).
+    pub action: Option<String>,
+    /// Only this outcome.
+    pub outcome: Option<Outcome>,
+}
+
+/// One column of the training data: an observed fluent lifted to the
+/// action's parameters, so `(dist_to wp2 wp1)` observed for
+/// `grip nao cup wp2 wp1 grp` becomes `(dist_to ?2 ?3)`.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Attribute {
+    /// Fluent name.
+    pub name: String,
+    /// Fluent arguments.
+    pub args: Vec<AttributeArg>,
+}
+
+/// An argument of a lifted attribute.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum AttributeArg {
+    /// The action's parameter at this position, counting from 0. An object
+    /// passed for several parameters maps to the first of them.
+    Param(usize),
+    /// An object that is not an argument of the action (a constant).
+    Object(String),
+}
+
+impl fmt::Display for Attribute {
+    /// `(name ?i obj ...)`, with `?i` the action's i-th parameter from 0.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "({}", self.name)?;
+        for arg in &self.args {
+            match arg {
+                AttributeArg::Param(param_idx) => write!(f, " ?{param_idx}")?,
+                AttributeArg::Object(object) => write!(f, " {object}")?,
+            }
+        }
+        f.write_str(")")
+    }
+}
+
+impl Attribute {
+    /// Lifts a ground fluent observed while running an action with `args`.
+    pub fn lift(fluent: &FluentKey, args: &[String]) -> Attribute {
+        let args = fluent
+            .args()
+            .iter()
+            .map(|object| match args.iter().position(|arg| arg == object) {
+                Some(param_idx) => AttributeArg::Param(param_idx),
+                None => AttributeArg::Object(object.clone()),
+            })
+            .collect();
+        Attribute {
+            name: fluent.name().to_owned(),
+            args,
+        }
+    }
+}
+
+/// The paper's TD for one action: the successful executions as rows over the
+/// union of the attributes any of them observed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainingData {
+    /// The action, lower case.
+    pub action: String,
+    /// Columns, sorted.
+    pub attributes: Vec<Attribute>,
+    /// One row per successful execution, in insertion order.
+    pub rows: Vec<TrainingRow>,
+}
+
+/// One successful execution in [`TrainingData`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainingRow {
+    /// The execution.
+    pub execution: ExecutionId,
+    /// Value per attribute column; `None` where that execution did not observe it.
+    pub values: Vec<Option<f64>>,
+}
+
+impl TrainingData {
+    /// The column of one attribute, if any execution observed it.
+    pub fn column(&self, attribute: &Attribute) -> Option<Vec<Option<f64>>> {
+        let column_idx = self.attributes.iter().position(|it| it == attribute)?;
+        Some(self.rows.iter().map(|row| row.values[column_idx]).collect())
+    }
+}
+
+/// Counts of executions per outcome for one action.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ActionStats {
+    /// The action.
+    pub action: String,
+    /// Successful executions (the training data).
+    pub succeeded: u64,
+    /// Failed executions.
+    pub failed: u64,
+    /// Executions with unknown result.
+    pub failed_unknown: u64,
+}
+
+/// What the store holds, in numbers.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Per action, sorted by name.
+    pub per_action: Vec<ActionStats>,
+    /// KB versions.
+    pub n_kb_versions: u64,
+    /// Refinements (any status).
+    pub n_refinements: u64,
+    /// Attribute relationships.
+    pub n_relationships: u64,
+}
+
+impl ExperienceStore {
+    /// Stores one execution in its own transaction and returns its id (the
+    /// record's own id when it has one).
+    pub fn insert_execution(&mut self, execution: &Execution) -> Result<ExecutionId> {
+        let transaction = self.write_transaction()?;
+        let id = insert_execution_in(&transaction, execution.clone())?;
+        transaction.commit()?;
+        Ok(id)
+    }
+
+    /// Executions matching `filter`, in id order, with their observations.
+    pub fn executions(&self, filter: &ExecutionFilter) -> Result<Vec<Execution>> {
+        self.query_executions(filter, None)
+    }
+
+    /// One execution by id.
+    pub fn execution(&self, id: ExecutionId) -> Result<Execution> {
+        let mut found = self.query_executions(&ExecutionFilter::default(), Some(id))?;
+        found.pop().ok_or(StoreError::UnknownExecution(id))
+    }
+
+    fn query_executions(
+        &self,
+        filter: &ExecutionFilter,
+        only_id: Option<ExecutionId>,
+    ) -> Result<Vec<Execution>> {
+        let action = filter.action.as_deref().map(str::to_ascii_lowercase);
+        let outcome = filter.outcome.map(Outcome::as_str);
+        let mut statement = self.conn.prepare_cached(
+            "SELECT id, action, args, outcome, time, kb_version FROM executions
+             WHERE (?1 IS NULL OR action = ?1) AND (?2 IS NULL OR outcome = ?2) AND (?3 IS NULL OR id = ?3)
+             ORDER BY id",
+        )?;
+        let rows =
+            statement.query_map(params![action, outcome, only_id.map(|id| id.0)], |row| {
+                Ok((
+                    row.get::<_, i64>(0)?,
+                    row.get::<_, String>(1)?,
+                    row.get::<_, String>(2)?,
+                    row.get::<_, String>(3)?,
+                    row.get::<_, Option<f64>>(4)?,
+                    row.get::<_, Option<i64>>(5)?,
+                ))
+            })?;
+        let mut res = Vec::new();
+        for row in rows {
+            let (id, action, args_json, outcome, time, kb_version) = row?;
+            let args: Vec<String> = serde_json::from_str(&args_json).map_err(|err| {
+                StoreError::InvalidData(format!(
+                    "arguments of execution {id} are not a JSON list of names: {err}"
+                ))
+            })?;
+            let outcome = outcome
+                .parse()
+                .map_err(|err| StoreError::InvalidData(format!("execution {id}: {err}")))?;
+            res.push(Execution {
+                id: Some(ExecutionId(id)),
+                action,
+                args,
+                outcome,
+                observed: self.observations(ExecutionId(id))?,
+                time,
+                kb_version: kb_version.map(KbVersionId),
+            });
+        }
+        Ok(res)
+    }
+
+    fn observations(&self, id: ExecutionId) -> Result<BTreeMap<FluentKey, f64>> {
+        let mut statement = self
+            .conn
+            .prepare_cached("SELECT fluent, value FROM observations WHERE execution = ?1")?;
+        let rows = statement.query_map([id.0], |row| {
+            Ok((row.get::<_, String>(0)?, row.get::<_, f64>(1)?))
+        })?;
+        let mut res = BTreeMap::new();
+        for row in rows {
+            let (fluent, value) = row?;
+            let key = fluent
+                .parse()
+                .map_err(|err| StoreError::InvalidData(format!("execution {id}: {err}")))?;
+            res.insert(key, value);
+        }
+        Ok(res)
+    }
+
+    /// The training data of `action`: its successful executions as rows of
+    /// lifted attribute values.
+    pub fn training_data(&self, action: &str) -> Result<TrainingData> {
+        let action = canonical_action(action)?;
+        let filter = ExecutionFilter {
+            action: Some(action.clone()),
+            outcome: Some(Outcome::Succeeded),
+        };
+        let executions = self.executions(&filter)?;
+        let lifted: Vec<(ExecutionId, BTreeMap<Attribute, f64>)> = executions
+            .iter()
+            .map(|execution| {
+                let values = execution
+                    .observed
+                    .iter()
+                    .map(|(fluent, value)| (Attribute::lift(fluent, &execution.args), *value))
+                    .collect();
+                (execution.id.unwrap_or(ExecutionId(0)), values)
+            })
+            .collect();
+        let attributes: Vec<Attribute> = lifted
+            .iter()
+            .flat_map(|(_, values)| values.keys().cloned())
+            .collect::<BTreeSet<_>>()
+            .into_iter()
+            .collect();
+        let rows = lifted
+            .into_iter()
+            .map(|(execution, values)| TrainingRow {
+                execution,
+                values: attributes
+                    .iter()
+                    .map(|attribute| values.get(attribute).copied())
+                    .collect(),
+            })
+            .collect();
+        Ok(TrainingData {
+            action,
+            attributes,
+            rows,
+        })
+    }
+
+    /// Execution counts per action and outcome, and the sizes of the other tables.
+    pub fn stats(&self) -> Result<Stats> {
+        let mut per_action: BTreeMap<String, ActionStats> = BTreeMap::new();
+        let mut statement = self
+            .conn
+            .prepare("SELECT action, outcome, COUNT(*) FROM executions GROUP BY action, outcome")?;
+        let rows = statement.query_map([], |row| {
+            Ok((
+                row.get::<_, String>(0)?,
+                row.get::<_, String>(1)?,
+                count_of(row.get(2)?),
+            ))
+        })?;
+        for row in rows {
+            let (action, outcome, count) = row?;
+            let entry = per_action
+                .entry(action.clone())
+                .or_insert_with(|| ActionStats {
+                    action,
+                    ..ActionStats::default()
+                });
+            match outcome.parse().map_err(StoreError::InvalidData)? {
+                Outcome::Succeeded => entry.succeeded = count,
+                Outcome::Failed => entry.failed = count,
+                Outcome::FailedUnknown => entry.failed_unknown = count,
+            }
+        }
+        let count = |table: &str| -> Result<u64> {
+            let count: i64 =
+                self.conn
+                    .query_row(&format!("SELECT COUNT(*) FROM {table}"), [], |row| {
+                        row.get(0)
+                    })?;
+            Ok(count_of(count))
+        };
+        Ok(Stats {
+            per_action: per_action.into_values().collect(),
+            n_kb_versions: count("kb_versions")?,
+            n_refinements: count("refinements")?,
+            n_relationships: count("relationships")?,
+        })
+    }
+}
+
+/// SQLite counts are `i64` and never negative.
+fn count_of(count: i64) -> u64 {
+    u64::try_from(count).unwrap_or(0)
+}
+
+/// Inserts inside a caller's transaction (so an import is all or nothing).
+pub(super) fn insert_execution_in(
+    transaction: &Transaction<'_>,
+    execution: Execution,
+) -> Result<ExecutionId> {
+    let execution = execution.validated()?;
+    if let Some(id) = execution.id {
+        let taken: Option<i64> = transaction
+            .query_row("SELECT id FROM executions WHERE id = ?1", [id.0], |row| {
+                row.get(0)
+            })
+            .optional()?;
+        if taken.is_some() {
+            return Err(StoreError::DuplicateExecution(id));
+        }
+    }
+    if let Some(kb_version) = execution.kb_version {
+        let known: Option<i64> = transaction
+            .query_row(
+                "SELECT id FROM kb_versions WHERE id = ?1",
+                [kb_version.0],
+                |row| row.get(0),
+            )
+            .optional()?;
+        if known.is_none() {
+            return Err(StoreError::ExecutionKbVersionMissing(kb_version));
+        }
+    }
+    // Serialising a list of strings cannot fail.
+    let args_json = serde_json::to_string(&execution.args).unwrap_or_default();
+    transaction
+        .prepare_cached(
+            "INSERT INTO executions (id, action, args, outcome, time, kb_version) VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+        )?
+        .execute(params![
+            execution.id.map(|id| id.0),
+            execution.action,
+            args_json,
+            execution.outcome.as_str(),
+            execution.time,
+            execution.kb_version.map(|id| id.0),
+        ])?;
+    let id = ExecutionId(transaction.last_insert_rowid());
+    let mut insert_observation = transaction.prepare_cached(
+        "INSERT INTO observations (execution, fluent, value) VALUES (?1, ?2, ?3)",
+    )?;
+    for (fluent, value) in &execution.observed {
+        insert_observation.execute(params![id.0, fluent.to_string(), value])?;
+    }
+    Ok(id)
+}

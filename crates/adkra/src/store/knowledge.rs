@@ -1,0 +1,481 @@
+//! Knowledge-base versions and refinements.
+//!
+//! A KB version is the full set of bound values in force (bound name ->
+//! value), so reverting is copying a version, never replaying edits. A
+//! refinement that changes a bound creates the next version in the same
+//! transaction ([`ExperienceStore::apply_refinement`]), and confirming or
+//! rejecting it updates both rows together.
+
+use std::collections::BTreeMap;
+use std::time::{SystemTime, UNIX_EPOCH};
+
+use rusqlite::{params, OptionalExtension, Row, Transaction};
+
+use crate::experience::{ExecutionId, KbVersionId};
+
+use super::{
+    canonical_action, canonical_bound, check_finite, require_text, ExperienceStore, RefinementId,
+    RefinementStatus, Result, StoreError,
+};
+
+/// One version of the knowledge base.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KbVersion {
+    /// Its id; ids grow with time.
+    pub id: KbVersionId,
+    /// The version it was derived from.
+    pub parent: Option<KbVersionId>,
+    /// For a revert, the version it copies.
+    pub reverts_to: Option<KbVersionId>,
+    /// Creation time, Unix seconds.
+    pub created: f64,
+    /// Why it exists.
+    pub note: String,
+    /// `temporary` while the refinement that made it is unconfirmed.
+    pub status: RefinementStatus,
+    /// Bound name -> value.
+    pub bounds: BTreeMap<String, f64>,
+}
+
+/// What a refinement changes and why (Algorithms 3 and 4).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RefinementSpec {
+    /// The action whose precondition the bound belongs to.
+    pub action: String,
+    /// The anomalous attribute, e.g. `(dist_to ?w1 ?w2)`.
+    pub attribute: String,
+    /// The bound refined, e.g. `(maxdis grp)` (a problem fluent) or a name
+    /// the caller gives a domain constant.
+    pub bound: String,
+    /// The bound's value before; `None` when the refinement introduces it.
+    pub old_value: Option<f64>,
+    /// The bound's value after.
+    pub new_value: f64,
+    /// The learned value LV it was derived from.
+    pub learned_value: f64,
+    /// Human-readable reason (detector, outlier, nearest neighbour...).
+    pub reason: String,
+    /// The failed execution that caused it.
+    pub execution: Option<ExecutionId>,
+}
+
+/// A stored refinement.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refinement {
+    /// Its id.
+    pub id: RefinementId,
+    /// The KB version it created; `None` for one rejected without applying.
+    pub kb_version: Option<KbVersionId>,
+    /// Its status.
+    pub status: RefinementStatus,
+    /// What it changes.
+    pub spec: RefinementSpec,
+}
+
+/// The ids [`ExperienceStore::apply_refinement`] created.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AppliedRefinement {
+    /// The refinement.
+    pub refinement: RefinementId,
+    /// The new (temporary) KB version.
+    pub kb_version: KbVersionId,
+}
+
+/// Every KB version and refinement, oldest first.
+#[derive(Debug, Clone, PartialEq)]
+pub struct History {
+    /// KB versions.
+    pub versions: Vec<KbVersion>,
+    /// Refinements.
+    pub refinements: Vec<Refinement>,
+}
+
+impl ExperienceStore {
+    /// Stores a KB version holding exactly `bounds`, derived from `parent`.
+    /// A version made this way is the user's (or the domain's) knowledge and
+    /// counts as confirmed.
+    pub fn create_kb_version(
+        &mut self,
+        parent: Option<KbVersionId>,
+        bounds: &BTreeMap<String, f64>,
+        note: &str,
+    ) -> Result<KbVersionId> {
+        let transaction = self.write_transaction()?;
+        if let Some(parent) = parent {
+            require_kb_version(&transaction, parent)?;
+        }
+        let bounds = canonical_bounds(bounds)?;
+        let id = insert_kb_version(
+            &transaction,
+            parent,
+            None,
+            note,
+            RefinementStatus::Confirmed,
+            &bounds,
+        )?;
+        transaction.commit()?;
+        Ok(id)
+    }
+
+    /// One KB version.
+    pub fn kb_version(&self, id: KbVersionId) -> Result<KbVersion> {
+        let found = self
+            .conn
+            .query_row(
+                "SELECT id, parent, reverts_to, created, note, status FROM kb_versions WHERE id = ?1",
+                [id.0],
+                kb_version_header,
+            )
+            .optional()?;
+        let mut version = found.ok_or(StoreError::UnknownKbVersion(id))??;
+        version.bounds = self.bounds_of(id)?;
+        Ok(version)
+    }
+
+    /// The newest KB version, whatever its status.
+    pub fn latest_kb_version(&self) -> Result<Option<KbVersion>> {
+        self.kb_version_where("SELECT MAX(id) FROM kb_versions")
+    }
+
+    /// The newest confirmed KB version: what Algorithm 4 reverts to.
+    pub fn confirmed_kb_version(&self) -> Result<Option<KbVersion>> {
+        self.kb_version_where("SELECT MAX(id) FROM kb_versions WHERE status = 'confirmed'")
+    }
+
+    fn kb_version_where(&self, id_query: &str) -> Result<Option<KbVersion>> {
+        let id: Option<i64> = self.conn.query_row(id_query, [], |row| row.get(0))?;
+        id.map(|id| self.kb_version(KbVersionId(id))).transpose()
+    }
+
+    /// Records a refinement that changes no KB version (for one rejected
+    /// outright because its learned value is already in the training data).
+    pub fn record_refinement(
+        &mut self,
+        spec: &RefinementSpec,
+        status: RefinementStatus,
+    ) -> Result<RefinementId> {
+        let transaction = self.write_transaction()?;
+        let spec = canonical_spec(spec)?;
+        let id = insert_refinement(&transaction, &spec, None, status)?;
+        transaction.commit()?;
+        Ok(id)
+    }
+
+    /// Applies a refinement to `parent`: creates a temporary KB version equal
+    /// to `parent` with `spec.bound` set to `spec.new_value`, and the
+    /// refinement pointing at it, both in one transaction. `spec.old_value`
+    /// must be what `parent` holds for the bound (`None`: it has none).
+    pub fn apply_refinement(
+        &mut self,
+        parent: KbVersionId,
+        spec: &RefinementSpec,
+        note: &str,
+    ) -> Result<AppliedRefinement> {
+        let transaction = self.write_transaction()?;
+        require_kb_version(&transaction, parent)?;
+        let spec = canonical_spec(spec)?;
+        let mut bounds = bounds_in(&transaction, parent)?;
+        let found = bounds.get(&spec.bound).copied();
+        if found != spec.old_value {
+            return Err(StoreError::BoundMismatch {
+                bound: spec.bound,
+                kb_version: parent,
+                expected: spec.old_value,
+                found,
+            });
+        }
+        bounds.insert(spec.bound.clone(), spec.new_value);
+        let kb_version = insert_kb_version(
+            &transaction,
+            Some(parent),
+            None,
+            note,
+            RefinementStatus::Temporary,
+            &bounds,
+        )?;
+        let refinement = insert_refinement(
+            &transaction,
+            &spec,
+            Some(kb_version),
+            RefinementStatus::Temporary,
+        )?;
+        transaction.commit()?;
+        Ok(AppliedRefinement {
+            refinement,
+            kb_version,
+        })
+    }
+
+    /// Confirms or rejects a refinement; the KB version it created takes the
+    /// same status in the same transaction.
+    pub fn set_refinement_status(
+        &mut self,
+        id: RefinementId,
+        status: RefinementStatus,
+    ) -> Result<()> {
+        let transaction = self.write_transaction()?;
+        let kb_version: Option<Option<i64>> = transaction
+            .query_row(
+                "SELECT kb_version FROM refinements WHERE id = ?1",
+                [id.0],
+                |row| row.get(0),
+            )
+            .optional()?;
+        let kb_version = kb_version.ok_or(StoreError::UnknownRefinement(id))?;
+        transaction.execute(
+            "UPDATE refinements SET status = ?1 WHERE id = ?2",
+            params![status.as_str(), id.0],
+        )?;
+        if let Some(kb_version) = kb_version {
+            transaction.execute(
+                "UPDATE kb_versions SET status = ?1 WHERE id = ?2",
+                params![status.as_str(), kb_version],
+            )?;
+        }
+        transaction.commit()?;
+        Ok(())
+    }
+
+    /// One refinement.
+    pub fn refinement(&self, id: RefinementId) -> Result<Refinement> {
+        let found = self
+            .conn
+            .query_row(
+                &format!("{REFINEMENT_COLUMNS} WHERE id = ?1"),
+                [id.0],
+                refinement_row,
+            )
+            .optional()?;
+        found.ok_or(StoreError::UnknownRefinement(id))?
+    }
+
+    /// Every refinement, oldest first.
+    pub fn refinements(&self) -> Result<Vec<Refinement>> {
+        let mut statement = self
+            .conn
+            .prepare(&format!("{REFINEMENT_COLUMNS} ORDER BY id"))?;
+        let rows = statement.query_map([], refinement_row)?;
+        rows.map(|row| row?).collect()
+    }
+
+    /// Every KB version, oldest first.
+    pub fn kb_versions(&self) -> Result<Vec<KbVersion>> {
+        let mut statement = self.conn.prepare(
+            "SELECT id, parent, reverts_to, created, note, status FROM kb_versions ORDER BY id",
+        )?;
+        let headers = statement
+            .query_map([], kb_version_header)?
+            .map(|row| row?)
+            .collect::<Result<Vec<_>>>()?;
+        headers
+            .into_iter()
+            .map(|mut version| {
+                version.bounds = self.bounds_of(version.id)?;
+                Ok(version)
+            })
+            .collect()
+    }
+
+    /// KB versions and refinements with their statuses.
+    pub fn history(&self) -> Result<History> {
+        Ok(History {
+            versions: self.kb_versions()?,
+            refinements: self.refinements()?,
+        })
+    }
+
+    /// Makes a new version equal to `target` (parent: the latest version).
+    /// Going back is a decision about what is true, so the copy is confirmed.
+    pub fn revert_to(&mut self, target: KbVersionId) -> Result<KbVersionId> {
+        let transaction = self.write_transaction()?;
+        require_kb_version(&transaction, target)?;
+        let bounds = bounds_in(&transaction, target)?;
+        let latest: Option<i64> =
+            transaction.query_row("SELECT MAX(id) FROM kb_versions", [], |row| row.get(0))?;
+        let id = insert_kb_version(
+            &transaction,
+            latest.map(KbVersionId),
+            Some(target),
+            &format!("revert to KB version {target}"),
+            RefinementStatus::Confirmed,
+            &bounds,
+        )?;
+        transaction.commit()?;
+        Ok(id)
+    }
+
+    fn bounds_of(&self, id: KbVersionId) -> Result<BTreeMap<String, f64>> {
+        read_bounds(&self.conn, id)
+    }
+}
+
+const REFINEMENT_COLUMNS: &str =
+    "SELECT id, kb_version, action, attribute, bound, old_value, new_value, \
+     learned_value, status, reason, execution FROM refinements";
+
+fn refinement_row(row: &Row<'_>) -> rusqlite::Result<Result<Refinement>> {
+    let id = RefinementId(row.get(0)?);
+    let status: String = row.get(8)?;
+    let spec = RefinementSpec {
+        action: row.get(2)?,
+        attribute: row.get(3)?,
+        bound: row.get(4)?,
+        old_value: row.get(5)?,
+        new_value: row.get(6)?,
+        learned_value: row.get(7)?,
+        reason: row.get(9)?,
+        execution: row.get::<_, Option<i64>>(10)?.map(ExecutionId),
+    };
+    let kb_version = row.get::<_, Option<i64>>(1)?.map(KbVersionId);
+    Ok(status
+        .parse()
+        .map_err(|err| StoreError::InvalidData(format!("refinement {id}: {err}")))
+        .map(|status| Refinement {
+            id,
+            kb_version,
+            status,
+            spec,
+        }))
+}
+
+fn kb_version_header(row: &Row<'_>) -> rusqlite::Result<Result<KbVersion>> {
+    let id = KbVersionId(row.get(0)?);
+    let status: String = row.get(5)?;
+    let parent = row.get::<_, Option<i64>>(1)?.map(KbVersionId);
+    let reverts_to = row.get::<_, Option<i64>>(2)?.map(KbVersionId);
+    let created = row.get(3)?;
+    let note = row.get(4)?;
+    Ok(status
+        .parse()
+        .map_err(|err| StoreError::InvalidData(format!("KB version {id}: {err}")))
+        .map(|status| KbVersion {
+            id,
+            parent,
+            reverts_to,
+            created,
+            note,
+            status,
+            bounds: BTreeMap::new(),
+        }))
+}
+
+fn require_kb_version(transaction: &Transaction<'_>, id: KbVersionId) -> Result<()> {
+    let found: Option<i64> = transaction
+        .query_row("SELECT id FROM kb_versions WHERE id = ?1", [id.0], |row| {
+            row.get(0)
+        })
+        .optional()?;
+    found.map(|_| ()).ok_or(StoreError::UnknownKbVersion(id))
+}
+
+fn bounds_in(transaction: &Transaction<'_>, id: KbVersionId) -> Result<BTreeMap<String, f64>> {
+    read_bounds(transaction, id)
+}
+
+fn read_bounds(conn: &rusqlite::Connection, id: KbVersionId) -> Result<BTreeMap<String, f64>> {
+    let mut statement =
+        conn.prepare_cached("SELECT bound, value FROM kb_bounds WHERE kb_version = ?1")?;
+    let rows = statement.query_map([id.0], |row| {
+        Ok((row.get::<_, String>(0)?, row.get::<_, f64>(1)?))
+    })?;
+    Ok(rows.collect::<rusqlite::Result<_>>()?)
+}
+
+fn insert_kb_version(
+    transaction: &Transaction<'_>,
+    parent: Option<KbVersionId>,
+    reverts_to: Option<KbVersionId>,
+    note: &str,
+    status: RefinementStatus,
+    bounds: &BTreeMap<String, f64>,
+) -> Result<KbVersionId> {
+    // A clock before 1970 is a misconfigured machine, not a reason to fail.
+    let created = SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0.0, |it| it.as_secs_f64());
+    transaction.execute(
+        "INSERT INTO kb_versions (parent, reverts_to, created, note, status) VALUES (?1, ?2, ?3, ?4, ?5)",
+        params![parent.map(|it| it.0), reverts_to.map(|it| it.0), created, note, status.as_str()],
+    )?;
+    let id = KbVersionId(transaction.last_insert_rowid());
+    let mut insert_bound = transaction
+        .prepare_cached("INSERT INTO kb_bounds (kb_version, bound, value) VALUES (?1, ?2, ?3)")?;
+    for (bound, value) in bounds {
+        insert_bound.execute(params![id.0, bound, value])?;
+    }
+    Ok(id)
+}
+
+fn insert_refinement(
+    transaction: &Transaction<'_>,
+    spec: &RefinementSpec,
+    kb_version: Option<KbVersionId>,
+    status: RefinementStatus,
+) -> Result<RefinementId> {
+    if let Some(execution) = spec.execution {
+        let found: Option<i64> = transaction
+            .query_row(
+                "SELECT id FROM executions WHERE id = ?1",
+                [execution.0],
+                |row| row.get(0),
+            )
+            .optional()?;
+        found.ok_or(StoreError::UnknownExecution(execution))?;
+    }
+    transaction.execute(
+        "INSERT INTO refinements (kb_version, action, attribute, bound, old_value, new_value, learned_value, \
+         status, reason, execution) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)",
+        params![
+            kb_version.map(|it| it.0),
+            spec.action,
+            spec.attribute,
+            spec.bound,
+            spec.old_value,
+            spec.new_value,
+            spec.learned_value,
+            status.as_str(),
+            spec.reason,
+            spec.execution.map(|it| it.0),
+        ],
+    )?;
+    Ok(RefinementId(transaction.last_insert_rowid()))
+}
+
+fn canonical_bounds(bounds: &BTreeMap<String, f64>) -> Result<BTreeMap<String, f64>> {
+    let mut res = BTreeMap::new();
+    for (bound, value) in bounds {
+        let name = canonical_bound(bound)?;
+        check_finite(format_args!("value of bound `{name}`"), *value)?;
+        if res.insert(name.clone(), *value).is_some() {
+            return Err(StoreError::InvalidName {
+                what: "bound".to_owned(),
+                reason: format!(
+                    "`{name}` is given twice (bounds match case- and space-insensitively)"
+                ),
+            });
+        }
+    }
+    Ok(res)
+}
+
+fn canonical_spec(spec: &RefinementSpec) -> Result<RefinementSpec> {
+    let bound = canonical_bound(&spec.bound)?;
+    if let Some(old_value) = spec.old_value {
+        check_finite(format_args!("old value of `{bound}`"), old_value)?;
+    }
+    check_finite(format_args!("new value of `{bound}`"), spec.new_value)?;
+    check_finite(
+        format_args!("learned value for `{bound}`"),
+        spec.learned_value,
+    )?;
+    Ok(RefinementSpec {
+        action: canonical_action(&spec.action)?,
+        attribute: require_text("attribute", &spec.attribute)?,
+        bound,
+        old_value: spec.old_value,
+        new_value: spec.new_value,
+        learned_value: spec.learned_value,
+        reason: spec.reason.clone(),
+        execution: spec.execution,
+    })
+}
