@@ -22,6 +22,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use serde_json::error::Category;
 
 /// Row id of an execution in an experience store.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
@@ -322,6 +323,9 @@ pub fn parse_json_line(line: &str) -> Result<Execution, JsonLineError> {
         // ourselves, with the line number of the whole file.
         if let Some(position_idx) = message.rfind(" at line ") {
             message.truncate(position_idx);
+        }
+        if matches!(err.classify(), Category::Syntax | Category::Eof) {
+            message = format!("invalid JSON: {message}");
         }
         JsonLineError {
             column: err.column(),

@@ -74,6 +74,14 @@ impl ExperienceStore {
     ) -> Result<()> {
         let spec = canonical_spec(spec)?;
         let transaction = self.write_transaction()?;
+        let exists: Option<i64> = transaction
+            .query_row(
+                "SELECT id FROM relationships WHERE id = ?1",
+                [id.0],
+                |row| row.get(0),
+            )
+            .optional()?;
+        exists.ok_or(StoreError::UnknownRelationship(id))?;
         let clash: Option<i64> = transaction
             .query_row(
                 "SELECT id FROM relationships
@@ -85,13 +93,10 @@ impl ExperienceStore {
         if clash.is_some() {
             return Err(duplicate(spec));
         }
-        let n_changed = transaction.execute(
+        transaction.execute(
             "UPDATE relationships SET action = ?1, master = ?2, slave = ?3, kind = ?4, params = ?5 WHERE id = ?6",
             params![spec.action, spec.master, spec.slave, spec.kind, spec.params.to_string(), id.0],
         )?;
-        if n_changed == 0 {
-            return Err(StoreError::UnknownRelationship(id));
-        }
         transaction.commit()?;
         Ok(())
     }
