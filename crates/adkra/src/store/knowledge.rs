@@ -174,7 +174,7 @@ impl ExperienceStore {
         let transaction = self.write_transaction()?;
         require_kb_version(&transaction, parent)?;
         let spec = canonical_spec(spec)?;
-        let mut bounds = bounds_in(&transaction, parent)?;
+        let mut bounds = read_bounds(&transaction, parent)?;
         let found = bounds.get(&spec.bound).copied();
         if found != spec.old_value {
             return Err(StoreError::BoundMismatch {
@@ -289,7 +289,7 @@ impl ExperienceStore {
     pub fn revert_to(&mut self, target: KbVersionId) -> Result<KbVersionId> {
         let transaction = self.write_transaction()?;
         require_kb_version(&transaction, target)?;
-        let bounds = bounds_in(&transaction, target)?;
+        let bounds = read_bounds(&transaction, target)?;
         let latest: Option<i64> =
             transaction.query_row("SELECT MAX(id) FROM kb_versions", [], |row| row.get(0))?;
         let id = insert_kb_version(
@@ -366,10 +366,6 @@ fn require_kb_version(transaction: &Transaction<'_>, id: KbVersionId) -> Result<
         })
         .optional()?;
     found.map(|_| ()).ok_or(StoreError::UnknownKbVersion(id))
-}
-
-fn bounds_in(transaction: &Transaction<'_>, id: KbVersionId) -> Result<BTreeMap<String, f64>> {
-    read_bounds(transaction, id)
 }
 
 fn read_bounds(conn: &rusqlite::Connection, id: KbVersionId) -> Result<BTreeMap<String, f64>> {
