@@ -309,7 +309,8 @@ impl Execution {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("column {column}: {message}")]
 pub struct JsonLineError {
-    /// 1-based column (in characters as serde_json counts them: bytes).
+    /// 1-based column, counted in bytes as serde_json does; it points at the
+    /// end of the offending token (or of the line, for a missing field).
     pub column: usize,
     /// What was wrong and what was expected.
     pub message: String,

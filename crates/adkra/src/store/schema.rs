@@ -90,7 +90,14 @@ pub(crate) fn prepare(
     path: &Path,
     journal_mode: &str,
 ) -> Result<(), StoreError> {
-    let identity = identify(conn, path)?;
+    // One read transaction, so the id, version and table list come from the
+    // same snapshot even while another process is creating the file.
+    let identity = {
+        let snapshot = conn
+            .transaction()
+            .map_err(|source| open_error(path, source))?;
+        identify(&snapshot, path)?
+    };
     // WAL must be switched on outside a transaction; it persists in the file.
     let mode_set: String = conn
         .pragma_update_and_check(None, "journal_mode", "WAL", |row| row.get(0))
@@ -163,6 +170,13 @@ pub(crate) fn migrate(
         let apply = |conn: &mut Connection| -> rusqlite::Result<()> {
             let transaction =
                 conn.transaction_with_behavior(rusqlite::TransactionBehavior::Immediate)?;
+            // Another process opening the same new file may have migrated it
+            // while this one waited for the write lock.
+            let current: i64 =
+                transaction.pragma_query_value(None, "user_version", |row| row.get(0))?;
+            if current > version {
+                return Ok(());
+            }
             transaction.execute_batch(MIGRATIONS[migration_idx])?;
             transaction.pragma_update(None, "application_id", APPLICATION_ID)?;
             transaction.pragma_update(None, "user_version", version + 1)?;

@@ -965,6 +965,32 @@ fn newer_schema_is_refused() {
 }
 
 #[test]
+fn concurrent_first_opens_migrate_once() {
+    let dir = TempDir::new("concurrent");
+    let path = dir.file("exp.db");
+    let writers: Vec<_> = (0..4)
+        .map(|_| {
+            let path = path.clone();
+            std::thread::spawn(move || {
+                let mut store = ExperienceStore::open(&path).unwrap();
+                store
+                    .insert_execution(&grip(Outcome::Succeeded, 18.0, -5.0))
+                    .unwrap();
+            })
+        })
+        .collect();
+    for writer in writers {
+        writer.join().unwrap();
+    }
+    let store = ExperienceStore::open(&path).unwrap();
+    assert_eq!(
+        store.executions(&ExecutionFilter::default()).unwrap().len(),
+        4
+    );
+    assert_eq!(store.schema_version().unwrap(), LATEST_VERSION);
+}
+
+#[test]
 fn missing_directory_gives_an_open_error() {
     let dir = TempDir::new("missing");
     let path = dir.file("no/such/dir/exp.db");
