@@ -110,9 +110,11 @@ impl<'a> World<'a> {
         // generators often leave it out of `:init` (fo-counters p02); VAL and
         // ENHSP both start it at 0. Other fluents stay undefined.
         let total_cost = GroundAtom::new("total-cost", &[]);
-        let declares_total_cost = self.domain.functions.iter().any(|it| {
-            it.skeleton.name.is("total-cost") && it.skeleton.params.is_empty()
-        });
+        let declares_total_cost = self
+            .domain
+            .functions
+            .iter()
+            .any(|it| it.skeleton.name.is("total-cost") && it.skeleton.params.is_empty());
         if declares_total_cost && res.value(&total_cost).is_none() {
             res.set_value(total_cost, 0.0);
         }

@@ -315,8 +315,17 @@ const KITCHEN_P1: &str = r#"
 
 #[test]
 fn kitchen_plan_is_valid_with_metric_cost() {
-    check(KITCHEN, KITCHEN_P1, "(goto nao wp0 wp2)\n(grip nao ball wp2)", "valid, cost 1");
-    let res = report(KITCHEN, KITCHEN_P1, "0.000: (GOTO Nao WP0 wp2)  [0.001]\n0.001: (grip nao ball wp2)  [0.001]\n");
+    check(
+        KITCHEN,
+        KITCHEN_P1,
+        "(goto nao wp0 wp2)\n(grip nao ball wp2)",
+        "valid, cost 1",
+    );
+    let res = report(
+        KITCHEN,
+        KITCHEN_P1,
+        "0.000: (GOTO Nao WP0 wp2)  [0.001]\n0.001: (grip nao ball wp2)  [0.001]\n",
+    );
     assert!(res.is_valid());
     assert_eq!(res.cost(), Some(1.0));
     let final_state = res.final_state().unwrap();
@@ -327,7 +336,11 @@ fn kitchen_plan_is_valid_with_metric_cost() {
 
 #[test]
 fn failing_comparison_names_the_condition_and_values() {
-    let res = report(KITCHEN, KITCHEN_P1, "(goto nao wp0 wp2)\n(goto nao wp2 wp1)\n");
+    let res = report(
+        KITCHEN,
+        KITCHEN_P1,
+        "(goto nao wp0 wp2)\n(goto nao wp2 wp1)\n",
+    );
     assert_eq!(res.failing_step(), Some(1));
     assert_eq!(
         res.to_string(),
@@ -351,7 +364,12 @@ fn goal_failures_list_each_conjunct() {
 
 #[test]
 fn argument_errors() {
-    check(KITCHEN, KITCHEN_P1, "(fly nao)", "step 1 `(fly nao)`: unknown action `fly`");
+    check(
+        KITCHEN,
+        KITCHEN_P1,
+        "(fly nao)",
+        "step 1 `(fly nao)`: unknown action `fly`",
+    );
     check(
         KITCHEN,
         KITCHEN_P1,
@@ -401,7 +419,11 @@ fn conditional_effects_and_forall() {
         "(goto nao wp0 wp2)\n(grip nao ball wp2)\n(drop-all nao wp2)\n(grip nao ball wp2)",
     );
     assert!(res.is_valid(), "{res}");
-    let res = report(KITCHEN, KITCHEN_P1, "(goto nao wp0 wp2)\n(grip nao ball wp2)\n(drop-all nao wp2)");
+    let res = report(
+        KITCHEN,
+        KITCHEN_P1,
+        "(goto nao wp0 wp2)\n(grip nao ball wp2)\n(drop-all nao wp2)",
+    );
     let final_state = res.final_state().unwrap();
     assert!(final_state.holds_atom("on", &["ball", "wp2"]));
     assert!(final_state.holds_atom("free", &["nao"]));
@@ -529,7 +551,12 @@ fn metric_defaults_and_total_time() {
     let no_metric = NUMERIC_P1.replace("(:metric maximize (+ (a) (b)))", "");
     check(NUMERIC, &no_metric, "(swap)\n(toggle)", "valid, cost 2");
     let total_time = NUMERIC_P1.replace("maximize (+ (a) (b))", "minimize (total-time)");
-    check(NUMERIC, &total_time, "(swap)\n(toggle)\n(swap)", "valid, cost 3");
+    check(
+        NUMERIC,
+        &total_time,
+        "(swap)\n(toggle)\n(swap)",
+        "valid, cost 3",
+    );
     let goal = NUMERIC_P1.replace("(:goal (and))", "(:goal (and (p) (> (a) 5)))");
     check(
         NUMERIC,
@@ -548,8 +575,19 @@ fn state_api_applies_steps() {
     let swap = PlanStep::new("swap", Vec::<String>::new());
     let next = apply(&domain, &problem, &init, &swap).unwrap();
     assert_eq!(next.fluent("a", &[]), Some(2.0));
-    assert!(applicable(&domain, &problem, &init, &PlanStep::new("divide", Vec::<String>::new())).is_err());
-    let precondition = domain.action("feed-all").unwrap().precondition.as_ref().unwrap();
+    assert!(applicable(
+        &domain,
+        &problem,
+        &init,
+        &PlanStep::new("divide", Vec::<String>::new())
+    )
+    .is_err());
+    let precondition = domain
+        .action("feed-all")
+        .unwrap()
+        .precondition
+        .as_ref()
+        .unwrap();
     assert!(holds(&world, &init, precondition, &Bindings::default()).unwrap());
     let mut bindings = Bindings::default();
     bindings.bind("?x", "tom");
@@ -649,7 +687,11 @@ fn enhsp_costs_follow_the_metric() {
             ("fo-counters", "p02") => 5.0,
             _ => continue,
         };
-        assert_eq!(res.cost(), Some(expected), "{domain_name}/{problem_name}: {res}");
+        assert_eq!(
+            res.cost(),
+            Some(expected),
+            "{domain_name}/{problem_name}: {res}"
+        );
     }
 }
 
@@ -708,7 +750,11 @@ fn mutated_enhsp_plans_fail_at_the_mutated_step() {
         let reversed_applies = world.applicable(&state, &mutated.steps[step_idx]).is_ok();
         let res = world.validate(&mutated);
         if !reversed_applies {
-            assert_eq!(res.failing_step(), Some(step_idx), "{domain_name}/{problem_name}: {res}");
+            assert_eq!(
+                res.failing_step(),
+                Some(step_idx),
+                "{domain_name}/{problem_name}: {res}"
+            );
         }
     }
 }
@@ -722,7 +768,11 @@ fn enhsp_log_reads_as_its_saved_plan() {
     assert_eq!(from_log.len(), 12);
     assert!(from_log.same_actions(&Plan::parse(&saved).unwrap()));
     // The formats our writers produce read back as the same plan too.
-    for text in [from_log.to_popf(0.1), from_log.to_enhsp(), from_log.to_ipc()] {
+    for text in [
+        from_log.to_popf(0.1),
+        from_log.to_enhsp(),
+        from_log.to_ipc(),
+    ] {
         assert!(Plan::parse(&text).unwrap().same_actions(&from_log));
     }
 }
