@@ -822,3 +822,47 @@ fn mutated_benchmark_plans_name_step_and_condition() {
          `(<= (+ (x b1) (y b1)) (+ (d p0) 25))`: -343 > -345"
     );
 }
+
+// --- plans for corpus/ problems ------------------------------------------
+
+/// `; optimal-cost: N` from a corpus problem's header.
+fn noted_optimum(problem_text: &str) -> Option<f64> {
+    problem_text.lines().find_map(|line| {
+        line.trim()
+            .strip_prefix("; optimal-cost:")
+            .and_then(|it| it.trim().parse().ok())
+    })
+}
+
+/// Plans under `tests/data/plans/corpus/`, named `<domain>-<problem>.plan`
+/// (optimal: ENHSP `opt-blind` output or written from the problem's notes)
+/// or `<domain>-<problem>.alt.plan` (valid, not necessarily optimal).
+#[test]
+fn corpus_plans_are_valid_and_optimal_ones_cost_the_noted_optimum() {
+    let workspace_root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(plans_dir().join("corpus"))
+        .unwrap()
+        .map(|it| it.unwrap().path())
+        .collect();
+    paths.sort();
+    assert!(paths.len() >= 10);
+    for path in paths {
+        let file_name = path.file_name().unwrap().to_str().unwrap();
+        let (stem, is_optimal) = match file_name.strip_suffix(".alt.plan") {
+            Some(stem) => (stem, false),
+            None => (file_name.strip_suffix(".plan").unwrap(), true),
+        };
+        let (domain_name, problem_name) = stem.rsplit_once('-').unwrap();
+        let dir = workspace_root.join("corpus").join(domain_name);
+        let domain_text = std::fs::read_to_string(dir.join("domain.pddl")).unwrap();
+        let problem_text =
+            std::fs::read_to_string(dir.join(format!("{problem_name}.pddl"))).unwrap();
+        let (domain, problem) = parse_task(&domain_text, &problem_text);
+        let plan = Plan::parse(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let res = validate(&domain, &problem, &plan);
+        assert!(res.is_valid(), "{file_name}: {res}");
+        if is_optimal {
+            assert_eq!(res.cost(), noted_optimum(&problem_text), "{file_name}");
+        }
+    }
+}
