@@ -1,6 +1,11 @@
 //! `planner`: grounding, numeric heuristics, best-first search and plan
 //! validation for PDDL 2.1 numeric tasks, in process and without IO.
 
+pub mod ground;
 pub mod plan;
+pub mod state;
+pub mod task;
 
+pub use ground::{ground, GroundError};
 pub use plan::{Plan, PlanStep};
+pub use task::{FactId, FluentId, OpId, Task, EPSILON};

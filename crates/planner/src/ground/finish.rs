@@ -1,0 +1,408 @@
+//! From raw reachable operators to the final [`Task`]: constant folding of
+//! fluents nothing reachable changes, metric -> operator costs, removal of
+//! facts and fluents nothing reads, dense renumbering.
+
+use super::instantiate::{binary, RawConj, RawTask};
+use super::lifted::LiftedTask;
+use super::reach::Reached;
+use super::GroundError;
+use crate::task::{
+    CondEffect, Conjunction, CostModel, Effects, Expr, ExprTree, FactId, FluentId, LinExpr,
+    NumCond, NumCondId, NumEffect, Operator, Task,
+};
+use pddl_parse::ast::{ArithOp, AssignOp};
+use std::collections::HashMap;
+
+const NONE: u32 = u32::MAX;
+
+pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Task, GroundError> {
+    let ops: Vec<_> = raw
+        .ops
+        .iter()
+        .zip(&reached.ops)
+        .filter(|it| *it.1)
+        .map(|it| it.0)
+        .collect();
+    // Fluents no reachable operator changes are constants.
+    let mut modified = vec![false; raw.fluents.len()];
+    let mut deleted = vec![false; raw.facts.len()];
+    for op in &ops {
+        for effects in std::iter::once(&op.effects).chain(op.cond.iter().map(|it| &it.effects)) {
+            for effect in &effects.num {
+                modified[effect.target.0 as usize] = true;
+            }
+            for del in &effects.del {
+                deleted[del.0 as usize] = true;
+            }
+        }
+    }
+    let constant = |fluent: FluentId| -> Option<f64> {
+        (!modified[fluent.0 as usize]).then(|| raw.fluent_init[fluent.0 as usize])
+    };
+    let mut initially = vec![false; raw.facts.len()];
+    for &fact in &raw.init_facts {
+        initially[fact as usize] = true;
+    }
+    let always_true = |fact: u32| initially[fact as usize] && !deleted[fact as usize];
+
+    // Simplify every conjunction once: `None` when it can never hold.
+    let simplify = |conj: &RawConj| -> Option<RawConj> {
+        let mut res = RawConj::default();
+        for &fact in &conj.pos {
+            if !reached.facts[fact as usize] {
+                return None;
+            }
+            if !always_true(fact) {
+                res.pos.push(fact);
+            }
+        }
+        for &fact in &conj.neg {
+            if always_true(fact) {
+                return None;
+            }
+            if reached.facts[fact as usize] {
+                res.neg.push(fact);
+            }
+        }
+        for cond in &conj.num {
+            let expr = fold(&cond.expr, &constant);
+            match &expr {
+                Expr::Linear(lin) if lin.is_constant() => {
+                    if !cond.holds_for(lin.constant) {
+                        return None;
+                    }
+                }
+                _ => res.num.push(NumCond {
+                    expr,
+                    strict: cond.strict,
+                }),
+            }
+        }
+        Some(res)
+    };
+    struct Simple<'a> {
+        raw: &'a super::instantiate::RawOp,
+        pre: RawConj,
+        cond: Vec<(Vec<RawConj>, Effects)>,
+        effects: Effects,
+    }
+    let fold_effects = |effects: &Effects| Effects {
+        add: effects.add.clone(),
+        del: effects.del.clone(),
+        num: effects
+            .num
+            .iter()
+            .map(|it| NumEffect {
+                target: it.target,
+                op: it.op,
+                rhs: fold(&it.rhs, &constant),
+            })
+            .collect(),
+    };
+    let mut simple_ops = Vec::new();
+    for op in &ops {
+        let Some(pre) = simplify(&op.pre) else {
+            continue;
+        };
+        let cond = op
+            .cond
+            .iter()
+            .filter_map(|cond| {
+                let disjuncts: Vec<RawConj> = cond.condition.iter().filter_map(simplify).collect();
+                (!disjuncts.is_empty()).then(|| (disjuncts, fold_effects(&cond.effects)))
+            })
+            .collect();
+        simple_ops.push(Simple {
+            raw: op,
+            pre,
+            cond,
+            effects: fold_effects(&op.effects),
+        });
+    }
+    let goal: Vec<RawConj> = raw.goal.iter().filter_map(simplify).collect();
+
+    // Costs from the metric.
+    let metric = raw.metric.as_ref().map(|it| fold(it, &constant));
+    let op_effects: Vec<(&Effects, Vec<&Effects>)> = simple_ops
+        .iter()
+        .map(|op| (&op.effects, op.cond.iter().map(|it| &it.1).collect()))
+        .collect();
+    let (cost_model, costs, metric_offset) = metric_costs(metric.as_ref(), &op_effects, &raw);
+
+    // Which facts and fluents are read by anything.
+    let mut fact_read = vec![false; raw.facts.len()];
+    let mut fluent_read = vec![false; raw.fluents.len()];
+    let mut buffer = Vec::new();
+    let mut mark_conj = |conj: &RawConj, fact_read: &mut Vec<bool>, fluent_read: &mut Vec<bool>| {
+        for &fact in conj.pos.iter().chain(&conj.neg) {
+            fact_read[fact as usize] = true;
+        }
+        for cond in &conj.num {
+            buffer.clear();
+            cond.expr.fluents(&mut buffer);
+            for fluent in &buffer {
+                fluent_read[fluent.0 as usize] = true;
+            }
+        }
+    };
+    for op in &simple_ops {
+        mark_conj(&op.pre, &mut fact_read, &mut fluent_read);
+        for (disjuncts, _) in &op.cond {
+            for conj in disjuncts {
+                mark_conj(conj, &mut fact_read, &mut fluent_read);
+            }
+        }
+    }
+    for conj in &goal {
+        mark_conj(conj, &mut fact_read, &mut fluent_read);
+    }
+    loop {
+        let mut changed = false;
+        for op in &simple_ops {
+            let all = std::iter::once(&op.effects).chain(op.cond.iter().map(|it| &it.1));
+            for effects in all {
+                for effect in &effects.num {
+                    if fluent_read[effect.target.0 as usize] {
+                        let mut read = Vec::new();
+                        effect.rhs.fluents(&mut read);
+                        for fluent in read {
+                            if !fluent_read[fluent.0 as usize] {
+                                fluent_read[fluent.0 as usize] = true;
+                                changed = true;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+
+    // Dense ids.
+    let mut fact_map = vec![NONE; raw.facts.len()];
+    let mut fact_names = Vec::new();
+    for (idx, key) in raw.facts.iter().enumerate() {
+        if fact_read[idx] && reached.facts[idx] && !always_true(idx as u32) {
+            fact_map[idx] = fact_names.len() as u32;
+            fact_names.push(symbol_name(&lifted.preds[key[0] as usize].name, key, lifted));
+        }
+    }
+    let mut fluent_map = vec![NONE; raw.fluents.len()];
+    let mut fluent_names = Vec::new();
+    let mut init_values = Vec::new();
+    for (idx, key) in raw.fluents.iter().enumerate() {
+        if fluent_read[idx] && modified[idx] {
+            fluent_map[idx] = fluent_names.len() as u32;
+            fluent_names.push(symbol_name(&lifted.funcs[key[0] as usize].name, key, lifted));
+            init_values.push(raw.fluent_init[idx]);
+        }
+    }
+    let mut num_conds: Vec<NumCond> = Vec::new();
+    let mut num_index: HashMap<String, u32> = HashMap::new();
+    let remap_expr = |expr: &Expr| {
+        let mut expr = expr.clone();
+        expr.map_fluents(&|it| FluentId(fluent_map[it.0 as usize]));
+        expr
+    };
+    let mut convert_conj = |conj: &RawConj| -> Conjunction {
+        let mut res = Conjunction {
+            pos: conj.pos.iter().map(|&it| FactId(fact_map[it as usize])).collect(),
+            neg: conj.neg.iter().map(|&it| FactId(fact_map[it as usize])).collect(),
+            num: Vec::new(),
+        };
+        for cond in &conj.num {
+            let cond = NumCond {
+                expr: remap_expr(&cond.expr),
+                strict: cond.strict,
+            };
+            let key = format!("{cond:?}");
+            let id = *num_index.entry(key).or_insert_with(|| {
+                num_conds.push(cond);
+                num_conds.len() as u32 - 1
+            });
+            if !res.num.contains(&NumCondId(id)) {
+                res.num.push(NumCondId(id));
+            }
+        }
+        res
+    };
+    let convert_effects = |effects: &Effects| Effects {
+        add: effects
+            .add
+            .iter()
+            .filter(|it| fact_map[it.0 as usize] != NONE)
+            .map(|it| FactId(fact_map[it.0 as usize]))
+            .collect(),
+        del: effects
+            .del
+            .iter()
+            .filter(|it| fact_map[it.0 as usize] != NONE)
+            .map(|it| FactId(fact_map[it.0 as usize]))
+            .collect(),
+        num: effects
+            .num
+            .iter()
+            .filter(|it| fluent_map[it.target.0 as usize] != NONE)
+            .map(|it| NumEffect {
+                target: FluentId(fluent_map[it.target.0 as usize]),
+                op: it.op,
+                rhs: remap_expr(&it.rhs),
+            })
+            .collect(),
+    };
+    let is_empty = |effects: &Effects| {
+        effects.add.is_empty() && effects.del.is_empty() && effects.num.is_empty()
+    };
+    let mut final_ops = Vec::new();
+    for (op, cost) in simple_ops.iter().zip(costs) {
+        let pre = convert_conj(&op.pre);
+        let effects = convert_effects(&op.effects);
+        let cond_effects: Vec<CondEffect> = op
+            .cond
+            .iter()
+            .map(|(disjuncts, effects)| CondEffect {
+                condition: disjuncts.iter().map(&mut convert_conj).collect(),
+                effects: convert_effects(effects),
+            })
+            .filter(|it| !is_empty(&it.effects))
+            .collect();
+        if is_empty(&effects) && cond_effects.is_empty() {
+            continue;
+        }
+        final_ops.push(Operator {
+            action: op.raw.action,
+            args: op.raw.args.clone(),
+            pre,
+            effects,
+            cond_effects,
+            cost,
+        });
+    }
+    let goal = goal.iter().map(&mut convert_conj).collect();
+    let init_facts = raw
+        .init_facts
+        .iter()
+        .filter(|it| fact_map[**it as usize] != NONE)
+        .map(|it| FactId(fact_map[*it as usize]))
+        .collect();
+    Ok(Task {
+        action_names: lifted.actions.iter().map(|it| it.name.clone()).collect(),
+        object_names: lifted.objects.clone(),
+        fact_names,
+        fluent_names,
+        num_conds,
+        ops: final_ops,
+        init_facts,
+        init_values,
+        goal,
+        cost_model,
+        metric_offset,
+    })
+}
+
+fn symbol_name(head: &str, key: &[u32], lifted: &LiftedTask) -> String {
+    let mut name = format!("({head}");
+    for arg in &key[1..] {
+        name.push(' ');
+        name.push_str(&lifted.objects[*arg as usize]);
+    }
+    name.push(')');
+    name
+}
+
+/// Operator costs under the metric when it is a linear expression over
+/// fluents that operators only change unconditionally by constant
+/// `increase`/`decrease`, and every resulting cost is non-negative;
+/// otherwise unit costs.
+fn metric_costs(
+    metric: Option<&Expr>,
+    ops: &[(&Effects, Vec<&Effects>)],
+    raw: &RawTask,
+) -> (CostModel, Vec<f64>, f64) {
+    let unit = (CostModel::Unit, vec![1.0; ops.len()], 0.0);
+    let Some(Expr::Linear(lin)) = metric else {
+        return unit;
+    };
+    let weight: HashMap<u32, f64> = lin.terms.iter().map(|it| (it.0 .0, it.1)).collect();
+    let mut costs = Vec::with_capacity(ops.len());
+    for op in ops {
+        let mut cost = 0.0;
+        for effect in &op.0.num {
+            if let Some(w) = weight.get(&effect.target.0) {
+                let Some(amount) = constant(&effect.rhs) else {
+                    return unit;
+                };
+                cost += w * match effect.op {
+                    AssignOp::Increase => amount,
+                    AssignOp::Decrease => -amount,
+                    _ => return unit,
+                };
+            }
+        }
+        for cond in &op.1 {
+            if cond.num.iter().any(|it| weight.contains_key(&it.target.0)) {
+                return unit;
+            }
+        }
+        if !(cost >= 0.0) {
+            return unit;
+        }
+        costs.push(cost);
+    }
+    let offset = lin.constant
+        + lin
+            .terms
+            .iter()
+            .map(|it| {
+                let init = raw.fluent_init[it.0 .0 as usize];
+                if init.is_nan() {
+                    0.0
+                } else {
+                    it.1 * init
+                }
+            })
+            .sum::<f64>();
+    (CostModel::Metric, costs, offset)
+}
+
+fn constant(expr: &Expr) -> Option<f64> {
+    match expr {
+        Expr::Linear(lin) if lin.is_constant() => Some(lin.constant),
+        _ => None,
+    }
+}
+
+/// Substitutes constants for fluents and re-simplifies.
+fn fold(expr: &Expr, constant: &dyn Fn(FluentId) -> Option<f64>) -> Expr {
+    match expr {
+        Expr::Linear(lin) => {
+            let mut res = LinExpr {
+                terms: Vec::with_capacity(lin.terms.len()),
+                constant: lin.constant,
+            };
+            for &(fluent, weight) in &lin.terms {
+                match constant(fluent) {
+                    Some(value) => res.constant += weight * value,
+                    None => res.terms.push((fluent, weight)),
+                }
+            }
+            Expr::Linear(res)
+        }
+        Expr::Tree(tree) => match &**tree {
+            ExprTree::Const(value) => Expr::Linear(LinExpr::constant(*value)),
+            ExprTree::Fluent(fluent) => match constant(*fluent) {
+                Some(value) => Expr::Linear(LinExpr::constant(value)),
+                None => Expr::Linear(LinExpr {
+                    terms: vec![(*fluent, 1.0)],
+                    constant: 0.0,
+                }),
+            },
+            ExprTree::Add(a, b) => binary(ArithOp::Add, fold(a, constant), fold(b, constant)),
+            ExprTree::Sub(a, b) => binary(ArithOp::Sub, fold(a, constant), fold(b, constant)),
+            ExprTree::Mul(a, b) => binary(ArithOp::Mul, fold(a, constant), fold(b, constant)),
+            ExprTree::Div(a, b) => binary(ArithOp::Div, fold(a, constant), fold(b, constant)),
+        },
+    }
+}

@@ -1,0 +1,744 @@
+//! Instantiation of lifted actions, goal and metric into raw ground
+//! operators (facts and fluents numbered in order of first use; reachability
+//! and renumbering come later).
+
+use super::lifted::{LAction, LCond, LEffect, LExpr, LTerm, LiftedTask};
+use super::GroundError;
+use crate::task::{Effects, Expr, ExprTree, FactId, FluentId, LinExpr, NumCond, NumEffect};
+use pddl_parse::ast::{ArithOp, AssignOp, CompOp};
+use pddl_parse::Span;
+use std::collections::HashMap;
+
+/// Disjunctive normal forms larger than this are rejected.
+pub const DNF_LIMIT: usize = 10_000;
+
+/// A conjunction over raw ids.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RawConj {
+    pub pos: Vec<u32>,
+    pub neg: Vec<u32>,
+    pub num: Vec<NumCond>,
+}
+
+/// A conditional effect over raw ids.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RawCondEffect {
+    pub condition: Vec<RawConj>,
+    pub effects: Effects,
+}
+
+/// A ground operator over raw ids.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RawOp {
+    pub action: u32,
+    pub args: Vec<u32>,
+    pub pre: RawConj,
+    pub effects: Effects,
+    pub cond: Vec<RawCondEffect>,
+}
+
+/// Everything instantiated.
+pub struct RawTask {
+    /// `[pred, args...]` of each raw fact.
+    pub facts: Vec<Vec<u32>>,
+    /// `[func, args...]` of each raw fluent.
+    pub fluents: Vec<Vec<u32>>,
+    pub fluent_init: Vec<f64>,
+    pub init_facts: Vec<u32>,
+    pub ops: Vec<RawOp>,
+    pub goal: Vec<RawConj>,
+    pub metric: Option<Expr>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+enum GCond {
+    True,
+    False,
+    Lit(u32, bool),
+    Num(NumCond),
+    And(Vec<GCond>),
+    Or(Vec<GCond>),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+enum GLit {
+    Fact(u32, bool),
+    Num(NumCond),
+}
+
+struct Grounder<'a> {
+    lifted: &'a LiftedTask,
+    fact_index: HashMap<Vec<u32>, u32>,
+    facts: Vec<Vec<u32>>,
+    fluent_index: HashMap<Vec<u32>, u32>,
+    fluents: Vec<Vec<u32>>,
+    binding: Vec<u32>,
+    key: Vec<u32>,
+}
+
+pub fn instantiate(lifted: &LiftedTask) -> Result<RawTask, GroundError> {
+    let mut grounder = Grounder {
+        lifted,
+        fact_index: HashMap::new(),
+        facts: Vec::new(),
+        fluent_index: HashMap::new(),
+        fluents: Vec::new(),
+        binding: Vec::new(),
+        key: Vec::new(),
+    };
+    // Intern initial atoms of changing predicates first so their ids exist.
+    let mut init_facts = Vec::new();
+    let mut init_atoms: Vec<&Vec<u32>> = lifted.init_atoms.iter().collect();
+    init_atoms.sort();
+    for atom in init_atoms {
+        if !lifted.preds[atom[0] as usize].is_static {
+            init_facts.push(grounder.intern_fact(atom));
+        }
+    }
+    let mut ops = Vec::new();
+    for (action_idx, action) in lifted.actions.iter().enumerate() {
+        grounder.action(action_idx as u32, action, &mut ops)?;
+    }
+    grounder.binding = vec![0; lifted.goal_n_vars];
+    let goal_cond = grounder.cond(&lifted.goal);
+    let goal = dnf(&goal_cond, lifted.goal_span)?;
+    let metric = lifted.metric.as_ref().map(|it| grounder.expr(it));
+    let fluent_init = grounder
+        .fluents
+        .iter()
+        .map(|key| lifted.init_values.get(key).copied().unwrap_or(f64::NAN))
+        .collect();
+    Ok(RawTask {
+        facts: grounder.facts,
+        fluents: grounder.fluents,
+        fluent_init,
+        init_facts,
+        ops,
+        goal,
+        metric,
+    })
+}
+
+impl Grounder<'_> {
+    fn intern_fact(&mut self, key: &[u32]) -> u32 {
+        if let Some(&id) = self.fact_index.get(key) {
+            return id;
+        }
+        let id = self.facts.len() as u32;
+        self.facts.push(key.to_vec());
+        self.fact_index.insert(key.to_vec(), id);
+        id
+    }
+
+    fn intern_fluent(&mut self, key: &[u32]) -> u32 {
+        if let Some(&id) = self.fluent_index.get(key) {
+            return id;
+        }
+        let id = self.fluents.len() as u32;
+        self.fluents.push(key.to_vec());
+        self.fluent_index.insert(key.to_vec(), id);
+        id
+    }
+
+    fn fill_key(&mut self, head: u32, args: &[LTerm]) {
+        self.key.clear();
+        self.key.push(head);
+        for arg in args {
+            self.key.push(match *arg {
+                LTerm::Obj(obj) => obj,
+                LTerm::Var(slot) => self.binding[slot as usize],
+            });
+        }
+    }
+
+    fn resolve(&self, term: LTerm) -> u32 {
+        match term {
+            LTerm::Obj(obj) => obj,
+            LTerm::Var(slot) => self.binding[slot as usize],
+        }
+    }
+
+    fn action(
+        &mut self,
+        action_idx: u32,
+        action: &LAction,
+        ops: &mut Vec<RawOp>,
+    ) -> Result<(), GroundError> {
+        self.binding = vec![0; action.n_vars];
+        let n_params = action.params.len();
+        let filters = static_filters(self.lifted, &action.pre, n_params);
+        let order = parameter_order(&filters, &action.params);
+        // The level at which each filter becomes checkable.
+        let mut by_level: Vec<Vec<&LCond>> = vec![Vec::new(); n_params + 1];
+        for (vars, filter) in &filters {
+            let level = order
+                .iter()
+                .rposition(|p| vars.contains(p))
+                .map_or(0, |it| it + 1);
+            by_level[level].push(filter);
+        }
+        if by_level[0].iter().any(|it| self.cond(it) == GCond::False) {
+            return Ok(());
+        }
+        self.enumerate(action_idx, action, &order, &by_level, 0, ops)
+    }
+
+    fn enumerate(
+        &mut self,
+        action_idx: u32,
+        action: &LAction,
+        order: &[usize],
+        by_level: &[Vec<&LCond>],
+        level: usize,
+        ops: &mut Vec<RawOp>,
+    ) -> Result<(), GroundError> {
+        if level == order.len() {
+            return self.emit(action_idx, action, ops);
+        }
+        let param = order[level];
+        for &obj in &action.params[param] {
+            self.binding[param] = obj;
+            if by_level[level + 1]
+                .iter()
+                .any(|it| self.cond(it) == GCond::False)
+            {
+                continue;
+            }
+            self.enumerate(action_idx, action, order, by_level, level + 1, ops)?;
+        }
+        Ok(())
+    }
+
+    fn emit(
+        &mut self,
+        action_idx: u32,
+        action: &LAction,
+        ops: &mut Vec<RawOp>,
+    ) -> Result<(), GroundError> {
+        let pre = self.cond(&action.pre);
+        if pre == GCond::False {
+            return Ok(());
+        }
+        let mut effects = Effects::default();
+        let mut conditional = Vec::new();
+        self.effects(&action.effects, &GCond::True, &mut effects, &mut conditional);
+        let args: Vec<u32> = self.binding[..action.params.len()].to_vec();
+        check_double_assignment(&effects).map_err(|fluent| {
+            let key = &self.fluents[fluent as usize];
+            GroundError::DoubleAssignment {
+                action: action.name.clone(),
+                fluent: self.fluent_name(key),
+                span: action.span,
+            }
+        })?;
+        let mut cond = Vec::new();
+        for (condition, cond_effects) in conditional {
+            let condition = dnf(&condition, action.span)?;
+            if !condition.is_empty() {
+                cond.push(RawCondEffect {
+                    condition,
+                    effects: cond_effects,
+                });
+            }
+        }
+        for conj in dnf(&pre, action.span)? {
+            ops.push(RawOp {
+                action: action_idx,
+                args: args.clone(),
+                pre: conj,
+                effects: effects.clone(),
+                cond: cond.clone(),
+            });
+        }
+        Ok(())
+    }
+
+    fn fluent_name(&self, key: &[u32]) -> String {
+        let mut name = format!("({}", self.lifted.funcs[key[0] as usize].name);
+        for arg in &key[1..] {
+            name.push(' ');
+            name.push_str(&self.lifted.objects[*arg as usize]);
+        }
+        name.push(')');
+        name
+    }
+
+    fn effects(
+        &mut self,
+        list: &[LEffect],
+        condition: &GCond,
+        out: &mut Effects,
+        conditional: &mut Vec<(GCond, Effects)>,
+    ) {
+        for effect in list {
+            match effect {
+                LEffect::Add(pred, args) => {
+                    self.fill_key(*pred, args);
+                    let key = std::mem::take(&mut self.key);
+                    out.add.push(FactId(self.intern_fact(&key)));
+                    self.key = key;
+                }
+                LEffect::Del(pred, args) => {
+                    self.fill_key(*pred, args);
+                    let key = std::mem::take(&mut self.key);
+                    out.del.push(FactId(self.intern_fact(&key)));
+                    self.key = key;
+                }
+                LEffect::Num(op, func, args, rhs) => {
+                    self.fill_key(*func, args);
+                    let key = std::mem::take(&mut self.key);
+                    let target = FluentId(self.intern_fluent(&key));
+                    self.key = key;
+                    let rhs = self.expr(rhs);
+                    out.num.push(NumEffect {
+                        target,
+                        op: *op,
+                        rhs,
+                    });
+                }
+                LEffect::Forall(vars, body) => {
+                    self.for_each_binding(vars, 0, &mut |this| {
+                        this.effects(body, condition, out, conditional)
+                    });
+                }
+                LEffect::When(when, body) => {
+                    let inner = and(vec![condition.clone(), self.cond(when)]);
+                    match inner {
+                        GCond::False => {}
+                        GCond::True => self.effects(body, &GCond::True, out, conditional),
+                        inner => {
+                            let mut nested = Effects::default();
+                            self.effects(body, &inner, &mut nested, conditional);
+                            conditional.push((inner, nested));
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    fn for_each_binding(
+        &mut self,
+        vars: &[(u32, Vec<u32>)],
+        idx: usize,
+        body: &mut dyn FnMut(&mut Self),
+    ) {
+        if idx == vars.len() {
+            body(self);
+            return;
+        }
+        let (slot, candidates) = &vars[idx];
+        for &obj in candidates {
+            self.binding[*slot as usize] = obj;
+            self.for_each_binding(vars, idx + 1, body);
+        }
+    }
+
+    fn cond(&mut self, cond: &LCond) -> GCond {
+        match cond {
+            LCond::Atom {
+                pred,
+                args,
+                positive,
+            } => {
+                self.fill_key(*pred, args);
+                if self.lifted.preds[*pred as usize].is_static {
+                    let truth = self.lifted.init_atoms.contains(&self.key);
+                    if truth == *positive {
+                        GCond::True
+                    } else {
+                        GCond::False
+                    }
+                } else {
+                    let key = std::mem::take(&mut self.key);
+                    let id = self.intern_fact(&key);
+                    self.key = key;
+                    GCond::Lit(id, *positive)
+                }
+            }
+            LCond::Eq(a, b, positive) => {
+                if (self.resolve(*a) == self.resolve(*b)) == *positive {
+                    GCond::True
+                } else {
+                    GCond::False
+                }
+            }
+            LCond::Cmp(op, left, right) => {
+                let left = self.expr(left);
+                let right = self.expr(right);
+                comparison(*op, left, right)
+            }
+            LCond::And(list) => and(list.iter().map(|it| self.cond(it)).collect()),
+            LCond::Or(list) => or(list.iter().map(|it| self.cond(it)).collect()),
+            LCond::Forall(vars, body) => {
+                let mut parts = Vec::new();
+                self.for_each_binding(vars, 0, &mut |this| parts.push(this.cond(body)));
+                and(parts)
+            }
+            LCond::Exists(vars, body) => {
+                let mut parts = Vec::new();
+                self.for_each_binding(vars, 0, &mut |this| parts.push(this.cond(body)));
+                or(parts)
+            }
+        }
+    }
+
+    fn expr(&mut self, expr: &LExpr) -> Expr {
+        match expr {
+            LExpr::Const(value) => Expr::Linear(LinExpr::constant(*value)),
+            LExpr::Fluent(func, args) => {
+                self.fill_key(*func, args);
+                if self.lifted.funcs[*func as usize].is_static {
+                    let value = self
+                        .lifted
+                        .init_values
+                        .get(&self.key)
+                        .copied()
+                        .unwrap_or(f64::NAN);
+                    Expr::Linear(LinExpr::constant(value))
+                } else {
+                    let key = std::mem::take(&mut self.key);
+                    let id = self.intern_fluent(&key);
+                    self.key = key;
+                    Expr::Linear(LinExpr {
+                        terms: vec![(FluentId(id), 1.0)],
+                        constant: 0.0,
+                    })
+                }
+            }
+            LExpr::Neg(inner) => scale(self.expr(inner), -1.0),
+            LExpr::Op(op, args) => {
+                let mut parts = args.iter().map(|it| self.expr(it));
+                let Some(first) = parts.next() else {
+                    return Expr::Linear(LinExpr::constant(f64::NAN));
+                };
+                parts.fold(first, |acc, it| binary(*op, acc, it))
+            }
+        }
+    }
+}
+
+/// Top-level conjuncts of a precondition that only read static predicates
+/// and fluents, with the parameters they mention.
+fn static_filters<'a>(
+    lifted: &LiftedTask,
+    pre: &'a LCond,
+    n_params: usize,
+) -> Vec<(Vec<usize>, &'a LCond)> {
+    let mut conjuncts = Vec::new();
+    flatten_and(pre, &mut conjuncts);
+    let mut res = Vec::new();
+    for conjunct in conjuncts {
+        let mut vars = Vec::new();
+        let is_static = match conjunct {
+            LCond::Atom { pred, args, .. } => {
+                terms_vars(args, &mut vars);
+                lifted.preds[*pred as usize].is_static
+            }
+            LCond::Eq(a, b, _) => {
+                terms_vars(&[*a, *b], &mut vars);
+                true
+            }
+            LCond::Cmp(_, left, right) => {
+                static_expr(lifted, left, &mut vars) && static_expr(lifted, right, &mut vars)
+            }
+            _ => false,
+        };
+        if is_static && vars.iter().all(|&it| it < n_params) {
+            vars.sort_unstable();
+            vars.dedup();
+            res.push((vars, conjunct));
+        }
+    }
+    res
+}
+
+fn flatten_and<'a>(cond: &'a LCond, out: &mut Vec<&'a LCond>) {
+    match cond {
+        LCond::And(list) => list.iter().for_each(|it| flatten_and(it, out)),
+        other => out.push(other),
+    }
+}
+
+fn terms_vars(terms: &[LTerm], out: &mut Vec<usize>) {
+    for term in terms {
+        if let LTerm::Var(slot) = term {
+            out.push(*slot as usize);
+        }
+    }
+}
+
+fn static_expr(lifted: &LiftedTask, expr: &LExpr, vars: &mut Vec<usize>) -> bool {
+    match expr {
+        LExpr::Const(_) => true,
+        LExpr::Fluent(func, args) => {
+            terms_vars(args, vars);
+            lifted.funcs[*func as usize].is_static
+        }
+        LExpr::Op(_, args) => args.iter().all(|it| static_expr(lifted, it, vars)),
+        LExpr::Neg(inner) => static_expr(lifted, inner, vars),
+    }
+}
+
+/// Greedy parameter order: next the parameter that completes the most
+/// static filters, ties broken by fewer candidates, so that pruning
+/// happens as close to the root of the enumeration as possible.
+fn parameter_order(filters: &[(Vec<usize>, &LCond)], params: &[Vec<u32>]) -> Vec<usize> {
+    let mut order = Vec::new();
+    let mut bound = vec![false; params.len()];
+    while order.len() < params.len() {
+        let mut best: Option<(usize, usize, usize)> = None;
+        for param in 0..params.len() {
+            if bound[param] {
+                continue;
+            }
+            let completed = filters
+                .iter()
+                .filter(|(vars, _)| {
+                    vars.contains(&param) && vars.iter().all(|&it| it == param || bound[it])
+                })
+                .count();
+            let candidates = params[param].len();
+            let better = match best {
+                None => true,
+                Some((_, best_completed, best_candidates)) => {
+                    completed > best_completed
+                        || (completed == best_completed && candidates < best_candidates)
+                }
+            };
+            if better {
+                best = Some((param, completed, candidates));
+            }
+        }
+        let (param, _, _) = best.expect("an unbound parameter remains");
+        bound[param] = true;
+        order.push(param);
+    }
+    order
+}
+
+fn check_double_assignment(effects: &Effects) -> Result<(), u32> {
+    for (idx, effect) in effects.num.iter().enumerate() {
+        for other in &effects.num[..idx] {
+            if other.target == effect.target
+                && (effect.op == AssignOp::Assign || other.op == AssignOp::Assign)
+            {
+                return Err(effect.target.0);
+            }
+        }
+    }
+    Ok(())
+}
+
+fn and(parts: Vec<GCond>) -> GCond {
+    let mut res = Vec::new();
+    for part in parts {
+        match part {
+            GCond::True => {}
+            GCond::False => return GCond::False,
+            GCond::And(inner) => res.extend(inner),
+            other => res.push(other),
+        }
+    }
+    match res.len() {
+        0 => GCond::True,
+        1 => res.pop().unwrap_or(GCond::True),
+        _ => GCond::And(res),
+    }
+}
+
+fn or(parts: Vec<GCond>) -> GCond {
+    let mut res = Vec::new();
+    for part in parts {
+        match part {
+            GCond::False => {}
+            GCond::True => return GCond::True,
+            GCond::Or(inner) => res.extend(inner),
+            other => res.push(other),
+        }
+    }
+    match res.len() {
+        0 => GCond::False,
+        1 => res.pop().unwrap_or(GCond::False),
+        _ => GCond::Or(res),
+    }
+}
+
+fn comparison(op: CompOp, left: Expr, right: Expr) -> GCond {
+    let num = |expr: Expr, strict: bool| {
+        if let Expr::Linear(lin) = &expr {
+            if lin.is_constant() {
+                let cond = NumCond {
+                    expr: expr.clone(),
+                    strict,
+                };
+                return if cond.holds(&[]) {
+                    GCond::True
+                } else {
+                    GCond::False
+                };
+            }
+        }
+        GCond::Num(NumCond { expr, strict })
+    };
+    let diff = |a: Expr, b: Expr| binary(ArithOp::Sub, a, b);
+    match op {
+        CompOp::Ge => num(diff(left, right), false),
+        CompOp::Gt => num(diff(left, right), true),
+        CompOp::Le => num(diff(right, left), false),
+        CompOp::Lt => num(diff(right, left), true),
+        // `|l - r| < EPSILON`, as VAL: both differences strictly above -EPSILON.
+        CompOp::Eq => and(vec![
+            num(diff(left.clone(), right.clone()), true),
+            num(diff(right, left), true),
+        ]),
+    }
+}
+
+/// `a op b`, kept linear when possible.
+pub fn binary(op: ArithOp, a: Expr, b: Expr) -> Expr {
+    match op {
+        ArithOp::Add => match (a, b) {
+            (Expr::Linear(a), Expr::Linear(b)) => Expr::Linear(add_linear(&a, &b, 1.0)),
+            (a, b) => tree(ExprTree::Add(a, b)),
+        },
+        ArithOp::Sub => match (a, b) {
+            (Expr::Linear(a), Expr::Linear(b)) => Expr::Linear(add_linear(&a, &b, -1.0)),
+            (a, b) => tree(ExprTree::Sub(a, b)),
+        },
+        ArithOp::Mul => match (constant_of(&a), constant_of(&b)) {
+            (Some(c), _) => scale(b, c),
+            (_, Some(c)) => scale(a, c),
+            _ => tree(ExprTree::Mul(a, b)),
+        },
+        ArithOp::Div => match constant_of(&b) {
+            Some(c) if c != 0.0 => scale(a, 1.0 / c),
+            _ => tree(ExprTree::Div(a, b)),
+        },
+    }
+}
+
+fn tree(node: ExprTree) -> Expr {
+    Expr::Tree(Box::new(node))
+}
+
+fn constant_of(expr: &Expr) -> Option<f64> {
+    match expr {
+        Expr::Linear(lin) if lin.is_constant() => Some(lin.constant),
+        _ => None,
+    }
+}
+
+/// `factor * expr`.
+pub fn scale(expr: Expr, factor: f64) -> Expr {
+    match expr {
+        Expr::Linear(mut lin) => {
+            lin.constant *= factor;
+            for term in &mut lin.terms {
+                term.1 *= factor;
+            }
+            lin.terms.retain(|it| it.1 != 0.0);
+            Expr::Linear(lin)
+        }
+        other => tree(ExprTree::Mul(other, Expr::Linear(LinExpr::constant(factor)))),
+    }
+}
+
+/// `a + factor * b`, terms merged and sorted.
+pub fn add_linear(a: &LinExpr, b: &LinExpr, factor: f64) -> LinExpr {
+    let mut terms: Vec<(FluentId, f64)> = a.terms.clone();
+    terms.extend(b.terms.iter().map(|&(fluent, weight)| (fluent, weight * factor)));
+    terms.sort_by_key(|it| it.0);
+    let mut merged: Vec<(FluentId, f64)> = Vec::with_capacity(terms.len());
+    for (fluent, weight) in terms {
+        match merged.last_mut() {
+            Some(last) if last.0 == fluent => last.1 += weight,
+            _ => merged.push((fluent, weight)),
+        }
+    }
+    merged.retain(|it| it.1 != 0.0);
+    LinExpr {
+        terms: merged,
+        constant: a.constant + factor * b.constant,
+    }
+}
+
+fn dnf(cond: &GCond, span: Span) -> Result<Vec<RawConj>, GroundError> {
+    let clauses = dnf_lits(cond, span)?;
+    let mut res = Vec::new();
+    'clause: for clause in clauses {
+        let mut conj = RawConj::default();
+        for lit in clause {
+            match lit {
+                GLit::Fact(id, true) => conj.pos.push(id),
+                GLit::Fact(id, false) => conj.neg.push(id),
+                GLit::Num(num) => {
+                    if !conj.num.contains(&num) {
+                        conj.num.push(num);
+                    }
+                }
+            }
+        }
+        conj.pos.sort_unstable();
+        conj.pos.dedup();
+        conj.neg.sort_unstable();
+        conj.neg.dedup();
+        for id in &conj.pos {
+            if conj.neg.binary_search(id).is_ok() {
+                continue 'clause;
+            }
+        }
+        res.push(conj);
+    }
+    Ok(res)
+}
+
+fn dnf_lits(cond: &GCond, span: Span) -> Result<Vec<Vec<GLit>>, GroundError> {
+    Ok(match cond {
+        GCond::True => vec![Vec::new()],
+        GCond::False => Vec::new(),
+        GCond::Lit(id, positive) => vec![vec![GLit::Fact(*id, *positive)]],
+        GCond::Num(num) => vec![vec![GLit::Num(num.clone())]],
+        GCond::Or(list) => {
+            let mut res = Vec::new();
+            for part in list {
+                res.extend(dnf_lits(part, span)?);
+                if res.len() > DNF_LIMIT {
+                    return Err(GroundError::TooLarge {
+                        limit: DNF_LIMIT,
+                        span,
+                    });
+                }
+            }
+            res
+        }
+        GCond::And(list) => {
+            let mut res: Vec<Vec<GLit>> = vec![Vec::new()];
+            for part in list {
+                let part = dnf_lits(part, span)?;
+                if part.len() == 1 {
+                    for clause in &mut res {
+                        clause.extend(part[0].iter().cloned());
+                    }
+                    continue;
+                }
+                if res.len() * part.len() > DNF_LIMIT {
+                    return Err(GroundError::TooLarge {
+                        limit: DNF_LIMIT,
+                        span,
+                    });
+                }
+                let mut next = Vec::with_capacity(res.len() * part.len());
+                for clause in &res {
+                    for other in &part {
+                        let mut merged = clause.clone();
+                        merged.extend(other.iter().cloned());
+                        next.push(merged);
+                    }
+                }
+                res = next;
+            }
+            res
+        }
+    })
+}

@@ -1,0 +1,626 @@
+//! Name resolution and compilation of the lifted domain into an
+//! intermediate form with numeric ids and resolved variables.
+
+use super::GroundError;
+use pddl_parse::ast::{self, ArithOp, AssignOp, CompOp};
+use pddl_parse::Span;
+use std::collections::{HashMap, HashSet};
+
+/// A term with its variable or object resolved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LTerm {
+    /// An object id.
+    Obj(u32),
+    /// A variable slot of the binding array.
+    Var(u32),
+}
+
+/// A numeric expression with resolved names.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LExpr {
+    Const(f64),
+    Fluent(u32, Vec<LTerm>),
+    Op(ArithOp, Vec<LExpr>),
+    Neg(Box<LExpr>),
+}
+
+/// A condition in negation normal form.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LCond {
+    Atom { pred: u32, args: Vec<LTerm>, positive: bool },
+    Eq(LTerm, LTerm, bool),
+    Cmp(CompOp, LExpr, LExpr),
+    And(Vec<LCond>),
+    Or(Vec<LCond>),
+    /// Variables (slot, candidate objects) and body.
+    Forall(Vec<(u32, Vec<u32>)>, Box<LCond>),
+    Exists(Vec<(u32, Vec<u32>)>, Box<LCond>),
+}
+
+/// An effect with resolved names.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LEffect {
+    Add(u32, Vec<LTerm>),
+    Del(u32, Vec<LTerm>),
+    Num(AssignOp, u32, Vec<LTerm>, LExpr),
+    Forall(Vec<(u32, Vec<u32>)>, Vec<LEffect>),
+    When(LCond, Vec<LEffect>),
+}
+
+/// A lifted action ready to instantiate.
+pub struct LAction {
+    pub name: String,
+    pub span: Span,
+    /// Candidate objects of each parameter (by type).
+    pub params: Vec<Vec<u32>>,
+    /// Size of the binding array (parameters plus quantified variables).
+    pub n_vars: usize,
+    pub pre: LCond,
+    pub effects: Vec<LEffect>,
+}
+
+/// A predicate or function symbol.
+pub struct Symbol {
+    pub name: String,
+    pub arity: usize,
+    /// No effect of any action mentions it.
+    pub is_static: bool,
+}
+
+/// The whole lifted task.
+pub struct LiftedTask {
+    pub objects: Vec<String>,
+    pub preds: Vec<Symbol>,
+    pub funcs: Vec<Symbol>,
+    /// `[pred, args...]` of every initially true atom.
+    pub init_atoms: HashSet<Vec<u32>>,
+    /// `[func, args...]` -> initial value.
+    pub init_values: HashMap<Vec<u32>, f64>,
+    pub actions: Vec<LAction>,
+    pub goal: LCond,
+    pub goal_n_vars: usize,
+    pub goal_span: Span,
+    /// `minimize` expression (maximize is negated); `None` = plan length.
+    pub metric: Option<LExpr>,
+}
+
+struct Scope<'a> {
+    object_index: &'a HashMap<String, u32>,
+    type_objects: &'a HashMap<String, Vec<u32>>,
+    pred_index: &'a HashMap<String, u32>,
+    func_index: &'a HashMap<String, u32>,
+    preds: &'a [Symbol],
+    funcs: &'a [Symbol],
+    vars: Vec<(String, u32)>,
+    n_vars: usize,
+}
+
+fn unsupported(construct: &str, span: Span) -> GroundError {
+    GroundError::Unsupported {
+        construct: construct.to_string(),
+        span,
+    }
+}
+
+impl LiftedTask {
+    pub fn build(domain: &ast::Domain, problem: &ast::Problem) -> Result<LiftedTask, GroundError> {
+        if let Some(constraints) = domain.constraints.as_ref().or(problem.constraints.as_ref()) {
+            return Err(unsupported(":constraints", constraints.span));
+        }
+        let (objects, object_index, type_objects) = build_objects(domain, problem);
+        let (changed_preds, changed_funcs) = changed_symbols(domain);
+        let mut preds = Vec::new();
+        let mut pred_index = HashMap::new();
+        for skeleton in &domain.predicates {
+            let key = skeleton.name.key();
+            if pred_index.contains_key(&key) {
+                continue;
+            }
+            pred_index.insert(key.clone(), preds.len() as u32);
+            preds.push(Symbol {
+                name: skeleton.name.text.clone(),
+                arity: skeleton.params.len(),
+                is_static: !changed_preds.contains(&key),
+            });
+        }
+        let mut funcs = Vec::new();
+        let mut func_index = HashMap::new();
+        for decl in &domain.functions {
+            if let ast::FunctionType::Object(_) = decl.ty {
+                return Err(unsupported("object fluents", decl.skeleton.span));
+            }
+            let key = decl.skeleton.name.key();
+            if func_index.contains_key(&key) {
+                continue;
+            }
+            func_index.insert(key.clone(), funcs.len() as u32);
+            funcs.push(Symbol {
+                name: decl.skeleton.name.text.clone(),
+                arity: decl.skeleton.params.len(),
+                is_static: !changed_funcs.contains(&key),
+            });
+        }
+        let mut scope = Scope {
+            object_index: &object_index,
+            type_objects: &type_objects,
+            pred_index: &pred_index,
+            func_index: &func_index,
+            preds: &preds,
+            funcs: &funcs,
+            vars: Vec::new(),
+            n_vars: 0,
+        };
+        let mut init_atoms = HashSet::new();
+        let mut init_values = HashMap::new();
+        for element in &problem.init {
+            match &element.kind {
+                ast::InitKind::Atom(atom) => {
+                    let (pred, args) = scope.atom(atom)?;
+                    let mut key = vec![pred];
+                    key.extend(args.iter().map(|it| match it {
+                        LTerm::Obj(obj) => *obj,
+                        LTerm::Var(_) => u32::MAX,
+                    }));
+                    init_atoms.insert(key);
+                }
+                ast::InitKind::Not(_) => {}
+                ast::InitKind::Assign(fluent, expr) => {
+                    let (func, args) = scope.fluent(fluent)?;
+                    let value = constant_value(&scope.expr(expr)?).ok_or_else(|| {
+                        unsupported("a non-constant initial value", expr.span)
+                    })?;
+                    let mut key = vec![func];
+                    key.extend(args.iter().map(|it| match it {
+                        LTerm::Obj(obj) => *obj,
+                        LTerm::Var(_) => u32::MAX,
+                    }));
+                    init_values.insert(key, value);
+                }
+                ast::InitKind::AssignObject(..) => {
+                    return Err(unsupported("object fluents", element.span))
+                }
+                ast::InitKind::At(..) => {
+                    return Err(unsupported("timed initial literals", element.span))
+                }
+            }
+        }
+        let mut actions = Vec::new();
+        for structure in &domain.structures {
+            match structure {
+                ast::Structure::Durative(it) => {
+                    return Err(unsupported("durative actions", it.span))
+                }
+                ast::Structure::Derived(it) => {
+                    return Err(unsupported("derived predicates", it.span))
+                }
+                ast::Structure::Action(action) => match action.kind {
+                    ast::ActionKind::Process => return Err(unsupported(":process", action.span)),
+                    ast::ActionKind::Event => return Err(unsupported(":event", action.span)),
+                    ast::ActionKind::Action => actions.push(scope.action(action)?),
+                },
+            }
+        }
+        let goal_gd = problem.goal.as_ref().ok_or(GroundError::MissingGoal {
+            span: problem.span,
+        })?;
+        scope.vars.clear();
+        scope.n_vars = 0;
+        let goal = scope.cond(goal_gd, true)?;
+        let goal_n_vars = scope.n_vars;
+        let metric = match &problem.metric {
+            None => None,
+            Some(metric) if matches!(metric.expr.kind, ast::NumExprKind::TotalTime(_)) => None,
+            Some(metric) => {
+                let expr = scope.expr(&metric.expr)?;
+                Some(match metric.optimization {
+                    ast::Optimization::Minimize => expr,
+                    ast::Optimization::Maximize => LExpr::Neg(Box::new(expr)),
+                })
+            }
+        };
+        Ok(LiftedTask {
+            objects,
+            preds,
+            funcs,
+            init_atoms,
+            init_values,
+            actions,
+            goal,
+            goal_n_vars,
+            goal_span: goal_gd.span,
+            metric,
+        })
+    }
+}
+
+type Objects = (Vec<String>, HashMap<String, u32>, HashMap<String, Vec<u32>>);
+
+fn build_objects(domain: &ast::Domain, problem: &ast::Problem) -> Objects {
+    let mut parents: HashMap<String, Vec<String>> = HashMap::new();
+    for entry in &domain.types {
+        let list = parents.entry(entry.name.key()).or_default();
+        list.extend(type_names(entry.ty.as_ref()));
+    }
+    let mut objects = Vec::new();
+    let mut object_index = HashMap::new();
+    let mut type_objects: HashMap<String, Vec<u32>> = HashMap::new();
+    for entry in domain.constants.iter().chain(&problem.objects) {
+        let key = entry.name.key();
+        let id = match object_index.get(&key) {
+            Some(&id) => id,
+            None => {
+                let id = objects.len() as u32;
+                objects.push(entry.name.text.clone());
+                object_index.insert(key, id);
+                type_objects.entry("object".into()).or_default().push(id);
+                id
+            }
+        };
+        let mut stack: Vec<String> = type_names(entry.ty.as_ref());
+        let mut seen = HashSet::new();
+        while let Some(ty) = stack.pop() {
+            if !seen.insert(ty.clone()) {
+                continue;
+            }
+            if ty != "object" {
+                type_objects.entry(ty.clone()).or_default().push(id);
+            }
+            if let Some(ups) = parents.get(&ty) {
+                stack.extend(ups.iter().cloned());
+            }
+        }
+    }
+    for list in type_objects.values_mut() {
+        list.sort_unstable();
+        list.dedup();
+    }
+    (objects, object_index, type_objects)
+}
+
+fn type_names(ty: Option<&ast::Type>) -> Vec<String> {
+    match ty {
+        None => Vec::new(),
+        Some(ast::Type::Name(name)) => vec![name.key()],
+        Some(ast::Type::Either(names, _)) => names.iter().map(|it| it.key()).collect(),
+    }
+}
+
+fn changed_symbols(domain: &ast::Domain) -> (HashSet<String>, HashSet<String>) {
+    fn walk(effect: &ast::Effect, preds: &mut HashSet<String>, funcs: &mut HashSet<String>) {
+        match &effect.kind {
+            ast::EffectKind::Add(atom) | ast::EffectKind::Delete(atom) => {
+                preds.insert(atom.predicate.key());
+            }
+            ast::EffectKind::And(list) => list.iter().for_each(|it| walk(it, preds, funcs)),
+            ast::EffectKind::Forall(_, inner)
+            | ast::EffectKind::When(_, inner)
+            | ast::EffectKind::Timed(_, inner) => walk(inner, preds, funcs),
+            ast::EffectKind::Assign(_, fluent, _) | ast::EffectKind::AssignObject(fluent, _) => {
+                funcs.insert(fluent.function.key());
+            }
+        }
+    }
+    let mut preds = HashSet::new();
+    let mut funcs = HashSet::new();
+    for structure in &domain.structures {
+        let effect = match structure {
+            ast::Structure::Action(it) => it.effect.as_ref(),
+            ast::Structure::Durative(it) => it.effect.as_ref(),
+            ast::Structure::Derived(_) => None,
+        };
+        if let Some(effect) = effect {
+            walk(effect, &mut preds, &mut funcs);
+        }
+    }
+    (preds, funcs)
+}
+
+/// The value of an expression without fluents or variables.
+pub fn constant_value(expr: &LExpr) -> Option<f64> {
+    Some(match expr {
+        LExpr::Const(value) => *value,
+        LExpr::Fluent(..) => return None,
+        LExpr::Neg(inner) => -constant_value(inner)?,
+        LExpr::Op(op, args) => {
+            let values: Option<Vec<f64>> = args.iter().map(constant_value).collect();
+            let values = values?;
+            let first = *values.first()?;
+            values[1..].iter().fold(first, |acc, &it| match op {
+                ArithOp::Add => acc + it,
+                ArithOp::Sub => acc - it,
+                ArithOp::Mul => acc * it,
+                ArithOp::Div => acc / it,
+            })
+        }
+    })
+}
+
+impl Scope<'_> {
+    fn action(&mut self, action: &ast::Action) -> Result<LAction, GroundError> {
+        self.vars.clear();
+        self.n_vars = 0;
+        let params = self.bind(&action.parameters)?;
+        let candidates = params.into_iter().map(|it| it.1).collect();
+        let pre = match &action.precondition {
+            Some(gd) => self.cond(gd, true)?,
+            None => LCond::And(Vec::new()),
+        };
+        let effects = match &action.effect {
+            Some(effect) => self.effect(effect)?,
+            None => Vec::new(),
+        };
+        Ok(LAction {
+            name: action.name.text.clone(),
+            span: action.span,
+            params: candidates,
+            n_vars: self.n_vars,
+            pre,
+            effects,
+        })
+    }
+
+    /// Pushes variables into scope; returns their slots and candidates.
+    fn bind(&mut self, vars: &[ast::TypedName]) -> Result<Vec<(u32, Vec<u32>)>, GroundError> {
+        let mut res = Vec::new();
+        for var in vars {
+            let slot = self.n_vars as u32;
+            self.n_vars += 1;
+            let mut candidates = Vec::new();
+            let names = match &var.ty {
+                None => vec!["object".to_string()],
+                Some(ty) => type_names(Some(ty)),
+            };
+            for name in names {
+                if let Some(list) = self.type_objects.get(&name) {
+                    candidates.extend_from_slice(list);
+                }
+            }
+            candidates.sort_unstable();
+            candidates.dedup();
+            self.vars.push((var.name.key(), slot));
+            res.push((slot, candidates));
+        }
+        Ok(res)
+    }
+
+    fn term(&self, term: &ast::Term) -> Result<LTerm, GroundError> {
+        match term {
+            ast::Term::Variable(name) => {
+                let key = name.key();
+                self.vars
+                    .iter()
+                    .rev()
+                    .find(|it| it.0 == key)
+                    .map(|it| LTerm::Var(it.1))
+                    .ok_or_else(|| GroundError::Undefined {
+                        kind: "variable",
+                        name: name.text.clone(),
+                        span: name.span,
+                    })
+            }
+            ast::Term::Name(name) => self
+                .object_index
+                .get(&name.key())
+                .map(|&it| LTerm::Obj(it))
+                .ok_or_else(|| GroundError::Undefined {
+                    kind: "object",
+                    name: name.text.clone(),
+                    span: name.span,
+                }),
+        }
+    }
+
+    fn terms(&self, terms: &[ast::Term]) -> Result<Vec<LTerm>, GroundError> {
+        terms.iter().map(|it| self.term(it)).collect()
+    }
+
+    fn atom(&self, atom: &ast::Atom) -> Result<(u32, Vec<LTerm>), GroundError> {
+        let pred = *self
+            .pred_index
+            .get(&atom.predicate.key())
+            .ok_or_else(|| GroundError::Undefined {
+                kind: "predicate",
+                name: atom.predicate.text.clone(),
+                span: atom.predicate.span,
+            })?;
+        let expected = self.preds[pred as usize].arity;
+        if expected != atom.args.len() {
+            return Err(GroundError::Arity {
+                name: atom.predicate.text.clone(),
+                expected,
+                found: atom.args.len(),
+                span: atom.span,
+            });
+        }
+        Ok((pred, self.terms(&atom.args)?))
+    }
+
+    fn fluent(&self, fluent: &ast::FluentTerm) -> Result<(u32, Vec<LTerm>), GroundError> {
+        let func = *self
+            .func_index
+            .get(&fluent.function.key())
+            .ok_or_else(|| GroundError::Undefined {
+                kind: "function",
+                name: fluent.function.text.clone(),
+                span: fluent.function.span,
+            })?;
+        let expected = self.funcs[func as usize].arity;
+        if expected != fluent.args.len() {
+            return Err(GroundError::Arity {
+                name: fluent.function.text.clone(),
+                expected,
+                found: fluent.args.len(),
+                span: fluent.span,
+            });
+        }
+        Ok((func, self.terms(&fluent.args)?))
+    }
+
+    fn expr(&self, expr: &ast::NumExpr) -> Result<LExpr, GroundError> {
+        Ok(match &expr.kind {
+            ast::NumExprKind::Number(number) => LExpr::Const(number.value),
+            ast::NumExprKind::Fluent(fluent) => {
+                let (func, args) = self.fluent(fluent)?;
+                LExpr::Fluent(func, args)
+            }
+            ast::NumExprKind::Op(op, args) => LExpr::Op(
+                *op,
+                args.iter()
+                    .map(|it| self.expr(it))
+                    .collect::<Result<_, _>>()?,
+            ),
+            ast::NumExprKind::Neg(inner) => LExpr::Neg(Box::new(self.expr(inner)?)),
+            ast::NumExprKind::Duration(span) => return Err(unsupported("?duration", *span)),
+            ast::NumExprKind::TimeSharp(span) => {
+                return Err(unsupported("continuous effects (#t)", *span))
+            }
+            ast::NumExprKind::TotalTime(span) => {
+                return Err(unsupported("total-time in an expression", *span))
+            }
+            ast::NumExprKind::IsViolated(name) => {
+                return Err(unsupported("preferences (is-violated)", name.span))
+            }
+        })
+    }
+
+    fn quantified(
+        &mut self,
+        vars: &[ast::TypedName],
+        body: &ast::Gd,
+        positive: bool,
+        universal: bool,
+    ) -> Result<LCond, GroundError> {
+        let depth = self.vars.len();
+        let bound = self.bind(vars)?;
+        let inner = self.cond(body, positive);
+        self.vars.truncate(depth);
+        let inner = Box::new(inner?);
+        Ok(if universal == positive {
+            LCond::Forall(bound, inner)
+        } else {
+            LCond::Exists(bound, inner)
+        })
+    }
+
+    /// Compiles `gd` (negated when `!positive`) to negation normal form.
+    fn cond(&mut self, gd: &ast::Gd, positive: bool) -> Result<LCond, GroundError> {
+        Ok(match &gd.kind {
+            ast::GdKind::Atom(atom) if atom.predicate.is("=") && atom.args.len() == 2 => {
+                LCond::Eq(
+                    self.term(&atom.args[0])?,
+                    self.term(&atom.args[1])?,
+                    positive,
+                )
+            }
+            ast::GdKind::Atom(atom) => {
+                let (pred, args) = self.atom(atom)?;
+                LCond::Atom {
+                    pred,
+                    args,
+                    positive,
+                }
+            }
+            ast::GdKind::Not(inner) => self.cond(inner, !positive)?,
+            ast::GdKind::And(list) | ast::GdKind::Or(list) => {
+                let parts = list
+                    .iter()
+                    .map(|it| self.cond(it, positive))
+                    .collect::<Result<Vec<_>, _>>()?;
+                let is_and = matches!(gd.kind, ast::GdKind::And(_));
+                if is_and == positive {
+                    LCond::And(parts)
+                } else {
+                    LCond::Or(parts)
+                }
+            }
+            ast::GdKind::Imply(a, b) => {
+                let a = self.cond(a, !positive)?;
+                let b = self.cond(b, positive)?;
+                if positive {
+                    LCond::Or(vec![a, b])
+                } else {
+                    LCond::And(vec![a, b])
+                }
+            }
+            ast::GdKind::Exists(vars, body) => self.quantified(vars, body, positive, false)?,
+            ast::GdKind::Forall(vars, body) => self.quantified(vars, body, positive, true)?,
+            ast::GdKind::Compare(op, left, right) => {
+                let left = self.expr(left)?;
+                let right = self.expr(right)?;
+                if positive {
+                    LCond::Cmp(*op, left, right)
+                } else {
+                    match op {
+                        CompOp::Lt => LCond::Cmp(CompOp::Ge, left, right),
+                        CompOp::Le => LCond::Cmp(CompOp::Gt, left, right),
+                        CompOp::Ge => LCond::Cmp(CompOp::Lt, left, right),
+                        CompOp::Gt => LCond::Cmp(CompOp::Le, left, right),
+                        CompOp::Eq => LCond::Or(vec![
+                            LCond::Cmp(CompOp::Lt, left.clone(), right.clone()),
+                            LCond::Cmp(CompOp::Gt, left, right),
+                        ]),
+                    }
+                }
+            }
+            ast::GdKind::Preference(..) => return Err(unsupported("preferences", gd.span)),
+            ast::GdKind::Timed(..) => return Err(unsupported("timed conditions", gd.span)),
+            ast::GdKind::Modal(op, ..) => {
+                return Err(unsupported(
+                    &format!("the PDDL 3 modal operator `{}`", op.keyword()),
+                    gd.span,
+                ))
+            }
+        })
+    }
+
+    fn effect(&mut self, effect: &ast::Effect) -> Result<Vec<LEffect>, GroundError> {
+        let mut out = Vec::new();
+        self.effect_into(effect, &mut out)?;
+        Ok(out)
+    }
+
+    fn effect_into(
+        &mut self,
+        effect: &ast::Effect,
+        out: &mut Vec<LEffect>,
+    ) -> Result<(), GroundError> {
+        match &effect.kind {
+            ast::EffectKind::Add(atom) => {
+                let (pred, args) = self.atom(atom)?;
+                out.push(LEffect::Add(pred, args));
+            }
+            ast::EffectKind::Delete(atom) => {
+                let (pred, args) = self.atom(atom)?;
+                out.push(LEffect::Del(pred, args));
+            }
+            ast::EffectKind::And(list) => {
+                for it in list {
+                    self.effect_into(it, out)?;
+                }
+            }
+            ast::EffectKind::Forall(vars, inner) => {
+                let depth = self.vars.len();
+                let bound = self.bind(vars)?;
+                let body = self.effect(inner);
+                self.vars.truncate(depth);
+                out.push(LEffect::Forall(bound, body?));
+            }
+            ast::EffectKind::When(gd, inner) => {
+                let cond = self.cond(gd, true)?;
+                out.push(LEffect::When(cond, self.effect(inner)?));
+            }
+            ast::EffectKind::Assign(op, fluent, expr) => {
+                let (func, args) = self.fluent(fluent)?;
+                out.push(LEffect::Num(*op, func, args, self.expr(expr)?));
+            }
+            ast::EffectKind::AssignObject(..) => {
+                return Err(unsupported(
+                    "object fluents (or assigning `undefined`)",
+                    effect.span,
+                ))
+            }
+            ast::EffectKind::Timed(..) => return Err(unsupported("timed effects", effect.span)),
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,316 @@
+//! The ground task: what search and heuristics see. Everything is indexed by
+//! dense ids; nothing here refers to the AST.
+//!
+//! Numeric semantics (kept identical to the validator and to VAL):
+//! * every comparison is normalised to `expr >= 0` or `expr > 0`, and holds
+//!   when `expr >= -EPSILON` or `expr > -EPSILON` (VAL's `tooSmall`), so
+//!   `(= a b)` holds when `|a - b| < EPSILON`;
+//! * an undefined fluent is `NaN`; any comparison reading it is false, any
+//!   effect reading it makes the action inapplicable;
+//! * division by zero yields `NaN`, with the same consequences;
+//! * `increase`/`decrease`/`scale-*` on an undefined target start from 0,
+//!   as VAL does.
+
+use pddl_parse::ast::AssignOp;
+
+/// Comparison tolerance shared with the validator: `x >= y` holds when
+/// `x - y >= -EPSILON`, `x > y` when `x - y > -EPSILON` (VAL's 1e-4).
+pub const EPSILON: f64 = 1e-4;
+
+/// A ground proposition that some action can change.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FactId(pub u32);
+
+/// A ground numeric fluent that some action can change and something reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FluentId(pub u32);
+
+/// A ground operator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct OpId(pub u32);
+
+/// A normalised numeric condition, shared between operators.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct NumCondId(pub u32);
+
+/// `constant + sum(weight * fluent)`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LinExpr {
+    /// Terms, sorted by fluent, no zero weights, no duplicates.
+    pub terms: Vec<(FluentId, f64)>,
+    /// The constant part.
+    pub constant: f64,
+}
+
+impl LinExpr {
+    /// A constant.
+    pub fn constant(value: f64) -> LinExpr {
+        LinExpr {
+            terms: Vec::new(),
+            constant: value,
+        }
+    }
+
+    /// Whether no fluent occurs.
+    pub fn is_constant(&self) -> bool {
+        self.terms.is_empty()
+    }
+
+    /// The value in `values` (NaN if a read fluent is undefined).
+    #[inline]
+    pub fn eval(&self, values: &[f64]) -> f64 {
+        let mut res = self.constant;
+        for &(fluent, weight) in &self.terms {
+            res += weight * values[fluent.0 as usize];
+        }
+        res
+    }
+}
+
+/// A ground numeric expression.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Expr {
+    /// Linear (the common case, evaluated without recursion).
+    Linear(LinExpr),
+    /// Anything else.
+    Tree(Box<ExprTree>),
+}
+
+/// A non-linear expression tree.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExprTree {
+    /// A literal or folded static value.
+    Const(f64),
+    /// A fluent.
+    Fluent(FluentId),
+    /// `a + b`.
+    Add(Expr, Expr),
+    /// `a - b`.
+    Sub(Expr, Expr),
+    /// `a * b`.
+    Mul(Expr, Expr),
+    /// `a / b`; NaN when `b` is 0.
+    Div(Expr, Expr),
+}
+
+impl Expr {
+    /// The value in `values`; NaN when undefined or dividing by zero.
+    #[inline]
+    pub fn eval(&self, values: &[f64]) -> f64 {
+        match self {
+            Expr::Linear(lin) => lin.eval(values),
+            Expr::Tree(tree) => tree.eval(values),
+        }
+    }
+
+    /// The linear form, if it has one.
+    pub fn as_linear(&self) -> Option<&LinExpr> {
+        match self {
+            Expr::Linear(lin) => Some(lin),
+            Expr::Tree(_) => None,
+        }
+    }
+
+    /// Every fluent read.
+    pub fn fluents(&self, out: &mut Vec<FluentId>) {
+        match self {
+            Expr::Linear(lin) => out.extend(lin.terms.iter().map(|it| it.0)),
+            Expr::Tree(tree) => match &**tree {
+                ExprTree::Const(_) => {}
+                ExprTree::Fluent(fluent) => out.push(*fluent),
+                ExprTree::Add(a, b)
+                | ExprTree::Sub(a, b)
+                | ExprTree::Mul(a, b)
+                | ExprTree::Div(a, b) => {
+                    a.fluents(out);
+                    b.fluents(out);
+                }
+            },
+        }
+    }
+
+    /// Renames fluents (used when grounding drops irrelevant ones).
+    pub fn map_fluents(&mut self, map: &dyn Fn(FluentId) -> FluentId) {
+        match self {
+            Expr::Linear(lin) => {
+                for term in &mut lin.terms {
+                    term.0 = map(term.0);
+                }
+            }
+            Expr::Tree(tree) => match &mut **tree {
+                ExprTree::Const(_) => {}
+                ExprTree::Fluent(fluent) => *fluent = map(*fluent),
+                ExprTree::Add(a, b)
+                | ExprTree::Sub(a, b)
+                | ExprTree::Mul(a, b)
+                | ExprTree::Div(a, b) => {
+                    a.map_fluents(map);
+                    b.map_fluents(map);
+                }
+            },
+        }
+    }
+}
+
+impl ExprTree {
+    fn eval(&self, values: &[f64]) -> f64 {
+        match self {
+            ExprTree::Const(value) => *value,
+            ExprTree::Fluent(fluent) => values[fluent.0 as usize],
+            ExprTree::Add(a, b) => a.eval(values) + b.eval(values),
+            ExprTree::Sub(a, b) => a.eval(values) - b.eval(values),
+            ExprTree::Mul(a, b) => a.eval(values) * b.eval(values),
+            ExprTree::Div(a, b) => {
+                let divisor = b.eval(values);
+                if divisor == 0.0 {
+                    f64::NAN
+                } else {
+                    a.eval(values) / divisor
+                }
+            }
+        }
+    }
+}
+
+/// `expr >= 0` (or `> 0` when `strict`), with the [`EPSILON`] tolerance.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NumCond {
+    /// The normalised left-hand side.
+    pub expr: Expr,
+    /// `>` rather than `>=`.
+    pub strict: bool,
+}
+
+impl NumCond {
+    /// Whether `value` (the expression's value) satisfies the condition.
+    #[inline]
+    pub fn holds_for(&self, value: f64) -> bool {
+        if self.strict {
+            value > -EPSILON
+        } else {
+            value >= -EPSILON
+        }
+    }
+
+    /// Whether the condition holds in `values`.
+    #[inline]
+    pub fn holds(&self, values: &[f64]) -> bool {
+        self.holds_for(self.expr.eval(values))
+    }
+}
+
+/// A conjunction of literals and numeric conditions.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Conjunction {
+    /// Facts that must be true.
+    pub pos: Vec<FactId>,
+    /// Facts that must be false.
+    pub neg: Vec<FactId>,
+    /// Numeric conditions that must hold.
+    pub num: Vec<NumCondId>,
+}
+
+/// `(op target rhs)`, the right-hand side read in the pre-state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NumEffect {
+    /// The updated fluent.
+    pub target: FluentId,
+    /// `assign`, `increase`, ...
+    pub op: AssignOp,
+    /// The right-hand side.
+    pub rhs: Expr,
+}
+
+/// The effects that fire unconditionally or under one condition.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Effects {
+    /// Facts made true.
+    pub add: Vec<FactId>,
+    /// Facts made false.
+    pub del: Vec<FactId>,
+    /// Numeric updates.
+    pub num: Vec<NumEffect>,
+}
+
+/// `(when condition effects)`: the condition is a disjunction of
+/// conjunctions, evaluated in the pre-state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CondEffect {
+    /// Disjuncts; the effect fires when any holds.
+    pub condition: Vec<Conjunction>,
+    /// What happens then.
+    pub effects: Effects,
+}
+
+/// A ground action instance (one per disjunct of a disjunctive
+/// precondition; several operators may then share name and arguments).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Operator {
+    /// Index into [`Task::action_names`].
+    pub action: u32,
+    /// Indices into [`Task::object_names`].
+    pub args: Vec<u32>,
+    /// The precondition.
+    pub pre: Conjunction,
+    /// Unconditional effects.
+    pub effects: Effects,
+    /// Conditional effects.
+    pub cond_effects: Vec<CondEffect>,
+    /// Cost under the metric (1 when the metric is absent or unusable).
+    pub cost: f64,
+}
+
+/// How operator costs were obtained.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CostModel {
+    /// No usable metric: every action costs 1 (plan length).
+    Unit,
+    /// `:metric minimize` of a linear expression over fluents that actions
+    /// only increase by state-independent amounts.
+    Metric,
+}
+
+/// The ground task.
+#[derive(Clone, Debug)]
+pub struct Task {
+    /// Lifted action names, as written.
+    pub action_names: Vec<String>,
+    /// Object names, as written.
+    pub object_names: Vec<String>,
+    /// Fact names, `(pred a b)`.
+    pub fact_names: Vec<String>,
+    /// Fluent names, `(f a b)`.
+    pub fluent_names: Vec<String>,
+    /// Normalised numeric conditions, referenced by id.
+    pub num_conds: Vec<NumCond>,
+    /// Operators.
+    pub ops: Vec<Operator>,
+    /// Initially true facts.
+    pub init_facts: Vec<FactId>,
+    /// Initial fluent values (NaN = undefined).
+    pub init_values: Vec<f64>,
+    /// The goal, a disjunction of conjunctions (empty = unreachable).
+    pub goal: Vec<Conjunction>,
+    /// Where operator costs came from.
+    pub cost_model: CostModel,
+    /// Metric value contributed by fluents dropped from the state, in the
+    /// initial state (added to the plan cost when reporting the metric).
+    pub metric_offset: f64,
+}
+
+impl Task {
+    /// Number of facts.
+    pub fn n_facts(&self) -> usize {
+        self.fact_names.len()
+    }
+
+    /// Number of fluents.
+    pub fn n_fluents(&self) -> usize {
+        self.fluent_names.len()
+    }
+
+    /// Whether every operator costs the same non-zero amount.
+    pub fn has_unit_costs(&self) -> bool {
+        self.ops.iter().all(|op| op.cost == 1.0)
+    }
+}
