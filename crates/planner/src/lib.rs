@@ -2,10 +2,14 @@
 //! validation for PDDL 2.1 numeric tasks, in process and without IO.
 
 pub mod ground;
+pub mod heuristic;
 pub mod plan;
+pub mod search;
 pub mod state;
 pub mod task;
 
 pub use ground::{ground, GroundError};
 pub use plan::{Plan, PlanStep};
 pub use task::{FactId, FluentId, OpId, Task, EPSILON};
+pub use heuristic::HeuristicKind;
+pub use search::{solve, solve_task, Config, HelpfulMode, Outcome, SearchKind, Statistics, Status, TieBreaking};

@@ -21,6 +21,7 @@ mod instantiate;
 mod lifted;
 mod reach;
 
+pub(crate) use instantiate::add_linear;
 use crate::task::Task;
 use pddl_parse::ast;
 use pddl_parse::Span;

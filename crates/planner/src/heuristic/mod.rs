@@ -1,0 +1,97 @@
+//! Heuristics over the ground task.
+//!
+//! | heuristic | admissible | numeric fragment | unknown contributions |
+//! |---|---|---|---|
+//! | `blind` | yes | any | n/a (0 in goal states, else the cheapest operator cost) |
+//! | `hmax` | yes | linear conditions with constant `increase`/`decrease` counted by repetitions; anything else (non-linear, `assign`, `scale-*`, state-dependent right-hand sides) | assumed to satisfy the condition in one application at no extra cost |
+//! | `hadd` | no | as `hmax`; state-dependent linear increments are evaluated in the current state | one application, at the action's cost |
+//! | `hmrp` | no | as `hadd` | one application; repetitions rounded up in the relaxed plan |
+//!
+//! All relaxation heuristics ignore delete effects and negative
+//! preconditions. For a numeric condition `e >= 0` unsatisfied in state
+//! `s` with deficit `d = -e(s)` and an achiever `a` whose net contribution
+//! is `n > 0`, `hadd`/`hmrp` charge `h(pre(a)) + (d / n) * cost(a)`
+//! (ENHSP's repetition count, evaluated in `s`). `hmax` charges
+//! `min_a h(pre(a)) + d * min_a (cost(a) / n_a)` with the minimum ratio
+//! over all achievers taken statically, which keeps it a lower bound and
+//! keeps the propagation monotone (each node settles once, Dijkstra-like).
+//! Helpful actions: every operator applicable in `s` that achieves a
+//! condition the relaxed plan needs.
+
+mod relax;
+
+use crate::state::{is_goal, State};
+use crate::task::{OpId, Task};
+pub use relax::Relaxation;
+
+/// Which heuristic.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum HeuristicKind {
+    /// 0 in goal states, else the cheapest operator cost.
+    Blind,
+    /// Numeric hmax (admissible).
+    Hmax,
+    /// Numeric hadd.
+    Hadd,
+    /// Multi-repetition relaxed plan (ENHSP's hmrp).
+    #[default]
+    Hmrp,
+}
+
+impl HeuristicKind {
+    /// Whether A* with it returns optimal plans.
+    pub fn is_admissible(self) -> bool {
+        matches!(self, HeuristicKind::Blind | HeuristicKind::Hmax)
+    }
+}
+
+/// A heuristic evaluator with its scratch space.
+pub struct Heuristic {
+    kind: HeuristicKind,
+    min_cost: f64,
+    relaxation: Option<Relaxation>,
+}
+
+impl Heuristic {
+    /// Precomputes what `kind` needs for `task`.
+    pub fn new(task: &Task, kind: HeuristicKind) -> Heuristic {
+        let min_cost = task
+            .ops
+            .iter()
+            .map(|it| it.cost)
+            .fold(f64::INFINITY, f64::min);
+        Heuristic {
+            kind,
+            min_cost: if min_cost.is_finite() { min_cost } else { 0.0 },
+            relaxation: (kind != HeuristicKind::Blind).then(|| Relaxation::new(task, kind)),
+        }
+    }
+
+    /// The estimate for `state` (`None` = proved dead end). When `helpful`
+    /// is given it receives the helpful operators (possibly empty).
+    pub fn evaluate(
+        &mut self,
+        task: &Task,
+        state: &State,
+        helpful: Option<&mut Vec<OpId>>,
+    ) -> Option<f64> {
+        match &mut self.relaxation {
+            None => {
+                if let Some(helpful) = helpful {
+                    helpful.clear();
+                }
+                Some(if is_goal(task, state) {
+                    0.0
+                } else {
+                    self.min_cost
+                })
+            }
+            Some(relaxation) => relaxation.evaluate(task, state, helpful),
+        }
+    }
+
+    /// Which heuristic this is.
+    pub fn kind(&self) -> HeuristicKind {
+        self.kind
+    }
+}

@@ -1,0 +1,62 @@
+//! Time, memory and cancellation checks, polled by the engines.
+
+use super::{Config, Status};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// When a search must stop.
+#[derive(Clone, Debug)]
+pub struct Limits {
+    deadline: Option<Instant>,
+    memory_limit: Option<usize>,
+    cancel: Option<Arc<AtomicBool>>,
+}
+
+impl Limits {
+    /// Limits of `config`, the clock started at `start`.
+    pub fn new(start: Instant, config: &Config) -> Limits {
+        Limits {
+            deadline: config.timeout.map(|it| start + it),
+            memory_limit: config.memory_limit,
+            cancel: config.cancel.clone(),
+        }
+    }
+
+    /// No limits.
+    pub fn none() -> Limits {
+        Limits {
+            deadline: None,
+            memory_limit: None,
+            cancel: None,
+        }
+    }
+
+    /// A limit of `timeout` from now.
+    pub fn timeout(timeout: Duration) -> Limits {
+        Limits {
+            deadline: Some(Instant::now() + timeout),
+            ..Limits::none()
+        }
+    }
+
+    /// `Some(status)` when the search must stop, given its current bytes.
+    pub fn check(&self, bytes: usize) -> Option<Status> {
+        if let Some(cancel) = &self.cancel {
+            if cancel.load(Ordering::Relaxed) {
+                return Some(Status::Cancelled);
+            }
+        }
+        if let Some(deadline) = self.deadline {
+            if Instant::now() >= deadline {
+                return Some(Status::Timeout);
+            }
+        }
+        if let Some(limit) = self.memory_limit {
+            if bytes > limit {
+                return Some(Status::MemoryLimit);
+            }
+        }
+        None
+    }
+}

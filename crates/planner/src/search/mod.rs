@@ -1,0 +1,252 @@
+//! Best-first search over the ground task, and the library entry point
+//! [`solve`].
+//!
+//! Engines: eager greedy best-first, lazy greedy best-first, weighted A*
+//! and A* (the last two reopen states reached more cheaply). Duplicate
+//! detection goes through the [`StateRegistry`](crate::state::StateRegistry).
+//! States whose heuristic value is infinite are pruned as dead ends; all
+//! heuristics here only report infinity when the relaxation proves the goal
+//! unreachable, so exhausting the open lists proves unsolvability.
+//!
+//! Helpful actions: with [`HelpfulMode::Prune`], successors by helpful
+//! operators are generated first and the rest of an expanded state's
+//! successors are generated only when nothing preferred is left (so the
+//! search stays complete). [`HelpfulMode::DualQueue`] generates every
+//! successor and alternates between a preferred and a regular open list.
+
+mod eager;
+mod lazy;
+mod limits;
+mod successors;
+
+use crate::ground::{ground_with_stats, GroundError};
+use crate::heuristic::HeuristicKind;
+use crate::plan::{Plan, PlanStep};
+use crate::task::{CostModel, OpId, Task};
+use ordered_float::NotNan;
+use pddl_parse::ast;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+pub use limits::Limits;
+pub use successors::SuccessorGenerator;
+
+/// Which search engine.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum SearchKind {
+    /// Eager greedy best-first search on `h`.
+    #[default]
+    Gbfs,
+    /// Lazy greedy best-first search (successors evaluated when popped).
+    LazyGbfs,
+    /// Weighted A*: `f = g + weight * h`.
+    Wastar,
+    /// A*: `f = g + h`.
+    Astar,
+}
+
+/// How helpful actions are used.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum HelpfulMode {
+    /// Not computed.
+    Off,
+    /// Helpful successors first; the others only when no helpful one is
+    /// left (complete).
+    #[default]
+    Prune,
+    /// Two open lists, preferred and all, popped alternately.
+    DualQueue,
+}
+
+/// Order among open entries with equal keys.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum TieBreaking {
+    /// Oldest first.
+    Fifo,
+    /// Newest first (depth-first flavour).
+    #[default]
+    Lifo,
+}
+
+/// Planner configuration.
+#[derive(Clone, Debug)]
+pub struct Config {
+    /// Search engine.
+    pub search: SearchKind,
+    /// Heuristic.
+    pub heuristic: HeuristicKind,
+    /// Weight of `h` for [`SearchKind::Wastar`].
+    pub weight: f64,
+    /// Use of helpful actions (ignored by A*, which never prunes).
+    pub helpful: HelpfulMode,
+    /// Tie-breaking among equal keys.
+    pub tie_breaking: TieBreaking,
+    /// Wall-clock limit for grounding plus search.
+    pub timeout: Option<Duration>,
+    /// Approximate memory limit in bytes (search data structures).
+    pub memory_limit: Option<usize>,
+    /// Set to `true` from another thread to stop.
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+impl Default for Config {
+    fn default() -> Config {
+        Config {
+            search: SearchKind::Gbfs,
+            heuristic: HeuristicKind::Hmrp,
+            weight: 2.0,
+            helpful: HelpfulMode::Prune,
+            tie_breaking: TieBreaking::Lifo,
+            timeout: None,
+            memory_limit: None,
+            cancel: None,
+        }
+    }
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Status {
+    /// A plan; `cost` is the metric value (plan length without a metric).
+    Solved {
+        /// The plan.
+        plan: Plan,
+        /// Its cost.
+        cost: NotNan<f64>,
+    },
+    /// The search space was exhausted: no plan exists.
+    Unsolvable,
+    /// The time limit was reached.
+    Timeout,
+    /// The memory limit was reached.
+    MemoryLimit,
+    /// The cancel flag was set.
+    Cancelled,
+    /// Grounding failed (unsupported construct or input error).
+    Error(GroundError),
+}
+
+/// Counters and times of one run.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Statistics {
+    /// Time spent grounding.
+    pub grounding_time: Duration,
+    /// Time spent searching.
+    pub search_time: Duration,
+    /// Operators instantiated before reachability pruning.
+    pub n_instantiated: usize,
+    /// Ground operators.
+    pub n_ops: usize,
+    /// Ground facts in the state.
+    pub n_facts: usize,
+    /// Ground fluents in the state.
+    pub n_fluents: usize,
+    /// Expanded states.
+    pub expanded: u64,
+    /// Generated successors.
+    pub generated: u64,
+    /// Heuristic evaluations.
+    pub evaluated: u64,
+    /// Approximate bytes of search data at the end.
+    pub search_bytes: usize,
+}
+
+/// The result of [`solve`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    /// How it ended.
+    pub status: Status,
+    /// Counters.
+    pub statistics: Statistics,
+}
+
+/// What an engine returns.
+pub(crate) enum SearchResult {
+    Plan(Vec<OpId>),
+    Unsolvable,
+    Stopped(Status),
+}
+
+/// Grounds and solves.
+pub fn solve(domain: &ast::Domain, problem: &ast::Problem, config: &Config) -> Outcome {
+    let start = Instant::now();
+    let mut statistics = Statistics::default();
+    let (task, ground_stats) = match ground_with_stats(domain, problem) {
+        Ok(it) => it,
+        Err(error) => {
+            statistics.grounding_time = start.elapsed();
+            return Outcome {
+                status: Status::Error(error),
+                statistics,
+            };
+        }
+    };
+    statistics.grounding_time = start.elapsed();
+    statistics.n_instantiated = ground_stats.n_instantiated;
+    let limits = Limits::new(start, config);
+    let mut outcome = solve_task(&task, config, &limits);
+    outcome.statistics.grounding_time = statistics.grounding_time;
+    outcome.statistics.n_instantiated = statistics.n_instantiated;
+    outcome
+}
+
+/// Solves an already ground task.
+pub fn solve_task(task: &Task, config: &Config, limits: &Limits) -> Outcome {
+    let search_start = Instant::now();
+    let mut statistics = Statistics {
+        n_ops: task.ops.len(),
+        n_facts: task.n_facts(),
+        n_fluents: task.n_fluents(),
+        ..Statistics::default()
+    };
+    let result = match config.search {
+        SearchKind::LazyGbfs => lazy::search(task, config, limits, &mut statistics),
+        _ => eager::search(task, config, limits, &mut statistics),
+    };
+    statistics.search_time = search_start.elapsed();
+    let status = match result {
+        SearchResult::Plan(ops) => {
+            let cost = plan_cost(task, &ops);
+            Status::Solved {
+                plan: to_plan(task, &ops),
+                cost: NotNan::new(cost).unwrap_or_default(),
+            }
+        }
+        SearchResult::Unsolvable => Status::Unsolvable,
+        SearchResult::Stopped(status) => status,
+    };
+    Outcome { status, statistics }
+}
+
+/// The cost of `ops` under the task's cost model.
+pub fn plan_cost(task: &Task, ops: &[OpId]) -> f64 {
+    match task.cost_model {
+        CostModel::Unit => ops.len() as f64,
+        CostModel::Metric => {
+            task.metric_offset + ops.iter().map(|it| task.ops[it.0 as usize].cost).sum::<f64>()
+        }
+    }
+}
+
+/// The plan for a sequence of operators.
+pub fn to_plan(task: &Task, ops: &[OpId]) -> Plan {
+    Plan {
+        steps: ops
+            .iter()
+            .map(|it| {
+                let op = &task.ops[it.0 as usize];
+                PlanStep {
+                    action: task.action_names[op.action as usize].clone(),
+                    args: op
+                        .args
+                        .iter()
+                        .map(|&arg| task.object_names[arg as usize].clone())
+                        .collect(),
+                    time: None,
+                    duration: None,
+                }
+            })
+            .collect(),
+    }
+}
