@@ -509,9 +509,6 @@ pub struct Derived {
 /// A structure of a domain. BNF: `<structure-def>`.
 // Boxing would make every match and edit noisier for a few hundred bytes.
 #[allow(clippy::large_enum_variant)]
-// Boxing would make every match and edit noisier; these values are few per
-// file and never on a hot path, so the size difference does not matter.
-#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum Structure {
     /// `:action`, `:process`, `:event`.
@@ -725,9 +722,6 @@ impl Problem {
 }
 
 /// What a file turned out to be.
-#[allow(clippy::large_enum_variant)]
-// Boxing would make every match and edit noisier; these values are few per
-// file and never on a hot path, so the size difference does not matter.
 #[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum PddlFile {
