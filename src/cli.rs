@@ -4,7 +4,7 @@
 use std::ffi::OsString;
 use std::path::PathBuf;
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 
 /// PDDL tooling with an in-process numeric planner that refines its
 /// knowledge from execution.
@@ -36,6 +36,83 @@ pub enum Command {
         #[arg(long)]
         write: bool,
     },
+    /// Find a plan; prints it in the format ROSPlan's POPF interface reads.
+    Plan(PlanArgs),
+    /// Check a plan step by step against a domain and problem.
+    Validate {
+        /// The domain file.
+        domain: PathBuf,
+        /// The problem file.
+        problem: PathBuf,
+        /// The plan (POPF, ENHSP, IPC/VAL or Metric-FF format, detected).
+        plan: PathBuf,
+    },
+}
+
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// The domain file.
+    pub domain: PathBuf,
+    /// The problem file.
+    pub problem: PathBuf,
+    /// Search engine (default: gbfs, or what `--preset` says).
+    #[arg(long, value_enum)]
+    pub search: Option<SearchArg>,
+    /// Heuristic (default: hmrp, or what `--preset` says).
+    #[arg(long, value_enum)]
+    pub heuristic: Option<HeuristicArg>,
+    /// Weight of h in weighted A*.
+    #[arg(long, default_value_t = 2.0)]
+    pub weight: f64,
+    /// Stop after this many seconds.
+    #[arg(long)]
+    pub timeout: Option<f64>,
+    /// Stop when search data exceeds this many megabytes.
+    #[arg(long, value_name = "MB")]
+    pub memory_limit: Option<f64>,
+    /// Also write the plan to this file (atomically), in `--format`.
+    #[arg(long)]
+    pub plan_file: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = FormatArg::Popf)]
+    pub format: FormatArg,
+    /// ENHSP's configuration names, for stacks written for ENHSP.
+    #[arg(long, value_enum)]
+    pub preset: Option<PresetArg>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SearchArg {
+    Gbfs,
+    LazyGbfs,
+    Wastar,
+    Astar,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum HeuristicArg {
+    Blind,
+    Hmax,
+    Hadd,
+    Hmrp,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FormatArg {
+    Popf,
+    Enhsp,
+    Ipc,
+    Json,
+}
+
+/// ENHSP's `-planner` values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PresetArg {
+    SatHadd,
+    SatHmrp,
+    SatHmrph,
+    OptHmax,
+    OptBlind,
 }
 
 /// Rewrites ENHSP's single-dash spelling (`-o D -f P -sp F -planner X`) into

@@ -2,6 +2,8 @@
 
 mod check;
 mod fmt;
+mod plan;
+mod validate;
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -13,6 +15,16 @@ pub mod exit {
     /// The input is wrong: diagnostics with errors, an invalid plan, files
     /// that `fmt --check` would change, unreadable files.
     pub const INPUT: u8 = 1;
+    /// Usage error (clap uses the same code for bad flags).
+    pub const USAGE: u8 = 2;
+    /// `plan`: the search space was exhausted, no plan exists.
+    pub const UNSOLVABLE: u8 = 3;
+    /// `plan`: the time limit was reached (or the run was cancelled).
+    pub const TIMEOUT: u8 = 4;
+    /// `plan`: the memory limit was reached.
+    pub const MEMORY: u8 = 5;
+    /// `plan`: the task uses a construct the planner cannot plan with.
+    pub const UNSUPPORTED: u8 = 6;
 }
 
 /// A failure that is not a diagnostic.
@@ -33,6 +45,13 @@ impl CliError {
         CliError::Io {
             path: path.display().to_string(),
             source,
+        }
+    }
+
+    pub fn usage(message: impl Into<String>) -> CliError {
+        CliError::Message {
+            message: message.into(),
+            code: exit::USAGE,
         }
     }
 
@@ -65,6 +84,12 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
             check,
             write,
         } => fmt::run(&files, fmt::Mode::from_flags(check, write)),
+        Command::Plan(args) => plan::run(&args),
+        Command::Validate {
+            domain,
+            problem,
+            plan,
+        } => validate::run(&domain, &problem, &plan),
     }
 }
 
