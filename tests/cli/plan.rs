@@ -1,0 +1,121 @@
+use crate::{benchmarks, run, scratch};
+
+#[test]
+fn popf_output_is_what_rosplan_parses() {
+    let res = run(&[
+        "plan",
+        "corpus/nao-kitchen/domain.pddl",
+        "corpus/nao-kitchen/p02.pddl",
+    ]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    // The time line varies run to run; everything else is fixed.
+    let stable: Vec<&str> = res
+        .stdout
+        .lines()
+        .filter(|it| !it.starts_with("; Time "))
+        .collect();
+    insta::assert_snapshot!(stable.join("\n"), @r"
+    ; Plan found
+    0.000: (goto nao wp0 wp4)  [0.001]
+    0.001: (grip nao redcup wp4 wp1 grp)  [0.001]
+    ");
+    assert!(res.stdout.lines().nth(1).unwrap().starts_with("; Time "));
+    assert!(
+        res.stdout.ends_with("\n\n"),
+        "ROSPlan stops at the blank line"
+    );
+}
+
+#[test]
+fn enhsp_spelling_writes_the_plan_file_and_it_validates() {
+    let dir = scratch("plan-enhsp");
+    let plan_file = dir.join("plan.txt");
+    let res = run(&[
+        "-o",
+        "corpus/nao-kitchen/domain.pddl",
+        "-f",
+        "corpus/nao-kitchen/p01.pddl",
+        "-planner",
+        "sat-hmrph",
+        "-sp",
+        plan_file.to_str().unwrap(),
+    ]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    let validated = run(&[
+        "validate",
+        "corpus/nao-kitchen/domain.pddl",
+        "corpus/nao-kitchen/p01.pddl",
+        plan_file.to_str().unwrap(),
+    ]);
+    assert_eq!(validated.code, 0, "{}", validated.stdout);
+    assert_eq!(validated.stdout, "valid, cost 2\n");
+}
+
+#[test]
+fn unsolvable_problem_says_so_with_its_own_exit_code() {
+    let res = run(&["plan", "corpus/jugs/domain.pddl", "corpus/jugs/p02.pddl"]);
+    assert_eq!(res.code, 3, "{}{}", res.stdout, res.stderr);
+    assert_eq!(
+        res.stdout,
+        "; No plan found\n; reason: proved unsolvable\n\n"
+    );
+}
+
+#[test]
+fn validate_reports_the_failing_step_and_condition() {
+    let dir = scratch("validate-bad");
+    let plan_file = dir.join("bad.plan");
+    std::fs::write(
+        &plan_file,
+        "0.000: (goto nao wp0 wp2)  [0.001]\n0.001: (grip nao redcup wp2 wp1 grp)  [0.001]\n",
+    )
+    .unwrap();
+    let res = run(&[
+        "validate",
+        "corpus/nao-kitchen/domain.pddl",
+        "corpus/nao-kitchen/p02.pddl",
+        plan_file.to_str().unwrap(),
+    ]);
+    assert_eq!(res.code, 1);
+    insta::assert_snapshot!(res.stdout);
+}
+
+#[test]
+fn bad_flags_are_usage_errors() {
+    let res = run(&[
+        "plan",
+        "corpus/nao-kitchen/domain.pddl",
+        "corpus/nao-kitchen/p01.pddl",
+        "--timeout",
+        "-3",
+    ]);
+    assert_eq!(res.code, 2, "{}", res.stderr);
+}
+
+#[test]
+fn every_plan_printed_on_a_few_benchmarks_validates() {
+    let Some(dir) = benchmarks() else { return };
+    let scratch_dir = scratch("plan-bench");
+    for domain in ["counters", "sailing", "rover"] {
+        let domain_file = dir.join(domain).join("domain.pddl");
+        let problem_file = dir.join(domain).join("p01.pddl");
+        let plan_file = scratch_dir.join(format!("{domain}.plan"));
+        let res = run(&[
+            "plan",
+            domain_file.to_str().unwrap(),
+            problem_file.to_str().unwrap(),
+            "--timeout",
+            "30",
+            "--plan-file",
+            plan_file.to_str().unwrap(),
+        ]);
+        assert_eq!(res.code, 0, "{domain}: {}", res.stderr);
+        let validated = run(&[
+            "validate",
+            domain_file.to_str().unwrap(),
+            problem_file.to_str().unwrap(),
+            plan_file.to_str().unwrap(),
+        ]);
+        assert_eq!(validated.code, 0, "{domain}: {}", validated.stdout);
+    }
+}
