@@ -108,6 +108,7 @@ pub struct SexprTree<'src> {
     nodes: Vec<Node>,
     n_roots: usize,
     comments: Vec<RawComment>,
+    max_depth: usize,
 }
 
 /// A borrowed view of one node.
@@ -147,6 +148,12 @@ impl<'src> SexprTree<'src> {
     /// Every comment, in source order.
     pub fn comments(&self) -> &[RawComment] {
         &self.comments
+    }
+
+    /// How deeply lists nest (0 when there is no list), at most
+    /// [`MAX_NESTING_DEPTH`].
+    pub fn max_depth(&self) -> usize {
+        self.max_depth
     }
 
     /// Number of nodes (atoms, lists, error regions).
@@ -302,6 +309,7 @@ pub fn parse_sexprs(text: &str, file: FileId) -> (SexprTree<'_>, Vec<Diagnostic>
         pending: Vec::new(),
         last_sibling: None,
         n_roots: 0,
+        max_depth: 0,
     };
     builder.run();
     let tree = SexprTree {
@@ -310,6 +318,7 @@ pub fn parse_sexprs(text: &str, file: FileId) -> (SexprTree<'_>, Vec<Diagnostic>
         nodes: builder.nodes,
         n_roots: builder.n_roots,
         comments: builder.comments,
+        max_depth: builder.max_depth,
     };
     (tree, builder.diagnostics)
 }
@@ -422,6 +431,7 @@ struct Builder<'src> {
     /// The last completed node in the current list (or top level).
     last_sibling: Option<u32>,
     n_roots: usize,
+    max_depth: usize,
 }
 
 impl Builder<'_> {
@@ -452,6 +462,7 @@ impl Builder<'_> {
                         self.begin_node(NodeKind::List, start, start + 1);
                         let idx = self.nodes.len() as u32 - 1;
                         self.open.push(idx);
+                        self.max_depth = self.max_depth.max(self.open.len());
                         self.last_sibling = None;
                     }
                 }

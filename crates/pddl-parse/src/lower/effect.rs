@@ -30,86 +30,147 @@ impl Lowerer<'_> {
         })
     }
 
+    /// Dispatches on the head word; each form has its own function so this
+    /// per-level frame stays small (see `gd_kind`).
     fn effect_kind(&mut self, node: Sexpr<'_>, durative: bool) -> Option<EffectKind> {
         let Some(head) = node.head() else {
             return Some(EffectKind::And(Vec::new()));
         };
         if head.atom_kind() != Some(AtomKind::Name) {
-            return self.fail(
-                "expected-effect",
-                head.span(),
-                format!("expected a predicate name or `and`, `not`, `forall`, `when`, `increase`, ..., found {}", describe(head)),
-                EFFECT_HELP,
-            );
+            return self.bad_effect_head(head);
         }
         let args: Vec<Sexpr<'_>> = node.children().skip(1).collect();
         let word = head.text();
         let lower = |it: &str| word.eq_ignore_ascii_case(it);
         if lower("and") {
-            let mut parts = Vec::with_capacity(args.len());
-            let mut ok = true;
-            for arg in &args {
-                match self.effect(*arg, durative) {
-                    Some(it) => parts.push(it),
-                    None => ok = false,
-                }
-            }
-            return ok.then_some(EffectKind::And(parts));
+            return self.effects(&args, durative).map(EffectKind::And);
         }
         if lower("not") {
             let [inner] = self.arity::<1>(node, &args, "write `(not ATOM)`")?;
-            return Some(EffectKind::Delete(self.atom_parts(inner)?));
+            return self.atom_parts(inner).map(EffectKind::Delete);
         }
         if lower("forall") {
-            let help = "write `(forall (?x - type ...) EFFECT)`";
-            let [vars, body] = self.arity::<2>(node, &args, help)?;
-            let vars = self.variables(vars, help)?;
-            return Some(EffectKind::Forall(
-                vars,
-                Box::new(self.effect(body, durative)?),
-            ));
+            return self.forall_effect(node, &args, durative);
         }
         if lower("when") {
-            let [cond, body] = self.arity::<2>(node, &args, "write `(when GD EFFECT)`")?;
-            let ctx = if durative {
-                GdContext::Durative
-            } else {
-                GdContext::Plain
-            };
-            let cond = self.gd(cond, ctx);
-            let body = self.effect(body, durative);
-            return Some(EffectKind::When(cond?, Box::new(body?)));
+            return self.when_effect(node, &args, durative);
         }
         if let Some(op) = assign_op(word) {
-            let help = "write `(OP (f ?x ...) E)`, e.g. `(increase (total-cost) 1)`";
-            let [target, value] = self.arity::<2>(node, &args, help)?;
-            let fluent = self.fluent_term(target);
-            if op == AssignOp::Assign && is_object_value(value) {
-                let value = match value.atom_kind() {
-                    Some(AtomKind::Variable) => Term::Variable(self.to_name(value)),
-                    _ => Term::Name(self.to_name(value)),
-                };
-                return Some(EffectKind::AssignObject(fluent?, value));
-            }
-            let value = self.num_expr(value);
-            return Some(EffectKind::Assign(op, fluent?, value?));
+            return self.assign_effect(node, op, &args);
         }
-        if let [when, body] = args.as_slice() {
-            let spec = if lower("at") && when.is_word("start") {
-                Some(TimeSpec::AtStart)
-            } else if lower("at") && when.is_word("end") {
-                Some(TimeSpec::AtEnd)
-            } else {
-                None
-            };
-            if let (Some(spec), true) = (spec, body.is_list()) {
-                return Some(EffectKind::Timed(
-                    spec,
-                    Box::new(self.effect(*body, durative)?),
-                ));
-            }
+        if let Some(timed) = self.timed_effect(&args, word, durative) {
+            return timed;
         }
         self.atom_parts(node).map(EffectKind::Add)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn bad_effect_head(&mut self, head: Sexpr<'_>) -> Option<EffectKind> {
+        self.fail(
+            "expected-effect",
+            head.span(),
+            format!(
+                "expected a predicate name or `and`, `not`, `forall`, `when`, `increase`, ..., found {}",
+                describe(head)
+            ),
+            EFFECT_HELP,
+        )
+    }
+
+    #[inline(never)]
+    fn effects(&mut self, args: &[Sexpr<'_>], durative: bool) -> Option<Vec<Effect>> {
+        let mut parts = Vec::with_capacity(args.len());
+        let mut ok = true;
+        for arg in args {
+            match self.effect(*arg, durative) {
+                Some(it) => parts.push(it),
+                None => ok = false,
+            }
+        }
+        ok.then_some(parts)
+    }
+
+    #[inline(never)]
+    fn forall_effect(
+        &mut self,
+        node: Sexpr<'_>,
+        args: &[Sexpr<'_>],
+        durative: bool,
+    ) -> Option<EffectKind> {
+        let help = "write `(forall (?x - type ...) EFFECT)`";
+        let [vars, body] = self.arity::<2>(node, args, help)?;
+        let vars = self.variables(vars, help)?;
+        Some(EffectKind::Forall(
+            vars,
+            Box::new(self.effect(body, durative)?),
+        ))
+    }
+
+    #[inline(never)]
+    fn when_effect(
+        &mut self,
+        node: Sexpr<'_>,
+        args: &[Sexpr<'_>],
+        durative: bool,
+    ) -> Option<EffectKind> {
+        let [cond, body] = self.arity::<2>(node, args, "write `(when GD EFFECT)`")?;
+        let ctx = if durative {
+            GdContext::Durative
+        } else {
+            GdContext::Plain
+        };
+        let cond = self.gd(cond, ctx);
+        let body = self.effect(body, durative);
+        Some(EffectKind::When(cond?, Box::new(body?)))
+    }
+
+    #[inline(never)]
+    fn assign_effect(
+        &mut self,
+        node: Sexpr<'_>,
+        op: AssignOp,
+        args: &[Sexpr<'_>],
+    ) -> Option<EffectKind> {
+        let help = "write `(OP (f ?x ...) E)`, e.g. `(increase (total-cost) 1)`";
+        let [target, value] = self.arity::<2>(node, args, help)?;
+        let fluent = self.fluent_term(target);
+        if op == AssignOp::Assign && is_object_value(value) {
+            let value = match value.atom_kind() {
+                Some(AtomKind::Variable) => Term::Variable(self.to_name(value)),
+                _ => Term::Name(self.to_name(value)),
+            };
+            return Some(EffectKind::AssignObject(fluent?, value));
+        }
+        let value = self.num_expr(value);
+        Some(EffectKind::Assign(op, fluent?, value?))
+    }
+
+    /// `(at start EFFECT)`, `(at end EFFECT)`; `None` when not that shape.
+    #[inline(never)]
+    fn timed_effect(
+        &mut self,
+        args: &[Sexpr<'_>],
+        word: &str,
+        durative: bool,
+    ) -> Option<Option<EffectKind>> {
+        let [when, body] = args else {
+            return None;
+        };
+        if !word.eq_ignore_ascii_case("at") || !body.is_list() {
+            return None;
+        }
+        let spec = if when.is_word("start") {
+            TimeSpec::AtStart
+        } else if when.is_word("end") {
+            TimeSpec::AtEnd
+        } else {
+            return None;
+        };
+        Some(
+            self.effect(*body, durative)
+                .map(|inner| EffectKind::Timed(spec, Box::new(inner))),
+        )
     }
 }
 

@@ -37,6 +37,7 @@ impl Lowerer<'_> {
         Some(NumExpr { kind, span })
     }
 
+    #[inline(never)]
     fn compound_expr(&mut self, node: Sexpr<'_>) -> Option<NumExpr> {
         let span = node.span();
         let Some(head) = node.head() else {
@@ -73,6 +74,44 @@ impl Lowerer<'_> {
                 span,
             });
         };
+        let mut operands = self.operands(node)?;
+        let n_operands = operands.len();
+        let kind = match (op, n_operands) {
+            (ArithOp::Sub, 1) => NumExprKind::Neg(Box::new(operands.remove(0))),
+            (ArithOp::Sub | ArithOp::Div, 2) | (ArithOp::Add | ArithOp::Mul, 2..) => {
+                NumExprKind::Op(op, operands)
+            }
+            _ => return self.bad_operand_count(node, op, n_operands),
+        };
+        Some(NumExpr { kind, span })
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn bad_operand_count(
+        &mut self,
+        node: Sexpr<'_>,
+        op: ArithOp,
+        n_operands: usize,
+    ) -> Option<NumExpr> {
+        let expected = match op {
+            ArithOp::Sub => "one or two operands",
+            ArithOp::Div => "two operands",
+            ArithOp::Add | ArithOp::Mul => "at least two operands",
+        };
+        self.fail(
+            "wrong-operand-count",
+            node.span(),
+            format!(
+                "`{}` with {n_operands} operands, expected {expected}",
+                op.symbol()
+            ),
+            EXPR_HELP,
+        )
+    }
+
+    #[inline(never)]
+    fn operands(&mut self, node: Sexpr<'_>) -> Option<Vec<NumExpr>> {
         let mut operands = Vec::new();
         let mut ok = true;
         for child in node.children().skip(1) {
@@ -81,32 +120,7 @@ impl Lowerer<'_> {
                 None => ok = false,
             }
         }
-        if !ok {
-            return None;
-        }
-        let n_operands = operands.len();
-        let kind = match (op, n_operands) {
-            (ArithOp::Sub, 1) => NumExprKind::Neg(Box::new(operands.remove(0))),
-            (ArithOp::Sub | ArithOp::Div, 2) => NumExprKind::Op(op, operands),
-            (ArithOp::Add | ArithOp::Mul, 2..) => NumExprKind::Op(op, operands),
-            _ => {
-                let expected = match op {
-                    ArithOp::Sub => "one or two operands",
-                    ArithOp::Div => "two operands",
-                    ArithOp::Add | ArithOp::Mul => "at least two operands",
-                };
-                return self.fail(
-                    "wrong-operand-count",
-                    span,
-                    format!(
-                        "`{}` with {n_operands} operands, expected {expected}",
-                        op.symbol()
-                    ),
-                    EXPR_HELP,
-                );
-            }
-        };
-        Some(NumExpr { kind, span })
+        ok.then_some(operands)
     }
 
     /// BNF `<f-head>`: `(f t1 ... tn)` or a bare `f`.

@@ -1,7 +1,7 @@
 //! Goal descriptions. BNF: `<GD>`, `<pre-GD>`, `<da-GD>`, `<con-GD>`.
 use super::typed::Entries;
 use super::{describe, describe_opt, Lowerer};
-use crate::ast::{Atom, CompOp, Gd, GdKind, ModalOp, Number, TimeSpec, Trivia};
+use crate::ast::{Atom, CompOp, Gd, GdKind, ModalOp, Number, TimeSpec};
 use crate::sexpr::{AtomKind, NodeKind, Sexpr};
 
 pub(crate) const GD_HELP: &str = "a goal is `(PREDICATE ARG ...)`, `(and GD ...)`, `(or GD ...)`, `(not GD)`, `(imply GD GD)`, `(exists (?x - type) GD)`, `(forall (?x - type) GD)` or a comparison `(< E E)` with `<`, `<=`, `=`, `>=`, `>`";
@@ -42,92 +42,41 @@ impl Lowerer<'_> {
         })
     }
 
+    /// Dispatches on the head word. Every form lives in its own function so
+    /// that this frame, which sits on the stack once per nesting level,
+    /// stays small even in debug builds.
     fn gd_kind(&mut self, node: Sexpr<'_>, ctx: GdContext) -> Option<GdKind> {
         let Some(head) = node.head() else {
             return Some(GdKind::And(Vec::new()));
         };
         if head.atom_kind() != Some(AtomKind::Name) {
-            return self.fail(
-                "expected-goal",
-                head.span(),
-                format!(
-                    "expected a predicate name or a connective such as `and`, found {}",
-                    describe(head)
-                ),
-                GD_HELP,
-            );
+            return self.bad_goal_head(head);
         }
         let args: Vec<Sexpr<'_>> = node.children().skip(1).collect();
         let word = head.text();
         let lower = |it: &str| word.eq_ignore_ascii_case(it);
-        if lower("and") || lower("or") {
-            let parts = self.gds(&args, ctx)?;
-            return Some(if lower("and") {
-                GdKind::And(parts)
-            } else {
-                GdKind::Or(parts)
-            });
+        if lower("and") {
+            return self.gds(&args, ctx).map(GdKind::And);
+        }
+        if lower("or") {
+            return self.gds(&args, ctx).map(GdKind::Or);
         }
         if lower("not") {
-            let [inner] = self.arity::<1>(node, &args, "`not` takes one goal: `(not GD)`")?;
-            return Some(GdKind::Not(Box::new(self.gd(inner, ctx)?)));
+            return self.negation(node, &args, ctx);
         }
         if lower("imply") {
-            let [cond, then] =
-                self.arity::<2>(node, &args, "`imply` takes two goals: `(imply GD GD)`")?;
-            let cond = self.gd(cond, ctx);
-            let then = self.gd(then, ctx);
-            return Some(GdKind::Imply(Box::new(cond?), Box::new(then?)));
+            return self.implication(node, &args, ctx);
         }
         if lower("exists") || lower("forall") {
-            let help = "write `(exists (?x - type ...) GD)` or `(forall (?x - type ...) GD)`";
-            let [vars, body] = self.arity::<2>(node, &args, help)?;
-            let vars = self.variables(vars, help)?;
-            let body = Box::new(self.gd(body, ctx)?);
-            return Some(if lower("exists") {
-                GdKind::Exists(vars, body)
-            } else {
-                GdKind::Forall(vars, body)
-            });
+            return self.quantifier(node, &args, lower("exists"), ctx);
         }
         if let Some(op) = comparison(word) {
-            let help = "a comparison is `(OP E E)` with OP one of `<`, `<=`, `=`, `>=`, `>`";
-            let [left, right] = self.arity::<2>(node, &args, help)?;
-            if op == CompOp::Eq && is_term_atom(left) && is_term_atom(right) {
-                let args = self.terms([left, right].into_iter(), ATOM_HELP)?;
-                return Some(GdKind::Atom(Atom {
-                    predicate: self.to_name(head),
-                    args,
-                    span: node.span(),
-                }));
-            }
-            let left = self.num_expr(left);
-            let right = self.num_expr(right);
-            return Some(GdKind::Compare(op, left?, right?));
+            return self.compare(node, head, op, &args);
         }
         if lower("preference") {
-            let help = "write `(preference NAME GD)` or `(preference GD)`";
-            return match args.as_slice() {
-                [body] => Some(GdKind::Preference(None, Box::new(self.gd(*body, ctx)?))),
-                [name, body] => {
-                    let name = self.name(Some(*name), "a preference name", help, node)?;
-                    Some(GdKind::Preference(
-                        Some(name),
-                        Box::new(self.gd(*body, ctx)?),
-                    ))
-                }
-                _ => self.fail(
-                    "wrong-operand-count",
-                    node.span(),
-                    format!(
-                        "`preference` with {} arguments, expected a name and a goal",
-                        args.len()
-                    ),
-                    help,
-                ),
-            };
+            return self.preference(node, &args, ctx);
         }
-        if let Some(timed) = self.timed(node, &args, word, ctx) {
+        if let Some(timed) = self.timed(&args, word, ctx) {
             return timed;
         }
         if let Some(op) = modal(word) {
@@ -138,15 +87,115 @@ impl Lowerer<'_> {
         self.atom_parts(node).map(GdKind::Atom)
     }
 
-    /// `(at start GD)`, `(at end GD)`, `(over all GD)`; `None` when the
-    /// list is not of that shape (so `(at ?x ?y)` stays an atom).
-    fn timed(
+    #[cold]
+    #[inline(never)]
+    fn bad_goal_head(&mut self, head: Sexpr<'_>) -> Option<GdKind> {
+        self.fail(
+            "expected-goal",
+            head.span(),
+            format!(
+                "expected a predicate name or a connective such as `and`, found {}",
+                describe(head)
+            ),
+            GD_HELP,
+        )
+    }
+
+    #[inline(never)]
+    fn negation(&mut self, node: Sexpr<'_>, args: &[Sexpr<'_>], ctx: GdContext) -> Option<GdKind> {
+        let [inner] = self.arity::<1>(node, args, "`not` takes one goal: `(not GD)`")?;
+        Some(GdKind::Not(Box::new(self.gd(inner, ctx)?)))
+    }
+
+    #[inline(never)]
+    fn implication(
         &mut self,
         node: Sexpr<'_>,
         args: &[Sexpr<'_>],
-        word: &str,
         ctx: GdContext,
-    ) -> Option<Option<GdKind>> {
+    ) -> Option<GdKind> {
+        let [cond, then] =
+            self.arity::<2>(node, args, "`imply` takes two goals: `(imply GD GD)`")?;
+        let cond = self.gd(cond, ctx);
+        let then = self.gd(then, ctx);
+        Some(GdKind::Imply(Box::new(cond?), Box::new(then?)))
+    }
+
+    #[inline(never)]
+    fn quantifier(
+        &mut self,
+        node: Sexpr<'_>,
+        args: &[Sexpr<'_>],
+        is_exists: bool,
+        ctx: GdContext,
+    ) -> Option<GdKind> {
+        let help = "write `(exists (?x - type ...) GD)` or `(forall (?x - type ...) GD)`";
+        let [vars, body] = self.arity::<2>(node, args, help)?;
+        let vars = self.variables(vars, help)?;
+        let body = Box::new(self.gd(body, ctx)?);
+        Some(if is_exists {
+            GdKind::Exists(vars, body)
+        } else {
+            GdKind::Forall(vars, body)
+        })
+    }
+
+    #[inline(never)]
+    fn compare(
+        &mut self,
+        node: Sexpr<'_>,
+        head: Sexpr<'_>,
+        op: CompOp,
+        args: &[Sexpr<'_>],
+    ) -> Option<GdKind> {
+        let help = "a comparison is `(OP E E)` with OP one of `<`, `<=`, `=`, `>=`, `>`";
+        let [left, right] = self.arity::<2>(node, args, help)?;
+        if op == CompOp::Eq && is_term_atom(left) && is_term_atom(right) {
+            let args = self.terms([left, right].into_iter(), ATOM_HELP)?;
+            return Some(GdKind::Atom(Atom {
+                predicate: self.to_name(head),
+                args,
+                span: node.span(),
+            }));
+        }
+        let left = self.num_expr(left);
+        let right = self.num_expr(right);
+        Some(GdKind::Compare(op, left?, right?))
+    }
+
+    #[inline(never)]
+    fn preference(
+        &mut self,
+        node: Sexpr<'_>,
+        args: &[Sexpr<'_>],
+        ctx: GdContext,
+    ) -> Option<GdKind> {
+        let help = "write `(preference NAME GD)` or `(preference GD)`";
+        match args {
+            [body] => Some(GdKind::Preference(None, Box::new(self.gd(*body, ctx)?))),
+            [name, body] => {
+                let name = self.name(Some(*name), "a preference name", help, node)?;
+                Some(GdKind::Preference(
+                    Some(name),
+                    Box::new(self.gd(*body, ctx)?),
+                ))
+            }
+            _ => self.fail(
+                "wrong-operand-count",
+                node.span(),
+                format!(
+                    "`preference` with {} arguments, expected a name and a goal",
+                    args.len()
+                ),
+                help,
+            ),
+        }
+    }
+
+    /// `(at start GD)`, `(at end GD)`, `(over all GD)`; `None` when the
+    /// list is not of that shape (so `(at ?x ?y)` stays an atom).
+    #[inline(never)]
+    fn timed(&mut self, args: &[Sexpr<'_>], word: &str, ctx: GdContext) -> Option<Option<GdKind>> {
         let [when, body] = args else {
             return None;
         };
@@ -162,7 +211,6 @@ impl Lowerer<'_> {
         } else {
             return None;
         };
-        let _ = node;
         let inner = match self.gd(*body, ctx) {
             Some(it) => Box::new(it),
             None => return Some(None),
@@ -313,12 +361,6 @@ impl Lowerer<'_> {
             args,
             span: node.span(),
         })
-    }
-
-    /// An empty trivia, for nodes built without source comments.
-    #[allow(dead_code)]
-    pub(crate) fn no_trivia() -> Trivia {
-        Trivia::default()
     }
 }
 

@@ -7,8 +7,9 @@
 //! every broken conjunct is reported before the action is given up.
 //!
 //! Recursion here follows the nesting of the s-expression tree, which the
-//! first level caps at [`crate::MAX_NESTING_DEPTH`], so it cannot overflow
-//! the stack.
+//! first level caps at [`crate::MAX_NESTING_DEPTH`]; deep trees are lowered
+//! on a thread with a large stack (see `lowered`), so no input can overflow
+//! the caller's stack.
 mod domain;
 mod effect;
 mod expr;
@@ -21,10 +22,49 @@ use crate::diagnostic::{Diagnostic, Parse};
 use crate::sexpr::{parse_sexprs, AtomKind, NodeKind, Sexpr, SexprTree};
 use crate::span::{FileId, Span};
 
+/// Files nesting deeper than this are lowered on a thread of their own
+/// with [`DEEP_STACK_BYTES`] of stack: lowering recurses once per level
+/// and debug builds spend a few KB per level. Real files nest about 10 deep
+/// and never pay for the thread.
+const SHALLOW_DEPTH: usize = 32;
+
+/// Enough for [`crate::MAX_NESTING_DEPTH`] levels with a wide margin.
+const DEEP_STACK_BYTES: usize = 64 << 20;
+
+/// Runs `lower` on the tree of `text`, on a big stack if the tree is deep.
+fn lowered<R: Send>(
+    text: &str,
+    file: FileId,
+    lower: fn(&SexprTree<'_>, Vec<Diagnostic>) -> R,
+) -> R {
+    let (tree, diagnostics) = parse_sexprs(text, file);
+    if tree.max_depth() <= SHALLOW_DEPTH {
+        return lower(&tree, diagnostics);
+    }
+    let tree = &tree;
+    let for_thread = diagnostics.clone();
+    let res = std::thread::scope(|scope| {
+        let handle = std::thread::Builder::new()
+            .stack_size(DEEP_STACK_BYTES)
+            .spawn_scoped(scope, move || lower(tree, for_thread))
+            .ok()?;
+        match handle.join() {
+            Ok(res) => Some(res),
+            Err(panic) => std::panic::resume_unwind(panic),
+        }
+    });
+    // No thread to be had: the current stack is the best there is.
+    res.unwrap_or_else(|| lower(tree, diagnostics))
+}
+
 /// Parses a domain file.
 pub fn parse_domain(text: &str, file: FileId) -> Parse<Domain> {
-    let (tree, diagnostics) = parse_sexprs(text, file);
-    let mut lowerer = Lowerer::new(&tree, diagnostics);
+    lowered(text, file, lower_domain)
+}
+
+fn lower_domain(tree: &SexprTree<'_>, diagnostics: Vec<Diagnostic>) -> Parse<Domain> {
+    let file = tree.file();
+    let mut lowerer = Lowerer::new(tree, diagnostics);
     let res = match lowerer.define() {
         Some((define, header)) if header.is_word("problem") => {
             lowerer.diag(
@@ -45,8 +85,12 @@ pub fn parse_domain(text: &str, file: FileId) -> Parse<Domain> {
 
 /// Parses a problem file.
 pub fn parse_problem(text: &str, file: FileId) -> Parse<Problem> {
-    let (tree, diagnostics) = parse_sexprs(text, file);
-    let mut lowerer = Lowerer::new(&tree, diagnostics);
+    lowered(text, file, lower_problem)
+}
+
+fn lower_problem(tree: &SexprTree<'_>, diagnostics: Vec<Diagnostic>) -> Parse<Problem> {
+    let file = tree.file();
+    let mut lowerer = Lowerer::new(tree, diagnostics);
     let res = match lowerer.define() {
         Some((define, header)) if header.is_word("domain") => {
             lowerer.diag(
@@ -67,8 +111,11 @@ pub fn parse_problem(text: &str, file: FileId) -> Parse<Problem> {
 
 /// Parses a file that may be either; `None` when it is neither.
 pub fn parse_file(text: &str, file: FileId) -> Parse<Option<PddlFile>> {
-    let (tree, diagnostics) = parse_sexprs(text, file);
-    let mut lowerer = Lowerer::new(&tree, diagnostics);
+    lowered(text, file, lower_file)
+}
+
+fn lower_file(tree: &SexprTree<'_>, diagnostics: Vec<Diagnostic>) -> Parse<Option<PddlFile>> {
+    let mut lowerer = Lowerer::new(tree, diagnostics);
     match lowerer.define() {
         Some((define, header)) if header.is_word("domain") => {
             let domain = lowerer.domain(define);
@@ -164,9 +211,14 @@ impl<'t> Lowerer<'t> {
     /// Like [`Lowerer::trivia`] for nodes `first..end` (several siblings),
     /// splitting at `anchor`: comments before it lead, the others trail.
     pub(crate) fn trivia_for(&mut self, first: u32, end: u32, anchor: u32) -> Trivia {
-        let mut res = Trivia::default();
         let from = self.owner_keys.partition_point(|it| *it < first);
         let to = self.owner_keys.partition_point(|it| *it < end);
+        self.claim_slots(from, to, anchor)
+    }
+
+    /// Claims the comments `by_owner[from..to]` that are still free.
+    fn claim_slots(&mut self, from: usize, to: usize, anchor: u32) -> Trivia {
+        let mut res = Trivia::default();
         if from == to {
             return res;
         }
@@ -327,7 +379,7 @@ impl<'t> Lowerer<'t> {
 
     /// Comments nobody claimed go to the file's root trivia.
     fn leftover_trivia(&mut self, anchor: u32) -> Trivia {
-        self.trivia_for(0, u32::MAX, anchor)
+        self.claim_slots(0, self.by_owner.len(), anchor)
     }
 
     fn finish_domain(mut self, mut domain: Domain) -> Parse<Domain> {
