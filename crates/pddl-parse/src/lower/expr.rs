@@ -103,8 +103,9 @@ impl Lowerer<'_> {
             "wrong-operand-count",
             node.span(),
             format!(
-                "`{}` with {n_operands} operands, expected {expected}",
-                op.symbol()
+                "`{}` with {n_operands} operand{}, expected {expected}",
+                op.symbol(),
+                if n_operands == 1 { "" } else { "s" }
             ),
             EXPR_HELP,
         )

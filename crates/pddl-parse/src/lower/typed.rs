@@ -26,6 +26,10 @@ impl Lowerer<'_> {
     ) -> Option<Vec<TypedName>> {
         let mut res: Vec<TypedName> = Vec::new();
         let mut group_start = 0;
+        // Entries rejected since the last `- type`: they still make the
+        // group non-empty, so a bad name does not also cause a complaint
+        // about a `-` with nothing before it.
+        let mut n_rejected = 0;
         let mut last_name: Option<Sexpr<'a>> = None;
         let mut ok = true;
         let mut items = items.peekable();
@@ -36,7 +40,7 @@ impl Lowerer<'_> {
                     ok = false;
                     continue;
                 };
-                if res.len() == group_start {
+                if res.len() == group_start && n_rejected == 0 {
                     self.diag(
                         crate::diagnostic::Diagnostic::error(
                             "expected-name",
@@ -51,6 +55,7 @@ impl Lowerer<'_> {
                 for entry in &mut res[group_start..] {
                     entry.ty = Some(ty.clone());
                 }
+                n_rejected = 0;
                 if let (Some(last), Some(type_node)) = (last_name, type_node) {
                     let extra =
                         self.trivia_for(last.idx() + 1, type_node.subtree_end(), last.start());
@@ -83,6 +88,7 @@ impl Lowerer<'_> {
                     .with_help(help),
                 );
                 ok = false;
+                n_rejected += 1;
                 continue;
             }
             let trivia = self.trivia(item);

@@ -1,1 +1,89 @@
+//! Invalid inputs: each file under `tests/data/invalid/` must produce at
+//! least one diagnostic; the rendered diagnostics are snapshotted.
+//!
+//! Convention: `X.domain.pddl` files are skipped on their own; for
+//! `X.problem.pddl` the harness parses it as a problem plus `X.domain.pddl`
+//! as a domain and runs `check_domain` and `check_problem`; any other file
+//! goes through `parse_file` and, if it is a domain, `check_domain`.
+use pddl_parse::diagnostic::{render, Plain};
+use pddl_parse::{
+    check_domain, check_problem, parse_domain, parse_file, parse_problem, Diagnostic, PddlFile,
+    SourceMap,
+};
+use std::path::Path;
 
+fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap_or_else(|err| panic!("{}: {err}", path.display()))
+}
+
+/// All diagnostics for one invalid case, or `None` for a skipped file.
+fn diagnose(path: &Path) -> Option<(Vec<Diagnostic>, SourceMap)> {
+    let name = path.file_name()?.to_str()?.to_owned();
+    if name.ends_with(".domain.pddl") {
+        return None;
+    }
+    let mut sources = SourceMap::default();
+    let mut diagnostics = Vec::new();
+    if let Some(stem) = name.strip_suffix(".problem.pddl") {
+        let domain_name = format!("{stem}.domain.pddl");
+        let domain_text = read(&path.with_file_name(&domain_name));
+        let problem_text = read(path);
+        let domain_file = sources.add(&domain_name, domain_text.clone());
+        let problem_file = sources.add(&name, problem_text.clone());
+        let domain = parse_domain(&domain_text, domain_file);
+        let problem = parse_problem(&problem_text, problem_file);
+        diagnostics.extend(domain.diagnostics.iter().cloned());
+        diagnostics.extend(check_domain(&domain.tree));
+        diagnostics.extend(problem.diagnostics.iter().cloned());
+        diagnostics.extend(check_problem(&domain.tree, &problem.tree));
+    } else {
+        let text = read(path);
+        let file = sources.add(&name, text.clone());
+        let parse = parse_file(&text, file);
+        diagnostics.extend(parse.diagnostics.iter().cloned());
+        if let Some(PddlFile::Domain(domain)) = &parse.tree {
+            diagnostics.extend(check_domain(domain));
+        }
+    }
+    Some((diagnostics, sources))
+}
+
+#[test]
+fn invalid_inputs_are_diagnosed() {
+    insta::glob!("../data/invalid", "*.pddl", |path| {
+        let Some((diagnostics, sources)) = diagnose(path) else {
+            return;
+        };
+        assert!(!diagnostics.is_empty(), "{}: no diagnostic", path.display());
+        let rendered: Vec<String> = diagnostics
+            .iter()
+            .map(|it| render(it, &sources, &Plain))
+            .collect();
+        insta::assert_snapshot!(rendered.join("\n"));
+    });
+}
+
+/// Each syntax-error case named after a diagnostic code reports that code,
+/// so the folder stays one case per kind.
+#[test]
+fn syntax_error_cases_report_their_code() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/invalid");
+    for entry in std::fs::read_dir(&dir).unwrap().flatten() {
+        let path = entry.path();
+        let Some(name) = path.file_name().and_then(|it| it.to_str()) else {
+            continue;
+        };
+        if name.starts_with("check-") || !name.ends_with(".pddl") {
+            continue;
+        }
+        let Some((diagnostics, _)) = diagnose(&path) else {
+            continue;
+        };
+        let code = name.trim_end_matches(".pddl").trim_end_matches(".problem");
+        assert!(
+            diagnostics.iter().any(|it| it.code == code),
+            "{name}: expected a `{code}` diagnostic, got {:?}",
+            diagnostics.iter().map(|it| it.code).collect::<Vec<_>>()
+        );
+    }
+}

@@ -1,0 +1,2 @@
+(domain missing-define
+  (:predicates (p)))

@@ -1,0 +1,2 @@
+(define (:domain header-as-section)
+  (:predicates (p)))

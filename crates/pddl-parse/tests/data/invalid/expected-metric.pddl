@@ -1,0 +1,4 @@
+(define (problem p1) (:domain d)
+  (:init (= (total-cost) 0))
+  (:goal (and))
+  (:metric reduce (total-cost)))

@@ -1,0 +1,4 @@
+(define (domain twice)
+  (:predicates (p)))
+(define (domain again)
+  (:predicates (q)))

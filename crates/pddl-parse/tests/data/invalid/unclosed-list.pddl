@@ -1,0 +1,6 @@
+; the action is never closed
+(define (domain unclosed)
+  (:predicates (p))
+  (:action a
+    :parameters ()
+    :effect (p))

@@ -1,0 +1,2 @@
+(define (domain stray)
+  (:predicates (p ?x) [q]))

@@ -1,0 +1,3 @@
+(define (domain extra-paren)
+  (:predicates (p)))
+  )

@@ -1,0 +1,6 @@
+(define (domain d)
+  (:predicates (p))
+  (:action a
+    :parameters ()
+    :preconditions (p)
+    :effect (p)))

@@ -1,0 +1,2 @@
+(define (domain logistics)
+  (:predicates (at ?x ?y)))
