@@ -36,7 +36,7 @@
 //! assert_eq!(tree.comments().len(), 1);
 //! ```
 
-use nom::bytes::complete::{take_till, take_while, take_while1};
+use nom::bytes::complete::take_till;
 use nom::IResult;
 use nom::Parser;
 
@@ -377,8 +377,8 @@ pub fn number_lexeme(input: &str) -> IResult<&str, &str> {
     Ok((&input[idx..], &input[..idx]))
 }
 
-fn is_space(byte: char) -> bool {
-    matches!(byte, ' ' | '\t' | '\n' | '\r' | '\x0c')
+fn is_space(ch: char) -> bool {
+    matches!(ch, ' ' | '\t' | '\n' | '\r' | '\x0c')
 }
 
 /// Characters that never belong to a PDDL token. Everything else that is
@@ -388,25 +388,82 @@ fn is_stray(ch: char) -> bool {
     matches!(
         ch,
         '"' | '\'' | ',' | '[' | ']' | '{' | '}' | '|' | '\\' | '`'
-    ) || (ch.is_control() && !is_space(ch))
+    ) || (ch.is_ascii_control() && !is_space(ch))
 }
 
-fn is_atom_char(ch: char) -> bool {
-    !(is_space(ch) || ch == '(' || ch == ')' || ch == ';' || is_stray(ch))
+/// Byte classes for the hot scanning loops: one table lookup per byte
+/// instead of decoding characters. Every byte of a multi-byte UTF-8
+/// character is >= 0x80 and counts as an atom byte, so token boundaries
+/// always fall on ASCII bytes and slicing stays on character boundaries.
+const SPACE: u8 = 1;
+const ATOM: u8 = 2;
+
+const BYTE_CLASS: [u8; 256] = {
+    let mut table = [0u8; 256];
+    let mut idx = 0;
+    while idx < 256 {
+        let byte = idx as u8;
+        table[idx] = if matches!(byte, b' ' | b'\t' | b'\n' | b'\r' | 0x0c) {
+            SPACE
+        } else if byte >= 0x80 {
+            ATOM
+        } else if matches!(
+            byte,
+            b'(' | b')'
+                | b';'
+                | b'"'
+                | b'\''
+                | b','
+                | b'['
+                | b']'
+                | b'{'
+                | b'}'
+                | b'|'
+                | b'\\'
+                | b'`'
+        ) || byte < 0x20
+            || byte == 0x7f
+        {
+            0
+        } else {
+            ATOM
+        };
+        idx += 1;
+    }
+    table
+};
+
+/// The length of the run of bytes of class `class` at the start of `input`.
+fn run_of(input: &str, class: u8) -> usize {
+    input
+        .as_bytes()
+        .iter()
+        .position(|byte| BYTE_CLASS[*byte as usize] != class)
+        .unwrap_or(input.len())
 }
 
+/// nom parser: optional whitespace.
 fn whitespace(input: &str) -> IResult<&str, &str> {
-    take_while(is_space).parse(input)
+    let len = run_of(input, SPACE);
+    Ok((&input[len..], &input[..len]))
 }
 
+/// nom parser: a `;` comment up to (not including) the line break.
 fn comment(input: &str) -> IResult<&str, &str> {
     let (rest, _) = nom::character::complete::char(';').parse(input)?;
     let (rest, _) = take_till(|ch| ch == '\n' || ch == '\r').parse(rest)?;
     Ok((rest, &input[..input.len() - rest.len()]))
 }
 
+/// nom parser: one atom token (at least one byte).
 fn atom(input: &str) -> IResult<&str, &str> {
-    take_while1(is_atom_char).parse(input)
+    match run_of(input, ATOM) {
+        0 => Err(nom::Err::Error(nom::error::Error::new(
+            input,
+            nom::error::ErrorKind::TakeWhile1,
+        ))),
+        len => Ok((&input[len..], &input[..len])),
+    }
 }
 
 fn classify(token: &str) -> AtomKind {
@@ -489,7 +546,8 @@ impl Builder<'_> {
                     rest = &rest[width..];
                 }
                 _ => {
-                    let (after, token) = atom(rest).unwrap_or((&rest[1..], &rest[..1]));
+                    let width = first.len_utf8();
+                    let (after, token) = atom(rest).unwrap_or((&rest[width..], &rest[..width]));
                     let end = self.offset(after);
                     self.begin_node(NodeKind::Atom(classify(token)), start, end);
                     let idx = self.nodes.len() as u32 - 1;

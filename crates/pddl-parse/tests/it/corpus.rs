@@ -338,6 +338,14 @@ pub(crate) fn count_comments(text: &str) -> usize {
         .len()
 }
 
+/// How many lists follow `define` (the header and every section).
+fn define_children(text: &str) -> usize {
+    let (tree, _) = pddl_parse::sexpr::parse_sexprs(text, FileId(0));
+    tree.roots()
+        .next()
+        .map_or(0, |define| define.children().skip(1).count())
+}
+
 #[test]
 fn benchmark_files_parse_without_errors() {
     let Some(dir) = benchmark_dir() else {
@@ -366,6 +374,16 @@ fn benchmark_files_parse_without_errors() {
         };
         let mut check = TreeCheck::new(&text);
         check.file(tree);
+        let n_items = match tree {
+            PddlFile::Domain(domain) => domain.sections.len() + domain.structures.len(),
+            PddlFile::Problem(problem) => problem.sections.len(),
+        };
+        let n_define_children = define_children(&text);
+        if n_items != n_define_children {
+            failures.push(format!(
+                "{name}: {n_define_children} lists under define, {n_items} sections and structures"
+            ));
+        }
         let n_source = count_comments(&text);
         if check.n_comments != n_source {
             failures.push(format!(

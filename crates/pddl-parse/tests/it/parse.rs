@@ -636,6 +636,35 @@ fn hostile_nesting_gives_a_diagnostic_not_a_crash() {
 }
 
 #[test]
+fn sexpr_layer_keeps_every_byte_accounted_for() {
+    let text = "(défine ?x :k -1.5e3 #t)  ; café\n(b)";
+    let (tree, diagnostics) = pddl_parse::sexpr::parse_sexprs(text, FileId(0));
+    assert!(diagnostics.is_empty());
+    let list = tree.roots().next().unwrap();
+    let atoms: Vec<_> = list
+        .children()
+        .map(|it| format!("{}:{:?}", it.text(), it.atom_kind().unwrap()))
+        .collect();
+    assert_eq!(
+        atoms,
+        [
+            "défine:Name",
+            "?x:Variable",
+            ":k:Keyword",
+            "-1.5e3:Number",
+            "#t:Name"
+        ]
+    );
+    assert_eq!(tree.roots().count(), 2);
+    let comment = tree.comments()[0];
+    assert_eq!(
+        &text[comment.start as usize..comment.end as usize],
+        "; café"
+    );
+    assert_eq!(comment.owner, Some(list.idx()));
+}
+
+#[test]
 fn syntax_errors_are_reported_not_panicked() {
     for text in [
         "",
@@ -657,6 +686,11 @@ proptest::proptest! {
     fn number_lexer_agrees_with_std(text in "[+-]?[0-9]{0,4}(\\.[0-9]{0,4})?([eE][+-]?[0-9]{0,3})?") {
         let std = text.parse::<f64>().ok();
         proptest::prop_assert_eq!(lex_number(&text), std);
+    }
+
+    #[test]
+    fn arbitrary_unicode_never_panics(text in "[()\\PC]{0,100}") {
+        let _ = parse_file(&text, FileId(0));
     }
 
     #[test]
