@@ -1,9 +1,8 @@
 //! Everything a domain declares, in hash maps keyed by lower-case name,
 //! built once per domain and shared by the checks of all its problems.
 
-use std::collections::HashMap;
-
-use super::names::{lookup_key, skeleton_text, typed_list_text};
+use super::name_map::NameMap;
+use super::names::{skeleton_text, typed_list_text};
 use super::requirements::{Feature, FeatureUse};
 use super::types::{Ty, TypeTable};
 use crate::ast::{Domain, FunctionDecl, FunctionType, Name, Skeleton, Structure, TypedName};
@@ -32,9 +31,9 @@ pub(super) struct Signature<'a> {
 pub(super) struct DomainEnv<'a> {
     pub domain: &'a Domain,
     pub types: TypeTable,
-    pub constants: HashMap<String, Entity<'a>>,
-    pub predicates: HashMap<String, Signature<'a>>,
-    pub functions: HashMap<String, Signature<'a>>,
+    pub constants: NameMap<Entity<'a>>,
+    pub predicates: NameMap<Signature<'a>>,
+    pub functions: NameMap<Signature<'a>>,
 }
 
 impl<'a> DomainEnv<'a> {
@@ -53,9 +52,9 @@ impl<'a> DomainEnv<'a> {
         let mut env = DomainEnv {
             domain,
             types,
-            constants: HashMap::new(),
-            predicates: HashMap::new(),
-            functions: HashMap::new(),
+            constants: NameMap::default(),
+            predicates: NameMap::default(),
+            functions: NameMap::default(),
         };
         env.constants = entities(&env.types, &domain.constants, "constant", out, features);
         for skeleton in &domain.predicates {
@@ -108,17 +107,17 @@ impl<'a> DomainEnv<'a> {
 
     /// The predicate named `name`, any case.
     pub(super) fn predicate(&self, name: &str) -> Option<&Signature<'a>> {
-        self.predicates.get(lookup_key(name).as_ref())
+        self.predicates.get(name)
     }
 
     /// The function named `name`, any case.
     pub(super) fn function(&self, name: &str) -> Option<&Signature<'a>> {
-        self.functions.get(lookup_key(name).as_ref())
+        self.functions.get(name)
     }
 
     /// The constant named `name`, any case.
     pub(super) fn constant(&self, name: &str) -> Option<&Entity<'a>> {
-        self.constants.get(lookup_key(name).as_ref())
+        self.constants.get(name)
     }
 }
 
@@ -150,8 +149,8 @@ pub(super) fn entities<'a>(
     what: &str,
     out: &mut Vec<Diagnostic>,
     features: &mut FeatureUse,
-) -> HashMap<String, Entity<'a>> {
-    let mut res: HashMap<String, Entity<'a>> = HashMap::with_capacity(list.len());
+) -> NameMap<Entity<'a>> {
+    let mut res: NameMap<Entity<'a>> = NameMap::with_capacity(list.len());
     let section = if what == "object" {
         ":objects"
     } else {
@@ -162,8 +161,11 @@ pub(super) fn entities<'a>(
             features.note(Feature::Typing, type_span(ty));
         }
         let ty = types.resolve(entry.ty.as_ref(), out);
-        let key = entry.name.key();
-        if let Some(first) = res.get(&key) {
+        let entity = Entity {
+            name: &entry.name,
+            ty,
+        };
+        if let Err(first) = res.insert(&entry.name.text, entity) {
             out.push(
                 Diagnostic::error(
                     if what == "object" {
@@ -181,29 +183,20 @@ pub(super) fn entities<'a>(
                 .with_secondary(first.name.span, "first declared here")
                 .with_help(format!("declare it once: ({section} {} - type ...)", entry.name.text)),
             );
-            continue;
         }
-        res.insert(
-            key,
-            Entity {
-                name: &entry.name,
-                ty,
-            },
-        );
     }
     res
 }
 
 fn insert_signature<'a>(
-    map: &mut HashMap<String, Signature<'a>>,
+    map: &mut NameMap<Signature<'a>>,
     signature: Signature<'a>,
     what: &str,
     section: &str,
     out: &mut Vec<Diagnostic>,
 ) {
     let name = &signature.skeleton.name;
-    let key = name.key();
-    if let Some(first) = map.get(&key) {
+    if let Err(first) = map.insert(&name.text, signature) {
         out.push(
             Diagnostic::error(
                 if what == "predicate" {
@@ -224,9 +217,7 @@ fn insert_signature<'a>(
                 skeleton_text(first.skeleton)
             )),
         );
-        return;
     }
-    map.insert(key, signature);
 }
 
 /// Reports a `?variable` listed twice in one parameter list.
@@ -259,7 +250,7 @@ pub(super) fn check_duplicate_parameters(params: &[TypedName], out: &mut Vec<Dia
 
 /// Actions, durative actions, processes and events share one name space.
 fn check_duplicate_structures(domain: &Domain, out: &mut Vec<Diagnostic>) {
-    let mut seen: HashMap<String, &Name> = HashMap::new();
+    let mut seen: NameMap<&Name> = NameMap::default();
     for structure in &domain.structures {
         let name = match structure {
             Structure::Action(action) => &action.name,
@@ -267,7 +258,7 @@ fn check_duplicate_structures(domain: &Domain, out: &mut Vec<Diagnostic>) {
             // Several `:derived` rules for one predicate are a disjunction.
             Structure::Derived(_) => continue,
         };
-        if let Some(first) = seen.get(&name.key()) {
+        if let Err(first) = seen.insert(&name.text, name) {
             out.push(
                 Diagnostic::error(
                     "duplicate-action",
@@ -281,8 +272,6 @@ fn check_duplicate_structures(domain: &Domain, out: &mut Vec<Diagnostic>) {
                 .with_secondary(first.span, "first defined here")
                 .with_help("rename one: (:action NEW-NAME :parameters (...) :precondition GD :effect EFFECT)"),
             );
-            continue;
         }
-        seen.insert(name.key(), name);
     }
 }

@@ -2,9 +2,8 @@
 //! declared, every arity right, every argument of a fitting type, every
 //! `?variable` in scope. Also records which language features are used.
 
-use std::collections::HashMap;
-
 use super::env::{type_span, DomainEnv, Entity, Signature};
+use super::name_map::NameMap;
 use super::names::{placeholder_skeleton, similar, skeleton_text};
 use super::requirements::{Feature, FeatureUse};
 use super::types::Ty;
@@ -21,7 +20,7 @@ pub(super) struct Walker<'e> {
     env: &'e DomainEnv<'e>,
     /// The problem's objects; `None` while checking the domain itself, where
     /// a bare name must be a constant.
-    objects: Option<&'e HashMap<String, Entity<'e>>>,
+    objects: Option<&'e NameMap<Entity<'e>>>,
     /// Variables in scope, innermost last. Scopes are a handful of
     /// variables, so a linear search beats hashing.
     scope: Vec<(&'e Name, Ty)>,
@@ -36,7 +35,7 @@ pub(super) struct Walker<'e> {
 impl<'e> Walker<'e> {
     pub(super) fn new(
         env: &'e DomainEnv<'e>,
-        objects: Option<&'e HashMap<String, Entity<'e>>>,
+        objects: Option<&'e NameMap<Entity<'e>>>,
         out: &'e mut Vec<Diagnostic>,
         features: &'e mut FeatureUse,
     ) -> Walker<'e> {
@@ -130,7 +129,7 @@ impl<'e> Walker<'e> {
     /// A bare name: a problem object or a domain constant.
     pub(super) fn object(&mut self, name: &Name) -> Ty {
         if let Some(objects) = self.objects {
-            if let Some(entity) = objects.get(super::names::lookup_key(&name.text).as_ref()) {
+            if let Some(entity) = objects.get(&name.text) {
                 return entity.ty.clone();
             }
         }
@@ -426,9 +425,9 @@ impl<'e> Walker<'e> {
         }
     }
 
-    /// Whether the domain declares a function of this name.
-    pub(super) fn declares_function(&self, name: &str) -> bool {
-        self.env.function(name).is_some()
+    /// The domain index, for lookups whose result outlives a `&mut self`.
+    pub(super) fn env(&self) -> &'e DomainEnv<'e> {
+        self.env
     }
 
     /// A use of a function; `assigned` when an effect writes it.

@@ -34,6 +34,7 @@
 mod domain;
 mod env;
 mod formula;
+mod name_map;
 mod names;
 mod problem;
 mod requirements;

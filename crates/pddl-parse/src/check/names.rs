@@ -1,18 +1,6 @@
 //! Case-insensitive keys and the bits of PDDL text used in `help:` lines.
 
-use std::borrow::Cow;
-
 use crate::ast::{Skeleton, Type, TypedName};
-
-/// The lookup key of a name: its lower-case form, borrowed when the text
-/// is already lower case (almost always), so lookups rarely allocate.
-pub(super) fn lookup_key(text: &str) -> Cow<'_, str> {
-    if text.bytes().any(|byte| byte.is_ascii_uppercase()) {
-        Cow::Owned(text.to_ascii_lowercase())
-    } else {
-        Cow::Borrowed(text)
-    }
-}
 
 /// `rover` or `(either a b)`.
 pub(super) fn type_text(ty: &Type) -> String {

@@ -1,10 +1,10 @@
 //! The checks of a problem against its (already indexed) domain.
 
-use std::collections::HashMap;
-
 use super::env::{entities, DomainEnv};
 use super::formula::Walker;
-use super::names::{lookup_key, placeholder_skeleton};
+use std::collections::HashMap;
+
+use super::names::placeholder_skeleton;
 use super::requirements::{self, Declared, Feature, FeatureUse};
 use crate::ast::{Domain, FluentTerm, InitElement, InitKind, Name, Problem, SectionKind, Term};
 use crate::diagnostic::Diagnostic;
@@ -124,20 +124,27 @@ fn init_fluent<'p>(
     fluent: &'p FluentTerm,
     undeclared: &mut HashMap<String, UndeclaredInit<'p>>,
 ) -> bool {
-    if walker.declares_function(&fluent.function.text) {
-        walker.fluent(fluent, false);
+    let env = walker.env();
+    if let Some(signature) = env.function(&fluent.function.text) {
+        walker.arguments(
+            "function",
+            signature,
+            &fluent.function,
+            &fluent.args,
+            fluent.span,
+        );
         return true;
     }
     // Still make sure the arguments are real objects.
     for arg in &fluent.args {
         walker.term(arg);
     }
-    let key = lookup_key(&fluent.function.text);
-    match undeclared.get_mut(key.as_ref()) {
+    let key = fluent.function.key();
+    match undeclared.get_mut(&key) {
         Some(entry) => entry.n_assignments += 1,
         None => {
             undeclared.insert(
-                key.into_owned(),
+                key,
                 UndeclaredInit {
                     first: &fluent.function,
                     n_assignments: 1,

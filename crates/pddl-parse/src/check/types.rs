@@ -1,9 +1,7 @@
 //! The type hierarchy of a domain, interned to dense ids so that "is `a` a
 //! subtype of `b`" is one lookup in a precomputed matrix.
 
-use std::collections::HashMap;
-
-use super::names::lookup_key;
+use super::name_map::NameMap;
 use crate::ast::{Name, Type, TypedName};
 use crate::diagnostic::Diagnostic;
 use crate::span::Span;
@@ -48,7 +46,7 @@ struct TypeNode {
 
 /// All types of a domain.
 pub(super) struct TypeTable {
-    ids: HashMap<String, TypeId>,
+    ids: NameMap<TypeId>,
     nodes: Vec<TypeNode>,
     /// `subtype[a * n + b]`: `a` is `b` or a descendant of `b`.
     subtype: Vec<bool>,
@@ -61,7 +59,7 @@ impl TypeTable {
     /// planner does and what the benchmark domains rely on.
     pub(super) fn build(types: &[TypedName], out: &mut Vec<Diagnostic>) -> TypeTable {
         let mut table = TypeTable {
-            ids: HashMap::new(),
+            ids: NameMap::default(),
             nodes: Vec::new(),
             subtype: Vec::new(),
         };
@@ -132,11 +130,10 @@ impl TypeTable {
     }
 
     fn intern(&mut self, text: &str) -> TypeId {
-        if let Some(id) = self.ids.get(lookup_key(text).as_ref()) {
-            return *id;
-        }
         let id = self.nodes.len() as TypeId;
-        self.ids.insert(text.to_ascii_lowercase(), id);
+        if let Err(existing) = self.ids.insert(text, id) {
+            return *existing;
+        }
         self.nodes.push(TypeNode {
             name: text.to_owned(),
             decl: None,
@@ -168,7 +165,7 @@ impl TypeTable {
 
     /// The id of a declared (or implicitly declared) type name.
     pub(super) fn id(&self, name: &str) -> Option<TypeId> {
-        self.ids.get(lookup_key(name).as_ref()).copied()
+        self.ids.get(name).copied()
     }
 
     /// The spelling used in messages.
