@@ -11,14 +11,18 @@
 //!   (`undeclared-parameter`); a fluent assigned by an effect but never
 //!   declared (`undeclared-fluent`); duplicate types, constants, objects,
 //!   predicates, functions, actions and parameters (`duplicate-*`); a
-//!   problem naming another domain (`domain-name-mismatch`).
+//!   problem naming another domain (`domain-name-mismatch`); a cyclic
+//!   `:types` hierarchy (`type-cycle`).
 //! * warnings: a feature used without its requirement flag
 //!   (`missing-requirement`, once per feature at its first use); a domain
 //!   with no `:requirements` section at all (`no-requirements`, see below);
 //!   an unknown flag (`unknown-requirement`); `:init` assigning a function
 //!   the domain never declares (`undeclared-init-function`, once per
 //!   function); a problem object repeating a domain constant
-//!   (`object-redeclares-constant`).
+//!   (`object-redeclares-constant`); a type declared twice with the same
+//!   supertype (`duplicate-type`, an error when the supertypes differ); a
+//!   problem naming its domain with `-` for `_` (`domain-name-mismatch`,
+//!   an error for any other difference).
 //!
 //! **Missing `:requirements`.** Several benchmark domains have the section
 //! commented out. Instead of one `missing-requirement` per feature, such a

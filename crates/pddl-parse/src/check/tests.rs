@@ -112,6 +112,7 @@ fn invalid_domain_cases() {
         ),
         ("undeclared-fluent", &["error undeclared-fluent `energy`"]),
         ("duplicate-type", &["error duplicate-type `room`"]),
+        ("type-cycle", &["error type-cycle `truck`"]),
         ("duplicate-constant", &["error duplicate-constant `home`"]),
         ("duplicate-predicate", &["error duplicate-predicate `AT`"]),
         ("duplicate-function", &["error duplicate-function `charge`"]),
@@ -183,8 +184,8 @@ fn every_invalid_check_file_is_tested() {
         })
         .unwrap_or_default();
     names.sort();
-    // 17 domain cases plus 7 problem pairs.
-    assert_eq!(names.len(), 17 + 2 * 7, "{names:?}");
+    // 18 domain cases plus 7 problem pairs.
+    assert_eq!(names.len(), 18 + 2 * 7, "{names:?}");
 }
 
 #[test]

@@ -94,7 +94,55 @@ impl TypeTable {
             }
         }
         table.compute_subtypes();
+        table.report_cycles(out);
         table
+    }
+
+    /// `a - b` and `b - a` make both types their own supertype. Reported
+    /// once per cycle, at the first declaration that is part of it.
+    fn report_cycles(&self, out: &mut Vec<Diagnostic>) {
+        let mut reported = vec![false; self.nodes.len()];
+        for (id, node) in self.nodes.iter().enumerate().skip(1) {
+            let id = id as TypeId;
+            if reported[id as usize] {
+                continue;
+            }
+            let Some(parent) = node
+                .parents
+                .iter()
+                .copied()
+                .find(|parent| *parent != OBJECT && self.is_subtype(*parent, id))
+            else {
+                continue;
+            };
+            for (other, flag) in reported.iter_mut().enumerate() {
+                let other = other as TypeId;
+                if self.is_subtype(id, other) && self.is_subtype(other, id) {
+                    *flag = true;
+                }
+            }
+            let Some(span) = node.decl else {
+                continue;
+            };
+            let mut diagnostic = Diagnostic::error(
+                "type-cycle",
+                span,
+                format!(
+                    "type `{}` is its own supertype through `{}`, expected a hierarchy without cycles",
+                    node.name,
+                    self.name(parent)
+                ),
+            )
+            .with_label("part of a cycle")
+            .with_help("give every type one chain of supertypes ending at `object`: (:types a - b b - object)");
+            if let Some(parent_span) = self.nodes[parent as usize].decl {
+                diagnostic = diagnostic.with_secondary(
+                    parent_span,
+                    format!("`{}` declared here", self.name(parent)),
+                );
+            }
+            out.push(diagnostic);
+        }
     }
 
     /// A type declared a second time: harmless (a warning) when it repeats
