@@ -12,6 +12,7 @@ use crate::diagnostic::Diagnostic;
 /// A function `:init` assigns although the domain never declares it.
 struct UndeclaredInit<'p> {
     first: &'p Name,
+    arity: usize,
     n_assignments: usize,
 }
 
@@ -147,6 +148,7 @@ fn init_fluent<'p>(
                 key,
                 UndeclaredInit {
                     first: &fluent.function,
+                    arity: fluent.args.len(),
                     n_assignments: 1,
                 },
             );
@@ -176,7 +178,7 @@ fn report_undeclared_init(
         .with_label("not declared in the domain")
         .with_help(format!(
             "declare it in the domain: (:functions ... {})",
-            placeholder_skeleton(&name.text, 0)
+            placeholder_skeleton(&name.text, entry.arity)
         ));
         if entry.n_assignments > 1 {
             diagnostic = diagnostic.with_note(format!(

@@ -221,7 +221,7 @@ pub(super) fn report_missing(
             "missing-requirement",
             span,
             format!(
-                "{} is used without requirement `{flag}`, expected `{flag}` in `:requirements`",
+                "{} needs requirement `{flag}`, expected it in `:requirements`",
                 feature.description()
             ),
         )

@@ -218,6 +218,10 @@ fn similar_names_are_suggested() {
         &invalid_dir().join("check-unknown-predicate.pddl"),
     )));
     assert_eq!(diagnostics[0].notes, vec!["did you mean `at-robot`?"]);
+    let diagnostics = check_domain(&domain(&read(
+        &invalid_dir().join("check-unknown-type.pddl"),
+    )));
+    assert_eq!(diagnostics[0].notes, vec!["did you mean `truck`?"]);
 }
 
 #[test]
@@ -226,6 +230,10 @@ fn undeclared_init_function_is_reported_once_with_a_count() {
     let problem_text = read(&invalid_dir().join("check-undeclared-init-function.problem.pddl"));
     let diagnostics = check_problem(&domain(&domain_text), &problem(&problem_text));
     assert_eq!(diagnostics.len(), 1);
+    assert_eq!(
+        diagnostics[0].help.as_deref(),
+        Some("declare it in the domain: (:functions ... (distance ?a1 - object ?a2 - object))")
+    );
     assert_eq!(
         diagnostics[0].notes,
         vec!["`distance` is assigned 2 times in `:init`; only the first is shown"]

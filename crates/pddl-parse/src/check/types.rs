@@ -2,6 +2,7 @@
 //! subtype of `b`" is one lookup in a precomputed matrix.
 
 use super::name_map::NameMap;
+use super::names::similar;
 use crate::ast::{Name, Type, TypedName};
 use crate::diagnostic::Diagnostic;
 use crate::span::Span;
@@ -296,6 +297,10 @@ impl TypeTable {
                 .with_label("not declared")
                 .with_help(format!("declare it: (:types ... {} - object)", name.text)),
             );
+            let candidates = self.nodes.iter().map(|node| node.name.as_str());
+            if let (Some(near), Some(last)) = (similar(&name.text, candidates), out.last_mut()) {
+                last.notes.push(format!("did you mean `{near}`?"));
+            }
         }
         found
     }
