@@ -112,6 +112,7 @@ fn invalid_domain_cases() {
         ),
         ("undeclared-fluent", &["error undeclared-fluent `energy`"]),
         ("duplicate-type", &["error duplicate-type `room`"]),
+        ("type-cycle", &["error type-cycle `truck`"]),
         ("duplicate-constant", &["error duplicate-constant `home`"]),
         ("duplicate-predicate", &["error duplicate-predicate `AT`"]),
         ("duplicate-function", &["error duplicate-function `charge`"]),
@@ -183,8 +184,8 @@ fn every_invalid_check_file_is_tested() {
         })
         .unwrap_or_default();
     names.sort();
-    // 17 domain cases plus 7 problem pairs.
-    assert_eq!(names.len(), 17 + 2 * 7, "{names:?}");
+    // 18 domain cases plus 7 problem pairs.
+    assert_eq!(names.len(), 18 + 2 * 7, "{names:?}");
 }
 
 #[test]
@@ -217,6 +218,10 @@ fn similar_names_are_suggested() {
         &invalid_dir().join("check-unknown-predicate.pddl"),
     )));
     assert_eq!(diagnostics[0].notes, vec!["did you mean `at-robot`?"]);
+    let diagnostics = check_domain(&domain(&read(
+        &invalid_dir().join("check-unknown-type.pddl"),
+    )));
+    assert_eq!(diagnostics[0].notes, vec!["did you mean `truck`?"]);
 }
 
 #[test]
@@ -225,6 +230,10 @@ fn undeclared_init_function_is_reported_once_with_a_count() {
     let problem_text = read(&invalid_dir().join("check-undeclared-init-function.problem.pddl"));
     let diagnostics = check_problem(&domain(&domain_text), &problem(&problem_text));
     assert_eq!(diagnostics.len(), 1);
+    assert_eq!(
+        diagnostics[0].help.as_deref(),
+        Some("declare it in the domain: (:functions ... (distance ?a1 - object ?a2 - object))")
+    );
     assert_eq!(
         diagnostics[0].notes,
         vec!["`distance` is assigned 2 times in `:init`; only the first is shown"]
