@@ -30,6 +30,14 @@ pub trait VisitMut {
     fn trivia(&mut self, trivia: &mut Trivia) {
         let _ = trivia;
     }
+    /// Called for every identifier, before its span.
+    fn name(&mut self, name: &mut Name) {
+        let _ = name;
+    }
+    /// Called for every number literal, before its span.
+    fn number(&mut self, number: &mut Number) {
+        let _ = number;
+    }
 }
 
 /// A tree node whose spans and trivia can be walked.
@@ -92,6 +100,28 @@ pub fn clear_comments<T: Walk + ?Sized>(node: &mut T) {
         }
     }
     node.walk_mut(&mut Clear);
+}
+
+/// Puts `node` in the form used to compare a tree with a template: no
+/// spans, no comments, names lower-cased, numbers spelled canonically
+/// (so `27.0` matches `27`).
+pub fn normalize_for_matching<T: Walk + ?Sized>(node: &mut T) {
+    struct Normalize;
+    impl VisitMut for Normalize {
+        fn span(&mut self, span: &mut Span) {
+            *span = Span::default();
+        }
+        fn trivia(&mut self, trivia: &mut Trivia) {
+            *trivia = Trivia::default();
+        }
+        fn name(&mut self, name: &mut Name) {
+            name.text.make_ascii_lowercase();
+        }
+        fn number(&mut self, number: &mut Number) {
+            number.lexeme = format_number(number.value);
+        }
+    }
+    node.walk_mut(&mut Normalize);
 }
 
 /// Whether `a` and `b` are equal once every span is ignored.
@@ -186,12 +216,14 @@ impl Walk for Trivia {
 
 impl Walk for Name {
     fn walk_mut(&mut self, visitor: &mut dyn VisitMut) {
+        visitor.name(self);
         visitor.span(&mut self.span);
     }
 }
 
 impl Walk for Number {
     fn walk_mut(&mut self, visitor: &mut dyn VisitMut) {
+        visitor.number(self);
         visitor.span(&mut self.span);
     }
 }
