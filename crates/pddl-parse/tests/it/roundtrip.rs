@@ -1,1 +1,494 @@
-//! Round trips.
+//! Round trips: `parse(print(ast)) == ast` ignoring spans, and the printer
+//! is a fixpoint, on generated trees (proptest) and on the shared benchmark
+//! corpus.
+
+use std::path::{Path, PathBuf};
+
+use pddl_parse::ast::*;
+use pddl_parse::visit::eq_ignoring_layout;
+use pddl_parse::{parse_domain, parse_file, parse_problem, print_domain, print_problem, FileId, Span};
+use proptest::prelude::*;
+
+use crate::print::build::*;
+
+/// Checks that `domain` prints, reparses without errors to the same tree,
+/// and prints the same again.
+fn check_domain_round_trip(domain: &Domain) -> Result<(), TestCaseError> {
+    let printed = print_domain(domain);
+    let parse = parse_domain(&printed, FileId(0));
+    prop_assert!(!parse.has_errors(), "{printed}\n{:#?}", parse.diagnostics);
+    prop_assert!(
+        eq_ignoring_layout(&parse.tree, domain),
+        "reparse differs\n{printed}\n{:#?}\n{:#?}",
+        parse.tree,
+        domain
+    );
+    prop_assert_eq!(print_domain(&parse.tree), printed);
+    Ok(())
+}
+
+fn check_problem_round_trip(problem: &Problem) -> Result<(), TestCaseError> {
+    let printed = print_problem(problem);
+    let parse = parse_problem(&printed, FileId(0));
+    prop_assert!(!parse.has_errors(), "{printed}\n{:#?}", parse.diagnostics);
+    prop_assert!(
+        eq_ignoring_layout(&parse.tree, problem),
+        "reparse differs\n{printed}\n{:#?}\n{:#?}",
+        parse.tree,
+        problem
+    );
+    prop_assert_eq!(print_problem(&parse.tree), printed);
+    Ok(())
+}
+
+// ---------------------------------------------------------------------
+// Generators. Names carry a prefix so that they never collide with a
+// keyword, and mix cases because names keep their spelling.
+
+fn ident(prefix: &'static str) -> impl Strategy<Value = String> + Clone {
+    "[a-zA-Z0-9_]{0,4}".prop_map(move |rest| format!("{prefix}{rest}"))
+}
+
+fn object() -> impl Strategy<Value = String> + Clone {
+    ident("c")
+}
+
+fn variable() -> impl Strategy<Value = String> + Clone {
+    ident("?v")
+}
+
+fn term_strategy() -> impl Strategy<Value = Term> {
+    prop_oneof![
+        object().prop_map(|it| Term::Name(Name::synthetic(it))),
+        variable().prop_map(|it| Term::Variable(Name::synthetic(it))),
+    ]
+}
+
+fn atom_strategy() -> impl Strategy<Value = Atom> {
+    (ident("p"), prop::collection::vec(term_strategy(), 0..4)).prop_map(|(predicate, args)| Atom {
+        predicate: Name::synthetic(predicate),
+        args,
+        span: Span::SYNTHETIC,
+    })
+}
+
+fn fluent_strategy() -> impl Strategy<Value = FluentTerm> {
+    (ident("f"), prop::collection::vec(term_strategy(), 0..3)).prop_map(|(function, args)| {
+        FluentTerm {
+            function: Name::synthetic(function),
+            args,
+            span: Span::SYNTHETIC,
+        }
+    })
+}
+
+fn number_strategy() -> impl Strategy<Value = Number> {
+    prop_oneof![
+        "-?[0-9]{1,4}",
+        "-?[0-9]{1,3}\\.[0-9]{1,3}",
+        "0\\.[0-9]{1,2}",
+    ]
+    .prop_map(|lexeme| Number {
+        value: lexeme.parse().expect("generated a valid number"),
+        lexeme,
+        span: Span::SYNTHETIC,
+    })
+}
+
+fn num_expr_strategy() -> impl Strategy<Value = NumExpr> {
+    let leaf = prop_oneof![
+        number_strategy().prop_map(|it| expr(NumExprKind::Number(it))),
+        fluent_strategy().prop_map(|it| expr(NumExprKind::Fluent(it))),
+    ];
+    leaf.prop_recursive(4, 24, 4, |inner| {
+        prop_oneof![
+            (
+                prop_oneof![Just(ArithOp::Add), Just(ArithOp::Mul)],
+                prop::collection::vec(inner.clone(), 2..4)
+            )
+                .prop_map(|(op, operands)| expr(NumExprKind::Op(op, operands))),
+            (
+                prop_oneof![Just(ArithOp::Sub), Just(ArithOp::Div)],
+                inner.clone(),
+                inner.clone()
+            )
+                .prop_map(|(op, lhs, rhs)| expr(NumExprKind::Op(op, vec![lhs, rhs]))),
+            inner.prop_map(|it| expr(NumExprKind::Neg(Box::new(it)))),
+        ]
+    })
+}
+
+fn type_strategy() -> impl Strategy<Value = Type> {
+    prop_oneof![
+        3 => ident("t").prop_map(|it| Type::Name(Name::synthetic(it))),
+        1 => prop::collection::vec(ident("t"), 1..3).prop_map(|names| {
+            Type::Either(names.into_iter().map(Name::synthetic).collect(), Span::SYNTHETIC)
+        }),
+    ]
+}
+
+/// A typed list as PDDL can write it: typed groups, then untyped names.
+fn typed_list(name: impl Strategy<Value = String> + Clone) -> impl Strategy<Value = Vec<TypedName>> + Clone {
+    let group = (prop::collection::vec(name.clone(), 1..3), type_strategy());
+    (
+        prop::collection::vec(group, 0..3),
+        prop::collection::vec(name, 0..2),
+    )
+        .prop_map(|(groups, untyped)| {
+            let mut res = Vec::new();
+            for (names, ty) in groups {
+                for it in names {
+                    res.push(TypedName {
+                        name: Name::synthetic(it),
+                        ty: Some(ty.clone()),
+                        trivia: Trivia::default(),
+                    });
+                }
+            }
+            for it in untyped {
+                res.push(TypedName {
+                    name: Name::synthetic(it),
+                    ty: None,
+                    trivia: Trivia::default(),
+                });
+            }
+            res
+        })
+}
+
+fn comp_op() -> impl Strategy<Value = CompOp> {
+    prop_oneof![
+        Just(CompOp::Lt),
+        Just(CompOp::Le),
+        Just(CompOp::Eq),
+        Just(CompOp::Ge),
+        Just(CompOp::Gt),
+    ]
+}
+
+fn gd_strategy() -> impl Strategy<Value = Gd> {
+    let leaf = prop_oneof![
+        3 => atom_strategy().prop_map(|it| gd(GdKind::Atom(it))),
+        1 => (term_strategy(), term_strategy()).prop_map(|(a, b)| gd(GdKind::Atom(Atom {
+            predicate: Name::synthetic("="),
+            args: vec![a, b],
+            span: Span::SYNTHETIC,
+        }))),
+        2 => (comp_op(), num_expr_strategy(), num_expr_strategy())
+            .prop_map(|(op, lhs, rhs)| gd(GdKind::Compare(op, lhs, rhs))),
+    ];
+    leaf.prop_recursive(4, 32, 4, |inner| {
+        prop_oneof![
+            inner.clone().prop_map(|it| gd(GdKind::Not(Box::new(it)))),
+            prop::collection::vec(inner.clone(), 0..4).prop_map(|it| gd(GdKind::And(it))),
+            prop::collection::vec(inner.clone(), 1..4).prop_map(|it| gd(GdKind::Or(it))),
+            (inner.clone(), inner.clone())
+                .prop_map(|(a, b)| gd(GdKind::Imply(Box::new(a), Box::new(b)))),
+            (typed_list(variable()), inner.clone())
+                .prop_filter("quantifiers bind a variable", |(vars, _)| !vars.is_empty())
+                .prop_map(|(vars, body)| gd(GdKind::Exists(vars, Box::new(body)))),
+            (typed_list(variable()), inner)
+                .prop_filter("quantifiers bind a variable", |(vars, _)| !vars.is_empty())
+                .prop_map(|(vars, body)| gd(GdKind::Forall(vars, Box::new(body)))),
+        ]
+    })
+}
+
+fn assign_op() -> impl Strategy<Value = AssignOp> {
+    prop_oneof![
+        Just(AssignOp::Assign),
+        Just(AssignOp::Increase),
+        Just(AssignOp::Decrease),
+        Just(AssignOp::ScaleUp),
+        Just(AssignOp::ScaleDown),
+    ]
+}
+
+fn primitive_effect() -> impl Strategy<Value = Effect> {
+    prop_oneof![
+        atom_strategy().prop_map(|it| effect(EffectKind::Add(it))),
+        atom_strategy().prop_map(|it| effect(EffectKind::Delete(it))),
+        (assign_op(), fluent_strategy(), num_expr_strategy())
+            .prop_map(|(op, fluent, value)| effect(EffectKind::Assign(op, fluent, value))),
+    ]
+}
+
+/// BNF `<effect>`: a conjunction of `<c-effect>`s or a single one, where
+/// `when` bodies are primitive effects or conjunctions of them.
+fn effect_strategy() -> impl Strategy<Value = Effect> {
+    let conditional_body = prop_oneof![
+        primitive_effect(),
+        prop::collection::vec(primitive_effect(), 0..3).prop_map(|it| effect(EffectKind::And(it))),
+    ];
+    let c_effect = prop_oneof![
+        3 => primitive_effect(),
+        1 => (gd_strategy(), conditional_body)
+            .prop_map(|(condition, body)| effect(EffectKind::When(condition, Box::new(body)))),
+    ];
+    let c_effect = c_effect.prop_recursive(2, 8, 2, |inner| {
+        (typed_list(variable()), inner)
+            .prop_filter("quantifiers bind a variable", |(vars, _)| !vars.is_empty())
+            .prop_map(|(vars, body)| effect(EffectKind::Forall(vars, Box::new(body))))
+    });
+    prop_oneof![
+        c_effect.clone(),
+        prop::collection::vec(c_effect, 0..4).prop_map(|it| effect(EffectKind::And(it))),
+    ]
+}
+
+fn action_strategy() -> impl Strategy<Value = Action> {
+    (
+        ident("a"),
+        typed_list(variable()),
+        prop::option::of(gd_strategy()),
+        prop::option::of(effect_strategy()),
+    )
+        .prop_map(|(name_text, parameters, pre, eff)| action(&name_text, parameters, pre, eff))
+}
+
+fn requirement() -> impl Strategy<Value = Name> {
+    prop::sample::select(vec![
+        ":strips",
+        ":typing",
+        ":negative-preconditions",
+        ":disjunctive-preconditions",
+        ":equality",
+        ":quantified-preconditions",
+        ":conditional-effects",
+        ":fluents",
+        ":numeric-fluents",
+        ":adl",
+    ])
+    .prop_map(Name::synthetic)
+}
+
+fn skeleton_strategy() -> impl Strategy<Value = Skeleton> {
+    (ident("p"), typed_list(variable())).prop_map(|(name_text, params)| skeleton(&name_text, params))
+}
+
+fn function_decls() -> impl Strategy<Value = Vec<FunctionDecl>> {
+    let decl = (ident("f"), typed_list(variable()));
+    (
+        prop::collection::vec(decl.clone(), 0..3),
+        prop::collection::vec(decl, 0..2),
+    )
+        .prop_map(|(numbered, implicit)| {
+            let numbered = numbered.into_iter().map(|(name_text, params)| FunctionDecl {
+                skeleton: skeleton(&name_text, params),
+                ty: FunctionType::Number(Span::SYNTHETIC),
+            });
+            let implicit = implicit.into_iter().map(|(name_text, params)| FunctionDecl {
+                skeleton: skeleton(&name_text, params),
+                ty: FunctionType::Implicit,
+            });
+            numbered.chain(implicit).collect()
+        })
+}
+
+fn domain_strategy() -> impl Strategy<Value = Domain> {
+    (
+        ident("d"),
+        prop::collection::vec(requirement(), 0..4),
+        typed_list(ident("t")),
+        typed_list(object()),
+        prop::collection::vec(skeleton_strategy(), 0..4),
+        function_decls(),
+        prop::collection::vec(action_strategy(), 0..3),
+    )
+        .prop_map(
+            |(name_text, requirements, types, constants, predicates, functions, actions)| {
+                let mut domain = empty_domain(&name_text);
+                let present = [
+                    (SectionKind::Requirements, !requirements.is_empty()),
+                    (SectionKind::Types, !types.is_empty()),
+                    (SectionKind::Constants, !constants.is_empty()),
+                    (SectionKind::Predicates, !predicates.is_empty()),
+                    (SectionKind::Functions, !functions.is_empty()),
+                ];
+                for (kind, is_present) in present {
+                    if is_present {
+                        domain.sections.push(section(kind));
+                    }
+                }
+                domain.requirements = requirements;
+                domain.types = types;
+                domain.constants = constants;
+                domain.predicates = predicates;
+                domain.functions = functions;
+                domain.structures = actions.into_iter().map(Structure::Action).collect();
+                domain
+            },
+        )
+}
+
+fn ground_atom_strategy() -> impl Strategy<Value = Atom> {
+    (ident("p"), prop::collection::vec(object(), 0..3)).prop_map(|(predicate, args)| Atom {
+        predicate: Name::synthetic(predicate),
+        args: args.into_iter().map(|it| Term::Name(Name::synthetic(it))).collect(),
+        span: Span::SYNTHETIC,
+    })
+}
+
+fn init_strategy() -> impl Strategy<Value = InitElement> {
+    let ground_fluent = (ident("f"), prop::collection::vec(object(), 0..3)).prop_map(|(function, args)| {
+        FluentTerm {
+            function: Name::synthetic(function),
+            args: args.into_iter().map(|it| Term::Name(Name::synthetic(it))).collect(),
+            span: Span::SYNTHETIC,
+        }
+    });
+    prop_oneof![
+        3 => ground_atom_strategy().prop_map(|it| init(InitKind::Atom(it))),
+        2 => (ground_fluent, number_strategy())
+            .prop_map(|(fluent, value)| init(InitKind::Assign(fluent, expr(NumExprKind::Number(value))))),
+    ]
+}
+
+fn problem_strategy() -> impl Strategy<Value = Problem> {
+    (
+        ident("q"),
+        ident("d"),
+        typed_list(object()),
+        prop::collection::vec(init_strategy(), 0..6),
+        prop::option::of(gd_strategy()),
+        prop::option::of((any::<bool>(), num_expr_strategy())),
+    )
+        .prop_map(|(name_text, domain, objects, init_elements, goal, metric)| {
+            let mut problem = empty_problem(&name_text, &domain);
+            let present = [
+                (SectionKind::Objects, !objects.is_empty()),
+                (SectionKind::Init, !init_elements.is_empty()),
+                (SectionKind::Goal, goal.is_some()),
+                (SectionKind::Metric, metric.is_some()),
+            ];
+            for (kind, is_present) in present {
+                if is_present {
+                    problem.sections.push(section(kind));
+                }
+            }
+            problem.objects = objects;
+            problem.init = init_elements;
+            problem.goal = goal;
+            problem.metric = metric.map(|(minimize, expr)| Metric {
+                optimization: if minimize {
+                    Optimization::Minimize
+                } else {
+                    Optimization::Maximize
+                },
+                expr,
+                span: Span::SYNTHETIC,
+            });
+            problem
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn generated_domains_round_trip(domain in domain_strategy()) {
+        check_domain_round_trip(&domain)?;
+    }
+
+    #[test]
+    fn generated_problems_round_trip(problem in problem_strategy()) {
+        check_problem_round_trip(&problem)?;
+    }
+}
+
+#[test]
+fn kitchen_domain_round_trips() {
+    check_domain_round_trip(&kitchen_domain()).unwrap();
+}
+
+// ---------------------------------------------------------------------
+// The shared benchmark corpus.
+
+fn benchmark_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/benchmarks/numeric")
+}
+
+fn pddl_files(root: &Path) -> Vec<PathBuf> {
+    let mut res = Vec::new();
+    let mut stack = vec![root.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        for entry in entries.flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|it| it == "pddl") {
+                res.push(path);
+            }
+        }
+    }
+    res.sort();
+    res
+}
+
+/// Every benchmark file: the printer is a fixpoint after one pass and the
+/// reparse of the print equals the parse of the file (ignoring spans and
+/// section order).
+#[test]
+fn benchmark_corpus_prints_and_reparses() {
+    let root = benchmark_root();
+    if !root.is_dir() {
+        eprintln!("skipping: no benchmark corpus at {}", root.display());
+        return;
+    }
+    let files = pddl_files(&root);
+    assert!(!files.is_empty(), "no .pddl files under {}", root.display());
+    let mut failures = Vec::new();
+    for path in &files {
+        let text = std::fs::read_to_string(path).expect("benchmark files are UTF-8");
+        if let Err(message) = check_file(&text) {
+            failures.push(format!("{}: {message}", path.display()));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {} files fail:\n{}",
+        failures.len(),
+        files.len(),
+        failures.join("\n")
+    );
+}
+
+fn check_file(text: &str) -> Result<(), String> {
+    let parse = parse_file(text, FileId(0));
+    if parse.has_errors() {
+        return Err(format!("parse errors: {:?}", parse.diagnostics[0].message));
+    }
+    match parse.tree {
+        Some(PddlFile::Domain(domain)) => {
+            let printed = print_domain(&domain);
+            let reparse = parse_domain(&printed, FileId(0));
+            if reparse.has_errors() {
+                return Err(format!("errors after printing: {:?}", reparse.diagnostics[0].message));
+            }
+            if !eq_ignoring_layout(&reparse.tree, &domain) {
+                return Err("reparse of the print differs".into());
+            }
+            if print_domain(&reparse.tree) != printed {
+                return Err("printer is not a fixpoint".into());
+            }
+        }
+        Some(PddlFile::Problem(problem)) => {
+            let printed = print_problem(&problem);
+            let reparse = parse_problem(&printed, FileId(0));
+            if reparse.has_errors() {
+                return Err(format!("errors after printing: {:?}", reparse.diagnostics[0].message));
+            }
+            if !eq_ignoring_layout(&reparse.tree, &problem) {
+                return Err("reparse of the print differs".into());
+            }
+            if print_problem(&reparse.tree) != printed {
+                return Err("printer is not a fixpoint".into());
+            }
+        }
+        None => return Err("neither a domain nor a problem".into()),
+    }
+    Ok(())
+}
