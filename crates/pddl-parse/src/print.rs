@@ -35,9 +35,11 @@
 //!
 //! # Limitations
 //!
-//! - A node's second and later trailing comments are printed on lines of
-//!   their own after it; reparsing attaches them as leading comments of the
-//!   next node (or to the file when nothing follows).
+//! - A list with several trailing comments prints all but the last on
+//!   lines of their own before its `)` (where the parser finds them again)
+//!   and the last after the `)`. A non-list node (a typed group) with
+//!   several trailing comments prints the later ones on lines of their own
+//!   after it; reparsing attaches those to the next node.
 //! - A typed list where an untyped entry precedes a typed one (`[a, b - t]`
 //!   with `a` untyped) cannot be written in PDDL: `a b - t` gives `a` type
 //!   `t` too. The parser never produces such lists; hand-built ones print
@@ -742,8 +744,16 @@ impl Out {
             self.write(comment);
             self.newline(indent, false);
         }
-        self.doc(node, indent);
-        for (idx, comment) in node.trailing.iter().enumerate() {
+        // The parser attaches comments before a list's `)` to the list as
+        // trailing comments, so all but the last trailing comment of a list
+        // go there; the last one follows the `)`.
+        let n_dangling = match node.doc {
+            Doc::List { .. } => node.trailing.len().saturating_sub(1),
+            _ => 0,
+        };
+        let (dangling, after) = node.trailing.split_at(n_dangling);
+        self.doc(node, indent, dangling);
+        for (idx, comment) in after.iter().enumerate() {
             if idx == 0 {
                 self.write(" ");
             } else {
@@ -754,13 +764,15 @@ impl Out {
         }
     }
 
-    fn doc(&mut self, node: &Node, indent: usize) {
+    fn doc(&mut self, node: &Node, indent: usize, dangling: &[String]) {
         match &node.doc {
             Doc::Text(text) => self.write(text),
             Doc::Line(nodes) => self.line(nodes, indent),
             Doc::List { items, head, .. } => match node.flat {
-                Some(width) if self.column + width <= WIDTH => self.flat(node),
-                _ => self.broken(items, *head, indent),
+                Some(width) if dangling.is_empty() && self.column + width <= WIDTH => {
+                    self.flat(node)
+                }
+                _ => self.broken(items, *head, indent, dangling),
             },
         }
     }
@@ -785,7 +797,7 @@ impl Out {
         }
     }
 
-    fn broken(&mut self, items: &[Node], head: usize, indent: usize) {
+    fn broken(&mut self, items: &[Node], head: usize, indent: usize, dangling: &[String]) {
         let body_indent = indent + INDENT;
         // A head item with a comment before it cannot stay on the opening line.
         let head = items
@@ -810,6 +822,11 @@ impl Out {
                 self.newline(body_indent, item.blank_before);
                 self.node(item, body_indent);
             }
+        }
+        for comment in dangling {
+            self.newline(body_indent, false);
+            self.write(comment);
+            self.after_comment = true;
         }
         if self.after_comment {
             self.newline(indent, false);

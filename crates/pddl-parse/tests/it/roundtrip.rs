@@ -2,13 +2,14 @@
 //! is a fixpoint, on generated trees (proptest) and on the shared benchmark
 //! corpus.
 
-use std::path::{Path, PathBuf};
-
 use pddl_parse::ast::*;
 use pddl_parse::visit::eq_ignoring_layout;
-use pddl_parse::{parse_domain, parse_file, parse_problem, print_domain, print_problem, FileId, Span};
+use pddl_parse::{
+    parse_domain, parse_file, parse_problem, print_domain, print_problem, FileId, Span,
+};
 use proptest::prelude::*;
 
+use crate::corpus::{benchmark_dir, pddl_files};
 use crate::print::build::*;
 
 /// Checks that `domain` prints, reparses without errors to the same tree,
@@ -45,15 +46,17 @@ fn check_problem_round_trip(problem: &Problem) -> Result<(), TestCaseError> {
 // Generators. Names carry a prefix so that they never collide with a
 // keyword, and mix cases because names keep their spelling.
 
-fn ident(prefix: &'static str) -> impl Strategy<Value = String> + Clone {
-    "[a-zA-Z0-9_]{0,4}".prop_map(move |rest| format!("{prefix}{rest}"))
+fn ident(prefix: &'static str) -> BoxedStrategy<String> {
+    "[a-zA-Z0-9_]{0,4}"
+        .prop_map(move |rest| format!("{prefix}{rest}"))
+        .boxed()
 }
 
-fn object() -> impl Strategy<Value = String> + Clone {
+fn object() -> BoxedStrategy<String> {
     ident("c")
 }
 
-fn variable() -> impl Strategy<Value = String> + Clone {
+fn variable() -> BoxedStrategy<String> {
     ident("?v")
 }
 
@@ -118,17 +121,18 @@ fn num_expr_strategy() -> impl Strategy<Value = NumExpr> {
     })
 }
 
-fn type_strategy() -> impl Strategy<Value = Type> {
+fn type_strategy() -> BoxedStrategy<Type> {
     prop_oneof![
         3 => ident("t").prop_map(|it| Type::Name(Name::synthetic(it))),
         1 => prop::collection::vec(ident("t"), 1..3).prop_map(|names| {
             Type::Either(names.into_iter().map(Name::synthetic).collect(), Span::SYNTHETIC)
         }),
     ]
+    .boxed()
 }
 
 /// A typed list as PDDL can write it: typed groups, then untyped names.
-fn typed_list(name: impl Strategy<Value = String> + Clone) -> impl Strategy<Value = Vec<TypedName>> + Clone {
+fn typed_list(name: BoxedStrategy<String>) -> BoxedStrategy<Vec<TypedName>> {
     let group = (prop::collection::vec(name.clone(), 1..3), type_strategy());
     (
         prop::collection::vec(group, 0..3),
@@ -154,6 +158,7 @@ fn typed_list(name: impl Strategy<Value = String> + Clone) -> impl Strategy<Valu
             }
             res
         })
+        .boxed()
 }
 
 fn comp_op() -> impl Strategy<Value = CompOp> {
@@ -263,7 +268,8 @@ fn requirement() -> impl Strategy<Value = Name> {
 }
 
 fn skeleton_strategy() -> impl Strategy<Value = Skeleton> {
-    (ident("p"), typed_list(variable())).prop_map(|(name_text, params)| skeleton(&name_text, params))
+    (ident("p"), typed_list(variable()))
+        .prop_map(|(name_text, params)| skeleton(&name_text, params))
 }
 
 fn function_decls() -> impl Strategy<Value = Vec<FunctionDecl>> {
@@ -273,14 +279,18 @@ fn function_decls() -> impl Strategy<Value = Vec<FunctionDecl>> {
         prop::collection::vec(decl, 0..2),
     )
         .prop_map(|(numbered, implicit)| {
-            let numbered = numbered.into_iter().map(|(name_text, params)| FunctionDecl {
-                skeleton: skeleton(&name_text, params),
-                ty: FunctionType::Number(Span::SYNTHETIC),
-            });
-            let implicit = implicit.into_iter().map(|(name_text, params)| FunctionDecl {
-                skeleton: skeleton(&name_text, params),
-                ty: FunctionType::Implicit,
-            });
+            let numbered = numbered
+                .into_iter()
+                .map(|(name_text, params)| FunctionDecl {
+                    skeleton: skeleton(&name_text, params),
+                    ty: FunctionType::Number(Span::SYNTHETIC),
+                });
+            let implicit = implicit
+                .into_iter()
+                .map(|(name_text, params)| FunctionDecl {
+                    skeleton: skeleton(&name_text, params),
+                    ty: FunctionType::Implicit,
+                });
             numbered.chain(implicit).collect()
         })
 }
@@ -324,19 +334,26 @@ fn domain_strategy() -> impl Strategy<Value = Domain> {
 fn ground_atom_strategy() -> impl Strategy<Value = Atom> {
     (ident("p"), prop::collection::vec(object(), 0..3)).prop_map(|(predicate, args)| Atom {
         predicate: Name::synthetic(predicate),
-        args: args.into_iter().map(|it| Term::Name(Name::synthetic(it))).collect(),
+        args: args
+            .into_iter()
+            .map(|it| Term::Name(Name::synthetic(it)))
+            .collect(),
         span: Span::SYNTHETIC,
     })
 }
 
 fn init_strategy() -> impl Strategy<Value = InitElement> {
-    let ground_fluent = (ident("f"), prop::collection::vec(object(), 0..3)).prop_map(|(function, args)| {
-        FluentTerm {
-            function: Name::synthetic(function),
-            args: args.into_iter().map(|it| Term::Name(Name::synthetic(it))).collect(),
-            span: Span::SYNTHETIC,
-        }
-    });
+    let ground_fluent =
+        (ident("f"), prop::collection::vec(object(), 0..3)).prop_map(|(function, args)| {
+            FluentTerm {
+                function: Name::synthetic(function),
+                args: args
+                    .into_iter()
+                    .map(|it| Term::Name(Name::synthetic(it)))
+                    .collect(),
+                span: Span::SYNTHETIC,
+            }
+        });
     prop_oneof![
         3 => ground_atom_strategy().prop_map(|it| init(InitKind::Atom(it))),
         2 => (ground_fluent, number_strategy())
@@ -353,33 +370,35 @@ fn problem_strategy() -> impl Strategy<Value = Problem> {
         prop::option::of(gd_strategy()),
         prop::option::of((any::<bool>(), num_expr_strategy())),
     )
-        .prop_map(|(name_text, domain, objects, init_elements, goal, metric)| {
-            let mut problem = empty_problem(&name_text, &domain);
-            let present = [
-                (SectionKind::Objects, !objects.is_empty()),
-                (SectionKind::Init, !init_elements.is_empty()),
-                (SectionKind::Goal, goal.is_some()),
-                (SectionKind::Metric, metric.is_some()),
-            ];
-            for (kind, is_present) in present {
-                if is_present {
-                    problem.sections.push(section(kind));
+        .prop_map(
+            |(name_text, domain, objects, init_elements, goal, metric)| {
+                let mut problem = empty_problem(&name_text, &domain);
+                let present = [
+                    (SectionKind::Objects, !objects.is_empty()),
+                    (SectionKind::Init, !init_elements.is_empty()),
+                    (SectionKind::Goal, goal.is_some()),
+                    (SectionKind::Metric, metric.is_some()),
+                ];
+                for (kind, is_present) in present {
+                    if is_present {
+                        problem.sections.push(section(kind));
+                    }
                 }
-            }
-            problem.objects = objects;
-            problem.init = init_elements;
-            problem.goal = goal;
-            problem.metric = metric.map(|(minimize, expr)| Metric {
-                optimization: if minimize {
-                    Optimization::Minimize
-                } else {
-                    Optimization::Maximize
-                },
-                expr,
-                span: Span::SYNTHETIC,
-            });
-            problem
-        })
+                problem.objects = objects;
+                problem.init = init_elements;
+                problem.goal = goal;
+                problem.metric = metric.map(|(minimize, expr)| Metric {
+                    optimization: if minimize {
+                        Optimization::Minimize
+                    } else {
+                        Optimization::Maximize
+                    },
+                    expr,
+                    span: Span::SYNTHETIC,
+                });
+                problem
+            },
+        )
 }
 
 proptest! {
@@ -404,40 +423,14 @@ fn kitchen_domain_round_trips() {
 // ---------------------------------------------------------------------
 // The shared benchmark corpus.
 
-fn benchmark_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/benchmarks/numeric")
-}
-
-fn pddl_files(root: &Path) -> Vec<PathBuf> {
-    let mut res = Vec::new();
-    let mut stack = vec![root.to_path_buf()];
-    while let Some(dir) = stack.pop() {
-        let Ok(entries) = std::fs::read_dir(&dir) else {
-            continue;
-        };
-        for entry in entries.flatten() {
-            let path = entry.path();
-            if path.is_dir() {
-                stack.push(path);
-            } else if path.extension().is_some_and(|it| it == "pddl") {
-                res.push(path);
-            }
-        }
-    }
-    res.sort();
-    res
-}
-
 /// Every benchmark file: the printer is a fixpoint after one pass and the
 /// reparse of the print equals the parse of the file (ignoring spans and
 /// section order).
 #[test]
 fn benchmark_corpus_prints_and_reparses() {
-    let root = benchmark_root();
-    if !root.is_dir() {
-        eprintln!("skipping: no benchmark corpus at {}", root.display());
+    let Some(root) = benchmark_dir() else {
         return;
-    }
+    };
     let files = pddl_files(&root);
     assert!(!files.is_empty(), "no .pddl files under {}", root.display());
     let mut failures = Vec::new();
@@ -466,10 +459,13 @@ fn check_file(text: &str) -> Result<(), String> {
             let printed = print_domain(&domain);
             let reparse = parse_domain(&printed, FileId(0));
             if reparse.has_errors() {
-                return Err(format!("errors after printing: {:?}", reparse.diagnostics[0].message));
+                return Err(format!(
+                    "errors after printing: {:?}",
+                    reparse.diagnostics[0].message
+                ));
             }
             if !eq_ignoring_layout(&reparse.tree, &domain) {
-                return Err("reparse of the print differs".into());
+                return Err(first_difference(&reparse.tree, &domain));
             }
             if print_domain(&reparse.tree) != printed {
                 return Err("printer is not a fixpoint".into());
@@ -479,10 +475,13 @@ fn check_file(text: &str) -> Result<(), String> {
             let printed = print_problem(&problem);
             let reparse = parse_problem(&printed, FileId(0));
             if reparse.has_errors() {
-                return Err(format!("errors after printing: {:?}", reparse.diagnostics[0].message));
+                return Err(format!(
+                    "errors after printing: {:?}",
+                    reparse.diagnostics[0].message
+                ));
             }
             if !eq_ignoring_layout(&reparse.tree, &problem) {
-                return Err("reparse of the print differs".into());
+                return Err(first_difference(&reparse.tree, &problem));
             }
             if print_problem(&reparse.tree) != printed {
                 return Err("printer is not a fixpoint".into());
@@ -491,4 +490,35 @@ fn check_file(text: &str) -> Result<(), String> {
         None => return Err("neither a domain nor a problem".into()),
     }
     Ok(())
+}
+
+/// The first line where the span-free debug dumps of two trees differ, for
+/// a readable failure message.
+fn first_difference<T: pddl_parse::visit::Walk + Clone + std::fmt::Debug>(
+    reparsed: &T,
+    original: &T,
+) -> String {
+    let dump = |tree: &T| {
+        let mut tree = tree.clone();
+        pddl_parse::visit::clear_spans(&mut tree);
+        format!("{tree:#?}")
+    };
+    let (reparsed, original) = (dump(reparsed), dump(original));
+    let position = reparsed
+        .lines()
+        .zip(original.lines())
+        .position(|(a, b)| a != b)
+        .unwrap_or(0);
+    let context = |text: &str| {
+        text.lines()
+            .skip(position.saturating_sub(6))
+            .take(10)
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    format!(
+        "reparse of the print differs at line {position} of the tree dump\nreparsed:\n{}\noriginal:\n{}",
+        context(&reparsed),
+        context(&original)
+    )
 }
