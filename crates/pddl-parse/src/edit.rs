@@ -115,6 +115,9 @@ pub struct TextEdit {
     pub range: Range<usize>,
     /// What replaces it.
     pub replacement: String,
+    /// Marks the one insertion that holds a container's appended children,
+    /// so it can be regenerated.
+    tag: Option<usize>,
 }
 
 /// A path of child indices from a precondition's root (see the module
@@ -413,7 +416,11 @@ impl Recorder {
                 && (edit.range.start == range.start || edit.range.start == range.end);
             !inside || at_boundary
         });
-        self.edits.push(TextEdit { range, replacement });
+        self.edits.push(TextEdit {
+            range,
+            replacement,
+            tag: None,
+        });
     }
 
     /// Replaces `range`, dropping every edit inside it including insertions
@@ -421,14 +428,37 @@ impl Recorder {
     fn replace_closed(&mut self, range: Range<usize>, replacement: String) {
         self.edits
             .retain(|edit| !(range.start <= edit.range.start && edit.range.end <= range.end));
-        self.edits.push(TextEdit { range, replacement });
+        self.edits.push(TextEdit {
+            range,
+            replacement,
+            tag: None,
+        });
     }
 
     fn insert(&mut self, offset: usize, text: String) {
         self.edits.push(TextEdit {
             range: offset..offset,
             replacement: text,
+            tag: None,
         });
+    }
+
+    /// Whether the insertion tagged `tag` still exists (a later, larger
+    /// replacement may have swallowed it).
+    fn has_tag(&self, tag: usize) -> bool {
+        self.edits.iter().any(|it| it.tag == Some(tag))
+    }
+
+    /// Sets the text of the insertion tagged `tag`, creating it at `offset`.
+    fn set_tagged_insert(&mut self, tag: usize, offset: usize, text: String) {
+        match self.edits.iter_mut().find(|it| it.tag == Some(tag)) {
+            Some(edit) => edit.replacement = text,
+            None => self.edits.push(TextEdit {
+                range: offset..offset,
+                replacement: text,
+                tag: Some(tag),
+            }),
+        }
     }
 
     fn apply(&self) -> String {
@@ -438,17 +468,28 @@ impl Recorder {
         let mut res = String::with_capacity(self.source.len());
         let mut cursor = 0;
         for edit in edits {
-            let start = edit.range.start.max(cursor);
+            let start = self.clamp(edit.range.start).max(cursor);
             res.push_str(&self.source[cursor..start]);
             res.push_str(&edit.replacement);
-            cursor = cursor.max(edit.range.end);
+            cursor = cursor.max(self.clamp(edit.range.end));
         }
         res.push_str(&self.source[cursor..]);
         res
     }
 
+    /// `offset` moved into the text and onto a character boundary, so that
+    /// a tree whose spans do not belong to this text cannot cause a panic.
+    fn clamp(&self, offset: usize) -> usize {
+        let mut offset = offset.min(self.source.len());
+        while !self.source.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        offset
+    }
+
     /// Column and line indentation of `offset` in the original text.
     fn placement(&self, offset: usize) -> Placement {
+        let offset = self.clamp(offset);
         let line_start = self.line_start(offset);
         Placement {
             column: self.source[line_start..offset].chars().count(),
@@ -457,6 +498,7 @@ impl Recorder {
     }
 
     fn line_start(&self, offset: usize) -> usize {
+        let offset = self.clamp(offset);
         self.source[..offset].rfind('\n').map_or(0, |idx| idx + 1)
     }
 
@@ -470,6 +512,7 @@ impl Recorder {
 
     /// The start of the whitespace run that ends at `offset`.
     fn whitespace_start(&self, offset: usize) -> usize {
+        let offset = self.clamp(offset);
         self.source[..offset].trim_end().len()
     }
 
@@ -482,7 +525,8 @@ impl Recorder {
             1 => self.whitespace_start(last.start),
             n => children[n - 2].end,
         };
-        let gap = &self.source[gap_start.min(last.start)..last.start];
+        let gap_end = self.clamp(last.start);
+        let gap = &self.source[self.clamp(gap_start).min(gap_end)..gap_end];
         if gap.contains('\n') || last_has_trailing {
             format!("\n{}", self.indent_of_line(last.start))
         } else {
@@ -503,45 +547,84 @@ fn extent(span: Span, trivia: &Trivia) -> Range<usize> {
     range
 }
 
-/// The text to insert for a new child after the last one: `separator`, the
-/// child printed at the right place, and a line break when the child ends
-/// in a comment (the closing parenthesis must not be commented out).
-fn insertion_text(
-    recorder: &Recorder,
+/// Children appended after the last child that has source text. They
+/// live in one tagged insertion at `offset`, regenerated from the tree
+/// whenever they change, so appending many keeps their order and the
+/// neighbours' layout.
+#[derive(Clone, Debug)]
+struct Appended {
+    /// Where the insertion goes: the end of the last original child.
+    offset: usize,
+    /// What separates children, copied from the original neighbours.
     separator: String,
-    after: usize,
-    child: Printable<'_>,
-    trivia: &Trivia,
+    /// Index of the first appended child.
+    first: usize,
+    /// Start of the container, for the indentation of a closing line.
     container_start: usize,
-) -> String {
-    let separator = if separator.contains('\n') || trivia.leading.is_empty() {
-        separator
-    } else {
-        format!("\n{}  ", recorder.indent_of_line(container_start))
-    };
-    let placement = match separator.rfind('\n') {
-        Some(idx) => {
-            let indent = separator[idx + 1..].chars().count();
-            Placement {
-                column: indent,
-                line_indent: indent,
-            }
+}
+
+impl Appended {
+    /// Starts appending after `children` (ranges of the original children
+    /// with their comments, at least one) of a container starting at
+    /// `container_start`; `n_children` is how many the container has.
+    fn new(
+        recorder: &Recorder,
+        children: &[Range<usize>],
+        last_has_trailing: bool,
+        n_children: usize,
+        container_start: usize,
+    ) -> Appended {
+        Appended {
+            offset: children[children.len() - 1].end,
+            separator: recorder.separator(children, last_has_trailing),
+            first: n_children,
+            container_start,
         }
-        None => {
-            let base = recorder.placement(after);
-            Placement {
-                column: base.column + separator.chars().count(),
-                line_indent: base.line_indent,
-            }
-        }
-    };
-    let mut res = separator;
-    res.push_str(&print_at(child, placement, true));
-    if !trivia.trailing.is_empty() {
-        res.push('\n');
-        res.push_str(recorder.indent_of_line(container_start));
     }
-    res
+
+    /// The text for `children` (each with its comments): separator, child
+    /// printed at its place, and a line break after a trailing comment so
+    /// that no closing parenthesis or sibling is commented out.
+    fn text(&self, recorder: &Recorder, children: &[(Printable<'_>, &Trivia)]) -> String {
+        let container_indent = recorder.indent_of_line(self.container_start);
+        let line_separator = if self.separator.contains('\n') {
+            self.separator.clone()
+        } else {
+            format!("\n{container_indent}  ")
+        };
+        let base = recorder.placement(self.offset);
+        let mut res = String::new();
+        let mut after_comment = false;
+        for (child, trivia) in children {
+            let separator = if after_comment || !trivia.leading.is_empty() {
+                &line_separator
+            } else {
+                &self.separator
+            };
+            res.push_str(separator);
+            let placement = match res.rfind('\n') {
+                Some(idx) => {
+                    let last_line = &res[idx + 1..];
+                    let indent = last_line.len() - last_line.trim_start().len();
+                    Placement {
+                        column: last_line.chars().count(),
+                        line_indent: indent,
+                    }
+                }
+                None => Placement {
+                    column: base.column + res.chars().count(),
+                    line_indent: base.line_indent,
+                },
+            };
+            res.push_str(&print_at(*child, placement, true));
+            after_comment = !trivia.trailing.is_empty();
+        }
+        if after_comment {
+            res.push('\n');
+            res.push_str(container_indent);
+        }
+        res
+    }
 }
 
 // ---------------------------------------------------------------------
@@ -556,6 +639,9 @@ pub struct DomainEdit {
     /// `(and ...)`, per structure index: re-printing the precondition
     /// replaces exactly this range.
     wrapped: HashMap<usize, Range<usize>>,
+    /// Conjuncts appended to a precondition `and`, per structure index (also
+    /// the tag of their insertion).
+    appended: HashMap<usize, Appended>,
 }
 
 impl DomainEdit {
@@ -568,6 +654,7 @@ impl DomainEdit {
                 edits: Vec::new(),
             },
             wrapped: HashMap::new(),
+            appended: HashMap::new(),
         }
     }
 
@@ -677,24 +764,20 @@ impl DomainEdit {
         match node_at_mut(root, &path.0) {
             Some(NodeMut::NumExpr(target)) => {
                 visit::make_synthetic(&mut expr);
-                *target = expr;
+                let old = std::mem::replace(target, expr);
+                self.record_replacement(idx, &path.0, old.span);
+                Ok(())
             }
-            Some(NodeMut::Gd(_)) => {
-                return Err(EditError::WrongNodeKind {
-                    action: action.to_string(),
-                    path: path.clone(),
-                    expected: "numeric expression",
-                })
-            }
-            None => {
-                return Err(EditError::NoSuchPath {
-                    action: action.to_string(),
-                    path: path.clone(),
-                })
-            }
+            Some(NodeMut::Gd(_)) => Err(EditError::WrongNodeKind {
+                action: action.to_string(),
+                path: path.clone(),
+                expected: "numeric expression",
+            }),
+            None => Err(EditError::NoSuchPath {
+                action: action.to_string(),
+                path: path.clone(),
+            }),
         }
-        self.record_change(idx, &path.0);
-        Ok(())
     }
 
     /// Replaces the expression at `path` with the number `value`.
@@ -721,24 +804,20 @@ impl DomainEdit {
             Some(NodeMut::Gd(target)) => {
                 visit::make_synthetic(&mut gd);
                 gd.trivia = std::mem::take(&mut target.trivia);
-                *target = gd;
+                let old = std::mem::replace(target, gd);
+                self.record_replacement(idx, &path.0, old.span);
+                Ok(())
             }
-            Some(NodeMut::NumExpr(_)) => {
-                return Err(EditError::WrongNodeKind {
-                    action: action.to_string(),
-                    path: path.clone(),
-                    expected: "goal",
-                })
-            }
-            None => {
-                return Err(EditError::NoSuchPath {
-                    action: action.to_string(),
-                    path: path.clone(),
-                })
-            }
+            Some(NodeMut::NumExpr(_)) => Err(EditError::WrongNodeKind {
+                action: action.to_string(),
+                path: path.clone(),
+                expected: "goal",
+            }),
+            None => Err(EditError::NoSuchPath {
+                action: action.to_string(),
+                path: path.clone(),
+            }),
         }
-        self.record_change(idx, &path.0);
-        Ok(())
     }
 
     /// Adds `conjunct` at the end of the precondition of `action`: appended
@@ -787,20 +866,38 @@ impl DomainEdit {
             .iter()
             .position(&mut matches)
             .ok_or_else(|| EditError::NodeNotFound(action.to_string()))?;
+        let record = self.appended_record(idx);
+        if record.as_ref().is_some_and(|it| position >= it.first) {
+            let root = self.precondition_mut(idx, action)?;
+            let GdKind::And(parts) = &mut root.kind else {
+                unreachable!("checked above that the precondition is an and")
+            };
+            let res = parts.remove(position);
+            self.regenerate_appended(idx);
+            return Ok(res);
+        }
         let removed = &parts[position];
-        let removable = !root.span.is_synthetic() && !removed.span.is_synthetic();
-        let range = extent(removed.span, &removed.trivia);
-        let range = self.recorder.whitespace_start(range.start)..range.end;
-        let removable = removable && !self.recorder.is_covered(&range);
+        // The removed text runs from the end of the previous token to the end
+        // of the conjunct's comments, so no blank line is left behind.
+        let removal = (!root.span.is_synthetic() && !removed.span.is_synthetic())
+            .then(|| {
+                let range = extent(removed.span, &removed.trivia);
+                self.recorder.whitespace_start(range.start)..range.end
+            })
+            .filter(|range| !self.recorder.is_covered(range));
         let root = self.precondition_mut(idx, action)?;
         let GdKind::And(parts) = &mut root.kind else {
             unreachable!("checked above that the precondition is an and")
         };
         let res = parts.remove(position);
-        if removable {
-            self.recorder.replace(range, String::new());
-        } else {
-            self.record_change(idx, &[]);
+        match removal {
+            Some(range) => {
+                self.recorder.replace(range, String::new());
+                if let Some(record) = self.appended.get_mut(&idx) {
+                    record.first -= 1;
+                }
+            }
+            None => self.record_change(idx, &[]),
         }
         Ok(res)
     }
@@ -847,6 +944,12 @@ impl DomainEdit {
     /// text not covered by another edit, else the wrapped precondition's
     /// range, else the whole action.
     fn record_change(&mut self, idx: usize, path: &[usize]) {
+        if let (Some(record), Some(top)) = (self.appended_record(idx), path.first()) {
+            if *top >= record.first {
+                self.regenerate_appended(idx);
+                return;
+            }
+        }
         let action = self.action(idx);
         let root = action
             .precondition
@@ -880,6 +983,28 @@ impl DomainEdit {
         self.reprint_structure(idx);
     }
 
+    /// Records that the node at `path` replaced one that spanned
+    /// `old_span`: the new node's text goes exactly where the old one was.
+    fn record_replacement(&mut self, idx: usize, path: &[usize], old_span: Span) {
+        let in_appended = self
+            .appended_record(idx)
+            .zip(path.first())
+            .is_some_and(|(record, top)| *top >= record.first);
+        let range = old_span.range();
+        if in_appended || old_span.is_synthetic() || self.recorder.is_covered(&range) {
+            self.record_change(idx, path);
+            return;
+        }
+        let root = self.action(idx).precondition.as_ref().expect("just edited");
+        let node = node_at(root, path).expect("the path was just edited");
+        let text = print_at(
+            node.printable(),
+            self.recorder.placement(range.start),
+            false,
+        );
+        self.recorder.replace(range, text);
+    }
+
     fn reprint_structure(&mut self, idx: usize) {
         let structure = &self.tree.structures[idx];
         let range = structure.span().range();
@@ -898,15 +1023,19 @@ impl DomainEdit {
         let action = self.action_mut(idx);
         action.precondition = Some(conjunct);
         let action = self.action(idx);
-        let keyword_start = action.effect.as_ref().and_then(|effect| {
-            let start = extent(effect.span, &effect.trivia).start;
-            let before = self.recorder.whitespace_start(start);
-            let keyword_start = before.checked_sub(":effect".len())?;
-            let keyword = self.recorder.source.get(keyword_start..before)?;
-            keyword
-                .eq_ignore_ascii_case(":effect")
-                .then_some(keyword_start)
-        });
+        let keyword_start = action
+            .effect
+            .as_ref()
+            .filter(|it| !it.span.is_synthetic())
+            .and_then(|effect| {
+                let start = extent(effect.span, &effect.trivia).start;
+                let before = self.recorder.whitespace_start(start);
+                let keyword_start = before.checked_sub(":effect".len())?;
+                let keyword = self.recorder.source.get(keyword_start..before)?;
+                keyword
+                    .eq_ignore_ascii_case(":effect")
+                    .then_some(keyword_start)
+            });
         match keyword_start {
             Some(keyword_start) if !action.span.is_synthetic() => {
                 let separator_start = self.recorder.whitespace_start(keyword_start);
@@ -932,43 +1061,68 @@ impl DomainEdit {
         let GdKind::And(parts) = &root.kind else {
             unreachable!("append_conjunct is called on an and")
         };
-        let insertable = !root.span.is_synthetic()
-            && !self.recorder.is_covered(&root.span.range())
-            && parts.last().is_some_and(|last| !last.span.is_synthetic());
-        let insertion = insertable.then(|| {
-            let children: Vec<Range<usize>> = parts
-                .iter()
-                .rev()
-                .take(2)
-                .rev()
-                .filter(|it| !it.span.is_synthetic())
-                .map(|it| extent(it.span, &it.trivia))
-                .collect();
-            let last = parts.last().expect("checked non-empty");
-            let separator = self
-                .recorder
-                .separator(&children, !last.trivia.trailing.is_empty());
-            let after = children[children.len() - 1].end;
-            let text = insertion_text(
-                &self.recorder,
-                separator,
-                after,
-                Printable::Gd(&conjunct),
-                &conjunct.trivia,
-                root.span.range().start,
-            );
-            (after, text)
+        let record = self.appended_record(idx).or_else(|| {
+            let last = parts.last()?;
+            let insertable = !root.span.is_synthetic()
+                && !self.recorder.is_covered(&root.span.range())
+                && !last.span.is_synthetic();
+            insertable.then(|| {
+                let children: Vec<Range<usize>> = parts[parts.len().saturating_sub(2)..]
+                    .iter()
+                    .filter(|it| !it.span.is_synthetic())
+                    .map(|it| extent(it.span, &it.trivia))
+                    .collect();
+                Appended::new(
+                    &self.recorder,
+                    &children,
+                    !last.trivia.trailing.is_empty(),
+                    parts.len(),
+                    root.span.range().start,
+                )
+            })
         });
         let root = self.action_mut(idx).precondition.as_mut().expect("an and");
         if let GdKind::And(parts) = &mut root.kind {
             parts.push(conjunct);
         }
-        match insertion {
-            Some((offset, text)) if !self.recorder.is_covered(&(offset..offset)) => {
-                self.recorder.insert(offset, text)
+        match record {
+            Some(record) if !self.recorder.is_covered(&(record.offset..record.offset)) => {
+                self.appended.insert(idx, record);
+                self.regenerate_appended(idx);
             }
-            _ => self.record_change(idx, &[]),
+            _ => {
+                self.appended.remove(&idx);
+                self.record_change(idx, &[]);
+            }
         }
+    }
+
+    /// The append record of structure `idx`, if its insertion still exists.
+    fn appended_record(&self, idx: usize) -> Option<Appended> {
+        self.appended
+            .get(&idx)
+            .filter(|_| self.recorder.has_tag(idx))
+            .cloned()
+    }
+
+    fn regenerate_appended(&mut self, idx: usize) {
+        let Some(record) = self.appended.get(&idx) else {
+            return;
+        };
+        let Some(Gd {
+            kind: GdKind::And(parts),
+            ..
+        }) = &self.action(idx).precondition
+        else {
+            return;
+        };
+        let children: Vec<(Printable<'_>, &Trivia)> = parts[record.first.min(parts.len())..]
+            .iter()
+            .map(|it| (Printable::Gd(it), &it.trivia))
+            .collect();
+        let text = record.text(&self.recorder, &children);
+        let offset = record.offset;
+        self.recorder.set_tagged_insert(idx, offset, text);
     }
 
     fn wrap_precondition(&mut self, idx: usize, conjunct: Gd) {
@@ -1008,11 +1162,16 @@ impl DomainEdit {
 // ---------------------------------------------------------------------
 // Problems.
 
+/// The tag of the insertion holding appended `:init` elements.
+const INIT_TAG: usize = 0;
+
 /// An editable problem: the original text, the tree and the edits so far.
 #[derive(Clone, Debug)]
 pub struct ProblemEdit {
     tree: Problem,
     recorder: Recorder,
+    /// Elements appended to `:init`.
+    appended: Option<Appended>,
 }
 
 impl ProblemEdit {
@@ -1024,6 +1183,7 @@ impl ProblemEdit {
                 source: source.into(),
                 edits: Vec::new(),
             },
+            appended: None,
         }
     }
 
@@ -1090,7 +1250,9 @@ impl ProblemEdit {
         let old_span = expr.span;
         *expr = number(value);
         let element_span = element.span;
-        if !old_span.is_synthetic() && !self.recorder.is_covered(&old_span.range()) {
+        if self.appended_record().is_some_and(|it| idx >= it.first) {
+            self.regenerate_appended();
+        } else if !old_span.is_synthetic() && !self.recorder.is_covered(&old_span.range()) {
             let lexeme = Number::synthetic(value).lexeme;
             self.recorder.replace(old_span.range(), lexeme);
         } else if !element_span.is_synthetic() && !self.recorder.is_covered(&element_span.range()) {
@@ -1151,46 +1313,59 @@ impl ProblemEdit {
     /// problem has none).
     pub fn add_init_element(&mut self, mut element: InitElement) {
         visit::make_synthetic(&mut element);
-        let section_span = self.init_section_span();
-        let last = self.tree.init.last();
-        let insertion = match (section_span, last) {
-            (Some(section_span), Some(last))
-                if !last.span.is_synthetic()
-                    && !self.recorder.is_covered(&section_span.range()) =>
-            {
-                let children: Vec<Range<usize>> = self
-                    .tree
-                    .init
+        let record = self.appended_record().or_else(|| {
+            let section_span = self.init_section_span()?;
+            let last = self.tree.init.last()?;
+            let insertable =
+                !last.span.is_synthetic() && !self.recorder.is_covered(&section_span.range());
+            insertable.then(|| {
+                let init = &self.tree.init;
+                let children: Vec<Range<usize>> = init[init.len().saturating_sub(2)..]
                     .iter()
-                    .rev()
-                    .take(2)
-                    .rev()
                     .filter(|it| !it.span.is_synthetic())
                     .map(|it| extent(it.span, &it.trivia))
                     .collect();
-                let separator = self
-                    .recorder
-                    .separator(&children, !last.trivia.trailing.is_empty());
-                let after = children[children.len() - 1].end;
-                let text = insertion_text(
+                Appended::new(
                     &self.recorder,
-                    separator,
-                    after,
-                    Printable::InitElement(&element),
-                    &element.trivia,
+                    &children,
+                    !last.trivia.trailing.is_empty(),
+                    init.len(),
                     section_span.range().start,
-                );
-                Some((after, text))
-            }
-            _ => None,
-        };
+                )
+            })
+        });
         self.tree.init.push(element);
-        match insertion {
-            Some((offset, text)) if !self.recorder.is_covered(&(offset..offset)) => {
-                self.recorder.insert(offset, text)
+        match record {
+            Some(record) if !self.recorder.is_covered(&(record.offset..record.offset)) => {
+                self.appended = Some(record);
+                self.regenerate_appended();
             }
-            _ => self.reprint_init(),
+            _ => {
+                self.appended = None;
+                self.reprint_init();
+            }
         }
+    }
+
+    /// The append record, if its insertion still exists.
+    fn appended_record(&self) -> Option<Appended> {
+        self.appended
+            .clone()
+            .filter(|_| self.recorder.has_tag(INIT_TAG))
+    }
+
+    fn regenerate_appended(&mut self) {
+        let Some(record) = &self.appended else {
+            return;
+        };
+        let init = &self.tree.init;
+        let children: Vec<(Printable<'_>, &Trivia)> = init[record.first.min(init.len())..]
+            .iter()
+            .map(|it| (Printable::InitElement(it), &it.trivia))
+            .collect();
+        let text = record.text(&self.recorder, &children);
+        let offset = record.offset;
+        self.recorder.set_tagged_insert(INIT_TAG, offset, text);
     }
 
     fn fluent_idx(&self, function: &str, args: &[&str]) -> Option<usize> {
