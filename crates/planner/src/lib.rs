@@ -4,12 +4,15 @@
 pub mod ground;
 pub mod heuristic;
 pub mod plan;
+pub mod replay;
 pub mod search;
 pub mod state;
 pub mod task;
 
 pub use ground::{ground, GroundError};
-pub use plan::{Plan, PlanStep};
-pub use task::{FactId, FluentId, OpId, Task, EPSILON};
 pub use heuristic::HeuristicKind;
-pub use search::{solve, solve_task, Config, HelpfulMode, Outcome, SearchKind, Statistics, Status, TieBreaking};
+pub use plan::{Plan, PlanStep};
+pub use search::{
+    solve, solve_task, Config, HelpfulMode, Outcome, SearchKind, Statistics, Status, TieBreaking,
+};
+pub use task::{FactId, FluentId, OpId, Task, EPSILON};

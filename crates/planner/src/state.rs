@@ -304,7 +304,7 @@ fn hash_words(words: &[u64]) -> u64 {
     // avalanche step for linear probing.
     let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
     for &word in words {
-        hash = (hash.rotate_left(5) ^ word).wrapping_mul(0x51_7cc1_b727_220a_95);
+        hash = (hash.rotate_left(5) ^ word).wrapping_mul(0x517c_c1b7_2722_0a95);
     }
     hash ^= hash >> 33;
     hash = hash.wrapping_mul(0xff51_afd7_ed55_8ccd);

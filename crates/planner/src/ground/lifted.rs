@@ -27,7 +27,11 @@ pub enum LExpr {
 /// A condition in negation normal form.
 #[derive(Clone, Debug, PartialEq)]
 pub enum LCond {
-    Atom { pred: u32, args: Vec<LTerm>, positive: bool },
+    Atom {
+        pred: u32,
+        args: Vec<LTerm>,
+        positive: bool,
+    },
     Eq(LTerm, LTerm, bool),
     Cmp(CompOp, LExpr, LExpr),
     And(Vec<LCond>),
@@ -125,6 +129,24 @@ impl LiftedTask {
         }
         let mut funcs = Vec::new();
         let mut func_index = HashMap::new();
+        // `total-time` in the metric of a non-temporal domain means plan
+        // length: model it as a fluent every action increases by 1.
+        let uses_total_time = problem
+            .metric
+            .as_ref()
+            .is_some_and(|metric| mentions_total_time(&metric.expr))
+            && !domain
+                .functions
+                .iter()
+                .any(|it| it.skeleton.name.is("total-time"));
+        if uses_total_time {
+            func_index.insert("total-time".to_string(), 0);
+            funcs.push(Symbol {
+                name: "total-time".to_string(),
+                arity: 0,
+                is_static: false,
+            });
+        }
         for decl in &domain.functions {
             if let ast::FunctionType::Object(_) = decl.ty {
                 return Err(unsupported("object fluents", decl.skeleton.span));
@@ -154,6 +176,11 @@ impl LiftedTask {
         let mut init_values = HashMap::new();
         for element in &problem.init {
             match &element.kind {
+                // Atoms and values of undeclared symbols cannot influence
+                // anything; some benchmark files have them, so skip them.
+                ast::InitKind::Atom(atom) if !pred_index.contains_key(&atom.predicate.key()) => {}
+                ast::InitKind::Assign(fluent, _)
+                    if !func_index.contains_key(&fluent.function.key()) => {}
                 ast::InitKind::Atom(atom) => {
                     let (pred, args) = scope.atom(atom)?;
                     let mut key = vec![pred];
@@ -166,9 +193,8 @@ impl LiftedTask {
                 ast::InitKind::Not(_) => {}
                 ast::InitKind::Assign(fluent, expr) => {
                     let (func, args) = scope.fluent(fluent)?;
-                    let value = constant_value(&scope.expr(expr)?).ok_or_else(|| {
-                        unsupported("a non-constant initial value", expr.span)
-                    })?;
+                    let value = constant_value(&scope.expr(expr)?)
+                        .ok_or_else(|| unsupported("a non-constant initial value", expr.span))?;
                     let mut key = vec![func];
                     key.extend(args.iter().map(|it| match it {
                         LTerm::Obj(obj) => *obj,
@@ -200,23 +226,36 @@ impl LiftedTask {
                 },
             }
         }
-        let goal_gd = problem.goal.as_ref().ok_or(GroundError::MissingGoal {
-            span: problem.span,
-        })?;
+        if uses_total_time {
+            init_values.insert(vec![0], 0.0);
+            for action in &mut actions {
+                action.effects.push(LEffect::Num(
+                    AssignOp::Increase,
+                    0,
+                    Vec::new(),
+                    LExpr::Const(1.0),
+                ));
+            }
+        }
+        let goal_gd = problem
+            .goal
+            .as_ref()
+            .ok_or(GroundError::MissingGoal { span: problem.span })?;
         scope.vars.clear();
         scope.n_vars = 0;
         let goal = scope.cond(goal_gd, true)?;
         let goal_n_vars = scope.n_vars;
         let metric = match &problem.metric {
             None => None,
-            Some(metric) if matches!(metric.expr.kind, ast::NumExprKind::TotalTime(_)) => None,
-            Some(metric) => {
-                let expr = scope.expr(&metric.expr)?;
-                Some(match metric.optimization {
+            // A metric that does not resolve is ignored (plan length), as
+            // it cannot change which plans are valid.
+            Some(metric) => scope
+                .expr(&metric.expr)
+                .ok()
+                .map(|expr| match metric.optimization {
                     ast::Optimization::Minimize => expr,
                     ast::Optimization::Maximize => LExpr::Neg(Box::new(expr)),
-                })
-            }
+                }),
         };
         Ok(LiftedTask {
             objects,
@@ -313,6 +352,16 @@ fn changed_symbols(domain: &ast::Domain) -> (HashSet<String>, HashSet<String>) {
         }
     }
     (preds, funcs)
+}
+
+fn mentions_total_time(expr: &ast::NumExpr) -> bool {
+    match &expr.kind {
+        ast::NumExprKind::TotalTime(_) => true,
+        ast::NumExprKind::Fluent(fluent) => fluent.function.is("total-time"),
+        ast::NumExprKind::Op(_, args) => args.iter().any(mentions_total_time),
+        ast::NumExprKind::Neg(inner) => mentions_total_time(inner),
+        _ => false,
+    }
 }
 
 /// The value of an expression without fluents or variables.
@@ -415,14 +464,15 @@ impl Scope<'_> {
     }
 
     fn atom(&self, atom: &ast::Atom) -> Result<(u32, Vec<LTerm>), GroundError> {
-        let pred = *self
-            .pred_index
-            .get(&atom.predicate.key())
-            .ok_or_else(|| GroundError::Undefined {
-                kind: "predicate",
-                name: atom.predicate.text.clone(),
-                span: atom.predicate.span,
-            })?;
+        let pred =
+            *self
+                .pred_index
+                .get(&atom.predicate.key())
+                .ok_or_else(|| GroundError::Undefined {
+                    kind: "predicate",
+                    name: atom.predicate.text.clone(),
+                    span: atom.predicate.span,
+                })?;
         let expected = self.preds[pred as usize].arity;
         if expected != atom.args.len() {
             return Err(GroundError::Arity {
@@ -436,14 +486,15 @@ impl Scope<'_> {
     }
 
     fn fluent(&self, fluent: &ast::FluentTerm) -> Result<(u32, Vec<LTerm>), GroundError> {
-        let func = *self
-            .func_index
-            .get(&fluent.function.key())
-            .ok_or_else(|| GroundError::Undefined {
-                kind: "function",
-                name: fluent.function.text.clone(),
-                span: fluent.function.span,
-            })?;
+        let func =
+            *self
+                .func_index
+                .get(&fluent.function.key())
+                .ok_or_else(|| GroundError::Undefined {
+                    kind: "function",
+                    name: fluent.function.text.clone(),
+                    span: fluent.function.span,
+                })?;
         let expected = self.funcs[func as usize].arity;
         if expected != fluent.args.len() {
             return Err(GroundError::Arity {
@@ -474,9 +525,10 @@ impl Scope<'_> {
             ast::NumExprKind::TimeSharp(span) => {
                 return Err(unsupported("continuous effects (#t)", *span))
             }
-            ast::NumExprKind::TotalTime(span) => {
-                return Err(unsupported("total-time in an expression", *span))
-            }
+            ast::NumExprKind::TotalTime(span) => match self.func_index.get("total-time") {
+                Some(&func) => LExpr::Fluent(func, Vec::new()),
+                None => return Err(unsupported("total-time in an expression", *span)),
+            },
             ast::NumExprKind::IsViolated(name) => {
                 return Err(unsupported("preferences (is-violated)", name.span))
             }
@@ -505,13 +557,11 @@ impl Scope<'_> {
     /// Compiles `gd` (negated when `!positive`) to negation normal form.
     fn cond(&mut self, gd: &ast::Gd, positive: bool) -> Result<LCond, GroundError> {
         Ok(match &gd.kind {
-            ast::GdKind::Atom(atom) if atom.predicate.is("=") && atom.args.len() == 2 => {
-                LCond::Eq(
-                    self.term(&atom.args[0])?,
-                    self.term(&atom.args[1])?,
-                    positive,
-                )
-            }
+            ast::GdKind::Atom(atom) if atom.predicate.is("=") && atom.args.len() == 2 => LCond::Eq(
+                self.term(&atom.args[0])?,
+                self.term(&atom.args[1])?,
+                positive,
+            ),
             ast::GdKind::Atom(atom) => {
                 let (pred, args) = self.atom(atom)?;
                 LCond::Atom {
