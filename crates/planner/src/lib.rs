@@ -1,6 +1,7 @@
 //! `planner`: grounding, numeric heuristics, best-first search and plan
 //! validation for PDDL 2.1 numeric tasks, in process and without IO.
 
+mod fxhash;
 pub mod ground;
 pub mod heuristic;
 pub mod plan;

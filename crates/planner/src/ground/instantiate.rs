@@ -4,10 +4,10 @@
 
 use super::lifted::{LAction, LCond, LEffect, LExpr, LTerm, LiftedTask};
 use super::GroundError;
+use crate::fxhash::FxHashMap;
 use crate::task::{Effects, Expr, ExprTree, FactId, FluentId, LinExpr, NumCond, NumEffect};
 use pddl_parse::ast::{ArithOp, AssignOp, CompOp};
 use pddl_parse::Span;
-use std::collections::HashMap;
 
 /// Disjunctive normal forms larger than this are rejected.
 pub const DNF_LIMIT: usize = 10_000;
@@ -68,9 +68,13 @@ enum GLit {
 
 struct Grounder<'a> {
     lifted: &'a LiftedTask,
-    fact_index: HashMap<Vec<u32>, u32>,
+    fact_index: FxHashMap<Vec<u32>, u32>,
     facts: Vec<Vec<u32>>,
-    fluent_index: HashMap<Vec<u32>, u32>,
+    fluent_index: FxHashMap<Vec<u32>, u32>,
+    /// Initial tuples of each static predicate, flattened (stride = arity).
+    static_tuples: Vec<Vec<u32>>,
+    /// Per parameter of the current action: whether each object fits its type.
+    member: Vec<Vec<bool>>,
     fluents: Vec<Vec<u32>>,
     binding: Vec<u32>,
     key: Vec<u32>,
@@ -79,9 +83,11 @@ struct Grounder<'a> {
 pub fn instantiate(lifted: &LiftedTask) -> Result<RawTask, GroundError> {
     let mut grounder = Grounder {
         lifted,
-        fact_index: HashMap::new(),
+        fact_index: FxHashMap::default(),
         facts: Vec::new(),
-        fluent_index: HashMap::new(),
+        fluent_index: FxHashMap::default(),
+        static_tuples: vec![Vec::new(); lifted.preds.len()],
+        member: Vec::new(),
         fluents: Vec::new(),
         binding: Vec::new(),
         key: Vec::new(),
@@ -91,7 +97,9 @@ pub fn instantiate(lifted: &LiftedTask) -> Result<RawTask, GroundError> {
     let mut init_atoms: Vec<&Vec<u32>> = lifted.init_atoms.iter().collect();
     init_atoms.sort();
     for atom in init_atoms {
-        if !lifted.preds[atom[0] as usize].is_static {
+        if lifted.preds[atom[0] as usize].is_static {
+            grounder.static_tuples[atom[0] as usize].extend_from_slice(&atom[1..]);
+        } else {
             init_facts.push(grounder.intern_fact(atom));
         }
     }
@@ -166,45 +174,103 @@ impl Grounder<'_> {
     ) -> Result<(), GroundError> {
         self.binding = vec![0; action.n_vars];
         let n_params = action.params.len();
+        let n_objects = self.lifted.objects.len();
+        self.member = action
+            .params
+            .iter()
+            .map(|candidates| {
+                let mut member = vec![false; n_objects];
+                for &obj in candidates {
+                    member[obj as usize] = true;
+                }
+                member
+            })
+            .collect();
         let filters = static_filters(self.lifted, &action.pre, n_params);
-        let order = parameter_order(&filters, &action.params);
-        // The level at which each filter becomes checkable.
-        let mut by_level: Vec<Vec<&LCond>> = vec![Vec::new(); n_params + 1];
+        let steps = plan_steps(self.lifted, &filters, &action.params, &self.static_tuples);
+        // The step after which each filter becomes checkable.
+        let mut by_level: Vec<Vec<&LCond>> = vec![Vec::new(); steps.len() + 1];
         for (vars, filter) in &filters {
-            let level = order
+            let level = steps
                 .iter()
-                .rposition(|p| vars.contains(p))
+                .rposition(|step| step.binds().iter().any(|p| vars.contains(p)))
                 .map_or(0, |it| it + 1);
             by_level[level].push(filter);
         }
         if by_level[0].iter().any(|it| self.cond(it) == GCond::False) {
             return Ok(());
         }
-        self.enumerate(action_idx, action, &order, &by_level, 0, ops)
+        self.enumerate(action_idx, action, &steps, &by_level, 0, ops)
     }
 
     fn enumerate(
         &mut self,
         action_idx: u32,
         action: &LAction,
-        order: &[usize],
+        steps: &[Step],
         by_level: &[Vec<&LCond>],
         level: usize,
         ops: &mut Vec<RawOp>,
     ) -> Result<(), GroundError> {
-        if level == order.len() {
+        if level == steps.len() {
             return self.emit(action_idx, action, ops);
         }
-        let param = order[level];
-        for &obj in &action.params[param] {
-            self.binding[param] = obj;
-            if by_level[level + 1]
-                .iter()
-                .any(|it| self.cond(it) == GCond::False)
-            {
-                continue;
+        match &steps[level] {
+            Step::Param(param) => {
+                let param = *param;
+                for idx in 0..action.params[param].len() {
+                    self.binding[param] = action.params[param][idx];
+                    if by_level[level + 1]
+                        .iter()
+                        .any(|it| self.cond(it) == GCond::False)
+                    {
+                        continue;
+                    }
+                    self.enumerate(action_idx, action, steps, by_level, level + 1, ops)?;
+                }
             }
-            self.enumerate(action_idx, action, order, by_level, level + 1, ops)?;
+            Step::Atom { pred, args, binds } => {
+                let arity = args.len();
+                let tuples = std::mem::take(&mut self.static_tuples[*pred as usize]);
+                let mut res = Ok(());
+                for tuple in tuples.chunks(arity.max(1)) {
+                    if arity == 0 {
+                        break;
+                    }
+                    for &param in binds {
+                        self.binding[param] = u32::MAX;
+                    }
+                    let fits = args.iter().zip(tuple).all(|(arg, &obj)| match *arg {
+                        LTerm::Obj(constant) => constant == obj,
+                        LTerm::Var(slot) => {
+                            let slot = slot as usize;
+                            if self.binding[slot] == u32::MAX {
+                                if self.member[slot][obj as usize] {
+                                    self.binding[slot] = obj;
+                                    true
+                                } else {
+                                    false
+                                }
+                            } else {
+                                self.binding[slot] == obj
+                            }
+                        }
+                    });
+                    if !fits
+                        || by_level[level + 1]
+                            .iter()
+                            .any(|it| self.cond(it) == GCond::False)
+                    {
+                        continue;
+                    }
+                    res = self.enumerate(action_idx, action, steps, by_level, level + 1, ops);
+                    if res.is_err() {
+                        break;
+                    }
+                }
+                self.static_tuples[*pred as usize] = tuples;
+                res?;
+            }
         }
         Ok(())
     }
@@ -485,13 +551,84 @@ fn static_expr(lifted: &LiftedTask, expr: &LExpr, vars: &mut Vec<usize>) -> bool
     }
 }
 
-/// Greedy parameter order: next the parameter that completes the most
-/// static filters, ties broken by fewer candidates, so that pruning
-/// happens as close to the root of the enumeration as possible.
-fn parameter_order(filters: &[(Vec<usize>, &LCond)], params: &[Vec<u32>]) -> Vec<usize> {
-    let mut order = Vec::new();
+/// One step of the binding enumeration.
+enum Step {
+    /// Try every object of the parameter's type.
+    Param(usize),
+    /// Bind the still-unbound parameters of a static atom from its initial
+    /// tuples at once (a join, instead of a product of types).
+    Atom {
+        pred: u32,
+        args: Vec<LTerm>,
+        binds: Vec<usize>,
+    },
+}
+
+impl Step {
+    fn binds(&self) -> Vec<usize> {
+        match self {
+            Step::Param(param) => vec![*param],
+            Step::Atom { binds, .. } => binds.clone(),
+        }
+    }
+}
+
+/// Greedy enumeration plan: first the positive static atoms (most bound
+/// variables first, then fewest tuples), each binding its variables from
+/// the initial tuples; then the remaining parameters, each next the one that
+/// completes the most static filters (ties: fewer candidates), so that
+/// pruning happens as close to the root as possible.
+fn plan_steps(
+    lifted: &LiftedTask,
+    filters: &[(Vec<usize>, &LCond)],
+    params: &[Vec<u32>],
+    static_tuples: &[Vec<u32>],
+) -> Vec<Step> {
+    let mut steps = Vec::new();
     let mut bound = vec![false; params.len()];
-    while order.len() < params.len() {
+    loop {
+        let mut best: Option<(usize, usize, usize)> = None;
+        for (idx, (vars, filter)) in filters.iter().enumerate() {
+            let LCond::Atom {
+                pred,
+                positive: true,
+                ..
+            } = filter
+            else {
+                continue;
+            };
+            if vars.iter().all(|&it| bound[it]) || lifted.preds[*pred as usize].arity == 0 {
+                continue;
+            }
+            let n_bound = vars.iter().filter(|&&it| bound[it]).count();
+            let n_tuples = static_tuples[*pred as usize].len() / lifted.preds[*pred as usize].arity;
+            let better = match best {
+                None => true,
+                Some((_, best_bound, best_tuples)) => {
+                    n_bound > best_bound || (n_bound == best_bound && n_tuples < best_tuples)
+                }
+            };
+            if better {
+                best = Some((idx, n_bound, n_tuples));
+            }
+        }
+        let Some((idx, _, _)) = best else {
+            break;
+        };
+        let (vars, filter) = &filters[idx];
+        if let LCond::Atom { pred, args, .. } = filter {
+            let binds: Vec<usize> = vars.iter().copied().filter(|&it| !bound[it]).collect();
+            for &it in &binds {
+                bound[it] = true;
+            }
+            steps.push(Step::Atom {
+                pred: *pred,
+                args: args.clone(),
+                binds,
+            });
+        }
+    }
+    while bound.iter().any(|it| !it) {
         let mut best: Option<(usize, usize, usize)> = None;
         for param in 0..params.len() {
             if bound[param] {
@@ -515,11 +652,13 @@ fn parameter_order(filters: &[(Vec<usize>, &LCond)], params: &[Vec<u32>]) -> Vec
                 best = Some((param, completed, candidates));
             }
         }
-        let (param, _, _) = best.expect("an unbound parameter remains");
+        let Some((param, _, _)) = best else {
+            break;
+        };
         bound[param] = true;
-        order.push(param);
+        steps.push(Step::Param(param));
     }
-    order
+    steps
 }
 
 fn check_double_assignment(effects: &Effects) -> Result<(), u32> {

@@ -2,6 +2,7 @@
 //! intermediate form with numeric ids and resolved variables.
 
 use super::GroundError;
+use crate::fxhash::{FxHashMap, FxHashSet};
 use pddl_parse::ast::{self, ArithOp, AssignOp, CompOp};
 use pddl_parse::Span;
 use std::collections::{HashMap, HashSet};
@@ -77,9 +78,9 @@ pub struct LiftedTask {
     pub preds: Vec<Symbol>,
     pub funcs: Vec<Symbol>,
     /// `[pred, args...]` of every initially true atom.
-    pub init_atoms: HashSet<Vec<u32>>,
+    pub init_atoms: FxHashSet<Vec<u32>>,
     /// `[func, args...]` -> initial value.
-    pub init_values: HashMap<Vec<u32>, f64>,
+    pub init_values: FxHashMap<Vec<u32>, f64>,
     pub actions: Vec<LAction>,
     pub goal: LCond,
     pub goal_n_vars: usize,
@@ -172,8 +173,8 @@ impl LiftedTask {
             vars: Vec::new(),
             n_vars: 0,
         };
-        let mut init_atoms = HashSet::new();
-        let mut init_values = HashMap::new();
+        let mut init_atoms = FxHashSet::default();
+        let mut init_values = FxHashMap::default();
         for element in &problem.init {
             match &element.kind {
                 // Atoms and values of undeclared symbols cannot influence

@@ -142,7 +142,7 @@ pub(crate) fn search(
     let mut iterations = 0u64;
     loop {
         iterations += 1;
-        if iterations % 128 == 0 {
+        if iterations % 8 == 0 {
             let bytes = registry.bytes()
                 + nodes.capacity() * std::mem::size_of::<Node>()
                 + (open.len() + preferred.len() + deferred.len()) * 32;
