@@ -1,9 +1,11 @@
 //! `planner`: grounding, numeric heuristics, best-first search and plan
 //! validation for PDDL 2.1 numeric tasks, in process and without IO.
 
+mod fxhash;
 pub mod ground;
 pub mod heuristic;
 pub mod plan;
+pub mod replay;
 pub mod search;
 pub mod state;
 pub mod task;
