@@ -1,12 +1,12 @@
 //! `pddl-refine check DOMAIN [PROBLEM...]`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use crate::cmd::{exit, CliError};
 use crate::load::Loaded;
 
-pub fn run(domain_path: &PathBuf, problem_paths: &[PathBuf]) -> Result<ExitCode, CliError> {
+pub fn run(domain_path: &Path, problem_paths: &[PathBuf]) -> Result<ExitCode, CliError> {
     let mut loaded = Loaded::default();
     let (_, domain) = loaded.domain(domain_path)?;
     let domain_diagnostics = pddl_parse::check_domain(&domain);
