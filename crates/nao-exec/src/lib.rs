@@ -1,1 +1,3 @@
 //! nao-exec
+pub mod backend;
+pub mod exec;

@@ -1,0 +1,57 @@
+//! The numeric comparisons of a precondition and the fluents they read,
+//! ground under an action's bindings.
+
+use adkra::experience::FluentKey;
+use pddl_parse::ast::{self, GdKind, NumExprKind, Term};
+use planner::validate::Bindings;
+
+/// The comparisons of a conjunctive precondition (nested `and`s opened;
+/// comparisons under `or`, `not` or quantifiers are not conjuncts and are
+/// left out).
+pub(crate) fn conjunct_comparisons(gd: &ast::Gd) -> Vec<&ast::Gd> {
+    let mut res = Vec::new();
+    collect(gd, &mut res);
+    res
+}
+
+fn collect<'g>(gd: &'g ast::Gd, res: &mut Vec<&'g ast::Gd>) {
+    match &gd.kind {
+        GdKind::And(parts) => parts.iter().for_each(|part| collect(part, res)),
+        GdKind::Compare(..) => res.push(gd),
+        _ => {}
+    }
+}
+
+/// The ground fluents `expr` reads; fluents with an unbound variable are
+/// skipped.
+pub(crate) fn ground_fluents(expr: &ast::NumExpr, bindings: &Bindings) -> Vec<FluentKey> {
+    let mut res = Vec::new();
+    fluents_into(expr, bindings, &mut res);
+    res
+}
+
+fn fluents_into(expr: &ast::NumExpr, bindings: &Bindings, res: &mut Vec<FluentKey>) {
+    match &expr.kind {
+        NumExprKind::Fluent(term) => {
+            let args: Option<Vec<String>> = term
+                .args
+                .iter()
+                .map(|arg| match arg {
+                    Term::Name(name) => Some(name.key()),
+                    Term::Variable(name) => bindings.get(&name.key()).map(str::to_owned),
+                })
+                .collect();
+            if let Some(key) = args.and_then(|args| FluentKey::new(&term.function.text, &args).ok())
+            {
+                if !res.contains(&key) {
+                    res.push(key);
+                }
+            }
+        }
+        NumExprKind::Op(_, operands) => operands
+            .iter()
+            .for_each(|operand| fluents_into(operand, bindings, res)),
+        NumExprKind::Neg(inner) => fluents_into(inner, bindings, res),
+        _ => {}
+    }
+}

@@ -1,0 +1,400 @@
+//! The dispatch loop: plan, dispatch each step to a [`Backend`], record
+//! every execution, learn from failures and replan.
+//!
+//! ```text
+//!   Knowledge ──domain, problem──▶ planner::solve ──plan──▶ for each step:
+//!       ▲                                                   ActionDispatch ──▶ Backend
+//!       │                                                   ActionFeedback ◀──┘
+//!       │                                                   Execution ──▶ ExperienceStore
+//!       └──────────── observe(execution) ◀──────────────────┘
+//!   on failure: the knowledge has refined itself; replan from the state
+//!   reached (bounded by ExecutorConfig::max_replans)
+//! ```
+//!
+//! The loop knows nothing about robots: [`Backend`] hides whether the step
+//! runs on the simulated NAO, on a hidden true model, or on a robot across
+//! a socket. It knows nothing about ADKRA either: [`Knowledge`] is the
+//! domain and problem in force plus a hook that learns from one execution
+//! ([`StaticKnowledge`] never learns, which is the "without ADKRA" run).
+
+mod messages;
+mod state;
+
+use std::collections::BTreeSet;
+use std::time::{SystemTime, UNIX_EPOCH};
+
+use adkra::experience::{Execution, ExecutionError, FluentKey, Outcome};
+use adkra::store::{ExperienceStore, StoreError};
+use pddl_parse::ast::{self, Domain, Problem};
+use planner::{Plan, PlanStep, Status};
+
+pub use messages::{ActionDispatch, ActionFeedback, FeedbackStatus, KeyValue};
+pub use state::problem_at_state;
+
+/// Why a robot could not take or finish a dispatch.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BackendError {
+    /// The robot cannot be reached (and reconnecting gave up); the action
+    /// was not started.
+    #[error("robot unavailable: {0}")]
+    Unavailable(String),
+    /// The robot answered something that does not follow the protocol.
+    #[error("protocol error: {0}")]
+    Protocol(String),
+    /// The robot has no controller for the action.
+    #[error("the robot cannot perform `{0}`")]
+    Unsupported(String),
+}
+
+/// A robot, simulated or real: takes one dispatch and answers with its
+/// final feedback ([`FeedbackStatus::Achieved`], [`FeedbackStatus::Failed`]
+/// or [`FeedbackStatus::FailedUnknown`]).
+pub trait Backend {
+    /// Executes one action. A robot lost after the action started answers
+    /// `Ok` with [`FeedbackStatus::FailedUnknown`]; `Err` means nothing was
+    /// started.
+    fn dispatch(&mut self, dispatch: &ActionDispatch) -> Result<ActionFeedback, BackendError>;
+}
+
+impl<B: Backend + ?Sized> Backend for &mut B {
+    fn dispatch(&mut self, dispatch: &ActionDispatch) -> Result<ActionFeedback, BackendError> {
+        (**self).dispatch(dispatch)
+    }
+}
+
+impl<B: Backend + ?Sized> Backend for Box<B> {
+    fn dispatch(&mut self, dispatch: &ActionDispatch) -> Result<ActionFeedback, BackendError> {
+        (**self).dispatch(dispatch)
+    }
+}
+
+/// What learning from one execution found.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Learning {
+    /// For a failure: the attributes blamed (canonical texts, as the
+    /// refiner reports them); empty when nothing was detected.
+    pub blamed: Vec<String>,
+    /// Whether the knowledge changed (a refinement applied or reverted).
+    pub changed: bool,
+    /// One line per event, for logs.
+    pub notes: Vec<String>,
+}
+
+/// The knowledge the loop plans with, and how it learns.
+pub trait Knowledge {
+    /// The domain in force.
+    fn domain(&self) -> &Domain;
+    /// The problem in force (refined bounds live in its `:init`).
+    fn problem(&self) -> &Problem;
+    /// Learns from one stored execution.
+    fn observe(&mut self, execution: &Execution) -> Result<Learning, ExecError>;
+}
+
+/// Knowledge that never changes: the run without ADKRA.
+#[derive(Debug, Clone)]
+pub struct StaticKnowledge {
+    /// The domain.
+    pub domain: Domain,
+    /// The problem.
+    pub problem: Problem,
+}
+
+impl Knowledge for StaticKnowledge {
+    fn domain(&self) -> &Domain {
+        &self.domain
+    }
+    fn problem(&self) -> &Problem {
+        &self.problem
+    }
+    fn observe(&mut self, _execution: &Execution) -> Result<Learning, ExecError> {
+        Ok(Learning::default())
+    }
+}
+
+/// Why the loop stopped with an error (as opposed to a task outcome).
+#[derive(Debug, thiserror::Error)]
+pub enum ExecError {
+    /// Recording an execution failed.
+    #[error("experience store: {0}")]
+    Store(#[from] StoreError),
+    /// An execution record is malformed (a name that is not PDDL).
+    #[error("execution record: {0}")]
+    Record(#[from] ExecutionError),
+    /// The knowledge could not learn from an execution.
+    #[error("knowledge refinement: {0}")]
+    Refine(String),
+    /// The robot is gone.
+    #[error("{0}")]
+    Backend(#[from] BackendError),
+    /// A planned step names an action the domain does not have.
+    #[error("plan step `{0}` is not an action of the domain")]
+    UnknownAction(String),
+}
+
+/// Settings of the loop.
+#[derive(Debug, Clone)]
+pub struct ExecutorConfig {
+    /// Planner settings.
+    pub planner: planner::Config,
+    /// How many times a task is replanned after failures before giving up
+    /// (0: the first failure ends the task, as in the paper's procedure).
+    pub max_replans: usize,
+    /// How many actions with unknown outcome (robot lost mid-action) a task
+    /// tolerates; each is retried after a replan.
+    pub max_unknown: usize,
+}
+
+impl Default for ExecutorConfig {
+    fn default() -> ExecutorConfig {
+        ExecutorConfig {
+            planner: planner::Config::default(),
+            max_replans: 3,
+            max_unknown: 5,
+        }
+    }
+}
+
+/// One dispatched action and everything that came of it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExecutionRecord {
+    /// What was sent.
+    pub dispatch: ActionDispatch,
+    /// What came back.
+    pub feedback: ActionFeedback,
+    /// What was stored (with its id when there is a store).
+    pub execution: Execution,
+    /// What the knowledge learned from it.
+    pub learning: Learning,
+}
+
+/// How a task ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TaskOutcome {
+    /// Every step of a plan was achieved.
+    Achieved,
+    /// A step failed and the replan budget is spent.
+    GaveUp,
+    /// The planner proved that no plan exists with the knowledge in force.
+    Unsolvable,
+    /// The planner stopped without a plan (limit, unsupported construct).
+    PlannerStopped(String),
+}
+
+/// The result of [`Executor::run_task`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskReport {
+    /// How it ended.
+    pub outcome: TaskOutcome,
+    /// Every dispatched action, in order.
+    pub records: Vec<ExecutionRecord>,
+    /// The plans made (the first, then one per replan).
+    pub plans: Vec<Plan>,
+}
+
+impl TaskReport {
+    /// The records of actions that failed (outcome known).
+    pub fn failures(&self) -> impl Iterator<Item = &ExecutionRecord> {
+        self.records
+            .iter()
+            .filter(|it| it.execution.outcome == Outcome::Failed)
+    }
+}
+
+/// The dispatch loop over one backend and an optional experience store.
+pub struct Executor<'a> {
+    backend: &'a mut dyn Backend,
+    store: Option<&'a mut ExperienceStore>,
+    config: ExecutorConfig,
+    next_action_id: u64,
+    next_plan_id: u64,
+}
+
+impl<'a> Executor<'a> {
+    /// A loop dispatching to `backend`, recording into `store` if given.
+    pub fn new(
+        backend: &'a mut dyn Backend,
+        store: Option<&'a mut ExperienceStore>,
+        config: ExecutorConfig,
+    ) -> Executor<'a> {
+        Executor {
+            backend,
+            store,
+            config,
+            next_action_id: 0,
+            next_plan_id: 0,
+        }
+    }
+
+    /// Plans and executes the knowledge's task until its goal is achieved,
+    /// the planner finds no plan, or the replan budget is spent.
+    pub fn run_task(&mut self, knowledge: &mut dyn Knowledge) -> Result<TaskReport, ExecError> {
+        let mut report = TaskReport {
+            outcome: TaskOutcome::GaveUp,
+            records: Vec::new(),
+            plans: Vec::new(),
+        };
+        // Steps achieved so far: the believed state is the knowledge's
+        // initial state advanced by them (refined bounds are static, so
+        // replaying the prefix under new knowledge is sound).
+        let mut achieved: Vec<PlanStep> = Vec::new();
+        let mut n_failures = 0;
+        let mut n_unknown = 0;
+        loop {
+            let problem = problem_at_state(knowledge.domain(), knowledge.problem(), &achieved);
+            let outcome = planner::solve(knowledge.domain(), &problem, &self.config.planner);
+            let plan = match outcome.status {
+                Status::Solved { plan, .. } => plan,
+                Status::Unsolvable => {
+                    report.outcome = TaskOutcome::Unsolvable;
+                    return Ok(report);
+                }
+                Status::Error(error) => {
+                    report.outcome = TaskOutcome::PlannerStopped(error.to_string());
+                    return Ok(report);
+                }
+                other => {
+                    report.outcome = TaskOutcome::PlannerStopped(format!("{other:?}"));
+                    return Ok(report);
+                }
+            };
+            let plan_id = self.next_plan_id;
+            self.next_plan_id += 1;
+            report.plans.push(plan.clone());
+            let mut interrupted = None;
+            for step in &plan.steps {
+                let dispatch = self.make_dispatch(knowledge.domain(), plan_id, step)?;
+                let feedback = self.backend.dispatch(&dispatch)?;
+                let record = self.record(knowledge, dispatch, feedback)?;
+                let status = record.feedback.status;
+                report.records.push(record);
+                match status {
+                    FeedbackStatus::Achieved => achieved.push(step.clone()),
+                    FeedbackStatus::Failed | FeedbackStatus::Enabled => {
+                        interrupted = Some(FeedbackStatus::Failed);
+                        break;
+                    }
+                    FeedbackStatus::FailedUnknown => {
+                        interrupted = Some(FeedbackStatus::FailedUnknown);
+                        break;
+                    }
+                }
+            }
+            match interrupted {
+                None => {
+                    report.outcome = TaskOutcome::Achieved;
+                    return Ok(report);
+                }
+                Some(FeedbackStatus::FailedUnknown) => {
+                    // The action may or may not have happened; we assume it
+                    // did not (ROSPlan's action interface only applies
+                    // effects on success) and try again once the robot is
+                    // back, which the backend's reconnect takes care of.
+                    n_unknown += 1;
+                    if n_unknown > self.config.max_unknown {
+                        return Ok(report);
+                    }
+                }
+                Some(_) => {
+                    n_failures += 1;
+                    if n_failures > self.config.max_replans {
+                        return Ok(report);
+                    }
+                }
+            }
+        }
+    }
+
+    fn make_dispatch(
+        &mut self,
+        domain: &Domain,
+        plan_id: u64,
+        step: &PlanStep,
+    ) -> Result<ActionDispatch, ExecError> {
+        let action = find_action(domain, &step.action)
+            .ok_or_else(|| ExecError::UnknownAction(step.to_pddl()))?;
+        if action.parameters.len() != step.args.len() {
+            return Err(ExecError::UnknownAction(step.to_pddl()));
+        }
+        let parameters = action
+            .parameters
+            .iter()
+            .zip(&step.args)
+            .map(|(parameter, arg)| KeyValue {
+                key: parameter_key(&parameter.name),
+                value: arg.to_ascii_lowercase(),
+            })
+            .collect();
+        let action_id = self.next_action_id;
+        self.next_action_id += 1;
+        Ok(ActionDispatch {
+            action_id,
+            plan_id,
+            name: step.action.to_ascii_lowercase(),
+            parameters,
+        })
+    }
+
+    fn record(
+        &mut self,
+        knowledge: &mut dyn Knowledge,
+        dispatch: ActionDispatch,
+        feedback: ActionFeedback,
+    ) -> Result<ExecutionRecord, ExecError> {
+        let outcome = match feedback.status {
+            FeedbackStatus::Achieved => Outcome::Succeeded,
+            FeedbackStatus::Failed => Outcome::Failed,
+            // A backend that stops at "enabled" has not told us the end.
+            FeedbackStatus::FailedUnknown | FeedbackStatus::Enabled => Outcome::FailedUnknown,
+        };
+        let mut execution = Execution {
+            id: None,
+            action: dispatch.name.clone(),
+            args: dispatch.args(),
+            outcome,
+            observed: feedback.observed.clone(),
+            time: Some(unix_time()),
+            kb_version: None,
+        }
+        .validated()?;
+        if let Some(store) = self.store.as_deref_mut() {
+            execution.id = Some(store.insert_execution(&execution)?);
+        }
+        let learning = knowledge.observe(&execution)?;
+        Ok(ExecutionRecord {
+            dispatch,
+            feedback,
+            execution,
+            learning,
+        })
+    }
+}
+
+/// The action named `name` (case-insensitive).
+pub fn find_action<'d>(domain: &'d Domain, name: &str) -> Option<&'d ast::Action> {
+    domain
+        .structures
+        .iter()
+        .find_map(|structure| match structure {
+            ast::Structure::Action(action) if action.name.is(name) => Some(action),
+            _ => None,
+        })
+}
+
+/// A parameter's dispatch key: its name without `?`, lower case.
+pub fn parameter_key(name: &ast::Name) -> String {
+    name.text
+        .strip_prefix('?')
+        .unwrap_or(&name.text)
+        .to_ascii_lowercase()
+}
+
+/// The function names of a set of fluents.
+pub fn function_names(fluents: &[FluentKey]) -> BTreeSet<String> {
+    fluents.iter().map(|it| it.name().to_owned()).collect()
+}
+
+fn unix_time() -> f64 {
+    SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0.0, |it| it.as_secs_f64())
+}

@@ -1,0 +1,188 @@
+//! The dispatch loop against a scripted backend.
+
+use std::collections::VecDeque;
+
+use adkra::experience::{Execution, Outcome};
+use adkra::store::{ExecutionFilter, ExperienceStore};
+use nao_exec::exec::{
+    ActionDispatch, ActionFeedback, Backend, BackendError, ExecError, Executor, ExecutorConfig,
+    FeedbackStatus, Knowledge, Learning, StaticKnowledge, TaskOutcome,
+};
+use pddl_parse::{Domain, Problem};
+
+use crate::support::{domain_at, problem_at, set_init};
+
+/// Answers dispatches from a script of statuses, logging what it got.
+struct Scripted {
+    script: VecDeque<FeedbackStatus>,
+    log: Vec<ActionDispatch>,
+}
+
+impl Backend for Scripted {
+    fn dispatch(&mut self, dispatch: &ActionDispatch) -> Result<ActionFeedback, BackendError> {
+        self.log.push(dispatch.clone());
+        let status = self.script.pop_front().unwrap_or(FeedbackStatus::Achieved);
+        Ok(ActionFeedback::new(dispatch.action_id, status))
+    }
+}
+
+/// Learns maxdis 23 from the first failure, like a perfect ADKRA would.
+struct FixOnFailure {
+    domain: Domain,
+    problem: Problem,
+    seen: Vec<Execution>,
+}
+
+impl Knowledge for FixOnFailure {
+    fn domain(&self) -> &Domain {
+        &self.domain
+    }
+    fn problem(&self) -> &Problem {
+        &self.problem
+    }
+    fn observe(&mut self, execution: &Execution) -> Result<Learning, ExecError> {
+        self.seen.push(execution.clone());
+        let mut learning = Learning::default();
+        if execution.outcome == Outcome::Failed {
+            set_init(&mut self.problem, "maxdis", &["grp"], 23.0);
+            learning.changed = true;
+            learning
+                .blamed
+                .push("(dist_to ?waypoint1 ?waypoint2)".into());
+        }
+        Ok(learning)
+    }
+}
+
+fn scripted(statuses: &[FeedbackStatus]) -> Scripted {
+    Scripted {
+        script: statuses.iter().copied().collect(),
+        log: Vec::new(),
+    }
+}
+
+#[test]
+fn dispatches_carry_parameter_names_and_ids() {
+    let mut backend = scripted(&[]);
+    let mut knowledge = StaticKnowledge {
+        domain: domain_at("domain.pddl"),
+        problem: problem_at("p01.pddl"),
+    };
+    let mut executor = Executor::new(&mut backend, None, ExecutorConfig::default());
+    let report = executor.run_task(&mut knowledge).unwrap();
+    assert_eq!(report.outcome, TaskOutcome::Achieved);
+    let names: Vec<&str> = backend.log.iter().map(|it| it.name.as_str()).collect();
+    assert_eq!(names, ["goto", "grip"]);
+    let grip = &backend.log[1];
+    assert_eq!(grip.action_id, 1);
+    let keys: Vec<&str> = grip.parameters.iter().map(|it| it.key.as_str()).collect();
+    assert_eq!(keys, ["r", "obj", "waypoint1", "waypoint2", "g"]);
+    assert_eq!(grip.parameter("?obj"), Some("redcup"));
+    assert_eq!(grip.parameter("waypoint1"), backend.log[0].parameter("to"));
+}
+
+#[test]
+fn a_failure_is_recorded_learned_from_and_replanned_from_the_state_reached() {
+    let mut backend = scripted(&[FeedbackStatus::Achieved, FeedbackStatus::Failed]);
+    let mut problem = problem_at("p01.pddl");
+    // wp2 (25 cm) and wp3 (21 cm) pass the faulty maxdis 27; only wp3
+    // passes the learned 23.
+    set_init(&mut problem, "dist_to", &["wp4", "wp1"], 40.0);
+    set_init(&mut problem, "dist_to", &["wp3", "wp1"], 21.0);
+    let mut knowledge = FixOnFailure {
+        domain: domain_at("domain.pddl"),
+        problem,
+        seen: Vec::new(),
+    };
+    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let config = ExecutorConfig {
+        max_replans: 1,
+        ..ExecutorConfig::default()
+    };
+    let mut executor = Executor::new(&mut backend, Some(&mut store), config);
+    let report = executor.run_task(&mut knowledge).unwrap();
+    assert_eq!(report.outcome, TaskOutcome::Achieved);
+    assert_eq!(report.plans.len(), 2);
+    assert_eq!(report.records[1].execution.outcome, Outcome::Failed);
+    assert_eq!(report.records[1].learning.blamed.len(), 1);
+    let first_stand = backend.log[0].parameter("to").unwrap().to_owned();
+    // The replan starts where the first goto ended: either it grips from
+    // there or it walks away from there.
+    let replan_first = &backend.log[2];
+    match replan_first.name.as_str() {
+        "grip" => assert_eq!(
+            replan_first.parameter("waypoint1"),
+            Some(first_stand.as_str())
+        ),
+        _ => assert_eq!(replan_first.parameter("from"), Some(first_stand.as_str())),
+    }
+    let last = backend.log.last().unwrap();
+    assert_eq!(last.name, "grip");
+    assert_eq!(last.parameter("waypoint1"), Some("wp3"));
+    assert_eq!(knowledge.seen.len(), backend.log.len());
+    let stored = store.executions(&ExecutionFilter::default()).unwrap();
+    assert_eq!(stored.len(), backend.log.len());
+    assert_eq!(stored[1].outcome, Outcome::Failed);
+    assert!(report.records.iter().all(|it| it.execution.id.is_some()));
+}
+
+#[test]
+fn the_replan_budget_bounds_the_attempts() {
+    let always_fail = [FeedbackStatus::Failed; 10];
+    let mut backend = scripted(&always_fail);
+    let mut knowledge = StaticKnowledge {
+        domain: domain_at("domain.pddl"),
+        problem: problem_at("p01.pddl"),
+    };
+    let config = ExecutorConfig {
+        max_replans: 2,
+        ..ExecutorConfig::default()
+    };
+    let mut executor = Executor::new(&mut backend, None, config);
+    let report = executor.run_task(&mut knowledge).unwrap();
+    assert_eq!(report.outcome, TaskOutcome::GaveUp);
+    assert_eq!(report.plans.len(), 3);
+    assert_eq!(report.failures().count(), 3);
+}
+
+#[test]
+fn unknown_outcomes_are_recorded_and_retried() {
+    let mut backend = scripted(&[FeedbackStatus::Achieved, FeedbackStatus::FailedUnknown]);
+    let mut knowledge = StaticKnowledge {
+        domain: domain_at("domain.pddl"),
+        problem: problem_at("p01.pddl"),
+    };
+    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let mut executor = Executor::new(&mut backend, Some(&mut store), ExecutorConfig::default());
+    let report = executor.run_task(&mut knowledge).unwrap();
+    assert_eq!(report.outcome, TaskOutcome::Achieved);
+    let outcomes: Vec<Outcome> = store
+        .executions(&ExecutionFilter::default())
+        .unwrap()
+        .iter()
+        .map(|it| it.outcome)
+        .collect();
+    assert_eq!(
+        outcomes,
+        [
+            Outcome::Succeeded,
+            Outcome::FailedUnknown,
+            Outcome::Succeeded
+        ]
+    );
+}
+
+#[test]
+fn an_unsolvable_task_dispatches_nothing() {
+    let mut backend = scripted(&[]);
+    let mut problem = problem_at("p01.pddl");
+    set_init(&mut problem, "maxdis", &["grp"], 16.0);
+    let mut knowledge = StaticKnowledge {
+        domain: domain_at("domain.pddl"),
+        problem,
+    };
+    let mut executor = Executor::new(&mut backend, None, ExecutorConfig::default());
+    let report = executor.run_task(&mut knowledge).unwrap();
+    assert_eq!(report.outcome, TaskOutcome::Unsolvable);
+    assert!(backend.log.is_empty());
+}

@@ -1,0 +1,6 @@
+//! Integration tests of nao-exec: the dispatch loop, the backends, the
+//! remote protocol and the experiment runner.
+
+mod exec_loop;
+mod support;
+mod truth;
