@@ -114,17 +114,13 @@ impl Lowerer<'_> {
                 SectionKind::Requirements
             }
             ":types" => {
-                let types = self
-                    .typed_list(items, Entries::Names, TYPES_HELP)
-                    .unwrap_or_default();
-                res.types.extend(types);
+                let types = self.typed_list(items, Entries::Names, TYPES_HELP);
+                res.types.extend(self.or_release(node, types));
                 SectionKind::Types
             }
             ":constants" => {
-                let constants = self
-                    .typed_list(items, Entries::Names, CONSTANTS_HELP)
-                    .unwrap_or_default();
-                res.constants.extend(constants);
+                let constants = self.typed_list(items, Entries::Names, CONSTANTS_HELP);
+                res.constants.extend(self.or_release(node, constants));
                 SectionKind::Constants
             }
             ":predicates" => {
@@ -183,6 +179,15 @@ impl Lowerer<'_> {
             }
         };
         self.push_section(node, kind, keyword, &mut res.sections);
+    }
+
+    /// The entries of a typed-list section, or none after an error; then
+    /// the comments the entries took go back to the section.
+    pub(crate) fn or_release<T>(&mut self, node: Sexpr<'_>, entries: Option<Vec<T>>) -> Vec<T> {
+        entries.unwrap_or_else(|| {
+            self.release(node);
+            Vec::new()
+        })
     }
 
     /// Records a section's metadata; warns when it was already there.

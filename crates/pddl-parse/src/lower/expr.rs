@@ -56,6 +56,13 @@ impl Lowerer<'_> {
             _ => None,
         };
         let Some(op) = op else {
+            // Some IPC files write `(total-time)` for `total-time`.
+            if head.is_word("total-time") && node.children().nth(1).is_none() {
+                return Some(NumExpr {
+                    kind: NumExprKind::TotalTime(span),
+                    span,
+                });
+            }
             if head.is_word("is-violated") && head.atom_kind() == Some(AtomKind::Name) {
                 let name = self.name(
                     node.children().nth(1),

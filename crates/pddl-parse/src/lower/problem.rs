@@ -73,10 +73,8 @@ impl Lowerer<'_> {
                 SectionKind::Requirements
             }
             ":objects" => {
-                let objects = self
-                    .typed_list(items, Entries::Names, OBJECTS_HELP)
-                    .unwrap_or_default();
-                res.objects.extend(objects);
+                let objects = self.typed_list(items, Entries::Names, OBJECTS_HELP);
+                res.objects.extend(self.or_release(node, objects));
                 SectionKind::Objects
             }
             ":init" => {

@@ -452,6 +452,14 @@ fn problem_sections() {
     .metric
     .unwrap();
     assert_eq!(expr(&metric.expr), "total-time");
+    let metric = parse_problem(
+        "(define (problem p) (:domain d) (:metric minimize (+ (* 2 (total-time)) (total-cost))))",
+        FileId(0),
+    )
+    .tree
+    .metric
+    .unwrap();
+    assert_eq!(expr(&metric.expr), "[+ [* 2=2 total-time] f:total-cost]");
 }
 
 #[test]
@@ -693,6 +701,88 @@ proptest::proptest! {
         let _ = parse_file(&text, FileId(0));
     }
 
+    #[test]
+    fn every_comment_lands_in_the_tree(text in "[()a-z?:;= \\n.0-9-]{0,200}") {
+        let parse = parse_domain(&text, FileId(0));
+        let mut check = crate::corpus::TreeCheck::new(&text);
+        check.domain(&parse.tree);
+        proptest::prop_assert_eq!(check.n_comments, crate::corpus::count_comments(&text));
+    }
+
+    #[test]
+    fn every_comment_lands_in_a_nearly_valid_tree(
+        pieces in proptest::collection::vec(proptest::sample::select(PIECES), 0..80)
+    ) {
+        let text = format!("(define (domain d) {}", pieces.join(" "));
+        let parse = parse_domain(&text, FileId(0));
+        let mut check = crate::corpus::TreeCheck::new(&text);
+        check.domain(&parse.tree);
+        proptest::prop_assert!(check.problems.is_empty(), "{:?}", check.problems);
+        proptest::prop_assert_eq!(check.n_comments, crate::corpus::count_comments(&text));
+    }
+
+    #[test]
+    fn every_comment_lands_in_a_nearly_valid_problem(
+        pieces in proptest::collection::vec(proptest::sample::select(PIECES), 0..80)
+    ) {
+        let text = format!("(define (problem p) (:domain d) {}", pieces.join(" "));
+        let parse = parse_problem(&text, FileId(0));
+        let mut check = crate::corpus::TreeCheck::new(&text);
+        check.problem(&parse.tree);
+        proptest::prop_assert!(check.problems.is_empty(), "{:?}", check.problems);
+        proptest::prop_assert_eq!(check.n_comments, crate::corpus::count_comments(&text));
+    }
+}
+
+/// Fragments that combine into plausible, often broken, PDDL.
+const PIECES: &[&str] = &[
+    "(",
+    ")",
+    "; note\n",
+    "\n; own line\n",
+    "(:predicates",
+    "(p ?x - t)",
+    "(q)",
+    "(:types",
+    "a b - t",
+    "- (either t u)",
+    "(:constants",
+    "c1 c2 - t",
+    "(:functions",
+    "(f ?x) - number",
+    "(:action a",
+    "(:durative-action m",
+    ":parameters",
+    "(?x - t)",
+    ":precondition",
+    ":effect",
+    ":duration",
+    "(= ?duration 2)",
+    ":condition",
+    "(at start (p ?x))",
+    "(and",
+    "(not",
+    "(p ?x)",
+    "(> (f ?x) -1.5)",
+    "(increase (f ?x) 2)",
+    "(forall (?y) (p ?y))",
+    "(when (q) (p ?x))",
+    "(:objects",
+    "o1 o2 - t",
+    "(:init",
+    "(= (f o1) 3)",
+    "(at 2 (q))",
+    "(:goal",
+    "(:metric minimize (total-cost))",
+    "?x",
+    "3",
+    ":bogus",
+    "(:derived (r ?x) (p ?x))",
+    "(:unknown 1)",
+    "(:constraints (always (q)))",
+];
+
+proptest::proptest! {
     #[test]
     fn arbitrary_text_never_panics(text in "[()a-z?:;= \\n.0-9-]{0,200}") {
         let _ = parse_file(&text, FileId(0));
