@@ -106,7 +106,6 @@ pub struct SexprTree<'src> {
     text: &'src str,
     file: FileId,
     nodes: Vec<Node>,
-    n_roots: usize,
     comments: Vec<RawComment>,
     max_depth: usize,
 }
@@ -141,7 +140,6 @@ impl<'src> SexprTree<'src> {
             tree: self,
             next: 0,
             end: self.nodes.len() as u32,
-            n_left: self.n_roots,
         }
     }
 
@@ -242,16 +240,16 @@ impl<'t> Sexpr<'t> {
     /// The children of a list (empty for atoms).
     pub fn children(self) -> Children<'t> {
         let node = self.raw();
-        let (next, n_left) = if node.kind == NodeKind::List {
-            (self.idx + 1, usize::MAX)
+        // An atom's subtree is itself, so its child range is empty.
+        let next = if node.kind == NodeKind::List {
+            self.idx + 1
         } else {
-            (node.next, 0)
+            node.next
         };
         Children {
             tree: self.tree,
             next,
             end: node.next,
-            n_left,
         }
     }
 
@@ -267,14 +265,13 @@ pub struct Children<'t> {
     tree: &'t SexprTree<'t>,
     next: u32,
     end: u32,
-    n_left: usize,
 }
 
 impl<'t> Iterator for Children<'t> {
     type Item = Sexpr<'t>;
 
     fn next(&mut self) -> Option<Sexpr<'t>> {
-        if self.next >= self.end || self.n_left == 0 {
+        if self.next >= self.end {
             return None;
         }
         let res = Sexpr {
@@ -282,7 +279,6 @@ impl<'t> Iterator for Children<'t> {
             idx: self.next,
         };
         self.next = res.raw().next;
-        self.n_left = self.n_left.saturating_sub(1);
         Some(res)
     }
 }
@@ -308,7 +304,6 @@ pub fn parse_sexprs(text: &str, file: FileId) -> (SexprTree<'_>, Vec<Diagnostic>
         open: Vec::new(),
         pending: Vec::new(),
         last_sibling: None,
-        n_roots: 0,
         max_depth: 0,
     };
     builder.run();
@@ -316,7 +311,6 @@ pub fn parse_sexprs(text: &str, file: FileId) -> (SexprTree<'_>, Vec<Diagnostic>
         text,
         file,
         nodes: builder.nodes,
-        n_roots: builder.n_roots,
         comments: builder.comments,
         max_depth: builder.max_depth,
     };
@@ -487,7 +481,6 @@ struct Builder<'src> {
     pending: Vec<usize>,
     /// The last completed node in the current list (or top level).
     last_sibling: Option<u32>,
-    n_roots: usize,
     max_depth: usize,
 }
 
@@ -587,9 +580,6 @@ impl Builder<'_> {
             end: end as u32,
             next: idx + 1,
         });
-        if self.open.is_empty() {
-            self.n_roots += 1;
-        }
         for comment_idx in self.pending.drain(..) {
             self.comments[comment_idx].owner = Some(idx);
         }

@@ -167,14 +167,7 @@ impl Lowerer<'_> {
                 return;
             }
             other => {
-                self.other_section(
-                    node,
-                    keyword,
-                    other,
-                    PROBLEM_SECTIONS,
-                    "domain",
-                    DOMAIN_HELP,
-                );
+                self.other_section(keyword, other, PROBLEM_SECTIONS, "domain", DOMAIN_HELP);
                 return;
             }
         };
@@ -220,10 +213,9 @@ impl Lowerer<'_> {
         });
     }
 
-    /// Unknown or misplaced sections.
+    /// Unknown or misplaced sections. Their comments go to the file.
     pub(crate) fn other_section(
         &mut self,
-        node: Sexpr<'_>,
         keyword: Sexpr<'_>,
         word: &str,
         misplaced: &[&str],
@@ -260,8 +252,6 @@ impl Lowerer<'_> {
                 .with_help(help),
             );
         }
-        // Its comments go to the enclosing file.
-        let _ = node;
     }
 
     fn structure(

@@ -317,9 +317,8 @@ impl<'t> Lowerer<'t> {
                         )
                         .with_help(DEFINE_HELP),
                     );
-                    // Mark as found so later roots report `extra-top-level`
-                    // only if this was really meant as the define.
-                    res = None;
+                    // This list was meant as the define; what follows it is
+                    // not worth a second complaint.
                     break;
                 }
             }

@@ -105,14 +105,7 @@ impl Lowerer<'_> {
                 SectionKind::Metric
             }
             other => {
-                self.other_section(
-                    node,
-                    keyword,
-                    other,
-                    DOMAIN_SECTIONS,
-                    "problem",
-                    PROBLEM_HELP,
-                );
+                self.other_section(keyword, other, DOMAIN_SECTIONS, "problem", PROBLEM_HELP);
                 return;
             }
         };

@@ -1,6 +1,7 @@
 //! Typed lists, types, skeletons and function declarations.
 use super::{describe, describe_opt, merge_trivia, Lowerer};
 use crate::ast::{FunctionDecl, FunctionType, Skeleton, Type, TypedName};
+use crate::diagnostic::Diagnostic;
 use crate::sexpr::{AtomKind, Sexpr};
 
 /// What the entries of a typed list must be.
@@ -42,7 +43,7 @@ impl Lowerer<'_> {
                 };
                 if res.len() == group_start && n_rejected == 0 {
                     self.diag(
-                        crate::diagnostic::Diagnostic::error(
+                        Diagnostic::error(
                             "expected-name",
                             item.span(),
                             format!("expected {} before `- type`, found `-`", entries.noun()),
@@ -72,7 +73,7 @@ impl Lowerer<'_> {
             };
             if !fits {
                 self.diag(
-                    crate::diagnostic::Diagnostic::error(
+                    Diagnostic::error(
                         if entries == Entries::Variables {
                             "expected-variable"
                         } else {
@@ -206,7 +207,7 @@ impl Lowerer<'_> {
                 };
                 if res.len() == group_start {
                     self.diag(
-                        crate::diagnostic::Diagnostic::error(
+                        Diagnostic::error(
                             "expected-skeleton",
                             item.span(),
                             "expected a function declaration `(NAME ?x - type ...)` before `- type`, found `-`",
