@@ -818,3 +818,37 @@ fn deepest_allowed_nesting_lowers_in_a_small_stack() {
         assert!(ok, "case {idx} failed on a 256 KB stack");
     }
 }
+
+#[test]
+fn keywords_and_names_are_case_insensitive_and_keep_their_spelling() {
+    let text = "(DEFINE (DOMAIN Dom) (:Requirements :STRIPS)
+  (:PREDICATES (P ?X))
+  (:ACTION Act :PARAMETERS (?X) :PRECONDITION (AND (P ?X) (NOT (= ?X ?X)))
+     :EFFECT (AND (NOT (P ?X)) (INCREASE (TOTAL-COST) 1))))";
+    let parse = parse_domain(text, FileId(0));
+    assert_eq!(codes(&parse.diagnostics), "");
+    let domain = parse.tree;
+    assert_eq!(domain.name.text, "Dom");
+    assert!(domain.has_requirement(":strips"));
+    let action = domain.action("act").unwrap();
+    assert_eq!(action.name.text, "Act");
+    assert_eq!(
+        gd(action.precondition.as_ref().unwrap()),
+        "and{(P var:?X) not (= var:?X var:?X)}"
+    );
+    assert_eq!(
+        effect(action.effect.as_ref().unwrap()),
+        "and{del (P var:?X) increase(f:TOTAL-COST, 1=1)}"
+    );
+}
+
+#[test]
+fn misplaced_sections_are_errors() {
+    let parse = parse_problem(
+        "(define (problem p) (:domain d) (:predicates (q)))",
+        FileId(0),
+    );
+    assert_eq!(codes(&parse.diagnostics), "misplaced-section");
+    let parse = parse_domain("(define (domain d) (:objects a))", FileId(0));
+    assert_eq!(codes(&parse.diagnostics), "misplaced-section");
+}
