@@ -87,3 +87,89 @@ fn syntax_error_cases_report_their_code() {
         );
     }
 }
+
+/// Every code the parser (both levels) can emit.
+const PARSE_CODES: &[&str] = &[
+    "unclosed-list",
+    "unexpected-close-paren",
+    "unexpected-character",
+    "nesting-too-deep",
+    "wrong-file-kind",
+    "extra-top-level",
+    "expected-define",
+    "expected-header",
+    "expected-name",
+    "expected-term",
+    "expected-type",
+    "expected-variable",
+    "expected-skeleton",
+    "expected-expression",
+    "wrong-operand-count",
+    "expected-fluent",
+    "expected-goal",
+    "expected-number",
+    "expected-atom",
+    "expected-effect",
+    "unexpected-item",
+    "expected-section",
+    "duplicate-section",
+    "misplaced-section",
+    "unknown-section",
+    "expected-requirement",
+    "unexpected-key",
+    "expected-key",
+    "missing-value",
+    "duplicate-key",
+    "expected-init-element",
+    "expected-metric",
+];
+
+#[test]
+fn every_parse_diagnostic_has_an_invalid_case() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/invalid");
+    for code in PARSE_CODES {
+        let single = dir.join(format!("{code}.pddl"));
+        let pair = dir.join(format!("{code}.problem.pddl"));
+        assert!(
+            single.is_file() || pair.is_file(),
+            "no invalid case for `{code}`"
+        );
+    }
+}
+
+/// The parser's codes are exactly [`PARSE_CODES`]: scan its sources for
+/// `Diagnostic::error("code"` and the like, so a new code cannot be added
+/// without a case.
+#[test]
+fn parse_codes_list_is_complete() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = vec![src.join("sexpr.rs")];
+    for entry in std::fs::read_dir(src.join("lower")).unwrap().flatten() {
+        files.push(entry.path());
+    }
+    let mut found = std::collections::BTreeSet::new();
+    for path in files {
+        let text = read(&path);
+        // Codes are the first string argument of a diagnostic constructor
+        // or of `fail`, always on the following line after rustfmt.
+        let lines: Vec<&str> = text.lines().collect();
+        for (idx, line) in lines.iter().enumerate() {
+            let opens = ["Diagnostic::error(", "Diagnostic::warning(", "self.fail("];
+            if !opens.iter().any(|it| line.trim_end().ends_with(it)) {
+                continue;
+            }
+            let next = lines.get(idx + 1).map_or("", |it| it.trim());
+            if let Some(code) = next.strip_prefix('"').and_then(|it| it.split('"').next()) {
+                found.insert(code.to_owned());
+            }
+        }
+    }
+    let listed: std::collections::BTreeSet<String> =
+        PARSE_CODES.iter().map(|it| (*it).to_owned()).collect();
+    let missing: Vec<_> = found.difference(&listed).collect();
+    assert!(
+        missing.is_empty(),
+        "codes without an entry in PARSE_CODES: {missing:?}"
+    );
+    assert!(found.len() >= 25, "scan found only {found:?}");
+}
