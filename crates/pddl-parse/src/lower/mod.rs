@@ -6,6 +6,22 @@
 //! broken `(:action ...)` costs only that action, and inside a conjunction
 //! every broken conjunct is reported before the action is given up.
 //!
+//! Readings worth knowing (all lenient, so IPC files parse):
+//! - `(= t1 t2)` with two names or `?variables` is an equality atom; any
+//!   other `=` is a numeric comparison.
+//! - `(assign (f ...) x)` with a bare name or variable `x` is an object
+//!   assignment; a 0-ary numeric fluent must be written `(g)` there.
+//! - A list headed by a PDDL 3 modal word (`always`, `within`, ...) whose
+//!   last argument is a list is a modal goal wherever it appears.
+//! - `(at start ...)`/`(at end ...)` effects are accepted outside durative
+//!   actions; judging that is the check pass's business.
+//! - Comments inside nodes without trivia (expressions, atoms, keywords)
+//!   become trailing comments of the nearest enclosing node with trivia.
+//!
+//! Not supported: nested function terms as arguments (`(f (g ?x))`, PDDL
+//! 3.1) and numbers as object names; they give `expected-term` (or
+//! `expected-name` in declarations).
+//!
 //! Recursion here follows the nesting of the s-expression tree, which the
 //! first level caps at [`crate::MAX_NESTING_DEPTH`]; deep trees are lowered
 //! on a thread with a large stack (see `lowered`), so no input can overflow
