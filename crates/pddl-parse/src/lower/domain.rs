@@ -114,17 +114,13 @@ impl Lowerer<'_> {
                 SectionKind::Requirements
             }
             ":types" => {
-                let types = self
-                    .typed_list(items, Entries::Names, TYPES_HELP)
-                    .unwrap_or_default();
-                res.types.extend(types);
+                let types = self.typed_list(items, Entries::Names, TYPES_HELP);
+                res.types.extend(self.or_release(node, types));
                 SectionKind::Types
             }
             ":constants" => {
-                let constants = self
-                    .typed_list(items, Entries::Names, CONSTANTS_HELP)
-                    .unwrap_or_default();
-                res.constants.extend(constants);
+                let constants = self.typed_list(items, Entries::Names, CONSTANTS_HELP);
+                res.constants.extend(self.or_release(node, constants));
                 SectionKind::Constants
             }
             ":predicates" => {
@@ -171,18 +167,20 @@ impl Lowerer<'_> {
                 return;
             }
             other => {
-                self.other_section(
-                    node,
-                    keyword,
-                    other,
-                    PROBLEM_SECTIONS,
-                    "domain",
-                    DOMAIN_HELP,
-                );
+                self.other_section(keyword, other, PROBLEM_SECTIONS, "domain", DOMAIN_HELP);
                 return;
             }
         };
         self.push_section(node, kind, keyword, &mut res.sections);
+    }
+
+    /// The entries of a typed-list section, or none after an error; then
+    /// the comments the entries took go back to the section.
+    pub(crate) fn or_release<T>(&mut self, node: Sexpr<'_>, entries: Option<Vec<T>>) -> Vec<T> {
+        entries.unwrap_or_else(|| {
+            self.release(node);
+            Vec::new()
+        })
     }
 
     /// Records a section's metadata; warns when it was already there.
@@ -215,10 +213,9 @@ impl Lowerer<'_> {
         });
     }
 
-    /// Unknown or misplaced sections.
+    /// Unknown or misplaced sections. Their comments go to the file.
     pub(crate) fn other_section(
         &mut self,
-        node: Sexpr<'_>,
         keyword: Sexpr<'_>,
         word: &str,
         misplaced: &[&str],
@@ -255,8 +252,6 @@ impl Lowerer<'_> {
                 .with_help(help),
             );
         }
-        // Its comments go to the enclosing file.
-        let _ = node;
     }
 
     fn structure(
