@@ -1,1 +1,2 @@
 //! nao-exec
+pub mod sim;

@@ -1,0 +1,4 @@
+//! Simulated NAO.
+pub mod kinematics;
+#[cfg(test)]
+mod explore;
