@@ -1,2 +1,3 @@
-//! nao-exec
+//! nao-exec: the NAO executor and simulator.
 pub mod sim;
+pub mod svg;

@@ -35,6 +35,10 @@ pub const NECK_OFFSET: Vec3 = [0.0, 0.0, 126.5];
 pub const TOP_CAMERA_OFFSET: Vec3 = [58.71, 0.0, 63.64];
 /// Fixed downward pitch of the top camera in the head, radians (1.2 deg).
 pub const TOP_CAMERA_PITCH: f64 = 0.0209;
+/// Head to the bottom camera (V5).
+pub const BOTTOM_CAMERA_OFFSET: Vec3 = [50.71, 0.0, 17.74];
+/// Fixed downward pitch of the bottom camera in the head, radians (39.7 deg).
+pub const BOTTOM_CAMERA_PITCH: f64 = 0.6929;
 
 /// Number of right-arm joints we model (the hand open/close is not a joint
 /// of the chain).
@@ -241,15 +245,33 @@ pub fn right_arm_fk(angles: &ArmAngles) -> ArmKinematics {
     }
 }
 
+/// NAO's two head cameras.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HeadCamera {
+    /// Forehead camera, looking almost straight ahead.
+    Top,
+    /// Mouth camera, pitched 39.7 deg down for objects near the feet.
+    Bottom,
+}
+
 /// Pose of the top camera for the given head angles (radians). The camera
 /// frame looks along its x axis, y to the left of the image, z up.
 pub fn top_camera_pose(head_yaw: f64, head_pitch: f64) -> Pose {
+    camera_pose(HeadCamera::Top, head_yaw, head_pitch)
+}
+
+/// Pose of either head camera for the given head angles (radians).
+pub fn camera_pose(camera: HeadCamera, head_yaw: f64, head_pitch: f64) -> Pose {
+    let (offset, pitch) = match camera {
+        HeadCamera::Top => (TOP_CAMERA_OFFSET, TOP_CAMERA_PITCH),
+        HeadCamera::Bottom => (BOTTOM_CAMERA_OFFSET, BOTTOM_CAMERA_PITCH),
+    };
     Pose::IDENTITY
         .translate(NECK_OFFSET)
         .rotate_about(2, head_yaw)
         .rotate_about(1, head_pitch)
-        .translate(TOP_CAMERA_OFFSET)
-        .rotate_about(1, TOP_CAMERA_PITCH)
+        .translate(offset)
+        .rotate_about(1, pitch)
 }
 
 /// How the hand must point when it reaches the target.
@@ -262,6 +284,12 @@ pub enum Approach {
         /// Unit direction the hand's x axis should have.
         direction: Vec3,
         /// Largest accepted angle between the hand's x axis and `direction`.
+        tolerance: f64,
+    },
+    /// The fingers point within `tolerance` radians of horizontal, in any
+    /// compass direction (a side grasp of an upright cup).
+    Level {
+        /// Largest accepted tilt of the hand's x axis (radians).
         tolerance: f64,
     },
 }
@@ -447,6 +475,19 @@ fn linearise(
             n_rows = 6;
         }
     }
+    if let Approach::Level { tolerance } = approach {
+        let pointing = kinematics.hand_direction();
+        let limit = tolerance.sin();
+        let tilt = pointing[2];
+        if tilt.abs() > limit {
+            let weight = settings.direction_weight;
+            residual[3] = weight * (tilt.clamp(-limit, limit) - tilt);
+            for (column, joint) in kinematics.joints.iter().enumerate() {
+                jacobian[3][column] = weight * cross(joint.axis, pointing)[2];
+            }
+            n_rows = 4;
+        }
+    }
     (jacobian, residual, n_rows)
 }
 
@@ -520,13 +561,16 @@ fn evaluate(
             direction,
             tolerance,
         } => (angle_between(kinematics.hand_direction(), direction) - tolerance).max(0.0),
+        Approach::Level { tolerance } => {
+            let tilt = kinematics.hand_direction()[2].clamp(-1.0, 1.0).asin().abs();
+            (tilt - tolerance).max(0.0)
+        }
     };
     IkSolution {
         angles: *angles,
         position_error_mm,
         direction_error_rad,
-        reached: position_error_mm <= settings.position_tolerance_mm
-            && direction_error_rad <= 1e-3,
+        reached: position_error_mm <= settings.position_tolerance_mm && direction_error_rad <= 1e-3,
     }
 }
 
