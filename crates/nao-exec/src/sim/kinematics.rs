@@ -533,8 +533,9 @@ fn solve_symmetric(matrix: &mut [[f64; 6]; 6], rhs: &mut [f64; 6], n: usize) -> 
         let diagonal = matrix[col][col];
         for row in col + 1..n {
             let factor = matrix[row][col] / diagonal;
-            for k in col..n {
-                matrix[row][k] -= factor * matrix[col][k];
+            let pivot_row = matrix[col];
+            for (cell, pivot_cell) in matrix[row][col..n].iter_mut().zip(&pivot_row[col..n]) {
+                *cell -= factor * pivot_cell;
             }
             rhs[row] -= factor * rhs[col];
         }

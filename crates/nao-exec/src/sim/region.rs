@@ -55,7 +55,7 @@ impl Default for Grid {
 }
 
 fn axis(min: f64, max: f64, step: f64) -> Vec<f64> {
-    if !(step > 0.0) || max < min {
+    if step.is_nan() || step <= 0.0 || max < min {
         return vec![min];
     }
     // Rounding the count keeps 10..30 by 0.5 at exactly 41 points.

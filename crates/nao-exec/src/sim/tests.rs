@@ -214,7 +214,7 @@ fn region_ranges_read_rows_and_columns() {
         angle_step_deg: 1.0,
     };
     let region = Region::sweep(grid, |distance, angle| {
-        distance >= 1.0 && distance <= 3.0 && angle <= 0.0
+        (1.0..=3.0).contains(&distance) && angle <= 0.0
     });
     assert_eq!(region.distance_range_at(0.0), Some((1.0, 3.0)));
     assert_eq!(region.distance_range_at(1.0), None);
