@@ -4,8 +4,8 @@
 //! A grip succeeds when inverse kinematics finds right-arm joint angles
 //! inside the joint limits that put the grasp point within
 //! [`kinematics::IkSettings::position_tolerance_mm`] (10 mm) of the cup, and
-//! the cup is not on the outer side of the hand (see README.md,
-//! "Calibration").
+//! the cup is not on the outer side of the hand, and the robot's body is
+//! not inside the table (see README.md, "Calibration").
 //!
 //! ```
 //! use nao_exec::sim::NaoSim;
@@ -48,6 +48,8 @@ pub enum GripOutcome {
     OutOfReach,
     /// The cup lies on the outer side of the right hand.
     OuterSide,
+    /// The robot stands so close that its body is inside the table.
+    TableCollision,
 }
 
 /// The result of one simulated grip.
@@ -95,7 +97,9 @@ impl NaoSim {
         } else {
             solve_ik(target, Approach::Free, &settings)
         };
-        let outcome = if head_yaw_deg > self.scene.max_angle_deg {
+        let outcome = if self.scene.body_hits_table(distance_cm) {
+            GripOutcome::TableCollision
+        } else if head_yaw_deg > self.scene.max_angle_deg {
             GripOutcome::OuterSide
         } else if solution.reached {
             GripOutcome::Reached

@@ -26,6 +26,11 @@ pub struct SceneConfig {
     /// the robot's distance reading is taken from a reference point behind
     /// the cup, see README.md.
     pub distance_offset_mm: f64,
+    /// Distance from the table edge to the cup axis (mm).
+    pub cup_from_edge_mm: f64,
+    /// How far the robot's body reaches in front of the torso origin at
+    /// table height (mm); the table edge cannot be nearer.
+    pub body_front_mm: f64,
     /// The largest angle (paper's convention, deg) at which the right hand
     /// still closes on the cup from its outer side; see README.md.
     pub max_angle_deg: f64,
@@ -43,9 +48,21 @@ impl SceneConfig {
             cup_diameter_mm: 70.0,
             grasp_height_mm: 75.0,
             distance_offset_mm: -40.0,
+            cup_from_edge_mm: 55.0,
+            body_front_mm: 55.0,
             max_angle_deg: 0.0,
             ik: IkSettings::default(),
         }
+    }
+
+    /// Torso-frame x of the table edge for distance `distance_cm`.
+    pub fn table_edge_x_mm(&self, distance_cm: f64) -> f64 {
+        self.cup_x_mm(distance_cm) - self.cup_from_edge_mm
+    }
+
+    /// Whether the robot's body would be inside the table.
+    pub fn body_hits_table(&self, distance_cm: f64) -> bool {
+        self.table_edge_x_mm(distance_cm) < self.body_front_mm
     }
 
     /// Height of the grasp point in the torso frame (mm).

@@ -159,6 +159,10 @@ fn grip_outcomes_name_their_cause() {
         GripOutcome::OutOfReach
     );
     assert_eq!(sim.grip_succeeds(18.0, 5.0).outcome, GripOutcome::OuterSide);
+    assert_eq!(
+        sim.grip_succeeds(13.0, -5.0).outcome,
+        GripOutcome::TableCollision
+    );
 }
 
 #[test]
@@ -174,6 +178,12 @@ fn the_paper_faults_fail_in_the_simulator() {
     }
     for distance in [16.0, 18.0, 20.0, 22.0] {
         assert!(sim.grip_succeeds(distance, -2.0).success, "{distance}");
+    }
+    // The near edge does not move with the angle: 15 cm takes the widest
+    // range, nothing nearer succeeds.
+    for angle in [0.0, -10.0, -20.0] {
+        assert!(sim.grip_succeeds(15.0, angle).success, "{angle}");
+        assert!(!sim.grip_succeeds(14.5, angle).success, "{angle}");
     }
 }
 
