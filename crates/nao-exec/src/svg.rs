@@ -9,6 +9,11 @@ use std::fmt::Write as _;
 
 use crate::sim::region::Region;
 
+mod font;
+mod raster;
+
+use raster::{Anchor, Canvas};
+
 /// The success box the paper reports for the right hand: 15..23 cm,
 /// 0..-25 deg (section 5.5).
 pub const PAPER_BOX: PaperBox = PaperBox {
@@ -38,6 +43,10 @@ const MARGIN_RIGHT: f64 = 150.0;
 const MARGIN_TOP: f64 = 40.0;
 const MARGIN_BOTTOM: f64 = 60.0;
 const SUCCESS_FILL: &str = "#3aa655";
+const PAPER_STROKE: &str = "#c0392b";
+const REGION_TITLE: &str = "Right-hand grip success region (simulated NAO H25 V5)";
+const REGION_X_LABEL: &str = "distance to the table (cm)";
+const REGION_Y_LABEL: &str = "head-yaw angle to the cup (deg)";
 const FAILURE_FILL: &str = "#d0d0d0";
 
 /// The success region as an SVG document: distance (cm) on the horizontal
@@ -156,35 +165,19 @@ pub fn line_plot_svg(title: &str, x_label: &str, y_label: &str, series: &[Series
     svg
 }
 
-/// The same line plot rasterised into an RGB image and encoded as PNG.
-/// Text is left out (a PNG has no fonts to borrow); axes, ticks and the
-/// coloured series are drawn, and the SVG twin carries the labels.
+/// The same line plot rasterised into an RGB image and encoded as PNG:
+/// axes, grid, ticks with their values, the series, a legend, the title and
+/// the axis labels (in a built-in 5x7 bitmap font, upper case).
 pub fn line_plot_png(
     title: &str,
     x_label: &str,
     y_label: &str,
     series: &[Series],
 ) -> Result<Vec<u8>, png::EncodingError> {
-    // The labels only name the picture in the PNG's text chunk.
     let frame = Frame::new(series_bounds(series, 0), series_bounds(series, 1));
     let mut canvas = Canvas::new(WIDTH as usize, HEIGHT as usize);
-    let left = MARGIN_LEFT;
-    let right = WIDTH - MARGIN_RIGHT;
-    let top = MARGIN_TOP;
-    let bottom = HEIGHT - MARGIN_BOTTOM;
-    let black = [0, 0, 0];
-    let light = [225, 225, 225];
-    for tick in ticks(frame.x_min, frame.x_max) {
-        canvas.line(frame.x(tick), top, frame.x(tick), bottom, light);
-        canvas.line(frame.x(tick), bottom, frame.x(tick), bottom + 6.0, black);
-    }
-    for tick in ticks(frame.y_min, frame.y_max) {
-        canvas.line(left, frame.y(tick), right, frame.y(tick), light);
-        canvas.line(left - 6.0, frame.y(tick), left, frame.y(tick), black);
-    }
-    canvas.line(left, bottom, right, bottom, black);
-    canvas.line(left, top, left, bottom, black);
-    for (index, (_, points)) in series.iter().enumerate() {
+    raster_axes(&mut canvas, &frame, title, x_label, y_label);
+    for (index, (name, points)) in series.iter().enumerate() {
         let colour = hex_colour(SERIES_COLOURS[index % SERIES_COLOURS.len()]);
         let finite: Vec<&(f64, f64)> = points
             .iter()
@@ -198,21 +191,108 @@ pub fn line_plot_png(
         let legend_y = MARGIN_TOP + 10.0 + 22.0 * index as f64;
         let legend_x = WIDTH - MARGIN_RIGHT + 15.0;
         canvas.thick_line(legend_x, legend_y, legend_x + 18.0, legend_y, colour);
+        canvas.text(legend_x + 24.0, legend_y, name, 1, Anchor::Start, BLACK);
     }
-    let mut res = Vec::new();
-    {
-        let mut encoder = png::Encoder::new(&mut res, canvas.width as u32, canvas.height as u32);
-        encoder.set_color(png::ColorType::Rgb);
-        encoder.set_depth(png::BitDepth::Eight);
-        encoder.add_text_chunk("Title".to_string(), title.to_string())?;
-        encoder.add_text_chunk(
-            "Description".to_string(),
-            format!("x: {x_label}; y: {y_label}"),
-        )?;
-        let mut writer = encoder.write_header()?;
-        writer.write_image_data(&canvas.pixels)?;
+    canvas.encode_png(title, &format!("x: {x_label}; y: {y_label}"))
+}
+
+/// The success region as a PNG, the raster twin of [`region_svg`].
+pub fn region_png(region: &Region) -> Result<Vec<u8>, png::EncodingError> {
+    let frame = Frame::new(
+        bounds(&region.distances_cm, region.grid.distance_step_cm),
+        bounds(&region.angles_deg, region.grid.angle_step_deg),
+    );
+    let mut canvas = Canvas::new(WIDTH as usize, HEIGHT as usize);
+    let cell_width = frame.scale_x(region.grid.distance_step_cm);
+    let cell_height = frame.scale_y(region.grid.angle_step_deg);
+    for (angle, row) in region.angles_deg.iter().zip(&region.success) {
+        for (distance, ok) in region.distances_cm.iter().zip(row) {
+            let x = frame.x(*distance - 0.5 * region.grid.distance_step_cm);
+            let y = frame.y(*angle + 0.5 * region.grid.angle_step_deg);
+            let fill = hex_colour(if *ok { SUCCESS_FILL } else { FAILURE_FILL });
+            canvas.fill_rect(x, y, cell_width, cell_height, fill);
+        }
     }
-    Ok(res)
+    let paper = PAPER_BOX;
+    canvas.dashed_rect(
+        frame.x(paper.distance_min_cm),
+        frame.y(paper.angle_max_deg),
+        frame.scale_x(paper.distance_max_cm - paper.distance_min_cm),
+        frame.scale_y(paper.angle_max_deg - paper.angle_min_deg),
+        hex_colour(PAPER_STROKE),
+    );
+    raster_axes(
+        &mut canvas,
+        &frame,
+        REGION_TITLE,
+        REGION_X_LABEL,
+        REGION_Y_LABEL,
+    );
+    let legend_x = WIDTH - MARGIN_RIGHT + 15.0;
+    let entries = [
+        (SUCCESS_FILL, "grip succeeds"),
+        (FAILURE_FILL, "grip fails"),
+    ];
+    for (index, (fill, label)) in entries.iter().enumerate() {
+        let y = MARGIN_TOP + 10.0 + 24.0 * index as f64;
+        canvas.fill_rect(legend_x, y, 14.0, 14.0, hex_colour(fill));
+        canvas.text(legend_x + 20.0, y + 7.0, label, 1, Anchor::Start, BLACK);
+    }
+    let y = MARGIN_TOP + 10.0 + 48.0;
+    canvas.dashed_rect(legend_x, y, 14.0, 14.0, hex_colour(PAPER_STROKE));
+    canvas.text(
+        legend_x + 20.0,
+        y + 7.0,
+        "paper box",
+        1,
+        Anchor::Start,
+        BLACK,
+    );
+    canvas.encode_png(REGION_TITLE, "success region")
+}
+
+const BLACK: [u8; 3] = [0, 0, 0];
+
+/// Axes, grid lines, ticks with values, title and axis labels.
+fn raster_axes(canvas: &mut Canvas, frame: &Frame, title: &str, x_label: &str, y_label: &str) {
+    let left = MARGIN_LEFT;
+    let right = WIDTH - MARGIN_RIGHT;
+    let top = MARGIN_TOP;
+    let bottom = HEIGHT - MARGIN_BOTTOM;
+    let light = [225, 225, 225];
+    for tick in ticks(frame.x_min, frame.x_max) {
+        let x = frame.x(tick);
+        canvas.line(x, top, x, bottom, light);
+        canvas.line(x, bottom, x, bottom + 6.0, BLACK);
+        canvas.text(
+            x,
+            bottom + 16.0,
+            &format_tick(tick),
+            1,
+            Anchor::Middle,
+            BLACK,
+        );
+    }
+    for tick in ticks(frame.y_min, frame.y_max) {
+        let y = frame.y(tick);
+        canvas.line(left, y, right, y, light);
+        canvas.line(left - 6.0, y, left, y, BLACK);
+        canvas.text(left - 9.0, y, &format_tick(tick), 1, Anchor::End, BLACK);
+    }
+    canvas.line(left, bottom, right, bottom, BLACK);
+    canvas.line(left, top, left, bottom, BLACK);
+    let middle = left + 0.5 * Frame::plot_width();
+    // Double size when the title fits, else the plain font.
+    let double_width = (title.chars().count() * 12) as f64;
+    let title_scale = if double_width <= WIDTH - 20.0 { 2 } else { 1 };
+    let title_x = if title_scale == 2 {
+        middle.clamp(10.0 + 0.5 * double_width, WIDTH - 10.0 - 0.5 * double_width)
+    } else {
+        middle
+    };
+    canvas.text(title_x, 20.0, title, title_scale, Anchor::Middle, BLACK);
+    canvas.text(middle, HEIGHT - 18.0, x_label, 1, Anchor::Middle, BLACK);
+    canvas.vertical_text(18.0, top + 0.5 * Frame::plot_height(), y_label, 1, BLACK);
 }
 
 /// Data ranges mapped onto the plotting area.
@@ -395,45 +475,4 @@ fn hex_colour(hex: &str) -> [u8; 3] {
             .unwrap_or(0)
     };
     [channel(1..3), channel(3..5), channel(5..7)]
-}
-
-/// An RGB raster with line drawing (DDA, good enough at plot scale).
-struct Canvas {
-    width: usize,
-    height: usize,
-    pixels: Vec<u8>,
-}
-
-impl Canvas {
-    fn new(width: usize, height: usize) -> Canvas {
-        Canvas {
-            width,
-            height,
-            pixels: vec![255; width * height * 3],
-        }
-    }
-
-    fn set(&mut self, x: i64, y: i64, colour: [u8; 3]) {
-        if x < 0 || y < 0 || x as usize >= self.width || y as usize >= self.height {
-            return;
-        }
-        let offset = (y as usize * self.width + x as usize) * 3;
-        self.pixels[offset..offset + 3].copy_from_slice(&colour);
-    }
-
-    fn line(&mut self, x0: f64, y0: f64, x1: f64, y1: f64, colour: [u8; 3]) {
-        let n_steps = (x1 - x0).abs().max((y1 - y0).abs()).ceil().max(1.0) as usize;
-        for step in 0..=n_steps {
-            let t = step as f64 / n_steps as f64;
-            let x = x0 + t * (x1 - x0);
-            let y = y0 + t * (y1 - y0);
-            self.set(x.round() as i64, y.round() as i64, colour);
-        }
-    }
-
-    fn thick_line(&mut self, x0: f64, y0: f64, x1: f64, y1: f64, colour: [u8; 3]) {
-        for (dx, dy) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)] {
-            self.line(x0 + dx, y0 + dy, x1 + dx, y1 + dy, colour);
-        }
-    }
 }

@@ -406,6 +406,28 @@ fn line_plot_png_encodes_an_image_with_the_series_colours() {
     assert!(crate::svg::line_plot_png("empty", "x", "y", &[]).is_ok());
 }
 
+#[test]
+fn region_png_paints_success_and_failure_cells() {
+    let sim = NaoSim::default();
+    let grid = Grid {
+        distance_min_cm: 12.0,
+        distance_max_cm: 26.0,
+        distance_step_cm: 2.0,
+        angle_min_deg: -30.0,
+        angle_max_deg: 10.0,
+        angle_step_deg: 10.0,
+    };
+    let bytes = crate::svg::region_png(&sim.success_region(&grid)).expect("in-memory encoding");
+    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+    let mut reader = decoder.read_info().expect("our own PNG decodes");
+    let mut pixels = vec![0; reader.output_buffer_size().expect("size fits")];
+    reader.next_frame(&mut pixels).expect("one frame");
+    let count = |colour: [u8; 3]| pixels.chunks(3).filter(|pixel| *pixel == colour).count();
+    assert!(count([0x3a, 0xa6, 0x55]) > 1000, "green success cells");
+    assert!(count([0xd0, 0xd0, 0xd0]) > 1000, "grey failure cells");
+    assert!(count([0xc0, 0x39, 0x2b]) > 100, "dashed paper box");
+}
+
 /// Every opened element is closed, in order (self-closing tags count as
 /// both). Enough to catch a broken writer; not a full XML parser.
 fn assert_balanced_tags(svg: &str) {
