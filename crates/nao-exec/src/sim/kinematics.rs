@@ -246,7 +246,8 @@ pub fn right_arm_fk(angles: &ArmAngles) -> ArmKinematics {
 }
 
 /// NAO's two head cameras.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum HeadCamera {
     /// Forehead camera, looking almost straight ahead.
     Top,
@@ -321,7 +322,7 @@ impl Default for IkSettings {
 
 /// The result of [`solve_ik`]: the best configuration found, always inside
 /// the joint limits, and how far it is from the target.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct IkSolution {
     /// Joint angles (radians), inside the limits.
     pub angles: ArmAngles,

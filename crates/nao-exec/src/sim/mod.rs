@@ -34,13 +34,16 @@ pub mod sensors;
 #[cfg(test)]
 mod tests;
 
+use serde::{Deserialize, Serialize};
+
 use kinematics::{norm, solve_ik, sub, Approach, IkSolution, Vec3};
 use region::{Grid, Region};
 use scene::SceneConfig;
 use sensors::{Observation, SensorConfig, Sensors};
 
 /// Why a grip succeeded or failed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum GripOutcome {
     /// The hand reached the cup inside the joint limits.
     Reached,
@@ -53,7 +56,7 @@ pub enum GripOutcome {
 }
 
 /// The result of one simulated grip.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct GripResult {
     /// Whether the grip succeeds.
     pub success: bool,

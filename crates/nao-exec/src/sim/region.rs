@@ -54,12 +54,16 @@ impl Default for Grid {
     }
 }
 
+/// Most points one grid axis can have.
+pub const MAX_AXIS_POINTS: usize = 10_000;
+
 fn axis(min: f64, max: f64, step: f64) -> Vec<f64> {
-    if step.is_nan() || step <= 0.0 || max < min {
+    if !min.is_finite() || !max.is_finite() || step.is_nan() || step <= 0.0 || max < min {
         return vec![min];
     }
-    // Rounding the count keeps 10..30 by 0.5 at exactly 41 points.
-    let n_points = ((max - min) / step + 1e-9).floor() as usize + 1;
+    // Rounding the count keeps 10..30 by 0.5 at exactly 41 points; the cap
+    // keeps a mistyped step from asking for billions of IK solves.
+    let n_points = (((max - min) / step + 1e-9).floor() as usize + 1).min(MAX_AXIS_POINTS);
     (0..n_points).map(|i| min + i as f64 * step).collect()
 }
 

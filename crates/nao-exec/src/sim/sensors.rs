@@ -130,7 +130,7 @@ impl Default for SensorConfig {
 pub const ENCODER_RESOLUTION_DEG: f64 = 360.0 / 4096.0;
 
 /// What the robot perceives of the cup.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Observation {
     /// Estimated distance (cm), in the scene's convention.
     pub distance_cm: f64,

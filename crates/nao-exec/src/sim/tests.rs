@@ -446,3 +446,12 @@ fn assert_balanced_tags(svg: &str) {
     }
     assert!(open.is_empty(), "unclosed: {open:?}");
 }
+
+#[test]
+fn grip_results_round_trip_through_json() {
+    let grip = NaoSim::default().grip_succeeds(18.0, -5.0);
+    let text = serde_json::to_string(&grip).expect("plain data serialises");
+    assert!(text.contains(r#""outcome":"reached""#), "{text}");
+    let back: super::GripResult = serde_json::from_str(&text).expect("own output parses");
+    assert_eq!(back, grip);
+}
