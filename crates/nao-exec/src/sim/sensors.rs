@@ -54,8 +54,10 @@ impl Camera {
 pub struct NoiseLevels {
     /// Cup centre in the image, per axis (px).
     pub centroid_sigma_px: f64,
-    /// Apparent cup diameter (px).
-    pub size_sigma_px: f64,
+    /// Apparent cup diameter, as a fraction of the diameter: a blob's
+    /// edge error grows with the blob (shading, the cup's rim), so the
+    /// range error is a fixed fraction of the range.
+    pub size_sigma_fraction: f64,
     /// Where `goto` really ends, along the approach (cm).
     pub placement_sigma_cm: f64,
 }
@@ -65,20 +67,21 @@ impl NoiseLevels {
     pub fn none() -> NoiseLevels {
         NoiseLevels {
             centroid_sigma_px: 0.0,
-            size_sigma_px: 0.0,
+            size_sigma_fraction: 0.0,
             placement_sigma_cm: 0.0,
         }
     }
 
     /// Our estimate of the real robot. A red-cup blob has ragged edges under
-    /// kitchen light: 2 px on its centre (about 0.1 deg of bearing) and
-    /// 6 px on its diameter (the cup spans about 300 px at 25 cm, so 2% of
-    /// range, 4-5 mm); NAO's walk ends within about a centimetre of its
-    /// target, so 0.8 cm of placement error.
+    /// kitchen light: 2 px on its centre (about 0.1 deg of bearing) and 5%
+    /// on its diameter, so 5% of the camera-to-cup range (the paper names
+    /// the distance estimate as its main source of error); NAO's walk ends
+    /// within about a centimetre of its target, so 0.8 cm of placement
+    /// error. README.md lists the resulting errors in cm and deg.
     pub fn nao_v5() -> NoiseLevels {
         NoiseLevels {
             centroid_sigma_px: 2.0,
-            size_sigma_px: 6.0,
+            size_sigma_fraction: 0.05,
             placement_sigma_cm: 0.8,
         }
     }
@@ -204,7 +207,7 @@ impl Sensors {
         let noise = self.config.noise;
         let mut u = true_u + self.gaussian(noise.centroid_sigma_px);
         let mut v = true_v + self.gaussian(noise.centroid_sigma_px);
-        let mut size = true_size + self.gaussian(noise.size_sigma_px);
+        let mut size = true_size * (1.0 + self.gaussian(noise.size_sigma_fraction));
         if self.config.quantise {
             u = u.round();
             v = v.round();
