@@ -14,6 +14,15 @@ mod raster;
 
 use raster::{Anchor, Canvas};
 
+/// Why a plot could not be produced.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// The PNG encoder refused the image (it writes into memory, so this
+    /// means an invalid image description, not an IO failure).
+    #[error("cannot encode the plot as PNG: {0}")]
+    Png(#[from] png::EncodingError),
+}
+
 /// The success box the paper reports for the right hand: 15..23 cm,
 /// 0..-25 deg (section 5.5).
 pub const PAPER_BOX: PaperBox = PaperBox {
@@ -173,7 +182,7 @@ pub fn line_plot_png(
     x_label: &str,
     y_label: &str,
     series: &[Series],
-) -> Result<Vec<u8>, png::EncodingError> {
+) -> Result<Vec<u8>, PlotError> {
     let frame = Frame::new(series_bounds(series, 0), series_bounds(series, 1));
     let mut canvas = Canvas::new(WIDTH as usize, HEIGHT as usize);
     raster_axes(&mut canvas, &frame, title, x_label, y_label);
@@ -193,11 +202,11 @@ pub fn line_plot_png(
         canvas.thick_line(legend_x, legend_y, legend_x + 18.0, legend_y, colour);
         canvas.text(legend_x + 24.0, legend_y, name, 1, Anchor::Start, BLACK);
     }
-    canvas.encode_png(title, &format!("x: {x_label}; y: {y_label}"))
+    Ok(canvas.encode_png(title, &format!("x: {x_label}; y: {y_label}"))?)
 }
 
 /// The success region as a PNG, the raster twin of [`region_svg`].
-pub fn region_png(region: &Region) -> Result<Vec<u8>, png::EncodingError> {
+pub fn region_png(region: &Region) -> Result<Vec<u8>, PlotError> {
     let frame = Frame::new(
         bounds(&region.distances_cm, region.grid.distance_step_cm),
         bounds(&region.angles_deg, region.grid.angle_step_deg),
@@ -248,7 +257,7 @@ pub fn region_png(region: &Region) -> Result<Vec<u8>, png::EncodingError> {
         Anchor::Start,
         BLACK,
     );
-    canvas.encode_png(REGION_TITLE, "success region")
+    Ok(canvas.encode_png(REGION_TITLE, "success region")?)
 }
 
 const BLACK: [u8; 3] = [0, 0, 0];
