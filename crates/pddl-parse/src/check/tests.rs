@@ -592,3 +592,85 @@ fn benchmarks_check_without_errors() {
     );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+#[test]
+fn processes_derived_predicates_and_constraints_need_their_flags() {
+    let text = "
+(define (domain hybrid)
+(:requirements :typing :numeric-fluents)
+(:types tank)
+(:predicates (filling ?t - tank) (full ?t - tank))
+(:functions (level ?t - tank))
+(:process fill
+ :parameters (?t - tank)
+ :precondition (filling ?t)
+ :effect (increase (level ?t) (* #t 2)))
+(:event overflow
+ :parameters (?t - tank)
+ :precondition (>= (level ?t) 10)
+ :effect (and (full ?t) (not (filling ?t))))
+(:derived (full ?t - tank) (>= (level ?t) 10))
+(:constraints (always (preference safe (not (full ?x))))))
+";
+    let diagnostics = check_domain(&domain(text));
+    let messages: Vec<(&str, &str)> = diagnostics
+        .iter()
+        .map(|it| (it.code, it.primary.text.as_str()))
+        .collect();
+    assert_eq!(
+        messages,
+        vec![
+            ("undeclared-parameter", "not declared"),
+            ("missing-requirement", "needs `:negative-preconditions`"),
+            ("missing-requirement", "needs `:continuous-effects`"),
+            ("missing-requirement", "needs `:derived-predicates`"),
+            ("missing-requirement", "needs `:preferences`"),
+            ("missing-requirement", "needs `:constraints`"),
+            ("missing-requirement", "needs `:time`"),
+        ]
+    );
+}
+
+#[test]
+fn problem_features_count_against_domain_and_problem_flags() {
+    let problem_text = "
+(define (problem p) (:domain rooms)
+(:objects r1 - robot kitchen - room)
+(:init (at r1 hall) (= (battery r1) 5) (at 10 (at r1 kitchen)))
+(:goal (or (at r1 kitchen) (at r1 hall))))
+";
+    assert_eq!(
+        check_problem_text(ROOMS, problem_text),
+        vec![
+            "warning missing-requirement `(or (at r1 kitchen) (at r1 hall))`",
+            "warning missing-requirement `(at 10 (at r1 kitchen))`",
+        ]
+    );
+    let with_flags = problem_text.replace(
+        "(:objects",
+        "(:requirements :disjunctive-preconditions :timed-initial-literals) (:objects",
+    );
+    assert_eq!(check_problem_text(ROOMS, &with_flags), Vec::<String>::new());
+}
+
+#[test]
+fn identical_duplicate_types_and_dash_underscore_domain_names_only_warn() {
+    // `rover -object waypoint -object` in one benchmark domain lists the
+    // same type twice when `-object` is read as a name.
+    let text = "
+(define (domain twice)
+(:requirements :typing)
+(:types rover waypoint rover)
+(:predicates (at ?r - rover ?w - waypoint)))
+";
+    assert_eq!(
+        check_domain_text(text),
+        vec!["warning duplicate-type `rover`"]
+    );
+    let domain_text = "(define (domain sailing_ln) (:requirements :strips) (:predicates (p)))";
+    let problem_text = "(define (problem x) (:domain Sailing-LN) (:init (p)) (:goal (p)))";
+    assert_eq!(
+        check_problem_text(domain_text, problem_text),
+        vec!["warning domain-name-mismatch `Sailing-LN`"]
+    );
+}
