@@ -69,7 +69,8 @@ pub(super) fn check(env: &DomainEnv<'_>, problem: &Problem, out: &mut Vec<Diagno
 fn check_domain_name(problem: &Problem, domain: &Domain, out: &mut Vec<Diagnostic>) {
     let wanted = &domain.name.text;
     let found = &problem.domain;
-    if found.is(wanted) {
+    // An empty name means the header did not parse; the parser said so.
+    if found.is(wanted) || found.text.is_empty() {
         return;
     }
     let normalise = |text: &str| text.to_ascii_lowercase().replace('_', "-");
