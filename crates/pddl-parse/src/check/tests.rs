@@ -452,7 +452,7 @@ fn problem_arity_and_ground_variables_are_reported() {
 fn unknown_object_types_are_reported() {
     let problem_text = "
 (define (problem p) (:domain rooms)
-(:objects r1 - robt kitchen - room)
+(:objects r1 r2 - robt kitchen - room)
 (:init (at r1 kitchen))
 (:goal (at r1 kitchen)))
 ";

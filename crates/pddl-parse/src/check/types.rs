@@ -284,7 +284,12 @@ impl TypeTable {
 
     fn resolve_name(&self, name: &Name, out: &mut Vec<Diagnostic>) -> Option<TypeId> {
         let found = self.id(&name.text);
-        if found.is_none() {
+        // `a b c - boat` gives every entry the same type node: report the
+        // unknown type once, not once per entry.
+        let already_reported = out
+            .last()
+            .is_some_and(|last| last.code == "unknown-type" && last.primary.span == name.span);
+        if found.is_none() && !already_reported {
             out.push(
                 Diagnostic::error(
                     "unknown-type",
