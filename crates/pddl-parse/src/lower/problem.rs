@@ -73,10 +73,8 @@ impl Lowerer<'_> {
                 SectionKind::Requirements
             }
             ":objects" => {
-                let objects = self
-                    .typed_list(items, Entries::Names, OBJECTS_HELP)
-                    .unwrap_or_default();
-                res.objects.extend(objects);
+                let objects = self.typed_list(items, Entries::Names, OBJECTS_HELP);
+                res.objects.extend(self.or_release(node, objects));
                 SectionKind::Objects
             }
             ":init" => {
@@ -107,14 +105,7 @@ impl Lowerer<'_> {
                 SectionKind::Metric
             }
             other => {
-                self.other_section(
-                    node,
-                    keyword,
-                    other,
-                    DOMAIN_SECTIONS,
-                    "problem",
-                    PROBLEM_HELP,
-                );
+                self.other_section(keyword, other, DOMAIN_SECTIONS, "problem", PROBLEM_HELP);
                 return;
             }
         };

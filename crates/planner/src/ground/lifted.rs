@@ -2,6 +2,7 @@
 //! intermediate form with numeric ids and resolved variables.
 
 use super::GroundError;
+use crate::fxhash::{FxHashMap, FxHashSet};
 use pddl_parse::ast::{self, ArithOp, AssignOp, CompOp};
 use pddl_parse::Span;
 use std::collections::{HashMap, HashSet};
@@ -77,9 +78,9 @@ pub struct LiftedTask {
     pub preds: Vec<Symbol>,
     pub funcs: Vec<Symbol>,
     /// `[pred, args...]` of every initially true atom.
-    pub init_atoms: HashSet<Vec<u32>>,
+    pub init_atoms: FxHashSet<Vec<u32>>,
     /// `[func, args...]` -> initial value.
-    pub init_values: HashMap<Vec<u32>, f64>,
+    pub init_values: FxHashMap<Vec<u32>, f64>,
     pub actions: Vec<LAction>,
     pub goal: LCond,
     pub goal_n_vars: usize,
@@ -129,6 +130,24 @@ impl LiftedTask {
         }
         let mut funcs = Vec::new();
         let mut func_index = HashMap::new();
+        // `total-time` in the metric of a non-temporal domain means plan
+        // length: model it as a fluent every action increases by 1.
+        let uses_total_time = problem
+            .metric
+            .as_ref()
+            .is_some_and(|metric| mentions_total_time(&metric.expr))
+            && !domain
+                .functions
+                .iter()
+                .any(|it| it.skeleton.name.is("total-time"));
+        if uses_total_time {
+            func_index.insert("total-time".to_string(), 0);
+            funcs.push(Symbol {
+                name: "total-time".to_string(),
+                arity: 0,
+                is_static: false,
+            });
+        }
         for decl in &domain.functions {
             if let ast::FunctionType::Object(_) = decl.ty {
                 return Err(unsupported("object fluents", decl.skeleton.span));
@@ -154,10 +173,15 @@ impl LiftedTask {
             vars: Vec::new(),
             n_vars: 0,
         };
-        let mut init_atoms = HashSet::new();
-        let mut init_values = HashMap::new();
+        let mut init_atoms = FxHashSet::default();
+        let mut init_values = FxHashMap::default();
         for element in &problem.init {
             match &element.kind {
+                // Atoms and values of undeclared symbols cannot influence
+                // anything; some benchmark files have them, so skip them.
+                ast::InitKind::Atom(atom) if !pred_index.contains_key(&atom.predicate.key()) => {}
+                ast::InitKind::Assign(fluent, _)
+                    if !func_index.contains_key(&fluent.function.key()) => {}
                 ast::InitKind::Atom(atom) => {
                     let (pred, args) = scope.atom(atom)?;
                     let mut key = vec![pred];
@@ -203,6 +227,17 @@ impl LiftedTask {
                 },
             }
         }
+        if uses_total_time {
+            init_values.insert(vec![0], 0.0);
+            for action in &mut actions {
+                action.effects.push(LEffect::Num(
+                    AssignOp::Increase,
+                    0,
+                    Vec::new(),
+                    LExpr::Const(1.0),
+                ));
+            }
+        }
         let goal_gd = problem
             .goal
             .as_ref()
@@ -213,14 +248,15 @@ impl LiftedTask {
         let goal_n_vars = scope.n_vars;
         let metric = match &problem.metric {
             None => None,
-            Some(metric) if matches!(metric.expr.kind, ast::NumExprKind::TotalTime(_)) => None,
-            Some(metric) => {
-                let expr = scope.expr(&metric.expr)?;
-                Some(match metric.optimization {
+            // A metric that does not resolve is ignored (plan length), as
+            // it cannot change which plans are valid.
+            Some(metric) => scope
+                .expr(&metric.expr)
+                .ok()
+                .map(|expr| match metric.optimization {
                     ast::Optimization::Minimize => expr,
                     ast::Optimization::Maximize => LExpr::Neg(Box::new(expr)),
-                })
-            }
+                }),
         };
         Ok(LiftedTask {
             objects,
@@ -317,6 +353,16 @@ fn changed_symbols(domain: &ast::Domain) -> (HashSet<String>, HashSet<String>) {
         }
     }
     (preds, funcs)
+}
+
+fn mentions_total_time(expr: &ast::NumExpr) -> bool {
+    match &expr.kind {
+        ast::NumExprKind::TotalTime(_) => true,
+        ast::NumExprKind::Fluent(fluent) => fluent.function.is("total-time"),
+        ast::NumExprKind::Op(_, args) => args.iter().any(mentions_total_time),
+        ast::NumExprKind::Neg(inner) => mentions_total_time(inner),
+        _ => false,
+    }
 }
 
 /// The value of an expression without fluents or variables.
@@ -480,9 +526,10 @@ impl Scope<'_> {
             ast::NumExprKind::TimeSharp(span) => {
                 return Err(unsupported("continuous effects (#t)", *span))
             }
-            ast::NumExprKind::TotalTime(span) => {
-                return Err(unsupported("total-time in an expression", *span))
-            }
+            ast::NumExprKind::TotalTime(span) => match self.func_index.get("total-time") {
+                Some(&func) => LExpr::Fluent(func, Vec::new()),
+                None => return Err(unsupported("total-time in an expression", *span)),
+            },
             ast::NumExprKind::IsViolated(name) => {
                 return Err(unsupported("preferences (is-violated)", name.span))
             }
