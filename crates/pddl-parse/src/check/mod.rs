@@ -19,7 +19,8 @@
 //!   an unknown flag (`unknown-requirement`); `:init` assigning a function
 //!   the domain never declares (`undeclared-init-function`, once per
 //!   function); a problem object repeating a domain constant
-//!   (`object-redeclares-constant`); a type declared twice with the same
+//!   (`object-redeclares-constant`); a `:types` name starting with `-`
+//!   (`rover -object`, `dashed-type-name`, once per domain); a type declared twice with the same
 //!   supertype (`duplicate-type`, an error when the supertypes differ); a
 //!   problem naming its domain with `-` for `_` (`domain-name-mismatch`,
 //!   an error for any other difference).

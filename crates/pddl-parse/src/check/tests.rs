@@ -113,6 +113,7 @@ fn invalid_domain_cases() {
         ("undeclared-fluent", &["error undeclared-fluent `energy`"]),
         ("duplicate-type", &["error duplicate-type `room`"]),
         ("type-cycle", &["error type-cycle `truck`"]),
+        ("dashed-type-name", &["warning dashed-type-name `-object`"]),
         ("duplicate-constant", &["error duplicate-constant `home`"]),
         ("duplicate-predicate", &["error duplicate-predicate `AT`"]),
         ("duplicate-function", &["error duplicate-function `charge`"]),
@@ -184,8 +185,8 @@ fn every_invalid_check_file_is_tested() {
         })
         .unwrap_or_default();
     names.sort();
-    // 18 domain cases plus 7 problem pairs.
-    assert_eq!(names.len(), 18 + 2 * 7, "{names:?}");
+    // 19 domain cases plus 7 problem pairs.
+    assert_eq!(names.len(), 19 + 2 * 7, "{names:?}");
 }
 
 #[test]

@@ -65,7 +65,13 @@ impl TypeTable {
             subtype: Vec::new(),
         };
         table.intern("object");
+        report_dashed_names(types, out);
         for entry in types {
+            if is_dashed(&entry.name) {
+                // Already reported; counting `-object` as a type of its own
+                // would add a duplicate warning per repetition.
+                continue;
+            }
             let id = table.intern(&entry.name.text);
             if id == OBJECT || entry.name.is("number") {
                 // Redeclaring the built-ins is harmless; `object - x` would
@@ -309,4 +315,37 @@ impl TypeTable {
         }
         found
     }
+}
+
+/// `rover -object` reads as two type names, `rover` and `-object`: the
+/// author meant `rover - object`. PDDL names start with a letter, so a
+/// name starting with `-` in `:types` is always this slip.
+fn is_dashed(name: &Name) -> bool {
+    name.text.len() > 1 && name.text.starts_with('-')
+}
+
+/// One warning per domain for the slip, at its first occurrence.
+fn report_dashed_names(types: &[TypedName], out: &mut Vec<Diagnostic>) {
+    let mut dashed = types.iter().filter(|entry| is_dashed(&entry.name));
+    let Some(first) = dashed.next() else {
+        return;
+    };
+    let n_more = dashed.count();
+    let meant = &first.name.text[1..];
+    let mut diagnostic = Diagnostic::warning(
+        "dashed-type-name",
+        first.name.span,
+        format!(
+            "type name `{}` starts with `-`, expected `- {meant}` (with a space) to give a supertype",
+            first.name.text
+        ),
+    )
+    .with_label("read as a type named `-…`, not as a supertype")
+    .with_help(format!("write (:types child1 child2 - {meant})"));
+    if n_more > 0 {
+        diagnostic = diagnostic.with_note(format!(
+            "{n_more} more type name(s) in `:types` start with `-`"
+        ));
+    }
+    out.push(diagnostic);
 }
