@@ -340,7 +340,7 @@ fn report_dashed_names(types: &[TypedName], out: &mut Vec<Diagnostic>) {
             first.name.text
         ),
     )
-    .with_label("read as a type named `-…`, not as a supertype")
+    .with_label(format!("read as a type name, not as `- {meant}`"))
     .with_help(format!("write (:types child1 child2 - {meant})"));
     if n_more > 0 {
         diagnostic = diagnostic.with_note(format!(
