@@ -246,3 +246,20 @@ impl<A: ArmModel> Backend for NaoBackend<A> {
         }
     }
 }
+
+/// The kinematic simulator as the arm: IK decides, the camera senses, the
+/// walk has its placement error.
+impl ArmModel for crate::sim::NaoSim {
+    fn grip_succeeds(&self, distance_cm: f64, angle_deg: f64) -> bool {
+        crate::sim::NaoSim::grip_succeeds(self, distance_cm, angle_deg).success
+    }
+
+    fn sense(&mut self, distance_cm: f64, angle_deg: f64) -> (f64, f64) {
+        let observation = self.observe(distance_cm, angle_deg);
+        (observation.distance_cm, observation.angle_deg)
+    }
+
+    fn place(&mut self, target_cm: f64) -> f64 {
+        self.goto(target_cm)
+    }
+}

@@ -2,5 +2,6 @@
 //! remote protocol and the experiment runner.
 
 mod exec_loop;
+mod remote;
 mod support;
 mod truth;
