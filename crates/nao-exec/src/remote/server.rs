@@ -28,15 +28,13 @@ pub fn serve<B: Backend>(
     reset: &mut dyn FnMut(&mut B),
     options: &ServeOptions,
 ) -> std::io::Result<()> {
-    let mut n_connections = 0;
-    for stream in listener.incoming() {
+    for (connection_idx, stream) in listener.incoming().enumerate() {
         let stream = stream?;
         // A broken connection ends that session only.
         let _ = session(stream, backend, reset, options);
-        n_connections += 1;
         if options
             .max_connections
-            .is_some_and(|max| n_connections >= max)
+            .is_some_and(|max| connection_idx + 1 >= max)
         {
             break;
         }
