@@ -7,8 +7,9 @@
 //! the *world* part only (waypoint distances, the cup's angle), so the
 //! problem an episode plans with is the episode's problem with every
 //! knowledge fluent of the learner's problem copied over
-//! ([`transplant_knowledge`]). Which fluents are the world is known: the
-//! ones the robot observes.
+//! ([`transplant_knowledge`]). The knowledge fluents are the bounds the
+//! scenario names, plus any function the learner added to the domain (a
+//! learned relationship's coefficients).
 
 use std::collections::BTreeSet;
 
@@ -32,23 +33,56 @@ pub trait Learner {
 pub struct EpisodeKnowledge<'l> {
     learner: &'l mut dyn Learner,
     episode: Problem,
-    world_functions: BTreeSet<String>,
+    knowledge: KnowledgeFunctions,
     problem: Problem,
 }
 
+/// Which `:init` functions are knowledge (as opposed to the world).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct KnowledgeFunctions {
+    /// The bound functions (lower case), e.g. `maxdis`.
+    pub bounds: BTreeSet<String>,
+    /// The functions of the KB domain before learning (lower case); any
+    /// other function the learner's domain declares is knowledge too.
+    pub original: BTreeSet<String>,
+}
+
+impl KnowledgeFunctions {
+    /// Bounds `bounds` in a domain that starts as `domain`.
+    pub fn new(bounds: BTreeSet<String>, domain: &Domain) -> KnowledgeFunctions {
+        KnowledgeFunctions {
+            bounds,
+            original: declared_functions(domain),
+        }
+    }
+
+    /// Whether `function` is knowledge.
+    pub fn contains(&self, function: &str) -> bool {
+        self.bounds.contains(function) || !self.original.contains(function)
+    }
+}
+
+/// The functions a domain declares, lower case.
+pub fn declared_functions(domain: &Domain) -> BTreeSet<String> {
+    domain
+        .functions
+        .iter()
+        .map(|it| it.skeleton.name.key())
+        .collect()
+}
+
 impl<'l> EpisodeKnowledge<'l> {
-    /// Plans `episode` with what `learner` knows; `world_functions` are the
-    /// observed functions, which stay as the episode has them.
+    /// Plans `episode` with what `learner` knows.
     pub fn new(
         learner: &'l mut dyn Learner,
         episode: Problem,
-        world_functions: BTreeSet<String>,
+        knowledge: KnowledgeFunctions,
     ) -> EpisodeKnowledge<'l> {
-        let problem = transplant_knowledge(learner.problem(), &episode, &world_functions);
+        let problem = transplant_knowledge(learner.problem(), &episode, &knowledge);
         EpisodeKnowledge {
             learner,
             episode,
-            world_functions,
+            knowledge,
             problem,
         }
     }
@@ -67,25 +101,25 @@ impl Knowledge for EpisodeKnowledge<'_> {
         let learning = self.learner.observe(execution)?;
         if learning.changed {
             self.problem =
-                transplant_knowledge(self.learner.problem(), &self.episode, &self.world_functions);
+                transplant_knowledge(self.learner.problem(), &self.episode, &self.knowledge);
         }
         Ok(learning)
     }
 }
 
-/// `episode` with every numeric `:init` value of `knowledge` whose function
-/// is not a world function set (or added) in it.
+/// `episode` with every numeric `:init` value of `learned` whose function
+/// is knowledge set (or added) in it.
 pub fn transplant_knowledge(
-    knowledge: &Problem,
+    learned: &Problem,
     episode: &Problem,
-    world_functions: &BTreeSet<String>,
+    knowledge: &KnowledgeFunctions,
 ) -> Problem {
     let mut res = episode.clone();
-    for element in &knowledge.init {
+    for element in &learned.init {
         let InitKind::Assign(term, expr) = &element.kind else {
             continue;
         };
-        if world_functions.contains(&term.function.key()) {
+        if !knowledge.contains(&term.function.key()) {
             continue;
         }
         let existing = res.init.iter_mut().find_map(|it| match &mut it.kind {

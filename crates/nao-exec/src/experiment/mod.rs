@@ -38,7 +38,7 @@ use crate::sim::sensors::SensorConfig;
 use crate::sim::NaoSim;
 
 pub use kitchen::KitchenScenario;
-pub use learner::{EpisodeKnowledge, Learner, NoLearning};
+pub use learner::{EpisodeKnowledge, KnowledgeFunctions, Learner, NoLearning};
 pub use report::{DetectionCounts, FailureObservation, PassResult, ScenarioResult};
 
 /// Why an experiment could not run.
@@ -101,8 +101,9 @@ pub struct Procedure<'a> {
     pub domain: Domain,
     /// One faulty-KB problem per episode.
     pub problems: Vec<Problem>,
-    /// The observed (world) functions, lower case.
-    pub world_functions: BTreeSet<String>,
+    /// The bound functions (lower case) whose `:init` values are the
+    /// knowledge the learner refines.
+    pub bound_functions: BTreeSet<String>,
     /// The robot.
     pub robot: &'a mut RobotFactory<'a>,
     /// Planner settings.
@@ -121,10 +122,11 @@ pub fn run_procedure(
         name,
         domain,
         problems,
-        world_functions,
+        bound_functions,
         robot,
         planner,
     } = procedure;
+    let knowledge_functions = KnowledgeFunctions::new(bound_functions, &domain);
     let config = ExecutorConfig {
         planner,
         max_replans: 0,
@@ -150,7 +152,7 @@ pub fn run_procedure(
     for (index, problem) in problems.iter().enumerate() {
         let mut backend = robot(Pass::Learning, index)?;
         let mut knowledge =
-            EpisodeKnowledge::new(&mut *learner, problem.clone(), world_functions.clone());
+            EpisodeKnowledge::new(&mut *learner, problem.clone(), knowledge_functions.clone());
         let report = Executor::new(&mut *backend, store.as_deref_mut(), config.clone())
             .run_task(&mut knowledge)?;
         result.learning.add(&report);
@@ -163,7 +165,11 @@ pub fn run_procedure(
         let mut backend = robot(Pass::Repeat, index)?;
         let mut knowledge = StaticKnowledge {
             domain: refined_domain.clone(),
-            problem: learner::transplant_knowledge(learner.problem(), problem, &world_functions),
+            problem: learner::transplant_knowledge(
+                learner.problem(),
+                problem,
+                &knowledge_functions,
+            ),
         };
         let report = Executor::new(&mut *backend, store.as_deref_mut(), config.clone())
             .run_task(&mut knowledge)?;
@@ -211,10 +217,9 @@ impl Default for KitchenConfig {
     }
 }
 
-/// The kitchen observes distance and angle; everything else in `:init` is
-/// knowledge or symbolic state.
-pub fn kitchen_world_functions() -> BTreeSet<String> {
-    ["dist_to", "hwangle"]
+/// The kitchen's bounds: the distance and angle rules.
+pub fn kitchen_bound_functions() -> BTreeSet<String> {
+    ["mindis", "maxdis", "minhwangle", "maxhwangle"]
         .into_iter()
         .map(String::from)
         .collect()
@@ -273,7 +278,7 @@ pub fn run_kitchen(
         name: scenario.name().to_owned(),
         domain: domain.clone(),
         problems: problems.clone(),
-        world_functions: kitchen_world_functions(),
+        bound_functions: kitchen_bound_functions(),
         robot: &mut robot,
         planner: config.planner.clone(),
     };

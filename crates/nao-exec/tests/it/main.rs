@@ -5,3 +5,4 @@ mod exec_loop;
 mod remote;
 mod support;
 mod truth;
+mod scratch;
