@@ -539,11 +539,26 @@ fn structure_node(structure: &Structure) -> Node {
     }
 }
 
-fn section_trivia(sections: &[Section], kind: SectionKind) -> Option<&Trivia> {
-    sections
-        .iter()
-        .find(|it| it.kind == kind)
-        .map(|it| &it.trivia)
+/// The comments of the section `kind`, if it was written. A section written
+/// twice is read as one, so its comments are merged.
+fn section_trivia(sections: &[Section], kind: SectionKind) -> Option<Trivia> {
+    merge_trivia(
+        sections
+            .iter()
+            .filter(|it| it.kind == kind)
+            .map(|it| &it.trivia),
+    )
+}
+
+/// All leading comments, then all trailing comments; `None` for no trivia.
+pub(crate) fn merge_trivia<'a>(trivias: impl Iterator<Item = &'a Trivia>) -> Option<Trivia> {
+    let mut res: Option<Trivia> = None;
+    for trivia in trivias {
+        let merged = res.get_or_insert_with(Trivia::default);
+        merged.leading.extend(trivia.leading.iter().cloned());
+        merged.trailing.extend(trivia.trailing.iter().cloned());
+    }
+    res
 }
 
 /// A section node when the section has content or was written.
@@ -558,7 +573,7 @@ fn section(
         return None;
     }
     let node = keyword_list(keyword, items, 1);
-    Some(match trivia {
+    Some(match &trivia {
         Some(trivia) => node.with_trivia(trivia),
         None => node,
     })
@@ -568,10 +583,10 @@ fn init_section(elements: &[InitElement], trivia: &Trivia) -> Node {
     keyword_list(":init", elements.iter().map(init_node), 1).with_trivia(trivia)
 }
 
-fn header(keyword: &str, name: &Name, trivia: Option<&Trivia>) -> Node {
+fn header(keyword: &str, name: &Name, trivia: Option<Trivia>) -> Node {
     let node = list(vec![text(keyword), name_node(name)], 1);
     match trivia {
-        Some(trivia) => node.with_trivia(trivia),
+        Some(trivia) => node.with_trivia(&trivia),
         None => node,
     }
 }
@@ -643,12 +658,13 @@ fn problem_doc(problem: &Problem) -> Node {
             &problem.name,
             section_trivia(sections, SectionKind::Name),
         ),
-        header(
-            ":domain",
-            &problem.domain,
-            section_trivia(sections, SectionKind::DomainRef),
-        ),
     ];
+    // A problem without `(:domain ...)` parses to an empty name; printing
+    // `(:domain )` would not read back.
+    let domain_trivia = section_trivia(sections, SectionKind::DomainRef);
+    if domain_trivia.is_some() || !problem.domain.text.is_empty() {
+        items.push(header(":domain", &problem.domain, domain_trivia));
+    }
     let requirements = problem.requirements.iter().map(name_node).collect();
     items.extend(
         [
@@ -690,7 +706,7 @@ fn problem_doc(problem: &Problem) -> Node {
                 let node =
                     keyword_list(":metric", [text(direction), num_expr_node(&metric.expr)], 2);
                 match section_trivia(sections, SectionKind::Metric) {
-                    Some(trivia) => node.with_trivia(trivia),
+                    Some(trivia) => node.with_trivia(&trivia),
                     None => node,
                 }
             }),

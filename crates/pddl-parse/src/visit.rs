@@ -150,14 +150,28 @@ impl Sections for Problem {
     }
 }
 
-/// Whether two domains or problems are equal ignoring spans and the order
-/// of their `sections` metadata (what the canonical printer changes).
+/// Whether two domains or problems are equal ignoring spans, the order of
+/// their `sections` metadata and repeated sections (what the canonical
+/// printer changes: it writes each section once, in canonical order).
 pub fn eq_ignoring_layout<T: Walk + Sections + Clone + PartialEq>(a: &T, b: &T) -> bool {
     let (mut a, mut b) = (a.clone(), b.clone());
     for tree in [&mut a, &mut b] {
         clear_spans(tree);
-        tree.sections_mut()
-            .sort_by_key(|it| crate::print::section_rank(it.kind));
+        let sections = tree.sections_mut();
+        sections.sort_by_key(|it| crate::print::section_rank(it.kind));
+        // A section written twice is read as one; the printer writes it once
+        // with the comments of both.
+        let mut merged: Vec<Section> = Vec::with_capacity(sections.len());
+        for section in sections.drain(..) {
+            match merged.last_mut() {
+                Some(last) if last.kind == section.kind => {
+                    last.trivia.leading.extend(section.trivia.leading);
+                    last.trivia.trailing.extend(section.trivia.trailing);
+                }
+                _ => merged.push(section),
+            }
+        }
+        *sections = merged;
     }
     a == b
 }

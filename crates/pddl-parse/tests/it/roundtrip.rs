@@ -450,9 +450,29 @@ fn benchmark_corpus_prints_and_reparses() {
 }
 
 fn check_file(text: &str) -> Result<(), String> {
+    check_text(text, true)
+}
+
+/// parse -> print -> parse, as the fuzz target does. With `require_clean`
+/// a parse error is a failure; otherwise the checks after printing apply
+/// only to inputs without errors (and nothing may panic).
+fn check_text(text: &str, require_clean: bool) -> Result<(), String> {
     let parse = parse_file(text, FileId(0));
     if parse.has_errors() {
-        return Err(format!("parse errors: {:?}", parse.diagnostics[0].message));
+        if require_clean {
+            return Err(format!("parse errors: {:?}", parse.diagnostics[0].message));
+        }
+        // Printing a tree with errors must not panic either.
+        match &parse.tree {
+            Some(PddlFile::Domain(domain)) => {
+                parse_domain(&print_domain(domain), FileId(0));
+            }
+            Some(PddlFile::Problem(problem)) => {
+                parse_problem(&print_problem(problem), FileId(0));
+            }
+            None => {}
+        }
+        return Ok(());
     }
     match parse.tree {
         Some(PddlFile::Domain(domain)) => {
@@ -487,9 +507,61 @@ fn check_file(text: &str) -> Result<(), String> {
                 return Err("printer is not a fixpoint".into());
             }
         }
-        None => return Err("neither a domain nor a problem".into()),
+        None if require_clean => return Err("neither a domain nor a problem".into()),
+        None => {}
     }
     Ok(())
+}
+
+/// Runs `check` on every file directly in `dir` and reports all failures.
+fn check_folder(dir: &std::path::Path, check: impl Fn(&str) -> Result<(), String>) -> usize {
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .unwrap_or_else(|error| panic!("cannot read {}: {error}", dir.display()))
+        .flatten()
+        .map(|it| it.path())
+        .filter(|it| it.is_file())
+        .collect();
+    files.sort();
+    let failures: Vec<String> = files
+        .iter()
+        .filter_map(|path| {
+            let bytes = std::fs::read(path).expect("readable");
+            let text = String::from_utf8_lossy(&bytes);
+            check(&text)
+                .err()
+                .map(|message| format!("{}: {message}", path.display()))
+        })
+        .collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    files.len()
+}
+
+/// Inputs the fuzz target once crashed on (see `fuzz/fuzz_targets/roundtrip.rs`).
+#[test]
+fn fuzz_regressions() {
+    let dir = std::env::var_os("FUZZ_REGRESSIONS").map_or_else(
+        || std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions"),
+        std::path::PathBuf::from,
+    );
+    let n_files = check_folder(&dir, |text| check_text(text, false));
+    assert!(n_files > 0);
+}
+
+/// The project's own `corpus/` files round-trip like the benchmarks.
+#[test]
+fn project_corpus_prints_and_reparses() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../corpus");
+    let files = pddl_files(&root);
+    let failures: Vec<String> = files
+        .iter()
+        .filter_map(|path| {
+            let text = std::fs::read_to_string(path).expect("corpus files are UTF-8");
+            check_file(&text)
+                .err()
+                .map(|message| format!("{}: {message}", path.display()))
+        })
+        .collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 /// The first line where the span-free debug dumps of two trees differ, for
