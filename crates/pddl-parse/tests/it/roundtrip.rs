@@ -3,7 +3,7 @@
 //! corpus.
 
 use pddl_parse::ast::*;
-use pddl_parse::visit::eq_ignoring_layout;
+use pddl_parse::visit::{eq_ignoring_layout, VisitMut, Walk};
 use pddl_parse::{
     parse_domain, parse_file, parse_problem, print_domain, print_problem, FileId, Span,
 };
@@ -20,9 +20,8 @@ fn check_domain_round_trip(domain: &Domain) -> Result<(), TestCaseError> {
     prop_assert!(!parse.has_errors(), "{printed}\n{:#?}", parse.diagnostics);
     prop_assert!(
         eq_ignoring_layout(&parse.tree, domain),
-        "reparse differs\n{printed}\n{:#?}\n{:#?}",
-        parse.tree,
-        domain
+        "{printed}\n{}",
+        first_difference(&parse.tree, domain)
     );
     prop_assert_eq!(print_domain(&parse.tree), printed);
     Ok(())
@@ -34,9 +33,8 @@ fn check_problem_round_trip(problem: &Problem) -> Result<(), TestCaseError> {
     prop_assert!(!parse.has_errors(), "{printed}\n{:#?}", parse.diagnostics);
     prop_assert!(
         eq_ignoring_layout(&parse.tree, problem),
-        "reparse differs\n{printed}\n{:#?}\n{:#?}",
-        parse.tree,
-        problem
+        "{printed}\n{}",
+        first_difference(&parse.tree, problem)
     );
     prop_assert_eq!(print_problem(&parse.tree), printed);
     Ok(())
@@ -401,8 +399,58 @@ fn problem_strategy() -> impl Strategy<Value = Problem> {
         )
 }
 
+fn comment_text() -> impl Strategy<Value = Comment> {
+    ";[a-z0-9 ;]{0,6}[a-z0-9]".prop_map(|text| Comment {
+        text,
+        span: Span::SYNTHETIC,
+    })
+}
+
+/// Comments for one node: mostly none. At most one trailing comment: a
+/// second one after a typed group cannot be written back in place (see the
+/// printer's limitations); lists with several are covered by the corpus.
+fn trivia_strategy() -> impl Strategy<Value = Trivia> {
+    prop_oneof![
+        6 => Just(Trivia::default()),
+        1 => (prop::collection::vec(comment_text(), 1..3), prop::collection::vec(comment_text(), 0..2))
+            .prop_map(|(leading, trailing)| Trivia { leading, trailing }),
+        1 => prop::collection::vec(comment_text(), 1..2)
+            .prop_map(|trailing| Trivia { leading: Vec::new(), trailing }),
+    ]
+}
+
+/// Puts the comments of `choices` (cycled) on the nodes of `tree` whose
+/// comments the parser keeps where the printer puts them.
+fn comment<T: Walk>(tree: &mut T, choices: Vec<Trivia>) {
+    struct Distribute(std::iter::Cycle<std::vec::IntoIter<Trivia>>);
+    impl VisitMut for Distribute {
+        fn trivia(&mut self, trivia: &mut Trivia) {
+            *trivia = self.0.next().unwrap_or_default();
+        }
+    }
+    tree.walk_mut(&mut Distribute(choices.into_iter().cycle()));
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn generated_domains_with_comments_round_trip(
+        mut domain in domain_strategy(),
+        choices in prop::collection::vec(trivia_strategy(), 1..40),
+    ) {
+        comment(&mut domain, choices);
+        check_domain_round_trip(&domain)?;
+    }
+
+    #[test]
+    fn generated_problems_with_comments_round_trip(
+        mut problem in problem_strategy(),
+        choices in prop::collection::vec(trivia_strategy(), 1..40),
+    ) {
+        comment(&mut problem, choices);
+        check_problem_round_trip(&problem)?;
+    }
 
     #[test]
     fn generated_domains_round_trip(domain in domain_strategy()) {
