@@ -642,3 +642,63 @@ fn first_difference<T: pddl_parse::visit::Walk + Clone + std::fmt::Debug>(
         context(&original)
     )
 }
+
+const EVERY_FORM_DOMAIN: &str = "\
+(define (domain every-form)
+  (:requirements :durative-actions :fluents :derived-predicates :preferences :constraints :time :action-costs)
+  (:types truck place - object Depot - place)
+  (:constants home - (either place truck))
+  (:predicates (at ?t - truck ?p - place) (ready) (safe ?t - truck))
+  (:functions (fuel ?t - truck) - number (total-cost) (where ?t - truck) - place)
+  (:constraints (and (always (ready)) (within 10 (ready)) (hold-during 2 5 (ready))
+    (preference p1 (sometime-after (ready) (ready))) (at-most-once (ready))))
+  (:derived (safe ?t - truck) (exists (?p - place) (and (at ?t ?p) (not (= ?p home)))))
+  (:durative-action drive
+    :parameters (?t - truck ?from ?to - place)
+    :duration (and (>= ?duration 1.5) (<= ?duration (* 2 (fuel ?t))))
+    :condition (and (at start (at ?t ?from)) (over all (ready)) (at end (>= (fuel ?t) 0)))
+    :effect (and (at start (not (at ?t ?from))) (at end (at ?t ?to))
+      (at end (decrease (fuel ?t) (* 0.5 ?duration))) (at end (assign (where ?t) ?to))))
+  (:process burn
+    :parameters (?t - truck)
+    :precondition (ready)
+    :effect (decrease (fuel ?t) (* #t 0.1)))
+  (:event empty
+    :parameters (?t - truck)
+    :precondition (<= (fuel ?t) 0)
+    :effect (not (ready)))
+  (:action refuel
+    :parameters (?t - truck)
+    :precondition (and (imply (ready) (safe ?t)) (or (ready) (not (ready)))
+      (forall (?p - place) (not (at ?t ?p))) (preference p2 (ready)))
+    :effect (and (assign (fuel ?t) 10) (increase (total-cost) 1) (scale-up (fuel ?t) 2)
+      (scale-down (fuel ?t) 2) (forall (?p - place) (when (at ?t ?p) (not (at ?t ?p))))))
+)
+";
+
+const EVERY_FORM_PROBLEM: &str = "\
+(define (problem every-form-1) (:domain every-form)
+  (:requirements :timed-initial-literals)
+  (:objects t1 - truck depot0 - Depot)
+  (:init (at t1 depot0) (= (fuel t1) -2.50) (= (total-cost) 0) (= (where t1) depot0)
+    (at 10 (ready)) (at 12.5 (not (ready))))
+  (:goal (and (preference g1 (at t1 home)) (ready)))
+  (:constraints (sometime (ready)))
+  (:metric minimize (+ (* 2 (total-cost)) (is-violated g1) total-time)))
+";
+
+/// Every form of the grammar survives print -> parse, and the print is
+/// snapshotted so layout changes are reviewed.
+#[test]
+fn every_form_round_trips() {
+    for text in [EVERY_FORM_DOMAIN, EVERY_FORM_PROBLEM] {
+        check_file(text).unwrap_or_else(|message| panic!("{message}\n{text}"));
+    }
+    let domain = parse_domain(EVERY_FORM_DOMAIN, FileId(0)).tree;
+    let problem = parse_problem(EVERY_FORM_PROBLEM, FileId(0)).tree;
+    insta::assert_snapshot!(format!(
+        "{}\n{}",
+        print_domain(&domain),
+        print_problem(&problem)
+    ));
+}
