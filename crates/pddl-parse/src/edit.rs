@@ -1045,11 +1045,12 @@ impl DomainEdit {
                 let precondition = action.precondition.as_ref().expect("just set");
                 let mut text = String::from(":precondition ");
                 text.push_str(&print_at(Printable::Gd(precondition), placement, true));
-                if !precondition.trivia.trailing.is_empty() && !separator.contains('\n') {
-                    text.push('\n');
+                // The separator before `:effect` now also follows the new field.
+                text.push_str(if separator.is_empty() {
+                    " "
                 } else {
-                    text.push_str(&separator);
-                }
+                    &separator
+                });
                 self.recorder.insert(keyword_start, text);
             }
             _ => self.reprint_structure(idx),

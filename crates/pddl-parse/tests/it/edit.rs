@@ -451,3 +451,73 @@ fn set_an_added_init_fluent_then_add_more() {
     );
     insta::assert_snapshot!(out);
 }
+
+/// Every benchmark file survives a round of edits: each problem gets its
+/// first fluents changed and a fact added, each domain action gets a number
+/// replaced, a conjunct added and one removed. Both outputs must reparse to
+/// the edited tree.
+#[test]
+fn benchmark_files_survive_edits() {
+    let Some(root) = crate::corpus::benchmark_dir() else {
+        return;
+    };
+    let mut n_edited = 0;
+    for path in crate::corpus::pddl_files(&root) {
+        let text = std::fs::read_to_string(&path).expect("benchmark files are UTF-8");
+        let label = path.display().to_string();
+        if path.file_name().is_some_and(|it| it == "domain.pddl") {
+            check_domain(&text, &label, |editor| {
+                let actions: Vec<String> = editor
+                    .tree()
+                    .actions()
+                    .map(|it| it.name.text.clone())
+                    .collect();
+                for action in actions {
+                    if let Ok(path) = editor.find_in_precondition(&action, |node| {
+                        matches!(
+                            node,
+                            NodeRef::NumExpr(pddl_parse::ast::NumExpr {
+                                kind: pddl_parse::ast::NumExprKind::Number(_),
+                                ..
+                            })
+                        )
+                    }) {
+                        editor.set_number(&action, &path, 12.5).unwrap();
+                        n_edited += 1;
+                    }
+                    editor
+                        .add_precondition(&action, edit::gd("(>= 1 0)").unwrap())
+                        .unwrap();
+                    let _ = editor.remove_precondition(&action, |_| true);
+                }
+            });
+        } else {
+            check_problem(&text, &label, |editor| {
+                let fluents: Vec<(String, Vec<String>)> = editor
+                    .tree()
+                    .init
+                    .iter()
+                    .filter_map(|it| match &it.kind {
+                        pddl_parse::ast::InitKind::Assign(fluent, _) => Some((
+                            fluent.function.text.clone(),
+                            fluent
+                                .args
+                                .iter()
+                                .map(|arg| arg.name().text.clone())
+                                .collect(),
+                        )),
+                        _ => None,
+                    })
+                    .take(3)
+                    .collect();
+                for (function, args) in fluents {
+                    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+                    editor.set_init_fluent(&function, &args, 23.0).unwrap();
+                    n_edited += 1;
+                }
+                editor.add_init_fact("refined", &["by-adkra"]);
+            });
+        }
+    }
+    assert!(n_edited > 0);
+}
