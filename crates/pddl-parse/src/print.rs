@@ -41,10 +41,12 @@
 //!   several trailing comments prints the later ones on lines of their own
 //!   after it; reparsing attaches those to the next node.
 //! - A typed list where an untyped entry precedes a typed one (`[a, b - t]`
-//!   with `a` untyped) cannot be written in PDDL: `a b - t` gives `a` type
-//!   `t` too. The parser never produces such lists; hand-built ones print
-//!   that way anyway. The same holds for `:functions` entries without
-//!   `- number` followed by ones with it.
+//!   with `a` untyped) cannot be written as one list: `a b - t` gives `a`
+//!   the type `t` too. The parser produces such lists only for a section
+//!   written twice, and the printer then writes several sections of that
+//!   kind (which the parser reads as one again, with a warning). The same
+//!   holds for `:functions` entries without `- number` followed by typed
+//!   ones. Hand-built parameter lists of that shape print as one list.
 //! - 0-ary fluents written without parentheses (`total-cost`) print with
 //!   them (`(total-cost)`); `()` for an empty conjunction prints as `(and)`.
 //! - Lines can exceed [`WIDTH`] when a single atom or comment is longer.
@@ -562,21 +564,69 @@ pub(crate) fn merge_trivia<'a>(trivias: impl Iterator<Item = &'a Trivia>) -> Opt
 }
 
 /// A section node when the section has content or was written.
-fn section(
+fn section(sections: &[Section], kind: SectionKind, keyword: &str, items: Vec<Node>) -> Vec<Node> {
+    let trivia = section_trivia(sections, kind);
+    if items.is_empty() && trivia.is_none() {
+        return Vec::new();
+    }
+    let node = keyword_list(keyword, items, 1);
+    vec![match &trivia {
+        Some(trivia) => node.with_trivia(trivia),
+        None => node,
+    }]
+}
+
+/// A typed-list section. An untyped entry followed by a typed one (which
+/// a section written twice can produce) cannot share one list, since
+/// `a b - t` gives `a` the type `t` too, so such a list is written as
+/// several sections of the same kind, which the parser reads as one.
+fn typed_section(
     sections: &[Section],
     kind: SectionKind,
     keyword: &str,
-    items: Vec<Node>,
-) -> Option<Node> {
-    let trivia = section_trivia(sections, kind);
-    if items.is_empty() && trivia.is_none() {
-        return None;
+    entries: &[TypedName],
+) -> Vec<Node> {
+    let mut chunks: Vec<&[TypedName]> = Vec::new();
+    let mut start = 0;
+    for idx in 1..entries.len() {
+        if entries[idx - 1].ty.is_none() && entries[idx].ty.is_some() {
+            chunks.push(&entries[start..idx]);
+            start = idx;
+        }
     }
-    let node = keyword_list(keyword, items, 1);
-    Some(match &trivia {
-        Some(trivia) => node.with_trivia(trivia),
-        None => node,
-    })
+    chunks.push(&entries[start..]);
+    let mut res = section(sections, kind, keyword, typed_names(chunks[0]));
+    for chunk in &chunks[1..] {
+        res.push(keyword_list(keyword, typed_names(chunk), 1));
+    }
+    res
+}
+
+/// `:functions`, split like [`typed_section`] where an untyped declaration
+/// precedes a typed one.
+fn function_section(sections: &[Section], decls: &[FunctionDecl]) -> Vec<Node> {
+    let mut chunks: Vec<&[FunctionDecl]> = Vec::new();
+    let mut start = 0;
+    for idx in 1..decls.len() {
+        let untyped_then_typed =
+            decls[idx - 1].ty == FunctionType::Implicit && decls[idx].ty != FunctionType::Implicit;
+        if untyped_then_typed {
+            chunks.push(&decls[start..idx]);
+            start = idx;
+        }
+    }
+    chunks.push(&decls[start..]);
+    let keyword = ":functions";
+    let mut res = section(
+        sections,
+        SectionKind::Functions,
+        keyword,
+        function_decls(chunks[0]),
+    );
+    for chunk in &chunks[1..] {
+        res.push(keyword_list(keyword, function_decls(chunk), 1));
+    }
+    res
 }
 
 fn init_section(elements: &[InitElement], trivia: &Trivia) -> Node {
@@ -612,25 +662,15 @@ fn domain_doc(domain: &Domain) -> Node {
                 ":requirements",
                 requirements,
             ),
-            section(
-                sections,
-                SectionKind::Types,
-                ":types",
-                typed_names(&domain.types),
-            ),
-            section(
+            typed_section(sections, SectionKind::Types, ":types", &domain.types),
+            typed_section(
                 sections,
                 SectionKind::Constants,
                 ":constants",
-                typed_names(&domain.constants),
+                &domain.constants,
             ),
             section(sections, SectionKind::Predicates, ":predicates", predicates),
-            section(
-                sections,
-                SectionKind::Functions,
-                ":functions",
-                function_decls(&domain.functions),
-            ),
+            function_section(sections, &domain.functions),
             section(
                 sections,
                 SectionKind::Constraints,
@@ -674,12 +714,7 @@ fn problem_doc(problem: &Problem) -> Node {
                 ":requirements",
                 requirements,
             ),
-            section(
-                sections,
-                SectionKind::Objects,
-                ":objects",
-                typed_names(&problem.objects),
-            ),
+            typed_section(sections, SectionKind::Objects, ":objects", &problem.objects),
             section(
                 sections,
                 SectionKind::Init,
@@ -698,18 +733,22 @@ fn problem_doc(problem: &Problem) -> Node {
                 ":constraints",
                 problem.constraints.iter().map(gd_node).collect(),
             ),
-            problem.metric.as_ref().map(|metric| {
-                let direction = match metric.optimization {
-                    Optimization::Minimize => "minimize",
-                    Optimization::Maximize => "maximize",
-                };
-                let node =
-                    keyword_list(":metric", [text(direction), num_expr_node(&metric.expr)], 2);
-                match section_trivia(sections, SectionKind::Metric) {
-                    Some(trivia) => node.with_trivia(&trivia),
-                    None => node,
-                }
-            }),
+            problem
+                .metric
+                .iter()
+                .map(|metric| {
+                    let direction = match metric.optimization {
+                        Optimization::Minimize => "minimize",
+                        Optimization::Maximize => "maximize",
+                    };
+                    let node =
+                        keyword_list(":metric", [text(direction), num_expr_node(&metric.expr)], 2);
+                    match section_trivia(sections, SectionKind::Metric) {
+                        Some(trivia) => node.with_trivia(&trivia),
+                        None => node,
+                    }
+                })
+                .collect(),
         ]
         .into_iter()
         .flatten(),

@@ -1,0 +1,5 @@
+(define (domain d)
+  (:functions (f))
+  (:functions (g) - number)
+  (:types a)
+  (:types b - a))
