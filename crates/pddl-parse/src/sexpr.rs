@@ -36,7 +36,7 @@
 //! assert_eq!(tree.comments().len(), 1);
 //! ```
 
-use nom::bytes::complete::{take_till, take_while, take_while1};
+use nom::bytes::complete::take_till;
 use nom::IResult;
 use nom::Parser;
 
@@ -106,8 +106,8 @@ pub struct SexprTree<'src> {
     text: &'src str,
     file: FileId,
     nodes: Vec<Node>,
-    n_roots: usize,
     comments: Vec<RawComment>,
+    max_depth: usize,
 }
 
 /// A borrowed view of one node.
@@ -140,13 +140,18 @@ impl<'src> SexprTree<'src> {
             tree: self,
             next: 0,
             end: self.nodes.len() as u32,
-            n_left: self.n_roots,
         }
     }
 
     /// Every comment, in source order.
     pub fn comments(&self) -> &[RawComment] {
         &self.comments
+    }
+
+    /// How deeply lists nest (0 when there is no list), at most
+    /// [`MAX_NESTING_DEPTH`].
+    pub fn max_depth(&self) -> usize {
+        self.max_depth
     }
 
     /// Number of nodes (atoms, lists, error regions).
@@ -235,16 +240,16 @@ impl<'t> Sexpr<'t> {
     /// The children of a list (empty for atoms).
     pub fn children(self) -> Children<'t> {
         let node = self.raw();
-        let (next, n_left) = if node.kind == NodeKind::List {
-            (self.idx + 1, usize::MAX)
+        // An atom's subtree is itself, so its child range is empty.
+        let next = if node.kind == NodeKind::List {
+            self.idx + 1
         } else {
-            (node.next, 0)
+            node.next
         };
         Children {
             tree: self.tree,
             next,
             end: node.next,
-            n_left,
         }
     }
 
@@ -260,14 +265,13 @@ pub struct Children<'t> {
     tree: &'t SexprTree<'t>,
     next: u32,
     end: u32,
-    n_left: usize,
 }
 
 impl<'t> Iterator for Children<'t> {
     type Item = Sexpr<'t>;
 
     fn next(&mut self) -> Option<Sexpr<'t>> {
-        if self.next >= self.end || self.n_left == 0 {
+        if self.next >= self.end {
             return None;
         }
         let res = Sexpr {
@@ -275,7 +279,6 @@ impl<'t> Iterator for Children<'t> {
             idx: self.next,
         };
         self.next = res.raw().next;
-        self.n_left = self.n_left.saturating_sub(1);
         Some(res)
     }
 }
@@ -301,15 +304,15 @@ pub fn parse_sexprs(text: &str, file: FileId) -> (SexprTree<'_>, Vec<Diagnostic>
         open: Vec::new(),
         pending: Vec::new(),
         last_sibling: None,
-        n_roots: 0,
+        max_depth: 0,
     };
     builder.run();
     let tree = SexprTree {
         text,
         file,
         nodes: builder.nodes,
-        n_roots: builder.n_roots,
         comments: builder.comments,
+        max_depth: builder.max_depth,
     };
     (tree, builder.diagnostics)
 }
@@ -368,8 +371,8 @@ pub fn number_lexeme(input: &str) -> IResult<&str, &str> {
     Ok((&input[idx..], &input[..idx]))
 }
 
-fn is_space(byte: char) -> bool {
-    matches!(byte, ' ' | '\t' | '\n' | '\r' | '\x0c')
+fn is_space(ch: char) -> bool {
+    matches!(ch, ' ' | '\t' | '\n' | '\r' | '\x0c')
 }
 
 /// Characters that never belong to a PDDL token. Everything else that is
@@ -379,25 +382,82 @@ fn is_stray(ch: char) -> bool {
     matches!(
         ch,
         '"' | '\'' | ',' | '[' | ']' | '{' | '}' | '|' | '\\' | '`'
-    ) || (ch.is_control() && !is_space(ch))
+    ) || (ch.is_ascii_control() && !is_space(ch))
 }
 
-fn is_atom_char(ch: char) -> bool {
-    !(is_space(ch) || ch == '(' || ch == ')' || ch == ';' || is_stray(ch))
+/// Byte classes for the hot scanning loops: one table lookup per byte
+/// instead of decoding characters. Every byte of a multi-byte UTF-8
+/// character is >= 0x80 and counts as an atom byte, so token boundaries
+/// always fall on ASCII bytes and slicing stays on character boundaries.
+const SPACE: u8 = 1;
+const ATOM: u8 = 2;
+
+const BYTE_CLASS: [u8; 256] = {
+    let mut table = [0u8; 256];
+    let mut idx = 0;
+    while idx < 256 {
+        let byte = idx as u8;
+        table[idx] = if matches!(byte, b' ' | b'\t' | b'\n' | b'\r' | 0x0c) {
+            SPACE
+        } else if byte >= 0x80 {
+            ATOM
+        } else if matches!(
+            byte,
+            b'(' | b')'
+                | b';'
+                | b'"'
+                | b'\''
+                | b','
+                | b'['
+                | b']'
+                | b'{'
+                | b'}'
+                | b'|'
+                | b'\\'
+                | b'`'
+        ) || byte < 0x20
+            || byte == 0x7f
+        {
+            0
+        } else {
+            ATOM
+        };
+        idx += 1;
+    }
+    table
+};
+
+/// The length of the run of bytes of class `class` at the start of `input`.
+fn run_of(input: &str, class: u8) -> usize {
+    input
+        .as_bytes()
+        .iter()
+        .position(|byte| BYTE_CLASS[*byte as usize] != class)
+        .unwrap_or(input.len())
 }
 
+/// nom parser: optional whitespace.
 fn whitespace(input: &str) -> IResult<&str, &str> {
-    take_while(is_space).parse(input)
+    let len = run_of(input, SPACE);
+    Ok((&input[len..], &input[..len]))
 }
 
+/// nom parser: a `;` comment up to (not including) the line break.
 fn comment(input: &str) -> IResult<&str, &str> {
     let (rest, _) = nom::character::complete::char(';').parse(input)?;
     let (rest, _) = take_till(|ch| ch == '\n' || ch == '\r').parse(rest)?;
     Ok((rest, &input[..input.len() - rest.len()]))
 }
 
+/// nom parser: one atom token (at least one byte).
 fn atom(input: &str) -> IResult<&str, &str> {
-    take_while1(is_atom_char).parse(input)
+    match run_of(input, ATOM) {
+        0 => Err(nom::Err::Error(nom::error::Error::new(
+            input,
+            nom::error::ErrorKind::TakeWhile1,
+        ))),
+        len => Ok((&input[len..], &input[..len])),
+    }
 }
 
 fn classify(token: &str) -> AtomKind {
@@ -421,7 +481,7 @@ struct Builder<'src> {
     pending: Vec<usize>,
     /// The last completed node in the current list (or top level).
     last_sibling: Option<u32>,
-    n_roots: usize,
+    max_depth: usize,
 }
 
 impl Builder<'_> {
@@ -452,6 +512,7 @@ impl Builder<'_> {
                         self.begin_node(NodeKind::List, start, start + 1);
                         let idx = self.nodes.len() as u32 - 1;
                         self.open.push(idx);
+                        self.max_depth = self.max_depth.max(self.open.len());
                         self.last_sibling = None;
                     }
                 }
@@ -478,7 +539,8 @@ impl Builder<'_> {
                     rest = &rest[width..];
                 }
                 _ => {
-                    let (after, token) = atom(rest).unwrap_or((&rest[1..], &rest[..1]));
+                    let width = first.len_utf8();
+                    let (after, token) = atom(rest).unwrap_or((&rest[width..], &rest[..width]));
                     let end = self.offset(after);
                     self.begin_node(NodeKind::Atom(classify(token)), start, end);
                     let idx = self.nodes.len() as u32 - 1;
@@ -518,9 +580,6 @@ impl Builder<'_> {
             end: end as u32,
             next: idx + 1,
         });
-        if self.open.is_empty() {
-            self.n_roots += 1;
-        }
         for comment_idx in self.pending.drain(..) {
             self.comments[comment_idx].owner = Some(idx);
         }
