@@ -48,7 +48,8 @@
 //!   holds for `:functions` entries without `- number` followed by typed
 //!   ones. Hand-built parameter lists of that shape print as one list.
 //! - 0-ary fluents written without parentheses (`total-cost`) print with
-//!   them (`(total-cost)`); `()` for an empty conjunction prints as `(and)`.
+//!   them (`(total-cost)`), except a bare operator (`-`) that the parser
+//!   read as a 0-ary fluent; `()` for an empty conjunction prints as `(and)`.
 //! - Lines can exceed [`WIDTH`] when a single atom or comment is longer.
 
 use crate::ast::*;
@@ -286,6 +287,13 @@ fn atom_node(atom: &Atom) -> Node {
 }
 
 fn fluent_node(fluent: &FluentTerm) -> Node {
+    // The parser reads a bare operator such as `-` in an expression as a
+    // 0-ary fluent; with parentheses it would be an arithmetic operation
+    // without operands, so such a fluent stays bare.
+    let is_operator = ["+", "-", "*", "/"].contains(&fluent.function.text.as_str());
+    if fluent.args.is_empty() && is_operator {
+        return name_node(&fluent.function);
+    }
     let mut items = vec![name_node(&fluent.function)];
     items.extend(fluent.args.iter().map(term_node));
     list(items, 1)
