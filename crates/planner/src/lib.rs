@@ -9,6 +9,7 @@ pub mod replay;
 pub mod search;
 pub mod state;
 pub mod task;
+pub mod validate;
 
 pub use ground::{ground, GroundError};
 pub use heuristic::HeuristicKind;
