@@ -15,6 +15,7 @@ pub use ground::{ground, GroundError};
 pub use heuristic::HeuristicKind;
 pub use plan::{Plan, PlanStep};
 pub use search::{
-    solve, solve_task, Config, HelpfulMode, Outcome, SearchKind, Statistics, Status, TieBreaking,
+    solve, solve_task, Config, HelpfulMode, HeuristicCosts, Outcome, SearchKind, Statistics,
+    Status, TieBreaking,
 };
 pub use task::{FactId, FluentId, OpId, Task, EPSILON};

@@ -53,8 +53,11 @@ pub struct Heuristic {
 }
 
 impl Heuristic {
-    /// Precomputes what `kind` needs for `task`.
-    pub fn new(task: &Task, kind: HeuristicKind) -> Heuristic {
+    /// Precomputes what `kind` needs for `task`. With `unit_costs`, the
+    /// relaxation counts every action as 1 (plan-length guidance, which
+    /// greedy search prefers: with zero-cost actions, cost-based estimates
+    /// are 0 on whole plateaus).
+    pub fn new(task: &Task, kind: HeuristicKind, unit_costs: bool) -> Heuristic {
         let min_cost = task
             .ops
             .iter()
@@ -63,7 +66,8 @@ impl Heuristic {
         Heuristic {
             kind,
             min_cost: if min_cost.is_finite() { min_cost } else { 0.0 },
-            relaxation: (kind != HeuristicKind::Blind).then(|| Relaxation::new(task, kind)),
+            relaxation: (kind != HeuristicKind::Blind)
+                .then(|| Relaxation::new(task, kind, unit_costs)),
         }
     }
 

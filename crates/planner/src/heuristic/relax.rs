@@ -76,7 +76,7 @@ pub struct Relaxation {
 
 impl Relaxation {
     /// Builds the relaxed task for `kind` (not `Blind`).
-    pub fn new(task: &Task, kind: HeuristicKind) -> Relaxation {
+    pub fn new(task: &Task, kind: HeuristicKind, unit_costs: bool) -> Relaxation {
         let n_facts = task.n_facts();
         let n_num = task.num_conds.len();
         let goal_node = (n_facts + n_num) as u32;
@@ -104,10 +104,11 @@ impl Relaxation {
             dynamic: Vec::new(),
         };
         for (op_idx, op) in task.ops.iter().enumerate() {
-            builder.push(op_idx as u32, op.cost, &[&op.pre], &op.effects);
+            let cost = if unit_costs { 1.0 } else { op.cost };
+            builder.push(op_idx as u32, cost, &[&op.pre], &op.effects);
             for cond in &op.cond_effects {
                 for disjunct in &cond.condition {
-                    builder.push(op_idx as u32, op.cost, &[&op.pre, disjunct], &cond.effects);
+                    builder.push(op_idx as u32, cost, &[&op.pre, disjunct], &cond.effects);
                 }
             }
         }

@@ -105,7 +105,8 @@ pub(crate) fn search(
         } else {
             config.helpful
         };
-    let mut heuristic = Heuristic::new(task, config.heuristic);
+    let unit_costs = config.heuristic_costs.unit_for(config.search);
+    let mut heuristic = Heuristic::new(task, config.heuristic, unit_costs);
     let generator = SuccessorGenerator::new(task);
     let mut registry = StateRegistry::new(task);
     let mut nodes: Vec<Node> = Vec::new();

@@ -17,7 +17,8 @@ pub(crate) fn search(
 ) -> SearchResult {
     let use_helpful =
         config.helpful != HelpfulMode::Off && config.heuristic != HeuristicKind::Blind;
-    let mut heuristic = Heuristic::new(task, config.heuristic);
+    let unit_costs = config.heuristic_costs.unit_for(config.search);
+    let mut heuristic = Heuristic::new(task, config.heuristic, unit_costs);
     let generator = SuccessorGenerator::new(task);
     let mut registry = StateRegistry::new(task);
     let mut nodes: Vec<Node> = Vec::new();

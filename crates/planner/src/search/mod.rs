@@ -69,6 +69,28 @@ pub enum TieBreaking {
     Lifo,
 }
 
+/// Which action costs the heuristic sees.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum HeuristicCosts {
+    /// Unit costs for greedy search, the metric's costs otherwise.
+    #[default]
+    Auto,
+    /// The metric's costs.
+    Actual,
+    /// Every action costs 1.
+    Unit,
+}
+
+impl HeuristicCosts {
+    pub(crate) fn unit_for(self, search: SearchKind) -> bool {
+        match self {
+            HeuristicCosts::Auto => matches!(search, SearchKind::Gbfs | SearchKind::LazyGbfs),
+            HeuristicCosts::Actual => false,
+            HeuristicCosts::Unit => true,
+        }
+    }
+}
+
 /// Planner configuration.
 #[derive(Clone, Debug)]
 pub struct Config {
@@ -82,6 +104,9 @@ pub struct Config {
     pub helpful: HelpfulMode,
     /// Tie-breaking among equal keys.
     pub tie_breaking: TieBreaking,
+    /// Action costs used inside the heuristic (A* with an admissible
+    /// heuristic needs [`HeuristicCosts::Actual`] or `Auto` to stay optimal).
+    pub heuristic_costs: HeuristicCosts,
     /// Wall-clock limit for grounding plus search.
     pub timeout: Option<Duration>,
     /// Approximate memory limit in bytes (search data structures).
@@ -98,6 +123,7 @@ impl Default for Config {
             weight: 2.0,
             helpful: HelpfulMode::Prune,
             tie_breaking: TieBreaking::Lifo,
+            heuristic_costs: HeuristicCosts::Auto,
             timeout: None,
             memory_limit: None,
             cancel: None,

@@ -2,6 +2,7 @@
 //! heuristic) pair on small problems, the shared benchmarks and corpus.
 
 mod benchmarks;
+mod corpus;
 mod errors;
 mod problems;
 mod semantics;

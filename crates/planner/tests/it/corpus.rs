@@ -1,0 +1,107 @@
+//! `corpus/<domain>/pNN.pddl` with `; optimal-cost: N` or `; unsolvable`
+//! comments, solved by every (search, heuristic) pair. Plans are checked by
+//! the independent lifted validator; admissible A* must hit the optimum.
+
+use crate::support::{configs, workspace_root};
+use pddl_parse::{parse_domain, parse_problem, FileId};
+use planner::{solve, SearchKind, Status};
+use std::time::Duration;
+
+enum Expected {
+    Optimal(f64),
+    Unsolvable,
+    Unknown,
+}
+
+fn expected(text: &str) -> Expected {
+    for line in text.lines() {
+        let line = line.trim();
+        if let Some(rest) = line.strip_prefix("; optimal-cost:") {
+            if let Ok(value) = rest.trim().parse() {
+                return Expected::Optimal(value);
+            }
+        }
+        if line.starts_with("; unsolvable") {
+            return Expected::Unsolvable;
+        }
+    }
+    Expected::Unknown
+}
+
+#[test]
+fn every_pair_on_the_corpus() {
+    let dir = workspace_root().join("corpus");
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        eprintln!("skipping: {} is absent", dir.display());
+        return;
+    };
+    let mut domains: Vec<_> = entries
+        .filter_map(|it| it.ok())
+        .map(|it| it.path())
+        .collect();
+    domains.sort();
+    let mut n_checked = 0;
+    for domain_dir in domains.iter().filter(|it| it.join("domain.pddl").is_file()) {
+        let domain_text = std::fs::read_to_string(domain_dir.join("domain.pddl")).expect("domain");
+        let domain = parse_domain(&domain_text, FileId(0));
+        let mut problems: Vec<_> = std::fs::read_dir(domain_dir)
+            .expect("readable")
+            .filter_map(|it| it.ok())
+            .map(|it| it.path())
+            .filter(|it| {
+                let name = it.file_name().and_then(|n| n.to_str()).unwrap_or("");
+                name.starts_with('p') && name.ends_with(".pddl")
+            })
+            .collect();
+        problems.sort();
+        for problem_path in problems {
+            let problem_text = std::fs::read_to_string(&problem_path).expect("problem");
+            let problem = parse_problem(&problem_text, FileId(1));
+            let expected = expected(&problem_text);
+            for mut config in configs() {
+                config.timeout = Some(Duration::from_secs(20));
+                let label = format!(
+                    "{} {:?}/{:?}",
+                    problem_path.display(),
+                    config.search,
+                    config.heuristic
+                );
+                let outcome = solve(&domain.tree, &problem.tree, &config);
+                match (&outcome.status, &expected) {
+                    (Status::Solved { plan, cost }, Expected::Unsolvable) => {
+                        panic!("{label}: plan {plan:?} (cost {cost}) for an unsolvable problem")
+                    }
+                    (Status::Solved { plan, cost }, expected) => {
+                        let report = planner::validate::validate(&domain.tree, &problem.tree, plan);
+                        assert!(report.is_valid(), "{label}: {report:?}");
+                        let validated = report.cost().unwrap_or(f64::NAN);
+                        assert!(
+                            (validated - cost.into_inner()).abs() < 1e-6,
+                            "{label}: planner says {cost}, validator {validated}"
+                        );
+                        if let Expected::Optimal(optimal) = expected {
+                            let optimal_pair = config.search == SearchKind::Astar
+                                && config.heuristic.is_admissible();
+                            if optimal_pair {
+                                assert!(
+                                    (validated - optimal).abs() < 1e-6,
+                                    "{label}: cost {validated}, optimum {optimal}"
+                                );
+                            } else {
+                                assert!(validated >= optimal - 1e-6, "{label}: below the optimum");
+                            }
+                        }
+                    }
+                    (Status::Unsolvable, Expected::Unsolvable) => {}
+                    // Exhaustive search on a large unsolvable space may time
+                    // out; anything else is a failure.
+                    (Status::Timeout, Expected::Unsolvable)
+                        if config.heuristic == planner::HeuristicKind::Blind => {}
+                    (status, _) => panic!("{label}: unexpected {status:?}"),
+                }
+                n_checked += 1;
+            }
+        }
+    }
+    eprintln!("checked {n_checked} (problem, configuration) pairs");
+}
