@@ -1,5 +1,53 @@
 //! `planner`: grounding, numeric heuristics, best-first search and plan
 //! validation for PDDL 2.1 numeric tasks, in process and without IO.
+//!
+//! [`ground`] turns a parsed domain and problem into a [`Task`] with dense
+//! ids ([`FactId`], [`FluentId`], [`OpId`]); heuristics ([`heuristic`]) and
+//! search ([`search`]) only ever see the task. [`solve`] does both under a
+//! [`Config`] (engine, heuristic, limits, cancellation) and returns an
+//! [`Outcome`] with a [`Status`] and [`Statistics`].
+//!
+//! ```
+//! use pddl_parse::{parse_domain, parse_problem, FileId};
+//! use planner::{solve, Config, HeuristicKind, SearchKind, Status};
+//!
+//! let domain = parse_domain(
+//!     "(define (domain counter) (:requirements :numeric-fluents)
+//!        (:functions (x))
+//!        (:action inc :parameters () :effect (increase (x) 1)))",
+//!     FileId(0),
+//! );
+//! let problem = parse_problem(
+//!     "(define (problem three) (:domain counter)
+//!        (:init (= (x) 0)) (:goal (>= (x) 3)))",
+//!     FileId(1),
+//! );
+//! let config = Config {
+//!     search: SearchKind::Astar,
+//!     heuristic: HeuristicKind::Hmax,
+//!     ..Config::default()
+//! };
+//! let outcome = solve(&domain.tree, &problem.tree, &config);
+//! let Status::Solved { plan, cost } = outcome.status else {
+//!     panic!("no plan");
+//! };
+//! assert_eq!(plan.steps.len(), 3);
+//! assert_eq!(cost.into_inner(), 3.0);
+//! ```
+//!
+//! Architecture invariants: the crate does no IO; search and heuristics
+//! never touch `pddl_parse::ast`; numeric semantics (tolerance
+//! [`EPSILON`], undefined fluents, division by zero) are documented once,
+//! in [`task`], and shared with [`validate`].
+//!
+//! # Limitations
+//!
+//! Durative actions, processes, events, derived predicates, preferences,
+//! constraints, object fluents and timed initial literals are rejected with
+//! [`GroundError::Unsupported`]. A `:metric` that is not a linear
+//! expression over fluents increased by constant amounts falls back to unit
+//! costs (plan length) for the search; the reported cost is then the plan
+//! length. `maximize` is treated as minimising the negated expression.
 
 mod fxhash;
 pub mod ground;

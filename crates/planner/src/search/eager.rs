@@ -110,6 +110,10 @@ pub(crate) fn search(
     let generator = SuccessorGenerator::new(task);
     let mut registry = StateRegistry::new(task);
     let mut nodes: Vec<Node> = Vec::new();
+    // Helpful operators of each evaluated state, computed with its
+    // heuristic value (one evaluation per state): node -> (start, len).
+    let mut helpful_store: Vec<u32> = Vec::new();
+    let mut helpful_range: Vec<(u32, u32)> = Vec::new();
     let mut open = OpenList::new(config.tie_breaking);
     let mut preferred = OpenList::new(config.tie_breaking);
     let mut deferred = OpenList::new(config.tie_breaking);
@@ -117,9 +121,14 @@ pub(crate) fn search(
     let init = State::initial(task);
     let (init_id, _) = registry.insert(&init);
     statistics.evaluated += 1;
-    let Some(init_h) = heuristic.evaluate(task, &init, None) else {
+    let mut helpful = Vec::new();
+    let wants_helpful = helpful_mode != HelpfulMode::Off;
+    let Some(init_h) = heuristic.evaluate(task, &init, wants_helpful.then_some(&mut helpful))
+    else {
         return SearchResult::Unsolvable;
     };
+    helpful_range.push((0, helpful.len() as u32));
+    helpful_store.extend(helpful.iter().map(|it| it.0));
     nodes.push(Node {
         parent: NO_PARENT,
         op: 0,
@@ -136,7 +145,6 @@ pub(crate) fn search(
     let mut successor = init.clone();
     let mut scratch = ApplyScratch::default();
     let mut applicable = Vec::new();
-    let mut helpful = Vec::new();
     let mut helpful_mark = vec![0u32; task.ops.len()];
     let mut stamp = 0u32;
     let mut use_preferred = false;
@@ -146,7 +154,9 @@ pub(crate) fn search(
         if iterations % 8 == 0 {
             let bytes = registry.bytes()
                 + nodes.capacity() * std::mem::size_of::<Node>()
-                + (open.len() + preferred.len() + deferred.len()) * 32;
+                + (open.len() + preferred.len() + deferred.len()) * 32
+                + helpful_store.capacity() * 4
+                + helpful_range.capacity() * 8;
             statistics.search_bytes = bytes;
             if let Some(status) = limits.check(bytes) {
                 return SearchResult::Stopped(status);
@@ -193,16 +203,15 @@ pub(crate) fn search(
         }
         let mut prune = false;
         if helpful_mode != HelpfulMode::Off && !from_deferred {
-            statistics.evaluated += 1;
-            heuristic.evaluate(task, &state, Some(&mut helpful));
-            for op in &helpful {
-                helpful_mark[op.0 as usize] = stamp;
+            let (start, len) = helpful_range[id as usize];
+            for &op in &helpful_store[start as usize..(start + len) as usize] {
+                helpful_mark[op as usize] = stamp;
             }
             if helpful_mode == HelpfulMode::Prune
                 && applicable
                     .iter()
                     .any(|op| helpful_mark[op.0 as usize] == stamp)
-                && applicable.len() > helpful.len()
+                && applicable.len() > len as usize
             {
                 prune = true;
                 deferred.push(node.h, node.g, id);
@@ -232,10 +241,14 @@ pub(crate) fn search(
                     return SearchResult::Plan(trace(&nodes, succ_id.0));
                 }
                 statistics.evaluated += 1;
-                let Some(h) = heuristic.evaluate(task, &successor, None) else {
+                let evaluation =
+                    heuristic.evaluate(task, &successor, wants_helpful.then_some(&mut helpful));
+                helpful_range.push((helpful_store.len() as u32, helpful.len() as u32));
+                let Some(h) = evaluation else {
                     nodes[succ_id.0 as usize].closed = true;
                     continue;
                 };
+                helpful_store.extend(helpful.iter().map(|it| it.0));
                 nodes[succ_id.0 as usize].h = h;
                 let f = weight_g * g + weight_h * h;
                 open.push(f, h, succ_id.0);
