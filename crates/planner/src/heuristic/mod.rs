@@ -94,6 +94,21 @@ impl Heuristic {
         }
     }
 
+    /// The additive goal cost and the relaxed plan cost of one propagation
+    /// (`(hadd, hmrp)` for `Hadd`/`Hmrp`); `None` = dead end. For `Blind`
+    /// both are the blind value.
+    pub fn evaluate_pair(
+        &mut self,
+        task: &Task,
+        state: &State,
+        helpful: Option<&mut Vec<OpId>>,
+    ) -> Option<(f64, f64)> {
+        match &mut self.relaxation {
+            None => self.evaluate(task, state, helpful).map(|it| (it, it)),
+            Some(relaxation) => relaxation.evaluate_both(task, state, helpful, true),
+        }
+    }
+
     /// Which heuristic this is.
     pub fn kind(&self) -> HeuristicKind {
         self.kind

@@ -207,6 +207,25 @@ impl Relaxation {
         state: &State,
         helpful: Option<&mut Vec<OpId>>,
     ) -> Option<f64> {
+        let (goal_cost, plan_cost) = self.evaluate_both(task, state, helpful, false)?;
+        Some(if self.kind == HeuristicKind::Hmrp {
+            plan_cost
+        } else {
+            goal_cost
+        })
+    }
+
+    /// `(goal cost, relaxed plan cost)`: hadd and hmrp from one propagation
+    /// (hmax and the plan cost under hmax supporters for `Hmax`). The plan
+    /// is only extracted when needed (`Hmrp`, helpful actions or `both`);
+    /// otherwise the second value repeats the first.
+    pub fn evaluate_both(
+        &mut self,
+        task: &Task,
+        state: &State,
+        helpful: Option<&mut Vec<OpId>>,
+        both: bool,
+    ) -> Option<(f64, f64)> {
         let goal_cost = self.propagate(task, state);
         if !goal_cost.is_finite() {
             if let Some(helpful) = helpful {
@@ -214,16 +233,12 @@ impl Relaxation {
             }
             return None;
         }
-        let wants_plan = self.kind == HeuristicKind::Hmrp || helpful.is_some();
+        let wants_plan = both || self.kind == HeuristicKind::Hmrp || helpful.is_some();
         if !wants_plan {
-            return Some(goal_cost);
+            return Some((goal_cost, goal_cost));
         }
         let plan_cost = self.extract(helpful);
-        Some(if self.kind == HeuristicKind::Hmrp {
-            plan_cost
-        } else {
-            goal_cost
-        })
+        Some((goal_cost, plan_cost))
     }
 
     fn propagate(&mut self, task: &Task, state: &State) -> f64 {

@@ -114,19 +114,47 @@ pub(crate) fn search(
     // heuristic value (one evaluation per state): node -> (start, len).
     let mut helpful_store: Vec<u32> = Vec::new();
     let mut helpful_range: Vec<(u32, u32)> = Vec::new();
-    let mut open = OpenList::new(config.tie_breaking);
-    let mut preferred = OpenList::new(config.tie_breaking);
+    // Open lists: one per heuristic value (two with alternation), plus a
+    // preferred-only twin of each in dual-queue mode; popped round-robin.
+    let alternate = config.alternation
+        && !reopen
+        && matches!(config.heuristic, HeuristicKind::Hadd | HeuristicKind::Hmrp);
+    let n_values = if alternate { 2 } else { 1 };
+    let mut queues: Vec<(OpenList, usize, bool)> = Vec::new();
+    for value_idx in 0..n_values {
+        queues.push((OpenList::new(config.tie_breaking), value_idx, false));
+        if helpful_mode == HelpfulMode::DualQueue {
+            queues.push((OpenList::new(config.tie_breaking), value_idx, true));
+        }
+    }
     let mut deferred = OpenList::new(config.tie_breaking);
+    let evaluate = |heuristic: &mut Heuristic, state: &State, helpful: Option<&mut Vec<OpId>>| {
+        if alternate {
+            // Slot 0 holds the configured heuristic's value.
+            heuristic
+                .evaluate_pair(task, state, helpful)
+                .map(|(goal, plan)| {
+                    if config.heuristic == HeuristicKind::Hmrp {
+                        [plan, goal]
+                    } else {
+                        [goal, plan]
+                    }
+                })
+        } else {
+            heuristic.evaluate(task, state, helpful).map(|it| [it, it])
+        }
+    };
 
     let init = State::initial(task);
     let (init_id, _) = registry.insert(&init);
     statistics.evaluated += 1;
     let mut helpful = Vec::new();
     let wants_helpful = helpful_mode != HelpfulMode::Off;
-    let Some(init_h) = heuristic.evaluate(task, &init, wants_helpful.then_some(&mut helpful))
+    let Some(init_values) = evaluate(&mut heuristic, &init, wants_helpful.then_some(&mut helpful))
     else {
         return SearchResult::Unsolvable;
     };
+    let init_h = init_values[0];
     helpful_range.push((0, helpful.len() as u32));
     helpful_store.extend(helpful.iter().map(|it| it.0));
     nodes.push(Node {
@@ -139,7 +167,9 @@ pub(crate) fn search(
     if !reopen && is_goal(task, &init) {
         return SearchResult::Plan(Vec::new());
     }
-    open.push(weight_h * init_h, init_h, init_id.0);
+    for (queue, value_idx, _) in &mut queues {
+        queue.push(weight_h * init_values[*value_idx], init_h, init_id.0);
+    }
 
     let mut state = init.clone();
     let mut successor = init.clone();
@@ -147,14 +177,15 @@ pub(crate) fn search(
     let mut applicable = Vec::new();
     let mut helpful_mark = vec![0u32; task.ops.len()];
     let mut stamp = 0u32;
-    let mut use_preferred = false;
+    let mut cursor = 0usize;
     let mut iterations = 0u64;
     loop {
         iterations += 1;
-        if iterations % 8 == 0 {
+        if iterations % 2 == 0 {
+            let open_len: usize = queues.iter().map(|it| it.0.len()).sum();
             let bytes = registry.bytes()
                 + nodes.capacity() * std::mem::size_of::<Node>()
-                + (open.len() + preferred.len() + deferred.len()) * 32
+                + (open_len + deferred.len()) * 32
                 + helpful_store.capacity() * 4
                 + helpful_range.capacity() * 8;
             statistics.search_bytes = bytes;
@@ -162,18 +193,20 @@ pub(crate) fn search(
                 return SearchResult::Stopped(status);
             }
         }
-        // Pick the next state.
-        use_preferred = !use_preferred;
-        let (popped, from_deferred) =
-            if helpful_mode == HelpfulMode::DualQueue && use_preferred && !preferred.is_empty() {
-                (preferred.pop(), false)
-            } else if let Some(it) = open.pop() {
-                (Some(it), false)
-            } else if let Some(it) = preferred.pop() {
-                (Some(it), false)
-            } else {
-                (deferred.pop(), true)
-            };
+        // Pick the next state: round-robin over non-empty queues, then the
+        // states whose non-helpful successors were held back.
+        let mut popped = None;
+        for _ in 0..queues.len() {
+            cursor = (cursor + 1) % queues.len();
+            if let Some(it) = queues[cursor].0.pop() {
+                popped = Some(it);
+                break;
+            }
+        }
+        let from_deferred = popped.is_none();
+        if from_deferred {
+            popped = deferred.pop();
+        }
         let Some((key, id)) = popped else {
             return SearchResult::Unsolvable;
         };
@@ -241,19 +274,24 @@ pub(crate) fn search(
                     return SearchResult::Plan(trace(&nodes, succ_id.0));
                 }
                 statistics.evaluated += 1;
-                let evaluation =
-                    heuristic.evaluate(task, &successor, wants_helpful.then_some(&mut helpful));
+                let evaluation = evaluate(
+                    &mut heuristic,
+                    &successor,
+                    wants_helpful.then_some(&mut helpful),
+                );
                 helpful_range.push((helpful_store.len() as u32, helpful.len() as u32));
-                let Some(h) = evaluation else {
+                let Some(values) = evaluation else {
                     nodes[succ_id.0 as usize].closed = true;
                     continue;
                 };
                 helpful_store.extend(helpful.iter().map(|it| it.0));
+                let h = values[0];
                 nodes[succ_id.0 as usize].h = h;
-                let f = weight_g * g + weight_h * h;
-                open.push(f, h, succ_id.0);
-                if helpful_mode == HelpfulMode::DualQueue && is_helpful {
-                    preferred.push(f, h, succ_id.0);
+                for (queue, value_idx, preferred_only) in &mut queues {
+                    if !*preferred_only || is_helpful {
+                        let f = weight_g * g + weight_h * values[*value_idx];
+                        queue.push(f, h, succ_id.0);
+                    }
                 }
             } else if reopen {
                 let other = &mut nodes[succ_id.0 as usize];
@@ -264,7 +302,7 @@ pub(crate) fn search(
                     other.closed = false;
                     let f = weight_g * g + weight_h * other.h;
                     let h = other.h;
-                    open.push(f, h, succ_id.0);
+                    queues[0].0.push(f, h, succ_id.0);
                 }
             }
         }

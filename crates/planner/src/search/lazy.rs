@@ -52,7 +52,7 @@ pub(crate) fn search(
     let mut current = Some(init_id.0);
     loop {
         iterations += 1;
-        if iterations % 8 == 0 {
+        if iterations % 2 == 0 {
             let bytes = registry.bytes()
                 + nodes.capacity() * std::mem::size_of::<Node>()
                 + pending.capacity() * 8

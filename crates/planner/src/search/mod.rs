@@ -104,6 +104,10 @@ pub struct Config {
     pub helpful: HelpfulMode,
     /// Tie-breaking among equal keys.
     pub tie_breaking: TieBreaking,
+    /// Greedy search with `Hadd` or `Hmrp`: alternate between an open list
+    /// ordered by hadd and one ordered by hmrp (both come from the same
+    /// propagation, so this costs no extra evaluation).
+    pub alternation: bool,
     /// Action costs used inside the heuristic (A* with an admissible
     /// heuristic needs [`HeuristicCosts::Actual`] or `Auto` to stay optimal).
     pub heuristic_costs: HeuristicCosts,
@@ -124,6 +128,7 @@ impl Default for Config {
             helpful: HelpfulMode::Prune,
             tie_breaking: TieBreaking::Lifo,
             heuristic_costs: HeuristicCosts::Auto,
+            alternation: true,
             timeout: None,
             memory_limit: None,
             cancel: None,
