@@ -1,4 +1,5 @@
-//! Every benchmark domain's first problem grounds and its plan replays.
+//! Every benchmark domain's first problem grounds; its plan replays and the
+//! lifted validator accepts it with the same cost.
 //! Skipped with a notice when the benchmark folder is absent.
 
 use crate::support::benchmark_dir;
@@ -34,6 +35,14 @@ fn first_problem_of_every_domain() {
             let (_, replayed) =
                 replay(&task, &plan).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             assert_eq!(replayed, cost.into_inner(), "{}", path.display());
+            let report = planner::validate::validate(&domain, &problem, &plan);
+            assert!(report.is_valid(), "{}: {report:?}", path.display());
+            let validated = report.cost().unwrap_or(f64::NAN);
+            assert!(
+                (validated - cost.into_inner()).abs() < 1e-6 * validated.abs().max(1.0),
+                "{}: planner cost {cost}, validator {validated}",
+                path.display()
+            );
         }
     }
 }

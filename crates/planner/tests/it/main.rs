@@ -4,6 +4,7 @@
 mod benchmarks;
 mod corpus;
 mod errors;
+mod limits;
 mod problems;
 mod semantics;
 mod support;

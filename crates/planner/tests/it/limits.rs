@@ -1,0 +1,49 @@
+//! The search stops cleanly on cancellation and on the memory limit.
+
+use crate::support::parse;
+use planner::{solve, Config, HeuristicKind, SearchKind, Status};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+const DOMAIN: &str = r#"
+(define (domain walk) (:requirements :numeric-fluents)
+  (:functions (x) (y))
+  (:action right :parameters () :effect (increase (x) 1))
+  (:action up :parameters () :effect (increase (y) 1)))
+"#;
+
+const FAR: &str = r#"
+(define (problem far) (:domain walk)
+  (:init (= (x) 0) (= (y) 0))
+  (:goal (and (>= (x) 1000) (>= (y) 1000))))
+"#;
+
+fn blind_astar() -> Config {
+    Config {
+        search: SearchKind::Astar,
+        heuristic: HeuristicKind::Blind,
+        ..Config::default()
+    }
+}
+
+#[test]
+fn a_set_cancel_flag_stops_the_search() {
+    let (domain, problem) = parse(DOMAIN, FAR);
+    let config = Config {
+        cancel: Some(Arc::new(AtomicBool::new(true))),
+        ..blind_astar()
+    };
+    assert_eq!(solve(&domain, &problem, &config).status, Status::Cancelled);
+}
+
+#[test]
+fn the_memory_limit_stops_the_search() {
+    let (domain, problem) = parse(DOMAIN, FAR);
+    let config = Config {
+        memory_limit: Some(1),
+        ..blind_astar()
+    };
+    let outcome = solve(&domain, &problem, &config);
+    assert_eq!(outcome.status, Status::MemoryLimit);
+    assert!(outcome.statistics.expanded > 0);
+}
