@@ -128,7 +128,7 @@ impl Default for Config {
             helpful: HelpfulMode::Prune,
             tie_breaking: TieBreaking::Lifo,
             heuristic_costs: HeuristicCosts::Auto,
-            alternation: true,
+            alternation: false,
             timeout: None,
             memory_limit: None,
             cancel: None,
