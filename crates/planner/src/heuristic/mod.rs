@@ -7,6 +7,10 @@
 //! | `hadd` | no | as `hmax`; state-dependent linear increments are evaluated in the current state | one application, at the action's cost |
 //! | `hmrp` | no | as `hadd` | one application; repetitions rounded up in the relaxed plan |
 //!
+//! Propagation: `hadd` sums precondition costs; `hmax` and `hmrp` take
+//! their maximum (`hmrp` only uses the propagation to pick supporters, as
+//! ENHSP's `conjunctionsMax`, and the goal settles much earlier).
+//!
 //! All relaxation heuristics ignore delete effects and negative
 //! preconditions. For a numeric condition `e >= 0` unsatisfied in state
 //! `s` with deficit `d = -e(s)` and an achiever `a` whose net contribution

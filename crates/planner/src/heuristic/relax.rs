@@ -242,6 +242,11 @@ impl Relaxation {
     }
 
     fn propagate(&mut self, task: &Task, state: &State) -> f64 {
+        // hadd sums precondition costs; hmax and hmrp take the maximum
+        // (hmrp only needs supporters, and max settles the goal much
+        // earlier, as ENHSP's `conjunctionsMax`). Numeric repetition costs
+        // are additive for hadd and hmrp.
+        let sum_pre = self.kind == HeuristicKind::Hadd;
         let additive = self.kind != HeuristicKind::Hmax;
         self.cost.fill(f64::INFINITY);
         self.closed.fill(false);
@@ -290,7 +295,7 @@ impl Relaxation {
             for pos in start..end {
                 let action = self.consumers[pos] as usize;
                 self.unsat[action] -= 1;
-                if additive {
+                if sum_pre {
                     self.acc[action] += node_cost;
                 } else {
                     self.acc[action] = self.acc[action].max(node_cost);

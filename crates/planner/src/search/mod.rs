@@ -105,8 +105,9 @@ pub struct Config {
     /// Tie-breaking among equal keys.
     pub tie_breaking: TieBreaking,
     /// Greedy search with `Hadd` or `Hmrp`: alternate between an open list
-    /// ordered by hadd and one ordered by hmrp (both come from the same
-    /// propagation, so this costs no extra evaluation).
+    /// ordered by the propagation's goal cost and one ordered by the
+    /// relaxed plan cost (both come from the same propagation, so this
+    /// costs no extra evaluation; with `Hmrp` the goal cost is max-based).
     pub alternation: bool,
     /// Action costs used inside the heuristic (A* with an admissible
     /// heuristic needs [`HeuristicCosts::Actual`] or `Auto` to stay optimal).
