@@ -17,7 +17,8 @@ pub(crate) fn search(
 ) -> SearchResult {
     let use_helpful =
         config.helpful != HelpfulMode::Off && config.heuristic != HeuristicKind::Blind;
-    let mut heuristic = Heuristic::new(task, config.heuristic);
+    let unit_costs = config.heuristic_costs.unit_for(config.search);
+    let mut heuristic = Heuristic::new(task, config.heuristic, unit_costs);
     let generator = SuccessorGenerator::new(task);
     let mut registry = StateRegistry::new(task);
     let mut nodes: Vec<Node> = Vec::new();
@@ -51,7 +52,7 @@ pub(crate) fn search(
     let mut current = Some(init_id.0);
     loop {
         iterations += 1;
-        if iterations % 8 == 0 {
+        if iterations % 2 == 0 {
             let bytes = registry.bytes()
                 + nodes.capacity() * std::mem::size_of::<Node>()
                 + pending.capacity() * 8

@@ -2,7 +2,9 @@
 //! heuristic) pair on small problems, the shared benchmarks and corpus.
 
 mod benchmarks;
+mod corpus;
 mod errors;
+mod limits;
 mod problems;
 mod semantics;
 mod support;
