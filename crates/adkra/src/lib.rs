@@ -5,6 +5,13 @@
 //! - [`experience`]: execution records and their JSON Lines form.
 //! - [`store`]: the SQLite experience store (training data, KB versions,
 //!   refinements, attribute relationships).
+//! - [`attributes`]: the attributes and bounds of an arbitrary numeric domain.
+//! - [`detect`]: anomaly detectors (Algorithm 2, density, collective).
+//! - [`rules`]: the refinement rules over the master/slave graph.
+//! - [`learn`]: learners (Algorithm 3 and beyond) and Algorithm 4's test.
+//! - [`engine`]: Algorithm 1, [`Adkra`].
+//! - [`apply`]: refinements as AST edits and span-preserving text rewrites.
+//! - [`metrics`]: the paper's Table 1.
 //!
 //! ```
 //! use adkra::store::ExperienceStore;
@@ -20,5 +27,18 @@
 //! );
 //! ```
 
+pub mod apply;
+pub mod attributes;
+pub mod config;
+pub mod detect;
+pub mod engine;
+mod error;
 pub mod experience;
+pub mod learn;
+pub mod metrics;
+pub mod rules;
 pub mod store;
+
+pub use config::{Config, DetectorKind, LearnerKind};
+pub use engine::{Adkra, Event, RefinementReport};
+pub use error::AdkraError;

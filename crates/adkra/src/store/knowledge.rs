@@ -206,6 +206,67 @@ impl ExperienceStore {
         })
     }
 
+    /// Applies several refinements to `parent` as one temporary KB version, in
+    /// one transaction (a learned precondition introduces its coefficients
+    /// together). Each spec's `old_value` is checked as in
+    /// [`ExperienceStore::apply_refinement`]; the bounds must differ.
+    pub fn apply_refinements(
+        &mut self,
+        parent: KbVersionId,
+        specs: &[RefinementSpec],
+        note: &str,
+    ) -> Result<Vec<AppliedRefinement>> {
+        let transaction = self.write_transaction()?;
+        require_kb_version(&transaction, parent)?;
+        let specs = specs
+            .iter()
+            .map(canonical_spec)
+            .collect::<Result<Vec<_>>>()?;
+        let mut bounds = read_bounds(&transaction, parent)?;
+        let mut seen = std::collections::BTreeSet::new();
+        for spec in &specs {
+            if !seen.insert(spec.bound.clone()) {
+                return Err(StoreError::InvalidName {
+                    what: "bound".to_owned(),
+                    reason: format!("`{}` is refined twice in one version", spec.bound),
+                });
+            }
+            let found = bounds.get(&spec.bound).copied();
+            if found != spec.old_value {
+                return Err(StoreError::BoundMismatch {
+                    bound: spec.bound.clone(),
+                    kb_version: parent,
+                    expected: spec.old_value,
+                    found,
+                });
+            }
+            bounds.insert(spec.bound.clone(), spec.new_value);
+        }
+        let kb_version = insert_kb_version(
+            &transaction,
+            Some(parent),
+            None,
+            note,
+            RefinementStatus::Temporary,
+            &bounds,
+        )?;
+        let mut res = Vec::new();
+        for spec in &specs {
+            let refinement = insert_refinement(
+                &transaction,
+                spec,
+                Some(kb_version),
+                RefinementStatus::Temporary,
+            )?;
+            res.push(AppliedRefinement {
+                refinement,
+                kb_version,
+            });
+        }
+        transaction.commit()?;
+        Ok(res)
+    }
+
     /// Confirms or rejects a refinement; the KB version it created takes the
     /// same status in the same transaction.
     pub fn set_refinement_status(

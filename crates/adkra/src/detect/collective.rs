@@ -1,0 +1,152 @@
+//! Collective anomalies over attribute pairs: each value is normal alone (not
+//! a point anomaly and inside its TD column's range) but the pair lies
+//! outside the convex hull of the TD pairs. Both axes are normalised by the
+//! TD spread of their attribute so the hull test does not depend on units;
+//! the score is the normalised distance from the pair to the hull, and a pair
+//! closer than the attributes' resolution (normalised the same way) counts
+//! as inside. At least three TD rows with both values are needed.
+
+use super::paper::spread;
+use super::{sort_anomalies, Anomaly, AnomalyKind, DensityDetector, DetectionInput, Detector};
+use crate::attributes::AttributeIdx;
+
+/// Point anomalies by density, plus collective anomalies over pairs.
+#[derive(Debug, Clone, Copy)]
+pub struct CollectiveDetector {
+    /// The point detector.
+    pub point: DensityDetector,
+}
+
+impl Detector for CollectiveDetector {
+    fn detect(&self, input: &DetectionInput<'_>) -> Vec<Anomaly> {
+        let mut res = self.point.detect(input);
+        let n_attributes = input.failed.len();
+        for first in 0..n_attributes {
+            for second in first + 1..n_attributes {
+                if let Some(anomaly) = pair_anomaly(input, &res, first, second) {
+                    res.push(anomaly);
+                }
+            }
+        }
+        sort_anomalies(&mut res);
+        res
+    }
+}
+
+fn pair_anomaly(
+    input: &DetectionInput<'_>,
+    point_anomalies: &[Anomaly],
+    first: usize,
+    second: usize,
+) -> Option<Anomaly> {
+    let (x, y) = (input.failed[first]?, input.failed[second]?);
+    let is_point = |idx: usize| point_anomalies.iter().any(|it| it.attribute.0 == idx);
+    if is_point(first) || is_point(second) {
+        return None;
+    }
+    let pairs: Vec<(f64, f64)> = input
+        .td_rows
+        .iter()
+        .filter_map(|row| Some((row.get(first).copied()??, row.get(second).copied()??)))
+        .collect();
+    if pairs.len() < 3 {
+        return None;
+    }
+    let xs: Vec<f64> = pairs.iter().map(|it| it.0).collect();
+    let ys: Vec<f64> = pairs.iter().map(|it| it.1).collect();
+    let in_range = |values: &[f64], value: f64| {
+        let min = values.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        (min..=max).contains(&value)
+    };
+    if !in_range(&xs, x) || !in_range(&ys, y) {
+        return None;
+    }
+    let (x_min, y_min) = (
+        xs.iter().copied().fold(f64::INFINITY, f64::min),
+        ys.iter().copied().fold(f64::INFINITY, f64::min),
+    );
+    let x_scale = spread(&xs).max(f64::MIN_POSITIVE);
+    let y_scale = spread(&ys).max(f64::MIN_POSITIVE);
+    let normalise = |(px, py): (f64, f64)| ((px - x_min) / x_scale, (py - y_min) / y_scale);
+    let hull = convex_hull(pairs.iter().copied().map(normalise).collect());
+    let distance = distance_outside(&hull, normalise((x, y)));
+    let tolerance = (input.resolution[first] / x_scale).max(input.resolution[second] / y_scale);
+    (distance > tolerance).then_some(Anomaly {
+        attribute: AttributeIdx(first),
+        value: x,
+        partner: Some((AttributeIdx(second), y)),
+        score: distance,
+        kind: AnomalyKind::Collective,
+    })
+}
+
+type Point = (f64, f64);
+
+fn cross(o: Point, a: Point, b: Point) -> f64 {
+    (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+}
+
+/// Andrew's monotone chain; counter-clockwise, no repeated end point.
+pub(crate) fn convex_hull(mut points: Vec<Point>) -> Vec<Point> {
+    points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    points.dedup();
+    if points.len() < 3 {
+        return points;
+    }
+    let mut lower: Vec<Point> = Vec::new();
+    for point in &points {
+        while lower.len() >= 2
+            && cross(lower[lower.len() - 2], lower[lower.len() - 1], *point) <= 0.0
+        {
+            lower.pop();
+        }
+        lower.push(*point);
+    }
+    let mut upper: Vec<Point> = Vec::new();
+    for point in points.iter().rev() {
+        while upper.len() >= 2
+            && cross(upper[upper.len() - 2], upper[upper.len() - 1], *point) <= 0.0
+        {
+            upper.pop();
+        }
+        upper.push(*point);
+    }
+    lower.pop();
+    upper.pop();
+    lower.extend(upper);
+    lower
+}
+
+/// 0 inside the (counter-clockwise) hull, else the distance to its boundary.
+pub(crate) fn distance_outside(hull: &[Point], point: Point) -> f64 {
+    match hull.len() {
+        0 => f64::INFINITY,
+        1 => distance(hull[0], point),
+        2 => segment_distance(hull[0], hull[1], point),
+        n => {
+            let inside = (0..n).all(|idx| cross(hull[idx], hull[(idx + 1) % n], point) >= 0.0);
+            if inside {
+                0.0
+            } else {
+                (0..n)
+                    .map(|idx| segment_distance(hull[idx], hull[(idx + 1) % n], point))
+                    .fold(f64::INFINITY, f64::min)
+            }
+        }
+    }
+}
+
+fn distance(a: Point, b: Point) -> f64 {
+    ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt()
+}
+
+fn segment_distance(a: Point, b: Point, point: Point) -> f64 {
+    let length_squared = (b.0 - a.0).powi(2) + (b.1 - a.1).powi(2);
+    if length_squared == 0.0 {
+        return distance(a, point);
+    }
+    let t = (((point.0 - a.0) * (b.0 - a.0) + (point.1 - a.1) * (b.1 - a.1)) / length_squared)
+        .clamp(0.0, 1.0);
+    distance((a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)), point)
+}

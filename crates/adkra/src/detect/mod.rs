@@ -1,0 +1,107 @@
+//! Anomaly detection (the paper's Algorithm 2 and two alternatives).
+//!
+//! A detector compares the failed execution's attribute values (FD) with the
+//! training data (TD, the successful executions of the same action) and
+//! reports the values that look unlike the successes:
+//!
+//! | detector | reports | "normal" means |
+//! |---|---|---|
+//! | [`PaperDetector`] | point anomalies | some TD value equals it within the attribute's resolution |
+//! | [`DensityDetector`] | point anomalies | its mean distance to the k nearest TD values is at most `threshold` times the TD's own typical k-NN distance |
+//! | [`CollectiveDetector`] | point anomalies as `density`, plus collective ones | the pair of values lies in the convex hull of the TD pairs |
+//!
+//! Scores grow with how unusual the value is; they order anomalies for the
+//! refinement rules and are not comparable across detectors.
+
+mod collective;
+mod density;
+mod paper;
+
+pub use collective::CollectiveDetector;
+pub use density::DensityDetector;
+pub use paper::PaperDetector;
+
+/// The convex hull (counter-clockwise) of points, shared with the linear learner.
+pub fn collective_hull(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    collective::convex_hull(points)
+}
+
+use serde::Serialize;
+
+use crate::attributes::AttributeIdx;
+use crate::config::{Config, DetectorKind};
+
+/// A single unusual value, or an unusual combination of two.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AnomalyKind {
+    /// One attribute's value is unlike the TD.
+    Point,
+    /// Each value is normal alone; the pair is not.
+    Collective,
+}
+
+/// One detected anomaly.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Anomaly {
+    /// The anomalous attribute (for a collective anomaly, the first of the pair).
+    pub attribute: AttributeIdx,
+    /// Its value in the failed execution.
+    pub value: f64,
+    /// For a collective anomaly, the other attribute of the pair and its value.
+    pub partner: Option<(AttributeIdx, f64)>,
+    /// How unusual (detector-specific; larger is more unusual).
+    pub score: f64,
+    /// Point or collective.
+    pub kind: AnomalyKind,
+}
+
+/// What a detector looks at.
+#[derive(Debug, Clone, Copy)]
+pub struct DetectionInput<'a> {
+    /// TD rows: one per success, a value per attribute (`None`: not observed).
+    pub td_rows: &'a [Vec<Option<f64>>],
+    /// The failed execution's values, per attribute.
+    pub failed: &'a [Option<f64>],
+    /// Resolution per attribute.
+    pub resolution: &'a [f64],
+}
+
+impl DetectionInput<'_> {
+    /// The TD values of one attribute.
+    pub fn column(&self, attribute: AttributeIdx) -> Vec<f64> {
+        self.td_rows
+            .iter()
+            .filter_map(|row| row.get(attribute.0).copied().flatten())
+            .collect()
+    }
+}
+
+/// An anomaly detector.
+pub trait Detector {
+    /// The anomalies of the failed execution, most unusual first.
+    fn detect(&self, input: &DetectionInput<'_>) -> Vec<Anomaly>;
+}
+
+/// The detector a configuration selects.
+pub fn detector(config: &Config) -> Box<dyn Detector> {
+    match config.detector {
+        DetectorKind::Paper => Box::new(PaperDetector),
+        DetectorKind::Density => Box::new(DensityDetector::from_config(config)),
+        DetectorKind::Collective => Box::new(CollectiveDetector {
+            point: DensityDetector::from_config(config),
+        }),
+    }
+}
+
+/// Sorts most unusual first, ties by attribute index.
+pub(crate) fn sort_anomalies(anomalies: &mut [Anomaly]) {
+    anomalies.sort_by(|a, b| {
+        b.score
+            .total_cmp(&a.score)
+            .then(a.attribute.cmp(&b.attribute))
+    });
+}
+
+#[cfg(test)]
+mod tests;

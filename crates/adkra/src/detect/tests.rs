@@ -1,0 +1,112 @@
+use super::*;
+
+fn rows(values: &[&[f64]]) -> Vec<Vec<Option<f64>>> {
+    values
+        .iter()
+        .map(|row| row.iter().map(|it| Some(*it)).collect())
+        .collect()
+}
+
+fn detect(detector: &dyn Detector, td: &[&[f64]], failed: &[f64]) -> Vec<(usize, AnomalyKind)> {
+    let td_rows = rows(td);
+    let failed: Vec<Option<f64>> = failed.iter().map(|it| Some(*it)).collect();
+    let resolution = vec![1e-6; failed.len()];
+    let input = DetectionInput {
+        td_rows: &td_rows,
+        failed: &failed,
+        resolution: &resolution,
+    };
+    detector
+        .detect(&input)
+        .into_iter()
+        .map(|it| (it.attribute.0, it.kind))
+        .collect()
+}
+
+#[test]
+fn paper_reports_values_not_in_td() {
+    let td: &[&[f64]] = &[&[18.0, -10.0], &[20.0, -12.0], &[22.0, -5.0]];
+    assert_eq!(
+        detect(&PaperDetector, td, &[25.0, -10.0]),
+        [(0, AnomalyKind::Point)]
+    );
+    assert_eq!(detect(&PaperDetector, td, &[20.0, -10.0]), []);
+}
+
+#[test]
+fn paper_resolution_makes_close_values_equal() {
+    let td_rows = rows(&[&[18.0], &[20.0]]);
+    let failed = [Some(20.4)];
+    let input = DetectionInput {
+        td_rows: &td_rows,
+        failed: &failed,
+        resolution: &[0.5],
+    };
+    assert!(PaperDetector.detect(&input).is_empty());
+    let input = DetectionInput {
+        resolution: &[0.1],
+        ..input
+    };
+    assert_eq!(PaperDetector.detect(&input).len(), 1);
+}
+
+#[test]
+fn density_ignores_new_values_inside_the_td_and_one_noisy_success() {
+    let mut td: Vec<Vec<f64>> = (16..=22)
+        .flat_map(|it| [it as f64, it as f64])
+        .map(|it| vec![it])
+        .collect();
+    // One noisy success far out, next to the failing value.
+    td.push(vec![26.0]);
+    let td: Vec<&[f64]> = td.iter().map(Vec::as_slice).collect();
+    let detector = DensityDetector {
+        k: 3,
+        threshold: 3.0,
+    };
+    assert_eq!(detect(&detector, &td, &[19.5]), []);
+    assert_eq!(detect(&detector, &td, &[26.5]), [(0, AnomalyKind::Point)]);
+    // The paper's exact test calls the in-between value anomalous.
+    assert_eq!(
+        detect(&PaperDetector, &td, &[19.5]),
+        [(0, AnomalyKind::Point)]
+    );
+}
+
+#[test]
+fn collective_finds_a_pair_outside_the_hull_of_normal_values() {
+    // Successes: the angle's lower limit rises with the distance.
+    let td: &[&[f64]] = &[
+        &[15.0, -24.0],
+        &[15.0, -1.0],
+        &[18.0, -16.0],
+        &[20.0, -11.0],
+        &[22.0, -6.0],
+        &[22.0, -1.0],
+        &[18.0, -2.0],
+    ];
+    let detector = CollectiveDetector {
+        point: DensityDetector {
+            k: 3,
+            threshold: 3.0,
+        },
+    };
+    assert_eq!(
+        detect(&detector, td, &[21.0, -20.0]),
+        [(0, AnomalyKind::Collective)]
+    );
+    assert_eq!(detect(&detector, td, &[17.0, -10.0]), []);
+}
+
+#[test]
+fn hull_distance() {
+    let hull = collective::convex_hull(vec![
+        (0.0, 0.0),
+        (1.0, 0.0),
+        (1.0, 1.0),
+        (0.0, 1.0),
+        (0.5, 0.5),
+    ]);
+    assert_eq!(hull.len(), 4);
+    assert_eq!(collective::distance_outside(&hull, (0.5, 0.5)), 0.0);
+    assert!((collective::distance_outside(&hull, (2.0, 0.5)) - 1.0).abs() < 1e-12);
+}

@@ -1,0 +1,205 @@
+//! Learning a new bound value (the paper's Algorithm 3 and beyond) and the
+//! acceptance test of Algorithm 4.
+//!
+//! # How a learned value LV maps onto a comparison
+//!
+//! Every constraint is normalised to `x OP B` with the attribute `x` on the
+//! left (a constraint written `(> B x)` is `x < B`; see
+//! [`crate::attributes`]). An outlier above its nearest TD neighbour can only
+//! have been let through by an *upper* constraint (`x < B`, `x <= B`), one
+//! below by a *lower* constraint (`x > B`, `x >= B`); of several, the
+//! tightest one (smallest upper `B`, largest lower `B`) is refined. The
+//! learned value is the new value of the whole bound expression: `B := LV`,
+//! keeping the operator, whatever its strictness, as the paper does when it
+//! replaces `maxdis` 27 by the learned value. A handle inside a compound
+//! bound moves by `LV - B`.
+//!
+//! | constraint | outlier `o` vs TD | paper LV | safe LV | version-space LV |
+//! |---|---|---|---|---|
+//! | `x < B`, `x <= B` | above | `o - eta` | `max TD` | `max(max TD, F - margin)` |
+//! | `x > B`, `x >= B` | below | `o + eta` | `min TD` | `min(min TD, F + margin)` |
+//!
+//! `F` is the failure nearest to the successes on that side among this
+//! failure and the earlier failures refined on the same bound. For a
+//! non-strict comparison with zero margin, `B = F` would admit `F`, so the
+//! version space takes the midpoint between the TD extreme and `F` instead.
+//!
+//! # Acceptance (Algorithm 4)
+//!
+//! A learned value is rejected, and the KB reverts to the last confirmed
+//! version, when
+//! 1. (paper learner only) `LV in TD`: some TD value is within the
+//!    attribute's resolution of LV, the paper's literal test;
+//! 2. the refined constraint still admits the outlier (it would not have
+//!    prevented the failure); or
+//! 3. the refined constraint excludes a TD success by more than the
+//!    resolution (the new bound contradicts experience). Strictness is
+//!    ignored here, as the validator's tolerance does: `x < B` admits a
+//!    success at exactly `B`.
+//!
+//! Otherwise the bound is updated as *temporary*. It is *confirmed* by the
+//! next success of the same action whose attribute value the refined
+//! constraint admits (the paper's "the refinement process continues until a
+//! successful execution is achieved, at which point the update is
+//! confirmed"; its `LV == successValue` test is unusable with real-valued
+//! sensing), and rejected, with a revert to the last confirmed KB, by a
+//! success the refined constraint would have excluded.
+
+mod linear;
+
+pub use linear::{fit_line, LineFit};
+
+use crate::attributes::BoundKind;
+use crate::config::LearnerKind;
+
+/// What the learner needs about one bound.
+#[derive(Debug, Clone, Copy)]
+pub struct BoundProblem<'a> {
+    /// The normalised constraint's kind (upper or lower).
+    pub kind: BoundKind,
+    /// The outlier's value.
+    pub outlier: f64,
+    /// The TD column of the attribute.
+    pub td: &'a [f64],
+    /// Earlier failures refined on this bound (values of the attribute).
+    pub earlier_failures: &'a [f64],
+    /// Learning rate eta.
+    pub learning_rate: f64,
+    /// Resolution.
+    pub resolution: f64,
+    /// Margin for sensor noise.
+    pub margin: f64,
+}
+
+/// A learned bound value and why.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Learned {
+    /// The learned value LV (the new bound).
+    pub value: f64,
+    /// The nearest TD neighbour of the outlier.
+    pub nearest: f64,
+}
+
+/// Why a learned value was rejected (Algorithm 4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rejection {
+    /// LV is a value the TD has (paper learner).
+    InTrainingData,
+    /// The refined constraint still admits the outlier.
+    AdmitsOutlier,
+    /// The refined constraint excludes a success.
+    ExcludesSuccess,
+}
+
+impl Rejection {
+    /// A short reason for reports.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Rejection::InTrainingData => "learned value already in the training data",
+            Rejection::AdmitsOutlier => "the refined bound would still admit the outlier",
+            Rejection::ExcludesSuccess => "the refined bound would exclude a successful execution",
+        }
+    }
+}
+
+/// Nearest TD value to `value` (`None` for an empty TD).
+pub fn nearest_neighbour(td: &[f64], value: f64) -> Option<f64> {
+    td.iter()
+        .copied()
+        .min_by(|a, b| (a - value).abs().total_cmp(&(b - value).abs()))
+}
+
+/// Algorithm 3 and the alternatives: the learned bound value, or `None`
+/// when the TD is empty or the outlier equals its nearest neighbour.
+pub fn learn(learner: LearnerKind, problem: &BoundProblem<'_>) -> Option<Learned> {
+    let nearest = nearest_neighbour(problem.td, problem.outlier)?;
+    let upper = matches!(problem.kind, BoundKind::Upper { .. });
+    let td_extreme = if upper {
+        problem.td.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+    } else {
+        problem.td.iter().copied().fold(f64::INFINITY, f64::min)
+    };
+    let value = match learner {
+        LearnerKind::Paper => {
+            if problem.outlier > nearest {
+                problem.outlier - problem.learning_rate
+            } else if problem.outlier < nearest {
+                problem.outlier + problem.learning_rate
+            } else {
+                return None;
+            }
+        }
+        LearnerKind::Safe => td_extreme,
+        LearnerKind::VersionSpace => {
+            // The failure nearest to the successes on the constrained side.
+            let beyond = |it: &f64| {
+                if upper {
+                    *it > td_extreme
+                } else {
+                    *it < td_extreme
+                }
+            };
+            let failures = problem
+                .earlier_failures
+                .iter()
+                .chain(std::iter::once(&problem.outlier))
+                .copied()
+                .filter(beyond);
+            let nearest_failure = if upper {
+                failures.fold(f64::INFINITY, f64::min)
+            } else {
+                failures.fold(f64::NEG_INFINITY, f64::max)
+            };
+            if !nearest_failure.is_finite() {
+                // The outlier is not beyond the successes: nothing to jump to.
+                return Some(Learned {
+                    value: td_extreme,
+                    nearest,
+                });
+            }
+            let strict = matches!(
+                problem.kind,
+                BoundKind::Upper { strict: true } | BoundKind::Lower { strict: true }
+            );
+            if problem.margin == 0.0 && !strict {
+                (td_extreme + nearest_failure) / 2.0
+            } else if upper {
+                td_extreme.max(nearest_failure - problem.margin)
+            } else {
+                td_extreme.min(nearest_failure + problem.margin)
+            }
+        }
+    };
+    Some(Learned { value, nearest })
+}
+
+/// Algorithm 4's test: `Ok(())` when `new_bound` may replace the bound.
+pub fn accept(
+    learner: LearnerKind,
+    problem: &BoundProblem<'_>,
+    new_bound: f64,
+) -> Result<(), Rejection> {
+    if learner == LearnerKind::Paper
+        && problem
+            .td
+            .iter()
+            .any(|it| (it - new_bound).abs() <= problem.resolution)
+    {
+        return Err(Rejection::InTrainingData);
+    }
+    if problem.kind.admits(problem.outlier, new_bound) {
+        return Err(Rejection::AdmitsOutlier);
+    }
+    let excludes = |success: f64| match problem.kind {
+        BoundKind::Upper { .. } => success > new_bound + problem.resolution,
+        BoundKind::Lower { .. } => success < new_bound - problem.resolution,
+        BoundKind::Equal => false,
+    };
+    if problem.td.iter().any(|it| excludes(*it)) {
+        return Err(Rejection::ExcludesSuccess);
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests;

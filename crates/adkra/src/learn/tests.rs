@@ -1,0 +1,129 @@
+use super::*;
+use crate::attributes::BoundKind;
+use pddl_parse::ast::CompOp;
+
+fn problem<'a>(op: CompOp, outlier: f64, td: &'a [f64], earlier: &'a [f64]) -> BoundProblem<'a> {
+    BoundProblem {
+        kind: BoundKind::of(op),
+        outlier,
+        td,
+        earlier_failures: earlier,
+        learning_rate: 1.0,
+        resolution: 1e-6,
+        margin: 0.0,
+    }
+}
+
+const TD: &[f64] = &[16.0, 18.0, 20.0, 22.0];
+
+/// (learner, op, outlier, earlier failures, expected LV, expected acceptance)
+type Case = (
+    LearnerKind,
+    CompOp,
+    f64,
+    &'static [f64],
+    f64,
+    Result<(), Rejection>,
+);
+
+#[test]
+fn learned_value_for_every_comparison_and_learner() {
+    use LearnerKind::*;
+    let cases: &[Case] = &[
+        // Upper bounds: the outlier is above the TD.
+        (Paper, CompOp::Lt, 25.0, &[], 24.0, Ok(())),
+        (Paper, CompOp::Le, 25.0, &[], 24.0, Ok(())),
+        (
+            Paper,
+            CompOp::Lt,
+            23.0,
+            &[],
+            22.0,
+            Err(Rejection::InTrainingData),
+        ),
+        (Safe, CompOp::Lt, 25.0, &[], 22.0, Ok(())),
+        (Safe, CompOp::Le, 25.0, &[], 22.0, Ok(())),
+        (VersionSpace, CompOp::Lt, 25.0, &[23.0, 26.0], 23.0, Ok(())),
+        (VersionSpace, CompOp::Le, 25.0, &[23.0], 22.5, Ok(())),
+        // Lower bounds: the outlier is below the TD.
+        (Paper, CompOp::Gt, 13.0, &[], 14.0, Ok(())),
+        (Paper, CompOp::Ge, 13.0, &[], 14.0, Ok(())),
+        (
+            Paper,
+            CompOp::Gt,
+            15.0,
+            &[],
+            16.0,
+            Err(Rejection::InTrainingData),
+        ),
+        (Safe, CompOp::Gt, 13.0, &[], 16.0, Ok(())),
+        (Safe, CompOp::Ge, 13.0, &[], 16.0, Ok(())),
+        (VersionSpace, CompOp::Gt, 12.0, &[14.0], 14.0, Ok(())),
+        (VersionSpace, CompOp::Ge, 12.0, &[14.0], 15.0, Ok(())),
+    ];
+    for (learner, op, outlier, earlier, expected, acceptance) in cases {
+        let problem = problem(*op, *outlier, TD, earlier);
+        let learned = learn(*learner, &problem).unwrap();
+        assert_eq!(learned.value, *expected, "{learner:?} {op:?} {outlier}");
+        assert_eq!(
+            accept(*learner, &problem, learned.value),
+            *acceptance,
+            "{learner:?} {op:?} {outlier}"
+        );
+    }
+}
+
+#[test]
+fn a_bound_that_still_admits_the_outlier_is_rejected() {
+    // The paper's step from 22.5 towards 22 gives LV 21.5 < 22: it would
+    // exclude a success.
+    let problem = problem(CompOp::Lt, 22.5, TD, &[]);
+    assert_eq!(
+        accept(LearnerKind::Paper, &problem, 21.5),
+        Err(Rejection::ExcludesSuccess)
+    );
+    // A non-strict bound at the outlier admits it.
+    let problem = super::tests::problem(CompOp::Le, 25.0, TD, &[]);
+    assert_eq!(
+        accept(LearnerKind::Safe, &problem, 25.0),
+        Err(Rejection::AdmitsOutlier)
+    );
+}
+
+#[test]
+fn version_space_margin_keeps_room_for_noise() {
+    let mut problem = problem(CompOp::Lt, 25.0, TD, &[]);
+    problem.margin = 0.5;
+    assert_eq!(
+        learn(LearnerKind::VersionSpace, &problem).unwrap().value,
+        24.5
+    );
+    problem.margin = 10.0;
+    // Never below the highest success.
+    assert_eq!(
+        learn(LearnerKind::VersionSpace, &problem).unwrap().value,
+        22.0
+    );
+}
+
+#[test]
+fn line_fit_separates_successes_from_failures() {
+    // Truth: y > -64 + 2.6 x.
+    let successes: Vec<(f64, f64)> = [
+        (16.0, -20.0),
+        (16.0, -1.0),
+        (18.0, -15.0),
+        (20.0, -11.0),
+        (22.0, -5.0),
+        (22.0, -1.0),
+    ]
+    .to_vec();
+    let failures = [(20.0, -16.0)];
+    let fit = fit_line(&successes, &failures, (21.0, -20.0)).unwrap();
+    assert!(fit.lower);
+    for (x, y) in &successes {
+        assert!(fit.admits(*x, *y), "success ({x}, {y})");
+    }
+    assert!(!fit.admits(21.0, -20.0));
+    assert!(!fit.admits(20.0, -16.0));
+}
