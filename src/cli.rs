@@ -36,6 +36,28 @@ pub enum Command {
         #[arg(long)]
         write: bool,
     },
+    /// Run ADKRA over stored experience; write the refined domain and problem.
+    Refine(crate::cmd::refine::Args),
+    /// List each action's attributes, comparisons and bounds.
+    Attributes(crate::cmd::attributes::Args),
+    /// Import, export or count stored executions.
+    Experience {
+        #[command(subcommand)]
+        action: crate::cmd::experience::Action,
+    },
+    /// Show KB versions and refinements with their statuses.
+    History {
+        /// The experience store.
+        store: PathBuf,
+    },
+    /// Make a new KB version equal to an earlier one.
+    Revert {
+        /// The experience store.
+        store: PathBuf,
+        /// The KB version to go back to.
+        #[arg(long, value_name = "VERSION")]
+        to: i64,
+    },
 }
 
 /// Rewrites ENHSP's single-dash spelling (`-o D -f P -sp F -planner X`) into

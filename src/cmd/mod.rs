@@ -1,7 +1,12 @@
 //! One module per subcommand; [`run`] dispatches.
 
+pub mod attributes;
 mod check;
+pub mod experience;
 mod fmt;
+mod history;
+pub mod refine;
+mod revert;
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -65,6 +70,11 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
             check,
             write,
         } => fmt::run(&files, fmt::Mode::from_flags(check, write)),
+        Command::Refine(args) => refine::run(&args),
+        Command::Attributes(args) => attributes::run(&args),
+        Command::Experience { action } => experience::run(&action),
+        Command::History { store } => history::run(&store),
+        Command::Revert { store, to } => revert::run(&store, to),
     }
 }
 

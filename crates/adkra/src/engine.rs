@@ -1108,7 +1108,13 @@ impl Adkra {
         let mut kb_version = None;
         let bounds = self.kb_bounds();
         if let Some(store) = &mut self.store {
-            let id = match self.confirmed_version {
+            // The confirmed knowledge is a stored version unless confirmations
+            // arrived out of order; then it is stored as a new version.
+            let stored = match self.confirmed_version {
+                Some(confirmed) if store.kb_version(confirmed)?.bounds == bounds => Some(confirmed),
+                _ => None,
+            };
+            let id = match stored {
                 Some(confirmed) => store.revert_to(confirmed)?,
                 None => store.create_kb_version(
                     self.current_version,

@@ -10,7 +10,9 @@ pub mod task;
 pub mod validate;
 
 pub use ground::{ground, GroundError};
-pub use plan::{Plan, PlanStep};
-pub use task::{FactId, FluentId, OpId, Task, EPSILON};
 pub use heuristic::HeuristicKind;
-pub use search::{solve, solve_task, Config, HelpfulMode, Outcome, SearchKind, Statistics, Status, TieBreaking};
+pub use plan::{Plan, PlanStep};
+pub use search::{
+    solve, solve_task, Config, HelpfulMode, Outcome, SearchKind, Statistics, Status, TieBreaking,
+};
+pub use task::{FactId, FluentId, OpId, Task, EPSILON};

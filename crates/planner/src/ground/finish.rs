@@ -186,7 +186,11 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
     for (idx, key) in raw.facts.iter().enumerate() {
         if fact_read[idx] && reached.facts[idx] && !always_true(idx as u32) {
             fact_map[idx] = fact_names.len() as u32;
-            fact_names.push(symbol_name(&lifted.preds[key[0] as usize].name, key, lifted));
+            fact_names.push(symbol_name(
+                &lifted.preds[key[0] as usize].name,
+                key,
+                lifted,
+            ));
         }
     }
     let mut fluent_map = vec![NONE; raw.fluents.len()];
@@ -195,7 +199,11 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
     for (idx, key) in raw.fluents.iter().enumerate() {
         if fluent_read[idx] && modified[idx] {
             fluent_map[idx] = fluent_names.len() as u32;
-            fluent_names.push(symbol_name(&lifted.funcs[key[0] as usize].name, key, lifted));
+            fluent_names.push(symbol_name(
+                &lifted.funcs[key[0] as usize].name,
+                key,
+                lifted,
+            ));
             init_values.push(raw.fluent_init[idx]);
         }
     }
@@ -208,8 +216,16 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
     };
     let mut convert_conj = |conj: &RawConj| -> Conjunction {
         let mut res = Conjunction {
-            pos: conj.pos.iter().map(|&it| FactId(fact_map[it as usize])).collect(),
-            neg: conj.neg.iter().map(|&it| FactId(fact_map[it as usize])).collect(),
+            pos: conj
+                .pos
+                .iter()
+                .map(|&it| FactId(fact_map[it as usize]))
+                .collect(),
+            neg: conj
+                .neg
+                .iter()
+                .map(|&it| FactId(fact_map[it as usize]))
+                .collect(),
             num: Vec::new(),
         };
         for cond in &conj.num {

@@ -221,7 +221,12 @@ impl Grounder<'_> {
         }
         let mut effects = Effects::default();
         let mut conditional = Vec::new();
-        self.effects(&action.effects, &GCond::True, &mut effects, &mut conditional);
+        self.effects(
+            &action.effects,
+            &GCond::True,
+            &mut effects,
+            &mut conditional,
+        );
         let args: Vec<u32> = self.binding[..action.params.len()].to_vec();
         check_double_assignment(&effects).map_err(|fluent| {
             let key = &self.fluents[fluent as usize];
@@ -640,14 +645,21 @@ pub fn scale(expr: Expr, factor: f64) -> Expr {
             lin.terms.retain(|it| it.1 != 0.0);
             Expr::Linear(lin)
         }
-        other => tree(ExprTree::Mul(other, Expr::Linear(LinExpr::constant(factor)))),
+        other => tree(ExprTree::Mul(
+            other,
+            Expr::Linear(LinExpr::constant(factor)),
+        )),
     }
 }
 
 /// `a + factor * b`, terms merged and sorted.
 pub fn add_linear(a: &LinExpr, b: &LinExpr, factor: f64) -> LinExpr {
     let mut terms: Vec<(FluentId, f64)> = a.terms.clone();
-    terms.extend(b.terms.iter().map(|&(fluent, weight)| (fluent, weight * factor)));
+    terms.extend(
+        b.terms
+            .iter()
+            .map(|&(fluent, weight)| (fluent, weight * factor)),
+    );
     terms.sort_by_key(|it| it.0);
     let mut merged: Vec<(FluentId, f64)> = Vec::with_capacity(terms.len());
     for (fluent, weight) in terms {

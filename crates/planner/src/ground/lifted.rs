@@ -27,7 +27,11 @@ pub enum LExpr {
 /// A condition in negation normal form.
 #[derive(Clone, Debug, PartialEq)]
 pub enum LCond {
-    Atom { pred: u32, args: Vec<LTerm>, positive: bool },
+    Atom {
+        pred: u32,
+        args: Vec<LTerm>,
+        positive: bool,
+    },
     Eq(LTerm, LTerm, bool),
     Cmp(CompOp, LExpr, LExpr),
     And(Vec<LCond>),
@@ -166,9 +170,8 @@ impl LiftedTask {
                 ast::InitKind::Not(_) => {}
                 ast::InitKind::Assign(fluent, expr) => {
                     let (func, args) = scope.fluent(fluent)?;
-                    let value = constant_value(&scope.expr(expr)?).ok_or_else(|| {
-                        unsupported("a non-constant initial value", expr.span)
-                    })?;
+                    let value = constant_value(&scope.expr(expr)?)
+                        .ok_or_else(|| unsupported("a non-constant initial value", expr.span))?;
                     let mut key = vec![func];
                     key.extend(args.iter().map(|it| match it {
                         LTerm::Obj(obj) => *obj,
@@ -200,9 +203,10 @@ impl LiftedTask {
                 },
             }
         }
-        let goal_gd = problem.goal.as_ref().ok_or(GroundError::MissingGoal {
-            span: problem.span,
-        })?;
+        let goal_gd = problem
+            .goal
+            .as_ref()
+            .ok_or(GroundError::MissingGoal { span: problem.span })?;
         scope.vars.clear();
         scope.n_vars = 0;
         let goal = scope.cond(goal_gd, true)?;
@@ -415,14 +419,15 @@ impl Scope<'_> {
     }
 
     fn atom(&self, atom: &ast::Atom) -> Result<(u32, Vec<LTerm>), GroundError> {
-        let pred = *self
-            .pred_index
-            .get(&atom.predicate.key())
-            .ok_or_else(|| GroundError::Undefined {
-                kind: "predicate",
-                name: atom.predicate.text.clone(),
-                span: atom.predicate.span,
-            })?;
+        let pred =
+            *self
+                .pred_index
+                .get(&atom.predicate.key())
+                .ok_or_else(|| GroundError::Undefined {
+                    kind: "predicate",
+                    name: atom.predicate.text.clone(),
+                    span: atom.predicate.span,
+                })?;
         let expected = self.preds[pred as usize].arity;
         if expected != atom.args.len() {
             return Err(GroundError::Arity {
@@ -436,14 +441,15 @@ impl Scope<'_> {
     }
 
     fn fluent(&self, fluent: &ast::FluentTerm) -> Result<(u32, Vec<LTerm>), GroundError> {
-        let func = *self
-            .func_index
-            .get(&fluent.function.key())
-            .ok_or_else(|| GroundError::Undefined {
-                kind: "function",
-                name: fluent.function.text.clone(),
-                span: fluent.function.span,
-            })?;
+        let func =
+            *self
+                .func_index
+                .get(&fluent.function.key())
+                .ok_or_else(|| GroundError::Undefined {
+                    kind: "function",
+                    name: fluent.function.text.clone(),
+                    span: fluent.function.span,
+                })?;
         let expected = self.funcs[func as usize].arity;
         if expected != fluent.args.len() {
             return Err(GroundError::Arity {
@@ -505,13 +511,11 @@ impl Scope<'_> {
     /// Compiles `gd` (negated when `!positive`) to negation normal form.
     fn cond(&mut self, gd: &ast::Gd, positive: bool) -> Result<LCond, GroundError> {
         Ok(match &gd.kind {
-            ast::GdKind::Atom(atom) if atom.predicate.is("=") && atom.args.len() == 2 => {
-                LCond::Eq(
-                    self.term(&atom.args[0])?,
-                    self.term(&atom.args[1])?,
-                    positive,
-                )
-            }
+            ast::GdKind::Atom(atom) if atom.predicate.is("=") && atom.args.len() == 2 => LCond::Eq(
+                self.term(&atom.args[0])?,
+                self.term(&atom.args[1])?,
+                positive,
+            ),
             ast::GdKind::Atom(atom) => {
                 let (pred, args) = self.atom(atom)?;
                 LCond::Atom {

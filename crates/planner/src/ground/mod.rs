@@ -21,8 +21,8 @@ mod instantiate;
 mod lifted;
 mod reach;
 
-pub(crate) use instantiate::add_linear;
 use crate::task::Task;
+pub(crate) use instantiate::add_linear;
 use pddl_parse::ast;
 use pddl_parse::Span;
 

@@ -65,7 +65,11 @@ pub fn reachable(raw: &RawTask) -> Reached {
     for &fact in &raw.init_facts {
         facts[fact as usize] = true;
     }
-    let mut values: Vec<Interval> = raw.fluent_init.iter().map(|&it| Interval::point(it)).collect();
+    let mut values: Vec<Interval> = raw
+        .fluent_init
+        .iter()
+        .map(|&it| Interval::point(it))
+        .collect();
     let mut ops = vec![false; raw.ops.len()];
     let mut round = 0;
     loop {

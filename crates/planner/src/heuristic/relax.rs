@@ -135,21 +135,30 @@ impl Relaxation {
             dynamic,
             ..
         } = builder;
-        let (consumers, consumer_start) = csr(n_nodes, actions.iter().enumerate().flat_map(|(idx, action)| {
-            pre_nodes[action.pre.0 as usize..action.pre.1 as usize]
-                .iter()
-                .map(move |&node| (node, idx as u32))
-        }));
-        let (achievers, achiever_start) = csr(n_nodes, actions.iter().enumerate().flat_map(|(idx, action)| {
-            let adds = add_nodes[action.add.0 as usize..action.add.1 as usize].iter().copied();
-            let nums = num_effects[action.num.0 as usize..action.num.1 as usize]
-                .iter()
-                .map(|it| it.0);
-            adds.chain(nums).map(move |node| (node, idx as u32))
-        }));
+        let (consumers, consumer_start) = csr(
+            n_nodes,
+            actions.iter().enumerate().flat_map(|(idx, action)| {
+                pre_nodes[action.pre.0 as usize..action.pre.1 as usize]
+                    .iter()
+                    .map(move |&node| (node, idx as u32))
+            }),
+        );
+        let (achievers, achiever_start) = csr(
+            n_nodes,
+            actions.iter().enumerate().flat_map(|(idx, action)| {
+                let adds = add_nodes[action.add.0 as usize..action.add.1 as usize]
+                    .iter()
+                    .copied();
+                let nums = num_effects[action.num.0 as usize..action.num.1 as usize]
+                    .iter()
+                    .map(|it| it.0);
+                adds.chain(nums).map(move |node| (node, idx as u32))
+            }),
+        );
         let mut min_ratio = vec![f64::INFINITY; n_num];
         for action in &actions {
-            for &(node, contribution) in &num_effects[action.num.0 as usize..action.num.1 as usize] {
+            for &(node, contribution) in &num_effects[action.num.0 as usize..action.num.1 as usize]
+            {
                 let slot = &mut min_ratio[node as usize - n_facts];
                 let ratio = match contribution {
                     Contribution::Const(net) => action.cost / net,
@@ -451,7 +460,8 @@ impl Builder<'_> {
         candidates.dedup();
         for cond_idx in candidates {
             if let Some(contribution) = self.contribution(cond_idx, effects) {
-                self.num_effects.push((self.n_facts + cond_idx, contribution));
+                self.num_effects
+                    .push((self.n_facts + cond_idx, contribution));
             }
         }
         let num_end = self.num_effects.len() as u32;

@@ -2,7 +2,10 @@
 //! A* (`f = g + h`). Successors are evaluated when generated. The
 //! weighted variants reopen a state when a cheaper path to it appears.
 
-use super::{Config, HelpfulMode, Limits, SearchKind, SearchResult, Statistics, SuccessorGenerator, TieBreaking};
+use super::{
+    Config, HelpfulMode, Limits, SearchKind, SearchResult, Statistics, SuccessorGenerator,
+    TieBreaking,
+};
 use crate::heuristic::{Heuristic, HeuristicKind};
 use crate::state::{apply, is_goal, ApplyScratch, State, StateId, StateRegistry};
 use crate::task::{OpId, Task};
@@ -49,8 +52,12 @@ impl OpenList {
         } else {
             self.counter
         };
-        self.heap
-            .push(Reverse((key.max(0.0).to_bits(), secondary.max(0.0).to_bits(), tie, id)));
+        self.heap.push(Reverse((
+            key.max(0.0).to_bits(),
+            secondary.max(0.0).to_bits(),
+            tie,
+            id,
+        )));
     }
 
     pub fn pop(&mut self) -> Option<(f64, u32)> {
@@ -92,11 +99,12 @@ pub(crate) fn search(
         SearchKind::Astar => (1.0, 1.0),
     };
     let reopen = weight_g > 0.0;
-    let helpful_mode = if config.search == SearchKind::Astar || config.heuristic == HeuristicKind::Blind {
-        HelpfulMode::Off
-    } else {
-        config.helpful
-    };
+    let helpful_mode =
+        if config.search == SearchKind::Astar || config.heuristic == HeuristicKind::Blind {
+            HelpfulMode::Off
+        } else {
+            config.helpful
+        };
     let mut heuristic = Heuristic::new(task, config.heuristic);
     let generator = SuccessorGenerator::new(task);
     let mut registry = StateRegistry::new(task);
@@ -145,18 +153,16 @@ pub(crate) fn search(
         }
         // Pick the next state.
         use_preferred = !use_preferred;
-        let (popped, from_deferred) = if helpful_mode == HelpfulMode::DualQueue
-            && use_preferred
-            && !preferred.is_empty()
-        {
-            (preferred.pop(), false)
-        } else if let Some(it) = open.pop() {
-            (Some(it), false)
-        } else if let Some(it) = preferred.pop() {
-            (Some(it), false)
-        } else {
-            (deferred.pop(), true)
-        };
+        let (popped, from_deferred) =
+            if helpful_mode == HelpfulMode::DualQueue && use_preferred && !preferred.is_empty() {
+                (preferred.pop(), false)
+            } else if let Some(it) = open.pop() {
+                (Some(it), false)
+            } else if let Some(it) = preferred.pop() {
+                (Some(it), false)
+            } else {
+                (deferred.pop(), true)
+            };
         let Some((key, id)) = popped else {
             return SearchResult::Unsolvable;
         };
@@ -192,7 +198,9 @@ pub(crate) fn search(
                 helpful_mark[op.0 as usize] = stamp;
             }
             if helpful_mode == HelpfulMode::Prune
-                && applicable.iter().any(|op| helpful_mark[op.0 as usize] == stamp)
+                && applicable
+                    .iter()
+                    .any(|op| helpful_mark[op.0 as usize] == stamp)
                 && applicable.len() > helpful.len()
             {
                 prune = true;

@@ -64,7 +64,11 @@ pub(crate) fn search(
         if let Some(id) = current.take() {
             registry.get_into(StateId(id), &mut state);
             statistics.evaluated += 1;
-            let helpful_out = if use_helpful { Some(&mut helpful) } else { None };
+            let helpful_out = if use_helpful {
+                Some(&mut helpful)
+            } else {
+                None
+            };
             let Some(h) = heuristic.evaluate(task, &state, helpful_out) else {
                 nodes[id as usize].closed = true;
                 continue;

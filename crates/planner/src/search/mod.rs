@@ -224,7 +224,11 @@ pub fn plan_cost(task: &Task, ops: &[OpId]) -> f64 {
     match task.cost_model {
         CostModel::Unit => ops.len() as f64,
         CostModel::Metric => {
-            task.metric_offset + ops.iter().map(|it| task.ops[it.0 as usize].cost).sum::<f64>()
+            task.metric_offset
+                + ops
+                    .iter()
+                    .map(|it| task.ops[it.0 as usize].cost)
+                    .sum::<f64>()
         }
     }
 }

@@ -21,7 +21,12 @@ impl SuccessorGenerator {
         let mut buckets: Vec<Vec<u32>> = vec![Vec::new(); n_facts];
         let mut always = Vec::new();
         for (idx, op) in task.ops.iter().enumerate() {
-            match op.pre.pos.iter().min_by_key(|it| buckets[it.0 as usize].len()) {
+            match op
+                .pre
+                .pos
+                .iter()
+                .min_by_key(|it| buckets[it.0 as usize].len())
+            {
                 Some(fact) => buckets[fact.0 as usize].push(idx as u32),
                 None => always.push(idx as u32),
             }
