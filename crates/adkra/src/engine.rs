@@ -200,6 +200,8 @@ pub struct Adkra {
     /// Collective failures per (action, master, slave).
     pair_failures: BTreeMap<(String, String, String), Vec<(f64, f64)>>,
     pending: Vec<Pending>,
+    /// Stored refinements that set each bound, for rejecting them later.
+    refinements_of: BTreeMap<BoundTarget, Vec<RefinementId>>,
     reports: Vec<RefinementReport>,
     store: Option<ExperienceStore>,
 }
@@ -245,6 +247,7 @@ impl Adkra {
             bound_failures: BTreeMap::new(),
             pair_failures: BTreeMap::new(),
             pending: Vec::new(),
+            refinements_of: BTreeMap::new(),
             reports: Vec::new(),
             store,
         };
@@ -355,6 +358,7 @@ impl Adkra {
                     action: action.clone(),
                 });
                 self.validate_pending(&action, execution, &mut events)?;
+                self.drop_contradicted(&action, execution, &mut events)?;
             }
             Outcome::Failed => self.on_failure(&action, execution, &mut events)?,
         }
@@ -701,6 +705,10 @@ impl Adkra {
                     self.current_version = Some(applied.kb_version);
                     report.refinement = Some(applied.refinement.0);
                     ids.push(applied.refinement);
+                    self.refinements_of
+                        .entry(ground.target.clone())
+                        .or_default()
+                        .push(applied.refinement);
                 }
                 self.knowledge
                     .bounds
@@ -1068,6 +1076,125 @@ impl Adkra {
         Ok(())
     }
 
+    /// A success that a refined bound excludes (by more than the resolution)
+    /// shows the refinement went too far, even a confirmed one (experience
+    /// recorded under other knowledge arrives in any order): the bound goes
+    /// back to its input value, its refinements are rejected, and the result
+    /// is stored as a new confirmed KB version. Learned coefficients are left
+    /// alone: the line was fitted with a margin from all successes then known.
+    fn drop_contradicted(
+        &mut self,
+        action: &str,
+        execution: &Execution,
+        events: &mut Vec<Event>,
+    ) -> Result<(), AdkraError> {
+        let table = self.attributes.action(action).expect("checked").clone();
+        let values = self.values(&table, execution);
+        let grounding = Grounding::new(&table, &execution.args)?;
+        let state = self.execution_state(execution);
+        let learned_targets: BTreeSet<BoundTarget> = self
+            .knowledge
+            .learned
+            .iter()
+            .flat_map(|it| {
+                it.precondition
+                    .init
+                    .iter()
+                    .cloned()
+                    .map(BoundTarget::InitFluent)
+            })
+            .collect();
+        let mut dropped = Vec::new();
+        for constraint in &table.constraints {
+            let Some(value) = values[constraint.attribute.0] else {
+                continue;
+            };
+            let Some(ground) = constraint.ground_bound(&table.action, &grounding, &state) else {
+                continue;
+            };
+            if !self.knowledge.bounds.contains_key(&ground.target)
+                || learned_targets.contains(&ground.target)
+            {
+                continue;
+            }
+            let attribute = &table.attribute_names[constraint.attribute.0];
+            let resolution = self.config.resolution_of(attribute);
+            let excluded = match constraint.kind() {
+                BoundKind::Upper { .. } => value > ground.bound_value + resolution,
+                BoundKind::Lower { .. } => value < ground.bound_value - resolution,
+                BoundKind::Equal => false,
+            };
+            if excluded {
+                dropped.push((
+                    ground,
+                    value,
+                    attribute.clone(),
+                    constraint.describe(attribute),
+                ));
+            }
+        }
+        if dropped.is_empty() {
+            return Ok(());
+        }
+        for (ground, value, attribute, constraint) in dropped {
+            let Some(input_value) = apply::bound_value(
+                &self.original_domain,
+                &self.original_problem,
+                &ground.target,
+            ) else {
+                continue;
+            };
+            self.knowledge.bounds.remove(&ground.target);
+            self.confirmed.bounds.remove(&ground.target);
+            self.pending
+                .retain(|it| !it.targets.contains(&ground.target));
+            let ids = self
+                .refinements_of
+                .remove(&ground.target)
+                .unwrap_or_default();
+            if let Some(store) = &mut self.store {
+                for id in &ids {
+                    store.set_refinement_status(*id, RefinementStatus::Rejected)?;
+                }
+            }
+            let report = RefinementReport {
+                execution: execution.id.map(|it| it.0),
+                action: table.action.clone(),
+                args: execution.args.clone(),
+                attribute: attribute.clone(),
+                value,
+                kind: AnomalyKind::Point,
+                constraint,
+                bound: ground.target.store_name(),
+                old_value: Some(ground.handle_value),
+                new_value: input_value,
+                learned_value: input_value,
+                status: RefinementStatus::Rejected,
+                reason: format!(
+                    "contradicted by the success of execution {} with `{attribute}` = {value}: back to the input value",
+                    describe_id(execution.id)
+                ),
+                refinement: ids.last().map(|it| it.0),
+            };
+            self.reports.push(report.clone());
+            events.push(Event::Refinement(report));
+        }
+        self.rebuild()?;
+        let bounds = self.kb_bounds();
+        if let Some(store) = &mut self.store {
+            let id = store.create_kb_version(
+                self.current_version,
+                &bounds,
+                "refined bounds contradicted by a success, back to their input values",
+            )?;
+            self.current_version = Some(id);
+            if self.pending.is_empty() {
+                self.confirmed_version = Some(id);
+            }
+        }
+        Ok(())
+    }
+
     /// Adds a confirmed refinement's change to the confirmed knowledge.
     fn confirm(&mut self, pending: &Pending) {
         if let Some(learned) = &pending.learned {
@@ -1153,7 +1280,11 @@ impl Adkra {
     /// Every bound value of the refined knowledge, by store name: the init
     /// values of bound functions and the numbers bounds are written with.
     pub fn kb_bounds(&self) -> BTreeMap<String, f64> {
-        let functions: BTreeSet<String> = self.attributes.bound_functions();
+        let mut functions: BTreeSet<String> = self.attributes.bound_functions();
+        // Learned coefficients are bounds too, the slope included.
+        for learned in &self.knowledge.learned {
+            functions.extend(learned.precondition.init.iter().map(|it| it.name().to_owned()));
+        }
         let mut res = BTreeMap::new();
         for element in &self.problem.init {
             if let ast::InitKind::Assign(fluent, expr) = &element.kind {

@@ -206,10 +206,11 @@ impl ExperienceStore {
         })
     }
 
-    /// Applies several refinements to `parent` as one temporary KB version, in
-    /// one transaction (a learned precondition introduces its coefficients
-    /// together). Each spec's `old_value` is checked as in
-    /// [`ExperienceStore::apply_refinement`]; the bounds must differ.
+    /// Applies several refinements in one transaction (a learned
+    /// precondition introduces its coefficients together): each makes its
+    /// own temporary KB version, derived from the previous one, so either all
+    /// are stored or none. Each spec's `old_value` is checked as in
+    /// [`ExperienceStore::apply_refinement`], against the version before it.
     pub fn apply_refinements(
         &mut self,
         parent: KbVersionId,
@@ -223,35 +224,27 @@ impl ExperienceStore {
             .map(canonical_spec)
             .collect::<Result<Vec<_>>>()?;
         let mut bounds = read_bounds(&transaction, parent)?;
-        let mut seen = std::collections::BTreeSet::new();
+        let mut previous = parent;
+        let mut res = Vec::new();
         for spec in &specs {
-            if !seen.insert(spec.bound.clone()) {
-                return Err(StoreError::InvalidName {
-                    what: "bound".to_owned(),
-                    reason: format!("`{}` is refined twice in one version", spec.bound),
-                });
-            }
             let found = bounds.get(&spec.bound).copied();
             if found != spec.old_value {
                 return Err(StoreError::BoundMismatch {
                     bound: spec.bound.clone(),
-                    kb_version: parent,
+                    kb_version: previous,
                     expected: spec.old_value,
                     found,
                 });
             }
             bounds.insert(spec.bound.clone(), spec.new_value);
-        }
-        let kb_version = insert_kb_version(
-            &transaction,
-            Some(parent),
-            None,
-            note,
-            RefinementStatus::Temporary,
-            &bounds,
-        )?;
-        let mut res = Vec::new();
-        for spec in &specs {
+            let kb_version = insert_kb_version(
+                &transaction,
+                Some(previous),
+                None,
+                note,
+                RefinementStatus::Temporary,
+                &bounds,
+            )?;
             let refinement = insert_refinement(
                 &transaction,
                 spec,
@@ -262,6 +255,7 @@ impl ExperienceStore {
                 refinement,
                 kb_version,
             });
+            previous = kb_version;
         }
         transaction.commit()?;
         Ok(res)

@@ -1,0 +1,79 @@
+//! Bad experience gets clear errors.
+
+use adkra::experience::parse_json_line;
+use adkra::{Adkra, AdkraError, Config, Event};
+
+use crate::{parse, workspace};
+
+fn engine() -> Adkra {
+    let root = workspace().join("corpus/nao-kitchen");
+    let domain = std::fs::read_to_string(root.join("domain.pddl")).unwrap();
+    let problem = std::fs::read_to_string(root.join("faults/distance.pddl")).unwrap();
+    let (domain, problem) = parse(&domain, &problem);
+    Adkra::new(domain, problem, Config::default(), None).unwrap()
+}
+
+fn observe(engine: &mut Adkra, line: &str) -> Result<Vec<Event>, AdkraError> {
+    engine.observe(&parse_json_line(line).unwrap())
+}
+
+#[test]
+fn unknown_action_is_an_error() {
+    let err = observe(
+        &mut engine(),
+        r#"{"action": "pour", "args": [], "outcome": "failed", "observed": {}}"#,
+    )
+    .unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "execution of `pour`, but the domain has no action `pour`"
+    );
+}
+
+#[test]
+fn wrong_arity_is_an_error() {
+    let err = observe(
+        &mut engine(),
+        r#"{"action": "grip", "args": ["nao"], "outcome": "failed", "observed": {}}"#,
+    )
+    .unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "execution of `grip` has 1 arguments, but the action has 5 parameters"
+    );
+    let err = observe(
+        &mut engine(),
+        r#"{"action": "grip", "args": ["nao", "redcup", "wp2", "wp1", "grp"], "outcome": "failed", "observed": {"(hwangle nao wp1)": 3}}"#,
+    )
+    .unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "observed fluent `(hwangle nao wp1)`: `hwangle` takes 1 arguments, 2 given"
+    );
+    let err = observe(
+        &mut engine(),
+        r#"{"action": "grip", "args": ["nao", "redcup", "wp2", "wp1", "grp"], "outcome": "failed", "observed": {"(speed nao)": 3}}"#,
+    )
+    .unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "observed fluent `(speed nao)`: the domain declares no function `speed`"
+    );
+}
+
+#[test]
+fn a_failure_with_empty_training_data_is_not_refined() {
+    let events = observe(
+        &mut engine(),
+        r#"{"action": "grip", "args": ["nao", "redcup", "wp2", "wp1", "grp"], "outcome": "failed", "observed": {"(dist_to wp2 wp1)": 25}}"#,
+    )
+    .unwrap();
+    assert_eq!(
+        events,
+        [Event::NotRefined {
+            execution: None,
+            action: "grip".into(),
+            reason: "no successful execution of `grip` yet: the training data is empty".into()
+        }]
+    );
+}

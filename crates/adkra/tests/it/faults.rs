@@ -1,0 +1,107 @@
+//! The paper's four fault scenarios on the NAO kitchen corpus, for every
+//! learner: refined PDDL as written, and the refinement log.
+
+use adkra::apply::Change;
+use adkra::{Config, DetectorKind, LearnerKind};
+
+use crate::{report_lines, run, workspace};
+
+const LEARNERS: [(LearnerKind, &str); 3] = [
+    (LearnerKind::Paper, "paper"),
+    (LearnerKind::Safe, "safe"),
+    (LearnerKind::VersionSpace, "version-space"),
+];
+
+fn corpus(path: &str) -> String {
+    std::fs::read_to_string(workspace().join("corpus/nao-kitchen").join(path)).unwrap()
+}
+
+fn data(name: &str) -> String {
+    std::fs::read_to_string(workspace().join("crates/adkra/tests/data").join(name)).unwrap()
+}
+
+/// Runs a scenario with every learner; returns the final bound values per learner.
+fn scenario(fault: &str, detector: DetectorKind) -> Vec<(LearnerKind, Vec<Change>)> {
+    let domain = corpus("domain.pddl");
+    let problem = corpus(&format!("faults/{fault}.pddl"));
+    let jsonl = data(&format!("{fault}.jsonl"));
+    let mut res = Vec::new();
+    for (learner, learner_name) in LEARNERS {
+        let config = Config {
+            detector,
+            learner,
+            ..Config::default()
+        };
+        let run = run(&domain, &problem, &jsonl, config);
+        let snapshot = format!(
+            "--- refinements\n{}--- domain\n{}--- problem\n{}",
+            report_lines(&run.engine),
+            run.domain,
+            run.problem
+        );
+        insta::assert_snapshot!(format!("{fault}-{learner_name}"), snapshot);
+        // The refined files parse and keep everything else byte for byte.
+        crate::parse(&run.domain, &run.problem);
+        res.push((learner, run.engine.changes()));
+    }
+    res
+}
+
+fn bound(changes: &[Change], name: &str) -> Option<f64> {
+    changes.iter().find_map(|it| match it {
+        Change::Bound(change) if change.target.to_string() == name => Some(change.new),
+        _ => None,
+    })
+}
+
+#[test]
+fn distance_fault_is_refined_towards_the_truth() {
+    for (learner, changes) in scenario("distance", DetectorKind::Paper) {
+        let maxdis = bound(&changes, "(maxdis grp)").unwrap();
+        // Truth 23 (strict); the highest success is 22.
+        assert!((22.0..=23.0).contains(&maxdis), "{learner:?}: {maxdis}");
+    }
+}
+
+#[test]
+fn angle_fault_is_refined_towards_the_truth() {
+    for (learner, changes) in scenario("angle", DetectorKind::Paper) {
+        let minhwangle = bound(&changes, "(minhwangle nao)").unwrap();
+        assert!(
+            (-25.0..=-24.0).contains(&minhwangle),
+            "{learner:?}: {minhwangle}"
+        );
+        assert_eq!(bound(&changes, "(maxdis grp)"), None, "{learner:?}");
+    }
+}
+
+#[test]
+fn group_fault_refines_both_bounds() {
+    for (learner, changes) in scenario("group", DetectorKind::Paper) {
+        let maxdis = bound(&changes, "(maxdis grp)").unwrap();
+        let minhwangle = bound(&changes, "(minhwangle nao)").unwrap();
+        assert!((22.0..=23.0).contains(&maxdis), "{learner:?}: {maxdis}");
+        assert!(
+            (-25.0..=-24.0).contains(&minhwangle),
+            "{learner:?}: {minhwangle}"
+        );
+    }
+}
+
+#[test]
+fn collective_fault_learns_a_relationship() {
+    for (learner, changes) in scenario("collective", DetectorKind::Collective) {
+        let precondition = changes.iter().find_map(|it| match it {
+            Change::Precondition(new) => Some(new.text()),
+            Change::Bound(_) => None,
+        });
+        assert_eq!(
+            precondition.as_deref(),
+            Some("(> (hwangle ?r) (+ (grip_hwangle_c0 ?r) (* (grip_hwangle_c1 ?r) (dist_to ?waypoint1 ?waypoint2))))"),
+            "{learner:?}"
+        );
+        // The slope is positive: the angle's lower limit rises with the distance.
+        let slope = bound(&changes, "(grip_hwangle_c1 nao)").unwrap();
+        assert!(slope > 0.0, "{learner:?}: {slope}");
+    }
+}

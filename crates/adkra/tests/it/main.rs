@@ -1,0 +1,83 @@
+//! Integration tests of the ADKRA pipeline: experience in, refined PDDL out.
+
+mod benchmarks;
+mod errors;
+mod faults;
+
+use std::path::PathBuf;
+
+use adkra::store::{ExecutionFilter, ExperienceStore};
+use adkra::{Adkra, Config, Event};
+use pddl_parse::FileId;
+
+/// The workspace root.
+pub fn workspace() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Parses a domain and a problem, checking they have no errors.
+pub fn parse(domain_text: &str, problem_text: &str) -> (pddl_parse::Domain, pddl_parse::Problem) {
+    let domain = pddl_parse::parse_domain(domain_text, FileId(0));
+    assert!(
+        domain.diagnostics.iter().all(|it| !it.is_error()),
+        "{:?}",
+        domain.diagnostics
+    );
+    let problem = pddl_parse::parse_problem(problem_text, FileId(1));
+    assert!(
+        problem.diagnostics.iter().all(|it| !it.is_error()),
+        "{:?}",
+        problem.diagnostics
+    );
+    (domain.tree, problem.tree)
+}
+
+/// What a run produced.
+pub struct Run {
+    pub engine: Adkra,
+    pub events: Vec<Event>,
+    pub domain: String,
+    pub problem: String,
+}
+
+/// Imports `jsonl` into an in-memory store and runs ADKRA over it in order.
+pub fn run(domain_text: &str, problem_text: &str, jsonl: &str, config: Config) -> Run {
+    let (domain, problem) = parse(domain_text, problem_text);
+    let mut store = ExperienceStore::open_in_memory().unwrap();
+    store.import_jsonl(jsonl.as_bytes()).unwrap();
+    let executions = store.executions(&ExecutionFilter::default()).unwrap();
+    let mut engine = Adkra::new(domain, problem, config, Some(store)).unwrap();
+    let mut events = Vec::new();
+    for execution in &executions {
+        events.extend(engine.observe(execution).unwrap());
+    }
+    let texts = engine.refined_texts(domain_text, problem_text).unwrap();
+    engine.store().unwrap().check_integrity().unwrap();
+    Run {
+        engine,
+        events,
+        domain: texts.domain,
+        problem: texts.problem,
+    }
+}
+
+/// A line per refinement report: bound, old -> new, status.
+pub fn report_lines(engine: &Adkra) -> String {
+    engine
+        .reports()
+        .iter()
+        .map(|it| {
+            format!(
+                "execution {}: {} = {} -> {} {} -> {} [{}]\n",
+                it.execution.unwrap_or_default(),
+                it.attribute,
+                it.value,
+                it.bound,
+                it.old_value
+                    .map_or_else(|| "(new)".to_owned(), |it| it.to_string()),
+                it.new_value,
+                it.status
+            )
+        })
+        .collect()
+}
