@@ -1283,7 +1283,13 @@ impl Adkra {
         let mut functions: BTreeSet<String> = self.attributes.bound_functions();
         // Learned coefficients are bounds too, the slope included.
         for learned in &self.knowledge.learned {
-            functions.extend(learned.precondition.init.iter().map(|it| it.name().to_owned()));
+            functions.extend(
+                learned
+                    .precondition
+                    .init
+                    .iter()
+                    .map(|it| it.name().to_owned()),
+            );
         }
         let mut res = BTreeMap::new();
         for element in &self.problem.init {

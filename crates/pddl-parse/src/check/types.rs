@@ -1,9 +1,8 @@
 //! The type hierarchy of a domain, interned to dense ids so that "is `a` a
 //! subtype of `b`" is one lookup in a precomputed matrix.
 
-use std::collections::HashMap;
-
-use super::names::lookup_key;
+use super::name_map::NameMap;
+use super::names::similar;
 use crate::ast::{Name, Type, TypedName};
 use crate::diagnostic::Diagnostic;
 use crate::span::Span;
@@ -48,7 +47,7 @@ struct TypeNode {
 
 /// All types of a domain.
 pub(super) struct TypeTable {
-    ids: HashMap<String, TypeId>,
+    ids: NameMap<TypeId>,
     nodes: Vec<TypeNode>,
     /// `subtype[a * n + b]`: `a` is `b` or a descendant of `b`.
     subtype: Vec<bool>,
@@ -61,12 +60,18 @@ impl TypeTable {
     /// planner does and what the benchmark domains rely on.
     pub(super) fn build(types: &[TypedName], out: &mut Vec<Diagnostic>) -> TypeTable {
         let mut table = TypeTable {
-            ids: HashMap::new(),
+            ids: NameMap::default(),
             nodes: Vec::new(),
             subtype: Vec::new(),
         };
         table.intern("object");
+        report_dashed_names(types, out);
         for entry in types {
+            if is_dashed(&entry.name) {
+                // Already reported; counting `-object` as a type of its own
+                // would add a duplicate warning per repetition.
+                continue;
+            }
             let id = table.intern(&entry.name.text);
             if id == OBJECT || entry.name.is("number") {
                 // Redeclaring the built-ins is harmless; `object - x` would
@@ -96,7 +101,55 @@ impl TypeTable {
             }
         }
         table.compute_subtypes();
+        table.report_cycles(out);
         table
+    }
+
+    /// `a - b` and `b - a` make both types their own supertype. Reported
+    /// once per cycle, at the first declaration that is part of it.
+    fn report_cycles(&self, out: &mut Vec<Diagnostic>) {
+        let mut reported = vec![false; self.nodes.len()];
+        for (id, node) in self.nodes.iter().enumerate().skip(1) {
+            let id = id as TypeId;
+            if reported[id as usize] {
+                continue;
+            }
+            let Some(parent) = node
+                .parents
+                .iter()
+                .copied()
+                .find(|parent| *parent != OBJECT && self.is_subtype(*parent, id))
+            else {
+                continue;
+            };
+            for (other, flag) in reported.iter_mut().enumerate() {
+                let other = other as TypeId;
+                if self.is_subtype(id, other) && self.is_subtype(other, id) {
+                    *flag = true;
+                }
+            }
+            let Some(span) = node.decl else {
+                continue;
+            };
+            let mut diagnostic = Diagnostic::error(
+                "type-cycle",
+                span,
+                format!(
+                    "type `{}` is its own supertype through `{}`, expected a hierarchy without cycles",
+                    node.name,
+                    self.name(parent)
+                ),
+            )
+            .with_label("part of a cycle")
+            .with_help("give every type one chain of supertypes ending at `object`: (:types a - b b - object)");
+            if let Some(parent_span) = self.nodes[parent as usize].decl {
+                diagnostic = diagnostic.with_secondary(
+                    parent_span,
+                    format!("`{}` declared here", self.name(parent)),
+                );
+            }
+            out.push(diagnostic);
+        }
     }
 
     /// A type declared a second time: harmless (a warning) when it repeats
@@ -132,11 +185,10 @@ impl TypeTable {
     }
 
     fn intern(&mut self, text: &str) -> TypeId {
-        if let Some(id) = self.ids.get(lookup_key(text).as_ref()) {
-            return *id;
-        }
         let id = self.nodes.len() as TypeId;
-        self.ids.insert(text.to_ascii_lowercase(), id);
+        if let Err(existing) = self.ids.insert(text, id) {
+            return *existing;
+        }
         self.nodes.push(TypeNode {
             name: text.to_owned(),
             decl: None,
@@ -168,7 +220,7 @@ impl TypeTable {
 
     /// The id of a declared (or implicitly declared) type name.
     pub(super) fn id(&self, name: &str) -> Option<TypeId> {
-        self.ids.get(lookup_key(name).as_ref()).copied()
+        self.ids.get(name).copied()
     }
 
     /// The spelling used in messages.
@@ -238,7 +290,12 @@ impl TypeTable {
 
     fn resolve_name(&self, name: &Name, out: &mut Vec<Diagnostic>) -> Option<TypeId> {
         let found = self.id(&name.text);
-        if found.is_none() {
+        // `a b c - boat` gives every entry the same type node: report the
+        // unknown type once, not once per entry.
+        let already_reported = out
+            .last()
+            .is_some_and(|last| last.code == "unknown-type" && last.primary.span == name.span);
+        if found.is_none() && !already_reported {
             out.push(
                 Diagnostic::error(
                     "unknown-type",
@@ -251,7 +308,44 @@ impl TypeTable {
                 .with_label("not declared")
                 .with_help(format!("declare it: (:types ... {} - object)", name.text)),
             );
+            let candidates = self.nodes.iter().map(|node| node.name.as_str());
+            if let (Some(near), Some(last)) = (similar(&name.text, candidates), out.last_mut()) {
+                last.notes.push(format!("did you mean `{near}`?"));
+            }
         }
         found
     }
+}
+
+/// `rover -object` reads as two type names, `rover` and `-object`: the
+/// author meant `rover - object`. PDDL names start with a letter, so a
+/// name starting with `-` in `:types` is always this slip.
+fn is_dashed(name: &Name) -> bool {
+    name.text.len() > 1 && name.text.starts_with('-')
+}
+
+/// One warning per domain for the slip, at its first occurrence.
+fn report_dashed_names(types: &[TypedName], out: &mut Vec<Diagnostic>) {
+    let mut dashed = types.iter().filter(|entry| is_dashed(&entry.name));
+    let Some(first) = dashed.next() else {
+        return;
+    };
+    let n_more = dashed.count();
+    let meant = &first.name.text[1..];
+    let mut diagnostic = Diagnostic::warning(
+        "dashed-type-name",
+        first.name.span,
+        format!(
+            "type name `{}` starts with `-`, expected `- {meant}` (with a space) to give a supertype",
+            first.name.text
+        ),
+    )
+    .with_label(format!("read as a type name, not as `- {meant}`"))
+    .with_help(format!("write (:types child1 child2 - {meant})"));
+    if n_more > 0 {
+        diagnostic = diagnostic.with_note(format!(
+            "{n_more} more type name(s) in `:types` start with `-`"
+        ));
+    }
+    out.push(diagnostic);
 }

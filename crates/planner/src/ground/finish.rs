@@ -362,7 +362,7 @@ fn metric_costs(
                 return unit;
             }
         }
-        if !(cost >= 0.0) {
+        if cost.is_nan() || cost < 0.0 {
             return unit;
         }
         costs.push(cost);
