@@ -9,13 +9,14 @@ use crate::load::Loaded;
 pub fn run(domain_path: &Path, problem_paths: &[PathBuf]) -> Result<ExitCode, CliError> {
     let mut loaded = Loaded::default();
     let (_, domain) = loaded.domain(domain_path)?;
-    let domain_diagnostics = pddl_parse::check_domain(&domain);
-    loaded.diagnostics.extend(domain_diagnostics);
+    let mut problems = Vec::with_capacity(problem_paths.len());
     for problem_path in problem_paths {
-        let (_, problem) = loaded.problem(problem_path)?;
-        let problem_diagnostics = pddl_parse::check_problem(&domain, &problem);
-        loaded.diagnostics.extend(problem_diagnostics);
+        problems.push(loaded.problem(problem_path)?.1);
     }
+    let problem_refs: Vec<_> = problems.iter().collect();
+    // One pass builds the domain's name index once for all problems.
+    let semantic = pddl_parse::check::check_all(&domain, &problem_refs);
+    loaded.diagnostics.extend(semantic);
     let n_errors = loaded.diagnostics.iter().filter(|it| it.is_error()).count();
     let n_warnings = loaded.diagnostics.len() - n_errors;
     let failed = loaded.has_errors();
