@@ -81,7 +81,7 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     let executions = store
         .executions(&ExecutionFilter::default())
         .map_err(|err| message(err.to_string()))?;
-    check_training_data(&args.experience, &executions)?;
+    check_training_data(&args.experience, &executions, &domain)?;
     let mut engine =
         Adkra::new(domain, problem, config, Some(store)).map_err(|err| message(err.to_string()))?;
     let mut events = Vec::new();
@@ -175,7 +175,13 @@ pub fn open_existing(path: &Path) -> Result<ExperienceStore, CliError> {
     ExperienceStore::open(path).map_err(|err| message(err.to_string()))
 }
 
-fn check_training_data(path: &Path, executions: &[Execution]) -> Result<(), CliError> {
+/// An action that failed but never succeeded cannot be refined; say so up
+/// front. Actions the domain lacks are left to the engine's clearer error.
+fn check_training_data(
+    path: &Path,
+    executions: &[Execution],
+    domain: &pddl_parse::Domain,
+) -> Result<(), CliError> {
     if executions.is_empty() {
         return Err(message(format!(
             "{}: the experience store holds no executions",
@@ -184,7 +190,7 @@ fn check_training_data(path: &Path, executions: &[Execution]) -> Result<(), CliE
     }
     let failed: std::collections::BTreeSet<&str> = executions
         .iter()
-        .filter(|it| it.outcome == Outcome::Failed)
+        .filter(|it| it.outcome == Outcome::Failed && domain.action(&it.action).is_some())
         .map(|it| it.action.as_str())
         .collect();
     for action in failed {

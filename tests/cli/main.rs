@@ -1,5 +1,6 @@
 //! Integration tests of the `pddl-refine` binary, run as a user runs it.
 
+mod adkra;
 mod check;
 mod fmt;
 mod plan;

@@ -180,6 +180,9 @@ enum PendingCheck {
     },
 }
 
+/// TD rows of one action and the attribute names they were computed for.
+type CachedRows = (Vec<String>, Vec<Vec<Option<f64>>>);
+
 /// The ADKRA engine over one domain and problem.
 pub struct Adkra {
     original_domain: ast::Domain,
@@ -200,6 +203,8 @@ pub struct Adkra {
     /// Collective failures per (action, master, slave).
     pair_failures: BTreeMap<(String, String, String), Vec<(f64, f64)>>,
     pending: Vec<Pending>,
+    /// TD rows per action, with the attribute names they were computed for.
+    td_cache: std::cell::RefCell<BTreeMap<String, CachedRows>>,
     /// Stored refinements that set each bound, for rejecting them later.
     refinements_of: BTreeMap<BoundTarget, Vec<RefinementId>>,
     reports: Vec<RefinementReport>,
@@ -247,6 +252,7 @@ impl Adkra {
             bound_failures: BTreeMap::new(),
             pair_failures: BTreeMap::new(),
             pending: Vec::new(),
+            td_cache: Default::default(),
             refinements_of: BTreeMap::new(),
             reports: Vec::new(),
             store,
@@ -429,6 +435,27 @@ impl Adkra {
             .collect()
     }
 
+    /// The TD rows of an action over its current attributes. Rows are
+    /// cached and only computed for new successes, unless the attributes
+    /// changed; refining a bound does not change an attribute's value.
+    fn td_rows(&self, table: &ActionAttributes) -> Vec<Vec<Option<f64>>> {
+        let successes = self
+            .successes
+            .get(&table.action)
+            .map_or(&[][..], Vec::as_slice);
+        let mut cache = self.td_cache.borrow_mut();
+        let entry = cache
+            .entry(table.action.clone())
+            .or_insert_with(|| (table.attribute_names.clone(), Vec::new()));
+        if entry.0 != table.attribute_names {
+            *entry = (table.attribute_names.clone(), Vec::new());
+        }
+        for success in &successes[entry.1.len()..] {
+            entry.1.push(self.values(table, success));
+        }
+        entry.1.clone()
+    }
+
     fn execution_state(&self, execution: &Execution) -> State {
         let mut state = self.state.clone();
         for (key, value) in &execution.observed {
@@ -449,11 +476,7 @@ impl Adkra {
     ) -> Result<(), AdkraError> {
         let id = execution.id.map(|it| it.0);
         let table = self.attributes.action(action).expect("checked").clone();
-        let td_rows: Vec<Vec<Option<f64>>> = self
-            .successes
-            .get(action)
-            .map(|successes| successes.iter().map(|it| self.values(&table, it)).collect())
-            .unwrap_or_default();
+        let td_rows = self.td_rows(&table);
         if td_rows.is_empty() {
             events.push(Event::NotRefined {
                 execution: id,
