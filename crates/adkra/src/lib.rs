@@ -26,6 +26,35 @@
 //!     "{\"id\":1,\"action\":\"grip\",\"args\":[\"nao\"],\"outcome\":\"succeeded\",\"observed\":{\"(hwangle nao)\":-10.0}}\n"
 //! );
 //! ```
+//!
+//! Algorithm 1 on a one-action domain: successes at 1..4, a failure at 7 with
+//! the bound at 9; the paper's learner moves the bound one step from the
+//! outlier, to 6.
+//!
+//! ```
+//! use adkra::experience::parse_json_line;
+//! use adkra::{Adkra, Config};
+//! use pddl_parse::{parse_domain, parse_problem, FileId};
+//!
+//! let domain = "(define (domain d) (:functions (x) (b))
+//!   (:action act :parameters () :precondition (< (x) (b)) :effect (and)))";
+//! let problem = "(define (problem p) (:domain d) (:init (= (x) 0) (= (b) 9)) (:goal (and)))";
+//! let config = Config { observed: vec!["x".into()], ..Config::default() };
+//! let mut engine = Adkra::new(
+//!     parse_domain(domain, FileId(0)).tree,
+//!     parse_problem(problem, FileId(1)).tree,
+//!     config,
+//!     None,
+//! )
+//! .unwrap();
+//! for (value, outcome) in [(1, "succeeded"), (4, "succeeded"), (7, "failed")] {
+//!     let line = format!(r#"{{"action": "act", "args": [], "outcome": "{outcome}", "observed": {{"(x)": {value}}}}}"#);
+//!     engine.observe(&parse_json_line(&line).unwrap()).unwrap();
+//! }
+//! let texts = engine.refined_texts(domain, problem).unwrap();
+//! assert!(texts.problem.contains("(= (b) 6)"));
+//! assert_eq!(engine.reports()[0].status.as_str(), "temporary");
+//! ```
 
 pub mod apply;
 pub mod attributes;

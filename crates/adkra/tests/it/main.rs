@@ -1,6 +1,7 @@
 //! Integration tests of the ADKRA pipeline: experience in, refined PDDL out.
 
 mod benchmarks;
+mod comparisons;
 mod errors;
 mod faults;
 
