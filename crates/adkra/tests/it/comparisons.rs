@@ -30,22 +30,25 @@ fn experience(successes: &[f64], failure: f64) -> String {
     res
 }
 
-/// (precondition, bound in the file, failure) -> refined bound, per learner.
+/// Precondition, bound in the file, successes, failure, refined bound per
+/// learner (paper, safe, version space).
+type Case = (&'static str, f64, &'static [f64], f64, [f64; 3]);
+
 #[test]
 fn every_operator_on_either_side() {
     // Upper bounds: successes 1..=4, failure 7, bound 9.
     // Lower bounds: successes 6..=9, failure 3, bound 1.
-    let upper = [1.0, 2.0, 3.0, 4.0];
-    let lower = [6.0, 7.0, 8.0, 9.0];
-    let cases: [(&str, f64, &[f64], f64, [f64; 3]); 8] = [
-        ("(< (x) (b))", 9.0, &upper, 7.0, [6.0, 4.0, 7.0]),
-        ("(> (b) (x))", 9.0, &upper, 7.0, [6.0, 4.0, 7.0]),
-        ("(<= (x) (b))", 9.0, &upper, 7.0, [6.0, 4.0, 5.5]),
-        ("(>= (b) (x))", 9.0, &upper, 7.0, [6.0, 4.0, 5.5]),
-        ("(> (x) (b))", 1.0, &lower, 3.0, [4.0, 6.0, 3.0]),
-        ("(< (b) (x))", 1.0, &lower, 3.0, [4.0, 6.0, 3.0]),
-        ("(>= (x) (b))", 1.0, &lower, 3.0, [4.0, 6.0, 4.5]),
-        ("(<= (b) (x))", 1.0, &lower, 3.0, [4.0, 6.0, 4.5]),
+    const UPPER: &[f64] = &[1.0, 2.0, 3.0, 4.0];
+    const LOWER: &[f64] = &[6.0, 7.0, 8.0, 9.0];
+    let cases: [Case; 8] = [
+        ("(< (x) (b))", 9.0, UPPER, 7.0, [6.0, 4.0, 7.0]),
+        ("(> (b) (x))", 9.0, UPPER, 7.0, [6.0, 4.0, 7.0]),
+        ("(<= (x) (b))", 9.0, UPPER, 7.0, [6.0, 4.0, 5.5]),
+        ("(>= (b) (x))", 9.0, UPPER, 7.0, [6.0, 4.0, 5.5]),
+        ("(> (x) (b))", 1.0, LOWER, 3.0, [4.0, 6.0, 3.0]),
+        ("(< (b) (x))", 1.0, LOWER, 3.0, [4.0, 6.0, 3.0]),
+        ("(>= (x) (b))", 1.0, LOWER, 3.0, [4.0, 6.0, 4.5]),
+        ("(<= (b) (x))", 1.0, LOWER, 3.0, [4.0, 6.0, 4.5]),
     ];
     for (precondition, bound, successes, failure, expected) in cases {
         let domain = domain(precondition);

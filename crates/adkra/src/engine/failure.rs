@@ -1,0 +1,555 @@
+//! Algorithm 1 on a failure: detection, the refinement rule, learning and
+//! Algorithm 4 for a point anomaly (a bound) or a collective one (a learned
+//! linear precondition).
+
+use pddl_parse::ast::{self, CompOp};
+use planner::validate::State;
+
+use super::*;
+
+impl Adkra {
+    pub(super) fn on_failure(
+        &mut self,
+        action: &str,
+        execution: &Execution,
+        events: &mut Vec<Event>,
+    ) -> Result<(), AdkraError> {
+        let id = execution.id.map(|it| it.0);
+        let table = self.attributes.action(action).expect("checked").clone();
+        let td_rows = self.td_rows(&table);
+        if td_rows.is_empty() {
+            events.push(Event::NotRefined {
+                execution: id,
+                action: action.to_owned(),
+                reason: format!(
+                    "no successful execution of `{action}` yet: the training data is empty"
+                ),
+            });
+            return Ok(());
+        }
+        let failed = self.values(&table, execution);
+        let resolution: Vec<f64> = table
+            .attribute_names
+            .iter()
+            .map(|it| self.config.resolution_of(it))
+            .collect();
+        let input = DetectionInput {
+            td_rows: &td_rows,
+            failed: &failed,
+            resolution: &resolution,
+        };
+        let anomalies = detect::detector(&self.config).detect(&input);
+        events.push(Event::Detected {
+            execution: id,
+            action: action.to_owned(),
+            anomalies: anomalies
+                .iter()
+                .map(|it| anomaly_report(&table, it))
+                .collect(),
+        });
+        if anomalies.is_empty() {
+            events.push(Event::NotRefined {
+                execution: id,
+                action: action.to_owned(),
+                reason: "no anomaly".into(),
+            });
+            return Ok(());
+        }
+        let graph = self.graph(&table)?;
+        let grounding = Grounding::new(&table, &execution.args)?;
+        let state = self.execution_state(execution);
+        let ranked = graph.rank(&anomalies, |anomaly| match anomaly.kind {
+            AnomalyKind::Collective => true,
+            AnomalyKind::Point => self
+                .point_target(&table, &grounding, &state, &input, anomaly)
+                .is_some(),
+        });
+        let Some(chosen) = ranked.first().copied().cloned() else {
+            events.push(Event::NotRefined {
+                execution: id,
+                action: action.to_owned(),
+                reason: "no anomalous attribute has a bound on the side of its outlier".into(),
+            });
+            return Ok(());
+        };
+        match chosen.kind {
+            AnomalyKind::Point => {
+                let (constraint_idx, kind, ground) = self
+                    .point_target(&table, &grounding, &state, &input, &chosen)
+                    .expect("ranked as refinable");
+                self.refine_point(
+                    &table,
+                    execution,
+                    &input,
+                    &chosen,
+                    constraint_idx,
+                    kind,
+                    ground,
+                    events,
+                )
+            }
+            AnomalyKind::Collective => {
+                let (partner, partner_value) = chosen.partner.expect("collective has a partner");
+                let (master, slave) = graph.orient(chosen.attribute, partner);
+                let value_of = |idx: AttributeIdx| {
+                    if idx == chosen.attribute {
+                        chosen.value
+                    } else {
+                        partner_value
+                    }
+                };
+                self.refine_pair(
+                    &table,
+                    execution,
+                    &td_rows,
+                    (master, value_of(master)),
+                    (slave, value_of(slave)),
+                    chosen.score,
+                    events,
+                )
+            }
+        }
+    }
+
+    /// For a point anomaly: the tightest constraint on the outlier's side,
+    /// with a groundable bound.
+    fn point_target(
+        &self,
+        table: &ActionAttributes,
+        grounding: &Grounding,
+        state: &State,
+        input: &DetectionInput<'_>,
+        anomaly: &Anomaly,
+    ) -> Option<(usize, BoundKind, crate::attributes::GroundBound)> {
+        let column = input.column(anomaly.attribute);
+        let nearest = learn::nearest_neighbour(&column, anomaly.value)?;
+        let upper = if anomaly.value > nearest {
+            true
+        } else if anomaly.value < nearest {
+            false
+        } else {
+            return None;
+        };
+        let mut best: Option<(usize, BoundKind, crate::attributes::GroundBound)> = None;
+        for (idx, constraint) in table.constraints.iter().enumerate() {
+            if constraint.attribute != anomaly.attribute {
+                continue;
+            }
+            let kind = constraint.kind();
+            let matches = match kind {
+                BoundKind::Upper { .. } => upper,
+                BoundKind::Lower { .. } => !upper,
+                BoundKind::Equal => false,
+            };
+            if !matches {
+                continue;
+            }
+            let Some(ground) = constraint.ground_bound(&table.action, grounding, state) else {
+                continue;
+            };
+            let tighter = match &best {
+                None => true,
+                Some((_, _, it)) => {
+                    if upper {
+                        ground.bound_value < it.bound_value
+                    } else {
+                        ground.bound_value > it.bound_value
+                    }
+                }
+            };
+            if tighter {
+                best = Some((idx, kind, ground));
+            }
+        }
+        best
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn refine_point(
+        &mut self,
+        table: &ActionAttributes,
+        execution: &Execution,
+        input: &DetectionInput<'_>,
+        anomaly: &Anomaly,
+        constraint_idx: usize,
+        kind: BoundKind,
+        ground: crate::attributes::GroundBound,
+        events: &mut Vec<Event>,
+    ) -> Result<(), AdkraError> {
+        let constraint = &table.constraints[constraint_idx];
+        let attribute = table.attribute_names[anomaly.attribute.0].clone();
+        let column = input.column(anomaly.attribute);
+        let earlier = self
+            .bound_failures
+            .get(&ground.target)
+            .cloned()
+            .unwrap_or_default();
+        let problem = BoundProblem {
+            kind,
+            outlier: anomaly.value,
+            td: &column,
+            earlier_failures: &earlier,
+            learning_rate: self.config.learning_rate_of(&attribute),
+            resolution: self.config.resolution_of(&attribute),
+            margin: self.config.margin_of(&attribute),
+        };
+        let learner = self.config.learner;
+        let Some(learned) = learn::learn(learner, &problem) else {
+            events.push(Event::NotRefined {
+                execution: execution.id.map(|it| it.0),
+                action: table.action.clone(),
+                reason: format!("the outlier of `{attribute}` equals its nearest success"),
+            });
+            return Ok(());
+        };
+        self.bound_failures
+            .entry(ground.target.clone())
+            .or_default()
+            .push(anomaly.value);
+        if !kind.admits(anomaly.value, ground.bound_value) {
+            events.push(Event::NotRefined {
+                execution: execution.id.map(|it| it.0),
+                action: table.action.clone(),
+                reason: format!(
+                    "the current bound {} = {} already excludes the outlier {} of `{attribute}`",
+                    ground.target, ground.bound_value, anomaly.value
+                ),
+            });
+            return Ok(());
+        }
+        let new_handle = ground.handle_value + (learned.value - ground.bound_value);
+        let mut report = RefinementReport {
+            execution: execution.id.map(|it| it.0),
+            action: table.action.clone(),
+            args: execution.args.clone(),
+            attribute: attribute.clone(),
+            value: anomaly.value,
+            kind: AnomalyKind::Point,
+            constraint: constraint.describe(&attribute),
+            bound: ground.target.store_name(),
+            old_value: Some(ground.handle_value),
+            new_value: new_handle,
+            learned_value: learned.value,
+            status: RefinementStatus::Temporary,
+            reason: format!(
+                "{} learner: outlier {} of `{attribute}`, nearest success {}",
+                learner_name(learner),
+                anomaly.value,
+                learned.nearest
+            ),
+            refinement: None,
+        };
+        let spec = spec_of(&report, execution.id);
+        match learn::accept(learner, &problem, learned.value) {
+            Err(rejection) => {
+                report.status = RefinementStatus::Rejected;
+                report.reason = format!("{}; rejected: {}", report.reason, rejection.as_str());
+                if let Some(store) = &mut self.store {
+                    let mut spec = spec;
+                    spec.reason = report.reason.clone();
+                    report.refinement = Some(
+                        store
+                            .record_refinement(&spec, RefinementStatus::Rejected)?
+                            .0,
+                    );
+                }
+                self.reports.push(report.clone());
+                events.push(Event::Refinement(report));
+                self.revert(events)?;
+            }
+            Ok(()) => {
+                let mut ids = Vec::new();
+                if let (Some(store), Some(parent)) = (&mut self.store, self.current_version) {
+                    let applied = store.apply_refinement(
+                        parent,
+                        &spec,
+                        &format!("refine {} of {}", report.bound, report.action),
+                    )?;
+                    self.current_version = Some(applied.kb_version);
+                    report.refinement = Some(applied.refinement.0);
+                    ids.push(applied.refinement);
+                    self.refinements_of
+                        .entry(ground.target.clone())
+                        .or_default()
+                        .push(applied.refinement);
+                }
+                self.knowledge
+                    .bounds
+                    .insert(ground.target.clone(), new_handle);
+                self.rebuild()?;
+                self.pending.push(Pending {
+                    report: report.clone(),
+                    refinement_ids: ids,
+                    attribute,
+                    targets: vec![ground.target.clone()],
+                    learned: None,
+                    check: PendingCheck::Bound {
+                        kind,
+                        bound: learned.value,
+                        resolution: problem.resolution,
+                    },
+                });
+                self.reports.push(report.clone());
+                events.push(Event::Refinement(report));
+            }
+        }
+        Ok(())
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn refine_pair(
+        &mut self,
+        table: &ActionAttributes,
+        execution: &Execution,
+        td_rows: &[Vec<Option<f64>>],
+        (master, master_value): (AttributeIdx, f64),
+        (slave, slave_value): (AttributeIdx, f64),
+        score: f64,
+        events: &mut Vec<Event>,
+    ) -> Result<(), AdkraError> {
+        let master_name = table.attribute_names[master.0].clone();
+        let slave_name = table.attribute_names[slave.0].clone();
+        let successes: Vec<(f64, f64)> = td_rows
+            .iter()
+            .filter_map(|row| Some((row[master.0]?, row[slave.0]?)))
+            .collect();
+        let key = (
+            table.action.clone(),
+            master_name.clone(),
+            slave_name.clone(),
+        );
+        let failures = self.pair_failures.get(&key).cloned().unwrap_or_default();
+        self.pair_failures
+            .entry(key)
+            .or_default()
+            .push((master_value, slave_value));
+        let Some(mut fit) = learn::fit_line(&successes, &failures, (master_value, slave_value))
+        else {
+            events.push(Event::NotRefined {
+                execution: execution.id.map(|it| it.0),
+                action: table.action.clone(),
+                reason: format!(
+                    "no line separates the successes of `{slave_name}` against `{master_name}` from this failure"
+                ),
+            });
+            return Ok(());
+        };
+        // The sensed values' resolution bounds how finely a coefficient means anything.
+        fit.c0 = round_to(fit.c0, 1e-6);
+        fit.c1 = round_to(fit.c1, 1e-6);
+        let existing = self
+            .knowledge
+            .learned
+            .iter()
+            .find(|it| {
+                it.master == master_name
+                    && it.slave == slave_name
+                    && it.precondition.action == table.action
+            })
+            .cloned();
+        let grounding = Grounding::new(table, &execution.args)?;
+        let precondition = match &existing {
+            Some(learned) => learned.precondition.clone(),
+            None => self.new_precondition(table, &grounding, master, slave, fit.lower),
+        };
+        let (Some(c0_key), Some(c1_key)) = (
+            grounding.ground_fluent(&precondition.c0),
+            grounding.ground_fluent(&precondition.c1),
+        ) else {
+            return Ok(());
+        };
+        let old_c0 = self
+            .knowledge
+            .bounds
+            .get(&BoundTarget::InitFluent(c0_key.clone()))
+            .copied();
+        let old_c1 = self
+            .knowledge
+            .bounds
+            .get(&BoundTarget::InitFluent(c1_key.clone()))
+            .copied();
+        let op = if fit.lower { CompOp::Gt } else { CompOp::Lt };
+        let constraint = format!(
+            "{slave_name} {} {}",
+            op.symbol(),
+            expr_text(&precondition.bound())
+        );
+        let reason = format!(
+            "collective anomaly ({master_name} = {master_value}, {slave_name} = {slave_value}, score {score:.3}): \
+             learned {slave_name} {} {} + {} * {master_name}",
+            op.symbol(),
+            fit.c0,
+            fit.c1
+        );
+        let make_report = |bound: &FluentKey, old: Option<f64>, new: f64| RefinementReport {
+            execution: execution.id.map(|it| it.0),
+            action: table.action.clone(),
+            args: execution.args.clone(),
+            attribute: slave_name.clone(),
+            value: slave_value,
+            kind: AnomalyKind::Collective,
+            constraint: constraint.clone(),
+            bound: bound.to_string(),
+            old_value: old,
+            new_value: new,
+            learned_value: new,
+            status: RefinementStatus::Temporary,
+            reason: reason.clone(),
+            refinement: None,
+        };
+        let mut reports = vec![
+            make_report(&c0_key, old_c0, fit.c0),
+            make_report(&c1_key, old_c1, fit.c1),
+        ];
+        if existing.is_some() && old_c0 == Some(fit.c0) && old_c1 == Some(fit.c1) {
+            events.push(Event::NotRefined {
+                execution: execution.id.map(|it| it.0),
+                action: table.action.clone(),
+                reason: "the learned relationship already excludes this failure".into(),
+            });
+            return Ok(());
+        }
+        let mut ids = Vec::new();
+        if let (Some(store), Some(parent)) = (&mut self.store, self.current_version) {
+            let specs: Vec<RefinementSpec> =
+                reports.iter().map(|it| spec_of(it, execution.id)).collect();
+            let applied = store.apply_refinements(
+                parent,
+                &specs,
+                &format!(
+                    "learned relationship {slave_name} / {master_name} of {}",
+                    table.action
+                ),
+            )?;
+            for (report, applied) in reports.iter_mut().zip(&applied) {
+                report.refinement = Some(applied.refinement.0);
+                ids.push(applied.refinement);
+                self.current_version = Some(applied.kb_version);
+            }
+            if existing.is_none() {
+                let spec = RelationshipSpec {
+                    action: table.action.clone(),
+                    master: master_name.clone(),
+                    slave: slave_name.clone(),
+                    kind: "linear".into(),
+                    params: serde_json::json!({ "c0": c0_key.to_string(), "c1": c1_key.to_string() }),
+                };
+                match store.add_relationship(&spec) {
+                    Ok(_) | Err(crate::store::StoreError::DuplicateRelationship { .. }) => {}
+                    Err(err) => return Err(err.into()),
+                }
+            }
+        }
+        if existing.is_none() {
+            self.knowledge.learned.push(Learned {
+                precondition,
+                master: master_name.clone(),
+                slave: slave_name.clone(),
+            });
+        }
+        let targets = vec![
+            BoundTarget::InitFluent(c0_key),
+            BoundTarget::InitFluent(c1_key),
+        ];
+        self.knowledge.bounds.insert(targets[0].clone(), fit.c0);
+        self.knowledge.bounds.insert(targets[1].clone(), fit.c1);
+        self.rebuild()?;
+        let learned = self
+            .knowledge
+            .learned
+            .iter()
+            .find(|it| it.master == master_name && it.slave == slave_name)
+            .cloned();
+        self.pending.push(Pending {
+            report: reports[0].clone(),
+            refinement_ids: ids,
+            attribute: slave_name,
+            targets,
+            learned,
+            check: PendingCheck::Line {
+                master: master_name,
+                fit,
+            },
+        });
+        for report in reports {
+            self.reports.push(report.clone());
+            events.push(Event::Refinement(report));
+        }
+        Ok(())
+    }
+
+    /// The learned precondition for a pair: coefficient fluents named
+    /// `<action>_<slave function>_c0/c1`, with the parameters of the slave's
+    /// existing bound fluent on the same side (none if it has none).
+    fn new_precondition(
+        &self,
+        table: &ActionAttributes,
+        grounding: &Grounding,
+        master: AttributeIdx,
+        slave: AttributeIdx,
+        lower: bool,
+    ) -> NewPrecondition {
+        let slave_expr = table.attributes[slave.0].clone();
+        let slave_function = fluent_names(&slave_expr)
+            .into_iter()
+            .next()
+            .unwrap_or_else(|| "attribute".into());
+        let params: Vec<ast::Term> = table
+            .constraints
+            .iter()
+            .filter(|it| it.attribute == slave)
+            .filter(|it| {
+                matches!(
+                    (it.kind(), lower),
+                    (BoundKind::Lower { .. }, true) | (BoundKind::Upper { .. }, false)
+                )
+            })
+            .find_map(|it| match &it.handle {
+                Some((_, Handle::Fluent(fluent))) => Some(fluent.args.clone()),
+                _ => None,
+            })
+            .unwrap_or_default();
+        let typed: Vec<(String, String)> = params
+            .iter()
+            .filter_map(|term| {
+                let key = term.name().key();
+                let idx = table.params.iter().position(|it| *it == key)?;
+                Some((key, table.param_types[idx].clone()))
+            })
+            .collect();
+        let unique = |suffix: &str| {
+            let mut name = format!("{}_{slave_function}_{suffix}", table.action);
+            while self
+                .domain
+                .functions
+                .iter()
+                .any(|it| it.skeleton.name.is(&name))
+            {
+                name.push('_');
+            }
+            name
+        };
+        let (c0_name, c1_name) = (unique("c0"), unique("c1"));
+        let term = |name: &str| ast::FluentTerm {
+            function: ast::Name::synthetic(name),
+            args: params.clone(),
+            span: pddl_parse::Span::SYNTHETIC,
+        };
+        let c0 = term(&c0_name);
+        let c1 = term(&c1_name);
+        let init = [&c0, &c1]
+            .into_iter()
+            .filter_map(|it| grounding.ground_fluent(it))
+            .collect();
+        NewPrecondition {
+            action: table.action.clone(),
+            op: if lower { CompOp::Gt } else { CompOp::Lt },
+            slave: slave_expr,
+            master: table.attributes[master.0].clone(),
+            c0,
+            c1,
+            functions: vec![(c0_name, typed.clone()), (c1_name, typed)],
+            init,
+        }
+    }
+}

@@ -1,0 +1,636 @@
+//! Algorithm 1 as a library: feed one execution at a time.
+//!
+//! ```text
+//! on failure:  anomalies = detect(FD, TD)            (Algorithm 2)
+//!              out       = refinement_rule(anomalies) (rules.rs)
+//!              lv        = learn(out)                 (Algorithm 3)
+//!              refine(lv, out)                        (Algorithm 4: temporary, or rejected + revert)
+//! on success:  TD += execution; confirm (or reject) the temporary refinements of that action
+//! ```
+//!
+//! The engine does no IO except through the optional [`ExperienceStore`]:
+//! every KB version and refinement it makes is recorded there, each in one
+//! transaction ([`ExperienceStore::apply_refinement`]), so a killed process
+//! leaves either the old or the new version. It does not insert the
+//! executions it is fed: they are the caller's (a refinement refers to its
+//! failed execution by id, so that execution must be stored first, or have no
+//! id).
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use pddl_parse::ast;
+use planner::validate::State;
+use serde::Serialize;
+
+use crate::apply::{self, BoundChange, Change, NewPrecondition};
+use crate::attributes::{
+    expr_text, fluent_names, ActionAttributes, AttributeIdx, BoundKind, BoundTarget,
+    DomainAttributes, Grounding, Handle, ObservedFunctions,
+};
+use crate::config::{Config, LearnerKind};
+use crate::detect::{self, Anomaly, AnomalyKind, DetectionInput};
+use crate::error::AdkraError;
+use crate::experience::{Execution, ExecutionId, FluentKey, KbVersionId, Outcome};
+use crate::learn::{self, BoundProblem, LineFit};
+use crate::rules::{RelationKind, RelationshipGraph};
+mod failure;
+mod success;
+
+use crate::store::{
+    ExperienceStore, RefinementId, RefinementSpec, RefinementStatus, RelationshipSpec,
+};
+
+/// Status of a refinement in reports.
+pub use crate::store::RefinementStatus as Status;
+
+/// An anomaly as reported.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AnomalyReport {
+    /// The attribute's canonical text.
+    pub attribute: String,
+    /// Its value in the failed execution.
+    pub value: f64,
+    /// For a collective anomaly, the other attribute and its value.
+    pub partner: Option<(String, f64)>,
+    /// Detector score.
+    pub score: f64,
+    /// Point or collective.
+    pub kind: AnomalyKind,
+}
+
+/// What one refinement did.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RefinementReport {
+    /// The failed execution.
+    pub execution: Option<i64>,
+    /// The action and its arguments.
+    pub action: String,
+    /// Ground arguments.
+    pub args: Vec<String>,
+    /// The anomalous attribute refined (the slave, for a collective anomaly).
+    pub attribute: String,
+    /// The outlier's value.
+    pub value: f64,
+    /// Point or collective.
+    pub kind: AnomalyKind,
+    /// The refined constraint, as `attribute OP bound`.
+    pub constraint: String,
+    /// The bound (store name).
+    pub bound: String,
+    /// Its value before (`None`: introduced by this refinement).
+    pub old_value: Option<f64>,
+    /// Its value after (for a rejected refinement: what it would have been).
+    pub new_value: f64,
+    /// The learned value LV.
+    pub learned_value: f64,
+    /// Temporary, confirmed or rejected.
+    #[serde(serialize_with = "serialize_status")]
+    pub status: RefinementStatus,
+    /// Why.
+    pub reason: String,
+    /// The refinement's id in the store.
+    pub refinement: Option<i64>,
+}
+
+fn serialize_status<S: serde::Serializer>(
+    status: &RefinementStatus,
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    serializer.serialize_str(status.as_str())
+}
+
+/// What observing one execution did.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "event", rename_all = "kebab-case")]
+pub enum Event {
+    /// A success joined the training data.
+    TrainingData {
+        /// The execution.
+        execution: Option<i64>,
+        /// Its action.
+        action: String,
+    },
+    /// An execution with unknown outcome, ignored.
+    Ignored {
+        /// The execution.
+        execution: Option<i64>,
+        /// Why.
+        reason: String,
+    },
+    /// A failure's anomalies.
+    Detected {
+        /// The execution.
+        execution: Option<i64>,
+        /// Its action.
+        action: String,
+        /// Most unusual first.
+        anomalies: Vec<AnomalyReport>,
+    },
+    /// A failure that led to no refinement.
+    NotRefined {
+        /// The execution.
+        execution: Option<i64>,
+        /// Its action.
+        action: String,
+        /// Why.
+        reason: String,
+    },
+    /// A refinement made, confirmed or rejected.
+    Refinement(RefinementReport),
+    /// The KB went back to the last confirmed knowledge.
+    Reverted {
+        /// The store's new KB version, if there is a store.
+        kb_version: Option<i64>,
+    },
+}
+
+/// The refined knowledge: bound values that differ from the input files and
+/// learned preconditions.
+#[derive(Debug, Clone, Default, PartialEq)]
+struct Knowledge {
+    bounds: BTreeMap<BoundTarget, f64>,
+    learned: Vec<Learned>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct Learned {
+    precondition: NewPrecondition,
+    master: String,
+    slave: String,
+}
+
+/// A temporary refinement waiting for a success of its action.
+#[derive(Debug, Clone)]
+struct Pending {
+    report: RefinementReport,
+    refinement_ids: Vec<RefinementId>,
+    attribute: String,
+    targets: Vec<BoundTarget>,
+    learned: Option<Learned>,
+    check: PendingCheck,
+}
+
+#[derive(Debug, Clone)]
+enum PendingCheck {
+    Bound {
+        kind: BoundKind,
+        bound: f64,
+        resolution: f64,
+    },
+    Line {
+        master: String,
+        fit: LineFit,
+    },
+}
+
+/// TD rows of one action and the attribute names they were computed for.
+type CachedRows = (Vec<String>, Vec<Vec<Option<f64>>>);
+
+/// The ADKRA engine over one domain and problem.
+pub struct Adkra {
+    original_domain: ast::Domain,
+    original_problem: ast::Problem,
+    domain: ast::Domain,
+    problem: ast::Problem,
+    config: Config,
+    observed: ObservedFunctions,
+    attributes: DomainAttributes,
+    state: State,
+    knowledge: Knowledge,
+    confirmed: Knowledge,
+    confirmed_version: Option<KbVersionId>,
+    current_version: Option<KbVersionId>,
+    successes: BTreeMap<String, Vec<Execution>>,
+    /// Failure values refined on each bound, for the version space.
+    bound_failures: BTreeMap<BoundTarget, Vec<f64>>,
+    /// Collective failures per (action, master, slave).
+    pair_failures: BTreeMap<(String, String, String), Vec<(f64, f64)>>,
+    pending: Vec<Pending>,
+    /// TD rows per action, with the attribute names they were computed for.
+    td_cache: std::cell::RefCell<BTreeMap<String, CachedRows>>,
+    /// Stored refinements that set each bound, for rejecting them later.
+    refinements_of: BTreeMap<BoundTarget, Vec<RefinementId>>,
+    reports: Vec<RefinementReport>,
+    store: Option<ExperienceStore>,
+}
+
+impl Adkra {
+    /// An engine starting from the input knowledge. With a store, the
+    /// observed fluents recorded there count as observed, its relationships
+    /// feed the refinement rules, and the input knowledge becomes a new
+    /// (confirmed) KB version.
+    pub fn new(
+        domain: ast::Domain,
+        problem: ast::Problem,
+        config: Config,
+        store: Option<ExperienceStore>,
+    ) -> Result<Adkra, AdkraError> {
+        let config = config.validated()?;
+        let mut observed = ObservedFunctions::default();
+        observed
+            .0
+            .extend(config.observed.iter().map(|it| it.to_ascii_lowercase()));
+        if let Some(store) = &store {
+            for execution in store.executions(&crate::store::ExecutionFilter::default())? {
+                observed.extend_from_keys(execution.observed.keys());
+            }
+        }
+        let attributes = DomainAttributes::extract(&domain, &observed);
+        let state = planner::validate::initial_state(&domain, &problem)
+            .map_err(|err| AdkraError::Model(err.to_string()))?;
+        let mut engine = Adkra {
+            original_domain: domain.clone(),
+            original_problem: problem.clone(),
+            domain,
+            problem,
+            config,
+            observed,
+            attributes,
+            state,
+            knowledge: Knowledge::default(),
+            confirmed: Knowledge::default(),
+            confirmed_version: None,
+            current_version: None,
+            successes: BTreeMap::new(),
+            bound_failures: BTreeMap::new(),
+            pair_failures: BTreeMap::new(),
+            pending: Vec::new(),
+            td_cache: Default::default(),
+            refinements_of: BTreeMap::new(),
+            reports: Vec::new(),
+            store,
+        };
+        let bounds = engine.kb_bounds();
+        let note = format!(
+            "input knowledge: domain {}, problem {}",
+            engine.domain.name.text, engine.problem.name.text
+        );
+        if let Some(store) = &mut engine.store {
+            let parent = store.latest_kb_version()?.map(|it| it.id);
+            let id = store.create_kb_version(parent, &bounds, &note)?;
+            engine.confirmed_version = Some(id);
+            engine.current_version = Some(id);
+        }
+        Ok(engine)
+    }
+
+    /// The refined domain.
+    pub fn domain(&self) -> &ast::Domain {
+        &self.domain
+    }
+
+    /// The refined problem.
+    pub fn problem(&self) -> &ast::Problem {
+        &self.problem
+    }
+
+    /// The attribute table of the refined domain.
+    pub fn attributes(&self) -> &DomainAttributes {
+        &self.attributes
+    }
+
+    /// Every refinement report so far (made, rejected, confirmed), in order.
+    pub fn reports(&self) -> &[RefinementReport] {
+        &self.reports
+    }
+
+    /// The store, if any.
+    pub fn store(&self) -> Option<&ExperienceStore> {
+        self.store.as_ref()
+    }
+
+    /// Gives the store back.
+    pub fn into_store(self) -> Option<ExperienceStore> {
+        self.store
+    }
+
+    /// The store's current KB version.
+    pub fn kb_version(&self) -> Option<KbVersionId> {
+        self.current_version
+    }
+
+    /// The differences between the input and the refined knowledge: learned
+    /// preconditions first, then bound values in target order.
+    pub fn changes(&self) -> Vec<Change> {
+        let mut res: Vec<Change> = self
+            .knowledge
+            .learned
+            .iter()
+            .map(|it| Change::Precondition(it.precondition.clone()))
+            .collect();
+        for (target, value) in &self.knowledge.bounds {
+            let old = apply::bound_value(&self.original_domain, &self.original_problem, target);
+            if old != Some(*value) {
+                res.push(Change::Bound(BoundChange {
+                    target: target.clone(),
+                    old,
+                    new: *value,
+                }));
+            }
+        }
+        res
+    }
+
+    /// The refined files as text, rewritten from the input texts (which must
+    /// be the texts the input ASTs were parsed from).
+    pub fn refined_texts(
+        &self,
+        domain_text: &str,
+        problem_text: &str,
+    ) -> Result<apply::RefinedTexts, apply::ApplyError> {
+        apply::rewrite(
+            domain_text,
+            &self.original_domain,
+            problem_text,
+            &self.original_problem,
+            &self.changes(),
+        )
+    }
+
+    /// Algorithm 1, one step.
+    pub fn observe(&mut self, execution: &Execution) -> Result<Vec<Event>, AdkraError> {
+        let action = self.check_execution(execution)?;
+        let id = execution.id.map(|it| it.0);
+        let mut events = Vec::new();
+        match execution.outcome {
+            Outcome::FailedUnknown => events.push(Event::Ignored {
+                execution: id,
+                reason: "the outcome is unknown".into(),
+            }),
+            Outcome::Succeeded => {
+                self.successes
+                    .entry(action.clone())
+                    .or_default()
+                    .push(execution.clone());
+                events.push(Event::TrainingData {
+                    execution: id,
+                    action: action.clone(),
+                });
+                self.validate_pending(&action, execution, &mut events)?;
+                self.drop_contradicted(&action, execution, &mut events)?;
+            }
+            Outcome::Failed => self.on_failure(&action, execution, &mut events)?,
+        }
+        Ok(events)
+    }
+
+    fn check_execution(&mut self, execution: &Execution) -> Result<String, AdkraError> {
+        let action = execution.action.to_ascii_lowercase();
+        let table = self
+            .attributes
+            .action(&action)
+            .ok_or_else(|| AdkraError::UnknownAction {
+                action: action.clone(),
+            })?;
+        Grounding::new(table, &execution.args)?;
+        let mut new_names = false;
+        for key in execution.observed.keys() {
+            let declaration = self
+                .domain
+                .functions
+                .iter()
+                .find(|it| it.skeleton.name.is(key.name()))
+                .ok_or_else(|| AdkraError::ObservedFluent {
+                    fluent: key.to_string(),
+                    reason: format!("the domain declares no function `{}`", key.name()),
+                })?;
+            if declaration.skeleton.params.len() != key.args().len() {
+                return Err(AdkraError::ObservedFluent {
+                    fluent: key.to_string(),
+                    reason: format!(
+                        "`{}` takes {} arguments, {} given",
+                        key.name(),
+                        declaration.skeleton.params.len(),
+                        key.args().len()
+                    ),
+                });
+            }
+            new_names |= !self.observed.contains(key.name());
+        }
+        if new_names {
+            self.observed.extend_from_keys(execution.observed.keys());
+            self.attributes = DomainAttributes::extract(&self.domain, &self.observed);
+        }
+        Ok(action)
+    }
+
+    /// Attribute values of an execution: each attribute evaluated in the
+    /// refined initial state overridden by the observed values; `None` for
+    /// an attribute none of whose fluents was observed.
+    fn values(&self, table: &ActionAttributes, execution: &Execution) -> Vec<Option<f64>> {
+        let Ok(grounding) = Grounding::new(table, &execution.args) else {
+            return vec![None; table.attributes.len()];
+        };
+        let state = self.execution_state(execution);
+        table
+            .attributes
+            .iter()
+            .map(|attribute| {
+                let observed = fluent_names(attribute)
+                    .iter()
+                    .any(|name| execution.observed.keys().any(|key| key.name() == name));
+                if observed {
+                    grounding.eval(&state, attribute)
+                } else {
+                    None
+                }
+            })
+            .collect()
+    }
+
+    /// The TD rows of an action over its current attributes. Rows are
+    /// cached and only computed for new successes, unless the attributes
+    /// changed; refining a bound does not change an attribute's value.
+    fn td_rows(&self, table: &ActionAttributes) -> Vec<Vec<Option<f64>>> {
+        let successes = self
+            .successes
+            .get(&table.action)
+            .map_or(&[][..], Vec::as_slice);
+        let mut cache = self.td_cache.borrow_mut();
+        let entry = cache
+            .entry(table.action.clone())
+            .or_insert_with(|| (table.attribute_names.clone(), Vec::new()));
+        if entry.0 != table.attribute_names {
+            *entry = (table.attribute_names.clone(), Vec::new());
+        }
+        for success in &successes[entry.1.len()..] {
+            entry.1.push(self.values(table, success));
+        }
+        entry.1.clone()
+    }
+
+    fn execution_state(&self, execution: &Execution) -> State {
+        let mut state = self.state.clone();
+        for (key, value) in &execution.observed {
+            let args: Vec<&str> = key.args().iter().map(String::as_str).collect();
+            state.set_value(
+                planner::validate::GroundAtom::new(key.name(), &args),
+                *value,
+            );
+        }
+        state
+    }
+
+    /// Recomputes the refined ASTs, the attribute table and the state.
+    fn rebuild(&mut self) -> Result<(), AdkraError> {
+        let mut domain = self.original_domain.clone();
+        let mut problem = self.original_problem.clone();
+        for learned in &self.knowledge.learned {
+            apply::add_precondition(&mut domain, &mut problem, &learned.precondition)
+                .map_err(|err| AdkraError::Model(err.to_string()))?;
+        }
+        for (target, value) in &self.knowledge.bounds {
+            apply::set_bound(&mut domain, &mut problem, target, *value)
+                .map_err(|err| AdkraError::Model(err.to_string()))?;
+        }
+        self.state = planner::validate::initial_state(&domain, &problem)
+            .map_err(|err| AdkraError::Model(err.to_string()))?;
+        self.attributes = DomainAttributes::extract(&domain, &self.observed);
+        self.domain = domain;
+        self.problem = problem;
+        Ok(())
+    }
+
+    /// Every bound value of the refined knowledge, by store name: the init
+    /// values of bound functions and the numbers bounds are written with.
+    pub fn kb_bounds(&self) -> BTreeMap<String, f64> {
+        let mut functions: BTreeSet<String> = self.attributes.bound_functions();
+        // Learned coefficients are bounds too, the slope included.
+        for learned in &self.knowledge.learned {
+            functions.extend(
+                learned
+                    .precondition
+                    .init
+                    .iter()
+                    .map(|it| it.name().to_owned()),
+            );
+        }
+        let mut res = BTreeMap::new();
+        for element in &self.problem.init {
+            if let ast::InitKind::Assign(fluent, expr) = &element.kind {
+                if let (true, Some(key), ast::NumExprKind::Number(number)) = (
+                    functions.contains(&fluent.function.key()),
+                    apply::fluent_key(fluent),
+                    &expr.kind,
+                ) {
+                    res.insert(key.to_string(), number.value);
+                }
+            }
+        }
+        for table in &self.attributes.actions {
+            for constraint in &table.constraints {
+                if let Some((path, Handle::Number(number))) = &constraint.handle {
+                    let target = BoundTarget::DomainNumber {
+                        action: table.action.clone(),
+                        conjunct_idx: constraint.conjunct_idx,
+                        side: match constraint.attribute_side {
+                            crate::attributes::Side::Left => crate::attributes::Side::Right,
+                            crate::attributes::Side::Right => crate::attributes::Side::Left,
+                        },
+                        path: path.clone(),
+                    };
+                    res.insert(target.store_name(), number.value);
+                }
+            }
+        }
+        res
+    }
+
+    fn graph(&self, table: &ActionAttributes) -> Result<RelationshipGraph, AdkraError> {
+        let mut graph = RelationshipGraph::new(table.attributes.len());
+        let idx_of = |name: &str| {
+            let name = normalise_attribute(name);
+            table
+                .attribute_names
+                .iter()
+                .position(|it| *it == name)
+                .map(AttributeIdx)
+        };
+        for relationship in &self.config.relationships {
+            if !relationship.action.eq_ignore_ascii_case(&table.action) {
+                continue;
+            }
+            if let (Some(master), Some(slave)) =
+                (idx_of(&relationship.master), idx_of(&relationship.slave))
+            {
+                graph.add(master, slave, RelationKind::MasterSlave);
+            }
+        }
+        if let Some(store) = &self.store {
+            for relationship in store.relationships(Some(&table.action))? {
+                let kind = if relationship.spec.kind == "linear" {
+                    RelationKind::Linear
+                } else {
+                    RelationKind::MasterSlave
+                };
+                if let (Some(master), Some(slave)) = (
+                    idx_of(&relationship.spec.master),
+                    idx_of(&relationship.spec.slave),
+                ) {
+                    graph.add(master, slave, kind);
+                }
+            }
+        }
+        Ok(graph)
+    }
+}
+
+/// Attribute text as the tables write it: lower case, single spaces.
+fn normalise_attribute(text: &str) -> String {
+    let spaced = text.replace('(', " ( ").replace(')', " ) ");
+    let tokens: Vec<String> = spaced
+        .split_whitespace()
+        .map(str::to_ascii_lowercase)
+        .collect();
+    let mut res = String::new();
+    for (idx, token) in tokens.iter().enumerate() {
+        let previous_open = idx > 0 && tokens[idx - 1] == "(";
+        if idx > 0 && token != ")" && !previous_open {
+            res.push(' ');
+        }
+        res.push_str(token);
+    }
+    res
+}
+
+fn anomaly_report(table: &ActionAttributes, anomaly: &Anomaly) -> AnomalyReport {
+    AnomalyReport {
+        attribute: table.attribute_names[anomaly.attribute.0].clone(),
+        value: anomaly.value,
+        partner: anomaly
+            .partner
+            .map(|(idx, value)| (table.attribute_names[idx.0].clone(), value)),
+        score: anomaly.score,
+        kind: anomaly.kind,
+    }
+}
+
+fn spec_of(report: &RefinementReport, execution: Option<ExecutionId>) -> RefinementSpec {
+    RefinementSpec {
+        action: report.action.clone(),
+        attribute: report.attribute.clone(),
+        bound: report.bound.clone(),
+        old_value: report.old_value,
+        new_value: report.new_value,
+        learned_value: report.learned_value,
+        reason: report.reason.clone(),
+        execution,
+    }
+}
+
+fn learner_name(learner: LearnerKind) -> &'static str {
+    match learner {
+        LearnerKind::Paper => "paper",
+        LearnerKind::Safe => "safe",
+        LearnerKind::VersionSpace => "version-space",
+    }
+}
+
+fn describe_id(id: Option<ExecutionId>) -> String {
+    id.map_or_else(|| "(unstored)".to_owned(), |it| it.to_string())
+}
+
+/// Rounds to six decimals, printed the shortest way.
+fn round_to(value: f64, _step: f64) -> f64 {
+    format!("{value:.6}").parse().unwrap_or(value)
+}

@@ -1,0 +1,276 @@
+//! Algorithm 1 on a success: confirming or rejecting temporary
+//! refinements, dropping refined bounds a success contradicts, and
+//! Algorithm 4's revert to the last confirmed knowledge.
+
+use std::collections::BTreeSet;
+
+use super::*;
+
+impl Adkra {
+    /// On a success: confirm the temporary refinements of this action whose
+    /// refined constraint admits the success, reject (and revert) the ones it
+    /// contradicts.
+    pub(super) fn validate_pending(
+        &mut self,
+        action: &str,
+        execution: &Execution,
+        events: &mut Vec<Event>,
+    ) -> Result<(), AdkraError> {
+        let table = self.attributes.action(action).expect("checked").clone();
+        let values = self.values(&table, execution);
+        let value_of = |name: &str| {
+            table
+                .attribute_names
+                .iter()
+                .position(|it| it == name)
+                .and_then(|idx| values[idx])
+        };
+        let mut contradicted = false;
+        let mut idx = 0;
+        while idx < self.pending.len() {
+            if self.pending[idx].report.action != action {
+                idx += 1;
+                continue;
+            }
+            let pending = &self.pending[idx];
+            let Some(value) = value_of(&pending.attribute) else {
+                idx += 1;
+                continue;
+            };
+            let admitted = match &pending.check {
+                PendingCheck::Bound {
+                    kind,
+                    bound,
+                    resolution,
+                } => match kind {
+                    BoundKind::Upper { .. } => value <= bound + resolution,
+                    BoundKind::Lower { .. } => value >= bound - resolution,
+                    BoundKind::Equal => true,
+                },
+                PendingCheck::Line { master, fit } => match value_of(master) {
+                    Some(master_value) => fit.admits(master_value, value),
+                    None => {
+                        idx += 1;
+                        continue;
+                    }
+                },
+            };
+            let pending = self.pending.remove(idx);
+            let status = if admitted {
+                RefinementStatus::Confirmed
+            } else {
+                contradicted = true;
+                RefinementStatus::Rejected
+            };
+            if let Some(store) = &mut self.store {
+                for id in &pending.refinement_ids {
+                    store.set_refinement_status(*id, status)?;
+                }
+            }
+            let mut report = pending.report.clone();
+            report.status = status;
+            report.reason = if admitted {
+                format!(
+                    "confirmed by the success of execution {}",
+                    describe_id(execution.id)
+                )
+            } else {
+                format!(
+                    "rejected: execution {} succeeded with `{}` = {value}, outside the refined bound",
+                    describe_id(execution.id),
+                    pending.attribute
+                )
+            };
+            if admitted {
+                self.confirm(&pending);
+            }
+            self.reports.push(report.clone());
+            events.push(Event::Refinement(report));
+        }
+        if contradicted {
+            self.revert(events)?;
+        }
+        Ok(())
+    }
+
+    /// A success that a refined bound excludes (by more than the resolution)
+    /// shows the refinement went too far, even a confirmed one (experience
+    /// recorded under other knowledge arrives in any order): the bound goes
+    /// back to its input value, its refinements are rejected, and the result
+    /// is stored as a new confirmed KB version. Learned coefficients are left
+    /// alone: the line was fitted with a margin from all successes then known.
+    pub(super) fn drop_contradicted(
+        &mut self,
+        action: &str,
+        execution: &Execution,
+        events: &mut Vec<Event>,
+    ) -> Result<(), AdkraError> {
+        let table = self.attributes.action(action).expect("checked").clone();
+        let values = self.values(&table, execution);
+        let grounding = Grounding::new(&table, &execution.args)?;
+        let state = self.execution_state(execution);
+        let learned_targets: BTreeSet<BoundTarget> = self
+            .knowledge
+            .learned
+            .iter()
+            .flat_map(|it| {
+                it.precondition
+                    .init
+                    .iter()
+                    .cloned()
+                    .map(BoundTarget::InitFluent)
+            })
+            .collect();
+        let mut dropped = Vec::new();
+        for constraint in &table.constraints {
+            let Some(value) = values[constraint.attribute.0] else {
+                continue;
+            };
+            let Some(ground) = constraint.ground_bound(&table.action, &grounding, &state) else {
+                continue;
+            };
+            if !self.knowledge.bounds.contains_key(&ground.target)
+                || learned_targets.contains(&ground.target)
+            {
+                continue;
+            }
+            let attribute = &table.attribute_names[constraint.attribute.0];
+            let resolution = self.config.resolution_of(attribute);
+            let excluded = match constraint.kind() {
+                BoundKind::Upper { .. } => value > ground.bound_value + resolution,
+                BoundKind::Lower { .. } => value < ground.bound_value - resolution,
+                BoundKind::Equal => false,
+            };
+            if excluded {
+                dropped.push((
+                    ground,
+                    value,
+                    attribute.clone(),
+                    constraint.describe(attribute),
+                ));
+            }
+        }
+        if dropped.is_empty() {
+            return Ok(());
+        }
+        for (ground, value, attribute, constraint) in dropped {
+            let Some(input_value) = apply::bound_value(
+                &self.original_domain,
+                &self.original_problem,
+                &ground.target,
+            ) else {
+                continue;
+            };
+            self.knowledge.bounds.remove(&ground.target);
+            self.confirmed.bounds.remove(&ground.target);
+            self.pending
+                .retain(|it| !it.targets.contains(&ground.target));
+            let ids = self
+                .refinements_of
+                .remove(&ground.target)
+                .unwrap_or_default();
+            if let Some(store) = &mut self.store {
+                for id in &ids {
+                    store.set_refinement_status(*id, RefinementStatus::Rejected)?;
+                }
+            }
+            let report = RefinementReport {
+                execution: execution.id.map(|it| it.0),
+                action: table.action.clone(),
+                args: execution.args.clone(),
+                attribute: attribute.clone(),
+                value,
+                kind: AnomalyKind::Point,
+                constraint,
+                bound: ground.target.store_name(),
+                old_value: Some(ground.handle_value),
+                new_value: input_value,
+                learned_value: input_value,
+                status: RefinementStatus::Rejected,
+                reason: format!(
+                    "contradicted by the success of execution {} with `{attribute}` = {value}: back to the input value",
+                    describe_id(execution.id)
+                ),
+                refinement: ids.last().map(|it| it.0),
+            };
+            self.reports.push(report.clone());
+            events.push(Event::Refinement(report));
+        }
+        self.rebuild()?;
+        let bounds = self.kb_bounds();
+        if let Some(store) = &mut self.store {
+            let id = store.create_kb_version(
+                self.current_version,
+                &bounds,
+                "refined bounds contradicted by a success, back to their input values",
+            )?;
+            self.current_version = Some(id);
+            if self.pending.is_empty() {
+                self.confirmed_version = Some(id);
+            }
+        }
+        Ok(())
+    }
+
+    /// Adds a confirmed refinement's change to the confirmed knowledge.
+    fn confirm(&mut self, pending: &Pending) {
+        if let Some(learned) = &pending.learned {
+            if !self.confirmed.learned.contains(learned) {
+                self.confirmed.learned.push(learned.clone());
+            }
+        }
+        for target in &pending.targets {
+            if let Some(value) = self.knowledge.bounds.get(target) {
+                self.confirmed.bounds.insert(target.clone(), *value);
+            }
+        }
+        if self.pending.is_empty() && self.confirmed == self.knowledge {
+            self.confirmed_version = self.current_version;
+        }
+    }
+
+    /// Algorithm 4's revert: back to the last confirmed knowledge.
+    pub(super) fn revert(&mut self, events: &mut Vec<Event>) -> Result<(), AdkraError> {
+        // Temporary refinements made after the confirmed knowledge go with it.
+        for pending in std::mem::take(&mut self.pending) {
+            if let Some(store) = &mut self.store {
+                for id in &pending.refinement_ids {
+                    store.set_refinement_status(*id, RefinementStatus::Rejected)?;
+                }
+            }
+            let mut report = pending.report;
+            report.status = RefinementStatus::Rejected;
+            report.reason = "rejected: reverted to the last confirmed knowledge".into();
+            self.reports.push(report.clone());
+            events.push(Event::Refinement(report));
+        }
+        if self.knowledge == self.confirmed && self.current_version == self.confirmed_version {
+            return Ok(());
+        }
+        self.knowledge = self.confirmed.clone();
+        self.rebuild()?;
+        let mut kb_version = None;
+        let bounds = self.kb_bounds();
+        if let Some(store) = &mut self.store {
+            // The confirmed knowledge is a stored version unless confirmations
+            // arrived out of order; then it is stored as a new version.
+            let stored = match self.confirmed_version {
+                Some(confirmed) if store.kb_version(confirmed)?.bounds == bounds => Some(confirmed),
+                _ => None,
+            };
+            let id = match stored {
+                Some(confirmed) => store.revert_to(confirmed)?,
+                None => store.create_kb_version(
+                    self.current_version,
+                    &bounds,
+                    "revert to the last confirmed knowledge",
+                )?,
+            };
+            self.current_version = Some(id);
+            self.confirmed_version = Some(id);
+            kb_version = Some(id.0);
+        }
+        events.push(Event::Reverted { kb_version });
+        Ok(())
+    }
+}
