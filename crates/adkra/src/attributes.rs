@@ -550,3 +550,107 @@ pub(crate) fn functions_in_text(text: &str) -> Vec<String> {
         .filter(|token| !matches!(token.as_str(), "+" | "-" | "*" | "/" | ""))
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pddl_parse::FileId;
+
+    /// `(action attribute op bound handle)` per constraint of `precondition`.
+    fn table(precondition: &str, observed: &[&str]) -> Vec<String> {
+        let text = format!(
+            "(define (domain d) (:functions (x ?o) (y ?o) (b ?o) (c))
+              (:action a :parameters (?o) :precondition {precondition} :effect (and)))"
+        );
+        let domain = pddl_parse::parse_domain(&text, FileId(0)).tree;
+        let observed = ObservedFunctions(observed.iter().map(|it| it.to_string()).collect());
+        let extracted = DomainAttributes::extract(&domain, &observed);
+        let action = extracted.action("a").unwrap();
+        action
+            .constraints
+            .iter()
+            .map(|it| {
+                let handle = match &it.handle {
+                    Some((path, Handle::Fluent(fluent))) => {
+                        format!("{path:?} {}", fluent.function.key())
+                    }
+                    Some((path, Handle::Number(number))) => format!("{path:?} {}", number.lexeme),
+                    None => "none".to_owned(),
+                };
+                format!(
+                    "{} {} {} {:?} [{handle}]",
+                    action.attribute_names[it.attribute.0],
+                    it.op.symbol(),
+                    expr_text(&it.bound),
+                    it.attribute_side
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_number_is_always_the_bound() {
+        assert_eq!(table("(> 3 (x ?o))", &[]), ["(x ?o) < 3 Right [[] 3]"]);
+        assert_eq!(
+            table("(<= (x ?o) 2.50)", &[]),
+            ["(x ?o) <= 2.50 Left [[] 2.50]"]
+        );
+    }
+
+    #[test]
+    fn the_observed_side_is_the_attribute() {
+        assert_eq!(
+            table("(< (b ?o) (x ?o))", &["x"]),
+            ["(x ?o) > (b ?o) Right [[] b]"]
+        );
+        // Neither observed: the left side, PDDL's usual form.
+        assert_eq!(
+            table("(< (b ?o) (x ?o))", &[]),
+            ["(b ?o) < (x ?o) Left [[] x]"]
+        );
+        // Both observed: the left side too.
+        assert_eq!(
+            table("(> (y ?o) (+ (b ?o) (* (c) (x ?o))))", &["x", "y"]),
+            ["(y ?o) > (+ (b ?o) (* (c) (x ?o))) Left [[0] b]"]
+        );
+    }
+
+    #[test]
+    fn compound_bounds_have_an_additive_handle() {
+        assert_eq!(
+            table(
+                "(and (< (x ?o) (- (c) 2)) (< (x ?o) (* 2 (c))) (= (x ?o) (c)))",
+                &["x"]
+            ),
+            [
+                "(x ?o) < (- (c) 2) Left [[0] c]",
+                "(x ?o) < (* 2 (c)) Left [none]",
+                "(x ?o) = (c) Left [[] c]",
+            ]
+        );
+    }
+
+    #[test]
+    fn bounds_ground_to_the_execution_arguments() {
+        let text = "(define (domain d) (:functions (x ?o) (b ?o))
+          (:action a :parameters (?o) :precondition (< (x ?o) (b ?o)) :effect (and)))";
+        let problem = "(define (problem p) (:domain d) (:objects k) (:init (= (x k) 1) (= (b k) 5)) (:goal (and)))";
+        let domain = pddl_parse::parse_domain(text, FileId(0)).tree;
+        let problem = pddl_parse::parse_problem(problem, FileId(1)).tree;
+        let state = planner::validate::initial_state(&domain, &problem).unwrap();
+        let extracted = DomainAttributes::extract(&domain, &ObservedFunctions::default());
+        let action = extracted.action("A").unwrap();
+        let grounding = Grounding::new(action, &["K".to_owned()]).unwrap();
+        let ground = action.constraints[0]
+            .ground_bound("a", &grounding, &state)
+            .unwrap();
+        assert_eq!(ground.target.to_string(), "(b k)");
+        assert_eq!((ground.handle_value, ground.bound_value), (5.0, 5.0));
+        assert!(Grounding::new(action, &[]).is_err());
+    }
+
+    #[test]
+    fn function_names_in_attribute_text() {
+        assert_eq!(functions_in_text("(+ (dist_to ?a ?b) 1)"), ["dist_to"]);
+    }
+}

@@ -86,6 +86,58 @@ pub fn detection_metrics(observations: &[FailureObservation]) -> DetectionMetric
     DetectionMetrics::from_counts(observations.len() as u64, true_positives, false_negatives)
 }
 
+/// Which attributes of a failure count as "found".
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Found {
+    /// Every attribute the detector reported.
+    Detected,
+    /// The attribute the refinement rule picked (refined or rejected).
+    Refined,
+}
+
+/// Per failed execution in `events` (in order), the attributes found: the
+/// input [`detection_metrics`] needs, once the caller adds the true causes.
+/// A failure with no `Detected` event (empty training data) found nothing.
+pub fn found_per_failure(
+    events: &[crate::Event],
+    found: Found,
+) -> Vec<(Option<i64>, BTreeSet<String>)> {
+    use crate::Event;
+    let mut res: Vec<(Option<i64>, BTreeSet<String>)> = Vec::new();
+    for event in events {
+        match event {
+            Event::Detected {
+                execution,
+                anomalies,
+                ..
+            } => {
+                let attributes = match found {
+                    Found::Detected => anomalies.iter().map(|it| it.attribute.clone()).collect(),
+                    Found::Refined => BTreeSet::new(),
+                };
+                res.push((*execution, attributes));
+            }
+            Event::NotRefined {
+                execution, reason, ..
+            } if reason.contains("training data is empty") => {
+                res.push((*execution, BTreeSet::new()));
+            }
+            Event::Refinement(report) if found == Found::Refined => {
+                if let Some((execution, attributes)) = res.last_mut() {
+                    if *execution == report.execution
+                        && report.status != crate::store::RefinementStatus::Confirmed
+                        && !report.reason.starts_with("rejected: reverted")
+                    {
+                        attributes.insert(report.attribute.clone());
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    res
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -117,6 +169,36 @@ mod tests {
                 "row {observations} {true_positives} {false_negatives}"
             );
         }
+    }
+
+    #[test]
+    fn found_attributes_come_from_the_events() {
+        use crate::detect::AnomalyKind;
+        use crate::engine::{AnomalyReport, Event};
+        let anomaly = |attribute: &str| AnomalyReport {
+            attribute: attribute.into(),
+            value: 1.0,
+            partner: None,
+            score: 1.0,
+            kind: AnomalyKind::Point,
+        };
+        let events = [
+            Event::Detected {
+                execution: Some(3),
+                action: "grip".into(),
+                anomalies: vec![anomaly("(d)"), anomaly("(a)")],
+            },
+            Event::NotRefined {
+                execution: Some(3),
+                action: "grip".into(),
+                reason: "no anomalous attribute has a bound on the side of its outlier".into(),
+            },
+        ];
+        let detected = found_per_failure(&events, Found::Detected);
+        assert_eq!(detected.len(), 1);
+        assert_eq!(detected[0].1.len(), 2);
+        let refined = found_per_failure(&events, Found::Refined);
+        assert_eq!(refined, [(Some(3), BTreeSet::new())]);
     }
 
     #[test]

@@ -105,3 +105,64 @@ fn collective_fault_learns_a_relationship() {
         assert!(slope > 0.0, "{learner:?}: {slope}");
     }
 }
+
+#[test]
+fn table_1_metrics_of_the_distance_fault() {
+    let run = run(
+        &corpus("domain.pddl"),
+        &corpus("faults/distance.pddl"),
+        &data("distance.jsonl"),
+        Config::default(),
+    );
+    let cause = "(dist_to ?waypoint1 ?waypoint2)";
+    let observations: Vec<_> =
+        adkra::metrics::found_per_failure(&run.events, adkra::metrics::Found::Detected)
+            .into_iter()
+            .map(|(_, found)| adkra::metrics::FailureObservation {
+                found,
+                causes: [cause.to_owned()].into(),
+            })
+            .collect();
+    let metrics = adkra::metrics::detection_metrics(&observations);
+    // Every failure's distance is beyond what succeeded, so the paper's test
+    // finds it each time; the angle is sometimes reported too, which Table 1
+    // does not count against a found cause.
+    assert_eq!(
+        (
+            metrics.observations,
+            metrics.true_positives,
+            metrics.false_negatives
+        ),
+        (19, 19, 0)
+    );
+}
+
+#[test]
+fn density_detector_sees_through_a_noisy_success() {
+    // One success at 25 cm, a sensing error, among the kitchen's experience:
+    // the paper's exact test then finds nothing wrong with later failures at
+    // 25 cm, the density detector still does.
+    let mut jsonl = data("distance.jsonl");
+    let noisy = r#"{"action": "grip", "args": ["nao", "redcup", "wp2", "wp1", "grp"], "outcome": "succeeded", "observed": {"(dist_to wp2 wp1)": 25, "(hwangle nao)": -10}}"#;
+    jsonl.insert_str(0, &format!("{noisy}\n"));
+    let detected_25 = |detector: DetectorKind| {
+        let config = Config {
+            detector,
+            ..Config::default()
+        };
+        let run = run(
+            &corpus("domain.pddl"),
+            &corpus("faults/distance.pddl"),
+            &jsonl,
+            config,
+        );
+        run.events.iter().any(|event| match event {
+            adkra::Event::Detected { anomalies, .. } => anomalies
+                .iter()
+                .any(|it| it.attribute == "(dist_to ?waypoint1 ?waypoint2)" && it.value == 25.0),
+            _ => false,
+        })
+    };
+    assert!(!detected_25(DetectorKind::Paper));
+    assert!(detected_25(DetectorKind::Density));
+}
