@@ -206,6 +206,61 @@ impl ExperienceStore {
         })
     }
 
+    /// Applies several refinements in one transaction (a learned
+    /// precondition introduces its coefficients together): each makes its
+    /// own temporary KB version, derived from the previous one, so either all
+    /// are stored or none. Each spec's `old_value` is checked as in
+    /// [`ExperienceStore::apply_refinement`], against the version before it.
+    pub fn apply_refinements(
+        &mut self,
+        parent: KbVersionId,
+        specs: &[RefinementSpec],
+        note: &str,
+    ) -> Result<Vec<AppliedRefinement>> {
+        let transaction = self.write_transaction()?;
+        require_kb_version(&transaction, parent)?;
+        let specs = specs
+            .iter()
+            .map(canonical_spec)
+            .collect::<Result<Vec<_>>>()?;
+        let mut bounds = read_bounds(&transaction, parent)?;
+        let mut previous = parent;
+        let mut res = Vec::new();
+        for spec in &specs {
+            let found = bounds.get(&spec.bound).copied();
+            if found != spec.old_value {
+                return Err(StoreError::BoundMismatch {
+                    bound: spec.bound.clone(),
+                    kb_version: previous,
+                    expected: spec.old_value,
+                    found,
+                });
+            }
+            bounds.insert(spec.bound.clone(), spec.new_value);
+            let kb_version = insert_kb_version(
+                &transaction,
+                Some(previous),
+                None,
+                note,
+                RefinementStatus::Temporary,
+                &bounds,
+            )?;
+            let refinement = insert_refinement(
+                &transaction,
+                spec,
+                Some(kb_version),
+                RefinementStatus::Temporary,
+            )?;
+            res.push(AppliedRefinement {
+                refinement,
+                kb_version,
+            });
+            previous = kb_version;
+        }
+        transaction.commit()?;
+        Ok(res)
+    }
+
     /// Confirms or rejects a refinement; the KB version it created takes the
     /// same status in the same transaction.
     pub fn set_refinement_status(
