@@ -1,0 +1,407 @@
+//! `cargo xtask bench planner`: every selected planner on every instance,
+//! one child process per run, `--jobs` runs at a time; each plan is read
+//! with `planner::Plan::parse` and checked by the lifted validator.
+//!
+//! Output: a progress line per run on stderr, the tables on stdout, and
+//! `target/bench/planner-<timestamp>.{jsonl,md}` (one [`RunRecord`] per
+//! line, written as runs finish so an interrupted run keeps its data).
+
+use std::collections::VecDeque;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::{mpsc, Arc, Mutex};
+use std::time::Duration;
+
+use serde::Serialize;
+
+use crate::instance::{self, Instance};
+use crate::peers::{self, Planner};
+use crate::run::{self, ChildEnd};
+use crate::{table, TaskError};
+
+/// Flags of `bench planner`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Per-instance wall-clock limit in seconds.
+    #[arg(long, default_value_t = 60.0)]
+    time_limit: f64,
+    /// Only these domains (comma-separated folder names).
+    #[arg(long, value_delimiter = ',')]
+    domains: Option<Vec<String>>,
+    /// Only the first N problems of each domain.
+    #[arg(long)]
+    problems: Option<usize>,
+    /// Path of `enhsp.jar` (wheel `up-enhsp`); runs ENHSP too.
+    #[arg(long)]
+    enhsp: Option<PathBuf>,
+    /// ENHSP `-planner` presets (comma-separated), one column each.
+    #[arg(long, value_delimiter = ',', default_value = "sat-hmrph")]
+    enhsp_planner: Vec<String>,
+    /// The JVM's maximum heap for ENHSP.
+    #[arg(long, default_value = "4g")]
+    java_heap: String,
+    /// Path of the LPG-td binary (wheel `up-lpg`); runs LPG too.
+    #[arg(long)]
+    lpg: Option<PathBuf>,
+    /// Download `up-enhsp` and `up-lpg` with pip into target/peers/ (once)
+    /// and use them where --enhsp/--lpg are not given.
+    #[arg(long)]
+    fetch_peers: bool,
+    /// Our planner's binary (default: target/release/pddl-refine).
+    #[arg(long)]
+    ours: Option<PathBuf>,
+    /// Runs at a time. Keep 1 for fair timings on a small machine.
+    #[arg(long, default_value_t = 1)]
+    jobs: usize,
+    /// The benchmark folder (default: <workspace>/../shared/benchmarks/numeric).
+    #[arg(long)]
+    benchmarks: Option<PathBuf>,
+}
+
+/// What happened in one run, as written to the JSON lines.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunRecord {
+    /// Domain folder name.
+    pub domain: String,
+    /// Problem file stem.
+    pub problem: String,
+    /// Planner column name.
+    pub planner: String,
+    /// The verdict.
+    pub status: RunStatus,
+    /// Wall time of the child, seconds.
+    pub wall_s: f64,
+    /// Peak resident memory of the child, MiB.
+    pub peak_rss_mib: f64,
+    /// Exit code, when it exited.
+    pub exit_code: Option<i32>,
+    /// Signal, when one ended it.
+    pub signal: Option<i32>,
+    /// Steps of the plan, when one was found.
+    pub plan_length: Option<usize>,
+    /// Metric value by the validator (plan length without a metric), when valid.
+    pub cost: Option<f64>,
+    /// Why it failed, or what the validator said about an invalid plan.
+    pub message: Option<String>,
+}
+
+/// The verdict on one run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunStatus {
+    /// A plan the validator accepts.
+    Solved,
+    /// A plan the validator rejects (or cannot read).
+    Invalid,
+    /// A plan that could not be checked because the task does not load.
+    Unchecked,
+    /// Killed at the time limit, or stopped itself at it.
+    Timeout,
+    /// Ended without a plan (unsolvable, unsupported, parse error, ...).
+    NoPlan,
+    /// Ended by a signal.
+    Crashed,
+}
+
+/// Runs the benchmark.
+pub fn run(args: Args) -> Result<(), TaskError> {
+    if !(args.time_limit.is_finite() && args.time_limit > 0.0) {
+        return Err(TaskError(
+            "--time-limit must be a positive number of seconds".into(),
+        ));
+    }
+    let benchmarks = crate::benchmarks_dir(args.benchmarks.clone())?;
+    let instances = instance::discover(&benchmarks, args.domains.as_deref(), args.problems)?;
+    if instances.is_empty() {
+        return Err(TaskError(format!(
+            "no instances under `{}`",
+            benchmarks.display()
+        )));
+    }
+    let planners = planners(&args)?;
+    let limit = Duration::from_secs_f64(args.time_limit);
+    let stamp = crate::timestamp();
+    let out_dir = crate::workspace_root().join("target/bench");
+    let runs_dir = out_dir.join(format!("runs-{stamp}"));
+    std::fs::create_dir_all(&runs_dir).map_err(|err| TaskError::io("create", &runs_dir, err))?;
+    let jsonl_path = out_dir.join(format!("planner-{stamp}.jsonl"));
+    let md_path = out_dir.join(format!("planner-{stamp}.md"));
+    let mut jsonl = std::fs::File::create(&jsonl_path)
+        .map_err(|err| TaskError::io("create", &jsonl_path, err))?;
+    eprintln!(
+        "{} instances x {} planners ({}), {} s each, {} job(s)",
+        instances.len(),
+        planners.len(),
+        planners
+            .iter()
+            .map(|it| it.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", "),
+        args.time_limit,
+        args.jobs.max(1)
+    );
+
+    let records = run_all(
+        &instances,
+        &planners,
+        limit,
+        &runs_dir,
+        args.jobs.max(1),
+        |record| {
+            eprintln!(
+                "{:<22} {:<5} {:<18} {:<9} {:>8.3} s {:>8.1} MiB{}",
+                record.domain,
+                record.problem,
+                record.planner,
+                format!("{:?}", record.status).to_lowercase(),
+                record.wall_s,
+                record.peak_rss_mib,
+                record
+                    .message
+                    .as_deref()
+                    .map(|it| format!("  {it}"))
+                    .unwrap_or_default()
+            );
+            if let Ok(line) = serde_json::to_string(record) {
+                let _ = writeln!(jsonl, "{line}");
+            }
+        },
+    );
+
+    let planner_names: Vec<String> = planners.iter().map(|it| it.name.clone()).collect();
+    let header = format!(
+        "# Planner benchmark {stamp}\n\n{} instances from `{}`, limit {} s per run, {} job(s), {} CPU(s). \
+         Times are wall-clock seconds of the child process (JVM start-up included for ENHSP), \
+         memory is peak RSS in MiB; medians over each planner's solved instances, ratios \
+         ours/peer over the instances both solved.\n\n",
+        instances.len(),
+        benchmarks.display(),
+        args.time_limit,
+        args.jobs.max(1),
+        std::thread::available_parallelism().map_or(1, |it| it.get()),
+    );
+    let markdown = format!("{header}{}", table::render(&records, &planner_names));
+    println!("{markdown}");
+    std::fs::write(&md_path, &markdown).map_err(|err| TaskError::io("write", &md_path, err))?;
+    eprintln!(
+        "wrote {}\nwrote {}",
+        jsonl_path.display(),
+        md_path.display()
+    );
+    let n_invalid_ours = records
+        .iter()
+        .filter(|it| it.planner == "ours" && it.status == RunStatus::Invalid)
+        .count();
+    if n_invalid_ours > 0 {
+        return Err(TaskError(format!(
+            "{n_invalid_ours} invalid plan(s) from our planner"
+        )));
+    }
+    Ok(())
+}
+
+/// Ours first, then the peers the flags ask for.
+fn planners(args: &Args) -> Result<Vec<Planner>, TaskError> {
+    let root = crate::workspace_root();
+    let ours_binary = args
+        .ours
+        .clone()
+        .unwrap_or_else(|| root.join("target/release/pddl-refine"));
+    let mut res = vec![peers::ours(&ours_binary)?];
+    let fetched = if args.fetch_peers {
+        Some(peers::fetch(&root.join("target/peers"))?)
+    } else {
+        None
+    };
+    let enhsp_jar = args
+        .enhsp
+        .clone()
+        .or_else(|| fetched.as_ref().map(|it| it.enhsp_jar.clone()));
+    if let Some(jar) = enhsp_jar {
+        res.extend(peers::enhsp(&jar, &args.enhsp_planner, &args.java_heap)?);
+    }
+    let lpg_binary = args
+        .lpg
+        .clone()
+        .or_else(|| fetched.as_ref().map(|it| it.lpg_binary.clone()));
+    if let Some(binary) = lpg_binary {
+        res.push(peers::lpg(&binary)?);
+    }
+    Ok(res)
+}
+
+/// Every (instance, planner) run, `jobs` at a time; `on_record` sees each
+/// record as it finishes. Records come back in instance-then-planner order.
+fn run_all(
+    instances: &[Instance],
+    planners: &[Planner],
+    limit: Duration,
+    runs_dir: &Path,
+    jobs: usize,
+    mut on_record: impl FnMut(&RunRecord),
+) -> Vec<RunRecord> {
+    let queue: VecDeque<(usize, usize)> = (0..instances.len())
+        .flat_map(|instance_idx| {
+            (0..planners.len()).map(move |planner_idx| (instance_idx, planner_idx))
+        })
+        .collect();
+    let n_runs = queue.len();
+    let queue = Arc::new(Mutex::new(queue));
+    let (record_tx, record_rx) = mpsc::channel::<(usize, RunRecord)>();
+    let mut slots: Vec<Option<RunRecord>> = vec![None; n_runs];
+    std::thread::scope(|scope| {
+        for _ in 0..jobs {
+            let queue = Arc::clone(&queue);
+            let record_tx = record_tx.clone();
+            scope.spawn(move || loop {
+                let next = queue.lock().ok().and_then(|mut it| it.pop_front());
+                let Some((instance_idx, planner_idx)) = next else {
+                    break;
+                };
+                let record = run_one(
+                    &instances[instance_idx],
+                    &planners[planner_idx],
+                    limit,
+                    runs_dir,
+                );
+                let slot = instance_idx * planners.len() + planner_idx;
+                if record_tx.send((slot, record)).is_err() {
+                    break;
+                }
+            });
+        }
+        drop(record_tx);
+        for (slot, record) in record_rx {
+            on_record(&record);
+            slots[slot] = Some(record);
+        }
+    });
+    slots.into_iter().flatten().collect()
+}
+
+/// One run: spawn, measure, read and validate the plan.
+fn run_one(instance: &Instance, planner: &Planner, limit: Duration, runs_dir: &Path) -> RunRecord {
+    let mut record = RunRecord {
+        domain: instance.domain_name.clone(),
+        problem: instance.problem_name.clone(),
+        planner: planner.name.clone(),
+        status: RunStatus::NoPlan,
+        wall_s: 0.0,
+        peak_rss_mib: 0.0,
+        exit_code: None,
+        signal: None,
+        plan_length: None,
+        cost: None,
+        message: None,
+    };
+    let dir = runs_dir.join(&planner.name).join(format!(
+        "{}-{}",
+        instance.domain_name, instance.problem_name
+    ));
+    if let Err(err) = std::fs::create_dir_all(&dir) {
+        record.message = Some(format!("cannot create `{}`: {err}", dir.display()));
+        return record;
+    }
+    let plan_path = dir.join("plan.txt");
+    let stdout_path = dir.join("stdout.txt");
+    let stderr_path = dir.join("stderr.txt");
+    let command = planner.command(instance, &plan_path, limit);
+    let child = match run::run_limited(command, limit, &stdout_path, &stderr_path) {
+        Ok(it) => it,
+        Err(err) => {
+            record.message = Some(format!("cannot run {}: {err}", planner.name));
+            return record;
+        }
+    };
+    record.wall_s = child.wall.as_secs_f64();
+    record.peak_rss_mib = child.peak_rss_kib as f64 / 1024.0;
+    match child.end {
+        ChildEnd::Exited(code) => record.exit_code = Some(code),
+        ChildEnd::Signalled(signal) => record.signal = Some(signal),
+        ChildEnd::TimedOut => {}
+    }
+    let plan_text = match child.end {
+        ChildEnd::TimedOut => None,
+        _ => planner.plan_text(&plan_path, &stdout_path),
+    };
+    let Some(plan_text) = plan_text else {
+        record.status = match child.end {
+            ChildEnd::TimedOut => RunStatus::Timeout,
+            ChildEnd::Signalled(_) => RunStatus::Crashed,
+            ChildEnd::Exited(_) if child.wall >= limit => RunStatus::Timeout,
+            ChildEnd::Exited(_) => RunStatus::NoPlan,
+        };
+        if record.status != RunStatus::Timeout {
+            record.message = failure_reason(&stdout_path, &stderr_path);
+        }
+        return record;
+    };
+    check_plan(instance, &plan_text, &mut record);
+    record
+}
+
+/// Parses and validates the plan text, filling status, length and cost.
+fn check_plan(instance: &Instance, plan_text: &str, record: &mut RunRecord) {
+    let plan = match planner::Plan::parse(plan_text) {
+        Ok(it) => it,
+        Err(err) => {
+            record.status = RunStatus::Invalid;
+            record.message = Some(format!("plan unreadable: {err}"));
+            return;
+        }
+    };
+    record.plan_length = Some(plan.len());
+    let (domain, problem) = match instance::load(&instance.domain_path, &instance.problem_path) {
+        Ok(it) => it,
+        Err(err) => {
+            record.status = RunStatus::Unchecked;
+            record.message = Some(format!("cannot validate: {err}"));
+            return;
+        }
+    };
+    let report = planner::validate::validate(&domain, &problem, &plan);
+    if report.is_valid() {
+        record.status = RunStatus::Solved;
+        record.cost = report.cost();
+    } else {
+        record.status = RunStatus::Invalid;
+        let text = report.to_string();
+        record.message = Some(
+            text.lines()
+                .next()
+                .unwrap_or("invalid")
+                .chars()
+                .take(300)
+                .collect(),
+        );
+    }
+}
+
+/// The most telling line the planner printed when it ended without a plan.
+fn failure_reason(stdout_path: &Path, stderr_path: &Path) -> Option<String> {
+    // ENHSP and our CLI say why on stdout or stderr; prefer lines that look
+    // like a verdict or an error over the last progress line.
+    for path in [stderr_path, stdout_path] {
+        if let Ok(text) = std::fs::read(path) {
+            let text = String::from_utf8_lossy(&text);
+            let telling = text.lines().map(str::trim).find(|line| {
+                let lower = line.to_ascii_lowercase();
+                [
+                    "error",
+                    "exception",
+                    "unsolvable",
+                    "no plan",
+                    "not supported",
+                    "unsupported",
+                ]
+                .iter()
+                .any(|it| lower.contains(it))
+            });
+            if let Some(line) = telling {
+                return Some(line.chars().take(200).collect());
+            }
+        }
+    }
+    run::last_meaningful_line(stderr_path, 200)
+        .or_else(|| run::last_meaningful_line(stdout_path, 200))
+}

@@ -1,0 +1,155 @@
+//! `cargo xtask`: project automation that is not part of the shipped tool.
+//!
+//! - `cargo xtask bench planner`: our planner against ENHSP and LPG over the
+//!   shared numeric benchmarks, each run in a child process with a time
+//!   limit, every plan checked by the lifted validator.
+//! - `cargo xtask bench parse`: `pddl-parse` against the `pddl` crate.
+//!
+//! See `xtask/README.md` for the flags and the output files.
+
+mod bench_planner;
+mod instance;
+mod parse_bench;
+mod peers;
+mod run;
+mod solve_one;
+mod table;
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Project automation.
+#[derive(Debug, Parser)]
+#[command(name = "xtask")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Benchmarks (not tests: nothing here asserts a time).
+    Bench {
+        #[command(subcommand)]
+        which: Bench,
+    },
+    /// Solves one instance in process and prints the plan in IPC format.
+    /// The planner benchmark spawns this as the child for our planner when
+    /// `pddl-refine plan` is not available.
+    #[command(hide = true)]
+    SolveOne(solve_one::Args),
+}
+
+#[derive(Debug, Subcommand)]
+enum Bench {
+    /// Our planner, ENHSP and LPG over the numeric benchmark folder.
+    Planner(bench_planner::Args),
+    /// `pddl-parse` beside the `pddl` crate on every benchmark and corpus file.
+    Parse(parse_bench::Args),
+}
+
+/// A failure that ends an xtask command with a message (never a panic).
+#[derive(Debug)]
+pub struct TaskError(pub String);
+
+impl TaskError {
+    /// An IO error on `path`, with what was being done.
+    pub fn io(doing: &str, path: &Path, err: std::io::Error) -> TaskError {
+        TaskError(format!("cannot {doing} `{}`: {err}", path.display()))
+    }
+}
+
+impl std::fmt::Display for TaskError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let res = match cli.command {
+        Command::Bench {
+            which: Bench::Planner(args),
+        } => bench_planner::run(args),
+        Command::Bench {
+            which: Bench::Parse(args),
+        } => parse_bench::run(args),
+        Command::SolveOne(args) => return solve_one::run(args),
+    };
+    match res {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The workspace root: the parent of this crate's folder.
+pub fn workspace_root() -> PathBuf {
+    let manifest_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    manifest_dir
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| manifest_dir.to_path_buf())
+}
+
+/// `<workspace root>/../shared/benchmarks/numeric`, or `explicit` when given.
+pub fn benchmarks_dir(explicit: Option<PathBuf>) -> Result<PathBuf, TaskError> {
+    let dir = explicit.unwrap_or_else(|| workspace_root().join("../shared/benchmarks/numeric"));
+    if dir.is_dir() {
+        Ok(dir)
+    } else {
+        Err(TaskError(format!(
+            "benchmark folder `{}` not found (pass --benchmarks DIR)",
+            dir.display()
+        )))
+    }
+}
+
+/// Seconds since the Unix epoch as `YYYYMMDD-HHMMSS` (UTC), for output
+/// file names that sort by time.
+pub fn timestamp() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|it| it.as_secs())
+        .unwrap_or(0);
+    let days = (secs / 86_400) as i64;
+    let (year, month, day) = civil_from_days(days);
+    let rem = secs % 86_400;
+    format!(
+        "{year:04}{month:02}{day:02}-{:02}{:02}{:02}",
+        rem / 3600,
+        rem / 60 % 60,
+        rem % 60
+    )
+}
+
+/// Days since 1970-01-01 to (year, month, day), after Howard Hinnant's
+/// `civil_from_days` (proleptic Gregorian calendar).
+fn civil_from_days(days: i64) -> (i64, u32, u32) {
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = (doy - (153 * mp + 2) / 5 + 1) as u32;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    (year, month, day)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn civil_dates() {
+        assert_eq!(civil_from_days(0), (1970, 1, 1));
+        assert_eq!(civil_from_days(19_723), (2024, 1, 1));
+        assert_eq!(civil_from_days(19_782), (2024, 2, 29));
+    }
+}

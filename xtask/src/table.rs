@@ -1,0 +1,389 @@
+//! The planner benchmark's markdown tables: coverage and time, memory, and
+//! plan quality per domain with a total row, then the domains where a peer
+//! solves more than ours and why ours did not.
+//!
+//! Medians of time and memory are over each planner's own solved
+//! instances; ratios are `median(ours) / median(peer)` over the instances
+//! both solved, so a planner that solves only easy tasks does not look
+//! fast. Plan lengths and costs are medians over the instances every
+//! planner solved, so the columns compare the same tasks.
+
+use std::collections::BTreeSet;
+use std::fmt::Write as _;
+
+use crate::bench_planner::{RunRecord, RunStatus};
+
+/// The name of our planner's column; every other planner is a peer.
+pub const OURS: &str = "ours";
+
+/// All tables as one markdown text.
+pub fn render(records: &[RunRecord], planners: &[String]) -> String {
+    let domains: Vec<String> = records
+        .iter()
+        .map(|it| it.domain.clone())
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    let peers: Vec<&String> = planners.iter().filter(|it| *it != OURS).collect();
+    let mut groups: Vec<(String, Vec<&RunRecord>)> = domains
+        .iter()
+        .map(|domain| {
+            (
+                domain.clone(),
+                records.iter().filter(|it| &it.domain == domain).collect(),
+            )
+        })
+        .collect();
+    groups.push(("**total**".to_string(), records.iter().collect()));
+
+    let mut res = String::new();
+    res.push_str(&coverage_and_time(&groups, planners, &peers));
+    res.push('\n');
+    res.push_str(&memory(&groups, planners, &peers));
+    res.push('\n');
+    res.push_str(&plan_quality(&groups, planners));
+    res.push('\n');
+    res.push_str(&failures(records, planners));
+    res.push('\n');
+    res.push_str(&peer_wins(&groups[..groups.len() - 1], &peers));
+    res
+}
+
+fn coverage_and_time(
+    groups: &[(String, Vec<&RunRecord>)],
+    planners: &[String],
+    peers: &[&String],
+) -> String {
+    let mut header = vec!["domain".to_string(), "n".to_string()];
+    header.extend(planners.iter().map(|it| format!("solved {it}")));
+    header.extend(planners.iter().map(|it| format!("time {it}")));
+    header.extend(peers.iter().map(|it| format!("time ours/{it}")));
+    let mut rows = Vec::new();
+    for (name, records) in groups {
+        let mut row = vec![name.clone(), n_instances(records).to_string()];
+        row.extend(
+            planners
+                .iter()
+                .map(|it| solved(records, it).len().to_string()),
+        );
+        row.extend(
+            planners
+                .iter()
+                .map(|it| fmt_opt(median(solved(records, it).iter().map(|it| it.wall_s)), 3)),
+        );
+        row.extend(
+            peers
+                .iter()
+                .map(|it| fmt_ratio(ratio(records, it, |it| it.wall_s))),
+        );
+        rows.push(row);
+    }
+    format!(
+        "## Coverage and median time (s)\n\n{}",
+        markdown(&header, &rows)
+    )
+}
+
+fn memory(groups: &[(String, Vec<&RunRecord>)], planners: &[String], peers: &[&String]) -> String {
+    let mut header = vec!["domain".to_string()];
+    header.extend(planners.iter().map(|it| format!("MiB {it}")));
+    header.extend(peers.iter().map(|it| format!("mem ours/{it}")));
+    let mut rows = Vec::new();
+    for (name, records) in groups {
+        let mut row = vec![name.clone()];
+        row.extend(planners.iter().map(|it| {
+            fmt_opt(
+                median(solved(records, it).iter().map(|it| it.peak_rss_mib)),
+                1,
+            )
+        }));
+        row.extend(
+            peers
+                .iter()
+                .map(|it| fmt_ratio(ratio(records, it, |it| it.peak_rss_mib))),
+        );
+        rows.push(row);
+    }
+    format!(
+        "## Median peak memory (MiB)\n\n{}",
+        markdown(&header, &rows)
+    )
+}
+
+fn plan_quality(groups: &[(String, Vec<&RunRecord>)], planners: &[String]) -> String {
+    let mut header = vec!["domain".to_string(), "solved by all".to_string()];
+    header.extend(planners.iter().map(|it| format!("length {it}")));
+    header.extend(planners.iter().map(|it| format!("cost {it}")));
+    let mut rows = Vec::new();
+    for (name, records) in groups {
+        let common = solved_by_all(records, planners);
+        let mut row = vec![name.clone(), common.len().to_string()];
+        let of = |planner: &String| -> Vec<&RunRecord> {
+            records
+                .iter()
+                .copied()
+                .filter(|it| &it.planner == planner && common.contains(&key(it)))
+                .collect()
+        };
+        row.extend(planners.iter().map(|planner| {
+            let lengths = of(planner)
+                .iter()
+                .filter_map(|it| it.plan_length)
+                .map(|len| len as f64)
+                .collect::<Vec<_>>();
+            fmt_opt(median(lengths.into_iter()), 1)
+        }));
+        row.extend(planners.iter().map(|planner| {
+            let costs = of(planner)
+                .iter()
+                .filter_map(|it| it.cost)
+                .collect::<Vec<_>>();
+            fmt_opt(median(costs.into_iter()), 1)
+        }));
+        rows.push(row);
+    }
+    format!(
+        "## Plans: median length and cost on instances every planner solved\n\n{}",
+        markdown(&header, &rows)
+    )
+}
+
+/// Counts of every non-solved verdict per planner, and invalid plans listed.
+fn failures(records: &[RunRecord], planners: &[String]) -> String {
+    let statuses = [
+        RunStatus::Invalid,
+        RunStatus::Unchecked,
+        RunStatus::Timeout,
+        RunStatus::NoPlan,
+        RunStatus::Crashed,
+    ];
+    let mut header = vec!["planner".to_string()];
+    header.extend(statuses.iter().map(|it| format!("{it:?}").to_lowercase()));
+    let rows: Vec<Vec<String>> = planners
+        .iter()
+        .map(|planner| {
+            let mut row = vec![planner.clone()];
+            row.extend(statuses.iter().map(|status| {
+                records
+                    .iter()
+                    .filter(|it| &it.planner == planner && it.status == *status)
+                    .count()
+                    .to_string()
+            }));
+            row
+        })
+        .collect();
+    let mut res = format!(
+        "## Runs without a valid plan\n\n{}",
+        markdown(&header, &rows)
+    );
+    for record in records.iter().filter(|it| it.status == RunStatus::Invalid) {
+        let _ = writeln!(
+            res,
+            "- invalid plan: {} {}/{}: {}",
+            record.planner,
+            record.domain,
+            record.problem,
+            record.message.as_deref().unwrap_or("")
+        );
+    }
+    res
+}
+
+/// Every domain where a peer solves more than ours, with what ours did on
+/// the instances only the peer solved.
+fn peer_wins(groups: &[(String, Vec<&RunRecord>)], peers: &[&String]) -> String {
+    let mut res = String::from("## Domains where a peer solves more than ours\n\n");
+    let mut any = false;
+    for (name, records) in groups {
+        let ours = solved(records, OURS).len();
+        for peer in peers {
+            let theirs = solved(records, peer).len();
+            if theirs <= ours {
+                continue;
+            }
+            any = true;
+            let ours_keys: BTreeSet<(String, String)> =
+                solved(records, OURS).iter().map(|it| key(it)).collect();
+            let reasons: Vec<String> = solved(records, peer)
+                .iter()
+                .filter(|it| !ours_keys.contains(&key(it)))
+                .filter_map(|peer_record| {
+                    records
+                        .iter()
+                        .find(|it| it.planner == OURS && it.problem == peer_record.problem)
+                        .map(|it| {
+                            let verdict = format!("{:?}", it.status).to_lowercase();
+                            match &it.message {
+                                Some(message) => format!("{}: {verdict} ({message})", it.problem),
+                                None => format!("{}: {verdict}", it.problem),
+                            }
+                        })
+                })
+                .collect();
+            let _ = writeln!(
+                res,
+                "- {name}: {peer} {theirs} vs ours {ours}; ours on the others: {}",
+                reasons.join("; ")
+            );
+        }
+    }
+    if !any {
+        res.push_str("none\n");
+    }
+    res
+}
+
+fn key(record: &RunRecord) -> (String, String) {
+    (record.domain.clone(), record.problem.clone())
+}
+
+fn n_instances(records: &[&RunRecord]) -> usize {
+    records
+        .iter()
+        .map(|it| key(it))
+        .collect::<BTreeSet<_>>()
+        .len()
+}
+
+fn solved<'a>(records: &[&'a RunRecord], planner: &str) -> Vec<&'a RunRecord> {
+    records
+        .iter()
+        .copied()
+        .filter(|it| it.planner == planner && it.status == RunStatus::Solved)
+        .collect()
+}
+
+fn solved_by_all(records: &[&RunRecord], planners: &[String]) -> BTreeSet<(String, String)> {
+    let mut res: Option<BTreeSet<(String, String)>> = None;
+    for planner in planners {
+        let keys: BTreeSet<_> = solved(records, planner).iter().map(|it| key(it)).collect();
+        res = Some(match res {
+            None => keys,
+            Some(prev) => prev.intersection(&keys).cloned().collect(),
+        });
+    }
+    res.unwrap_or_default()
+}
+
+/// `median(ours) / median(peer)` of `measure` over the instances both
+/// solved, with how many those are.
+fn ratio(
+    records: &[&RunRecord],
+    peer: &str,
+    measure: impl Fn(&RunRecord) -> f64,
+) -> Option<(f64, usize)> {
+    let ours = solved(records, OURS);
+    let theirs = solved(records, peer);
+    let common: BTreeSet<_> = ours
+        .iter()
+        .map(|it| key(it))
+        .filter(|k| theirs.iter().any(|it| &key(it) == k))
+        .collect();
+    let pick = |list: &[&RunRecord]| {
+        median(
+            list.iter()
+                .filter(|it| common.contains(&key(it)))
+                .map(|it| measure(it)),
+        )
+    };
+    let (ours_median, peer_median) = (pick(&ours)?, pick(&theirs)?);
+    (peer_median > 0.0).then(|| (ours_median / peer_median, common.len()))
+}
+
+/// The median (mean of the middle two for even counts); `None` when empty.
+pub fn median(values: impl Iterator<Item = f64>) -> Option<f64> {
+    let mut values: Vec<f64> = values.filter(|it| it.is_finite()).collect();
+    if values.is_empty() {
+        return None;
+    }
+    values.sort_by(f64::total_cmp);
+    let mid = values.len() / 2;
+    Some(if values.len() % 2 == 1 {
+        values[mid]
+    } else {
+        (values[mid - 1] + values[mid]) / 2.0
+    })
+}
+
+fn fmt_opt(value: Option<f64>, decimals: usize) -> String {
+    value.map_or_else(|| "-".to_string(), |it| format!("{it:.decimals$}"))
+}
+
+fn fmt_ratio(value: Option<(f64, usize)>) -> String {
+    value.map_or_else(|| "-".to_string(), |(it, n)| format!("{it:.3} ({n})"))
+}
+
+/// A markdown table; numbers are right-aligned by the renderer of choice.
+pub fn markdown(header: &[String], rows: &[Vec<String>]) -> String {
+    let mut res = String::new();
+    let _ = writeln!(res, "| {} |", header.join(" | "));
+    let _ = writeln!(
+        res,
+        "|{}|",
+        header.iter().map(|_| "---").collect::<Vec<_>>().join("|")
+    );
+    for row in rows {
+        let _ = writeln!(res, "| {} |", row.join(" | "));
+    }
+    res
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn record(
+        domain: &str,
+        problem: &str,
+        planner: &str,
+        status: RunStatus,
+        wall_s: f64,
+    ) -> RunRecord {
+        RunRecord {
+            domain: domain.into(),
+            problem: problem.into(),
+            planner: planner.into(),
+            status,
+            wall_s,
+            peak_rss_mib: wall_s * 10.0,
+            exit_code: Some(0),
+            signal: None,
+            plan_length: Some(3),
+            cost: Some(3.0),
+            message: None,
+        }
+    }
+
+    #[test]
+    fn median_of_odd_and_even_counts() {
+        assert_eq!(median([3.0, 1.0, 2.0].into_iter()), Some(2.0));
+        assert_eq!(median([4.0, 1.0, 2.0, 3.0].into_iter()), Some(2.5));
+        assert_eq!(median(std::iter::empty()), None);
+    }
+
+    #[test]
+    fn ratio_uses_only_commonly_solved_instances() {
+        let records = [
+            record("d", "p1", OURS, RunStatus::Solved, 1.0),
+            record("d", "p1", "enhsp", RunStatus::Solved, 4.0),
+            record("d", "p2", OURS, RunStatus::Solved, 100.0),
+            record("d", "p2", "enhsp", RunStatus::Timeout, 10.0),
+        ];
+        let refs: Vec<&RunRecord> = records.iter().collect();
+        assert_eq!(ratio(&refs, "enhsp", |it| it.wall_s), Some((0.25, 1)));
+    }
+
+    #[test]
+    fn a_domain_where_the_peer_solves_more_is_listed_with_our_verdict() {
+        let mut timeout = record("d", "p1", OURS, RunStatus::Timeout, 10.0);
+        timeout.message = None;
+        let records = vec![timeout, record("d", "p1", "lpg", RunStatus::Solved, 0.1)];
+        let text = render(&records, &[OURS.to_string(), "lpg".to_string()]);
+        assert!(
+            text.contains("- d: lpg 1 vs ours 0; ours on the others: p1: timeout"),
+            "{text}"
+        );
+        assert!(text.contains("| **total** | 1 | 0 | 1 |"), "{text}");
+    }
+}
