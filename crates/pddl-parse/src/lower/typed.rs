@@ -1,6 +1,7 @@
 //! Typed lists, types, skeletons and function declarations.
 use super::{describe, describe_opt, merge_trivia, Lowerer};
 use crate::ast::{FunctionDecl, FunctionType, Skeleton, Type, TypedName};
+use crate::diagnostic::Diagnostic;
 use crate::sexpr::{AtomKind, Sexpr};
 
 /// What the entries of a typed list must be.
@@ -26,6 +27,10 @@ impl Lowerer<'_> {
     ) -> Option<Vec<TypedName>> {
         let mut res: Vec<TypedName> = Vec::new();
         let mut group_start = 0;
+        // Entries rejected since the last `- type`: they still make the
+        // group non-empty, so a bad name does not also cause a complaint
+        // about a `-` with nothing before it.
+        let mut n_rejected = 0;
         let mut last_name: Option<Sexpr<'a>> = None;
         let mut ok = true;
         let mut items = items.peekable();
@@ -36,9 +41,9 @@ impl Lowerer<'_> {
                     ok = false;
                     continue;
                 };
-                if res.len() == group_start {
+                if res.len() == group_start && n_rejected == 0 {
                     self.diag(
-                        crate::diagnostic::Diagnostic::error(
+                        Diagnostic::error(
                             "expected-name",
                             item.span(),
                             format!("expected {} before `- type`, found `-`", entries.noun()),
@@ -51,6 +56,7 @@ impl Lowerer<'_> {
                 for entry in &mut res[group_start..] {
                     entry.ty = Some(ty.clone());
                 }
+                n_rejected = 0;
                 if let (Some(last), Some(type_node)) = (last_name, type_node) {
                     let extra =
                         self.trivia_for(last.idx() + 1, type_node.subtree_end(), last.start());
@@ -67,7 +73,7 @@ impl Lowerer<'_> {
             };
             if !fits {
                 self.diag(
-                    crate::diagnostic::Diagnostic::error(
+                    Diagnostic::error(
                         if entries == Entries::Variables {
                             "expected-variable"
                         } else {
@@ -83,6 +89,7 @@ impl Lowerer<'_> {
                     .with_help(help),
                 );
                 ok = false;
+                n_rejected += 1;
                 continue;
             }
             let trivia = self.trivia(item);
@@ -200,7 +207,7 @@ impl Lowerer<'_> {
                 };
                 if res.len() == group_start {
                     self.diag(
-                        crate::diagnostic::Diagnostic::error(
+                        Diagnostic::error(
                             "expected-skeleton",
                             item.span(),
                             "expected a function declaration `(NAME ?x - type ...)` before `- type`, found `-`",
