@@ -96,17 +96,29 @@ pub fn workspace_root() -> PathBuf {
         .unwrap_or_else(|| manifest_dir.to_path_buf())
 }
 
-/// `<workspace root>/../shared/benchmarks/numeric`, or `explicit` when given.
+/// `<workspace root>/../shared/benchmarks/numeric`, or `explicit` when
+/// given. A git worktree sits one level deeper than the main checkout
+/// (`/work/wt/NAME` beside `/work/main`), so further ancestors are tried
+/// after the parent.
 pub fn benchmarks_dir(explicit: Option<PathBuf>) -> Result<PathBuf, TaskError> {
-    let dir = explicit.unwrap_or_else(|| workspace_root().join("../shared/benchmarks/numeric"));
-    if dir.is_dir() {
-        Ok(dir)
-    } else {
-        Err(TaskError(format!(
-            "benchmark folder `{}` not found (pass --benchmarks DIR)",
-            dir.display()
-        )))
+    if let Some(dir) = explicit {
+        return if dir.is_dir() {
+            Ok(dir)
+        } else {
+            Err(TaskError(format!("benchmark folder `{}` not found", dir.display())))
+        };
     }
+    let root = workspace_root();
+    root.ancestors()
+        .skip(1)
+        .map(|it| it.join("shared/benchmarks/numeric"))
+        .find(|it| it.is_dir())
+        .ok_or_else(|| {
+            TaskError(format!(
+                "benchmark folder `{}` not found (pass --benchmarks DIR)",
+                root.join("../shared/benchmarks/numeric").display()
+            ))
+        })
 }
 
 /// Seconds since the Unix epoch as `YYYYMMDD-HHMMSS` (UTC), for output
