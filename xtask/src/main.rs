@@ -105,7 +105,10 @@ pub fn benchmarks_dir(explicit: Option<PathBuf>) -> Result<PathBuf, TaskError> {
         return if dir.is_dir() {
             Ok(dir)
         } else {
-            Err(TaskError(format!("benchmark folder `{}` not found", dir.display())))
+            Err(TaskError(format!(
+                "benchmark folder `{}` not found",
+                dir.display()
+            )))
         };
     }
     let root = workspace_root();

@@ -358,7 +358,8 @@ mod tests {
 
     #[test]
     fn lpg_plan_files_read_as_their_steps() {
-        let text = "\n; Version LPG-td-1.4\n; Time 0.01\n; Search time 0.01\n; MetricValue 2.00\n\n\
+        let text =
+            "\n; Version LPG-td-1.4\n; Time 0.01\n; Search time 0.01\n; MetricValue 2.00\n\n\
                     0:   (DECREMENT C1) [1]\n1:   (INCREMENT C3) [1]\n";
         let plan = planner::Plan::parse(&without_comment_lines(text)).unwrap();
         let steps: Vec<String> = plan.steps.iter().map(|it| it.to_pddl()).collect();
