@@ -1,8 +1,13 @@
 //! One module per subcommand; [`run`] dispatches.
 
+pub mod attributes;
 mod check;
+pub mod experience;
 mod fmt;
+mod history;
 mod plan;
+pub mod refine;
+mod revert;
 mod validate;
 
 use std::path::Path;
@@ -84,6 +89,11 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
             check,
             write,
         } => fmt::run(&files, fmt::Mode::from_flags(check, write)),
+        Command::Refine(args) => refine::run(&args),
+        Command::Attributes(args) => attributes::run(&args),
+        Command::Experience { action } => experience::run(&action),
+        Command::History { store } => history::run(&store),
+        Command::Revert { store, to } => revert::run(&store, to),
         Command::Plan(args) => plan::run(&args),
         Command::Validate {
             domain,

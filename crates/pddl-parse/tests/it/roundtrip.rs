@@ -3,7 +3,7 @@
 //! corpus.
 
 use pddl_parse::ast::*;
-use pddl_parse::visit::eq_ignoring_layout;
+use pddl_parse::visit::{eq_ignoring_layout, VisitMut, Walk};
 use pddl_parse::{
     parse_domain, parse_file, parse_problem, print_domain, print_problem, FileId, Span,
 };
@@ -20,9 +20,8 @@ fn check_domain_round_trip(domain: &Domain) -> Result<(), TestCaseError> {
     prop_assert!(!parse.has_errors(), "{printed}\n{:#?}", parse.diagnostics);
     prop_assert!(
         eq_ignoring_layout(&parse.tree, domain),
-        "reparse differs\n{printed}\n{:#?}\n{:#?}",
-        parse.tree,
-        domain
+        "{printed}\n{}",
+        first_difference(&parse.tree, domain)
     );
     prop_assert_eq!(print_domain(&parse.tree), printed);
     Ok(())
@@ -34,9 +33,8 @@ fn check_problem_round_trip(problem: &Problem) -> Result<(), TestCaseError> {
     prop_assert!(!parse.has_errors(), "{printed}\n{:#?}", parse.diagnostics);
     prop_assert!(
         eq_ignoring_layout(&parse.tree, problem),
-        "reparse differs\n{printed}\n{:#?}\n{:#?}",
-        parse.tree,
-        problem
+        "{printed}\n{}",
+        first_difference(&parse.tree, problem)
     );
     prop_assert_eq!(print_problem(&parse.tree), printed);
     Ok(())
@@ -401,8 +399,58 @@ fn problem_strategy() -> impl Strategy<Value = Problem> {
         )
 }
 
+fn comment_text() -> impl Strategy<Value = Comment> {
+    ";[a-z0-9 ;]{0,6}[a-z0-9]".prop_map(|text| Comment {
+        text,
+        span: Span::SYNTHETIC,
+    })
+}
+
+/// Comments for one node: mostly none. At most one trailing comment: a
+/// second one after a typed group cannot be written back in place (see the
+/// printer's limitations); lists with several are covered by the corpus.
+fn trivia_strategy() -> impl Strategy<Value = Trivia> {
+    prop_oneof![
+        6 => Just(Trivia::default()),
+        1 => (prop::collection::vec(comment_text(), 1..3), prop::collection::vec(comment_text(), 0..2))
+            .prop_map(|(leading, trailing)| Trivia { leading, trailing }),
+        1 => prop::collection::vec(comment_text(), 1..2)
+            .prop_map(|trailing| Trivia { leading: Vec::new(), trailing }),
+    ]
+}
+
+/// Puts the comments of `choices` (cycled) on the nodes of `tree` whose
+/// comments the parser keeps where the printer puts them.
+fn comment<T: Walk>(tree: &mut T, choices: Vec<Trivia>) {
+    struct Distribute(std::iter::Cycle<std::vec::IntoIter<Trivia>>);
+    impl VisitMut for Distribute {
+        fn trivia(&mut self, trivia: &mut Trivia) {
+            *trivia = self.0.next().unwrap_or_default();
+        }
+    }
+    tree.walk_mut(&mut Distribute(choices.into_iter().cycle()));
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn generated_domains_with_comments_round_trip(
+        mut domain in domain_strategy(),
+        choices in prop::collection::vec(trivia_strategy(), 1..40),
+    ) {
+        comment(&mut domain, choices);
+        check_domain_round_trip(&domain)?;
+    }
+
+    #[test]
+    fn generated_problems_with_comments_round_trip(
+        mut problem in problem_strategy(),
+        choices in prop::collection::vec(trivia_strategy(), 1..40),
+    ) {
+        comment(&mut problem, choices);
+        check_problem_round_trip(&problem)?;
+    }
 
     #[test]
     fn generated_domains_round_trip(domain in domain_strategy()) {
@@ -450,9 +498,29 @@ fn benchmark_corpus_prints_and_reparses() {
 }
 
 fn check_file(text: &str) -> Result<(), String> {
+    check_text(text, true)
+}
+
+/// parse -> print -> parse, as the fuzz target does. With `require_clean`
+/// a parse error is a failure; otherwise the checks after printing apply
+/// only to inputs without errors (and nothing may panic).
+fn check_text(text: &str, require_clean: bool) -> Result<(), String> {
     let parse = parse_file(text, FileId(0));
     if parse.has_errors() {
-        return Err(format!("parse errors: {:?}", parse.diagnostics[0].message));
+        if require_clean {
+            return Err(format!("parse errors: {:?}", parse.diagnostics[0].message));
+        }
+        // Printing a tree with errors must not panic either.
+        match &parse.tree {
+            Some(PddlFile::Domain(domain)) => {
+                parse_domain(&print_domain(domain), FileId(0));
+            }
+            Some(PddlFile::Problem(problem)) => {
+                parse_problem(&print_problem(problem), FileId(0));
+            }
+            None => {}
+        }
+        return Ok(());
     }
     match parse.tree {
         Some(PddlFile::Domain(domain)) => {
@@ -487,9 +555,61 @@ fn check_file(text: &str) -> Result<(), String> {
                 return Err("printer is not a fixpoint".into());
             }
         }
-        None => return Err("neither a domain nor a problem".into()),
+        None if require_clean => return Err("neither a domain nor a problem".into()),
+        None => {}
     }
     Ok(())
+}
+
+/// Runs `check` on every file directly in `dir` and reports all failures.
+fn check_folder(dir: &std::path::Path, check: impl Fn(&str) -> Result<(), String>) -> usize {
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .unwrap_or_else(|error| panic!("cannot read {}: {error}", dir.display()))
+        .flatten()
+        .map(|it| it.path())
+        .filter(|it| it.is_file())
+        .collect();
+    files.sort();
+    let failures: Vec<String> = files
+        .iter()
+        .filter_map(|path| {
+            let bytes = std::fs::read(path).expect("readable");
+            let text = String::from_utf8_lossy(&bytes);
+            check(&text)
+                .err()
+                .map(|message| format!("{}: {message}", path.display()))
+        })
+        .collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    files.len()
+}
+
+/// Inputs the fuzz target once crashed on (see `fuzz/fuzz_targets/roundtrip.rs`).
+#[test]
+fn fuzz_regressions() {
+    let dir = std::env::var_os("FUZZ_REGRESSIONS").map_or_else(
+        || std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions"),
+        std::path::PathBuf::from,
+    );
+    let n_files = check_folder(&dir, |text| check_text(text, false));
+    assert!(n_files > 0);
+}
+
+/// The project's own `corpus/` files round-trip like the benchmarks.
+#[test]
+fn project_corpus_prints_and_reparses() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../corpus");
+    let files = pddl_files(&root);
+    let failures: Vec<String> = files
+        .iter()
+        .filter_map(|path| {
+            let text = std::fs::read_to_string(path).expect("corpus files are UTF-8");
+            check_file(&text)
+                .err()
+                .map(|message| format!("{}: {message}", path.display()))
+        })
+        .collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 /// The first line where the span-free debug dumps of two trees differ, for
@@ -521,4 +641,64 @@ fn first_difference<T: pddl_parse::visit::Walk + Clone + std::fmt::Debug>(
         context(&reparsed),
         context(&original)
     )
+}
+
+const EVERY_FORM_DOMAIN: &str = "\
+(define (domain every-form)
+  (:requirements :durative-actions :fluents :derived-predicates :preferences :constraints :time :action-costs)
+  (:types truck place - object Depot - place)
+  (:constants home - (either place truck))
+  (:predicates (at ?t - truck ?p - place) (ready) (safe ?t - truck))
+  (:functions (fuel ?t - truck) - number (total-cost) (where ?t - truck) - place)
+  (:constraints (and (always (ready)) (within 10 (ready)) (hold-during 2 5 (ready))
+    (preference p1 (sometime-after (ready) (ready))) (at-most-once (ready))))
+  (:derived (safe ?t - truck) (exists (?p - place) (and (at ?t ?p) (not (= ?p home)))))
+  (:durative-action drive
+    :parameters (?t - truck ?from ?to - place)
+    :duration (and (>= ?duration 1.5) (<= ?duration (* 2 (fuel ?t))))
+    :condition (and (at start (at ?t ?from)) (over all (ready)) (at end (>= (fuel ?t) 0)))
+    :effect (and (at start (not (at ?t ?from))) (at end (at ?t ?to))
+      (at end (decrease (fuel ?t) (* 0.5 ?duration))) (at end (assign (where ?t) ?to))))
+  (:process burn
+    :parameters (?t - truck)
+    :precondition (ready)
+    :effect (decrease (fuel ?t) (* #t 0.1)))
+  (:event empty
+    :parameters (?t - truck)
+    :precondition (<= (fuel ?t) 0)
+    :effect (not (ready)))
+  (:action refuel
+    :parameters (?t - truck)
+    :precondition (and (imply (ready) (safe ?t)) (or (ready) (not (ready)))
+      (forall (?p - place) (not (at ?t ?p))) (preference p2 (ready)))
+    :effect (and (assign (fuel ?t) 10) (increase (total-cost) 1) (scale-up (fuel ?t) 2)
+      (scale-down (fuel ?t) 2) (forall (?p - place) (when (at ?t ?p) (not (at ?t ?p))))))
+)
+";
+
+const EVERY_FORM_PROBLEM: &str = "\
+(define (problem every-form-1) (:domain every-form)
+  (:requirements :timed-initial-literals)
+  (:objects t1 - truck depot0 - Depot)
+  (:init (at t1 depot0) (= (fuel t1) -2.50) (= (total-cost) 0) (= (where t1) depot0)
+    (at 10 (ready)) (at 12.5 (not (ready))))
+  (:goal (and (preference g1 (at t1 home)) (ready)))
+  (:constraints (sometime (ready)))
+  (:metric minimize (+ (* 2 (total-cost)) (is-violated g1) total-time)))
+";
+
+/// Every form of the grammar survives print -> parse, and the print is
+/// snapshotted so layout changes are reviewed.
+#[test]
+fn every_form_round_trips() {
+    for text in [EVERY_FORM_DOMAIN, EVERY_FORM_PROBLEM] {
+        check_file(text).unwrap_or_else(|message| panic!("{message}\n{text}"));
+    }
+    let domain = parse_domain(EVERY_FORM_DOMAIN, FileId(0)).tree;
+    let problem = parse_problem(EVERY_FORM_PROBLEM, FileId(0)).tree;
+    insta::assert_snapshot!(format!(
+        "{}\n{}",
+        print_domain(&domain),
+        print_problem(&problem)
+    ));
 }

@@ -76,7 +76,7 @@ pub struct Relaxation {
 
 impl Relaxation {
     /// Builds the relaxed task for `kind` (not `Blind`).
-    pub fn new(task: &Task, kind: HeuristicKind) -> Relaxation {
+    pub fn new(task: &Task, kind: HeuristicKind, unit_costs: bool) -> Relaxation {
         let n_facts = task.n_facts();
         let n_num = task.num_conds.len();
         let goal_node = (n_facts + n_num) as u32;
@@ -104,10 +104,11 @@ impl Relaxation {
             dynamic: Vec::new(),
         };
         for (op_idx, op) in task.ops.iter().enumerate() {
-            builder.push(op_idx as u32, op.cost, &[&op.pre], &op.effects);
+            let cost = if unit_costs { 1.0 } else { op.cost };
+            builder.push(op_idx as u32, cost, &[&op.pre], &op.effects);
             for cond in &op.cond_effects {
                 for disjunct in &cond.condition {
-                    builder.push(op_idx as u32, op.cost, &[&op.pre, disjunct], &cond.effects);
+                    builder.push(op_idx as u32, cost, &[&op.pre, disjunct], &cond.effects);
                 }
             }
         }
@@ -206,18 +207,7 @@ impl Relaxation {
         state: &State,
         helpful: Option<&mut Vec<OpId>>,
     ) -> Option<f64> {
-        let goal_cost = self.propagate(task, state);
-        if !goal_cost.is_finite() {
-            if let Some(helpful) = helpful {
-                helpful.clear();
-            }
-            return None;
-        }
-        let wants_plan = self.kind == HeuristicKind::Hmrp || helpful.is_some();
-        if !wants_plan {
-            return Some(goal_cost);
-        }
-        let plan_cost = self.extract(helpful);
+        let (goal_cost, plan_cost) = self.evaluate_both(task, state, helpful, false)?;
         Some(if self.kind == HeuristicKind::Hmrp {
             plan_cost
         } else {
@@ -225,7 +215,38 @@ impl Relaxation {
         })
     }
 
+    /// `(goal cost, relaxed plan cost)`: hadd and hmrp from one propagation
+    /// (hmax and the plan cost under hmax supporters for `Hmax`). The plan
+    /// is only extracted when needed (`Hmrp`, helpful actions or `both`);
+    /// otherwise the second value repeats the first.
+    pub fn evaluate_both(
+        &mut self,
+        task: &Task,
+        state: &State,
+        helpful: Option<&mut Vec<OpId>>,
+        both: bool,
+    ) -> Option<(f64, f64)> {
+        let goal_cost = self.propagate(task, state);
+        if !goal_cost.is_finite() {
+            if let Some(helpful) = helpful {
+                helpful.clear();
+            }
+            return None;
+        }
+        let wants_plan = both || self.kind == HeuristicKind::Hmrp || helpful.is_some();
+        if !wants_plan {
+            return Some((goal_cost, goal_cost));
+        }
+        let plan_cost = self.extract(helpful);
+        Some((goal_cost, plan_cost))
+    }
+
     fn propagate(&mut self, task: &Task, state: &State) -> f64 {
+        // hadd sums precondition costs; hmax and hmrp take the maximum
+        // (hmrp only needs supporters, and max settles the goal much
+        // earlier, as ENHSP's `conjunctionsMax`). Numeric repetition costs
+        // are additive for hadd and hmrp.
+        let sum_pre = self.kind == HeuristicKind::Hadd;
         let additive = self.kind != HeuristicKind::Hmax;
         self.cost.fill(f64::INFINITY);
         self.closed.fill(false);
@@ -274,7 +295,7 @@ impl Relaxation {
             for pos in start..end {
                 let action = self.consumers[pos] as usize;
                 self.unsat[action] -= 1;
-                if additive {
+                if sum_pre {
                     self.acc[action] += node_cost;
                 } else {
                     self.acc[action] = self.acc[action].max(node_cost);
