@@ -69,6 +69,13 @@ pub enum Command {
         /// The plan (POPF, ENHSP, IPC/VAL or Metric-FF format, detected).
         plan: PathBuf,
     },
+    /// Run the paper's experiments (section 5.1): plan, execute, refine, repeat.
+    Experiment(crate::cmd::experiment::ExperimentArgs),
+    /// The simulated NAO: serve it over TCP, draw its success region.
+    Nao {
+        #[command(subcommand)]
+        command: crate::cmd::nao::NaoCommand,
+    },
 }
 
 #[derive(Debug, Args)]

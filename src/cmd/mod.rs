@@ -2,8 +2,10 @@
 
 pub mod attributes;
 mod check;
+pub mod experiment;
 pub mod experience;
 mod fmt;
+pub mod nao;
 mod history;
 mod plan;
 pub mod refine;
@@ -100,6 +102,8 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
             problem,
             plan,
         } => validate::run(&domain, &problem, &plan),
+        Command::Experiment(args) => experiment::run(&args),
+        Command::Nao { command } => nao::run(&command),
     }
 }
 

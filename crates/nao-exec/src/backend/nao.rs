@@ -12,8 +12,7 @@
 //! grip would also fail with the cup straight ahead (the best angle), the
 //! angle is a cause when it would also fail from the best distance; when
 //! both counterfactuals succeed the failure is the combination (the
-//! paper's collective anomaly), which the paper's relationship graph
-//! blames on the angle, the slave attribute.
+//! paper's collective anomaly) and both attributes are its causes.
 
 use std::collections::BTreeMap;
 
@@ -46,9 +45,9 @@ pub trait ArmModel {
 pub struct GripVerdict {
     /// Whether it succeeded.
     pub success: bool,
-    /// The distance alone makes it fail.
+    /// The distance is a cause: alone, or in combination with the angle.
     pub distance_cause: bool,
-    /// The angle alone makes it fail, or the combination does.
+    /// The angle is a cause: alone, or in combination with the distance.
     pub angle_cause: bool,
 }
 
@@ -62,11 +61,12 @@ pub fn grip_verdict(arm: &dyn ArmModel, distance_cm: f64, angle_deg: f64) -> Gri
         };
     }
     let distance_cause = !arm.grip_succeeds(distance_cm, arm.best_angle_deg());
-    let angle_alone = !arm.grip_succeeds(arm.best_distance_cm(), angle_deg);
+    let angle_cause = !arm.grip_succeeds(arm.best_distance_cm(), angle_deg);
+    let combination = !distance_cause && !angle_cause;
     GripVerdict {
         success: false,
-        distance_cause,
-        angle_cause: angle_alone || !distance_cause,
+        distance_cause: distance_cause || combination,
+        angle_cause: angle_cause || combination,
     }
 }
 

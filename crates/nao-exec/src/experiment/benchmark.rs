@@ -99,6 +99,10 @@ pub fn run_benchmark(
         .map(|it| with_bound(it, fault.function, fault.truth_value))
         .collect();
     let truth_domain = domain.clone();
+    let truly_unsolvable = truths
+        .iter()
+        .filter(|truth| !super::solvable(&truth_domain, truth, &planner))
+        .count();
     let mut robot = |_pass: Pass, index: usize| -> Result<Box<dyn Backend>, ExperimentError> {
         let backend = TrueModelBackend::new(truth_domain.clone(), truths[index].clone())
             .map_err(|it| ExperimentError::Model(it.to_string()))?;
@@ -112,5 +116,7 @@ pub fn run_benchmark(
         robot: &mut robot,
         planner,
     };
-    run_procedure(procedure, make_learner, store, on_episode)
+    let mut result = run_procedure(procedure, make_learner, store, on_episode)?;
+    result.truly_unsolvable = Some(truly_unsolvable);
+    Ok(result)
 }

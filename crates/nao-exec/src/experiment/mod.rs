@@ -20,6 +20,7 @@
 //! [`run_procedure`] is domain-independent: [`kitchen`] builds the NAO
 //! scenarios, [`benchmark`] the true-model runs on benchmark domains.
 
+pub mod adkra_learner;
 pub mod benchmark;
 pub mod kitchen;
 pub mod learner;
@@ -284,7 +285,27 @@ pub fn run_kitchen(
     };
     let mut result = run_procedure(procedure, make_learner, store, on_episode)?;
     result.paper = Some(scenario.paper_counts());
+    let reference_arm = NaoSim::default();
+    let truly_unsolvable = episodes
+        .iter()
+        .zip(&truths)
+        .filter(|(episode, truth)| match robot_kind {
+            KitchenRobot::Sim => !episode.candidate_distances_cm.iter().any(|distance| {
+                crate::backend::ArmModel::grip_succeeds(&reference_arm, *distance, episode.angle_deg)
+            }),
+            KitchenRobot::TrueModel => !solvable(&truth_domain, truth, &config.planner),
+        })
+        .count();
+    result.truly_unsolvable = Some(truly_unsolvable);
     Ok(result)
+}
+
+/// Whether the planner finds a plan.
+pub fn solvable(domain: &Domain, problem: &Problem, planner: &planner::Config) -> bool {
+    matches!(
+        planner::solve(domain, problem, planner).status,
+        planner::Status::Solved { .. }
+    )
 }
 
 /// Whether a task failed (an action failed; unknown outcomes excluded).

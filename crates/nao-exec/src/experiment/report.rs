@@ -114,42 +114,34 @@ pub struct DetectionCounts {
 }
 
 impl DetectionCounts {
-    /// The rates from the three counts.
-    // FIXME: use adkra::metrics once the engine lands on main.
+    /// The rates from the three counts (adkra's Table 1 function).
     pub fn from_counts(obs: u64, tp: u64, fn_: u64) -> DetectionCounts {
-        let fp = obs.saturating_sub(tp + fn_);
-        let ratio = |numerator: u64, denominator: u64| {
-            (denominator > 0).then(|| numerator as f64 / denominator as f64)
-        };
-        DetectionCounts {
-            obs,
-            tp,
-            fn_,
-            fp,
-            precision: ratio(tp, tp + fp),
-            accuracy: ratio(tp, obs),
-            fnr: ratio(fn_, tp + fn_),
-            tpr: ratio(tp, tp + fn_),
-        }
+        DetectionCounts::from_metrics(adkra::metrics::DetectionMetrics::from_counts(obs, tp, fn_))
     }
 
     /// Table 1 over observations.
     pub fn of(observations: &[FailureObservation]) -> DetectionCounts {
-        let mut tp = 0;
-        let mut fn_ = 0;
-        for observation in observations {
-            if observation
-                .found
-                .intersection(&observation.causes)
-                .next()
-                .is_some()
-            {
-                tp += 1;
-            } else if observation.found.is_empty() {
-                fn_ += 1;
-            }
+        let converted: Vec<adkra::metrics::FailureObservation> = observations
+            .iter()
+            .map(|it| adkra::metrics::FailureObservation {
+                found: it.found.clone(),
+                causes: it.causes.clone(),
+            })
+            .collect();
+        DetectionCounts::from_metrics(adkra::metrics::detection_metrics(&converted))
+    }
+
+    fn from_metrics(metrics: adkra::metrics::DetectionMetrics) -> DetectionCounts {
+        DetectionCounts {
+            obs: metrics.observations,
+            tp: metrics.true_positives,
+            fn_: metrics.false_negatives,
+            fp: metrics.false_positives,
+            precision: metrics.precision,
+            accuracy: metrics.accuracy,
+            fnr: metrics.false_negative_rate,
+            tpr: metrics.true_positive_rate,
         }
-        DetectionCounts::from_counts(observations.len() as u64, tp, fn_)
     }
 }
 
@@ -170,6 +162,9 @@ pub struct ScenarioResult {
     pub observations: Vec<FailureObservation>,
     /// The paper's (Obs, TP, FN), for the kitchen scenarios.
     pub paper: Option<(u64, u64, u64)>,
+    /// Episodes the true robot cannot do at all (no candidate works), so
+    /// an `unsolvable` in the repeat pass beyond these is over-caution.
+    pub truly_unsolvable: Option<usize>,
     /// The refined domain.
     pub refined_domain: Option<Domain>,
     /// The learner's refined problem.
@@ -187,6 +182,7 @@ impl ScenarioResult {
             repeat: PassResult::default(),
             observations: Vec::new(),
             paper: None,
+            truly_unsolvable: None,
             refined_domain: None,
             refined_problem: None,
         }
@@ -297,13 +293,16 @@ pub fn summary_table(results: &[ScenarioResult], targets: &[Target]) -> String {
         |value: Option<f64>| value.map_or("-".to_owned(), |it| format!("{:.1}%", 100.0 * it));
     let _ = writeln!(
         res,
-        "{:<22} {:>8} {:>8} {:>8} {:>8}   (unsolvable in repeat)",
+        "{:<22} {:>8} {:>8} {:>8} {:>8}   repeat: refused (truly impossible)",
         "failures", "episodes", "without", "learning", "repeat"
     );
     for it in results {
+        let truly = it
+            .truly_unsolvable
+            .map_or("?".to_owned(), |it| it.to_string());
         let _ = writeln!(
             res,
-            "{:<22} {:>8} {:>8} {:>8} {:>8}   ({})",
+            "{:<22} {:>8} {:>8} {:>8} {:>8}   {} ({truly})",
             it.name,
             it.episodes,
             it.without.failures,

@@ -1,0 +1,70 @@
+//! ADKRA's engine ([`adkra::Adkra`], Algorithm 1) as the experiment's
+//! [`Learner`].
+
+use adkra::experience::Execution;
+use adkra::metrics::{found_per_failure, Found};
+use adkra::store::ExperienceStore;
+use adkra::{Adkra, Event};
+use pddl_parse::{Domain, Problem};
+
+use super::{ExperimentError, Learner};
+use crate::exec::{ExecError, Learning};
+
+/// The engine, fed one execution at a time.
+pub struct AdkraLearner {
+    engine: Adkra,
+}
+
+impl AdkraLearner {
+    /// An engine over `domain` and `problem`; with a store, it records its
+    /// KB versions and refinements there (the executions are the
+    /// executor's to insert, through its own connection).
+    pub fn new(
+        domain: Domain,
+        problem: Problem,
+        config: adkra::Config,
+        store: Option<ExperienceStore>,
+    ) -> Result<AdkraLearner, ExperimentError> {
+        let engine = Adkra::new(domain, problem, config, store)
+            .map_err(|error| ExperimentError::Model(format!("ADKRA: {error}")))?;
+        Ok(AdkraLearner { engine })
+    }
+
+    /// The engine.
+    pub fn engine(&self) -> &Adkra {
+        &self.engine
+    }
+}
+
+impl Learner for AdkraLearner {
+    fn domain(&self) -> &Domain {
+        self.engine.domain()
+    }
+
+    fn problem(&self) -> &Problem {
+        self.engine.problem()
+    }
+
+    fn observe(&mut self, execution: &Execution) -> Result<Learning, ExecError> {
+        let events = self
+            .engine
+            .observe(execution)
+            .map_err(|error| ExecError::Refine(error.to_string()))?;
+        let blamed = found_per_failure(&events, Found::Detected)
+            .into_iter()
+            .flat_map(|(_, attributes)| attributes)
+            .collect();
+        let changed = events
+            .iter()
+            .any(|event| matches!(event, Event::Refinement(_) | Event::Reverted { .. }));
+        let notes = events
+            .iter()
+            .map(|event| serde_json::to_string(event).unwrap_or_default())
+            .collect();
+        Ok(Learning {
+            blamed,
+            changed,
+            notes,
+        })
+    }
+}

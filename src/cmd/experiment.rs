@@ -1,0 +1,410 @@
+//! `pddl-refine experiment`: the paper's testing procedure (section 5.1) on
+//! the kitchen's four fault scenarios and on benchmark domains with an
+//! injected fault; writes `report.json`, the refined files, the experience
+//! databases and Figure 18, and prints the summary table.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use adkra::store::ExperienceStore;
+use clap::{Args, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use nao_exec::experiment::adkra_learner::AdkraLearner;
+use nao_exec::experiment::benchmark::{self, BenchmarkInput};
+use nao_exec::experiment::report::{self, ScenarioResult, Target};
+use nao_exec::experiment::{
+    run_kitchen, ExperimentError, KitchenConfig, KitchenRobot, KitchenScenario, Learner,
+};
+use pddl_parse::{Domain, Problem};
+use serde_json::json;
+
+use crate::cmd::{print_stdout, CliError};
+use crate::fsutil::write_atomic;
+
+#[derive(Debug, Args)]
+pub struct ExperimentArgs {
+    /// `distance`, `angle`, `collective`, `group`, `kitchen` (the four),
+    /// `benchmark:<domain>` (delivery, counters), `benchmarks` (both), or
+    /// `all` (kitchen and benchmarks); several comma-separated.
+    #[arg(long, default_value = "all")]
+    pub scenario: String,
+    /// Random problems per kitchen scenario (benchmarks use at most this
+    /// many of their problems).
+    #[arg(long, default_value_t = 100)]
+    pub episodes: usize,
+    /// Seed of the problems and the sensor noise.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Simulated NAO sensor noise; `both` runs the kitchen twice.
+    #[arg(long, value_enum, default_value_t = NoiseArg::Both)]
+    pub noise: NoiseArg,
+    /// ADKRA's learner.
+    #[arg(long, value_enum, default_value_t = LearnerArg::Paper)]
+    pub learner: LearnerArg,
+    /// ADKRA's anomaly detector.
+    #[arg(long, value_enum, default_value_t = DetectorArg::Paper)]
+    pub detector: DetectorArg,
+    /// The kitchen's robot: the kinematic simulator or the true model.
+    #[arg(long, value_enum, default_value_t = RobotArg::Sim)]
+    pub robot: RobotArg,
+    /// Output directory.
+    #[arg(long, default_value = "experiment-out")]
+    pub out: PathBuf,
+    /// The benchmark folder (default: ../shared/benchmarks/numeric).
+    #[arg(long)]
+    pub benchmarks: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum NoiseArg {
+    Off,
+    Nao,
+    Both,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum LearnerArg {
+    Paper,
+    Safe,
+    VersionSpace,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum DetectorArg {
+    Paper,
+    Density,
+    Collective,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum RobotArg {
+    Sim,
+    Truth,
+}
+
+/// What to run, decoded from `--scenario`.
+#[derive(Debug, Default)]
+struct Selection {
+    kitchen: Vec<KitchenScenario>,
+    benchmarks: Vec<&'static benchmark::BenchmarkFault>,
+    /// `all` asks for benchmarks only if the folder exists.
+    benchmarks_optional: bool,
+}
+
+fn select(text: &str) -> Result<Selection, CliError> {
+    let mut res = Selection::default();
+    for item in text.split(',').map(str::trim).filter(|it| !it.is_empty()) {
+        match item.to_ascii_lowercase().as_str() {
+            "all" => {
+                res.kitchen.extend(KitchenScenario::ALL);
+                res.benchmarks.extend(benchmark::FAULTS.iter());
+                res.benchmarks_optional = true;
+            }
+            "kitchen" => res.kitchen.extend(KitchenScenario::ALL),
+            "benchmarks" => res.benchmarks.extend(benchmark::FAULTS.iter()),
+            other => {
+                if let Some(domain) = other.strip_prefix("benchmark:") {
+                    let fault = benchmark::fault_for(domain).ok_or_else(|| {
+                        CliError::usage(format!(
+                            "no fault defined for benchmark `{domain}`, expected one of: {}",
+                            benchmark::FAULTS.map(|it| it.domain).join(", ")
+                        ))
+                    })?;
+                    res.benchmarks.push(fault);
+                } else if let Some(scenario) = KitchenScenario::from_name(other) {
+                    res.kitchen.push(scenario);
+                } else {
+                    return Err(CliError::usage(format!(
+                        "unknown scenario `{item}`, expected distance, angle, collective, group, kitchen, benchmark:<domain>, benchmarks or all"
+                    )));
+                }
+            }
+        }
+    }
+    res.kitchen.dedup();
+    res.benchmarks.dedup_by_key(|it| it.domain);
+    if res.kitchen.is_empty() && res.benchmarks.is_empty() {
+        return Err(CliError::usage("no scenario selected"));
+    }
+    Ok(res)
+}
+
+pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
+    let started = Instant::now();
+    let selection = select(&args.scenario)?;
+    let benchmark_dir = args
+        .benchmarks
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("../shared/benchmarks/numeric"));
+    let mut benchmark_inputs = Vec::new();
+    for fault in &selection.benchmarks {
+        let dir = benchmark_dir.join(fault.domain);
+        if !dir.is_dir() && selection.benchmarks_optional {
+            eprintln!(
+                "notice: {} is absent; skipping the benchmark runs",
+                dir.display()
+            );
+            continue;
+        }
+        benchmark_inputs.push((*fault, read_benchmark(&dir, args.episodes)?));
+    }
+    let noise_settings: &[bool] = match args.noise {
+        NoiseArg::Off => &[false],
+        NoiseArg::Nao => &[true],
+        NoiseArg::Both => &[false, true],
+    };
+    let n_kitchen_runs = selection.kitchen.len() * noise_settings.len();
+    let total_episodes = 3 * (n_kitchen_runs * args.episodes
+        + benchmark_inputs
+            .iter()
+            .map(|(_, input)| input.problem_texts.len())
+            .sum::<usize>());
+    let progress = progress_bar(total_episodes as u64);
+
+    std::fs::create_dir_all(&args.out).map_err(|err| CliError::io(&args.out, err))?;
+    let adkra_config = adkra::Config {
+        detector: match args.detector {
+            DetectorArg::Paper => adkra::DetectorKind::Paper,
+            DetectorArg::Density => adkra::DetectorKind::Density,
+            DetectorArg::Collective => adkra::DetectorKind::Collective,
+        },
+        learner: match args.learner {
+            LearnerArg::Paper => adkra::LearnerKind::Paper,
+            LearnerArg::Safe => adkra::LearnerKind::Safe,
+            LearnerArg::VersionSpace => adkra::LearnerKind::VersionSpace,
+        },
+        ..adkra::Config::default()
+    };
+    let planner_config = planner::Config {
+        timeout: Some(Duration::from_secs(10)),
+        ..planner::Config::default()
+    };
+
+    let mut by_noise: Vec<(bool, Vec<ScenarioResult>)> = Vec::new();
+    for &noise in noise_settings {
+        let label = if noise { "noise-nao" } else { "noise-off" };
+        let mut results = Vec::new();
+        for &scenario in &selection.kitchen {
+            progress.set_message(format!("{} ({label})", scenario.name()));
+            let dir = args.out.join(label).join(scenario.name());
+            let (mut store, engine_store) = open_stores(&dir)?;
+            let mut engine_store = Some(engine_store);
+            let mut make_learner = learner_factory(&adkra_config, &mut engine_store);
+            let config = KitchenConfig {
+                episodes: args.episodes,
+                seed: args.seed,
+                noise,
+                robot: match args.robot {
+                    RobotArg::Sim => KitchenRobot::Sim,
+                    RobotArg::Truth => KitchenRobot::TrueModel,
+                },
+                planner: planner_config.clone(),
+            };
+            let result = run_kitchen(
+                scenario,
+                &config,
+                &mut make_learner,
+                Some(&mut store),
+                &mut |_, _| progress.inc(1),
+            )
+            .map_err(experiment_error)?;
+            write_scenario(&dir, &result)?;
+            results.push(result);
+        }
+        by_noise.push((noise, results));
+    }
+
+    let mut benchmark_results = Vec::new();
+    for (fault, input) in &benchmark_inputs {
+        progress.set_message(format!("benchmark:{}", fault.domain));
+        let dir = args.out.join(format!("benchmark-{}", fault.domain));
+        let (mut store, engine_store) = open_stores(&dir)?;
+        let mut engine_store = Some(engine_store);
+        let mut make_learner = learner_factory(&adkra_config, &mut engine_store);
+        let result = benchmark::run_benchmark(
+            fault,
+            input,
+            planner_config.clone(),
+            &mut make_learner,
+            Some(&mut store),
+            &mut |_, _| progress.inc(1),
+        )
+        .map_err(experiment_error)?;
+        write_scenario(&dir, &result)?;
+        benchmark_results.push(result);
+    }
+    progress.finish_and_clear();
+
+    let mut targets: Vec<Target> = Vec::new();
+    for (noise, results) in &by_noise {
+        targets.extend(report::kitchen_targets(results, *noise));
+    }
+    let settings = json!({
+        "episodes": args.episodes,
+        "seed": args.seed,
+        "noise": format!("{:?}", args.noise).to_ascii_lowercase(),
+        "learner": format!("{:?}", args.learner).to_ascii_lowercase(),
+        "detector": format!("{:?}", args.detector).to_ascii_lowercase(),
+        "robot": format!("{:?}", args.robot).to_ascii_lowercase(),
+    });
+    // `scenarios` holds the first noise setting's kitchen rows and the
+    // benchmarks; with `--noise both`, the noisy kitchen rows go to
+    // `noisy_scenarios`.
+    let mut main_rows: Vec<ScenarioResult> = by_noise
+        .first()
+        .map(|(_, results)| results.clone())
+        .unwrap_or_default();
+    main_rows.extend(benchmark_results.iter().cloned());
+    let mut report_value = report::report_json(&main_rows, &targets, settings);
+    if let Some((_, noisy)) = by_noise.get(1) {
+        report_value["noisy_scenarios"] = noisy
+            .iter()
+            .map(ScenarioResult::to_json)
+            .collect::<Vec<_>>()
+            .into();
+    }
+    let report_path = args.out.join("report.json");
+    let mut report_text = serde_json::to_string_pretty(&report_value).unwrap_or_default();
+    report_text.push('\n');
+    write_atomic(&report_path, report_text.as_bytes())
+        .map_err(|err| CliError::io(&report_path, err))?;
+
+    let mut summary = String::new();
+    for (noise, results) in &by_noise {
+        let label = if *noise {
+            "kitchen, simulated NAO sensor noise"
+        } else {
+            "kitchen, noise-free"
+        };
+        summary.push_str(&format!("== {label}\n"));
+        let own_targets = report::kitchen_targets(results, *noise);
+        summary.push_str(&report::summary_table(results, &own_targets));
+        summary.push('\n');
+    }
+    if !benchmark_results.is_empty() {
+        summary.push_str("== benchmarks (true-model backend, injected faults)\n");
+        summary.push_str(&report::summary_table(&benchmark_results, &[]));
+        for (fault, _) in &benchmark_inputs {
+            summary.push_str(&format!("  {}: {}\n", fault.domain, fault.description));
+        }
+        summary.push('\n');
+    }
+    summary.push_str(&format!(
+        "wrote {} in {:.1} s\n",
+        args.out.display(),
+        started.elapsed().as_secs_f64()
+    ));
+    let summary_path = args.out.join("summary.txt");
+    write_atomic(&summary_path, summary.as_bytes())
+        .map_err(|err| CliError::io(&summary_path, err))?;
+    print_stdout(&summary)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn progress_bar(total: u64) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(total);
+    if let Ok(style) =
+        ProgressStyle::with_template("{bar:40} {pos}/{len} episodes  {msg}  [{elapsed}]")
+    {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// The experience database of one scenario, fresh: one connection for the
+/// executor's executions, one for the engine's KB versions and refinements.
+fn open_stores(dir: &Path) -> Result<(ExperienceStore, ExperienceStore), CliError> {
+    std::fs::create_dir_all(dir).map_err(|err| CliError::io(dir, err))?;
+    let path = dir.join("experience.db");
+    for suffix in ["", "-wal", "-shm"] {
+        let file = PathBuf::from(format!("{}{suffix}", path.display()));
+        if file.exists() {
+            std::fs::remove_file(&file).map_err(|err| CliError::io(&file, err))?;
+        }
+    }
+    let open = |path: &Path| {
+        ExperienceStore::open(path).map_err(|err| CliError::Message {
+            message: format!("{}: {err}", path.display()),
+            code: crate::cmd::exit::INPUT,
+        })
+    };
+    Ok((open(&path)?, open(&path)?))
+}
+
+/// Makes the ADKRA learner, handing it the engine's store connection once.
+fn learner_factory<'a>(
+    config: &'a adkra::Config,
+    engine_store: &'a mut Option<ExperienceStore>,
+) -> impl FnMut(&Domain, &Problem) -> Result<Box<dyn Learner>, ExperimentError> + 'a {
+    move |domain: &Domain, problem: &Problem| -> Result<Box<dyn Learner>, ExperimentError> {
+        let learner = AdkraLearner::new(
+            domain.clone(),
+            problem.clone(),
+            config.clone(),
+            engine_store.take(),
+        )?;
+        Ok(Box::new(learner))
+    }
+}
+
+fn read_benchmark(dir: &Path, max_problems: usize) -> Result<BenchmarkInput, CliError> {
+    let domain_path = dir.join("domain.pddl");
+    let domain_text =
+        std::fs::read_to_string(&domain_path).map_err(|err| CliError::io(&domain_path, err))?;
+    let mut problem_paths: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|err| CliError::io(dir, err))?
+        .filter_map(|entry| entry.ok().map(|it| it.path()))
+        .filter(|path| {
+            path.file_name()
+                .and_then(|it| it.to_str())
+                .is_some_and(|name| name.starts_with('p') && name.ends_with(".pddl"))
+        })
+        .collect();
+    problem_paths.sort();
+    problem_paths.truncate(max_problems);
+    let problem_texts = problem_paths
+        .iter()
+        .map(|path| std::fs::read_to_string(path).map_err(|err| CliError::io(path, err)))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(BenchmarkInput {
+        domain_text,
+        problem_texts,
+    })
+}
+
+/// The refined files and Figure 18 of one scenario.
+fn write_scenario(dir: &Path, result: &ScenarioResult) -> Result<(), CliError> {
+    let write = |name: &str, bytes: &[u8]| {
+        let path = dir.join(name);
+        write_atomic(&path, bytes).map_err(|err| CliError::io(&path, err))
+    };
+    if let Some(domain) = &result.refined_domain {
+        write("refined-domain.pddl", pddl_parse::print_domain(domain).as_bytes())?;
+    }
+    if let Some(problem) = &result.refined_problem {
+        write("refined-problem.pddl", pddl_parse::print_problem(problem).as_bytes())?;
+    }
+    let curves = report::failure_curves(result);
+    let title = format!("{}: failures over episodes (paper Figure 18)", result.name);
+    let svg = nao_exec::svg::line_plot_svg(&title, "episode", "failures so far", &curves);
+    write("failures.svg", svg.as_bytes())?;
+    let png = nao_exec::svg::line_plot_png(&title, "episode", "failures so far", &curves).map_err(
+        |err| CliError::Message {
+            message: format!("{}: {err}", dir.join("failures.png").display()),
+            code: crate::cmd::exit::INPUT,
+        },
+    )?;
+    write("failures.png", &png)
+}
+
+fn experiment_error(error: ExperimentError) -> CliError {
+    CliError::Message {
+        message: error.to_string(),
+        code: crate::cmd::exit::INPUT,
+    }
+}
