@@ -25,13 +25,13 @@ use crate::fsutil::write_atomic;
 
 #[derive(Debug, Args)]
 pub struct ExperimentArgs {
-    /// `distance`, `angle`, `collective`, `group`, `kitchen` (the four),
-    /// `benchmark:<domain>` (delivery, counters), `benchmarks` (both), or
-    /// `all` (kitchen and benchmarks); several comma-separated.
+    /// `distance`, `angle`, `collective`, `group`, `all` (the four),
+    /// `benchmark:<domain>` (delivery, counters) or `benchmarks` (both);
+    /// several comma-separated.
     #[arg(long, default_value = "all")]
     pub scenario: String,
     /// Random problems per kitchen scenario (benchmarks use at most this
-    /// many of their problems).
+    /// many of their first problems, and never more than 5).
     #[arg(long, default_value_t = 100)]
     pub episodes: usize,
     /// Seed of the problems and the sensor noise.
@@ -44,7 +44,7 @@ pub struct ExperimentArgs {
     #[arg(long, value_enum, default_value_t = LearnerArg::Paper)]
     pub learner: LearnerArg,
     /// ADKRA's anomaly detector.
-    #[arg(long, value_enum, default_value_t = DetectorArg::Paper)]
+    #[arg(long, value_enum, default_value_t = DetectorArg::Collective)]
     pub detector: DetectorArg,
     /// The kitchen's robot: the kinematic simulator or the true model.
     #[arg(long, value_enum, default_value_t = RobotArg::Sim)]
@@ -89,20 +89,13 @@ pub enum RobotArg {
 struct Selection {
     kitchen: Vec<KitchenScenario>,
     benchmarks: Vec<&'static benchmark::BenchmarkFault>,
-    /// `all` asks for benchmarks only if the folder exists.
-    benchmarks_optional: bool,
 }
 
 fn select(text: &str) -> Result<Selection, CliError> {
     let mut res = Selection::default();
     for item in text.split(',').map(str::trim).filter(|it| !it.is_empty()) {
         match item.to_ascii_lowercase().as_str() {
-            "all" => {
-                res.kitchen.extend(KitchenScenario::ALL);
-                res.benchmarks.extend(benchmark::FAULTS.iter());
-                res.benchmarks_optional = true;
-            }
-            "kitchen" => res.kitchen.extend(KitchenScenario::ALL),
+            "all" | "kitchen" => res.kitchen.extend(KitchenScenario::ALL),
             "benchmarks" => res.benchmarks.extend(benchmark::FAULTS.iter()),
             other => {
                 if let Some(domain) = other.strip_prefix("benchmark:") {
@@ -141,14 +134,8 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
     let mut benchmark_inputs = Vec::new();
     for fault in &selection.benchmarks {
         let dir = benchmark_dir.join(fault.domain);
-        if !dir.is_dir() && selection.benchmarks_optional {
-            eprintln!(
-                "notice: {} is absent; skipping the benchmark runs",
-                dir.display()
-            );
-            continue;
-        }
-        benchmark_inputs.push((*fault, read_benchmark(&dir, args.episodes)?));
+        let n_problems = args.episodes.min(benchmark::MAX_PROBLEMS);
+        benchmark_inputs.push((*fault, read_benchmark(&dir, n_problems)?));
     }
     let noise_settings: &[bool] = match args.noise {
         NoiseArg::Off => &[false],
@@ -156,11 +143,12 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
         NoiseArg::Both => &[false, true],
     };
     let n_kitchen_runs = selection.kitchen.len() * noise_settings.len();
-    let total_episodes = 3 * (n_kitchen_runs * args.episodes
-        + benchmark_inputs
-            .iter()
-            .map(|(_, input)| input.problem_texts.len())
-            .sum::<usize>());
+    let total_episodes = 3
+        * (n_kitchen_runs * args.episodes
+            + benchmark_inputs
+                .iter()
+                .map(|(_, input)| input.problem_texts.len())
+                .sum::<usize>());
     let progress = progress_bar(total_episodes as u64);
 
     std::fs::create_dir_all(&args.out).map_err(|err| CliError::io(&args.out, err))?;
@@ -178,7 +166,7 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
         ..adkra::Config::default()
     };
     let planner_config = planner::Config {
-        timeout: Some(Duration::from_secs(10)),
+        timeout: Some(Duration::from_secs(2)),
         ..planner::Config::default()
     };
 
@@ -384,10 +372,16 @@ fn write_scenario(dir: &Path, result: &ScenarioResult) -> Result<(), CliError> {
         write_atomic(&path, bytes).map_err(|err| CliError::io(&path, err))
     };
     if let Some(domain) = &result.refined_domain {
-        write("refined-domain.pddl", pddl_parse::print_domain(domain).as_bytes())?;
+        write(
+            "refined-domain.pddl",
+            pddl_parse::print_domain(domain).as_bytes(),
+        )?;
     }
     if let Some(problem) = &result.refined_problem {
-        write("refined-problem.pddl", pddl_parse::print_problem(problem).as_bytes())?;
+        write(
+            "refined-problem.pddl",
+            pddl_parse::print_problem(problem).as_bytes(),
+        )?;
     }
     let curves = report::failure_curves(result);
     let title = format!("{}: failures over episodes (paper Figure 18)", result.name);

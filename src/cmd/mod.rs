@@ -2,11 +2,11 @@
 
 pub mod attributes;
 mod check;
-pub mod experiment;
 pub mod experience;
+pub mod experiment;
 mod fmt;
-pub mod nao;
 mod history;
+pub mod nao;
 mod plan;
 pub mod refine;
 mod revert;

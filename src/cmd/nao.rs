@@ -60,7 +60,14 @@ pub fn run(command: &NaoCommand) -> Result<ExitCode, CliError> {
             problem,
             noisy,
             seed,
-        } => run_serve(host, *port, domain.as_ref(), problem.as_ref(), *noisy, *seed),
+        } => run_serve(
+            host,
+            *port,
+            domain.as_ref(),
+            problem.as_ref(),
+            *noisy,
+            *seed,
+        ),
         NaoCommand::Region { out } => {
             let region = NaoSim::default().success_region(&Grid::picture());
             let is_png = out
@@ -110,14 +117,17 @@ fn run_serve(
         loaded.report();
         return Ok(ExitCode::from(exit::INPUT));
     }
-    let world =
-        KitchenWorld::from_problem(&domain, &problem).map_err(|err| model_error(err.to_string()))?;
+    let world = KitchenWorld::from_problem(&domain, &problem)
+        .map_err(|err| model_error(err.to_string()))?;
     let sensors = if noisy {
         SensorConfig::noisy(seed)
     } else {
         SensorConfig::exact(seed)
     };
-    let mut robot = NaoBackend::new(NaoSim::new(SceneConfig::calibrated(), sensors), world.clone());
+    let mut robot = NaoBackend::new(
+        NaoSim::new(SceneConfig::calibrated(), sensors),
+        world.clone(),
+    );
     let listener = TcpListener::bind((host, port)).map_err(|err| CliError::Message {
         message: format!("cannot listen on {host}:{port}: {err}"),
         code: exit::INPUT,
@@ -125,15 +135,23 @@ fn run_serve(
     let address = listener
         .local_addr()
         .map_or_else(|_| format!("{host}:{port}"), |it| it.to_string());
-    eprintln!("serving the simulated NAO on {address} (protocol {})", nao_exec::remote::PROTOCOL);
+    eprintln!(
+        "serving the simulated NAO on {address} (protocol {})",
+        nao_exec::remote::PROTOCOL
+    );
     let options = ServeOptions {
         robot_name: "nao-sim".to_owned(),
         max_connections: None,
     };
-    serve(&listener, &mut robot, &mut |robot| robot.reset(world.clone()), &options)
-        .map_err(|err| CliError::Message {
-            message: format!("serving on {address}: {err}"),
-            code: exit::INPUT,
-        })?;
+    serve(
+        &listener,
+        &mut robot,
+        &mut |robot| robot.reset(world.clone()),
+        &options,
+    )
+    .map_err(|err| CliError::Message {
+        message: format!("serving on {address}: {err}"),
+        code: exit::INPUT,
+    })?;
     Ok(ExitCode::SUCCESS)
 }

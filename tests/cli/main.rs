@@ -2,6 +2,7 @@
 
 mod adkra;
 mod check;
+mod experiment;
 mod fmt;
 mod plan;
 

@@ -15,11 +15,13 @@ use pddl_parse::ast::{InitKind, Problem};
 use pddl_parse::edit;
 
 use super::kitchen::{parse_domain_text, parse_problem_text};
-use super::{
-    run_procedure, ExperimentError, LearnerFactory, Pass, Procedure, ScenarioResult,
-};
+use super::{run_procedure, ExperimentError, LearnerFactory, Pass, Procedure, ScenarioResult};
 use crate::backend::TrueModelBackend;
 use crate::exec::Backend;
+
+/// How many of a benchmark's problems (its first, the small ones) an
+/// experiment uses: each is planned four times (truth, three passes).
+pub const MAX_PROBLEMS: usize = 5;
 
 /// A fault: every `:init` value of `function` is `truth_value` on the
 /// robot, while the KB keeps the benchmark's value.
@@ -53,7 +55,9 @@ pub const FAULTS: [BenchmarkFault; 2] = [
 
 /// The fault for a benchmark folder name.
 pub fn fault_for(domain: &str) -> Option<&'static BenchmarkFault> {
-    FAULTS.iter().find(|it| it.domain.eq_ignore_ascii_case(domain))
+    FAULTS
+        .iter()
+        .find(|it| it.domain.eq_ignore_ascii_case(domain))
 }
 
 /// The benchmark's files, read by the caller.

@@ -291,7 +291,11 @@ pub fn run_kitchen(
         .zip(&truths)
         .filter(|(episode, truth)| match robot_kind {
             KitchenRobot::Sim => !episode.candidate_distances_cm.iter().any(|distance| {
-                crate::backend::ArmModel::grip_succeeds(&reference_arm, *distance, episode.angle_deg)
+                crate::backend::ArmModel::grip_succeeds(
+                    &reference_arm,
+                    *distance,
+                    episode.angle_deg,
+                )
             }),
             KitchenRobot::TrueModel => !solvable(&truth_domain, truth, &config.planner),
         })

@@ -66,7 +66,7 @@ pub fn observations(report: &TaskReport) -> Vec<FailureObservation> {
                 .learning
                 .blamed
                 .iter()
-                .map(|text| function_of(text))
+                .flat_map(|text| functions_in(text))
                 .collect(),
             causes: record
                 .feedback
@@ -78,15 +78,20 @@ pub fn observations(report: &TaskReport) -> Vec<FailureObservation> {
         .collect()
 }
 
-/// `dist_to` of `(dist_to ?a ?b)` (or of a bare name).
-pub fn function_of(attribute: &str) -> String {
+/// The function names an attribute's text reads: `dist_to` in
+/// `(dist_to ?a ?b)`, `current_load` and `weight` in `(+ (current_load ?b)
+/// (weight ?i))`.
+pub fn functions_in(attribute: &str) -> BTreeSet<String> {
     attribute
-        .trim()
-        .trim_start_matches('(')
-        .split(|it: char| it.is_whitespace() || it == ')')
-        .next()
-        .unwrap_or_default()
-        .to_ascii_lowercase()
+        .split('(')
+        .skip(1)
+        .filter_map(|rest| {
+            rest.split(|it: char| it.is_whitespace() || it == ')')
+                .next()
+        })
+        .filter(|name| adkra::experience::is_pddl_name(name))
+        .map(str::to_ascii_lowercase)
+        .collect()
 }
 
 /// The paper's Table 1: per failure observation TP (a true cause was

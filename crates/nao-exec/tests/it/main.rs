@@ -2,7 +2,7 @@
 //! remote protocol and the experiment runner.
 
 mod exec_loop;
+mod experiment;
 mod remote;
 mod support;
 mod truth;
-mod scratch;
