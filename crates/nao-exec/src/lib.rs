@@ -23,5 +23,9 @@
 //! assert!(nao_exec::svg::region_svg(&region).starts_with("<svg"));
 //! ```
 
+pub mod backend;
+pub mod exec;
+pub mod experiment;
+pub mod remote;
 pub mod sim;
 pub mod svg;

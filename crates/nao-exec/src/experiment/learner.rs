@@ -1,0 +1,165 @@
+//! The learning side of an experiment: one learner (ADKRA) carries its
+//! knowledge across the episodes, each of which is a different problem.
+//!
+//! A learner works on one domain and one problem (the first episode's),
+//! and it refines the *knowledge* part of that problem: the bound fluents in
+//! `:init` (and any coefficients it adds). Each episode's problem differs in
+//! the *world* part only (waypoint distances, the cup's angle), so the
+//! problem an episode plans with is the episode's problem with every
+//! knowledge fluent of the learner's problem copied over
+//! ([`transplant_knowledge`]). The knowledge fluents are the bounds the
+//! scenario names, plus any function the learner added to the domain (a
+//! learned relationship's coefficients).
+
+use std::collections::BTreeSet;
+
+use adkra::experience::Execution;
+use pddl_parse::ast::{self, Domain, InitKind, Problem};
+
+use crate::exec::{ExecError, Knowledge, Learning};
+
+/// Refines a domain and problem from executions (ADKRA's Algorithm 1).
+pub trait Learner {
+    /// The domain in force.
+    fn domain(&self) -> &Domain;
+    /// The learner's problem, holding the refined bounds.
+    fn problem(&self) -> &Problem;
+    /// Learns from one stored execution.
+    fn observe(&mut self, execution: &Execution) -> Result<Learning, ExecError>;
+}
+
+/// The knowledge of one episode: the learner's domain, and the episode's
+/// problem with the learner's knowledge fluents.
+pub struct EpisodeKnowledge<'l> {
+    learner: &'l mut dyn Learner,
+    episode: Problem,
+    knowledge: KnowledgeFunctions,
+    problem: Problem,
+}
+
+/// Which `:init` functions are knowledge (as opposed to the world).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct KnowledgeFunctions {
+    /// The bound functions (lower case), e.g. `maxdis`.
+    pub bounds: BTreeSet<String>,
+    /// The functions of the KB domain before learning (lower case); any
+    /// other function the learner's domain declares is knowledge too.
+    pub original: BTreeSet<String>,
+}
+
+impl KnowledgeFunctions {
+    /// Bounds `bounds` in a domain that starts as `domain`.
+    pub fn new(bounds: BTreeSet<String>, domain: &Domain) -> KnowledgeFunctions {
+        KnowledgeFunctions {
+            bounds,
+            original: declared_functions(domain),
+        }
+    }
+
+    /// Whether `function` is knowledge.
+    pub fn contains(&self, function: &str) -> bool {
+        self.bounds.contains(function) || !self.original.contains(function)
+    }
+}
+
+/// The functions a domain declares, lower case.
+pub fn declared_functions(domain: &Domain) -> BTreeSet<String> {
+    domain
+        .functions
+        .iter()
+        .map(|it| it.skeleton.name.key())
+        .collect()
+}
+
+impl<'l> EpisodeKnowledge<'l> {
+    /// Plans `episode` with what `learner` knows.
+    pub fn new(
+        learner: &'l mut dyn Learner,
+        episode: Problem,
+        knowledge: KnowledgeFunctions,
+    ) -> EpisodeKnowledge<'l> {
+        let problem = transplant_knowledge(learner.problem(), &episode, &knowledge);
+        EpisodeKnowledge {
+            learner,
+            episode,
+            knowledge,
+            problem,
+        }
+    }
+}
+
+impl Knowledge for EpisodeKnowledge<'_> {
+    fn domain(&self) -> &Domain {
+        self.learner.domain()
+    }
+
+    fn problem(&self) -> &Problem {
+        &self.problem
+    }
+
+    fn observe(&mut self, execution: &Execution) -> Result<Learning, ExecError> {
+        let learning = self.learner.observe(execution)?;
+        if learning.changed {
+            self.problem =
+                transplant_knowledge(self.learner.problem(), &self.episode, &self.knowledge);
+        }
+        Ok(learning)
+    }
+}
+
+/// `episode` with every numeric `:init` value of `learned` whose function
+/// is knowledge set (or added) in it.
+pub fn transplant_knowledge(
+    learned: &Problem,
+    episode: &Problem,
+    knowledge: &KnowledgeFunctions,
+) -> Problem {
+    let mut res = episode.clone();
+    for element in &learned.init {
+        let InitKind::Assign(term, expr) = &element.kind else {
+            continue;
+        };
+        if !knowledge.contains(&term.function.key()) {
+            continue;
+        }
+        let existing = res.init.iter_mut().find_map(|it| match &mut it.kind {
+            InitKind::Assign(other, other_expr) if same_fluent(term, other) => Some(other_expr),
+            _ => None,
+        });
+        match existing {
+            Some(other_expr) => *other_expr = expr.clone(),
+            None => res.init.push(element.clone()),
+        }
+    }
+    res
+}
+
+fn same_fluent(left: &ast::FluentTerm, right: &ast::FluentTerm) -> bool {
+    left.function.key() == right.function.key()
+        && left.args.len() == right.args.len()
+        && left
+            .args
+            .iter()
+            .zip(&right.args)
+            .all(|(a, b)| a.name().key() == b.name().key())
+}
+
+/// A learner that never learns: the pass without ADKRA, or a baseline.
+pub struct NoLearning {
+    /// The domain.
+    pub domain: Domain,
+    /// The problem.
+    pub problem: Problem,
+}
+
+impl Learner for NoLearning {
+    fn domain(&self) -> &Domain {
+        &self.domain
+    }
+    fn problem(&self) -> &Problem {
+        &self.problem
+    }
+    fn observe(&mut self, _execution: &Execution) -> Result<Learning, ExecError> {
+        Ok(Learning::default())
+    }
+}

@@ -1,0 +1,293 @@
+//! The paper's testing procedure (section 5.1), reproduced:
+//!
+//! 1. make the KB faulty (a scenario's bounds);
+//! 2. generate N random problems;
+//! 3. plan each;
+//! 4. execute each plan: **without ADKRA** (count failures), then again
+//!    **with ADKRA** (the learning pass: every execution is stored and fed
+//!    to the learner, which refines after each failure);
+//! 5. the **repeat pass**: plan and execute the same N problems with the
+//!    refined knowledge, counting failures.
+//!
+//! Each task ends at its first failure (no replanning), as in the paper,
+//! so a pass's failure count is the number of episodes that failed. The
+//! pass without ADKRA is a baseline and is not recorded in the experience
+//! store; the learning and repeat passes are (the repeat pass does not
+//! learn). Detection is scored per failure of the learning pass against
+//! the causes the robot reports (the simulator and the true model know
+//! them): the paper's Table 1.
+//!
+//! [`run_procedure`] is domain-independent: [`kitchen`] builds the NAO
+//! scenarios, [`benchmark`] the true-model runs on benchmark domains.
+
+pub mod benchmark;
+pub mod kitchen;
+pub mod learner;
+pub mod report;
+
+use std::collections::BTreeSet;
+
+use adkra::store::ExperienceStore;
+use pddl_parse::{Domain, Problem};
+
+use crate::backend::{KitchenWorld, NaoBackend, TrueModelBackend};
+use crate::exec::{
+    Backend, ExecError, Executor, ExecutorConfig, StaticKnowledge, TaskOutcome, TaskReport,
+};
+use crate::sim::sensors::SensorConfig;
+use crate::sim::NaoSim;
+
+pub use kitchen::KitchenScenario;
+pub use learner::{EpisodeKnowledge, KnowledgeFunctions, Learner, NoLearning};
+pub use report::{DetectionCounts, FailureObservation, PassResult, ScenarioResult};
+
+/// Why an experiment could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum ExperimentError {
+    /// The loop failed.
+    #[error(transparent)]
+    Exec(#[from] ExecError),
+    /// A generated or given model is unusable.
+    #[error("{0}")]
+    Model(String),
+}
+
+/// The three passes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Pass {
+    /// Faulty KB, no learning.
+    Without,
+    /// Faulty KB, learning after each execution.
+    Learning,
+    /// Refined KB, no learning.
+    Repeat,
+}
+
+impl Pass {
+    /// All three, in order.
+    pub const ALL: [Pass; 3] = [Pass::Without, Pass::Learning, Pass::Repeat];
+
+    /// Its name in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Pass::Without => "without ADKRA",
+            Pass::Learning => "learning",
+            Pass::Repeat => "repeat",
+        }
+    }
+
+    fn salt(self) -> u64 {
+        match self {
+            Pass::Without => 0x5741,
+            Pass::Learning => 0x4c45,
+            Pass::Repeat => 0x5245,
+        }
+    }
+}
+
+/// Makes the robot for one episode of one pass.
+pub type RobotFactory<'a> =
+    dyn FnMut(Pass, usize) -> Result<Box<dyn Backend>, ExperimentError> + 'a;
+
+/// Makes the learner from the KB domain and the first episode's problem.
+pub type LearnerFactory<'a> =
+    dyn FnMut(&Domain, &Problem) -> Result<Box<dyn Learner>, ExperimentError> + 'a;
+
+/// A procedure's inputs.
+pub struct Procedure<'a> {
+    /// The scenario's name in reports.
+    pub name: String,
+    /// The faulty KB's domain.
+    pub domain: Domain,
+    /// One faulty-KB problem per episode.
+    pub problems: Vec<Problem>,
+    /// The bound functions (lower case) whose `:init` values are the
+    /// knowledge the learner refines.
+    pub bound_functions: BTreeSet<String>,
+    /// The robot.
+    pub robot: &'a mut RobotFactory<'a>,
+    /// Planner settings.
+    pub planner: planner::Config,
+}
+
+/// Runs the three passes; `on_episode` is called after each episode (for
+/// a progress bar).
+pub fn run_procedure(
+    procedure: Procedure<'_>,
+    make_learner: &mut LearnerFactory<'_>,
+    mut store: Option<&mut ExperienceStore>,
+    on_episode: &mut dyn FnMut(Pass, usize),
+) -> Result<ScenarioResult, ExperimentError> {
+    let Procedure {
+        name,
+        domain,
+        problems,
+        bound_functions,
+        robot,
+        planner,
+    } = procedure;
+    let knowledge_functions = KnowledgeFunctions::new(bound_functions, &domain);
+    let config = ExecutorConfig {
+        planner,
+        max_replans: 0,
+        max_unknown: 3,
+    };
+    let Some(first) = problems.first() else {
+        return Err(ExperimentError::Model("no episodes".into()));
+    };
+    let mut result = ScenarioResult::new(&name, problems.len());
+
+    for (index, problem) in problems.iter().enumerate() {
+        let mut backend = robot(Pass::Without, index)?;
+        let mut knowledge = StaticKnowledge {
+            domain: domain.clone(),
+            problem: problem.clone(),
+        };
+        let report = Executor::new(&mut *backend, None, config.clone()).run_task(&mut knowledge)?;
+        result.without.add(&report);
+        on_episode(Pass::Without, index);
+    }
+
+    let mut learner = make_learner(&domain, first)?;
+    for (index, problem) in problems.iter().enumerate() {
+        let mut backend = robot(Pass::Learning, index)?;
+        let mut knowledge =
+            EpisodeKnowledge::new(&mut *learner, problem.clone(), knowledge_functions.clone());
+        let report = Executor::new(&mut *backend, store.as_deref_mut(), config.clone())
+            .run_task(&mut knowledge)?;
+        result.learning.add(&report);
+        result.observations.extend(report::observations(&report));
+        on_episode(Pass::Learning, index);
+    }
+
+    let refined_domain = learner.domain().clone();
+    for (index, problem) in problems.iter().enumerate() {
+        let mut backend = robot(Pass::Repeat, index)?;
+        let mut knowledge = StaticKnowledge {
+            domain: refined_domain.clone(),
+            problem: learner::transplant_knowledge(
+                learner.problem(),
+                problem,
+                &knowledge_functions,
+            ),
+        };
+        let report = Executor::new(&mut *backend, store.as_deref_mut(), config.clone())
+            .run_task(&mut knowledge)?;
+        result.repeat.add(&report);
+        on_episode(Pass::Repeat, index);
+    }
+    result.refined_domain = Some(refined_domain);
+    result.refined_problem = Some(learner.problem().clone());
+    Ok(result)
+}
+
+/// Which robot the kitchen scenarios run on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KitchenRobot {
+    /// The kinematic simulator: IK decides, the camera senses.
+    Sim,
+    /// The true-model backend on `truth-domain.pddl`.
+    TrueModel,
+}
+
+/// Settings of a kitchen run.
+#[derive(Debug, Clone)]
+pub struct KitchenConfig {
+    /// Episodes per scenario.
+    pub episodes: usize,
+    /// Seed of the problems and of the sensor noise.
+    pub seed: u64,
+    /// Simulated NAO sensor noise (camera, encoder, placement) on or off.
+    pub noise: bool,
+    /// The robot.
+    pub robot: KitchenRobot,
+    /// Planner settings.
+    pub planner: planner::Config,
+}
+
+impl Default for KitchenConfig {
+    fn default() -> KitchenConfig {
+        KitchenConfig {
+            episodes: 100,
+            seed: 1,
+            noise: false,
+            robot: KitchenRobot::Sim,
+            planner: planner::Config::default(),
+        }
+    }
+}
+
+/// The kitchen's bounds: the distance and angle rules.
+pub fn kitchen_bound_functions() -> BTreeSet<String> {
+    ["mindis", "maxdis", "minhwangle", "maxhwangle"]
+        .into_iter()
+        .map(String::from)
+        .collect()
+}
+
+/// Runs one kitchen scenario.
+pub fn run_kitchen(
+    scenario: KitchenScenario,
+    config: &KitchenConfig,
+    make_learner: &mut LearnerFactory<'_>,
+    store: Option<&mut ExperienceStore>,
+    on_episode: &mut dyn FnMut(Pass, usize),
+) -> Result<ScenarioResult, ExperimentError> {
+    let model = |error: String| ExperimentError::Model(error);
+    let episodes = scenario.episodes(config.episodes, config.seed);
+    let domain = kitchen::parse_domain_text(kitchen::KB_DOMAIN).map_err(model)?;
+    let truth_domain = kitchen::parse_domain_text(kitchen::TRUTH_DOMAIN).map_err(model)?;
+    let problems = episodes
+        .iter()
+        .map(|it| kitchen::parse_problem_text(&it.kb_problem_text).map_err(model))
+        .collect::<Result<Vec<_>, _>>()?;
+    let truths = episodes
+        .iter()
+        .map(|it| kitchen::parse_problem_text(&it.truth_problem_text).map_err(model))
+        .collect::<Result<Vec<_>, _>>()?;
+    let seed = config.seed;
+    let noise = config.noise;
+    let robot_kind = config.robot;
+    let mut robot = |pass: Pass, index: usize| -> Result<Box<dyn Backend>, ExperimentError> {
+        match robot_kind {
+            KitchenRobot::TrueModel => {
+                let backend = TrueModelBackend::new(truth_domain.clone(), truths[index].clone())
+                    .map_err(|it| ExperimentError::Model(it.to_string()))?;
+                Ok(Box::new(backend))
+            }
+            KitchenRobot::Sim => {
+                // One noise stream per (pass, episode): runs are
+                // reproducible and passes see independent noise.
+                let noise_seed = seed
+                    .wrapping_mul(0x9e37_79b9_7f4a_7c15)
+                    .wrapping_add(pass.salt() << 32)
+                    .wrapping_add(index as u64);
+                let sensors = if noise {
+                    SensorConfig::noisy(noise_seed)
+                } else {
+                    SensorConfig::exact(noise_seed)
+                };
+                let sim = NaoSim::new(crate::sim::scene::SceneConfig::calibrated(), sensors);
+                let world = KitchenWorld::from_problem(&domain, &problems[index])
+                    .map_err(|it| ExperimentError::Model(it.to_string()))?;
+                Ok(Box::new(NaoBackend::new(sim, world)))
+            }
+        }
+    };
+    let procedure = Procedure {
+        name: scenario.name().to_owned(),
+        domain: domain.clone(),
+        problems: problems.clone(),
+        bound_functions: kitchen_bound_functions(),
+        robot: &mut robot,
+        planner: config.planner.clone(),
+    };
+    let mut result = run_procedure(procedure, make_learner, store, on_episode)?;
+    result.paper = Some(scenario.paper_counts());
+    Ok(result)
+}
+
+/// Whether a task failed (an action failed; unknown outcomes excluded).
+pub fn task_failed(report: &TaskReport) -> bool {
+    report.failures().next().is_some() && report.outcome != TaskOutcome::Achieved
+}

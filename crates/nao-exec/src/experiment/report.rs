@@ -1,0 +1,375 @@
+//! Results of the procedure: failure counts per pass, the paper's Table 1,
+//! the targets, `report.json`, the printed table and Figure 18.
+
+use std::collections::BTreeSet;
+use std::fmt::Write as _;
+
+use pddl_parse::{Domain, Problem};
+use serde::Serialize;
+use serde_json::{json, Value};
+
+use crate::exec::{TaskOutcome, TaskReport};
+
+/// One pass over the episodes.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PassResult {
+    /// Episodes whose plan failed on the robot.
+    pub failures: usize,
+    /// Episodes for which the knowledge in force had no plan.
+    pub unsolvable: usize,
+    /// Episodes whose goal was achieved.
+    pub achieved: usize,
+    /// Per episode, whether it failed (Figure 18's raw data).
+    pub failed: Vec<bool>,
+}
+
+impl PassResult {
+    /// Adds one episode.
+    pub fn add(&mut self, report: &TaskReport) {
+        let failed = report.failures().next().is_some();
+        self.failures += usize::from(failed);
+        self.unsolvable += usize::from(report.outcome == TaskOutcome::Unsolvable);
+        self.achieved += usize::from(report.outcome == TaskOutcome::Achieved);
+        self.failed.push(failed);
+    }
+
+    /// Failures among the first `n` episodes, for each `n`.
+    pub fn cumulative(&self) -> Vec<usize> {
+        let mut total = 0;
+        self.failed
+            .iter()
+            .map(|failed| {
+                total += usize::from(*failed);
+                total
+            })
+            .collect()
+    }
+}
+
+/// One failure of the learning pass: what was blamed and what was wrong,
+/// both as function names (`dist_to`, `hwangle`), since the learner names
+/// lifted attributes and the robot ground fluents.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct FailureObservation {
+    /// Functions of the attributes the learner blamed.
+    pub found: BTreeSet<String>,
+    /// Functions of the true causes.
+    pub causes: BTreeSet<String>,
+}
+
+/// The failure observations of one task.
+pub fn observations(report: &TaskReport) -> Vec<FailureObservation> {
+    report
+        .failures()
+        .map(|record| FailureObservation {
+            found: record
+                .learning
+                .blamed
+                .iter()
+                .map(|text| function_of(text))
+                .collect(),
+            causes: record
+                .feedback
+                .causes
+                .iter()
+                .map(|it| it.name().to_owned())
+                .collect(),
+        })
+        .collect()
+}
+
+/// `dist_to` of `(dist_to ?a ?b)` (or of a bare name).
+pub fn function_of(attribute: &str) -> String {
+    attribute
+        .trim()
+        .trim_start_matches('(')
+        .split(|it: char| it.is_whitespace() || it == ')')
+        .next()
+        .unwrap_or_default()
+        .to_ascii_lowercase()
+}
+
+/// The paper's Table 1: per failure observation TP (a true cause was
+/// blamed), FN (nothing was blamed), FP (only something else was); then
+/// Precision TP/(TP+FP), Accuracy TP/Obs, FNR FN/(TP+FN), TPR TP/(TP+FN).
+/// A rate with a zero denominator is `None`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DetectionCounts {
+    /// Failure observations.
+    pub obs: u64,
+    /// Causes found.
+    pub tp: u64,
+    /// Causes missed.
+    pub fn_: u64,
+    /// Wrong attribute blamed.
+    pub fp: u64,
+    /// TP / (TP + FP).
+    pub precision: Option<f64>,
+    /// TP / Obs.
+    pub accuracy: Option<f64>,
+    /// FN / (TP + FN).
+    pub fnr: Option<f64>,
+    /// TP / (TP + FN).
+    pub tpr: Option<f64>,
+}
+
+impl DetectionCounts {
+    /// The rates from the three counts.
+    // FIXME: use adkra::metrics once the engine lands on main.
+    pub fn from_counts(obs: u64, tp: u64, fn_: u64) -> DetectionCounts {
+        let fp = obs.saturating_sub(tp + fn_);
+        let ratio = |numerator: u64, denominator: u64| {
+            (denominator > 0).then(|| numerator as f64 / denominator as f64)
+        };
+        DetectionCounts {
+            obs,
+            tp,
+            fn_,
+            fp,
+            precision: ratio(tp, tp + fp),
+            accuracy: ratio(tp, obs),
+            fnr: ratio(fn_, tp + fn_),
+            tpr: ratio(tp, tp + fn_),
+        }
+    }
+
+    /// Table 1 over observations.
+    pub fn of(observations: &[FailureObservation]) -> DetectionCounts {
+        let mut tp = 0;
+        let mut fn_ = 0;
+        for observation in observations {
+            if observation
+                .found
+                .intersection(&observation.causes)
+                .next()
+                .is_some()
+            {
+                tp += 1;
+            } else if observation.found.is_empty() {
+                fn_ += 1;
+            }
+        }
+        DetectionCounts::from_counts(observations.len() as u64, tp, fn_)
+    }
+}
+
+/// Everything one scenario produced.
+#[derive(Debug, Clone)]
+pub struct ScenarioResult {
+    /// The scenario.
+    pub name: String,
+    /// Episodes per pass.
+    pub episodes: usize,
+    /// Faulty KB, no learning.
+    pub without: PassResult,
+    /// Faulty KB, learning.
+    pub learning: PassResult,
+    /// Refined KB.
+    pub repeat: PassResult,
+    /// The learning pass's failures.
+    pub observations: Vec<FailureObservation>,
+    /// The paper's (Obs, TP, FN), for the kitchen scenarios.
+    pub paper: Option<(u64, u64, u64)>,
+    /// The refined domain.
+    pub refined_domain: Option<Domain>,
+    /// The learner's refined problem.
+    pub refined_problem: Option<Problem>,
+}
+
+impl ScenarioResult {
+    /// An empty result.
+    pub fn new(name: &str, episodes: usize) -> ScenarioResult {
+        ScenarioResult {
+            name: name.to_owned(),
+            episodes,
+            without: PassResult::default(),
+            learning: PassResult::default(),
+            repeat: PassResult::default(),
+            observations: Vec::new(),
+            paper: None,
+            refined_domain: None,
+            refined_problem: None,
+        }
+    }
+
+    /// Table 1 of this run.
+    pub fn detection(&self) -> DetectionCounts {
+        DetectionCounts::of(&self.observations)
+    }
+
+    /// The scenario's object in `report.json`, exactly the keys.
+    pub fn to_json(&self) -> Value {
+        let metrics = self.detection();
+        json!({
+            "name": self.name,
+            "episodes": self.episodes,
+            "failures_without": self.without.failures,
+            "failures_learning": self.learning.failures,
+            "failures_repeat": self.repeat.failures,
+            "obs": metrics.obs,
+            "tp": metrics.tp,
+            "fn": metrics.fn_,
+            "fp": metrics.fp,
+            "precision": metrics.precision,
+            "accuracy": metrics.accuracy,
+            "fnr": metrics.fnr,
+            "tpr": metrics.tpr,
+        })
+    }
+}
+
+/// One of the targets, evaluated.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Target {
+    /// What is asked.
+    pub name: String,
+    /// Whether this run meets it; `None` when the run cannot tell (the
+    /// target is for the other noise setting).
+    pub met: Option<bool>,
+    /// The numbers behind the verdict.
+    pub detail: String,
+}
+
+/// The targets for a set of kitchen results run with or without
+/// sensor noise.
+pub fn kitchen_targets(results: &[ScenarioResult], noise: bool) -> Vec<Target> {
+    let mut res = Vec::new();
+    let all_four = results.len() == 4;
+    let summary = |pick: &dyn Fn(&ScenarioResult) -> String| {
+        results
+            .iter()
+            .map(|it| format!("{} {}", it.name, pick(it)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let rate =
+        |value: Option<f64>| value.map_or("n/a".to_owned(), |it| format!("{:.1}%", 100.0 * it));
+    let at_least = |value: Option<f64>, bar: f64| value.is_some_and(|it| it >= bar);
+    let (repeat_bar, precision_bar, tpr_bar, label) = if noise {
+        (3, 0.90, None, "with NAO sensor noise")
+    } else {
+        (0, 0.98, Some(0.98), "noise-free")
+    };
+    let repeat_met = all_four && results.iter().all(|it| it.repeat.failures <= repeat_bar);
+    res.push(Target {
+        name: format!("{label}: repeat-pass failures <= {repeat_bar}/100 in all four scenarios"),
+        met: Some(repeat_met),
+        detail: summary(&|it| format!("{}/{}", it.repeat.failures, it.episodes)),
+    });
+    let precision_met = all_four
+        && results
+            .iter()
+            .all(|it| at_least(it.detection().precision, precision_bar));
+    res.push(Target {
+        name: format!(
+            "{label}: precision >= {:.0}% in every scenario",
+            100.0 * precision_bar
+        ),
+        met: Some(precision_met),
+        detail: summary(&|it| rate(it.detection().precision)),
+    });
+    if let Some(bar) = tpr_bar {
+        let tpr_met = all_four && results.iter().all(|it| at_least(it.detection().tpr, bar));
+        res.push(Target {
+            name: format!("{label}: TPR >= {:.0}% in every scenario", 100.0 * bar),
+            met: Some(tpr_met),
+            detail: summary(&|it| rate(it.detection().tpr)),
+        });
+    }
+    res
+}
+
+/// `report.json`: the issue's `scenarios` array, then the targets and the
+/// run's settings.
+pub fn report_json(results: &[ScenarioResult], targets: &[Target], settings: Value) -> Value {
+    json!({
+        "scenarios": results.iter().map(ScenarioResult::to_json).collect::<Vec<_>>(),
+        "targets": targets,
+        "settings": settings,
+    })
+}
+
+/// The printed summary: failures per pass, then Table 1 beside the
+/// paper's, then the targets.
+pub fn summary_table(results: &[ScenarioResult], targets: &[Target]) -> String {
+    let mut res = String::new();
+    let percent =
+        |value: Option<f64>| value.map_or("-".to_owned(), |it| format!("{:.1}%", 100.0 * it));
+    let _ = writeln!(
+        res,
+        "{:<22} {:>8} {:>8} {:>8} {:>8}   (unsolvable in repeat)",
+        "failures", "episodes", "without", "learning", "repeat"
+    );
+    for it in results {
+        let _ = writeln!(
+            res,
+            "{:<22} {:>8} {:>8} {:>8} {:>8}   ({})",
+            it.name,
+            it.episodes,
+            it.without.failures,
+            it.learning.failures,
+            it.repeat.failures,
+            it.repeat.unsolvable
+        );
+    }
+    res.push('\n');
+    let _ = writeln!(
+        res,
+        "{:<22} {:>5} {:>4} {:>4} {:>4} {:>8} {:>8} {:>8} {:>8}",
+        "Table 1", "Obs", "TP", "FN", "FP", "Preci.", "Accu.", "FNR", "TPR"
+    );
+    for it in results {
+        let row = |label: &str, counts: DetectionCounts| {
+            format!(
+                "{:<22} {:>5} {:>4} {:>4} {:>4} {:>8} {:>8} {:>8} {:>8}\n",
+                label,
+                counts.obs,
+                counts.tp,
+                counts.fn_,
+                counts.fp,
+                percent(counts.precision),
+                percent(counts.accuracy),
+                percent(counts.fnr),
+                percent(counts.tpr)
+            )
+        };
+        res.push_str(&row(&it.name, it.detection()));
+        if let Some((obs, tp, fn_)) = it.paper {
+            res.push_str(&row("  paper", DetectionCounts::from_counts(obs, tp, fn_)));
+        }
+    }
+    if !targets.is_empty() {
+        res.push('\n');
+        for target in targets {
+            let verdict = match target.met {
+                Some(true) => "met",
+                Some(false) => "NOT MET",
+                None => "n/a",
+            };
+            let _ = writeln!(res, "[{verdict:^7}] {}: {}", target.name, target.detail);
+        }
+    }
+    res
+}
+
+/// Figure 18 for one scenario: cumulative failures over the episodes of
+/// each pass, as (series name, points).
+pub fn failure_curves(result: &ScenarioResult) -> Vec<crate::svg::Series> {
+    [
+        ("without ADKRA", &result.without),
+        ("with ADKRA (learning)", &result.learning),
+        ("repeat (refined KB)", &result.repeat),
+    ]
+    .into_iter()
+    .map(|(name, pass)| {
+        let mut points = vec![(0.0, 0.0)];
+        points.extend(
+            pass.cumulative()
+                .into_iter()
+                .enumerate()
+                .map(|(idx, total)| ((idx + 1) as f64, total as f64)),
+        );
+        (name.to_owned(), points)
+    })
+    .collect()
+}

@@ -1,0 +1,8 @@
+//! Integration tests of nao-exec: the dispatch loop, the backends, the
+//! remote protocol and the experiment runner.
+
+mod exec_loop;
+mod remote;
+mod support;
+mod truth;
+mod scratch;
