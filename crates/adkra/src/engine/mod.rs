@@ -266,6 +266,21 @@ impl Adkra {
             engine.domain.name.text, engine.problem.name.text
         );
         if let Some(store) = &mut engine.store {
+            // The engineer's relationships join the store's, so later runs
+            // and other tools see the same graph.
+            for relationship in &engine.config.relationships {
+                let spec = RelationshipSpec {
+                    action: relationship.action.clone(),
+                    master: normalise_attribute(&relationship.master),
+                    slave: normalise_attribute(&relationship.slave),
+                    kind: "master-slave".into(),
+                    params: serde_json::Value::Null,
+                };
+                match store.add_relationship(&spec) {
+                    Ok(_) | Err(crate::store::StoreError::DuplicateRelationship { .. }) => {}
+                    Err(err) => return Err(err.into()),
+                }
+            }
             let parent = store.latest_kb_version()?.map(|it| it.id);
             let id = store.create_kb_version(parent, &bounds, &note)?;
             engine.confirmed_version = Some(id);

@@ -77,3 +77,43 @@ fn a_failure_with_empty_training_data_is_not_refined() {
         }]
     );
 }
+
+#[test]
+fn configured_relationships_are_stored_and_rank_masters_first() {
+    let root = workspace().join("corpus/nao-kitchen");
+    let domain_text = std::fs::read_to_string(root.join("domain.pddl")).unwrap();
+    let problem_text = std::fs::read_to_string(root.join("faults/group.pddl")).unwrap();
+    let line = |distance: i32, angle: i32, outcome: &str| {
+        format!(
+            r#"{{"action": "grip", "args": ["nao", "redcup", "wp2", "wp1", "grp"], "outcome": "{outcome}", "observed": {{"(dist_to wp2 wp1)": {distance}, "(hwangle nao)": {angle}}}}}"#
+        ) + "\n"
+    };
+    // Both values of the failure are anomalous; the distance's gap to the
+    // successes is the larger one.
+    let jsonl = [
+        line(18, -10, "succeeded"),
+        line(20, -5, "succeeded"),
+        line(24, -12, "failed"),
+    ]
+    .concat();
+    let first_refined = |config: Config| {
+        let run = crate::run(&domain_text, &problem_text, &jsonl, config);
+        let relationships = run
+            .engine
+            .store()
+            .unwrap()
+            .relationships(Some("grip"))
+            .unwrap();
+        (relationships.len(), run.engine.reports()[0].bound.clone())
+    };
+    assert_eq!(
+        first_refined(Config::default()),
+        (0, "(maxdis grp)".to_owned())
+    );
+    let config = Config::from_json(
+        r#"{"relationships": [{"action": "grip", "master": "(hwangle ?r)", "slave": "( DIST_TO ?waypoint1 ?waypoint2 )"}]}"#,
+    )
+    .unwrap();
+    // With the angle as the distance's master, the master is refined first.
+    assert_eq!(first_refined(config), (1, "(minhwangle nao)".to_owned()));
+}
