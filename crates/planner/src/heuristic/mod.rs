@@ -7,6 +7,10 @@
 //! | `hadd` | no | as `hmax`; state-dependent linear increments are evaluated in the current state | one application, at the action's cost |
 //! | `hmrp` | no | as `hadd` | one application; repetitions rounded up in the relaxed plan |
 //!
+//! Propagation: `hadd` sums precondition costs; `hmax` and `hmrp` take
+//! their maximum (`hmrp` only uses the propagation to pick supporters, as
+//! ENHSP's `conjunctionsMax`, and the goal settles much earlier).
+//!
 //! All relaxation heuristics ignore delete effects and negative
 //! preconditions. For a numeric condition `e >= 0` unsatisfied in state
 //! `s` with deficit `d = -e(s)` and an achiever `a` whose net contribution
@@ -53,8 +57,11 @@ pub struct Heuristic {
 }
 
 impl Heuristic {
-    /// Precomputes what `kind` needs for `task`.
-    pub fn new(task: &Task, kind: HeuristicKind) -> Heuristic {
+    /// Precomputes what `kind` needs for `task`. With `unit_costs`, the
+    /// relaxation counts every action as 1 (plan-length guidance, which
+    /// greedy search prefers: with zero-cost actions, cost-based estimates
+    /// are 0 on whole plateaus).
+    pub fn new(task: &Task, kind: HeuristicKind, unit_costs: bool) -> Heuristic {
         let min_cost = task
             .ops
             .iter()
@@ -63,7 +70,8 @@ impl Heuristic {
         Heuristic {
             kind,
             min_cost: if min_cost.is_finite() { min_cost } else { 0.0 },
-            relaxation: (kind != HeuristicKind::Blind).then(|| Relaxation::new(task, kind)),
+            relaxation: (kind != HeuristicKind::Blind)
+                .then(|| Relaxation::new(task, kind, unit_costs)),
         }
     }
 
@@ -87,6 +95,21 @@ impl Heuristic {
                 })
             }
             Some(relaxation) => relaxation.evaluate(task, state, helpful),
+        }
+    }
+
+    /// The additive goal cost and the relaxed plan cost of one propagation
+    /// (`(hadd, hmrp)` for `Hadd`/`Hmrp`); `None` = dead end. For `Blind`
+    /// both are the blind value.
+    pub fn evaluate_pair(
+        &mut self,
+        task: &Task,
+        state: &State,
+        helpful: Option<&mut Vec<OpId>>,
+    ) -> Option<(f64, f64)> {
+        match &mut self.relaxation {
+            None => self.evaluate(task, state, helpful).map(|it| (it, it)),
+            Some(relaxation) => relaxation.evaluate_both(task, state, helpful, true),
         }
     }
 
