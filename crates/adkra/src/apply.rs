@@ -8,7 +8,7 @@
 //! comments and layout are kept. Writing the files is the caller's job.
 
 use pddl_parse::ast::{self, CompOp, GdKind, NumExpr, NumExprKind};
-use pddl_parse::Span;
+use pddl_parse::{edit, Span};
 use serde::Serialize;
 
 use crate::attributes::{top_level_conjuncts, BoundTarget, Side};
@@ -118,6 +118,9 @@ pub enum ApplyError {
     /// The bound's node is not in the tree.
     #[error("cannot find `{0}` to refine")]
     Missing(String),
+    /// The edit API refused an edit.
+    #[error("editing the refined files: {0}")]
+    Edit(String),
 }
 
 // ---------------------------------------------------------------------------
@@ -349,19 +352,55 @@ struct Patch {
     text: String,
 }
 
-/// Rewrites the original texts: each changed number is replaced in place,
-/// learned conjuncts, declarations and init facts are inserted on a line of
-/// their own after the last existing item of their list, with its
-/// indentation. Everything else is kept byte for byte.
+/// Rewrites the original texts through [`pddl_parse::edit`]'s
+/// span-preserving writer: each changed number is replaced in place, learned
+/// conjuncts and init facts are appended after the last existing item with
+/// its separator. The edit API has no call for `:functions` declarations, so
+/// those are inserted first, on lines of their own after the last declaration
+/// with its indentation, and the domain is parsed again before editing.
+/// Everything else is kept byte for byte.
 pub fn rewrite(
     domain_text: &str,
     domain: &ast::Domain,
     problem_text: &str,
-    problem: &ast::Problem,
+    _problem: &ast::Problem,
     changes: &[Change],
 ) -> Result<RefinedTexts, ApplyError> {
-    let mut domain_patches = Vec::new();
-    let mut problem_patches = Vec::new();
+    let mut declarations = String::new();
+    for change in changes {
+        let Change::Precondition(new) = change else {
+            continue;
+        };
+        for (name, params) in &new.functions {
+            if domain.functions.iter().any(|it| it.skeleton.name.is(name)) {
+                continue;
+            }
+            let mut text = format!("({name}");
+            for (var, ty) in params {
+                text.push_str(&format!(" {var} - {ty}"));
+            }
+            text.push(')');
+            if !declarations.is_empty() {
+                declarations.push('\n');
+            }
+            declarations.push_str(&text);
+        }
+    }
+    let domain_source = if declarations.is_empty() {
+        domain_text.to_owned()
+    } else {
+        let last = domain
+            .functions
+            .last()
+            .map(|it| it.skeleton.span)
+            .ok_or_else(|| ApplyError::Missing(":functions".into()))?;
+        apply_patches(
+            domain_text,
+            vec![insert_after_item(domain_text, last, &declarations)],
+        )
+    };
+    let mut domain_edit = edit::DomainEdit::parse(domain_source).map_err(edit_error)?;
+    let mut problem_edit = edit::ProblemEdit::parse(problem_text).map_err(edit_error)?;
     let learned_init: Vec<&FluentKey> = changes
         .iter()
         .filter_map(|it| match it {
@@ -380,113 +419,70 @@ pub fn rewrite(
     };
     for change in changes {
         match change {
-            Change::Bound(change) => {
-                let text = ast::format_number(change.new);
-                match &change.target {
-                    BoundTarget::InitFluent(key) => {
-                        if learned_init.contains(&key) {
-                            continue;
-                        }
-                        let expr = init_value(problem, key)
-                            .ok_or_else(|| ApplyError::Missing(key.to_string()))?;
-                        problem_patches.push(replace(expr.span, text));
-                    }
-                    BoundTarget::DomainNumber { .. } => {
-                        let expr = domain_number(domain, &change.target)
-                            .ok_or_else(|| ApplyError::Missing(change.target.store_name()))?;
-                        domain_patches.push(replace(expr.span, text));
-                    }
-                }
-            }
-            Change::Precondition(new) => {
-                let action = domain
-                    .action(&new.action)
-                    .ok_or_else(|| ApplyError::Missing(new.action.clone()))?;
-                domain_patches.push(insert_after_precondition(domain_text, action, &new.text())?);
-                let mut declarations = String::new();
-                for (name, params) in &new.functions {
-                    if domain.functions.iter().any(|it| it.skeleton.name.is(name)) {
+            Change::Bound(change) => match &change.target {
+                BoundTarget::InitFluent(key) => {
+                    if learned_init.contains(&key) {
                         continue;
                     }
-                    let mut text = format!("({name}");
-                    for (var, ty) in params {
-                        text.push_str(&format!(" {var} - {ty}"));
-                    }
-                    text.push(')');
-                    if !declarations.is_empty() {
-                        declarations.push('\n');
-                    }
-                    declarations.push_str(&text);
+                    let args: Vec<&str> = key.args().iter().map(String::as_str).collect();
+                    problem_edit
+                        .set_init_fluent(key.name(), &args, change.new)
+                        .map_err(edit_error)?;
                 }
-                if !declarations.is_empty() {
-                    let last = domain
-                        .functions
-                        .last()
-                        .map(|it| it.skeleton.span)
-                        .ok_or_else(|| ApplyError::Missing(":functions".into()))?;
-                    domain_patches.push(insert_after_item(domain_text, last, &declarations));
+                BoundTarget::DomainNumber { action, .. } => {
+                    let path = node_path(domain, &change.target)
+                        .ok_or_else(|| ApplyError::Missing(change.target.store_name()))?;
+                    domain_edit
+                        .set_number(action, &path, change.new)
+                        .map_err(edit_error)?;
                 }
-                let mut facts = String::new();
+            },
+            Change::Precondition(new) => {
+                domain_edit
+                    .add_precondition(&new.action, new.gd())
+                    .map_err(edit_error)?;
                 for key in &new.init {
-                    let value = value_of(key).unwrap_or(0.0);
-                    if !facts.is_empty() {
-                        facts.push('\n');
-                    }
-                    facts.push_str(&format!("(= {key} {})", ast::format_number(value)));
+                    let args: Vec<&str> = key.args().iter().map(String::as_str).collect();
+                    problem_edit
+                        .set_or_add_init_fluent(key.name(), &args, value_of(key).unwrap_or(0.0))
+                        .map_err(edit_error)?;
                 }
-                let last = problem
-                    .init
-                    .last()
-                    .map(|it| it.span)
-                    .ok_or_else(|| ApplyError::Missing(":init".into()))?;
-                problem_patches.push(insert_after_item(problem_text, last, &facts));
             }
         }
     }
     Ok(RefinedTexts {
-        domain: apply_patches(domain_text, domain_patches),
-        problem: apply_patches(problem_text, problem_patches),
+        domain: domain_edit.to_preserving(),
+        problem: problem_edit.to_preserving(),
     })
 }
 
-fn replace(span: Span, text: String) -> Patch {
-    Patch {
-        start: span.start as usize,
-        end: span.end as usize,
-        text,
-    }
+fn edit_error(err: edit::EditError) -> ApplyError {
+    ApplyError::Edit(err.to_string())
 }
 
-fn insert_after_precondition(
-    text: &str,
-    action: &ast::Action,
-    conjunct: &str,
-) -> Result<Patch, ApplyError> {
-    let precondition = action
-        .precondition
-        .as_ref()
-        .ok_or_else(|| ApplyError::Missing(format!("precondition of {}", action.name.text)))?;
-    match &precondition.kind {
-        GdKind::And(parts) if !parts.is_empty() => Ok(insert_after_item(
-            text,
-            parts[parts.len() - 1].span,
-            conjunct,
-        )),
-        GdKind::And(_) => {
-            // `(and)`: insert before its closing parenthesis.
-            let end = precondition.span.end as usize - 1;
-            Ok(Patch {
-                start: end,
-                end,
-                text: format!(" {conjunct}"),
-            })
-        }
-        _ => {
-            let span = precondition.span;
-            let original = &text[span.start as usize..span.end as usize];
-            Ok(replace(span, format!("(and {original} {conjunct})")))
-        }
+/// The edit API's path to a domain number: the conjunct (when the
+/// precondition is an `and`), the side (0 or 1), then the operands.
+fn node_path(domain: &ast::Domain, target: &BoundTarget) -> Option<edit::NodePath> {
+    let BoundTarget::DomainNumber {
+        action,
+        conjunct_idx,
+        side,
+        path,
+    } = target
+    else {
+        return None;
+    };
+    let precondition = domain.action(action)?.precondition.as_ref()?;
+    let mut res = Vec::new();
+    if matches!(precondition.kind, GdKind::And(_)) {
+        res.push(*conjunct_idx);
     }
+    res.push(match side {
+        Side::Left => 0,
+        Side::Right => 1,
+    });
+    res.extend(path);
+    Some(edit::NodePath(res))
 }
 
 /// Inserts `lines` after the item at `span`: on new lines with the item's
