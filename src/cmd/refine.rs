@@ -298,31 +298,36 @@ fn text_report(
                 execution,
                 anomalies,
                 ..
-            } if !anomalies.is_empty() => {
+            } => {
                 let list: Vec<String> = anomalies
                     .iter()
                     .map(|it| match &it.partner {
-                        Some((partner, value)) => {
-                            format!(
-                                "{} = {} with {partner} = {value} (collective)",
-                                it.attribute, it.value
-                            )
-                        }
+                        Some((partner, value)) => format!(
+                            "{} = {} with {partner} = {value} (collective)",
+                            it.attribute, it.value
+                        ),
                         None => format!("{} = {}", it.attribute, it.value),
                     })
                     .collect();
-                let _ = writeln!(
-                    res,
-                    "{} failed: anomalous {}",
-                    describe(*execution),
-                    list.join(", ")
-                );
+                let found = if list.is_empty() {
+                    "no anomaly".to_owned()
+                } else {
+                    format!("anomalous {}", list.join(", "))
+                };
+                let _ = writeln!(res, "{} failed: {found}", describe(*execution));
             }
             Event::NotRefined {
                 execution, reason, ..
             } => {
-                let _ = writeln!(res, "  not refined: {reason}");
-                let _ = execution;
+                if reason != "no anomaly" {
+                    let detected = events.iter().any(|it| {
+                        matches!(it, Event::Detected { execution: detected, .. } if detected == execution)
+                    });
+                    if !detected {
+                        let _ = writeln!(res, "{} failed", describe(*execution));
+                    }
+                    let _ = writeln!(res, "  not refined: {reason}");
+                }
             }
             Event::Refinement(report) => {
                 let _ = writeln!(res, "  {}", refinement_line(report));
