@@ -318,16 +318,14 @@ fn text_report(
             }
             Event::NotRefined {
                 execution, reason, ..
-            } => {
-                if reason != "no anomaly" {
-                    let detected = events.iter().any(|it| {
-                        matches!(it, Event::Detected { execution: detected, .. } if detected == execution)
-                    });
-                    if !detected {
-                        let _ = writeln!(res, "{} failed", describe(*execution));
-                    }
-                    let _ = writeln!(res, "  not refined: {reason}");
+            } if reason != "no anomaly" => {
+                let detected = events.iter().any(|it| {
+                    matches!(it, Event::Detected { execution: detected, .. } if detected == execution)
+                });
+                if !detected {
+                    let _ = writeln!(res, "{} failed", describe(*execution));
                 }
+                let _ = writeln!(res, "  not refined: {reason}");
             }
             Event::Refinement(report) => {
                 let _ = writeln!(res, "  {}", refinement_line(report));
