@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{mpsc, Arc, Mutex};
 use std::time::Duration;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::instance::{self, Instance};
 use crate::peers::{self, Planner};
@@ -56,10 +56,18 @@ pub struct Args {
     /// The benchmark folder (default: <workspace>/../shared/benchmarks/numeric).
     #[arg(long)]
     benchmarks: Option<PathBuf>,
+    /// Results of an earlier run (its `.jsonl`): runs it already holds are
+    /// not repeated but appear in the tables. Peers do not change when our
+    /// code does, so they can be measured once and compared many times.
+    #[arg(long)]
+    reuse: Option<PathBuf>,
+    /// Do not run our planner (to measure only the peers, for `--reuse`).
+    #[arg(long)]
+    skip_ours: bool,
 }
 
 /// What happened in one run, as written to the JSON lines.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct RunRecord {
     /// Domain folder name.
     pub domain: String,
@@ -86,7 +94,7 @@ pub struct RunRecord {
 }
 
 /// The verdict on one run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RunStatus {
     /// A plan the validator accepts.
@@ -119,6 +127,10 @@ pub fn run(args: Args) -> Result<(), TaskError> {
         )));
     }
     let planners = planners(&args)?;
+    let reused = match &args.reuse {
+        Some(path) => load_records(path, &instances)?,
+        None => Vec::new(),
+    };
     let limit = Duration::from_secs_f64(args.time_limit);
     let stamp = crate::timestamp();
     let out_dir = crate::workspace_root().join("target/bench");
@@ -141,9 +153,10 @@ pub fn run(args: Args) -> Result<(), TaskError> {
         args.jobs.max(1)
     );
 
-    let records = run_all(
+    let mut records = run_all(
         &instances,
         &planners,
+        &reused,
         limit,
         &runs_dir,
         args.jobs.max(1),
@@ -168,7 +181,20 @@ pub fn run(args: Args) -> Result<(), TaskError> {
         },
     );
 
-    let planner_names: Vec<String> = planners.iter().map(|it| it.name.clone()).collect();
+    let mut planner_names: Vec<String> = planners.iter().map(|it| it.name.clone()).collect();
+    for record in &reused {
+        if !planner_names.contains(&record.planner) {
+            planner_names.push(record.planner.clone());
+        }
+    }
+    // The tables put "ours" first and compare every other column with it.
+    planner_names.sort_by_key(|name| name != "ours");
+    for record in reused {
+        let already_run = records.iter().any(|it| same_run(it, &record));
+        if !already_run {
+            records.push(record);
+        }
+    }
     let header = format!(
         "# Planner benchmark {stamp}\n\n{} instances from `{}`, limit {} s per run, {} job(s), {} CPU(s). \
          Times are wall-clock seconds of the child process (JVM start-up included for ENHSP), \
@@ -207,7 +233,10 @@ fn planners(args: &Args) -> Result<Vec<Planner>, TaskError> {
         .ours
         .clone()
         .unwrap_or_else(|| root.join("target/release/pddl-refine"));
-    let mut res = vec![peers::ours(&ours_binary)?];
+    let mut res = Vec::new();
+    if !args.skip_ours {
+        res.push(peers::ours(&ours_binary)?);
+    }
     let fetched = if args.fetch_peers {
         Some(peers::fetch(&root.join("target/peers"))?)
     } else {
@@ -235,17 +264,28 @@ fn planners(args: &Args) -> Result<Vec<Planner>, TaskError> {
 fn run_all(
     instances: &[Instance],
     planners: &[Planner],
+    reused: &[RunRecord],
     limit: Duration,
     runs_dir: &Path,
     jobs: usize,
     mut on_record: impl FnMut(&RunRecord),
 ) -> Vec<RunRecord> {
+    let is_reused = |instance: &Instance, planner: &Planner| {
+        reused.iter().any(|it| {
+            it.domain == instance.domain_name
+                && it.problem == instance.problem_name
+                && it.planner == planner.name
+        })
+    };
     let queue: VecDeque<(usize, usize)> = (0..instances.len())
         .flat_map(|instance_idx| {
             (0..planners.len()).map(move |planner_idx| (instance_idx, planner_idx))
         })
+        .filter(|&(instance_idx, planner_idx)| {
+            !is_reused(&instances[instance_idx], &planners[planner_idx])
+        })
         .collect();
-    let n_runs = queue.len();
+    let n_runs = instances.len() * planners.len();
     let queue = Arc::new(Mutex::new(queue));
     let (record_tx, record_rx) = mpsc::channel::<(usize, RunRecord)>();
     let mut slots: Vec<Option<RunRecord>> = vec![None; n_runs];
@@ -277,6 +317,30 @@ fn run_all(
         }
     });
     slots.into_iter().flatten().collect()
+}
+
+/// The records of an earlier run's JSON lines that belong to `instances`.
+fn load_records(path: &Path, instances: &[Instance]) -> Result<Vec<RunRecord>, TaskError> {
+    let text = std::fs::read_to_string(path).map_err(|err| TaskError::io("read", path, err))?;
+    let mut res = Vec::new();
+    for (line_idx, line) in text.lines().enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let record: RunRecord = serde_json::from_str(line)
+            .map_err(|err| TaskError(format!("{}:{}: {err}", path.display(), line_idx + 1)))?;
+        let wanted = instances
+            .iter()
+            .any(|it| it.domain_name == record.domain && it.problem_name == record.problem);
+        if wanted {
+            res.push(record);
+        }
+    }
+    Ok(res)
+}
+
+fn same_run(a: &RunRecord, b: &RunRecord) -> bool {
+    a.domain == b.domain && a.problem == b.problem && a.planner == b.planner
 }
 
 /// One run: spawn, measure, read and validate the plan.
