@@ -18,6 +18,19 @@ impl Lowerer<'_> {
             Some(AtomKind::Variable) if node.is_word("?duration") => NumExprKind::Duration(span),
             Some(AtomKind::Name) if node.is_word("#t") => NumExprKind::TimeSharp(span),
             Some(AtomKind::Name) if node.is_word("total-time") => NumExprKind::TotalTime(span),
+            // An operator on its own is a typo for `(op ...)`, never a
+            // 0-ary fluent named `-`.
+            Some(AtomKind::Name) if matches!(node.text(), "+" | "-" | "*" | "/") => {
+                return self.fail(
+                    "expected-expression",
+                    span,
+                    format!(
+                        "expected a numeric expression, found the operator `{}` outside a list",
+                        node.text()
+                    ),
+                    EXPR_HELP,
+                )
+            }
             Some(AtomKind::Name) => NumExprKind::Fluent(FluentTerm {
                 function: self.to_name(node),
                 args: Vec::new(),

@@ -45,6 +45,19 @@ impl Lowerer<'_> {
         for node in children {
             self.problem_section(node, &mut res);
         }
+        // Without it the problem cannot be matched to a domain, and the
+        // printer would have nothing to write back.
+        if res.section(SectionKind::DomainRef).is_none() {
+            self.diag(
+                Diagnostic::error(
+                    "missing-domain-ref",
+                    self.end_of(define),
+                    "missing `(:domain NAME)` in the problem, expected it after the problem name"
+                        .to_owned(),
+                )
+                .with_help("write `(define (problem NAME) (:domain DOMAIN-NAME) ...)`"),
+            );
+        }
         res.trivia = self.trivia(define);
         res
     }

@@ -91,6 +91,7 @@ fn syntax_error_cases_report_their_code() {
 /// Every code the parser (both levels) can emit.
 const PARSE_CODES: &[&str] = &[
     "unclosed-list",
+    "missing-domain-ref",
     "unexpected-close-paren",
     "unexpected-character",
     "nesting-too-deep",

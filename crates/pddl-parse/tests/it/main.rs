@@ -2,6 +2,7 @@
 mod corpus;
 mod edit;
 mod invalid;
+mod own_corpus;
 mod parse;
 mod print;
 mod roundtrip;

@@ -689,6 +689,14 @@ fn syntax_errors_are_reported_not_panicked() {
     }
 }
 
+#[test]
+fn a_bare_operator_is_not_a_fluent() {
+    let text = "(define (domain d) (:functions (f)) (:action a :parameters () :precondition (> (f) -) :effect (increase (f) 1)))";
+    let parse = parse_domain(text, FileId(0));
+    assert_eq!(codes(&parse.diagnostics), "expected-expression");
+    assert!(parse.diagnostics[0].message.contains("the operator `-` outside a list"));
+}
+
 proptest::proptest! {
     #[test]
     fn number_lexer_agrees_with_std(text in "[+-]?[0-9]{0,4}(\\.[0-9]{0,4})?([eE][+-]?[0-9]{0,3})?") {
