@@ -694,7 +694,9 @@ fn a_bare_operator_is_not_a_fluent() {
     let text = "(define (domain d) (:functions (f)) (:action a :parameters () :precondition (> (f) -) :effect (increase (f) 1)))";
     let parse = parse_domain(text, FileId(0));
     assert_eq!(codes(&parse.diagnostics), "expected-expression");
-    assert!(parse.diagnostics[0].message.contains("the operator `-` outside a list"));
+    assert!(parse.diagnostics[0]
+        .message
+        .contains("the operator `-` outside a list"));
 }
 
 proptest::proptest! {
