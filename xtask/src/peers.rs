@@ -103,10 +103,7 @@ impl Planner {
     /// which prints the plan before writing `-sp`) a plan on stdout.
     pub fn plan_text(&self, plan_path: &Path, stdout_path: &Path) -> Option<String> {
         if let Ok(text) = std::fs::read_to_string(plan_path) {
-            return Some(match self.kind {
-                PlannerKind::Lpg { .. } => without_comment_lines(&text),
-                _ => text,
-            });
+            return Some(text);
         }
         if let PlannerKind::Enhsp { .. } = self.kind {
             let stdout = std::fs::read_to_string(stdout_path).ok()?;
@@ -116,16 +113,6 @@ impl Planner {
         }
         None
     }
-}
-
-/// LPG's plan file opens with `;` lines including `; Time 0.01` and
-/// `; Search time ...`; `Plan::parse` reads the POPF block after the last
-/// `; Time` line, which there is the rest of the header, so the header goes.
-fn without_comment_lines(text: &str) -> String {
-    text.lines()
-        .filter(|it| !it.trim_start().starts_with(';'))
-        .flat_map(|it| [it, "\n"])
-        .collect()
 }
 
 /// Our planner: `pddl-refine plan` when the release binary at `binary`
@@ -350,19 +337,4 @@ fn make_executable(path: &Path) -> Result<(), TaskError> {
     permissions.set_mode(permissions.mode() | 0o755);
     std::fs::set_permissions(path, permissions)
         .map_err(|err| TaskError::io("make executable", path, err))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn lpg_plan_files_read_as_their_steps() {
-        let text =
-            "\n; Version LPG-td-1.4\n; Time 0.01\n; Search time 0.01\n; MetricValue 2.00\n\n\
-                    0:   (DECREMENT C1) [1]\n1:   (INCREMENT C3) [1]\n";
-        let plan = planner::Plan::parse(&without_comment_lines(text)).unwrap();
-        let steps: Vec<String> = plan.steps.iter().map(|it| it.to_pddl()).collect();
-        assert_eq!(steps, ["(decrement c1)", "(increment c3)"]);
-    }
 }

@@ -274,16 +274,26 @@ struct Block {
 }
 
 /// ROSPlan's rule: the plan is the lines after the last line containing
-/// `; Time`, up to the first line shorter than two characters. Without a
-/// `; Time` line, every step line counts and other text is skipped only if
-/// the text is a POPF log.
+/// `; Time`, up to the first line shorter than two characters. The header
+/// may go on after `; Time` (LPG writes `; Search time`, `; MetricValue`,
+/// then a blank line), so the block starts at the first `<time>: (` step
+/// line after it, skipping `;` lines and blank lines. Without a `; Time`
+/// line, every step line counts and other text is skipped only if the text
+/// is a POPF log.
 fn popf_block(lines: &[&str]) -> Block {
     let is_log = lines
         .iter()
         .any(|it| it.contains("; Plan found") || it.contains(";;;; Solution Found"));
     match lines.iter().rposition(|it| it.contains("; Time")) {
         Some(time_idx) => {
-            let start = time_idx + 1;
+            let after_header = time_idx + 1;
+            let start = lines[after_header..]
+                .iter()
+                .position(|it| {
+                    let trimmed = it.trim();
+                    !(trimmed.is_empty() || trimmed.starts_with(';'))
+                })
+                .map_or(lines.len(), |offset| after_header + offset);
             let end = lines[start..]
                 .iter()
                 .position(|it| it.trim().len() < 2)

@@ -15,9 +15,7 @@ use pddl_parse::ast::{InitKind, Problem};
 use pddl_parse::edit;
 
 use super::kitchen::{parse_domain_text, parse_problem_text};
-use super::{
-    run_procedure, ExperimentError, LearnerFactory, Pass, Procedure, ScenarioResult,
-};
+use super::{run_procedure, ExperimentError, LearnerFactory, Pass, Procedure, ScenarioResult};
 use crate::backend::TrueModelBackend;
 use crate::exec::Backend;
 
@@ -53,7 +51,9 @@ pub const FAULTS: [BenchmarkFault; 2] = [
 
 /// The fault for a benchmark folder name.
 pub fn fault_for(domain: &str) -> Option<&'static BenchmarkFault> {
-    FAULTS.iter().find(|it| it.domain.eq_ignore_ascii_case(domain))
+    FAULTS
+        .iter()
+        .find(|it| it.domain.eq_ignore_ascii_case(domain))
 }
 
 /// The benchmark's files, read by the caller.

@@ -3,6 +3,6 @@
 
 mod exec_loop;
 mod remote;
+mod scratch;
 mod support;
 mod truth;
-mod scratch;

@@ -109,6 +109,17 @@ fn popf_reads_times_and_durations() {
 }
 
 #[test]
+fn lpg_plan_files_read_past_their_header() {
+    // LPG goes on after `; Time` with more `;` lines and a blank line.
+    let text = "\n; Version LPG-td-1.4\n; Time 0.01\n; Search time 0.01\n; MetricValue 2.00\n\n\
+                0:   (DECREMENT C1) [1]\n1:   (INCREMENT C3) [1]\n\n; Version LPG-td-1.4\n";
+    assert_eq!(detect_format(text), PlanFormat::Popf);
+    let plan = Plan::parse(text).unwrap();
+    let steps: Vec<String> = plan.steps.iter().map(|it| it.to_pddl()).collect();
+    assert_eq!(steps, ["(decrement c1)", "(increment c3)"]);
+}
+
+#[test]
 fn popf_output_is_what_rosplan_expects() {
     let plan = Plan {
         steps: vec![
