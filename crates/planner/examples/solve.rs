@@ -24,6 +24,7 @@ fn main() {
     for arg in &args[3..] {
         let (key, value) = arg.split_once('=').unwrap_or((arg, ""));
         match (key, value) {
+            ("search", "auto") => config.search = SearchKind::Auto,
             ("search", "gbfs") => config.search = SearchKind::Gbfs,
             ("search", "lazy") => config.search = SearchKind::LazyGbfs,
             ("search", "wastar") => config.search = SearchKind::Wastar,
@@ -42,6 +43,7 @@ fn main() {
             ("costs", "actual") => config.heuristic_costs = HeuristicCosts::Actual,
             ("weight", w) => config.weight = w.parse().unwrap_or(2.0),
             ("alt", "on") => config.alternation = true,
+            ("novelty", "on") => config.novelty = true,
             ("timeout", s) => {
                 config.timeout = s.parse().ok().map(Duration::from_secs_f64);
             }

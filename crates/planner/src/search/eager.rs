@@ -2,6 +2,7 @@
 //! A* (`f = g + h`). Successors are evaluated when generated. The
 //! weighted variants reopen a state when a cheaper path to it appears.
 
+use super::novelty::Novelty;
 use super::{
     Config, HelpfulMode, Limits, SearchKind, SearchResult, Statistics, SuccessorGenerator,
     TieBreaking,
@@ -13,6 +14,9 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 pub(crate) const NO_PARENT: u32 = u32::MAX;
+
+/// Value index of the (novelty, h) open list.
+const NOVELTY: usize = usize::MAX;
 
 /// Per-state search data.
 #[derive(Clone, Copy, Debug)]
@@ -94,7 +98,7 @@ pub(crate) fn search(
     statistics: &mut Statistics,
 ) -> SearchResult {
     let (weight_g, weight_h) = match config.search {
-        SearchKind::Gbfs | SearchKind::LazyGbfs => (0.0, 1.0),
+        SearchKind::Auto | SearchKind::Gbfs | SearchKind::LazyGbfs => (0.0, 1.0),
         SearchKind::Wastar => (1.0, config.weight.max(0.0)),
         SearchKind::Astar => (1.0, 1.0),
     };
@@ -120,13 +124,17 @@ pub(crate) fn search(
         && !reopen
         && matches!(config.heuristic, HeuristicKind::Hadd | HeuristicKind::Hmrp);
     let n_values = if alternate { 2 } else { 1 };
+    // Value index `NOVELTY` is the (novelty, h) list.
+    let use_novelty = config.novelty && !reopen;
     let mut queues: Vec<(OpenList, usize, bool)> = Vec::new();
-    for value_idx in 0..n_values {
+    let value_indices = (0..n_values).chain(use_novelty.then_some(NOVELTY));
+    for value_idx in value_indices {
         queues.push((OpenList::new(config.tie_breaking), value_idx, false));
         if helpful_mode == HelpfulMode::DualQueue {
             queues.push((OpenList::new(config.tie_breaking), value_idx, true));
         }
     }
+    let mut novelty = Novelty::new(task.n_facts());
     let mut deferred = OpenList::new(config.tie_breaking);
     let evaluate = |heuristic: &mut Heuristic, state: &State, helpful: Option<&mut Vec<OpId>>| {
         if alternate {
@@ -168,7 +176,11 @@ pub(crate) fn search(
         return SearchResult::Plan(Vec::new());
     }
     for (queue, value_idx, _) in &mut queues {
-        queue.push(weight_h * init_values[*value_idx], init_h, init_id.0);
+        if *value_idx == NOVELTY {
+            queue.push(novelty.evaluate(init_h, &init), init_h, init_id.0);
+        } else {
+            queue.push(weight_h * init_values[*value_idx], init_h, init_id.0);
+        }
     }
 
     let mut state = init.clone();
@@ -187,7 +199,8 @@ pub(crate) fn search(
                 + nodes.capacity() * std::mem::size_of::<Node>()
                 + (open_len + deferred.len()) * 32
                 + helpful_store.capacity() * 4
-                + helpful_range.capacity() * 8;
+                + helpful_range.capacity() * 8
+                + novelty.bytes();
             statistics.search_bytes = bytes;
             if let Some(status) = limits.check(bytes) {
                 return SearchResult::Stopped(status);
@@ -287,10 +300,19 @@ pub(crate) fn search(
                 helpful_store.extend(helpful.iter().map(|it| it.0));
                 let h = values[0];
                 nodes[succ_id.0 as usize].h = h;
+                let novel = if use_novelty {
+                    novelty.evaluate(h, &successor)
+                } else {
+                    1.0
+                };
                 for (queue, value_idx, preferred_only) in &mut queues {
                     if !*preferred_only || is_helpful {
-                        let f = weight_g * g + weight_h * values[*value_idx];
-                        queue.push(f, h, succ_id.0);
+                        if *value_idx == NOVELTY {
+                            queue.push(novel, h, succ_id.0);
+                        } else {
+                            let f = weight_g * g + weight_h * values[*value_idx];
+                            queue.push(f, h, succ_id.0);
+                        }
                     }
                 }
             } else if reopen {

@@ -40,6 +40,19 @@ impl Limits {
         }
     }
 
+    /// The wall-clock deadline, if any.
+    pub fn deadline(&self) -> Option<Instant> {
+        self.deadline
+    }
+
+    /// The same limits with the deadline moved to `end` if that is earlier.
+    pub fn until(&self, end: Instant) -> Limits {
+        Limits {
+            deadline: Some(self.deadline.map_or(end, |it| it.min(end))),
+            ..self.clone()
+        }
+    }
+
     /// `Some(status)` when the search must stop, given its current bytes.
     pub fn check(&self, bytes: usize) -> Option<Status> {
         if let Some(cancel) = &self.cancel {

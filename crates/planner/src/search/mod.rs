@@ -17,6 +17,8 @@
 mod eager;
 mod lazy;
 mod limits;
+mod novelty;
+mod portfolio;
 mod successors;
 
 use crate::ground::{ground_with_stats, GroundError};
@@ -35,8 +37,12 @@ pub use successors::SuccessorGenerator;
 /// Which search engine.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum SearchKind {
-    /// Eager greedy best-first search on `h`.
+    /// The default portfolio of greedy searches with restarts (see
+    /// `portfolio`); the heuristic and helpful settings of the config are
+    /// replaced by each phase's own.
     #[default]
+    Auto,
+    /// Eager greedy best-first search on `h`.
     Gbfs,
     /// Lazy greedy best-first search (successors evaluated when popped).
     LazyGbfs,
@@ -84,7 +90,10 @@ pub enum HeuristicCosts {
 impl HeuristicCosts {
     pub(crate) fn unit_for(self, search: SearchKind) -> bool {
         match self {
-            HeuristicCosts::Auto => matches!(search, SearchKind::Gbfs | SearchKind::LazyGbfs),
+            HeuristicCosts::Auto => matches!(
+                search,
+                SearchKind::Auto | SearchKind::Gbfs | SearchKind::LazyGbfs
+            ),
             HeuristicCosts::Actual => false,
             HeuristicCosts::Unit => true,
         }
@@ -109,6 +118,9 @@ pub struct Config {
     /// relaxed plan cost (both come from the same propagation, so this
     /// costs no extra evaluation; with `Hmrp` the goal cost is max-based).
     pub alternation: bool,
+    /// Greedy search: add an open list ordered by (novelty, h) (see
+    /// `novelty`), popped in turn with the others.
+    pub novelty: bool,
     /// Action costs used inside the heuristic (A* with an admissible
     /// heuristic needs [`HeuristicCosts::Actual`] or `Auto` to stay optimal).
     pub heuristic_costs: HeuristicCosts,
@@ -123,13 +135,14 @@ pub struct Config {
 impl Default for Config {
     fn default() -> Config {
         Config {
-            search: SearchKind::Gbfs,
+            search: SearchKind::Auto,
             heuristic: HeuristicKind::Hmrp,
             weight: 2.0,
             helpful: HelpfulMode::Prune,
             tie_breaking: TieBreaking::Lifo,
             heuristic_costs: HeuristicCosts::Auto,
             alternation: false,
+            novelty: false,
             timeout: None,
             memory_limit: None,
             cancel: None,
@@ -234,6 +247,7 @@ pub fn solve_task(task: &Task, config: &Config, limits: &Limits) -> Outcome {
     };
     let result = match config.search {
         SearchKind::LazyGbfs => lazy::search(task, config, limits, &mut statistics),
+        SearchKind::Auto => portfolio::search(task, config, limits, &mut statistics),
         _ => eager::search(task, config, limits, &mut statistics),
     };
     statistics.search_time = search_start.elapsed();

@@ -12,7 +12,8 @@ pub fn parse(domain: &str, problem: &str) -> (ast::Domain, ast::Problem) {
     (domain.tree, problem.tree)
 }
 
-pub const SEARCHES: [SearchKind; 4] = [
+pub const SEARCHES: [SearchKind; 5] = [
+    SearchKind::Auto,
     SearchKind::Gbfs,
     SearchKind::LazyGbfs,
     SearchKind::Wastar,
