@@ -3,11 +3,12 @@
 //! given a share of the time left (restarts from scratch, as in
 //! Metric-FF's and LAMA's fall-backs):
 //!
-//! 1. GBFS, `hmrp`, helpful-action pruning, novelty list: fast on most
-//!    tasks, and the novelty list gets it off plateaus;
-//! 2. GBFS, `hadd`, helpful-action pruning: `hadd` guides better where the
-//!    relaxed plan undercounts repetitions (interacting counters);
-//! 3. GBFS, `hadd`, no pruning, novelty list, for the rest of the time.
+//! 1. GBFS, `hmrp`, helpful-action pruning: fast on most tasks, with the
+//!    shortest plans;
+//! 2. GBFS, `hadd`, helpful-action pruning, novelty list: `hadd` guides
+//!    better where the relaxed plan undercounts repetitions (interacting
+//!    counters), and the novelty list gets it off plateaus;
+//! 3. GBFS, `hmrp`, no pruning, novelty list, for the rest of the time.
 //!
 //! Every phase is complete (pruning falls back to the full successor
 //! set), so a phase that exhausts its space proves unsolvability and ends
@@ -34,17 +35,17 @@ const PHASES: [Phase; 3] = [
     Phase {
         heuristic: HeuristicKind::Hmrp,
         helpful: HelpfulMode::Prune,
-        novelty: true,
+        novelty: false,
         share: 0.4,
     },
     Phase {
         heuristic: HeuristicKind::Hadd,
         helpful: HelpfulMode::Prune,
-        novelty: false,
+        novelty: true,
         share: 0.5,
     },
     Phase {
-        heuristic: HeuristicKind::Hadd,
+        heuristic: HeuristicKind::Hmrp,
         helpful: HelpfulMode::Off,
         novelty: true,
         share: 1.0,
