@@ -14,12 +14,15 @@
 //!    AIBR's asymptotic relaxation), dropping unreachable operators;
 //! 4. [`finish`]: fold fluents no reachable operator changes, derive action
 //!    costs from the metric, drop fluents nothing reads, and renumber facts
-//!    and fluents densely.
+//!    and fluents densely;
+//! 5. [`relevance`]: backward relevance analysis, dropping operators whose
+//!    effects cannot matter for the goal.
 
 mod finish;
 mod instantiate;
 mod lifted;
 mod reach;
+mod relevance;
 
 use crate::task::Task;
 pub(crate) use instantiate::add_linear;
@@ -122,7 +125,8 @@ pub fn ground_with_stats(
     let raw = instantiate::instantiate(&lifted)?;
     let n_instantiated = raw.ops.len();
     let reached = reach::reachable(&raw);
-    let task = finish::finish(&lifted, raw, &reached)?;
+    let mut task = finish::finish(&lifted, raw, &reached)?;
+    relevance::prune_irrelevant(&mut task);
     let n_ops = task.ops.len();
     Ok((
         task,

@@ -2,7 +2,11 @@
 //! [`solve`].
 //!
 //! Engines: eager greedy best-first, lazy greedy best-first, weighted A*
-//! and A* (the last two reopen states reached more cheaply). Duplicate
+//! and A* (the last two reopen states reached more cheaply), and the
+//! default [`SearchKind::Auto`], a portfolio of greedy searches with
+//! restarts (`portfolio`). Greedy search breaks ties on `h` by the lower
+//! `g`, then by [`TieBreaking`]; with [`Config::novelty`] it adds an open
+//! list ordered by width-1 novelty relative to `h` (`novelty`). Duplicate
 //! detection goes through the [`StateRegistry`](crate::state::StateRegistry).
 //! States whose heuristic value is infinite are pruned as dead ends; all
 //! heuristics here only report infinity when the relaxation proves the goal
