@@ -4,5 +4,6 @@
 mod exec_loop;
 mod experiment;
 mod remote;
+mod scratch;
 mod support;
 mod truth;
