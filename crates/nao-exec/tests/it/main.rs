@@ -4,6 +4,5 @@
 mod exec_loop;
 mod experiment;
 mod remote;
-mod scratch;
 mod support;
 mod truth;
