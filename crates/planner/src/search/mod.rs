@@ -3,7 +3,7 @@
 //!
 //! Engines: eager greedy best-first, lazy greedy best-first, weighted A*
 //! and A* (the last two reopen states reached more cheaply), and the
-//! default [`SearchKind::Auto`], a portfolio of greedy searches with
+//! default [`SearchKind::Auto`], a portfolio of searches with
 //! restarts (`portfolio`). Greedy search breaks ties on `h` by the lower
 //! `g`, then by [`TieBreaking`]; with [`Config::novelty`] it adds an open
 //! list ordered by width-1 novelty relative to `h` (`novelty`). Duplicate

@@ -1,5 +1,5 @@
 //! The default engine, [`SearchKind::Auto`](super::SearchKind::Auto): a
-//! sequence of greedy configurations that complement each other, each
+//! sequence of configurations that complement each other, each
 //! given a share of the time left (restarts from scratch, as in
 //! Metric-FF's and LAMA's fall-backs):
 //!
@@ -8,11 +8,13 @@
 //! 2. GBFS, `hadd`, helpful-action pruning, novelty list: `hadd` guides
 //!    better where the relaxed plan undercounts repetitions (interacting
 //!    counters), and the novelty list gets it off plateaus;
-//! 3. GBFS, `hmrp`, no pruning, novelty list, for the rest of the time.
+//! 3. weighted A* (`w = 3`), `hadd`, helpful-action pruning: the `g` term
+//!    stops the greedy drift into long resource-wasting prefixes;
+//! 4. GBFS, `hadd`, no pruning, novelty list, for the rest of the time.
 //!
 //! Every phase is complete (pruning falls back to the full successor
 //! set), so a phase that exhausts its space proves unsolvability and ends
-//! the run. Without a time limit, phases 1 and 2 get
+//! the run. Without a time limit, every phase but the last gets
 //! [`UNLIMITED_PHASE`] each.
 
 use super::{eager, Config, HelpfulMode, Limits, SearchKind, SearchResult, Statistics, Status};
@@ -23,7 +25,11 @@ use std::time::{Duration, Instant};
 /// Phase length for the first phases when the run has no deadline.
 pub const UNLIMITED_PHASE: Duration = Duration::from_secs(30);
 
+/// The weight of the weighted-A* phase.
+const WASTAR_WEIGHT: f64 = 3.0;
+
 struct Phase {
+    search: SearchKind,
     heuristic: HeuristicKind,
     helpful: HelpfulMode,
     novelty: bool,
@@ -31,21 +37,31 @@ struct Phase {
     share: f64,
 }
 
-const PHASES: [Phase; 3] = [
+const PHASES: [Phase; 4] = [
     Phase {
+        search: SearchKind::Gbfs,
         heuristic: HeuristicKind::Hmrp,
+        helpful: HelpfulMode::Prune,
+        novelty: false,
+        share: 0.3,
+    },
+    Phase {
+        search: SearchKind::Gbfs,
+        heuristic: HeuristicKind::Hadd,
+        helpful: HelpfulMode::Prune,
+        novelty: true,
+        share: 0.35,
+    },
+    Phase {
+        search: SearchKind::Wastar,
+        heuristic: HeuristicKind::Hadd,
         helpful: HelpfulMode::Prune,
         novelty: false,
         share: 0.4,
     },
     Phase {
+        search: SearchKind::Gbfs,
         heuristic: HeuristicKind::Hadd,
-        helpful: HelpfulMode::Prune,
-        novelty: true,
-        share: 0.5,
-    },
-    Phase {
-        heuristic: HeuristicKind::Hmrp,
         helpful: HelpfulMode::Off,
         novelty: true,
         share: 1.0,
@@ -73,7 +89,8 @@ pub(crate) fn search(
             None => limits.clone(),
         };
         let phase_config = Config {
-            search: SearchKind::Gbfs,
+            search: phase.search,
+            weight: WASTAR_WEIGHT,
             heuristic: phase.heuristic,
             helpful: phase.helpful,
             novelty: phase.novelty,
