@@ -98,6 +98,11 @@ fn config_from_args(args: &PlanArgs) -> Result<Config, CliError> {
         };
     }
     if let Some(heuristic) = args.heuristic {
+        // The default portfolio picks its own heuristics; a heuristic
+        // asked for alone means one greedy search with it.
+        if args.search.is_none() && args.preset.is_none() {
+            config.search = SearchKind::Gbfs;
+        }
         config.heuristic = match heuristic {
             HeuristicArg::Blind => HeuristicKind::Blind,
             HeuristicArg::Hmax => HeuristicKind::Hmax,
