@@ -84,7 +84,8 @@ pub struct PlanArgs {
     pub domain: PathBuf,
     /// The problem file.
     pub problem: PathBuf,
-    /// Search engine (default: gbfs, or what `--preset` says).
+    /// Search engine (default: auto, a portfolio of restarts: GBFS+hmrp, GBFS+hadd with
+    /// novelty, weighted A*, then unpruned GBFS; or what `--preset` says).
     #[arg(long, value_enum)]
     pub search: Option<SearchArg>,
     /// Heuristic (default: hmrp, or what `--preset` says).
@@ -112,6 +113,7 @@ pub struct PlanArgs {
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum SearchArg {
+    Auto,
     Gbfs,
     LazyGbfs,
     Wastar,

@@ -91,6 +91,7 @@ fn config_from_args(args: &PlanArgs) -> Result<Config, CliError> {
     }
     if let Some(search) = args.search {
         config.search = match search {
+            SearchArg::Auto => SearchKind::Auto,
             SearchArg::Gbfs => SearchKind::Gbfs,
             SearchArg::LazyGbfs => SearchKind::LazyGbfs,
             SearchArg::Wastar => SearchKind::Wastar,
