@@ -20,6 +20,7 @@ pub struct CollectiveDetector {
 impl Detector for CollectiveDetector {
     fn detect(&self, input: &DetectionInput<'_>) -> Vec<Anomaly> {
         let mut res = self.point.detect(input);
+        range_anomalies(input, &mut res);
         let n_attributes = input.failed.len();
         for first in 0..n_attributes {
             for second in first + 1..n_attributes {
@@ -30,6 +31,40 @@ impl Detector for CollectiveDetector {
         }
         sort_anomalies(&mut res);
         res
+    }
+}
+
+/// The paper's value-not-in-TD test where the density cannot see it: a
+/// value beyond the TD column's extreme by more than the attribute's
+/// resolution is a point anomaly even when it is close to its neighbours
+/// (a failure just past the last success, the edge case of a too wide
+/// bound). Its score is the paper detector's, the gap relative to the TD
+/// spread, which is below the density threshold, so density anomalies rank
+/// first.
+fn range_anomalies(input: &DetectionInput<'_>, res: &mut Vec<Anomaly>) {
+    for (idx, value) in input.failed.iter().enumerate() {
+        let Some(value) = *value else { continue };
+        if res.iter().any(|it| it.attribute.0 == idx) {
+            continue;
+        }
+        let column = input.column(AttributeIdx(idx));
+        if column.is_empty() {
+            continue;
+        }
+        let min = column.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let gap = (min - value).max(value - max);
+        let resolution = input.resolution[idx];
+        if gap > resolution {
+            let scale = spread(&column).max(resolution).max(f64::MIN_POSITIVE);
+            res.push(Anomaly {
+                attribute: AttributeIdx(idx),
+                value,
+                partner: None,
+                score: gap / scale,
+                kind: AnomalyKind::Point,
+            });
+        }
     }
 }
 

@@ -389,6 +389,33 @@ impl Adkra {
         Ok(events)
     }
 
+    /// Adds an execution to the experience without running ADKRA on it
+    /// (the paper's section 5.1, step 4, in a pass without ADKRA): a success
+    /// joins the training data, a failure is only recorded. Nothing is
+    /// detected, refined, confirmed or rejected. Used to give the engine
+    /// the robot's history before it starts learning.
+    pub fn record(&mut self, execution: &Execution) -> Result<Vec<Event>, AdkraError> {
+        let action = self.check_execution(execution)?;
+        let id = execution.id.map(|it| it.0);
+        let event = match execution.outcome {
+            Outcome::Succeeded => {
+                self.successes
+                    .entry(action.clone())
+                    .or_default()
+                    .push(execution.clone());
+                Event::TrainingData {
+                    execution: id,
+                    action,
+                }
+            }
+            Outcome::Failed | Outcome::FailedUnknown => Event::Ignored {
+                execution: id,
+                reason: "recorded without ADKRA".into(),
+            },
+        };
+        Ok(vec![event])
+    }
+
     fn check_execution(&mut self, execution: &Execution) -> Result<String, AdkraError> {
         let action = execution.action.to_ascii_lowercase();
         let table = self

@@ -121,10 +121,21 @@ pub fn learn(learner: LearnerKind, problem: &BoundProblem<'_>) -> Option<Learned
     };
     let value = match learner {
         LearnerKind::Paper => {
+            // Rule "no step past the neighbour": a step of eta from an
+            // outlier closer than eta to its nearest success would land on
+            // the far side of that success and exclude it; the step is then
+            // half the gap. Outliers farther than eta step by eta exactly,
+            // as in Algorithm 3 (the paper's examples: 24 -> 23, 13 -> 14).
+            let gap = (problem.outlier - nearest).abs();
+            let step = if gap <= problem.learning_rate {
+                gap / 2.0
+            } else {
+                problem.learning_rate
+            };
             if problem.outlier > nearest {
-                problem.outlier - problem.learning_rate
+                problem.outlier - step
             } else if problem.outlier < nearest {
-                problem.outlier + problem.learning_rate
+                problem.outlier + step
             } else {
                 return None;
             }

@@ -67,4 +67,11 @@ impl Learner for AdkraLearner {
             notes,
         })
     }
+
+    fn record(&mut self, execution: &Execution) -> Result<(), ExecError> {
+        self.engine
+            .record(execution)
+            .map_err(|error| ExecError::Refine(error.to_string()))?;
+        Ok(())
+    }
 }

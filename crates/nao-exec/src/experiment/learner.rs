@@ -26,6 +26,10 @@ pub trait Learner {
     fn problem(&self) -> &Problem;
     /// Learns from one stored execution.
     fn observe(&mut self, execution: &Execution) -> Result<Learning, ExecError>;
+    /// Adds one execution to the experience without learning from it (a
+    /// pass without ADKRA: successes become training data, failures are
+    /// only recorded).
+    fn record(&mut self, execution: &Execution) -> Result<(), ExecError>;
 }
 
 /// The knowledge of one episode: the learner's domain, and the episode's
@@ -160,6 +164,36 @@ impl Learner for NoLearning {
         &self.problem
     }
     fn observe(&mut self, _execution: &Execution) -> Result<Learning, ExecError> {
+        Ok(Learning::default())
+    }
+    fn record(&mut self, _execution: &Execution) -> Result<(), ExecError> {
+        Ok(())
+    }
+}
+
+/// The knowledge of one episode of the pass without ADKRA: the faulty KB,
+/// unchanged, with every execution handed to the learner as experience
+/// only ([`Learner::record`]), as the paper's robot builds its history.
+pub struct RecordingKnowledge<'l> {
+    /// The learner that keeps the experience.
+    pub learner: &'l mut dyn Learner,
+    /// The faulty KB's domain.
+    pub domain: Domain,
+    /// The episode's problem under the faulty KB.
+    pub problem: Problem,
+}
+
+impl Knowledge for RecordingKnowledge<'_> {
+    fn domain(&self) -> &Domain {
+        &self.domain
+    }
+
+    fn problem(&self) -> &Problem {
+        &self.problem
+    }
+
+    fn observe(&mut self, execution: &Execution) -> Result<Learning, ExecError> {
+        self.learner.record(execution)?;
         Ok(Learning::default())
     }
 }

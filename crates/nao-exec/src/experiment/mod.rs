@@ -39,7 +39,7 @@ use crate::sim::sensors::SensorConfig;
 use crate::sim::NaoSim;
 
 pub use kitchen::KitchenScenario;
-pub use learner::{EpisodeKnowledge, KnowledgeFunctions, Learner, NoLearning};
+pub use learner::{EpisodeKnowledge, KnowledgeFunctions, Learner, NoLearning, RecordingKnowledge};
 pub use report::{DetectionCounts, FailureObservation, PassResult, ScenarioResult};
 
 /// Why an experiment could not run.
@@ -138,18 +138,23 @@ pub fn run_procedure(
     };
     let mut result = ScenarioResult::new(&name, problems.len());
 
+    // One experience for the whole procedure (step 4: every successful
+    // execution joins TD, in every pass): the pass without ADKRA records
+    // its executions, so the learning pass starts with that history.
+    let mut learner = make_learner(&domain, first)?;
     for (index, problem) in problems.iter().enumerate() {
         let mut backend = robot(Pass::Without, index)?;
-        let mut knowledge = StaticKnowledge {
+        let mut knowledge = RecordingKnowledge {
+            learner: &mut *learner,
             domain: domain.clone(),
             problem: problem.clone(),
         };
-        let report = Executor::new(&mut *backend, None, config.clone()).run_task(&mut knowledge)?;
+        let report = Executor::new(&mut *backend, store.as_deref_mut(), config.clone())
+            .run_task(&mut knowledge)?;
         result.without.add(&report);
         on_episode(Pass::Without, index);
     }
 
-    let mut learner = make_learner(&domain, first)?;
     for (index, problem) in problems.iter().enumerate() {
         let mut backend = robot(Pass::Learning, index)?;
         let mut knowledge =
