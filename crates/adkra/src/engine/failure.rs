@@ -14,6 +14,31 @@ impl Adkra {
         execution: &Execution,
         events: &mut Vec<Event>,
     ) -> Result<(), AdkraError> {
+        let first = events.len();
+        self.on_failure_inner(action, execution, events)?;
+        let refined = events[first..].iter().any(|event| {
+            matches!(event, Event::Refinement(report)
+                if report.status == RefinementStatus::Temporary)
+        });
+        let table = self.attributes.action(action).expect("checked").clone();
+        if refined || self.td_rows(&table).is_empty() {
+            return Ok(());
+        }
+        // A failure the knowledge could not be changed for: with sensor
+        // noise, one among the successes.
+        self.unexplained
+            .entry(action.to_owned())
+            .or_default()
+            .push(execution.clone());
+        self.follow_noise_margins(&table, execution, events)
+    }
+
+    fn on_failure_inner(
+        &mut self,
+        action: &str,
+        execution: &Execution,
+        events: &mut Vec<Event>,
+    ) -> Result<(), AdkraError> {
         let id = execution.id.map(|it| it.0);
         let table = self.attributes.action(action).expect("checked").clone();
         let td_rows = self.td_rows(&table);
@@ -122,10 +147,17 @@ impl Adkra {
         anomaly: &Anomaly,
     ) -> Option<(usize, BoundKind, crate::attributes::GroundBound)> {
         let column = input.column(anomaly.attribute);
-        let nearest = learn::nearest_neighbour(&column, anomaly.value)?;
-        let upper = if anomaly.value > nearest {
+        learn::nearest_neighbour(&column, anomaly.value)?;
+        // A bound separates an outlier from the successes only when it lies
+        // beyond all of them: a value inside the TD's range (a density
+        // anomaly in a gap, or a noisy reading) cannot be excluded without
+        // excluding a success, so it is not refinable as a point anomaly.
+        let min = column.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let resolution = input.resolution[anomaly.attribute.0];
+        let upper = if anomaly.value > max + resolution {
             true
-        } else if anomaly.value < nearest {
+        } else if anomaly.value < min - resolution {
             false
         } else {
             return None;
@@ -192,9 +224,11 @@ impl Adkra {
             learning_rate: self.config.learning_rate_of(&attribute),
             resolution: self.config.resolution_of(&attribute),
             margin: self.config.margin_of(&attribute),
+            noise: 0.0,
         };
         let learner = self.config.learner;
-        let Some(learned) = learn::learn(learner, &problem) else {
+        let noise = self.noise_margin(table, anomaly.attribute, kind, &ground.target, &column);
+        let Some(mut learned) = learn::learn(learner, &problem) else {
             events.push(Event::NotRefined {
                 execution: execution.id.map(|it| it.0),
                 action: table.action.clone(),
@@ -216,6 +250,19 @@ impl Adkra {
                 ),
             });
             return Ok(());
+        }
+        // Rule "noise margin": the learned bound keeps the estimated sensor
+        // noise inside it, and successes that close to it do not count as
+        // excluded (they may be noisy readings of values that succeed).
+        let mut problem = problem;
+        let raw_value = learned.value;
+        if learner == LearnerKind::Paper && noise > 0.0 {
+            learned.value = match kind {
+                BoundKind::Upper { .. } => learned.value - noise,
+                BoundKind::Lower { .. } => learned.value + noise,
+                BoundKind::Equal => learned.value,
+            };
+            problem.noise = noise;
         }
         let new_handle = ground.handle_value + (learned.value - ground.bound_value);
         let mut report = RefinementReport {
@@ -276,6 +323,9 @@ impl Adkra {
                 self.knowledge
                     .bounds
                     .insert(ground.target.clone(), new_handle);
+                if learner == LearnerKind::Paper {
+                    self.raw_learned.insert(ground.target.clone(), raw_value);
+                }
                 self.rebuild()?;
                 self.pending.push(Pending {
                     report: report.clone(),
@@ -291,6 +341,100 @@ impl Adkra {
                 });
                 self.reports.push(report.clone());
                 events.push(Event::Refinement(report));
+            }
+        }
+        Ok(())
+    }
+
+    /// Rule "noise margin", after a failure nothing explains: such a
+    /// failure among the successes widens the noise estimate, so each bound
+    /// the paper learner refined moves inside by the new margin (from its
+    /// learned value, only ever tighter). Noise-free every failure past a
+    /// bound is detected and this does nothing.
+    fn follow_noise_margins(
+        &mut self,
+        table: &ActionAttributes,
+        execution: &Execution,
+        events: &mut Vec<Event>,
+    ) -> Result<(), AdkraError> {
+        if self.config.learner != LearnerKind::Paper {
+            return Ok(());
+        }
+        let grounding = Grounding::new(table, &execution.args)?;
+        let state = self.execution_state(execution);
+        let td_rows = self.td_rows(table);
+        let mut changed = Vec::new();
+        for constraint in &table.constraints {
+            let Some(ground) = constraint.ground_bound(&table.action, &grounding, &state) else {
+                continue;
+            };
+            let Some(raw) = self.raw_learned.get(&ground.target).copied() else {
+                continue;
+            };
+            if !self.knowledge.bounds.contains_key(&ground.target) {
+                continue;
+            }
+            let kind = constraint.kind();
+            let td: Vec<f64> = td_rows
+                .iter()
+                .filter_map(|row| row[constraint.attribute.0])
+                .collect();
+            let noise = self.noise_margin(table, constraint.attribute, kind, &ground.target, &td);
+            let wanted = match kind {
+                BoundKind::Upper { .. } => raw - noise,
+                BoundKind::Lower { .. } => raw + noise,
+                BoundKind::Equal => continue,
+            };
+            let tighter = match kind {
+                BoundKind::Upper { .. } => wanted < ground.bound_value,
+                _ => wanted > ground.bound_value,
+            };
+            if tighter {
+                let attribute = table.attribute_names[constraint.attribute.0].clone();
+                let new_handle = ground.handle_value + (wanted - ground.bound_value);
+                changed.push((ground, new_handle, wanted, noise, attribute, constraint.describe(&table.attribute_names[constraint.attribute.0])));
+            }
+        }
+        if changed.is_empty() {
+            return Ok(());
+        }
+        for (ground, new_handle, wanted, noise, attribute, constraint) in changed {
+            self.knowledge.bounds.insert(ground.target.clone(), new_handle);
+            if self.confirmed.bounds.contains_key(&ground.target) {
+                self.confirmed.bounds.insert(ground.target.clone(), new_handle);
+            }
+            let report = RefinementReport {
+                execution: execution.id.map(|it| it.0),
+                action: table.action.clone(),
+                args: execution.args.clone(),
+                attribute,
+                value: wanted,
+                kind: AnomalyKind::Point,
+                constraint,
+                bound: ground.target.store_name(),
+                old_value: Some(ground.handle_value),
+                new_value: new_handle,
+                learned_value: wanted,
+                status: RefinementStatus::Confirmed,
+                reason: format!(
+                    "noise margin {noise:.3} estimated from the failures among the successes"
+                ),
+                refinement: None,
+            };
+            self.reports.push(report.clone());
+            events.push(Event::Refinement(report));
+        }
+        self.rebuild()?;
+        let bounds = self.kb_bounds();
+        if let Some(store) = &mut self.store {
+            let id = store.create_kb_version(
+                self.current_version,
+                &bounds,
+                "refined bounds moved inside by the estimated noise margin",
+            )?;
+            self.current_version = Some(id);
+            if self.pending.is_empty() {
+                self.confirmed_version = Some(id);
             }
         }
         Ok(())

@@ -135,25 +135,44 @@ impl Adkra {
                 continue;
             }
             let attribute = &table.attribute_names[constraint.attribute.0];
-            let resolution = self.config.resolution_of(attribute);
+            let td: Vec<f64> = self
+                .td_rows(&table)
+                .iter()
+                .filter_map(|row| row[constraint.attribute.0])
+                .collect();
+            let noise = if self.config.learner == LearnerKind::Paper {
+                self.noise_margin(&table, constraint.attribute, constraint.kind(), &ground.target, &td)
+            } else {
+                0.0
+            };
+            let resolution = self.config.resolution_of(attribute) + noise;
             let excluded = match constraint.kind() {
                 BoundKind::Upper { .. } => value > ground.bound_value + resolution,
                 BoundKind::Lower { .. } => value < ground.bound_value - resolution,
                 BoundKind::Equal => false,
             };
             if excluded {
+                // Rule "widen, never reset": the bound moves just far enough
+                // to admit the success (less the noise margin), not back to
+                // the faulty input value.
+                let widened = match constraint.kind() {
+                    BoundKind::Upper { .. } => value - noise + self.config.resolution_of(attribute),
+                    _ => value + noise - self.config.resolution_of(attribute),
+                };
                 dropped.push((
                     ground,
                     value,
                     attribute.clone(),
                     constraint.describe(attribute),
+                    widened,
+                    constraint.kind(),
                 ));
             }
         }
         if dropped.is_empty() {
             return Ok(());
         }
-        for (ground, value, attribute, constraint) in dropped {
+        for (ground, value, attribute, constraint, widened, kind) in dropped {
             let Some(input_value) = apply::bound_value(
                 &self.original_domain,
                 &self.original_problem,
@@ -161,8 +180,19 @@ impl Adkra {
             ) else {
                 continue;
             };
-            self.knowledge.bounds.remove(&ground.target);
-            self.confirmed.bounds.remove(&ground.target);
+            let new_handle = ground.handle_value + (widened - ground.bound_value);
+            // Never past the input knowledge: that is where the fault was.
+            let new_handle = match kind {
+                BoundKind::Upper { .. } => new_handle.min(input_value),
+                _ => new_handle.max(input_value),
+            };
+            if new_handle == input_value {
+                self.knowledge.bounds.remove(&ground.target);
+                self.confirmed.bounds.remove(&ground.target);
+            } else {
+                self.knowledge.bounds.insert(ground.target.clone(), new_handle);
+                self.confirmed.bounds.insert(ground.target.clone(), new_handle);
+            }
             self.pending
                 .retain(|it| !it.targets.contains(&ground.target));
             let ids = self
@@ -184,11 +214,11 @@ impl Adkra {
                 constraint,
                 bound: ground.target.store_name(),
                 old_value: Some(ground.handle_value),
-                new_value: input_value,
-                learned_value: input_value,
+                new_value: new_handle,
+                learned_value: widened,
                 status: RefinementStatus::Rejected,
                 reason: format!(
-                    "contradicted by the success of execution {} with `{attribute}` = {value}: back to the input value",
+                    "contradicted by the success of execution {} with `{attribute}` = {value}: widened to admit it",
                     describe_id(execution.id)
                 ),
                 refinement: ids.last().map(|it| it.0),
@@ -202,7 +232,7 @@ impl Adkra {
             let id = store.create_kb_version(
                 self.current_version,
                 &bounds,
-                "refined bounds contradicted by a success, back to their input values",
+                "refined bounds contradicted by a success, widened to admit it",
             )?;
             self.current_version = Some(id);
             if self.pending.is_empty() {

@@ -69,6 +69,10 @@ pub struct BoundProblem<'a> {
     pub resolution: f64,
     /// Margin for sensor noise.
     pub margin: f64,
+    /// Successes this much beyond a new bound (on top of the resolution)
+    /// do not make [`accept`] reject it: the paper learner's noise margin
+    /// (0 without noise).
+    pub noise: f64,
 }
 
 /// A learned bound value and why.
@@ -201,9 +205,10 @@ pub fn accept(
     if problem.kind.admits(problem.outlier, new_bound) {
         return Err(Rejection::AdmitsOutlier);
     }
+    let tolerance = problem.resolution + problem.noise;
     let excludes = |success: f64| match problem.kind {
-        BoundKind::Upper { .. } => success > new_bound + problem.resolution,
-        BoundKind::Lower { .. } => success < new_bound - problem.resolution,
+        BoundKind::Upper { .. } => success > new_bound + tolerance,
+        BoundKind::Lower { .. } => success < new_bound - tolerance,
         BoundKind::Equal => false,
     };
     if problem.td.iter().any(|it| excludes(*it)) {

@@ -11,6 +11,7 @@ fn problem<'a>(op: CompOp, outlier: f64, td: &'a [f64], earlier: &'a [f64]) -> B
         learning_rate: 1.0,
         resolution: 1e-6,
         margin: 0.0,
+        noise: 0.0,
     }
 }
 
