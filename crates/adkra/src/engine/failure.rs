@@ -392,16 +392,27 @@ impl Adkra {
             if tighter {
                 let attribute = table.attribute_names[constraint.attribute.0].clone();
                 let new_handle = ground.handle_value + (wanted - ground.bound_value);
-                changed.push((ground, new_handle, wanted, noise, attribute, constraint.describe(&table.attribute_names[constraint.attribute.0])));
+                changed.push((
+                    ground,
+                    new_handle,
+                    wanted,
+                    noise,
+                    attribute,
+                    constraint.describe(&table.attribute_names[constraint.attribute.0]),
+                ));
             }
         }
         if changed.is_empty() {
             return Ok(());
         }
         for (ground, new_handle, wanted, noise, attribute, constraint) in changed {
-            self.knowledge.bounds.insert(ground.target.clone(), new_handle);
+            self.knowledge
+                .bounds
+                .insert(ground.target.clone(), new_handle);
             if self.confirmed.bounds.contains_key(&ground.target) {
-                self.confirmed.bounds.insert(ground.target.clone(), new_handle);
+                self.confirmed
+                    .bounds
+                    .insert(ground.target.clone(), new_handle);
             }
             let report = RefinementReport {
                 execution: execution.id.map(|it| it.0),
@@ -478,6 +489,15 @@ impl Adkra {
             });
             return Ok(());
         };
+        // Rule "noise margin" for a line: a configured margin on either
+        // attribute moves the line inside the successes' side by the slave's
+        // margin plus the master's seen through the slope, so a noisy reading
+        // of either does not carry a plan across the true edge.
+        let line_margin =
+            self.config.margin_of(&slave_name) + fit.c1.abs() * self.config.margin_of(&master_name);
+        if line_margin > 0.0 {
+            fit.c0 += if fit.lower { line_margin } else { -line_margin };
+        }
         // The sensed values' resolution bounds how finely a coefficient means anything.
         fit.c0 = round_to(fit.c0, 1e-6);
         fit.c1 = round_to(fit.c1, 1e-6);

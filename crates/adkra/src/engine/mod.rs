@@ -297,6 +297,21 @@ impl Adkra {
         Ok(engine)
     }
 
+    /// Sets the sensor-noise margin of an attribute (its canonical text or
+    /// a function it reads), as the config's `margin` does: the engineer's
+    /// knowledge of the sensors, given once the engine runs.
+    pub fn set_margin(&mut self, attribute: &str, margin: f64) -> Result<(), AdkraError> {
+        if !(margin.is_finite() && margin >= 0.0) {
+            return Err(AdkraError::Config(format!(
+                "margin of `{attribute}` is {margin}, expected a finite number >= 0"
+            )));
+        }
+        self.config
+            .margin
+            .insert(attribute.to_ascii_lowercase(), margin);
+        Ok(())
+    }
+
     /// The refined domain.
     pub fn domain(&self) -> &ast::Domain {
         &self.domain
@@ -619,7 +634,11 @@ impl Adkra {
             sorted[sorted.len() / 4]
         };
         let mut failures: Vec<f64> = self.bound_failures.get(target).cloned().unwrap_or_default();
-        for execution in self.unexplained.get(&table.action).map_or(&[][..], Vec::as_slice) {
+        for execution in self
+            .unexplained
+            .get(&table.action)
+            .map_or(&[][..], Vec::as_slice)
+        {
             if let Some(value) = self.values(table, execution)[attribute.0] {
                 if (upper && value >= quarter) || (!upper && value <= quarter) {
                     failures.push(value);
@@ -628,10 +647,16 @@ impl Adkra {
         }
         let overlap = if upper {
             let last_success = sorted[sorted.len() - 1];
-            failures.iter().map(|it| last_success - it).fold(0.0, f64::max)
+            failures
+                .iter()
+                .map(|it| last_success - it)
+                .fold(0.0, f64::max)
         } else {
             let last_success = sorted[0];
-            failures.iter().map(|it| it - last_success).fold(0.0, f64::max)
+            failures
+                .iter()
+                .map(|it| it - last_success)
+                .fold(0.0, f64::max)
         };
         overlap.max(0.0)
     }

@@ -141,7 +141,13 @@ impl Adkra {
                 .filter_map(|row| row[constraint.attribute.0])
                 .collect();
             let noise = if self.config.learner == LearnerKind::Paper {
-                self.noise_margin(&table, constraint.attribute, constraint.kind(), &ground.target, &td)
+                self.noise_margin(
+                    &table,
+                    constraint.attribute,
+                    constraint.kind(),
+                    &ground.target,
+                    &td,
+                )
             } else {
                 0.0
             };
@@ -190,8 +196,12 @@ impl Adkra {
                 self.knowledge.bounds.remove(&ground.target);
                 self.confirmed.bounds.remove(&ground.target);
             } else {
-                self.knowledge.bounds.insert(ground.target.clone(), new_handle);
-                self.confirmed.bounds.insert(ground.target.clone(), new_handle);
+                self.knowledge
+                    .bounds
+                    .insert(ground.target.clone(), new_handle);
+                self.confirmed
+                    .bounds
+                    .insert(ground.target.clone(), new_handle);
             }
             self.pending
                 .retain(|it| !it.targets.contains(&ground.target));

@@ -68,6 +68,15 @@ impl Learner for AdkraLearner {
         })
     }
 
+    fn set_noise_margins(&mut self, margins: &[(String, f64)]) -> Result<(), ExecError> {
+        for (function, margin) in margins {
+            self.engine
+                .set_margin(function, *margin)
+                .map_err(|error| ExecError::Refine(error.to_string()))?;
+        }
+        Ok(())
+    }
+
     fn record(&mut self, execution: &Execution) -> Result<(), ExecError> {
         self.engine
             .record(execution)

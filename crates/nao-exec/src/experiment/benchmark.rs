@@ -119,6 +119,7 @@ pub fn run_benchmark(
         bound_functions: BTreeSet::from([fault.function.to_ascii_lowercase()]),
         robot: &mut robot,
         planner,
+        noise_margins: Vec::new(),
     };
     let mut result = run_procedure(procedure, make_learner, store, on_episode)?;
     result.truly_unsolvable = Some(truly_unsolvable);

@@ -66,6 +66,20 @@ pub const TRUE_BOUNDS: Bounds = Bounds {
 /// The paper's narrowing of the angle range with distance (deg per cm).
 pub const TRUE_NARROWING: f64 = 2.6;
 
+/// The noise margins of the simulated NAO's readings (two standard
+/// deviations, `NoiseLevels::nao_v5`): the distance estimate scatters by up
+/// to 0.6 cm in the grip range (README, Sensors) and `goto` ends within
+/// 0.8 cm (sd) of its target, so the distance at the grip is known to
+/// about 1.0 cm (sd); the bearing to about 0.1 deg.
+pub fn nao_noise_margins() -> Vec<(String, f64)> {
+    let levels = crate::sim::sensors::NoiseLevels::nao_v5();
+    let distance_sd = (0.6f64.powi(2) + levels.placement_sigma_cm.powi(2)).sqrt();
+    vec![
+        ("dist_to".to_owned(), 2.0 * distance_sd),
+        ("hwangle".to_owned(), 2.0 * 0.1),
+    ]
+}
+
 /// One episode: its world, as the KB's problem and as the truth's.
 #[derive(Debug, Clone)]
 pub struct KitchenEpisode {

@@ -30,6 +30,12 @@ pub trait Learner {
     /// pass without ADKRA: successes become training data, failures are
     /// only recorded).
     fn record(&mut self, execution: &Execution) -> Result<(), ExecError>;
+    /// Tells the learner the sensors' noise margin per observed function
+    /// (the engineer's knowledge of the robot); a learner without a noise
+    /// model ignores it.
+    fn set_noise_margins(&mut self, _margins: &[(String, f64)]) -> Result<(), ExecError> {
+        Ok(())
+    }
 }
 
 /// The knowledge of one episode: the learner's domain, and the episode's

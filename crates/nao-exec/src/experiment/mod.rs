@@ -109,6 +109,9 @@ pub struct Procedure<'a> {
     pub robot: &'a mut RobotFactory<'a>,
     /// Planner settings.
     pub planner: planner::Config,
+    /// The robot's known sensor-noise margin per observed function, handed
+    /// to the learner ([`Learner::set_noise_margins`]); empty when exact.
+    pub noise_margins: Vec<(String, f64)>,
 }
 
 /// Runs the three passes; `on_episode` is called after each episode (for
@@ -126,6 +129,7 @@ pub fn run_procedure(
         bound_functions,
         robot,
         planner,
+        noise_margins,
     } = procedure;
     let knowledge_functions = KnowledgeFunctions::new(bound_functions, &domain);
     let config = ExecutorConfig {
@@ -142,6 +146,7 @@ pub fn run_procedure(
     // execution joins TD, in every pass): the pass without ADKRA records
     // its executions, so the learning pass starts with that history.
     let mut learner = make_learner(&domain, first)?;
+    learner.set_noise_margins(&noise_margins)?;
     for (index, problem) in problems.iter().enumerate() {
         let mut backend = robot(Pass::Without, index)?;
         let mut knowledge = RecordingKnowledge {
@@ -287,6 +292,11 @@ pub fn run_kitchen(
         bound_functions: kitchen_bound_functions(),
         robot: &mut robot,
         planner: config.planner.clone(),
+        noise_margins: if noise && robot_kind == KitchenRobot::Sim {
+            kitchen::nao_noise_margins()
+        } else {
+            Vec::new()
+        },
     };
     let mut result = run_procedure(procedure, make_learner, store, on_episode)?;
     result.paper = Some(scenario.paper_counts());
