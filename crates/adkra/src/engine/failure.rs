@@ -501,17 +501,44 @@ impl Adkra {
         // The sensed values' resolution bounds how finely a coefficient means anything.
         fit.c0 = round_to(fit.c0, 1e-6);
         fit.c1 = round_to(fit.c1, 1e-6);
+        let grounding = Grounding::new(table, &execution.args)?;
+        // Rule "piecewise boundary": a refit replaces a learned line of the
+        // pair only if it still excludes every earlier failure that line
+        // excluded; otherwise the new line is added beside it (a curved
+        // success region is bounded by several lines, each a precondition).
         let existing = self
             .knowledge
             .learned
             .iter()
-            .find(|it| {
+            .filter(|it| {
                 it.master == master_name
                     && it.slave == slave_name
                     && it.precondition.action == table.action
+                    && (it.precondition.op == CompOp::Gt) == fit.lower
+            })
+            .find(|it| {
+                let coefficient = |term: &ast::FluentTerm| {
+                    grounding
+                        .ground_fluent(term)
+                        .and_then(|key| self.knowledge.bounds.get(&BoundTarget::InitFluent(key)))
+                        .copied()
+                };
+                let (Some(c0), Some(c1)) = (
+                    coefficient(&it.precondition.c0),
+                    coefficient(&it.precondition.c1),
+                ) else {
+                    return true;
+                };
+                let old = LineFit {
+                    lower: fit.lower,
+                    c0,
+                    c1,
+                };
+                failures
+                    .iter()
+                    .all(|(x, y)| old.admits(*x, *y) || !fit.admits(*x, *y))
             })
             .cloned();
-        let grounding = Grounding::new(table, &execution.args)?;
         let precondition = match &existing {
             Some(learned) => learned.precondition.clone(),
             None => self.new_precondition(table, &grounding, master, slave, fit.lower),
@@ -604,6 +631,7 @@ impl Adkra {
                 }
             }
         }
+        let precondition_c0 = precondition.c0.clone();
         if existing.is_none() {
             self.knowledge.learned.push(Learned {
                 precondition,
@@ -622,7 +650,7 @@ impl Adkra {
             .knowledge
             .learned
             .iter()
-            .find(|it| it.master == master_name && it.slave == slave_name)
+            .find(|it| it.precondition.c0 == precondition_c0)
             .cloned();
         self.pending.push(Pending {
             report: reports[0].clone(),

@@ -63,14 +63,18 @@ fn on_the_true_model_the_repeat_pass_fails_less_than_the_faulty_kb() {
     let result = run(KitchenScenario::Distance, KitchenRobot::TrueModel, 30);
     assert!(result.without.failures > 0);
     let refined = pddl_parse::print_problem(result.refined_problem.as_ref().unwrap());
-    // FIXME: noise-free, the repeat pass should have no failure at all;
-    // with seed 7 it has 5 of 30 (the learned maxdis stays above 23).
-    assert!(
-        result.repeat.failures < result.without.failures,
+    // Noise-free, the refined KB fails no more. (It used to fail 5 of 30
+    // with seed 7: the learning pass started with an empty TD, a success
+    // past a refined bound reset it to 27, and a step of eta from a failure
+    // closer than eta to the last success was rejected, so maxdis stayed
+    // above 23. Now the pass without ADKRA provides the TD and the step
+    // stops halfway to the nearest success.)
+    assert_eq!(
+        result.repeat.failures, 0,
         "without {} repeat {}: {refined}",
-        result.without.failures,
-        result.repeat.failures
+        result.without.failures, result.repeat.failures
     );
+    assert!(refined.contains("(= (maxdis grp) 23"), "{refined}");
 }
 
 /// Each value replaced by its JSON type, so the snapshot pins the schema,
