@@ -14,31 +14,6 @@ impl Adkra {
         execution: &Execution,
         events: &mut Vec<Event>,
     ) -> Result<(), AdkraError> {
-        let first = events.len();
-        self.on_failure_inner(action, execution, events)?;
-        let refined = events[first..].iter().any(|event| {
-            matches!(event, Event::Refinement(report)
-                if report.status == RefinementStatus::Temporary)
-        });
-        let table = self.attributes.action(action).expect("checked").clone();
-        if refined || self.td_rows(&table).is_empty() {
-            return Ok(());
-        }
-        // A failure the knowledge could not be changed for: with sensor
-        // noise, one among the successes.
-        self.unexplained
-            .entry(action.to_owned())
-            .or_default()
-            .push(execution.clone());
-        self.follow_noise_margins(&table, execution, events)
-    }
-
-    fn on_failure_inner(
-        &mut self,
-        action: &str,
-        execution: &Execution,
-        events: &mut Vec<Event>,
-    ) -> Result<(), AdkraError> {
         let id = execution.id.map(|it| it.0);
         let table = self.attributes.action(action).expect("checked").clone();
         let td_rows = self.td_rows(&table);
@@ -227,7 +202,7 @@ impl Adkra {
             noise: 0.0,
         };
         let learner = self.config.learner;
-        let noise = self.noise_margin(table, anomaly.attribute, kind, &ground.target, &column);
+        let noise = self.noise_margin(table, anomaly.attribute);
         let Some(mut learned) = learn::learn(learner, &problem) else {
             events.push(Event::NotRefined {
                 execution: execution.id.map(|it| it.0),
@@ -255,7 +230,6 @@ impl Adkra {
         // noise inside it, and successes that close to it do not count as
         // excluded (they may be noisy readings of values that succeed).
         let mut problem = problem;
-        let raw_value = learned.value;
         if learner == LearnerKind::Paper && noise > 0.0 {
             learned.value = match kind {
                 BoundKind::Upper { .. } => learned.value - noise,
@@ -323,9 +297,6 @@ impl Adkra {
                 self.knowledge
                     .bounds
                     .insert(ground.target.clone(), new_handle);
-                if learner == LearnerKind::Paper {
-                    self.raw_learned.insert(ground.target.clone(), raw_value);
-                }
                 self.rebuild()?;
                 self.pending.push(Pending {
                     report: report.clone(),
@@ -341,111 +312,6 @@ impl Adkra {
                 });
                 self.reports.push(report.clone());
                 events.push(Event::Refinement(report));
-            }
-        }
-        Ok(())
-    }
-
-    /// Rule "noise margin", after a failure nothing explains: such a
-    /// failure among the successes widens the noise estimate, so each bound
-    /// the paper learner refined moves inside by the new margin (from its
-    /// learned value, only ever tighter). Noise-free every failure past a
-    /// bound is detected and this does nothing.
-    fn follow_noise_margins(
-        &mut self,
-        table: &ActionAttributes,
-        execution: &Execution,
-        events: &mut Vec<Event>,
-    ) -> Result<(), AdkraError> {
-        if self.config.learner != LearnerKind::Paper {
-            return Ok(());
-        }
-        let grounding = Grounding::new(table, &execution.args)?;
-        let state = self.execution_state(execution);
-        let td_rows = self.td_rows(table);
-        let mut changed = Vec::new();
-        for constraint in &table.constraints {
-            let Some(ground) = constraint.ground_bound(&table.action, &grounding, &state) else {
-                continue;
-            };
-            let Some(raw) = self.raw_learned.get(&ground.target).copied() else {
-                continue;
-            };
-            if !self.knowledge.bounds.contains_key(&ground.target) {
-                continue;
-            }
-            let kind = constraint.kind();
-            let td: Vec<f64> = td_rows
-                .iter()
-                .filter_map(|row| row[constraint.attribute.0])
-                .collect();
-            let noise = self.noise_margin(table, constraint.attribute, kind, &ground.target, &td);
-            let wanted = match kind {
-                BoundKind::Upper { .. } => raw - noise,
-                BoundKind::Lower { .. } => raw + noise,
-                BoundKind::Equal => continue,
-            };
-            let tighter = match kind {
-                BoundKind::Upper { .. } => wanted < ground.bound_value,
-                _ => wanted > ground.bound_value,
-            };
-            if tighter {
-                let attribute = table.attribute_names[constraint.attribute.0].clone();
-                let new_handle = ground.handle_value + (wanted - ground.bound_value);
-                changed.push((
-                    ground,
-                    new_handle,
-                    wanted,
-                    noise,
-                    attribute,
-                    constraint.describe(&table.attribute_names[constraint.attribute.0]),
-                ));
-            }
-        }
-        if changed.is_empty() {
-            return Ok(());
-        }
-        for (ground, new_handle, wanted, noise, attribute, constraint) in changed {
-            self.knowledge
-                .bounds
-                .insert(ground.target.clone(), new_handle);
-            if self.confirmed.bounds.contains_key(&ground.target) {
-                self.confirmed
-                    .bounds
-                    .insert(ground.target.clone(), new_handle);
-            }
-            let report = RefinementReport {
-                execution: execution.id.map(|it| it.0),
-                action: table.action.clone(),
-                args: execution.args.clone(),
-                attribute,
-                value: wanted,
-                kind: AnomalyKind::Point,
-                constraint,
-                bound: ground.target.store_name(),
-                old_value: Some(ground.handle_value),
-                new_value: new_handle,
-                learned_value: wanted,
-                status: RefinementStatus::Confirmed,
-                reason: format!(
-                    "noise margin {noise:.3} estimated from the failures among the successes"
-                ),
-                refinement: None,
-            };
-            self.reports.push(report.clone());
-            events.push(Event::Refinement(report));
-        }
-        self.rebuild()?;
-        let bounds = self.kb_bounds();
-        if let Some(store) = &mut self.store {
-            let id = store.create_kb_version(
-                self.current_version,
-                &bounds,
-                "refined bounds moved inside by the estimated noise margin",
-            )?;
-            self.current_version = Some(id);
-            if self.pending.is_empty() {
-                self.confirmed_version = Some(id);
             }
         }
         Ok(())

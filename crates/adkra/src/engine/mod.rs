@@ -205,12 +205,6 @@ pub struct Adkra {
     bound_failures: BTreeMap<BoundTarget, Vec<f64>>,
     /// Collective failures per (action, master, slave).
     pair_failures: BTreeMap<(String, String, String), Vec<(f64, f64)>>,
-    /// Failures in which nothing was detected, per action: with sensor
-    /// noise they sit among the successes, and give the noise margin.
-    unexplained: BTreeMap<String, Vec<Execution>>,
-    /// The paper learner's bound values before the noise margin, per
-    /// refined bound, so the margin can follow its estimate.
-    raw_learned: BTreeMap<BoundTarget, f64>,
     pending: Vec<Pending>,
     /// TD rows per action, with the attribute names they were computed for.
     td_cache: std::cell::RefCell<BTreeMap<String, CachedRows>>,
@@ -260,8 +254,6 @@ impl Adkra {
             successes: BTreeMap::new(),
             bound_failures: BTreeMap::new(),
             pair_failures: BTreeMap::new(),
-            unexplained: BTreeMap::new(),
-            raw_learned: BTreeMap::new(),
             pending: Vec::new(),
             td_cache: Default::default(),
             refinements_of: BTreeMap::new(),
@@ -602,63 +594,15 @@ impl Adkra {
     }
 
     /// The sensor-noise margin of a bound (rule "noise margin"): the
-    /// config's `margin` of the attribute when given, else estimated from
-    /// the data as the overlap of the successes and the failures on the
-    /// bound's side: how far the last success lies beyond the first failure
-    /// refined on this bound or left unexplained in the TD's outer quarter.
-    /// Noise-free the classes do not overlap and the margin is 0, so the
-    /// learners behave exactly as without the rule.
-    pub(super) fn noise_margin(
-        &self,
-        table: &ActionAttributes,
-        attribute: AttributeIdx,
-        kind: BoundKind,
-        target: &BoundTarget,
-        td: &[f64],
-    ) -> f64 {
-        let name = &table.attribute_names[attribute.0];
-        let configured = self.config.margin_of(name);
-        if configured > 0.0 || td.is_empty() {
-            return configured;
-        }
-        let upper = match kind {
-            BoundKind::Upper { .. } => true,
-            BoundKind::Lower { .. } => false,
-            BoundKind::Equal => return 0.0,
-        };
-        let mut sorted = td.to_vec();
-        sorted.sort_by(f64::total_cmp);
-        let quarter = if upper {
-            sorted[(3 * sorted.len()) / 4]
-        } else {
-            sorted[sorted.len() / 4]
-        };
-        let mut failures: Vec<f64> = self.bound_failures.get(target).cloned().unwrap_or_default();
-        for execution in self
-            .unexplained
-            .get(&table.action)
-            .map_or(&[][..], Vec::as_slice)
-        {
-            if let Some(value) = self.values(table, execution)[attribute.0] {
-                if (upper && value >= quarter) || (!upper && value <= quarter) {
-                    failures.push(value);
-                }
-            }
-        }
-        let overlap = if upper {
-            let last_success = sorted[sorted.len() - 1];
-            failures
-                .iter()
-                .map(|it| last_success - it)
-                .fold(0.0, f64::max)
-        } else {
-            let last_success = sorted[0];
-            failures
-                .iter()
-                .map(|it| it - last_success)
-                .fold(0.0, f64::max)
-        };
-        overlap.max(0.0)
+    /// config's `margin` of the attribute (0 by default, so noise-free the
+    /// learners behave exactly as without the rule). It is not estimated
+    /// from the data: the overlap of successes and failures along one
+    /// attribute is as often a missing relationship as noise (in the
+    /// collective fault a failure at -20 deg and a success at -22 deg are
+    /// both right, at different distances), and treating it as noise
+    /// would keep bounds that successes contradict.
+    pub(super) fn noise_margin(&self, table: &ActionAttributes, attribute: AttributeIdx) -> f64 {
+        self.config.margin_of(&table.attribute_names[attribute.0])
     }
 
     fn graph(&self, table: &ActionAttributes) -> Result<RelationshipGraph, AdkraError> {

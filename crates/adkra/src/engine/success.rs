@@ -135,19 +135,8 @@ impl Adkra {
                 continue;
             }
             let attribute = &table.attribute_names[constraint.attribute.0];
-            let td: Vec<f64> = self
-                .td_rows(&table)
-                .iter()
-                .filter_map(|row| row[constraint.attribute.0])
-                .collect();
             let noise = if self.config.learner == LearnerKind::Paper {
-                self.noise_margin(
-                    &table,
-                    constraint.attribute,
-                    constraint.kind(),
-                    &ground.target,
-                    &td,
-                )
+                self.noise_margin(&table, constraint.attribute)
             } else {
                 0.0
             };

@@ -131,7 +131,7 @@ pub fn learn(learner: LearnerKind, problem: &BoundProblem<'_>) -> Option<Learned
             // half the gap. Outliers farther than eta step by eta exactly,
             // as in Algorithm 3 (the paper's examples: 24 -> 23, 13 -> 14).
             let gap = (problem.outlier - nearest).abs();
-            let step = if gap <= problem.learning_rate {
+            let step = if gap < problem.learning_rate {
                 gap / 2.0
             } else {
                 problem.learning_rate
