@@ -110,3 +110,29 @@ fn hull_distance() {
     assert_eq!(collective::distance_outside(&hull, (0.5, 0.5)), 0.0);
     assert!((collective::distance_outside(&hull, (2.0, 0.5)) - 1.0).abs() < 1e-12);
 }
+
+#[test]
+fn collective_reports_a_value_just_past_the_last_success() {
+    // The angle scenario's edge: successes down to -14.8 deg, a failure at
+    // -14.9 is close to its neighbours (no density anomaly) but beyond all
+    // of them, which Algorithm 2's not-in-TD test sees.
+    let td: Vec<[f64; 2]> = [
+        -0.4, -1.5, -3.9, -4.2, -10.5, -12.4, -14.0, -14.3, -14.6, -14.8,
+    ]
+    .iter()
+    .map(|angle| [18.0, *angle])
+    .collect();
+    let td: Vec<&[f64]> = td.iter().map(|it| &it[..]).collect();
+    let density = DensityDetector {
+        k: 3,
+        threshold: 3.0,
+    };
+    assert_eq!(detect(&density, &td, &[18.0, -14.9]), []);
+    let collective = CollectiveDetector { point: density };
+    assert_eq!(
+        detect(&collective, &td, &[18.0, -14.9]),
+        [(1, AnomalyKind::Point)]
+    );
+    // Inside the range it stays normal.
+    assert_eq!(detect(&collective, &td, &[18.0, -14.7]), []);
+}

@@ -16,8 +16,13 @@
 //!
 //! | constraint | outlier `o` vs TD | paper LV | safe LV | version-space LV |
 //! |---|---|---|---|---|
-//! | `x < B`, `x <= B` | above | `o - eta` | `max TD` | `max(max TD, F - margin)` |
-//! | `x > B`, `x >= B` | below | `o + eta` | `min TD` | `min(min TD, F + margin)` |
+//! | `x < B`, `x <= B` | above | `o - eta` (`o - gap/2` if `gap < eta`) | `max TD` | `max(max TD, F - margin)` |
+//! | `x > B`, `x >= B` | below | `o + eta` (`o + gap/2` if `gap < eta`) | `min TD` | `min(min TD, F + margin)` |
+//!
+//! `gap` is the distance from the outlier to its nearest TD value: a step
+//! of eta past that value would exclude it, so the paper learner steps
+//! halfway instead (rule "no step past the neighbour"; the engine may then
+//! move the bound inside by the attribute's noise margin).
 //!
 //! `F` is the failure nearest to the successes on that side among this
 //! failure and the earlier failures refined on the same bound. For a

@@ -128,3 +128,30 @@ fn line_fit_separates_successes_from_failures() {
     assert!(!fit.admits(21.0, -20.0));
     assert!(!fit.admits(20.0, -16.0));
 }
+
+#[test]
+fn paper_learner_never_steps_past_the_nearest_success() {
+    // Nearest success 22, outlier 22.5: a step of eta = 1 would give 21.5
+    // and exclude the success; the step is half the gap instead.
+    let problem = problem(CompOp::Lt, 22.5, TD, &[]);
+    let learned = learn(LearnerKind::Paper, &problem).unwrap();
+    assert_eq!(learned.value, 22.25);
+    assert_eq!(accept(LearnerKind::Paper, &problem, learned.value), Ok(()));
+    // Lower side, mirrored.
+    let problem = super::tests::problem(CompOp::Gt, 15.6, TD, &[]);
+    let learned = learn(LearnerKind::Paper, &problem).unwrap();
+    assert!((learned.value - 15.8).abs() < 1e-9, "{}", learned.value);
+}
+
+#[test]
+fn the_noise_margin_tolerates_successes_close_to_the_new_bound() {
+    let mut problem = problem(CompOp::Lt, 25.0, TD, &[]);
+    // 21.5 excludes the success at 22 ...
+    assert_eq!(
+        accept(LearnerKind::Paper, &problem, 21.5),
+        Err(Rejection::ExcludesSuccess)
+    );
+    // ... by less than a noise margin of 1.
+    problem.noise = 1.0;
+    assert_eq!(accept(LearnerKind::Paper, &problem, 21.5), Ok(()));
+}

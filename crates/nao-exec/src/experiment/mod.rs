@@ -10,10 +10,11 @@
 //!    refined knowledge, counting failures.
 //!
 //! Each task ends at its first failure (no replanning), as in the paper,
-//! so a pass's failure count is the number of episodes that failed. The
-//! pass without ADKRA is a baseline and is not recorded in the experience
-//! store; the learning and repeat passes are (the repeat pass does not
-//! learn). Detection is scored per failure of the learning pass against
+//! so a pass's failure count is the number of episodes that failed. Every
+//! pass is recorded in the experience store (step 4: every success joins
+//! TD, in every pass); the pass without ADKRA hands its executions to the
+//! learner as history only ([`Learner::record`]), so the learning pass
+//! starts with that TD, and the repeat pass does not learn. Detection is scored per failure of the learning pass against
 //! the causes the robot reports (the simulator and the true model know
 //! them): the paper's Table 1.
 //!
