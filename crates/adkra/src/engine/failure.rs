@@ -122,10 +122,17 @@ impl Adkra {
         anomaly: &Anomaly,
     ) -> Option<(usize, BoundKind, crate::attributes::GroundBound)> {
         let column = input.column(anomaly.attribute);
-        let nearest = learn::nearest_neighbour(&column, anomaly.value)?;
-        let upper = if anomaly.value > nearest {
+        learn::nearest_neighbour(&column, anomaly.value)?;
+        // A bound separates an outlier from the successes only when it lies
+        // beyond all of them: a value inside the TD's range (a density
+        // anomaly in a gap, or a noisy reading) cannot be excluded without
+        // excluding a success, so it is not refinable as a point anomaly.
+        let min = column.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let resolution = input.resolution[anomaly.attribute.0];
+        let upper = if anomaly.value > max + resolution {
             true
-        } else if anomaly.value < nearest {
+        } else if anomaly.value < min - resolution {
             false
         } else {
             return None;
@@ -192,9 +199,11 @@ impl Adkra {
             learning_rate: self.config.learning_rate_of(&attribute),
             resolution: self.config.resolution_of(&attribute),
             margin: self.config.margin_of(&attribute),
+            noise: 0.0,
         };
         let learner = self.config.learner;
-        let Some(learned) = learn::learn(learner, &problem) else {
+        let noise = self.noise_margin(table, anomaly.attribute);
+        let Some(mut learned) = learn::learn(learner, &problem) else {
             events.push(Event::NotRefined {
                 execution: execution.id.map(|it| it.0),
                 action: table.action.clone(),
@@ -216,6 +225,18 @@ impl Adkra {
                 ),
             });
             return Ok(());
+        }
+        // Rule "noise margin": the learned bound keeps the estimated sensor
+        // noise inside it, and successes that close to it do not count as
+        // excluded (they may be noisy readings of values that succeed).
+        let mut problem = problem;
+        if learner == LearnerKind::Paper && noise > 0.0 {
+            learned.value = match kind {
+                BoundKind::Upper { .. } => learned.value - noise,
+                BoundKind::Lower { .. } => learned.value + noise,
+                BoundKind::Equal => learned.value,
+            };
+            problem.noise = noise;
         }
         let new_handle = ground.handle_value + (learned.value - ground.bound_value);
         let mut report = RefinementReport {
@@ -334,20 +355,56 @@ impl Adkra {
             });
             return Ok(());
         };
+        // Rule "noise margin" for a line: a configured margin on either
+        // attribute moves the line inside the successes' side by the slave's
+        // margin plus the master's seen through the slope, so a noisy reading
+        // of either does not carry a plan across the true edge.
+        let line_margin =
+            self.config.margin_of(&slave_name) + fit.c1.abs() * self.config.margin_of(&master_name);
+        if line_margin > 0.0 {
+            fit.c0 += if fit.lower { line_margin } else { -line_margin };
+        }
         // The sensed values' resolution bounds how finely a coefficient means anything.
         fit.c0 = round_to(fit.c0, 1e-6);
         fit.c1 = round_to(fit.c1, 1e-6);
+        let grounding = Grounding::new(table, &execution.args)?;
+        // Rule "piecewise boundary": a refit replaces a learned line of the
+        // pair only if it still excludes every earlier failure that line
+        // excluded; otherwise the new line is added beside it (a curved
+        // success region is bounded by several lines, each a precondition).
         let existing = self
             .knowledge
             .learned
             .iter()
-            .find(|it| {
+            .filter(|it| {
                 it.master == master_name
                     && it.slave == slave_name
                     && it.precondition.action == table.action
+                    && (it.precondition.op == CompOp::Gt) == fit.lower
+            })
+            .find(|it| {
+                let coefficient = |term: &ast::FluentTerm| {
+                    grounding
+                        .ground_fluent(term)
+                        .and_then(|key| self.knowledge.bounds.get(&BoundTarget::InitFluent(key)))
+                        .copied()
+                };
+                let (Some(c0), Some(c1)) = (
+                    coefficient(&it.precondition.c0),
+                    coefficient(&it.precondition.c1),
+                ) else {
+                    return true;
+                };
+                let old = LineFit {
+                    lower: fit.lower,
+                    c0,
+                    c1,
+                };
+                failures
+                    .iter()
+                    .all(|(x, y)| old.admits(*x, *y) || !fit.admits(*x, *y))
             })
             .cloned();
-        let grounding = Grounding::new(table, &execution.args)?;
         let precondition = match &existing {
             Some(learned) => learned.precondition.clone(),
             None => self.new_precondition(table, &grounding, master, slave, fit.lower),
@@ -440,6 +497,7 @@ impl Adkra {
                 }
             }
         }
+        let precondition_c0 = precondition.c0.clone();
         if existing.is_none() {
             self.knowledge.learned.push(Learned {
                 precondition,
@@ -458,7 +516,7 @@ impl Adkra {
             .knowledge
             .learned
             .iter()
-            .find(|it| it.master == master_name && it.slave == slave_name)
+            .find(|it| it.precondition.c0 == precondition_c0)
             .cloned();
         self.pending.push(Pending {
             report: reports[0].clone(),

@@ -289,6 +289,21 @@ impl Adkra {
         Ok(engine)
     }
 
+    /// Sets the sensor-noise margin of an attribute (its canonical text or
+    /// a function it reads), as the config's `margin` does: the engineer's
+    /// knowledge of the sensors, given once the engine runs.
+    pub fn set_margin(&mut self, attribute: &str, margin: f64) -> Result<(), AdkraError> {
+        if !(margin.is_finite() && margin >= 0.0) {
+            return Err(AdkraError::Config(format!(
+                "margin of `{attribute}` is {margin}, expected a finite number >= 0"
+            )));
+        }
+        self.config
+            .margin
+            .insert(attribute.to_ascii_lowercase(), margin);
+        Ok(())
+    }
+
     /// The refined domain.
     pub fn domain(&self) -> &ast::Domain {
         &self.domain
@@ -387,6 +402,33 @@ impl Adkra {
             Outcome::Failed => self.on_failure(&action, execution, &mut events)?,
         }
         Ok(events)
+    }
+
+    /// Adds an execution to the experience without running ADKRA on it
+    /// (the paper's section 5.1, step 4, in a pass without ADKRA): a success
+    /// joins the training data, a failure is only recorded. Nothing is
+    /// detected, refined, confirmed or rejected. Used to give the engine
+    /// the robot's history before it starts learning.
+    pub fn record(&mut self, execution: &Execution) -> Result<Vec<Event>, AdkraError> {
+        let action = self.check_execution(execution)?;
+        let id = execution.id.map(|it| it.0);
+        let event = match execution.outcome {
+            Outcome::Succeeded => {
+                self.successes
+                    .entry(action.clone())
+                    .or_default()
+                    .push(execution.clone());
+                Event::TrainingData {
+                    execution: id,
+                    action,
+                }
+            }
+            Outcome::Failed | Outcome::FailedUnknown => Event::Ignored {
+                execution: id,
+                reason: "recorded without ADKRA".into(),
+            },
+        };
+        Ok(vec![event])
     }
 
     fn check_execution(&mut self, execution: &Execution) -> Result<String, AdkraError> {
@@ -549,6 +591,18 @@ impl Adkra {
             }
         }
         res
+    }
+
+    /// The sensor-noise margin of a bound (rule "noise margin"): the
+    /// config's `margin` of the attribute (0 by default, so noise-free the
+    /// learners behave exactly as without the rule). It is not estimated
+    /// from the data: the overlap of successes and failures along one
+    /// attribute is as often a missing relationship as noise (in the
+    /// collective fault a failure at -20 deg and a success at -22 deg are
+    /// both right, at different distances), and treating it as noise
+    /// would keep bounds that successes contradict.
+    pub(super) fn noise_margin(&self, table: &ActionAttributes, attribute: AttributeIdx) -> f64 {
+        self.config.margin_of(&table.attribute_names[attribute.0])
     }
 
     fn graph(&self, table: &ActionAttributes) -> Result<RelationshipGraph, AdkraError> {

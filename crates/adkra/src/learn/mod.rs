@@ -16,8 +16,13 @@
 //!
 //! | constraint | outlier `o` vs TD | paper LV | safe LV | version-space LV |
 //! |---|---|---|---|---|
-//! | `x < B`, `x <= B` | above | `o - eta` | `max TD` | `max(max TD, F - margin)` |
-//! | `x > B`, `x >= B` | below | `o + eta` | `min TD` | `min(min TD, F + margin)` |
+//! | `x < B`, `x <= B` | above | `o - eta` (`o - gap/2` if `gap < eta`) | `max TD` | `max(max TD, F - margin)` |
+//! | `x > B`, `x >= B` | below | `o + eta` (`o + gap/2` if `gap < eta`) | `min TD` | `min(min TD, F + margin)` |
+//!
+//! `gap` is the distance from the outlier to its nearest TD value: a step
+//! of eta past that value would exclude it, so the paper learner steps
+//! halfway instead (rule "no step past the neighbour"; the engine may then
+//! move the bound inside by the attribute's noise margin).
 //!
 //! `F` is the failure nearest to the successes on that side among this
 //! failure and the earlier failures refined on the same bound. For a
@@ -69,6 +74,10 @@ pub struct BoundProblem<'a> {
     pub resolution: f64,
     /// Margin for sensor noise.
     pub margin: f64,
+    /// Successes this much beyond a new bound (on top of the resolution)
+    /// do not make [`accept`] reject it: the paper learner's noise margin
+    /// (0 without noise).
+    pub noise: f64,
 }
 
 /// A learned bound value and why.
@@ -121,10 +130,21 @@ pub fn learn(learner: LearnerKind, problem: &BoundProblem<'_>) -> Option<Learned
     };
     let value = match learner {
         LearnerKind::Paper => {
+            // Rule "no step past the neighbour": a step of eta from an
+            // outlier closer than eta to its nearest success would land on
+            // the far side of that success and exclude it; the step is then
+            // half the gap. Outliers farther than eta step by eta exactly,
+            // as in Algorithm 3 (the paper's examples: 24 -> 23, 13 -> 14).
+            let gap = (problem.outlier - nearest).abs();
+            let step = if gap < problem.learning_rate {
+                gap / 2.0
+            } else {
+                problem.learning_rate
+            };
             if problem.outlier > nearest {
-                problem.outlier - problem.learning_rate
+                problem.outlier - step
             } else if problem.outlier < nearest {
-                problem.outlier + problem.learning_rate
+                problem.outlier + step
             } else {
                 return None;
             }
@@ -190,9 +210,10 @@ pub fn accept(
     if problem.kind.admits(problem.outlier, new_bound) {
         return Err(Rejection::AdmitsOutlier);
     }
+    let tolerance = problem.resolution + problem.noise;
     let excludes = |success: f64| match problem.kind {
-        BoundKind::Upper { .. } => success > new_bound + problem.resolution,
-        BoundKind::Lower { .. } => success < new_bound - problem.resolution,
+        BoundKind::Upper { .. } => success > new_bound + tolerance,
+        BoundKind::Lower { .. } => success < new_bound - tolerance,
         BoundKind::Equal => false,
     };
     if problem.td.iter().any(|it| excludes(*it)) {

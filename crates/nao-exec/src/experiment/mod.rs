@@ -10,10 +10,11 @@
 //!    refined knowledge, counting failures.
 //!
 //! Each task ends at its first failure (no replanning), as in the paper,
-//! so a pass's failure count is the number of episodes that failed. The
-//! pass without ADKRA is a baseline and is not recorded in the experience
-//! store; the learning and repeat passes are (the repeat pass does not
-//! learn). Detection is scored per failure of the learning pass against
+//! so a pass's failure count is the number of episodes that failed. Every
+//! pass is recorded in the experience store (step 4: every success joins
+//! TD, in every pass); the pass without ADKRA hands its executions to the
+//! learner as history only ([`Learner::record`]), so the learning pass
+//! starts with that TD, and the repeat pass does not learn. Detection is scored per failure of the learning pass against
 //! the causes the robot reports (the simulator and the true model know
 //! them): the paper's Table 1.
 //!
@@ -39,7 +40,7 @@ use crate::sim::sensors::SensorConfig;
 use crate::sim::NaoSim;
 
 pub use kitchen::KitchenScenario;
-pub use learner::{EpisodeKnowledge, KnowledgeFunctions, Learner, NoLearning};
+pub use learner::{EpisodeKnowledge, KnowledgeFunctions, Learner, NoLearning, RecordingKnowledge};
 pub use report::{DetectionCounts, FailureObservation, PassResult, ScenarioResult};
 
 /// Why an experiment could not run.
@@ -109,6 +110,9 @@ pub struct Procedure<'a> {
     pub robot: &'a mut RobotFactory<'a>,
     /// Planner settings.
     pub planner: planner::Config,
+    /// The robot's known sensor-noise margin per observed function, handed
+    /// to the learner ([`Learner::set_noise_margins`]); empty when exact.
+    pub noise_margins: Vec<(String, f64)>,
 }
 
 /// Runs the three passes; `on_episode` is called after each episode (for
@@ -126,6 +130,7 @@ pub fn run_procedure(
         bound_functions,
         robot,
         planner,
+        noise_margins,
     } = procedure;
     let knowledge_functions = KnowledgeFunctions::new(bound_functions, &domain);
     let config = ExecutorConfig {
@@ -138,18 +143,24 @@ pub fn run_procedure(
     };
     let mut result = ScenarioResult::new(&name, problems.len());
 
+    // One experience for the whole procedure (step 4: every successful
+    // execution joins TD, in every pass): the pass without ADKRA records
+    // its executions, so the learning pass starts with that history.
+    let mut learner = make_learner(&domain, first)?;
+    learner.set_noise_margins(&noise_margins)?;
     for (index, problem) in problems.iter().enumerate() {
         let mut backend = robot(Pass::Without, index)?;
-        let mut knowledge = StaticKnowledge {
+        let mut knowledge = RecordingKnowledge {
+            learner: &mut *learner,
             domain: domain.clone(),
             problem: problem.clone(),
         };
-        let report = Executor::new(&mut *backend, None, config.clone()).run_task(&mut knowledge)?;
+        let report = Executor::new(&mut *backend, store.as_deref_mut(), config.clone())
+            .run_task(&mut knowledge)?;
         result.without.add(&report);
         on_episode(Pass::Without, index);
     }
 
-    let mut learner = make_learner(&domain, first)?;
     for (index, problem) in problems.iter().enumerate() {
         let mut backend = robot(Pass::Learning, index)?;
         let mut knowledge =
@@ -282,6 +293,11 @@ pub fn run_kitchen(
         bound_functions: kitchen_bound_functions(),
         robot: &mut robot,
         planner: config.planner.clone(),
+        noise_margins: if noise && robot_kind == KitchenRobot::Sim {
+            kitchen::nao_noise_margins()
+        } else {
+            Vec::new()
+        },
     };
     let mut result = run_procedure(procedure, make_learner, store, on_episode)?;
     result.paper = Some(scenario.paper_counts());
