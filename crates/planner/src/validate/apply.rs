@@ -276,12 +276,10 @@ impl<'a> World<'a> {
             EffectKind::Assign(op, fluent, expr) => {
                 let target = eval::ground_fluent(fluent, bindings)?;
                 let value = eval::eval_num_expr(state, expr, bindings)?;
-                // VAL starts an update of an unset fluent from 0; PDDL 2.1
-                // makes it undefined, and silently inventing a 0 hides a
-                // missing `:init` entry, so we reject it.
-                if *op != AssignOp::Assign && state.value(&target).is_none() {
-                    return Err(StepFailure::UndefinedInEffect { fluent: target });
-                }
+                // An update of an unset fluent starts from 0, as in VAL (its
+                // state map default-inserts 0) and in the planner; the
+                // issue asks for VAL's semantics, and the IPC-2023 sugar
+                // files rely on it (`in-storage` is not initialised).
                 record.updates.push((target, *op, value));
             }
             EffectKind::AssignObject(..) => {
@@ -343,10 +341,7 @@ fn combine(
     if !(all_additive || all_scaling) {
         return Err(conflict());
     }
-    // Checked by the caller: updates only reach here for defined fluents.
-    let mut value = current.ok_or_else(|| StepFailure::UndefinedInEffect {
-        fluent: fluent.clone(),
-    })?;
+    let mut value = current.unwrap_or(0.0);
     for (op, amount) in updates {
         match op {
             AssignOp::Increase => value += amount,

@@ -513,12 +513,8 @@ fn numeric_effect_errors() {
         "step 1 `(twice)`: effects write fluent `(a)` more than once in ways that do not commute",
     );
     assert_eq!(final_value("(add-twice)", "a"), Some(4.0));
-    check(
-        NUMERIC,
-        NUMERIC_P1,
-        "(bump-undef)",
-        "step 1 `(bump-undef)`: effect reads undefined fluent `(undef)`",
-    );
+    // VAL's semantics: an update of an unset fluent starts from 0.
+    assert_eq!(final_value("(bump-undef)", "undef"), Some(1.0));
     check(
         NUMERIC,
         NUMERIC_P1,
