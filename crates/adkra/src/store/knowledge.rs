@@ -171,39 +171,10 @@ impl ExperienceStore {
         spec: &RefinementSpec,
         note: &str,
     ) -> Result<AppliedRefinement> {
-        let transaction = self.write_transaction()?;
-        require_kb_version(&transaction, parent)?;
-        let spec = canonical_spec(spec)?;
-        let mut bounds = read_bounds(&transaction, parent)?;
-        let found = bounds.get(&spec.bound).copied();
-        if found != spec.old_value {
-            return Err(StoreError::BoundMismatch {
-                bound: spec.bound,
-                kb_version: parent,
-                expected: spec.old_value,
-                found,
-            });
-        }
-        bounds.insert(spec.bound.clone(), spec.new_value);
-        let kb_version = insert_kb_version(
-            &transaction,
-            Some(parent),
-            None,
-            note,
-            RefinementStatus::Temporary,
-            &bounds,
-        )?;
-        let refinement = insert_refinement(
-            &transaction,
-            &spec,
-            Some(kb_version),
-            RefinementStatus::Temporary,
-        )?;
-        transaction.commit()?;
-        Ok(AppliedRefinement {
-            refinement,
-            kb_version,
-        })
+        // The one-refinement case of `apply_refinements`: same checks, same
+        // single transaction.
+        let mut applied = self.apply_refinements(parent, std::slice::from_ref(spec), note)?;
+        Ok(applied.remove(0))
     }
 
     /// Applies several refinements in one transaction (a learned
