@@ -56,11 +56,14 @@ pub struct Args {
     /// The benchmark folder (default: <workspace>/../shared/benchmarks/numeric).
     #[arg(long)]
     benchmarks: Option<PathBuf>,
-    /// Results of an earlier run (its `.jsonl`): runs it already holds are
-    /// not repeated but appear in the tables. Peers do not change when our
-    /// code does, so they can be measured once and compared many times.
+    /// Results of earlier runs (their `.jsonl`, repeatable): runs they hold
+    /// are not repeated but appear in the tables. Peers do not change when
+    /// our code does, so they can be measured once and compared many times.
+    /// A run is reused only if its verdict holds under this run's limit: a
+    /// timeout from a shorter limit, or a finish slower than this limit, is
+    /// run again.
     #[arg(long)]
-    reuse: Option<PathBuf>,
+    reuse: Vec<PathBuf>,
     /// Do not run our planner (to measure only the peers, for `--reuse`).
     #[arg(long)]
     skip_ours: bool,
@@ -127,11 +130,17 @@ pub fn run(args: Args) -> Result<(), TaskError> {
         )));
     }
     let planners = planners(&args)?;
-    let reused = match &args.reuse {
-        Some(path) => load_records(path, &instances)?,
-        None => Vec::new(),
-    };
     let limit = Duration::from_secs_f64(args.time_limit);
+    let mut reused: Vec<RunRecord> = Vec::new();
+    for path in &args.reuse {
+        for record in load_records(path, &instances)? {
+            // A later file wins, so a rerun supersedes an older verdict.
+            reused.retain(|it| !same_run(it, &record));
+            if verdict_holds(&record, limit) {
+                reused.push(record);
+            }
+        }
+    }
     let stamp = crate::timestamp();
     let out_dir = crate::workspace_root().join("target/bench");
     let runs_dir = out_dir.join(format!("runs-{stamp}"));
@@ -192,6 +201,10 @@ pub fn run(args: Args) -> Result<(), TaskError> {
     for record in reused {
         let already_run = records.iter().any(|it| same_run(it, &record));
         if !already_run {
+            // The new `.jsonl` is complete on its own, so it can be reused next.
+            if let Ok(line) = serde_json::to_string(&record) {
+                let _ = writeln!(jsonl, "{line}");
+            }
             records.push(record);
         }
     }
@@ -337,6 +350,16 @@ fn load_records(path: &Path, instances: &[Instance]) -> Result<Vec<RunRecord>, T
         }
     }
     Ok(res)
+}
+
+/// Whether an earlier run's verdict is what a run with `limit` would give.
+fn verdict_holds(record: &RunRecord, limit: Duration) -> bool {
+    // Children are stopped a little after the limit, so allow some slack.
+    let limit_s = limit.as_secs_f64();
+    match record.status {
+        RunStatus::Timeout => record.wall_s >= limit_s * 0.98,
+        _ => record.wall_s <= limit_s,
+    }
 }
 
 fn same_run(a: &RunRecord, b: &RunRecord) -> bool {
