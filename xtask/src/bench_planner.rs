@@ -94,6 +94,33 @@ pub struct RunRecord {
     pub cost: Option<f64>,
     /// Why it failed, or what the validator said about an invalid plan.
     pub message: Option<String>,
+    /// Our grounding time, seconds, from the statistics line on stderr.
+    #[serde(default)]
+    pub grounding_s: Option<f64>,
+    /// Our ground actions after pruning, from the same line.
+    #[serde(default)]
+    pub ground_actions: Option<usize>,
+}
+
+impl RunRecord {
+    /// A run of `planner` on one instance that has not produced anything yet.
+    pub fn new(domain: &str, problem: &str, planner: &str) -> Self {
+        Self {
+            domain: domain.to_string(),
+            problem: problem.to_string(),
+            planner: planner.to_string(),
+            status: RunStatus::NoPlan,
+            wall_s: 0.0,
+            peak_rss_mib: 0.0,
+            exit_code: None,
+            signal: None,
+            plan_length: None,
+            cost: None,
+            message: None,
+            grounding_s: None,
+            ground_actions: None,
+        }
+    }
 }
 
 /// The verdict on one run.
@@ -368,19 +395,7 @@ fn same_run(a: &RunRecord, b: &RunRecord) -> bool {
 
 /// One run: spawn, measure, read and validate the plan.
 fn run_one(instance: &Instance, planner: &Planner, limit: Duration, runs_dir: &Path) -> RunRecord {
-    let mut record = RunRecord {
-        domain: instance.domain_name.clone(),
-        problem: instance.problem_name.clone(),
-        planner: planner.name.clone(),
-        status: RunStatus::NoPlan,
-        wall_s: 0.0,
-        peak_rss_mib: 0.0,
-        exit_code: None,
-        signal: None,
-        plan_length: None,
-        cost: None,
-        message: None,
-    };
+    let mut record = RunRecord::new(&instance.domain_name, &instance.problem_name, &planner.name);
     let dir = runs_dir.join(&planner.name).join(format!(
         "{}-{}",
         instance.domain_name, instance.problem_name
@@ -402,6 +417,13 @@ fn run_one(instance: &Instance, planner: &Planner, limit: Duration, runs_dir: &P
     };
     record.wall_s = child.wall.as_secs_f64();
     record.peak_rss_mib = child.peak_rss_kib as f64 / 1024.0;
+    if let Some((seconds, actions)) = std::fs::read_to_string(&stderr_path)
+        .ok()
+        .and_then(|text| grounding_statistics(&text))
+    {
+        record.grounding_s = Some(seconds);
+        record.ground_actions = Some(actions);
+    }
     match child.end {
         ChildEnd::Exited(code) => record.exit_code = Some(code),
         ChildEnd::Signalled(signal) => record.signal = Some(signal),
@@ -425,6 +447,17 @@ fn run_one(instance: &Instance, planner: &Planner, limit: Duration, runs_dir: &P
     };
     check_plan(instance, &plan_text, &mut record);
     record
+}
+
+/// `(seconds, ground actions)` from our statistics line
+/// `; grounding 0.002 s, 146 ground actions ...`.
+fn grounding_statistics(stderr: &str) -> Option<(f64, usize)> {
+    let rest = stderr
+        .lines()
+        .find_map(|line| line.trim().strip_prefix("; grounding "))?;
+    let (seconds, rest) = rest.split_once(" s, ")?;
+    let (actions, _) = rest.split_once(" ground actions")?;
+    Some((seconds.parse().ok()?, actions.parse().ok()?))
 }
 
 /// Parses and validates the plan text, filling status, length and cost.
@@ -491,4 +524,33 @@ fn failure_reason(stdout_path: &Path, stderr_path: &Path) -> Option<String> {
     }
     run::last_meaningful_line(stderr_path, 200)
         .or_else(|| run::last_meaningful_line(stdout_path, 200))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grounding_statistics_are_read_from_the_cli_summary() {
+        let stderr = "; grounding 0.125 s, 146 ground actions (203 instantiated), 49 facts, 2 fluents; search 0.006 s\n; plan length 46\n";
+        assert_eq!(grounding_statistics(stderr), Some((0.125, 146)));
+        assert_eq!(grounding_statistics("; No plan found: timeout\n"), None);
+    }
+
+    #[test]
+    fn a_shorter_timeout_is_not_reused_under_a_longer_limit() {
+        let record = |status, wall_s| RunRecord {
+            status,
+            wall_s,
+            ..RunRecord::new("d", "p01", "enhsp")
+        };
+        let sixty = Duration::from_secs(60);
+        assert!(!verdict_holds(&record(RunStatus::Timeout, 30.0), sixty));
+        assert!(verdict_holds(&record(RunStatus::Timeout, 60.2), sixty));
+        assert!(verdict_holds(&record(RunStatus::Solved, 29.0), sixty));
+        assert!(!verdict_holds(
+            &record(RunStatus::Solved, 29.0),
+            Duration::from_secs(10)
+        ));
+    }
 }

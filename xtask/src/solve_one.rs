@@ -50,10 +50,10 @@ pub fn run(args: Args) -> ExitCode {
     let outcome = planner::solve(&domain, &problem, &config);
     let statistics = &outcome.statistics;
     let summary = format!(
-        "; grounding {:.3} s, search {:.3} s, {} ops, {} expanded, {} evaluated, total {:.3} s",
+        "; grounding {:.3} s, {} ground actions; search {:.3} s, {} expanded, {} evaluated, total {:.3} s",
         statistics.grounding_time.as_secs_f64(),
-        statistics.search_time.as_secs_f64(),
         statistics.n_ops,
+        statistics.search_time.as_secs_f64(),
         statistics.expanded,
         statistics.evaluated,
         start.elapsed().as_secs_f64()

@@ -43,6 +43,8 @@ pub fn render(records: &[RunRecord], planners: &[String]) -> String {
     res.push('\n');
     res.push_str(&plan_quality(&groups, planners));
     res.push('\n');
+    res.push_str(&grounding(&groups));
+    res.push('\n');
     res.push_str(&failures(records, planners));
     res.push('\n');
     res.push_str(&peer_wins(&groups[..groups.len() - 1], &peers));
@@ -106,6 +108,46 @@ fn memory(groups: &[(String, Vec<&RunRecord>)], planners: &[String], peers: &[&S
     }
     format!(
         "## Median peak memory (MiB)\n\n{}",
+        markdown(&header, &rows)
+    )
+}
+
+/// Our grounding cost per domain, over every run that got past grounding
+/// (solved or not), so the large unsolved instances are in it too.
+fn grounding(groups: &[(String, Vec<&RunRecord>)]) -> String {
+    let header: Vec<String> = [
+        "domain",
+        "grounded",
+        "median s",
+        "max s",
+        "median actions",
+        "max actions",
+    ]
+    .map(String::from)
+    .to_vec();
+    let mut rows = Vec::new();
+    for (name, records) in groups {
+        let ours: Vec<&RunRecord> = records
+            .iter()
+            .copied()
+            .filter(|it| it.planner == OURS && it.grounding_s.is_some())
+            .collect();
+        let seconds = || ours.iter().filter_map(|it| it.grounding_s);
+        let actions = || {
+            ours.iter()
+                .filter_map(|it| it.ground_actions.map(|n| n as f64))
+        };
+        rows.push(vec![
+            name.clone(),
+            ours.len().to_string(),
+            fmt_opt(median(seconds()), 3),
+            fmt_opt(seconds().reduce(f64::max), 3),
+            fmt_opt(median(actions()), 0),
+            fmt_opt(actions().reduce(f64::max), 0),
+        ]);
+    }
+    format!(
+        "## Our grounding (time and ground actions after pruning)\n\n{}",
         markdown(&header, &rows)
     )
 }
@@ -341,17 +383,13 @@ mod tests {
         wall_s: f64,
     ) -> RunRecord {
         RunRecord {
-            domain: domain.into(),
-            problem: problem.into(),
-            planner: planner.into(),
             status,
             wall_s,
             peak_rss_mib: wall_s * 10.0,
             exit_code: Some(0),
-            signal: None,
             plan_length: Some(3),
             cost: Some(3.0),
-            message: None,
+            ..RunRecord::new(domain, problem, planner)
         }
     }
 
