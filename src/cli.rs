@@ -94,6 +94,13 @@ pub struct PlanArgs {
     /// Weight of h in weighted A*.
     #[arg(long, default_value_t = 2.0)]
     pub weight: f64,
+    /// Use of helpful actions in greedy and weighted search (A* never prunes); given alone it
+    /// means one greedy search, like --heuristic [default: prune].
+    #[arg(long, value_enum)]
+    pub helpful: Option<HelpfulArg>,
+    /// Order among open nodes with equal keys, in every engine [default: lifo].
+    #[arg(long, value_enum)]
+    pub tie_breaking: Option<TieBreakingArg>,
     /// Stop after this many seconds.
     #[arg(long)]
     pub timeout: Option<f64>,
@@ -126,6 +133,24 @@ pub enum HeuristicArg {
     Hmax,
     Hadd,
     Hmrp,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum HelpfulArg {
+    /// Not computed: every successor is expanded.
+    Off,
+    /// Helpful successors first, the others only when none is left (complete).
+    Prune,
+    /// Two open lists, helpful and all, popped in turn.
+    DualQueue,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum TieBreakingArg {
+    /// Newest first (depth-first flavour).
+    Lifo,
+    /// Oldest first.
+    Fifo,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

@@ -7,9 +7,11 @@
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-use planner::{Config, HelpfulMode, HeuristicKind, SearchKind, Status};
+use planner::{Config, HelpfulMode, HeuristicKind, SearchKind, Status, TieBreaking};
 
-use crate::cli::{FormatArg, HeuristicArg, PlanArgs, PresetArg, SearchArg};
+use crate::cli::{
+    FormatArg, HelpfulArg, HeuristicArg, PlanArgs, PresetArg, SearchArg, TieBreakingArg,
+};
 use crate::cmd::{exit, print_stdout, CliError};
 use crate::fsutil::write_atomic;
 use crate::load::Loaded;
@@ -109,6 +111,24 @@ fn config_from_args(args: &PlanArgs) -> Result<Config, CliError> {
             HeuristicArg::Hmax => HeuristicKind::Hmax,
             HeuristicArg::Hadd => HeuristicKind::Hadd,
             HeuristicArg::Hmrp => HeuristicKind::Hmrp,
+        };
+    }
+    if let Some(helpful) = args.helpful {
+        // The portfolio sets helpful actions per phase, so asking for a
+        // mode means one greedy search with it.
+        if args.search.is_none() && args.preset.is_none() {
+            config.search = SearchKind::Gbfs;
+        }
+        config.helpful = match helpful {
+            HelpfulArg::Off => HelpfulMode::Off,
+            HelpfulArg::Prune => HelpfulMode::Prune,
+            HelpfulArg::DualQueue => HelpfulMode::DualQueue,
+        };
+    }
+    if let Some(tie_breaking) = args.tie_breaking {
+        config.tie_breaking = match tie_breaking {
+            TieBreakingArg::Lifo => TieBreaking::Lifo,
+            TieBreakingArg::Fifo => TieBreaking::Fifo,
         };
     }
     if !(args.weight.is_finite() && args.weight >= 1.0) {

@@ -119,3 +119,37 @@ fn every_plan_printed_on_a_few_benchmarks_validates() {
         assert_eq!(validated.code, 0, "{domain}: {}", validated.stdout);
     }
 }
+
+#[test]
+fn every_helpful_mode_and_tie_breaking_plans_validly_and_stays_complete() {
+    let dir = scratch("plan-modes");
+    for helpful in ["off", "prune", "dual-queue"] {
+        for tie_breaking in ["lifo", "fifo"] {
+            let plan_file = dir.join(format!("{helpful}-{tie_breaking}.plan"));
+            let flags = ["--helpful", helpful, "--tie-breaking", tie_breaking];
+            let mut solve = vec!["plan", "corpus/jugs/domain.pddl", "corpus/jugs/p03.pddl"];
+            solve.extend(flags);
+            solve.extend(["--plan-file", plan_file.to_str().unwrap()]);
+            let res = run(&solve);
+            assert_eq!(res.code, 0, "{helpful} {tie_breaking}: {}", res.stderr);
+            let validated = run(&[
+                "validate",
+                "corpus/jugs/domain.pddl",
+                "corpus/jugs/p03.pddl",
+                plan_file.to_str().unwrap(),
+            ]);
+            assert_eq!(
+                validated.code, 0,
+                "{helpful} {tie_breaking}: {}",
+                validated.stdout
+            );
+
+            // Pruning falls back to every successor, so exhausting the
+            // space still proves unsolvability.
+            let mut prove = vec!["plan", "corpus/jugs/domain.pddl", "corpus/jugs/p02.pddl"];
+            prove.extend(flags);
+            let res = run(&prove);
+            assert_eq!(res.code, 3, "{helpful} {tie_breaking}: {}", res.stdout);
+        }
+    }
+}
