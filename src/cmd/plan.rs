@@ -7,7 +7,7 @@
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-use planner::{Config, HelpfulMode, HeuristicKind, SearchKind, Status, TieBreaking};
+use planner::{Config, GroundError, HelpfulMode, HeuristicKind, SearchKind, Status, TieBreaking};
 
 use crate::cli::{
     FormatArg, HelpfulArg, HeuristicArg, PlanArgs, PresetArg, SearchArg, TieBreakingArg,
@@ -67,7 +67,13 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
                 pddl_parse::Diagnostic::error("cannot-plan", error.span(), error.to_string());
             loaded.diagnostics.push(diagnostic);
             loaded.report();
-            (error.to_string(), exit::UNSUPPORTED)
+            // A construct outside the planner's fragment is not the input's
+            // fault; an undefined name or a double assignment is.
+            let code = match error {
+                GroundError::Unsupported { .. } | GroundError::TooLarge { .. } => exit::UNSUPPORTED,
+                _ => exit::INPUT,
+            };
+            (error.to_string(), code)
         }
     };
     print_stdout(&format!("; No plan found\n; reason: {reason}\n\n"))?;

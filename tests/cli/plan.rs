@@ -1,4 +1,5 @@
 use crate::{benchmarks, run, scratch};
+use std::path::PathBuf;
 
 #[test]
 fn popf_output_is_what_rosplan_parses() {
@@ -152,4 +153,60 @@ fn every_helpful_mode_and_tie_breaking_plans_validly_and_stays_complete() {
             assert_eq!(res.code, 3, "{helpful} {tie_breaking}: {}", res.stdout);
         }
     }
+}
+
+/// Writes `domain` and a problem reaching `(>= (x) 3)` into a scratch folder.
+fn counter_task(name: &str, domain: &str) -> (PathBuf, PathBuf) {
+    let dir = scratch(name);
+    let domain_file = dir.join("domain.pddl");
+    let problem_file = dir.join("p.pddl");
+    std::fs::write(&domain_file, domain).unwrap();
+    std::fs::write(
+        &problem_file,
+        "(define (problem p) (:domain d) (:init (= (x) 0)) (:goal (>= (x) 3)))\n",
+    )
+    .unwrap();
+    (domain_file, problem_file)
+}
+
+#[test]
+fn a_construct_outside_the_fragment_is_unsupported_with_its_line() {
+    let (domain, problem) = counter_task(
+        "plan-durative",
+        "(define (domain d)\n  (:requirements :durative-actions :numeric-fluents)\n  (:functions (x))\n  \
+         (:durative-action inc :parameters () :duration (= ?duration 1)\n    \
+         :condition (at start (< (x) 10)) :effect (at end (increase (x) 1))))\n",
+    );
+    let res = run(&["plan", domain.to_str().unwrap(), problem.to_str().unwrap()]);
+    assert_eq!(res.code, 6, "{}", res.stderr);
+    assert_eq!(
+        res.stdout,
+        "; No plan found\n; reason: the planner does not support durative actions\n\n"
+    );
+    assert!(
+        res.stderr
+            .contains("error[cannot-plan]: the planner does not support durative actions")
+            && res.stderr.contains("domain.pddl:4:3"),
+        "{}",
+        res.stderr
+    );
+}
+
+#[test]
+fn assigning_a_fluent_twice_is_an_input_error() {
+    let (domain, problem) = counter_task(
+        "plan-twice",
+        "(define (domain d)\n  (:requirements :numeric-fluents)\n  (:functions (x))\n  \
+         (:action inc :parameters () :precondition (< (x) 10)\n    \
+         :effect (and (increase (x) 1) (assign (x) 4))))\n",
+    );
+    let res = run(&["plan", domain.to_str().unwrap(), problem.to_str().unwrap()]);
+    assert_eq!(res.code, 1, "{}", res.stderr);
+    assert!(
+        res.stderr
+            .contains("action `inc` assigns `(x)` more than once"),
+        "{}",
+        res.stderr
+    );
+    assert!(res.stderr.contains("domain.pddl:4:3"), "{}", res.stderr);
 }

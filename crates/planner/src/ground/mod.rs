@@ -33,7 +33,7 @@ use pddl_parse::Span;
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum GroundError {
     /// A construct the planner cannot plan with.
-    #[error("{construct} is not supported by the planner")]
+    #[error("the planner does not support {construct}")]
     Unsupported {
         /// What it is, in PDDL terms (`durative actions`, `:process`, ...).
         construct: String,
