@@ -84,6 +84,9 @@ pub struct RunRecord {
     pub wall_s: f64,
     /// Peak resident memory of the child, MiB.
     pub peak_rss_mib: f64,
+    /// CPU time of the child (user plus system), seconds.
+    #[serde(default)]
+    pub cpu_s: Option<f64>,
     /// Exit code, when it exited.
     pub exit_code: Option<i32>,
     /// Signal, when one ended it.
@@ -112,6 +115,7 @@ impl RunRecord {
             status: RunStatus::NoPlan,
             wall_s: 0.0,
             peak_rss_mib: 0.0,
+            cpu_s: None,
             exit_code: None,
             signal: None,
             plan_length: None,
@@ -417,6 +421,7 @@ fn run_one(instance: &Instance, planner: &Planner, limit: Duration, runs_dir: &P
     };
     record.wall_s = child.wall.as_secs_f64();
     record.peak_rss_mib = child.peak_rss_kib as f64 / 1024.0;
+    record.cpu_s = Some(child.cpu.as_secs_f64());
     if let Some((seconds, actions)) = std::fs::read_to_string(&stderr_path)
         .ok()
         .and_then(|text| grounding_statistics(&text))

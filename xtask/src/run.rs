@@ -31,6 +31,9 @@ pub struct ChildRun {
     pub wall: Duration,
     /// `ru_maxrss` of the child, in KiB (Linux reports KiB).
     pub peak_rss_kib: u64,
+    /// User plus system CPU time of the child: beside `wall`, it shows how
+    /// much of the machine a run got when others competed for it.
+    pub cpu: Duration,
     /// How it ended.
     pub end: ChildEnd,
 }
@@ -66,7 +69,7 @@ pub fn run_limited(
     let _ = reaped_tx.send(());
     let killed = watchdog.join().unwrap_or(false);
     drop(child);
-    let (status, peak_rss_kib) = waited?;
+    let (status, peak_rss_kib, cpu) = waited?;
     let end = if killed {
         ChildEnd::TimedOut
     } else if let Some(signal) = status.signal {
@@ -77,6 +80,7 @@ pub fn run_limited(
     Ok(ChildRun {
         wall,
         peak_rss_kib,
+        cpu,
         end,
     })
 }
@@ -97,14 +101,17 @@ pub fn last_meaningful_line(path: &Path, max_chars: usize) -> Option<String> {
 /// The only `unsafe` of the crate: `wait4` and `kill` from libc.
 #[allow(unsafe_code)]
 mod sys {
+    use std::time::Duration;
+
     /// Exit status of a reaped child.
     pub struct Status {
         pub code: Option<i32>,
         pub signal: Option<i32>,
     }
 
-    /// Blocks until `pid` ends; returns its status and `ru_maxrss` (KiB).
-    pub fn wait4(pid: i32) -> std::io::Result<(Status, u64)> {
+    /// Blocks until `pid` ends; returns its status, `ru_maxrss` (KiB) and
+    /// its user plus system CPU time.
+    pub fn wait4(pid: i32) -> std::io::Result<(Status, u64, Duration)> {
         loop {
             let mut status: libc::c_int = 0;
             // SAFETY: `rusage` is plain old data, so all-zero is a valid
@@ -114,6 +121,7 @@ mod sys {
             let res = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
             if res == pid {
                 let peak = u64::try_from(usage.ru_maxrss).unwrap_or(0);
+                let cpu = timeval(usage.ru_utime) + timeval(usage.ru_stime);
                 let res = if libc::WIFEXITED(status) {
                     Status {
                         code: Some(libc::WEXITSTATUS(status)),
@@ -130,13 +138,19 @@ mod sys {
                         signal: None,
                     }
                 };
-                return Ok((res, peak));
+                return Ok((res, peak, cpu));
             }
             let err = std::io::Error::last_os_error();
             if err.kind() != std::io::ErrorKind::Interrupted {
                 return Err(err);
             }
         }
+    }
+
+    fn timeval(value: libc::timeval) -> Duration {
+        let seconds = u64::try_from(value.tv_sec).unwrap_or(0);
+        let micros = u32::try_from(value.tv_usec).unwrap_or(0);
+        Duration::from_secs(seconds) + Duration::from_micros(u64::from(micros))
     }
 
     /// SIGKILL to the process group led by `pid` (and to `pid` itself, in
@@ -197,6 +211,24 @@ mod tests {
         )
         .unwrap();
         assert_eq!(run.end, ChildEnd::TimedOut);
+        // A sleeping child uses next to no CPU, whatever the wall time.
+        assert!(run.cpu < Duration::from_millis(50), "{:?}", run.cpu);
+    }
+
+    #[test]
+    fn a_busy_child_is_charged_cpu_time() {
+        let dir = scratch("busy");
+        let mut command = Command::new("sh");
+        command.args(["-c", "i=0; while [ $i -lt 200000 ]; do i=$((i+1)); done"]);
+        let run = run_limited(
+            command,
+            Duration::from_secs(60),
+            &dir.join("out"),
+            &dir.join("err"),
+        )
+        .unwrap();
+        assert_eq!(run.end, ChildEnd::Exited(0));
+        assert!(run.cpu > Duration::ZERO && run.cpu <= run.wall + Duration::from_millis(20));
     }
 
     #[test]

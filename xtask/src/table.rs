@@ -201,6 +201,9 @@ fn failures(records: &[RunRecord], planners: &[String]) -> String {
     ];
     let mut header = vec!["planner".to_string()];
     header.extend(statuses.iter().map(|it| format!("{it:?}").to_lowercase()));
+    // Under load a timeout may have had far less than the limit of CPU;
+    // this column makes that visible instead of hiding it in the count.
+    header.push("timeout CPU/wall".to_string());
     let rows: Vec<Vec<String>> = planners
         .iter()
         .map(|planner| {
@@ -212,6 +215,13 @@ fn failures(records: &[RunRecord], planners: &[String]) -> String {
                     .count()
                     .to_string()
             }));
+            let timeouts = records
+                .iter()
+                .filter(|it| &it.planner == planner && it.status == RunStatus::Timeout);
+            row.push(fmt_opt(
+                median(timeouts.filter_map(|it| Some(it.cpu_s? / it.wall_s))),
+                2,
+            ));
             row
         })
         .collect();
