@@ -135,7 +135,13 @@ fn sample_states(task: &Task, n_states: usize, seed: u64) -> Vec<State> {
             }
             let op = applicable[(next_random() % applicable.len() as u64) as usize];
             let mut next = state.clone();
-            if !apply(task, &task.ops[op.0 as usize], &state, &mut next, &mut scratch) {
+            if !apply(
+                task,
+                &task.ops[op.0 as usize],
+                &state,
+                &mut next,
+                &mut scratch,
+            ) {
                 break;
             }
             state = next;

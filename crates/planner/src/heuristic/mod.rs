@@ -22,6 +22,7 @@
 //! Helpful actions: every operator applicable in `s` that achieves a
 //! condition the relaxed plan needs.
 
+mod queue;
 mod relax;
 
 use crate::state::{is_goal, State};

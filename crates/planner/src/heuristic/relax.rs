@@ -3,14 +3,21 @@
 //! numeric conditions, then one goal node) and relaxed actions (one per
 //! operator plus one per disjunct of each conditional effect, plus one
 //! pseudo-action per goal disjunct). Every array is allocated once; an
-//! evaluation allocates nothing.
+//! evaluation allocates nothing once the queue's buckets have grown.
+//!
+//! Speed (the propagation dominates search time): each relaxed action has
+//! an unsatisfied-precondition counter, decremented when a precondition
+//! settles (Fast Downward's additive heuristic); the scratch state of a
+//! node (cost, supporter, settled) and of an action (counter, accumulated
+//! cost) each sit in one array of small records, so one propagation step
+//! touches one cache line per node and per action; the counters are reset
+//! by copying a template; the queue is a radix heap (`queue`).
 
+use super::queue::NodeQueue;
 use super::HeuristicKind;
 use crate::state::State;
 use crate::task::{Effects, LinExpr, NumCondId, OpId, Task};
 use pddl_parse::ast::AssignOp;
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 
 const NO_OP: u32 = u32::MAX;
 
@@ -36,8 +43,38 @@ struct RelaxedAction {
     num: (u32, u32),
 }
 
+/// Per-evaluation state of a condition node.
+#[derive(Clone, Copy, Debug)]
+struct NodeScratch {
+    /// Best cost found so far (final once `closed`).
+    cost: f64,
+    /// The relaxed action giving `cost` (`NO_OP`: true in the state).
+    supporter: u32,
+    /// Settled by the propagation (reused by the extraction as "not yet
+    /// explained").
+    closed: bool,
+}
+
+const UNREACHED: NodeScratch = NodeScratch {
+    cost: f64::INFINITY,
+    supporter: NO_OP,
+    closed: false,
+};
+
+/// Per-evaluation state of a relaxed action.
+#[derive(Clone, Copy, Debug)]
+struct ActionScratch {
+    /// Sum (`hadd`) or maximum (`hmax`, `hmrp`) of the settled
+    /// preconditions' costs; the action's cost `h(pre)` once `unsat` is 0.
+    acc: f64,
+    /// Preconditions not settled yet.
+    unsat: u32,
+}
+
 const _: () = assert!(std::mem::size_of::<RelaxedAction>() == 40);
 const _: () = assert!(std::mem::size_of::<Contribution>() == 16);
+const _: () = assert!(std::mem::size_of::<NodeScratch>() == 16);
+const _: () = assert!(std::mem::size_of::<ActionScratch>() == 16);
 
 /// Precomputed relaxed task plus per-evaluation scratch arrays.
 pub struct Relaxation {
@@ -57,16 +94,16 @@ pub struct Relaxation {
     achiever_start: Vec<u32>,
     /// Per numeric condition: `min cost(a)/net(a)` over achievers (hmax).
     min_ratio: Vec<f64>,
+    /// Relaxed actions without preconditions, enabled in every state.
+    always_enabled: Vec<u32>,
+    /// The initial value of `action_scratch`.
+    action_template: Vec<ActionScratch>,
     // Scratch.
-    cost: Vec<f64>,
-    closed: Vec<bool>,
+    nodes: Vec<NodeScratch>,
     deficit: Vec<f64>,
-    supporter: Vec<u32>,
     repetitions: Vec<f64>,
-    unsat: Vec<u32>,
-    acc: Vec<f64>,
-    action_h: Vec<f64>,
-    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    action_scratch: Vec<ActionScratch>,
+    heap: NodeQueue,
     stack: Vec<u32>,
     in_plan: Vec<f64>,
     plan: Vec<u32>,
@@ -169,6 +206,19 @@ impl Relaxation {
             }
         }
         let n_actions = actions.len();
+        let always_enabled = (0..n_actions as u32)
+            .filter(|&idx| actions[idx as usize].n_pre == 0)
+            .collect();
+        let action_template: Vec<ActionScratch> = actions
+            .iter()
+            .map(|action| ActionScratch {
+                acc: 0.0,
+                unsat: action.n_pre,
+            })
+            .collect();
+        // Pushed costs are popped costs plus action costs (times positive
+        // repetition counts), so they never decrease unless a cost does.
+        let monotone = actions.iter().all(|action| action.cost >= 0.0);
         Relaxation {
             kind,
             n_facts,
@@ -183,15 +233,13 @@ impl Relaxation {
             achievers,
             achiever_start,
             min_ratio,
-            cost: vec![f64::INFINITY; n_nodes],
-            closed: vec![false; n_nodes],
+            always_enabled,
+            action_scratch: action_template.clone(),
+            action_template,
+            nodes: vec![UNREACHED; n_nodes],
             deficit: vec![0.0; n_num],
-            supporter: vec![NO_OP; n_nodes],
             repetitions: vec![1.0; n_nodes],
-            unsat: vec![0; n_actions],
-            acc: vec![0.0; n_actions],
-            action_h: vec![f64::INFINITY; n_actions],
-            heap: BinaryHeap::new(),
+            heap: NodeQueue::new(monotone),
             stack: Vec::new(),
             in_plan: vec![0.0; n_actions],
             plan: Vec::new(),
@@ -248,43 +296,41 @@ impl Relaxation {
         // are additive for hadd and hmrp.
         let sum_pre = self.kind == HeuristicKind::Hadd;
         let additive = self.kind != HeuristicKind::Hmax;
-        self.cost.fill(f64::INFINITY);
-        self.closed.fill(false);
-        self.supporter.fill(NO_OP);
-        self.action_h.fill(f64::INFINITY);
+        self.nodes.fill(UNREACHED);
+        self.action_scratch.copy_from_slice(&self.action_template);
         self.heap.clear();
-        for (idx, action) in self.actions.iter().enumerate() {
-            self.unsat[idx] = action.n_pre;
-            self.acc[idx] = 0.0;
-        }
-        for fact in 0..self.n_facts {
-            if state.has(fact as u32) {
-                self.cost[fact] = 0.0;
-                self.heap.push(Reverse((0, fact as u32)));
+        for (word_idx, &word) in state.bits.iter().enumerate() {
+            let mut rest = word;
+            while rest != 0 {
+                let fact = word_idx * 64 + rest.trailing_zeros() as usize;
+                rest &= rest - 1;
+                if fact < self.n_facts {
+                    self.nodes[fact].cost = 0.0;
+                    self.heap.push(0.0, fact as u32);
+                }
             }
         }
         for (idx, cond) in task.num_conds.iter().enumerate() {
             let value = cond.expr.eval(&state.values);
             let node = self.n_facts + idx;
             if cond.holds_for(value) {
-                self.cost[node] = 0.0;
-                self.heap.push(Reverse((0, node as u32)));
+                self.nodes[node].cost = 0.0;
+                self.heap.push(0.0, node as u32);
             } else {
                 self.deficit[idx] = -value;
             }
         }
-        for idx in 0..self.actions.len() {
-            if self.actions[idx].n_pre == 0 {
-                self.enable(idx, 0.0, state, additive);
-            }
+        for pos in 0..self.always_enabled.len() {
+            let idx = self.always_enabled[pos] as usize;
+            self.enable(idx, 0.0, state, additive);
         }
-        while let Some(Reverse((bits, node))) = self.heap.pop() {
-            let node_cost = f64::from_bits(bits);
+        while let Some((node_cost, node)) = self.heap.pop() {
             let node_idx = node as usize;
-            if self.closed[node_idx] || node_cost > self.cost[node_idx] {
+            let scratch = &mut self.nodes[node_idx];
+            if scratch.closed || node_cost > scratch.cost {
                 continue;
             }
-            self.closed[node_idx] = true;
+            scratch.closed = true;
             if node == self.goal_node {
                 return node_cost;
             }
@@ -294,14 +340,15 @@ impl Relaxation {
             );
             for pos in start..end {
                 let action = self.consumers[pos] as usize;
-                self.unsat[action] -= 1;
+                let scratch = &mut self.action_scratch[action];
+                scratch.unsat -= 1;
                 if sum_pre {
-                    self.acc[action] += node_cost;
+                    scratch.acc += node_cost;
                 } else {
-                    self.acc[action] = self.acc[action].max(node_cost);
+                    scratch.acc = scratch.acc.max(node_cost);
                 }
-                if self.unsat[action] == 0 {
-                    let h = self.acc[action];
+                if scratch.unsat == 0 {
+                    let h = scratch.acc;
                     self.enable(action, h, state, additive);
                 }
             }
@@ -309,23 +356,35 @@ impl Relaxation {
         f64::INFINITY
     }
 
+    /// `h(pre(a))` once every precondition of relaxed action `idx` has
+    /// settled (`acc` is set when enabled), infinity before.
+    #[inline]
+    fn action_h(&self, idx: usize) -> f64 {
+        let scratch = self.action_scratch[idx];
+        if scratch.unsat == 0 {
+            scratch.acc
+        } else {
+            f64::INFINITY
+        }
+    }
+
     fn enable(&mut self, idx: usize, h: f64, state: &State, additive: bool) {
-        self.action_h[idx] = h;
         let action = self.actions[idx];
         let reached = h + action.cost;
         for pos in action.add.0..action.add.1 {
             let node = self.add_nodes[pos as usize] as usize;
-            if reached < self.cost[node] {
-                self.cost[node] = reached;
-                self.supporter[node] = idx as u32;
+            let scratch = &mut self.nodes[node];
+            if reached < scratch.cost {
+                scratch.cost = reached;
+                scratch.supporter = idx as u32;
                 self.repetitions[node] = 1.0;
-                self.heap.push(Reverse((reached.to_bits(), node as u32)));
+                self.heap.push(reached, node as u32);
             }
         }
         for pos in action.num.0..action.num.1 {
             let (node, contribution) = self.num_effects[pos as usize];
             let node = node as usize;
-            if self.closed[node] {
+            if self.nodes[node].closed {
                 continue;
             }
             let cond_idx = node - self.n_facts;
@@ -355,11 +414,12 @@ impl Relaxation {
                 let extra = if ratio == 0.0 { 0.0 } else { deficit * ratio };
                 (h + extra, 1.0)
             };
-            if value < self.cost[node] {
-                self.cost[node] = value;
-                self.supporter[node] = idx as u32;
+            let scratch = &mut self.nodes[node];
+            if value < scratch.cost {
+                scratch.cost = value;
+                scratch.supporter = idx as u32;
                 self.repetitions[node] = repetitions;
-                self.heap.push(Reverse((value.to_bits(), node as u32)));
+                self.heap.push(value, node as u32);
             }
         }
     }
@@ -386,11 +446,11 @@ impl Relaxation {
         let mut res = 0.0;
         while let Some(node) = self.stack.pop() {
             let node_idx = node as usize;
-            if !self.closed[node_idx] {
+            if !self.nodes[node_idx].closed {
                 continue;
             }
-            self.closed[node_idx] = false;
-            let action_idx = self.supporter[node_idx];
+            self.nodes[node_idx].closed = false;
+            let action_idx = self.nodes[node_idx].supporter;
             if action_idx == NO_OP {
                 // True in the evaluated state.
                 continue;
@@ -403,7 +463,7 @@ impl Relaxation {
                 for pos in start..end {
                     let achiever = self.achievers[pos] as usize;
                     let op = self.actions[achiever].op;
-                    if self.action_h[achiever] == 0.0
+                    if self.action_h(achiever) == 0.0
                         && op != NO_OP
                         && self.op_mark[op as usize] != self.stamp
                     {

@@ -4,6 +4,8 @@
 mod benchmarks;
 mod corpus;
 mod errors;
+mod heuristic_equality;
+mod heuristic_reference;
 mod limits;
 mod problems;
 mod semantics;

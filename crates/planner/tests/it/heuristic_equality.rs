@@ -1,0 +1,177 @@
+//! The optimised relaxation agrees bit for bit with the reference
+//! implementation (`heuristic_reference`): same goal cost, same relaxed
+//! plan cost and the same helpful operators in the same order, for hmax,
+//! hadd and hmrp, with unit and actual costs, over states sampled by
+//! seeded random walks on the corpus and on benchmark instances.
+
+use crate::heuristic_reference::ReferenceRelaxation;
+use crate::support::{benchmark_dir, workspace_root};
+use pddl_parse::{parse_domain, parse_problem, FileId};
+use planner::heuristic::{HeuristicKind, Relaxation};
+use planner::search::SuccessorGenerator;
+use planner::state::{apply, ApplyScratch, State};
+use planner::task::{OpId, Task};
+use std::path::Path;
+
+const KINDS: [HeuristicKind; 3] = [
+    HeuristicKind::Hmax,
+    HeuristicKind::Hadd,
+    HeuristicKind::Hmrp,
+];
+
+/// Benchmark instances from different domains (propositional-heavy,
+/// numeric resources, counters, non-linear and conditional effects).
+const BENCHMARK_INSTANCES: [&str; 12] = [
+    "ipc2002-driverlog/p05",
+    "rover/p04",
+    "ipc2002-rovers/p04",
+    "zenotravel/p05",
+    "sailing/p05",
+    "farmland/p05",
+    "counters/p05",
+    "ipc2002-settlers/p02",
+    "fo-counters/p04",
+    "markettrader/p02",
+    "sugar/p03",
+    "ext-plant-watering/p03",
+];
+
+/// `n_states` states (with repeats) from random walks of at most 60 steps.
+fn sample_states(task: &Task, n_states: usize, seed: u64) -> Vec<State> {
+    let generator = SuccessorGenerator::new(task);
+    let mut scratch = ApplyScratch::default();
+    let mut applicable: Vec<OpId> = Vec::new();
+    let mut random = seed;
+    let init = State::initial(task);
+    let mut res = Vec::new();
+    let mut n_walks = 0;
+    while res.len() < n_states && n_walks < 4 * n_states {
+        n_walks += 1;
+        let mut state = init.clone();
+        res.push(state.clone());
+        for _ in 0..60 {
+            generator.applicable(task, &state, &mut applicable);
+            if applicable.is_empty() || res.len() >= n_states {
+                break;
+            }
+            random ^= random << 13;
+            random ^= random >> 7;
+            random ^= random << 17;
+            let op = applicable[(random % applicable.len() as u64) as usize];
+            let mut next = state.clone();
+            if !apply(
+                task,
+                &task.ops[op.0 as usize],
+                &state,
+                &mut next,
+                &mut scratch,
+            ) {
+                break;
+            }
+            state = next;
+            res.push(state.clone());
+        }
+    }
+    res
+}
+
+/// Compares both implementations on `states`; returns the number of
+/// comparisons.
+fn compare_on(name: &str, task: &Task, states: &[State]) -> usize {
+    let mut n_compared = 0;
+    for kind in KINDS {
+        for unit_costs in [false, true] {
+            let mut fast = Relaxation::new(task, kind, unit_costs);
+            let mut reference = ReferenceRelaxation::new(task, kind, unit_costs);
+            let (mut fast_helpful, mut reference_helpful) = (Vec::new(), Vec::new());
+            for (state_idx, state) in states.iter().enumerate() {
+                let context = format!("{name} {kind:?} unit={unit_costs} state {state_idx}");
+                // With the plan and helpful actions.
+                let fast_pair = fast.evaluate_both(task, state, Some(&mut fast_helpful), true);
+                let reference_pair =
+                    reference.evaluate_both(task, state, Some(&mut reference_helpful), true);
+                assert_eq!(
+                    fast_pair.map(|(a, b)| (a.to_bits(), b.to_bits())),
+                    reference_pair.map(|(a, b)| (a.to_bits(), b.to_bits())),
+                    "{context}: {fast_pair:?} vs {reference_pair:?}"
+                );
+                assert_eq!(fast_helpful, reference_helpful, "{context}: helpful");
+                // The plain value (no plan extracted unless the kind needs it).
+                let fast_value = fast.evaluate(task, state, None);
+                let reference_value = reference.evaluate(task, state, None);
+                assert_eq!(
+                    fast_value.map(f64::to_bits),
+                    reference_value.map(f64::to_bits),
+                    "{context}: value {fast_value:?} vs {reference_value:?}"
+                );
+                n_compared += 1;
+            }
+        }
+    }
+    n_compared
+}
+
+fn load(domain_path: &Path, problem_path: &Path) -> Option<Task> {
+    let domain_text = std::fs::read_to_string(domain_path).ok()?;
+    let problem_text = std::fs::read_to_string(problem_path).ok()?;
+    let domain = parse_domain(&domain_text, FileId(0));
+    let problem = parse_problem(&problem_text, FileId(1));
+    planner::ground(&domain.tree, &problem.tree).ok()
+}
+
+#[test]
+fn optimised_relaxation_matches_the_reference_on_the_corpus() {
+    let dir = workspace_root().join("corpus");
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        eprintln!("skipping: {} is absent", dir.display());
+        return;
+    };
+    let mut domains: Vec<_> = entries
+        .filter_map(|it| it.ok())
+        .map(|it| it.path())
+        .collect();
+    domains.sort();
+    let mut n_compared = 0;
+    for domain_dir in domains.iter().filter(|it| it.join("domain.pddl").is_file()) {
+        let mut problems: Vec<_> = std::fs::read_dir(domain_dir)
+            .expect("readable")
+            .filter_map(|it| it.ok())
+            .map(|it| it.path())
+            .filter(|it| {
+                let name = it.file_name().and_then(|n| n.to_str()).unwrap_or("");
+                name.starts_with('p') && name.ends_with(".pddl")
+            })
+            .collect();
+        problems.sort();
+        for problem_path in problems {
+            let Some(task) = load(&domain_dir.join("domain.pddl"), &problem_path) else {
+                continue;
+            };
+            let states = sample_states(&task, 150, 0x2545_f491_4f6c_dd1d);
+            n_compared += compare_on(&problem_path.display().to_string(), &task, &states);
+        }
+    }
+    assert!(n_compared > 1000, "only {n_compared} comparisons");
+}
+
+#[test]
+fn optimised_relaxation_matches_the_reference_on_benchmarks() {
+    let Some(dir) = benchmark_dir() else {
+        return;
+    };
+    let mut n_compared = 0;
+    for instance in BENCHMARK_INSTANCES {
+        let Some((domain_name, problem_name)) = instance.split_once('/') else {
+            continue;
+        };
+        let domain_path = dir.join(domain_name).join("domain.pddl");
+        let problem_path = dir.join(domain_name).join(format!("{problem_name}.pddl"));
+        let Some(task) = load(&domain_path, &problem_path) else {
+            eprintln!("skipping {instance}: not readable or not groundable");
+            continue;
+        };
+        let states = sample_states(&task, 60, 0x9e37_79b9_7f4a_7c15);
+        n_compared += compare_on(instance, &task, &states);
+    }
+    assert!(n_compared > 1000, "only {n_compared} comparisons");
+}

@@ -1,0 +1,574 @@
+//! The relaxed propagation as it was before the speed work (binary heap,
+//! one array per scratch field, every array filled per evaluation), kept
+//! verbatim apart from imports as the reference the optimised
+//! `planner::heuristic::Relaxation` must agree with bit for bit
+//! (`heuristic_equality`).
+
+use pddl_parse::ast::AssignOp;
+use planner::heuristic::HeuristicKind;
+use planner::state::State;
+use planner::task::{Effects, FluentId, LinExpr, NumCondId, OpId, Task};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+const NO_OP: u32 = u32::MAX;
+
+/// How much one application of an action moves a numeric condition.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Contribution {
+    /// A fixed positive amount.
+    Const(f64),
+    /// A linear function of the state (index into `dynamic`).
+    Dynamic(u32),
+    /// Not computable (assign, scale, non-linear): one application assumed
+    /// to suffice.
+    Unknown,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct RelaxedAction {
+    op: u32,
+    cost: f64,
+    n_pre: u32,
+    pre: (u32, u32),
+    add: (u32, u32),
+    num: (u32, u32),
+}
+
+const _: () = assert!(std::mem::size_of::<RelaxedAction>() == 40);
+const _: () = assert!(std::mem::size_of::<Contribution>() == 16);
+
+/// Precomputed relaxed task plus per-evaluation scratch arrays.
+pub struct ReferenceRelaxation {
+    kind: HeuristicKind,
+    n_facts: usize,
+    goal_node: u32,
+    actions: Vec<RelaxedAction>,
+    pre_nodes: Vec<u32>,
+    add_nodes: Vec<u32>,
+    num_effects: Vec<(u32, Contribution)>,
+    dynamic: Vec<LinExpr>,
+    /// CSR: node -> relaxed actions with it as a precondition.
+    consumers: Vec<u32>,
+    consumer_start: Vec<u32>,
+    /// CSR: node -> relaxed actions achieving it.
+    achievers: Vec<u32>,
+    achiever_start: Vec<u32>,
+    /// Per numeric condition: `min cost(a)/net(a)` over achievers (hmax).
+    min_ratio: Vec<f64>,
+    // Scratch.
+    cost: Vec<f64>,
+    closed: Vec<bool>,
+    deficit: Vec<f64>,
+    supporter: Vec<u32>,
+    repetitions: Vec<f64>,
+    unsat: Vec<u32>,
+    acc: Vec<f64>,
+    action_h: Vec<f64>,
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    stack: Vec<u32>,
+    in_plan: Vec<f64>,
+    plan: Vec<u32>,
+    op_mark: Vec<u32>,
+    stamp: u32,
+}
+
+impl ReferenceRelaxation {
+    /// Builds the relaxed task for `kind` (not `Blind`).
+    pub fn new(task: &Task, kind: HeuristicKind, unit_costs: bool) -> ReferenceRelaxation {
+        let n_facts = task.n_facts();
+        let n_num = task.num_conds.len();
+        let goal_node = (n_facts + n_num) as u32;
+        let n_nodes = n_facts + n_num + 1;
+        // Which numeric conditions read each fluent.
+        let mut readers: Vec<Vec<u32>> = vec![Vec::new(); task.n_fluents()];
+        let mut buffer = Vec::new();
+        for (idx, cond) in task.num_conds.iter().enumerate() {
+            buffer.clear();
+            cond.expr.fluents(&mut buffer);
+            buffer.sort_unstable();
+            buffer.dedup();
+            for fluent in &buffer {
+                readers[fluent.0 as usize].push(idx as u32);
+            }
+        }
+        let mut builder = Builder {
+            task,
+            n_facts: n_facts as u32,
+            readers: &readers,
+            actions: Vec::new(),
+            pre_nodes: Vec::new(),
+            add_nodes: Vec::new(),
+            num_effects: Vec::new(),
+            dynamic: Vec::new(),
+        };
+        for (op_idx, op) in task.ops.iter().enumerate() {
+            let cost = if unit_costs { 1.0 } else { op.cost };
+            builder.push(op_idx as u32, cost, &[&op.pre], &op.effects);
+            for cond in &op.cond_effects {
+                for disjunct in &cond.condition {
+                    builder.push(op_idx as u32, cost, &[&op.pre, disjunct], &cond.effects);
+                }
+            }
+        }
+        for conj in &task.goal {
+            let start = builder.pre_nodes.len() as u32;
+            builder.pre_conj(conj);
+            let end = builder.pre_nodes.len() as u32;
+            let add = builder.add_nodes.len() as u32;
+            builder.add_nodes.push(goal_node);
+            let num = builder.num_effects.len() as u32;
+            builder.actions.push(RelaxedAction {
+                op: NO_OP,
+                cost: 0.0,
+                n_pre: end - start,
+                pre: (start, end),
+                add: (add, add + 1),
+                num: (num, num),
+            });
+        }
+        let Builder {
+            actions,
+            pre_nodes,
+            add_nodes,
+            num_effects,
+            dynamic,
+            ..
+        } = builder;
+        let (consumers, consumer_start) = csr(
+            n_nodes,
+            actions.iter().enumerate().flat_map(|(idx, action)| {
+                pre_nodes[action.pre.0 as usize..action.pre.1 as usize]
+                    .iter()
+                    .map(move |&node| (node, idx as u32))
+            }),
+        );
+        let (achievers, achiever_start) = csr(
+            n_nodes,
+            actions.iter().enumerate().flat_map(|(idx, action)| {
+                let adds = add_nodes[action.add.0 as usize..action.add.1 as usize]
+                    .iter()
+                    .copied();
+                let nums = num_effects[action.num.0 as usize..action.num.1 as usize]
+                    .iter()
+                    .map(|it| it.0);
+                adds.chain(nums).map(move |node| (node, idx as u32))
+            }),
+        );
+        let mut min_ratio = vec![f64::INFINITY; n_num];
+        for action in &actions {
+            for &(node, contribution) in &num_effects[action.num.0 as usize..action.num.1 as usize]
+            {
+                let slot = &mut min_ratio[node as usize - n_facts];
+                let ratio = match contribution {
+                    Contribution::Const(net) => action.cost / net,
+                    _ => 0.0,
+                };
+                *slot = slot.min(ratio);
+            }
+        }
+        let n_actions = actions.len();
+        ReferenceRelaxation {
+            kind,
+            n_facts,
+            goal_node,
+            actions,
+            pre_nodes,
+            add_nodes,
+            num_effects,
+            dynamic,
+            consumers,
+            consumer_start,
+            achievers,
+            achiever_start,
+            min_ratio,
+            cost: vec![f64::INFINITY; n_nodes],
+            closed: vec![false; n_nodes],
+            deficit: vec![0.0; n_num],
+            supporter: vec![NO_OP; n_nodes],
+            repetitions: vec![1.0; n_nodes],
+            unsat: vec![0; n_actions],
+            acc: vec![0.0; n_actions],
+            action_h: vec![f64::INFINITY; n_actions],
+            heap: BinaryHeap::new(),
+            stack: Vec::new(),
+            in_plan: vec![0.0; n_actions],
+            plan: Vec::new(),
+            op_mark: vec![0; task.ops.len()],
+            stamp: 0,
+        }
+    }
+
+    /// As `planner::heuristic::Heuristic::evaluate`.
+    pub fn evaluate(
+        &mut self,
+        task: &Task,
+        state: &State,
+        helpful: Option<&mut Vec<OpId>>,
+    ) -> Option<f64> {
+        let (goal_cost, plan_cost) = self.evaluate_both(task, state, helpful, false)?;
+        Some(if self.kind == HeuristicKind::Hmrp {
+            plan_cost
+        } else {
+            goal_cost
+        })
+    }
+
+    /// `(goal cost, relaxed plan cost)`: hadd and hmrp from one propagation
+    /// (hmax and the plan cost under hmax supporters for `Hmax`). The plan
+    /// is only extracted when needed (`Hmrp`, helpful actions or `both`);
+    /// otherwise the second value repeats the first.
+    pub fn evaluate_both(
+        &mut self,
+        task: &Task,
+        state: &State,
+        helpful: Option<&mut Vec<OpId>>,
+        both: bool,
+    ) -> Option<(f64, f64)> {
+        let goal_cost = self.propagate(task, state);
+        if !goal_cost.is_finite() {
+            if let Some(helpful) = helpful {
+                helpful.clear();
+            }
+            return None;
+        }
+        let wants_plan = both || self.kind == HeuristicKind::Hmrp || helpful.is_some();
+        if !wants_plan {
+            return Some((goal_cost, goal_cost));
+        }
+        let plan_cost = self.extract(helpful);
+        Some((goal_cost, plan_cost))
+    }
+
+    fn propagate(&mut self, task: &Task, state: &State) -> f64 {
+        // hadd sums precondition costs; hmax and hmrp take the maximum
+        // (hmrp only needs supporters, and max settles the goal much
+        // earlier, as ENHSP's `conjunctionsMax`). Numeric repetition costs
+        // are additive for hadd and hmrp.
+        let sum_pre = self.kind == HeuristicKind::Hadd;
+        let additive = self.kind != HeuristicKind::Hmax;
+        self.cost.fill(f64::INFINITY);
+        self.closed.fill(false);
+        self.supporter.fill(NO_OP);
+        self.action_h.fill(f64::INFINITY);
+        self.heap.clear();
+        for (idx, action) in self.actions.iter().enumerate() {
+            self.unsat[idx] = action.n_pre;
+            self.acc[idx] = 0.0;
+        }
+        for fact in 0..self.n_facts {
+            if state.has(fact as u32) {
+                self.cost[fact] = 0.0;
+                self.heap.push(Reverse((0, fact as u32)));
+            }
+        }
+        for (idx, cond) in task.num_conds.iter().enumerate() {
+            let value = cond.expr.eval(&state.values);
+            let node = self.n_facts + idx;
+            if cond.holds_for(value) {
+                self.cost[node] = 0.0;
+                self.heap.push(Reverse((0, node as u32)));
+            } else {
+                self.deficit[idx] = -value;
+            }
+        }
+        for idx in 0..self.actions.len() {
+            if self.actions[idx].n_pre == 0 {
+                self.enable(idx, 0.0, state, additive);
+            }
+        }
+        while let Some(Reverse((bits, node))) = self.heap.pop() {
+            let node_cost = f64::from_bits(bits);
+            let node_idx = node as usize;
+            if self.closed[node_idx] || node_cost > self.cost[node_idx] {
+                continue;
+            }
+            self.closed[node_idx] = true;
+            if node == self.goal_node {
+                return node_cost;
+            }
+            let (start, end) = (
+                self.consumer_start[node_idx] as usize,
+                self.consumer_start[node_idx + 1] as usize,
+            );
+            for pos in start..end {
+                let action = self.consumers[pos] as usize;
+                self.unsat[action] -= 1;
+                if sum_pre {
+                    self.acc[action] += node_cost;
+                } else {
+                    self.acc[action] = self.acc[action].max(node_cost);
+                }
+                if self.unsat[action] == 0 {
+                    let h = self.acc[action];
+                    self.enable(action, h, state, additive);
+                }
+            }
+        }
+        f64::INFINITY
+    }
+
+    fn enable(&mut self, idx: usize, h: f64, state: &State, additive: bool) {
+        self.action_h[idx] = h;
+        let action = self.actions[idx];
+        let reached = h + action.cost;
+        for pos in action.add.0..action.add.1 {
+            let node = self.add_nodes[pos as usize] as usize;
+            if reached < self.cost[node] {
+                self.cost[node] = reached;
+                self.supporter[node] = idx as u32;
+                self.repetitions[node] = 1.0;
+                self.heap.push(Reverse((reached.to_bits(), node as u32)));
+            }
+        }
+        for pos in action.num.0..action.num.1 {
+            let (node, contribution) = self.num_effects[pos as usize];
+            let node = node as usize;
+            if self.closed[node] {
+                continue;
+            }
+            let cond_idx = node - self.n_facts;
+            let deficit = self.deficit[cond_idx];
+            let (value, repetitions) = if additive {
+                let net = match contribution {
+                    Contribution::Const(net) => Some(net),
+                    Contribution::Dynamic(expr) => {
+                        let net = self.dynamic[expr as usize].eval(&state.values);
+                        (net > 0.0).then_some(net)
+                    }
+                    Contribution::Unknown => None,
+                };
+                match net {
+                    Some(net) if deficit.is_finite() => {
+                        let repetitions = (deficit / net).max(1e-9);
+                        (h + repetitions * action.cost, repetitions)
+                    }
+                    Some(_) => continue,
+                    None => (h + action.cost, 1.0),
+                }
+            } else {
+                let ratio = self.min_ratio[cond_idx];
+                if ratio > 0.0 && !deficit.is_finite() {
+                    continue;
+                }
+                let extra = if ratio == 0.0 { 0.0 } else { deficit * ratio };
+                (h + extra, 1.0)
+            };
+            if value < self.cost[node] {
+                self.cost[node] = value;
+                self.supporter[node] = idx as u32;
+                self.repetitions[node] = repetitions;
+                self.heap.push(Reverse((value.to_bits(), node as u32)));
+            }
+        }
+    }
+
+    /// Extracts the relaxed plan from the goal's supporters; returns its
+    /// cost with repetitions and fills `helpful`.
+    fn extract(&mut self, mut helpful: Option<&mut Vec<OpId>>) -> f64 {
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.op_mark.fill(0);
+            self.stamp = 1;
+        }
+        if let Some(helpful) = helpful.as_deref_mut() {
+            helpful.clear();
+        }
+        for &idx in &self.plan {
+            self.in_plan[idx as usize] = 0.0;
+        }
+        self.plan.clear();
+        self.stack.clear();
+        self.stack.push(self.goal_node);
+        // `closed` is reused as the "already explained" marker: every node
+        // the plan reaches was settled by the propagation.
+        let mut res = 0.0;
+        while let Some(node) = self.stack.pop() {
+            let node_idx = node as usize;
+            if !self.closed[node_idx] {
+                continue;
+            }
+            self.closed[node_idx] = false;
+            let action_idx = self.supporter[node_idx];
+            if action_idx == NO_OP {
+                // True in the evaluated state.
+                continue;
+            }
+            if let Some(helpful) = helpful.as_deref_mut() {
+                let (start, end) = (
+                    self.achiever_start[node_idx] as usize,
+                    self.achiever_start[node_idx + 1] as usize,
+                );
+                for pos in start..end {
+                    let achiever = self.achievers[pos] as usize;
+                    let op = self.actions[achiever].op;
+                    if self.action_h[achiever] == 0.0
+                        && op != NO_OP
+                        && self.op_mark[op as usize] != self.stamp
+                    {
+                        self.op_mark[op as usize] = self.stamp;
+                        helpful.push(OpId(op));
+                    }
+                }
+            }
+            let action = self.actions[action_idx as usize];
+            let repetitions = self.repetitions[node_idx].ceil().max(1.0);
+            let previous = self.in_plan[action_idx as usize];
+            if previous == 0.0 {
+                self.plan.push(action_idx);
+                for pos in action.pre.0..action.pre.1 {
+                    self.stack.push(self.pre_nodes[pos as usize]);
+                }
+            }
+            if repetitions > previous {
+                res += (repetitions - previous) * action.cost;
+                self.in_plan[action_idx as usize] = repetitions;
+            }
+        }
+        res
+    }
+}
+
+struct Builder<'a> {
+    task: &'a Task,
+    n_facts: u32,
+    readers: &'a [Vec<u32>],
+    actions: Vec<RelaxedAction>,
+    pre_nodes: Vec<u32>,
+    add_nodes: Vec<u32>,
+    num_effects: Vec<(u32, Contribution)>,
+    dynamic: Vec<LinExpr>,
+}
+
+impl Builder<'_> {
+    fn pre_conj(&mut self, conj: &planner::task::Conjunction) {
+        let start = self.pre_nodes.len();
+        self.pre_nodes.extend(conj.pos.iter().map(|it| it.0));
+        self.pre_nodes
+            .extend(conj.num.iter().map(|it: &NumCondId| self.n_facts + it.0));
+        let slice = &mut self.pre_nodes[start..];
+        slice.sort_unstable();
+        let mut unique = start;
+        for idx in start..self.pre_nodes.len() {
+            if idx == start || self.pre_nodes[idx] != self.pre_nodes[unique - 1] {
+                self.pre_nodes[unique] = self.pre_nodes[idx];
+                unique += 1;
+            }
+        }
+        self.pre_nodes.truncate(unique);
+    }
+
+    fn push(
+        &mut self,
+        op: u32,
+        cost: f64,
+        pres: &[&planner::task::Conjunction],
+        effects: &Effects,
+    ) {
+        let pre_start = self.pre_nodes.len() as u32;
+        let mut merged = planner::task::Conjunction::default();
+        for conj in pres {
+            merged.pos.extend_from_slice(&conj.pos);
+            merged.num.extend_from_slice(&conj.num);
+        }
+        self.pre_conj(&merged);
+        let pre_end = self.pre_nodes.len() as u32;
+        let add_start = self.add_nodes.len() as u32;
+        self.add_nodes.extend(effects.add.iter().map(|it| it.0));
+        let add_end = self.add_nodes.len() as u32;
+        let num_start = self.num_effects.len() as u32;
+        let mut candidates: Vec<u32> = effects
+            .num
+            .iter()
+            .flat_map(|it| self.readers[it.target.0 as usize].iter().copied())
+            .collect();
+        candidates.sort_unstable();
+        candidates.dedup();
+        for cond_idx in candidates {
+            if let Some(contribution) = self.contribution(cond_idx, effects) {
+                self.num_effects
+                    .push((self.n_facts + cond_idx, contribution));
+            }
+        }
+        let num_end = self.num_effects.len() as u32;
+        self.actions.push(RelaxedAction {
+            op,
+            cost,
+            n_pre: pre_end - pre_start,
+            pre: (pre_start, pre_end),
+            add: (add_start, add_end),
+            num: (num_start, num_end),
+        });
+    }
+
+    /// The net effect of `effects` on condition `cond_idx`, `None` when it
+    /// does not help.
+    fn contribution(&mut self, cond_idx: u32, effects: &Effects) -> Option<Contribution> {
+        let cond = &self.task.num_conds[cond_idx as usize];
+        let Some(lin) = cond.expr.as_linear() else {
+            return Some(Contribution::Unknown);
+        };
+        let mut net = LinExpr::default();
+        for effect in &effects.num {
+            let Ok(pos) = lin.terms.binary_search_by_key(&effect.target, |it| it.0) else {
+                continue;
+            };
+            let weight = lin.terms[pos].1;
+            let sign = match effect.op {
+                AssignOp::Increase => 1.0,
+                AssignOp::Decrease => -1.0,
+                _ => return Some(Contribution::Unknown),
+            };
+            let Some(rhs) = effect.rhs.as_linear() else {
+                return Some(Contribution::Unknown);
+            };
+            net = add_linear(&net, rhs, sign * weight);
+        }
+        if net.is_constant() {
+            (net.constant > 0.0).then_some(Contribution::Const(net.constant))
+        } else {
+            self.dynamic.push(net);
+            Some(Contribution::Dynamic(self.dynamic.len() as u32 - 1))
+        }
+    }
+}
+
+fn csr(n_nodes: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone) -> (Vec<u32>, Vec<u32>) {
+    let mut start = vec![0u32; n_nodes + 1];
+    for (node, _) in pairs.clone() {
+        start[node as usize + 1] += 1;
+    }
+    for idx in 0..n_nodes {
+        start[idx + 1] += start[idx];
+    }
+    let mut fill = start.clone();
+    let mut items = vec![0u32; start[n_nodes] as usize];
+    for (node, item) in pairs {
+        items[fill[node as usize] as usize] = item;
+        fill[node as usize] += 1;
+    }
+    (items, start)
+}
+
+/// `a + factor * b`, terms merged and sorted (as the grounder's).
+fn add_linear(a: &LinExpr, b: &LinExpr, factor: f64) -> LinExpr {
+    let mut terms: Vec<(FluentId, f64)> = a.terms.clone();
+    terms.extend(
+        b.terms
+            .iter()
+            .map(|&(fluent, weight)| (fluent, weight * factor)),
+    );
+    terms.sort_by_key(|it| it.0);
+    let mut merged: Vec<(FluentId, f64)> = Vec::with_capacity(terms.len());
+    for (fluent, weight) in terms {
+        match merged.last_mut() {
+            Some(last) if last.0 == fluent => last.1 += weight,
+            _ => merged.push((fluent, weight)),
+        }
+    }
+    merged.retain(|it| it.1 != 0.0);
+    LinExpr {
+        terms: merged,
+        constant: a.constant + factor * b.constant,
+    }
+}
