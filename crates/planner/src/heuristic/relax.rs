@@ -43,6 +43,18 @@ struct RelaxedAction {
     num: (u32, u32),
 }
 
+/// What enabling a relaxed action reads, in 16 bytes (the full
+/// [`RelaxedAction`] is 40 and, with thousands of actions, does not stay
+/// in cache): its cost and where its add and numeric effects start; they
+/// end where the next action's start (the builder stores them in action
+/// order, and a sentinel follows the last action).
+#[derive(Clone, Copy, Debug)]
+struct HotAction {
+    cost: f64,
+    add_start: u32,
+    num_start: u32,
+}
+
 /// Per-evaluation state of a condition node.
 #[derive(Clone, Copy, Debug)]
 struct NodeScratch {
@@ -74,6 +86,7 @@ struct ActionScratch {
 const _: () = assert!(std::mem::size_of::<RelaxedAction>() == 40);
 const _: () = assert!(std::mem::size_of::<Contribution>() == 16);
 const _: () = assert!(std::mem::size_of::<NodeScratch>() == 16);
+const _: () = assert!(std::mem::size_of::<HotAction>() == 16);
 const _: () = assert!(std::mem::size_of::<ActionScratch>() == 16);
 
 /// Precomputed relaxed task plus per-evaluation scratch arrays.
@@ -82,6 +95,8 @@ pub struct Relaxation {
     n_facts: usize,
     goal_node: u32,
     actions: Vec<RelaxedAction>,
+    /// `actions` as enabling reads them, plus a sentinel.
+    hot: Vec<HotAction>,
     pre_nodes: Vec<u32>,
     add_nodes: Vec<u32>,
     num_effects: Vec<(u32, Contribution)>,
@@ -94,15 +109,25 @@ pub struct Relaxation {
     achiever_start: Vec<u32>,
     /// Per numeric condition: `min cost(a)/net(a)` over achievers (hmax).
     min_ratio: Vec<f64>,
+    /// The only relaxed action achieving the goal, when there is one and
+    /// pops are monotone (`NO_OP` otherwise): once it is enabled, the
+    /// goal cost is known (see `settle_goal`).
+    early_goal: u32,
     /// Relaxed actions without preconditions, enabled in every state.
     always_enabled: Vec<u32>,
-    /// The initial value of `action_scratch`.
+    /// Max-based propagation (`hmax`, `hmrp`) with monotone pops: the
+    /// precondition that settles last has the maximum cost, so only the
+    /// counters are kept (`unsat`), a quarter of the memory traffic.
+    max_by_last: bool,
+    /// The initial values of `action_scratch` and `unsat`.
     action_template: Vec<ActionScratch>,
+    unsat_template: Vec<u32>,
     // Scratch.
     nodes: Vec<NodeScratch>,
     deficit: Vec<f64>,
     repetitions: Vec<f64>,
     action_scratch: Vec<ActionScratch>,
+    unsat: Vec<u32>,
     heap: NodeQueue,
     stack: Vec<u32>,
     in_plan: Vec<f64>,
@@ -173,6 +198,13 @@ impl Relaxation {
             dynamic,
             ..
         } = builder;
+        let Renumbered {
+            actions: sorted_actions,
+            pre_nodes: sorted_pre_nodes,
+            add_nodes: sorted_add_nodes,
+            num_effects: sorted_num_effects,
+            new_idx,
+        } = renumber(&actions, &pre_nodes, &add_nodes, &num_effects);
         let (consumers, consumer_start) = csr(
             n_nodes,
             actions.iter().enumerate().flat_map(|(idx, action)| {
@@ -181,6 +213,7 @@ impl Relaxation {
                     .map(move |&node| (node, idx as u32))
             }),
         );
+        let consumers: Vec<u32> = consumers.iter().map(|&it| new_idx[it as usize]).collect();
         let (achievers, achiever_start) = csr(
             n_nodes,
             actions.iter().enumerate().flat_map(|(idx, action)| {
@@ -193,6 +226,7 @@ impl Relaxation {
                 adds.chain(nums).map(move |node| (node, idx as u32))
             }),
         );
+        let achievers: Vec<u32> = achievers.iter().map(|&it| new_idx[it as usize]).collect();
         let mut min_ratio = vec![f64::INFINITY; n_num];
         for action in &actions {
             for &(node, contribution) in &num_effects[action.num.0 as usize..action.num.1 as usize]
@@ -205,9 +239,17 @@ impl Relaxation {
                 *slot = slot.min(ratio);
             }
         }
+        let (actions, pre_nodes, add_nodes, num_effects) = (
+            sorted_actions,
+            sorted_pre_nodes,
+            sorted_add_nodes,
+            sorted_num_effects,
+        );
         let n_actions = actions.len();
-        let always_enabled = (0..n_actions as u32)
-            .filter(|&idx| actions[idx as usize].n_pre == 0)
+        // In the original order: enabling order decides ties.
+        let always_enabled = (0..n_actions)
+            .filter(|&old_idx| actions[new_idx[old_idx] as usize].n_pre == 0)
+            .map(|old_idx| new_idx[old_idx])
             .collect();
         let action_template: Vec<ActionScratch> = actions
             .iter()
@@ -219,11 +261,37 @@ impl Relaxation {
         // Pushed costs are popped costs plus action costs (times positive
         // repetition counts), so they never decrease unless a cost does.
         let monotone = actions.iter().all(|action| action.cost >= 0.0);
+        let mut hot: Vec<HotAction> = actions
+            .iter()
+            .map(|action| HotAction {
+                cost: action.cost,
+                add_start: action.add.0,
+                num_start: action.num.0,
+            })
+            .collect();
+        debug_assert!(actions
+            .windows(2)
+            .all(|pair| pair[0].add.1 == pair[1].add.0 && pair[0].num.1 == pair[1].num.0));
+        hot.push(HotAction {
+            cost: 0.0,
+            add_start: add_nodes.len() as u32,
+            num_start: num_effects.len() as u32,
+        });
+        // With decreasing pops a settled node can still change supporter,
+        // so stopping early would change the relaxed plan.
+        let goal_achievers = &achievers[achiever_start[goal_node as usize] as usize
+            ..achiever_start[goal_node as usize + 1] as usize];
+        let early_goal = match goal_achievers {
+            [only] if monotone => *only,
+            _ => NO_OP,
+        };
+        let unsat_template: Vec<u32> = actions.iter().map(|action| action.n_pre).collect();
         Relaxation {
             kind,
             n_facts,
             goal_node,
             actions,
+            hot,
             pre_nodes,
             add_nodes,
             num_effects,
@@ -234,8 +302,12 @@ impl Relaxation {
             achiever_start,
             min_ratio,
             always_enabled,
+            max_by_last: monotone && kind != HeuristicKind::Hadd,
+            early_goal,
             action_scratch: action_template.clone(),
             action_template,
+            unsat: unsat_template.clone(),
+            unsat_template,
             nodes: vec![UNREACHED; n_nodes],
             deficit: vec![0.0; n_num],
             repetitions: vec![1.0; n_nodes],
@@ -297,7 +369,11 @@ impl Relaxation {
         let sum_pre = self.kind == HeuristicKind::Hadd;
         let additive = self.kind != HeuristicKind::Hmax;
         self.nodes.fill(UNREACHED);
-        self.action_scratch.copy_from_slice(&self.action_template);
+        if self.max_by_last {
+            self.unsat.copy_from_slice(&self.unsat_template);
+        } else {
+            self.action_scratch.copy_from_slice(&self.action_template);
+        }
         self.heap.clear();
         for (word_idx, &word) in state.bits.iter().enumerate() {
             let mut rest = word;
@@ -338,6 +414,20 @@ impl Relaxation {
                 self.consumer_start[node_idx] as usize,
                 self.consumer_start[node_idx + 1] as usize,
             );
+            if self.max_by_last {
+                for pos in start..end {
+                    let action = self.consumers[pos] as usize;
+                    let unsat = &mut self.unsat[action];
+                    *unsat -= 1;
+                    if *unsat == 0 {
+                        if action as u32 == self.early_goal && node_cost > 0.0 {
+                            return self.settle_goal(action, node_cost);
+                        }
+                        self.enable(action, node_cost, state, additive);
+                    }
+                }
+                continue;
+            }
             for pos in start..end {
                 let action = self.consumers[pos] as usize;
                 let scratch = &mut self.action_scratch[action];
@@ -349,6 +439,9 @@ impl Relaxation {
                 }
                 if scratch.unsat == 0 {
                     let h = scratch.acc;
+                    if action as u32 == self.early_goal && node_cost > 0.0 {
+                        return self.settle_goal(action, h);
+                    }
                     self.enable(action, h, state, additive);
                 }
             }
@@ -356,10 +449,37 @@ impl Relaxation {
         f64::INFINITY
     }
 
+    /// Settles the goal through its only achiever, enabled with cost `h`:
+    /// what popping the goal node would give, without first settling
+    /// every node cheaper than the goal (for `hadd` most of the task).
+    /// Only called once the popped cost is positive, so every node of
+    /// cost 0 has settled and every action with `h(pre) = 0` is enabled,
+    /// as the helpful actions need.
+    fn settle_goal(&mut self, achiever: usize, h: f64) -> f64 {
+        // The pseudo-action costs 0, as `enable` would add.
+        let cost = h + self.hot[achiever].cost;
+        let goal = &mut self.nodes[self.goal_node as usize];
+        goal.cost = cost;
+        goal.supporter = achiever as u32;
+        goal.closed = true;
+        self.repetitions[self.goal_node as usize] = 1.0;
+        cost
+    }
+
     /// `h(pre(a))` once every precondition of relaxed action `idx` has
     /// settled (`acc` is set when enabled), infinity before.
     #[inline]
     fn action_h(&self, idx: usize) -> f64 {
+        if self.max_by_last {
+            if self.unsat[idx] != 0 {
+                return f64::INFINITY;
+            }
+            let action = &self.actions[idx];
+            return self.pre_nodes[action.pre.0 as usize..action.pre.1 as usize]
+                .iter()
+                .map(|&node| self.nodes[node as usize].cost)
+                .fold(0.0, f64::max);
+        }
         let scratch = self.action_scratch[idx];
         if scratch.unsat == 0 {
             scratch.acc
@@ -369,9 +489,10 @@ impl Relaxation {
     }
 
     fn enable(&mut self, idx: usize, h: f64, state: &State, additive: bool) {
-        let action = self.actions[idx];
+        let action = self.hot[idx];
+        let next_start = self.hot[idx + 1];
         let reached = h + action.cost;
-        for pos in action.add.0..action.add.1 {
+        for pos in action.add_start..next_start.add_start {
             let node = self.add_nodes[pos as usize] as usize;
             let scratch = &mut self.nodes[node];
             if reached < scratch.cost {
@@ -381,7 +502,7 @@ impl Relaxation {
                 self.heap.push(reached, node as u32);
             }
         }
-        for pos in action.num.0..action.num.1 {
+        for pos in action.num_start..next_start.num_start {
             let (node, contribution) = self.num_effects[pos as usize];
             let node = node as usize;
             if self.nodes[node].closed {
@@ -586,6 +707,65 @@ impl Builder<'_> {
             Some(Contribution::Dynamic(self.dynamic.len() as u32 - 1))
         }
     }
+}
+
+/// The relaxed actions in a cache-friendly order, and where each original
+/// index went.
+struct Renumbered {
+    actions: Vec<RelaxedAction>,
+    pre_nodes: Vec<u32>,
+    add_nodes: Vec<u32>,
+    num_effects: Vec<(u32, Contribution)>,
+    new_idx: Vec<u32>,
+}
+
+/// Sorts the relaxed actions by their (sorted) precondition lists, so the
+/// actions consuming one node tend to sit next to each other in every
+/// per-action array and a settled node touches a few cache lines instead
+/// of one per consumer. Only memory positions change: every list the
+/// propagation walks keeps the original order (ties between equal costs
+/// are decided by that order, so the result is unchanged).
+fn renumber(
+    actions: &[RelaxedAction],
+    pre_nodes: &[u32],
+    add_nodes: &[u32],
+    num_effects: &[(u32, Contribution)],
+) -> Renumbered {
+    let pres = |action: &RelaxedAction| &pre_nodes[action.pre.0 as usize..action.pre.1 as usize];
+    let mut order: Vec<u32> = (0..actions.len() as u32).collect();
+    order.sort_by(|&a, &b| {
+        pres(&actions[a as usize])
+            .cmp(pres(&actions[b as usize]))
+            .then(a.cmp(&b))
+    });
+    let mut res = Renumbered {
+        actions: Vec::with_capacity(actions.len()),
+        pre_nodes: Vec::with_capacity(pre_nodes.len()),
+        add_nodes: Vec::with_capacity(add_nodes.len()),
+        num_effects: Vec::with_capacity(num_effects.len()),
+        new_idx: vec![0; actions.len()],
+    };
+    for (new, &old) in order.iter().enumerate() {
+        res.new_idx[old as usize] = new as u32;
+        let action = &actions[old as usize];
+        let range =
+            |vec_len: usize, start: u32, end: u32| (vec_len as u32, vec_len as u32 + end - start);
+        let pre = range(res.pre_nodes.len(), action.pre.0, action.pre.1);
+        res.pre_nodes.extend_from_slice(pres(action));
+        let add = range(res.add_nodes.len(), action.add.0, action.add.1);
+        res.add_nodes
+            .extend_from_slice(&add_nodes[action.add.0 as usize..action.add.1 as usize]);
+        let num = range(res.num_effects.len(), action.num.0, action.num.1);
+        res.num_effects
+            .extend_from_slice(&num_effects[action.num.0 as usize..action.num.1 as usize]);
+        res.actions.push(RelaxedAction {
+            pre,
+            add,
+            num,
+            ..*action
+        });
+    }
+    res
 }
 
 fn csr(n_nodes: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone) -> (Vec<u32>, Vec<u32>) {
