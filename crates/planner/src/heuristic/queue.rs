@@ -67,6 +67,9 @@ pub(super) struct RadixHeap {
     current: BinaryHeap<Reverse<u32>>,
     /// `buckets[i]`: keys whose highest bit differing from `last` is `i`.
     buckets: Box<[Vec<(u64, u32)>; 64]>,
+    /// Bit `i` set when `buckets[i]` is not empty (finding the lowest
+    /// non-empty bucket and clearing cost one instruction each, not 64).
+    non_empty: u64,
 }
 
 impl Default for RadixHeap {
@@ -76,6 +79,7 @@ impl Default for RadixHeap {
             len: 0,
             current: BinaryHeap::new(),
             buckets: Box::new(std::array::from_fn(|_| Vec::new())),
+            non_empty: 0,
         }
     }
 }
@@ -85,8 +89,9 @@ impl RadixHeap {
         self.last = 0;
         self.len = 0;
         self.current.clear();
-        for bucket in self.buckets.iter_mut() {
-            bucket.clear();
+        while self.non_empty != 0 {
+            self.buckets[self.non_empty.trailing_zeros() as usize].clear();
+            self.non_empty &= self.non_empty - 1;
         }
     }
 
@@ -98,7 +103,9 @@ impl RadixHeap {
         if differing == 0 {
             self.current.push(Reverse(node));
         } else {
-            self.buckets[63 - differing.leading_zeros() as usize].push((key, node));
+            let bucket_idx = 63 - differing.leading_zeros();
+            self.buckets[bucket_idx as usize].push((key, node));
+            self.non_empty |= 1 << bucket_idx;
         }
     }
 
@@ -118,9 +125,11 @@ impl RadixHeap {
     /// Moves the smallest keys of the lowest non-empty bucket into
     /// `current` and redistributes the rest of that bucket below it.
     fn refill(&mut self) {
-        let Some(bucket_idx) = self.buckets.iter().position(|it| !it.is_empty()) else {
+        if self.non_empty == 0 {
             return;
-        };
+        }
+        let bucket_idx = self.non_empty.trailing_zeros() as usize;
+        self.non_empty &= !(1 << bucket_idx);
         let mut bucket = std::mem::take(&mut self.buckets[bucket_idx]);
         self.last = bucket.iter().map(|it| it.0).min().unwrap_or(self.last);
         for &(key, node) in &bucket {
@@ -130,7 +139,9 @@ impl RadixHeap {
             } else {
                 // Strictly below `bucket_idx`: the keys of one bucket agree
                 // with the new `last` above that bit.
-                self.buckets[63 - differing.leading_zeros() as usize].push((key, node));
+                let lower_idx = 63 - differing.leading_zeros();
+                self.buckets[lower_idx as usize].push((key, node));
+                self.non_empty |= 1 << lower_idx;
             }
         }
         bucket.clear();

@@ -462,7 +462,6 @@ impl Relaxation {
         goal.cost = cost;
         goal.supporter = achiever as u32;
         goal.closed = true;
-        self.repetitions[self.goal_node as usize] = 1.0;
         cost
     }
 
@@ -488,6 +487,10 @@ impl Relaxation {
         }
     }
 
+    /// Relaxed action `idx` becomes applicable at cost `h`: offers its
+    /// effects. Inlined into the propagation loop, with the numeric part
+    /// (absent from most actions) kept out of line.
+    #[inline(always)]
     fn enable(&mut self, idx: usize, h: f64, state: &State, additive: bool) {
         let action = self.hot[idx];
         let next_start = self.hot[idx + 1];
@@ -498,10 +501,19 @@ impl Relaxation {
             if reached < scratch.cost {
                 scratch.cost = reached;
                 scratch.supporter = idx as u32;
-                self.repetitions[node] = 1.0;
+                // `repetitions` stays 1 for facts and the goal.
                 self.heap.push(reached, node as u32);
             }
         }
+        if action.num_start != next_start.num_start {
+            self.enable_numeric(idx, h, state, additive);
+        }
+    }
+
+    #[inline(never)]
+    fn enable_numeric(&mut self, idx: usize, h: f64, state: &State, additive: bool) {
+        let action = self.hot[idx];
+        let next_start = self.hot[idx + 1];
         for pos in action.num_start..next_start.num_start {
             let (node, contribution) = self.num_effects[pos as usize];
             let node = node as usize;
