@@ -8,10 +8,14 @@
 //! every pushed cost is a popped cost plus a non-negative amount. The
 //! caller picks the binary heap otherwise.
 //!
-//! Bucket `i > 0` holds the keys whose highest bit differing from the last
-//! popped key is bit `i - 1`; bucket 0 holds the keys equal to it, kept as
-//! a min-heap on the node so that ties pop by node (ties decide which
-//! supporter the relaxed plan uses, so the order is part of the result).
+//! Bucket `i` holds the keys whose highest bit differing from the last
+//! popped key is bit `i`; the nodes whose key equals it pop by node (ties
+//! decide which supporter the relaxed plan uses, so the order is part of
+//! the result). Those nodes mostly arrive together (a refill, or the
+//! state's own facts, pushed largest first), so they sit in a vector
+//! sorted largest first and pop from its end; the few pushed later at the
+//! same key (zero-cost actions) that would break the sort wait in a small
+//! binary heap, and each pop takes the smaller of the two heads.
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -63,8 +67,10 @@ impl NodeQueue {
 pub(super) struct RadixHeap {
     last: u64,
     len: usize,
-    /// Nodes whose key equals `last`.
-    current: BinaryHeap<Reverse<u32>>,
+    /// Nodes whose key equals `last`, largest first.
+    current: Vec<u32>,
+    /// More nodes whose key equals `last`, pushed out of order.
+    late: BinaryHeap<Reverse<u32>>,
     /// `buckets[i]`: keys whose highest bit differing from `last` is `i`.
     buckets: Box<[Vec<(u64, u32)>; 64]>,
     /// Bit `i` set when `buckets[i]` is not empty (finding the lowest
@@ -77,7 +83,8 @@ impl Default for RadixHeap {
         RadixHeap {
             last: 0,
             len: 0,
-            current: BinaryHeap::new(),
+            current: Vec::new(),
+            late: BinaryHeap::new(),
             buckets: Box::new(std::array::from_fn(|_| Vec::new())),
             non_empty: 0,
         }
@@ -89,6 +96,7 @@ impl RadixHeap {
         self.last = 0;
         self.len = 0;
         self.current.clear();
+        self.late.clear();
         while self.non_empty != 0 {
             self.buckets[self.non_empty.trailing_zeros() as usize].clear();
             self.non_empty &= self.non_empty - 1;
@@ -101,7 +109,11 @@ impl RadixHeap {
         self.len += 1;
         let differing = key ^ self.last;
         if differing == 0 {
-            self.current.push(Reverse(node));
+            if self.current.last().is_none_or(|&smallest| node <= smallest) {
+                self.current.push(node);
+            } else {
+                self.late.push(Reverse(node));
+            }
         } else {
             let bucket_idx = 63 - differing.leading_zeros();
             self.buckets[bucket_idx as usize].push((key, node));
@@ -111,13 +123,17 @@ impl RadixHeap {
 
     #[inline]
     fn pop(&mut self) -> Option<(u64, u32)> {
-        if self.current.is_empty() {
+        if self.current.is_empty() && self.late.is_empty() {
             if self.len == 0 {
                 return None;
             }
             self.refill();
         }
-        let Reverse(node) = self.current.pop()?;
+        let node = match (self.current.last(), self.late.peek()) {
+            (Some(&sorted), Some(&Reverse(late))) if late < sorted => self.late.pop()?.0,
+            (Some(_), _) => self.current.pop()?,
+            (None, _) => self.late.pop()?.0,
+        };
         self.len -= 1;
         Some((self.last, node))
     }
@@ -135,7 +151,7 @@ impl RadixHeap {
         for &(key, node) in &bucket {
             let differing = key ^ self.last;
             if differing == 0 {
-                self.current.push(Reverse(node));
+                self.current.push(node);
             } else {
                 // Strictly below `bucket_idx`: the keys of one bucket agree
                 // with the new `last` above that bit.
@@ -144,6 +160,7 @@ impl RadixHeap {
                 self.non_empty |= 1 << lower_idx;
             }
         }
+        self.current.sort_unstable_by(|a, b| b.cmp(a));
         bucket.clear();
         // Keep the allocation for the next evaluation.
         self.buckets[bucket_idx] = bucket;

@@ -375,18 +375,9 @@ impl Relaxation {
             self.action_scratch.copy_from_slice(&self.action_template);
         }
         self.heap.clear();
-        for (word_idx, &word) in state.bits.iter().enumerate() {
-            let mut rest = word;
-            while rest != 0 {
-                let fact = word_idx * 64 + rest.trailing_zeros() as usize;
-                rest &= rest - 1;
-                if fact < self.n_facts {
-                    self.nodes[fact].cost = 0.0;
-                    self.heap.push(0.0, fact as u32);
-                }
-            }
-        }
-        for (idx, cond) in task.num_conds.iter().enumerate() {
+        // The conditions first, then the facts, each largest node first:
+        // the queue takes nodes of equal cost fastest in that order.
+        for (idx, cond) in task.num_conds.iter().enumerate().rev() {
             let value = cond.expr.eval(&state.values);
             let node = self.n_facts + idx;
             if cond.holds_for(value) {
@@ -394,6 +385,18 @@ impl Relaxation {
                 self.heap.push(0.0, node as u32);
             } else {
                 self.deficit[idx] = -value;
+            }
+        }
+        for (word_idx, &word) in state.bits.iter().enumerate().rev() {
+            let mut rest = word;
+            while rest != 0 {
+                let bit = 63 - rest.leading_zeros();
+                rest &= !(1 << bit);
+                let fact = word_idx * 64 + bit as usize;
+                if fact < self.n_facts {
+                    self.nodes[fact].cost = 0.0;
+                    self.heap.push(0.0, fact as u32);
+                }
             }
         }
         for pos in 0..self.always_enabled.len() {
