@@ -175,3 +175,22 @@ fn optimised_relaxation_matches_the_reference_on_benchmarks() {
     }
     assert!(n_compared > 1000, "only {n_compared} comparisons");
 }
+
+#[test]
+fn negative_costs_take_the_general_queue_and_still_match() {
+    // Grounding never produces negative costs, but a hand-built task can:
+    // the radix heap and the early goal need monotone costs, so such a
+    // task runs on the binary heap and must still agree.
+    let dir = workspace_root().join("corpus").join("costs");
+    let Some(mut task) = load(&dir.join("domain.pddl"), &dir.join("p01.pddl")) else {
+        eprintln!("skipping: {} is absent", dir.display());
+        return;
+    };
+    for (idx, op) in task.ops.iter_mut().enumerate() {
+        if idx % 3 == 0 {
+            op.cost = -op.cost - 0.5;
+        }
+    }
+    let states = sample_states(&task, 100, 0x2545_f491_4f6c_dd1d);
+    assert!(compare_on("costs/p01 with negative costs", &task, &states) > 100);
+}
