@@ -5,13 +5,23 @@
 //! pseudo-action per goal disjunct). Every array is allocated once; an
 //! evaluation allocates nothing once the queue's buckets have grown.
 //!
-//! Speed (the propagation dominates search time): each relaxed action has
-//! an unsatisfied-precondition counter, decremented when a precondition
-//! settles (Fast Downward's additive heuristic); the scratch state of a
-//! node (cost, supporter, settled) and of an action (counter, accumulated
-//! cost) each sit in one array of small records, so one propagation step
-//! touches one cache line per node and per action; the counters are reset
-//! by copying a template; the queue is a radix heap (`queue`).
+//! Speed (the propagation dominates search time), with results bit for
+//! bit those of the plain version kept in `tests/it/heuristic_reference.rs`:
+//! * each relaxed action has an unsatisfied-precondition counter,
+//!   decremented when a precondition settles (Fast Downward's additive
+//!   heuristic), reset per evaluation by copying a template; with max-based
+//!   propagation (`hmax`, `hmrp`) and monotone pops the precondition that
+//!   settles last has the maximum cost, so only the counter is kept;
+//! * what one step touches is packed: a node's cost, supporter and settled
+//!   flag in one 16-byte record, an action's counter and sum in another,
+//!   and what enabling reads in a 16-byte [`HotAction`];
+//! * actions are renumbered so that those consuming the same node sit
+//!   together in memory; every list keeps the original order, because the
+//!   order in which equal-cost supporters are offered decides ties;
+//! * the queue is a radix heap that pops `(cost, node)` in the same order
+//!   as the binary heap it replaces (`queue`);
+//! * the goal settles as soon as its only achiever is enabled, instead of
+//!   after every cheaper node (for `hadd`, most of the task).
 
 use super::queue::NodeQueue;
 use super::HeuristicKind;
