@@ -3,14 +3,31 @@
 //! numeric conditions, then one goal node) and relaxed actions (one per
 //! operator plus one per disjunct of each conditional effect, plus one
 //! pseudo-action per goal disjunct). Every array is allocated once; an
-//! evaluation allocates nothing.
+//! evaluation allocates nothing once the queue's buckets have grown.
+//!
+//! Speed (the propagation dominates search time), with results bit for
+//! bit those of the plain version kept in `tests/it/heuristic_reference.rs`:
+//! * each relaxed action has an unsatisfied-precondition counter,
+//!   decremented when a precondition settles (Fast Downward's additive
+//!   heuristic), reset per evaluation by copying a template; with max-based
+//!   propagation (`hmax`, `hmrp`) and monotone pops the precondition that
+//!   settles last has the maximum cost, so only the counter is kept;
+//! * what one step touches is packed: a node's cost, supporter and settled
+//!   flag in one 16-byte record, an action's counter and sum in another,
+//!   and what enabling reads in a 16-byte [`HotAction`];
+//! * actions are renumbered so that those consuming the same node sit
+//!   together in memory; every list keeps the original order, because the
+//!   order in which equal-cost supporters are offered decides ties;
+//! * the queue is a radix heap that pops `(cost, node)` in the same order
+//!   as the binary heap it replaces (`queue`);
+//! * the goal settles as soon as its only achiever is enabled, instead of
+//!   after every cheaper node (for `hadd`, most of the task).
 
+use super::queue::NodeQueue;
 use super::HeuristicKind;
 use crate::state::State;
 use crate::task::{Effects, LinExpr, NumCondId, OpId, Task};
 use pddl_parse::ast::AssignOp;
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 
 const NO_OP: u32 = u32::MAX;
 
@@ -36,8 +53,51 @@ struct RelaxedAction {
     num: (u32, u32),
 }
 
+/// What enabling a relaxed action reads, in 16 bytes (the full
+/// [`RelaxedAction`] is 40 and, with thousands of actions, does not stay
+/// in cache): its cost and where its add and numeric effects start; they
+/// end where the next action's start (the builder stores them in action
+/// order, and a sentinel follows the last action).
+#[derive(Clone, Copy, Debug)]
+struct HotAction {
+    cost: f64,
+    add_start: u32,
+    num_start: u32,
+}
+
+/// Per-evaluation state of a condition node.
+#[derive(Clone, Copy, Debug)]
+struct NodeScratch {
+    /// Best cost found so far (final once `closed`).
+    cost: f64,
+    /// The relaxed action giving `cost` (`NO_OP`: true in the state).
+    supporter: u32,
+    /// Settled by the propagation (reused by the extraction as "not yet
+    /// explained").
+    closed: bool,
+}
+
+const UNREACHED: NodeScratch = NodeScratch {
+    cost: f64::INFINITY,
+    supporter: NO_OP,
+    closed: false,
+};
+
+/// Per-evaluation state of a relaxed action.
+#[derive(Clone, Copy, Debug)]
+struct ActionScratch {
+    /// Sum (`hadd`) or maximum (`hmax`, `hmrp`) of the settled
+    /// preconditions' costs; the action's cost `h(pre)` once `unsat` is 0.
+    acc: f64,
+    /// Preconditions not settled yet.
+    unsat: u32,
+}
+
 const _: () = assert!(std::mem::size_of::<RelaxedAction>() == 40);
 const _: () = assert!(std::mem::size_of::<Contribution>() == 16);
+const _: () = assert!(std::mem::size_of::<NodeScratch>() == 16);
+const _: () = assert!(std::mem::size_of::<HotAction>() == 16);
+const _: () = assert!(std::mem::size_of::<ActionScratch>() == 16);
 
 /// Precomputed relaxed task plus per-evaluation scratch arrays.
 pub struct Relaxation {
@@ -45,6 +105,8 @@ pub struct Relaxation {
     n_facts: usize,
     goal_node: u32,
     actions: Vec<RelaxedAction>,
+    /// `actions` as enabling reads them, plus a sentinel.
+    hot: Vec<HotAction>,
     pre_nodes: Vec<u32>,
     add_nodes: Vec<u32>,
     num_effects: Vec<(u32, Contribution)>,
@@ -57,16 +119,26 @@ pub struct Relaxation {
     achiever_start: Vec<u32>,
     /// Per numeric condition: `min cost(a)/net(a)` over achievers (hmax).
     min_ratio: Vec<f64>,
+    /// The only relaxed action achieving the goal, when there is one and
+    /// pops are monotone (`NO_OP` otherwise): once it is enabled, the
+    /// goal cost is known (see `settle_goal`).
+    early_goal: u32,
+    /// Relaxed actions without preconditions, enabled in every state.
+    always_enabled: Vec<u32>,
+    /// Max-based propagation (`hmax`, `hmrp`) with monotone pops: the
+    /// precondition that settles last has the maximum cost, so only the
+    /// counters are kept (`unsat`), a quarter of the memory traffic.
+    max_by_last: bool,
+    /// The initial values of `action_scratch` and `unsat`.
+    action_template: Vec<ActionScratch>,
+    unsat_template: Vec<u32>,
     // Scratch.
-    cost: Vec<f64>,
-    closed: Vec<bool>,
+    nodes: Vec<NodeScratch>,
     deficit: Vec<f64>,
-    supporter: Vec<u32>,
     repetitions: Vec<f64>,
+    action_scratch: Vec<ActionScratch>,
     unsat: Vec<u32>,
-    acc: Vec<f64>,
-    action_h: Vec<f64>,
-    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    heap: NodeQueue,
     stack: Vec<u32>,
     in_plan: Vec<f64>,
     plan: Vec<u32>,
@@ -136,6 +208,13 @@ impl Relaxation {
             dynamic,
             ..
         } = builder;
+        let Renumbered {
+            actions: sorted_actions,
+            pre_nodes: sorted_pre_nodes,
+            add_nodes: sorted_add_nodes,
+            num_effects: sorted_num_effects,
+            new_idx,
+        } = renumber(&actions, &pre_nodes, &add_nodes, &num_effects);
         let (consumers, consumer_start) = csr(
             n_nodes,
             actions.iter().enumerate().flat_map(|(idx, action)| {
@@ -144,6 +223,7 @@ impl Relaxation {
                     .map(move |&node| (node, idx as u32))
             }),
         );
+        let consumers: Vec<u32> = consumers.iter().map(|&it| new_idx[it as usize]).collect();
         let (achievers, achiever_start) = csr(
             n_nodes,
             actions.iter().enumerate().flat_map(|(idx, action)| {
@@ -156,6 +236,7 @@ impl Relaxation {
                 adds.chain(nums).map(move |node| (node, idx as u32))
             }),
         );
+        let achievers: Vec<u32> = achievers.iter().map(|&it| new_idx[it as usize]).collect();
         let mut min_ratio = vec![f64::INFINITY; n_num];
         for action in &actions {
             for &(node, contribution) in &num_effects[action.num.0 as usize..action.num.1 as usize]
@@ -168,12 +249,59 @@ impl Relaxation {
                 *slot = slot.min(ratio);
             }
         }
+        let (actions, pre_nodes, add_nodes, num_effects) = (
+            sorted_actions,
+            sorted_pre_nodes,
+            sorted_add_nodes,
+            sorted_num_effects,
+        );
         let n_actions = actions.len();
+        // In the original order: enabling order decides ties.
+        let always_enabled = (0..n_actions)
+            .filter(|&old_idx| actions[new_idx[old_idx] as usize].n_pre == 0)
+            .map(|old_idx| new_idx[old_idx])
+            .collect();
+        let action_template: Vec<ActionScratch> = actions
+            .iter()
+            .map(|action| ActionScratch {
+                acc: 0.0,
+                unsat: action.n_pre,
+            })
+            .collect();
+        // Pushed costs are popped costs plus action costs (times positive
+        // repetition counts), so they never decrease unless a cost does.
+        let monotone = actions.iter().all(|action| action.cost >= 0.0);
+        let mut hot: Vec<HotAction> = actions
+            .iter()
+            .map(|action| HotAction {
+                cost: action.cost,
+                add_start: action.add.0,
+                num_start: action.num.0,
+            })
+            .collect();
+        debug_assert!(actions
+            .windows(2)
+            .all(|pair| pair[0].add.1 == pair[1].add.0 && pair[0].num.1 == pair[1].num.0));
+        hot.push(HotAction {
+            cost: 0.0,
+            add_start: add_nodes.len() as u32,
+            num_start: num_effects.len() as u32,
+        });
+        // With decreasing pops a settled node can still change supporter,
+        // so stopping early would change the relaxed plan.
+        let goal_achievers = &achievers[achiever_start[goal_node as usize] as usize
+            ..achiever_start[goal_node as usize + 1] as usize];
+        let early_goal = match goal_achievers {
+            [only] if monotone => *only,
+            _ => NO_OP,
+        };
+        let unsat_template: Vec<u32> = actions.iter().map(|action| action.n_pre).collect();
         Relaxation {
             kind,
             n_facts,
             goal_node,
             actions,
+            hot,
             pre_nodes,
             add_nodes,
             num_effects,
@@ -183,15 +311,17 @@ impl Relaxation {
             achievers,
             achiever_start,
             min_ratio,
-            cost: vec![f64::INFINITY; n_nodes],
-            closed: vec![false; n_nodes],
+            always_enabled,
+            max_by_last: monotone && kind != HeuristicKind::Hadd,
+            early_goal,
+            action_scratch: action_template.clone(),
+            action_template,
+            unsat: unsat_template.clone(),
+            unsat_template,
+            nodes: vec![UNREACHED; n_nodes],
             deficit: vec![0.0; n_num],
-            supporter: vec![NO_OP; n_nodes],
             repetitions: vec![1.0; n_nodes],
-            unsat: vec![0; n_actions],
-            acc: vec![0.0; n_actions],
-            action_h: vec![f64::INFINITY; n_actions],
-            heap: BinaryHeap::new(),
+            heap: NodeQueue::new(monotone),
             stack: Vec::new(),
             in_plan: vec![0.0; n_actions],
             plan: Vec::new(),
@@ -248,43 +378,48 @@ impl Relaxation {
         // are additive for hadd and hmrp.
         let sum_pre = self.kind == HeuristicKind::Hadd;
         let additive = self.kind != HeuristicKind::Hmax;
-        self.cost.fill(f64::INFINITY);
-        self.closed.fill(false);
-        self.supporter.fill(NO_OP);
-        self.action_h.fill(f64::INFINITY);
+        self.nodes.fill(UNREACHED);
+        if self.max_by_last {
+            self.unsat.copy_from_slice(&self.unsat_template);
+        } else {
+            self.action_scratch.copy_from_slice(&self.action_template);
+        }
         self.heap.clear();
-        for (idx, action) in self.actions.iter().enumerate() {
-            self.unsat[idx] = action.n_pre;
-            self.acc[idx] = 0.0;
-        }
-        for fact in 0..self.n_facts {
-            if state.has(fact as u32) {
-                self.cost[fact] = 0.0;
-                self.heap.push(Reverse((0, fact as u32)));
-            }
-        }
-        for (idx, cond) in task.num_conds.iter().enumerate() {
+        // The conditions first, then the facts, each largest node first:
+        // the queue takes nodes of equal cost fastest in that order.
+        for (idx, cond) in task.num_conds.iter().enumerate().rev() {
             let value = cond.expr.eval(&state.values);
             let node = self.n_facts + idx;
             if cond.holds_for(value) {
-                self.cost[node] = 0.0;
-                self.heap.push(Reverse((0, node as u32)));
+                self.nodes[node].cost = 0.0;
+                self.heap.push(0.0, node as u32);
             } else {
                 self.deficit[idx] = -value;
             }
         }
-        for idx in 0..self.actions.len() {
-            if self.actions[idx].n_pre == 0 {
-                self.enable(idx, 0.0, state, additive);
+        for (word_idx, &word) in state.bits.iter().enumerate().rev() {
+            let mut rest = word;
+            while rest != 0 {
+                let bit = 63 - rest.leading_zeros();
+                rest &= !(1 << bit);
+                let fact = word_idx * 64 + bit as usize;
+                if fact < self.n_facts {
+                    self.nodes[fact].cost = 0.0;
+                    self.heap.push(0.0, fact as u32);
+                }
             }
         }
-        while let Some(Reverse((bits, node))) = self.heap.pop() {
-            let node_cost = f64::from_bits(bits);
+        for pos in 0..self.always_enabled.len() {
+            let idx = self.always_enabled[pos] as usize;
+            self.enable(idx, 0.0, state, additive);
+        }
+        while let Some((node_cost, node)) = self.heap.pop() {
             let node_idx = node as usize;
-            if self.closed[node_idx] || node_cost > self.cost[node_idx] {
+            let scratch = &mut self.nodes[node_idx];
+            if scratch.closed || node_cost > scratch.cost {
                 continue;
             }
-            self.closed[node_idx] = true;
+            scratch.closed = true;
             if node == self.goal_node {
                 return node_cost;
             }
@@ -292,16 +427,34 @@ impl Relaxation {
                 self.consumer_start[node_idx] as usize,
                 self.consumer_start[node_idx + 1] as usize,
             );
+            if self.max_by_last {
+                for pos in start..end {
+                    let action = self.consumers[pos] as usize;
+                    let unsat = &mut self.unsat[action];
+                    *unsat -= 1;
+                    if *unsat == 0 {
+                        if action as u32 == self.early_goal && node_cost > 0.0 {
+                            return self.settle_goal(action, node_cost);
+                        }
+                        self.enable(action, node_cost, state, additive);
+                    }
+                }
+                continue;
+            }
             for pos in start..end {
                 let action = self.consumers[pos] as usize;
-                self.unsat[action] -= 1;
+                let scratch = &mut self.action_scratch[action];
+                scratch.unsat -= 1;
                 if sum_pre {
-                    self.acc[action] += node_cost;
+                    scratch.acc += node_cost;
                 } else {
-                    self.acc[action] = self.acc[action].max(node_cost);
+                    scratch.acc = scratch.acc.max(node_cost);
                 }
-                if self.unsat[action] == 0 {
-                    let h = self.acc[action];
+                if scratch.unsat == 0 {
+                    let h = scratch.acc;
+                    if action as u32 == self.early_goal && node_cost > 0.0 {
+                        return self.settle_goal(action, h);
+                    }
                     self.enable(action, h, state, additive);
                 }
             }
@@ -309,23 +462,75 @@ impl Relaxation {
         f64::INFINITY
     }
 
+    /// Settles the goal through its only achiever, enabled with cost `h`:
+    /// what popping the goal node would give, without first settling
+    /// every node cheaper than the goal (for `hadd` most of the task).
+    /// Only called once the popped cost is positive, so every node of
+    /// cost 0 has settled and every action with `h(pre) = 0` is enabled,
+    /// as the helpful actions need.
+    fn settle_goal(&mut self, achiever: usize, h: f64) -> f64 {
+        // The pseudo-action costs 0, as `enable` would add.
+        let cost = h + self.hot[achiever].cost;
+        let goal = &mut self.nodes[self.goal_node as usize];
+        goal.cost = cost;
+        goal.supporter = achiever as u32;
+        goal.closed = true;
+        cost
+    }
+
+    /// `h(pre(a))` once every precondition of relaxed action `idx` has
+    /// settled (`acc` is set when enabled), infinity before.
+    #[inline]
+    fn action_h(&self, idx: usize) -> f64 {
+        if self.max_by_last {
+            if self.unsat[idx] != 0 {
+                return f64::INFINITY;
+            }
+            let action = &self.actions[idx];
+            return self.pre_nodes[action.pre.0 as usize..action.pre.1 as usize]
+                .iter()
+                .map(|&node| self.nodes[node as usize].cost)
+                .fold(0.0, f64::max);
+        }
+        let scratch = self.action_scratch[idx];
+        if scratch.unsat == 0 {
+            scratch.acc
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// Relaxed action `idx` becomes applicable at cost `h`: offers its
+    /// effects. Inlined into the propagation loop, with the numeric part
+    /// (absent from most actions) kept out of line.
+    #[inline(always)]
     fn enable(&mut self, idx: usize, h: f64, state: &State, additive: bool) {
-        self.action_h[idx] = h;
-        let action = self.actions[idx];
+        let action = self.hot[idx];
+        let next_start = self.hot[idx + 1];
         let reached = h + action.cost;
-        for pos in action.add.0..action.add.1 {
+        for pos in action.add_start..next_start.add_start {
             let node = self.add_nodes[pos as usize] as usize;
-            if reached < self.cost[node] {
-                self.cost[node] = reached;
-                self.supporter[node] = idx as u32;
-                self.repetitions[node] = 1.0;
-                self.heap.push(Reverse((reached.to_bits(), node as u32)));
+            let scratch = &mut self.nodes[node];
+            if reached < scratch.cost {
+                scratch.cost = reached;
+                scratch.supporter = idx as u32;
+                // `repetitions` stays 1 for facts and the goal.
+                self.heap.push(reached, node as u32);
             }
         }
-        for pos in action.num.0..action.num.1 {
+        if action.num_start != next_start.num_start {
+            self.enable_numeric(idx, h, state, additive);
+        }
+    }
+
+    #[inline(never)]
+    fn enable_numeric(&mut self, idx: usize, h: f64, state: &State, additive: bool) {
+        let action = self.hot[idx];
+        let next_start = self.hot[idx + 1];
+        for pos in action.num_start..next_start.num_start {
             let (node, contribution) = self.num_effects[pos as usize];
             let node = node as usize;
-            if self.closed[node] {
+            if self.nodes[node].closed {
                 continue;
             }
             let cond_idx = node - self.n_facts;
@@ -355,11 +560,12 @@ impl Relaxation {
                 let extra = if ratio == 0.0 { 0.0 } else { deficit * ratio };
                 (h + extra, 1.0)
             };
-            if value < self.cost[node] {
-                self.cost[node] = value;
-                self.supporter[node] = idx as u32;
+            let scratch = &mut self.nodes[node];
+            if value < scratch.cost {
+                scratch.cost = value;
+                scratch.supporter = idx as u32;
                 self.repetitions[node] = repetitions;
-                self.heap.push(Reverse((value.to_bits(), node as u32)));
+                self.heap.push(value, node as u32);
             }
         }
     }
@@ -386,11 +592,11 @@ impl Relaxation {
         let mut res = 0.0;
         while let Some(node) = self.stack.pop() {
             let node_idx = node as usize;
-            if !self.closed[node_idx] {
+            if !self.nodes[node_idx].closed {
                 continue;
             }
-            self.closed[node_idx] = false;
-            let action_idx = self.supporter[node_idx];
+            self.nodes[node_idx].closed = false;
+            let action_idx = self.nodes[node_idx].supporter;
             if action_idx == NO_OP {
                 // True in the evaluated state.
                 continue;
@@ -403,7 +609,7 @@ impl Relaxation {
                 for pos in start..end {
                     let achiever = self.achievers[pos] as usize;
                     let op = self.actions[achiever].op;
-                    if self.action_h[achiever] == 0.0
+                    if self.action_h(achiever) == 0.0
                         && op != NO_OP
                         && self.op_mark[op as usize] != self.stamp
                     {
@@ -526,6 +732,65 @@ impl Builder<'_> {
             Some(Contribution::Dynamic(self.dynamic.len() as u32 - 1))
         }
     }
+}
+
+/// The relaxed actions in a cache-friendly order, and where each original
+/// index went.
+struct Renumbered {
+    actions: Vec<RelaxedAction>,
+    pre_nodes: Vec<u32>,
+    add_nodes: Vec<u32>,
+    num_effects: Vec<(u32, Contribution)>,
+    new_idx: Vec<u32>,
+}
+
+/// Sorts the relaxed actions by their (sorted) precondition lists, so the
+/// actions consuming one node tend to sit next to each other in every
+/// per-action array and a settled node touches a few cache lines instead
+/// of one per consumer. Only memory positions change: every list the
+/// propagation walks keeps the original order (ties between equal costs
+/// are decided by that order, so the result is unchanged).
+fn renumber(
+    actions: &[RelaxedAction],
+    pre_nodes: &[u32],
+    add_nodes: &[u32],
+    num_effects: &[(u32, Contribution)],
+) -> Renumbered {
+    let pres = |action: &RelaxedAction| &pre_nodes[action.pre.0 as usize..action.pre.1 as usize];
+    let mut order: Vec<u32> = (0..actions.len() as u32).collect();
+    order.sort_by(|&a, &b| {
+        pres(&actions[a as usize])
+            .cmp(pres(&actions[b as usize]))
+            .then(a.cmp(&b))
+    });
+    let mut res = Renumbered {
+        actions: Vec::with_capacity(actions.len()),
+        pre_nodes: Vec::with_capacity(pre_nodes.len()),
+        add_nodes: Vec::with_capacity(add_nodes.len()),
+        num_effects: Vec::with_capacity(num_effects.len()),
+        new_idx: vec![0; actions.len()],
+    };
+    for (new, &old) in order.iter().enumerate() {
+        res.new_idx[old as usize] = new as u32;
+        let action = &actions[old as usize];
+        let range =
+            |vec_len: usize, start: u32, end: u32| (vec_len as u32, vec_len as u32 + end - start);
+        let pre = range(res.pre_nodes.len(), action.pre.0, action.pre.1);
+        res.pre_nodes.extend_from_slice(pres(action));
+        let add = range(res.add_nodes.len(), action.add.0, action.add.1);
+        res.add_nodes
+            .extend_from_slice(&add_nodes[action.add.0 as usize..action.add.1 as usize]);
+        let num = range(res.num_effects.len(), action.num.0, action.num.1);
+        res.num_effects
+            .extend_from_slice(&num_effects[action.num.0 as usize..action.num.1 as usize]);
+        res.actions.push(RelaxedAction {
+            pre,
+            add,
+            num,
+            ..*action
+        });
+    }
+    res
 }
 
 fn csr(n_nodes: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone) -> (Vec<u32>, Vec<u32>) {
