@@ -304,6 +304,7 @@ pub(crate) fn search(
                 helpful_store.extend(helpful.iter().map(|it| it.0));
                 let h = values[0];
                 nodes[succ_id.0 as usize].h = h;
+                limits.note_h(h);
                 let novel = if use_novelty {
                     novelty.evaluate(h, &successor)
                 } else {

@@ -1,5 +1,8 @@
-//! Time, memory and cancellation checks, polled by the engines.
+//! Time, memory and cancellation checks, polled by the engines. The
+//! same poll is where an interleaved search (see `interleave`) waits for
+//! its turn.
 
+use super::interleave::Turn;
 use super::{Config, Status};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -11,6 +14,8 @@ pub struct Limits {
     deadline: Option<Instant>,
     memory_limit: Option<usize>,
     cancel: Option<Arc<AtomicBool>>,
+    /// When set, the search runs only in its time slices.
+    turn: Option<Turn>,
 }
 
 impl Limits {
@@ -20,6 +25,7 @@ impl Limits {
             deadline: config.timeout.map(|it| start + it),
             memory_limit: config.memory_limit,
             cancel: config.cancel.clone(),
+            turn: None,
         }
     }
 
@@ -29,6 +35,7 @@ impl Limits {
             deadline: None,
             memory_limit: None,
             cancel: None,
+            turn: None,
         }
     }
 
@@ -53,8 +60,30 @@ impl Limits {
         }
     }
 
+    /// The same limits, polled by one of several interleaved searches.
+    pub(crate) fn taking_turns(&self, turn: Turn) -> Limits {
+        Limits {
+            turn: Some(turn),
+            ..self.clone()
+        }
+    }
+
+    /// Records the heuristic value of a newly evaluated state (an
+    /// interleaved search's progress, see `interleave`).
+    pub(crate) fn note_h(&self, h: f64) {
+        if let Some(turn) = &self.turn {
+            turn.note(h);
+        }
+    }
+
     /// `Some(status)` when the search must stop, given its current bytes.
+    /// An interleaved search blocks here while it is not its turn.
     pub fn check(&self, bytes: usize) -> Option<Status> {
+        if let Some(turn) = &self.turn {
+            if !turn.wait() {
+                return Some(Status::Cancelled);
+            }
+        }
         if let Some(cancel) = &self.cancel {
             if cancel.load(Ordering::Relaxed) {
                 return Some(Status::Cancelled);

@@ -3,8 +3,8 @@
 //!
 //! Engines: eager greedy best-first, lazy greedy best-first, weighted A*
 //! and A* (the last two reopen states reached more cheaply), and the
-//! default [`SearchKind::Auto`], a portfolio of searches with
-//! restarts (`portfolio`). Greedy search breaks ties on `h` by the lower
+//! default [`SearchKind::Auto`], a portfolio of searches interleaved in
+//! time slices (`portfolio`). Greedy search breaks ties on `h` by the lower
 //! `g`, then by [`TieBreaking`]; with [`Config::novelty`] it adds an open
 //! list ordered by width-1 novelty relative to `h` (`novelty`). Duplicate
 //! detection goes through the [`StateRegistry`](crate::state::StateRegistry).
@@ -19,6 +19,7 @@
 //! successor and alternates between a preferred and a regular open list.
 
 mod eager;
+mod interleave;
 mod lazy;
 mod limits;
 mod novelty;
@@ -41,7 +42,7 @@ pub use successors::SuccessorGenerator;
 /// Which search engine.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum SearchKind {
-    /// The default portfolio of greedy searches with restarts (see
+    /// The default portfolio of searches interleaved in time slices (see
     /// `portfolio`); the heuristic and helpful settings of the config are
     /// replaced by each phase's own.
     #[default]

@@ -1,29 +1,49 @@
-//! The default engine, [`SearchKind::Auto`](super::SearchKind::Auto): a
-//! sequence of configurations that complement each other, each
-//! given a share of the time left (restarts from scratch, as in
-//! Metric-FF's and LAMA's fall-backs):
+//! The default engine, [`SearchKind::Auto`](super::SearchKind::Auto):
+//! configurations that complement each other, interleaved in time slices
+//! (`interleave`) so each resumes where it paused instead of restarting:
 //!
 //! 1. GBFS, `hmrp`, helpful-action pruning: fast on most tasks, with the
-//!    shortest plans;
+//!    shortest plans (it also runs alone for the first [`HEAD_START`]);
 //! 2. GBFS, `hadd`, helpful-action pruning, novelty list: `hadd` guides
 //!    better where the relaxed plan undercounts repetitions (interacting
 //!    counters), and the novelty list gets it off plateaus;
-//! 3. weighted A* (`w = 3`), `hadd`, helpful-action pruning: the `g` term
+//! 3. GBFS, `hmrp`, preferred and regular lists popped in turn, novelty
+//!    list: every successor stays in the open lists, so the search can
+//!    leave the helpful actions when they lead into resource-starved
+//!    corners the relaxation does not see (consumption is relaxed away);
+//! 4. weighted A* (`w = 3`), `hadd`, helpful-action pruning: the `g` term
 //!    stops the greedy drift into long resource-wasting prefixes;
-//! 4. GBFS, `hadd`, no pruning, novelty list, for the rest of the time.
+//! 5. GBFS, `hadd`, no pruning, novelty list.
 //!
-//! Every phase is complete (pruning falls back to the full successor
-//! set), so a phase that exhausts its space proves unsolvability and ends
-//! the run. Without a time limit, every phase but the last gets
-//! [`UNLIMITED_PHASE`] each.
+//! A configuration's slice is proportional to its weight, so one that
+//! solves a task alone in time `t` solves it here in at most about
+//! `t * total weight / weight`, whichever it is; a fixed sequence of
+//! restarts needs a guess of each one's share instead, and loses every
+//! task whose solver is a late phase with a share too small. Every
+//! configuration is complete (pruning falls back to the full successor
+//! set), so one that exhausts its space proves unsolvability and ends the
+//! run. Memory limits apply to each configuration's own data.
 
+use super::interleave::{Gate, Progress, Turn};
 use super::{eager, Config, HelpfulMode, Limits, SearchKind, SearchResult, Statistics, Status};
 use crate::heuristic::HeuristicKind;
 use crate::task::Task;
+use std::sync::mpsc;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-/// Phase length for the first phases when the run has no deadline.
-pub const UNLIMITED_PHASE: Duration = Duration::from_secs(30);
+/// Time slice per unit of weight.
+const SLICE: Duration = Duration::from_millis(50);
+
+/// A configuration whose best heuristic value fell during its turn gets
+/// a turn twice as long next time, up to `2^MAX_BOOST` times its base:
+/// time goes where a search is getting somewhere, not into plateaus.
+const MAX_BOOST: u32 = 4;
+
+/// The first configuration runs alone this long before the interleaving
+/// starts: most tasks are solved by it in well under a second, and they
+/// should not wait for the others.
+pub const HEAD_START: Duration = Duration::from_millis(1000);
 
 /// The weight of the weighted-A* phase.
 const WASTAR_WEIGHT: f64 = 3.0;
@@ -33,38 +53,45 @@ struct Phase {
     heuristic: HeuristicKind,
     helpful: HelpfulMode,
     novelty: bool,
-    /// Share of the time left when the phase starts.
-    share: f64,
+    /// Relative share of the time.
+    weight: u32,
 }
 
-const PHASES: [Phase; 4] = [
+const PHASES: [Phase; 5] = [
     Phase {
         search: SearchKind::Gbfs,
         heuristic: HeuristicKind::Hmrp,
         helpful: HelpfulMode::Prune,
         novelty: false,
-        share: 0.3,
+        weight: 3,
     },
     Phase {
         search: SearchKind::Gbfs,
         heuristic: HeuristicKind::Hadd,
         helpful: HelpfulMode::Prune,
         novelty: true,
-        share: 0.35,
+        weight: 2,
+    },
+    Phase {
+        search: SearchKind::Gbfs,
+        heuristic: HeuristicKind::Hmrp,
+        helpful: HelpfulMode::DualQueue,
+        novelty: true,
+        weight: 2,
     },
     Phase {
         search: SearchKind::Wastar,
         heuristic: HeuristicKind::Hadd,
         helpful: HelpfulMode::Prune,
         novelty: false,
-        share: 0.4,
+        weight: 1,
     },
     Phase {
         search: SearchKind::Gbfs,
         heuristic: HeuristicKind::Hadd,
         helpful: HelpfulMode::Off,
         novelty: true,
-        share: 1.0,
+        weight: 2,
     },
 ];
 
@@ -74,32 +101,115 @@ pub(crate) fn search(
     limits: &Limits,
     statistics: &mut Statistics,
 ) -> SearchResult {
-    for (idx, phase) in PHASES.iter().enumerate() {
-        let last = idx + 1 == PHASES.len();
-        let now = Instant::now();
-        let phase_end = match limits.deadline() {
-            _ if last => None,
-            Some(deadline) => {
-                Some(now + deadline.saturating_duration_since(now).mul_f64(phase.share))
+    let gate = Arc::new(Gate::default());
+    let progress: Vec<Arc<Progress>> = PHASES.iter().map(|_| Arc::new(Progress::new())).collect();
+    let (done_tx, done_rx) = mpsc::channel::<(usize, SearchResult, Statistics)>();
+    std::thread::scope(|scope| {
+        for (idx, phase) in PHASES.iter().enumerate() {
+            let phase_config = Config {
+                search: phase.search,
+                weight: WASTAR_WEIGHT,
+                heuristic: phase.heuristic,
+                helpful: phase.helpful,
+                novelty: phase.novelty,
+                ..config.clone()
+            };
+            let phase_limits =
+                limits.taking_turns(Turn::new(gate.clone(), idx, progress[idx].clone()));
+            let done_tx = done_tx.clone();
+            scope.spawn(move || {
+                let mut phase_statistics = Statistics::default();
+                // Wait for the first turn before building anything.
+                let result = match phase_limits.check(0) {
+                    Some(status) => SearchResult::Stopped(status),
+                    None => {
+                        eager::search(task, &phase_config, &phase_limits, &mut phase_statistics)
+                    }
+                };
+                // The scheduler may be gone already; nothing to tell then.
+                let _ = done_tx.send((idx, result, phase_statistics));
+            });
+        }
+        let result = schedule(&gate, &progress, &done_rx, limits, statistics);
+        gate.stop();
+        // Count the work of the searches stopped now, too.
+        drop(done_tx);
+        for (_, _, phase_statistics) in done_rx.iter() {
+            add(statistics, &phase_statistics);
+        }
+        result
+    })
+}
+
+/// Hands out turns until one search answers, all give up, or the run's
+/// own limits end it.
+fn schedule(
+    gate: &Gate,
+    progress: &[Arc<Progress>],
+    done: &mpsc::Receiver<(usize, SearchResult, Statistics)>,
+    limits: &Limits,
+    statistics: &mut Statistics,
+) -> SearchResult {
+    let mut alive = [true; PHASES.len()];
+    let mut last_failure = Status::Timeout;
+    let mut first_turn = true;
+    let mut boost = [0u32; PHASES.len()];
+    loop {
+        for (idx, phase) in PHASES.iter().enumerate() {
+            if !alive[idx] {
+                continue;
             }
-            None => Some(now + UNLIMITED_PHASE),
-        };
-        let phase_limits = match phase_end {
-            Some(end) => limits.until(end),
-            None => limits.clone(),
-        };
-        let phase_config = Config {
-            search: phase.search,
-            weight: WASTAR_WEIGHT,
-            heuristic: phase.heuristic,
-            helpful: phase.helpful,
-            novelty: phase.novelty,
-            ..config.clone()
-        };
-        match eager::search(task, &phase_config, &phase_limits, statistics) {
-            SearchResult::Stopped(Status::Timeout) if !last && limits.check(0).is_none() => {}
-            other => return other,
+            let best_before = progress[idx].best();
+            gate.give_turn(idx);
+            let slice = if first_turn {
+                first_turn = false;
+                HEAD_START
+            } else {
+                SLICE * (phase.weight << boost[idx])
+            };
+            let turn_end = Instant::now() + slice;
+            let turn_end = limits.deadline().map_or(turn_end, |it| it.min(turn_end));
+            // Finished searches report during any turn (a paused one can
+            // still be between two polls); the turn goes on until its end
+            // unless its own search is the one that finished.
+            loop {
+                let wait = turn_end.saturating_duration_since(Instant::now());
+                match done.recv_timeout(wait) {
+                    Ok((finished, result, phase_statistics)) => {
+                        add(statistics, &phase_statistics);
+                        alive[finished] = false;
+                        match result {
+                            SearchResult::Stopped(status) => last_failure = status,
+                            answer => return answer,
+                        }
+                        if !alive.iter().any(|&it| it) {
+                            return SearchResult::Stopped(last_failure);
+                        }
+                        if finished == idx {
+                            break;
+                        }
+                    }
+                    Err(mpsc::RecvTimeoutError::Timeout) => break,
+                    Err(mpsc::RecvTimeoutError::Disconnected) => {
+                        return SearchResult::Stopped(last_failure)
+                    }
+                }
+            }
+            if let Some(status) = limits.check(0) {
+                return SearchResult::Stopped(status);
+            }
+            boost[idx] = if progress[idx].best() < best_before {
+                (boost[idx] + 1).min(MAX_BOOST)
+            } else {
+                0
+            };
         }
     }
-    SearchResult::Stopped(Status::Timeout)
+}
+
+fn add(total: &mut Statistics, part: &Statistics) {
+    total.expanded += part.expanded;
+    total.generated += part.generated;
+    total.evaluated += part.evaluated;
+    total.search_bytes += part.search_bytes;
 }

@@ -47,3 +47,27 @@ fn the_memory_limit_stops_the_search() {
     assert_eq!(outcome.status, Status::MemoryLimit);
     assert!(outcome.statistics.expanded > 0);
 }
+
+#[test]
+fn a_set_cancel_flag_stops_the_interleaved_portfolio() {
+    let (domain, problem) = parse(DOMAIN, FAR);
+    let config = Config {
+        search: SearchKind::Auto,
+        cancel: Some(Arc::new(AtomicBool::new(true))),
+        ..Config::default()
+    };
+    assert_eq!(solve(&domain, &problem, &config).status, Status::Cancelled);
+}
+
+#[test]
+fn the_portfolio_stops_at_the_memory_limit_once_every_search_hit_it() {
+    let (domain, problem) = parse(DOMAIN, FAR);
+    let config = Config {
+        search: SearchKind::Auto,
+        memory_limit: Some(1),
+        ..Config::default()
+    };
+    let outcome = solve(&domain, &problem, &config);
+    assert_eq!(outcome.status, Status::MemoryLimit);
+    assert!(outcome.statistics.expanded > 0);
+}
