@@ -45,6 +45,9 @@ pub enum PlannerKind {
     },
 }
 
+/// How much earlier than the run's limit our planner is asked to stop.
+const OWN_TIMEOUT_MARGIN_S: f64 = 0.5;
+
 impl Planner {
     /// The command solving `instance`, writing its plan to `plan_path`.
     pub fn command(&self, instance: &Instance, plan_path: &Path, limit: Duration) -> Command {
@@ -53,12 +56,16 @@ impl Planner {
                 program,
                 subcommand,
             } => {
+                // Ours stops itself a little before the watchdog would kill
+                // it, so its statistics line (grounding, expanded nodes) is
+                // printed for timeouts too; it never gets more time than a peer.
+                let own_timeout = (limit.as_secs_f64() - OWN_TIMEOUT_MARGIN_S).max(0.1);
                 let mut res = Command::new(program);
                 res.arg(subcommand)
                     .arg(&instance.domain_path)
                     .arg(&instance.problem_path)
                     .arg("--timeout")
-                    .arg(format!("{}", limit.as_secs_f64()))
+                    .arg(format!("{own_timeout}"))
                     .args(["--format", "ipc", "--plan-file"])
                     .arg(plan_path);
                 res

@@ -5,7 +5,7 @@
 //! portfolio without the work a restart throws away, and without the
 //! guess of how long each configuration should run before giving up.
 
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard, PoisonError};
 use std::time::Duration;
 
@@ -22,6 +22,9 @@ struct GateState {
 pub(crate) struct Gate {
     state: Mutex<GateState>,
     changed: Condvar,
+    /// Search data of all the searches together: the run's memory limit is
+    /// one budget, not one per configuration.
+    total_bytes: AtomicUsize,
 }
 
 impl Gate {
@@ -48,21 +51,28 @@ impl Gate {
 /// order like the values, all being non-negative): the scheduler gives
 /// longer turns to a search while this keeps falling.
 #[derive(Debug)]
-pub(crate) struct Progress(AtomicU64);
+pub(crate) struct Progress {
+    best: AtomicU64,
+    /// This search's share of [`Gate::total_bytes`].
+    bytes: AtomicUsize,
+}
 
 impl Progress {
     pub fn new() -> Progress {
-        Progress(AtomicU64::new(f64::INFINITY.to_bits()))
+        Progress {
+            best: AtomicU64::new(f64::INFINITY.to_bits()),
+            bytes: AtomicUsize::new(0),
+        }
     }
 
     /// The best value so far, as bits.
     pub fn best(&self) -> u64 {
-        self.0.load(Ordering::Relaxed)
+        self.best.load(Ordering::Relaxed)
     }
 
     fn note(&self, h: f64) {
         if h >= 0.0 {
-            self.0.fetch_min(h.to_bits(), Ordering::Relaxed);
+            self.best.fetch_min(h.to_bits(), Ordering::Relaxed);
         }
     }
 }
@@ -87,6 +97,21 @@ impl Turn {
     /// Records the heuristic value of an evaluated state.
     pub fn note(&self, h: f64) {
         self.progress.note(h);
+    }
+
+    /// Records that this search now holds `bytes` of search data; returns
+    /// what all the searches hold together.
+    pub fn hold_bytes(&self, bytes: usize) -> usize {
+        let before = self.progress.bytes.swap(bytes, Ordering::Relaxed);
+        let total = &self.gate.total_bytes;
+        total.fetch_add(bytes, Ordering::Relaxed);
+        total.fetch_sub(before, Ordering::Relaxed);
+        total.load(Ordering::Relaxed)
+    }
+
+    /// This search has ended and its data is freed.
+    pub fn release_bytes(&self) {
+        self.hold_bytes(0);
     }
 
     /// Blocks until it is this search's turn; `false` when the searches
@@ -125,5 +150,17 @@ mod tests {
         assert!(waiter.join().unwrap_or(false));
         gate.stop();
         assert!(!first.wait());
+    }
+
+    #[test]
+    fn memory_is_one_budget_for_all_the_searches() {
+        let gate = Arc::new(Gate::default());
+        let first = Turn::new(gate.clone(), 0, Arc::new(Progress::new()));
+        let second = Turn::new(gate.clone(), 1, Arc::new(Progress::new()));
+        assert_eq!(first.hold_bytes(100), 100);
+        assert_eq!(second.hold_bytes(50), 150);
+        assert_eq!(first.hold_bytes(120), 170);
+        first.release_bytes();
+        assert_eq!(second.hold_bytes(60), 60);
     }
 }

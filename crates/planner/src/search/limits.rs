@@ -68,6 +68,13 @@ impl Limits {
         }
     }
 
+    /// An interleaved search has ended: its data no longer counts.
+    pub(crate) fn release(&self) {
+        if let Some(turn) = &self.turn {
+            turn.release_bytes();
+        }
+    }
+
     /// Records the heuristic value of a newly evaluated state (an
     /// interleaved search's progress, see `interleave`).
     pub(crate) fn note_h(&self, h: f64) {
@@ -77,8 +84,13 @@ impl Limits {
     }
 
     /// `Some(status)` when the search must stop, given its current bytes.
-    /// An interleaved search blocks here while it is not its turn.
+    /// An interleaved search blocks here while it is not its turn, and its
+    /// bytes count together with the other searches' against the limit.
     pub fn check(&self, bytes: usize) -> Option<Status> {
+        let bytes = match &self.turn {
+            Some(turn) => turn.hold_bytes(bytes),
+            None => bytes,
+        };
         if let Some(turn) = &self.turn {
             if !turn.wait() {
                 return Some(Status::Cancelled);

@@ -22,7 +22,8 @@
 //! task whose solver is a late phase with a share too small. Every
 //! configuration is complete (pruning falls back to the full successor
 //! set), so one that exhausts its space proves unsolvability and ends the
-//! run. Memory limits apply to each configuration's own data.
+//! run. The memory limit is one budget for all of them: the configuration
+//! whose growth crosses it stops and frees its data for the others.
 
 use super::interleave::{Gate, Progress, Turn};
 use super::{eager, Config, HelpfulMode, Limits, SearchKind, SearchResult, Statistics, Status};
@@ -126,6 +127,7 @@ pub(crate) fn search(
                         eager::search(task, &phase_config, &phase_limits, &mut phase_statistics)
                     }
                 };
+                phase_limits.release();
                 // The scheduler may be gone already; nothing to tell then.
                 let _ = done_tx.send((idx, result, phase_statistics));
             });
