@@ -4,9 +4,12 @@
 //!   shared numeric benchmarks, each run in a child process with a time
 //!   limit, every plan checked by the lifted validator.
 //! - `cargo xtask bench parse`: `pddl-parse` against the `pddl` crate.
+//! - `cargo xtask bench experiment`: `pddl-refine experiment` over a range
+//!   of seeds, checked against the targets.
 //!
 //! See `xtask/README.md` for the flags and the output files.
 
+mod bench_experiment;
 mod bench_planner;
 mod instance;
 mod parse_bench;
@@ -48,6 +51,8 @@ enum Bench {
     Planner(bench_planner::Args),
     /// `pddl-parse` beside the `pddl` crate on every benchmark and corpus file.
     Parse(parse_bench::Args),
+    /// The paper's experiment over a range of seeds, against the targets.
+    Experiment(bench_experiment::Args),
 }
 
 /// A failure that ends an xtask command with a message (never a panic).
@@ -76,6 +81,9 @@ fn main() -> ExitCode {
         Command::Bench {
             which: Bench::Parse(args),
         } => parse_bench::run(args),
+        Command::Bench {
+            which: Bench::Experiment(args),
+        } => bench_experiment::run(args),
         Command::SolveOne(args) => return solve_one::run(args),
     };
     match res {

@@ -198,7 +198,10 @@ impl ScenarioResult {
         DetectionCounts::of(&self.observations)
     }
 
-    /// The scenario's object in `report.json`, exactly the keys.
+    /// The scenario's object in `report.json`: the keys, then the
+    /// repeat pass's refusals (episodes the refined knowledge had no plan
+    /// for) beside the episodes the true robot cannot do at all (`null`
+    /// when unknown), so over-caution is visible.
     pub fn to_json(&self) -> Value {
         let metrics = self.detection();
         json!({
@@ -215,6 +218,8 @@ impl ScenarioResult {
             "accuracy": metrics.accuracy,
             "fnr": metrics.fnr,
             "tpr": metrics.tpr,
+            "repeat_refused": self.repeat.unsolvable,
+            "truly_impossible": self.truly_unsolvable,
         })
     }
 }
