@@ -111,8 +111,18 @@ pub fn found_per_failure(
                 anomalies,
                 ..
             } => {
+                // A collective anomaly blames the pair: the relationship of
+                // its two attributes is what is wrong, so both are found (a
+                // failure whose true cause is the angle alone is a TP for
+                // the pair (distance, angle), not an FP on the distance).
                 let attributes = match found {
-                    Found::Detected => anomalies.iter().map(|it| it.attribute.clone()).collect(),
+                    Found::Detected => anomalies
+                        .iter()
+                        .flat_map(|it| {
+                            std::iter::once(it.attribute.clone())
+                                .chain(it.partner.iter().map(|(partner, _)| partner.clone()))
+                        })
+                        .collect(),
                     Found::Refined => BTreeSet::new(),
                 };
                 res.push((*execution, attributes));
@@ -199,6 +209,32 @@ mod tests {
         assert_eq!(detected[0].1.len(), 2);
         let refined = found_per_failure(&events, Found::Refined);
         assert_eq!(refined, [(Some(3), BTreeSet::new())]);
+    }
+
+    #[test]
+    fn a_collective_anomaly_finds_both_attributes_of_its_pair() {
+        use crate::detect::AnomalyKind;
+        use crate::engine::{AnomalyReport, Event};
+        let events = [Event::Detected {
+            execution: Some(4),
+            action: "grip".into(),
+            anomalies: vec![AnomalyReport {
+                attribute: "(d)".into(),
+                value: 20.5,
+                partner: Some(("(a)".into(), -10.8)),
+                score: 0.1,
+                kind: AnomalyKind::Collective,
+            }],
+        }];
+        let detected = found_per_failure(&events, Found::Detected);
+        let expected: BTreeSet<String> = ["(a)".to_string(), "(d)".to_string()].into();
+        assert_eq!(detected, [(Some(4), expected.clone())]);
+        // The angle alone was the cause: the pair found it.
+        let metrics = detection_metrics(&[FailureObservation {
+            found: expected,
+            causes: ["(a)".to_string()].into(),
+        }]);
+        assert_eq!(metrics.true_positives, 1);
     }
 
     #[test]

@@ -75,7 +75,25 @@ fn pair_anomaly(
     second: usize,
 ) -> Option<Anomaly> {
     let (x, y) = (input.failed[first]?, input.failed[second]?);
-    let is_point = |idx: usize| point_anomalies.iter().any(|it| it.attribute.0 == idx);
+    // A point anomaly beyond its TD column's range explains the failure by
+    // a bound, so the pair is not tested. One inside the range (a density
+    // anomaly in a gap between successes) cannot be excluded by a bound:
+    // where the success region is curved, failures just outside it are
+    // exactly such values, and only the pair can separate them.
+    let beyond_range = |idx: usize| {
+        let column = input.column(AttributeIdx(idx));
+        let min = column.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let value = input.failed[idx];
+        let resolution = input.resolution[idx];
+        value.is_some_and(|it| it > max + resolution || it < min - resolution)
+    };
+    let is_point = |idx: usize| {
+        point_anomalies
+            .iter()
+            .any(|it| it.attribute.0 == idx && it.kind == AnomalyKind::Point)
+            && beyond_range(idx)
+    };
     if is_point(first) || is_point(second) {
         return None;
     }
