@@ -130,10 +130,10 @@ impl Adkra {
         let min = column.iter().copied().fold(f64::INFINITY, f64::min);
         let max = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let resolution = input.resolution[anomaly.attribute.0];
-        let upper = if anomaly.value > max + resolution {
-            true
+        let (upper, gap) = if anomaly.value > max + resolution {
+            (true, anomaly.value - max)
         } else if anomaly.value < min - resolution {
-            false
+            (false, min - anomaly.value)
         } else {
             return None;
         };
@@ -166,6 +166,20 @@ impl Adkra {
             };
             if tighter {
                 best = Some((idx, kind, ground));
+            }
+        }
+        // Rule "noise margin" on the detection side: a reading beyond the
+        // successes by no more than the noise margin is indistinguishable
+        // from a noisy reading of a success, so it does not move a bound
+        // (a 3-sigma distance reading in the angle experiment used to cut
+        // maxdis below the fixed 18 cm and refuse every later task). It
+        // does when the current bound already excludes it by at most the
+        // margin (rule "execution margin", in `refine_point`).
+        let noise = self.noise_margin(table, anomaly.attribute);
+        if gap <= resolution + noise {
+            let (_, kind, ground) = best.as_ref()?;
+            if !execution_margin(*kind, anomaly.value, ground.bound_value, noise) {
+                return None;
             }
         }
         best
@@ -203,7 +217,24 @@ impl Adkra {
         };
         let learner = self.config.learner;
         let noise = self.noise_margin(table, anomaly.attribute);
-        let Some(mut learned) = learn::learn(learner, &problem) else {
+        // Rule "execution margin": the planner compares the planned value
+        // (a waypoint's nominal distance) with the bound, the robot fails
+        // on where it really is, and the reading is what it saw there. A
+        // failure read beyond the current bound by at most the noise margin
+        // was planned inside it and carried across by placement error or
+        // sensing: the bound lacks the margin, so it moves to the reading
+        // minus the margin (outward readings farther than the margin are
+        // left to the bound as it is).
+        let margin_case = execution_margin(kind, anomaly.value, ground.bound_value, noise);
+        let learned = if margin_case {
+            Some(learn::Learned {
+                value: anomaly.value,
+                nearest: learn::nearest_neighbour(&column, anomaly.value).unwrap_or(anomaly.value),
+            })
+        } else {
+            learn::learn(learner, &problem)
+        };
+        let Some(mut learned) = learned else {
             events.push(Event::NotRefined {
                 execution: execution.id.map(|it| it.0),
                 action: table.action.clone(),
@@ -215,7 +246,7 @@ impl Adkra {
             .entry(ground.target.clone())
             .or_default()
             .push(anomaly.value);
-        if !kind.admits(anomaly.value, ground.bound_value) {
+        if !margin_case && !kind.admits(anomaly.value, ground.bound_value) {
             events.push(Event::NotRefined {
                 execution: execution.id.map(|it| it.0),
                 action: table.action.clone(),
@@ -230,7 +261,7 @@ impl Adkra {
         // noise inside it, and successes that close to it do not count as
         // excluded (they may be noisy readings of values that succeed).
         let mut problem = problem;
-        if learner == LearnerKind::Paper && noise > 0.0 {
+        if (learner == LearnerKind::Paper || margin_case) && noise > 0.0 {
             learned.value = match kind {
                 BoundKind::Upper { .. } => learned.value - noise,
                 BoundKind::Lower { .. } => learned.value + noise,
@@ -252,12 +283,19 @@ impl Adkra {
             new_value: new_handle,
             learned_value: learned.value,
             status: RefinementStatus::Temporary,
-            reason: format!(
-                "{} learner: outlier {} of `{attribute}`, nearest success {}",
-                learner_name(learner),
-                anomaly.value,
-                learned.nearest
-            ),
+            reason: if margin_case {
+                format!(
+                    "execution margin: outlier {} of `{attribute}` read beyond the bound {} by at most the noise margin {noise}",
+                    anomaly.value, ground.bound_value
+                )
+            } else {
+                format!(
+                    "{} learner: outlier {} of `{attribute}`, nearest success {}",
+                    learner_name(learner),
+                    anomaly.value,
+                    learned.nearest
+                )
+            },
             refinement: None,
         };
         let spec = spec_of(&report, execution.id);
@@ -610,4 +648,11 @@ impl Adkra {
             init,
         }
     }
+}
+
+/// Whether a failure read at `value` is beyond the current `bound` by at
+/// most the noise margin (and the margin is not zero): rule "execution
+/// margin" of `refine_point`.
+fn execution_margin(kind: BoundKind, value: f64, bound: f64, noise: f64) -> bool {
+    noise > 0.0 && !kind.admits(value, bound) && (value - bound).abs() <= noise
 }
