@@ -5,4 +5,5 @@ mod exec_loop;
 mod experiment;
 mod remote;
 mod support;
+mod targets;
 mod truth;

@@ -1,0 +1,51 @@
+//! The noise-free targets, on more than the default seed: the
+//! repeat pass of the collective and group scenarios (the curved success
+//! region, the ones that used to miss at seeds 2 and 8) has no failure, and
+//! Table 1's precision and TPR are at least 98%. Full 100-episode runs:
+//! the property is about the procedure, not a shortened one.
+//! `cargo xtask bench experiment --seeds 1-10` measures all seeds and the
+//! noisy targets.
+
+use adkra::{Config, DetectorKind};
+use nao_exec::experiment::adkra_learner::AdkraLearner;
+use nao_exec::experiment::{
+    run_kitchen, ExperimentError, KitchenConfig, KitchenScenario, Learner, ScenarioResult,
+};
+use pddl_parse::{Domain, Problem};
+
+fn run(scenario: KitchenScenario, seed: u64) -> ScenarioResult {
+    let mut make_learner =
+        |domain: &Domain, problem: &Problem| -> Result<Box<dyn Learner>, ExperimentError> {
+            let config = Config {
+                detector: DetectorKind::Collective,
+                ..Config::default()
+            };
+            Ok(Box::new(AdkraLearner::new(
+                domain.clone(),
+                problem.clone(),
+                config,
+                None,
+            )?))
+        };
+    let config = KitchenConfig {
+        episodes: 100,
+        seed,
+        ..KitchenConfig::default()
+    };
+    run_kitchen(scenario, &config, &mut make_learner, None, &mut |_, _| {}).unwrap()
+}
+
+#[test]
+fn noise_free_targets_hold_beyond_the_default_seed() {
+    for seed in [2, 8] {
+        for scenario in [KitchenScenario::Collective, KitchenScenario::Group] {
+            let result = run(scenario, seed);
+            let detection = result.detection();
+            let label = format!("{} seed {seed}: {detection:?}", result.name);
+            assert!(result.without.failures > 0, "{label}");
+            assert_eq!(result.repeat.failures, 0, "{label}");
+            assert!(detection.precision.is_none_or(|it| it >= 0.98), "{label}");
+            assert!(detection.tpr.is_none_or(|it| it >= 0.98), "{label}");
+        }
+    }
+}
