@@ -125,13 +125,49 @@ fn pair_anomaly(
     let hull = convex_hull(pairs.iter().copied().map(normalise).collect());
     let distance = distance_outside(&hull, normalise((x, y)));
     let tolerance = (input.resolution[first] / x_scale).max(input.resolution[second] / y_scale);
-    (distance > tolerance).then_some(Anomaly {
+    if distance <= tolerance || within_noise(input, &xs, &ys, first, second) {
+        return None;
+    }
+    Some(Anomaly {
         attribute: AttributeIdx(first),
         value: x,
         partner: Some((AttributeIdx(second), y)),
         score: distance,
         kind: AnomalyKind::Collective,
     })
+}
+
+/// Whether one attribute of the pair carries nothing but sensing noise:
+/// the standard deviation of its TD readings is at most 1.5 times the
+/// sensing noise's (the margin is two of them), as for a fixed angle read
+/// with 0.1 deg of scatter. Normalised by its own spread, such a
+/// scatter looks like structure, and a hull over it learns lines from
+/// noise (in the noisy distance experiment two such lines contradicted each
+/// other at the fixed angle and refused every task); so no pair with it is
+/// a collective anomaly. An attribute that really varies (the distance in
+/// the angle experiment, moved by `goto`'s placement error) keeps its
+/// pairs, whose failures the placement explains.
+fn within_noise(
+    input: &DetectionInput<'_>,
+    xs: &[f64],
+    ys: &[f64],
+    first: usize,
+    second: usize,
+) -> bool {
+    let noise_only = |values: &[f64], idx: usize| {
+        let noise = input.noise.get(idx).copied().unwrap_or(0.0);
+        noise > 0.0 && standard_deviation(values) <= 1.5 * noise / 2.0
+    };
+    noise_only(xs, first) || noise_only(ys, second)
+}
+
+fn standard_deviation(values: &[f64]) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    (values.iter().map(|it| (it - mean).powi(2)).sum::<f64>() / n).sqrt()
 }
 
 type Point = (f64, f64);

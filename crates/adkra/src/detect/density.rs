@@ -66,6 +66,13 @@ impl Detector for DensityDetector {
             if column.is_empty() {
                 continue;
             }
+            // A value inside the successes' range and closer to one of them
+            // than the sensing noise cannot be told from that success's
+            // reading: the noise, not the value, made the gap.
+            let noise = input.noise.get(attribute_idx).copied().unwrap_or(0.0);
+            if noise > 0.0 && within_noise_of_a_success(&column, value, noise) {
+                continue;
+            }
             let score = self.score(&column, value, input.resolution[attribute_idx]);
             if score > self.threshold {
                 res.push(Anomaly {
@@ -80,6 +87,12 @@ impl Detector for DensityDetector {
         sort_anomalies(&mut res);
         res
     }
+}
+
+fn within_noise_of_a_success(column: &[f64], value: f64, noise: f64) -> bool {
+    let min = column.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    (min..=max).contains(&value) && column.iter().any(|it| (it - value).abs() <= noise)
 }
 
 fn mean_knn_distance(column: &[f64], value: f64, k: usize, skip: Option<usize>) -> f64 {

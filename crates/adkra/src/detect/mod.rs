@@ -65,6 +65,10 @@ pub struct DetectionInput<'a> {
     pub failed: &'a [Option<f64>],
     /// Resolution per attribute.
     pub resolution: &'a [f64],
+    /// The readings' sensing noise margin per attribute (empty: none). A
+    /// failed pair that this noise could move into the TD hull is not a
+    /// collective anomaly.
+    pub noise: &'a [f64],
 }
 
 impl DetectionInput<'_> {

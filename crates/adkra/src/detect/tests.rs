@@ -15,6 +15,7 @@ fn detect(detector: &dyn Detector, td: &[&[f64]], failed: &[f64]) -> Vec<(usize,
         td_rows: &td_rows,
         failed: &failed,
         resolution: &resolution,
+        noise: &[],
     };
     detector
         .detect(&input)
@@ -41,6 +42,7 @@ fn paper_resolution_makes_close_values_equal() {
         td_rows: &td_rows,
         failed: &failed,
         resolution: &[0.5],
+        noise: &[],
     };
     assert!(PaperDetector.detect(&input).is_empty());
     let input = DetectionInput {
@@ -135,4 +137,38 @@ fn collective_reports_a_value_just_past_the_last_success() {
     );
     // Inside the range it stays normal.
     assert_eq!(detect(&collective, &td, &[18.0, -14.7]), []);
+}
+
+#[test]
+fn no_collective_anomaly_with_an_attribute_that_is_only_noise() {
+    // A fixed angle read with 0.1 deg of scatter: normalised by its own
+    // spread the scatter looks like structure; within twice its noise
+    // margin it is none.
+    let td_rows = rows(&[
+        &[16.0, -2.0],
+        &[18.0, -2.1],
+        &[20.0, -1.9],
+        &[22.0, -2.05],
+        &[17.0, -1.95],
+    ]);
+    let failed = [Some(21.0), Some(-2.12)];
+    let resolution = [1e-6, 1e-6];
+    let detector = CollectiveDetector {
+        point: DensityDetector::from_config(&crate::Config::default()),
+    };
+    let mut input = DetectionInput {
+        td_rows: &td_rows,
+        failed: &failed,
+        resolution: &resolution,
+        noise: &[],
+    };
+    let collective = |input: &DetectionInput<'_>| {
+        detector
+            .detect(input)
+            .iter()
+            .any(|it| it.kind == AnomalyKind::Collective)
+    };
+    assert!(collective(&input));
+    input.noise = &[1.0, 0.2];
+    assert!(!collective(&input));
 }

@@ -33,10 +33,16 @@ impl Adkra {
             .iter()
             .map(|it| self.config.resolution_of(it))
             .collect();
+        let noise: Vec<f64> = table
+            .attribute_names
+            .iter()
+            .map(|it| self.sensor_noise_of(it))
+            .collect();
         let input = DetectionInput {
             td_rows: &td_rows,
             failed: &failed,
             resolution: &resolution,
+            noise: &noise,
         };
         let anomalies = detect::detector(&self.config).detect(&input);
         events.push(Event::Detected {

@@ -212,6 +212,9 @@ pub struct Adkra {
     refinements_of: BTreeMap<BoundTarget, Vec<RefinementId>>,
     reports: Vec<RefinementReport>,
     store: Option<ExperienceStore>,
+    /// The readings' own noise margin per function (sensing only, without
+    /// execution error): what tells a collective anomaly from noise.
+    sensor_noise: BTreeMap<String, f64>,
 }
 
 impl Adkra {
@@ -259,6 +262,7 @@ impl Adkra {
             refinements_of: BTreeMap::new(),
             reports: Vec::new(),
             store,
+            sensor_noise: BTreeMap::new(),
         };
         let bounds = engine.kb_bounds();
         let note = format!(
@@ -302,6 +306,35 @@ impl Adkra {
             .margin
             .insert(attribute.to_ascii_lowercase(), margin);
         Ok(())
+    }
+
+    /// Sets the sensing noise margin of an observed function or attribute
+    /// (e.g. two standard deviations of the camera's distance estimate).
+    /// Unlike [`Adkra::set_margin`], which covers everything between the
+    /// planned value and the reading (placement error too), this is only
+    /// the reading's scatter about where the robot really is: a failed pair
+    /// that this much noise on each attribute would move into the hull of
+    /// the successes is not a collective anomaly. Default 0.
+    pub fn set_sensor_noise(&mut self, attribute: &str, margin: f64) -> Result<(), AdkraError> {
+        if !(margin.is_finite() && margin >= 0.0) {
+            return Err(AdkraError::Config(format!(
+                "sensor noise of `{attribute}` is {margin}, expected a finite number >= 0"
+            )));
+        }
+        self.sensor_noise
+            .insert(attribute.to_ascii_lowercase(), margin);
+        Ok(())
+    }
+
+    pub(super) fn sensor_noise_of(&self, attribute: &str) -> f64 {
+        if let Some(value) = self.sensor_noise.get(attribute) {
+            return *value;
+        }
+        crate::attributes::functions_in_text(attribute)
+            .iter()
+            .find_map(|function| self.sensor_noise.get(function))
+            .copied()
+            .unwrap_or(0.0)
     }
 
     /// The refined domain.

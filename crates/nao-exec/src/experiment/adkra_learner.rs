@@ -77,6 +77,15 @@ impl Learner for AdkraLearner {
         Ok(())
     }
 
+    fn set_sensor_noise(&mut self, margins: &[(String, f64)]) -> Result<(), ExecError> {
+        for (function, margin) in margins {
+            self.engine
+                .set_sensor_noise(function, *margin)
+                .map_err(|error| ExecError::Refine(error.to_string()))?;
+        }
+        Ok(())
+    }
+
     fn record(&mut self, execution: &Execution) -> Result<(), ExecError> {
         self.engine
             .record(execution)

@@ -120,6 +120,7 @@ pub fn run_benchmark(
         robot: &mut robot,
         planner,
         noise_margins: Vec::new(),
+        sensor_noise: Vec::new(),
     };
     let mut result = run_procedure(procedure, make_learner, store, on_episode)?;
     result.truly_unsolvable = Some(truly_unsolvable);

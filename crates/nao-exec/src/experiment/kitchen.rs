@@ -80,6 +80,19 @@ pub fn nao_noise_margins() -> Vec<(String, f64)> {
     ]
 }
 
+/// The sensing part of those margins alone (two standard deviations of the
+/// camera's estimates, without `goto` placement error): the scatter of a
+/// reading about where the robot really is. Placement error is real
+/// variation of the distance, which the reading sees, so it is no noise to
+/// a detector that compares readings with readings.
+pub fn nao_sensor_noise() -> Vec<(String, f64)> {
+    vec![
+        // 0.3 to 0.6 cm over the grip range (README, Sensors).
+        ("dist_to".to_owned(), 2.0 * 0.5),
+        ("hwangle".to_owned(), 2.0 * 0.1),
+    ]
+}
+
 /// One episode: its world, as the KB's problem and as the truth's.
 #[derive(Debug, Clone)]
 pub struct KitchenEpisode {

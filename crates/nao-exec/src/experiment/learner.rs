@@ -36,6 +36,11 @@ pub trait Learner {
     fn set_noise_margins(&mut self, _margins: &[(String, f64)]) -> Result<(), ExecError> {
         Ok(())
     }
+    /// Tells the learner the readings' own sensing noise margin per
+    /// observed function (the camera alone, without placement error).
+    fn set_sensor_noise(&mut self, _margins: &[(String, f64)]) -> Result<(), ExecError> {
+        Ok(())
+    }
 }
 
 /// The knowledge of one episode: the learner's domain, and the episode's

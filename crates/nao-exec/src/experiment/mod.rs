@@ -113,6 +113,9 @@ pub struct Procedure<'a> {
     /// The robot's known sensor-noise margin per observed function, handed
     /// to the learner ([`Learner::set_noise_margins`]); empty when exact.
     pub noise_margins: Vec<(String, f64)>,
+    /// The readings' own sensing noise margin per observed function
+    /// ([`Learner::set_sensor_noise`]); empty when exact.
+    pub sensor_noise: Vec<(String, f64)>,
 }
 
 /// Runs the three passes; `on_episode` is called after each episode (for
@@ -131,6 +134,7 @@ pub fn run_procedure(
         robot,
         planner,
         noise_margins,
+        sensor_noise,
     } = procedure;
     let knowledge_functions = KnowledgeFunctions::new(bound_functions, &domain);
     let config = ExecutorConfig {
@@ -148,6 +152,7 @@ pub fn run_procedure(
     // its executions, so the learning pass starts with that history.
     let mut learner = make_learner(&domain, first)?;
     learner.set_noise_margins(&noise_margins)?;
+    learner.set_sensor_noise(&sensor_noise)?;
     for (index, problem) in problems.iter().enumerate() {
         let mut backend = robot(Pass::Without, index)?;
         let mut knowledge = RecordingKnowledge {
@@ -295,6 +300,11 @@ pub fn run_kitchen(
         planner: config.planner.clone(),
         noise_margins: if noise && robot_kind == KitchenRobot::Sim {
             kitchen::nao_noise_margins()
+        } else {
+            Vec::new()
+        },
+        sensor_noise: if noise && robot_kind == KitchenRobot::Sim {
+            kitchen::nao_sensor_noise()
         } else {
             Vec::new()
         },
