@@ -140,20 +140,22 @@ pub fn run(args: Args) -> Result<(), TaskError> {
             let queue = Arc::clone(&queue);
             let results = Arc::clone(&results);
             let (ours, out_dir, args) = (&ours, &out_dir, &args);
-            scope.spawn(move || loop {
-                let Some(seed) = queue.lock().ok().and_then(|mut it| it.pop_front()) else {
-                    break;
-                };
-                let res = run_seed(ours, out_dir, seed, args);
-                match &res {
-                    Ok(_) => eprintln!(
-                        "seed {seed} done ({:.0} s so far)",
-                        started.elapsed().as_secs_f64()
-                    ),
-                    Err(err) => eprintln!("seed {seed}: {err}"),
-                }
-                if let Ok(mut all) = results.lock() {
-                    all.push(res);
+            scope.spawn(move || {
+                // The lock is released before the seed runs (a guard in
+                // the `while let` scrutinee would live through the body).
+                let next = || queue.lock().ok().and_then(|mut it| it.pop_front());
+                while let Some(seed) = next() {
+                    let res = run_seed(ours, out_dir, seed, args);
+                    match &res {
+                        Ok(_) => eprintln!(
+                            "seed {seed} done ({:.0} s so far)",
+                            started.elapsed().as_secs_f64()
+                        ),
+                        Err(err) => eprintln!("seed {seed}: {err}"),
+                    }
+                    if let Ok(mut all) = results.lock() {
+                        all.push(res);
+                    }
                 }
             });
         }

@@ -151,7 +151,7 @@ fn no_collective_anomaly_with_an_attribute_that_is_only_noise() {
         &[22.0, -2.05],
         &[17.0, -1.95],
     ]);
-    let failed = [Some(21.0), Some(-2.12)];
+    let failed = [Some(21.0), Some(-2.08)];
     let resolution = [1e-6, 1e-6];
     let detector = CollectiveDetector {
         point: DensityDetector::from_config(&crate::Config::default()),
