@@ -174,15 +174,19 @@ impl Adkra {
                 best = Some((idx, kind, ground));
             }
         }
-        // Rule "noise margin" on the detection side: a reading beyond the
-        // successes by no more than the noise margin is indistinguishable
-        // from a noisy reading of a success, so it does not move a bound
-        // (a 3-sigma distance reading in the angle experiment used to cut
-        // maxdis below the fixed 18 cm and refuse every later task). It
-        // does when the current bound already excludes it by at most the
-        // margin (rule "execution margin", in `refine_point`).
+        // Rule "noise margin" on the detection side: when the successes'
+        // readings of the attribute vary by no more than its noise (their
+        // standard deviation at most 1.5 times the noise's, the margin being
+        // two), the planned values behind them were one value and a reading
+        // beyond them by no more than the margin is no evidence for a bound
+        // (a 3-sigma distance reading in the angle experiment, where the
+        // distance is planned at 18 cm, used to cut maxdis to 17.97 and
+        // refuse every later task). Where the attribute really varies (the
+        // distance experiment) the reading is evidence as before. Either
+        // way the bound moves when it already excludes the reading by at
+        // most the margin (rule "execution margin", in `refine_point`).
         let noise = self.noise_margin(table, anomaly.attribute);
-        if gap <= resolution + noise {
+        if gap <= resolution + noise && noise_dominated(&column, noise) {
             let (_, kind, ground) = best.as_ref()?;
             if !execution_margin(*kind, anomaly.value, ground.bound_value, noise) {
                 return None;
@@ -661,4 +665,16 @@ impl Adkra {
 /// margin" of `refine_point`.
 fn execution_margin(kind: BoundKind, value: f64, bound: f64, noise: f64) -> bool {
     noise > 0.0 && !kind.admits(value, bound) && (value - bound).abs() <= noise
+}
+
+/// Whether a TD column varies by no more than its noise: its standard
+/// deviation at most 1.5 times the noise's (`margin` is two of them).
+fn noise_dominated(column: &[f64], margin: f64) -> bool {
+    if column.is_empty() || margin <= 0.0 {
+        return false;
+    }
+    let n = column.len() as f64;
+    let mean = column.iter().sum::<f64>() / n;
+    let sd = (column.iter().map(|it| (it - mean).powi(2)).sum::<f64>() / n).sqrt();
+    sd <= 1.5 * margin / 2.0
 }
