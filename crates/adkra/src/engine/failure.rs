@@ -256,7 +256,7 @@ impl Adkra {
             .entry(ground.target.clone())
             .or_default()
             .push(anomaly.value);
-        if !margin_case && !kind.admits(anomaly.value, ground.bound_value) {
+        if !margin_case && !learn::planner_admits(kind, anomaly.value, ground.bound_value) {
             events.push(Event::NotRefined {
                 execution: execution.id.map(|it| it.0),
                 action: table.action.clone(),
@@ -278,6 +278,20 @@ impl Adkra {
                 BoundKind::Equal => learned.value,
             };
             problem.noise = noise;
+        }
+        // A learned value equal to the bound in force changes nothing (the
+        // version space puts a strict bound on the failure itself, which the
+        // planner, comparing with VAL's tolerance, admitted as the bound).
+        if (learned.value - ground.bound_value).abs() <= problem.resolution {
+            events.push(Event::NotRefined {
+                execution: execution.id.map(|it| it.0),
+                action: table.action.clone(),
+                reason: format!(
+                    "the learned value of {} equals its current value {}",
+                    ground.target, ground.bound_value
+                ),
+            });
+            return Ok(());
         }
         let new_handle = ground.handle_value + (learned.value - ground.bound_value);
         let mut report = RefinementReport {
@@ -664,7 +678,7 @@ impl Adkra {
 /// most the noise margin (and the margin is not zero): rule "execution
 /// margin" of `refine_point`.
 fn execution_margin(kind: BoundKind, value: f64, bound: f64, noise: f64) -> bool {
-    noise > 0.0 && !kind.admits(value, bound) && (value - bound).abs() <= noise
+    noise > 0.0 && !learn::planner_admits(kind, value, bound) && (value - bound).abs() <= noise
 }
 
 /// Whether a TD column varies by no more than its noise: its standard

@@ -111,6 +111,20 @@ impl Rejection {
     }
 }
 
+/// Whether the planner admits `value` under a bound: it compares as VAL
+/// does, with [`planner::EPSILON`] of tolerance (`x < B` holds for
+/// `x < B + EPSILON`, strict or not). ADKRA's own tests of "the bound
+/// excludes this value" must agree, or a plan at exactly the bound (23 cm
+/// under `maxdis 23`, noise-free) is made, fails, and is then judged
+/// already excluded and never refined.
+pub fn planner_admits(kind: BoundKind, value: f64, bound: f64) -> bool {
+    match kind {
+        BoundKind::Upper { .. } => value - bound < planner::EPSILON,
+        BoundKind::Lower { .. } => bound - value < planner::EPSILON,
+        BoundKind::Equal => (value - bound).abs() < planner::EPSILON,
+    }
+}
+
 /// Nearest TD value to `value` (`None` for an empty TD).
 pub fn nearest_neighbour(td: &[f64], value: f64) -> Option<f64> {
     td.iter()
