@@ -75,7 +75,25 @@ fn pair_anomaly(
     second: usize,
 ) -> Option<Anomaly> {
     let (x, y) = (input.failed[first]?, input.failed[second]?);
-    let is_point = |idx: usize| point_anomalies.iter().any(|it| it.attribute.0 == idx);
+    // A point anomaly beyond its TD column's range explains the failure by
+    // a bound, so the pair is not tested. One inside the range (a density
+    // anomaly in a gap between successes) cannot be excluded by a bound:
+    // where the success region is curved, failures just outside it are
+    // exactly such values, and only the pair can separate them.
+    let beyond_range = |idx: usize| {
+        let column = input.column(AttributeIdx(idx));
+        let min = column.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let value = input.failed[idx];
+        let resolution = input.resolution[idx];
+        value.is_some_and(|it| it > max + resolution || it < min - resolution)
+    };
+    let is_point = |idx: usize| {
+        point_anomalies
+            .iter()
+            .any(|it| it.attribute.0 == idx && it.kind == AnomalyKind::Point)
+            && beyond_range(idx)
+    };
     if is_point(first) || is_point(second) {
         return None;
     }
@@ -107,13 +125,49 @@ fn pair_anomaly(
     let hull = convex_hull(pairs.iter().copied().map(normalise).collect());
     let distance = distance_outside(&hull, normalise((x, y)));
     let tolerance = (input.resolution[first] / x_scale).max(input.resolution[second] / y_scale);
-    (distance > tolerance).then_some(Anomaly {
+    if distance <= tolerance || within_noise(input, &xs, &ys, first, second) {
+        return None;
+    }
+    Some(Anomaly {
         attribute: AttributeIdx(first),
         value: x,
         partner: Some((AttributeIdx(second), y)),
         score: distance,
         kind: AnomalyKind::Collective,
     })
+}
+
+/// Whether one attribute of the pair carries nothing but sensing noise:
+/// the standard deviation of its TD readings is at most 1.5 times the
+/// sensing noise's (the margin is two of them), as for a fixed angle read
+/// with 0.1 deg of scatter. Normalised by its own spread, such a
+/// scatter looks like structure, and a hull over it learns lines from
+/// noise (in the noisy distance experiment two such lines contradicted each
+/// other at the fixed angle and refused every task); so no pair with it is
+/// a collective anomaly. An attribute that really varies (the distance in
+/// the angle experiment, moved by `goto`'s placement error) keeps its
+/// pairs, whose failures the placement explains.
+fn within_noise(
+    input: &DetectionInput<'_>,
+    xs: &[f64],
+    ys: &[f64],
+    first: usize,
+    second: usize,
+) -> bool {
+    let noise_only = |values: &[f64], idx: usize| {
+        let noise = input.noise.get(idx).copied().unwrap_or(0.0);
+        noise > 0.0 && standard_deviation(values) <= 1.5 * noise / 2.0
+    };
+    noise_only(xs, first) || noise_only(ys, second)
+}
+
+fn standard_deviation(values: &[f64]) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    (values.iter().map(|it| (it - mean).powi(2)).sum::<f64>() / n).sqrt()
 }
 
 type Point = (f64, f64);

@@ -33,10 +33,16 @@ impl Adkra {
             .iter()
             .map(|it| self.config.resolution_of(it))
             .collect();
+        let noise: Vec<f64> = table
+            .attribute_names
+            .iter()
+            .map(|it| self.sensor_noise_of(it))
+            .collect();
         let input = DetectionInput {
             td_rows: &td_rows,
             failed: &failed,
             resolution: &resolution,
+            noise: &noise,
         };
         let anomalies = detect::detector(&self.config).detect(&input);
         events.push(Event::Detected {
@@ -130,10 +136,10 @@ impl Adkra {
         let min = column.iter().copied().fold(f64::INFINITY, f64::min);
         let max = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let resolution = input.resolution[anomaly.attribute.0];
-        let upper = if anomaly.value > max + resolution {
-            true
+        let (upper, gap) = if anomaly.value > max + resolution {
+            (true, anomaly.value - max)
         } else if anomaly.value < min - resolution {
-            false
+            (false, min - anomaly.value)
         } else {
             return None;
         };
@@ -166,6 +172,24 @@ impl Adkra {
             };
             if tighter {
                 best = Some((idx, kind, ground));
+            }
+        }
+        // Rule "noise margin" on the detection side: when the successes'
+        // readings of the attribute vary by no more than its noise (their
+        // standard deviation at most 1.5 times the noise's, the margin being
+        // two), the planned values behind them were one value and a reading
+        // beyond them by no more than the margin is no evidence for a bound
+        // (a 3-sigma distance reading in the angle experiment, where the
+        // distance is planned at 18 cm, used to cut maxdis to 17.97 and
+        // refuse every later task). Where the attribute really varies (the
+        // distance experiment) the reading is evidence as before. Either
+        // way the bound moves when it already excludes the reading by at
+        // most the margin (rule "execution margin", in `refine_point`).
+        let noise = self.noise_margin(table, anomaly.attribute);
+        if gap <= resolution + noise && noise_dominated(&column, noise) {
+            let (_, kind, ground) = best.as_ref()?;
+            if !execution_margin(*kind, anomaly.value, ground.bound_value, noise) {
+                return None;
             }
         }
         best
@@ -203,7 +227,24 @@ impl Adkra {
         };
         let learner = self.config.learner;
         let noise = self.noise_margin(table, anomaly.attribute);
-        let Some(mut learned) = learn::learn(learner, &problem) else {
+        // Rule "execution margin": the planner compares the planned value
+        // (a waypoint's nominal distance) with the bound, the robot fails
+        // on where it really is, and the reading is what it saw there. A
+        // failure read beyond the current bound by at most the noise margin
+        // was planned inside it and carried across by placement error or
+        // sensing: the bound lacks the margin, so it moves to the reading
+        // minus the margin (outward readings farther than the margin are
+        // left to the bound as it is).
+        let margin_case = execution_margin(kind, anomaly.value, ground.bound_value, noise);
+        let learned = if margin_case {
+            Some(learn::Learned {
+                value: anomaly.value,
+                nearest: learn::nearest_neighbour(&column, anomaly.value).unwrap_or(anomaly.value),
+            })
+        } else {
+            learn::learn(learner, &problem)
+        };
+        let Some(mut learned) = learned else {
             events.push(Event::NotRefined {
                 execution: execution.id.map(|it| it.0),
                 action: table.action.clone(),
@@ -215,7 +256,7 @@ impl Adkra {
             .entry(ground.target.clone())
             .or_default()
             .push(anomaly.value);
-        if !kind.admits(anomaly.value, ground.bound_value) {
+        if !margin_case && !learn::planner_admits(kind, anomaly.value, ground.bound_value) {
             events.push(Event::NotRefined {
                 execution: execution.id.map(|it| it.0),
                 action: table.action.clone(),
@@ -230,13 +271,27 @@ impl Adkra {
         // noise inside it, and successes that close to it do not count as
         // excluded (they may be noisy readings of values that succeed).
         let mut problem = problem;
-        if learner == LearnerKind::Paper && noise > 0.0 {
+        if (learner == LearnerKind::Paper || margin_case) && noise > 0.0 {
             learned.value = match kind {
                 BoundKind::Upper { .. } => learned.value - noise,
                 BoundKind::Lower { .. } => learned.value + noise,
                 BoundKind::Equal => learned.value,
             };
             problem.noise = noise;
+        }
+        // A learned value equal to the bound in force changes nothing (the
+        // version space puts a strict bound on the failure itself, which the
+        // planner, comparing with VAL's tolerance, admitted as the bound).
+        if (learned.value - ground.bound_value).abs() <= problem.resolution {
+            events.push(Event::NotRefined {
+                execution: execution.id.map(|it| it.0),
+                action: table.action.clone(),
+                reason: format!(
+                    "the learned value of {} equals its current value {}",
+                    ground.target, ground.bound_value
+                ),
+            });
+            return Ok(());
         }
         let new_handle = ground.handle_value + (learned.value - ground.bound_value);
         let mut report = RefinementReport {
@@ -252,12 +307,19 @@ impl Adkra {
             new_value: new_handle,
             learned_value: learned.value,
             status: RefinementStatus::Temporary,
-            reason: format!(
-                "{} learner: outlier {} of `{attribute}`, nearest success {}",
-                learner_name(learner),
-                anomaly.value,
-                learned.nearest
-            ),
+            reason: if margin_case {
+                format!(
+                    "execution margin: outlier {} of `{attribute}` read beyond the bound {} by at most the noise margin {noise}",
+                    anomaly.value, ground.bound_value
+                )
+            } else {
+                format!(
+                    "{} learner: outlier {} of `{attribute}`, nearest success {}",
+                    learner_name(learner),
+                    anomaly.value,
+                    learned.nearest
+                )
+            },
             refinement: None,
         };
         let spec = spec_of(&report, execution.id);
@@ -610,4 +672,23 @@ impl Adkra {
             init,
         }
     }
+}
+
+/// Whether a failure read at `value` is beyond the current `bound` by at
+/// most the noise margin (and the margin is not zero): rule "execution
+/// margin" of `refine_point`.
+fn execution_margin(kind: BoundKind, value: f64, bound: f64, noise: f64) -> bool {
+    noise > 0.0 && !learn::planner_admits(kind, value, bound) && (value - bound).abs() <= noise
+}
+
+/// Whether a TD column varies by no more than its noise: its standard
+/// deviation at most 1.5 times the noise's (`margin` is two of them).
+fn noise_dominated(column: &[f64], margin: f64) -> bool {
+    if column.is_empty() || margin <= 0.0 {
+        return false;
+    }
+    let n = column.len() as f64;
+    let mean = column.iter().sum::<f64>() / n;
+    let sd = (column.iter().map(|it| (it - mean).powi(2)).sum::<f64>() / n).sqrt();
+    sd <= 1.5 * margin / 2.0
 }
