@@ -84,8 +84,9 @@ pub struct PlanArgs {
     pub domain: PathBuf,
     /// The problem file.
     pub problem: PathBuf,
-    /// Search engine (default: auto, a portfolio of restarts: GBFS+hmrp, GBFS+hadd with
-    /// novelty, weighted A*, then unpruned GBFS; or what `--preset` says).
+    /// Search engine (default: auto, a portfolio of five searches interleaved in time slices:
+    /// GBFS+hmrp, GBFS+hadd with novelty, GBFS+hmrp dual queue with novelty, weighted A*, unpruned
+    /// GBFS+hadd; or what `--preset` says).
     #[arg(long, value_enum)]
     pub search: Option<SearchArg>,
     /// Heuristic (default: hmrp, or what `--preset` says).
