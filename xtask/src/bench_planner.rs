@@ -443,6 +443,7 @@ fn run_one(instance: &Instance, planner: &Planner, limit: Duration, runs_dir: &P
             ChildEnd::TimedOut => RunStatus::Timeout,
             ChildEnd::Signalled(_) => RunStatus::Crashed,
             ChildEnd::Exited(_) if child.wall >= limit => RunStatus::Timeout,
+            ChildEnd::Exited(code) if planner.stops_itself_with(code) => RunStatus::Timeout,
             ChildEnd::Exited(_) => RunStatus::NoPlan,
         };
         if record.status != RunStatus::Timeout {

@@ -48,7 +48,28 @@ pub enum PlannerKind {
 /// How much earlier than the run's limit our planner is asked to stop.
 const OWN_TIMEOUT_MARGIN_S: f64 = 0.5;
 
+/// Exit codes for "stopped at its --timeout": `pddl-refine plan` and the
+/// in-process `xtask solve-one` fallback.
+const PLAN_TIMEOUT_EXIT: i32 = 4;
+const SOLVE_ONE_TIMEOUT_EXIT: i32 = 11;
+
 impl Planner {
+    /// Whether exit `code` means the planner stopped itself at its time
+    /// limit (ours is told to stop a little before the watchdog).
+    pub fn stops_itself_with(&self, code: i32) -> bool {
+        match self.kind {
+            PlannerKind::Ours { subcommand, .. } => {
+                let timeout_exit = if subcommand == "plan" {
+                    PLAN_TIMEOUT_EXIT
+                } else {
+                    SOLVE_ONE_TIMEOUT_EXIT
+                };
+                code == timeout_exit
+            }
+            _ => false,
+        }
+    }
+
     /// The command solving `instance`, writing its plan to `plan_path`.
     pub fn command(&self, instance: &Instance, plan_path: &Path, limit: Duration) -> Command {
         match &self.kind {
@@ -344,4 +365,38 @@ fn make_executable(path: &Path) -> Result<(), TaskError> {
     permissions.set_mode(permissions.mode() | 0o755);
     std::fs::set_permissions(path, permissions)
         .map_err(|err| TaskError::io("make executable", path, err))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn planner(kind: PlannerKind) -> Planner {
+        Planner {
+            name: "x".to_string(),
+            kind,
+        }
+    }
+
+    #[test]
+    fn only_our_own_timeout_exit_is_a_timeout() {
+        let plan = planner(PlannerKind::Ours {
+            program: PathBuf::from("pddl-refine"),
+            subcommand: "plan",
+        });
+        assert!(plan.stops_itself_with(4));
+        assert!(
+            !plan.stops_itself_with(3),
+            "proved unsolvable is no timeout"
+        );
+        let solve_one = planner(PlannerKind::Ours {
+            program: PathBuf::from("xtask"),
+            subcommand: "solve-one",
+        });
+        assert!(solve_one.stops_itself_with(11) && !solve_one.stops_itself_with(4));
+        let lpg = planner(PlannerKind::Lpg {
+            binary: PathBuf::from("lpg"),
+        });
+        assert!(!lpg.stops_itself_with(4));
+    }
 }
