@@ -418,13 +418,37 @@ impl Adkra {
             return Ok(());
         };
         // Rule "noise margin" for a line: a configured margin on either
-        // attribute moves the line inside the successes' side by the slave's
-        // margin plus the master's seen through the slope, so a noisy reading
-        // of either does not carry a plan across the true edge.
-        let line_margin =
-            self.config.margin_of(&slave_name) + fit.c1.abs() * self.config.margin_of(&master_name);
-        if line_margin > 0.0 {
-            fit.c0 += if fit.lower { line_margin } else { -line_margin };
+        // attribute moves the line inside the successes' side along its
+        // normal by the readings' noise in that direction, so a noisy
+        // reading of either does not carry a plan across the true edge.
+        let admitted = |line: &learn::LineFit| {
+            successes
+                .iter()
+                .filter(|(x, y)| line.admits(*x, *y))
+                .count()
+        };
+        let admitted_unmoved = admitted(&fit);
+        fit.shift_by_noise(
+            self.config.margin_of(&master_name),
+            self.config.margin_of(&slave_name),
+        );
+        // Rule "line support": the margin shaves a noise band off the edge
+        // of the success region; a line whose band holds most of the
+        // successes it admitted is steeper than their spread resolves (seed
+        // 17's angle experiment fitted 51 deg/cm against a distance planned
+        // at one value, and the distance's 2 cm margin, seen through that
+        // slope, moved the line by some 100 degrees and refused every later
+        // task), so the failure is left unrefined instead.
+        if 2 * admitted(&fit) < admitted_unmoved {
+            events.push(Event::NotRefined {
+                execution: execution.id.map(|it| it.0),
+                action: table.action.clone(),
+                reason: format!(
+                    "the line of `{slave_name}` against `{master_name}` (slope {}), moved by its noise margin, excludes most of the successes it admitted",
+                    round_to(fit.c1, 1e-6)
+                ),
+            });
+            return Ok(());
         }
         // The sensed values' resolution bounds how finely a coefficient means anything.
         fit.c0 = round_to(fit.c0, 1e-6);

@@ -30,6 +30,31 @@ impl LineFit {
         self.c0 + self.c1 * x
     }
 
+    /// Moves the line into the successes' side by the reading noise seen
+    /// across it: with margins `margin_x` and `margin_y` (independent noise
+    /// on each attribute), a reading's scatter along the line's unit normal
+    /// `(a, b)` is `sqrt((a * margin_x)^2 + (b * margin_y)^2)`, never more
+    /// than the larger margin, so the line moves along its normal by that
+    /// much. (Adding the slope times `margin_x` to the slave's margin, as
+    /// before, counted the two worst cases at once.)
+    pub fn shift_by_noise(&mut self, margin_x: f64, margin_y: f64) {
+        // `y - c1 * x - c0 = 0`: unit normal `(-c1, 1) / norm`.
+        let norm = (1.0 + self.c1 * self.c1).sqrt();
+        let (a, b) = (-self.c1 / norm, 1.0 / norm);
+        let normal_shift = ((a * margin_x).powi(2) + (b * margin_y).powi(2)).sqrt();
+        // A normal distance `d` is `d * norm` along `y`.
+        let shift = normal_shift * norm;
+        if shift > 0.0 {
+            self.c0 += if self.lower { shift } else { -shift };
+        }
+    }
+
+    /// The distance between two parallel lines of this slope whose
+    /// intercepts differ by `delta_c0`, measured along their normal.
+    pub fn normal_distance(&self, delta_c0: f64) -> f64 {
+        delta_c0.abs() / (1.0 + self.c1 * self.c1).sqrt()
+    }
+
     /// Whether `(x, y)` satisfies the learned constraint.
     pub fn admits(&self, x: f64, y: f64) -> bool {
         if self.lower {

@@ -155,3 +155,36 @@ fn the_noise_margin_tolerates_successes_close_to_the_new_bound() {
     problem.noise = 1.0;
     assert_eq!(accept(LearnerKind::Paper, &problem, 21.5), Ok(()));
 }
+
+#[test]
+fn steep_line_moves_along_its_normal_by_at_most_the_larger_margin() {
+    // The seed-17 line: 51 deg/cm between distance (margin 2 cm) and angle
+    // (margin 0.2 deg).
+    let original = LineFit {
+        lower: true,
+        c0: -1000.0,
+        c1: 51.0,
+    };
+    let mut shifted = original;
+    shifted.shift_by_noise(2.0, 0.2);
+    let moved = original.normal_distance(shifted.c0 - original.c0);
+    assert!(
+        shifted.c0 > original.c0,
+        "a lower limit moves up, into the successes"
+    );
+    assert!(moved <= 2.0 + 1e-9, "moved {moved} along the normal");
+    // Seen along the angle axis a steep line's move is large, but no more
+    // than the two worst cases the old rule added up.
+    assert!(shifted.c0 - original.c0 < 0.2 + 51.0 * 2.0);
+}
+
+#[test]
+fn flat_line_moves_by_the_slave_margin() {
+    let mut line = LineFit {
+        lower: false,
+        c0: 5.0,
+        c1: 0.0,
+    };
+    line.shift_by_noise(2.0, 0.2);
+    assert!((line.c0 - 4.8).abs() < 1e-12, "c0 {}", line.c0);
+}
