@@ -166,3 +166,37 @@ fn density_detector_sees_through_a_noisy_success() {
     assert!(!detected_25(DetectorKind::Paper));
     assert!(detected_25(DetectorKind::Density));
 }
+
+/// Rule "line support": the noisy seed-17 angle experiment's learning pass
+/// (distance planned at 18 cm, readings scattering by the placement and
+/// camera noise) once fitted a 51 deg/cm line whose 2 cm distance margin
+/// moved it past every success at 18 cm, so the refined KB refused every
+/// task. The line is not learned now, and the KB still admits the
+/// experiment's planned 18 cm at an angle that succeeded.
+#[test]
+fn a_line_whose_margin_band_holds_most_successes_is_not_learned() {
+    let domain = corpus("domain.pddl");
+    let problem = corpus("faults/angle.pddl");
+    let jsonl = data("angle-noisy-seed17.jsonl");
+    let mut config = Config {
+        detector: DetectorKind::Collective,
+        learner: LearnerKind::Paper,
+        ..Config::default()
+    };
+    // The NAO experiment's margins (nao-exec `nao_noise_margins`).
+    config.margin.insert("dist_to".into(), 2.0);
+    config.margin.insert("hwangle".into(), 0.2);
+    let run = run(&domain, &problem, &jsonl, config);
+    let changes = run.engine.changes();
+    assert!(
+        !changes
+            .iter()
+            .any(|it| matches!(it, Change::Precondition(_))),
+        "{changes:?}"
+    );
+    let refused_line = run.events.iter().any(|it| {
+        matches!(it, adkra::Event::NotRefined { reason, .. }
+            if reason.contains("excludes most of the successes"))
+    });
+    assert!(refused_line, "{:#?}", run.events);
+}
