@@ -256,29 +256,36 @@ pub fn kitchen_targets(results: &[ScenarioResult], noise: bool) -> Vec<Target> {
     } else {
         (0, 0.98, Some(0.98), "noise-free")
     };
-    let repeat_met = all_four && results.iter().all(|it| it.repeat.failures <= repeat_bar);
+    // The targets are over all four scenarios; a run of fewer cannot tell,
+    // though its numbers are still shown.
+    let verdict = |each_meets: &dyn Fn(&ScenarioResult) -> bool| {
+        all_four.then(|| results.iter().all(each_meets))
+    };
+    let scope = if all_four {
+        "in all four scenarios".to_owned()
+    } else {
+        format!(
+            "in all four scenarios (this run has {} of 4: use --scenario all)",
+            results.len()
+        )
+    };
     res.push(Target {
-        name: format!("{label}: repeat-pass failures <= {repeat_bar}/100 in all four scenarios"),
-        met: Some(repeat_met),
+        name: format!("{label}: repeat-pass failures <= {repeat_bar}/100 {scope}"),
+        met: verdict(&|it| it.repeat.failures <= repeat_bar),
         detail: summary(&|it| format!("{}/{}", it.repeat.failures, it.episodes)),
     });
-    let precision_met = all_four
-        && results
-            .iter()
-            .all(|it| at_least(it.detection().precision, precision_bar));
     res.push(Target {
         name: format!(
-            "{label}: precision >= {:.0}% in every scenario",
+            "{label}: precision >= {:.0}% {scope}",
             100.0 * precision_bar
         ),
-        met: Some(precision_met),
+        met: verdict(&|it| at_least(it.detection().precision, precision_bar)),
         detail: summary(&|it| rate(it.detection().precision)),
     });
     if let Some(bar) = tpr_bar {
-        let tpr_met = all_four && results.iter().all(|it| at_least(it.detection().tpr, bar));
         res.push(Target {
-            name: format!("{label}: TPR >= {:.0}% in every scenario", 100.0 * bar),
-            met: Some(tpr_met),
+            name: format!("{label}: TPR >= {:.0}% {scope}", 100.0 * bar),
+            met: verdict(&|it| at_least(it.detection().tpr, bar)),
             detail: summary(&|it| rate(it.detection().tpr)),
         });
     }

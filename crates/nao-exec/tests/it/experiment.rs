@@ -110,11 +110,42 @@ fn report_json_has_the_issues_keys() {
             scenario[rate]
         );
     }
-    // With one scenario of four the targets cannot be met.
+    // With one scenario of four the run cannot tell whether a target is met.
     assert!(report["targets"]
         .as_array()
         .unwrap()
         .iter()
-        .all(|it| it["met"] == false));
+        .all(|it| it["met"].is_null()));
     insta::assert_snapshot!(serde_json::to_string_pretty(&schema(&report)).unwrap());
+}
+
+#[test]
+fn targets_have_a_verdict_only_when_all_four_scenarios_ran() {
+    let all: Vec<_> = [
+        KitchenScenario::Distance,
+        KitchenScenario::Angle,
+        KitchenScenario::Collective,
+        KitchenScenario::Group,
+    ]
+    .into_iter()
+    .map(|scenario| run(scenario, KitchenRobot::Sim, 10))
+    .collect();
+    let targets = kitchen_targets(&all, false);
+    assert_eq!(targets.len(), 3, "repeat, precision, TPR");
+    for target in &targets {
+        let met = target.met.expect("four scenarios give a verdict");
+        assert!(
+            target.name.ends_with("in all four scenarios"),
+            "{}",
+            target.name
+        );
+        // The verdict is the conjunction of the numbers in the detail.
+        if target.name.contains("repeat-pass") {
+            assert_eq!(met, all.iter().all(|it| it.repeat.failures == 0));
+        }
+    }
+    let one = kitchen_targets(&all[..1], false);
+    assert!(one
+        .iter()
+        .all(|it| it.met.is_none() && it.name.contains("1 of 4")));
 }
