@@ -1,31 +1,13 @@
 //! The paper's procedure, small: the repeat pass improves on the pass
 //! without ADKRA, and report.json has the shape.
 
-use adkra::{Config, DetectorKind};
-use nao_exec::experiment::adkra_learner::AdkraLearner;
+use crate::support::run_kitchen_collective;
 use nao_exec::experiment::report::{kitchen_targets, report_json};
-use nao_exec::experiment::{
-    run_kitchen, ExperimentError, KitchenConfig, KitchenRobot, KitchenScenario, Learner,
-    ScenarioResult,
-};
+use nao_exec::experiment::{KitchenConfig, KitchenRobot, KitchenScenario, ScenarioResult};
 
-use pddl_parse::{Domain, Problem};
 use serde_json::Value;
 
 fn run(scenario: KitchenScenario, robot: KitchenRobot, episodes: usize) -> ScenarioResult {
-    let mut make_learner =
-        |domain: &Domain, problem: &Problem| -> Result<Box<dyn Learner>, ExperimentError> {
-            let config = Config {
-                detector: DetectorKind::Collective,
-                ..Config::default()
-            };
-            Ok(Box::new(AdkraLearner::new(
-                domain.clone(),
-                problem.clone(),
-                config,
-                None,
-            )?))
-        };
     let config = KitchenConfig {
         episodes,
         seed: 7,
@@ -33,10 +15,7 @@ fn run(scenario: KitchenScenario, robot: KitchenRobot, episodes: usize) -> Scena
         ..KitchenConfig::default()
     };
     let mut n_episodes = 0;
-    let result = run_kitchen(scenario, &config, &mut make_learner, None, &mut |_, _| {
-        n_episodes += 1
-    })
-    .unwrap();
+    let result = run_kitchen_collective(scenario, &config, &mut |_, _| n_episodes += 1);
     assert_eq!(n_episodes, 3 * episodes);
     result
 }

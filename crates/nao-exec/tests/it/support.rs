@@ -41,3 +41,28 @@ pub fn set_init(problem: &mut Problem, function: &str, args: &[&str], value: f64
     }
     panic!("no init value for ({function} {args:?})");
 }
+
+/// One kitchen scenario with the collective detector (the paper's setup
+/// for the pair faults), counting episodes through `on_episode`.
+pub fn run_kitchen_collective(
+    scenario: nao_exec::experiment::KitchenScenario,
+    config: &nao_exec::experiment::KitchenConfig,
+    on_episode: &mut dyn FnMut(nao_exec::experiment::Pass, usize),
+) -> nao_exec::experiment::ScenarioResult {
+    use nao_exec::experiment::{adkra_learner::AdkraLearner, ExperimentError, Learner};
+    let mut make_learner =
+        |domain: &Domain, problem: &Problem| -> Result<Box<dyn Learner>, ExperimentError> {
+            let config = adkra::Config {
+                detector: adkra::DetectorKind::Collective,
+                ..adkra::Config::default()
+            };
+            Ok(Box::new(AdkraLearner::new(
+                domain.clone(),
+                problem.clone(),
+                config,
+                None,
+            )?))
+        };
+    nao_exec::experiment::run_kitchen(scenario, config, &mut make_learner, None, on_episode)
+        .unwrap()
+}

@@ -6,33 +6,16 @@
 //! `cargo xtask bench experiment --seeds 1-10` measures all seeds and the
 //! noisy targets.
 
-use adkra::{Config, DetectorKind};
-use nao_exec::experiment::adkra_learner::AdkraLearner;
-use nao_exec::experiment::{
-    run_kitchen, ExperimentError, KitchenConfig, KitchenScenario, Learner, ScenarioResult,
-};
-use pddl_parse::{Domain, Problem};
+use crate::support::run_kitchen_collective;
+use nao_exec::experiment::{KitchenConfig, KitchenScenario, ScenarioResult};
 
 fn run(scenario: KitchenScenario, seed: u64) -> ScenarioResult {
-    let mut make_learner =
-        |domain: &Domain, problem: &Problem| -> Result<Box<dyn Learner>, ExperimentError> {
-            let config = Config {
-                detector: DetectorKind::Collective,
-                ..Config::default()
-            };
-            Ok(Box::new(AdkraLearner::new(
-                domain.clone(),
-                problem.clone(),
-                config,
-                None,
-            )?))
-        };
     let config = KitchenConfig {
         episodes: 100,
         seed,
         ..KitchenConfig::default()
     };
-    run_kitchen(scenario, &config, &mut make_learner, None, &mut |_, _| {}).unwrap()
+    run_kitchen_collective(scenario, &config, &mut |_, _| {})
 }
 
 #[test]
