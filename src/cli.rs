@@ -86,7 +86,8 @@ pub struct PlanArgs {
     pub problem: PathBuf,
     /// Search engine (default: auto, a portfolio of five searches interleaved in time slices:
     /// GBFS+hmrp, GBFS+hadd with novelty, GBFS+hmrp dual queue with novelty, weighted A*, unpruned
-    /// GBFS+hadd; or what `--preset` says).
+    /// GBFS+hadd; or what `--preset` says). Past its first second, which search of the portfolio
+    /// answers depends on the clock: pick one engine for plans reproducible bit for bit.
     #[arg(long, value_enum)]
     pub search: Option<SearchArg>,
     /// Heuristic (default: hmrp, or what `--preset` says).
