@@ -2,7 +2,7 @@
 //! comments, solved by every (search, heuristic) pair. Plans are checked by
 //! the independent lifted validator; admissible A* must hit the optimum.
 
-use crate::support::{configs, workspace_root};
+use crate::support::{configs, corpus_problems};
 use pddl_parse::{parse_domain, parse_problem, FileId};
 use planner::{solve, SearchKind, Status};
 use std::time::Duration;
@@ -30,32 +30,15 @@ fn expected(text: &str) -> Expected {
 
 #[test]
 fn every_pair_on_the_corpus() {
-    let dir = workspace_root().join("corpus");
-    let Ok(entries) = std::fs::read_dir(&dir) else {
-        eprintln!("skipping: {} is absent", dir.display());
+    let Some(corpus) = corpus_problems() else {
         return;
     };
-    let mut domains: Vec<_> = entries
-        .filter_map(|it| it.ok())
-        .map(|it| it.path())
-        .collect();
-    domains.sort();
     let mut n_checked = 0;
-    for domain_dir in domains.iter().filter(|it| it.join("domain.pddl").is_file()) {
+    for (domain_dir, problems) in &corpus {
         let domain_text = std::fs::read_to_string(domain_dir.join("domain.pddl")).expect("domain");
         let domain = parse_domain(&domain_text, FileId(0));
-        let mut problems: Vec<_> = std::fs::read_dir(domain_dir)
-            .expect("readable")
-            .filter_map(|it| it.ok())
-            .map(|it| it.path())
-            .filter(|it| {
-                let name = it.file_name().and_then(|n| n.to_str()).unwrap_or("");
-                name.starts_with('p') && name.ends_with(".pddl")
-            })
-            .collect();
-        problems.sort();
         for problem_path in problems {
-            let problem_text = std::fs::read_to_string(&problem_path).expect("problem");
+            let problem_text = std::fs::read_to_string(problem_path).expect("problem");
             let problem = parse_problem(&problem_text, FileId(1));
             let expected = expected(&problem_text);
             for mut config in configs() {

@@ -5,7 +5,7 @@
 //! seeded random walks on the corpus and on benchmark instances.
 
 use crate::heuristic_reference::ReferenceRelaxation;
-use crate::support::{benchmark_dir, workspace_root};
+use crate::support::{benchmark_dir, corpus_problems, workspace_root};
 use pddl_parse::{parse_domain, parse_problem, FileId};
 use planner::heuristic::{HeuristicKind, Relaxation};
 use planner::search::SuccessorGenerator;
@@ -121,30 +121,13 @@ fn load(domain_path: &Path, problem_path: &Path) -> Option<Task> {
 
 #[test]
 fn optimised_relaxation_matches_the_reference_on_the_corpus() {
-    let dir = workspace_root().join("corpus");
-    let Ok(entries) = std::fs::read_dir(&dir) else {
-        eprintln!("skipping: {} is absent", dir.display());
+    let Some(corpus) = corpus_problems() else {
         return;
     };
-    let mut domains: Vec<_> = entries
-        .filter_map(|it| it.ok())
-        .map(|it| it.path())
-        .collect();
-    domains.sort();
     let mut n_compared = 0;
-    for domain_dir in domains.iter().filter(|it| it.join("domain.pddl").is_file()) {
-        let mut problems: Vec<_> = std::fs::read_dir(domain_dir)
-            .expect("readable")
-            .filter_map(|it| it.ok())
-            .map(|it| it.path())
-            .filter(|it| {
-                let name = it.file_name().and_then(|n| n.to_str()).unwrap_or("");
-                name.starts_with('p') && name.ends_with(".pddl")
-            })
-            .collect();
-        problems.sort();
+    for (domain_dir, problems) in &corpus {
         for problem_path in problems {
-            let Some(task) = load(&domain_dir.join("domain.pddl"), &problem_path) else {
+            let Some(task) = load(&domain_dir.join("domain.pddl"), problem_path) else {
                 continue;
             };
             let states = sample_states(&task, 150, 0x2545_f491_4f6c_dd1d);

@@ -57,3 +57,36 @@ pub fn benchmark_dir() -> Option<PathBuf> {
 pub fn workspace_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
+
+/// The corpus's problems (`p*.pddl`) grouped under their domain folder,
+/// both sorted; `None` (with a notice) when `corpus/` is absent.
+pub fn corpus_problems() -> Option<Vec<(PathBuf, Vec<PathBuf>)>> {
+    let dir = workspace_root().join("corpus");
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        eprintln!("skipping: {} is absent", dir.display());
+        return None;
+    };
+    let mut domains: Vec<PathBuf> = entries
+        .filter_map(|it| it.ok())
+        .map(|it| it.path())
+        .filter(|it| it.join("domain.pddl").is_file())
+        .collect();
+    domains.sort();
+    let res = domains
+        .into_iter()
+        .map(|domain_dir| {
+            let mut problems: Vec<PathBuf> = std::fs::read_dir(&domain_dir)
+                .expect("readable")
+                .filter_map(|it| it.ok())
+                .map(|it| it.path())
+                .filter(|it| {
+                    let name = it.file_name().and_then(|n| n.to_str()).unwrap_or("");
+                    name.starts_with('p') && name.ends_with(".pddl")
+                })
+                .collect();
+            problems.sort();
+            (domain_dir, problems)
+        })
+        .collect();
+    Some(res)
+}
