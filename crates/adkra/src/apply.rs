@@ -38,7 +38,9 @@ pub struct BoundChange {
 }
 
 /// A new conjunct of an action's precondition, comparing a slave attribute
-/// with a linear function of its master whose coefficients are new fluents.
+/// with a linear function of its master whose coefficients are new fluents;
+/// with a `range`, only where the master lies in it:
+/// `(imply (and (>= master lo) (<= master hi)) (OP slave line))`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NewPrecondition {
     /// The action, lower case.
@@ -53,6 +55,9 @@ pub struct NewPrecondition {
     pub c0: ast::FluentTerm,
     /// The slope fluent, lifted.
     pub c1: ast::FluentTerm,
+    /// The fluents of the master's interval `[lo, hi]` the comparison holds
+    /// on, lifted (`None`: it holds everywhere).
+    pub range: Option<(ast::FluentTerm, ast::FluentTerm)>,
     /// Declarations to add to `:functions`: name and typed parameters.
     pub functions: Vec<(String, Vec<(String, String)>)>,
     /// Init facts to add: the ground coefficient fluents (their values are
@@ -87,21 +92,54 @@ impl NewPrecondition {
 
     /// The conjunct as an AST node.
     pub fn gd(&self) -> ast::Gd {
-        ast::Gd {
-            kind: GdKind::Compare(self.op, self.slave.clone(), self.bound()),
+        let gd = |kind| ast::Gd {
+            kind,
             span: Span::SYNTHETIC,
             trivia: ast::Trivia::default(),
-        }
+        };
+        let comparison = gd(GdKind::Compare(self.op, self.slave.clone(), self.bound()));
+        let Some((lo, hi)) = &self.range else {
+            return comparison;
+        };
+        let fluent = |term: &ast::FluentTerm| NumExpr {
+            kind: NumExprKind::Fluent(term.clone()),
+            span: Span::SYNTHETIC,
+        };
+        let within = gd(GdKind::And(vec![
+            gd(GdKind::Compare(CompOp::Ge, self.master.clone(), fluent(lo))),
+            gd(GdKind::Compare(CompOp::Le, self.master.clone(), fluent(hi))),
+        ]));
+        gd(GdKind::Imply(Box::new(within), Box::new(comparison)))
     }
 
     /// The conjunct as PDDL text.
     pub fn text(&self) -> String {
-        format!(
+        let comparison = format!(
             "({} {} {})",
             self.op.symbol(),
             crate::attributes::expr_text(&self.slave),
             crate::attributes::expr_text(&self.bound())
+        );
+        let Some((lo, hi)) = &self.range else {
+            return comparison;
+        };
+        let master = crate::attributes::expr_text(&self.master);
+        let fluent = |term: &ast::FluentTerm| {
+            crate::attributes::expr_text(&NumExpr {
+                kind: NumExprKind::Fluent(term.clone()),
+                span: Span::SYNTHETIC,
+            })
+        };
+        format!(
+            "(imply (and (>= {master} {}) (<= {master} {})) {comparison})",
+            fluent(lo),
+            fluent(hi)
         )
+    }
+
+    /// Whether the conjunct needs `:disjunctive-preconditions`.
+    pub fn is_disjunctive(&self) -> bool {
+        self.range.is_some()
     }
 }
 
@@ -272,6 +310,11 @@ pub fn add_precondition(
             ty: ast::FunctionType::Implicit,
         });
     }
+    if new.is_disjunctive() && needs_disjunctive_flag(domain) {
+        domain
+            .requirements
+            .push(ast::Name::synthetic(DISJUNCTIVE_FLAG));
+    }
     let action = domain
         .action_mut(&new.action)
         .ok_or_else(|| ApplyError::Missing(new.action.clone()))?;
@@ -316,6 +359,18 @@ pub fn add_precondition(
         });
     }
     Ok(())
+}
+
+const DISJUNCTIVE_FLAG: &str = ":disjunctive-preconditions";
+
+/// Whether a domain that declares its requirements lacks the flag an
+/// `imply` needs (`:adl` implies it; a domain declaring none gets none).
+fn needs_disjunctive_flag(domain: &ast::Domain) -> bool {
+    !domain.requirements.is_empty()
+        && !domain
+            .requirements
+            .iter()
+            .any(|it| it.is(DISJUNCTIVE_FLAG) || it.is(":adl"))
 }
 
 /// The value of a bound in the ASTs.
@@ -386,18 +441,32 @@ pub fn rewrite(
             declarations.push_str(&text);
         }
     }
-    let domain_source = if declarations.is_empty() {
-        domain_text.to_owned()
-    } else {
+    let mut patches = Vec::new();
+    if !declarations.is_empty() {
         let last = domain
             .functions
             .last()
             .map(|it| it.skeleton.span)
             .ok_or_else(|| ApplyError::Missing(":functions".into()))?;
-        apply_patches(
-            domain_text,
-            vec![insert_after_item(domain_text, last, &declarations)],
-        )
+        patches.push(insert_after_item(domain_text, last, &declarations));
+    }
+    let disjunctive = changes
+        .iter()
+        .any(|it| matches!(it, Change::Precondition(new) if new.is_disjunctive()));
+    if disjunctive && needs_disjunctive_flag(domain) {
+        if let Some(last) = domain.requirements.last() {
+            let end = last.span.end as usize;
+            patches.push(Patch {
+                start: end,
+                end,
+                text: format!(" {DISJUNCTIVE_FLAG}"),
+            });
+        }
+    }
+    let domain_source = if patches.is_empty() {
+        domain_text.to_owned()
+    } else {
+        apply_patches(domain_text, patches)
     };
     let mut domain_edit = edit::DomainEdit::parse(domain_source).map_err(edit_error)?;
     let mut problem_edit = edit::ProblemEdit::parse(problem_text).map_err(edit_error)?;

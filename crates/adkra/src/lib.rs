@@ -63,6 +63,8 @@ pub mod detect;
 pub mod engine;
 mod error;
 pub mod experience;
+#[cfg(test)]
+mod fixtures;
 pub mod learn;
 pub mod metrics;
 pub mod rules;

@@ -4,7 +4,10 @@
 //! TD spread of their attribute so the hull test does not depend on units;
 //! the score is the normalised distance from the pair to the hull, and a pair
 //! closer than the attributes' resolution (normalised the same way) counts
-//! as inside. At least three TD rows with both values are needed.
+//! as inside. A pair inside that hull is still anomalous when it lies outside
+//! the hull of its nearest TD pairs (a success region that is not convex),
+//! by more than the resolution and the sensing noise. At least three TD rows
+//! with both values are needed.
 
 use super::paper::spread;
 use super::{sort_anomalies, Anomaly, AnomalyKind, DensityDetector, DetectionInput, Detector};
@@ -123,10 +126,26 @@ fn pair_anomaly(
     let y_scale = spread(&ys).max(f64::MIN_POSITIVE);
     let normalise = |(px, py): (f64, f64)| ((px - x_min) / x_scale, (py - y_min) / y_scale);
     let hull = convex_hull(pairs.iter().copied().map(normalise).collect());
-    let distance = distance_outside(&hull, normalise((x, y)));
     let tolerance = (input.resolution[first] / x_scale).max(input.resolution[second] / y_scale);
-    if distance <= tolerance || within_noise(input, &xs, &ys, first, second) {
+    if within_noise(input, &xs, &ys, first, second) {
         return None;
+    }
+    let mut distance = distance_outside(&hull, normalise((x, y)));
+    if distance <= tolerance {
+        // Inside the hull of all successes: where the success region is
+        // not convex, a failure there is still outside the hull of its
+        // nearest successes. Sensing noise could carry a reading across
+        // such a local edge, so the local test allows it as well.
+        let noise = |idx: usize, scale: f64| input.noise.get(idx).copied().unwrap_or(0.0) / scale;
+        let local_tolerance = tolerance
+            .max(noise(first, x_scale))
+            .max(noise(second, y_scale));
+        let local = nearest_successes(&pairs, (x, y), crate::learn::LOCAL_NEIGHBOURS);
+        let local_hull = convex_hull(local.into_iter().map(normalise).collect());
+        distance = distance_outside(&local_hull, normalise((x, y)));
+        if local_hull.len() < 3 || distance <= local_tolerance {
+            return None;
+        }
     }
     Some(Anomaly {
         attribute: AttributeIdx(first),
@@ -171,6 +190,22 @@ fn standard_deviation(values: &[f64]) -> f64 {
 }
 
 type Point = (f64, f64);
+
+/// The `k` points nearest to `center`, both axes normalised by the points'
+/// spread (as the hull test is), nearest first.
+pub(crate) fn nearest_successes(points: &[Point], center: Point, k: usize) -> Vec<Point> {
+    let xs: Vec<f64> = points.iter().map(|it| it.0).collect();
+    let ys: Vec<f64> = points.iter().map(|it| it.1).collect();
+    let x_scale = spread(&xs).max(f64::MIN_POSITIVE);
+    let y_scale = spread(&ys).max(f64::MIN_POSITIVE);
+    let key = |point: &Point| {
+        ((point.0 - center.0) / x_scale).powi(2) + ((point.1 - center.1) / y_scale).powi(2)
+    };
+    let mut sorted = points.to_vec();
+    sorted.sort_by(|a, b| key(a).total_cmp(&key(b)));
+    sorted.truncate(k);
+    sorted
+}
 
 fn cross(o: Point, a: Point, b: Point) -> f64 {
     (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)

@@ -8,7 +8,7 @@
 //! |---|---|---|
 //! | [`PaperDetector`] | point anomalies | some TD value equals it within the attribute's resolution |
 //! | [`DensityDetector`] | point anomalies | its mean distance to the k nearest TD values is at most `threshold` times the TD's own typical k-NN distance |
-//! | [`CollectiveDetector`] | point anomalies as `density`, plus collective ones | the pair of values lies in the convex hull of the TD pairs |
+//! | [`CollectiveDetector`] | point anomalies as `density`, plus collective ones | the pair of values lies in the convex hull of the TD pairs, and in the hull of its nearest TD pairs |
 //!
 //! Scores grow with how unusual the value is; they order anomalies for the
 //! refinement rules and are not comparable across detectors.
@@ -24,6 +24,12 @@ pub use paper::PaperDetector;
 /// The convex hull (counter-clockwise) of points, shared with the linear learner.
 pub fn collective_hull(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     collective::convex_hull(points)
+}
+
+/// The `k` points nearest to `center` as the collective detector measures
+/// (axes normalised by the points' spread), shared with the local line fit.
+pub fn nearest_successes(points: &[(f64, f64)], center: (f64, f64), k: usize) -> Vec<(f64, f64)> {
+    collective::nearest_successes(points, center, k)
 }
 
 use serde::Serialize;

@@ -172,3 +172,35 @@ fn no_collective_anomaly_with_an_attribute_that_is_only_noise() {
     input.noise = &[1.0, 0.2];
     assert!(!collective(&input));
 }
+
+#[test]
+fn collective_finds_a_pair_inside_the_hull_but_outside_its_neighbourhood() {
+    use crate::fixtures::{SEED9_FAILURES, SEED9_SUCCESSES};
+    let td: Vec<[f64; 2]> = SEED9_SUCCESSES.iter().map(|it| [it.0, it.1]).collect();
+    let td: Vec<&[f64]> = td.iter().map(|it| it.as_slice()).collect();
+    let detector = CollectiveDetector {
+        point: DensityDetector {
+            k: 3,
+            threshold: 3.0,
+        },
+    };
+    for (x, y) in SEED9_FAILURES {
+        assert_eq!(
+            detect(&detector, &td, &[x, y]),
+            [(0, AnomalyKind::Collective)],
+            "({x}, {y})"
+        );
+    }
+    // Among successes on every side: normal.
+    assert_eq!(detect(&detector, &td, &[18.0, -7.0]), []);
+    // Sensing noise as wide as the notch hides it.
+    let td_rows = rows(&td);
+    let failed = [Some(20.8), Some(-7.8)];
+    let input = DetectionInput {
+        td_rows: &td_rows,
+        failed: &failed,
+        resolution: &[1e-6, 1e-6],
+        noise: &[1.0, 0.2],
+    };
+    assert!(detector.detect(&input).is_empty());
+}

@@ -401,12 +401,47 @@ impl Adkra {
             master_name.clone(),
             slave_name.clone(),
         );
-        let failures = self.pair_failures.get(&key).cloned().unwrap_or_default();
+        let mut failures = self.pair_failures.get(&key).cloned().unwrap_or_default();
         self.pair_failures
             .entry(key)
             .or_default()
             .push((master_value, slave_value));
-        let Some(mut fit) = learn::fit_line(&successes, &failures, (master_value, slave_value))
+        // Every other failure of the action inside the successes' ranges
+        // counts as well (those of a pass without ADKRA included): a
+        // bound cannot exclude it, so the lines must, and a refit that
+        // would readmit one is added beside the old line instead (noise-free
+        // seed 20's group experiment readmitted a failure of the first pass
+        // that way and repeated it).
+        let within = |value: f64, column: &dyn Fn(&(f64, f64)) -> f64| {
+            let min = successes.iter().map(column).fold(f64::INFINITY, f64::min);
+            let max = successes
+                .iter()
+                .map(column)
+                .fold(f64::NEG_INFINITY, f64::max);
+            (min..=max).contains(&value)
+        };
+        for failure in self.failures.get(&table.action).into_iter().flatten() {
+            if failure.id.is_some() && failure.id == execution.id {
+                continue;
+            }
+            let values = self.values(table, failure);
+            let (Some(x), Some(y)) = (values[master.0], values[slave.0]) else {
+                continue;
+            };
+            if within(x, &|it| it.0)
+                && within(y, &|it| it.1)
+                && !failures.contains(&(x, y))
+                && (x, y) != (master_value, slave_value)
+            {
+                failures.push((x, y));
+            }
+        }
+        // Rule "local line": a failure inside the hull of all successes
+        // (a success region that is not convex) is separated from its
+        // neighbourhood by a line that holds on an interval of the master.
+        let current = (master_value, slave_value);
+        let Some(mut fit) = learn::fit_line(&successes, &failures, current)
+            .or_else(|| learn::fit_local_line(&successes, &failures, current))
         else {
             events.push(Event::NotRefined {
                 execution: execution.id.map(|it| it.0),
@@ -453,6 +488,9 @@ impl Adkra {
         // The sensed values' resolution bounds how finely a coefficient means anything.
         fit.c0 = round_to(fit.c0, 1e-6);
         fit.c1 = round_to(fit.c1, 1e-6);
+        fit.range = fit
+            .range
+            .map(|(lo, hi)| (round_to(lo, 1e-6), round_to(hi, 1e-6)));
         let grounding = Grounding::new(table, &execution.args)?;
         // Rule "piecewise boundary": a refit replaces a learned line of the
         // pair only if it still excludes every earlier failure that line
@@ -462,6 +500,7 @@ impl Adkra {
             .knowledge
             .learned
             .iter()
+            .filter(|it| fit.range.is_none() && it.precondition.range.is_none())
             .filter(|it| {
                 it.master == master_name
                     && it.slave == slave_name
@@ -485,6 +524,7 @@ impl Adkra {
                     lower: fit.lower,
                     c0,
                     c1,
+                    range: None,
                 };
                 failures
                     .iter()
@@ -493,7 +533,14 @@ impl Adkra {
             .cloned();
         let precondition = match &existing {
             Some(learned) => learned.precondition.clone(),
-            None => self.new_precondition(table, &grounding, master, slave, fit.lower),
+            None => self.new_precondition(
+                table,
+                &grounding,
+                master,
+                slave,
+                fit.lower,
+                fit.range.is_some(),
+            ),
         };
         let (Some(c0_key), Some(c1_key)) = (
             grounding.ground_fluent(&precondition.c0),
@@ -517,9 +564,13 @@ impl Adkra {
             op.symbol(),
             expr_text(&precondition.bound())
         );
+        let within = match fit.range {
+            Some((lo, hi)) => format!(" where {lo} <= {master_name} <= {hi}"),
+            None => String::new(),
+        };
         let reason = format!(
             "collective anomaly ({master_name} = {master_value}, {slave_name} = {slave_value}, score {score:.3}): \
-             learned {slave_name} {} {} + {} * {master_name}",
+             learned {slave_name} {} {} + {} * {master_name}{within}",
             op.symbol(),
             fit.c0,
             fit.c1
@@ -544,6 +595,21 @@ impl Adkra {
             make_report(&c0_key, old_c0, fit.c0),
             make_report(&c1_key, old_c1, fit.c1),
         ];
+        let mut targets = vec![
+            BoundTarget::InitFluent(c0_key.clone()),
+            BoundTarget::InitFluent(c1_key.clone()),
+        ];
+        let mut values = vec![fit.c0, fit.c1];
+        if let (Some((lo_term, hi_term)), Some((lo, hi))) = (&precondition.range, fit.range) {
+            for (term, value) in [(lo_term, lo), (hi_term, hi)] {
+                let Some(key) = grounding.ground_fluent(term) else {
+                    return Ok(());
+                };
+                reports.push(make_report(&key, None, value));
+                targets.push(BoundTarget::InitFluent(key));
+                values.push(value);
+            }
+        }
         if existing.is_some() && old_c0 == Some(fit.c0) && old_c1 == Some(fit.c1) {
             events.push(Event::NotRefined {
                 execution: execution.id.map(|it| it.0),
@@ -591,12 +657,9 @@ impl Adkra {
                 slave: slave_name.clone(),
             });
         }
-        let targets = vec![
-            BoundTarget::InitFluent(c0_key),
-            BoundTarget::InitFluent(c1_key),
-        ];
-        self.knowledge.bounds.insert(targets[0].clone(), fit.c0);
-        self.knowledge.bounds.insert(targets[1].clone(), fit.c1);
+        for (target, value) in targets.iter().zip(&values) {
+            self.knowledge.bounds.insert(target.clone(), *value);
+        }
         self.rebuild()?;
         let learned = self
             .knowledge
@@ -632,6 +695,7 @@ impl Adkra {
         master: AttributeIdx,
         slave: AttributeIdx,
         lower: bool,
+        local: bool,
     ) -> NewPrecondition {
         let slave_expr = table.attributes[slave.0].clone();
         let slave_function = fluent_names(&slave_expr)
@@ -681,8 +745,18 @@ impl Adkra {
         };
         let c0 = term(&c0_name);
         let c1 = term(&c1_name);
-        let init = [&c0, &c1]
+        let mut functions = vec![(c0_name, typed.clone()), (c1_name, typed.clone())];
+        let range = local.then(|| {
+            let (lo_name, hi_name) = (unique("lo"), unique("hi"));
+            let range = (term(&lo_name), term(&hi_name));
+            functions.push((lo_name, typed.clone()));
+            functions.push((hi_name, typed.clone()));
+            range
+        });
+        let init = [Some(&c0), Some(&c1)]
             .into_iter()
+            .chain(range.iter().flat_map(|(lo, hi)| [Some(lo), Some(hi)]))
+            .flatten()
             .filter_map(|it| grounding.ground_fluent(it))
             .collect();
         NewPrecondition {
@@ -692,7 +766,8 @@ impl Adkra {
             master: table.attributes[master.0].clone(),
             c0,
             c1,
-            functions: vec![(c0_name, typed.clone()), (c1_name, typed)],
+            range,
+            functions,
             init,
         }
     }

@@ -201,6 +201,9 @@ pub struct Adkra {
     confirmed_version: Option<KbVersionId>,
     current_version: Option<KbVersionId>,
     successes: BTreeMap<String, Vec<Execution>>,
+    /// Every failure per action, refined or only recorded: what a learned
+    /// line must keep excluding.
+    failures: BTreeMap<String, Vec<Execution>>,
     /// Failure values refined on each bound, for the version space.
     bound_failures: BTreeMap<BoundTarget, Vec<f64>>,
     /// Collective failures per (action, master, slave).
@@ -255,6 +258,7 @@ impl Adkra {
             confirmed_version: None,
             current_version: None,
             successes: BTreeMap::new(),
+            failures: BTreeMap::new(),
             bound_failures: BTreeMap::new(),
             pair_failures: BTreeMap::new(),
             pending: Vec::new(),
@@ -432,7 +436,13 @@ impl Adkra {
                 self.validate_pending(&action, execution, &mut events)?;
                 self.drop_contradicted(&action, execution, &mut events)?;
             }
-            Outcome::Failed => self.on_failure(&action, execution, &mut events)?,
+            Outcome::Failed => {
+                self.failures
+                    .entry(action.clone())
+                    .or_default()
+                    .push(execution.clone());
+                self.on_failure(&action, execution, &mut events)?
+            }
         }
         Ok(events)
     }
@@ -456,7 +466,17 @@ impl Adkra {
                     action,
                 }
             }
-            Outcome::Failed | Outcome::FailedUnknown => Event::Ignored {
+            Outcome::Failed => {
+                self.failures
+                    .entry(action)
+                    .or_default()
+                    .push(execution.clone());
+                Event::Ignored {
+                    execution: id,
+                    reason: "recorded without ADKRA".into(),
+                }
+            }
+            Outcome::FailedUnknown => Event::Ignored {
                 execution: id,
                 reason: "recorded without ADKRA".into(),
             },

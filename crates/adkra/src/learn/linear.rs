@@ -10,10 +10,18 @@
 //! halfway towards the nearest excluded failure, a maximum-margin separator
 //! among the lines parallel to that edge, so a success on the hull edge stays
 //! admitted and sensor noise on either side has room.
+//!
+//! A failure inside the convex hull of the successes (the success region is
+//! not convex there) has no such line. [`fit_local_line`] then separates it
+//! from its neighbourhood only: the line through an edge of the hull of its
+//! nearest successes, restricted to an interval of the master (a
+//! precondition `(imply (and (>= x lo) (<= x hi)) (> y line))`), so the
+//! successes elsewhere, which the line would cut, are not its business.
 
-use crate::detect::collective_hull;
+use crate::detect::{collective_hull, nearest_successes};
 
-/// `y > c0 + c1 * x` (`lower`) or `y < c0 + c1 * x`.
+/// `y > c0 + c1 * x` (`lower`) or `y < c0 + c1 * x`, everywhere or only
+/// for `x` in `range`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LineFit {
     /// Whether the line is a lower limit of `y`.
@@ -22,6 +30,8 @@ pub struct LineFit {
     pub c0: f64,
     /// Slope.
     pub c1: f64,
+    /// The closed interval of `x` the line holds on (`None`: every `x`).
+    pub range: Option<(f64, f64)>,
 }
 
 impl LineFit {
@@ -57,6 +67,9 @@ impl LineFit {
 
     /// Whether `(x, y)` satisfies the learned constraint.
     pub fn admits(&self, x: f64, y: f64) -> bool {
+        if self.range.is_some_and(|(lo, hi)| x < lo || x > hi) {
+            return true;
+        }
         if self.lower {
             y > self.at(x)
         } else {
@@ -86,7 +99,12 @@ pub fn fit_line(
         let c1 = (b.1 - a.1) / (b.0 - a.0);
         let c0 = a.1 - c1 * a.0;
         let lower = centroid_y > c0 + c1 * centroid_x;
-        let line = LineFit { lower, c0, c1 };
+        let line = LineFit {
+            lower,
+            c0,
+            c1,
+            range: None,
+        };
         // Vertical gap of a failure beyond the line (positive: excluded).
         let gap = |(x, y): (f64, f64)| {
             if lower {
@@ -119,4 +137,125 @@ pub fn fit_line(
     let shift = min_gap / 2.0;
     line.c0 += if line.lower { -shift } else { shift };
     Some(line)
+}
+
+/// How many of the nearest successes make a failure's neighbourhood for
+/// [`fit_local_line`] and the collective detector's local test: enough for
+/// a hull with edges on every side of the failure, few enough that the
+/// curvature of the region between them is small.
+pub const LOCAL_NEIGHBOURS: usize = 8;
+
+/// A line restricted to an interval of `x` that excludes `current`, a
+/// failure inside the hull of all successes, and admits every success in
+/// its interval; `None` when its neighbourhood does not separate it.
+///
+/// The candidates are the non-vertical edges of the hull of the
+/// [`LOCAL_NEIGHBOURS`] successes nearest to `current` (both axes
+/// normalised by the successes' spread) that have the failure outside.
+/// Each is moved halfway towards the failure, like [`fit_line`]'s, and
+/// holds on the `x` interval its end points and the failure span, widened
+/// over the successes next along `x` for as long as it admits them and
+/// stopped halfway to the first one it would exclude. The candidate whose
+/// interval excludes the most recorded failures wins (ties: the larger gap
+/// to `current`).
+pub fn fit_local_line(
+    successes: &[(f64, f64)],
+    failures: &[(f64, f64)],
+    current: (f64, f64),
+) -> Option<LineFit> {
+    let local = nearest_successes(successes, current, LOCAL_NEIGHBOURS);
+    let hull = collective_hull(local.clone());
+    if hull.len() < 3 {
+        return None;
+    }
+    let centroid_x = local.iter().map(|it| it.0).sum::<f64>() / local.len() as f64;
+    let centroid_y = local.iter().map(|it| it.1).sum::<f64>() / local.len() as f64;
+    let mut by_x: Vec<(f64, f64)> = successes.to_vec();
+    by_x.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut best: Option<(usize, f64, LineFit)> = None;
+    for idx in 0..hull.len() {
+        let (a, b) = (hull[idx], hull[(idx + 1) % hull.len()]);
+        if (b.0 - a.0).abs() < f64::EPSILON {
+            continue;
+        }
+        let c1 = (b.1 - a.1) / (b.0 - a.0);
+        let c0 = a.1 - c1 * a.0;
+        let lower = centroid_y > c0 + c1 * centroid_x;
+        let mut line = LineFit {
+            lower,
+            c0,
+            c1,
+            range: None,
+        };
+        let gap = line.gap(current);
+        if gap <= 0.0 {
+            continue;
+        }
+        line.c0 += if lower { -gap / 2.0 } else { gap / 2.0 };
+        let Some(range) = widest_range(&line, &by_x, [a.0, b.0, current.0]) else {
+            continue;
+        };
+        line.range = Some(range);
+        let excluded = failures
+            .iter()
+            .chain(std::iter::once(&current))
+            .filter(|(x, y)| !line.admits(*x, *y))
+            .count();
+        let better = match &best {
+            None => true,
+            Some((n_best, gap_best, _)) => {
+                excluded > *n_best || (excluded == *n_best && gap > *gap_best)
+            }
+        };
+        if better {
+            best = Some((excluded, gap, line));
+        }
+    }
+    best.map(|(_, _, line)| line)
+}
+
+impl LineFit {
+    /// How far `(x, y)` is beyond the unrestricted line, along `y`
+    /// (positive: excluded).
+    fn gap(&self, (x, y): (f64, f64)) -> f64 {
+        if self.lower {
+            self.at(x) - y
+        } else {
+            y - self.at(x)
+        }
+    }
+}
+
+/// The interval of `x` around `core` (whose span it contains) on which
+/// `line` admits every success, widened over the successes' distinct `x`
+/// values in turn and ending halfway to the first one where it would
+/// exclude a success; `None` when a success inside the core span is
+/// excluded.
+fn widest_range(line: &LineFit, by_x: &[(f64, f64)], core: [f64; 3]) -> Option<(f64, f64)> {
+    let lo = core.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = core.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let excluded = |point: &(f64, f64)| line.gap(*point) >= 0.0;
+    if by_x
+        .iter()
+        .any(|it| (lo..=hi).contains(&it.0) && excluded(it))
+    {
+        return None;
+    }
+    // `by_x` is sorted by x; a column excludes if any of its successes does.
+    let widen = |start: f64, column_xs: &mut dyn Iterator<Item = f64>| {
+        let mut end = start;
+        for x in column_xs {
+            let cut = by_x.iter().any(|it| it.0 == x && excluded(it));
+            if cut {
+                return (end + x) / 2.0;
+            }
+            end = x;
+        }
+        end
+    };
+    let mut xs: Vec<f64> = by_x.iter().map(|it| it.0).collect();
+    xs.dedup();
+    let range_lo = widen(lo, &mut xs.iter().rev().copied().filter(|it| *it < lo));
+    let range_hi = widen(hi, &mut xs.iter().copied().filter(|it| *it > hi));
+    Some((range_lo, range_hi))
 }

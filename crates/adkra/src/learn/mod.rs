@@ -52,7 +52,7 @@
 
 mod linear;
 
-pub use linear::{fit_line, LineFit};
+pub use linear::{fit_line, fit_local_line, LineFit, LOCAL_NEIGHBOURS};
 
 use crate::attributes::BoundKind;
 use crate::config::LearnerKind;

@@ -164,6 +164,7 @@ fn steep_line_moves_along_its_normal_by_at_most_the_larger_margin() {
         lower: true,
         c0: -1000.0,
         c1: 51.0,
+        range: None,
     };
     let mut shifted = original;
     shifted.shift_by_noise(2.0, 0.2);
@@ -184,7 +185,71 @@ fn flat_line_moves_by_the_slave_margin() {
         lower: false,
         c0: 5.0,
         c1: 0.0,
+        range: None,
     };
     line.shift_by_noise(2.0, 0.2);
     assert!((line.c0 - 4.8).abs() < 1e-12, "c0 {}", line.c0);
+}
+
+#[test]
+fn local_line_excludes_a_failure_inside_the_hull_and_no_success() {
+    use crate::fixtures::{SEED9_FAILURES, SEED9_SUCCESSES};
+    let successes = SEED9_SUCCESSES.to_vec();
+    for failure in SEED9_FAILURES {
+        assert_eq!(fit_line(&successes, &[], failure), None, "{failure:?}");
+        let fit = fit_local_line(&successes, &[], failure).unwrap();
+        assert!(fit.lower, "{fit:?}");
+        let (lo, hi) = fit.range.unwrap();
+        assert!(lo <= failure.0 && failure.0 <= hi, "{fit:?}");
+        assert!(!fit.admits(failure.0, failure.1), "{failure:?}: {fit:?}");
+        for (x, y) in &successes {
+            assert!(fit.admits(*x, *y), "success ({x}, {y}): {fit:?}");
+        }
+        // Outside its interval the line holds nothing back.
+        assert!(fit.admits(hi + 0.1, -30.0) && fit.admits(lo - 0.1, -30.0));
+    }
+}
+
+#[test]
+fn local_line_prefers_the_edge_that_excludes_more_failures() {
+    use crate::fixtures::{SEED9_FAILURES, SEED9_SUCCESSES};
+    let [first, second] = SEED9_FAILURES;
+    let fit = fit_local_line(&SEED9_SUCCESSES, &[second], first).unwrap();
+    let alone = fit_local_line(&SEED9_SUCCESSES, &[], first).unwrap();
+    let excluded = |fit: &LineFit| {
+        SEED9_FAILURES
+            .iter()
+            .filter(|(x, y)| !fit.admits(*x, *y))
+            .count()
+    };
+    assert!(excluded(&fit) >= excluded(&alone), "{fit:?} vs {alone:?}");
+}
+
+#[test]
+fn local_line_interval_ends_at_a_success_or_halfway_to_one() {
+    use crate::fixtures::{SEED9_FAILURES, SEED9_SUCCESSES};
+    let fit = fit_local_line(&SEED9_SUCCESSES, &[], SEED9_FAILURES[0]).unwrap();
+    let (lo, hi) = fit.range.unwrap();
+    let xs: Vec<f64> = SEED9_SUCCESSES.iter().map(|it| it.0).collect();
+    let on_grid = |end: f64| {
+        xs.contains(&end)
+            || xs
+                .iter()
+                .any(|a| xs.iter().any(|b| ((a + b) / 2.0 - end).abs() < 1e-9))
+    };
+    assert!(on_grid(lo) && on_grid(hi), "{fit:?}");
+    // Widened until the next success along x would be cut off.
+    let next_above = xs
+        .iter()
+        .copied()
+        .filter(|it| *it > hi)
+        .fold(f64::INFINITY, f64::min);
+    if next_above.is_finite() {
+        assert!(
+            SEED9_SUCCESSES
+                .iter()
+                .any(|it| it.0 == next_above && it.1 <= fit.at(it.0)),
+            "{fit:?} stops before {next_above}"
+        );
+    }
 }

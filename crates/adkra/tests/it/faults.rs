@@ -171,10 +171,12 @@ fn density_detector_sees_through_a_noisy_success() {
 /// (distance planned at 18 cm, readings scattering by the placement and
 /// camera noise) once fitted a 51 deg/cm line whose 2 cm distance margin
 /// moved it past every success at 18 cm, so the refined KB refused every
-/// task. The line is not learned now, and the KB still admits the
-/// experiment's planned 18 cm at an angle that succeeded.
+/// task. With every failure of the replay counted against the candidate
+/// lines, a line the successes' spread resolves is learned instead (rule
+/// "line support" refused the steep one before), and the KB still admits
+/// the experiment's planned 18 cm at an angle that succeeded.
 #[test]
-fn a_line_whose_margin_band_holds_most_successes_is_not_learned() {
+fn the_noisy_angle_replay_learns_no_line_steeper_than_its_spread_resolves() {
     let domain = corpus("domain.pddl");
     let problem = corpus("faults/angle.pddl");
     let jsonl = data("angle-noisy-seed17.jsonl");
@@ -187,16 +189,62 @@ fn a_line_whose_margin_band_holds_most_successes_is_not_learned() {
     config.margin.insert("dist_to".into(), 2.0);
     config.margin.insert("hwangle".into(), 0.2);
     let run = run(&domain, &problem, &jsonl, config);
-    let changes = run.engine.changes();
-    assert!(
-        !changes
-            .iter()
-            .any(|it| matches!(it, Change::Precondition(_))),
-        "{changes:?}"
+    let bounds = run.engine.kb_bounds();
+    let bound = |name: &str| bounds.get(name).copied();
+    let slope = bound("(grip_hwangle_c1 nao)").unwrap_or(0.0);
+    assert!(slope.abs() < 10.0, "a steep line was learned: {bounds:?}");
+    // -10 deg at 18 cm succeeded in the replay.
+    let line_at_18 =
+        bound("(grip_hwangle_c0 nao)").map_or(f64::NEG_INFINITY, |c0| c0 + slope * 18.0);
+    let lower = bound("(minhwangle nao)").unwrap_or(-29.0).max(line_at_18);
+    assert!(lower < -10.0, "18 cm at -10 deg is refused: {bounds:?}");
+}
+
+/// Rule "local line": the successes of the noise-free collective
+/// experiment at seed 9 and its two failures inside their convex hull (the
+/// simulator's lower angle edge bends the wrong way between 20 and 22 cm).
+/// No line over all distances excludes them; a line on an interval of the
+/// distance does, written as an `imply`, and the planner refuses the failed
+/// grips and still makes the grip just above them.
+#[test]
+fn failures_inside_the_hull_of_the_successes_get_local_lines() {
+    let domain = corpus("domain.pddl");
+    let problem = corpus("faults/collective.pddl");
+    let jsonl = data("collective-bent.jsonl");
+    let config = Config {
+        detector: DetectorKind::Collective,
+        learner: LearnerKind::Paper,
+        ..Config::default()
+    };
+    let run = run(&domain, &problem, &jsonl, config);
+    let snapshot = format!(
+        "--- refinements\n{}--- domain\n{}--- problem\n{}",
+        report_lines(&run.engine),
+        run.domain,
+        run.problem
     );
-    let refused_line = run.events.iter().any(|it| {
-        matches!(it, adkra::Event::NotRefined { reason, .. }
-            if reason.contains("excludes most of the successes"))
-    });
-    assert!(refused_line, "{:#?}", run.events);
+    insta::assert_snapshot!("collective-bent-paper", snapshot);
+    assert!(run.domain.contains("(imply"), "{}", run.domain);
+    assert!(run.domain.contains(":disjunctive-preconditions"));
+    let grips = |distance: f64, angle: f64| {
+        let problem = run
+            .problem
+            .replace(
+                "(= (dist_to wp2 wp1) 21)",
+                &format!("(= (dist_to wp2 wp1) {distance})"),
+            )
+            .replace(
+                "(= (hwangle nao) -20)",
+                &format!("(= (hwangle nao) {angle})"),
+            );
+        let (domain, problem) = crate::parse(&run.domain, &problem);
+        let outcome = planner::solve(&domain, &problem, &planner::Config::default());
+        match outcome.status {
+            planner::Status::Solved { .. } => true,
+            planner::Status::Unsolvable => false,
+            other => panic!("({distance}, {angle}): {other:?}"),
+        }
+    };
+    assert!(!grips(20.8, -7.8) && !grips(22.0, -4.8));
+    assert!(grips(20.8, -7.0) && grips(22.3, -3.5));
 }

@@ -1,6 +1,7 @@
 //! The noise-free targets, on more than the default seed: the
 //! repeat pass of the collective and group scenarios (the curved success
-//! region, the ones that used to miss at seeds 2 and 8) has no failure, and
+//! region, the ones that used to miss at seeds 2 and 8, and at 3, 9 and 20
+//! where the region is not even convex) has no failure, and
 //! Table 1's precision and TPR are at least 98%. Full 100-episode runs:
 //! the property is about the procedure, not a shortened one.
 //! `cargo xtask bench experiment --seeds 1-10` measures all seeds and the
@@ -20,7 +21,7 @@ fn run(scenario: KitchenScenario, seed: u64) -> ScenarioResult {
 
 #[test]
 fn noise_free_targets_hold_beyond_the_default_seed() {
-    for seed in [2, 8] {
+    for seed in [2, 3, 8, 9, 20] {
         for scenario in [KitchenScenario::Collective, KitchenScenario::Group] {
             let result = run(scenario, seed);
             let detection = result.detection();
