@@ -35,7 +35,7 @@ pub struct Args {
     /// `--extra=--learner=version-space`), repeatable.
     #[arg(long, allow_hyphen_values = true)]
     extra: Vec<String>,
-    /// Our binary (default: target/release/pddl-refine).
+    /// Our binary (default: target/release/pddl-refine, rebuilt first).
     #[arg(long)]
     ours: Option<PathBuf>,
     /// Seeds run at a time.
@@ -118,15 +118,9 @@ pub fn run(args: Args) -> Result<(), TaskError> {
         )));
     }
     let root = crate::workspace_root();
-    let ours = args
-        .ours
-        .clone()
-        .unwrap_or_else(|| root.join("target/release/pddl-refine"));
+    let ours = crate::ours_binary(args.ours.clone())?;
     if !ours.is_file() {
-        return Err(TaskError(format!(
-            "`{}` not found: run `cargo build --release` first (or pass --ours)",
-            ours.display()
-        )));
+        return Err(TaskError(format!("`{}` not found", ours.display())));
     }
     let stamp = crate::timestamp();
     let out_dir = root.join(format!("target/bench/experiment-{stamp}"));

@@ -47,7 +47,7 @@ pub struct Args {
     /// and use them where --enhsp/--lpg are not given.
     #[arg(long)]
     fetch_peers: bool,
-    /// Our planner's binary (default: target/release/pddl-refine).
+    /// Our planner's binary (default: target/release/pddl-refine, rebuilt first).
     #[arg(long)]
     ours: Option<PathBuf>,
     /// Runs at a time. Keep 1 for fair timings on a small machine.
@@ -273,13 +273,9 @@ pub fn run(args: Args) -> Result<(), TaskError> {
 /// Ours first, then the peers the flags ask for.
 fn planners(args: &Args) -> Result<Vec<Planner>, TaskError> {
     let root = crate::workspace_root();
-    let ours_binary = args
-        .ours
-        .clone()
-        .unwrap_or_else(|| root.join("target/release/pddl-refine"));
     let mut res = Vec::new();
     if !args.skip_ours {
-        res.push(peers::ours(&ours_binary)?);
+        res.push(peers::ours(&crate::ours_binary(args.ours.clone())?)?);
     }
     let fetched = if args.fetch_peers {
         Some(peers::fetch(&root.join("target/peers"))?)

@@ -104,6 +104,28 @@ pub fn workspace_root() -> PathBuf {
         .unwrap_or_else(|| manifest_dir.to_path_buf())
 }
 
+/// Our binary: `explicit` as given, else the workspace's release build,
+/// rebuilt first so a benchmark never measures a stale binary (a sweep
+/// once reported the previous commit's numbers that way).
+pub fn ours_binary(explicit: Option<PathBuf>) -> Result<PathBuf, TaskError> {
+    if let Some(path) = explicit {
+        return Ok(path);
+    }
+    let root = workspace_root();
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let status = std::process::Command::new(cargo)
+        .args(["build", "--release", "--quiet", "--bin", "pddl-refine"])
+        .current_dir(&root)
+        .status()
+        .map_err(|err| TaskError(format!("running cargo build --release: {err}")))?;
+    if !status.success() {
+        return Err(TaskError(format!(
+            "cargo build --release failed ({status})"
+        )));
+    }
+    Ok(root.join("target/release/pddl-refine"))
+}
+
 /// `<workspace root>/../shared/benchmarks/numeric`, or `explicit` when
 /// given. A git worktree sits one level deeper than the main checkout
 /// (`/work/wt/NAME` beside `/work/main`), so further ancestors are tried

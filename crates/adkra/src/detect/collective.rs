@@ -110,12 +110,15 @@ fn pair_anomaly(
     }
     let xs: Vec<f64> = pairs.iter().map(|it| it.0).collect();
     let ys: Vec<f64> = pairs.iter().map(|it| it.1).collect();
-    let in_range = |values: &[f64], value: f64| {
+    // Within the resolution, as `range_anomalies` counts "beyond": a
+    // reading equal to the TD's extreme but for rounding (-14.900000000000006
+    // against -14.899999999999999, noise-free seed 13) was neither.
+    let in_range = |values: &[f64], value: f64, resolution: f64| {
         let min = values.iter().copied().fold(f64::INFINITY, f64::min);
         let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        (min..=max).contains(&value)
+        (min - resolution..=max + resolution).contains(&value)
     };
-    if !in_range(&xs, x) || !in_range(&ys, y) {
+    if !in_range(&xs, x, input.resolution[first]) || !in_range(&ys, y, input.resolution[second]) {
         return None;
     }
     let (x_min, y_min) = (

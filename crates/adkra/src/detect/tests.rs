@@ -204,3 +204,26 @@ fn collective_finds_a_pair_inside_the_hull_but_outside_its_neighbourhood() {
     };
     assert!(detector.detect(&input).is_empty());
 }
+
+#[test]
+fn a_value_at_the_td_extreme_but_for_rounding_is_still_tested_as_a_pair() {
+    // Noise-free seed 13: the failed angle read -14.900000000000006, the
+    // lowest success -14.899999999999999; the pair is far outside the hull.
+    let td: &[&[f64]] = &[
+        &[15.6, -14.899999999999999],
+        &[18.6, -14.1],
+        &[16.0, -1.0],
+        &[21.6, -5.1],
+        &[22.5, -1.6],
+    ];
+    let detector = CollectiveDetector {
+        point: DensityDetector {
+            k: 3,
+            threshold: 3.0,
+        },
+    };
+    assert_eq!(
+        detect(&detector, td, &[22.4, -14.900000000000006]),
+        [(0, AnomalyKind::Collective)]
+    );
+}
