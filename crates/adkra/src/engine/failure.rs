@@ -366,10 +366,13 @@ impl Adkra {
                     attribute,
                     targets: vec![ground.target.clone()],
                     learned: None,
+                    // A success planned under this bound and read within
+                    // the noise margin beyond it was inside it: what the
+                    // margin stands for is the planned-vs-read distance.
                     check: PendingCheck::Bound {
                         kind,
                         bound: learned.value,
-                        resolution: problem.resolution,
+                        resolution: problem.resolution + problem.noise,
                     },
                 });
                 self.reports.push(report.clone());
@@ -463,6 +466,7 @@ impl Adkra {
                 .count()
         };
         let admitted_unmoved = admitted(&fit);
+        let unmoved_c0 = fit.c0;
         fit.shift_by_noise(
             self.config.margin_of(&master_name),
             self.config.margin_of(&slave_name),
@@ -676,6 +680,7 @@ impl Adkra {
             check: PendingCheck::Line {
                 master: master_name,
                 fit,
+                slack: (fit.c0 - unmoved_c0).abs(),
             },
         });
         for report in reports {

@@ -180,6 +180,9 @@ enum PendingCheck {
     Line {
         master: String,
         fit: LineFit,
+        /// How far the noise margin moved the line (along the slave): a
+        /// success that far beyond it was planned inside it.
+        slack: f64,
     },
 }
 

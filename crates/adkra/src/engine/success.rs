@@ -47,8 +47,12 @@ impl Adkra {
                     BoundKind::Lower { .. } => value >= bound - resolution,
                     BoundKind::Equal => true,
                 },
-                PendingCheck::Line { master, fit } => match value_of(master) {
-                    Some(master_value) => fit.admits(master_value, value),
+                PendingCheck::Line { master, fit, slack } => match value_of(master) {
+                    Some(master_value) => {
+                        let mut unmoved = *fit;
+                        unmoved.c0 += if fit.lower { -slack } else { *slack };
+                        unmoved.admits(master_value, value)
+                    }
                     None => {
                         idx += 1;
                         continue;

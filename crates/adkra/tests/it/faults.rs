@@ -248,3 +248,49 @@ fn failures_inside_the_hull_of_the_successes_get_local_lines() {
     assert!(!grips(20.8, -7.8) && !grips(22.0, -4.8));
     assert!(grips(20.8, -7.0) && grips(22.3, -3.5));
 }
+
+/// A bound refined with a noise margin is confirmed by a success read
+/// within that margin beyond it: the success was planned inside the bound
+/// (it was in force), and the margin is what lies between a planned value
+/// and a reading. Noisy seed 18's collective experiment rejected `mindis`
+/// 16.73 by a success read at 15.5 and repeated two placement-short grips.
+#[test]
+fn a_success_read_within_the_noise_margin_confirms_a_refined_bound() {
+    let domain = corpus("domain.pddl");
+    let problem = corpus("faults/distance.pddl");
+    let grip = |distance: f64, outcome: &str| {
+        format!(
+            r#"{{"action": "grip", "args": ["nao", "redcup", "wp2", "wp1", "grp"], "outcome": "{outcome}", "observed": {{"(dist_to wp2 wp1)": {distance}, "(hwangle nao)": -10}}}}"#
+        )
+    };
+    let lines = |last_success: f64| {
+        let mut res: Vec<String> = [16.0, 17.5, 19.0, 20.5, 22.0]
+            .iter()
+            .map(|it| grip(*it, "succeeded"))
+            .collect();
+        res.push(grip(14.7, "failed"));
+        res.push(grip(last_success, "succeeded"));
+        res.join("\n") + "\n"
+    };
+    let status_of_mindis = |last_success: f64| {
+        let mut config = Config {
+            detector: DetectorKind::Collective,
+            learner: LearnerKind::Paper,
+            ..Config::default()
+        };
+        config.margin.insert("dist_to".into(), 2.0);
+        let run = run(&domain, &problem, &lines(last_success), config);
+        let statuses: Vec<String> = run
+            .engine
+            .reports()
+            .iter()
+            .filter(|it| it.bound == "(mindis grp)")
+            .map(|it| format!("{} {}", it.new_value, it.status))
+            .collect();
+        statuses.join(", ")
+    };
+    // Read 1.2 cm below the refined 16.7: within the 2 cm margin.
+    assert_eq!(status_of_mindis(15.5), "16.7 temporary, 16.7 confirmed");
+    // Read 2.7 cm below it: beyond the margin, the refinement was wrong.
+    assert_eq!(status_of_mindis(14.0), "16.7 temporary, 16.7 rejected");
+}

@@ -1,6 +1,6 @@
 //! The noise-free targets, on more than the default seed: the
 //! repeat pass of the collective and group scenarios (the curved success
-//! region, the ones that used to miss at seeds 2 and 8, and at 3, 9 and 20
+//! region, the ones that used to miss at seeds 2 and 8, and at 3, 9, 13 and 20
 //! where the region is not even convex) has no failure, and
 //! Table 1's precision and TPR are at least 98%. Full 100-episode runs:
 //! the property is about the procedure, not a shortened one.
@@ -21,7 +21,7 @@ fn run(scenario: KitchenScenario, seed: u64) -> ScenarioResult {
 
 #[test]
 fn noise_free_targets_hold_beyond_the_default_seed() {
-    for seed in [2, 3, 8, 9, 20] {
+    for seed in [2, 3, 8, 9, 13, 20] {
         for scenario in [KitchenScenario::Collective, KitchenScenario::Group] {
             let result = run(scenario, seed);
             let detection = result.detection();
@@ -32,4 +32,27 @@ fn noise_free_targets_hold_beyond_the_default_seed() {
             assert!(detection.tpr.is_none_or(|it| it >= 0.98), "{label}");
         }
     }
+}
+
+/// The noisy targets at the seeds that used to miss them (seed 18's
+/// collective experiment: 5 repeat failures, two placement-short grips that
+/// a rejected `mindis` let through and three past a loose learned line).
+#[test]
+fn noisy_targets_hold_at_the_seed_that_missed_them() {
+    let config = KitchenConfig {
+        episodes: 100,
+        seed: 18,
+        noise: true,
+        ..KitchenConfig::default()
+    };
+    let result = run_kitchen_collective(KitchenScenario::Collective, &config, &mut |_, _| {});
+    let detection = result.detection();
+    let label = format!("{}: {detection:?}", result.name);
+    assert!(result.without.failures > 0, "{label}");
+    assert!(
+        result.repeat.failures <= 3,
+        "{label}, {} repeat failures",
+        result.repeat.failures
+    );
+    assert!(detection.precision.is_none_or(|it| it >= 0.90), "{label}");
 }
