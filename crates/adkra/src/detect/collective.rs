@@ -143,10 +143,23 @@ fn pair_anomaly(
         let local_tolerance = tolerance
             .max(noise(first, x_scale))
             .max(noise(second, y_scale));
-        let local = nearest_successes(&pairs, (x, y), crate::learn::LOCAL_NEIGHBOURS);
-        let local_hull = convex_hull(local.into_iter().map(normalise).collect());
-        distance = distance_outside(&local_hull, normalise((x, y)));
-        if local_hull.len() < 3 || distance <= local_tolerance {
+        distance = crate::learn::LOCAL_NEIGHBOURS
+            .iter()
+            .filter_map(|k| {
+                let local = nearest_successes(&pairs, (x, y), *k);
+                let local_hull = convex_hull(local.into_iter().map(normalise).collect());
+                (local_hull.len() >= 3).then(|| distance_outside(&local_hull, normalise((x, y))))
+            })
+            .fold(0.0, f64::max);
+        // Only a failure on the edge of the region: a line through that
+        // local edge must separate it from every success the line's
+        // interval spans (with either attribute as the master), or the
+        // failure is among successes, as a small neighbourhood on one side
+        // of an interior point would make it look.
+        let swap = |points: &[(f64, f64)]| points.iter().map(|it| (it.1, it.0)).collect::<Vec<_>>();
+        let separable = crate::learn::fit_local_line(&pairs, &[], (x, y)).is_some()
+            || crate::learn::fit_local_line(&swap(&pairs), &[], (y, x)).is_some();
+        if distance <= local_tolerance || !separable {
             return None;
         }
     }

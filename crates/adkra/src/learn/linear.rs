@@ -140,10 +140,12 @@ pub fn fit_line(
 }
 
 /// How many of the nearest successes make a failure's neighbourhood for
-/// [`fit_local_line`] and the collective detector's local test: enough for
-/// a hull with edges on every side of the failure, few enough that the
-/// curvature of the region between them is small.
-pub const LOCAL_NEIGHBOURS: usize = 8;
+/// [`fit_local_line`] and the collective detector's local test, largest
+/// first: the larger the neighbourhood, the longer the edge a line follows;
+/// the smaller, the less of the region's curvature lies between its
+/// successes (noise-free seed 29: a failure inside the hull of its 8
+/// nearest successes was outside that of its 4 nearest).
+pub const LOCAL_NEIGHBOURS: [usize; 3] = [8, 6, 4];
 
 /// A line restricted to an interval of `x` that excludes `current`, a
 /// failure inside the hull of all successes, and admits every success in
@@ -157,13 +159,24 @@ pub const LOCAL_NEIGHBOURS: usize = 8;
 /// over the successes next along `x` for as long as it admits them and
 /// stopped halfway to the first one it would exclude. The candidate whose
 /// interval excludes the most recorded failures wins (ties: the larger gap
-/// to `current`).
+/// to `current`). The largest neighbourhood that yields a line is used.
 pub fn fit_local_line(
     successes: &[(f64, f64)],
     failures: &[(f64, f64)],
     current: (f64, f64),
 ) -> Option<LineFit> {
-    let local = nearest_successes(successes, current, LOCAL_NEIGHBOURS);
+    LOCAL_NEIGHBOURS
+        .iter()
+        .find_map(|k| fit_in_neighbourhood(successes, failures, current, *k))
+}
+
+fn fit_in_neighbourhood(
+    successes: &[(f64, f64)],
+    failures: &[(f64, f64)],
+    current: (f64, f64),
+    k: usize,
+) -> Option<LineFit> {
+    let local = nearest_successes(successes, current, k);
     let hull = collective_hull(local.clone());
     if hull.len() < 3 {
         return None;

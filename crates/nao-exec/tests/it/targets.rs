@@ -1,7 +1,7 @@
 //! The noise-free targets, on more than the default seed: the
-//! repeat pass of the collective and group scenarios (the curved success
-//! region, the ones that used to miss at seeds 2 and 8, and at 3, 9, 13 and 20
-//! where the region is not even convex) has no failure, and
+//! repeat pass of the collective and group scenarios has no failure at the
+//! seeds that used to miss (2 and 8: the curved success region; 3, 9, 13,
+//! 20, 26 and 29: where it is not even convex), and
 //! Table 1's precision and TPR are at least 98%. Full 100-episode runs:
 //! the property is about the procedure, not a shortened one.
 //! `cargo xtask bench experiment --seeds 1-10` measures all seeds and the
@@ -21,7 +21,7 @@ fn run(scenario: KitchenScenario, seed: u64) -> ScenarioResult {
 
 #[test]
 fn noise_free_targets_hold_beyond_the_default_seed() {
-    for seed in [2, 3, 8, 9, 13, 20] {
+    for seed in [2, 3, 8, 9, 13, 20, 26, 29] {
         for scenario in [KitchenScenario::Collective, KitchenScenario::Group] {
             let result = run(scenario, seed);
             let detection = result.detection();
