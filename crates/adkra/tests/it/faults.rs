@@ -294,3 +294,68 @@ fn a_success_read_within_the_noise_margin_confirms_a_refined_bound() {
     // Read 2.7 cm below it: beyond the margin, the refinement was wrong.
     assert_eq!(status_of_mindis(14.0), "16.7 temporary, 16.7 rejected");
 }
+
+/// Rule "line support", on its own: the distance is planned at 18 cm and
+/// scatters by a few millimetres only, so the hull edge that excludes the
+/// failure is steep (5.5 deg/cm); the distance's 2 cm margin, seen through
+/// that slope, would move the line by some 11 degrees, past most of the
+/// successes. The line is not learned.
+#[test]
+fn a_line_whose_margin_band_holds_most_successes_is_not_learned() {
+    let domain = corpus("domain.pddl");
+    let problem = corpus("faults/angle.pddl");
+    let grip = |distance: f64, angle: f64, outcome: &str| {
+        format!(
+            r#"{{"action": "grip", "args": ["nao", "redcup", "wp2", "wp1", "grp"], "outcome": "{outcome}", "observed": {{"(dist_to wp2 wp1)": {distance}, "(hwangle nao)": {angle}}}}}"#
+        )
+    };
+    let successes = [
+        (17.75, -14.0),
+        (18.3, -11.0),
+        (18.0, -9.0),
+        (17.8, -6.0),
+        (18.2, -3.0),
+        (17.9, -1.0),
+        (18.0, -5.0),
+        (17.9, -10.0),
+    ];
+    let mut lines: Vec<String> = successes
+        .iter()
+        .map(|(d, a)| grip(*d, *a, "succeeded"))
+        .collect();
+    lines.push(grip(18.25, -13.0, "failed"));
+    let jsonl = lines.join("\n") + "\n";
+    let mut config = Config {
+        detector: DetectorKind::Collective,
+        learner: LearnerKind::Paper,
+        ..Config::default()
+    };
+    let run_with = |config: Config| run(&domain, &problem, &jsonl, config);
+    // Without a margin the line is learned: the failure is a pair anomaly.
+    let plain = run_with(config.clone());
+    assert!(
+        plain
+            .engine
+            .changes()
+            .iter()
+            .any(|it| matches!(it, Change::Precondition(_))),
+        "{:#?}",
+        plain.events
+    );
+    config.margin.insert("dist_to".into(), 2.0);
+    config.margin.insert("hwangle".into(), 0.2);
+    let noisy = run_with(config);
+    assert!(
+        !noisy
+            .engine
+            .changes()
+            .iter()
+            .any(|it| matches!(it, Change::Precondition(_))),
+        "{:?}",
+        noisy.engine.changes()
+    );
+    assert!(noisy.events.iter().any(|it| {
+        matches!(it, adkra::Event::NotRefined { reason, .. }
+            if reason.contains("excludes most of the successes"))
+    }));
+}
