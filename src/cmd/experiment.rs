@@ -260,7 +260,7 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
         .map_err(|err| CliError::io(&report_path, err))?;
 
     let mut summary = String::new();
-    for (noise, results) in &by_noise {
+    for (noise, results) in by_noise.iter().filter(|(_, results)| !results.is_empty()) {
         let label = if *noise {
             "kitchen, simulated NAO sensor noise"
         } else {

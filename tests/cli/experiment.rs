@@ -48,3 +48,37 @@ fn an_unknown_scenario_is_a_usage_error() {
         res.stderr
     );
 }
+
+/// The true-model backend on a benchmark with an injected fault: the
+/// default (paper) learner repairs delivery's non-strict `load <= limit`
+/// (it used to refuse the learned 3 as "already in the training data") and
+/// the repeat pass does not fail.
+#[test]
+fn the_benchmark_fault_is_repaired_by_the_default_learner() {
+    let Some(benchmarks) = crate::benchmarks() else {
+        return;
+    };
+    let dir = scratch("experiment-benchmark");
+    let out = dir.join("out");
+    let res = run(&[
+        "experiment",
+        "--scenario",
+        "benchmark:delivery",
+        "--benchmarks",
+        benchmarks.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    assert!(!res.stdout.contains("== kitchen"), "{}", res.stdout);
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let row = &report["scenarios"][0];
+    assert_eq!(row["name"], "benchmark:delivery", "{report}");
+    assert!(row["failures_without"].as_u64().unwrap() > 0, "{row}");
+    assert_eq!(row["failures_repeat"], 0, "{row}");
+    assert!(row.get("truth_undecided").is_some(), "{row}");
+    let refined =
+        std::fs::read_to_string(out.join("benchmark-delivery/refined-problem.pddl")).unwrap();
+    assert!(refined.contains("(= (load_limit bot1) 3)"), "{refined}");
+}

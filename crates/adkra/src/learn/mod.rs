@@ -33,8 +33,10 @@
 //!
 //! A learned value is rejected, and the KB reverts to the last confirmed
 //! version, when
-//! 1. (paper learner only) `LV in TD`: some TD value is within the
-//!    attribute's resolution of LV, the paper's literal test;
+//! 1. (paper learner only, strict comparisons only) `LV in TD`: some TD
+//!    value is within the attribute's resolution of LV, the paper's literal
+//!    test (its comparisons are strict, and a strict bound at a success's
+//!    value excludes it; a non-strict one admits it, and 3. covers it);
 //! 2. the refined constraint still admits the outlier (it would not have
 //!    prevented the failure); or
 //! 3. the refined constraint excludes a TD success by more than the
@@ -213,7 +215,17 @@ pub fn accept(
     problem: &BoundProblem<'_>,
     new_bound: f64,
 ) -> Result<(), Rejection> {
+    // The paper's "LV in TD" test guards its strict comparisons, where a
+    // bound equal to a success's value excludes that success; a non-strict
+    // bound there admits it (the delivery benchmark's `load <= limit`:
+    // outlier 4, success 3, LV 3 is the true limit), and the test below
+    // still rejects a bound that excludes a success.
+    let strict = matches!(
+        problem.kind,
+        BoundKind::Upper { strict: true } | BoundKind::Lower { strict: true }
+    );
     if learner == LearnerKind::Paper
+        && strict
         && problem
             .td
             .iter()

@@ -42,6 +42,8 @@ fn learned_value_for_every_comparison_and_learner() {
             22.0,
             Err(Rejection::InTrainingData),
         ),
+        // Non-strict: a bound at the success's value admits it.
+        (Paper, CompOp::Le, 23.0, &[], 22.0, Ok(())),
         (Safe, CompOp::Lt, 25.0, &[], 22.0, Ok(())),
         (Safe, CompOp::Le, 25.0, &[], 22.0, Ok(())),
         (VersionSpace, CompOp::Lt, 25.0, &[23.0, 26.0], 23.0, Ok(())),
@@ -57,6 +59,7 @@ fn learned_value_for_every_comparison_and_learner() {
             16.0,
             Err(Rejection::InTrainingData),
         ),
+        (Paper, CompOp::Ge, 15.0, &[], 16.0, Ok(())),
         (Safe, CompOp::Gt, 13.0, &[], 16.0, Ok(())),
         (Safe, CompOp::Ge, 13.0, &[], 16.0, Ok(())),
         (VersionSpace, CompOp::Gt, 12.0, &[14.0], 14.0, Ok(())),

@@ -103,10 +103,12 @@ pub fn run_benchmark(
         .map(|it| with_bound(it, fault.function, fault.truth_value))
         .collect();
     let truth_domain = domain.clone();
-    let truly_unsolvable = truths
+    let verdicts: Vec<Option<bool>> = truths
         .iter()
-        .filter(|truth| !super::solvable(&truth_domain, truth, &planner))
-        .count();
+        .map(|truth| super::solvable(&truth_domain, truth, &planner))
+        .collect();
+    let truly_unsolvable = verdicts.iter().filter(|it| **it == Some(false)).count();
+    let truth_undecided = verdicts.iter().filter(|it| it.is_none()).count();
     let mut robot = |_pass: Pass, index: usize| -> Result<Box<dyn Backend>, ExperimentError> {
         let backend = TrueModelBackend::new(truth_domain.clone(), truths[index].clone())
             .map_err(|it| ExperimentError::Model(it.to_string()))?;
@@ -124,5 +126,6 @@ pub fn run_benchmark(
     };
     let mut result = run_procedure(procedure, make_learner, store, on_episode)?;
     result.truly_unsolvable = Some(truly_unsolvable);
+    result.truth_undecided = Some(truth_undecided);
     Ok(result)
 }

@@ -312,30 +312,35 @@ pub fn run_kitchen(
     let mut result = run_procedure(procedure, make_learner, store, on_episode)?;
     result.paper = Some(scenario.paper_counts());
     let reference_arm = NaoSim::default();
-    let truly_unsolvable = episodes
+    // Per episode: can the true robot do it (`None`: the planner could not
+    // tell within its limits).
+    let verdicts: Vec<Option<bool>> = episodes
         .iter()
         .zip(&truths)
-        .filter(|(episode, truth)| match robot_kind {
-            KitchenRobot::Sim => !episode.candidate_distances_cm.iter().any(|distance| {
+        .map(|(episode, truth)| match robot_kind {
+            KitchenRobot::Sim => Some(episode.candidate_distances_cm.iter().any(|distance| {
                 crate::backend::ArmModel::grip_succeeds(
                     &reference_arm,
                     *distance,
                     episode.angle_deg,
                 )
-            }),
-            KitchenRobot::TrueModel => !solvable(&truth_domain, truth, &config.planner),
+            })),
+            KitchenRobot::TrueModel => solvable(&truth_domain, truth, &config.planner),
         })
-        .count();
-    result.truly_unsolvable = Some(truly_unsolvable);
+        .collect();
+    result.truly_unsolvable = Some(verdicts.iter().filter(|it| **it == Some(false)).count());
+    result.truth_undecided = Some(verdicts.iter().filter(|it| it.is_none()).count());
     Ok(result)
 }
 
-/// Whether the planner finds a plan.
-pub fn solvable(domain: &Domain, problem: &Problem, planner: &planner::Config) -> bool {
-    matches!(
-        planner::solve(domain, problem, planner).status,
-        planner::Status::Solved { .. }
-    )
+/// Whether the planner finds a plan (`Some(true)`), proves there is none
+/// (`Some(false)`), or stops at a limit (`None`).
+pub fn solvable(domain: &Domain, problem: &Problem, planner: &planner::Config) -> Option<bool> {
+    match planner::solve(domain, problem, planner).status {
+        planner::Status::Solved { .. } => Some(true),
+        planner::Status::Unsolvable => Some(false),
+        _ => None,
+    }
 }
 
 /// Whether a task failed (an action failed; unknown outcomes excluded).

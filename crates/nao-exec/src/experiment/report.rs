@@ -19,6 +19,9 @@ pub struct PassResult {
     pub unsolvable: usize,
     /// Episodes whose goal was achieved.
     pub achieved: usize,
+    /// Episodes where the planner stopped at a limit (time, memory) with no
+    /// verdict: neither a failure nor a refusal.
+    pub stopped: usize,
     /// Per episode, whether it failed (Figure 18's raw data).
     pub failed: Vec<bool>,
 }
@@ -30,6 +33,7 @@ impl PassResult {
         self.failures += usize::from(failed);
         self.unsolvable += usize::from(report.outcome == TaskOutcome::Unsolvable);
         self.achieved += usize::from(report.outcome == TaskOutcome::Achieved);
+        self.stopped += usize::from(matches!(report.outcome, TaskOutcome::PlannerStopped(_)));
         self.failed.push(failed);
     }
 
@@ -170,6 +174,9 @@ pub struct ScenarioResult {
     /// Episodes the true robot cannot do at all (no candidate works), so
     /// an `unsolvable` in the repeat pass beyond these is over-caution.
     pub truly_unsolvable: Option<usize>,
+    /// Episodes whose truth the planner could not decide within its limits
+    /// (counted in neither of the above).
+    pub truth_undecided: Option<usize>,
     /// The refined domain.
     pub refined_domain: Option<Domain>,
     /// The learner's refined problem.
@@ -188,6 +195,7 @@ impl ScenarioResult {
             observations: Vec::new(),
             paper: None,
             truly_unsolvable: None,
+            truth_undecided: None,
             refined_domain: None,
             refined_problem: None,
         }
@@ -220,6 +228,8 @@ impl ScenarioResult {
             "tpr": metrics.tpr,
             "repeat_refused": self.repeat.unsolvable,
             "truly_impossible": self.truly_unsolvable,
+            "repeat_stopped": self.repeat.stopped,
+            "truth_undecided": self.truth_undecided,
         })
     }
 }
@@ -317,9 +327,20 @@ pub fn summary_table(results: &[ScenarioResult], targets: &[Target]) -> String {
         let truly = it
             .truly_unsolvable
             .map_or("?".to_owned(), |it| it.to_string());
+        // Limits the planner hit are shown where they happened, so an
+        // episode that is neither failed nor refused is accounted for.
+        let undecided = it.truth_undecided.unwrap_or(0);
+        let stopped = if it.repeat.stopped > 0 || undecided > 0 {
+            format!(
+                "; planner stopped on {}, truth undecided on {undecided}",
+                it.repeat.stopped
+            )
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             res,
-            "{:<22} {:>8} {:>8} {:>8} {:>8}   {} ({truly})",
+            "{:<22} {:>8} {:>8} {:>8} {:>8}   {} ({truly}){stopped}",
             it.name,
             it.episodes,
             it.without.failures,
