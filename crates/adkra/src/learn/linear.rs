@@ -84,35 +84,9 @@ pub fn fit_line(
     failures: &[(f64, f64)],
     current: (f64, f64),
 ) -> Option<LineFit> {
-    let hull = collective_hull(successes.to_vec());
-    if hull.len() < 3 {
-        return None;
-    }
-    let centroid_x = successes.iter().map(|it| it.0).sum::<f64>() / successes.len() as f64;
-    let centroid_y = successes.iter().map(|it| it.1).sum::<f64>() / successes.len() as f64;
     let mut best: Option<(usize, f64, LineFit)> = None;
-    for idx in 0..hull.len() {
-        let (a, b) = (hull[idx], hull[(idx + 1) % hull.len()]);
-        if (b.0 - a.0).abs() < f64::EPSILON {
-            continue;
-        }
-        let c1 = (b.1 - a.1) / (b.0 - a.0);
-        let c0 = a.1 - c1 * a.0;
-        let lower = centroid_y > c0 + c1 * centroid_x;
-        let line = LineFit {
-            lower,
-            c0,
-            c1,
-            range: None,
-        };
-        // Vertical gap of a failure beyond the line (positive: excluded).
-        let gap = |(x, y): (f64, f64)| {
-            if lower {
-                line.at(x) - y
-            } else {
-                y - line.at(x)
-            }
-        };
+    for (line, _) in hull_edge_lines(successes) {
+        let gap = |point: (f64, f64)| line.gap(point);
         if gap(current) <= 0.0 {
             continue;
         }
@@ -177,29 +151,11 @@ fn fit_in_neighbourhood(
     k: usize,
 ) -> Option<LineFit> {
     let local = nearest_successes(successes, current, k);
-    let hull = collective_hull(local.clone());
-    if hull.len() < 3 {
-        return None;
-    }
-    let centroid_x = local.iter().map(|it| it.0).sum::<f64>() / local.len() as f64;
-    let centroid_y = local.iter().map(|it| it.1).sum::<f64>() / local.len() as f64;
     let mut by_x: Vec<(f64, f64)> = successes.to_vec();
     by_x.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut best: Option<(usize, f64, LineFit)> = None;
-    for idx in 0..hull.len() {
-        let (a, b) = (hull[idx], hull[(idx + 1) % hull.len()]);
-        if (b.0 - a.0).abs() < f64::EPSILON {
-            continue;
-        }
-        let c1 = (b.1 - a.1) / (b.0 - a.0);
-        let c0 = a.1 - c1 * a.0;
-        let lower = centroid_y > c0 + c1 * centroid_x;
-        let mut line = LineFit {
-            lower,
-            c0,
-            c1,
-            range: None,
-        };
+    for (mut line, (a, b)) in hull_edge_lines(&local) {
+        let lower = line.lower;
         let gap = line.gap(current);
         if gap <= 0.0 {
             continue;
@@ -225,6 +181,38 @@ fn fit_in_neighbourhood(
         }
     }
     best.map(|(_, _, line)| line)
+}
+
+type Point = (f64, f64);
+
+/// The line through each non-vertical edge of the points' convex hull,
+/// with the edge's end points, as a limit on the side away from the
+/// points' centroid (a lower limit when the centroid is above it); none
+/// when the hull has fewer than three corners.
+fn hull_edge_lines(points: &[Point]) -> Vec<(LineFit, (Point, Point))> {
+    let hull = collective_hull(points.to_vec());
+    if hull.len() < 3 {
+        return Vec::new();
+    }
+    let centroid_x = points.iter().map(|it| it.0).sum::<f64>() / points.len() as f64;
+    let centroid_y = points.iter().map(|it| it.1).sum::<f64>() / points.len() as f64;
+    (0..hull.len())
+        .filter_map(|idx| {
+            let (a, b) = (hull[idx], hull[(idx + 1) % hull.len()]);
+            if (b.0 - a.0).abs() < f64::EPSILON {
+                return None;
+            }
+            let c1 = (b.1 - a.1) / (b.0 - a.0);
+            let c0 = a.1 - c1 * a.0;
+            let line = LineFit {
+                lower: centroid_y > c0 + c1 * centroid_x,
+                c0,
+                c1,
+                range: None,
+            };
+            Some((line, (a, b)))
+        })
+        .collect()
 }
 
 impl LineFit {

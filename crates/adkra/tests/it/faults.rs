@@ -33,18 +33,22 @@ fn scenario(fault: &str, detector: DetectorKind) -> Vec<(LearnerKind, Vec<Change
             ..Config::default()
         };
         let run = run(&domain, &problem, &jsonl, config);
-        let snapshot = format!(
-            "--- refinements\n{}--- domain\n{}--- problem\n{}",
-            report_lines(&run.engine),
-            run.domain,
-            run.problem
-        );
-        insta::assert_snapshot!(format!("{fault}-{learner_name}"), snapshot);
+        insta::assert_snapshot!(format!("{fault}-{learner_name}"), snapshot_of(&run));
         // The refined files parse and keep everything else byte for byte.
         crate::parse(&run.domain, &run.problem);
         res.push((learner, run.engine.changes()));
     }
     res
+}
+
+/// What a fixture's snapshot shows: the refinement log, then the refined files.
+fn snapshot_of(run: &crate::Run) -> String {
+    format!(
+        "--- refinements\n{}--- domain\n{}--- problem\n{}",
+        report_lines(&run.engine),
+        run.domain,
+        run.problem
+    )
 }
 
 fn bound(changes: &[Change], name: &str) -> Option<f64> {
@@ -217,13 +221,7 @@ fn failures_inside_the_hull_of_the_successes_get_local_lines() {
         ..Config::default()
     };
     let run = run(&domain, &problem, &jsonl, config);
-    let snapshot = format!(
-        "--- refinements\n{}--- domain\n{}--- problem\n{}",
-        report_lines(&run.engine),
-        run.domain,
-        run.problem
-    );
-    insta::assert_snapshot!("collective-bent-paper", snapshot);
+    insta::assert_snapshot!("collective-bent-paper", snapshot_of(&run));
     assert!(run.domain.contains("(imply"), "{}", run.domain);
     assert!(run.domain.contains(":disjunctive-preconditions"));
     let grips = |distance: f64, angle: f64| {
