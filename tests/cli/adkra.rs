@@ -110,8 +110,9 @@ fn refine_json_and_out_dir() {
     insta::assert_snapshot!(serde_json::to_string_pretty(&json["changes"]).unwrap());
     assert_eq!(json["problem"], "out/problem.pddl");
     let refined = read(&dir.join("out/problem.pddl"));
-    assert!(refined.contains("(= (maxdis grp) 23)"), "{refined}");
-    assert!(refined.contains("(= (minhwangle nao) -25)"), "{refined}");
+    // Midway between the last success and the nearest failure.
+    assert!(refined.contains("(= (maxdis grp) 22.5)"), "{refined}");
+    assert!(refined.contains("(= (minhwangle nao) -24.5)"), "{refined}");
     // The refined files are valid input themselves.
     let check = run_in(&dir, &["check", "out/domain.pddl", "out/problem.pddl"]);
     assert_eq!(check.code, 0, "{}", check.stderr);

@@ -25,9 +25,12 @@
 //! move the bound inside by the attribute's noise margin).
 //!
 //! `F` is the failure nearest to the successes on that side among this
-//! failure and the earlier failures refined on the same bound. For a
-//! non-strict comparison with zero margin, `B = F` would admit `F`, so the
-//! version space takes the midpoint between the TD extreme and `F` instead.
+//! failure and the earlier failures refined on the same bound. With zero
+//! margin the version space takes the midpoint between the TD extreme and
+//! `F`: for a non-strict comparison `B = F` would admit `F`, and for a
+//! strict one it admits the whole untested gap, where the kitchen's repeat
+//! pass failed on every seed (noise-free distance and angle, seeds 1-10;
+//! with the midpoint all targets are met on seeds 1-40).
 //!
 //! # Acceptance (Algorithm 4)
 //!
@@ -193,11 +196,12 @@ pub fn learn(learner: LearnerKind, problem: &BoundProblem<'_>) -> Option<Learned
                     nearest,
                 });
             }
-            let strict = matches!(
-                problem.kind,
-                BoundKind::Upper { strict: true } | BoundKind::Lower { strict: true }
-            );
-            if problem.margin == 0.0 && !strict {
+            // Without a margin, the middle of the gap between the last
+            // success and the nearest failure: the bound at the failure
+            // itself (what a strict comparison would allow) admits the
+            // whole untested gap, and the repeat pass failed in it
+            // (noise-free distance and angle, every seed 1-10).
+            if problem.margin == 0.0 {
                 (td_extreme + nearest_failure) / 2.0
             } else if upper {
                 td_extreme.max(nearest_failure - problem.margin)

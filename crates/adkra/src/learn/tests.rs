@@ -46,7 +46,7 @@ fn learned_value_for_every_comparison_and_learner() {
         (Paper, CompOp::Le, 23.0, &[], 22.0, Ok(())),
         (Safe, CompOp::Lt, 25.0, &[], 22.0, Ok(())),
         (Safe, CompOp::Le, 25.0, &[], 22.0, Ok(())),
-        (VersionSpace, CompOp::Lt, 25.0, &[23.0, 26.0], 23.0, Ok(())),
+        (VersionSpace, CompOp::Lt, 25.0, &[23.0, 26.0], 22.5, Ok(())),
         (VersionSpace, CompOp::Le, 25.0, &[23.0], 22.5, Ok(())),
         // Lower bounds: the outlier is below the TD.
         (Paper, CompOp::Gt, 13.0, &[], 14.0, Ok(())),
@@ -62,7 +62,7 @@ fn learned_value_for_every_comparison_and_learner() {
         (Paper, CompOp::Ge, 15.0, &[], 16.0, Ok(())),
         (Safe, CompOp::Gt, 13.0, &[], 16.0, Ok(())),
         (Safe, CompOp::Ge, 13.0, &[], 16.0, Ok(())),
-        (VersionSpace, CompOp::Gt, 12.0, &[14.0], 14.0, Ok(())),
+        (VersionSpace, CompOp::Gt, 12.0, &[14.0], 15.0, Ok(())),
         (VersionSpace, CompOp::Ge, 12.0, &[14.0], 15.0, Ok(())),
     ];
     for (learner, op, outlier, earlier, expected, acceptance) in cases {
