@@ -53,17 +53,9 @@ impl Adkra {
                 .map(|it| anomaly_report(&table, it))
                 .collect(),
         });
-        if anomalies.is_empty() {
-            events.push(Event::NotRefined {
-                execution: id,
-                action: action.to_owned(),
-                reason: "no anomaly".into(),
-            });
-            return Ok(());
-        }
-        let graph = self.graph(&table)?;
         let grounding = Grounding::new(&table, &execution.args)?;
         let state = self.execution_state(execution);
+        let graph = self.graph(&table)?;
         let ranked = graph.rank(&anomalies, |anomaly| match anomaly.kind {
             AnomalyKind::Collective => true,
             AnomalyKind::Point => self
@@ -71,10 +63,33 @@ impl Adkra {
                 .is_some(),
         });
         let Some(chosen) = ranked.first().copied().cloned() else {
+            // Rule "execution margin" without an anomaly: with noise the
+            // successes' readings overlap the failures' near a bound, so a
+            // failure read just past the bound it was planned inside is no
+            // anomaly, yet it shows the bound lacks the margin.
+            if let Some((anomaly, constraint_idx, kind, ground)) =
+                self.margin_target(&table, &grounding, &state, &failed)
+            {
+                return self.refine_point(
+                    &table,
+                    execution,
+                    &input,
+                    &anomaly,
+                    constraint_idx,
+                    kind,
+                    ground,
+                    events,
+                );
+            }
+            let reason = if anomalies.is_empty() {
+                "no anomaly"
+            } else {
+                "no anomalous attribute has a bound on the side of its outlier"
+            };
             events.push(Event::NotRefined {
                 execution: id,
                 action: action.to_owned(),
-                reason: "no anomalous attribute has a bound on the side of its outlier".into(),
+                reason: reason.into(),
             });
             return Ok(());
         };
@@ -193,6 +208,50 @@ impl Adkra {
             }
         }
         best
+    }
+
+    /// A bound of the input knowledge that the failure's reading lies
+    /// just beyond (by at most the attribute's noise margin): rule
+    /// "execution margin" for a failure that is no anomaly. The first such
+    /// constraint, in domain order.
+    fn margin_target(
+        &self,
+        table: &ActionAttributes,
+        grounding: &Grounding,
+        state: &State,
+        failed: &[Option<f64>],
+    ) -> Option<(Anomaly, usize, BoundKind, crate::attributes::GroundBound)> {
+        table
+            .constraints
+            .iter()
+            .enumerate()
+            .find_map(|(idx, constraint)| {
+                let value = failed[constraint.attribute.0]?;
+                let noise = self.noise_margin(table, constraint.attribute);
+                let ground = constraint.ground_bound(&table.action, grounding, state)?;
+                let kind = constraint.kind();
+                // A learned line's coefficients have their own margin.
+                let input_bound = apply::bound_value(
+                    &self.original_domain,
+                    &self.original_problem,
+                    &ground.target,
+                )
+                .is_some();
+                if kind == BoundKind::Equal
+                    || !input_bound
+                    || !execution_margin(kind, value, ground.bound_value, noise)
+                {
+                    return None;
+                }
+                let anomaly = Anomaly {
+                    attribute: constraint.attribute,
+                    value,
+                    partner: None,
+                    score: 0.0,
+                    kind: AnomalyKind::Point,
+                };
+                Some((anomaly, idx, kind, ground))
+            })
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -323,7 +382,15 @@ impl Adkra {
             refinement: None,
         };
         let spec = spec_of(&report, execution.id);
-        match learn::accept(learner, &problem, learned.value) {
+        // In the margin case the failure was planned inside the bound, and a
+        // success read within two margins above the new bound may have been
+        // planned as close to it (the readings of successes and failures
+        // overlap there): only a success farther out contradicts it.
+        let mut acceptance_problem = problem;
+        if margin_case {
+            acceptance_problem.noise = 2.0 * noise;
+        }
+        match learn::accept(learner, &acceptance_problem, learned.value) {
             Err(rejection) => {
                 report.status = RefinementStatus::Rejected;
                 report.reason = format!("{}; rejected: {}", report.reason, rejection.as_str());

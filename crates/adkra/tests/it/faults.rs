@@ -357,3 +357,50 @@ fn a_line_whose_margin_band_holds_most_successes_is_not_learned() {
             if reason.contains("excludes most of the successes"))
     }));
 }
+
+/// Rule "execution margin" for a failure that is no anomaly: with noise,
+/// the successes' readings reach past the failures' near a bound (noisy
+/// seed 23: a success read at 23.6 cm, failures at 22.2 and 23.3 under
+/// `maxdis` 22.1), so a failure read just past a bound is inside the
+/// successes' range. It was planned inside the bound all the same, and the
+/// bound moves to the reading minus the margin.
+#[test]
+fn a_failure_read_just_past_a_bound_moves_it_even_among_successes() {
+    let domain = corpus("domain.pddl");
+    let problem = corpus("faults/distance.pddl");
+    let grip = |distance: f64, outcome: &str| {
+        format!(
+            r#"{{"action": "grip", "args": ["nao", "redcup", "wp2", "wp1", "grp"], "outcome": "{outcome}", "observed": {{"(dist_to wp2 wp1)": {distance}, "(hwangle nao)": -2}}}}"#
+        )
+    };
+    let mut lines: Vec<String> = [16.0, 17.5, 19.0, 20.5, 22.0, 23.6]
+        .iter()
+        .map(|it| grip(*it, "succeeded"))
+        .collect();
+    lines.push(grip(24.6, "failed"));
+    lines.push(grip(18.0, "succeeded"));
+    lines.push(grip(22.2, "failed"));
+    let jsonl = lines.join("\n") + "\n";
+    let mut config = Config {
+        detector: DetectorKind::Collective,
+        learner: LearnerKind::Paper,
+        ..Config::default()
+    };
+    config.margin.insert("dist_to".into(), 2.0);
+    let run = run(&domain, &problem, &jsonl, config);
+    let maxdis: Vec<String> = run
+        .engine
+        .reports()
+        .iter()
+        .filter(|it| it.bound == "(maxdis grp)")
+        .map(|it| format!("{} {}", it.new_value, it.status))
+        .collect();
+    // 24.6 is the outlier: one eta below it, less the margin. 22.2 lies
+    // inside the successes' range, 0.6 past the bound.
+    assert_eq!(
+        maxdis,
+        ["21.6 temporary", "21.6 confirmed", "20.2 temporary"],
+        "{:#?}",
+        run.events
+    );
+}
