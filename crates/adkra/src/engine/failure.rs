@@ -339,8 +339,8 @@ impl Adkra {
             problem.noise = noise;
         }
         // A learned value equal to the bound in force changes nothing (the
-        // version space puts a strict bound on the failure itself, which the
-        // planner, comparing with VAL's tolerance, admitted as the bound).
+        // safe learner's max TD is the bound itself for a failure the
+        // planner admitted at the bound, comparing with VAL's tolerance).
         if (learned.value - ground.bound_value).abs() <= problem.resolution {
             events.push(Event::NotRefined {
                 execution: execution.id.map(|it| it.0),
