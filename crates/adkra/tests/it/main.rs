@@ -4,6 +4,7 @@ mod benchmarks;
 mod comparisons;
 mod errors;
 mod faults;
+mod properties;
 
 use std::path::PathBuf;
 
