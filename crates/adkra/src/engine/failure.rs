@@ -45,14 +45,6 @@ impl Adkra {
             noise: &noise,
         };
         let anomalies = detect::detector(&self.config).detect(&input);
-        events.push(Event::Detected {
-            execution: id,
-            action: action.to_owned(),
-            anomalies: anomalies
-                .iter()
-                .map(|it| anomaly_report(&table, it))
-                .collect(),
-        });
         let grounding = Grounding::new(&table, &execution.args)?;
         let state = self.execution_state(execution);
         let graph = self.graph(&table)?;
@@ -62,14 +54,27 @@ impl Adkra {
                 .point_target(&table, &grounding, &state, &input, anomaly)
                 .is_some(),
         });
+        // Rule "execution margin" without an anomaly: with noise the
+        // successes' readings overlap the failures' near a bound, so a
+        // failure read just past the bound it was planned inside is no
+        // anomaly to the detector, yet it shows the bound lacks the margin;
+        // the attribute is reported as found, as the refinement blames it.
+        let margin = if ranked.is_empty() {
+            self.margin_target(&table, &grounding, &state, &failed)
+        } else {
+            None
+        };
+        events.push(Event::Detected {
+            execution: id,
+            action: action.to_owned(),
+            anomalies: anomalies
+                .iter()
+                .chain(margin.as_ref().map(|it| &it.0))
+                .map(|it| anomaly_report(&table, it))
+                .collect(),
+        });
         let Some(chosen) = ranked.first().copied().cloned() else {
-            // Rule "execution margin" without an anomaly: with noise the
-            // successes' readings overlap the failures' near a bound, so a
-            // failure read just past the bound it was planned inside is no
-            // anomaly, yet it shows the bound lacks the margin.
-            if let Some((anomaly, constraint_idx, kind, ground)) =
-                self.margin_target(&table, &grounding, &state, &failed)
-            {
+            if let Some((anomaly, constraint_idx, kind, ground)) = margin {
                 return self.refine_point(
                     &table,
                     execution,

@@ -403,4 +403,12 @@ fn a_failure_read_just_past_a_bound_moves_it_even_among_successes() {
         "{:#?}",
         run.events
     );
+    // The refinement blames the distance, so Table 1 counts it as found.
+    let found = adkra::metrics::found_per_failure(&run.events, adkra::metrics::Found::Detected);
+    let last = found.last().map(|(_, attributes)| attributes.clone());
+    assert_eq!(
+        last,
+        Some(["(dist_to ?waypoint1 ?waypoint2)".to_owned()].into()),
+        "{found:?}"
+    );
 }
