@@ -55,6 +55,20 @@ pub struct ExperimentArgs {
     /// The benchmark folder (default: ../shared/benchmarks/numeric).
     #[arg(long)]
     pub benchmarks: Option<PathBuf>,
+    /// With noise: how many standard deviations of the readings' noise
+    /// ADKRA keeps inside its learned bounds and lines (fewer: more tasks
+    /// attempted, more of them fail).
+    #[arg(long, default_value_t = nao_exec::experiment::kitchen::DEFAULT_MARGIN_SD, value_parser = parse_margin_sd)]
+    pub margin_sd: f64,
+}
+
+fn parse_margin_sd(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(value) if value.is_finite() && value >= 0.0 => Ok(value),
+        _ => Err(format!(
+            "`{text}` is not a number >= 0 of standard deviations"
+        )),
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -189,6 +203,7 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
                     RobotArg::Truth => KitchenRobot::TrueModel,
                 },
                 planner: planner_config.clone(),
+                margin_sd: args.margin_sd,
             };
             let result = run_kitchen(
                 scenario,
@@ -236,6 +251,7 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
         "learner": format!("{:?}", args.learner).to_ascii_lowercase(),
         "detector": format!("{:?}", args.detector).to_ascii_lowercase(),
         "robot": format!("{:?}", args.robot).to_ascii_lowercase(),
+        "margin_sd": args.margin_sd,
     });
     // `scenarios` holds the first noise setting's kitchen rows and the
     // benchmarks; with `--noise both`, the noisy kitchen rows go to

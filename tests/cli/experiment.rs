@@ -82,3 +82,29 @@ fn the_benchmark_fault_is_repaired_by_the_default_learner() {
         std::fs::read_to_string(out.join("benchmark-delivery/refined-problem.pddl")).unwrap();
     assert!(refined.contains("(= (load_limit bot1) 3)"), "{refined}");
 }
+
+#[test]
+fn the_noise_margin_is_a_setting_and_a_bad_one_is_a_usage_error() {
+    let res = run(&["experiment", "--margin-sd=-1", "--out", "/nonexistent"]);
+    assert_eq!(res.code, 2, "{}", res.stderr);
+    assert!(res.stderr.contains("not a number >= 0"), "{}", res.stderr);
+    let dir = scratch("experiment-margin");
+    let out = dir.join("out");
+    let res = run(&[
+        "experiment",
+        "--scenario",
+        "angle",
+        "--episodes",
+        "5",
+        "--noise",
+        "nao",
+        "--margin-sd",
+        "1.5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["settings"]["margin_sd"], 1.5, "{report}");
+}

@@ -66,17 +66,23 @@ pub const TRUE_BOUNDS: Bounds = Bounds {
 /// The paper's narrowing of the angle range with distance (deg per cm).
 pub const TRUE_NARROWING: f64 = 2.6;
 
-/// The noise margins of the simulated NAO's readings (two standard
-/// deviations, `NoiseLevels::nao_v5`): the distance estimate scatters by up
+/// How many standard deviations of the readings' noise the learner keeps
+/// inside its bounds by default: a grip planned at a learned bound then
+/// fails about 2% of the time, and the repeat pass meets the noisy target
+/// (`--margin-sd` trades failures against refused tasks).
+pub const DEFAULT_MARGIN_SD: f64 = 2.0;
+
+/// The noise margins of the simulated NAO's readings, `sd` standard
+/// deviations (`NoiseLevels::nao_v5`): the distance estimate scatters by up
 /// to 0.6 cm in the grip range (README, Sensors) and `goto` ends within
 /// 0.8 cm (sd) of its target, so the distance at the grip is known to
 /// about 1.0 cm (sd); the bearing to about 0.1 deg.
-pub fn nao_noise_margins() -> Vec<(String, f64)> {
+pub fn nao_noise_margins(sd: f64) -> Vec<(String, f64)> {
     let levels = crate::sim::sensors::NoiseLevels::nao_v5();
     let distance_sd = (0.6f64.powi(2) + levels.placement_sigma_cm.powi(2)).sqrt();
     vec![
-        ("dist_to".to_owned(), 2.0 * distance_sd),
-        ("hwangle".to_owned(), 2.0 * 0.1),
+        ("dist_to".to_owned(), sd * distance_sd),
+        ("hwangle".to_owned(), sd * 0.1),
     ]
 }
 

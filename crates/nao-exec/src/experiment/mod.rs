@@ -220,6 +220,9 @@ pub struct KitchenConfig {
     pub robot: KitchenRobot,
     /// Planner settings.
     pub planner: planner::Config,
+    /// With noise: the learner's noise margins in standard deviations of
+    /// the readings' noise ([`kitchen::DEFAULT_MARGIN_SD`]).
+    pub margin_sd: f64,
 }
 
 impl Default for KitchenConfig {
@@ -230,6 +233,7 @@ impl Default for KitchenConfig {
             noise: false,
             robot: KitchenRobot::Sim,
             planner: planner::Config::default(),
+            margin_sd: kitchen::DEFAULT_MARGIN_SD,
         }
     }
 }
@@ -299,7 +303,7 @@ pub fn run_kitchen(
         robot: &mut robot,
         planner: config.planner.clone(),
         noise_margins: if noise && robot_kind == KitchenRobot::Sim {
-            kitchen::nao_noise_margins()
+            kitchen::nao_noise_margins(config.margin_sd)
         } else {
             Vec::new()
         },
