@@ -34,6 +34,7 @@ use crate::experience::{Execution, ExecutionId, FluentKey, KbVersionId, Outcome}
 use crate::learn::{self, BoundProblem, LineFit};
 use crate::rules::{RelationKind, RelationshipGraph};
 mod failure;
+mod pair;
 mod success;
 
 use crate::store::{
