@@ -34,6 +34,17 @@ impl Adkra {
             .entry(key)
             .or_default()
             .push((master_value, slave_value));
+        // A relationship the input files already state (a line an earlier
+        // run learned) may exclude this failure: refining the refined files
+        // over the same experience must not learn the same line again.
+        if let Some(conjunct) = self.input_relationship_excluding(table, execution, master, slave) {
+            events.push(Event::NotRefined {
+                execution: execution.id.map(|it| it.0),
+                action: table.action.clone(),
+                reason: format!("the input knowledge already excludes this failure: {conjunct}"),
+            });
+            return Ok(());
+        }
         // Every other failure of the action inside the successes' ranges
         // counts as well (those of a pass without ADKRA included): a
         // bound cannot exclude it, so the lines must, and a refit that
@@ -318,6 +329,49 @@ impl Adkra {
     /// The learned precondition for a pair: coefficient fluents named
     /// `<action>_<slave function>_c0/c1`, with the parameters of the slave's
     /// existing bound fluent on the same side (none if it has none).
+    /// The first conjunct of the input precondition that relates the pair
+    /// (reads both attributes' functions) and fails on the execution's
+    /// observed values, as PDDL text.
+    fn input_relationship_excluding(
+        &self,
+        table: &ActionAttributes,
+        execution: &Execution,
+        master: AttributeIdx,
+        slave: AttributeIdx,
+    ) -> Option<String> {
+        let n_input = crate::attributes::top_level_conjuncts(
+            self.original_domain
+                .action(&table.action)?
+                .precondition
+                .as_ref(),
+        )
+        .len();
+        let action = self.domain.action(&table.action)?;
+        let functions = |idx: AttributeIdx| fluent_names(&table.attributes[idx.0]);
+        let (master_functions, slave_functions) = (functions(master), functions(slave));
+        let world = planner::validate::World::new(&self.domain, &self.problem);
+        let state = self.execution_state(execution);
+        let mut bindings = planner::validate::Bindings::default();
+        for (parameter, arg) in action.parameters.iter().zip(&execution.args) {
+            bindings.bind(&parameter.name.text, arg);
+        }
+        crate::attributes::top_level_conjuncts(action.precondition.as_ref())
+            .into_iter()
+            .take(n_input)
+            .filter(|gd| {
+                let read = gd_functions(gd);
+                !master_functions.is_disjoint(&read) && !slave_functions.is_disjoint(&read)
+            })
+            .find(|gd| !planner::validate::holds(&world, &state, gd, &bindings).unwrap_or(true))
+            // On one line: the printer breaks long conditions over several.
+            .map(|gd| {
+                pddl_parse::print::print_gd(gd)
+                    .split_whitespace()
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            })
+    }
+
     fn new_precondition(
         &self,
         table: &ActionAttributes,
@@ -401,4 +455,28 @@ impl Adkra {
             init,
         }
     }
+}
+
+/// The functions a condition reads.
+fn gd_functions(gd: &ast::Gd) -> BTreeSet<String> {
+    use ast::GdKind;
+    let mut res = BTreeSet::new();
+    match &gd.kind {
+        GdKind::Compare(_, left, right) => {
+            res.extend(fluent_names(left));
+            res.extend(fluent_names(right));
+        }
+        GdKind::And(parts) | GdKind::Or(parts) => {
+            for part in parts {
+                res.extend(gd_functions(part));
+            }
+        }
+        GdKind::Not(inner) => res.extend(gd_functions(inner)),
+        GdKind::Imply(antecedent, consequent) => {
+            res.extend(gd_functions(antecedent));
+            res.extend(gd_functions(consequent));
+        }
+        _ => {}
+    }
+    res
 }
