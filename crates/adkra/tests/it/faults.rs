@@ -4,7 +4,7 @@
 use adkra::apply::Change;
 use adkra::{Config, DetectorKind, LearnerKind};
 
-use crate::{report_lines, run, workspace};
+use crate::{grip_line, report_lines, run, workspace};
 
 const LEARNERS: [(LearnerKind, &str); 3] = [
     (LearnerKind::Paper, "paper"),
@@ -256,11 +256,7 @@ fn failures_inside_the_hull_of_the_successes_get_local_lines() {
 fn a_success_read_within_the_noise_margin_confirms_a_refined_bound() {
     let domain = corpus("domain.pddl");
     let problem = corpus("faults/distance.pddl");
-    let grip = |distance: f64, outcome: &str| {
-        format!(
-            r#"{{"action": "grip", "args": ["nao", "redcup", "wp2", "wp1", "grp"], "outcome": "{outcome}", "observed": {{"(dist_to wp2 wp1)": {distance}, "(hwangle nao)": -10}}}}"#
-        )
-    };
+    let grip = |distance: f64, outcome: &str| grip_line(distance, -10.0, outcome);
     let lines = |last_success: f64| {
         let mut res: Vec<String> = [16.0, 17.5, 19.0, 20.5, 22.0]
             .iter()
@@ -302,11 +298,7 @@ fn a_success_read_within_the_noise_margin_confirms_a_refined_bound() {
 fn a_line_whose_margin_band_holds_most_successes_is_not_learned() {
     let domain = corpus("domain.pddl");
     let problem = corpus("faults/angle.pddl");
-    let grip = |distance: f64, angle: f64, outcome: &str| {
-        format!(
-            r#"{{"action": "grip", "args": ["nao", "redcup", "wp2", "wp1", "grp"], "outcome": "{outcome}", "observed": {{"(dist_to wp2 wp1)": {distance}, "(hwangle nao)": {angle}}}}}"#
-        )
-    };
+    let grip = grip_line;
     let successes = [
         (17.75, -14.0),
         (18.3, -11.0),
@@ -368,11 +360,7 @@ fn a_line_whose_margin_band_holds_most_successes_is_not_learned() {
 fn a_failure_read_just_past_a_bound_moves_it_even_among_successes() {
     let domain = corpus("domain.pddl");
     let problem = corpus("faults/distance.pddl");
-    let grip = |distance: f64, outcome: &str| {
-        format!(
-            r#"{{"action": "grip", "args": ["nao", "redcup", "wp2", "wp1", "grp"], "outcome": "{outcome}", "observed": {{"(dist_to wp2 wp1)": {distance}, "(hwangle nao)": -2}}}}"#
-        )
-    };
+    let grip = |distance: f64, outcome: &str| grip_line(distance, -2.0, outcome);
     let mut lines: Vec<String> = [16.0, 17.5, 19.0, 20.5, 22.0, 23.6]
         .iter()
         .map(|it| grip(*it, "succeeded"))

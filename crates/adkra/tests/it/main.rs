@@ -34,6 +34,14 @@ pub fn parse(domain_text: &str, problem_text: &str) -> (pddl_parse::Domain, pddl
     (domain.tree, problem.tree)
 }
 
+/// One kitchen grip as a JSON Lines execution: distance (cm), angle
+/// (deg), outcome (`succeeded`, `failed`).
+pub fn grip_line(distance: f64, angle: f64, outcome: &str) -> String {
+    format!(
+        r#"{{"action": "grip", "args": ["nao", "redcup", "wp2", "wp1", "grp"], "outcome": "{outcome}", "observed": {{"(dist_to wp2 wp1)": {distance}, "(hwangle nao)": {angle}}}}}"#
+    )
+}
+
 /// What a run produced.
 pub struct Run {
     pub engine: Adkra,

@@ -7,7 +7,7 @@ use std::time::Duration;
 use adkra::{Config, DetectorKind, LearnerKind};
 use proptest::prelude::*;
 
-use crate::{run, workspace};
+use crate::{grip_line, run, workspace};
 
 /// The simulator's lower angle edge (deg) against the distance (cm),
 /// bent the wrong way between 17 and 19 and between 21 and 22.
@@ -38,9 +38,7 @@ fn experience(points: &[(f64, f64)]) -> String {
             } else {
                 "failed"
             };
-            format!(
-                r#"{{"action": "grip", "args": ["nao", "redcup", "wp2", "wp1", "grp"], "outcome": "{outcome}", "observed": {{"(dist_to wp2 wp1)": {distance}, "(hwangle nao)": {angle}}}}}"#
-            ) + "\n"
+            grip_line(*distance, *angle, outcome) + "\n"
         })
         .collect()
 }
