@@ -182,6 +182,9 @@ impl ExperienceStore {
     /// own temporary KB version, derived from the previous one, so either all
     /// are stored or none. Each spec's `old_value` is checked as in
     /// [`ExperienceStore::apply_refinement`], against the version before it.
+    /// With several, each version's note ends in `(part i of n)`: only the
+    /// last is a whole learned precondition, which `history` must show
+    /// before anyone reverts to one of the others.
     pub fn apply_refinements(
         &mut self,
         parent: KbVersionId,
@@ -197,7 +200,8 @@ impl ExperienceStore {
         let mut bounds = read_bounds(&transaction, parent)?;
         let mut previous = parent;
         let mut res = Vec::new();
-        for spec in &specs {
+        let n_specs = specs.len();
+        for (idx, spec) in specs.iter().enumerate() {
             let found = bounds.get(&spec.bound).copied();
             if found != spec.old_value {
                 return Err(StoreError::BoundMismatch {
@@ -208,11 +212,16 @@ impl ExperienceStore {
                 });
             }
             bounds.insert(spec.bound.clone(), spec.new_value);
+            let part_note = if n_specs > 1 {
+                format!("{note} (part {} of {n_specs})", idx + 1)
+            } else {
+                note.to_owned()
+            };
             let kb_version = insert_kb_version(
                 &transaction,
                 Some(previous),
                 None,
-                note,
+                &part_note,
                 RefinementStatus::Temporary,
                 &bounds,
             )?;

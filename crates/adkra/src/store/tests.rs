@@ -1152,3 +1152,35 @@ fn killed_writer_loses_no_commit_and_leaves_no_half_refinement() {
     }
     assert_eq!(versions.len(), refinements.len() + 1);
 }
+
+#[test]
+fn the_versions_of_a_learned_line_say_which_part_they_are() {
+    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let initial = store
+        .create_kb_version(None, &BTreeMap::new(), "empty")
+        .unwrap();
+    let spec = |bound: &str, value: f64| RefinementSpec {
+        bound: bound.into(),
+        ..maxdis_refinement(None, value, None)
+    };
+    let applied = store
+        .apply_refinements(
+            initial,
+            &[spec("(c0 grip)", -60.0), spec("(c1 grip)", 2.5)],
+            "learned line",
+        )
+        .unwrap();
+    let notes: Vec<String> = applied
+        .iter()
+        .map(|it| store.kb_version(it.kb_version).unwrap().note)
+        .collect();
+    assert_eq!(
+        notes,
+        ["learned line (part 1 of 2)", "learned line (part 2 of 2)"]
+    );
+    // Only the last holds the whole line.
+    assert_eq!(
+        store.kb_version(applied[1].kb_version).unwrap().bounds,
+        bounds(&[("(c0 grip)", -60.0), ("(c1 grip)", 2.5)])
+    );
+}
