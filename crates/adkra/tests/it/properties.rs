@@ -30,10 +30,18 @@ fn lower_edge(distance: f64) -> f64 {
 }
 
 fn experience(points: &[(f64, f64)]) -> String {
+    noisy_experience(points, &[])
+}
+
+/// As the robot would see it: the outcome is decided where it really
+/// stood, `placement[i]` cm from the reading (0 when absent).
+fn noisy_experience(points: &[(f64, f64)], placement: &[f64]) -> String {
     points
         .iter()
-        .map(|(distance, angle)| {
-            let outcome = if *angle > lower_edge(*distance) {
+        .enumerate()
+        .map(|(idx, (distance, angle))| {
+            let real = distance + placement.get(idx).copied().unwrap_or(0.0);
+            let outcome = if *angle > lower_edge(real) && real > 15.0 && real < 23.0 {
                 "succeeded"
             } else {
                 "failed"
@@ -48,18 +56,61 @@ fn point() -> impl Strategy<Value = (f64, f64)> {
     (155..230i32, -240..-1i32).prop_map(|(d, a)| (f64::from(d) / 10.0, f64::from(a) / 10.0))
 }
 
+fn kitchen_files() -> (String, String) {
+    let read = |path: &str| std::fs::read_to_string(workspace().join(path)).unwrap();
+    (
+        read("corpus/nao-kitchen/domain.pddl"),
+        read("corpus/nao-kitchen/faults/collective.pddl"),
+    )
+}
+
+fn assert_plannable(run: &crate::Run) -> Result<(), TestCaseError> {
+    let (domain, problem) = crate::parse(&run.domain, &run.problem);
+    let planner_config = planner::Config {
+        timeout: Some(Duration::from_secs(5)),
+        ..planner::Config::default()
+    };
+    let status = planner::solve(&domain, &problem, &planner_config).status;
+    prop_assert!(
+        matches!(
+            status,
+            planner::Status::Solved { .. } | planner::Status::Unsolvable
+        ),
+        "{status:?}\n{}",
+        run.domain
+    );
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// With noise margins and outcomes decided away from the readings
+    /// (placement error), successes and failures overlap: the margin rules,
+    /// the confirmation within the margin and the widening all run.
+    #[test]
+    fn noisy_experience_with_margins_refines_into_plannable_files(
+        points in proptest::collection::vec(point(), 8..60),
+        placement in proptest::collection::vec(-16..16i32, 60),
+    ) {
+        let (domain, problem) = kitchen_files();
+        let placement: Vec<f64> = placement.iter().map(|it| f64::from(*it) / 10.0).collect();
+        let mut config = Config {
+            detector: DetectorKind::Collective,
+            learner: LearnerKind::Paper,
+            ..Config::default()
+        };
+        config.margin.insert("dist_to".into(), 2.0);
+        config.margin.insert("hwangle".into(), 0.2);
+        let run = run(&domain, &problem, &noisy_experience(&points, &placement), config);
+        assert_plannable(&run)?;
+    }
 
     #[test]
     fn random_experience_over_a_bent_region_refines_into_plannable_files(
         points in proptest::collection::vec(point(), 8..60),
     ) {
-        let domain = std::fs::read_to_string(workspace().join("corpus/nao-kitchen/domain.pddl")).unwrap();
-        let problem = std::fs::read_to_string(
-            workspace().join("corpus/nao-kitchen/faults/collective.pddl"),
-        )
-        .unwrap();
+        let (domain, problem) = kitchen_files();
         // The first five are successes, as a robot's history would start.
         let mut points = points;
         for (idx, (distance, angle)) in [(16.0, -5.0), (18.0, -3.0), (20.0, -2.0), (22.0, -1.0), (17.0, -10.0)]
@@ -74,16 +125,6 @@ proptest! {
             ..Config::default()
         };
         let run = run(&domain, &problem, &experience(&points), config);
-        let (domain, problem) = crate::parse(&run.domain, &run.problem);
-        let planner_config = planner::Config {
-            timeout: Some(Duration::from_secs(5)),
-            ..planner::Config::default()
-        };
-        let status = planner::solve(&domain, &problem, &planner_config).status;
-        prop_assert!(
-            matches!(status, planner::Status::Solved { .. } | planner::Status::Unsolvable),
-            "{status:?}\n{}",
-            run.domain
-        );
+        assert_plannable(&run)?;
     }
 }
