@@ -60,6 +60,17 @@ pub enum StoreError {
     /// No such KB version.
     #[error("no KB version {0} in the experience store")]
     UnknownKbVersion(KbVersionId),
+    /// A revert to a KB version that holds only part of a learned
+    /// precondition (its coefficients are refined one version each).
+    #[error(
+        "KB version {version} holds only part of a learned precondition: revert to KB version {whole}, which holds all of it, or to one before"
+    )]
+    PartialKbVersion {
+        /// The version asked for.
+        version: KbVersionId,
+        /// The version completing it.
+        whole: KbVersionId,
+    },
     /// No such refinement.
     #[error("no refinement {0} in the experience store")]
     UnknownRefinement(RefinementId),

@@ -182,9 +182,10 @@ impl ExperienceStore {
     /// own temporary KB version, derived from the previous one, so either all
     /// are stored or none. Each spec's `old_value` is checked as in
     /// [`ExperienceStore::apply_refinement`], against the version before it.
-    /// With several, each version's note ends in `(part i of n)`: only the
-    /// last is a whole learned precondition, which `history` must show
-    /// before anyone reverts to one of the others.
+    /// With several, each version's note ends in `(part i of n)` and all
+    /// but the last name it as the version they are part of: only the last
+    /// holds the whole learned precondition, and
+    /// [`ExperienceStore::revert_to`] refuses the others.
     pub fn apply_refinements(
         &mut self,
         parent: KbVersionId,
@@ -236,6 +237,12 @@ impl ExperienceStore {
                 kb_version,
             });
             previous = kb_version;
+        }
+        for part in res.iter().rev().skip(1) {
+            transaction.execute(
+                "UPDATE kb_versions SET part_of = ?1 WHERE id = ?2",
+                params![previous.0, part.kb_version.0],
+            )?;
         }
         transaction.commit()?;
         Ok(res)
@@ -324,6 +331,17 @@ impl ExperienceStore {
     pub fn revert_to(&mut self, target: KbVersionId) -> Result<KbVersionId> {
         let transaction = self.write_transaction()?;
         require_kb_version(&transaction, target)?;
+        let whole: Option<i64> = transaction.query_row(
+            "SELECT part_of FROM kb_versions WHERE id = ?1",
+            [target.0],
+            |row| row.get(0),
+        )?;
+        if let Some(whole) = whole {
+            return Err(StoreError::PartialKbVersion {
+                version: target,
+                whole: KbVersionId(whole),
+            });
+        }
         let bounds = read_bounds(&transaction, target)?;
         let latest: Option<i64> =
             transaction.query_row("SELECT MAX(id) FROM kb_versions", [], |row| row.get(0))?;

@@ -68,6 +68,9 @@ pub(crate) const MIGRATIONS: &[&str] = &[
         params TEXT NOT NULL,        -- JSON
         UNIQUE (action, master, slave, kind)
     );",
+    // 3: a learned precondition's coefficients are refined together, one KB
+    // version each; all but the last hold part of it and name the last.
+    "ALTER TABLE kb_versions ADD COLUMN part_of INTEGER REFERENCES kb_versions (id);",
 ];
 
 /// The schema version this program writes.

@@ -1178,9 +1178,17 @@ fn the_versions_of_a_learned_line_say_which_part_they_are() {
         notes,
         ["learned line (part 1 of 2)", "learned line (part 2 of 2)"]
     );
-    // Only the last holds the whole line.
+    // Only the last holds the whole line, and only it may be reverted to.
     assert_eq!(
         store.kb_version(applied[1].kb_version).unwrap().bounds,
         bounds(&[("(c0 grip)", -60.0), ("(c1 grip)", 2.5)])
     );
+    let (part, whole) = (applied[0].kb_version, applied[1].kb_version);
+    assert_eq!(
+        store.revert_to(part).unwrap_err().to_string(),
+        format!("KB version {part} holds only part of a learned precondition: revert to KB version {whole}, which holds all of it, or to one before")
+    );
+    store.revert_to(whole).unwrap();
+    store.revert_to(initial).unwrap();
+    store.check_integrity().unwrap();
 }
