@@ -419,52 +419,73 @@ fn killing_a_refining_process_leaves_the_store_and_files_whole() {
     assert_eq!(check.code, 0, "{}", check.stderr);
 }
 
-/// Refining the refined files over the same experience changes nothing:
-/// the learned lines the input now states already exclude its failures.
+/// Refining the refined files over the same experience changes nothing,
+/// for every fault fixture and learner: the bounds the input now has
+/// already exclude the failures, and so do the lines it now states.
 #[test]
 fn refining_the_refined_files_again_learns_nothing_new() {
-    let dir = scratch("refine-twice");
-    std::fs::copy(corpus("domain.pddl"), dir.join("domain.pddl")).unwrap();
-    std::fs::copy(corpus("faults/collective.pddl"), dir.join("problem.pddl")).unwrap();
-    let jsonl = data("collective-bent.jsonl");
-    let import = run_in(
-        &dir,
-        &["experience", "import", "exp.db", jsonl.to_str().unwrap()],
-    );
-    assert_eq!(import.code, 0, "{}", import.stderr);
-    let refine = |input: &str, output: &str| {
-        run_in(
-            &dir,
-            &[
-                "refine",
-                &format!("{input}/domain.pddl"),
-                &format!("{input}/problem.pddl"),
-                "--experience",
-                "exp.db",
-                "--detector",
-                "collective",
-                "--out-dir",
-                output,
-            ],
+    let fixtures = [
+        ("distance", "distance"),
+        ("angle", "angle"),
+        ("collective", "collective"),
+        ("group", "group"),
+        ("collective", "collective-bent"),
+    ];
+    for (fault, experience) in fixtures {
+        let dir = scratch(&format!("refine-twice-{experience}"));
+        std::fs::copy(corpus("domain.pddl"), dir.join("domain.pddl")).unwrap();
+        std::fs::copy(
+            corpus(&format!("faults/{fault}.pddl")),
+            dir.join("problem.pddl"),
         )
-    };
-    let first = refine(".", "once");
-    assert_eq!(first.code, 0, "{}", first.stderr);
-    assert!(read(&dir.join("once/domain.pddl")).contains("(imply"));
-    let second = refine("once", "twice");
-    assert_eq!(second.code, 0, "{}", second.stderr);
-    assert!(
-        second
-            .stdout
-            .contains("not refined: the input knowledge already excludes this failure: (imply"),
-        "{}",
-        second.stdout
-    );
-    for file in ["domain.pddl", "problem.pddl"] {
-        assert_eq!(
-            read(&dir.join("once").join(file)),
-            read(&dir.join("twice").join(file)),
-            "{file}"
+        .unwrap();
+        let jsonl = data(&format!("{experience}.jsonl"));
+        let import = run_in(
+            &dir,
+            &["experience", "import", "exp.db", jsonl.to_str().unwrap()],
         );
+        assert_eq!(import.code, 0, "{}", import.stderr);
+        for learner in ["paper", "safe", "version-space"] {
+            let refine = |input: &str, output: &str| {
+                run_in(
+                    &dir,
+                    &[
+                        "refine",
+                        &format!("{input}/domain.pddl"),
+                        &format!("{input}/problem.pddl"),
+                        "--experience",
+                        "exp.db",
+                        "--detector",
+                        "collective",
+                        "--learner",
+                        learner,
+                        "--out-dir",
+                        output,
+                    ],
+                )
+            };
+            let (once, twice) = (format!("once-{learner}"), format!("twice-{learner}"));
+            let first = refine(".", &once);
+            assert_eq!(first.code, 0, "{}", first.stderr);
+            let second = refine(&once, &twice);
+            assert_eq!(second.code, 0, "{}", second.stderr);
+            for file in ["domain.pddl", "problem.pddl"] {
+                assert_eq!(
+                    read(&dir.join(&once).join(file)),
+                    read(&dir.join(&twice).join(file)),
+                    "{experience} {learner} {file}"
+                );
+            }
+            if experience == "collective-bent" {
+                assert!(read(&dir.join(&once).join("domain.pddl")).contains("(imply"));
+                assert!(
+                    second.stdout.contains(
+                        "not refined: the input knowledge already excludes this failure: (imply"
+                    ),
+                    "{}",
+                    second.stdout
+                );
+            }
+        }
     }
 }
