@@ -4,7 +4,7 @@
 use adkra::apply::Change;
 use adkra::{Config, DetectorKind, LearnerKind};
 
-use crate::{grip_line, report_lines, run, workspace};
+use crate::{grip_line, noisy_kitchen_config, report_lines, run, workspace};
 
 const LEARNERS: [(LearnerKind, &str); 3] = [
     (LearnerKind::Paper, "paper"),
@@ -184,15 +184,7 @@ fn the_noisy_angle_replay_learns_no_line_steeper_than_its_spread_resolves() {
     let domain = corpus("domain.pddl");
     let problem = corpus("faults/angle.pddl");
     let jsonl = data("angle-noisy-seed17.jsonl");
-    let mut config = Config {
-        detector: DetectorKind::Collective,
-        learner: LearnerKind::Paper,
-        ..Config::default()
-    };
-    // The NAO experiment's margins (nao-exec `nao_noise_margins`).
-    config.margin.insert("dist_to".into(), 2.0);
-    config.margin.insert("hwangle".into(), 0.2);
-    let run = run(&domain, &problem, &jsonl, config);
+    let run = run(&domain, &problem, &jsonl, noisy_kitchen_config());
     let bounds = run.engine.kb_bounds();
     let bound = |name: &str| bounds.get(name).copied();
     let slope = bound("(grip_hwangle_c1 nao)").unwrap_or(0.0);
@@ -267,13 +259,12 @@ fn a_success_read_within_the_noise_margin_confirms_a_refined_bound() {
         res.join("\n") + "\n"
     };
     let status_of_mindis = |last_success: f64| {
-        let mut config = Config {
-            detector: DetectorKind::Collective,
-            learner: LearnerKind::Paper,
-            ..Config::default()
-        };
-        config.margin.insert("dist_to".into(), 2.0);
-        let run = run(&domain, &problem, &lines(last_success), config);
+        let run = run(
+            &domain,
+            &problem,
+            &lines(last_success),
+            noisy_kitchen_config(),
+        );
         let statuses: Vec<String> = run
             .engine
             .reports()
@@ -315,7 +306,7 @@ fn a_line_whose_margin_band_holds_most_successes_is_not_learned() {
         .collect();
     lines.push(grip(18.25, -13.0, "failed"));
     let jsonl = lines.join("\n") + "\n";
-    let mut config = Config {
+    let config = Config {
         detector: DetectorKind::Collective,
         learner: LearnerKind::Paper,
         ..Config::default()
@@ -332,9 +323,7 @@ fn a_line_whose_margin_band_holds_most_successes_is_not_learned() {
         "{:#?}",
         plain.events
     );
-    config.margin.insert("dist_to".into(), 2.0);
-    config.margin.insert("hwangle".into(), 0.2);
-    let noisy = run_with(config);
+    let noisy = run_with(noisy_kitchen_config());
     assert!(
         !noisy
             .engine
@@ -369,13 +358,7 @@ fn a_failure_read_just_past_a_bound_moves_it_even_among_successes() {
     lines.push(grip(18.0, "succeeded"));
     lines.push(grip(22.2, "failed"));
     let jsonl = lines.join("\n") + "\n";
-    let mut config = Config {
-        detector: DetectorKind::Collective,
-        learner: LearnerKind::Paper,
-        ..Config::default()
-    };
-    config.margin.insert("dist_to".into(), 2.0);
-    let run = run(&domain, &problem, &jsonl, config);
+    let run = run(&domain, &problem, &jsonl, noisy_kitchen_config());
     let maxdis: Vec<String> = run
         .engine
         .reports()

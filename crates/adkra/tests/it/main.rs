@@ -42,6 +42,20 @@ pub fn grip_line(distance: f64, angle: f64, outcome: &str) -> String {
     )
 }
 
+/// The collective detector and the paper learner with the NAO experiment's
+/// noise margins (nao-exec `nao_noise_margins`): 2 cm on the distance,
+/// 0.2 deg on the angle.
+pub fn noisy_kitchen_config() -> adkra::Config {
+    let mut config = adkra::Config {
+        detector: adkra::DetectorKind::Collective,
+        learner: adkra::LearnerKind::Paper,
+        ..adkra::Config::default()
+    };
+    config.margin.insert("dist_to".into(), 2.0);
+    config.margin.insert("hwangle".into(), 0.2);
+    config
+}
+
 /// What a run produced.
 pub struct Run {
     pub engine: Adkra,

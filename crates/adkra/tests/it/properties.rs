@@ -7,7 +7,7 @@ use std::time::Duration;
 use adkra::{Config, DetectorKind, LearnerKind};
 use proptest::prelude::*;
 
-use crate::{grip_line, run, workspace};
+use crate::{grip_line, noisy_kitchen_config, run, workspace};
 
 /// The simulator's lower angle edge (deg) against the distance (cm),
 /// bent the wrong way between 17 and 19 and between 21 and 22.
@@ -95,14 +95,12 @@ proptest! {
     ) {
         let (domain, problem) = kitchen_files();
         let placement: Vec<f64> = placement.iter().map(|it| f64::from(*it) / 10.0).collect();
-        let mut config = Config {
-            detector: DetectorKind::Collective,
-            learner: LearnerKind::Paper,
-            ..Config::default()
-        };
-        config.margin.insert("dist_to".into(), 2.0);
-        config.margin.insert("hwangle".into(), 0.2);
-        let run = run(&domain, &problem, &noisy_experience(&points, &placement), config);
+        let run = run(
+            &domain,
+            &problem,
+            &noisy_experience(&points, &placement),
+            noisy_kitchen_config(),
+        );
         assert_plannable(&run)?;
     }
 
