@@ -85,11 +85,7 @@ fn pair_anomaly(
     // exactly such values, and only the pair can separate them.
     let beyond_range = |idx: usize| {
         let column = input.column(AttributeIdx(idx));
-        let min = column.iter().copied().fold(f64::INFINITY, f64::min);
-        let max = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let value = input.failed[idx];
-        let resolution = input.resolution[idx];
-        value.is_some_and(|it| it > max + resolution || it < min - resolution)
+        input.failed[idx].is_some_and(|it| beyond(&column, it, input.resolution[idx]))
     };
     let is_point = |idx: usize| {
         point_anomalies
@@ -110,15 +106,10 @@ fn pair_anomaly(
     }
     let xs: Vec<f64> = pairs.iter().map(|it| it.0).collect();
     let ys: Vec<f64> = pairs.iter().map(|it| it.1).collect();
-    // Within the resolution, as `range_anomalies` counts "beyond": a
+    // Beyond by more than the resolution, as `range_anomalies` counts it: a
     // reading equal to the TD's extreme but for rounding (-14.900000000000006
     // against -14.899999999999999, noise-free seed 13) was neither.
-    let in_range = |values: &[f64], value: f64, resolution: f64| {
-        let min = values.iter().copied().fold(f64::INFINITY, f64::min);
-        let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        (min - resolution..=max + resolution).contains(&value)
-    };
-    if !in_range(&xs, x, input.resolution[first]) || !in_range(&ys, y, input.resolution[second]) {
+    if beyond(&xs, x, input.resolution[first]) || beyond(&ys, y, input.resolution[second]) {
         return None;
     }
     let (x_min, y_min) = (
@@ -203,6 +194,14 @@ fn standard_deviation(values: &[f64]) -> f64 {
     let n = values.len() as f64;
     let mean = values.iter().sum::<f64>() / n;
     (values.iter().map(|it| (it - mean).powi(2)).sum::<f64>() / n).sqrt()
+}
+
+/// Whether `value` lies beyond the range of `values` by more than the
+/// resolution (always, for no values).
+fn beyond(values: &[f64], value: f64, resolution: f64) -> bool {
+    let min = values.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    value > max + resolution || value < min - resolution
 }
 
 type Point = (f64, f64);

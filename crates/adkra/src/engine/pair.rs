@@ -51,14 +51,16 @@ impl Adkra {
         // would readmit one is added beside the old line instead (noise-free
         // seed 20's group experiment readmitted a failure of the first pass
         // that way and repeated it).
-        let within = |value: f64, column: &dyn Fn(&(f64, f64)) -> f64| {
-            let min = successes.iter().map(column).fold(f64::INFINITY, f64::min);
-            let max = successes
-                .iter()
-                .map(column)
-                .fold(f64::NEG_INFINITY, f64::max);
-            (min..=max).contains(&value)
+        let range = |values: &mut dyn Iterator<Item = f64>| {
+            values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), it| {
+                (lo.min(it), hi.max(it))
+            })
         };
+        let (x_range, y_range) = (
+            range(&mut successes.iter().map(|it| it.0)),
+            range(&mut successes.iter().map(|it| it.1)),
+        );
+        let within = |value: f64, (lo, hi): (f64, f64)| (lo..=hi).contains(&value);
         for failure in self.failures.get(&table.action).into_iter().flatten() {
             if failure.id.is_some() && failure.id == execution.id {
                 continue;
@@ -67,8 +69,8 @@ impl Adkra {
             let (Some(x), Some(y)) = (values[master.0], values[slave.0]) else {
                 continue;
             };
-            if within(x, &|it| it.0)
-                && within(y, &|it| it.1)
+            if within(x, x_range)
+                && within(y, y_range)
                 && !failures.contains(&(x, y))
                 && (x, y) != (master_value, slave_value)
             {
