@@ -153,8 +153,10 @@ impl SourceFile {
         let offset = offset.min(self.text.len() as u32);
         let line_idx = self.line_starts.partition_point(|start| *start <= offset) - 1;
         let line_start = self.line_starts[line_idx] as usize;
-        let column = self.text[line_start..offset as usize].chars().count() + 1;
-        (line_idx + 1, column)
+        let before = &self.text[line_start..offset as usize];
+        // Editors do not count a byte-order mark as a column.
+        let before = before.strip_prefix('\u{feff}').unwrap_or(before);
+        (line_idx + 1, before.chars().count() + 1)
     }
 
     /// The text of a 1-based line, without its line break.
@@ -164,7 +166,8 @@ impl SourceFile {
             .line_starts
             .get(line)
             .map_or(self.text.len(), |next| *next as usize);
-        self.text[start..end].trim_end_matches(['\n', '\r'])
+        let text = self.text[start..end].trim_end_matches(['\n', '\r']);
+        text.strip_prefix('\u{feff}').unwrap_or(text)
     }
 }
 

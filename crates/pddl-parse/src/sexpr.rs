@@ -371,6 +371,9 @@ pub fn number_lexeme(input: &str) -> IResult<&str, &str> {
     Ok((&input[idx..], &input[..idx]))
 }
 
+/// The UTF-8 byte-order mark.
+const BOM: &str = "\u{feff}";
+
 fn is_space(ch: char) -> bool {
     matches!(ch, ' ' | '\t' | '\n' | '\r' | '\x0c')
 }
@@ -494,7 +497,10 @@ impl Builder<'_> {
     }
 
     fn run(&mut self) {
-        let mut rest = self.text;
+        // Editors on Windows start UTF-8 files with a byte-order mark, and
+        // every other planner reads past it. Spans stay offsets into the
+        // whole text, so the span-preserving writer keeps the mark.
+        let mut rest = self.text.strip_prefix(BOM).unwrap_or(self.text);
         loop {
             if let Ok((after, _)) = whitespace(rest) {
                 rest = after;
@@ -540,7 +546,9 @@ impl Builder<'_> {
                 }
                 _ => {
                     let width = first.len_utf8();
-                    let (after, token) = atom(rest).unwrap_or((&rest[width..], &rest[..width]));
+                    let (_, token) = atom(rest).unwrap_or((&rest[width..], &rest[..width]));
+                    let len = self.split_before_variable(token, start);
+                    let (token, after) = rest.split_at(len);
                     let end = self.offset(after);
                     self.begin_node(NodeKind::Atom(classify(token)), start, end);
                     let idx = self.nodes.len() as u32 - 1;
@@ -569,6 +577,31 @@ impl Builder<'_> {
         self.flush_pending_into(None);
         self.diagnostics
             .sort_by_key(|it| (it.primary.span.start, it.primary.span.end));
+    }
+
+    /// `(aircraft?a)` is `(aircraft ?a)` to every other reader (Fast
+    /// Downward splits before each `?`), and no PDDL name contains a `?`:
+    /// the atom ends before its first `?` that does not start it, with a
+    /// warning, and the rest is lexed as the next atom.
+    fn split_before_variable(&mut self, token: &str, start: usize) -> usize {
+        let Some(at) = token.bytes().skip(1).position(|it| it == b'?') else {
+            return token.len();
+        };
+        let (head, tail) = token.split_at(at + 1);
+        let variable = &tail[..tail[1..].find('?').map_or(tail.len(), |it| it + 1)];
+        let variable_start = start + head.len();
+        self.diagnostics.push(
+            Diagnostic::warning(
+                "missing-space",
+                self.span(variable_start, variable_start + variable.len()),
+                format!(
+                    "`{variable}` follows `{head}` without a space, read as `{head} {variable}`"
+                ),
+            )
+            .with_label("a new term starts here")
+            .with_help("separate names and `?variables` with a space"),
+        );
+        head.len()
     }
 
     /// Adds a node that starts here; attaches pending leading comments.

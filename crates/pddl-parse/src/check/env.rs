@@ -87,7 +87,7 @@ impl<'a> DomainEnv<'a> {
         out: &mut Vec<Diagnostic>,
         features: &mut FeatureUse,
     ) -> Signature<'a> {
-        check_duplicate_parameters(&skeleton.params, out);
+        check_declared_parameters(skeleton, out);
         let params = skeleton
             .params
             .iter()
@@ -220,32 +220,57 @@ fn insert_signature<'a>(
     }
 }
 
-/// Reports a `?variable` listed twice in one parameter list.
+/// Reports a `?variable` listed twice in one parameter list that binds
+/// variables (an action's, a quantifier's): which one a use means is
+/// ambiguous, so it is an error.
 pub(super) fn check_duplicate_parameters(params: &[TypedName], out: &mut Vec<Diagnostic>) {
+    for (param, first) in repeated_names(params) {
+        out.push(
+            duplicate_parameter(Diagnostic::error, param, first).with_help(format!(
+                "rename one: :parameters ({})",
+                typed_list_text(params)
+            )),
+        );
+    }
+}
+
+/// The same in a predicate or function declaration, a warning: there the
+/// names only count the arguments and no use can be ambiguous, and IPC-2000
+/// logistics declares `(in ?obj ?obj)`.
+fn check_declared_parameters(skeleton: &Skeleton, out: &mut Vec<Diagnostic>) {
+    for (param, first) in repeated_names(&skeleton.params) {
+        out.push(
+            duplicate_parameter(Diagnostic::warning, param, first).with_help(format!(
+                "give each argument its own name: {}",
+                super::names::skeleton_text(skeleton)
+            )),
+        );
+    }
+}
+
+/// Each parameter whose name an earlier one already has, with that one.
+fn repeated_names(params: &[TypedName]) -> impl Iterator<Item = (&TypedName, &TypedName)> {
     // Parameter lists are short; a quadratic scan beats hashing here.
-    for (idx, param) in params.iter().enumerate() {
-        if let Some(first) = params[..idx]
+    params.iter().enumerate().filter_map(|(idx, param)| {
+        params[..idx]
             .iter()
             .find(|earlier| earlier.name.text.eq_ignore_ascii_case(&param.name.text))
-        {
-            out.push(
-                Diagnostic::error(
-                    "duplicate-parameter",
-                    param.name.span,
-                    format!(
-                        "parameter `{}` is listed twice, expected distinct parameter names",
-                        param.name.text
-                    ),
-                )
-                .with_label("listed again")
-                .with_secondary(first.name.span, "first listed here")
-                .with_help(format!(
-                    "rename one: :parameters ({})",
-                    typed_list_text(params)
-                )),
-            );
-        }
-    }
+            .map(|first| (param, first))
+    })
+}
+
+fn duplicate_parameter(
+    severity: fn(&'static str, crate::span::Span, String) -> Diagnostic,
+    param: &TypedName,
+    first: &TypedName,
+) -> Diagnostic {
+    let message = format!(
+        "parameter `{}` is listed twice, expected distinct parameter names",
+        param.name.text
+    );
+    severity("duplicate-parameter", param.name.span, message)
+        .with_label("listed again")
+        .with_secondary(first.name.span, "first listed here")
 }
 
 /// Actions, durative actions, processes and events share one name space.

@@ -9,20 +9,22 @@
 //!   following `:types`, `either` and `object` as the root
 //!   (`wrong-argument-type`); a `?variable` not in scope
 //!   (`undeclared-parameter`); a fluent assigned by an effect but never
-//!   declared (`undeclared-fluent`); duplicate types, constants, objects,
-//!   predicates, functions, actions and parameters (`duplicate-*`); a
+//!   declared (`undeclared-fluent`); duplicate constants, objects,
+//!   predicates, functions, actions and action parameters (`duplicate-*`); a
 //!   problem naming another domain (`domain-name-mismatch`); a cyclic
-//!   `:types` hierarchy (`type-cycle`).
+//!   `:types` hierarchy (`type-cycle`); an unknown requirement flag
+//!   (`unknown-requirement`, with the closest flag suggested).
 //! * warnings: a feature used without its requirement flag
 //!   (`missing-requirement`, once per feature at its first use); a domain
 //!   with no `:requirements` section at all (`no-requirements`, see below);
-//!   an unknown flag (`unknown-requirement`); `:init` assigning a function
-//!   the domain never declares (`undeclared-init-function`, once per
-//!   function); a problem object repeating a domain constant
-//!   (`object-redeclares-constant`); a `:types` name starting with `-`
-//!   (`rover -object`, `dashed-type-name`, once per domain); a type declared twice with the same
-//!   supertype (`duplicate-type`, an error when the supertypes differ); a
-//!   problem naming its domain with `-` for `_` (`domain-name-mismatch`,
+//!   `:init` assigning a function the domain never declares
+//!   (`undeclared-init-function`, once per function); a problem object
+//!   repeating a domain constant (`object-redeclares-constant`); a type
+//!   declared twice (`duplicate-type`; with different supertypes it has
+//!   all of them, see `TypeTable::build`); a predicate or function
+//!   declaration naming a parameter twice (`duplicate-parameter`, an error
+//!   in an action or a quantifier); a problem naming its domain with `-`
+//!   for `_` (`domain-name-mismatch`,
 //!   an error for any other difference).
 //!
 //! **Missing `:requirements`.** Several benchmark domains have the section
@@ -40,7 +42,7 @@ mod domain;
 mod env;
 mod formula;
 mod name_map;
-mod names;
+pub(crate) mod names;
 mod problem;
 mod requirements;
 #[cfg(test)]

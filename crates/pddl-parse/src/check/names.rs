@@ -52,7 +52,7 @@ pub(super) fn placeholder_skeleton(name: &str, arity: usize) -> String {
 /// The candidate closest to `wanted` if it is close enough to be a likely
 /// typo (edit distance at most a third of the length, and at most 3).
 /// Only called on the error path, so a linear scan is fine.
-pub(super) fn similar<'c>(
+pub(crate) fn similar<'c>(
     wanted: &str,
     candidates: impl Iterator<Item = &'c str>,
 ) -> Option<&'c str> {

@@ -168,23 +168,27 @@ const ALL_FEATURES: [Feature; N_FEATURES] = [
     Feature::Processes,
 ];
 
-/// Warns about flags no PDDL version defines.
+/// Reports flags no PDDL version defines, as errors: a misspelt
+/// `:numeric-fluent` means the file asks for something no planner gives it.
 pub(super) fn check_flags(flags: &[Requirement], out: &mut Vec<Diagnostic>) {
     for flag in flags {
-        if !KNOWN_FLAGS.iter().any(|known| flag.is(known)) {
-            out.push(
-                Diagnostic::warning(
-                    "unknown-requirement",
-                    flag.span,
-                    format!(
-                        "unknown requirement `{}`, expected a PDDL requirement flag",
-                        flag.text
-                    ),
-                )
-                .with_label("not a PDDL requirement")
-                .with_help("(:requirements :strips :typing :numeric-fluents ...)"),
-            );
+        if KNOWN_FLAGS.iter().any(|known| flag.is(known)) {
+            continue;
         }
+        let mut diagnostic = Diagnostic::error(
+            "unknown-requirement",
+            flag.span,
+            format!(
+                "unknown requirement `{}`, expected a PDDL requirement flag",
+                flag.text
+            ),
+        )
+        .with_label("not a PDDL requirement")
+        .with_help("(:requirements :strips :typing :numeric-fluents ...)");
+        if let Some(near) = super::names::similar(&flag.text, KNOWN_FLAGS.iter().copied()) {
+            diagnostic = diagnostic.with_note(format!("did you mean `{near}`?"));
+        }
+        out.push(diagnostic);
     }
 }
 

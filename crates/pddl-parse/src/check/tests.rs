@@ -111,9 +111,8 @@ fn invalid_domain_cases() {
             &["error undeclared-parameter `?too`"],
         ),
         ("undeclared-fluent", &["error undeclared-fluent `energy`"]),
-        ("duplicate-type", &["error duplicate-type `room`"]),
+        ("duplicate-type", &["warning duplicate-type `room`"]),
         ("type-cycle", &["error type-cycle `truck`"]),
-        ("dashed-type-name", &["warning dashed-type-name `-object`"]),
         ("duplicate-constant", &["error duplicate-constant `home`"]),
         ("duplicate-predicate", &["error duplicate-predicate `AT`"]),
         ("duplicate-function", &["error duplicate-function `charge`"]),
@@ -129,7 +128,7 @@ fn invalid_domain_cases() {
         ),
         (
             "unknown-requirement",
-            &["warning unknown-requirement `:numeric-fluent`"],
+            &["error unknown-requirement `:numeric-fluent`"],
         ),
     ];
     for (name, expected) in cases {
@@ -185,8 +184,8 @@ fn every_invalid_check_file_is_tested() {
         })
         .unwrap_or_default();
     names.sort();
-    // 19 domain cases plus 7 problem pairs.
-    assert_eq!(names.len(), 19 + 2 * 7, "{names:?}");
+    // 18 domain cases plus 7 problem pairs.
+    assert_eq!(names.len(), 18 + 2 * 7, "{names:?}");
 }
 
 #[test]
@@ -656,8 +655,8 @@ fn problem_features_count_against_domain_and_problem_flags() {
 
 #[test]
 fn identical_duplicate_types_and_dash_underscore_domain_names_only_warn() {
-    // `rover -object waypoint -object` in one benchmark domain lists the
-    // same type twice when `-object` is read as a name.
+    // A type listed twice with the same (here implicit) supertype changes
+    // nothing and only warns.
     let text = "
 (define (domain twice)
 (:requirements :typing)

@@ -58,6 +58,13 @@ impl TypeTable {
     /// themselves (`place vehicle - store` with no entry for `store`) are
     /// declared implicitly as children of `object`, which is what every
     /// planner does and what the benchmark domains rely on.
+    ///
+    /// **A type declared twice** (`area - object`, later `area - surface`,
+    /// as IPC-2006 storage does) has every supertype either declaration
+    /// gives: the hierarchy is a DAG, and a value of type `area` fits slots
+    /// of type `object` and `surface` alike. Only a cycle is an error. The
+    /// planner's grounder reads `:types` the same way (the union of the
+    /// parents of each name), so the checker and the planner agree.
     pub(super) fn build(types: &[TypedName], out: &mut Vec<Diagnostic>) -> TypeTable {
         let mut table = TypeTable {
             ids: NameMap::default(),
@@ -65,13 +72,7 @@ impl TypeTable {
             subtype: Vec::new(),
         };
         table.intern("object");
-        report_dashed_names(types, out);
         for entry in types {
-            if is_dashed(&entry.name) {
-                // Already reported; counting `-object` as a type of its own
-                // would add a duplicate warning per repetition.
-                continue;
-            }
             let id = table.intern(&entry.name.text);
             if id == OBJECT || entry.name.is("number") {
                 // Redeclaring the built-ins is harmless; `object - x` would
@@ -83,14 +84,14 @@ impl TypeTable {
                 Some(Type::Name(parent)) => vec![parent],
                 Some(Type::Either(alternatives, _)) => alternatives.iter().collect(),
             };
-            if let Some(first) = table.nodes[id as usize].decl {
-                out.push(table.duplicate(entry, first, &parents));
-                continue;
+            match table.nodes[id as usize].decl {
+                Some(first) => out.push(table.duplicate(entry, first, &parents)),
+                None => table.nodes[id as usize].decl = Some(entry.name.span),
             }
-            table.nodes[id as usize].decl = Some(entry.name.span);
             for parent in parents {
                 let parent_id = table.intern(&parent.text);
-                if parent_id != id {
+                let known = &table.nodes[id as usize].parents;
+                if parent_id != id && !known.contains(&parent_id) {
                     table.nodes[id as usize].parents.push(parent_id);
                 }
             }
@@ -152,10 +153,9 @@ impl TypeTable {
         }
     }
 
-    /// A type declared a second time: harmless (a warning) when it repeats
-    /// the same supertypes, as `rover -object waypoint -object` reads to a
-    /// tokenizer that keeps `-object` as one name; an error when the
-    /// supertypes differ, because then the hierarchy is ambiguous.
+    /// A type declared a second time, a warning: with the same supertypes
+    /// it changes nothing, with others it adds them (see [`TypeTable::build`]),
+    /// which the note says because it may not be what the author meant.
     fn duplicate(&self, entry: &TypedName, first: Span, parents: &[&Name]) -> Diagnostic {
         let id = self.id(&entry.name.text).unwrap_or(OBJECT);
         let earlier = &self.nodes[id as usize].parents;
@@ -172,12 +172,20 @@ impl TypeTable {
             "type `{}` is declared twice, expected each type declared once in `:types`",
             entry.name.text
         );
-        let diagnostic = if same_parents {
-            Diagnostic::warning("duplicate-type", entry.name.span, message)
-        } else {
-            Diagnostic::error("duplicate-type", entry.name.span, message)
-                .with_note("the two declarations give different supertypes")
-        };
+        let mut diagnostic = Diagnostic::warning("duplicate-type", entry.name.span, message);
+        if !same_parents {
+            let mut names: Vec<&str> = earlier.iter().map(|it| self.name(*it)).collect();
+            for parent in parents {
+                if !names.iter().any(|it| parent.is(it)) {
+                    names.push(&parent.text);
+                }
+            }
+            diagnostic = diagnostic.with_note(format!(
+                "the two declarations give different supertypes; `{}` is read as a subtype of each: {}",
+                entry.name.text,
+                names.join(", ")
+            ));
+        }
         diagnostic
             .with_label("declared again")
             .with_secondary(first, "first declared here")
@@ -315,37 +323,4 @@ impl TypeTable {
         }
         found
     }
-}
-
-/// `rover -object` reads as two type names, `rover` and `-object`: the
-/// author meant `rover - object`. PDDL names start with a letter, so a
-/// name starting with `-` in `:types` is always this slip.
-fn is_dashed(name: &Name) -> bool {
-    name.text.len() > 1 && name.text.starts_with('-')
-}
-
-/// One warning per domain for the slip, at its first occurrence.
-fn report_dashed_names(types: &[TypedName], out: &mut Vec<Diagnostic>) {
-    let mut dashed = types.iter().filter(|entry| is_dashed(&entry.name));
-    let Some(first) = dashed.next() else {
-        return;
-    };
-    let n_more = dashed.count();
-    let meant = &first.name.text[1..];
-    let mut diagnostic = Diagnostic::warning(
-        "dashed-type-name",
-        first.name.span,
-        format!(
-            "type name `{}` starts with `-`, expected `- {meant}` (with a space) to give a supertype",
-            first.name.text
-        ),
-    )
-    .with_label(format!("read as a type name, not as `- {meant}`"))
-    .with_help(format!("write (:types child1 child2 - {meant})"));
-    if n_more > 0 {
-        diagnostic = diagnostic.with_note(format!(
-            "{n_more} more type name(s) in `:types` start with `-`"
-        ));
-    }
-    out.push(diagnostic);
 }

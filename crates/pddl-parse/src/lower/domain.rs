@@ -3,11 +3,12 @@ use super::gd::GdContext;
 use super::typed::Entries;
 use super::{describe, describe_opt, Lowerer};
 use crate::ast::{
-    Action, ActionKind, Derived, Domain, DurativeAction, Name, Requirement, Section, SectionKind,
-    Structure, TypedName,
+    Action, ActionKind, Derived, Domain, DurativeAction, Gd, GdKind, Name, Requirement, Section,
+    SectionKind, Structure, Trivia, TypedName,
 };
 use crate::diagnostic::Diagnostic;
 use crate::sexpr::{AtomKind, NodeKind, Sexpr};
+use crate::span::Span;
 
 const DOMAIN_HELP: &str = "a domain is `(define (domain NAME) (:requirements ...) (:types ...) (:predicates ...) (:action ...) ...)`";
 const REQUIREMENTS_HELP: &str = "write `(:requirements :strips :typing :numeric-fluents ...)`";
@@ -23,6 +24,21 @@ const PARAMETERS_HELP: &str = "write `:parameters (?x ?y - type ?z - other)`";
 
 /// Sections that belong to problems, reported as misplaced in a domain.
 pub(crate) const PROBLEM_SECTIONS: &[&str] = &[":domain", ":objects", ":init", ":goal", ":metric"];
+
+/// Every section a domain may have, for "did you mean" suggestions.
+const DOMAIN_KEYWORDS: &[&str] = &[
+    ":requirements",
+    ":types",
+    ":constants",
+    ":predicates",
+    ":functions",
+    ":constraints",
+    ":action",
+    ":durative-action",
+    ":derived",
+    ":process",
+    ":event",
+];
 
 impl Lowerer<'_> {
     /// Lowers `(define (domain NAME) section*)`.
@@ -167,7 +183,12 @@ impl Lowerer<'_> {
                 return;
             }
             other => {
-                self.other_section(keyword, other, PROBLEM_SECTIONS, "domain", DOMAIN_HELP);
+                let known = SectionNames {
+                    file_kind: "domain",
+                    own: DOMAIN_KEYWORDS,
+                    misplaced: PROBLEM_SECTIONS,
+                };
+                self.other_section(keyword, other, &known, DOMAIN_HELP);
                 return;
             }
         };
@@ -213,16 +234,18 @@ impl Lowerer<'_> {
         });
     }
 
-    /// Unknown or misplaced sections. Their comments go to the file.
+    /// Unknown or misplaced sections, both errors: skipping a misspelt
+    /// `(:acton ...)` would drop an action without a word, and the planner
+    /// would later call the task unsolvable. Their comments go to the file.
     pub(crate) fn other_section(
         &mut self,
         keyword: Sexpr<'_>,
         word: &str,
-        misplaced: &[&str],
-        file_kind: &str,
+        known: &SectionNames,
         help: &str,
     ) {
-        if misplaced.contains(&word) {
+        let file_kind = known.file_kind;
+        if known.misplaced.contains(&word) {
             let other = if file_kind == "domain" {
                 "problem"
             } else {
@@ -240,17 +263,17 @@ impl Lowerer<'_> {
                 .with_help(help),
             );
         } else {
-            self.diag(
-                Diagnostic::warning(
-                    "unknown-section",
-                    keyword.span(),
-                    format!(
-                        "unknown section `{}` in a {file_kind}, skipped",
-                        keyword.text()
-                    ),
-                )
-                .with_help(help),
-            );
+            let diagnostic = Diagnostic::error(
+                "unknown-section",
+                keyword.span(),
+                format!(
+                    "unknown section `{}` in a {file_kind}, expected a {file_kind} section",
+                    keyword.text()
+                ),
+            )
+            .with_label("not a PDDL section")
+            .with_help(help);
+            self.diag(with_suggestion(diagnostic, word, known.own));
         }
     }
 
@@ -291,15 +314,42 @@ impl Lowerer<'_> {
         res
     }
 
-    pub(crate) fn constraints(&mut self, node: Sexpr<'_>) -> Option<crate::ast::Gd> {
+    /// `(:constraints C)`, or `(:constraints C1 C2 ...)` read as the
+    /// conjunction of the Ci, as unified-planning writes it and its peers
+    /// read it. The conjunction spans from `C1` to `Cn` and prints as
+    /// `(and C1 C2 ...)`.
+    pub(crate) fn constraints(&mut self, node: Sexpr<'_>) -> Option<Gd> {
         let help = "write `(:constraints CON-GD)`, e.g. `(:constraints (always (p)))`";
         let args: Vec<_> = node.children().skip(1).collect();
-        let [body] = self.arity::<1>(node, &args, help)?;
-        let res = self.gd(body, GdContext::Plain);
-        if res.is_none() {
-            self.release(body);
+        let (first, last) = match args.as_slice() {
+            [] => {
+                self.arity::<1>(node, &args, help)?;
+                return None;
+            }
+            [only] => (*only, *only),
+            [first, .., last] => (*first, *last),
+        };
+        let mut parts = Vec::with_capacity(args.len());
+        for arg in &args {
+            match self.gd(*arg, GdContext::Plain) {
+                Some(it) => parts.push(it),
+                None => self.release(*arg),
+            }
         }
-        res
+        if parts.len() != args.len() {
+            return None;
+        }
+        if let [_] = parts.as_slice() {
+            return parts.pop();
+        }
+        Some(Gd {
+            kind: GdKind::And(parts),
+            span: Span {
+                end: last.end(),
+                ..first.span()
+            },
+            trivia: Trivia::default(),
+        })
     }
 
     /// Splits `:key value` pairs after a structure's name.
@@ -346,7 +396,13 @@ impl Lowerer<'_> {
                         format!("expected {expected}, found {}", describe(item)),
                     )
                 };
-                self.diag(Diagnostic::error(code, item.span(), message).with_help(help));
+                let diagnostic = Diagnostic::error(code, item.span(), message).with_help(help);
+                let diagnostic = if code == "unexpected-key" {
+                    with_suggestion(diagnostic, item.text(), keys)
+                } else {
+                    diagnostic
+                };
+                self.diag(diagnostic);
                 // The value of an unknown key is skipped with it.
                 if item.atom_kind() == Some(AtomKind::Keyword) {
                     items.next();
@@ -510,6 +566,24 @@ impl Lowerer<'_> {
             span: node.span(),
             trivia,
         })
+    }
+}
+
+/// The sections one kind of file has, and those of the other kind.
+pub(crate) struct SectionNames {
+    /// `domain` or `problem`, for messages.
+    pub(crate) file_kind: &'static str,
+    /// Sections of this kind of file.
+    pub(crate) own: &'static [&'static str],
+    /// Sections of the other kind, reported as misplaced.
+    pub(crate) misplaced: &'static [&'static str],
+}
+
+/// Adds "did you mean `X`?" when a keyword is close to a known one.
+pub(crate) fn with_suggestion(diagnostic: Diagnostic, word: &str, known: &[&str]) -> Diagnostic {
+    match crate::check::names::similar(word, known.iter().copied()) {
+        Some(near) => diagnostic.with_note(format!("did you mean `{near}`?")),
+        None => diagnostic,
     }
 }
 

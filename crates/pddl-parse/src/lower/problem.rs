@@ -1,4 +1,5 @@
 //! Problem sections. BNF: `<problem>`, `<init-el>`, `<metric-spec>`.
+use super::domain::SectionNames;
 use super::gd::GdContext;
 use super::typed::Entries;
 use super::{describe, Lowerer};
@@ -23,6 +24,17 @@ const DOMAIN_SECTIONS: &[&str] = &[
     ":derived",
     ":process",
     ":event",
+];
+
+/// Every section a problem may have, for "did you mean" suggestions.
+const PROBLEM_KEYWORDS: &[&str] = &[
+    ":domain",
+    ":requirements",
+    ":objects",
+    ":init",
+    ":goal",
+    ":constraints",
+    ":metric",
 ];
 
 impl Lowerer<'_> {
@@ -118,7 +130,12 @@ impl Lowerer<'_> {
                 SectionKind::Metric
             }
             other => {
-                self.other_section(keyword, other, DOMAIN_SECTIONS, "problem", PROBLEM_HELP);
+                let known = SectionNames {
+                    file_kind: "problem",
+                    own: PROBLEM_KEYWORDS,
+                    misplaced: DOMAIN_SECTIONS,
+                };
+                self.other_section(keyword, other, &known, PROBLEM_HELP);
                 return;
             }
         };

@@ -1,8 +1,9 @@
 //! Typed lists, types, skeletons and function declarations.
 use super::{describe, describe_opt, merge_trivia, Lowerer};
-use crate::ast::{FunctionDecl, FunctionType, Skeleton, Type, TypedName};
+use crate::ast::{FunctionDecl, FunctionType, Name, Skeleton, Type, TypedName};
 use crate::diagnostic::Diagnostic;
 use crate::sexpr::{AtomKind, Sexpr};
+use crate::span::Span;
 
 /// What the entries of a typed list must be.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -35,9 +36,8 @@ impl Lowerer<'_> {
         let mut ok = true;
         let mut items = items.peekable();
         while let Some(item) = items.next() {
-            if item.is_word("-") && item.atom_kind() == Some(AtomKind::Name) {
-                let type_node = items.next();
-                let Some(ty) = self.ty(type_node, item) else {
+            if let Some((ty, type_node)) = self.type_after_dash(item, &mut items) {
+                let Some(ty) = ty else {
                     ok = false;
                     continue;
                 };
@@ -101,6 +101,51 @@ impl Lowerer<'_> {
             last_name = Some(item);
         }
         ok.then_some(res)
+    }
+
+    /// When `item` is `-` (or `-type` written without the space), the type
+    /// it gives and the node that spelled the type; `None` for any other
+    /// item. The type is `None` after an error.
+    fn type_after_dash<'a>(
+        &mut self,
+        item: Sexpr<'a>,
+        items: &mut impl Iterator<Item = Sexpr<'a>>,
+    ) -> Option<(Option<Type>, Option<Sexpr<'a>>)> {
+        if item.atom_kind() != Some(AtomKind::Name) || !item.text().starts_with('-') {
+            return None;
+        }
+        if item.text() == "-" {
+            let type_node = items.next();
+            return Some((self.ty(type_node, item), type_node));
+        }
+        Some((Some(self.dashed_type(item)), Some(item)))
+    }
+
+    /// `depot market -place` (IPC-5 TPP and others): every other planner
+    /// reads `-place` as `- place`. PDDL names start with a letter, so a
+    /// name starting with `-` in a typed list is always this slip.
+    fn dashed_type(&mut self, item: Sexpr<'_>) -> Type {
+        let meant = &item.text()[1..];
+        self.diag(
+            Diagnostic::warning(
+                "dashed-type-name",
+                item.span(),
+                format!(
+                    "`{}` has no space after `-`, read as `- {meant}`",
+                    item.text()
+                ),
+            )
+            .with_label(format!("read as `- {meant}`"))
+            .with_help(format!("write `- {meant}`, with a space, to give a type")),
+        );
+        let span = item.span();
+        Type::Name(Name {
+            text: meant.to_owned(),
+            span: Span {
+                start: span.start + 1,
+                ..span
+            },
+        })
     }
 
     /// BNF `<type>` after a `-`.
@@ -196,9 +241,8 @@ impl Lowerer<'_> {
         let mut last_item: Option<Sexpr<'a>> = None;
         let mut items = items.peekable();
         while let Some(item) = items.next() {
-            if item.is_word("-") && item.atom_kind() == Some(AtomKind::Name) {
-                let type_node = items.next();
-                let Some(ty) = self.ty(type_node, item) else {
+            if let Some((ty, type_node)) = self.type_after_dash(item, &mut items) {
+                let Some(ty) = ty else {
                     continue;
                 };
                 let ty = match ty {

@@ -1,5 +1,6 @@
 //! The shared benchmark corpus: every file parses without errors, every
-//! comment lands in the tree, and spans nest properly.
+//! comment lands in the tree, and spans nest properly; every task of
+//! every collection checks against its domain and prints to a fixpoint.
 use pddl_parse::ast::*;
 use pddl_parse::{parse_file, FileId, PddlFile, Span};
 use std::path::PathBuf;
@@ -362,7 +363,9 @@ fn benchmark_files_parse_without_errors() {
         let text = std::fs::read_to_string(path).unwrap();
         let parse = parse_file(&text, FileId(0));
         let name = path.strip_prefix(&dir).unwrap().display().to_string();
-        for diagnostic in &parse.diagnostics {
+        // Warnings are expected: some benchmark files are sloppy in ways
+        // every planner accepts (`rover -object`).
+        for diagnostic in parse.diagnostics.iter().filter(|it| it.is_error()) {
             failures.push(format!(
                 "{name}: [{}] {}",
                 diagnostic.code, diagnostic.message
@@ -393,6 +396,131 @@ fn benchmark_files_parse_without_errors() {
         }
         failures.extend(check.problems.iter().map(|it| format!("{name}: {it}")));
     }
+    assert!(
+        failures.is_empty(),
+        "{} problems:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+/// `<workspace>/../shared/benchmarks` (the parent of `PDDL_BENCHMARKS`
+/// when that is set), if present.
+pub(crate) fn benchmark_root() -> Option<PathBuf> {
+    let numeric = std::env::var_os("PDDL_BENCHMARKS").map_or_else(
+        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/benchmarks/numeric"),
+        PathBuf::from,
+    );
+    let root = numeric.parent().map(std::path::Path::to_path_buf)?;
+    if root.is_dir() {
+        Some(root)
+    } else {
+        eprintln!("skipping: benchmark folder {} not found", root.display());
+        None
+    }
+}
+
+/// Whether a benchmark file is a domain: `domain.pddl`, or
+/// `domain-<problem file name>` for a problem with a domain of its own.
+pub(crate) fn is_domain_file(path: &std::path::Path) -> bool {
+    path.file_name()
+        .and_then(|it| it.to_str())
+        .is_some_and(|it| it.starts_with("domain"))
+}
+
+/// The domain of a benchmark problem, by the layout `SOURCES.md` describes.
+pub(crate) fn domain_of(problem: &std::path::Path) -> PathBuf {
+    let own = problem.with_file_name(format!(
+        "domain-{}",
+        problem.file_name().unwrap().to_string_lossy()
+    ));
+    if own.is_file() {
+        own
+    } else {
+        problem.with_file_name("domain.pddl")
+    }
+}
+
+/// The diagnostics of `text`'s parse or check that are errors, rendered
+/// with their place so a failure can be read without a debugger.
+fn errors_in(
+    diagnostics: &[pddl_parse::Diagnostic],
+    sources: &pddl_parse::SourceMap,
+) -> Vec<String> {
+    diagnostics
+        .iter()
+        .filter(|it| it.is_error())
+        .map(|it| pddl_parse::diagnostic::render(it, sources, &pddl_parse::diagnostic::Plain))
+        .collect()
+}
+
+/// One benchmark task file: parse and check without errors, and the
+/// canonical print is a fixpoint.
+fn sweep_file(root: &std::path::Path, path: &std::path::Path) -> Vec<String> {
+    use pddl_parse::{check_domain, check_problem, parse_domain, parse_problem};
+    use pddl_parse::{print_domain, print_problem};
+    let mut sources = pddl_parse::SourceMap::default();
+    let read = |path: &std::path::Path| std::fs::read_to_string(path).unwrap_or_default();
+    let label = |path: &std::path::Path| {
+        path.strip_prefix(root)
+            .unwrap_or(path)
+            .display()
+            .to_string()
+    };
+    let domain_path = if is_domain_file(path) {
+        path.to_path_buf()
+    } else {
+        domain_of(path)
+    };
+    let domain_text = read(&domain_path);
+    let domain_file = sources.add(label(&domain_path), domain_text.clone());
+    let domain = parse_domain(&domain_text, domain_file);
+    let mut diagnostics = Vec::new();
+    let (printed, reprinted) = if is_domain_file(path) {
+        diagnostics.extend(domain.diagnostics.iter().cloned());
+        diagnostics.extend(check_domain(&domain.tree));
+        let printed = print_domain(&domain.tree);
+        let reprinted = print_domain(&parse_domain(&printed, FileId(99)).tree);
+        (printed, reprinted)
+    } else {
+        let text = read(path);
+        let file = sources.add(label(path), text.clone());
+        let problem = parse_problem(&text, file);
+        diagnostics.extend(problem.diagnostics.iter().cloned());
+        diagnostics.extend(check_problem(&domain.tree, &problem.tree));
+        let printed = print_problem(&problem.tree);
+        let reprinted = print_problem(&parse_problem(&printed, FileId(99)).tree);
+        (printed, reprinted)
+    };
+    let mut res = errors_in(&diagnostics, &sources);
+    if printed != reprinted {
+        res.push(format!("{}: the printer is not a fixpoint", label(path)));
+    }
+    res
+}
+
+/// Every task under `shared/benchmarks` (numeric, classical, temporal):
+/// parses and checks against its domain without an error, and prints back
+/// to a fixpoint. These are the files peers read, sloppy ones included.
+#[test]
+fn every_benchmark_task_parses_checks_and_prints_to_a_fixpoint() {
+    let Some(root) = benchmark_root() else {
+        return;
+    };
+    let mut n_files = 0;
+    let mut failures = Vec::new();
+    for collection in ["numeric", "classical", "temporal"] {
+        let dir = root.join(collection);
+        if !dir.is_dir() {
+            eprintln!("skipping: benchmark folder {} not found", dir.display());
+            continue;
+        }
+        for path in pddl_files(&dir) {
+            n_files += 1;
+            failures.extend(sweep_file(&root, &path));
+        }
+    }
+    eprintln!("swept {n_files} benchmark files");
     assert!(
         failures.is_empty(),
         "{} problems:\n{}",

@@ -123,6 +123,8 @@ const PARSE_CODES: &[&str] = &[
     "duplicate-key",
     "expected-init-element",
     "expected-metric",
+    "dashed-type-name",
+    "missing-space",
 ];
 
 #[test]

@@ -6,3 +6,4 @@ mod own_corpus;
 mod parse;
 mod print;
 mod roundtrip;
+mod wild;

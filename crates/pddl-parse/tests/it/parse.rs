@@ -476,13 +476,13 @@ fn parse_file_tells_domains_from_problems() {
 }
 
 #[test]
-fn unknown_sections_warn_and_are_skipped() {
+fn unknown_sections_are_errors_and_the_rest_still_parses() {
     let parse = parse_domain(
         "(define (domain d) (:foo bar) (:predicates (p)))",
         FileId(0),
     );
     assert_eq!(codes(&parse.diagnostics), "unknown-section");
-    assert!(!parse.has_errors());
+    assert!(parse.has_errors());
     assert_eq!(parse.tree.predicates.len(), 1);
 }
 
