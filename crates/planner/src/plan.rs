@@ -34,7 +34,8 @@ pub struct PlanStep {
 /// A sequential plan.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Plan {
-    /// The steps, in execution order.
+    /// The steps, in the order they were written or found; when every
+    /// step has a time, [`Plan::execution_order`] is the order to run them.
     pub steps: Vec<PlanStep>,
 }
 
@@ -128,6 +129,21 @@ impl Plan {
                 },
             ),
         }
+    }
+
+    /// Indices into [`Plan::steps`] in the order the steps run: by start
+    /// time when every step has one (steps with equal times keep the order
+    /// they were written in, as VAL does), else as written. POPF and ENHSP
+    /// plans are not always written in time order, and a plan without
+    /// times has only its line order.
+    pub fn execution_order(&self) -> Vec<usize> {
+        let mut res: Vec<usize> = (0..self.steps.len()).collect();
+        let times: Option<Vec<f64>> = self.steps.iter().map(|it| it.time).collect();
+        if let Some(times) = times {
+            // A stable sort, so equal times keep the written order.
+            res.sort_by(|left, right| times[*left].total_cmp(&times[*right]));
+        }
+        res
     }
 
     /// The number of steps.
@@ -388,6 +404,12 @@ fn parse_paren_step(line: &str, line_no: usize) -> Result<PlanStep, PlanParseErr
                     format!("invalid time `{time_text}`, expected a number before `:`"),
                 )
             })?;
+            if !is_time_like(time) {
+                return Err(error(
+                    trimmed,
+                    format!("invalid time `{time_text}`, expected a finite number >= 0"),
+                ));
+            }
             (Some(time), trimmed[colon + 1..].trim_start())
         }
         _ => (None, trimmed),
@@ -430,6 +452,12 @@ fn parse_paren_step(line: &str, line_no: usize) -> Result<PlanStep, PlanParseErr
                 format!("invalid duration `{duration_text}`, expected a number"),
             )
         })?;
+        if !is_time_like(duration) {
+            return Err(error(
+                after,
+                format!("invalid duration `{duration_text}`, expected a finite number >= 0"),
+            ));
+        }
         let trailing = bracketed[end + 1..].trim();
         if !trailing.is_empty() {
             return Err(error(
@@ -456,6 +484,13 @@ fn parse_paren_step(line: &str, line_no: usize) -> Result<PlanStep, PlanParseErr
         time,
         duration,
     })
+}
+
+/// Whether a parsed number can be a time or a duration: `f64` parsing
+/// accepts `NaN`, `inf` and `1e400` (infinite), none of which a step can
+/// start at or last, and a plan starts at time 0.
+fn is_time_like(value: f64) -> bool {
+    value.is_finite() && value >= 0.0
 }
 
 fn parse_metric_ff(lines: &[&str]) -> Result<Plan, PlanParseError> {
@@ -538,4 +573,57 @@ fn push_json_string(out: &mut String, text: &str) {
         }
     }
     out.push('"');
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn error_of(text: &str) -> String {
+        match Plan::parse(text) {
+            Ok(plan) => panic!("expected an error for {text:?}, got {plan:?}"),
+            Err(error) => error.to_string(),
+        }
+    }
+
+    #[test]
+    fn steps_run_by_time_and_equal_times_keep_the_written_order() {
+        let plan = Plan::parse("2.0: (c)\n0.5: (a)\n2.0: (d)\n0.5: (b)\n").unwrap();
+        let names: Vec<&str> = plan
+            .execution_order()
+            .into_iter()
+            .map(|idx| plan.steps[idx].action.as_str())
+            .collect();
+        assert_eq!(names, ["a", "b", "c", "d"]);
+    }
+
+    #[test]
+    fn steps_without_times_run_as_written() {
+        let plan = Plan::parse("(b)\n(a)\n").unwrap();
+        assert_eq!(plan.execution_order(), [0, 1]);
+    }
+
+    #[test]
+    fn times_and_durations_must_be_finite_and_not_negative() {
+        assert_eq!(
+            error_of("0.0: (a)\n-1.0: (b)\n"),
+            "2:1: invalid time `-1.0`, expected a finite number >= 0"
+        );
+        assert_eq!(
+            error_of("NaN: (a)  [1]\n"),
+            "1:1: invalid time `NaN`, expected a finite number >= 0"
+        );
+        assert_eq!(
+            error_of("  1e400: (a)  [1]\n"),
+            "1:3: invalid time `1e400`, expected a finite number >= 0"
+        );
+        assert_eq!(
+            error_of("0.000: (a)  [-0.5]\n"),
+            "1:13: invalid duration `-0.5`, expected a finite number >= 0"
+        );
+        assert_eq!(
+            error_of("0.000: (a)  [inf]\n"),
+            "1:13: invalid duration `inf`, expected a finite number >= 0"
+        );
+    }
 }

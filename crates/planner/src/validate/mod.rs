@@ -17,7 +17,10 @@
 //! - writing one fluent twice in one step in ways that do not commute is an
 //!   error in the domain;
 //! - `:metric` is evaluated in the final state, with `total-time` equal to
-//!   the number of steps (sequential plans, as IPC-3 did).
+//!   the number of steps (sequential plans, as IPC-3 did);
+//! - steps run by time stamp when every step has one, steps with equal
+//!   times in the order written ([`Plan::execution_order`]); reading the
+//!   plan already refused negative, NaN and infinite times and durations.
 //!
 //! ```
 //! # use planner::validate::{GroundAtom, State};
@@ -142,13 +145,15 @@ impl<'a> World<'a> {
         ))
     }
 
-    /// Applies the plan step by step and checks the goal.
+    /// Applies the plan step by step, in [`Plan::execution_order`] (by
+    /// time stamp when the plan has them), and checks the goal.
     pub fn validate(&self, plan: &Plan) -> ValidationReport {
         let mut state = match self.initial_state() {
             Ok(state) => state,
             Err(error) => return ValidationReport::new(Outcome::BadTask(error), 0),
         };
-        for (step_idx, step) in plan.steps.iter().enumerate() {
+        for (n_applied, step_idx) in plan.execution_order().into_iter().enumerate() {
+            let step = &plan.steps[step_idx];
             match self.apply(&state, step) {
                 Ok(next) => state = next,
                 Err(failure) => {
@@ -157,7 +162,7 @@ impl<'a> World<'a> {
                         step: step.clone(),
                         failure,
                     };
-                    return ValidationReport::new(outcome, step_idx);
+                    return ValidationReport::new(outcome, n_applied);
                 }
             }
         }
@@ -208,7 +213,8 @@ pub enum Outcome {
     },
     /// A step cannot be applied.
     StepFailed {
-        /// 0-based index of the step.
+        /// 0-based index of the step in [`Plan::steps`], i.e. as written
+        /// (the step that failed first in execution order).
         step_idx: usize,
         /// The step.
         step: PlanStep,
