@@ -184,10 +184,44 @@ impl SourceMap {
         FileId(self.files.len() as u32 - 1)
     }
 
+    /// Adds a file as read from disk. PDDL files are UTF-8; when these
+    /// bytes are not, the file is added with each bad sequence replaced by
+    /// U+FFFD (so it still parses and renders) and the first one is
+    /// returned as an `invalid-utf8` error. Its span starts at the byte
+    /// offset of the first bad byte, which is the same in both texts
+    /// because everything before it is valid.
+    pub fn add_bytes(
+        &mut self,
+        name: impl Into<String>,
+        bytes: Vec<u8>,
+    ) -> (FileId, Option<Diagnostic>) {
+        match String::from_utf8(bytes) {
+            Ok(text) => (self.add(name, text), None),
+            Err(err) => {
+                let bad_at = err.utf8_error().valid_up_to();
+                let bytes = err.into_bytes();
+                let text = String::from_utf8_lossy(&bytes).into_owned();
+                let file = self.add(name, text);
+                (file, Some(invalid_utf8(file, bad_at, bytes[bad_at])))
+            }
+        }
+    }
+
     /// The file with this id.
     pub fn get(&self, file: FileId) -> Option<&SourceFile> {
         self.files.get(file.0 as usize)
     }
+}
+
+fn invalid_utf8(file: FileId, offset: usize, byte: u8) -> Diagnostic {
+    let replacement_len = '\u{fffd}'.len_utf8();
+    Diagnostic::error(
+        "invalid-utf8",
+        Span::new(file, offset, offset + replacement_len),
+        format!("byte 0x{byte:02X} at offset {offset} is not UTF-8, expected a UTF-8 text file"),
+    )
+    .with_label("first byte that is not UTF-8")
+    .with_help("save the file as UTF-8, e.g. `iconv -f latin1 -t utf-8 FILE`")
 }
 
 /// How rendered text is decorated. The default adds nothing.

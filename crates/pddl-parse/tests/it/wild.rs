@@ -224,3 +224,27 @@ fn an_unknown_action_keyword_is_an_error_with_a_suggestion() {
 "
     ));
 }
+
+#[test]
+fn a_file_that_is_not_utf8_gets_a_located_error() {
+    // `é` in Latin-1 is the single byte 0xE9, on line 3.
+    let mut bytes = b"(define (domain d)\n(:predicates (p))\n(:action caf".to_vec();
+    bytes.push(0xE9);
+    bytes.extend_from_slice(b" :parameters () :effect (p)))\n");
+    let mut sources = SourceMap::default();
+    let (file, diagnostic) = sources.add_bytes("latin1.pddl", bytes);
+    let diagnostic = diagnostic.expect("not UTF-8");
+    assert_eq!(diagnostic.primary.span.start, 49);
+    insta::assert_snapshot!(render(&diagnostic, &sources, &Plain));
+    // The rest of the file still parses, with the bad byte replaced.
+    let text = &sources.get(file).unwrap().text;
+    assert!(!parse_domain(text, file).has_errors());
+}
+
+#[test]
+fn utf8_bytes_are_added_as_they_are() {
+    let mut sources = SourceMap::default();
+    let (file, diagnostic) = sources.add_bytes("ok.pddl", "(define (domain é))".into());
+    assert!(diagnostic.is_none());
+    assert_eq!(sources.get(file).unwrap().text, "(define (domain é))");
+}
