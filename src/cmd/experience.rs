@@ -1,11 +1,13 @@
-//! `pddl-refine experience import|export|stats EXP.db [FILE]`.
+//! `pddl-refine experience import|export|stats|delete EXP.db ...`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use adkra::experience::{Execution, ExecutionId};
 use adkra::store::ExperienceStore;
 
 use crate::cmd::{exit, print_stdout, CliError};
+use crate::load::Loaded;
 
 /// Subcommands of `experience`.
 #[derive(Debug, clap::Subcommand)]
@@ -16,6 +18,9 @@ pub enum Action {
         store: PathBuf,
         /// The JSON Lines file.
         file: PathBuf,
+        /// Refuse executions of actions this domain lacks, or with the wrong number of arguments.
+        #[arg(long, value_name = "DOMAIN")]
+        domain: Option<PathBuf>,
     },
     /// Export every execution as JSON Lines (to FILE or stdout).
     Export {
@@ -29,6 +34,14 @@ pub enum Action {
         /// The experience store.
         store: PathBuf,
     },
+    /// Delete executions by id (kept on record: `history` lists them with their JSON line).
+    Delete {
+        /// The experience store.
+        store: PathBuf,
+        /// Ids of the executions to delete.
+        #[arg(long = "id", value_name = "N", required = true, num_args = 1..)]
+        ids: Vec<i64>,
+    },
 }
 
 fn store_error(err: adkra::store::StoreError) -> CliError {
@@ -40,22 +53,16 @@ fn store_error(err: adkra::store::StoreError) -> CliError {
 
 pub fn run(action: &Action) -> Result<ExitCode, CliError> {
     match action {
-        Action::Import { store, file } => {
-            let reader = std::fs::File::open(file).map_err(|err| CliError::io(file, err))?;
-            let mut opened = ExperienceStore::open(store).map_err(store_error)?;
-            let n_imported = opened
-                .import_jsonl(std::io::BufReader::new(reader))
-                .map_err(|err| CliError::Message {
-                    message: format!("{}: {err}", file.display()),
-                    code: exit::INPUT,
-                })?;
-            print_stdout(&format!(
-                "imported {n_imported} executions into {}\n",
-                store.display()
-            ))?;
-        }
+        Action::Import {
+            store,
+            file,
+            domain,
+        } => import(store, file, domain.as_deref())?,
         Action::Export { store, file } => {
-            let opened = super::refine::open_existing(store)?;
+            if let Some(path) = file {
+                crate::fsutil::check_output_not_input(path, &[store])?;
+            }
+            let opened = open_to_read(store)?;
             let mut out = Vec::new();
             opened.export_jsonl(&mut out).map_err(store_error)?;
             match file {
@@ -65,7 +72,7 @@ pub fn run(action: &Action) -> Result<ExitCode, CliError> {
             }
         }
         Action::Stats { store } => {
-            let opened = super::refine::open_existing(store)?;
+            let opened = open_to_read(store)?;
             let stats = opened.stats().map_err(store_error)?;
             let mut text = String::from("action  succeeded  failed  failed-unknown\n");
             for action in &stats.per_action {
@@ -80,6 +87,81 @@ pub fn run(action: &Action) -> Result<ExitCode, CliError> {
             ));
             print_stdout(&text)?;
         }
+        Action::Delete { store, ids } => {
+            let mut opened = super::refine::open_existing(store)?;
+            let ids: Vec<ExecutionId> = ids.iter().copied().map(ExecutionId).collect();
+            let deleted = opened.delete_executions(&ids).map_err(store_error)?;
+            let mut text = String::new();
+            for deletion in &deleted {
+                text.push_str(&format!("deleted execution {}\n", deletion.execution));
+            }
+            print_stdout(&text)?;
+        }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+fn import(store: &Path, file: &Path, domain: Option<&Path>) -> Result<(), CliError> {
+    crate::fsutil::check_output_not_input(store, &[file])?;
+    let domain = match domain {
+        Some(path) => {
+            let mut loaded = Loaded::default();
+            let (_, domain) = loaded.domain(path)?;
+            let has_errors = loaded.has_errors();
+            loaded.report();
+            if has_errors {
+                return Err(CliError::Message {
+                    message: format!(
+                        "{}: the domain has errors; nothing imported",
+                        path.display()
+                    ),
+                    code: exit::INPUT,
+                });
+            }
+            Some((path, domain))
+        }
+        None => None,
+    };
+    let reader = std::fs::File::open(file).map_err(|err| CliError::io(file, err))?;
+    let mut opened = ExperienceStore::open(store).map_err(store_error)?;
+    let check = |execution: &Execution| match &domain {
+        Some((path, domain)) => match misfit(execution, domain) {
+            Some(reason) => Err(format!("{reason} (in {})", path.display())),
+            None => Ok(()),
+        },
+        None => Ok(()),
+    };
+    let n_imported = opened
+        .import_jsonl_checked(std::io::BufReader::new(reader), check)
+        .map_err(|err| CliError::Message {
+            message: format!("{}: {err}; nothing imported", file.display()),
+            code: exit::INPUT,
+        })?;
+    print_stdout(&format!(
+        "imported {n_imported} executions into {}\n",
+        store.display()
+    ))
+}
+
+/// Why an execution cannot be of `domain`: an action it lacks, or the
+/// wrong number of arguments.
+pub fn misfit(execution: &Execution, domain: &pddl_parse::Domain) -> Option<String> {
+    let Some(action) = domain.action(&execution.action) else {
+        return Some(format!("the domain has no action `{}`", execution.action));
+    };
+    let (expected, given) = (action.parameters.len(), execution.args.len());
+    (expected != given).then(|| {
+        format!(
+            "`{}` takes {expected} argument{}, {given} given",
+            execution.action,
+            if expected == 1 { "" } else { "s" }
+        )
+    })
+}
+
+/// Opens a store that must exist, for reading only (no file is created or
+/// changed, so a store on a read-only disk can be read).
+pub fn open_to_read(path: &Path) -> Result<ExperienceStore, CliError> {
+    super::refine::require_store(path)?;
+    ExperienceStore::open_read_only(path).map_err(store_error)
 }

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use crate::cmd::{exit, print_stdout, CliError};
 
 pub fn run(store: &Path) -> Result<ExitCode, CliError> {
-    let opened = super::refine::open_existing(store)?;
+    let opened = super::experience::open_to_read(store)?;
     let history = opened.history().map_err(|err| CliError::Message {
         message: err.to_string(),
         code: exit::INPUT,
@@ -41,6 +41,17 @@ pub fn run(store: &Path) -> Result<ExitCode, CliError> {
         for refinement in unapplied {
             let _ = writeln!(res, "  {}", refinement_line(refinement));
         }
+    }
+    let deletions = opened.deletions().map_err(|err| CliError::Message {
+        message: err.to_string(),
+        code: exit::INPUT,
+    })?;
+    for deletion in &deletions {
+        let _ = writeln!(
+            res,
+            "execution {} deleted: {}",
+            deletion.execution, deletion.record
+        );
     }
     if res.is_empty() {
         res.push_str("no KB versions\n");

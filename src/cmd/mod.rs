@@ -74,6 +74,12 @@ impl CliError {
     }
 }
 
+impl From<crate::fsutil::OutputIsInput> for CliError {
+    fn from(err: crate::fsutil::OutputIsInput) -> CliError {
+        CliError::usage(err.to_string())
+    }
+}
+
 impl std::fmt::Display for CliError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {

@@ -19,6 +19,9 @@ use crate::load::Loaded;
 pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
     let started = Instant::now();
     let config = config_from_args(args)?;
+    if let Some(path) = &args.plan_file {
+        crate::fsutil::check_output_not_input(path, &[&args.domain, &args.problem])?;
+    }
     let mut loaded = Loaded::default();
     let (_, domain) = loaded.domain(&args.domain)?;
     let (_, problem) = loaded.problem(&args.problem)?;

@@ -7,12 +7,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use adkra::engine::{Event, RefinementReport};
-use adkra::experience::{Execution, Outcome};
-use adkra::store::{ExecutionFilter, ExperienceStore};
-use adkra::{Adkra, Config};
+use adkra::experience::{Execution, ExecutionId, Outcome};
+use adkra::store::{ExecutionFilter, ExperienceStore, PendingRename};
+use adkra::{Adkra, AdkraError, Config};
 
 use crate::cmd::{exit, print_stdout, CliError};
-use crate::fsutil::write_atomic;
 use crate::load::Loaded;
 
 /// Anomaly detector.
@@ -68,6 +67,21 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<ExitCode, CliError> {
+    // Every place written to is checked before anything is computed or
+    // stored, so a bad `--out-dir` costs nothing.
+    let (domain_out, problem_out) = output_paths(args)?;
+    let mut store = open_existing(&args.experience)?;
+    // Before the inputs are read: with `--in-place` they are what an
+    // interrupted run was writing.
+    finish_interrupted_write(&mut store)?;
+    for target in [&domain_out, &problem_out] {
+        for removed in crate::fsutil::remove_stale_temporaries(target) {
+            eprintln!(
+                "removed {}, left behind by an interrupted run",
+                removed.display()
+            );
+        }
+    }
     let mut loaded = Loaded::default();
     let (domain_file, domain) = loaded.domain(&args.domain)?;
     let (problem_file, problem) = loaded.problem(&args.problem)?;
@@ -77,41 +91,70 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     }
     loaded.report();
     let config = config(args)?;
-    let store = open_existing(&args.experience)?;
-    let executions = store
+    // Everything the engine records stays uncommitted until the refined
+    // files are written; any error before that (the store is dropped)
+    // leaves the store as it was.
+    store.begin_batch().map_err(store_message)?;
+    let stored = store
         .executions(&ExecutionFilter::default())
-        .map_err(|err| message(err.to_string()))?;
+        .map_err(store_message)?;
+    let n_stored = stored.len();
+    let (executions, mut skipped) = split_fitting(stored, &domain);
+    if executions.is_empty() && n_stored > 0 {
+        warn_skipped(&skipped);
+        return Err(message(format!(
+            "{}: none of the {n_stored} stored executions fits the domain",
+            args.experience.display()
+        )));
+    }
     check_training_data(&args.experience, &executions, &domain)?;
     let mut engine =
         Adkra::new(domain, problem, config, Some(store)).map_err(|err| message(err.to_string()))?;
     let mut events = Vec::new();
     for execution in &executions {
-        let found = engine.observe(execution).map_err(|err| {
-            message(format!(
-                "execution {}: {err}",
-                execution
-                    .id
-                    .map_or_else(|| "?".to_owned(), |it| it.to_string())
-            ))
-        })?;
-        events.extend(found);
+        match engine.observe(execution) {
+            Ok(found) => events.extend(found),
+            // Checked before the engine changes anything: the execution is
+            // only not of this domain.
+            Err(
+                err @ (AdkraError::UnknownAction { .. }
+                | AdkraError::Arity { .. }
+                | AdkraError::ObservedFluent { .. }),
+            ) => skipped.push((execution.id, err.to_string())),
+            Err(err) => {
+                return Err(message(format!(
+                    "execution {}: {err}",
+                    execution_name(execution.id)
+                )))
+            }
+        }
     }
+    warn_skipped(&skipped);
     let domain_text = &loaded.sources.get(domain_file).expect("loaded").text;
     let problem_text = &loaded.sources.get(problem_file).expect("loaded").text;
     let refined = engine
         .refined_texts(domain_text, problem_text)
         .map_err(|err| message(err.to_string()))?;
-    let (domain_out, problem_out) = output_paths(args)?;
-    write_atomic(&problem_out, refined.problem.as_bytes())
-        .map_err(|err| CliError::io(&problem_out, err))?;
-    write_atomic(&domain_out, refined.domain.as_bytes())
-        .map_err(|err| CliError::io(&domain_out, err))?;
     let changes = engine.changes();
+    let kb_version = engine.kb_version().map(|it| it.0);
+    let staged = crate::fsutil::stage(&[
+        (&domain_out, refined.domain.as_bytes()),
+        (&problem_out, refined.problem.as_bytes()),
+    ])
+    .map_err(|err| message(format!("writing the refined files: {err}; nothing stored")))?;
+    let mut store = engine
+        .into_store()
+        .ok_or_else(|| message("the engine lost its experience store"))?;
+    commit_with_files(&mut store, staged)?;
     if args.json {
         let json = serde_json::json!({
             "events": events,
             "changes": changes.iter().map(change_json).collect::<Vec<_>>(),
-            "kb_version": engine.kb_version().map(|it| it.0),
+            "kb_version": kb_version,
+            "skipped": skipped.iter().map(|(id, reason)| serde_json::json!({
+                "execution": id.map(|it| it.0),
+                "reason": reason,
+            })).collect::<Vec<_>>(),
             "domain": domain_out.display().to_string(),
             "problem": problem_out.display().to_string(),
         });
@@ -129,6 +172,90 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
         ))?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Commits the batch together with the renames still to do, then renames:
+/// killed before the commit, neither the store nor the files change;
+/// killed after it, the next run finishes the renames.
+fn commit_with_files(
+    store: &mut ExperienceStore,
+    staged: crate::fsutil::Staged,
+) -> Result<(), CliError> {
+    let renames: Vec<PendingRename> = staged
+        .files()
+        .iter()
+        .map(|(temporary, target)| PendingRename {
+            temporary: temporary.clone(),
+            target: target.clone(),
+        })
+        .collect();
+    store
+        .add_pending_renames(&renames)
+        .and_then(|()| store.commit_batch())
+        .map_err(|err| message(format!("{err}; nothing stored, no file changed")))?;
+    staged.rename_all().map_err(|err| {
+        message(format!(
+            "putting the refined files in place: {err}; the refinements are stored, and the next `refine` with this store finishes the writes"
+        ))
+    })?;
+    if let Err(err) = store.clear_pending_renames() {
+        eprintln!("warning: {err} (the next `refine` sees the writes as done)");
+    }
+    Ok(())
+}
+
+/// Finishes renames a killed run committed but did not do: each temporary
+/// still there is complete (it was synced before the commit).
+fn finish_interrupted_write(store: &mut ExperienceStore) -> Result<(), CliError> {
+    let pending = store.pending_renames().map_err(store_message)?;
+    if pending.is_empty() {
+        return Ok(());
+    }
+    for rename in &pending {
+        if rename.temporary.exists() {
+            crate::fsutil::rename_synced(&rename.temporary, &rename.target)
+                .map_err(|err| CliError::io(&rename.target, err))?;
+            eprintln!(
+                "finished writing {}: an earlier run was interrupted after storing its refinements",
+                rename.target.display()
+            );
+        }
+    }
+    store.clear_pending_renames().map_err(store_message)
+}
+
+/// Executions of actions the domain has, with the right number of
+/// arguments; and why each other one is skipped.
+fn split_fitting(
+    stored: Vec<Execution>,
+    domain: &pddl_parse::Domain,
+) -> (Vec<Execution>, Vec<(Option<ExecutionId>, String)>) {
+    let mut fitting = Vec::new();
+    let mut skipped = Vec::new();
+    for execution in stored {
+        match super::experience::misfit(&execution, domain) {
+            Some(reason) => skipped.push((execution.id, reason)),
+            None => fitting.push(execution),
+        }
+    }
+    (fitting, skipped)
+}
+
+fn warn_skipped(skipped: &[(Option<ExecutionId>, String)]) {
+    for (id, reason) in skipped {
+        eprintln!(
+            "warning: skipped execution {}: {reason}",
+            execution_name(*id)
+        );
+    }
+}
+
+fn execution_name(id: Option<ExecutionId>) -> String {
+    id.map_or_else(|| "?".to_owned(), |it| it.to_string())
+}
+
+fn store_message(err: adkra::store::StoreError) -> CliError {
+    message(err.to_string())
 }
 
 fn message(text: impl Into<String>) -> CliError {
@@ -165,18 +292,24 @@ fn config(args: &Args) -> Result<Config, CliError> {
 
 /// Opens a store that must exist (refining from nothing is a mistake).
 pub fn open_existing(path: &Path) -> Result<ExperienceStore, CliError> {
-    if !path.exists() {
-        return Err(message(format!(
-            "{}: no experience store there; create one with `pddl-refine experience import {} FILE.jsonl`",
-            path.display(),
-            path.display()
-        )));
+    require_store(path)?;
+    ExperienceStore::open(path).map_err(store_message)
+}
+
+/// Refuses a store path with no file there, saying how to make one.
+pub fn require_store(path: &Path) -> Result<(), CliError> {
+    if path.exists() {
+        return Ok(());
     }
-    ExperienceStore::open(path).map_err(|err| message(err.to_string()))
+    Err(message(format!(
+        "{}: no experience store there; create one with `pddl-refine experience import {} FILE.jsonl`",
+        path.display(),
+        path.display()
+    )))
 }
 
 /// An action that failed but never succeeded cannot be refined; say so up
-/// front. Actions the domain lacks are left to the engine's clearer error.
+/// front. Only executions that fit the domain are given.
 fn check_training_data(
     path: &Path,
     executions: &[Execution],
@@ -208,47 +341,64 @@ fn check_training_data(
 }
 
 fn output_paths(args: &Args) -> Result<(PathBuf, PathBuf), CliError> {
-    if args.in_place {
-        return Ok((args.domain.clone(), args.problem.clone()));
-    }
-    let target = |input: &Path| -> Result<PathBuf, CliError> {
-        let name = input
-            .file_name()
-            .ok_or_else(|| message(format!("{}: not a file name", input.display())))?;
-        let res = match &args.out_dir {
-            Some(dir) => {
-                std::fs::create_dir_all(dir).map_err(|err| CliError::io(dir, err))?;
-                dir.join(name)
-            }
-            None => {
-                let stem = input.file_stem().unwrap_or(name).to_string_lossy();
-                input.with_file_name(format!("{stem}.refined.pddl"))
-            }
-        };
-        if same_file(&res, input) {
-            return Err(message(format!(
-                "{} would overwrite the input; use --in-place to do that",
-                res.display()
-            )));
+    let (domain, problem) = if args.in_place {
+        (args.domain.clone(), args.problem.clone())
+    } else {
+        if let Some(dir) = &args.out_dir {
+            prepare_out_dir(dir)?;
         }
-        Ok(res)
+        (target(args, &args.domain)?, target(args, &args.problem)?)
     };
-    let domain = target(&args.domain)?;
-    let problem = target(&args.problem)?;
-    if same_file(&domain, &problem) {
-        return Err(message(format!(
+    if crate::fsutil::check_output_not_input(&domain, &[&problem]).is_err() {
+        return Err(CliError::usage(format!(
             "the domain and the problem would both be written to {}",
             domain.display()
         )));
     }
+    let mut others: Vec<&Path> = vec![&args.experience];
+    others.extend(args.config.as_deref());
+    if !args.in_place {
+        others.extend([args.domain.as_path(), args.problem.as_path()]);
+    }
+    for output in [&domain, &problem] {
+        crate::fsutil::check_output_not_input(output, &others)?;
+        probe_writable(output)?;
+    }
     Ok((domain, problem))
 }
 
-fn same_file(a: &Path, b: &Path) -> bool {
-    match (a.canonicalize(), b.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => a == b,
+/// Where `input`'s refined version goes without `--in-place`.
+fn target(args: &Args, input: &Path) -> Result<PathBuf, CliError> {
+    let name = input
+        .file_name()
+        .ok_or_else(|| message(format!("{}: not a file name", input.display())))?;
+    Ok(match &args.out_dir {
+        Some(dir) => dir.join(name),
+        None => {
+            let stem = input.file_stem().unwrap_or(name).to_string_lossy();
+            input.with_file_name(format!("{stem}.refined.pddl"))
+        }
+    })
+}
+
+fn prepare_out_dir(dir: &Path) -> Result<(), CliError> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(CliError::usage(format!(
+            "--out-dir {}: not a directory",
+            dir.display()
+        )));
     }
+    std::fs::create_dir_all(dir).map_err(|err| CliError::io(dir, err))
+}
+
+/// Fails now, not after refining, when `output`'s directory cannot take a
+/// new file (what the atomic write will need).
+fn probe_writable(output: &Path) -> Result<(), CliError> {
+    let probe = output.with_file_name(format!(".pddl-refine-probe{}", std::process::id()));
+    // Dropping the staged probe removes it.
+    crate::fsutil::stage(&[(&probe, b"")])
+        .map(drop)
+        .map_err(|err| CliError::io(output, err))
 }
 
 fn change_json(change: &adkra::apply::Change) -> serde_json::Value {

@@ -133,10 +133,10 @@ fn refine_never_overwrites_an_input_unless_in_place() {
             ".",
         ],
     );
-    assert_eq!(run.code, 1);
+    assert_eq!(run.code, 2);
     assert_eq!(
         run.stderr,
-        "error: ./domain.pddl would overwrite the input; use --in-place to do that\n"
+        "error: refusing to write ./domain.pddl: it is the input domain.pddl, which would be lost; write to another file\n"
     );
     let run = run_in(
         &dir,
@@ -242,11 +242,12 @@ fn bad_experience_gets_clear_errors() {
             r#"{"action": "pour", "args": ["nao"], "outcome": "failed", "observed": {}}"#
         ),
     );
+    // One execution the domain cannot have does not stop the others.
     assert_eq!(
         (run.code, run.stderr.as_str()),
         (
-            1,
-            "error: execution 2: execution of `pour`, but the domain has no action `pour`\n"
+            0,
+            "warning: skipped execution 2: the domain has no action `pour`\n"
         )
     );
     let run = refine_with(
@@ -255,7 +256,7 @@ fn bad_experience_gets_clear_errors() {
     );
     assert_eq!(
         (run.code, run.stderr.as_str()),
-        (1, "error: execution 1: execution of `grip` has 1 arguments, but the action has 5 parameters\n")
+        (1, "warning: skipped execution 1: `grip` takes 5 arguments, 1 given\nerror: bad.db: none of the 1 stored executions fits the domain\n")
     );
     let run = refine_with(
         &dir,

@@ -77,6 +77,16 @@ pub enum StoreError {
     /// No such execution.
     #[error("no execution {0} in the experience store")]
     UnknownExecution(ExecutionId),
+    /// An execution a refinement was learned from cannot be deleted.
+    #[error(
+        "execution {execution} cannot be deleted: refinement {refinement} was learned from it"
+    )]
+    ExecutionInUse {
+        /// The execution.
+        execution: ExecutionId,
+        /// The first refinement naming it.
+        refinement: RefinementId,
+    },
     /// No such relationship.
     #[error("no relationship {0} in the experience store")]
     UnknownRelationship(RelationshipId),

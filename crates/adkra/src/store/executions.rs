@@ -4,7 +4,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 
-use rusqlite::{params, OptionalExtension, Transaction};
+use rusqlite::{params, OptionalExtension};
 
 use crate::experience::{Execution, ExecutionId, FluentKey, KbVersionId, Outcome};
 
@@ -307,7 +307,7 @@ fn count_of(count: i64) -> u64 {
 
 /// Inserts inside a caller's transaction (so an import is all or nothing).
 pub(super) fn insert_execution_in(
-    transaction: &Transaction<'_>,
+    transaction: &rusqlite::Connection,
     execution: Execution,
 ) -> Result<ExecutionId> {
     let execution = execution.validated()?;
@@ -333,6 +333,16 @@ pub(super) fn insert_execution_in(
             return Err(StoreError::ExecutionKbVersionMissing(kb_version));
         }
     }
+    // A deleted execution's id stays its own: history names it, and a
+    // new execution under it would read as the deleted one.
+    let id = match execution.id {
+        Some(id) => Some(id.0),
+        None => transaction.query_row(
+            "SELECT MAX(id) + 1 FROM (SELECT id FROM executions UNION ALL SELECT execution FROM deleted_executions)",
+            [],
+            |row| row.get::<_, Option<i64>>(0),
+        )?,
+    };
     // Serialising a list of strings cannot fail.
     let args_json = serde_json::to_string(&execution.args).unwrap_or_default();
     transaction
@@ -340,7 +350,7 @@ pub(super) fn insert_execution_in(
             "INSERT INTO executions (id, action, args, outcome, time, kb_version) VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
         )?
         .execute(params![
-            execution.id.map(|id| id.0),
+            id,
             execution.action,
             args_json,
             execution.outcome.as_str(),

@@ -3,7 +3,7 @@
 
 use std::io::{BufRead, Write};
 
-use crate::experience::{parse_json_line, to_json_line};
+use crate::experience::{parse_json_line, to_json_line, Execution};
 
 use super::executions::insert_execution_in;
 use super::{ExecutionFilter, ExperienceStore, Result, StoreError};
@@ -14,6 +14,17 @@ impl ExperienceStore {
     /// with its line number and nothing is stored. Returns how many
     /// executions were imported.
     pub fn import_jsonl(&mut self, reader: impl BufRead) -> Result<usize> {
+        self.import_jsonl_checked(reader, |_| Ok(()))
+    }
+
+    /// [`ExperienceStore::import_jsonl`], refusing the import at the first
+    /// execution `check` rejects (with its line number and `check`'s
+    /// reason): for a caller that knows the domain the executions are of.
+    pub fn import_jsonl_checked(
+        &mut self,
+        reader: impl BufRead,
+        mut check: impl FnMut(&Execution) -> std::result::Result<(), String>,
+    ) -> Result<usize> {
         let transaction = self.write_transaction()?;
         let mut n_imported = 0;
         for (line_idx, line) in reader.lines().enumerate() {
@@ -29,6 +40,11 @@ impl ExperienceStore {
                 line: line_number,
                 column: Some(err.column),
                 message: err.message,
+            })?;
+            check(&execution).map_err(|message| StoreError::Import {
+                line: line_number,
+                column: None,
+                message,
             })?;
             insert_execution_in(&transaction, execution).map_err(|err| match err {
                 // Store failures (disk full, locked) are not the line's fault.

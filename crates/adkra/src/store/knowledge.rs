@@ -9,7 +9,7 @@
 use std::collections::BTreeMap;
 use std::time::{SystemTime, UNIX_EPOCH};
 
-use rusqlite::{params, OptionalExtension, Row, Transaction};
+use rusqlite::{params, OptionalExtension, Row};
 
 use crate::experience::{ExecutionId, KbVersionId};
 
@@ -412,7 +412,7 @@ fn kb_version_header(row: &Row<'_>) -> rusqlite::Result<Result<KbVersion>> {
         }))
 }
 
-fn require_kb_version(transaction: &Transaction<'_>, id: KbVersionId) -> Result<()> {
+fn require_kb_version(transaction: &rusqlite::Connection, id: KbVersionId) -> Result<()> {
     let found: Option<i64> = transaction
         .query_row("SELECT id FROM kb_versions WHERE id = ?1", [id.0], |row| {
             row.get(0)
@@ -431,7 +431,7 @@ fn read_bounds(conn: &rusqlite::Connection, id: KbVersionId) -> Result<BTreeMap<
 }
 
 fn insert_kb_version(
-    transaction: &Transaction<'_>,
+    transaction: &rusqlite::Connection,
     parent: Option<KbVersionId>,
     reverts_to: Option<KbVersionId>,
     note: &str,
@@ -456,7 +456,7 @@ fn insert_kb_version(
 }
 
 fn insert_refinement(
-    transaction: &Transaction<'_>,
+    transaction: &rusqlite::Connection,
     spec: &RefinementSpec,
     kb_version: Option<KbVersionId>,
     status: RefinementStatus,

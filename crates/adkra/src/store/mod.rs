@@ -21,10 +21,14 @@
 //!
 //! The schema is described in this crate's README.
 
+mod batch;
+mod deletions;
 mod error;
 mod executions;
 mod jsonl;
 mod knowledge;
+mod pending;
+mod read_only;
 mod relationships;
 mod schema;
 #[cfg(test)]
@@ -37,11 +41,13 @@ use std::time::Duration;
 
 use rusqlite::Connection;
 
+pub use deletions::Deletion;
 pub use error::StoreError;
 pub use executions::{
     ActionStats, Attribute, AttributeArg, ExecutionFilter, Stats, TrainingData, TrainingRow,
 };
 pub use knowledge::{AppliedRefinement, History, KbVersion, Refinement, RefinementSpec};
+pub use pending::PendingRename;
 pub use relationships::{Relationship, RelationshipSpec};
 
 /// Result of store operations.
@@ -193,14 +199,6 @@ impl ExperienceStore {
         Ok(self
             .conn
             .pragma_query_value(None, "user_version", |row| row.get(0))?)
-    }
-
-    fn write_transaction(&mut self) -> Result<rusqlite::Transaction<'_>> {
-        // IMMEDIATE takes the write lock up front, so two processes never
-        // deadlock upgrading read locks.
-        Ok(self
-            .conn
-            .transaction_with_behavior(rusqlite::TransactionBehavior::Immediate)?)
     }
 }
 

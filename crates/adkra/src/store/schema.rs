@@ -71,13 +71,27 @@ pub(crate) const MIGRATIONS: &[&str] = &[
     // 3: a learned precondition's coefficients are refined together, one KB
     // version each; all but the last hold part of it and name the last.
     "ALTER TABLE kb_versions ADD COLUMN part_of INTEGER REFERENCES kb_versions (id);",
+    // 4: deleted executions stay on record (history shows them, and their
+    // ids are never given out again); the renames of a refined pair of
+    // files commit with the refinements, so a run killed between the two
+    // renames is finished by the next one.
+    "CREATE TABLE deleted_executions (
+        id INTEGER PRIMARY KEY,
+        execution INTEGER NOT NULL,  -- the id it had
+        deleted REAL NOT NULL,       -- Unix seconds
+        record TEXT NOT NULL         -- its JSON line, to import it back
+    );
+    CREATE TABLE pending_renames (
+        temporary TEXT PRIMARY KEY,  -- a complete, synced file
+        target TEXT NOT NULL
+    );",
 ];
 
 /// The schema version this program writes.
 pub(crate) const LATEST_VERSION: i64 = MIGRATIONS.len() as i64;
 
 /// What the file turned out to be.
-enum Identity {
+pub(crate) enum Identity {
     /// An empty database (new file): ours to initialise.
     Fresh,
     /// An experience store at this schema version.
@@ -118,7 +132,7 @@ pub(crate) fn prepare(
     migrate(conn, from_version, LATEST_VERSION)
 }
 
-fn identify(conn: &Connection, path: &Path) -> Result<Identity, StoreError> {
+pub(crate) fn identify(conn: &Connection, path: &Path) -> Result<Identity, StoreError> {
     let application_id: i32 = conn
         .pragma_query_value(None, "application_id", |row| row.get(0))
         .map_err(|source| open_error(path, source))?;
