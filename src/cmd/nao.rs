@@ -4,10 +4,11 @@
 use std::net::TcpListener;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Duration;
 
 use clap::Subcommand;
 use nao_exec::backend::{KitchenWorld, NaoBackend};
-use nao_exec::remote::{serve, ServeOptions};
+use nao_exec::remote::{serve_with, ServeOptions};
 use nao_exec::sim::region::Grid;
 use nao_exec::sim::scene::SceneConfig;
 use nao_exec::sim::sensors::SensorConfig;
@@ -42,6 +43,10 @@ pub enum NaoCommand {
         /// Seed of the noise.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Disconnect a client that sends nothing for this many seconds (0: never), so a
+        /// client that went quiet frees the robot for the next.
+        #[arg(long, value_name = "SECONDS", default_value_t = 60.0)]
+        idle_timeout: f64,
     },
     /// Draw the region where a grip succeeds (SVG, or PNG for a `.png` path).
     Region {
@@ -60,14 +65,19 @@ pub fn run(command: &NaoCommand) -> Result<ExitCode, CliError> {
             problem,
             noisy,
             seed,
-        } => run_serve(
-            host,
-            *port,
-            domain.as_ref(),
-            problem.as_ref(),
-            *noisy,
-            *seed,
-        ),
+            idle_timeout,
+        } => {
+            let idle_timeout = idle_timeout_from(*idle_timeout)?;
+            run_serve(
+                host,
+                *port,
+                domain.as_ref(),
+                problem.as_ref(),
+                *noisy,
+                *seed,
+                idle_timeout,
+            )
+        }
         NaoCommand::Region { out } => {
             let region = NaoSim::default().success_region(&Grid::picture());
             let is_png = out
@@ -88,6 +98,22 @@ pub fn run(command: &NaoCommand) -> Result<ExitCode, CliError> {
     }
 }
 
+/// `--idle-timeout` as a duration: 0 is none, and so is a number of
+/// seconds beyond what a `Duration` holds.
+fn idle_timeout_from(seconds: f64) -> Result<Option<Duration>, CliError> {
+    if seconds.is_nan() || seconds < 0.0 {
+        return Err(CliError::usage(format!(
+            "--idle-timeout must be a number of seconds, 0 or more, found {seconds}"
+        )));
+    }
+    Ok(if seconds == 0.0 {
+        None
+    } else {
+        // A socket refuses a zero timeout, which a tiny number rounds to.
+        Duration::try_from_secs_f64(seconds.max(0.001)).ok()
+    })
+}
+
 fn run_serve(
     host: &str,
     port: u16,
@@ -95,6 +121,7 @@ fn run_serve(
     problem_path: Option<&PathBuf>,
     noisy: bool,
     seed: u64,
+    idle_timeout: Option<Duration>,
 ) -> Result<ExitCode, CliError> {
     let model_error = |message: String| CliError::Message {
         message,
@@ -143,11 +170,12 @@ fn run_serve(
         robot_name: "nao-sim".to_owned(),
         max_connections: None,
     };
-    serve(
+    serve_with(
         &listener,
         &mut robot,
         &mut |robot| robot.reset(world.clone()),
         &options,
+        idle_timeout,
     )
     .map_err(|err| CliError::Message {
         message: format!("serving on {address}: {err}"),

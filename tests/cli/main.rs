@@ -5,6 +5,7 @@ mod check;
 mod experiment;
 mod fmt;
 mod plan;
+mod serve;
 mod store;
 
 use std::path::{Path, PathBuf};

@@ -12,4 +12,4 @@ mod server;
 
 pub use client::{Backoff, RemoteBackend};
 pub use protocol::{Message, PROTOCOL};
-pub use server::{serve, ServeOptions};
+pub use server::{serve, serve_with, ServeOptions, MAX_LINE_BYTES};
