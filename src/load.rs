@@ -14,10 +14,15 @@ pub struct Loaded {
 }
 
 impl Loaded {
-    /// Reads a file into the source map.
+    /// Reads a file into the source map. A file that is not UTF-8 gets a
+    /// located `invalid-utf8` error (rendered like every other diagnostic)
+    /// and is parsed with the bad bytes replaced, so its other mistakes are
+    /// reported in the same run.
     pub fn read(&mut self, path: &Path) -> Result<FileId, CliError> {
-        let text = std::fs::read_to_string(path).map_err(|err| CliError::io(path, err))?;
-        Ok(self.sources.add(path.display().to_string(), text))
+        let bytes = std::fs::read(path).map_err(|err| CliError::io(path, err))?;
+        let (file, invalid) = self.sources.add_bytes(path.display().to_string(), bytes);
+        self.diagnostics.extend(invalid);
+        Ok(file)
     }
 
     fn text(&self, file: FileId) -> &str {

@@ -4,9 +4,11 @@ mod adkra;
 mod check;
 mod experiment;
 mod fmt;
+mod parse_wild;
 mod plan;
 mod serve;
 mod store;
+mod validate_plan;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
