@@ -149,6 +149,7 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
     for fault in &selection.benchmarks {
         let dir = benchmark_dir.join(fault.domain);
         let n_problems = args.episodes.min(benchmark::MAX_PROBLEMS);
+        refuse_out_holding(&args.out, &dir)?;
         benchmark_inputs.push((*fault, read_benchmark(&dir, n_problems)?));
     }
     let noise_settings: &[bool] = match args.noise {
@@ -354,6 +355,23 @@ fn learner_factory<'a>(
         )?;
         Ok(Box::new(learner))
     }
+}
+
+/// The results go under `--out`, where stores are removed and files
+/// replaced: it must not hold the inputs.
+fn refuse_out_holding(out: &Path, input_dir: &Path) -> Result<(), CliError> {
+    let (Ok(out_resolved), Ok(input_resolved)) = (out.canonicalize(), input_dir.canonicalize())
+    else {
+        return Ok(());
+    };
+    if input_resolved.starts_with(&out_resolved) {
+        return Err(CliError::usage(format!(
+            "refusing to write into --out {}: it holds the input {}; write the results elsewhere",
+            out.display(),
+            input_dir.display()
+        )));
+    }
+    Ok(())
 }
 
 fn read_benchmark(dir: &Path, max_problems: usize) -> Result<BenchmarkInput, CliError> {

@@ -4,6 +4,7 @@ mod adkra;
 mod check;
 mod experiment;
 mod fmt;
+mod fuzz;
 mod parse_wild;
 mod plan;
 mod serve;

@@ -446,3 +446,29 @@ fn refine_skips_executions_that_do_not_fit_and_delete_removes_them_on_record() {
         "error: no execution 1000 in the experience store\n"
     );
 }
+
+#[test]
+fn experiment_refuses_an_out_dir_holding_its_inputs() {
+    let dir = scratch("experiment-out-is-input");
+    let inputs = dir.join("bench/delivery");
+    std::fs::create_dir_all(&inputs).unwrap();
+    std::fs::write(inputs.join("domain.pddl"), "(define (domain delivery))").unwrap();
+    let run = run_in(
+        &dir,
+        &[
+            "experiment",
+            "--scenario",
+            "benchmark:delivery",
+            "--benchmarks",
+            "bench",
+            "--out",
+            "bench",
+        ],
+    );
+    assert_eq!(run.code, 2, "{}", run.stderr);
+    assert_eq!(
+        run.stderr,
+        "error: refusing to write into --out bench: it holds the input bench/delivery; write the results elsewhere\n"
+    );
+    assert_eq!(leftovers(&dir.join("bench"), &[]), ["delivery"]);
+}
