@@ -101,7 +101,9 @@ pub fn stage(files: &[(&Path, &[u8])]) -> io::Result<Staged> {
         renaming: false,
     };
     for (path, contents) in files {
-        let target = link_target(path)?;
+        // Absolute, so a caller that records the rename to finish it later
+        // can do so from another directory.
+        let target = std::path::absolute(link_target(path)?)?;
         if target.is_dir() {
             return Err(io::Error::new(
                 io::ErrorKind::IsADirectory,

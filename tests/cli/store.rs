@@ -274,7 +274,7 @@ fn a_refine_killed_between_its_renames_is_finished_by_the_next() {
     assert_eq!(run.code, 0, "{}", run.stderr);
     assert!(
         run.stderr
-            .contains("finished writing problem.refined.pddl: an earlier run was interrupted"),
+            .contains("/problem.refined.pddl: an earlier run was interrupted"),
         "{}",
         run.stderr
     );

@@ -30,6 +30,8 @@ mod knowledge;
 mod pending;
 mod read_only;
 mod relationships;
+#[cfg(test)]
+mod safety_tests;
 mod schema;
 #[cfg(test)]
 mod tests;
