@@ -159,7 +159,13 @@ fn an_idle_client_neither_blocks_the_others_nor_stays_forever() {
 
 #[test]
 fn bad_idle_timeouts_are_usage_errors() {
-    for value in ["-1", "nan", "soon"] {
+    let run = crate::run(&["nao", "serve", "--port", "0", "--idle-timeout", "nan"]);
+    assert_eq!(run.code, 2, "{}", run.stderr);
+    assert_eq!(
+        run.stderr,
+        "error: --idle-timeout must be a number of seconds, 0 or more, found NaN\n"
+    );
+    for value in ["-1", "soon"] {
         let run = crate::run(&["nao", "serve", "--port", "0", "--idle-timeout", value]);
         assert_eq!(run.code, 2, "{value}: {}", run.stderr);
     }
