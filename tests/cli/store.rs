@@ -472,3 +472,38 @@ fn experiment_refuses_an_out_dir_holding_its_inputs() {
     );
     assert_eq!(leftovers(&dir.join("bench"), &[]), ["delivery"]);
 }
+
+#[test]
+fn refine_into_a_directory_it_may_not_write_stores_nothing() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = kitchen("refine-unwritable-out");
+    let set_mode = |path: &Path, mode: u32| {
+        std::fs::set_permissions(path, std::fs::Permissions::from_mode(mode)).unwrap()
+    };
+    // The store stays writable (for the unprivileged user too); only the
+    // output directory is not.
+    set_mode(&dir, 0o777);
+    set_mode(&dir.join("exp.db"), 0o666);
+    std::fs::create_dir(dir.join("out")).unwrap();
+    set_mode(&dir.join("out"), 0o555);
+    let args = [
+        "refine",
+        "domain.pddl",
+        "problem.pddl",
+        "--experience",
+        "exp.db",
+        "--out-dir",
+        "out",
+    ];
+    let run = run_unprivileged(&dir, &args);
+    set_mode(&dir.join("out"), 0o755);
+    assert_eq!(run.code, 1, "{}", run.stderr);
+    assert!(
+        run.stderr
+            .starts_with("error: out/domain.pddl: Permission denied"),
+        "{}",
+        run.stderr
+    );
+    assert_eq!(history(&dir), "no KB versions\n");
+    assert_eq!(leftovers(&dir.join("out"), &[]), Vec::<String>::new());
+}
