@@ -170,3 +170,15 @@ fn bad_idle_timeouts_are_usage_errors() {
         assert_eq!(run.code, 2, "{value}: {}", run.stderr);
     }
 }
+
+#[test]
+fn an_executor_that_was_idle_too_long_reconnects_without_losing_a_request() {
+    let server = start(&["--idle-timeout", "1"]);
+    let mut remote = nao_exec::remote::RemoteBackend::new(server.address.clone());
+    remote.reset().unwrap();
+    // Past the idle timeout the server has said so and closed; the next
+    // request must not read that farewell as its answer.
+    std::thread::sleep(Duration::from_millis(2500));
+    remote.reset().unwrap();
+    assert_eq!(remote.n_connects(), 2);
+}

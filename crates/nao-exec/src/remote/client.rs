@@ -100,6 +100,9 @@ impl RemoteBackend {
 
     /// The open connection, connecting with backoff when there is none.
     fn connected(&mut self) -> Result<&mut Connection, BackendError> {
+        if self.connection.as_ref().is_some_and(is_stale) {
+            self.connection = None;
+        }
         if self.connection.is_none() {
             let mut wait = self.backoff.initial;
             let mut last_error = String::new();
@@ -212,6 +215,30 @@ impl Backend for RemoteBackend {
             }
         }
     }
+}
+
+/// Whether the robot spoke or hung up while nothing was asked of it: it
+/// closes a connection that stayed idle too long (saying so first), and a
+/// request sent on such a connection would read that instead of its answer.
+fn is_stale(connection: &Connection) -> bool {
+    if !connection.reader.buffer().is_empty() {
+        return true;
+    }
+    let stream = connection.reader.get_ref();
+    if stream.set_nonblocking(true).is_err() {
+        return false;
+    }
+    let mut byte = [0u8; 1];
+    let res = match stream.peek(&mut byte) {
+        // Something unasked for, or the end of the stream.
+        Ok(_) => true,
+        Err(err) => err.kind() != std::io::ErrorKind::WouldBlock,
+    };
+    // A socket left non-blocking would fail the next read at once.
+    if stream.set_nonblocking(false).is_err() {
+        return true;
+    }
+    res
 }
 
 fn send(connection: &mut Connection, message: &Message) -> Result<(), String> {
