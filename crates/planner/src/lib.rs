@@ -36,9 +36,9 @@
 //! ```
 //!
 //! Architecture invariants: the crate does no IO; search and heuristics
-//! never touch `pddl_parse::ast`; numeric semantics (tolerance
-//! [`EPSILON`], undefined fluents, division by zero) are documented once,
-//! in [`task`], and shared with [`validate`].
+//! never touch `pddl_parse::ast`; numeric semantics (comparison, rounding,
+//! undefined fluents, division by zero) live once, in [`numeric`], and the
+//! grounder, search, heuristics and [`validate`] all decide through it.
 //!
 //! # Limitations
 //!
@@ -52,6 +52,7 @@
 mod fxhash;
 pub mod ground;
 pub mod heuristic;
+pub mod numeric;
 pub mod plan;
 pub mod replay;
 pub mod search;
@@ -61,9 +62,10 @@ pub mod validate;
 
 pub use ground::{ground, GroundError};
 pub use heuristic::HeuristicKind;
+pub use numeric::Tolerance;
 pub use plan::{Plan, PlanStep};
 pub use search::{
     solve, solve_task, Config, HelpfulMode, HeuristicCosts, Outcome, SearchKind, Statistics,
     Status, TieBreaking,
 };
-pub use task::{FactId, FluentId, OpId, Task, EPSILON};
+pub use task::{FactId, FluentId, OpId, Task};

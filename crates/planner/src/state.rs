@@ -126,6 +126,7 @@ pub fn apply(
     }
     for &(target, assign_op, value) in &scratch.updates {
         let slot = &mut out.values[target as usize];
+        // An update of an unset fluent starts from 0 (see `crate::numeric`).
         let old = if slot.is_nan() { 0.0 } else { *slot };
         let new = match assign_op {
             AssignOp::Assign => value,

@@ -1,21 +1,16 @@
 //! The ground task: what search and heuristics see. Everything is indexed by
 //! dense ids; nothing here refers to the AST.
 //!
-//! Numeric semantics (kept identical to the validator and to VAL):
-//! * every comparison is normalised to `expr >= 0` or `expr > 0`, and holds
-//!   when `expr >= -EPSILON` or `expr > -EPSILON` (VAL's `tooSmall`), so
-//!   `(= a b)` holds when `|a - b| < EPSILON`;
-//! * an undefined fluent is `NaN`; any comparison reading it is false, any
-//!   effect reading it makes the action inapplicable;
-//! * division by zero yields `NaN`, with the same consequences;
-//! * `increase`/`decrease`/`scale-*` on an undefined target start from 0,
-//!   as VAL does.
+//! Numeric semantics are those of [`crate::numeric`] (exact up to float
+//! rounding): every comparison is normalised to `expr >= 0` or `expr > 0`
+//! and decided by [`crate::numeric::non_negative`] /
+//! [`crate::numeric::positive`] against the magnitude of the numbers that
+//! produced `expr`; an undefined fluent is `NaN`, any comparison reading it
+//! is false and any effect whose right-hand side reads it makes the action
+//! inapplicable; division by zero is undefined; an update of an unset
+//! target starts from 0.
 
 use pddl_parse::ast::AssignOp;
-
-/// Comparison tolerance shared with the validator: `x >= y` holds when
-/// `x - y >= -EPSILON`, `x > y` when `x - y > -EPSILON` (VAL's 1e-4).
-pub const EPSILON: f64 = 1e-4;
 
 /// A ground proposition that some action can change.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -40,6 +35,9 @@ pub struct LinExpr {
     pub terms: Vec<(FluentId, f64)>,
     /// The constant part.
     pub constant: f64,
+    /// The sum of the absolute values of the numbers folded into
+    /// `constant`: the size against which its rounding is judged.
+    pub magnitude: f64,
 }
 
 impl LinExpr {
@@ -48,6 +46,7 @@ impl LinExpr {
         LinExpr {
             terms: Vec::new(),
             constant: value,
+            magnitude: value.abs(),
         }
     }
 
@@ -64,6 +63,19 @@ impl LinExpr {
             res += weight * values[fluent.0 as usize];
         }
         res
+    }
+
+    /// The value and the magnitude of what it was computed from.
+    #[inline]
+    pub fn eval_scaled(&self, values: &[f64]) -> (f64, f64) {
+        let mut res = self.constant;
+        let mut scale = self.magnitude;
+        for &(fluent, weight) in &self.terms {
+            let term = weight * values[fluent.0 as usize];
+            res += term;
+            scale += term.abs();
+        }
+        (res, scale)
     }
 }
 
@@ -100,6 +112,15 @@ impl Expr {
         match self {
             Expr::Linear(lin) => lin.eval(values),
             Expr::Tree(tree) => tree.eval(values),
+        }
+    }
+
+    /// The value and the magnitude of the numbers it was computed from
+    /// (see [`crate::numeric`]).
+    pub fn eval_scaled(&self, values: &[f64]) -> (f64, f64) {
+        match self {
+            Expr::Linear(lin) => lin.eval_scaled(values),
+            Expr::Tree(tree) => tree.eval_scaled(values),
         }
     }
 
@@ -153,6 +174,46 @@ impl Expr {
 }
 
 impl ExprTree {
+    fn eval_scaled(&self, values: &[f64]) -> (f64, f64) {
+        match self {
+            ExprTree::Const(value) => (*value, value.abs()),
+            ExprTree::Fluent(fluent) => {
+                let value = values[fluent.0 as usize];
+                (value, value.abs())
+            }
+            ExprTree::Add(a, b) | ExprTree::Sub(a, b) => {
+                let ((a_value, a_scale), (b_value, b_scale)) =
+                    (a.eval_scaled(values), b.eval_scaled(values));
+                let value = if matches!(self, ExprTree::Add(..)) {
+                    a_value + b_value
+                } else {
+                    a_value - b_value
+                };
+                (value, a_scale + b_scale)
+            }
+            // The operands' rounding, carried through the product/quotient.
+            ExprTree::Mul(a, b) => {
+                let ((a_value, a_scale), (b_value, b_scale)) =
+                    (a.eval_scaled(values), b.eval_scaled(values));
+                (
+                    a_value * b_value,
+                    a_scale * b_value.abs() + b_scale * a_value.abs(),
+                )
+            }
+            ExprTree::Div(a, b) => {
+                let ((a_value, a_scale), (b_value, b_scale)) =
+                    (a.eval_scaled(values), b.eval_scaled(values));
+                match crate::numeric::divide(a_value, b_value) {
+                    Some(value) => (
+                        value,
+                        a_scale / b_value.abs() + b_scale * (value / b_value).abs(),
+                    ),
+                    None => (f64::NAN, 0.0),
+                }
+            }
+        }
+    }
+
     fn eval(&self, values: &[f64]) -> f64 {
         match self {
             ExprTree::Const(value) => *value,
@@ -172,7 +233,7 @@ impl ExprTree {
     }
 }
 
-/// `expr >= 0` (or `> 0` when `strict`), with the [`EPSILON`] tolerance.
+/// `expr >= 0` (or `> 0` when `strict`), decided by [`crate::numeric`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct NumCond {
     /// The normalised left-hand side.
@@ -182,20 +243,22 @@ pub struct NumCond {
 }
 
 impl NumCond {
-    /// Whether `value` (the expression's value) satisfies the condition.
+    /// Whether the expression's `value`, computed from numbers of total
+    /// magnitude `scale`, satisfies the condition.
     #[inline]
-    pub fn holds_for(&self, value: f64) -> bool {
+    pub fn holds_for(&self, value: f64, scale: f64) -> bool {
         if self.strict {
-            value > -EPSILON
+            crate::numeric::positive(value, scale)
         } else {
-            value >= -EPSILON
+            crate::numeric::non_negative(value, scale)
         }
     }
 
     /// Whether the condition holds in `values`.
     #[inline]
     pub fn holds(&self, values: &[f64]) -> bool {
-        self.holds_for(self.expr.eval(values))
+        let (value, scale) = self.expr.eval_scaled(values);
+        self.holds_for(value, scale)
     }
 }
 

@@ -68,7 +68,7 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
             let expr = fold(&cond.expr, &constant);
             match &expr {
                 Expr::Linear(lin) if lin.is_constant() => {
-                    if !cond.holds_for(lin.constant) {
+                    if !cond.holds_for(lin.constant, lin.magnitude) {
                         return None;
                     }
                 }
@@ -397,10 +397,14 @@ fn fold(expr: &Expr, constant: &dyn Fn(FluentId) -> Option<f64>) -> Expr {
             let mut res = LinExpr {
                 terms: Vec::with_capacity(lin.terms.len()),
                 constant: lin.constant,
+                magnitude: lin.magnitude,
             };
             for &(fluent, weight) in &lin.terms {
                 match constant(fluent) {
-                    Some(value) => res.constant += weight * value,
+                    Some(value) => {
+                        res.constant += weight * value;
+                        res.magnitude += (weight * value).abs();
+                    }
                     None => res.terms.push((fluent, weight)),
                 }
             }
@@ -413,6 +417,7 @@ fn fold(expr: &Expr, constant: &dyn Fn(FluentId) -> Option<f64>) -> Expr {
                 None => Expr::Linear(LinExpr {
                     terms: vec![(*fluent, 1.0)],
                     constant: 0.0,
+                    magnitude: 0.0,
                 }),
             },
             ExprTree::Add(a, b) => binary(ArithOp::Add, fold(a, constant), fold(b, constant)),

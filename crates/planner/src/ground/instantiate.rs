@@ -3,11 +3,13 @@
 //! and renumbering come later).
 
 use super::lifted::{LAction, LCond, LEffect, LExpr, LTerm, LiftedTask};
-use super::GroundError;
+use super::{GroundError, Halt};
 use crate::fxhash::FxHashMap;
+use crate::search::Limits;
 use crate::task::{Effects, Expr, ExprTree, FactId, FluentId, LinExpr, NumCond, NumEffect};
 use pddl_parse::ast::{ArithOp, AssignOp, CompOp};
 use pddl_parse::Span;
+use std::rc::Rc;
 
 /// Disjunctive normal forms larger than this are rejected.
 pub const DNF_LIMIT: usize = 10_000;
@@ -72,37 +74,57 @@ struct Grounder<'a> {
     facts: Vec<Vec<u32>>,
     fluent_index: FxHashMap<Vec<u32>, u32>,
     /// Initial tuples of each static predicate, flattened (stride = arity).
-    static_tuples: Vec<Vec<u32>>,
+    /// Shared, because a join step iterates them while deeper steps (the
+    /// same predicate used twice in one precondition) iterate them again.
+    static_tuples: Rc<Vec<Vec<u32>>>,
     /// Per parameter of the current action: whether each object fits its type.
     member: Vec<Vec<bool>>,
     fluents: Vec<Vec<u32>>,
     binding: Vec<u32>,
     key: Vec<u32>,
+    limits: &'a Limits,
+    /// Bindings tried since the limits were last polled.
+    since_poll: u32,
+    /// Operators emitted so far (for the memory estimate).
+    n_emitted: usize,
 }
 
-pub fn instantiate(lifted: &LiftedTask) -> Result<RawTask, GroundError> {
+/// Bindings tried between two polls of the limits: often enough to stop
+/// within milliseconds, rarely enough to cost nothing measurable.
+const POLL_EVERY: u32 = 4096;
+
+/// A rough size of one raw operator, for the memory estimate when the
+/// caller has no allocator probe.
+const RAW_OP_BYTES: usize = 256;
+
+pub fn instantiate(lifted: &LiftedTask, limits: &Limits) -> Result<RawTask, Halt> {
     let mut grounder = Grounder {
         lifted,
         fact_index: FxHashMap::default(),
         facts: Vec::new(),
         fluent_index: FxHashMap::default(),
-        static_tuples: vec![Vec::new(); lifted.preds.len()],
+        static_tuples: Rc::new(Vec::new()),
         member: Vec::new(),
         fluents: Vec::new(),
         binding: Vec::new(),
         key: Vec::new(),
+        limits,
+        since_poll: 0,
+        n_emitted: 0,
     };
     // Intern initial atoms of changing predicates first so their ids exist.
     let mut init_facts = Vec::new();
     let mut init_atoms: Vec<&Vec<u32>> = lifted.init_atoms.iter().collect();
     init_atoms.sort();
+    let mut static_tuples = vec![Vec::new(); lifted.preds.len()];
     for atom in init_atoms {
         if lifted.preds[atom[0] as usize].is_static {
-            grounder.static_tuples[atom[0] as usize].extend_from_slice(&atom[1..]);
+            static_tuples[atom[0] as usize].extend_from_slice(&atom[1..]);
         } else {
             init_facts.push(grounder.intern_fact(atom));
         }
     }
+    grounder.static_tuples = Rc::new(static_tuples);
     let mut ops = Vec::new();
     for (action_idx, action) in lifted.actions.iter().enumerate() {
         grounder.action(action_idx as u32, action, &mut ops)?;
@@ -148,6 +170,20 @@ impl Grounder<'_> {
         id
     }
 
+    /// `Err` when a limit is reached; polled once every [`POLL_EVERY`] calls.
+    fn poll(&mut self) -> Result<(), Halt> {
+        self.since_poll += 1;
+        if self.since_poll < POLL_EVERY {
+            return Ok(());
+        }
+        self.since_poll = 0;
+        let estimate = self.n_emitted * RAW_OP_BYTES;
+        match self.limits.check(estimate) {
+            Some(status) => Err(Halt::Limit(status)),
+            None => Ok(()),
+        }
+    }
+
     fn fill_key(&mut self, head: u32, args: &[LTerm]) {
         self.key.clear();
         self.key.push(head);
@@ -171,7 +207,7 @@ impl Grounder<'_> {
         action_idx: u32,
         action: &LAction,
         ops: &mut Vec<RawOp>,
-    ) -> Result<(), GroundError> {
+    ) -> Result<(), Halt> {
         self.binding = vec![0; action.n_vars];
         let n_params = action.params.len();
         let n_objects = self.lifted.objects.len();
@@ -211,7 +247,7 @@ impl Grounder<'_> {
         by_level: &[Vec<&LCond>],
         level: usize,
         ops: &mut Vec<RawOp>,
-    ) -> Result<(), GroundError> {
+    ) -> Result<(), Halt> {
         if level == steps.len() {
             return self.emit(action_idx, action, ops);
         }
@@ -219,6 +255,7 @@ impl Grounder<'_> {
             Step::Param(param) => {
                 let param = *param;
                 for idx in 0..action.params[param].len() {
+                    self.poll()?;
                     self.binding[param] = action.params[param][idx];
                     if by_level[level + 1]
                         .iter()
@@ -231,10 +268,15 @@ impl Grounder<'_> {
             }
             Step::Atom { pred, args, binds } => {
                 let arity = args.len();
-                let tuples = std::mem::take(&mut self.static_tuples[*pred as usize]);
+                let all_tuples = Rc::clone(&self.static_tuples);
+                let tuples = &all_tuples[*pred as usize];
                 let mut res = Ok(());
                 for tuple in tuples.chunks(arity.max(1)) {
                     if arity == 0 {
+                        break;
+                    }
+                    if let Err(halt) = self.poll() {
+                        res = Err(halt);
                         break;
                     }
                     for &param in binds {
@@ -268,7 +310,6 @@ impl Grounder<'_> {
                         break;
                     }
                 }
-                self.static_tuples[*pred as usize] = tuples;
                 res?;
             }
         }
@@ -280,7 +321,7 @@ impl Grounder<'_> {
         action_idx: u32,
         action: &LAction,
         ops: &mut Vec<RawOp>,
-    ) -> Result<(), GroundError> {
+    ) -> Result<(), Halt> {
         let pre = self.cond(&action.pre);
         if pre == GCond::False {
             return Ok(());
@@ -320,6 +361,7 @@ impl Grounder<'_> {
                 effects: effects.clone(),
                 cond: cond.clone(),
             });
+            self.n_emitted += 1;
         }
         Ok(())
     }
@@ -474,6 +516,7 @@ impl Grounder<'_> {
                     Expr::Linear(LinExpr {
                         terms: vec![(FluentId(id), 1.0)],
                         constant: 0.0,
+                        magnitude: 0.0,
                     })
                 }
             }
@@ -731,10 +774,10 @@ fn comparison(op: CompOp, left: Expr, right: Expr) -> GCond {
         CompOp::Gt => num(diff(left, right), true),
         CompOp::Le => num(diff(right, left), false),
         CompOp::Lt => num(diff(right, left), true),
-        // `|l - r| < EPSILON`, as VAL: both differences strictly above -EPSILON.
+        // Both differences non-negative (up to rounding).
         CompOp::Eq => and(vec![
-            num(diff(left.clone(), right.clone()), true),
-            num(diff(right, left), true),
+            num(diff(left.clone(), right.clone()), false),
+            num(diff(right, left), false),
         ]),
     }
 }
@@ -778,6 +821,7 @@ pub fn scale(expr: Expr, factor: f64) -> Expr {
     match expr {
         Expr::Linear(mut lin) => {
             lin.constant *= factor;
+            lin.magnitude *= factor.abs();
             for term in &mut lin.terms {
                 term.1 *= factor;
             }
@@ -811,6 +855,7 @@ pub fn add_linear(a: &LinExpr, b: &LinExpr, factor: f64) -> LinExpr {
     LinExpr {
         terms: merged,
         constant: a.constant + factor * b.constant,
+        magnitude: a.magnitude + factor.abs() * b.magnitude,
     }
 }
 

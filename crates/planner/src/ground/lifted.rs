@@ -194,8 +194,15 @@ impl LiftedTask {
                 ast::InitKind::Not(_) => {}
                 ast::InitKind::Assign(fluent, expr) => {
                     let (func, args) = scope.fluent(fluent)?;
-                    let value = constant_value(&scope.expr(expr)?)
+                    let lifted = scope.expr(expr)?;
+                    let value = constant_value(&lifted)
                         .ok_or_else(|| unsupported("a non-constant initial value", expr.span))?;
+                    if !value.is_finite() {
+                        return Err(GroundError::UndefinedInit {
+                            fluent: fluent.function.text.clone(),
+                            span: expr.span,
+                        });
+                    }
                     let mut key = vec![func];
                     key.extend(args.iter().map(|it| match it {
                         LTerm::Obj(obj) => *obj,
@@ -379,7 +386,7 @@ pub fn constant_value(expr: &LExpr) -> Option<f64> {
                 ArithOp::Add => acc + it,
                 ArithOp::Sub => acc - it,
                 ArithOp::Mul => acc * it,
-                ArithOp::Div => acc / it,
+                ArithOp::Div => crate::numeric::divide(acc, it).unwrap_or(f64::NAN),
             })
         }
     })

@@ -24,6 +24,7 @@ mod lifted;
 mod reach;
 mod relevance;
 
+use crate::search::{Limits, Status};
 use crate::task::Task;
 pub(crate) use instantiate::add_linear;
 use pddl_parse::ast;
@@ -78,6 +79,15 @@ pub enum GroundError {
         /// The problem's span.
         span: Span,
     },
+    /// An `:init` value that is undefined (a division by zero) or not
+    /// finite.
+    #[error("the initial value of `{fluent}` is undefined (division by zero) or not finite")]
+    UndefinedInit {
+        /// The function.
+        fluent: String,
+        /// The value's expression.
+        span: Span,
+    },
     /// A condition's disjunctive normal form is too large.
     #[error("a condition expands to more than {limit} disjuncts")]
     TooLarge {
@@ -97,8 +107,25 @@ impl GroundError {
             | GroundError::Arity { span, .. }
             | GroundError::DoubleAssignment { span, .. }
             | GroundError::MissingGoal { span }
+            | GroundError::UndefinedInit { span, .. }
             | GroundError::TooLarge { span, .. } => *span,
         }
+    }
+}
+
+/// Why grounding stopped without a task.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Halt {
+    /// The input cannot be grounded.
+    Error(GroundError),
+    /// A time or memory limit, or cancellation ([`Status::Timeout`],
+    /// [`Status::MemoryLimit`], [`Status::Cancelled`]).
+    Limit(Status),
+}
+
+impl From<GroundError> for Halt {
+    fn from(error: GroundError) -> Halt {
+        Halt::Error(error)
     }
 }
 
@@ -111,6 +138,45 @@ pub struct GroundStats {
     pub n_ops: usize,
 }
 
+/// The ground actions of a task as names, `(action, [object, ...])`,
+/// lowercased: for checking the grounder against an independent reference.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Instances {
+    /// Every binding instantiation kept (its static preconditions can hold).
+    pub instantiated: std::collections::BTreeSet<(String, Vec<String>)>,
+    /// Those the relaxed reachability analysis keeps.
+    pub reachable: std::collections::BTreeSet<(String, Vec<String>)>,
+}
+
+/// The instantiated and the relaxed-reachable ground actions of a task
+/// (before fluent folding and relevance pruning, which drop actions for
+/// reasons a reference grounder need not model).
+pub fn instances(domain: &ast::Domain, problem: &ast::Problem) -> Result<Instances, GroundError> {
+    let lifted = lifted::LiftedTask::build(domain, problem)?;
+    let raw = instantiate::instantiate(&lifted, &Limits::none()).map_err(|halt| match halt {
+        Halt::Error(error) => error,
+        Halt::Limit(_) => unreachable!("grounding without limits stopped at a limit"),
+    })?;
+    let reached = reach::reachable(&raw, &Limits::none()).unwrap_or_else(|_| unreachable!());
+    let name = |op: &instantiate::RawOp| {
+        (
+            lifted.actions[op.action as usize].name.to_ascii_lowercase(),
+            op.args
+                .iter()
+                .map(|&it| lifted.objects[it as usize].to_ascii_lowercase())
+                .collect::<Vec<_>>(),
+        )
+    };
+    let mut res = Instances::default();
+    for (op, &reachable) in raw.ops.iter().zip(&reached.ops) {
+        if reachable {
+            res.reachable.insert(name(op));
+        }
+        res.instantiated.insert(name(op));
+    }
+    Ok(res)
+}
+
 /// Grounds `problem` against `domain`.
 pub fn ground(domain: &ast::Domain, problem: &ast::Problem) -> Result<Task, GroundError> {
     ground_with_stats(domain, problem).map(|it| it.0)
@@ -121,10 +187,23 @@ pub fn ground_with_stats(
     domain: &ast::Domain,
     problem: &ast::Problem,
 ) -> Result<(Task, GroundStats), GroundError> {
+    ground_within(domain, problem, &Limits::none()).map_err(|halt| match halt {
+        Halt::Error(error) => error,
+        Halt::Limit(status) => unreachable!("grounding without limits stopped: {status:?}"),
+    })
+}
+
+/// [`ground_with_stats`] under `limits` (polled while bindings are
+/// enumerated and during reachability).
+pub fn ground_within(
+    domain: &ast::Domain,
+    problem: &ast::Problem,
+    limits: &Limits,
+) -> Result<(Task, GroundStats), Halt> {
     let lifted = lifted::LiftedTask::build(domain, problem)?;
-    let raw = instantiate::instantiate(&lifted)?;
+    let raw = instantiate::instantiate(&lifted, limits)?;
     let n_instantiated = raw.ops.len();
-    let reached = reach::reachable(&raw);
+    let reached = reach::reachable(&raw, limits)?;
     let mut task = finish::finish(&lifted, raw, &reached)?;
     relevance::prune_irrelevant(&mut task);
     let n_ops = task.ops.len();

@@ -5,12 +5,17 @@
 //! reachable in the real task is reachable here.
 
 use super::instantiate::{RawConj, RawTask};
-use crate::task::{Effects, Expr, ExprTree, EPSILON};
+use super::Halt;
+use crate::search::Limits;
+use crate::task::{Effects, Expr, ExprTree};
 use pddl_parse::ast::AssignOp;
 
 /// Rounds after which any still-moving bound is widened to infinity (only
 /// chains of `assign`s between fluents can keep moving this long).
 const WIDEN_AFTER: usize = 32;
+
+/// Operators visited between two polls of the limits.
+const POLL_EVERY: usize = 8192;
 
 /// A closed interval; empty when `lo > hi` (an undefined fluent).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -60,7 +65,7 @@ pub struct Reached {
     pub ops: Vec<bool>,
 }
 
-pub fn reachable(raw: &RawTask) -> Reached {
+pub fn reachable(raw: &RawTask, limits: &Limits) -> Result<Reached, Halt> {
     let mut facts = vec![false; raw.facts.len()];
     for &fact in &raw.init_facts {
         facts[fact as usize] = true;
@@ -76,6 +81,11 @@ pub fn reachable(raw: &RawTask) -> Reached {
         round += 1;
         let mut changed = false;
         for (idx, op) in raw.ops.iter().enumerate() {
+            if idx % POLL_EVERY == 0 {
+                if let Some(status) = limits.check(0) {
+                    return Err(Halt::Limit(status));
+                }
+            }
             if !ops[idx] {
                 if !possible(&op.pre, &facts, &values) {
                     continue;
@@ -98,19 +108,16 @@ pub fn reachable(raw: &RawTask) -> Reached {
             break;
         }
     }
-    Reached { facts, ops }
+    Ok(Reached { facts, ops })
 }
 
 fn possible(conj: &RawConj, facts: &[bool], values: &[Interval]) -> bool {
     conj.pos.iter().all(|&it| facts[it as usize])
         && conj.num.iter().all(|cond| {
             let range = interval(&cond.expr, values);
-            !range.is_empty()
-                && if cond.strict {
-                    range.hi > -EPSILON
-                } else {
-                    range.hi >= -EPSILON
-                }
+            // Optimistic: strict or not, a maximum at zero (up to rounding)
+            // may be enough.
+            !range.is_empty() && crate::numeric::non_negative(range.hi, range.hi.abs() + 1.0)
         })
 }
 

@@ -388,9 +388,9 @@ impl Relaxation {
         // The conditions first, then the facts, each largest node first:
         // the queue takes nodes of equal cost fastest in that order.
         for (idx, cond) in task.num_conds.iter().enumerate().rev() {
-            let value = cond.expr.eval(&state.values);
+            let (value, scale) = cond.expr.eval_scaled(&state.values);
             let node = self.n_facts + idx;
-            if cond.holds_for(value) {
+            if cond.holds_for(value, scale) {
                 self.nodes[node].cost = 0.0;
                 self.heap.push(0.0, node as u32);
             } else {

@@ -13,6 +13,7 @@ use std::time::{Duration, Instant};
 pub struct Limits {
     deadline: Option<Instant>,
     memory_limit: Option<usize>,
+    memory_probe: Option<fn() -> usize>,
     cancel: Option<Arc<AtomicBool>>,
     /// When set, the search runs only in its time slices.
     turn: Option<Turn>,
@@ -22,8 +23,10 @@ impl Limits {
     /// Limits of `config`, the clock started at `start`.
     pub fn new(start: Instant, config: &Config) -> Limits {
         Limits {
-            deadline: config.timeout.map(|it| start + it),
+            // A timeout past what the clock can represent is no limit.
+            deadline: config.timeout.and_then(|it| start.checked_add(it)),
             memory_limit: config.memory_limit,
+            memory_probe: config.memory_probe,
             cancel: config.cancel.clone(),
             turn: None,
         }
@@ -34,6 +37,7 @@ impl Limits {
         Limits {
             deadline: None,
             memory_limit: None,
+            memory_probe: None,
             cancel: None,
             turn: None,
         }
@@ -42,7 +46,7 @@ impl Limits {
     /// A limit of `timeout` from now.
     pub fn timeout(timeout: Duration) -> Limits {
         Limits {
-            deadline: Some(Instant::now() + timeout),
+            deadline: Instant::now().checked_add(timeout),
             ..Limits::none()
         }
     }
@@ -107,6 +111,7 @@ impl Limits {
             }
         }
         if let Some(limit) = self.memory_limit {
+            let bytes = self.memory_probe.map_or(bytes, |probe| probe().max(bytes));
             if bytes > limit {
                 return Some(Status::MemoryLimit);
             }

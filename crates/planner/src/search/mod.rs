@@ -26,7 +26,7 @@ mod novelty;
 mod portfolio;
 mod successors;
 
-use crate::ground::{ground_with_stats, GroundError};
+use crate::ground::{ground_within, GroundError, Halt};
 use crate::heuristic::HeuristicKind;
 use crate::plan::{Plan, PlanStep};
 use crate::task::{CostModel, OpId, Task};
@@ -131,8 +131,13 @@ pub struct Config {
     pub heuristic_costs: HeuristicCosts,
     /// Wall-clock limit for grounding plus search.
     pub timeout: Option<Duration>,
-    /// Approximate memory limit in bytes (search data structures).
+    /// Memory limit in bytes: checked against `memory_probe` when set
+    /// (grounding and search), else against the search's own estimate of
+    /// its data structures.
     pub memory_limit: Option<usize>,
+    /// The bytes the process has allocated now (the binary's counting
+    /// allocator); the library has no way to know it by itself.
+    pub memory_probe: Option<fn() -> usize>,
     /// Set to `true` from another thread to stop.
     pub cancel: Option<Arc<AtomicBool>>,
 }
@@ -150,6 +155,7 @@ impl Default for Config {
             novelty: false,
             timeout: None,
             memory_limit: None,
+            memory_probe: None,
             cancel: None,
         }
     }
@@ -222,19 +228,22 @@ pub(crate) enum SearchResult {
 pub fn solve(domain: &ast::Domain, problem: &ast::Problem, config: &Config) -> Outcome {
     let start = Instant::now();
     let mut statistics = Statistics::default();
-    let (task, ground_stats) = match ground_with_stats(domain, problem) {
+    let limits = Limits::new(start, config);
+    let (task, ground_stats) = match ground_within(domain, problem, &limits) {
         Ok(it) => it,
-        Err(error) => {
+        Err(halt) => {
             statistics.grounding_time = start.elapsed();
             return Outcome {
-                status: Status::Error(error),
+                status: match halt {
+                    Halt::Error(error) => Status::Error(error),
+                    Halt::Limit(status) => status,
+                },
                 statistics,
             };
         }
     };
     statistics.grounding_time = start.elapsed();
     statistics.n_instantiated = ground_stats.n_instantiated;
-    let limits = Limits::new(start, config);
     let mut outcome = solve_task(&task, config, &limits);
     outcome.statistics.grounding_time = statistics.grounding_time;
     outcome.statistics.n_instantiated = statistics.n_instantiated;

@@ -9,17 +9,10 @@
 //! negation by failure (which would make it true); `(or (p) (> (f) 0))`
 //! holds when `(p)` does.
 
-use pddl_parse::ast::{self, ArithOp, CompOp, GdKind, NumExprKind};
+use pddl_parse::ast::{self, ArithOp, GdKind, NumExprKind};
 
 use super::state::{GroundAtom, State};
 use super::world::{Bindings, World};
-
-/// Tolerance of numeric comparisons, VAL's `tooSmall` in
-/// `Comparison::evaluate`: `>` and `>=` accept `lhs - rhs` down to
-/// `-EPSILON`, `<` and `<=` up to `+EPSILON`, and `=` accepts
-/// `|lhs - rhs| < EPSILON`. Following VAL means a plan we call valid is one
-/// VAL accepts, including `x > y` with `x == y`.
-pub const EPSILON: f64 = 1e-4;
 
 /// Why a value could not be computed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -152,18 +145,6 @@ fn apply_arith(
     }
 }
 
-/// Compares with VAL's tolerance (see [`EPSILON`]).
-pub fn compare(op: CompOp, lhs: f64, rhs: f64) -> bool {
-    let difference = lhs - rhs;
-    match op {
-        CompOp::Gt => difference > -EPSILON,
-        CompOp::Ge => difference >= -EPSILON,
-        CompOp::Lt => difference < EPSILON,
-        CompOp::Le => difference <= EPSILON,
-        CompOp::Eq => difference.abs() < EPSILON,
-    }
-}
-
 /// Whether a condition holds in `state`. A comparison that reads an
 /// undefined fluent is unknown; `not` keeps it unknown, `and`/`or` combine
 /// as in Kleene logic, and an unknown result does not hold. So
@@ -245,7 +226,12 @@ pub(crate) fn truth(
                 eval_num_expr(state, rhs, bindings),
             );
             match values {
-                (Ok(left), Ok(right)) => Ok(Truth::from_bool(compare(*op, left, right))),
+                (Ok(left), Ok(right)) => Ok(Truth::from_bool(crate::numeric::compare(
+                    *op,
+                    left,
+                    right,
+                    world.tolerance,
+                ))),
                 (Err(EvalError::Undefined(fluent)), _) | (_, Err(EvalError::Undefined(fluent))) => {
                     Ok(Truth::Unknown(fluent))
                 }

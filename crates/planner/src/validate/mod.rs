@@ -7,7 +7,8 @@
 //!
 //! - every right-hand side and every `when` condition reads the pre-state;
 //!   deletes are applied before adds, then numeric updates;
-//! - comparisons use VAL's tolerance [`EPSILON`];
+//! - comparisons decide by [`crate::numeric`]: exact up to float rounding
+//!   by default, VAL's absolute slack with [`World::with_tolerance`];
 //! - a condition reading an undefined fluent is false; conditions are
 //!   three-valued so that `(not (> (f) 0))` with `(f)` undefined is false
 //!   too (see [`holds`]);
@@ -44,7 +45,7 @@ use std::fmt;
 use pddl_parse::ast::{self, Domain, GdKind, InitKind, Problem};
 
 pub use apply::StepFailure;
-pub use eval::{compare, eval_num_expr, holds, EvalError, EPSILON};
+pub use eval::{eval_num_expr, holds, EvalError};
 pub use explain::FailedCondition;
 pub use state::{GroundAtom, State};
 pub use world::{Bindings, World};
@@ -334,9 +335,21 @@ impl fmt::Display for ValidationReport {
     }
 }
 
-/// Validates `plan` for `problem` of `domain`.
+/// Validates `plan` for `problem` of `domain` (exact comparisons).
 pub fn validate(domain: &Domain, problem: &Problem, plan: &Plan) -> ValidationReport {
     World::new(domain, problem).validate(plan)
+}
+
+/// [`validate`] with comparisons judged by `tolerance`.
+pub fn validate_with(
+    domain: &Domain,
+    problem: &Problem,
+    plan: &Plan,
+    tolerance: crate::numeric::Tolerance,
+) -> ValidationReport {
+    World::new(domain, problem)
+        .with_tolerance(tolerance)
+        .validate(plan)
 }
 
 /// The initial state of `problem`.

@@ -225,20 +225,34 @@ fn popf_reads_only_the_last_block() {
 // --- comparisons and states ----------------------------------------------
 
 #[test]
-fn comparisons_use_vals_tolerance() {
-    use pddl_parse::ast::CompOp;
-    assert!(
-        compare(CompOp::Gt, 5.0, 5.0),
-        "VAL accepts x > y when x == y"
+fn strict_comparisons_are_strict_unless_vals_slack_is_asked_for() {
+    let (domain, problem) = parse_task(
+        "(define (domain c) (:requirements :numeric-fluents) (:functions (x))
+           (:action step :parameters () :precondition (< (x) 3) :effect (increase (x) 1))
+           (:action tenth :parameters () :effect (increase (x) 0.1)))",
+        "(define (problem c1) (:domain c) (:init (= (x) 3)) (:goal (>= (x) 4)))",
     );
-    assert!(compare(CompOp::Gt, 5.0 - 0.5 * EPSILON, 5.0));
-    assert!(!compare(CompOp::Gt, 5.0 - 2.0 * EPSILON, 5.0));
-    assert!(compare(CompOp::Le, 5.0 + 0.5 * EPSILON, 5.0));
-    assert!(!compare(CompOp::Le, 5.0 + 2.0 * EPSILON, 5.0));
-    assert!(compare(CompOp::Eq, 0.1 + 0.2, 0.3));
-    assert!(!compare(CompOp::Eq, 1.0, 1.001));
-    assert!(compare(CompOp::Lt, 1.0, 1.0));
-    assert!(compare(CompOp::Ge, 1.0, 1.0));
+    let plan = Plan::parse("(step)\n").unwrap();
+    let exact = validate(&domain, &problem, &plan);
+    assert!(!exact.is_valid(), "(< 3 3) holds: {exact}");
+    let val = validate_with(
+        &domain,
+        &problem,
+        &plan,
+        crate::numeric::Tolerance::Val(crate::numeric::VAL_EPSILON),
+    );
+    assert!(val.is_valid(), "VAL's slack takes 3 < 3: {val}");
+    let (domain, problem) = parse_task(
+        "(define (domain c) (:requirements :numeric-fluents) (:functions (x))
+           (:action tenth :parameters () :effect (increase (x) 0.1)))",
+        "(define (problem c1) (:domain c) (:init (= (x) 0)) (:goal (= (x) 0.3)))",
+    );
+    let plan = Plan::parse("(tenth)\n(tenth)\n(tenth)\n").unwrap();
+    let report = validate(&domain, &problem, &plan);
+    assert!(
+        report.is_valid(),
+        "rounding flipped (= 0.30000000000000004 0.3): {report}"
+    );
 }
 
 #[test]

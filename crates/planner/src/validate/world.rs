@@ -1,6 +1,7 @@
 //! The static part of a task as the validator needs it: objects with their
 //! types, the type hierarchy, and variable bindings.
 
+use crate::numeric::Tolerance;
 use std::collections::{HashMap, HashSet};
 
 use pddl_parse::ast::{self, Domain, Problem};
@@ -53,6 +54,8 @@ pub struct World<'a> {
     object_types: HashMap<String, Vec<String>>,
     /// Type key to its direct supertypes.
     supertypes: HashMap<String, Vec<String>>,
+    /// How comparisons decide (exact by default, see [`crate::numeric`]).
+    pub(crate) tolerance: Tolerance,
 }
 
 const ROOT_TYPE: &str = "object";
@@ -85,7 +88,20 @@ impl<'a> World<'a> {
             object_order,
             object_types,
             supertypes,
+            tolerance: Tolerance::Exact,
         }
+    }
+
+    /// The same world judging comparisons by `tolerance` (VAL's slack, for
+    /// reproducing VAL's verdicts).
+    pub fn with_tolerance(mut self, tolerance: Tolerance) -> World<'a> {
+        self.tolerance = tolerance;
+        self
+    }
+
+    /// How comparisons decide.
+    pub fn tolerance(&self) -> Tolerance {
+        self.tolerance
     }
 
     /// The domain.

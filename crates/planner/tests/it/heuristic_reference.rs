@@ -263,9 +263,9 @@ impl ReferenceRelaxation {
             }
         }
         for (idx, cond) in task.num_conds.iter().enumerate() {
-            let value = cond.expr.eval(&state.values);
+            let (value, scale) = cond.expr.eval_scaled(&state.values);
             let node = self.n_facts + idx;
-            if cond.holds_for(value) {
+            if cond.holds_for(value, scale) {
                 self.cost[node] = 0.0;
                 self.heap.push(Reverse((0, node as u32)));
             } else {
@@ -570,5 +570,6 @@ fn add_linear(a: &LinExpr, b: &LinExpr, factor: f64) -> LinExpr {
     LinExpr {
         terms: merged,
         constant: a.constant + factor * b.constant,
+        magnitude: a.magnitude + factor.abs() * b.magnitude,
     }
 }

@@ -2,8 +2,10 @@
 //! heuristic) pair on small problems, the shared benchmarks and corpus.
 
 mod benchmarks;
+mod classical;
 mod corpus;
 mod errors;
+mod ground_reference;
 mod heuristic_equality;
 mod heuristic_reference;
 mod limits;

@@ -1,8 +1,8 @@
-//! VAL semantics on single steps.
+//! The numeric semantics (`planner::numeric`) on single steps.
 
 use crate::support::parse;
 use planner::state::{is_goal, successor, State};
-use planner::{ground, OpId, Task, EPSILON};
+use planner::{ground, OpId, Task};
 
 fn task(domain: &str, problem: &str) -> Task {
     let (domain, problem) = parse(domain, problem);
@@ -84,20 +84,49 @@ const TOLERANCE: &str = r#"
   (:action bump :parameters () :effect (increase (x) 1)))
 "#;
 
+fn initially_goal(init: &str, goal: &str) -> bool {
+    let problem = format!("(define (problem t) (:domain tol) (:init {init}) (:goal {goal}))");
+    let task = task(TOLERANCE, &problem);
+    is_goal(&task, &State::initial(&task))
+}
+
 #[test]
-fn comparisons_use_the_documented_tolerance() {
-    let below = format!(
-        "(define (problem t) (:domain tol) (:init (= (x) {})) (:goal (>= (x) 1)))",
-        1.0 - EPSILON / 2.0
-    );
-    let task = task(TOLERANCE, &below);
-    assert!(is_goal(&task, &State::initial(&task)));
-    let far = format!(
-        "(define (problem t) (:domain tol) (:init (= (x) {})) (:goal (= (x) 1)))",
-        1.0 - EPSILON * 2.0
-    );
-    let task = self::task(TOLERANCE, &far);
-    assert!(!is_goal(&task, &State::initial(&task)));
+fn comparisons_are_exact_up_to_rounding() {
+    assert!(!initially_goal("(= (x) 0.99999)", "(>= (x) 1)"));
+    assert!(!initially_goal("(= (x) 1)", "(> (x) 1)"));
+    assert!(!initially_goal("(= (x) 1)", "(< (x) 1)"));
+    assert!(initially_goal("(= (x) 1)", "(<= (x) 1)"));
+    assert!(!initially_goal("(= (x) 1.0001)", "(= (x) 1)"));
+    assert!(initially_goal("(= (x) 1)", "(not (< (x) 1))"));
+    // 0.1 + 0.2 is 0.30000000000000004 in floats, 0.3 in the task's terms.
+    assert!(initially_goal(
+        "(= (x) 0.3) (= (u) 0.1)",
+        "(= (x) (+ (u) 0.2))"
+    ));
+    assert!(!initially_goal(
+        "(= (x) 0.3) (= (u) 0.1)",
+        "(> (x) (+ (u) 0.2))"
+    ));
+}
+
+#[test]
+fn three_increases_of_a_tenth_reach_three_tenths() {
+    let domain = "(define (domain t) (:requirements :numeric-fluents) (:functions (x))
+        (:action tenth :parameters () :effect (increase (x) 0.1)))";
+    for (goal, length) in [("(= (x) 0.3)", 3), ("(> (x) 0.3)", 4), ("(>= (x) 0.3)", 3)] {
+        let problem = format!("(define (problem t) (:domain t) (:init (= (x) 0)) (:goal {goal}))");
+        let (domain, problem) = parse(domain, &problem);
+        let config = planner::Config {
+            search: planner::SearchKind::Astar,
+            heuristic: planner::HeuristicKind::Blind,
+            ..planner::Config::default()
+        };
+        let outcome = planner::solve(&domain, &problem, &config);
+        let planner::Status::Solved { plan, .. } = outcome.status else {
+            panic!("{goal}: {:?}", outcome.status);
+        };
+        assert_eq!(plan.steps.len(), length, "{goal}");
+    }
 }
 
 #[test]

@@ -90,3 +90,15 @@ pub fn corpus_problems() -> Option<Vec<(PathBuf, Vec<PathBuf>)>> {
         .collect();
     Some(res)
 }
+
+/// `<workspace>/../shared/benchmarks/<folder>` if present, else a notice.
+pub fn shared_benchmarks(folder: &str) -> Option<PathBuf> {
+    let found = ["../shared/benchmarks", "../../shared/benchmarks"]
+        .iter()
+        .map(|it| workspace_root().join(it).join(folder))
+        .find(|it| it.is_dir());
+    if found.is_none() {
+        eprintln!("skipping: ../shared/benchmarks/{folder} is absent");
+    }
+    found
+}
