@@ -1,4 +1,5 @@
-//! `cargo xtask bench planner`: every selected planner on every instance,
+//! `cargo xtask bench planner`: every selected planner on every instance of
+//! the selected sets (`--set numeric|classical|all`),
 //! one child process per run, `--jobs` runs at a time; each plan is read
 //! with `planner::Plan::parse` and checked by the lifted validator.
 //!
@@ -19,12 +20,44 @@ use crate::peers::{self, Planner};
 use crate::run::{self, ChildEnd};
 use crate::{table, TaskError};
 
+/// Which benchmark folders `bench planner` runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Set {
+    /// `../shared/benchmarks/numeric` (380 numeric IPC tasks).
+    Numeric,
+    /// `../shared/benchmarks/classical` (294 classical IPC tasks, 1998-2023,
+    /// two problems per domain folder, STRIPS and ADL).
+    Classical,
+    /// Both, one table each.
+    All,
+}
+
+impl Set {
+    /// The folder names under `shared/benchmarks` this selects.
+    fn names(self) -> &'static [&'static str] {
+        match self {
+            Set::Numeric => &["numeric"],
+            Set::Classical => &["classical"],
+            Set::All => &["numeric", "classical"],
+        }
+    }
+}
+
 /// Flags of `bench planner`.
+///
+/// Examples: `--set classical --fetch-peers --time-limit 10` (ours against
+/// LAMA-first, ENHSP and LPG on the classical IPC tasks);
+/// `--set classical --fast-downward PATH/fast-downward.py --domains gripper,blocks`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Per-instance wall-clock limit in seconds.
     #[arg(long, default_value_t = 60.0)]
     time_limit: f64,
+    /// The benchmark set: `numeric`, `classical` (classical IPC tasks,
+    /// `domain.pddl` or `domain-<problem>` beside each problem) or `all`
+    /// (both, a table for each).
+    #[arg(long, value_enum, default_value_t = Set::Numeric)]
+    set: Set,
     /// Only these domains (comma-separated folder names).
     #[arg(long, value_delimiter = ',')]
     domains: Option<Vec<String>>,
@@ -43,8 +76,17 @@ pub struct Args {
     /// Path of the LPG-td binary (wheel `up-lpg`); runs LPG too.
     #[arg(long)]
     lpg: Option<PathBuf>,
-    /// Download `up-enhsp` and `up-lpg` with pip into target/peers/ (once)
-    /// and use them where --enhsp/--lpg are not given.
+    /// Path of Fast Downward's driver `fast-downward.py` (wheel
+    /// `up-fast-downward`, `up_fast_downward/downward/fast-downward.py`);
+    /// runs Fast Downward too (needs python3 >= 3.8).
+    #[arg(long)]
+    fast_downward: Option<PathBuf>,
+    /// Fast Downward's `--alias`; the column is named after it (`lama-first`).
+    #[arg(long, default_value = "lama-first")]
+    fd_alias: String,
+    /// Download `up-enhsp`, `up-lpg` and `up-fast-downward` with pip into
+    /// target/peers/ (once) and use them where --enhsp/--lpg/--fast-downward
+    /// are not given.
     #[arg(long)]
     fetch_peers: bool,
     /// Our planner's binary (default: target/release/pddl-refine, rebuilt first).
@@ -53,7 +95,8 @@ pub struct Args {
     /// Runs at a time. Keep 1 for fair timings on a small machine.
     #[arg(long, default_value_t = 1)]
     jobs: usize,
-    /// The benchmark folder (default: <workspace>/../shared/benchmarks/numeric).
+    /// The benchmark folder of the one set selected (default:
+    /// <workspace>/../shared/benchmarks/<set>); not with `--set all`.
     #[arg(long)]
     benchmarks: Option<PathBuf>,
     /// Results of earlier runs (their `.jsonl`, repeatable): runs they hold
@@ -72,6 +115,9 @@ pub struct Args {
 /// What happened in one run, as written to the JSON lines.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct RunRecord {
+    /// The benchmark set (`numeric` in records written before sets existed).
+    #[serde(default = "numeric_set")]
+    pub set: String,
     /// Domain folder name.
     pub domain: String,
     /// Problem file stem.
@@ -105,10 +151,16 @@ pub struct RunRecord {
     pub ground_actions: Option<usize>,
 }
 
+fn numeric_set() -> String {
+    "numeric".to_string()
+}
+
 impl RunRecord {
-    /// A run of `planner` on one instance that has not produced anything yet.
+    /// A run of `planner` on one instance (of the numeric set; change `set`
+    /// for another) that has not produced anything yet.
     pub fn new(domain: &str, problem: &str, planner: &str) -> Self {
         Self {
+            set: numeric_set(),
             domain: domain.to_string(),
             problem: problem.to_string(),
             planner: planner.to_string(),
@@ -152,13 +204,48 @@ pub fn run(args: Args) -> Result<(), TaskError> {
             "--time-limit must be a positive number of seconds".into(),
         ));
     }
-    let benchmarks = crate::benchmarks_dir(args.benchmarks.clone())?;
-    let instances = instance::discover(&benchmarks, args.domains.as_deref(), args.problems)?;
+    let set_names = args.set.names();
+    if args.benchmarks.is_some() && set_names.len() > 1 {
+        return Err(TaskError(
+            "--benchmarks gives one set's folder: use it with --set numeric or --set classical"
+                .into(),
+        ));
+    }
+    let mut instances = Vec::new();
+    let mut folders = Vec::new();
+    for set in set_names {
+        let dir = crate::benchmark_set_dir(set, args.benchmarks.clone())?;
+        // With several sets a domain filter may name domains of only one.
+        let domains = args.domains.as_ref().map(|wanted| {
+            if set_names.len() > 1 {
+                let present: Vec<String> = wanted
+                    .iter()
+                    .filter(|name| dir.join(name.as_str()).is_dir())
+                    .cloned()
+                    .collect();
+                present
+            } else {
+                wanted.clone()
+            }
+        });
+        if domains.as_ref().is_some_and(|it| it.is_empty()) {
+            continue;
+        }
+        instances.extend(instance::discover(
+            set,
+            &dir,
+            domains.as_deref(),
+            args.problems,
+        )?);
+        folders.push(dir);
+    }
+    let benchmarks = folders
+        .iter()
+        .map(|it| format!("`{}`", it.display()))
+        .collect::<Vec<_>>()
+        .join(" and ");
     if instances.is_empty() {
-        return Err(TaskError(format!(
-            "no instances under `{}`",
-            benchmarks.display()
-        )));
+        return Err(TaskError(format!("no instances under {benchmarks}")));
     }
     let planners = planners(&args)?;
     let limit = Duration::from_secs_f64(args.time_limit);
@@ -240,17 +327,33 @@ pub fn run(args: Args) -> Result<(), TaskError> {
         }
     }
     let header = format!(
-        "# Planner benchmark {stamp}\n\n{} instances from `{}`, limit {} s per run, {} job(s), {} CPU(s). \
-         Times are wall-clock seconds of the child process (JVM start-up included for ENHSP), \
+        "# Planner benchmark {stamp}\n\n{} instances from {}, limit {} s per run, {} job(s), {} CPU(s). \
+         Times are wall-clock seconds of the child process (JVM start-up included for ENHSP, the Python driver and translator for Fast Downward), \
          memory is peak RSS in MiB; medians over each planner's solved instances, ratios \
          ours/peer over the instances both solved.\n\n",
         instances.len(),
-        benchmarks.display(),
+        benchmarks,
         args.time_limit,
         args.jobs.max(1),
         std::thread::available_parallelism().map_or(1, |it| it.get()),
     );
-    let markdown = format!("{header}{}", table::render(&records, &planner_names));
+    let mut body = String::new();
+    for set in set_names {
+        let of_set: Vec<RunRecord> = records
+            .iter()
+            .filter(|it| it.set == *set)
+            .cloned()
+            .collect();
+        if of_set.is_empty() {
+            continue;
+        }
+        if set_names.len() > 1 {
+            body.push_str(&format!("## {set}\n\n"));
+        }
+        body.push_str(&table::render(&of_set, &planner_names));
+        body.push('\n');
+    }
+    let markdown = format!("{header}{body}");
     println!("{markdown}");
     std::fs::write(&md_path, &markdown).map_err(|err| TaskError::io("write", &md_path, err))?;
     eprintln!(
@@ -296,6 +399,13 @@ fn planners(args: &Args) -> Result<Vec<Planner>, TaskError> {
     if let Some(binary) = lpg_binary {
         res.push(peers::lpg(&binary)?);
     }
+    let fd_script = args
+        .fast_downward
+        .clone()
+        .or_else(|| fetched.as_ref().map(|it| it.fd_script.clone()));
+    if let Some(script) = fd_script {
+        res.push(peers::fast_downward(&script, &args.fd_alias)?);
+    }
     Ok(res)
 }
 
@@ -312,7 +422,8 @@ fn run_all(
 ) -> Vec<RunRecord> {
     let is_reused = |instance: &Instance, planner: &Planner| {
         reused.iter().any(|it| {
-            it.domain == instance.domain_name
+            it.set == instance.set
+                && it.domain == instance.domain_name
                 && it.problem == instance.problem_name
                 && it.planner == planner.name
         })
@@ -369,9 +480,11 @@ fn load_records(path: &Path, instances: &[Instance]) -> Result<Vec<RunRecord>, T
         }
         let record: RunRecord = serde_json::from_str(line)
             .map_err(|err| TaskError(format!("{}:{}: {err}", path.display(), line_idx + 1)))?;
-        let wanted = instances
-            .iter()
-            .any(|it| it.domain_name == record.domain && it.problem_name == record.problem);
+        let wanted = instances.iter().any(|it| {
+            it.set == record.set
+                && it.domain_name == record.domain
+                && it.problem_name == record.problem
+        });
         if wanted {
             res.push(record);
         }
@@ -390,15 +503,16 @@ fn verdict_holds(record: &RunRecord, limit: Duration) -> bool {
 }
 
 fn same_run(a: &RunRecord, b: &RunRecord) -> bool {
-    a.domain == b.domain && a.problem == b.problem && a.planner == b.planner
+    a.set == b.set && a.domain == b.domain && a.problem == b.problem && a.planner == b.planner
 }
 
 /// One run: spawn, measure, read and validate the plan.
 fn run_one(instance: &Instance, planner: &Planner, limit: Duration, runs_dir: &Path) -> RunRecord {
     let mut record = RunRecord::new(&instance.domain_name, &instance.problem_name, &planner.name);
+    record.set = instance.set.clone();
     let dir = runs_dir.join(&planner.name).join(format!(
-        "{}-{}",
-        instance.domain_name, instance.problem_name
+        "{}-{}-{}",
+        instance.set, instance.domain_name, instance.problem_name
     ));
     if let Err(err) = std::fs::create_dir_all(&dir) {
         record.message = Some(format!("cannot create `{}`: {err}", dir.display()));

@@ -9,28 +9,34 @@ use crate::TaskError;
 /// One `(domain, problem)` pair of the benchmark folder.
 #[derive(Clone, Debug)]
 pub struct Instance {
+    /// The benchmark set (`numeric`, `classical`) it belongs to.
+    pub set: String,
     /// The domain folder's name.
     pub domain_name: String,
     /// The problem file's stem (`p01`).
     pub problem_name: String,
-    /// Path of `domain.pddl`.
+    /// Path of `domain.pddl`, or of the problem's own `domain-<problem>.pddl`.
     pub domain_path: PathBuf,
     /// Path of the problem file.
     pub problem_path: PathBuf,
 }
 
-/// Every `<dir>/<domain>/p*.pddl` with its `<dir>/<domain>/domain.pddl`,
-/// sorted by domain then problem. `domains` (lower case names) restricts
-/// the domains; `max_problems` keeps the first N problems of each.
+/// Every problem `<dir>/<domain>/*.pddl` with its domain, sorted by domain
+/// then problem; `set` names the set in each instance. A problem's domain is
+/// `domain-<problem file name>` beside it when that exists (classical IPC
+/// folders where each problem has its own), else `domain.pddl` beside it;
+/// files whose name starts with `domain` are never problems, and a problem
+/// with neither domain file is skipped. `domains` (lower case names)
+/// restricts the domains; `max_problems` keeps the first N problems of each.
 pub fn discover(
+    set: &str,
     dir: &Path,
     domains: Option<&[String]>,
     max_problems: Option<usize>,
 ) -> Result<Vec<Instance>, TaskError> {
     let mut res = Vec::new();
     for domain_dir in sorted_entries(dir)? {
-        let domain_path = domain_dir.join("domain.pddl");
-        if !domain_path.is_file() {
+        if !domain_dir.is_dir() {
             continue;
         }
         let domain_name = file_name(&domain_dir);
@@ -42,19 +48,35 @@ pub fn discover(
                 continue;
             }
         }
-        let problems: Vec<PathBuf> = sorted_entries(&domain_dir)?
+        let shared_domain = domain_dir.join("domain.pddl");
+        let problems: Vec<(PathBuf, PathBuf)> = sorted_entries(&domain_dir)?
             .into_iter()
-            .filter(|it| it.extension().is_some_and(|ext| ext == "pddl") && *it != domain_path)
+            .filter(|it| {
+                it.is_file()
+                    && it.extension().is_some_and(|ext| ext == "pddl")
+                    && !file_name(it).to_ascii_lowercase().starts_with("domain")
+            })
+            .filter_map(|problem_path| {
+                let own_domain = domain_dir.join(format!("domain-{}", file_name(&problem_path)));
+                if own_domain.is_file() {
+                    Some((own_domain, problem_path))
+                } else if shared_domain.is_file() {
+                    Some((shared_domain.clone(), problem_path))
+                } else {
+                    None
+                }
+            })
             .take(max_problems.unwrap_or(usize::MAX))
             .collect();
-        for problem_path in problems {
+        for (domain_path, problem_path) in problems {
             res.push(Instance {
+                set: set.to_string(),
                 domain_name: domain_name.clone(),
                 problem_name: problem_path
                     .file_stem()
                     .map(|it| it.to_string_lossy().into_owned())
                     .unwrap_or_default(),
-                domain_path: domain_path.clone(),
+                domain_path,
                 problem_path,
             });
         }
@@ -121,4 +143,57 @@ pub fn load(
 /// The file's text.
 pub fn read(path: &Path) -> Result<String, TaskError> {
     std::fs::read_to_string(path).map_err(|err| TaskError::io("read", path, err))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_problem_with_its_own_domain_file_uses_it() {
+        let dir = std::env::temp_dir().join(format!("xtask-discover-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let own = dir.join("airport");
+        let shared = dir.join("gripper");
+        std::fs::create_dir_all(&own).unwrap();
+        std::fs::create_dir_all(&shared).unwrap();
+        for path in [
+            own.join("domain-p03-a.pddl"),
+            own.join("p03-a.pddl"),
+            own.join("domain-p04-b.pddl"),
+            own.join("p04-b.pddl"),
+            shared.join("domain.pddl"),
+            shared.join("prob03.pddl"),
+            shared.join("prob04.pddl"),
+        ] {
+            std::fs::write(path, "").unwrap();
+        }
+        std::fs::write(shared.join("SOURCES.md"), "").unwrap();
+        let found = discover("classical", &dir, None, None).unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+        let names: Vec<(String, String, String)> = found
+            .iter()
+            .map(|it| {
+                (
+                    it.domain_name.clone(),
+                    it.problem_name.clone(),
+                    file_name(&it.domain_path),
+                )
+            })
+            .collect();
+        let expected = [
+            ("airport", "p03-a", "domain-p03-a.pddl"),
+            ("airport", "p04-b", "domain-p04-b.pddl"),
+            ("gripper", "prob03", "domain.pddl"),
+            ("gripper", "prob04", "domain.pddl"),
+        ];
+        assert_eq!(
+            names,
+            expected
+                .iter()
+                .map(|(a, b, c)| (a.to_string(), b.to_string(), c.to_string()))
+                .collect::<Vec<_>>()
+        );
+        assert!(found.iter().all(|it| it.set == "classical"));
+    }
 }

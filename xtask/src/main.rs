@@ -1,8 +1,9 @@
 //! `cargo xtask`: project automation that is not part of the shipped tool.
 //!
-//! - `cargo xtask bench planner`: our planner against ENHSP and LPG over the
-//!   shared numeric benchmarks, each run in a child process with a time
-//!   limit, every plan checked by the lifted validator.
+//! - `cargo xtask bench planner`: our planner against ENHSP, LPG and Fast
+//!   Downward LAMA-first over the shared numeric and classical benchmarks,
+//!   each run in a child process with a time limit, every plan checked by
+//!   the lifted validator.
 //! - `cargo xtask bench parse`: `pddl-parse` against the `pddl` crate.
 //! - `cargo xtask bench experiment`: `pddl-refine experiment` over a range
 //!   of seeds, checked against the targets.
@@ -47,7 +48,8 @@ enum Command {
 
 #[derive(Debug, Subcommand)]
 enum Bench {
-    /// Our planner, ENHSP and LPG over the numeric benchmark folder.
+    /// Our planner, ENHSP, LPG and Fast Downward (LAMA-first) over the
+    /// numeric and/or classical benchmark folders.
     Planner(bench_planner::Args),
     /// `pddl-parse` beside the `pddl` crate on every benchmark and corpus file.
     Parse(parse_bench::Args),
@@ -131,6 +133,12 @@ pub fn ours_binary(explicit: Option<PathBuf>) -> Result<PathBuf, TaskError> {
 /// (`/work/wt/NAME` beside `/work/main`), so further ancestors are tried
 /// after the parent.
 pub fn benchmarks_dir(explicit: Option<PathBuf>) -> Result<PathBuf, TaskError> {
+    benchmark_set_dir("numeric", explicit)
+}
+
+/// `<workspace root>/../shared/benchmarks/<set>` (found as in
+/// [`benchmarks_dir`]), or `explicit` when given.
+pub fn benchmark_set_dir(set: &str, explicit: Option<PathBuf>) -> Result<PathBuf, TaskError> {
     if let Some(dir) = explicit {
         return if dir.is_dir() {
             Ok(dir)
@@ -142,14 +150,15 @@ pub fn benchmarks_dir(explicit: Option<PathBuf>) -> Result<PathBuf, TaskError> {
         };
     }
     let root = workspace_root();
+    let relative = format!("shared/benchmarks/{set}");
     root.ancestors()
         .skip(1)
-        .map(|it| it.join("shared/benchmarks/numeric"))
+        .map(|it| it.join(&relative))
         .find(|it| it.is_dir())
         .ok_or_else(|| {
             TaskError(format!(
                 "benchmark folder `{}` not found (pass --benchmarks DIR)",
-                root.join("../shared/benchmarks/numeric").display()
+                root.join("..").join(&relative).display()
             ))
         })
 }

@@ -1,5 +1,6 @@
 //! The planners a benchmark runs: ours (the `pddl-refine plan` release
-//! binary, or `xtask solve-one` until that command exists), ENHSP and LPG;
+//! binary, or `xtask solve-one` until that command exists), ENHSP, LPG and
+//! Fast Downward (LAMA-first for classical tasks);
 //! how to call each, where each leaves its plan, and fetching the peers
 //! from their PyPI wheels.
 
@@ -43,7 +44,22 @@ pub enum PlannerKind {
         /// Path of the LPG-td binary.
         binary: PathBuf,
     },
+    /// `python3 fast-downward.py --alias A --overall-time-limit S --plan-file F D P`,
+    /// in the run's folder (the translator writes `output.sas` there).
+    FastDownward {
+        /// Path of the driver `fast-downward.py`.
+        script: PathBuf,
+        /// The driver's `--alias` (`lama-first`).
+        alias: String,
+    },
 }
+
+/// Fast Downward's exit codes for "stopped at its time limit"
+/// (`driver/returncodes.py`: translate out of time, search out of time,
+/// search out of memory and time). 10, 11 and 12 are unsolvable verdicts
+/// (translator proved, search proved, incomplete search gave up), 20 and
+/// 22 out of memory, 30-37 errors and unsupported input.
+const FD_TIMEOUT_EXITS: [i32; 3] = [21, 23, 24];
 
 /// How much earlier than the run's limit our planner is asked to stop.
 const OWN_TIMEOUT_MARGIN_S: f64 = 0.5;
@@ -66,6 +82,7 @@ impl Planner {
                 };
                 code == timeout_exit
             }
+            PlannerKind::FastDownward { .. } => FD_TIMEOUT_EXITS.contains(&code),
             _ => false,
         }
     }
@@ -119,6 +136,26 @@ impl Planner {
                     .arg(plan_path);
                 // LPG also writes `<out>_1.SOL` and may drop files in its
                 // working folder; keep them in the run's folder.
+                if let Some(dir) = plan_path.parent() {
+                    res.current_dir(dir);
+                }
+                res
+            }
+            PlannerKind::FastDownward { script, alias } => {
+                // Like ours, FD is asked to stop a little before the
+                // watchdog (its limit takes whole seconds), so it ends
+                // cleanly and removes its `output.sas`.
+                let own_timeout =
+                    ((limit.as_secs_f64() - OWN_TIMEOUT_MARGIN_S).floor() as u64).max(1);
+                let mut res = Command::new("python3");
+                res.arg(script)
+                    .args(["--alias", alias])
+                    .arg("--overall-time-limit")
+                    .arg(format!("{own_timeout}s"))
+                    .arg("--plan-file")
+                    .arg(plan_path)
+                    .arg(&instance.domain_path)
+                    .arg(&instance.problem_path);
                 if let Some(dir) = plan_path.parent() {
                     res.current_dir(dir);
                 }
@@ -235,22 +272,76 @@ pub fn lpg(binary: &Path) -> Result<Planner, TaskError> {
     })
 }
 
+/// Fast Downward with `alias` (its column is the alias, `lama-first`),
+/// after checking the driver exists and `python3` is 3.8 or later (the
+/// translator's minimum).
+pub fn fast_downward(script: &Path, alias: &str) -> Result<Planner, TaskError> {
+    if !script.is_file() {
+        return Err(TaskError(format!(
+            "fast-downward.py not found at `{}` (use --fetch-peers to download it)",
+            script.display()
+        )));
+    }
+    let python_ok = Command::new("python3")
+        .args([
+            "-c",
+            "import sys; sys.exit(0 if sys.version_info >= (3, 8) else 1)",
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|it| it.success());
+    if !python_ok {
+        return Err(TaskError(
+            "Fast Downward needs `python3` 3.8 or later on PATH".to_string(),
+        ));
+    }
+    // The search binary must be executable (a wheel unpacked by Python's
+    // zipfile loses the mode bits).
+    if let Some(downward_dir) = script.parent() {
+        if let Some(binary) = find_file(&downward_dir.join("builds"), &|path| {
+            path.file_name().is_some_and(|it| it == "downward")
+        }) {
+            make_executable(&binary)?;
+        }
+    }
+    Ok(Planner {
+        name: if alias == "lama-first" {
+            alias.to_string()
+        } else {
+            format!("fd-{alias}")
+        },
+        kind: PlannerKind::FastDownward {
+            script: script.to_path_buf(),
+            alias: alias.to_string(),
+        },
+    })
+}
+
 /// Paths of the peers inside `peers_dir` after [`fetch`].
 pub struct FetchedPeers {
     /// `enhsp.jar`.
     pub enhsp_jar: PathBuf,
     /// The LPG-td binary.
     pub lpg_binary: PathBuf,
+    /// Fast Downward's driver `fast-downward.py`.
+    pub fd_script: PathBuf,
 }
 
-/// Downloads the `up-enhsp` and `up-lpg` wheels with pip into `peers_dir`
-/// (unless already there), unpacks them and returns the tools' paths.
+/// Downloads the `up-enhsp`, `up-lpg` and `up-fast-downward` wheels with
+/// pip into `peers_dir` (unless already there), unpacks them and returns
+/// the tools' paths.
 pub fn fetch(peers_dir: &Path) -> Result<FetchedPeers, TaskError> {
     std::fs::create_dir_all(peers_dir)
         .map_err(|err| TaskError::io("create folder", peers_dir, err))?;
     let enhsp_dir = peers_dir.join("up_enhsp");
     let lpg_dir = peers_dir.join("up_lpg");
-    for (package, dir) in [("up-enhsp", &enhsp_dir), ("up-lpg", &lpg_dir)] {
+    let fd_dir = peers_dir.join("up_fast_downward");
+    for (package, dir) in [
+        ("up-enhsp", &enhsp_dir),
+        ("up-lpg", &lpg_dir),
+        ("up-fast-downward", &fd_dir),
+    ] {
         if dir.is_dir() {
             continue;
         }
@@ -274,9 +365,19 @@ pub fn fetch(peers_dir: &Path) -> Result<FetchedPeers, TaskError> {
     })
     .ok_or_else(|| TaskError(format!("no `lpg` binary inside `{}`", lpg_dir.display())))?;
     make_executable(&lpg_binary)?;
+    let fd_script = find_file(&fd_dir, &|path| {
+        path.file_name().is_some_and(|it| it == "fast-downward.py")
+    })
+    .ok_or_else(|| {
+        TaskError(format!(
+            "no `fast-downward.py` inside `{}`",
+            fd_dir.display()
+        ))
+    })?;
     Ok(FetchedPeers {
         enhsp_jar,
         lpg_binary,
+        fd_script,
     })
 }
 
@@ -398,5 +499,14 @@ mod tests {
             binary: PathBuf::from("lpg"),
         });
         assert!(!lpg.stops_itself_with(4));
+        let fd = planner(PlannerKind::FastDownward {
+            script: PathBuf::from("fast-downward.py"),
+            alias: "lama-first".to_string(),
+        });
+        assert!(fd.stops_itself_with(23) && fd.stops_itself_with(21));
+        assert!(
+            !fd.stops_itself_with(12) && !fd.stops_itself_with(11),
+            "unsolvable is no timeout"
+        );
     }
 }

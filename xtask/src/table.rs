@@ -2,8 +2,8 @@
 //! plan quality per domain with a total row, then the domains where a peer
 //! solves more than ours and why ours did not.
 //!
-//! Medians of time and memory are over each planner's own solved
-//! instances; ratios are `median(ours) / median(peer)` over the instances
+//! Coverage ratios are ours/peer of the solved counts. Medians of time
+//! and memory are over each planner's own solved instances; ratios are `median(ours) / median(peer)` over the instances
 //! both solved, so a planner that solves only easy tasks does not look
 //! fast. Plan lengths and costs are medians over the instances every
 //! planner solved, so the columns compare the same tasks.
@@ -58,6 +58,10 @@ fn coverage_and_time(
 ) -> String {
     let mut header = vec!["domain".to_string(), "n".to_string()];
     header.extend(planners.iter().map(|it| format!("solved {it}")));
+    let ours_runs = planners.iter().any(|it| it == OURS);
+    if ours_runs {
+        header.extend(peers.iter().map(|it| format!("solved ours/{it}")));
+    }
     header.extend(planners.iter().map(|it| format!("time {it}")));
     header.extend(peers.iter().map(|it| format!("time ours/{it}")));
     let mut rows = Vec::new();
@@ -68,6 +72,14 @@ fn coverage_and_time(
                 .iter()
                 .map(|it| solved(records, it).len().to_string()),
         );
+        if ours_runs {
+            let n_ours = solved(records, OURS).len();
+            row.extend(
+                peers
+                    .iter()
+                    .map(|it| fmt_coverage_ratio(n_ours, solved(records, it).len())),
+            );
+        }
         row.extend(
             planners
                 .iter()
@@ -287,7 +299,11 @@ fn peer_wins(groups: &[(String, Vec<&RunRecord>)], peers: &[&String]) -> String 
 }
 
 fn key(record: &RunRecord) -> (String, String) {
-    (record.domain.clone(), record.problem.clone())
+    // Domain names repeat across sets (`mprime`, `zenotravel`).
+    (
+        format!("{}/{}", record.set, record.domain),
+        record.problem.clone(),
+    )
 }
 
 fn n_instances(records: &[&RunRecord]) -> usize {
@@ -360,6 +376,15 @@ pub fn median(values: impl Iterator<Item = f64>) -> Option<f64> {
 
 fn fmt_opt(value: Option<f64>, decimals: usize) -> String {
     value.map_or_else(|| "-".to_string(), |it| format!("{it:.decimals$}"))
+}
+
+/// Coverage of ours over a peer's (`-` when the peer solved none).
+fn fmt_coverage_ratio(ours: usize, peer: usize) -> String {
+    if peer == 0 {
+        "-".to_string()
+    } else {
+        format!("{:.2}", ours as f64 / peer as f64)
+    }
 }
 
 fn fmt_ratio(value: Option<(f64, usize)>) -> String {
