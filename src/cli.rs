@@ -66,8 +66,9 @@ pub enum Command {
         domain: PathBuf,
         /// The problem file.
         problem: PathBuf,
-        /// The plan (POPF, ENHSP, IPC/VAL or Metric-FF format, detected).
-        plan: PathBuf,
+        /// The plan, and how its comparisons are judged.
+        #[command(flatten)]
+        plan: ValidatePlanArgs,
     },
     /// Run the paper's experiments (section 5.1): plan, execute, refine, repeat.
     Experiment(crate::cmd::experiment::ExperimentArgs),
@@ -76,6 +77,30 @@ pub enum Command {
         #[command(subcommand)]
         command: crate::cmd::nao::NaoCommand,
     },
+}
+
+/// The plan `validate` checks and the comparison rule it judges by (one
+/// flattened field, so `validate`'s dispatch still sees `domain, problem, plan`).
+#[derive(Debug, Args)]
+pub struct ValidatePlanArgs {
+    /// The plan (POPF, ENHSP, IPC/VAL or Metric-FF format, detected).
+    pub plan: PathBuf,
+    /// Judge numeric comparisons with VAL's absolute slack EPS instead of
+    /// exactly (`--tolerance 1e-4` reproduces VAL's verdicts: `(< a b)` then
+    /// holds at `a = b`). 0 or absent: exact comparisons, as unified-planning's
+    /// validator judges (float rounding is still forgiven).
+    #[arg(long, value_name = "EPS", value_parser = parse_tolerance, allow_hyphen_values = true)]
+    pub tolerance: Option<f64>,
+}
+
+/// `--tolerance`: a finite number >= 0 (0 means exact).
+fn parse_tolerance(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(value) if value.is_finite() && value >= 0.0 => Ok(value),
+        _ => {
+            Err("expected a finite number >= 0 (VAL's slack, e.g. 1e-4; 0 means exact)".to_string())
+        }
+    }
 }
 
 #[derive(Debug, Args)]

@@ -1,5 +1,7 @@
 //! `validate` reads plans as written: steps run by time stamp, and times
-//! or durations no step can have are refused with their line and column.
+//! or durations no step can have are refused with their line and column;
+//! comparisons are exact unless `--tolerance` asks for VAL's slack, and the
+//! verdict says which rule judged.
 use crate::{run, scratch};
 
 const DOMAIN: &str = "corpus/nao-kitchen/domain.pddl";
@@ -23,7 +25,10 @@ fn validate(name: &str, plan: &str) -> (i32, String) {
 fn steps_written_out_of_time_order_run_by_time() {
     let plan = format!("0.001: {GRIP}  [0.001]\n0.000: {GOTO}  [0.001]\n");
     let (code, out) = validate("validate-order", &plan);
-    assert_eq!((code, out.as_str()), (0, "valid, cost 2\n"));
+    assert_eq!(
+        (code, out.as_str()),
+        (0, "valid, cost 2 (exact comparisons)\n")
+    );
 }
 
 #[test]
@@ -39,7 +44,10 @@ fn steps_with_equal_times_run_as_written() {
 #[test]
 fn plans_without_time_stamps_run_as_written() {
     let (code, out) = validate("validate-ipc", &format!("{GOTO}\n{GRIP}\n"));
-    assert_eq!((code, out.as_str()), (0, "valid, cost 2\n"));
+    assert_eq!(
+        (code, out.as_str()),
+        (0, "valid, cost 2 (exact comparisons)\n")
+    );
 }
 
 #[test]
@@ -76,6 +84,82 @@ fn negative_nan_and_infinite_times_and_durations_are_refused() {
                 std::path::MAIN_SEPARATOR
             ),
             "{plan}"
+        );
+    }
+}
+
+const STRICT_DOMAIN: &str = "(define (domain strict)
+  (:requirements :numeric-fluents)
+  (:predicates (done))
+  (:functions (x))
+  (:action step :parameters () :precondition (< (x) 3) :effect (done)))
+";
+const STRICT_PROBLEM: &str = "(define (problem at-the-bound) (:domain strict)
+  (:init (= (x) 3))
+  (:goal (done)))
+";
+
+/// `validate` of the one-step plan `(step)`, whose precondition is
+/// `(< (x) 3)` at `x = 3`, with `flags` after the files.
+fn validate_strict(name: &str, flags: &[&str]) -> crate::Run {
+    let dir = scratch(name);
+    let domain = dir.join("domain.pddl");
+    let problem = dir.join("problem.pddl");
+    let plan = dir.join("plan.txt");
+    std::fs::write(&domain, STRICT_DOMAIN).unwrap();
+    std::fs::write(&problem, STRICT_PROBLEM).unwrap();
+    std::fs::write(&plan, "(step)\n").unwrap();
+    let mut args = vec![
+        "validate",
+        domain.to_str().unwrap(),
+        problem.to_str().unwrap(),
+        plan.to_str().unwrap(),
+    ];
+    args.extend(flags);
+    run(&args)
+}
+
+#[test]
+fn a_strict_bound_is_strict_unless_vals_tolerance_is_asked_for() {
+    let exact = validate_strict("validate-strict-exact", &[]);
+    assert_eq!(exact.code, 1, "{}{}", exact.stdout, exact.stderr);
+    assert!(
+        exact
+            .stdout
+            .starts_with("step 1 `(step)`: precondition fails"),
+        "{}",
+        exact.stdout
+    );
+    assert!(
+        exact.stdout.ends_with(" (exact comparisons)\n"),
+        "{}",
+        exact.stdout
+    );
+    let zero = validate_strict("validate-strict-zero", &["--tolerance", "0"]);
+    assert_eq!(
+        (zero.code, zero.stdout.as_str()),
+        (exact.code, exact.stdout.as_str())
+    );
+
+    let val = validate_strict("validate-strict-val", &["--tolerance", "1e-4"]);
+    assert_eq!(
+        (val.code, val.stdout.as_str()),
+        (0, "valid, cost 1 (VAL's tolerance 0.0001)\n"),
+        "{}",
+        val.stderr
+    );
+}
+
+#[test]
+fn bad_tolerances_are_usage_errors_naming_the_flag() {
+    for value in ["-1e-4", "NaN", "inf", "1e400", "abc", ""] {
+        let res = validate_strict("validate-strict-bad", &["--tolerance", value]);
+        assert_eq!(res.code, 2, "{value}: {}{}", res.stdout, res.stderr);
+        assert!(res.stdout.is_empty(), "{value}: {}", res.stdout);
+        assert!(
+            res.stderr.contains("--tolerance"),
+            "{value}: {}",
+            res.stderr
         );
     }
 }
