@@ -2,6 +2,7 @@
 //! diagnostic rendering and exit codes live here; everything else is in the
 //! library crates.
 
+mod memory;
 mod cli;
 mod cmd;
 mod fsutil;

@@ -153,7 +153,8 @@ fn config_from_args(args: &PlanArgs) -> Result<Config, CliError> {
                 "--timeout must be a positive number of seconds, found {seconds}"
             )));
         }
-        config.timeout = Some(Duration::from_secs_f64(seconds));
+        // Beyond what a `Duration` holds is no limit at all.
+        config.timeout = Duration::try_from_secs_f64(seconds).ok();
     }
     if let Some(megabytes) = args.memory_limit {
         if !(megabytes.is_finite() && megabytes > 0.0) {
@@ -161,7 +162,9 @@ fn config_from_args(args: &PlanArgs) -> Result<Config, CliError> {
                 "--memory-limit must be a positive number of megabytes, found {megabytes}"
             )));
         }
+        // The cast saturates: a limit beyond the address space is none.
         config.memory_limit = Some((megabytes * 1024.0 * 1024.0) as usize);
+        config.memory_probe = Some(crate::memory::allocated);
     }
     Ok(config)
 }

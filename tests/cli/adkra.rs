@@ -110,8 +110,9 @@ fn refine_json_and_out_dir() {
     insta::assert_snapshot!(serde_json::to_string_pretty(&json["changes"]).unwrap());
     assert_eq!(json["problem"], "out/problem.pddl");
     let refined = read(&dir.join("out/problem.pddl"));
-    // Midway between the last success and the nearest failure.
-    assert!(refined.contains("(= (maxdis grp) 22.5)"), "{refined}");
+    // Strict `dist < maxdis`: 23 excludes the failure at 23 exactly and
+    // admits the success at 22 (no float slack admits 23 any more).
+    assert!(refined.contains("(= (maxdis grp) 23)"), "{refined}");
     assert!(refined.contains("(= (minhwangle nao) -24.5)"), "{refined}");
     // The refined files are valid input themselves.
     let check = run_in(&dir, &["check", "out/domain.pddl", "out/problem.pddl"]);

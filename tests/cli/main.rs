@@ -5,6 +5,7 @@ mod check;
 mod experiment;
 mod fmt;
 mod fuzz;
+mod limits;
 mod parse_wild;
 mod plan;
 mod serve;

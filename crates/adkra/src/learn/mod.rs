@@ -61,6 +61,7 @@ pub use linear::{fit_line, fit_local_line, LineFit, LOCAL_NEIGHBOURS};
 
 use crate::attributes::BoundKind;
 use crate::config::LearnerKind;
+use pddl_parse::ast::CompOp;
 
 /// What the learner needs about one bound.
 #[derive(Debug, Clone, Copy)]
@@ -116,18 +117,20 @@ impl Rejection {
     }
 }
 
-/// Whether the planner admits `value` under a bound: it compares as VAL
-/// does, with [`planner::EPSILON`] of tolerance (`x < B` holds for
-/// `x < B + EPSILON`, strict or not). ADKRA's own tests of "the bound
-/// excludes this value" must agree, or a plan at exactly the bound (23 cm
-/// under `maxdis 23`, noise-free) is made, fails, and is then judged
-/// already excluded and never refined.
+/// Whether the planner admits `value` under a bound, decided by the
+/// planner's own numeric semantics ([`planner::numeric`]: exact up to float
+/// rounding, strict comparisons strict). ADKRA's tests of "the bound
+/// excludes this value" must agree with the planner, or a plan the planner
+/// makes is judged already excluded and never refined.
 pub fn planner_admits(kind: BoundKind, value: f64, bound: f64) -> bool {
-    match kind {
-        BoundKind::Upper { .. } => value - bound < planner::EPSILON,
-        BoundKind::Lower { .. } => bound - value < planner::EPSILON,
-        BoundKind::Equal => (value - bound).abs() < planner::EPSILON,
-    }
+    let op = match kind {
+        BoundKind::Upper { strict: true } => CompOp::Lt,
+        BoundKind::Upper { strict: false } => CompOp::Le,
+        BoundKind::Lower { strict: true } => CompOp::Gt,
+        BoundKind::Lower { strict: false } => CompOp::Ge,
+        BoundKind::Equal => CompOp::Eq,
+    };
+    planner::numeric::compare(op, value, bound, planner::Tolerance::Exact)
 }
 
 /// Nearest TD value to `value` (`None` for an empty TD).
