@@ -2,11 +2,11 @@
 //! diagnostic rendering and exit codes live here; everything else is in the
 //! library crates.
 
-mod memory;
 mod cli;
 mod cmd;
 mod fsutil;
 mod load;
+mod memory;
 mod render;
 
 use std::process::ExitCode;

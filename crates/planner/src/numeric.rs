@@ -33,18 +33,13 @@ pub const ROUNDING: f64 = 1e-9;
 pub const VAL_EPSILON: f64 = 1e-4;
 
 /// Which rule judges a comparison.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Tolerance {
     /// Exact arithmetic up to float rounding (the default everywhere).
+    #[default]
     Exact,
     /// VAL's absolute slack `epsilon` (its default is [`VAL_EPSILON`]).
     Val(f64),
-}
-
-impl Default for Tolerance {
-    fn default() -> Tolerance {
-        Tolerance::Exact
-    }
 }
 
 /// Whether `value >= 0`, for a value computed from numbers whose absolute
