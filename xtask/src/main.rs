@@ -50,6 +50,12 @@ enum Command {
 enum Bench {
     /// Our planner, ENHSP, LPG and Fast Downward (LAMA-first) over the
     /// numeric and/or classical benchmark folders.
+    #[command(after_help = "Examples:\n  \
+        cargo xtask bench planner --set classical --time-limit 10 --fetch-peers\n  \
+        cargo xtask bench planner --set classical --domains gripper,blocks \\\n      \
+        --fast-downward target/peers/up_fast_downward/up_fast_downward/downward/fast-downward.py\n\n\
+        Every plan of every planner is checked by our validator; the tables give coverage per \
+        domain and in total, side by side, with ratios ours/peer. See xtask/README.md.")]
     Planner(bench_planner::Args),
     /// `pddl-parse` beside the `pddl` crate on every benchmark and corpus file.
     Parse(parse_bench::Args),
