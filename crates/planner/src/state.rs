@@ -61,9 +61,12 @@ pub fn holds(task: &Task, conj: &Conjunction, bits: &[u64], values: &[f64]) -> b
 
 /// Whether the goal holds.
 pub fn is_goal(task: &Task, state: &State) -> bool {
-    task.goal
-        .iter()
-        .any(|conj| holds(task, conj, &state.bits, &state.values))
+    let holds_any = |disjuncts: &[Conjunction]| {
+        disjuncts
+            .iter()
+            .any(|conj| holds(task, conj, &state.bits, &state.values))
+    };
+    holds_any(&task.goal) && task.goal_clauses.iter().all(|clause| holds_any(clause))
 }
 
 /// Whether `op`'s precondition holds (effects may still fail, see [`apply`]).

@@ -354,6 +354,11 @@ pub struct Task {
     pub init_values: Vec<f64>,
     /// The goal, a disjunction of conjunctions (empty = unreachable).
     pub goal: Vec<Conjunction>,
+    /// Further conditions of the goal, each a disjunction of conjunctions,
+    /// all of which must hold besides `goal`. Empty unless the goal's
+    /// normal form would be too large: a conjunction of disjunctions is
+    /// kept as one clause per conjunct, never multiplied out.
+    pub goal_clauses: Vec<Vec<Conjunction>>,
     /// Where operator costs came from.
     pub cost_model: CostModel,
     /// Metric value contributed by fluents dropped from the state, in the

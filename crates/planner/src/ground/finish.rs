@@ -120,6 +120,23 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
         });
     }
     let goal: Vec<RawConj> = raw.goal.iter().filter_map(simplify).collect();
+    let mut goal_clauses: Vec<Vec<RawConj>> = Vec::new();
+    let mut goal = goal;
+    for clause in &raw.goal_clauses {
+        let disjuncts: Vec<RawConj> = clause.iter().filter_map(simplify).collect();
+        if disjuncts.is_empty() {
+            // A clause no state satisfies: so is the goal.
+            goal.clear();
+        } else if !disjuncts
+            .iter()
+            .any(|it| it.pos.is_empty() && it.neg.is_empty() && it.num.is_empty())
+        {
+            goal_clauses.push(disjuncts);
+        }
+    }
+    if goal.is_empty() {
+        goal_clauses.clear();
+    }
 
     // Costs from the metric.
     let metric = raw.metric.as_ref().map(|it| fold(it, &constant));
@@ -153,7 +170,7 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
             }
         }
     }
-    for conj in &goal {
+    for conj in goal.iter().chain(goal_clauses.iter().flatten()) {
         mark_conj(conj, &mut fact_read, &mut fluent_read);
     }
     loop {
@@ -297,6 +314,10 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
         });
     }
     let goal = goal.iter().map(&mut convert_conj).collect();
+    let goal_clauses = goal_clauses
+        .iter()
+        .map(|clause| clause.iter().map(&mut convert_conj).collect())
+        .collect();
     let init_facts = raw
         .init_facts
         .iter()
@@ -313,6 +334,7 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
         init_facts,
         init_values,
         goal,
+        goal_clauses,
         cost_model,
         metric_offset,
     })

@@ -49,6 +49,8 @@ pub struct RawTask {
     pub init_facts: Vec<u32>,
     pub ops: Vec<RawOp>,
     pub goal: Vec<RawConj>,
+    /// Further goal conditions, each a disjunction (see `Task::goal_clauses`).
+    pub goal_clauses: Vec<Vec<RawConj>>,
     pub metric: Option<Expr>,
 }
 
@@ -131,7 +133,7 @@ pub fn instantiate(lifted: &LiftedTask, limits: &Limits) -> Result<RawTask, Halt
     }
     grounder.binding = vec![0; lifted.goal_n_vars];
     let goal_cond = grounder.cond(&lifted.goal);
-    let goal = dnf(&goal_cond, lifted.goal_span)?;
+    let (goal, goal_clauses) = goal_dnf(&goal_cond, lifted.goal_span)?;
     let metric = lifted.metric.as_ref().map(|it| grounder.expr(it));
     let fluent_init = grounder
         .fluents
@@ -145,8 +147,35 @@ pub fn instantiate(lifted: &LiftedTask, limits: &Limits) -> Result<RawTask, Halt
         init_facts,
         ops,
         goal,
+        goal_clauses,
         metric,
     })
+}
+
+/// The goal as a disjunctive normal form, or, when that is too large, as
+/// one conjunction (the conjuncts with a single disjunct) and a clause per
+/// conjunct with several: fifty binary disjunctions stay a hundred
+/// conjunctions instead of 2^50.
+fn goal_dnf(goal: &GCond, span: Span) -> Result<(Vec<RawConj>, Vec<Vec<RawConj>>), GroundError> {
+    let too_large = match dnf(goal, span) {
+        Ok(disjuncts) => return Ok((disjuncts, Vec::new())),
+        Err(error @ GroundError::TooLarge { .. }) => error,
+        Err(error) => return Err(error),
+    };
+    let GCond::And(parts) = goal else {
+        return Err(too_large);
+    };
+    let mut base = Vec::new();
+    let mut clauses = Vec::new();
+    for part in parts {
+        let disjuncts = dnf(part, span)?;
+        match disjuncts.len() {
+            0 => return Ok((Vec::new(), Vec::new())),
+            1 => base.push(part.clone()),
+            _ => clauses.push(disjuncts),
+        }
+    }
+    Ok((dnf(&and(base), span)?, clauses))
 }
 
 impl Grounder<'_> {

@@ -22,7 +22,7 @@ pub(crate) fn prune_irrelevant(task: &mut Task) -> usize {
         changed: false,
         buffer: Vec::new(),
     };
-    for conj in &task.goal {
+    for conj in task.goal.iter().chain(task.goal_clauses.iter().flatten()) {
         marks.condition(task, conj);
     }
     let mut relevant = vec![false; task.ops.len()];

@@ -152,7 +152,10 @@ impl Relaxation {
         let n_facts = task.n_facts();
         let n_num = task.num_conds.len();
         let goal_node = (n_facts + n_num) as u32;
-        let n_nodes = n_facts + n_num + 1;
+        // One node per goal clause after the goal node: reached through any
+        // of its disjuncts, all of them needed by the goal.
+        let n_nodes = n_facts + n_num + 1 + task.goal_clauses.len();
+        let clause_node = |clause: usize| goal_node + 1 + clause as u32;
         // Which numeric conditions read each fluent.
         let mut readers: Vec<Vec<u32>> = vec![Vec::new(); task.n_fluents()];
         let mut buffer = Vec::new();
@@ -184,21 +187,14 @@ impl Relaxation {
                 }
             }
         }
+        for (clause, disjuncts) in task.goal_clauses.iter().enumerate() {
+            for conj in disjuncts {
+                builder.pseudo_action(conj, &[], clause_node(clause));
+            }
+        }
+        let clause_nodes: Vec<u32> = (0..task.goal_clauses.len()).map(clause_node).collect();
         for conj in &task.goal {
-            let start = builder.pre_nodes.len() as u32;
-            builder.pre_conj(conj);
-            let end = builder.pre_nodes.len() as u32;
-            let add = builder.add_nodes.len() as u32;
-            builder.add_nodes.push(goal_node);
-            let num = builder.num_effects.len() as u32;
-            builder.actions.push(RelaxedAction {
-                op: NO_OP,
-                cost: 0.0,
-                n_pre: end - start,
-                pre: (start, end),
-                add: (add, add + 1),
-                num: (num, num),
-            });
+            builder.pseudo_action(conj, &clause_nodes, goal_node);
         }
         let Builder {
             actions,
@@ -648,6 +644,26 @@ struct Builder<'a> {
 }
 
 impl Builder<'_> {
+    /// A free relaxed action that adds `node` once `conj` and the `extra`
+    /// nodes (ids above every fact and condition) hold.
+    fn pseudo_action(&mut self, conj: &crate::task::Conjunction, extra: &[u32], node: u32) {
+        let start = self.pre_nodes.len() as u32;
+        self.pre_conj(conj);
+        self.pre_nodes.extend_from_slice(extra);
+        let end = self.pre_nodes.len() as u32;
+        let add = self.add_nodes.len() as u32;
+        self.add_nodes.push(node);
+        let num = self.num_effects.len() as u32;
+        self.actions.push(RelaxedAction {
+            op: NO_OP,
+            cost: 0.0,
+            n_pre: end - start,
+            pre: (start, end),
+            add: (add, add + 1),
+            num: (num, num),
+        });
+    }
+
     fn pre_conj(&mut self, conj: &crate::task::Conjunction) {
         let start = self.pre_nodes.len();
         self.pre_nodes.extend(conj.pos.iter().map(|it| it.0));

@@ -79,7 +79,7 @@ impl ReferenceRelaxation {
         let n_facts = task.n_facts();
         let n_num = task.num_conds.len();
         let goal_node = (n_facts + n_num) as u32;
-        let n_nodes = n_facts + n_num + 1;
+        let n_nodes = n_facts + n_num + 1 + task.goal_clauses.len();
         // Which numeric conditions read each fluent.
         let mut readers: Vec<Vec<u32>> = vec![Vec::new(); task.n_fluents()];
         let mut buffer = Vec::new();
@@ -111,21 +111,36 @@ impl ReferenceRelaxation {
                 }
             }
         }
+        // Goal clauses as the relaxation models them: a node per clause,
+        // reached by any disjunct, all needed by the goal.
+        let clause_nodes: Vec<u32> = (0..task.goal_clauses.len())
+            .map(|clause| goal_node + 1 + clause as u32)
+            .collect();
+        let mut pseudo =
+            |builder: &mut Builder, conj: &planner::task::Conjunction, extra: &[u32], node: u32| {
+                let start = builder.pre_nodes.len() as u32;
+                builder.pre_conj(conj);
+                builder.pre_nodes.extend_from_slice(extra);
+                let end = builder.pre_nodes.len() as u32;
+                let add = builder.add_nodes.len() as u32;
+                builder.add_nodes.push(node);
+                let num = builder.num_effects.len() as u32;
+                builder.actions.push(RelaxedAction {
+                    op: NO_OP,
+                    cost: 0.0,
+                    n_pre: end - start,
+                    pre: (start, end),
+                    add: (add, add + 1),
+                    num: (num, num),
+                });
+            };
+        for (clause, disjuncts) in task.goal_clauses.iter().enumerate() {
+            for conj in disjuncts {
+                pseudo(&mut builder, conj, &[], clause_nodes[clause]);
+            }
+        }
         for conj in &task.goal {
-            let start = builder.pre_nodes.len() as u32;
-            builder.pre_conj(conj);
-            let end = builder.pre_nodes.len() as u32;
-            let add = builder.add_nodes.len() as u32;
-            builder.add_nodes.push(goal_node);
-            let num = builder.num_effects.len() as u32;
-            builder.actions.push(RelaxedAction {
-                op: NO_OP,
-                cost: 0.0,
-                n_pre: end - start,
-                pre: (start, end),
-                add: (add, add + 1),
-                num: (num, num),
-            });
+            pseudo(&mut builder, conj, &clause_nodes, goal_node);
         }
         let Builder {
             actions,

@@ -4,6 +4,7 @@
 mod benchmarks;
 mod classical;
 mod corpus;
+mod disjunctive_goals;
 mod errors;
 mod ground_reference;
 mod heuristic_equality;

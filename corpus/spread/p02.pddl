@@ -1,0 +1,22 @@
+; optimal-cost: 9
+; 6 blocks stacked on one cell of a 3 x 2 grid, to be pairwise apart.
+(define (problem p02) (:domain spread)
+  (:objects b1 b2 b3 b4 b5 b6 - block)
+  (:init (= (max-x) 3) (= (max-y) 2)
+    (= (x b1) 1) (= (y b1) 1) (= (x b2) 1) (= (y b2) 1) (= (x b3) 1) (= (y b3) 1) (= (x b4) 1) (= (y b4) 1) (= (x b5) 1) (= (y b5) 1) (= (x b6) 1) (= (y b6) 1))
+  (:goal (and
+    (or (not (= (x b1) (x b2))) (not (= (y b1) (y b2))))
+    (or (not (= (x b1) (x b3))) (not (= (y b1) (y b3))))
+    (or (not (= (x b1) (x b4))) (not (= (y b1) (y b4))))
+    (or (not (= (x b1) (x b5))) (not (= (y b1) (y b5))))
+    (or (not (= (x b1) (x b6))) (not (= (y b1) (y b6))))
+    (or (not (= (x b2) (x b3))) (not (= (y b2) (y b3))))
+    (or (not (= (x b2) (x b4))) (not (= (y b2) (y b4))))
+    (or (not (= (x b2) (x b5))) (not (= (y b2) (y b5))))
+    (or (not (= (x b2) (x b6))) (not (= (y b2) (y b6))))
+    (or (not (= (x b3) (x b4))) (not (= (y b3) (y b4))))
+    (or (not (= (x b3) (x b5))) (not (= (y b3) (y b5))))
+    (or (not (= (x b3) (x b6))) (not (= (y b3) (y b6))))
+    (or (not (= (x b4) (x b5))) (not (= (y b4) (y b5))))
+    (or (not (= (x b4) (x b6))) (not (= (y b4) (y b6))))
+    (or (not (= (x b5) (x b6))) (not (= (y b5) (y b6)))))))
