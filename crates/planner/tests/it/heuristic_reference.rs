@@ -116,7 +116,7 @@ impl ReferenceRelaxation {
         let clause_nodes: Vec<u32> = (0..task.goal_clauses.len())
             .map(|clause| goal_node + 1 + clause as u32)
             .collect();
-        let mut pseudo =
+        let pseudo =
             |builder: &mut Builder, conj: &planner::task::Conjunction, extra: &[u32], node: u32| {
                 let start = builder.pre_nodes.len() as u32;
                 builder.pre_conj(conj);
