@@ -6,6 +6,36 @@ use pddl_parse::{ast, Diagnostic, FileId, SourceMap};
 
 use crate::cmd::CliError;
 
+/// Reads a text file that is not PDDL (a plan, a JSON config). A file that
+/// is not UTF-8 is an input error located like a diagnostic:
+/// `PATH:LINE:COLUMN: not UTF-8: byte 0xXX at offset N`.
+pub fn read_text(path: &Path) -> Result<String, CliError> {
+    let bytes = std::fs::read(path).map_err(|err| CliError::io(path, err))?;
+    String::from_utf8(bytes).map_err(|err| {
+        let offset = err.utf8_error().valid_up_to();
+        let bytes = err.as_bytes();
+        let before = &bytes[..offset];
+        let line = before.iter().filter(|&&it| it == b'\n').count() + 1;
+        let line_start = before
+            .iter()
+            .rposition(|&it| it == b'\n')
+            .map_or(0, |it| it + 1);
+        // Columns count characters, and the prefix is valid UTF-8.
+        let column = String::from_utf8_lossy(&before[line_start..])
+            .chars()
+            .count()
+            + 1;
+        CliError::Message {
+            message: format!(
+                "{}:{line}:{column}: not UTF-8: byte 0x{:02x} at offset {offset}",
+                path.display(),
+                bytes[offset]
+            ),
+            code: crate::cmd::exit::INPUT,
+        }
+    })
+}
+
 /// Files loaded in one command, with every diagnostic found so far.
 #[derive(Default)]
 pub struct Loaded {

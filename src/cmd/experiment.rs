@@ -376,8 +376,7 @@ fn refuse_out_holding(out: &Path, input_dir: &Path) -> Result<(), CliError> {
 
 fn read_benchmark(dir: &Path, max_problems: usize) -> Result<BenchmarkInput, CliError> {
     let domain_path = dir.join("domain.pddl");
-    let domain_text =
-        std::fs::read_to_string(&domain_path).map_err(|err| CliError::io(&domain_path, err))?;
+    let domain_text = crate::load::read_text(&domain_path)?;
     let mut problem_paths: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(|err| CliError::io(dir, err))?
         .filter_map(|entry| entry.ok().map(|it| it.path()))
@@ -391,7 +390,7 @@ fn read_benchmark(dir: &Path, max_problems: usize) -> Result<BenchmarkInput, Cli
     problem_paths.truncate(max_problems);
     let problem_texts = problem_paths
         .iter()
-        .map(|path| std::fs::read_to_string(path).map_err(|err| CliError::io(path, err)))
+        .map(|path| crate::load::read_text(path))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(BenchmarkInput {
         domain_text,

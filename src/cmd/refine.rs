@@ -268,7 +268,7 @@ fn message(text: impl Into<String>) -> CliError {
 fn config(args: &Args) -> Result<Config, CliError> {
     let mut config = match &args.config {
         Some(path) => {
-            let text = std::fs::read_to_string(path).map_err(|err| CliError::io(path, err))?;
+            let text = crate::load::read_text(path)?;
             Config::from_json(&text).map_err(|err| message(format!("{}: {err}", path.display())))?
         }
         None => Config::default(),

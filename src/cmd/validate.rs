@@ -46,8 +46,7 @@ pub fn run(
     if failed {
         return Ok(ExitCode::from(exit::INPUT));
     }
-    let plan_text =
-        std::fs::read_to_string(plan_path).map_err(|err| CliError::io(plan_path, err))?;
+    let plan_text = crate::load::read_text(plan_path)?;
     let plan = Plan::parse(&plan_text).map_err(|err| CliError::Message {
         message: format!("{}:{err}", plan_path.display()),
         code: exit::INPUT,

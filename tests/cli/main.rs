@@ -6,6 +6,7 @@ mod experiment;
 mod fmt;
 mod fuzz;
 mod limits;
+mod not_utf8;
 mod parse_wild;
 mod plan;
 mod serve;

@@ -53,7 +53,19 @@ fn on_the_true_model_the_repeat_pass_fails_less_than_the_faulty_kb() {
         "without {} repeat {}: {refined}",
         result.without.failures, result.repeat.failures
     );
-    assert!(refined.contains("(= (maxdis grp) 23"), "{refined}");
+    // The paper learner puts the bound one learning-rate step (0.1) below
+    // the failure it learns from; with strict comparisons exact, the
+    // failures are at or beyond the true reach of 23 cm.
+    let maxdis: f64 = refined
+        .split("(= (maxdis grp) ")
+        .nth(1)
+        .and_then(|rest| rest.split(')').next())
+        .and_then(|value| value.parse().ok())
+        .unwrap_or_else(|| panic!("no maxdis in {refined}"));
+    assert!(
+        (22.9 - 1e-9..=23.0 + 1e-9).contains(&maxdis),
+        "maxdis {maxdis}: {refined}"
+    );
 }
 
 /// Each value replaced by its JSON type, so the snapshot pins the schema,
