@@ -49,7 +49,7 @@ fn enhsp_spelling_writes_the_plan_file_and_it_validates() {
         plan_file.to_str().unwrap(),
     ]);
     assert_eq!(validated.code, 0, "{}", validated.stdout);
-    assert_eq!(validated.stdout, "valid, cost 2\n");
+    assert_eq!(validated.stdout, "valid, cost 2 (exact comparisons)\n");
 }
 
 #[test]
