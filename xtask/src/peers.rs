@@ -56,10 +56,12 @@ pub enum PlannerKind {
 
 /// Fast Downward's exit codes for "stopped at its time limit"
 /// (`driver/returncodes.py`: translate out of time, search out of time,
-/// search out of memory and time). 10, 11 and 12 are unsolvable verdicts
-/// (translator proved, search proved, incomplete search gave up), 20 and
-/// 22 out of memory, 30-37 errors and unsupported input.
-const FD_TIMEOUT_EXITS: [i32; 3] = [21, 23, 24];
+/// search out of memory and time), and 232: the search killed by SIGXCPU
+/// at the driver's CPU limit (the driver exits with `-24` as a byte). 10, 11
+/// and 12 are unsolvable verdicts (translator proved, search proved,
+/// incomplete search gave up), 20 and 22 out of memory, 30-37 errors and
+/// unsupported input.
+const FD_TIMEOUT_EXITS: [i32; 4] = [21, 23, 24, 232];
 
 /// How much earlier than the run's limit our planner is asked to stop.
 const OWN_TIMEOUT_MARGIN_S: f64 = 0.5;
@@ -504,6 +506,7 @@ mod tests {
             alias: "lama-first".to_string(),
         });
         assert!(fd.stops_itself_with(23) && fd.stops_itself_with(21));
+        assert!(fd.stops_itself_with(232), "SIGXCPU at its CPU limit");
         assert!(
             !fd.stops_itself_with(12) && !fd.stops_itself_with(11),
             "unsolvable is no timeout"
