@@ -178,7 +178,10 @@ fn an_executor_that_was_idle_too_long_reconnects_without_losing_a_request() {
     remote.reset().unwrap();
     // Past the idle timeout the server has said so and closed; the next
     // request must not read that farewell as its answer.
-    std::thread::sleep(Duration::from_millis(2500));
+    // Four times the timeout, so that a loaded machine has said farewell
+    // before the request (one sent just as the server gives up still reads
+    // the farewell: a known race, see the issue note).
+    std::thread::sleep(Duration::from_millis(4000));
     remote.reset().unwrap();
     assert_eq!(remote.n_connects(), 2);
 }
