@@ -243,7 +243,9 @@ impl<'a> World<'a> {
         if let Some(effect) = &action.effect {
             self.collect_effects(state, effect, &bindings, &mut record)?;
         }
-        enact(state, record)
+        let mut next = enact(state, record)?;
+        super::derived::close(self, &mut next)?;
+        Ok(next)
     }
 
     fn collect_effects(

@@ -15,6 +15,8 @@
 //! - division by zero, in a precondition or an effect, makes the step
 //!   inapplicable; an update of an undefined fluent too (VAL would start it
 //!   at 0), except that `(total-cost)` starts at 0 when `:init` omits it;
+//! - derived predicates (`:derived`) are recomputed in every state,
+//!   stratum by stratum (see `derived`);
 //! - writing one fluent twice in one step in ways that do not commute is an
 //!   error in the domain;
 //! - `:metric` is evaluated in the final state, with `total-time` equal to
@@ -31,6 +33,7 @@
 //! ```
 
 mod apply;
+mod derived;
 mod eval;
 mod explain;
 mod print;
@@ -66,6 +69,9 @@ pub enum ModelError {
         /// Why.
         source: EvalError,
     },
+    /// The derived predicates cannot be evaluated in the initial state.
+    #[error("derived predicates: {0}")]
+    Derived(EvalError),
     /// An `:init` entry with a `?variable`.
     #[error("`:init` entry `{0}` is not ground")]
     NotGround(String),
@@ -122,6 +128,7 @@ impl<'a> World<'a> {
         if declares_total_cost && res.value(&total_cost).is_none() {
             res.set_value(total_cost, 0.0);
         }
+        derived::close(self, &mut res).map_err(ModelError::Derived)?;
         Ok(res)
     }
 

@@ -887,3 +887,52 @@ fn corpus_plans_are_valid_and_optimal_ones_cost_the_noted_optimum() {
         }
     }
 }
+
+// --- derived predicates ------------------------------------------------------
+
+const DERIVED_DOMAIN: &str = "(define (domain reach) (:requirements :adl :derived-predicates)
+  (:predicates (link ?a ?b) (reach ?a ?b) (cut ?a) (done) (sealed ?a))
+  (:derived (reach ?a ?b) (or (link ?a ?b) (exists (?c) (and (link ?a ?c) (reach ?c ?b)))))
+  (:derived (sealed ?a) (and (not (reach ?a ?a)) (not (cut ?a))))
+  (:action bridge :parameters (?a ?b) :precondition (not (reach ?a ?b)) :effect (link ?a ?b))
+  (:action finish :parameters (?a) :precondition (and (reach ?a ?a) (not (sealed ?a)))
+    :effect (done)))";
+
+#[test]
+fn derived_predicates_are_recomputed_in_every_state() {
+    let problem = "(define (problem r) (:domain reach) (:objects x y z)
+      (:init (link x y) (link y z)) (:goal (done)))";
+    // (reach x x) needs the link z -> x closing the cycle; recursion and a
+    // negated derived predicate in a rule of a higher stratum.
+    check(
+        DERIVED_DOMAIN,
+        problem,
+        "(bridge z x)\n(finish x)\n",
+        "valid, cost 2",
+    );
+    check(
+        DERIVED_DOMAIN,
+        problem,
+        "(finish x)\n",
+        "step 1 `(finish x)`: precondition fails: `(reach x x)`: is false; \
+         `(not (sealed x))`: (sealed x) is true",
+    );
+    // (reach x z) holds through y: bridging it is refused.
+    let report = report(DERIVED_DOMAIN, problem, "(bridge x z)\n");
+    assert!(!report.is_valid(), "{report}");
+}
+
+#[test]
+fn derived_predicates_defined_through_their_own_negation_are_refused() {
+    let domain = "(define (domain bad) (:requirements :adl :derived-predicates)
+      (:predicates (p) (q) (g))
+      (:derived (p) (not (q)))
+      (:derived (q) (not (p)))
+      (:action a :parameters () :effect (g)))";
+    let problem = "(define (problem b) (:domain bad) (:init) (:goal (g)))";
+    let report = report(domain, problem, "(a)\n");
+    assert!(
+        report.to_string().contains("through their own negation"),
+        "{report}"
+    );
+}

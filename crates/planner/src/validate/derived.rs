@@ -1,0 +1,129 @@
+//! Derived predicates (PDDL 2.2 axioms) in the validator. After a state is
+//! built (the initial one, or a step's successor) every derived atom is
+//! recomputed from the basic atoms: the rules run stratum by stratum, each
+//! stratum to its fixpoint, so a rule that reads a derived predicate
+//! negated sees it complete. Stratification is by predicate: a predicate
+//! read negated by a rule sits in a strictly lower stratum than the rule's
+//! head; a cycle through negation is refused.
+
+use std::collections::HashMap;
+
+use pddl_parse::ast::{self, Gd, GdKind};
+
+use super::eval::{self, EvalError};
+use super::state::{GroundAtom, State};
+use super::world::{Bindings, World};
+
+/// Replaces the derived atoms of `state` by those its rules derive.
+pub(crate) fn close(world: &World<'_>, state: &mut State) -> Result<(), EvalError> {
+    let rules: Vec<&ast::Derived> = world
+        .domain
+        .structures
+        .iter()
+        .filter_map(|it| match it {
+            ast::Structure::Derived(rule) => Some(rule),
+            _ => None,
+        })
+        .collect();
+    if rules.is_empty() {
+        return Ok(());
+    }
+    let strata = strata(&rules)?;
+    let stale: Vec<GroundAtom> = state
+        .atoms()
+        .filter(|atom| strata.contains_key(&atom.name))
+        .cloned()
+        .collect();
+    for atom in &stale {
+        state.remove_atom(atom);
+    }
+    let top = strata.values().copied().max().unwrap_or(0);
+    for level in 0..=top {
+        let layer: Vec<&&ast::Derived> = rules
+            .iter()
+            .filter(|rule| strata[&rule.head.name.key()] == level)
+            .collect();
+        loop {
+            let mut derived = Vec::new();
+            for rule in &layer {
+                for bindings in world.instantiations(&rule.head.params, &Bindings::default()) {
+                    let args: Vec<&str> = rule
+                        .head
+                        .params
+                        .iter()
+                        .map(|param| bindings.get(&param.name.key()).unwrap_or_default())
+                        .collect();
+                    let head = GroundAtom::new(&rule.head.name.text, &args);
+                    if !state.contains(&head)
+                        && eval::truth(world, state, &rule.body, &bindings)?.is_true()
+                    {
+                        derived.push(head);
+                    }
+                }
+            }
+            if derived.is_empty() {
+                break;
+            }
+            for atom in derived {
+                state.insert_atom(atom);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The stratum of each derived predicate (lower-case name).
+fn strata(rules: &[&ast::Derived]) -> Result<HashMap<String, usize>, EvalError> {
+    let mut strata: HashMap<String, usize> =
+        rules.iter().map(|rule| (rule.head.name.key(), 0)).collect();
+    let mut reads = Vec::new();
+    // Every pass raises at least one stratum; more passes than predicates
+    // means a cycle through negation.
+    for _ in 0..=strata.len() {
+        let mut changed = false;
+        for rule in rules {
+            reads.clear();
+            predicate_reads(&rule.body, true, &mut reads);
+            let head = rule.head.name.key();
+            for (predicate, positive) in &reads {
+                let Some(&below) = strata.get(predicate) else {
+                    continue;
+                };
+                let needed = if *positive { below } else { below + 1 };
+                if strata[&head] < needed {
+                    strata.insert(head.clone(), needed);
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            return Ok(strata);
+        }
+    }
+    Err(EvalError::Unsupported(
+        "derived predicates defined through their own negation".to_string(),
+    ))
+}
+
+/// Each predicate `gd` reads, with whether it is read positively.
+fn predicate_reads(gd: &Gd, positive: bool, out: &mut Vec<(String, bool)>) {
+    match &gd.kind {
+        GdKind::Atom(atom) => out.push((atom.predicate.key(), positive)),
+        GdKind::Not(inner) => predicate_reads(inner, !positive, out),
+        GdKind::And(list) | GdKind::Or(list) => list
+            .iter()
+            .for_each(|it| predicate_reads(it, positive, out)),
+        GdKind::Imply(a, b) => {
+            predicate_reads(a, !positive, out);
+            predicate_reads(b, positive, out);
+        }
+        GdKind::Exists(_, body) | GdKind::Forall(_, body) => predicate_reads(body, positive, out),
+        GdKind::Preference(_, inner) | GdKind::Timed(_, inner) => {
+            predicate_reads(inner, positive, out)
+        }
+        GdKind::Modal(_, _, list) => list
+            .iter()
+            .for_each(|it| predicate_reads(it, positive, out)),
+        GdKind::Compare(..) => {}
+    }
+}
