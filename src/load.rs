@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use pddl_parse::{ast, Diagnostic, FileId, SourceMap};
+use pddl_parse::{ast, Diagnostic, FileId, SourceFile, SourceMap};
 
 use crate::cmd::CliError;
 
@@ -13,23 +13,17 @@ pub fn read_text(path: &Path) -> Result<String, CliError> {
     let bytes = std::fs::read(path).map_err(|err| CliError::io(path, err))?;
     String::from_utf8(bytes).map_err(|err| {
         let offset = err.utf8_error().valid_up_to();
-        let bytes = err.as_bytes();
-        let before = &bytes[..offset];
-        let line = before.iter().filter(|&&it| it == b'\n').count() + 1;
-        let line_start = before
-            .iter()
-            .rposition(|&it| it == b'\n')
-            .map_or(0, |it| it + 1);
-        // Columns count characters, and the prefix is valid UTF-8.
-        let column = String::from_utf8_lossy(&before[line_start..])
-            .chars()
-            .count()
-            + 1;
+        let byte = err.as_bytes()[offset];
+        // Everything before the bad byte is valid, so its place is the same
+        // in the lossy text, which the source index locates as it does
+        // every other diagnostic.
+        let lossy = String::from_utf8_lossy(err.as_bytes()).into_owned();
+        let (line, column) =
+            SourceFile::new(path.display().to_string(), lossy).line_col(offset as u32);
         CliError::Message {
             message: format!(
-                "{}:{line}:{column}: not UTF-8: byte 0x{:02x} at offset {offset}",
+                "{}:{line}:{column}: not UTF-8: byte 0x{byte:02x} at offset {offset}",
                 path.display(),
-                bytes[offset]
             ),
             code: crate::cmd::exit::INPUT,
         }

@@ -324,17 +324,20 @@ fn import_with_the_domain_refuses_executions_it_cannot_have() {
     let dir = scratch("import-domain");
     let path = with_misfits(&dir);
     let domain = corpus("domain.pddl");
-    let run = run_in(
-        &dir,
-        &[
-            "experience",
-            "import",
-            "exp.db",
-            path.to_str().unwrap(),
-            "--domain",
-            domain.to_str().unwrap(),
-        ],
-    );
+    let import = || {
+        run_in(
+            &dir,
+            &[
+                "experience",
+                "import",
+                "exp.db",
+                path.to_str().unwrap(),
+                "--domain",
+                domain.to_str().unwrap(),
+            ],
+        )
+    };
+    let run = import();
     assert_eq!(run.code, 1, "{}", run.stderr);
     assert!(
         run.stderr
@@ -349,17 +352,7 @@ fn import_with_the_domain_refuses_executions_it_cannot_have() {
         .map(|it| format!("{it}\n"))
         .collect();
     std::fs::write(&path, without_fly).unwrap();
-    let run = run_in(
-        &dir,
-        &[
-            "experience",
-            "import",
-            "exp.db",
-            path.to_str().unwrap(),
-            "--domain",
-            domain.to_str().unwrap(),
-        ],
-    );
+    let run = import();
     assert_eq!(run.code, 1, "{}", run.stderr);
     assert!(
         run.stderr

@@ -152,12 +152,8 @@ pub struct Instances {
 /// (before fluent folding and relevance pruning, which drop actions for
 /// reasons a reference grounder need not model).
 pub fn instances(domain: &ast::Domain, problem: &ast::Problem) -> Result<Instances, GroundError> {
-    let lifted = lifted::LiftedTask::build(domain, problem)?;
-    let raw = instantiate::instantiate(&lifted, &Limits::none()).map_err(|halt| match halt {
-        Halt::Error(error) => error,
-        Halt::Limit(_) => unreachable!("grounding without limits stopped at a limit"),
-    })?;
-    let reached = reach::reachable(&raw, &Limits::none()).unwrap_or_else(|_| unreachable!());
+    let (lifted, raw, reached) =
+        instantiate_and_reach(domain, problem, &Limits::none()).map_err(unlimited)?;
     let name = |op: &instantiate::RawOp| {
         (
             lifted.actions[op.action as usize].name.to_ascii_lowercase(),
@@ -187,10 +183,28 @@ pub fn ground_with_stats(
     domain: &ast::Domain,
     problem: &ast::Problem,
 ) -> Result<(Task, GroundStats), GroundError> {
-    ground_within(domain, problem, &Limits::none()).map_err(|halt| match halt {
+    ground_within(domain, problem, &Limits::none()).map_err(unlimited)
+}
+
+/// The error of a grounding run without limits, which no limit can stop.
+fn unlimited(halt: Halt) -> GroundError {
+    match halt {
         Halt::Error(error) => error,
         Halt::Limit(status) => unreachable!("grounding without limits stopped: {status:?}"),
-    })
+    }
+}
+
+/// Steps 1-3 of the pipeline: the lifted task, its instantiation and what
+/// relaxed reachability keeps of it.
+fn instantiate_and_reach(
+    domain: &ast::Domain,
+    problem: &ast::Problem,
+    limits: &Limits,
+) -> Result<(lifted::LiftedTask, instantiate::RawTask, reach::Reached), Halt> {
+    let lifted = lifted::LiftedTask::build(domain, problem)?;
+    let raw = instantiate::instantiate(&lifted, limits)?;
+    let reached = reach::reachable(&raw, limits)?;
+    Ok((lifted, raw, reached))
 }
 
 /// [`ground_with_stats`] under `limits` (polled while bindings are
@@ -200,10 +214,8 @@ pub fn ground_within(
     problem: &ast::Problem,
     limits: &Limits,
 ) -> Result<(Task, GroundStats), Halt> {
-    let lifted = lifted::LiftedTask::build(domain, problem)?;
-    let raw = instantiate::instantiate(&lifted, limits)?;
+    let (lifted, raw, reached) = instantiate_and_reach(domain, problem, limits)?;
     let n_instantiated = raw.ops.len();
-    let reached = reach::reachable(&raw, limits)?;
     let mut task = finish::finish(&lifted, raw, &reached)?;
     relevance::prune_irrelevant(&mut task);
     let n_ops = task.ops.len();

@@ -6,7 +6,7 @@
 //! read negated by a rule sits in a strictly lower stratum than the rule's
 //! head; a cycle through negation is refused.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use pddl_parse::ast::{self, Gd, GdKind};
 
@@ -14,38 +14,58 @@ use super::eval::{self, EvalError};
 use super::state::{GroundAtom, State};
 use super::world::{Bindings, World};
 
+/// The rules of a domain's derived predicates, in strata: computed once per
+/// [`World`], used in every state.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Axioms<'a> {
+    /// The rules of each stratum, lowest first.
+    layers: Vec<Vec<&'a ast::Derived>>,
+    /// Every derived predicate (lower case).
+    predicates: HashSet<String>,
+}
+
+impl<'a> Axioms<'a> {
+    /// The stratified rules of `domain`; `Err` for a cycle through negation.
+    pub(crate) fn of(domain: &'a ast::Domain) -> Result<Axioms<'a>, EvalError> {
+        let rules: Vec<&ast::Derived> = domain
+            .structures
+            .iter()
+            .filter_map(|it| match it {
+                ast::Structure::Derived(rule) => Some(rule),
+                _ => None,
+            })
+            .collect();
+        let strata = strata(&rules)?;
+        let top = strata.values().copied().max().map_or(0, |it| it + 1);
+        let mut layers = vec![Vec::new(); top];
+        for rule in rules {
+            layers[strata[&rule.head.name.key()]].push(rule);
+        }
+        Ok(Axioms {
+            layers,
+            predicates: strata.into_keys().collect(),
+        })
+    }
+}
+
 /// Replaces the derived atoms of `state` by those its rules derive.
 pub(crate) fn close(world: &World<'_>, state: &mut State) -> Result<(), EvalError> {
-    let rules: Vec<&ast::Derived> = world
-        .domain
-        .structures
-        .iter()
-        .filter_map(|it| match it {
-            ast::Structure::Derived(rule) => Some(rule),
-            _ => None,
-        })
-        .collect();
-    if rules.is_empty() {
+    let axioms = world.axioms.as_ref().map_err(Clone::clone)?;
+    if axioms.layers.is_empty() {
         return Ok(());
     }
-    let strata = strata(&rules)?;
     let stale: Vec<GroundAtom> = state
         .atoms()
-        .filter(|atom| strata.contains_key(&atom.name))
+        .filter(|atom| axioms.predicates.contains(&atom.name))
         .cloned()
         .collect();
     for atom in &stale {
         state.remove_atom(atom);
     }
-    let top = strata.values().copied().max().unwrap_or(0);
-    for level in 0..=top {
-        let layer: Vec<&&ast::Derived> = rules
-            .iter()
-            .filter(|rule| strata[&rule.head.name.key()] == level)
-            .collect();
+    for layer in &axioms.layers {
         loop {
             let mut derived = Vec::new();
-            for rule in &layer {
+            for rule in layer {
                 for bindings in world.instantiations(&rule.head.params, &Bindings::default()) {
                     let args: Vec<&str> = rule
                         .head

@@ -1,6 +1,8 @@
 //! The static part of a task as the validator needs it: objects with their
 //! types, the type hierarchy, and variable bindings.
 
+use super::derived::Axioms;
+use super::eval::EvalError;
 use crate::numeric::Tolerance;
 use std::collections::{HashMap, HashSet};
 
@@ -56,6 +58,9 @@ pub struct World<'a> {
     supertypes: HashMap<String, Vec<String>>,
     /// How comparisons decide (exact by default, see [`crate::numeric`]).
     pub(crate) tolerance: Tolerance,
+    /// The derived predicates' rules in strata, or why they cannot be
+    /// evaluated.
+    pub(crate) axioms: Result<Axioms<'a>, EvalError>,
 }
 
 const ROOT_TYPE: &str = "object";
@@ -89,6 +94,7 @@ impl<'a> World<'a> {
             object_types,
             supertypes,
             tolerance: Tolerance::Exact,
+            axioms: Axioms::of(domain),
         }
     }
 
