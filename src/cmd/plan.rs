@@ -73,7 +73,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
             // A construct outside the planner's fragment is not the input's
             // fault; an undefined name or a double assignment is.
             let code = match error {
-                GroundError::Unsupported { .. } | GroundError::TooLarge { .. } => exit::UNSUPPORTED,
+                GroundError::Unsupported { .. } => exit::UNSUPPORTED,
                 _ => exit::INPUT,
             };
             (error.to_string(), code)

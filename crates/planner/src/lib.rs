@@ -42,13 +42,14 @@
 //!
 //! # Limitations
 //!
-//! Durative actions, processes, events, derived predicates, preferences,
-//! constraints, object fluents and timed initial literals are rejected with
+//! Durative actions, processes, events, preferences, constraints, object
+//! fluents and timed initial literals are rejected with
 //! [`GroundError::Unsupported`]. A `:metric` that is not a linear
 //! expression over fluents increased by constant amounts falls back to unit
 //! costs (plan length) for the search; the reported cost is then the plan
 //! length. `maximize` is treated as minimising the negated expression.
 
+pub mod axioms;
 mod fxhash;
 pub mod ground;
 pub mod heuristic;

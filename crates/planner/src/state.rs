@@ -1,6 +1,7 @@
 //! States (a fact bitset plus a fluent vector), operator semantics, and the
 //! compact registry that stores each distinct state once.
 
+use crate::axioms::AxiomScratch;
 use crate::task::{Conjunction, Effects, NumEffect, OpId, Operator, Task};
 use pddl_parse::ast::AssignOp;
 
@@ -20,10 +21,14 @@ impl State {
         for fact in &task.init_facts {
             bits[fact.0 as usize / 64] |= 1 << (fact.0 % 64);
         }
-        State {
-            bits,
-            values: task.init_values.clone(),
-        }
+        let values = task.init_values.clone();
+        task.axioms.close(
+            &task.num_conds,
+            &mut bits,
+            &values,
+            &mut AxiomScratch::default(),
+        );
+        State { bits, values }
     }
 
     /// Whether fact `idx` is true.
@@ -80,13 +85,15 @@ pub fn is_applicable(task: &Task, op: &Operator, state: &State) -> bool {
 pub struct ApplyScratch {
     fired: Vec<usize>,
     updates: Vec<(u32, AssignOp, f64)>,
+    axioms: AxiomScratch,
 }
 
 /// Applies `op` to `state` writing into `out` (VAL order: the right-hand
 /// sides and effect conditions read the pre-state; deletes, then adds,
-/// then numeric updates). Returns false when an updated value is undefined
-/// or not finite (undefined read, division by zero), which makes the
-/// action inapplicable. The precondition is not checked.
+/// then numeric updates; then the derived facts are recomputed). Returns
+/// false when an updated value is undefined or not finite (undefined read,
+/// division by zero), which makes the action inapplicable. The
+/// precondition is not checked.
 pub fn apply(
     task: &Task,
     op: &Operator,
@@ -148,6 +155,12 @@ pub fn apply(
         }
         *slot = new;
     }
+    task.axioms.close(
+        &task.num_conds,
+        &mut out.bits,
+        &out.values,
+        &mut scratch.axioms,
+    );
     true
 }
 

@@ -10,6 +10,7 @@
 //! inapplicable; division by zero is undefined; an update of an unset
 //! target starts from 0.
 
+use crate::axioms::Axioms;
 use pddl_parse::ast::AssignOp;
 
 /// A ground proposition that some action can change.
@@ -359,6 +360,10 @@ pub struct Task {
     /// normal form would be too large: a conjunction of disjunctions is
     /// kept as one clause per conjunct, never multiplied out.
     pub goal_clauses: Vec<Vec<Conjunction>>,
+    /// The rules of derived facts (derived predicates, and auxiliary
+    /// facts standing for disjunctions too large to multiply out),
+    /// evaluated after every state is built.
+    pub axioms: Axioms,
     /// Where operator costs came from.
     pub cost_model: CostModel,
     /// Metric value contributed by fluents dropped from the state, in the

@@ -2,10 +2,11 @@
 //! fluents nothing reachable changes, metric -> operator costs, removal of
 //! facts and fluents nothing reads, dense renumbering.
 
-use super::instantiate::{binary, RawConj, RawTask};
+use super::instantiate::{binary, RawConj, RawTask, AUX};
 use super::lifted::LiftedTask;
 use super::reach::Reached;
 use super::GroundError;
+use crate::axioms::{Axiom, Axioms};
 use crate::task::{
     CondEffect, Conjunction, CostModel, Effects, Expr, ExprTree, FactId, FluentId, LinExpr,
     NumCond, NumCondId, NumEffect, Operator, Task,
@@ -119,6 +120,14 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
             effects: fold_effects(&op.effects),
         });
     }
+    // Rules whose body can hold, simplified like preconditions.
+    let rules: Vec<(&super::instantiate::RawOp, RawConj)> = raw
+        .axioms
+        .iter()
+        .zip(&reached.axioms)
+        .filter(|it| *it.1)
+        .filter_map(|(rule, _)| simplify(&rule.pre).map(|body| (rule, body)))
+        .collect();
     let goal: Vec<RawConj> = raw.goal.iter().filter_map(simplify).collect();
     let mut goal_clauses: Vec<Vec<RawConj>> = Vec::new();
     let mut goal = goal;
@@ -173,6 +182,21 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
     for conj in goal.iter().chain(goal_clauses.iter().flatten()) {
         mark_conj(conj, &mut fact_read, &mut fluent_read);
     }
+    // What a rule reads matters when its head is read.
+    let mut rule_read = vec![false; rules.len()];
+    loop {
+        let mut changed = false;
+        for (idx, (rule, body)) in rules.iter().enumerate() {
+            if !rule_read[idx] && fact_read[rule.effects.add[0].0 as usize] {
+                rule_read[idx] = true;
+                changed = true;
+                mark_conj(body, &mut fact_read, &mut fluent_read);
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
     loop {
         let mut changed = false;
         for op in &simple_ops {
@@ -203,11 +227,10 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
     for (idx, key) in raw.facts.iter().enumerate() {
         if fact_read[idx] && reached.facts[idx] && !always_true(idx as u32) {
             fact_map[idx] = fact_names.len() as u32;
-            fact_names.push(symbol_name(
-                &lifted.preds[key[0] as usize].name,
-                key,
-                lifted,
-            ));
+            fact_names.push(match key[0] {
+                AUX => format!("(disjunction-{})", key[1]),
+                pred => symbol_name(&lifted.preds[pred as usize].name, key, lifted),
+            });
         }
     }
     let mut fluent_map = vec![NONE; raw.fluents.len()];
@@ -313,6 +336,36 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
             cost,
         });
     }
+    let mut axioms = Vec::new();
+    let mut rule_spans = Vec::new();
+    for ((rule, body), read) in rules.iter().zip(&rule_read) {
+        let head = fact_map[rule.effects.add[0].0 as usize];
+        if *read && head != NONE {
+            axioms.push(Axiom {
+                head: FactId(head),
+                body: convert_conj(body),
+            });
+            rule_spans.push(match lifted.axioms.get(rule.action as usize) {
+                Some(it) => it.span,
+                None => lifted.goal_span,
+            });
+        }
+    }
+    let n_facts = fact_names.len();
+    let axioms = Axioms::new(axioms.clone(), n_facts).map_err(|cycle| {
+        let span = axioms
+            .iter()
+            .zip(&rule_spans)
+            .find(|it| it.0.head == cycle.fact)
+            .map_or(lifted.goal_span, |it| *it.1);
+        GroundError::Unsupported {
+            construct: format!(
+                "a derived predicate defined through its own negation (`{}`)",
+                fact_names[cycle.fact.0 as usize]
+            ),
+            span,
+        }
+    })?;
     let goal = goal.iter().map(&mut convert_conj).collect();
     let goal_clauses = goal_clauses
         .iter()
@@ -335,6 +388,7 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
         init_values,
         goal,
         goal_clauses,
+        axioms,
         cost_model,
         metric_offset,
     })

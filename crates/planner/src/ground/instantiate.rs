@@ -8,11 +8,20 @@ use crate::fxhash::FxHashMap;
 use crate::search::Limits;
 use crate::task::{Effects, Expr, ExprTree, FactId, FluentId, LinExpr, NumCond, NumEffect};
 use pddl_parse::ast::{ArithOp, AssignOp, CompOp};
-use pddl_parse::Span;
 use std::rc::Rc;
 
-/// Disjunctive normal forms larger than this are rejected.
+/// A condition whose disjunctive normal form is larger than this is not
+/// split into one operator per disjunct: its disjunctions become auxiliary
+/// derived facts instead (see [`Grounder::auxiliary`]).
 pub const DNF_LIMIT: usize = 10_000;
+
+/// Disjuncts of one auxiliary fact's alternative multiplied out before
+/// nested disjunctions get auxiliary facts of their own.
+const AUX_DNF_LIMIT: usize = 16;
+
+/// `facts[id][0]` of an auxiliary fact (`[AUX, n]`): no predicate has
+/// this id.
+pub const AUX: u32 = u32::MAX;
 
 /// A conjunction over raw ids.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -48,6 +57,10 @@ pub struct RawTask {
     pub fluent_init: Vec<f64>,
     pub init_facts: Vec<u32>,
     pub ops: Vec<RawOp>,
+    /// The rules of derived facts, as operators adding their head: for a
+    /// derived predicate `action` indexes `LiftedTask::axioms`; for an
+    /// auxiliary fact it is [`AUX`].
+    pub axioms: Vec<RawOp>,
     pub goal: Vec<RawConj>,
     /// Further goal conditions, each a disjunction (see `Task::goal_clauses`).
     pub goal_clauses: Vec<Vec<RawConj>>,
@@ -89,6 +102,11 @@ struct Grounder<'a> {
     since_poll: u32,
     /// Operators emitted so far (for the memory estimate).
     n_emitted: usize,
+    /// Auxiliary facts by the disjunction they stand for (its `Debug`
+    /// text: `GCond` holds floats and is not `Hash`).
+    aux_index: FxHashMap<String, u32>,
+    /// Rules of the auxiliary facts.
+    aux_rules: Vec<RawOp>,
 }
 
 /// Bindings tried between two polls of the limits: often enough to stop
@@ -113,6 +131,8 @@ pub fn instantiate(lifted: &LiftedTask, limits: &Limits) -> Result<RawTask, Halt
         limits,
         since_poll: 0,
         n_emitted: 0,
+        aux_index: FxHashMap::default(),
+        aux_rules: Vec::new(),
     };
     // Intern initial atoms of changing predicates first so their ids exist.
     let mut init_facts = Vec::new();
@@ -131,9 +151,17 @@ pub fn instantiate(lifted: &LiftedTask, limits: &Limits) -> Result<RawTask, Halt
     for (action_idx, action) in lifted.actions.iter().enumerate() {
         grounder.action(action_idx as u32, action, &mut ops)?;
     }
+    let mut axioms = Vec::new();
+    for (rule_idx, rule) in lifted.axioms.iter().enumerate() {
+        grounder.action(rule_idx as u32, rule, &mut axioms)?;
+    }
     grounder.binding = vec![0; lifted.goal_n_vars];
     let goal_cond = grounder.cond(&lifted.goal);
-    let (goal, goal_clauses) = goal_dnf(&goal_cond, lifted.goal_span)?;
+    let (goal, goal_clauses) = match goal_dnf(&goal_cond) {
+        Some(split) => split,
+        None => (grounder.normal_form(&goal_cond), Vec::new()),
+    };
+    axioms.append(&mut grounder.aux_rules);
     let metric = lifted.metric.as_ref().map(|it| grounder.expr(it));
     let fluent_init = grounder
         .fluents
@@ -146,6 +174,7 @@ pub fn instantiate(lifted: &LiftedTask, limits: &Limits) -> Result<RawTask, Halt
         fluent_init,
         init_facts,
         ops,
+        axioms,
         goal,
         goal_clauses,
         metric,
@@ -155,27 +184,25 @@ pub fn instantiate(lifted: &LiftedTask, limits: &Limits) -> Result<RawTask, Halt
 /// The goal as a disjunctive normal form, or, when that is too large, as
 /// one conjunction (the conjuncts with a single disjunct) and a clause per
 /// conjunct with several: fifty binary disjunctions stay a hundred
-/// conjunctions instead of 2^50.
-fn goal_dnf(goal: &GCond, span: Span) -> Result<(Vec<RawConj>, Vec<Vec<RawConj>>), GroundError> {
-    let too_large = match dnf(goal, span) {
-        Ok(disjuncts) => return Ok((disjuncts, Vec::new())),
-        Err(error @ GroundError::TooLarge { .. }) => error,
-        Err(error) => return Err(error),
-    };
+/// conjunctions instead of 2^50. `None` when neither is small.
+fn goal_dnf(goal: &GCond) -> Option<(Vec<RawConj>, Vec<Vec<RawConj>>)> {
+    if let Some(disjuncts) = dnf(goal, DNF_LIMIT) {
+        return Some((disjuncts, Vec::new()));
+    }
     let GCond::And(parts) = goal else {
-        return Err(too_large);
+        return None;
     };
     let mut base = Vec::new();
     let mut clauses = Vec::new();
     for part in parts {
-        let disjuncts = dnf(part, span)?;
+        let disjuncts = dnf(part, DNF_LIMIT)?;
         match disjuncts.len() {
-            0 => return Ok((Vec::new(), Vec::new())),
+            0 => return Some((Vec::new(), Vec::new())),
             1 => base.push(part.clone()),
             _ => clauses.push(disjuncts),
         }
     }
-    Ok((dnf(&and(base), span)?, clauses))
+    Some((dnf(&and(base), DNF_LIMIT)?, clauses))
 }
 
 impl Grounder<'_> {
@@ -374,7 +401,7 @@ impl Grounder<'_> {
         })?;
         let mut cond = Vec::new();
         for (condition, cond_effects) in conditional {
-            let condition = dnf(&condition, action.span)?;
+            let condition = self.normal_form(&condition);
             if !condition.is_empty() {
                 cond.push(RawCondEffect {
                     condition,
@@ -382,7 +409,7 @@ impl Grounder<'_> {
                 });
             }
         }
-        for conj in dnf(&pre, action.span)? {
+        for conj in self.normal_form(&pre) {
             ops.push(RawOp {
                 action: action_idx,
                 args: args.clone(),
@@ -393,6 +420,88 @@ impl Grounder<'_> {
             self.n_emitted += 1;
         }
         Ok(())
+    }
+
+    /// `cond` as a disjunction of conjunctions: its disjunctive normal
+    /// form when that has at most [`DNF_LIMIT`] disjuncts, else one
+    /// conjunction in which every disjunction is an auxiliary fact.
+    fn normal_form(&mut self, cond: &GCond) -> Vec<RawConj> {
+        match dnf(cond, DNF_LIMIT) {
+            Some(disjuncts) => disjuncts,
+            None => {
+                let mut conj = RawConj::default();
+                self.conjoin(cond, &mut conj);
+                conj.pos.sort_unstable();
+                conj.pos.dedup();
+                conj.neg.sort_unstable();
+                conj.neg.dedup();
+                if conj.pos.iter().any(|it| conj.neg.binary_search(it).is_ok()) {
+                    return Vec::new();
+                }
+                vec![conj]
+            }
+        }
+    }
+
+    /// Adds `cond` to `out` as literals, a disjunction standing as one
+    /// auxiliary fact.
+    fn conjoin(&mut self, cond: &GCond, out: &mut RawConj) {
+        match cond {
+            GCond::True => {}
+            // `and` and `or` fold constants away, so `False` only comes
+            // alone, and `normal_form` found its DNF small (empty).
+            GCond::False => out.pos.push(self.auxiliary(&GCond::Or(Vec::new()))),
+            GCond::Lit(id, true) => out.pos.push(*id),
+            GCond::Lit(id, false) => out.neg.push(*id),
+            GCond::Num(num) => {
+                if !out.num.contains(num) {
+                    out.num.push(num.clone());
+                }
+            }
+            GCond::And(list) => list.iter().for_each(|it| self.conjoin(it, out)),
+            GCond::Or(_) => out.pos.push(self.auxiliary(cond)),
+        }
+    }
+
+    /// The auxiliary fact that holds exactly when the disjunction
+    /// `cond` does: one rule per alternative (per disjunct of its
+    /// alternative's normal form when that is small, with auxiliary facts
+    /// for nested disjunctions otherwise). The relaxed heuristics then
+    /// take the cheapest alternative, as ENHSP does for disjunctions.
+    fn auxiliary(&mut self, cond: &GCond) -> u32 {
+        let key = format!("{cond:?}");
+        if let Some(&id) = self.aux_index.get(&key) {
+            return id;
+        }
+        let id = self.intern_fact(&[AUX, self.aux_index.len() as u32]);
+        self.aux_index.insert(key, id);
+        let alternatives: &[GCond] = match cond {
+            GCond::Or(list) => list,
+            other => std::slice::from_ref(other),
+        };
+        for alternative in alternatives {
+            let bodies = match dnf(alternative, AUX_DNF_LIMIT) {
+                Some(disjuncts) => disjuncts,
+                None => {
+                    let mut conj = RawConj::default();
+                    self.conjoin(alternative, &mut conj);
+                    vec![conj]
+                }
+            };
+            for body in bodies {
+                self.aux_rules.push(RawOp {
+                    action: AUX,
+                    args: Vec::new(),
+                    pre: body,
+                    effects: Effects {
+                        add: vec![FactId(id)],
+                        ..Effects::default()
+                    },
+                    cond: Vec::new(),
+                });
+            }
+        }
+        id
     }
 
     fn fluent_name(&self, key: &[u32]) -> String {
@@ -888,8 +997,10 @@ pub fn add_linear(a: &LinExpr, b: &LinExpr, factor: f64) -> LinExpr {
     }
 }
 
-fn dnf(cond: &GCond, span: Span) -> Result<Vec<RawConj>, GroundError> {
-    let clauses = dnf_lits(cond, span)?;
+/// The disjunctive normal form of `cond`, contradictory disjuncts
+/// dropped; `None` when it has more than `limit` disjuncts.
+fn dnf(cond: &GCond, limit: usize) -> Option<Vec<RawConj>> {
+    let clauses = dnf_lits(cond, limit)?;
     let mut res = Vec::new();
     'clause: for clause in clauses {
         let mut conj = RawConj::default();
@@ -915,11 +1026,11 @@ fn dnf(cond: &GCond, span: Span) -> Result<Vec<RawConj>, GroundError> {
         }
         res.push(conj);
     }
-    Ok(res)
+    Some(res)
 }
 
-fn dnf_lits(cond: &GCond, span: Span) -> Result<Vec<Vec<GLit>>, GroundError> {
-    Ok(match cond {
+fn dnf_lits(cond: &GCond, limit: usize) -> Option<Vec<Vec<GLit>>> {
+    Some(match cond {
         GCond::True => vec![Vec::new()],
         GCond::False => Vec::new(),
         GCond::Lit(id, positive) => vec![vec![GLit::Fact(*id, *positive)]],
@@ -927,12 +1038,9 @@ fn dnf_lits(cond: &GCond, span: Span) -> Result<Vec<Vec<GLit>>, GroundError> {
         GCond::Or(list) => {
             let mut res = Vec::new();
             for part in list {
-                res.extend(dnf_lits(part, span)?);
-                if res.len() > DNF_LIMIT {
-                    return Err(GroundError::TooLarge {
-                        limit: DNF_LIMIT,
-                        span,
-                    });
+                res.extend(dnf_lits(part, limit)?);
+                if res.len() > limit {
+                    return None;
                 }
             }
             res
@@ -940,18 +1048,15 @@ fn dnf_lits(cond: &GCond, span: Span) -> Result<Vec<Vec<GLit>>, GroundError> {
         GCond::And(list) => {
             let mut res: Vec<Vec<GLit>> = vec![Vec::new()];
             for part in list {
-                let part = dnf_lits(part, span)?;
+                let part = dnf_lits(part, limit)?;
                 if part.len() == 1 {
                     for clause in &mut res {
                         clause.extend(part[0].iter().cloned());
                     }
                     continue;
                 }
-                if res.len() * part.len() > DNF_LIMIT {
-                    return Err(GroundError::TooLarge {
-                        limit: DNF_LIMIT,
-                        span,
-                    });
+                if res.len() * part.len() > limit {
+                    return None;
                 }
                 let mut next = Vec::with_capacity(res.len() * part.len());
                 for clause in &res {

@@ -52,7 +52,9 @@ pub enum LEffect {
     When(LCond, Vec<LEffect>),
 }
 
-/// A lifted action ready to instantiate.
+/// A lifted action ready to instantiate (also the rule of a derived
+/// predicate: its parameters are the head's, its precondition the body,
+/// its one effect adds the head).
 pub struct LAction {
     pub name: String,
     pub span: Span,
@@ -68,7 +70,7 @@ pub struct LAction {
 pub struct Symbol {
     pub name: String,
     pub arity: usize,
-    /// No effect of any action mentions it.
+    /// No effect of any action mentions it, and no rule derives it.
     pub is_static: bool,
 }
 
@@ -82,6 +84,8 @@ pub struct LiftedTask {
     /// `[func, args...]` -> initial value.
     pub init_values: FxHashMap<Vec<u32>, f64>,
     pub actions: Vec<LAction>,
+    /// The rules of derived predicates.
+    pub axioms: Vec<LAction>,
     pub goal: LCond,
     pub goal_n_vars: usize,
     pub goal_span: Span,
@@ -114,6 +118,14 @@ impl LiftedTask {
         }
         let (objects, object_index, type_objects) = build_objects(domain, problem);
         let (changed_preds, changed_funcs) = changed_symbols(domain);
+        let derived_preds: HashSet<String> = domain
+            .structures
+            .iter()
+            .filter_map(|it| match it {
+                ast::Structure::Derived(rule) => Some(rule.head.name.key()),
+                _ => None,
+            })
+            .collect();
         let mut preds = Vec::new();
         let mut pred_index = HashMap::new();
         for skeleton in &domain.predicates {
@@ -125,7 +137,7 @@ impl LiftedTask {
             preds.push(Symbol {
                 name: skeleton.name.text.clone(),
                 arity: skeleton.params.len(),
-                is_static: !changed_preds.contains(&key),
+                is_static: !changed_preds.contains(&key) && !derived_preds.contains(&key),
             });
         }
         let mut funcs = Vec::new();
@@ -180,6 +192,9 @@ impl LiftedTask {
                 // Atoms and values of undeclared symbols cannot influence
                 // anything; some benchmark files have them, so skip them.
                 ast::InitKind::Atom(atom) if !pred_index.contains_key(&atom.predicate.key()) => {}
+                // Derived atoms are recomputed in every state, the initial
+                // one included (as the validator does).
+                ast::InitKind::Atom(atom) if derived_preds.contains(&atom.predicate.key()) => {}
                 ast::InitKind::Assign(fluent, _)
                     if !func_index.contains_key(&fluent.function.key()) => {}
                 ast::InitKind::Atom(atom) => {
@@ -219,14 +234,13 @@ impl LiftedTask {
             }
         }
         let mut actions = Vec::new();
+        let mut axioms = Vec::new();
         for structure in &domain.structures {
             match structure {
                 ast::Structure::Durative(it) => {
                     return Err(unsupported("durative actions", it.span))
                 }
-                ast::Structure::Derived(it) => {
-                    return Err(unsupported("derived predicates", it.span))
-                }
+                ast::Structure::Derived(rule) => axioms.push(scope.derived(rule)?),
                 ast::Structure::Action(action) => match action.kind {
                     ast::ActionKind::Process => return Err(unsupported(":process", action.span)),
                     ast::ActionKind::Event => return Err(unsupported(":event", action.span)),
@@ -272,6 +286,7 @@ impl LiftedTask {
             init_atoms,
             init_values,
             actions,
+            axioms,
             goal,
             goal_n_vars,
             goal_span: goal_gd.span,
@@ -413,6 +428,40 @@ impl Scope<'_> {
             n_vars: self.n_vars,
             pre,
             effects,
+        })
+    }
+
+    fn derived(&mut self, rule: &ast::Derived) -> Result<LAction, GroundError> {
+        self.vars.clear();
+        self.n_vars = 0;
+        let params = self.bind(&rule.head.params)?;
+        let pred =
+            *self
+                .pred_index
+                .get(&rule.head.name.key())
+                .ok_or_else(|| GroundError::Undefined {
+                    kind: "predicate",
+                    name: rule.head.name.text.clone(),
+                    span: rule.head.name.span,
+                })?;
+        let expected = self.preds[pred as usize].arity;
+        if expected != params.len() {
+            return Err(GroundError::Arity {
+                name: rule.head.name.text.clone(),
+                expected,
+                found: params.len(),
+                span: rule.head.span,
+            });
+        }
+        let head = params.iter().map(|it| LTerm::Var(it.0)).collect();
+        let pre = self.cond(&rule.body, true)?;
+        Ok(LAction {
+            name: rule.head.name.text.clone(),
+            span: rule.span,
+            params: params.into_iter().map(|it| it.1).collect(),
+            n_vars: self.n_vars,
+            pre,
+            effects: vec![LEffect::Add(pred, head)],
         })
     }
 

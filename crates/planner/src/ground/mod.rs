@@ -8,7 +8,9 @@
 //!    checking static preconditions as soon as their variables are bound,
 //!    then instantiate conditions (static atoms and fluents folded into
 //!    constants, quantifiers expanded) and split them into disjunctive
-//!    normal form, one operator per disjunct;
+//!    normal form, one operator per disjunct (a disjunction too large to
+//!    multiply out becomes an auxiliary derived fact); rules of derived
+//!    predicates are instantiated like actions that add their head;
 //! 3. [`reach`]: relaxed reachability, propositional plus optimistic interval
 //!    arithmetic for fluents (increases go straight to infinity, as in
 //!    AIBR's asymptotic relaxation), dropping unreachable operators;
@@ -88,14 +90,6 @@ pub enum GroundError {
         /// The value's expression.
         span: Span,
     },
-    /// A condition's disjunctive normal form is too large.
-    #[error("a condition expands to more than {limit} disjuncts")]
-    TooLarge {
-        /// The cap.
-        limit: usize,
-        /// The condition.
-        span: Span,
-    },
 }
 
 impl GroundError {
@@ -107,8 +101,7 @@ impl GroundError {
             | GroundError::Arity { span, .. }
             | GroundError::DoubleAssignment { span, .. }
             | GroundError::MissingGoal { span }
-            | GroundError::UndefinedInit { span, .. }
-            | GroundError::TooLarge { span, .. } => *span,
+            | GroundError::UndefinedInit { span, .. } => *span,
         }
     }
 }

@@ -63,6 +63,8 @@ impl Interval {
 pub struct Reached {
     pub facts: Vec<bool>,
     pub ops: Vec<bool>,
+    /// Rules whose body can hold (`RawTask::axioms`).
+    pub axioms: Vec<bool>,
 }
 
 pub fn reachable(raw: &RawTask, limits: &Limits) -> Result<Reached, Halt> {
@@ -75,12 +77,14 @@ pub fn reachable(raw: &RawTask, limits: &Limits) -> Result<Reached, Halt> {
         .iter()
         .map(|&it| Interval::point(it))
         .collect();
-    let mut ops = vec![false; raw.ops.len()];
+    // Rules are operators here: optimistic, since a negated condition is
+    // taken as satisfiable and a derived fact, once reached, stays.
+    let mut ops = vec![false; raw.ops.len() + raw.axioms.len()];
     let mut round = 0;
     loop {
         round += 1;
         let mut changed = false;
-        for (idx, op) in raw.ops.iter().enumerate() {
+        for (idx, op) in raw.ops.iter().chain(&raw.axioms).enumerate() {
             if idx % POLL_EVERY == 0 {
                 if let Some(status) = limits.check(0) {
                     return Err(Halt::Limit(status));
@@ -108,7 +112,8 @@ pub fn reachable(raw: &RawTask, limits: &Limits) -> Result<Reached, Halt> {
             break;
         }
     }
-    Ok(Reached { facts, ops })
+    let axioms = ops.split_off(raw.ops.len());
+    Ok(Reached { facts, ops, axioms })
 }
 
 fn possible(conj: &RawConj, facts: &[bool], values: &[Interval]) -> bool {

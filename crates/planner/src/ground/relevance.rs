@@ -4,7 +4,9 @@
 //! conditional-effect condition does, or the right-hand side of a relevant
 //! operator's numeric effect on a relevant fluent reads it. An operator is
 //! relevant when one of its effects (add, delete or numeric, conditional
-//! or not) touches a relevant fact or fluent.
+//! or not) touches a relevant fact or fluent. The body of a rule whose
+//! derived fact is relevant is relevant; rules of irrelevant derived facts
+//! are dropped too.
 //!
 //! Sound: removing every irrelevant step from a plan leaves the values of
 //! all relevant facts and fluents unchanged at every remaining step, so
@@ -26,8 +28,16 @@ pub(crate) fn prune_irrelevant(task: &mut Task) -> usize {
         marks.condition(task, conj);
     }
     let mut relevant = vec![false; task.ops.len()];
+    let mut relevant_rules = vec![false; task.axioms.rules().len()];
     loop {
         marks.changed = false;
+        for (idx, rule) in task.axioms.rules().iter().enumerate() {
+            if !relevant_rules[idx] && marks.facts[rule.head.0 as usize] {
+                relevant_rules[idx] = true;
+                marks.changed = true;
+                marks.condition(task, &rule.body);
+            }
+        }
         for (idx, op) in task.ops.iter().enumerate() {
             if !relevant[idx] {
                 let touches = marks.touches(&op.effects)
@@ -53,6 +63,20 @@ pub(crate) fn prune_irrelevant(task: &mut Task) -> usize {
         }
         if !marks.changed {
             break;
+        }
+    }
+    if relevant_rules.contains(&false) {
+        let rules = task
+            .axioms
+            .rules()
+            .iter()
+            .zip(&relevant_rules)
+            .filter(|it| *it.1)
+            .map(|it| it.0.clone())
+            .collect();
+        // A subset of stratified rules is stratified, so this cannot fail.
+        if let Ok(axioms) = crate::axioms::Axioms::new(rules, task.n_facts()) {
+            task.axioms = axioms;
         }
     }
     let before = task.ops.len();

@@ -1,8 +1,9 @@
 //! The delete (and interval-free numeric) relaxation behind hmax, hadd and
 //! hmrp: a Dijkstra-like cost propagation over condition nodes (facts, then
 //! numeric conditions, then one goal node) and relaxed actions (one per
-//! operator plus one per disjunct of each conditional effect, plus one
-//! pseudo-action per goal disjunct). Every array is allocated once; an
+//! operator plus one per disjunct of each conditional effect, plus free
+//! pseudo-actions: one per axiom, adding its derived fact, and one per goal
+//! disjunct). Every array is allocated once; an
 //! evaluation allocates nothing once the queue's buckets have grown.
 //!
 //! Speed (the propagation dominates search time), with results bit for
@@ -186,6 +187,11 @@ impl Relaxation {
                     builder.push(op_idx as u32, cost, &[&op.pre, disjunct], &cond.effects);
                 }
             }
+        }
+        // A rule is a free action adding its derived fact; its negated
+        // conditions are relaxed away like every other negative one.
+        for rule in task.axioms.rules() {
+            builder.pseudo_action(&rule.body, &[], rule.head.0);
         }
         for (clause, disjuncts) in task.goal_clauses.iter().enumerate() {
             for conj in disjuncts {

@@ -66,7 +66,14 @@ pub(crate) fn close(world: &World<'_>, state: &mut State) -> Result<(), EvalErro
         loop {
             let mut derived = Vec::new();
             for rule in layer {
-                for bindings in world.instantiations(&rule.head.params, &Bindings::default()) {
+                let candidates = super::witness::candidates(
+                    world,
+                    state,
+                    &rule.head.params,
+                    &rule.body,
+                    &Bindings::default(),
+                );
+                for bindings in candidates {
                     let args: Vec<&str> = rule
                         .head
                         .params

@@ -200,7 +200,7 @@ pub(crate) fn truth(
         },
         GdKind::Exists(variables, body) => {
             let mut res = Truth::False;
-            for instance in world.instantiations(variables, bindings) {
+            for instance in super::witness::candidates(world, state, variables, body, bindings) {
                 match truth(world, state, body, &instance)? {
                     Truth::True => return Ok(Truth::True),
                     Truth::Unknown(fluent) if res == Truth::False => res = Truth::Unknown(fluent),

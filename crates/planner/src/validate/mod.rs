@@ -38,6 +38,7 @@ mod eval;
 mod explain;
 mod print;
 mod state;
+mod witness;
 mod world;
 
 #[cfg(test)]

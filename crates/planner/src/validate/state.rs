@@ -83,6 +83,17 @@ impl State {
         self.atoms.iter()
     }
 
+    /// The true atoms of one predicate (lower case), sorted.
+    pub fn atoms_named<'s>(&'s self, predicate: &'s str) -> impl Iterator<Item = &'s GroundAtom> {
+        let start = GroundAtom {
+            name: predicate.to_string(),
+            args: Vec::new(),
+        };
+        self.atoms
+            .range(start..)
+            .take_while(move |atom| atom.name == predicate)
+    }
+
     /// The defined fluents with their values, sorted by fluent.
     pub fn fluents(&self) -> impl Iterator<Item = (&GroundAtom, f64)> {
         self.fluents.iter().map(|(fluent, value)| (fluent, *value))

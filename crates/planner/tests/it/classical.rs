@@ -1,13 +1,14 @@
 //! The classical IPC tasks of `../shared/benchmarks/classical` (1998-2023,
 //! STRIPS and ADL), each with a short limit: the planner never calls a task
-//! that Fast Downward solves "unsolvable", never fails on an input, and
+//! that Fast Downward solves "unsolvable", never fails on or refuses an
+//! input (derived predicates included), and
 //! every plan it returns passes the lifted validator. Coverage and speed
 //! are the benchmark's business (`cargo xtask bench planner`).
 
 use crate::ground_reference::benchmark_pairs;
 use crate::support::shared_benchmarks;
 use pddl_parse::{parse_domain, parse_problem, FileId};
-use planner::{solve, Config, GroundError, Status};
+use planner::{solve, Config, Status};
 use std::path::PathBuf;
 use std::sync::Mutex;
 use std::time::Duration;
@@ -55,10 +56,8 @@ fn verdict(domain_path: &PathBuf, problem_path: &PathBuf) -> Result<&'static str
         Status::Unsolvable => Err(format!("{name}: called unsolvable")),
         Status::Timeout | Status::MemoryLimit => Ok("stopped"),
         Status::Cancelled => Err(format!("{name}: cancelled without a cancel flag")),
-        Status::Error(GroundError::Unsupported { construct, .. }) => {
-            eprintln!("{name}: unsupported {construct}");
-            Ok("unsupported")
-        }
+        // Every construct of the classical tracks is supported (derived
+        // predicates included), so any error is a failure.
         Status::Error(error) => Err(format!("{name}: {error}")),
     }
 }

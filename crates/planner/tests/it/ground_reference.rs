@@ -84,6 +84,13 @@ fn actions(domain: &ast::Domain) -> impl Iterator<Item = &ast::Action> {
     })
 }
 
+fn rules(domain: &ast::Domain) -> impl Iterator<Item = &ast::Derived> {
+    domain.structures.iter().filter_map(|it| match it {
+        ast::Structure::Derived(rule) => Some(rule),
+        _ => None,
+    })
+}
+
 impl Reference {
     fn new(domain: &ast::Domain, problem: &ast::Problem) -> Reference {
         let mut parents: HashMap<String, HashSet<String>> = HashMap::new();
@@ -116,6 +123,10 @@ impl Reference {
                 effect_symbols(effect, &mut dynamic_preds, &mut dynamic_funcs);
             }
         }
+        // Derived predicates change with the state; their atoms in :init
+        // mean nothing (they are recomputed).
+        let derived: HashSet<String> = rules(domain).map(|it| it.head.name.key()).collect();
+        dynamic_preds.extend(derived.iter().cloned());
         let static_preds = domain
             .predicates
             .iter()
@@ -139,7 +150,7 @@ impl Reference {
         let mut init_values = HashMap::new();
         for element in &problem.init {
             match &element.kind {
-                ast::InitKind::Atom(atom) => {
+                ast::InitKind::Atom(atom) if !derived.contains(&atom.predicate.key()) => {
                     init_atoms.insert(atom_key(&atom.predicate.key(), &ground_args(&atom.args)));
                 }
                 ast::InitKind::Assign(fluent, expr) => {
@@ -425,9 +436,10 @@ struct Expected {
 fn reference(domain: &ast::Domain, problem: &ast::Problem, max_tuples: usize) -> Option<Expected> {
     let mut reference = Reference::new(domain, problem);
     let mut total = 0usize;
-    for action in actions(domain) {
+    let heads = rules(domain).map(|it| &it.head.params);
+    for params in actions(domain).map(|it| &it.parameters).chain(heads) {
         let mut count = 1usize;
-        for param in &action.parameters {
+        for param in params {
             count = count.saturating_mul(reference.candidates(param.ty.as_ref()).len());
         }
         total = total.saturating_add(count);
@@ -454,7 +466,20 @@ fn reference(domain: &ast::Domain, problem: &ast::Problem, max_tuples: usize) ->
             if let Some(effect) = &action.effect {
                 reference.adds(effect, &env, &[BTreeSet::new()], &mut adds);
             }
-            ground.push(((action.name.key(), tuple), pre, adds));
+            ground.push((Some((action.name.key(), tuple)), pre, adds));
+        }
+    }
+    // A rule is an action adding its head, with no instance of its own.
+    for rule in rules(domain) {
+        for tuple in reference.tuples(&rule.head.params) {
+            let env = Reference::bind(&[], &rule.head.params, &tuple);
+            let body = reference.formula(&rule.body, &env, true);
+            let body = reference.clauses(&body);
+            if reference.inexact {
+                return None;
+            }
+            let head = atom_key(&rule.head.name.key(), &tuple);
+            ground.push((None, body, vec![(vec![BTreeSet::new()], head)]));
         }
     }
     let mut instances = Instances::default();
@@ -495,6 +520,9 @@ fn reference(domain: &ast::Domain, problem: &ast::Problem, max_tuples: usize) ->
         }
     }
     for (&applicable, (instance, _, _)) in applicable.iter().zip(&ground) {
+        let Some(instance) = instance else {
+            continue;
+        };
         if applicable {
             instances.reachable.insert(instance.clone());
         }

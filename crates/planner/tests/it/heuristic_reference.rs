@@ -134,6 +134,10 @@ impl ReferenceRelaxation {
                     num: (num, num),
                 });
             };
+        // Axioms as free actions adding their derived fact.
+        for rule in task.axioms.rules() {
+            pseudo(&mut builder, &rule.body, &[], rule.head.0);
+        }
         for (clause, disjuncts) in task.goal_clauses.iter().enumerate() {
             for conj in disjuncts {
                 pseudo(&mut builder, conj, &[], clause_nodes[clause]);

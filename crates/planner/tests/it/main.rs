@@ -4,6 +4,7 @@
 mod benchmarks;
 mod classical;
 mod corpus;
+mod derived;
 mod disjunctive_goals;
 mod errors;
 mod ground_reference;
