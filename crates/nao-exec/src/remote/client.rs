@@ -81,10 +81,12 @@ impl RemoteBackend {
 
     /// Asks the robot to reset its world.
     pub fn reset(&mut self) -> Result<(), BackendError> {
+        // One connection for the request and its answer: checking it for
+        // staleness in between would take a quick `ready` for an
+        // unasked-for message and drop the connection it arrived on.
         let connection = self.connected()?;
-        send(connection, &Message::Reset).map_err(|it| self.lost(it))?;
-        let connection = self.connected()?;
-        match receive(connection) {
+        let reply = send(connection, &Message::Reset).and_then(|()| receive(connection));
+        match reply {
             Ok(Message::Ready) => Ok(()),
             Ok(other) => Err(BackendError::Protocol(format!(
                 "expected ready, got {other:?}"

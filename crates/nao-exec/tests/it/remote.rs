@@ -187,3 +187,30 @@ fn the_simulated_nao_serves_grips_with_observations() {
     drop(remote);
     server.join().unwrap();
 }
+
+#[test]
+fn a_quick_ready_is_the_answer_to_reset_not_a_stale_message() {
+    // The robot answers `reset` at once; the client used to look for
+    // unasked-for bytes between sending `reset` and reading its answer,
+    // took a `ready` that was already there for one, and dropped the
+    // connection (with a one-connection robot, the reset then failed).
+    let listener = TcpListener::bind("127.0.0.1:0").unwrap();
+    let address = listener.local_addr().unwrap().to_string();
+    let (domain, problem) = true_kitchen();
+    let world = KitchenWorld::from_problem(&domain, &problem).unwrap();
+    let server = thread::spawn(move || {
+        let mut robot = NaoBackend::new(NaoSim::default(), world);
+        let options = ServeOptions {
+            robot_name: "nao-sim".into(),
+            max_connections: Some(1),
+        };
+        serve(&listener, &mut robot, &mut |_| {}, &options).unwrap();
+    });
+    let mut remote = RemoteBackend::new(address).with_backoff(quick_backoff());
+    for _ in 0..300 {
+        remote.reset().unwrap();
+    }
+    assert_eq!(remote.n_connects(), 1);
+    drop(remote);
+    server.join().unwrap();
+}
