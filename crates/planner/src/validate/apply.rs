@@ -11,6 +11,7 @@ use pddl_parse::ast::{self, AssignOp, EffectKind};
 
 use super::eval::{self, EvalError};
 use super::explain::{self, FailedCondition};
+use super::print;
 use super::state::{GroundAtom, State};
 use super::world::{print_type, Bindings, World};
 use crate::plan::PlanStep;
@@ -115,14 +116,7 @@ impl fmt::Display for StepFailure {
                 "object `{object}` is not of type `{expected}` required by parameter `{parameter}`"
             ),
             StepFailure::PreconditionFalse { failures } => {
-                write!(f, "precondition fails: ")?;
-                for (idx, failure) in failures.iter().enumerate() {
-                    if idx > 0 {
-                        write!(f, "; ")?;
-                    }
-                    write!(f, "{failure}")?;
-                }
-                Ok(())
+                write!(f, "precondition fails: {}", print::joined(failures))
             }
             StepFailure::DivisionByZero { expression } => {
                 write!(f, "division by zero in `{expression}`")

@@ -61,24 +61,15 @@ fn collect(
                 collect(world, state, part, bindings, out)?;
             }
         }
-        GdKind::Forall(variables, body) => {
-            let mut n_failing = 0;
-            for instance in world.instantiations(variables, bindings) {
-                if eval::truth(world, state, body, &instance)?.is_true() {
-                    continue;
-                }
-                n_failing += 1;
-                if n_failing <= MAX_LISTED_INSTANCES {
-                    collect(world, state, body, &instance, out)?;
-                }
-            }
-            if n_failing > MAX_LISTED_INSTANCES {
-                out.push(FailedCondition {
-                    condition: print::gd(gd, bindings),
-                    reason: format!("{} more instances fail", n_failing - MAX_LISTED_INSTANCES),
-                });
-            }
-        }
+        GdKind::Forall(variables, body) => list_instances(
+            &world.instantiations(variables, bindings),
+            out,
+            |instance, found| collect(world, state, body, instance, found),
+            |n_more| FailedCondition {
+                condition: print::gd(gd, bindings),
+                reason: format!("{n_more} more instances fail"),
+            },
+        )?,
         // With the antecedent true, the consequent is what failed.
         GdKind::Imply(antecedent, consequent)
             if eval::truth(world, state, antecedent, bindings)?.is_true() =>
@@ -89,6 +80,35 @@ fn collect(
             condition: print::gd(gd, bindings),
             reason: reason(state, gd, bindings, &truth)?,
         }),
+    }
+    Ok(())
+}
+
+/// Appends to `out` the failures, as `failures_of` finds them, of the
+/// first [`MAX_LISTED_INSTANCES`] instances that have any, then
+/// `summary(n)` when `n` more failing instances are left out.
+pub(crate) fn list_instances<T, E>(
+    instances: &[Bindings],
+    out: &mut Vec<T>,
+    mut failures_of: impl FnMut(&Bindings, &mut Vec<T>) -> Result<(), E>,
+    summary: impl FnOnce(usize) -> T,
+) -> Result<(), E> {
+    let mut n_failing = 0;
+    let mut found = Vec::new();
+    for instance in instances {
+        failures_of(instance, &mut found)?;
+        if found.is_empty() {
+            continue;
+        }
+        n_failing += 1;
+        if n_failing <= MAX_LISTED_INSTANCES {
+            out.append(&mut found);
+        } else {
+            found.clear();
+        }
+    }
+    if n_failing > MAX_LISTED_INSTANCES {
+        out.push(summary(n_failing - MAX_LISTED_INSTANCES));
     }
     Ok(())
 }

@@ -19,6 +19,11 @@
 //!   stratum by stratum (see `derived`);
 //! - writing one fluent twice in one step in ways that do not commute is an
 //!   error in the domain;
+//! - PDDL 3 state-trajectory constraints (`:constraints` of the domain
+//!   and of the problem) are checked over every state the plan passes
+//!   through, the initial one included, once every step applied and the
+//!   goal holds; the temporal ones (`within`, ...) and preferences are
+//!   refused (see `constraints`);
 //! - `:metric` is evaluated in the final state, with `total-time` equal to
 //!   the number of steps (sequential plans, as IPC-3 did);
 //! - steps run by time stamp when every step has one, steps with equal
@@ -33,6 +38,7 @@
 //! ```
 
 mod apply;
+mod constraints;
 mod derived;
 mod eval;
 mod explain;
@@ -49,6 +55,7 @@ use std::fmt;
 use pddl_parse::ast::{self, Domain, GdKind, InitKind, Problem};
 
 pub use apply::StepFailure;
+pub use constraints::{FailedConstraint, TrajectoryState};
 pub use eval::{eval_num_expr, holds, EvalError};
 pub use explain::FailedCondition;
 pub use state::{GroundAtom, State};
@@ -56,7 +63,8 @@ pub use world::{Bindings, World};
 
 use crate::plan::{Plan, PlanStep};
 
-/// Why a problem's initial state cannot be built.
+/// Why a problem cannot be evaluated: its initial state cannot be built,
+/// or its constraints cannot be checked.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ModelError {
     /// An `:init` entry the sequential validator does not support.
@@ -76,6 +84,10 @@ pub enum ModelError {
     /// An `:init` entry with a `?variable`.
     #[error("`:init` entry `{0}` is not ground")]
     NotGround(String),
+    /// A `:constraints` entry the validator does not check (always
+    /// [`EvalError::Unsupported`]).
+    #[error("`:constraints`: {0}")]
+    Constraints(EvalError),
 }
 
 impl<'a> World<'a> {
@@ -154,17 +166,45 @@ impl<'a> World<'a> {
         ))
     }
 
+    /// The verdict for a plan of `n_steps` steps that reaches `state` and
+    /// satisfies everything: its cost.
+    fn valid(&self, state: &State, n_steps: usize) -> Outcome {
+        match self.metric_value(state, n_steps) {
+            None => Outcome::Valid {
+                cost: n_steps as f64,
+                metric_error: None,
+            },
+            Some(Ok(value)) => Outcome::Valid {
+                cost: value,
+                metric_error: None,
+            },
+            Some(Err(error)) => Outcome::Valid {
+                cost: n_steps as f64,
+                metric_error: Some(error),
+            },
+        }
+    }
+
     /// Applies the plan step by step, in [`Plan::execution_order`] (by
-    /// time stamp when the plan has them), and checks the goal.
+    /// time stamp when the plan has them), and checks the goal, then the
+    /// state-trajectory constraints.
     pub fn validate(&self, plan: &Plan) -> ValidationReport {
         let mut state = match self.initial_state() {
             Ok(state) => state,
             Err(error) => return ValidationReport::new(Outcome::BadTask(error), 0),
         };
-        for (n_applied, step_idx) in plan.execution_order().into_iter().enumerate() {
+        // Only constraints read past states; without them none is kept.
+        let mut trajectory = constraints::any(self).then(|| vec![state.clone()]);
+        let order = plan.execution_order();
+        for (n_applied, &step_idx) in order.iter().enumerate() {
             let step = &plan.steps[step_idx];
             match self.apply(&state, step) {
-                Ok(next) => state = next,
+                Ok(next) => {
+                    if let Some(states) = &mut trajectory {
+                        states.push(next.clone());
+                    }
+                    state = next;
+                }
                 Err(failure) => {
                     let outcome = Outcome::StepFailed {
                         step_idx,
@@ -183,24 +223,21 @@ impl<'a> World<'a> {
                 reason: error.to_string(),
             }],
         };
-        let outcome = if goal_failures.is_empty() {
-            match self.metric_value(&state, n_steps) {
-                None => Outcome::Valid {
-                    cost: n_steps as f64,
-                    metric_error: None,
-                },
-                Some(Ok(value)) => Outcome::Valid {
-                    cost: value,
-                    metric_error: None,
-                },
-                Some(Err(error)) => Outcome::Valid {
-                    cost: n_steps as f64,
-                    metric_error: Some(error),
-                },
-            }
-        } else {
+        let trajectory = trajectory.as_deref().map(|states| constraints::Trajectory {
+            states,
+            order: &order,
+        });
+        let outcome = if !goal_failures.is_empty() {
             Outcome::GoalNotSatisfied {
                 failures: goal_failures,
+            }
+        } else {
+            match trajectory.map(|it| constraints::violations(self, &it)) {
+                Some(Err(error)) => Outcome::BadTask(ModelError::Constraints(error)),
+                Some(Ok(failures)) if !failures.is_empty() => {
+                    Outcome::ConstraintViolated { failures }
+                }
+                _ => self.valid(&state, n_steps),
             }
         };
         let mut report = ValidationReport::new(outcome, n_steps);
@@ -234,6 +271,12 @@ pub enum Outcome {
     GoalNotSatisfied {
         /// The failing goal conjuncts.
         failures: Vec<FailedCondition>,
+    },
+    /// Every step applies and the goal holds, but the plan violates
+    /// state-trajectory constraints.
+    ConstraintViolated {
+        /// The violated ground constraints.
+        failures: Vec<FailedConstraint>,
     },
     /// The problem itself cannot be evaluated.
     BadTask(ModelError),
@@ -298,6 +341,14 @@ impl ValidationReport {
         }
     }
 
+    /// The state-trajectory constraints the plan violates.
+    pub fn constraint_failures(&self) -> &[FailedConstraint] {
+        match &self.outcome {
+            Outcome::ConstraintViolated { failures } => failures,
+            _ => &[],
+        }
+    }
+
     /// How many steps were applied successfully.
     pub fn n_steps_applied(&self) -> usize {
         self.n_steps_applied
@@ -324,20 +375,13 @@ impl fmt::Display for ValidationReport {
                 step,
                 failure,
             } => write!(f, "step {} `{}`: {failure}", step_idx + 1, step.to_pddl()),
-            Outcome::GoalNotSatisfied { failures } => {
-                write!(
-                    f,
-                    "goal does not hold after {} steps: ",
-                    self.n_steps_applied
-                )?;
-                for (idx, failure) in failures.iter().enumerate() {
-                    if idx > 0 {
-                        write!(f, "; ")?;
-                    }
-                    write!(f, "{failure}")?;
-                }
-                Ok(())
-            }
+            Outcome::GoalNotSatisfied { failures } => write!(
+                f,
+                "goal does not hold after {} steps: {}",
+                self.n_steps_applied,
+                print::joined(failures)
+            ),
+            Outcome::ConstraintViolated { failures } => write!(f, "{}", print::joined(failures)),
             Outcome::BadTask(error) => write!(f, "cannot validate: {error}"),
         }
     }

@@ -5,6 +5,8 @@
 //! Kept private to the validator; `pddl_parse::print` is the canonical
 //! printer for whole files.
 
+use std::fmt;
+
 use pddl_parse::ast::{self, GdKind, NumExprKind};
 
 use super::world::Bindings;
@@ -14,6 +16,12 @@ pub(crate) fn gd(gd: &ast::Gd, bindings: &Bindings) -> String {
     let mut out = String::new();
     write_gd(&mut out, gd, bindings);
     out
+}
+
+/// Items separated by `; `, as messages list failures.
+pub(crate) fn joined<T: fmt::Display>(items: &[T]) -> String {
+    let texts: Vec<String> = items.iter().map(ToString::to_string).collect();
+    texts.join("; ")
 }
 
 /// A numeric expression on one line.

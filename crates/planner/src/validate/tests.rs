@@ -936,3 +936,337 @@ fn derived_predicates_defined_through_their_own_negation_are_refused() {
         "{report}"
     );
 }
+
+// --- state-trajectory constraints ----------------------------------------------
+
+const LAMPS: &str = "(define (domain lamps) (:requirements :adl :constraints :numeric-fluents)
+  (:types lamp)
+  (:predicates (on ?l - lamp))
+  (:functions (zero) (level))
+  (:action switch-on :parameters (?l - lamp) :precondition (not (on ?l)) :effect (on ?l))
+  (:action switch-off :parameters (?l - lamp) :precondition (on ?l) :effect (not (on ?l)))
+  (:action switch-on-both :parameters (?l ?m - lamp) :effect (and (on ?l) (on ?m))))";
+
+/// A problem of `LAMPS` with lamps `a` and `b`, all off, no goal, and
+/// `constraints` as its `:constraints`.
+fn lamps(constraints: &str) -> String {
+    format!(
+        "(define (problem p) (:domain lamps) (:objects a b - lamp) (:init (= (zero) 0))
+           (:goal (and)) (:constraints {constraints}))"
+    )
+}
+
+/// Checks each `(plan, verdict)` against `LAMPS` with `constraints`.
+fn check_constraint(constraints: &str, cases: &[(&str, &str)]) {
+    let problem = lamps(constraints);
+    for (plan, expected) in cases {
+        check(LAMPS, &problem, plan, expected);
+    }
+}
+
+#[test]
+fn always_holds_in_every_state() {
+    check_constraint(
+        "(always (not (on b)))",
+        &[
+            ("(switch-on a)\n(switch-off a)", "valid, cost 2"),
+            (
+                "(switch-on a)\n(switch-on b)\n(switch-off b)",
+                "constraint `(always (not (on b)))` fails in the state after step 2: \
+                 `(not (on b))`: (on b) is true",
+            ),
+        ],
+    );
+    check_constraint(
+        "(always (on a))",
+        &[(
+            "(switch-on a)",
+            "constraint `(always (on a))` fails in the initial state: `(on a)`: is false",
+        )],
+    );
+}
+
+#[test]
+fn sometime_holds_in_some_state() {
+    check_constraint(
+        "(sometime (on a))",
+        &[
+            ("(switch-on a)\n(switch-off a)", "valid, cost 2"),
+            (
+                "(switch-on b)",
+                "constraint `(sometime (on a))`: `(on a)` holds neither initially nor after any step",
+            ),
+        ],
+    );
+}
+
+#[test]
+fn at_end_holds_in_the_last_state() {
+    check_constraint(
+        "(at end (on a))",
+        &[
+            ("(switch-on a)", "valid, cost 1"),
+            (
+                "(switch-on a)\n(switch-off a)",
+                "constraint `(at end (on a))` fails in the state after step 2: `(on a)`: is false",
+            ),
+        ],
+    );
+}
+
+#[test]
+fn at_most_once_allows_one_run() {
+    check_constraint(
+        "(at-most-once (on a))",
+        &[
+            ("", "valid, cost 0"),
+            (
+                "(switch-on a)\n(switch-on b)\n(switch-off a)",
+                "valid, cost 3",
+            ),
+            (
+                "(switch-on a)\n(switch-off a)\n(switch-on b)\n(switch-on a)",
+                "constraint `(at-most-once (on a))` fails in the state after step 4: \
+                 `(on a)` holds again, after it stopped holding in the state after step 2",
+            ),
+        ],
+    );
+}
+
+#[test]
+fn sometime_after_counts_the_same_state() {
+    check_constraint(
+        "(sometime-after (on a) (on b))",
+        &[
+            // (on a) only in the last state, where (on b) holds too.
+            ("(switch-on b)\n(switch-on a)", "valid, cost 2"),
+            ("(switch-on a)\n(switch-on b)\n(switch-off b)", {
+                "constraint `(sometime-after (on a) (on b))` fails in the state after step 3: \
+                 `(on a)` holds and `(on b)` holds neither then nor later"
+            }),
+        ],
+    );
+}
+
+#[test]
+fn sometime_before_needs_a_strictly_earlier_state() {
+    check_constraint(
+        "(sometime-before (on a) (on b))",
+        &[
+            (
+                "(switch-on b)\n(switch-off b)\n(switch-on a)",
+                "valid, cost 3",
+            ),
+            // Both become true in the same state: not before.
+            (
+                "(switch-on-both a b)",
+                "constraint `(sometime-before (on a) (on b))` fails in the state after step 1: \
+                 `(on a)` holds and `(on b)` held in no earlier state",
+            ),
+        ],
+    );
+}
+
+#[test]
+fn constraints_apply_to_an_empty_plan() {
+    check_constraint("(at end (not (on a)))", &[("", "valid, cost 0")]);
+    check_constraint(
+        "(sometime (on a))",
+        &[(
+            "",
+            "constraint `(sometime (on a))`: `(on a)` holds neither initially nor after any step",
+        )],
+    );
+    check_constraint(
+        "(always (on a))",
+        &[(
+            "",
+            "constraint `(always (on a))` fails in the initial state: `(on a)`: is false",
+        )],
+    );
+}
+
+#[test]
+fn several_constraints_are_all_checked() {
+    let constraints = "(always (not (on b))) (sometime (on a))";
+    check_constraint(
+        constraints,
+        &[
+            ("(switch-on a)", "valid, cost 1"),
+            (
+                "(switch-on b)",
+                "constraint `(always (not (on b)))` fails in the state after step 1: \
+                 `(not (on b))`: (on b) is true; \
+                 constraint `(sometime (on a))`: `(on a)` holds neither initially nor after any step",
+            ),
+        ],
+    );
+    let res = report(LAMPS, &lamps(constraints), "(switch-on b)");
+    assert!(!res.is_valid());
+    assert_eq!(res.cost(), None);
+    let states: Vec<_> = res
+        .constraint_failures()
+        .iter()
+        .map(|it| it.state)
+        .collect();
+    assert_eq!(states, [Some(TrajectoryState::AfterStep(0)), None]);
+}
+
+#[test]
+fn forall_constraints_hold_for_every_object() {
+    check_constraint(
+        "(forall (?l - lamp) (and (sometime (on ?l)) (at end (not (on ?l)))))",
+        &[
+            (
+                "(switch-on a)\n(switch-on b)\n(switch-off a)\n(switch-off b)",
+                "valid, cost 4",
+            ),
+            (
+                "(switch-on a)\n(switch-on b)\n(switch-off a)",
+                "constraint `(at end (not (on b)))` fails in the state after step 3: \
+                 `(not (on b))`: (on b) is true",
+            ),
+            (
+                "(switch-on a)\n(switch-off a)",
+                "constraint `(sometime (on b))`: `(on b)` holds neither initially nor after any step",
+            ),
+        ],
+    );
+}
+
+#[test]
+fn domain_and_problem_constraints_both_apply() {
+    let domain = LAMPS.replace(
+        "(:functions (zero) (level))",
+        "(:functions (zero) (level)) (:constraints (always (not (on b))))",
+    );
+    let problem = lamps("(sometime (on a))");
+    check(&domain, &problem, "(switch-on a)", "valid, cost 1");
+    check(
+        &domain,
+        &problem,
+        "(switch-on b)\n(switch-on a)",
+        "constraint `(always (not (on b)))` fails in the state after step 1: \
+         `(not (on b))`: (on b) is true",
+    );
+    check(
+        &domain,
+        &problem,
+        "",
+        "constraint `(sometime (on a))`: `(on a)` holds neither initially nor after any step",
+    );
+}
+
+#[test]
+fn states_are_named_after_the_steps_as_written() {
+    // By time stamp (switch-on a) runs first: the first state after the
+    // initial one follows the second step written.
+    check_constraint(
+        "(always (not (on a)))",
+        &[(
+            "0.002: (switch-on b)  [0.001]\n0.001: (switch-on a)  [0.001]\n",
+            "constraint `(always (not (on a)))` fails in the state after step 2: \
+             `(not (on a))`: (on a) is true",
+        )],
+    );
+}
+
+#[test]
+fn constraint_conditions_are_three_valued() {
+    // (level) is undefined: the negated comparison is unknown, not true.
+    check_constraint(
+        "(always (not (> (level) 0)))",
+        &[(
+            "",
+            "constraint `(always (not (> (level) 0)))` fails in the initial state: \
+             `(not (> (level) 0))`: (level) is undefined",
+        )],
+    );
+    check_constraint(
+        "(sometime (> (/ 1 (zero)) 0))",
+        &[(
+            "(switch-on a)",
+            "constraint `(sometime (> (/ 1 (zero)) 0))` fails in the initial state: \
+             division by zero in `(/ 1 (zero))`",
+        )],
+    );
+}
+
+#[test]
+fn goal_and_step_failures_come_before_constraints() {
+    let problem = lamps("(always (not (on a)))").replace("(:goal (and))", "(:goal (on b))");
+    check(
+        LAMPS,
+        &problem,
+        "(switch-on a)",
+        "goal does not hold after 1 steps: `(on b)`: is false",
+    );
+    check(
+        LAMPS,
+        &problem,
+        "(switch-off a)",
+        "step 1 `(switch-off a)`: precondition fails: `(on a)`: is false",
+    );
+}
+
+#[test]
+fn unchecked_constraints_are_refused() {
+    let cases = [
+        (
+            "(within 5 (on a))",
+            "cannot validate: `:constraints`: the temporal constraint `within` \
+             is not supported by the sequential validator",
+        ),
+        (
+            "(hold-after 2 (on a))",
+            "cannot validate: `:constraints`: the temporal constraint `hold-after` \
+             is not supported by the sequential validator",
+        ),
+        (
+            "(preference p1 (always (on a)))",
+            "cannot validate: `:constraints`: `preference` in `:constraints` \
+             is not supported by the sequential validator",
+        ),
+        (
+            "(on a)",
+            "cannot validate: `:constraints`: `(on a)` in `:constraints` (not a modal operator \
+             such as `always`) is not supported by the sequential validator",
+        ),
+        (
+            "(always (sometime (on a)))",
+            "cannot validate: `:constraints`: `sometime` is not supported by the sequential validator",
+        ),
+    ];
+    for (constraint, expected) in cases {
+        // A violated constraint before it does not turn the refusal into a
+        // verdict.
+        let constraints = format!("(sometime (on b)) {constraint}");
+        let res = report(LAMPS, &lamps(&constraints), "(switch-on a)");
+        assert_eq!(res.to_string(), expected, "{constraint}");
+        assert!(!res.is_valid());
+    }
+}
+
+#[test]
+fn many_failing_instances_are_summarised() {
+    let problem = lamps("(forall (?l - lamp) (sometime (on ?l)))")
+        .replace("(:objects a b - lamp)", "(:objects a b c d e f g - lamp)");
+    let res = report(LAMPS, &problem, "(switch-on a)");
+    let failures = res.constraint_failures();
+    assert_eq!(failures.len(), 6, "{res}");
+    assert_eq!(failures[0].constraint, "(sometime (on b))");
+    assert_eq!(
+        failures[5].to_string(),
+        "constraint `(forall (?l - lamp) (sometime (on ?l)))`: 1 more instances fail"
+    );
+    // Goals list their failing instances the same way.
+    let goal = problem.replace("(:goal (and))", "(:goal (forall (?l - lamp) (on ?l)))");
+    check(
+        LAMPS,
+        &goal,
+        "(switch-on a)",
+        "goal does not hold after 1 steps: `(on b)`: is false; `(on c)`: is false; \
+         `(on d)`: is false; `(on e)`: is false; `(on f)`: is false; \
+         `(forall (?l - lamp) (on ?l))`: 1 more instances fail",
+    );
+}
