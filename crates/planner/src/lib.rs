@@ -42,8 +42,9 @@
 //!
 //! # Limitations
 //!
-//! Durative actions, processes, events, preferences, constraints, object
-//! fluents and timed initial literals are rejected with
+//! Durative actions, processes, events, preferences, temporal constraints
+//! (`within`, `hold-during`, ...), object fluents and timed initial
+//! literals are rejected with
 //! [`GroundError::Unsupported`]. A `:metric` that is not a linear
 //! expression over fluents increased by constant amounts falls back to unit
 //! costs (plan length) for the search; the reported cost is then the plan
@@ -53,6 +54,7 @@ pub mod axioms;
 mod fxhash;
 pub mod ground;
 pub mod heuristic;
+pub mod monitor;
 pub mod numeric;
 pub mod plan;
 pub mod replay;

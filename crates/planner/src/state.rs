@@ -90,9 +90,10 @@ pub struct ApplyScratch {
 
 /// Applies `op` to `state` writing into `out` (VAL order: the right-hand
 /// sides and effect conditions read the pre-state; deletes, then adds,
-/// then numeric updates; then the derived facts are recomputed). Returns
-/// false when an updated value is undefined or not finite (undefined read,
-/// division by zero), which makes the action inapplicable. The
+/// then numeric updates; then the derived facts are recomputed and the
+/// constraints' monitors advanced). Returns false when an updated value is
+/// undefined or not finite (undefined read, division by zero) or the step
+/// violates a constraint, which makes the action inapplicable. The
 /// precondition is not checked.
 pub fn apply(
     task: &Task,
@@ -161,7 +162,7 @@ pub fn apply(
         &out.values,
         &mut scratch.axioms,
     );
-    true
+    crate::monitor::advance(&task.monitors, &state.bits, &mut out.bits)
 }
 
 fn collect_updates(effects: &Effects, pre: &[f64], out: &mut Vec<(u32, AssignOp, f64)>) -> bool {

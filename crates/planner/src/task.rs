@@ -11,6 +11,7 @@
 //! target starts from 0.
 
 use crate::axioms::Axioms;
+use crate::monitor::Monitor;
 use pddl_parse::ast::AssignOp;
 
 /// A ground proposition that some action can change.
@@ -364,6 +365,9 @@ pub struct Task {
     /// facts standing for disjunctions too large to multiply out),
     /// evaluated after every state is built.
     pub axioms: Axioms,
+    /// State-trajectory constraints, updated after the axioms of every
+    /// state (see [`crate::monitor`]).
+    pub monitors: Vec<Monitor>,
     /// Where operator costs came from.
     pub cost_model: CostModel,
     /// Metric value contributed by fluents dropped from the state, in the

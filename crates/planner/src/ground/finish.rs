@@ -2,7 +2,7 @@
 //! fluents nothing reachable changes, metric -> operator costs, removal of
 //! facts and fluents nothing reads, dense renumbering.
 
-use super::instantiate::{binary, RawConj, RawTask, AUX};
+use super::instantiate::{binary, RawConj, RawTask, AUX, MONITOR};
 use super::lifted::LiftedTask;
 use super::reach::Reached;
 use super::GroundError;
@@ -182,6 +182,12 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
     for conj in goal.iter().chain(goal_clauses.iter().flatten()) {
         mark_conj(conj, &mut fact_read, &mut fluent_read);
     }
+    // Constraints read their condition facts and keep their monitor facts.
+    for monitor in &raw.monitors {
+        for fact in monitor.facts() {
+            fact_read[fact.0 as usize] = true;
+        }
+    }
     // What a rule reads matters when its head is read.
     let mut rule_read = vec![false; rules.len()];
     loop {
@@ -229,6 +235,7 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
             fact_map[idx] = fact_names.len() as u32;
             fact_names.push(match key[0] {
                 AUX => format!("(disjunction-{})", key[1]),
+                MONITOR => format!("(monitor-{})", key[1]),
                 pred => symbol_name(&lifted.preds[pred as usize].name, key, lifted),
             });
         }
@@ -366,6 +373,18 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
             span,
         }
     })?;
+    // Monitor facts are reached and read by construction, and never
+    // initially true, so each has a dense id.
+    debug_assert!(raw
+        .monitors
+        .iter()
+        .flat_map(|it| it.facts())
+        .all(|it| fact_map[it.0 as usize] != NONE));
+    let monitors = raw
+        .monitors
+        .iter()
+        .map(|it| it.map_facts(&|fact| FactId(fact_map[fact.0 as usize])))
+        .collect();
     let goal = goal.iter().map(&mut convert_conj).collect();
     let goal_clauses = goal_clauses
         .iter()
@@ -377,7 +396,7 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
         .filter(|it| fact_map[**it as usize] != NONE)
         .map(|it| FactId(fact_map[*it as usize]))
         .collect();
-    Ok(Task {
+    let mut task = Task {
         action_names: lifted.actions.iter().map(|it| it.name.clone()).collect(),
         object_names: lifted.objects.clone(),
         fact_names,
@@ -389,9 +408,17 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
         goal,
         goal_clauses,
         axioms,
+        monitors,
         cost_model,
         metric_offset,
-    })
+    };
+    // An initial state that violates a constraint: no plan exists.
+    let mut bits = crate::state::State::initial(&task).bits;
+    if !crate::monitor::start(&task.monitors, &mut bits) {
+        task.goal.clear();
+        task.goal_clauses.clear();
+    }
+    Ok(task)
 }
 
 fn symbol_name(head: &str, key: &[u32], lifted: &LiftedTask) -> String {

@@ -2,12 +2,13 @@
 //! operators (facts and fluents numbered in order of first use; reachability
 //! and renumbering come later).
 
-use super::lifted::{LAction, LCond, LEffect, LExpr, LTerm, LiftedTask};
+use super::lifted::{LAction, LCond, LConstraint, LEffect, LExpr, LTerm, LiftedTask};
 use super::{GroundError, Halt};
 use crate::fxhash::FxHashMap;
+use crate::monitor::Monitor;
 use crate::search::Limits;
 use crate::task::{Effects, Expr, ExprTree, FactId, FluentId, LinExpr, NumCond, NumEffect};
-use pddl_parse::ast::{ArithOp, AssignOp, CompOp};
+use pddl_parse::ast::{ArithOp, AssignOp, CompOp, ModalOp};
 use std::rc::Rc;
 
 /// A condition whose disjunctive normal form is larger than this is not
@@ -22,6 +23,9 @@ const AUX_DNF_LIMIT: usize = 16;
 /// `facts[id][0]` of an auxiliary fact (`[AUX, n]`): no predicate has
 /// this id.
 pub const AUX: u32 = u32::MAX;
+
+/// `facts[id][0]` of a constraint's monitor fact (`[MONITOR, n]`).
+pub const MONITOR: u32 = u32::MAX - 1;
 
 /// A conjunction over raw ids.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -62,6 +66,9 @@ pub struct RawTask {
     /// auxiliary fact it is [`AUX`].
     pub axioms: Vec<RawOp>,
     pub goal: Vec<RawConj>,
+    /// Trajectory constraints over raw fact ids; their condition facts are
+    /// auxiliary facts with rules in `axioms`.
+    pub monitors: Vec<Monitor>,
     /// Further goal conditions, each a disjunction (see `Task::goal_clauses`).
     pub goal_clauses: Vec<Vec<RawConj>>,
     pub metric: Option<Expr>,
@@ -107,6 +114,8 @@ struct Grounder<'a> {
     aux_index: FxHashMap<String, u32>,
     /// Rules of the auxiliary facts.
     aux_rules: Vec<RawOp>,
+    /// Monitor facts made so far.
+    n_monitors: u32,
 }
 
 /// Bindings tried between two polls of the limits: often enough to stop
@@ -133,6 +142,7 @@ pub fn instantiate(lifted: &LiftedTask, limits: &Limits) -> Result<RawTask, Halt
         n_emitted: 0,
         aux_index: FxHashMap::default(),
         aux_rules: Vec::new(),
+        n_monitors: 0,
     };
     // Intern initial atoms of changing predicates first so their ids exist.
     let mut init_facts = Vec::new();
@@ -156,11 +166,25 @@ pub fn instantiate(lifted: &LiftedTask, limits: &Limits) -> Result<RawTask, Halt
         grounder.action(rule_idx as u32, rule, &mut axioms)?;
     }
     grounder.binding = vec![0; lifted.goal_n_vars];
-    let goal_cond = grounder.cond(&lifted.goal);
-    let (goal, goal_clauses) = match goal_dnf(&goal_cond) {
+    let mut goal_parts = vec![grounder.cond(&lifted.goal)];
+    grounder.binding = vec![0; lifted.constraints_n_vars];
+    let mut monitors = Vec::new();
+    grounder.constraints(&lifted.constraints, &mut monitors, &mut goal_parts);
+    let goal_cond = and(goal_parts);
+    let (mut goal, goal_clauses) = match goal_dnf(&goal_cond) {
         Some(split) => split,
         None => (grounder.normal_form(&goal_cond), Vec::new()),
     };
+    // What the monitors must say at the end.
+    for conj in &mut goal {
+        for monitor in &monitors {
+            match *monitor {
+                Monitor::Sometime { seen, .. } => conj.pos.push(seen.0),
+                Monitor::SometimeAfter { pending, .. } => conj.neg.push(pending.0),
+                _ => {}
+            }
+        }
+    }
     axioms.append(&mut grounder.aux_rules);
     let metric = lifted.metric.as_ref().map(|it| grounder.expr(it));
     let fluent_init = grounder
@@ -176,6 +200,7 @@ pub fn instantiate(lifted: &LiftedTask, limits: &Limits) -> Result<RawTask, Halt
         ops,
         axioms,
         goal,
+        monitors,
         goal_clauses,
         metric,
     })
@@ -502,6 +527,54 @@ impl Grounder<'_> {
             }
         }
         id
+    }
+
+    /// Grounds trajectory constraints into `monitors`; `at end` conditions
+    /// go to `goal_parts`.
+    fn constraints(
+        &mut self,
+        list: &[LConstraint],
+        monitors: &mut Vec<Monitor>,
+        goal_parts: &mut Vec<GCond>,
+    ) {
+        for constraint in list {
+            match constraint {
+                LConstraint::Forall(vars, inner) => {
+                    self.for_each_binding(vars, 0, &mut |this| {
+                        this.constraints(inner, monitors, goal_parts)
+                    });
+                }
+                LConstraint::Modal(op, conds) => {
+                    let conds: Vec<GCond> = conds.iter().map(|it| self.cond(it)).collect();
+                    if *op == ModalOp::AtEnd {
+                        goal_parts.extend(conds);
+                        continue;
+                    }
+                    let phi = FactId(self.auxiliary(&conds[0]));
+                    let psi = conds.get(1).map(|it| FactId(self.auxiliary(it)));
+                    let memory = FactId(self.intern_fact(&[MONITOR, self.n_monitors]));
+                    self.n_monitors += 1;
+                    monitors.push(match (op, psi) {
+                        (ModalOp::Always, _) => Monitor::Always { phi },
+                        (ModalOp::Sometime, _) => Monitor::Sometime { phi, seen: memory },
+                        (ModalOp::AtMostOnce, _) => Monitor::AtMostOnce { phi, done: memory },
+                        (ModalOp::SometimeAfter, Some(psi)) => Monitor::SometimeAfter {
+                            phi,
+                            psi,
+                            pending: memory,
+                        },
+                        (ModalOp::SometimeBefore, Some(psi)) => Monitor::SometimeBefore {
+                            phi,
+                            psi,
+                            before: memory,
+                        },
+                        // The lifted compile admits no other operator or
+                        // arity.
+                        _ => Monitor::Always { phi },
+                    });
+                }
+            }
+        }
     }
 
     fn fluent_name(&self, key: &[u32]) -> String {

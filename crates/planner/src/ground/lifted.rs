@@ -3,7 +3,7 @@
 
 use super::GroundError;
 use crate::fxhash::{FxHashMap, FxHashSet};
-use pddl_parse::ast::{self, ArithOp, AssignOp, CompOp};
+use pddl_parse::ast::{self, ArithOp, AssignOp, CompOp, ModalOp};
 use pddl_parse::Span;
 use std::collections::{HashMap, HashSet};
 
@@ -52,6 +52,17 @@ pub enum LEffect {
     When(LCond, Vec<LEffect>),
 }
 
+/// A state-trajectory constraint (PDDL 3 `:constraints`) with resolved
+/// names.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LConstraint {
+    /// `always`, `sometime`, `at end`, `at-most-once` (one condition) or
+    /// `sometime-after`, `sometime-before` (two).
+    Modal(ModalOp, Vec<LCond>),
+    /// `(forall (?x - t) C)`.
+    Forall(Vec<(u32, Vec<u32>)>, Vec<LConstraint>),
+}
+
 /// A lifted action ready to instantiate (also the rule of a derived
 /// predicate: its parameters are the head's, its precondition the body,
 /// its one effect adds the head).
@@ -88,6 +99,10 @@ pub struct LiftedTask {
     pub axioms: Vec<LAction>,
     pub goal: LCond,
     pub goal_n_vars: usize,
+    /// The domain's and the problem's constraints, all of which hold.
+    pub constraints: Vec<LConstraint>,
+    /// Size of the binding array the constraints' variables need.
+    pub constraints_n_vars: usize,
     pub goal_span: Span,
     /// `minimize` expression (maximize is negated); `None` = plan length.
     pub metric: Option<LExpr>,
@@ -113,9 +128,6 @@ fn unsupported(construct: &str, span: Span) -> GroundError {
 
 impl LiftedTask {
     pub fn build(domain: &ast::Domain, problem: &ast::Problem) -> Result<LiftedTask, GroundError> {
-        if let Some(constraints) = domain.constraints.as_ref().or(problem.constraints.as_ref()) {
-            return Err(unsupported(":constraints", constraints.span));
-        }
         let (objects, object_index, type_objects) = build_objects(domain, problem);
         let (changed_preds, changed_funcs) = changed_symbols(domain);
         let derived_preds: HashSet<String> = domain
@@ -267,6 +279,13 @@ impl LiftedTask {
         scope.n_vars = 0;
         let goal = scope.cond(goal_gd, true)?;
         let goal_n_vars = scope.n_vars;
+        scope.vars.clear();
+        scope.n_vars = 0;
+        let mut constraints = Vec::new();
+        for gd in domain.constraints.iter().chain(&problem.constraints) {
+            scope.constraint(gd, &mut constraints)?;
+        }
+        let constraints_n_vars = scope.n_vars;
         let metric = match &problem.metric {
             None => None,
             // A metric that does not resolve is ignored (plan length), as
@@ -289,6 +308,8 @@ impl LiftedTask {
             axioms,
             goal,
             goal_n_vars,
+            constraints,
+            constraints_n_vars,
             goal_span: goal_gd.span,
             metric,
         })
@@ -609,6 +630,64 @@ impl Scope<'_> {
         } else {
             LCond::Exists(bound, inner)
         })
+    }
+
+    /// Compiles a constraint (a conjunction or universal quantification of
+    /// modal formulas) into `out`. Temporal operators (`within`, ...),
+    /// preferences and plain conditions are refused.
+    fn constraint(&mut self, gd: &ast::Gd, out: &mut Vec<LConstraint>) -> Result<(), GroundError> {
+        match &gd.kind {
+            ast::GdKind::And(parts) => {
+                for part in parts {
+                    self.constraint(part, out)?;
+                }
+            }
+            ast::GdKind::Forall(vars, body) => {
+                let depth = self.vars.len();
+                let bound = self.bind(vars)?;
+                let mut inner = Vec::new();
+                let res = self.constraint(body, &mut inner);
+                self.vars.truncate(depth);
+                res?;
+                out.push(LConstraint::Forall(bound, inner));
+            }
+            ast::GdKind::Modal(op, numbers, args) => {
+                let arity = match op {
+                    ModalOp::Always | ModalOp::Sometime | ModalOp::AtEnd | ModalOp::AtMostOnce => 1,
+                    ModalOp::SometimeAfter | ModalOp::SometimeBefore => 2,
+                    ModalOp::Within
+                    | ModalOp::AlwaysWithin
+                    | ModalOp::HoldDuring
+                    | ModalOp::HoldAfter => {
+                        return Err(unsupported(
+                            &format!("the temporal constraint `{}`", op.keyword()),
+                            gd.span,
+                        ))
+                    }
+                };
+                if args.len() != arity || !numbers.is_empty() {
+                    return Err(unsupported(
+                        &format!("`{}` with {} conditions", op.keyword(), args.len()),
+                        gd.span,
+                    ));
+                }
+                let conds = args
+                    .iter()
+                    .map(|it| self.cond(it, true))
+                    .collect::<Result<_, _>>()?;
+                out.push(LConstraint::Modal(*op, conds));
+            }
+            ast::GdKind::Preference(..) => {
+                return Err(unsupported("preferences in :constraints", gd.span))
+            }
+            _ => {
+                return Err(unsupported(
+                    "a constraint that is not a modal formula (`always`, `sometime`, ...)",
+                    gd.span,
+                ))
+            }
+        }
+        Ok(())
     }
 
     /// Compiles `gd` (negated when `!positive`) to negation normal form.

@@ -72,6 +72,12 @@ pub fn reachable(raw: &RawTask, limits: &Limits) -> Result<Reached, Halt> {
     for &fact in &raw.init_facts {
         facts[fact as usize] = true;
     }
+    // Monitors change outside any operator: take their facts as reached.
+    for monitor in &raw.monitors {
+        for fact in monitor.facts() {
+            facts[fact.0 as usize] = true;
+        }
+    }
     let mut values: Vec<Interval> = raw
         .fluent_init
         .iter()

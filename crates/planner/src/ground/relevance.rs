@@ -27,6 +27,12 @@ pub(crate) fn prune_irrelevant(task: &mut Task) -> usize {
     for conj in task.goal.iter().chain(task.goal_clauses.iter().flatten()) {
         marks.condition(task, conj);
     }
+    // Constraints judge every state, so all they read matters.
+    for monitor in &task.monitors {
+        for fact in monitor.facts() {
+            marks.fact(fact.0);
+        }
+    }
     let mut relevant = vec![false; task.ops.len()];
     let mut relevant_rules = vec![false; task.axioms.rules().len()];
     loop {

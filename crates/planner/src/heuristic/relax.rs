@@ -193,6 +193,17 @@ impl Relaxation {
         for rule in task.axioms.rules() {
             builder.pseudo_action(&rule.body, &[], rule.head.0);
         }
+        // `sometime φ` is seen once φ is reached; the other monitors only
+        // forbid, which the relaxation ignores.
+        for monitor in &task.monitors {
+            if let crate::monitor::Monitor::Sometime { phi, seen } = *monitor {
+                let reached = crate::task::Conjunction {
+                    pos: vec![phi],
+                    ..Default::default()
+                };
+                builder.pseudo_action(&reached, &[], seen.0);
+            }
+        }
         for (clause, disjuncts) in task.goal_clauses.iter().enumerate() {
             for conj in disjuncts {
                 builder.pseudo_action(conj, &[], clause_node(clause));

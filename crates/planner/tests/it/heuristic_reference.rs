@@ -138,6 +138,16 @@ impl ReferenceRelaxation {
         for rule in task.axioms.rules() {
             pseudo(&mut builder, &rule.body, &[], rule.head.0);
         }
+        // `sometime φ` is seen once φ is.
+        for monitor in &task.monitors {
+            if let planner::monitor::Monitor::Sometime { phi, seen } = *monitor {
+                let reached = planner::task::Conjunction {
+                    pos: vec![phi],
+                    ..Default::default()
+                };
+                pseudo(&mut builder, &reached, &[], seen.0);
+            }
+        }
         for (clause, disjuncts) in task.goal_clauses.iter().enumerate() {
             for conj in disjuncts {
                 pseudo(&mut builder, conj, &[], clause_nodes[clause]);

@@ -3,6 +3,7 @@
 
 mod benchmarks;
 mod classical;
+mod constraints;
 mod corpus;
 mod derived;
 mod disjunctive_goals;
