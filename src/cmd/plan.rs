@@ -33,18 +33,27 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
     loaded.report();
     let outcome = planner::solve(&domain, &problem, &config);
     let stats = &outcome.statistics;
-    eprintln!(
-        "; grounding {:.3} s, {} ground actions ({} instantiated), {} facts, {} fluents; search {:.3} s, {} expanded, {} generated, {} evaluated",
-        stats.grounding_time.as_secs_f64(),
-        stats.n_ops,
-        stats.n_instantiated,
-        stats.n_facts,
-        stats.n_fluents,
-        stats.search_time.as_secs_f64(),
-        stats.expanded,
-        stats.generated,
-        stats.evaluated,
-    );
+    if stats.grounded {
+        eprintln!(
+            "; grounding {:.3} s, {} ground actions ({} instantiated), {} facts, {} fluents; search {:.3} s, {} expanded, {} generated, {} evaluated",
+            stats.grounding_time.as_secs_f64(),
+            stats.n_ops,
+            stats.n_instantiated,
+            stats.n_facts,
+            stats.n_fluents,
+            stats.search_time.as_secs_f64(),
+            stats.expanded,
+            stats.generated,
+            stats.evaluated,
+        );
+    } else {
+        // Counts of a grounding that did not finish would read as a task
+        // with no actions.
+        eprintln!(
+            "; grounding stopped after {:.3} s, before any search",
+            stats.grounding_time.as_secs_f64()
+        );
+    }
     let elapsed = started.elapsed().as_secs_f64();
     let (reason, code) = match outcome.status {
         Status::Solved { plan, cost } => {

@@ -190,6 +190,12 @@ fn a_construct_outside_the_fragment_is_unsupported_with_its_line() {
         "{}",
         res.stderr
     );
+    // No counts of a grounding that never finished.
+    assert!(
+        res.stderr.contains("; grounding stopped after") && !res.stderr.contains("ground actions"),
+        "{}",
+        res.stderr
+    );
 }
 
 #[test]

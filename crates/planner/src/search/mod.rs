@@ -186,6 +186,9 @@ pub enum Status {
 /// Counters and times of one run.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Statistics {
+    /// Whether grounding finished (the counts below are only meaningful
+    /// then).
+    pub grounded: bool,
     /// Time spent grounding.
     pub grounding_time: Duration,
     /// Time spent searching.
@@ -254,6 +257,7 @@ pub fn solve(domain: &ast::Domain, problem: &ast::Problem, config: &Config) -> O
 pub fn solve_task(task: &Task, config: &Config, limits: &Limits) -> Outcome {
     let search_start = Instant::now();
     let mut statistics = Statistics {
+        grounded: true,
         n_ops: task.ops.len(),
         n_facts: task.n_facts(),
         n_fluents: task.n_fluents(),
