@@ -682,7 +682,8 @@ impl Gen {
 /// A random small typed STRIPS/ADL task exercising the join's corner
 /// cases: repeated predicates and variables, constants, (in)equality,
 /// negative static literals, `either`, supertypes declared twice,
-/// quantifiers, disjunctions, conditional effects, zero-parameter actions.
+/// quantifiers, disjunctions, conditional effects, zero-parameter actions,
+/// and sometimes a derived predicate (recursive, read negated by actions).
 fn random_task(seed: u64) -> (String, String) {
     let mut gen = Gen(seed | 1);
     let types = ["t0", "t1", "t2", "t3"];
@@ -698,7 +699,10 @@ fn random_task(seed: u64) -> (String, String) {
             types[gen.below(4)].to_string()
         }
     };
-    let n_preds = 2 + gen.below(4);
+    let n_basic = 2 + gen.below(4);
+    // The last predicate, when there is one more, is derived.
+    let derived = gen.chance(40);
+    let n_preds = n_basic + usize::from(derived);
     let arities: Vec<usize> = (0..n_preds).map(|_| gen.below(4)).collect();
     let pred_types: Vec<Vec<String>> = arities
         .iter()
@@ -716,8 +720,57 @@ fn random_task(seed: u64) -> (String, String) {
         }
         predicates.push(')');
     }
-    let dynamic: Vec<bool> = (0..n_preds).map(|_| gen.chance(50)).collect();
+    let dynamic: Vec<bool> = (0..n_preds)
+        .map(|it| it < n_basic && gen.chance(50))
+        .collect();
     let constants = ["k0", "k1"];
+    let mut rules = String::new();
+    if derived {
+        let head = n_basic;
+        let params: Vec<String> = (0..arities[head]).map(|it| format!("?h{it}")).collect();
+        let term = |gen: &mut Gen| -> String {
+            if params.is_empty() || gen.chance(20) {
+                constants[gen.below(2)].to_string()
+            } else {
+                params[gen.below(params.len())].clone()
+            }
+        };
+        let atom = |gen: &mut Gen, pred: usize| -> String {
+            let args: Vec<String> = (0..arities[pred]).map(|_| term(gen)).collect();
+            format!(
+                "(p{pred}{}{})",
+                if args.is_empty() { "" } else { " " },
+                args.join(" ")
+            )
+        };
+        let mut body = Vec::new();
+        for _ in 0..1 + gen.below(3) {
+            let kind = gen.below(6);
+            let basic = gen.below(n_basic);
+            body.push(match kind {
+                // Recursion through the head itself, positively only.
+                0 => atom(&mut gen, head),
+                1 => format!("(not {})", atom(&mut gen, basic)),
+                _ => atom(&mut gen, basic),
+            });
+        }
+        let typed: Vec<String> = params
+            .iter()
+            .zip(&pred_types[head])
+            .map(|(param, ty)| format!("{param} - {ty}"))
+            .collect();
+        let disjunct = if gen.chance(50) {
+            let basic = gen.below(n_basic);
+            format!(" {}", atom(&mut gen, basic))
+        } else {
+            String::new()
+        };
+        rules = format!(
+            "(:derived (p{head} {}) (or (and {}){disjunct}))\n",
+            typed.join(" "),
+            body.join(" ")
+        );
+    }
     let mut actions = String::new();
     for action in 0..1 + gen.below(3) {
         let n_params = gen.below(4);
@@ -797,8 +850,9 @@ fn random_task(seed: u64) -> (String, String) {
         ));
     }
     let domain = format!(
-        "(define (domain g) (:requirements :adl :typing)\n(:types {type_decls})\n\
-         (:constants k0 - t0 k1 - {})\n(:predicates {predicates})\n{actions})",
+        "(define (domain g) (:requirements :adl :typing :derived-predicates)\n\
+         (:types {type_decls})\n(:constants k0 - t0 k1 - {})\n(:predicates {predicates})\n\
+         {rules}{actions})",
         types[gen.below(4)]
     );
     let objects: Vec<String> = (0..1 + gen.below(5))
