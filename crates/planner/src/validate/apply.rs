@@ -13,6 +13,7 @@ use super::eval::{self, EvalError};
 use super::explain::{self, FailedCondition};
 use super::print;
 use super::state::{GroundAtom, State};
+use super::temporal::HappeningKind;
 use super::world::{print_type, Bindings, World};
 use crate::plan::PlanStep;
 
@@ -86,6 +87,69 @@ pub enum StepFailure {
         /// What it is.
         construct: String,
     },
+    /// A step of a temporal plan names a durative action but lacks a start
+    /// time or a duration.
+    MissingTiming {
+        /// The durative action.
+        action: String,
+    },
+    /// An instantaneous step of a temporal plan has no time.
+    MissingTime,
+    /// The step's duration does not satisfy the action's `:duration`
+    /// (evaluated in the state before the start).
+    DurationViolated {
+        /// The duration in the plan.
+        duration: f64,
+        /// The failing parts of the duration constraint.
+        failures: Vec<FailedCondition>,
+    },
+    /// A durative step's start and end fall into one happening set (less
+    /// than epsilon / 2 apart).
+    TooShort {
+        /// The duration in the plan.
+        duration: f64,
+        /// The world's epsilon.
+        epsilon: f64,
+    },
+    /// An `at start`, `over all` or `at end` condition does not hold.
+    TimedConditionFalse {
+        /// Which condition.
+        spec: ast::TimeSpec,
+        /// When: the happening's time, or for `over all` the time of the
+        /// happening set after which the condition fails.
+        time: f64,
+        /// The failing ground sub-conditions.
+        failures: Vec<FailedCondition>,
+    },
+    /// A happening of this step and one of another step are in one
+    /// happening set and interfere (VAL's mutex rule): one writes what the
+    /// other reads or writes.
+    Interference {
+        /// This step's happening.
+        kind: HappeningKind,
+        /// 0-based index of the other step in the plan, as written.
+        other_step_idx: usize,
+        /// The other step.
+        other_step: PlanStep,
+        /// The other step's happening.
+        other_kind: HappeningKind,
+        /// The time of this step's happening.
+        time: f64,
+        /// What both touch, e.g. `` `(handfree)` is read by one and deleted
+        /// by the other ``.
+        reason: String,
+    },
+    /// A failure at one happening of a step in a temporal plan (a false
+    /// precondition of an instantaneous step, an effect that cannot be
+    /// applied).
+    At {
+        /// Which happening.
+        kind: HappeningKind,
+        /// Its time.
+        time: f64,
+        /// What failed.
+        failure: Box<StepFailure>,
+    },
 }
 
 impl fmt::Display for StepFailure {
@@ -137,6 +201,77 @@ impl fmt::Display for StepFailure {
                     "{construct} is not supported by the sequential validator"
                 )
             }
+            StepFailure::MissingTiming { action } => write!(
+                f,
+                "durative action `{action}` needs a start time and a duration, \
+                 expected `TIME: (...) [DURATION]`"
+            ),
+            StepFailure::MissingTime => write!(
+                f,
+                "a step of a temporal plan needs a start time, expected `TIME: (...)`"
+            ),
+            StepFailure::DurationViolated { duration, failures } => write!(
+                f,
+                "duration {} violates the duration constraint: {}",
+                print::value(*duration),
+                print::joined(failures)
+            ),
+            StepFailure::TooShort { duration, epsilon } => write!(
+                f,
+                "duration {} is too short: its start and end fall into one happening \
+                 (less than epsilon/2 = {} apart)",
+                print::value(*duration),
+                print::value(epsilon / 2.0)
+            ),
+            StepFailure::TimedConditionFalse {
+                spec,
+                time,
+                failures,
+            } => write!(
+                f,
+                "{} condition fails at time {}: {}",
+                print::time_spec(*spec),
+                print::value(*time),
+                print::joined(failures)
+            ),
+            StepFailure::Interference {
+                kind,
+                other_step_idx,
+                other_step,
+                other_kind,
+                time,
+                reason,
+            } => {
+                let subject = match kind {
+                    HappeningKind::Start => "its start",
+                    HappeningKind::End => "its end",
+                    HappeningKind::Instant => "it",
+                };
+                let object = match other_kind {
+                    HappeningKind::Start => "the start of ",
+                    HappeningKind::End => "the end of ",
+                    HappeningKind::Instant => "",
+                };
+                write!(
+                    f,
+                    "{subject} and {object}step {} `{}` interfere at time {}: {reason}",
+                    other_step_idx + 1,
+                    other_step.to_pddl(),
+                    print::value(*time)
+                )
+            }
+            StepFailure::At {
+                kind,
+                time,
+                failure,
+            } => {
+                let time = print::value(*time);
+                match kind {
+                    HappeningKind::Start => write!(f, "at its start (time {time}): {failure}"),
+                    HappeningKind::End => write!(f, "at its end (time {time}): {failure}"),
+                    HappeningKind::Instant => write!(f, "at time {time}: {failure}"),
+                }
+            }
         }
     }
 }
@@ -156,25 +291,54 @@ impl From<EvalError> for StepFailure {
 
 /// What one step changes, computed in the pre-state.
 #[derive(Default)]
-struct EffectRecord {
-    adds: Vec<GroundAtom>,
-    deletes: Vec<GroundAtom>,
-    updates: Vec<(GroundAtom, AssignOp, f64)>,
+pub(super) struct EffectRecord {
+    pub(super) adds: Vec<GroundAtom>,
+    pub(super) deletes: Vec<GroundAtom>,
+    pub(super) updates: Vec<(GroundAtom, AssignOp, f64)>,
+}
+
+/// What a plan step names: an instantaneous or a durative action.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Operator<'a> {
+    /// `:action`.
+    Instant(&'a ast::Action),
+    /// `:durative-action`.
+    Durative(&'a ast::DurativeAction),
 }
 
 impl<'a> World<'a> {
     /// Checks the step's action and arguments and binds its parameters.
     fn bind_step(&self, step: &PlanStep) -> Result<(&'a ast::Action, Bindings), StepFailure> {
-        let action = self.find_action(&step.action)?;
-        if action.parameters.len() != step.args.len() {
+        let action = match self.find_operator(&step.action)? {
+            Operator::Instant(action) => action,
+            Operator::Durative(_) => {
+                return Err(StepFailure::NotAnAction {
+                    action: step.action.clone(),
+                    kind: "durative action",
+                })
+            }
+        };
+        let bindings = self.bind_parameters(&action.name, &action.parameters, step)?;
+        Ok((action, bindings))
+    }
+
+    /// Binds `parameters` of the action `name` to the step's arguments,
+    /// checking their number, that they exist and their types.
+    pub(super) fn bind_parameters(
+        &self,
+        name: &ast::Name,
+        parameters: &[ast::TypedName],
+        step: &PlanStep,
+    ) -> Result<Bindings, StepFailure> {
+        if parameters.len() != step.args.len() {
             return Err(StepFailure::WrongArity {
-                action: action.name.text.clone(),
-                expected: action.parameters.len(),
+                action: name.text.clone(),
+                expected: parameters.len(),
                 found: step.args.len(),
             });
         }
         let mut bindings = Bindings::default();
-        for (parameter, object) in action.parameters.iter().zip(&step.args) {
+        for (parameter, object) in parameters.iter().zip(&step.args) {
             if !self.has_object(object) {
                 return Err(StepFailure::UnknownObject {
                     object: object.clone(),
@@ -189,23 +353,29 @@ impl<'a> World<'a> {
             }
             bindings.bind(&parameter.name.text, object);
         }
-        Ok((action, bindings))
+        Ok(bindings)
     }
 
-    fn find_action(&self, name: &str) -> Result<&'a ast::Action, StepFailure> {
+    /// The action or durative action called `name`; an `:action` wins over
+    /// a `:durative-action` of the same name.
+    pub(super) fn find_operator(&self, name: &str) -> Result<Operator<'a>, StepFailure> {
+        let mut durative = None;
         let mut other_kind = None;
         for structure in &self.domain.structures {
             match structure {
                 ast::Structure::Action(action) if action.name.is(name) => match action.kind {
-                    ast::ActionKind::Action => return Ok(action),
+                    ast::ActionKind::Action => return Ok(Operator::Instant(action)),
                     ast::ActionKind::Process => other_kind = Some("process"),
                     ast::ActionKind::Event => other_kind = Some("event"),
                 },
                 ast::Structure::Durative(action) if action.name.is(name) => {
-                    other_kind = Some("durative action");
+                    durative = durative.or(Some(action));
                 }
                 _ => {}
             }
+        }
+        if let Some(action) = durative {
+            return Ok(Operator::Durative(action));
         }
         Err(match other_kind {
             Some(kind) => StepFailure::NotAnAction {
@@ -242,7 +412,9 @@ impl<'a> World<'a> {
         Ok(next)
     }
 
-    fn collect_effects(
+    /// Adds to `record` what `effect` changes, every right-hand side and
+    /// `when` condition read in `state`.
+    pub(super) fn collect_effects(
         &self,
         state: &State,
         effect: &ast::Effect,
@@ -294,7 +466,7 @@ impl<'a> World<'a> {
 }
 
 /// Applies deletes, then adds, then numeric updates.
-fn enact(pre_state: &State, record: EffectRecord) -> Result<State, StepFailure> {
+pub(super) fn enact(pre_state: &State, record: EffectRecord) -> Result<State, StepFailure> {
     let mut res = pre_state.clone();
     for atom in &record.deletes {
         res.remove_atom(atom);

@@ -46,6 +46,16 @@ impl<'a> Axioms<'a> {
             predicates: strata.into_keys().collect(),
         })
     }
+
+    /// Whether `predicate` (lower case) is derived.
+    pub(crate) fn is_derived(&self, predicate: &str) -> bool {
+        self.predicates.contains(predicate)
+    }
+
+    /// Every rule, lowest stratum first.
+    pub(crate) fn rules(&self) -> impl Iterator<Item = &'a ast::Derived> + '_ {
+        self.layers.iter().flatten().copied()
+    }
 }
 
 /// Replaces the derived atoms of `state` by those its rules derive.

@@ -63,8 +63,8 @@ impl Truth {
 }
 
 /// The value of a numeric expression. `total-time` is not available here
-/// (use the metric evaluation); `?duration`, `#t` and `is-violated` are
-/// unsupported.
+/// (use the metric evaluation); `?duration` only inside a durative action
+/// (the bindings carry it); `#t` and `is-violated` are unsupported.
 pub fn eval_num_expr(
     state: &State,
     expr: &ast::NumExpr,
@@ -104,7 +104,9 @@ pub(crate) fn eval_num(
         }
         NumExprKind::TotalTime(_) => total_time
             .ok_or_else(|| EvalError::Unsupported("`total-time` outside `:metric`".into())),
-        NumExprKind::Duration(_) => Err(EvalError::Unsupported("`?duration`".into())),
+        NumExprKind::Duration(_) => bindings
+            .duration()
+            .ok_or_else(|| EvalError::Unsupported("`?duration`".into())),
         NumExprKind::TimeSharp(_) => Err(EvalError::Unsupported("`#t`".into())),
         NumExprKind::IsViolated(name) => Err(EvalError::Unsupported(format!(
             "`(is-violated {})`",

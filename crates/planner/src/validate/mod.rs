@@ -2,8 +2,11 @@
 //!
 //! It deliberately shares nothing with the grounder (`Task`): it exists to
 //! catch grounding and search bugs, so it re-derives every action instance
-//! from the domain text. Semantics follow PDDL 2.1 as VAL implements them
-//! for sequential plans:
+//! from the domain text. Temporal plans of durative actions have their own
+//! rules (happenings, epsilon separation, `over all` conditions; see
+//! `temporal`), used when the domain has durative actions and the plan has
+//! times or durative steps. Semantics follow PDDL 2.1 as VAL implements
+//! them for sequential plans:
 //!
 //! - every right-hand side and every `when` condition reads the pre-state;
 //!   deletes are applied before adds, then numeric updates;
@@ -25,7 +28,8 @@
 //!   goal holds; the temporal ones (`within`, ...) and preferences are
 //!   refused (see `constraints`);
 //! - `:metric` is evaluated in the final state, with `total-time` equal to
-//!   the number of steps (sequential plans, as IPC-3 did);
+//!   the number of steps (sequential plans, as IPC-3 did; the makespan in
+//!   temporal plans);
 //! - steps run by time stamp when every step has one, steps with equal
 //!   times in the order written ([`Plan::execution_order`]); reading the
 //!   plan already refused negative, NaN and infinite times and durations.
@@ -40,10 +44,13 @@
 mod apply;
 mod constraints;
 mod derived;
+mod durative;
 mod eval;
 mod explain;
+mod footprint;
 mod print;
 mod state;
+mod temporal;
 mod witness;
 mod world;
 
@@ -59,6 +66,7 @@ pub use constraints::{FailedConstraint, TrajectoryState};
 pub use eval::{eval_num_expr, holds, EvalError};
 pub use explain::FailedCondition;
 pub use state::{GroundAtom, State};
+pub use temporal::{HappeningKind, DEFAULT_EPSILON};
 pub use world::{Bindings, World};
 
 use crate::plan::{Plan, PlanStep};
@@ -88,6 +96,10 @@ pub enum ModelError {
     /// [`EvalError::Unsupported`]).
     #[error("`:constraints`: {0}")]
     Constraints(EvalError),
+    /// Something a temporal plan uses that the validator does not check,
+    /// e.g. continuous effects (`#t`) in a durative action it names.
+    #[error("the temporal validator does not support {0}")]
+    Temporal(String),
 }
 
 impl<'a> World<'a> {
@@ -157,19 +169,37 @@ impl<'a> World<'a> {
     /// The `:metric` expression's value in `state` after `n_steps` steps,
     /// `None` without a metric.
     pub fn metric_value(&self, state: &State, n_steps: usize) -> Option<Result<f64, EvalError>> {
+        self.metric_at(state, n_steps as f64)
+    }
+
+    /// The `:metric` expression's value in `state` with `total-time` equal
+    /// to `total_time`, `None` without a metric.
+    fn metric_at(&self, state: &State, total_time: f64) -> Option<Result<f64, EvalError>> {
         let metric = self.problem.metric.as_ref()?;
         Some(eval::eval_num(
             state,
             &metric.expr,
             &Bindings::default(),
-            Some(n_steps as f64),
+            Some(total_time),
         ))
     }
 
+    /// [`Outcome::GoalNotSatisfied`] when the goal fails in `state`.
+    fn goal_outcome(&self, state: &State) -> Option<Outcome> {
+        let failures = match self.goal_failures(state) {
+            Ok(failures) => failures,
+            Err(error) => vec![FailedCondition {
+                condition: "goal".to_string(),
+                reason: error.to_string(),
+            }],
+        };
+        (!failures.is_empty()).then_some(Outcome::GoalNotSatisfied { failures })
+    }
+
     /// The verdict for a plan of `n_steps` steps that reaches `state` and
-    /// satisfies everything: its cost.
-    fn valid(&self, state: &State, n_steps: usize) -> Outcome {
-        match self.metric_value(state, n_steps) {
+    /// satisfies everything: its cost, `total-time` being `total_time`.
+    fn valid(&self, state: &State, n_steps: usize, total_time: f64) -> Outcome {
+        match self.metric_at(state, total_time) {
             None => Outcome::Valid {
                 cost: n_steps as f64,
                 metric_error: None,
@@ -187,8 +217,13 @@ impl<'a> World<'a> {
 
     /// Applies the plan step by step, in [`Plan::execution_order`] (by
     /// time stamp when the plan has them), and checks the goal, then the
-    /// state-trajectory constraints.
+    /// state-trajectory constraints. A temporal plan (the domain has
+    /// durative actions and some step a time or a durative action) is
+    /// validated by its happenings instead (see `temporal`).
     pub fn validate(&self, plan: &Plan) -> ValidationReport {
+        if self.is_temporal(plan) {
+            return self.validate_temporal(plan);
+        }
         let mut state = match self.initial_state() {
             Ok(state) => state,
             Err(error) => return ValidationReport::new(Outcome::BadTask(error), 0),
@@ -216,30 +251,19 @@ impl<'a> World<'a> {
             }
         }
         let n_steps = plan.steps.len();
-        let goal_failures = match self.goal_failures(&state) {
-            Ok(failures) => failures,
-            Err(error) => vec![FailedCondition {
-                condition: "goal".to_string(),
-                reason: error.to_string(),
-            }],
-        };
         let trajectory = trajectory.as_deref().map(|states| constraints::Trajectory {
             states,
             order: &order,
         });
-        let outcome = if !goal_failures.is_empty() {
-            Outcome::GoalNotSatisfied {
-                failures: goal_failures,
-            }
-        } else {
+        let outcome = self.goal_outcome(&state).unwrap_or_else(|| {
             match trajectory.map(|it| constraints::violations(self, &it)) {
                 Some(Err(error)) => Outcome::BadTask(ModelError::Constraints(error)),
                 Some(Ok(failures)) if !failures.is_empty() => {
                     Outcome::ConstraintViolated { failures }
                 }
-                _ => self.valid(&state, n_steps),
+                _ => self.valid(&state, n_steps, n_steps as f64),
             }
-        };
+        });
         let mut report = ValidationReport::new(outcome, n_steps);
         report.final_state = Some(state);
         report
@@ -349,7 +373,8 @@ impl ValidationReport {
         }
     }
 
-    /// How many steps were applied successfully.
+    /// How many steps were applied successfully (in a temporal plan, the
+    /// steps whose last happening was applied).
     pub fn n_steps_applied(&self) -> usize {
         self.n_steps_applied
     }

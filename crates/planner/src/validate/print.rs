@@ -18,6 +18,15 @@ pub(crate) fn gd(gd: &ast::Gd, bindings: &Bindings) -> String {
     out
 }
 
+/// `at start`, `over all` or `at end`.
+pub(crate) fn time_spec(spec: ast::TimeSpec) -> &'static str {
+    match spec {
+        ast::TimeSpec::AtStart => "at start",
+        ast::TimeSpec::AtEnd => "at end",
+        ast::TimeSpec::OverAll => "over all",
+    }
+}
+
 /// Items separated by `; `, as messages list failures.
 pub(crate) fn joined<T: fmt::Display>(items: &[T]) -> String {
     let texts: Vec<String> = items.iter().map(ToString::to_string).collect();
@@ -61,12 +70,7 @@ fn write_gd(out: &mut String, gd: &ast::Gd, bindings: &Bindings) {
             write_gd(out, inner, bindings);
         }),
         GdKind::Timed(spec, inner) => {
-            let keyword = match spec {
-                ast::TimeSpec::AtStart => "at start",
-                ast::TimeSpec::AtEnd => "at end",
-                ast::TimeSpec::OverAll => "over all",
-            };
-            write_list(out, keyword, |out| write_gd(out, inner, bindings));
+            write_list(out, time_spec(*spec), |out| write_gd(out, inner, bindings));
         }
         GdKind::Modal(op, numbers, parts) => write_list(out, op.keyword(), |out| {
             let mut first = true;

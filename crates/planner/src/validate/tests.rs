@@ -1270,3 +1270,5 @@ fn many_failing_instances_are_summarised() {
          `(forall (?l - lamp) (on ?l))`: 1 more instances fail",
     );
 }
+
+mod temporal;

@@ -10,10 +10,11 @@ use pddl_parse::ast::{self, Domain, Problem};
 
 /// Variable bindings: `?x` (key with `?`, lower case) to an object name
 /// (lower case). Later bindings shadow earlier ones, as nested quantifiers
-/// do.
+/// do. Inside a durative action `?duration` is bound too, to a number.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Bindings {
     pairs: Vec<(String, String)>,
+    duration: Option<f64>,
 }
 
 impl Bindings {
@@ -42,6 +43,17 @@ impl Bindings {
         res.pairs.push((variable.key(), object.to_string()));
         res
     }
+
+    /// The same bindings with `?duration` standing for `duration`.
+    pub(crate) fn with_duration(mut self, duration: f64) -> Bindings {
+        self.duration = Some(duration);
+        self
+    }
+
+    /// What `?duration` stands for, if it is bound.
+    pub(crate) fn duration(&self) -> Option<f64> {
+        self.duration
+    }
 }
 
 /// Objects, constants and types of a domain/problem pair.
@@ -61,6 +73,9 @@ pub struct World<'a> {
     /// The derived predicates' rules in strata, or why they cannot be
     /// evaluated.
     pub(crate) axioms: Result<Axioms<'a>, EvalError>,
+    /// How far apart happenings of a temporal plan must be to count as
+    /// separate (see `temporal`).
+    pub(crate) epsilon: f64,
 }
 
 const ROOT_TYPE: &str = "object";
@@ -95,6 +110,7 @@ impl<'a> World<'a> {
             supertypes,
             tolerance: Tolerance::Exact,
             axioms: Axioms::of(domain),
+            epsilon: super::temporal::DEFAULT_EPSILON,
         }
     }
 
@@ -108,6 +124,20 @@ impl<'a> World<'a> {
     /// How comparisons decide.
     pub fn tolerance(&self) -> Tolerance {
         self.tolerance
+    }
+
+    /// The same world separating the happenings of temporal plans by
+    /// `epsilon` (VAL's default is [`DEFAULT_EPSILON`](super::DEFAULT_EPSILON)):
+    /// happenings less than `epsilon / 2` apart form one happening set. A
+    /// negative or NaN `epsilon` counts as 0, so only equal times coincide.
+    pub fn with_epsilon(mut self, epsilon: f64) -> World<'a> {
+        self.epsilon = epsilon.max(0.0);
+        self
+    }
+
+    /// How far apart happenings of a temporal plan must be.
+    pub fn epsilon(&self) -> f64 {
+        self.epsilon
     }
 
     /// The domain.
