@@ -143,6 +143,10 @@ pub struct PlanArgs {
     /// ENHSP's configuration names, for stacks written for ENHSP.
     #[arg(long, value_enum)]
     pub preset: Option<PresetArg>,
+    /// Separation of interfering happenings in temporal plans (VAL's
+    /// epsilon), in seconds.
+    #[arg(long, default_value_t = 0.001)]
+    pub epsilon: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

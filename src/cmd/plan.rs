@@ -175,5 +175,12 @@ fn config_from_args(args: &PlanArgs) -> Result<Config, CliError> {
         config.memory_limit = Some((megabytes * 1024.0 * 1024.0) as usize);
         config.memory_probe = Some(crate::memory::allocated);
     }
+    if !(args.epsilon.is_finite() && args.epsilon > 0.0 && args.epsilon < 1.0) {
+        return Err(CliError::usage(format!(
+            "--epsilon must be a positive number of seconds below 1, found {}",
+            args.epsilon
+        )));
+    }
+    config.epsilon = args.epsilon;
     Ok(config)
 }

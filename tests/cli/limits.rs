@@ -79,6 +79,14 @@ fn every_accepted_flag_value_works_and_none_panics() {
             res.stderr
         );
     }
+    for epsilon in ["1e-300", "0.5"] {
+        let res = run(&["plan", COUNTER_DOMAIN, problem, "--epsilon", epsilon]);
+        assert_eq!(
+            res.code, 0,
+            "--epsilon {epsilon}: {}{}",
+            res.stdout, res.stderr
+        );
+    }
     for weight in ["1", "1e300"] {
         let res = run(&[
             "plan",
@@ -104,6 +112,10 @@ fn every_accepted_flag_value_works_and_none_panics() {
         ("--memory-limit", "inf"),
         ("--weight", "0.5"),
         ("--weight", "inf"),
+        ("--epsilon", "0"),
+        ("--epsilon", "-0.001"),
+        ("--epsilon", "NaN"),
+        ("--epsilon", "1e300"),
     ] {
         // `--flag=value`, so that clap takes `-1` as the value.
         let assignment = format!("{flag}={value}");

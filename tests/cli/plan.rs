@@ -1,6 +1,36 @@
 use crate::{benchmarks, run, scratch};
 use std::path::PathBuf;
 
+/// The plan output without its `; Time` line, which varies run to run.
+fn without_time_line(stdout: &str) -> String {
+    let stable: Vec<&str> = stdout
+        .lines()
+        .filter(|it| !it.starts_with("; Time "))
+        .collect();
+    stable.join("\n")
+}
+
+#[test]
+fn a_durative_domain_plans_with_real_times_as_rosplan_reads_them() {
+    let dir = "crates/planner/tests/data/rosplan-turtlebot";
+    let domain = format!("{dir}/domain.pddl");
+    let problem = format!("{dir}/initial_state_problem.pddl");
+    let res = run(&["plan", &domain, &problem, "--epsilon", "0.01"]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    insta::assert_snapshot!(without_time_line(&res.stdout));
+    assert!(
+        res.stdout.ends_with("\n\n"),
+        "ROSPlan stops at the blank line"
+    );
+    let ipc = run(&["plan", &domain, &problem, "--format", "ipc"]);
+    assert!(
+        ipc.stdout
+            .starts_with("0.000: (undock kenny wp0) [2.000]\n2.001: (localise kenny) [1.000]\n"),
+        "{}",
+        ipc.stdout
+    );
+}
+
 #[test]
 fn popf_output_is_what_rosplan_parses() {
     let res = run(&[
@@ -9,13 +39,7 @@ fn popf_output_is_what_rosplan_parses() {
         "corpus/nao-kitchen/p02.pddl",
     ]);
     assert_eq!(res.code, 0, "{}", res.stderr);
-    // The time line varies run to run; everything else is fixed.
-    let stable: Vec<&str> = res
-        .stdout
-        .lines()
-        .filter(|it| !it.starts_with("; Time "))
-        .collect();
-    insta::assert_snapshot!(stable.join("\n"), @r"
+    insta::assert_snapshot!(without_time_line(&res.stdout), @r"
     ; Plan found
     0.000: (goto nao wp0 wp4)  [0.001]
     0.001: (grip nao redcup wp4 wp1 grp)  [0.001]
@@ -172,20 +196,20 @@ fn counter_task(name: &str, domain: &str) -> (PathBuf, PathBuf) {
 #[test]
 fn a_construct_outside_the_fragment_is_unsupported_with_its_line() {
     let (domain, problem) = counter_task(
-        "plan-durative",
-        "(define (domain d)\n  (:requirements :durative-actions :numeric-fluents)\n  (:functions (x))\n  \
-         (:durative-action inc :parameters () :duration (= ?duration 1)\n    \
-         :condition (at start (< (x) 10)) :effect (at end (increase (x) 1))))\n",
+        "plan-process",
+        "(define (domain d)\n  (:requirements :time :numeric-fluents)\n  (:functions (x))\n  \
+         (:process grow :parameters ()\n    \
+         :precondition (< (x) 10) :effect (increase (x) (* #t 1))))\n",
     );
     let res = run(&["plan", domain.to_str().unwrap(), problem.to_str().unwrap()]);
     assert_eq!(res.code, 6, "{}", res.stderr);
     assert_eq!(
         res.stdout,
-        "; No plan found\n; reason: the planner does not support durative actions\n\n"
+        "; No plan found\n; reason: the planner does not support :process\n\n"
     );
     assert!(
         res.stderr
-            .contains("error[cannot-plan]: the planner does not support durative actions")
+            .contains("error[cannot-plan]: the planner does not support :process")
             && res.stderr.contains("domain.pddl:4:3"),
         "{}",
         res.stderr

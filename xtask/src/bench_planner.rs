@@ -28,7 +28,9 @@ pub enum Set {
     /// `../shared/benchmarks/classical` (294 classical IPC tasks, 1998-2023,
     /// two problems per domain folder, STRIPS and ADL).
     Classical,
-    /// Both, one table each.
+    /// `../shared/benchmarks/temporal` (90 durative IPC tasks, 2002-2006).
+    Temporal,
+    /// All three, one table each.
     All,
 }
 
@@ -38,7 +40,8 @@ impl Set {
         match self {
             Set::Numeric => &["numeric"],
             Set::Classical => &["classical"],
-            Set::All => &["numeric", "classical"],
+            Set::Temporal => &["temporal"],
+            Set::All => &["numeric", "classical", "temporal"],
         }
     }
 }
@@ -54,8 +57,9 @@ pub struct Args {
     #[arg(long, default_value_t = 60.0)]
     time_limit: f64,
     /// The benchmark set: `numeric`, `classical` (classical IPC tasks,
-    /// `domain.pddl` or `domain-<problem>` beside each problem) or `all`
-    /// (both, a table for each).
+    /// `domain.pddl` or `domain-<problem>` beside each problem), `temporal`
+    /// (durative actions; the cost column is the makespan where the metric
+    /// is `total-time`) or `all` (a table for each).
     #[arg(long, value_enum, default_value_t = Set::Numeric)]
     set: Set,
     /// Only these domains (comma-separated folder names).

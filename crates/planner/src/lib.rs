@@ -58,6 +58,7 @@ pub mod monitor;
 pub mod numeric;
 pub mod plan;
 pub mod replay;
+pub mod schedule;
 pub mod search;
 pub mod state;
 pub mod task;

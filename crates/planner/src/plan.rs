@@ -46,7 +46,8 @@ pub enum PlanFormat {
     Popf,
     /// ENHSP's standard output or its `-sp` plan file.
     Enhsp,
-    /// One `(action args)` per line, as VAL reads it.
+    /// One `(action args)` per line, as VAL reads it; a temporal plan as
+    /// `t: (action args) [d]`.
     Ipc,
     /// Metric-FF's `step N: ACTION ARGS` listing.
     MetricFf,
@@ -175,18 +176,36 @@ impl Plan {
         let mut res = String::from("; Plan found\n");
         let _ = writeln!(res, "; Time {time_secs:.3}");
         for (idx, step) in self.steps.iter().enumerate() {
-            let start = idx as f64 * POPF_STEP;
-            let _ = writeln!(res, "{start:.3}: {}  [{POPF_STEP:.3}]", step.to_pddl());
+            // A sequential plan's steps are spaced by POPF's epsilon.
+            let (start, duration) = match (step.time, step.duration) {
+                (Some(start), Some(duration)) => (start, duration),
+                _ => (idx as f64 * POPF_STEP, POPF_STEP),
+            };
+            let _ = writeln!(
+                res,
+                "{}: {}  [{}]",
+                time_text(start),
+                step.to_pddl(),
+                time_text(duration)
+            );
         }
         res.push('\n');
         res
     }
 
-    /// One `(action args)` per line, as VAL reads it.
+    /// One `(action args)` per line, as VAL reads it; a temporal plan as
+    /// `t: (action args) [d]`.
     pub fn to_ipc(&self) -> String {
         let mut res = String::new();
         for step in &self.steps {
-            res.push_str(&step.to_pddl());
+            // Temporal plans as the IPC temporal tracks write them.
+            if let (Some(start), Some(duration)) = (step.time, step.duration) {
+                let _ = write!(res, "{}: ", time_text(start));
+                res.push_str(&step.to_pddl());
+                let _ = write!(res, " [{}]", time_text(duration));
+            } else {
+                res.push_str(&step.to_pddl());
+            }
             res.push('\n');
         }
         res
@@ -232,6 +251,18 @@ impl Plan {
         }
         res.push_str("]}");
         res
+    }
+}
+
+/// A time or duration with POPF's three decimals when that is exact (up to
+/// float rounding), with every digit otherwise: a duration of 2.3456 must
+/// not come back as 2.346.
+fn time_text(value: f64) -> String {
+    let rounded = (value * 1000.0).round() / 1000.0;
+    if (rounded - value).abs() <= 1e-9 * value.abs().max(1.0) {
+        format!("{rounded:.3}")
+    } else {
+        format!("{value}")
     }
 }
 
@@ -458,7 +489,10 @@ fn parse_paren_step(line: &str, line_no: usize) -> Result<PlanStep, PlanParseErr
                 format!("invalid duration `{duration_text}`, expected a finite number >= 0"),
             ));
         }
+        // LPG-td closes its temporal steps with a stray `)`:
+        // `0.0003:   (UNDOCK KENNY WP0) [2.0000])`.
         let trailing = bracketed[end + 1..].trim();
+        let trailing = trailing.strip_prefix(')').map_or(trailing, str::trim);
         if !trailing.is_empty() {
             return Err(error(
                 trailing,
@@ -595,6 +629,30 @@ mod tests {
             .map(|idx| plan.steps[idx].action.as_str())
             .collect();
         assert_eq!(names, ["a", "b", "c", "d"]);
+    }
+
+    #[test]
+    fn lpg_temporal_steps_with_their_stray_parenthesis_parse() {
+        let text = "; MetricValue 10.00\n\n0.0003:   (UNDOCK KENNY WP0) [2.0000])\n\
+                    2.0005:   (LOCALISE KENNY) [1.0000])\n";
+        let plan = Plan::parse(text).unwrap();
+        assert_eq!(plan.steps[1].action, "LOCALISE");
+        assert_eq!(
+            (plan.steps[0].time, plan.steps[0].duration),
+            (Some(0.0003), Some(2.0))
+        );
+        assert!(error_of("0.0: (a) [1.0]) x\n").contains("unexpected `x`"));
+    }
+
+    #[test]
+    fn temporal_plans_print_their_times_exactly() {
+        let mut plan = Plan::parse("(a)\n(b)\n").unwrap();
+        plan.steps[0].time = Some(0.0);
+        plan.steps[0].duration = Some(2.3456);
+        plan.steps[1].time = Some(2.3466);
+        plan.steps[1].duration = Some(1.0);
+        assert_eq!(plan.to_ipc(), "0.000: (a) [2.3456]\n2.3466: (b) [1.000]\n");
+        assert!(plan.to_popf(0.0).contains("2.3466: (b)  [1.000]"));
     }
 
     #[test]

@@ -323,6 +323,13 @@ pub struct Operator {
     pub cond_effects: Vec<CondEffect>,
     /// Cost under the metric (1 when the metric is absent or unusable).
     pub cost: f64,
+    /// The duration of the durative action this operator compresses, in
+    /// the state it starts in (`None`: an instantaneous action).
+    pub duration: Option<Expr>,
+    /// Facts the durative action changes at its start and back at its
+    /// end: no net effect, but the schedule must not let another action
+    /// use them while it runs.
+    pub transient: Vec<FactId>,
 }
 
 /// How operator costs were obtained.
@@ -368,6 +375,15 @@ pub struct Task {
     /// State-trajectory constraints, updated after the axioms of every
     /// state (see [`crate::monitor`]).
     pub monitors: Vec<Monitor>,
+    /// Whether the domain has durative actions: plans are then scheduled
+    /// into temporal plans (see [`crate::schedule`]).
+    pub temporal: bool,
+    /// Why the sequential compression may miss plans that need actions to
+    /// overlap: a "no plan" is then no proof.
+    pub concurrency_risk: Option<(String, pddl_parse::Span)>,
+    /// The metric is `total-time`: the cost of a temporal plan is its
+    /// makespan.
+    pub makespan_metric: bool,
     /// Where operator costs came from.
     pub cost_model: CostModel,
     /// Metric value contributed by fluents dropped from the state, in the

@@ -36,6 +36,10 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
                 deleted[del.0 as usize] = true;
             }
         }
+        // Held and given back by a durative action: false meanwhile.
+        for &fact in &op.transient {
+            deleted[fact as usize] = true;
+        }
     }
     let constant = |fluent: FluentId| -> Option<f64> {
         (!modified[fluent.0 as usize]).then(|| raw.fluent_init[fluent.0 as usize])
@@ -172,7 +176,19 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
         }
     };
     for op in &simple_ops {
+        // The schedule reads durations in the state an action starts in.
+        if let Some(duration) = &op.raw.duration {
+            let mut read = Vec::new();
+            fold(duration, &constant).fluents(&mut read);
+            for fluent in read {
+                fluent_read[fluent.0 as usize] = true;
+            }
+        }
         mark_conj(&op.pre, &mut fact_read, &mut fluent_read);
+        // The schedule reads what durative actions hold.
+        for &fact in &op.raw.transient {
+            fact_read[fact as usize] = true;
+        }
         for (disjuncts, _) in &op.cond {
             for conj in disjuncts {
                 mark_conj(conj, &mut fact_read, &mut fluent_read);
@@ -341,6 +357,18 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
             effects,
             cond_effects,
             cost,
+            duration: op
+                .raw
+                .duration
+                .as_ref()
+                .map(|it| remap_expr(&fold(it, &constant))),
+            transient: op
+                .raw
+                .transient
+                .iter()
+                .filter(|it| fact_map[**it as usize] != NONE)
+                .map(|it| FactId(fact_map[*it as usize]))
+                .collect(),
         });
     }
     let mut axioms = Vec::new();
@@ -409,6 +437,12 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
         goal_clauses,
         axioms,
         monitors,
+        temporal: lifted.temporal,
+        makespan_metric: lifted.makespan_metric,
+        concurrency_risk: lifted
+            .actions
+            .iter()
+            .find_map(|it| it.temporal.as_ref()?.concurrency_risk.clone()),
         cost_model,
         metric_offset,
     };

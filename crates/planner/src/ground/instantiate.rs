@@ -50,6 +50,12 @@ pub struct RawOp {
     pub pre: RawConj,
     pub effects: Effects,
     pub cond: Vec<RawCondEffect>,
+    /// A durative action's duration, read in the state it starts in.
+    pub duration: Option<Expr>,
+    /// Facts a durative action changes at its start and back at its end
+    /// (a resource it holds): no net effect, but no other action may
+    /// use them meanwhile.
+    pub transient: Vec<u32>,
 }
 
 /// Everything instantiated.
@@ -403,18 +409,29 @@ impl Grounder<'_> {
         action: &LAction,
         ops: &mut Vec<RawOp>,
     ) -> Result<(), Halt> {
-        let pre = self.cond(&action.pre);
+        let mut pre = self.cond(&action.pre);
         if pre == GCond::False {
             return Ok(());
         }
         let mut effects = Effects::default();
         let mut conditional = Vec::new();
-        self.effects(
-            &action.effects,
-            &GCond::True,
-            &mut effects,
-            &mut conditional,
-        );
+        let mut duration = None;
+        let mut transient = Vec::new();
+        match &action.temporal {
+            None => self.effects(
+                &action.effects,
+                &GCond::True,
+                &mut effects,
+                &mut conditional,
+            ),
+            Some(temporal) => {
+                let Some(compressed) = self.compress(action, temporal, pre)? else {
+                    return Ok(());
+                };
+                (pre, effects, conditional, transient) = compressed;
+                duration = Some(self.expr(&temporal.duration));
+            }
+        }
         let args: Vec<u32> = self.binding[..action.params.len()].to_vec();
         check_double_assignment(&effects).map_err(|fluent| {
             let key = &self.fluents[fluent as usize];
@@ -441,10 +458,83 @@ impl Grounder<'_> {
                 pre: conj,
                 effects: effects.clone(),
                 cond: cond.clone(),
+                duration: duration.clone(),
+                transient: transient.clone(),
             });
             self.n_emitted += 1;
         }
         Ok(())
+    }
+
+    /// A ground durative action as one sequential operator (see
+    /// `compress`): precondition, effects, conditional effects and the
+    /// facts it holds while it runs, or
+    /// `None` when it can never apply (an `over all` or `at end`
+    /// condition its own start falsifies).
+    #[allow(clippy::type_complexity)]
+    fn compress(
+        &mut self,
+        action: &LAction,
+        temporal: &super::lifted::LTemporal,
+        at_start: GCond,
+    ) -> Result<Option<(GCond, Effects, Vec<(GCond, Effects)>, Vec<u32>)>, GroundError> {
+        let mut start = Effects::default();
+        let mut start_conditional = Vec::new();
+        self.effects(
+            &temporal.start_effects,
+            &GCond::True,
+            &mut start,
+            &mut start_conditional,
+        );
+        if !start_conditional.is_empty() {
+            return Err(GroundError::Unsupported {
+                construct: "conditional `at start` effects of a durative action".into(),
+                span: action.span,
+            });
+        }
+        let mut end = Effects::default();
+        let mut end_conditional = Vec::new();
+        self.effects(
+            &temporal.end_effects,
+            &GCond::True,
+            &mut end,
+            &mut end_conditional,
+        );
+        let refused = |what: &str| GroundError::Unsupported {
+            construct: format!("a durative action whose {what} (it cannot be compressed exactly)"),
+            span: action.span,
+        };
+        let mut later = Vec::new();
+        for cond in [&temporal.over_all, &temporal.at_end] {
+            let ground = self.cond(cond);
+            later.push(
+                after_start(&ground, &start)
+                    .ok_or_else(|| refused("later condition reads a fluent its start changes"))?,
+            );
+        }
+        for (condition, _) in &end_conditional {
+            if after_start(condition, &start).as_ref() != Some(condition) {
+                return Err(refused(
+                    "conditional end effect reads what its start changes",
+                ));
+            }
+        }
+        // PDDL 2.1 durations are positive.
+        let positive = comparison(
+            CompOp::Gt,
+            self.expr(&temporal.duration),
+            Expr::Linear(LinExpr::constant(0.0)),
+        );
+        let pre = and(std::iter::once(at_start)
+            .chain(later)
+            .chain([positive])
+            .collect());
+        if pre == GCond::False {
+            return Ok(None);
+        }
+        let effects = super::compress::compose(&start, &end, action.span)?;
+        let transient = super::compress::transient(&start, &end);
+        Ok(Some((pre, effects, end_conditional, transient)))
     }
 
     /// `cond` as a disjunction of conjunctions: its disjunctive normal
@@ -523,6 +613,8 @@ impl Grounder<'_> {
                         ..Effects::default()
                     },
                     cond: Vec::new(),
+                    duration: None,
+                    transient: Vec::new(),
                 });
             }
         }
@@ -926,6 +1018,28 @@ fn check_double_assignment(effects: &Effects) -> Result<(), u32> {
         }
     }
     Ok(())
+}
+
+/// `cond` in the state after `start`: facts it sets are constants; `None`
+/// when a numeric part reads a fluent it changes.
+fn after_start(cond: &GCond, start: &Effects) -> Option<GCond> {
+    Some(match cond {
+        GCond::Lit(id, positive) => match super::compress::known_fact(start, *id) {
+            Some(value) if value == *positive => GCond::True,
+            Some(_) => GCond::False,
+            None => cond.clone(),
+        },
+        GCond::Num(num) if super::compress::reads_written(start, &num.expr) => return None,
+        GCond::And(list) => and(list
+            .iter()
+            .map(|it| after_start(it, start))
+            .collect::<Option<_>>()?),
+        GCond::Or(list) => or(list
+            .iter()
+            .map(|it| after_start(it, start))
+            .collect::<Option<_>>()?),
+        other => other.clone(),
+    })
 }
 
 fn and(parts: Vec<GCond>) -> GCond {

@@ -7,6 +7,9 @@ use pddl_parse::ast::{self, ArithOp, AssignOp, CompOp, ModalOp};
 use pddl_parse::Span;
 use std::collections::{HashMap, HashSet};
 
+mod durative;
+pub use durative::LTemporal;
+
 /// A term with its variable or object resolved.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LTerm {
@@ -75,6 +78,9 @@ pub struct LAction {
     pub n_vars: usize,
     pub pre: LCond,
     pub effects: Vec<LEffect>,
+    /// For a durative action: its parts by time (`pre` is then its `at
+    /// start` condition and `effects` is empty).
+    pub temporal: Option<LTemporal>,
 }
 
 /// A predicate or function symbol.
@@ -97,6 +103,10 @@ pub struct LiftedTask {
     pub actions: Vec<LAction>,
     /// The rules of derived predicates.
     pub axioms: Vec<LAction>,
+    /// Whether any action is durative.
+    pub temporal: bool,
+    /// The metric is (or reads) `total-time`.
+    pub makespan_metric: bool,
     pub goal: LCond,
     pub goal_n_vars: usize,
     /// The domain's and the problem's constraints, all of which hold.
@@ -117,6 +127,8 @@ struct Scope<'a> {
     funcs: &'a [Symbol],
     vars: Vec<(String, u32)>,
     n_vars: usize,
+    /// What `?duration` stands for inside a durative action.
+    duration: Option<LExpr>,
 }
 
 fn unsupported(construct: &str, span: Span) -> GroundError {
@@ -196,6 +208,7 @@ impl LiftedTask {
             funcs: &funcs,
             vars: Vec::new(),
             n_vars: 0,
+            duration: None,
         };
         let mut init_atoms = FxHashSet::default();
         let mut init_values = FxHashMap::default();
@@ -249,9 +262,7 @@ impl LiftedTask {
         let mut axioms = Vec::new();
         for structure in &domain.structures {
             match structure {
-                ast::Structure::Durative(it) => {
-                    return Err(unsupported("durative actions", it.span))
-                }
+                ast::Structure::Durative(action) => actions.push(scope.durative(action)?),
                 ast::Structure::Derived(rule) => axioms.push(scope.derived(rule)?),
                 ast::Structure::Action(action) => match action.kind {
                     ast::ActionKind::Process => return Err(unsupported(":process", action.span)),
@@ -263,12 +274,22 @@ impl LiftedTask {
         if uses_total_time {
             init_values.insert(vec![0], 0.0);
             for action in &mut actions {
-                action.effects.push(LEffect::Num(
-                    AssignOp::Increase,
-                    0,
-                    Vec::new(),
-                    LExpr::Const(1.0),
-                ));
+                // A durative action's share of the time is its duration (the
+                // schedule's makespan is reported; this is the search's cost).
+                match &mut action.temporal {
+                    Some(temporal) => temporal.start_effects.push(LEffect::Num(
+                        AssignOp::Increase,
+                        0,
+                        Vec::new(),
+                        temporal.duration.clone(),
+                    )),
+                    None => action.effects.push(LEffect::Num(
+                        AssignOp::Increase,
+                        0,
+                        Vec::new(),
+                        LExpr::Const(1.0),
+                    )),
+                }
             }
         }
         let goal_gd = problem
@@ -304,6 +325,8 @@ impl LiftedTask {
             funcs,
             init_atoms,
             init_values,
+            temporal: actions.iter().any(|it| it.temporal.is_some()),
+            makespan_metric: uses_total_time,
             actions,
             axioms,
             goal,
@@ -449,6 +472,7 @@ impl Scope<'_> {
             n_vars: self.n_vars,
             pre,
             effects,
+            temporal: None,
         })
     }
 
@@ -483,6 +507,7 @@ impl Scope<'_> {
             n_vars: self.n_vars,
             pre,
             effects: vec![LEffect::Add(pred, head)],
+            temporal: None,
         })
     }
 
@@ -599,7 +624,10 @@ impl Scope<'_> {
                     .collect::<Result<_, _>>()?,
             ),
             ast::NumExprKind::Neg(inner) => LExpr::Neg(Box::new(self.expr(inner)?)),
-            ast::NumExprKind::Duration(span) => return Err(unsupported("?duration", *span)),
+            ast::NumExprKind::Duration(span) => match &self.duration {
+                Some(value) => value.clone(),
+                None => return Err(unsupported("?duration outside a durative action", *span)),
+            },
             ast::NumExprKind::TimeSharp(span) => {
                 return Err(unsupported("continuous effects (#t)", *span))
             }

@@ -20,6 +20,7 @@
 //! 5. [`relevance`]: backward relevance analysis, dropping operators whose
 //!    effects cannot matter for the goal.
 
+mod compress;
 mod finish;
 mod instantiate;
 mod lifted;

@@ -140,6 +140,9 @@ pub struct Config {
     pub memory_probe: Option<fn() -> usize>,
     /// Set to `true` from another thread to stop.
     pub cancel: Option<Arc<AtomicBool>>,
+    /// The separation of interfering happenings in temporal plans (VAL's
+    /// epsilon).
+    pub epsilon: f64,
 }
 
 impl Default for Config {
@@ -157,6 +160,7 @@ impl Default for Config {
             memory_limit: None,
             memory_probe: None,
             cancel: None,
+            epsilon: 0.001,
         }
     }
 }
@@ -270,17 +274,54 @@ pub fn solve_task(task: &Task, config: &Config, limits: &Limits) -> Outcome {
     };
     statistics.search_time = search_start.elapsed();
     let status = match result {
-        SearchResult::Plan(ops) => {
-            let cost = plan_cost(task, &ops);
-            Status::Solved {
-                plan: to_plan(task, &ops),
-                cost: NotNan::new(cost).unwrap_or_default(),
-            }
-        }
-        SearchResult::Unsolvable => Status::Unsolvable,
+        SearchResult::Plan(ops) => solved(task, &ops, config.epsilon),
+        // The compression only proves that no plan without overlapping
+        // actions exists.
+        SearchResult::Unsolvable => match &task.concurrency_risk {
+            Some((reason, span)) => Status::Error(crate::GroundError::Unsupported {
+                construct: format!(
+                    "a task that may need concurrent actions ({reason}): no plan runs them one at a time"
+                ),
+                span: *span,
+            }),
+            None => Status::Unsolvable,
+        },
         SearchResult::Stopped(status) => status,
     };
     Outcome { status, statistics }
+}
+
+/// The plan of `ops`, scheduled into a temporal plan when the task has
+/// durative actions (its cost is then the makespan when the metric is
+/// `total-time`).
+fn solved(task: &Task, ops: &[OpId], epsilon: f64) -> Status {
+    let mut plan = to_plan(task, ops);
+    let mut cost = plan_cost(task, ops);
+    if task.temporal {
+        match crate::schedule::schedule(task, ops, epsilon) {
+            Some(times) => {
+                for (step, (start, duration)) in plan.steps.iter_mut().zip(&times) {
+                    step.time = Some(*start);
+                    step.duration = Some(*duration);
+                }
+                if task.makespan_metric {
+                    cost = crate::schedule::makespan(&times);
+                }
+                // Listed by start time, as POPF and LPG print them (steps
+                // with equal times do not interfere, so their order is
+                // free; the sort is stable).
+                plan.steps
+                    .sort_by(|a, b| a.time.unwrap_or(0.0).total_cmp(&b.time.unwrap_or(0.0)));
+            }
+            // Search only returns applicable sequences with defined
+            // durations (the compression requires them).
+            None => return Status::Unsolvable,
+        }
+    }
+    Status::Solved {
+        plan,
+        cost: NotNan::new(cost).unwrap_or_default(),
+    }
 }
 
 /// The cost of `ops` under the task's cost model.

@@ -1,6 +1,8 @@
-//! `corpus/<domain>/pNN.pddl` with `; optimal-cost: N` or `; unsolvable`
-//! comments, solved by every (search, heuristic) pair. Plans are checked by
-//! the independent lifted validator; admissible A* must hit the optimum.
+//! `corpus/<domain>/pNN.pddl` with `; optimal-cost: N`, `; unsolvable` or
+//! `; needs-concurrency` comments, solved by every (search, heuristic)
+//! pair. Plans are checked by the independent lifted validator; admissible
+//! A* must hit the optimum; a task no sequential schedule solves is
+//! refused as needing concurrency, never called unsolvable.
 
 use crate::support::{configs, corpus_problems};
 use pddl_parse::{parse_domain, parse_problem, FileId};
@@ -10,6 +12,7 @@ use std::time::Duration;
 enum Expected {
     Optimal(f64),
     Unsolvable,
+    NeedsConcurrency,
     Unknown,
 }
 
@@ -23,6 +26,9 @@ fn expected(text: &str) -> Expected {
         }
         if line.starts_with("; unsolvable") {
             return Expected::Unsolvable;
+        }
+        if line.starts_with("; needs-concurrency") {
+            return Expected::NeedsConcurrency;
         }
     }
     Expected::Unknown
@@ -51,7 +57,10 @@ fn every_pair_on_the_corpus() {
                 );
                 let outcome = solve(&domain.tree, &problem.tree, &config);
                 match (&outcome.status, &expected) {
-                    (Status::Solved { plan, cost }, Expected::Unsolvable) => {
+                    (
+                        Status::Solved { plan, cost },
+                        Expected::Unsolvable | Expected::NeedsConcurrency,
+                    ) => {
                         panic!("{label}: plan {plan:?} (cost {cost}) for an unsolvable problem")
                     }
                     (Status::Solved { plan, cost }, expected) => {
@@ -76,6 +85,10 @@ fn every_pair_on_the_corpus() {
                         }
                     }
                     (Status::Unsolvable, Expected::Unsolvable) => {}
+                    (
+                        Status::Error(planner::GroundError::Unsupported { construct, .. }),
+                        Expected::NeedsConcurrency,
+                    ) if construct.contains("concurrent actions") => {}
                     // Exhaustive search on a large unsolvable space may time
                     // out; anything else is a failure.
                     (Status::Timeout, Expected::Unsolvable)

@@ -15,3 +15,4 @@ mod limits;
 mod problems;
 mod semantics;
 mod support;
+mod temporal;

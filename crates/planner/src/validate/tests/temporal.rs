@@ -3,68 +3,10 @@
 use super::*;
 
 /// ROSPlan's `test/pddl/turtlebot` domain.
-const TURTLEBOT: &str = "\
-(define (domain turtlebot)
-(:requirements :strips :typing :fluents :disjunctive-preconditions :durative-actions)
-(:types waypoint robot)
-(:predicates
-  (robot_at ?v - robot ?wp - waypoint)
-  (visited ?wp - waypoint)
-  (undocked ?v - robot)
-  (docked ?v - robot)
-  (localised ?v - robot)
-  (dock_at ?wp - waypoint))
-(:durative-action goto_waypoint
-  :parameters (?v - robot ?from ?to - waypoint)
-  :duration ( = ?duration 1)
-  :condition (and
-    (at start (robot_at ?v ?from))
-    (at start (localised ?v))
-    (over all (undocked ?v)))
-  :effect (and
-    (at end (visited ?to))
-    (at end (robot_at ?v ?to))
-    (at start (not (robot_at ?v ?from)))))
-(:durative-action localise
-  :parameters (?v - robot)
-  :duration ( = ?duration 1)
-  :condition (over all (undocked ?v))
-  :effect (at end (localised ?v)))
-(:durative-action dock
-  :parameters (?v - robot ?wp - waypoint)
-  :duration ( = ?duration 3)
-  :condition (and
-    (over all (dock_at ?wp))
-    (at start (robot_at ?v ?wp))
-    (at start (undocked ?v)))
-  :effect (and
-    (at end (docked ?v))
-    (at start (not (undocked ?v)))))
-(:durative-action undock
-  :parameters (?v - robot ?wp - waypoint)
-  :duration ( = ?duration 2)
-  :condition (and
-    (over all (dock_at ?wp))
-    (at start (docked ?v)))
-  :effect (and
-    (at start (not (docked ?v)))
-    (at end (undocked ?v))))
-)";
+const TURTLEBOT: &str = include_str!("../../../tests/data/rosplan-turtlebot/domain.pddl");
 
-const TURTLEBOT_PROBLEM: &str = "\
-(define (problem task)
-(:domain turtlebot)
-(:objects
-  wp0 wp1 wp2 wp3 wp4 - waypoint
-  kenny - robot)
-(:init
-  (robot_at kenny wp0)
-  (docked kenny)
-  (dock_at wp0))
-(:goal (and
-  (visited wp0) (visited wp1) (visited wp2) (visited wp3) (visited wp4)
-  (docked kenny)))
-)";
+const TURTLEBOT_PROBLEM: &str =
+    include_str!("../../../tests/data/rosplan-turtlebot/initial_state_problem.pddl");
 
 /// A POPF-style plan: every happening epsilon after the one it needs.
 const TURTLEBOT_PLAN: &str = "\

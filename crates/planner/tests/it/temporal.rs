@@ -1,0 +1,183 @@
+//! Durative actions planned temporally simply: the compressed task is
+//! planned sequentially, then scheduled; every plan is checked by the
+//! validator's own temporal semantics (happenings, `over all` on the open
+//! interval, epsilon separation, the duration constraint).
+
+use crate::support::{parse, shared_benchmarks, workspace_root};
+use planner::{solve, Config, GroundError, Status};
+use std::time::Duration;
+
+/// ROSPlan's demo domain and problem (`rosplan_planning_system/test/pddl/turtlebot`).
+const TURTLEBOT: &str = include_str!("../data/rosplan-turtlebot/domain.pddl");
+const TURTLEBOT_PROBLEM: &str =
+    include_str!("../data/rosplan-turtlebot/initial_state_problem.pddl");
+
+/// The plan, validated; panics otherwise.
+fn temporal_plan(domain: &str, problem: &str) -> planner::Plan {
+    let (domain, problem) = parse(domain, problem);
+    let outcome = solve(&domain, &problem, &Config::default());
+    let Status::Solved { plan, .. } = outcome.status else {
+        panic!("{:?}", outcome.status);
+    };
+    let report = planner::validate::validate(&domain, &problem, &plan);
+    assert!(report.is_valid(), "{report}\n{}", plan.to_ipc());
+    assert!(plan
+        .steps
+        .iter()
+        .all(|it| it.time.is_some() && it.duration.is_some()));
+    plan
+}
+
+fn step<'p>(plan: &'p planner::Plan, action: &str) -> &'p planner::PlanStep {
+    plan.steps
+        .iter()
+        .find(|it| it.action == action)
+        .unwrap_or_else(|| panic!("no {action} in {}", plan.to_ipc()))
+}
+
+#[test]
+fn rosplans_turtlebot_plans_with_times_and_durations() {
+    let plan = temporal_plan(TURTLEBOT, TURTLEBOT_PROBLEM);
+    let undock = step(&plan, "undock");
+    assert_eq!((undock.time, undock.duration), (Some(0.0), Some(2.0)));
+    let dock = plan.steps.last().expect("steps");
+    assert_eq!(dock.action, "dock");
+    assert_eq!(dock.duration, Some(3.0));
+    // ROSPlan's POPF parser reads `t: (a args)  [d]` after `; Plan found`.
+    let popf = plan.to_popf(0.0);
+    assert!(popf.starts_with("; Plan found\n"), "{popf}");
+    assert!(
+        popf.contains("0.000: (undock kenny wp0)  [2.000]"),
+        "{popf}"
+    );
+}
+
+#[test]
+fn independent_work_overlaps_and_durations_come_from_the_state() {
+    let dir = workspace_root().join("corpus/couriers");
+    let domain = std::fs::read_to_string(dir.join("domain.pddl")).expect("corpus");
+    let problem = std::fs::read_to_string(dir.join("p02.pddl")).expect("corpus");
+    let plan = temporal_plan(&domain, &problem);
+    // The two couriers' first actions start together.
+    let firsts: Vec<f64> = ["c1", "c2"]
+        .iter()
+        .map(|courier| {
+            plan.steps
+                .iter()
+                .filter(|it| it.args.first().map(String::as_str) == Some(courier))
+                .filter_map(|it| it.time)
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect();
+    assert_eq!(firsts, [0.0, 0.0], "{}", plan.to_ipc());
+    // c2 refuels 60 litres at 10 per second; drives take distance / speed.
+    let refuel = step(&plan, "refuel");
+    assert_eq!(refuel.duration, Some(6.0), "{}", plan.to_ipc());
+    let drive = plan
+        .steps
+        .iter()
+        .find(|it| it.action == "drive" && it.args[0] == "c2")
+        .expect("c2 drives");
+    assert_eq!(drive.duration, Some(3.0));
+    // Unloading takes the shortest duration its bounds allow.
+    assert_eq!(step(&plan, "unload").duration, Some(1.0));
+}
+
+#[test]
+fn a_task_that_needs_concurrency_is_refused_not_called_unsolvable() {
+    let dir = workspace_root().join("corpus/fuse");
+    let domain = std::fs::read_to_string(dir.join("domain.pddl")).expect("corpus");
+    let problem = std::fs::read_to_string(dir.join("p01.pddl")).expect("corpus");
+    let (domain, problem) = parse(&domain, &problem);
+    match solve(&domain, &problem, &Config::default()).status {
+        Status::Error(GroundError::Unsupported { construct, .. }) => {
+            assert!(construct.contains("concurrent actions"), "{construct}");
+            assert!(construct.contains("light-match"), "{construct}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn each_condition_time_and_effect_time_is_honoured() {
+    // `over all` reads the state after the start effects; an `at end`
+    // condition the start establishes needs nothing before; numeric
+    // effects at both ends compose.
+    let domain = "(define (domain t) (:requirements :durative-actions :numeric-fluents)
+      (:predicates (ready) (busy) (done) (sealed))
+      (:functions (heat) (work))
+      (:durative-action run :parameters ()
+        :duration (= ?duration (+ 1 (heat)))
+        :condition (and (at start (ready)) (over all (busy)) (at end (busy)) (at start (< (heat) 5)))
+        :effect (and (at start (busy)) (at start (increase (heat) 2)) (at end (not (busy)))
+                     (at end (increase (heat) 1)) (at end (done)) (at start (increase (work) ?duration))))
+      (:durative-action seal :parameters ()
+        :duration (= ?duration 2)
+        :condition (and (at start (done)) (over all (not (busy))))
+        :effect (at end (sealed))))";
+    let problem = "(define (problem t1) (:domain t)
+      (:init (ready) (= (heat) 1) (= (work) 0))
+      (:goal (and (sealed) (>= (work) 2) (>= (heat) 4))))";
+    let plan = temporal_plan(domain, problem);
+    let run = step(&plan, "run");
+    assert_eq!((run.time, run.duration), (Some(0.0), Some(2.0)));
+    // `seal` reads what `run` writes: it waits for run's end plus epsilon.
+    let seal = step(&plan, "seal").time.expect("timed");
+    assert!((seal - 2.001).abs() < 1e-9, "{}", plan.to_ipc());
+    // An over-all condition its own start deletes: `run` never applies,
+    // and since `run` also undoes at its end what it does at its start,
+    // the verdict is "may need concurrency", not "unsolvable".
+    let broken = domain
+        .replace("(over all (busy))", "(over all (ready))")
+        .replace(
+            "(at start (busy))",
+            "(at start (busy)) (at start (not (ready)))",
+        );
+    let (broken, problem) = parse(&broken, problem);
+    match solve(&broken, &problem, &Config::default()).status {
+        Status::Error(GroundError::Unsupported { construct, .. }) => {
+            assert!(construct.contains("concurrent actions"), "{construct}")
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn the_temporal_benchmarks_plan_validly() {
+    let Some(root) = shared_benchmarks("temporal") else {
+        return;
+    };
+    let mut counts = std::collections::BTreeMap::new();
+    let mut failures = Vec::new();
+    for (domain_path, problem_path) in crate::ground_reference::benchmark_pairs(&root) {
+        let read = |path: &std::path::Path| std::fs::read_to_string(path).expect("benchmark");
+        let (domain, problem) = parse(&read(&domain_path), &read(&problem_path));
+        let config = Config {
+            timeout: Some(Duration::from_secs(2)),
+            ..Config::default()
+        };
+        let name = problem_path.display().to_string();
+        let verdict = match solve(&domain, &problem, &config).status {
+            Status::Solved { plan, .. } => {
+                let report = planner::validate::validate(&domain, &problem, &plan);
+                if !report.is_valid() {
+                    failures.push(format!("{name}: {report}"));
+                }
+                "solved"
+            }
+            Status::Unsolvable => {
+                failures.push(format!("{name}: called unsolvable"));
+                "unsolvable"
+            }
+            Status::Error(GroundError::Unsupported { .. }) => "unsupported",
+            Status::Error(error) => {
+                failures.push(format!("{name}: {error}"));
+                "error"
+            }
+            _ => "stopped",
+        };
+        *counts.entry(verdict).or_insert(0) += 1;
+    }
+    eprintln!("temporal: {counts:?}");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
