@@ -93,6 +93,11 @@ pub struct Args {
     /// are not given.
     #[arg(long)]
     fetch_peers: bool,
+    /// The separation of interfering happenings the validator requires of
+    /// temporal plans (VAL's epsilon). LPG-td separates by about 0.0003,
+    /// so its plans pass only below that.
+    #[arg(long, default_value_t = 0.001)]
+    epsilon: f64,
     /// Our planner's binary (default: target/release/pddl-refine, rebuilt first).
     #[arg(long)]
     ours: Option<PathBuf>,
@@ -284,11 +289,15 @@ pub fn run(args: Args) -> Result<(), TaskError> {
         args.jobs.max(1)
     );
 
+    let judging = Judging {
+        limit,
+        epsilon: args.epsilon,
+    };
     let mut records = run_all(
         &instances,
         &planners,
         &reused,
-        limit,
+        judging,
         &runs_dir,
         args.jobs.max(1),
         |record| {
@@ -415,11 +424,19 @@ fn planners(args: &Args) -> Result<Vec<Planner>, TaskError> {
 
 /// Every (instance, planner) run, `jobs` at a time; `on_record` sees each
 /// record as it finishes. Records come back in instance-then-planner order.
+/// How each run is limited and judged.
+#[derive(Clone, Copy, Debug)]
+struct Judging {
+    limit: Duration,
+    /// Validation epsilon for temporal plans.
+    epsilon: f64,
+}
+
 fn run_all(
     instances: &[Instance],
     planners: &[Planner],
     reused: &[RunRecord],
-    limit: Duration,
+    judging: Judging,
     runs_dir: &Path,
     jobs: usize,
     mut on_record: impl FnMut(&RunRecord),
@@ -456,7 +473,7 @@ fn run_all(
                 let record = run_one(
                     &instances[instance_idx],
                     &planners[planner_idx],
-                    limit,
+                    judging,
                     runs_dir,
                 );
                 let slot = instance_idx * planners.len() + planner_idx;
@@ -511,7 +528,8 @@ fn same_run(a: &RunRecord, b: &RunRecord) -> bool {
 }
 
 /// One run: spawn, measure, read and validate the plan.
-fn run_one(instance: &Instance, planner: &Planner, limit: Duration, runs_dir: &Path) -> RunRecord {
+fn run_one(instance: &Instance, planner: &Planner, judging: Judging, runs_dir: &Path) -> RunRecord {
+    let limit = judging.limit;
     let mut record = RunRecord::new(&instance.domain_name, &instance.problem_name, &planner.name);
     record.set = instance.set.clone();
     let dir = runs_dir.join(&planner.name).join(format!(
@@ -565,7 +583,7 @@ fn run_one(instance: &Instance, planner: &Planner, limit: Duration, runs_dir: &P
         }
         return record;
     };
-    check_plan(instance, &plan_text, &mut record);
+    check_plan(instance, &plan_text, judging.epsilon, &mut record);
     record
 }
 
@@ -581,7 +599,7 @@ fn grounding_statistics(stderr: &str) -> Option<(f64, usize)> {
 }
 
 /// Parses and validates the plan text, filling status, length and cost.
-fn check_plan(instance: &Instance, plan_text: &str, record: &mut RunRecord) {
+fn check_plan(instance: &Instance, plan_text: &str, epsilon: f64, record: &mut RunRecord) {
     let plan = match planner::Plan::parse(plan_text) {
         Ok(it) => it,
         Err(err) => {
@@ -599,7 +617,9 @@ fn check_plan(instance: &Instance, plan_text: &str, record: &mut RunRecord) {
             return;
         }
     };
-    let report = planner::validate::validate(&domain, &problem, &plan);
+    let report = planner::validate::World::new(&domain, &problem)
+        .with_epsilon(epsilon)
+        .validate(&plan);
     if report.is_valid() {
         record.status = RunStatus::Solved;
         record.cost = report.cost();
