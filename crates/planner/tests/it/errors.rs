@@ -4,17 +4,17 @@ use crate::support::parse;
 use planner::{ground, GroundError};
 
 #[test]
-fn durative_actions_are_unsupported() {
+fn continuous_effects_of_durative_actions_are_unsupported() {
     let domain = r#"
-(define (domain d) (:requirements :durative-actions)
-  (:predicates (p))
+(define (domain d) (:requirements :durative-actions :continuous-effects :numeric-fluents)
+  (:functions (x))
   (:durative-action a :parameters () :duration (= ?duration 1)
-    :condition (at start (p)) :effect (at end (p))))"#;
-    let problem = "(define (problem q) (:domain d) (:init) (:goal (p)))";
+    :condition (at start (< (x) 1)) :effect (increase (x) (* #t 1))))"#;
+    let problem = "(define (problem q) (:domain d) (:init (= (x) 0)) (:goal (> (x) 0)))";
     let (domain, problem) = parse(domain, problem);
     match ground(&domain, &problem) {
         Err(GroundError::Unsupported { construct, span }) => {
-            assert_eq!(construct, "durative actions");
+            assert!(construct.contains("continuous"), "{construct}");
             assert!(!span.is_synthetic());
         }
         other => panic!("unexpected {other:?}"),
