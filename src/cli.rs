@@ -91,6 +91,11 @@ pub struct ValidatePlanArgs {
     /// validator judges (float rounding is still forgiven).
     #[arg(long, value_name = "EPS", value_parser = parse_tolerance, allow_hyphen_values = true)]
     pub tolerance: Option<f64>,
+    /// The separation temporal plans must keep between interfering
+    /// happenings (VAL's epsilon); happenings closer than half of it count
+    /// as simultaneous.
+    #[arg(long, value_name = "SECONDS", default_value_t = 0.001, value_parser = parse_epsilon)]
+    pub epsilon: f64,
 }
 
 /// `--tolerance`: a finite number >= 0 (0 means exact).
@@ -100,6 +105,14 @@ fn parse_tolerance(text: &str) -> Result<f64, String> {
         _ => {
             Err("expected a finite number >= 0 (VAL's slack, e.g. 1e-4; 0 means exact)".to_string())
         }
+    }
+}
+
+/// `--epsilon` of `validate`: a finite number of seconds >= 0.
+fn parse_epsilon(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(value) if value.is_finite() && value >= 0.0 => Ok(value),
+        _ => Err("expected a finite number of seconds >= 0 (VAL's default is 0.001)".to_string()),
     }
 }
 

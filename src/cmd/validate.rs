@@ -1,4 +1,4 @@
-//! `pddl-refine validate DOMAIN PROBLEM PLAN [--tolerance EPS]`.
+//! `pddl-refine validate DOMAIN PROBLEM PLAN [--tolerance EPS] [--epsilon S]`.
 //!
 //! Comparisons are exact by default (`planner::numeric::Tolerance::Exact`);
 //! `--tolerance EPS` judges them with VAL's absolute slack. The verdict line
@@ -51,7 +51,10 @@ pub fn run(
         message: format!("{}:{err}", plan_path.display()),
         code: exit::INPUT,
     })?;
-    let report = planner::validate::validate_with(&domain, &problem, &plan, tolerance);
+    let report = planner::validate::World::new(&domain, &problem)
+        .with_tolerance(tolerance)
+        .with_epsilon(plan_args.epsilon)
+        .validate(&plan);
     print_stdout(&format!("{report} ({})\n", mode_text(tolerance)))?;
     Ok(if report.is_valid() {
         ExitCode::SUCCESS

@@ -163,3 +163,32 @@ fn bad_tolerances_are_usage_errors_naming_the_flag() {
         );
     }
 }
+
+#[test]
+fn a_temporal_plan_is_judged_at_the_epsilon_asked_for() {
+    // LPG-td's own plan for ROSPlan's turtlebot task separates interfering
+    // happenings by 0.0003 s: a mutex under VAL's default 0.001, valid at
+    // 0.0001.
+    let dir = "crates/planner/tests/data/rosplan-turtlebot";
+    let domain = format!("{dir}/domain.pddl");
+    let problem = format!("{dir}/initial_state_problem.pddl");
+    let plan = "tests/cli/data/lpg-turtlebot.plan";
+    let strict = run(&["validate", &domain, &problem, plan]);
+    assert_eq!(strict.code, 1, "{}", strict.stdout);
+    assert!(
+        strict
+            .stdout
+            .contains("`(localised kenny)` is read by one and added by the other"),
+        "{}",
+        strict.stdout
+    );
+    let loose = run(&["validate", &domain, &problem, plan, "--epsilon", "0.0001"]);
+    assert_eq!(loose.code, 0, "{}{}", loose.stdout, loose.stderr);
+    assert!(
+        loose.stdout.starts_with("valid, cost 10"),
+        "{}",
+        loose.stdout
+    );
+    let bad = run(&["validate", &domain, &problem, plan, "--epsilon=-1"]);
+    assert_eq!(bad.code, 2, "{}", bad.stderr);
+}
