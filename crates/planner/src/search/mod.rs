@@ -314,8 +314,14 @@ fn solved(task: &Task, ops: &[OpId], epsilon: f64) -> Status {
                     .sort_by(|a, b| a.time.unwrap_or(0.0).total_cmp(&b.time.unwrap_or(0.0)));
             }
             // Search only returns applicable sequences with defined
-            // durations (the compression requires them).
-            None => return Status::Unsolvable,
+            // positive durations (the compression requires them); should
+            // that ever fail, say so rather than claim there is no plan.
+            None => {
+                return Status::Error(crate::GroundError::Unsupported {
+                    construct: "a plan whose durations cannot be scheduled".into(),
+                    span: pddl_parse::Span::default(),
+                })
+            }
         }
     }
     Status::Solved {
