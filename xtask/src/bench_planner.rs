@@ -260,10 +260,11 @@ pub fn run(args: Args) -> Result<(), TaskError> {
     let limit = Duration::from_secs_f64(args.time_limit);
     let mut reused: Vec<RunRecord> = Vec::new();
     for path in &args.reuse {
-        for record in load_records(path, &instances)? {
+        for mut record in load_records(path, &instances)? {
             // A later file wins, so a rerun supersedes an older verdict.
             reused.retain(|it| !same_run(it, &record));
             if verdict_holds(&record, limit) {
+                revalidate(path, &instances, args.epsilon, &mut record);
                 reused.push(record);
             }
         }
@@ -511,6 +512,39 @@ fn load_records(path: &Path, instances: &[Instance]) -> Result<Vec<RunRecord>, T
         }
     }
     Ok(res)
+}
+
+/// Judges a reused run's plan again with today's validator, when the plan
+/// is still beside the `.jsonl` it came from (`planner-S.jsonl` keeps its
+/// plans under `runs-S/`): a verdict from an older validator is not kept.
+fn revalidate(jsonl: &Path, instances: &[Instance], epsilon: f64, record: &mut RunRecord) {
+    if !matches!(record.status, RunStatus::Solved | RunStatus::Invalid) {
+        return;
+    }
+    let Some(stamp) = jsonl
+        .file_name()
+        .and_then(|it| it.to_str())
+        .and_then(|it| it.strip_prefix("planner-")?.strip_suffix(".jsonl"))
+    else {
+        return;
+    };
+    let plan_path = jsonl
+        .with_file_name(format!("runs-{stamp}"))
+        .join(&record.planner)
+        .join(format!(
+            "{}-{}-{}",
+            record.set, record.domain, record.problem
+        ))
+        .join("plan.txt");
+    let instance = instances.iter().find(|it| {
+        it.set == record.set && it.domain_name == record.domain && it.problem_name == record.problem
+    });
+    let (Some(instance), Ok(text)) = (instance, std::fs::read_to_string(&plan_path)) else {
+        return;
+    };
+    record.message = None;
+    record.cost = None;
+    check_plan(instance, &text, epsilon, record);
 }
 
 /// Whether an earlier run's verdict is what a run with `limit` would give.
