@@ -11,6 +11,7 @@
 //! evaluator does: each rule waits for its same-stratum body facts, and
 //! its head is derived when the last of them is.
 
+use crate::state::{has_bit as has, set_bit};
 use crate::task::{Conjunction, FactId, NumCond};
 
 /// `head <- body`.
@@ -168,7 +169,7 @@ impl Axioms {
             return;
         }
         for fact in &self.derived {
-            bits[fact.0 as usize / 64] &= !(1 << (fact.0 % 64));
+            set_bit(bits, fact.0, false);
         }
         scratch.missing.clear();
         scratch.missing.extend_from_slice(&self.waits_for);
@@ -201,7 +202,7 @@ impl Axioms {
                 if has(bits, fact) {
                     continue;
                 }
-                bits[fact as usize / 64] |= 1 << (fact % 64);
+                set_bit(bits, fact, true);
                 let (from, to) = (
                     self.waiter_start[fact as usize] as usize,
                     self.waiter_start[fact as usize + 1] as usize,
@@ -218,11 +219,6 @@ impl Axioms {
             }
         }
     }
-}
-
-#[inline]
-fn has(bits: &[u64], fact: u32) -> bool {
-    bits[fact as usize / 64] >> (fact % 64) & 1 == 1
 }
 
 /// The stratum of every derived fact: the least numbering in which a

@@ -177,17 +177,12 @@ pub fn advance(monitors: &[Monitor], prev: &[u64], next: &mut [u64]) -> bool {
 
 #[inline]
 fn has(bits: &[u64], fact: FactId) -> bool {
-    bits[fact.0 as usize / 64] >> (fact.0 % 64) & 1 == 1
+    crate::state::has_bit(bits, fact.0)
 }
 
 #[inline]
 fn set(bits: &mut [u64], fact: FactId, on: bool) {
-    let word = &mut bits[fact.0 as usize / 64];
-    if on {
-        *word |= 1 << (fact.0 % 64);
-    } else {
-        *word &= !(1 << (fact.0 % 64));
-    }
+    crate::state::set_bit(bits, fact.0, on);
 }
 
 #[cfg(test)]

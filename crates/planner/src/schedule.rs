@@ -121,14 +121,16 @@ impl Footprint {
     }
 
     fn interferes(&self, other: &Footprint) -> bool {
-        let meets = |a: &[FactId], b: &[FactId]| a.iter().any(|it| b.binary_search(it).is_ok());
-        let meets_fluents =
-            |a: &[FluentId], b: &[FluentId]| a.iter().any(|it| b.binary_search(it).is_ok());
         meets(&self.write_facts, &other.write_facts)
             || meets(&self.write_facts, &other.read_facts)
             || meets(&other.write_facts, &self.read_facts)
-            || meets_fluents(&self.write_fluents, &other.write_fluents)
-            || meets_fluents(&self.write_fluents, &other.read_fluents)
-            || meets_fluents(&other.write_fluents, &self.read_fluents)
+            || meets(&self.write_fluents, &other.write_fluents)
+            || meets(&self.write_fluents, &other.read_fluents)
+            || meets(&other.write_fluents, &self.read_fluents)
     }
+}
+
+/// Whether two sorted lists share an element.
+fn meets<T: Ord>(a: &[T], b: &[T]) -> bool {
+    a.iter().any(|it| b.binary_search(it).is_ok())
 }

@@ -38,13 +38,15 @@ impl State {
     }
 }
 
+/// Whether bit `idx` of a fact bitset is set.
 #[inline]
-fn has_bit(bits: &[u64], idx: u32) -> bool {
+pub(crate) fn has_bit(bits: &[u64], idx: u32) -> bool {
     bits[idx as usize / 64] >> (idx % 64) & 1 == 1
 }
 
+/// Sets or clears bit `idx` of a fact bitset.
 #[inline]
-fn set_bit(bits: &mut [u64], idx: u32, on: bool) {
+pub(crate) fn set_bit(bits: &mut [u64], idx: u32, on: bool) {
     let word = &mut bits[idx as usize / 64];
     if on {
         *word |= 1 << (idx % 64);

@@ -37,7 +37,7 @@ pub(super) fn reads_written(start: &Effects, expr: &Expr) -> bool {
         .any(|fluent| start.num.iter().any(|it| it.target == *fluent))
 }
 
-fn refused(what: &str, span: Span) -> GroundError {
+pub(super) fn refused(what: &str, span: Span) -> GroundError {
     GroundError::Unsupported {
         construct: format!("a durative action whose {what} (it cannot be compressed exactly)"),
         span,

@@ -478,32 +478,15 @@ impl Grounder<'_> {
         temporal: &super::lifted::LTemporal,
         at_start: GCond,
     ) -> Result<Option<(GCond, Effects, Vec<(GCond, Effects)>, Vec<u32>)>, GroundError> {
-        let mut start = Effects::default();
-        let mut start_conditional = Vec::new();
-        self.effects(
-            &temporal.start_effects,
-            &GCond::True,
-            &mut start,
-            &mut start_conditional,
-        );
+        let (start, start_conditional) = self.ground_effects(&temporal.start_effects);
         if !start_conditional.is_empty() {
             return Err(GroundError::Unsupported {
                 construct: "conditional `at start` effects of a durative action".into(),
                 span: action.span,
             });
         }
-        let mut end = Effects::default();
-        let mut end_conditional = Vec::new();
-        self.effects(
-            &temporal.end_effects,
-            &GCond::True,
-            &mut end,
-            &mut end_conditional,
-        );
-        let refused = |what: &str| GroundError::Unsupported {
-            construct: format!("a durative action whose {what} (it cannot be compressed exactly)"),
-            span: action.span,
-        };
+        let (end, end_conditional) = self.ground_effects(&temporal.end_effects);
+        let refused = |what: &str| super::compress::refused(what, action.span);
         let mut later = Vec::new();
         for cond in [&temporal.over_all, &temporal.at_end] {
             let ground = self.cond(cond);
@@ -535,6 +518,14 @@ impl Grounder<'_> {
         let effects = super::compress::compose(&start, &end, action.span)?;
         let transient = super::compress::transient(&start, &end);
         Ok(Some((pre, effects, end_conditional, transient)))
+    }
+
+    /// Unconditional and conditional effects of `list`.
+    fn ground_effects(&mut self, list: &[LEffect]) -> (Effects, Vec<(GCond, Effects)>) {
+        let mut effects = Effects::default();
+        let mut conditional = Vec::new();
+        self.effects(list, &GCond::True, &mut effects, &mut conditional);
+        (effects, conditional)
     }
 
     /// `cond` as a disjunction of conjunctions: its disjunctive normal
