@@ -215,6 +215,45 @@ pub enum PresetArg {
     OptBlind,
 }
 
+/// Rewrites the command lines of the planners we replace into ours: ENHSP's
+/// (`-o D -f P ...`) and POPF's (`popf [-n] D P`, or `pddl-refine -n D P`).
+pub fn translate_foreign_spelling(args: impl IntoIterator<Item = OsString>) -> Vec<OsString> {
+    translate_popf_spelling(translate_enhsp_spelling(args))
+}
+
+/// POPF's flags that only tune its own search; our planner's defaults stand
+/// in for them. ROSPlan's launch files and tests call `popf -n DOMAIN PROBLEM`.
+const POPF_SEARCH_FLAGS: [&str; 1] = ["-n"];
+
+/// Rewrites POPF's spelling into `plan D P`: when the binary is installed as
+/// `popf` (ROSPlan's `common/bin/popf`), every call plans; under our own name
+/// only a call that starts with a POPF flag does, so `pddl-refine -n D P`
+/// works and every other command is left alone.
+pub fn translate_popf_spelling(args: impl IntoIterator<Item = OsString>) -> Vec<OsString> {
+    let args: Vec<OsString> = args.into_iter().collect();
+    let Some(program) = args.first() else {
+        return args;
+    };
+    let installed_as_popf = std::path::Path::new(program)
+        .file_stem()
+        .is_some_and(|it| it == "popf");
+    let starts_with_popf_flag = args
+        .get(1)
+        .is_some_and(|it| POPF_SEARCH_FLAGS.iter().any(|flag| it == flag));
+    let already_ours = args.get(1).is_some_and(|it| it == "plan");
+    if already_ours || !(installed_as_popf || starts_with_popf_flag) {
+        return args;
+    }
+    let mut res = vec![program.clone(), OsString::from("plan")];
+    res.extend(
+        args.iter()
+            .skip(1)
+            .filter(|it| !POPF_SEARCH_FLAGS.iter().any(|flag| it == flag))
+            .cloned(),
+    );
+    res
+}
+
 /// Rewrites ENHSP's single-dash spelling (`-o D -f P -sp F -planner X`) into
 /// `plan D P --plan-file F --preset X`, so a stack configured for ENHSP can
 /// swap binaries without changing its command line.
@@ -294,6 +333,45 @@ mod tests {
                 "--plan-file",
                 "out"
             ]
+        );
+    }
+
+    fn translated(args: &[&str]) -> Vec<String> {
+        translate_foreign_spelling(args.iter().map(OsString::from))
+            .into_iter()
+            .map(|it| it.into_string().unwrap())
+            .collect()
+    }
+
+    #[test]
+    fn popf_spelling_becomes_plan_command() {
+        assert_eq!(
+            translated(&["/ws/common/bin/popf", "-n", "d.pddl", "p.pddl"]),
+            ["/ws/common/bin/popf", "plan", "d.pddl", "p.pddl"]
+        );
+        assert_eq!(
+            translated(&["popf", "d.pddl", "p.pddl"]),
+            ["popf", "plan", "d.pddl", "p.pddl"]
+        );
+        assert_eq!(
+            translated(&["pddl-refine", "-n", "d.pddl", "p.pddl"]),
+            ["pddl-refine", "plan", "d.pddl", "p.pddl"]
+        );
+    }
+
+    #[test]
+    fn popf_spelling_keeps_our_own_flags_and_commands() {
+        assert_eq!(
+            translated(&["popf", "plan", "d", "p", "--timeout", "3"]),
+            ["popf", "plan", "d", "p", "--timeout", "3"]
+        );
+        assert_eq!(
+            translated(&["popf", "-n", "d", "p", "--format", "ipc"]),
+            ["popf", "plan", "d", "p", "--format", "ipc"]
+        );
+        assert_eq!(
+            translated(&["pddl-refine", "fmt", "-n"]),
+            ["pddl-refine", "fmt", "-n"]
         );
     }
 

@@ -14,7 +14,7 @@ use std::process::ExitCode;
 use clap::Parser;
 
 fn main() -> ExitCode {
-    let args = cli::Cli::parse_from(cli::translate_enhsp_spelling(std::env::args_os()));
+    let args = cli::Cli::parse_from(cli::translate_foreign_spelling(std::env::args_os()));
     match cmd::run(args) {
         Ok(code) => code,
         Err(err) => {

@@ -20,11 +20,11 @@
   (:action fill
     :parameters (?j - jug)
     :precondition (and (at-tap ?j) (< (amount ?j) (capacity ?j)))
-    :effect (assign (amount ?j) (capacity ?j)))
+    :effect (and (assign (amount ?j) (capacity ?j))))
   (:action empty
     :parameters (?j - jug)
     :precondition (and (at-tap ?j) (> (amount ?j) 0))
-    :effect (assign (amount ?j) 0))
+    :effect (and (assign (amount ?j) 0)))
   (:action pour-all
     :parameters (?from - jug ?to - jug)
     :precondition (and

@@ -21,22 +21,22 @@
       (decrease (level ?from) 1.5)
       (increase (level ?to) 1.5)))
   ; heat by the current step (an increase by a fluent)
-  (:action heat
+  (:action warm
     :parameters (?t - tank)
     :precondition (<= (heat ?t) 10)
-    :effect (increase (heat ?t) (step)))
+    :effect (and (increase (heat ?t) (step))))
   ; double the heater step while it is below 4
   (:action boost
     :parameters ()
     :precondition (< (step) 4)
-    :effect (scale-up (step) 2))
+    :effect (and (scale-up (step) 2)))
   ; set a tank's heat to a fixed negative value
   (:action chill
     :parameters (?t - tank)
     :precondition (> (heat ?t) -2.5)
-    :effect (assign (heat ?t) -2.5))
+    :effect (and (assign (heat ?t) -2.5)))
   ; lower the heat a little, down to a floor
   (:action vent
     :parameters (?t - tank)
     :precondition (> (heat ?t) -5)
-    :effect (decrease (heat ?t) 0.75)))
+    :effect (and (decrease (heat ?t) 0.75))))
