@@ -43,8 +43,9 @@ if ((${#missing[@]})); then
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >&2
 fi
 
-# The build's own inputs are part of the key, so a changed patch rebuilds.
-key="$(cat "$snapshot" "$0" | sha256sum | cut -c1-16)"
+# Bump when the build steps below change, so a cached workspace is rebuilt.
+recipe=1
+key="$( (cat "$snapshot"; echo "recipe $recipe") | sha256sum | cut -c1-16)"
 workspace="$cache_root/rosplan-$key"
 stamp="$workspace/.complete"
 
@@ -93,6 +94,10 @@ if [[ ! -f "$stamp" ]]; then
     build_val
     touch "$stamp"
     say "built in $((SECONDS - start)) s"
+    # Older keys' workspaces are dead weight (a ROSPlan build is about 1 GB).
+    for old in "$cache_root"/rosplan-*; do
+        [[ "$old" != "$workspace" && -d "$old" ]] && rm -rf "$old"
+    done
 fi
 
 mkdir -p "$cache_root"

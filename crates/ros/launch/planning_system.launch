@@ -1,0 +1,67 @@
+<?xml version="1.0"?>
+<!--
+  ROSPlan's interfaced planning system with pddl-refine as its planner:
+  knowledge base, problem interface, planner interface, plan parser and
+  dispatcher. Launch it by path (it needs ROSPlan's packages on
+  ROS_PACKAGE_PATH, i.e. a sourced ROSPlan workspace):
+
+    roslaunch crates/ros/launch/planning_system.launch \
+        domain_path:=$PWD/corpus/nao-kitchen/domain.pddl \
+        problem_path:=$PWD/corpus/nao-kitchen/p01.pddl data_path:=/tmp/rosplan/
+
+  ROSPlan's default parser and dispatcher are the Esterel ones; the simple
+  ones are the default here because our plans are sequential (each step
+  starts after the previous one ends), which the simple dispatcher runs as
+  is. docs/ROS.md says why, and how to pick the Esterel pair instead.
+-->
+<launch>
+  <!-- the domain the knowledge base loads -->
+  <arg name="domain_path" />
+  <!-- an initial state loaded into the knowledge base at start (optional) -->
+  <arg name="problem_path" default="" />
+  <!-- where the problem interface writes problem.pddl and the planner plan.pddl -->
+  <arg name="data_path" />
+  <!-- the planner: DOMAIN and PROBLEM are replaced by the planner interface -->
+  <arg name="planner_command" default="timeout 10 pddl-refine plan DOMAIN PROBLEM" />
+  <!-- pddl_simple_plan_parser or pddl_esterel_plan_parser -->
+  <arg name="plan_parser" default="pddl_simple_plan_parser" />
+  <!-- pddl_simple_plan_dispatcher or pddl_esterel_plan_dispatcher -->
+  <arg name="plan_dispatcher" default="pddl_simple_plan_dispatcher" />
+
+  <node name="rosplan_knowledge_base" pkg="rosplan_knowledge_base" type="knowledgeBase" respawn="false" output="screen">
+    <param name="domain_path" value="$(arg domain_path)" />
+    <param name="problem_path" value="$(arg problem_path)" />
+    <param name="use_unknowns" value="false" />
+  </node>
+
+  <node name="rosplan_problem_interface" pkg="rosplan_planning_system" type="problemInterface" respawn="false" output="screen">
+    <param name="knowledge_base" value="rosplan_knowledge_base" />
+    <param name="domain_path" value="$(arg domain_path)" />
+    <param name="problem_path" value="$(arg data_path)problem.pddl" />
+    <param name="problem_topic" value="problem_instance" />
+    <param name="planning_language" value="PDDL" />
+  </node>
+
+  <node name="rosplan_planner_interface" pkg="rosplan_planning_system" type="popf_planner_interface" respawn="false" output="screen">
+    <param name="use_problem_topic" value="true" />
+    <param name="problem_topic" value="/rosplan_problem_interface/problem_instance" />
+    <param name="planner_topic" value="planner_output" />
+    <param name="domain_path" value="$(arg domain_path)" />
+    <param name="problem_path" value="$(arg data_path)problem.pddl" />
+    <param name="data_path" value="$(arg data_path)" />
+    <param name="planner_command" value="$(arg planner_command)" />
+  </node>
+
+  <node name="rosplan_parsing_interface" pkg="rosplan_planning_system" type="$(arg plan_parser)" respawn="false" output="screen">
+    <param name="knowledge_base" value="rosplan_knowledge_base" />
+    <param name="planner_topic" value="/rosplan_planner_interface/planner_output" />
+    <param name="plan_topic" value="complete_plan" />
+  </node>
+
+  <node name="rosplan_plan_dispatcher" pkg="rosplan_planning_system" type="$(arg plan_dispatcher)" respawn="false" output="screen">
+    <param name="knowledge_base" value="rosplan_knowledge_base" />
+    <param name="plan_topic" value="/rosplan_parsing_interface/complete_plan" />
+    <param name="action_dispatch_topic" value="action_dispatch" />
+    <param name="action_feedback_topic" value="action_feedback" />
+  </node>
+</launch>
