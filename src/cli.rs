@@ -77,6 +77,11 @@ pub enum Command {
         #[command(subcommand)]
         command: crate::cmd::nao::NaoCommand,
     },
+    /// ROS 1 nodes: the simulated NAO as a ROSPlan action interface.
+    Ros {
+        #[command(subcommand)]
+        command: crate::cmd::ros::RosCommand,
+    },
 }
 
 /// The plan `validate` checks and the comparison rule it judges by (one

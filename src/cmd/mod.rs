@@ -10,6 +10,7 @@ pub mod nao;
 mod plan;
 pub mod refine;
 mod revert;
+pub mod ros;
 mod validate;
 
 use std::path::Path;
@@ -110,6 +111,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         } => validate::run(&domain, &problem, &plan),
         Command::Experiment(args) => experiment::run(&args),
         Command::Nao { command } => nao::run(&command),
+        Command::Ros { command } => ros::run(&command),
     }
 }
 
