@@ -1,6 +1,7 @@
 //! Numeric expressions and fluent terms. BNF: `<f-exp>`, `<f-head>`.
 use super::{describe, Lowerer};
 use crate::ast::{ArithOp, FluentTerm, NumExpr, NumExprKind};
+use crate::diagnostic::Diagnostic;
 use crate::sexpr::{AtomKind, Sexpr};
 
 pub(crate) const EXPR_HELP: &str = "a numeric expression is a number, a fluent `(f ?x ...)`, `(+ E E ...)`, `(- E E)`, `(- E)`, `(* E E ...)` or `(/ E E)`";
@@ -98,6 +99,20 @@ impl Lowerer<'_> {
         let n_operands = operands.len();
         let kind = match (op, n_operands) {
             (ArithOp::Sub, 1) => NumExprKind::Neg(Box::new(operands.remove(0))),
+            // Not PDDL, but ROSPlan's problem generator writes its metric as
+            // `(+ (+ a b c))`, and POPF and VAL read it: the sum (or product)
+            // of one term is that term.
+            (ArithOp::Add | ArithOp::Mul, 1) => {
+                self.diag(
+                    Diagnostic::warning(
+                        "single-operand",
+                        span,
+                        format!("`{}` with one operand, read as the operand", op.symbol()),
+                    )
+                    .with_help("write the operand alone, or give `+`/`*` two or more operands"),
+                );
+                return Some(operands.remove(0));
+            }
             (ArithOp::Sub | ArithOp::Div, 2) | (ArithOp::Add | ArithOp::Mul, 2..) => {
                 NumExprKind::Op(op, operands)
             }

@@ -106,6 +106,7 @@ const PARSE_CODES: &[&str] = &[
     "expected-skeleton",
     "expected-expression",
     "wrong-operand-count",
+    "single-operand",
     "expected-fluent",
     "expected-goal",
     "expected-number",

@@ -226,7 +226,22 @@ fn numeric_expressions() {
     check_gd("(> (/ (f) 2) 0)", ">([/ f:f 2=2], 0=0)");
     check_gd("(> (- 1 2 3) 0)", "errors: wrong-operand-count");
     check_gd("(> (/ 1) 0)", "errors: wrong-operand-count");
-    check_gd("(> (+ 1) 0)", "errors: wrong-operand-count");
+    check_gd("(> (+ 1) 0)", "errors: single-operand");
+}
+
+#[test]
+fn a_one_operand_sum_as_rosplan_writes_it_is_its_operand_with_a_warning() {
+    let source = "(define (problem p) (:domain d) (:init (= (driven) 0))
+        (:metric minimize (+ (+ (* 2 (total-time)) (* 1 (driven))))))";
+    let parse = problem(source);
+    assert_eq!(codes(&parse.diagnostics), "single-operand");
+    assert!(!parse.has_errors());
+    let metric = parse.tree.metric.as_ref().expect("a metric");
+    let printed = pddl_parse::print_problem(&parse.tree);
+    assert!(
+        printed.contains("(:metric minimize (+ (* 2 total-time) (* 1 (driven))))"),
+        "{printed}\n{metric:?}"
+    );
 }
 
 #[test]
