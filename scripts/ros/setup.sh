@@ -44,7 +44,7 @@ if ((${#missing[@]})); then
 fi
 
 # Bump when the build steps below change, so a cached workspace is rebuilt.
-recipe=1
+recipe=2
 key="$( (cat "$snapshot"; echo "recipe $recipe") | sha256sum | cut -c1-16)"
 workspace="$cache_root/rosplan-$key"
 stamp="$workspace/.complete"
@@ -60,6 +60,13 @@ build_rosplan() {
     # glibc dropped sys/vtimes.h; ROSPlan includes it but uses nothing from it.
     mkdir -p "$workspace/compat/sys"
     : >"$workspace/compat/sys/vtimes.h"
+    # EsterelPlanDispatcher::printPlan is declared bool and returns nothing; gcc 12 at -O2
+    # compiles the missing return into a jump into whatever follows, and the Esterel
+    # dispatcher dies (SIGSEGV) on the first plan it receives, whatever the domain.
+    local esterel="$workspace/src/rosplan_planning_system/src/PlanDispatch/EsterelPlanDispatcher.cpp"
+    sed -i '/plan_graph_publisher.publish(msg);/a\        return true;' "$esterel"
+    grep -A1 "plan_graph_publisher.publish(msg);" "$esterel" | grep -q "return true;" \
+        || { say "the Esterel patch did not apply"; exit 1; }
     local flags="-DBOOST_BIND_GLOBAL_PLACEHOLDERS -include boost/bind.hpp -I$workspace/compat -w"
     (
         cd "$workspace"

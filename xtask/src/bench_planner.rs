@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 use crate::instance::{self, Instance};
 use crate::peers::{self, Planner};
 use crate::run::{self, ChildEnd};
+use crate::val::ValVerdict;
 use crate::{table, TaskError};
 
 /// Which benchmark folders `bench planner` runs.
@@ -119,6 +120,10 @@ pub struct Args {
     /// Do not run our planner (to measure only the peers, for `--reuse`).
     #[arg(long)]
     skip_ours: bool,
+    /// VAL's `validate`, a second judge of every plan our validator accepts
+    /// (default: the one `scripts/ros/setup.sh` built, when it did).
+    #[arg(long)]
+    val: Option<PathBuf>,
 }
 
 /// What happened in one run, as written to the JSON lines.
@@ -158,6 +163,9 @@ pub struct RunRecord {
     /// Our ground actions after pruning, from the same line.
     #[serde(default)]
     pub ground_actions: Option<usize>,
+    /// VAL's verdict on a plan our validator accepted, when VAL ran.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub val: Option<ValVerdict>,
 }
 
 fn numeric_set() -> String {
@@ -184,6 +192,7 @@ impl RunRecord {
             message: None,
             grounding_s: None,
             ground_actions: None,
+            val: None,
         }
     }
 }
@@ -258,13 +267,24 @@ pub fn run(args: Args) -> Result<(), TaskError> {
     }
     let planners = planners(&args)?;
     let limit = Duration::from_secs_f64(args.time_limit);
+    let judging = Judging {
+        limit,
+        epsilon: args.epsilon,
+        val: crate::val::locate(args.val.clone()),
+    };
+    match &judging.val {
+        Some(path) => eprintln!("VAL ({}) judges every valid plan too", path.display()),
+        None => {
+            eprintln!("no VAL (run scripts/ros/setup.sh or pass --val): plans judged by ours only")
+        }
+    }
     let mut reused: Vec<RunRecord> = Vec::new();
     for path in &args.reuse {
         for mut record in load_records(path, &instances)? {
             // A later file wins, so a rerun supersedes an older verdict.
             reused.retain(|it| !same_run(it, &record));
             if verdict_holds(&record, limit) {
-                revalidate(path, &instances, args.epsilon, &mut record);
+                revalidate(path, &instances, &judging, &mut record);
                 reused.push(record);
             }
         }
@@ -290,15 +310,11 @@ pub fn run(args: Args) -> Result<(), TaskError> {
         args.jobs.max(1)
     );
 
-    let judging = Judging {
-        limit,
-        epsilon: args.epsilon,
-    };
     let mut records = run_all(
         &instances,
         &planners,
         &reused,
-        judging,
+        &judging,
         &runs_dir,
         args.jobs.max(1),
         |record| {
@@ -426,18 +442,20 @@ fn planners(args: &Args) -> Result<Vec<Planner>, TaskError> {
 /// Every (instance, planner) run, `jobs` at a time; `on_record` sees each
 /// record as it finishes. Records come back in instance-then-planner order.
 /// How each run is limited and judged.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 struct Judging {
     limit: Duration,
     /// Validation epsilon for temporal plans.
     epsilon: f64,
+    /// VAL, the second judge, when available.
+    val: Option<PathBuf>,
 }
 
 fn run_all(
     instances: &[Instance],
     planners: &[Planner],
     reused: &[RunRecord],
-    judging: Judging,
+    judging: &Judging,
     runs_dir: &Path,
     jobs: usize,
     mut on_record: impl FnMut(&RunRecord),
@@ -517,7 +535,7 @@ fn load_records(path: &Path, instances: &[Instance]) -> Result<Vec<RunRecord>, T
 /// Judges a reused run's plan again with today's validator, when the plan
 /// is still beside the `.jsonl` it came from (`planner-S.jsonl` keeps its
 /// plans under `runs-S/`): a verdict from an older validator is not kept.
-fn revalidate(jsonl: &Path, instances: &[Instance], epsilon: f64, record: &mut RunRecord) {
+fn revalidate(jsonl: &Path, instances: &[Instance], judging: &Judging, record: &mut RunRecord) {
     if !matches!(record.status, RunStatus::Solved | RunStatus::Invalid) {
         return;
     }
@@ -544,7 +562,9 @@ fn revalidate(jsonl: &Path, instances: &[Instance], epsilon: f64, record: &mut R
     };
     record.message = None;
     record.cost = None;
-    check_plan(instance, &text, epsilon, record);
+    record.val = None;
+    let dir = plan_path.parent().unwrap_or(Path::new("."));
+    check_plan(instance, &text, judging, dir, record);
 }
 
 /// Whether an earlier run's verdict is what a run with `limit` would give.
@@ -562,7 +582,12 @@ fn same_run(a: &RunRecord, b: &RunRecord) -> bool {
 }
 
 /// One run: spawn, measure, read and validate the plan.
-fn run_one(instance: &Instance, planner: &Planner, judging: Judging, runs_dir: &Path) -> RunRecord {
+fn run_one(
+    instance: &Instance,
+    planner: &Planner,
+    judging: &Judging,
+    runs_dir: &Path,
+) -> RunRecord {
     let limit = judging.limit;
     let mut record = RunRecord::new(&instance.domain_name, &instance.problem_name, &planner.name);
     record.set = instance.set.clone();
@@ -617,7 +642,7 @@ fn run_one(instance: &Instance, planner: &Planner, judging: Judging, runs_dir: &
         }
         return record;
     };
-    check_plan(instance, &plan_text, judging.epsilon, &mut record);
+    check_plan(instance, &plan_text, judging, &dir, &mut record);
     record
 }
 
@@ -632,8 +657,16 @@ fn grounding_statistics(stderr: &str) -> Option<(f64, usize)> {
     Some((seconds.parse().ok()?, actions.parse().ok()?))
 }
 
-/// Parses and validates the plan text, filling status, length and cost.
-fn check_plan(instance: &Instance, plan_text: &str, epsilon: f64, record: &mut RunRecord) {
+/// Parses and validates the plan text, filling status, length and cost;
+/// VAL judges a plan ours accepts too, with its files in `dir`.
+fn check_plan(
+    instance: &Instance,
+    plan_text: &str,
+    judging: &Judging,
+    dir: &Path,
+    record: &mut RunRecord,
+) {
+    let epsilon = judging.epsilon;
     let plan = match planner::Plan::parse(plan_text) {
         Ok(it) => it,
         Err(err) => {
@@ -657,6 +690,9 @@ fn check_plan(instance: &Instance, plan_text: &str, epsilon: f64, record: &mut R
     if report.is_valid() {
         record.status = RunStatus::Solved;
         record.cost = report.cost();
+        if let Some(val) = &judging.val {
+            record.val = Some(crate::val::judge(val, instance, &plan, epsilon, dir));
+        }
     } else {
         record.status = RunStatus::Invalid;
         let text = report.to_string();

@@ -18,6 +18,7 @@ mod peers;
 mod run;
 mod solve_one;
 mod table;
+mod val;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;

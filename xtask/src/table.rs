@@ -12,6 +12,7 @@ use std::collections::BTreeSet;
 use std::fmt::Write as _;
 
 use crate::bench_planner::{RunRecord, RunStatus};
+use crate::val::ValVerdict;
 
 /// The name of our planner's column; every other planner is a peer.
 pub const OURS: &str = "ours";
@@ -249,6 +250,72 @@ fn failures(records: &[RunRecord], planners: &[String]) -> String {
             record.domain,
             record.problem,
             record.message.as_deref().unwrap_or("")
+        );
+    }
+    res.push_str(&val_verdicts(records, planners));
+    res
+}
+
+/// VAL's verdicts on the plans our validator accepted, per planner, and
+/// every plan the two judges disagree on.
+fn val_verdicts(records: &[RunRecord], planners: &[String]) -> String {
+    let judged: Vec<&RunRecord> = records.iter().filter(|it| it.val.is_some()).collect();
+    if judged.is_empty() {
+        return String::new();
+    }
+    let header = [
+        "planner",
+        "VAL accepts",
+        "VAL rejects",
+        "VAL cannot read",
+        "VAL unjudged",
+    ]
+    .map(String::from)
+    .to_vec();
+    let count = |planner: &String, wanted: fn(&ValVerdict) -> bool| {
+        judged
+            .iter()
+            .filter(|it| &it.planner == planner && it.val.as_ref().is_some_and(wanted))
+            .count()
+            .to_string()
+    };
+    let rows: Vec<Vec<String>> = planners
+        .iter()
+        .map(|planner| {
+            vec![
+                planner.clone(),
+                count(planner, |it| matches!(it, ValVerdict::Accepted)),
+                count(planner, |it| matches!(it, ValVerdict::Rejected(_))),
+                count(planner, |it| matches!(it, ValVerdict::Unreadable)),
+                count(planner, |it| matches!(it, ValVerdict::Unjudged(_))),
+            ]
+        })
+        .collect();
+    let mut res = format!(
+        "\n## VAL on the plans our validator accepts\n\n{}",
+        markdown(&header, &rows)
+    );
+    for record in &judged {
+        if let Some(ValVerdict::Rejected(reason) | ValVerdict::Unjudged(reason)) = &record.val {
+            let _ = writeln!(
+                res,
+                "- VAL disagrees or did not judge: {} {}/{}: {reason}",
+                record.planner, record.domain, record.problem
+            );
+        }
+    }
+    let mut unreadable: Vec<&str> = judged
+        .iter()
+        .filter(|it| it.val == Some(ValVerdict::Unreadable))
+        .map(|it| it.domain.as_str())
+        .collect();
+    unreadable.sort_unstable();
+    unreadable.dedup();
+    if !unreadable.is_empty() {
+        let _ = writeln!(
+            res,
+            "- domains VAL's parser refuses: {}",
+            unreadable.join(", ")
         );
     }
     res
