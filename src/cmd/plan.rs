@@ -173,7 +173,7 @@ fn config_from_args(args: &PlanArgs) -> Result<Config, CliError> {
         }
         // The cast saturates: a limit beyond the address space is none.
         config.memory_limit = Some((megabytes * 1024.0 * 1024.0) as usize);
-        config.memory_probe = Some(crate::memory::allocated);
+        config.memory_probe = Some(crate::memory::in_use);
     }
     if !(args.epsilon.is_finite() && args.epsilon > 0.0 && args.epsilon < 1.0) {
         return Err(CliError::usage(format!(

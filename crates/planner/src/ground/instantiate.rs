@@ -115,6 +115,9 @@ struct Grounder<'a> {
     since_poll: u32,
     /// Operators emitted so far (for the memory estimate).
     n_emitted: usize,
+    /// Bytes the operator list would add by growing once more, when it is
+    /// close to full (0 otherwise): see [`Grounder::poll`].
+    ops_growth: usize,
     /// Auxiliary facts by the disjunction they stand for (its `Debug`
     /// text: `GCond` holds floats and is not `Hash`).
     aux_index: FxHashMap<String, u32>,
@@ -132,6 +135,21 @@ const POLL_EVERY: u32 = 4096;
 /// caller has no allocator probe.
 const RAW_OP_BYTES: usize = 256;
 
+/// Bytes a table of `len` entries of `entry_bytes` in `capacity` adds when
+/// it next grows (it doubles), counted once it is within a few polls of
+/// full; 0 while it has room.
+fn next_growth(len: usize, capacity: usize, entry_bytes: usize) -> usize {
+    let room = capacity.saturating_sub(len);
+    if room > 4 * POLL_EVERY as usize {
+        0
+    } else {
+        capacity
+            .max(1)
+            .saturating_mul(entry_bytes)
+            .saturating_mul(2)
+    }
+}
+
 pub fn instantiate(lifted: &LiftedTask, limits: &Limits) -> Result<RawTask, Halt> {
     let mut grounder = Grounder {
         lifted,
@@ -146,6 +164,7 @@ pub fn instantiate(lifted: &LiftedTask, limits: &Limits) -> Result<RawTask, Halt
         limits,
         since_poll: 0,
         n_emitted: 0,
+        ops_growth: 0,
         aux_index: FxHashMap::default(),
         aux_rules: Vec::new(),
         n_monitors: 0,
@@ -264,8 +283,22 @@ impl Grounder<'_> {
             return Ok(());
         }
         self.since_poll = 0;
+        // A growing table doubles at once, and the allocator probe sees the
+        // new block only after it is filled: a table about to grow counts
+        // with its next size, so the limit holds before the jump, not after.
+        let growth = self.ops_growth
+            + next_growth(
+                self.facts.len(),
+                self.facts.capacity(),
+                size_of::<Vec<u32>>(),
+            )
+            + next_growth(
+                self.fact_index.len(),
+                self.fact_index.capacity(),
+                size_of::<(Vec<u32>, u32)>() + 1,
+            );
         let estimate = self.n_emitted * RAW_OP_BYTES;
-        match self.limits.check(estimate) {
+        match self.limits.check_with_headroom(estimate, growth) {
             Some(status) => Err(Halt::Limit(status)),
             None => Ok(()),
         }
@@ -463,6 +496,7 @@ impl Grounder<'_> {
             });
             self.n_emitted += 1;
         }
+        self.ops_growth = next_growth(ops.len(), ops.capacity(), size_of::<RawOp>());
         Ok(())
     }
 

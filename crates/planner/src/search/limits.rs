@@ -87,6 +87,18 @@ impl Limits {
         }
     }
 
+    /// Like [`Limits::check`], with `headroom` more bytes about to be
+    /// allocated at once (a table's next doubling) counted against the
+    /// memory limit, so the limit stops the work before the jump.
+    pub fn check_with_headroom(&self, bytes: usize, headroom: usize) -> Option<Status> {
+        if let Some(status) = self.check(bytes) {
+            return Some(status);
+        }
+        let limit = self.memory_limit?;
+        let now = self.memory_probe.map_or(bytes, |probe| probe().max(bytes));
+        (now.saturating_add(headroom) > limit).then_some(Status::MemoryLimit)
+    }
+
     /// `Some(status)` when the search must stop, given its current bytes.
     /// An interleaved search blocks here while it is not its turn, and its
     /// bytes count together with the other searches' against the limit.
