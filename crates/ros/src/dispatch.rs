@@ -159,3 +159,16 @@ pub fn bindings(dispatch: &ActionDispatch) -> planner::validate::Bindings {
     }
     res
 }
+
+/// Whether every step of a parsed plan can be dispatched: each names an
+/// operator of the domain with all its parameters. ROSPlan's simple parser
+/// keys parameters by asking the knowledge base for the operator; when that
+/// call fails it sends the step with none, and the action interface then
+/// refuses it and never answers, so the dispatcher waits forever.
+pub fn check_plan(
+    plan: &[rosplan_dispatch_msgs::ActionDispatch],
+    served: &Served,
+) -> Result<(), Refusal> {
+    plan.iter()
+        .try_for_each(|step| convert(step, served).map(drop))
+}

@@ -10,13 +10,19 @@
 //!                                               sensed fluents always
 //! ```
 //!
+//! A second node, [`adkra_node`], closes ADKRA's loop over ROSPlan: it
+//! hears every dispatch and its feedback, records the execution, refines,
+//! pushes the refined knowledge into the knowledge base and replans.
+//!
 //! Everything that decides something is pure and tested without ROS:
 //! [`dispatch`] filters and converts dispatches, [`effects`] grounds an
 //! operator's effects with the dispatch's parameters, [`knowledge`] turns
-//! them (and the sensed fluents) into knowledge items. [`node`] is the IO:
-//! the connection to the master, the retries, the knowledge base calls.
-//! tokio and roslibrust stay inside this crate; the core crates never see
-//! them.
+//! them (and the sensed fluents) into knowledge items, [`tracker`] pairs
+//! dispatches with feedback into executions, [`refinement`] records and
+//! refines them and turns the outcome into knowledge items and files.
+//! [`node`] and [`adkra_node`] are the IO: the connection to the master, the
+//! retries, the service calls. tokio and roslibrust stay inside this crate;
+//! the core crates never see them.
 //!
 //! ```
 //! use ros::dispatch::{convert, Served};
@@ -38,12 +44,15 @@
 //! assert_eq!(dispatch.to_pddl(), "(goto nao wp0 wp2)");
 //! ```
 
+pub mod adkra_node;
 pub mod dispatch;
 pub mod effects;
 pub mod knowledge;
 mod logger;
 pub mod node;
+pub mod refinement;
 mod retry;
+pub mod tracker;
 
 pub use node::{run, NodeConfig, NodeError};
 

@@ -31,7 +31,7 @@ use crate::msg::rosplan_dispatch_msgs::{
     ActionDispatch as DispatchMsg, ActionFeedback as FeedbackMsg,
 };
 use crate::msg::rosplan_knowledge_msgs::{
-    GetAttributeService, GetAttributeServiceRequest, KnowledgeUpdateServiceArray,
+    GetAttributeService, GetAttributeServiceRequest, KnowledgeItem, KnowledgeUpdateServiceArray,
 };
 use crate::retry::Backoff;
 
@@ -44,16 +44,16 @@ pub const DEFAULT_KNOWLEDGE_BASE: &str = "rosplan_knowledge_base";
 
 /// How long registering with the master may take before it counts as
 /// unreachable (an HTTP request to a vanished host can hang for minutes).
-const CONNECT_TIMEOUT: Duration = Duration::from_secs(10);
+pub(crate) const CONNECT_TIMEOUT: Duration = Duration::from_secs(10);
 /// How often the master is asked whether it still knows this node.
-const HEALTH_PERIOD: Duration = Duration::from_secs(1);
+pub(crate) const HEALTH_PERIOD: Duration = Duration::from_secs(1);
 /// How long one master query or knowledge base call may take.
-const CALL_TIMEOUT: Duration = Duration::from_secs(10);
+pub(crate) const CALL_TIMEOUT: Duration = Duration::from_secs(10);
 /// Retries of one knowledge base call (delays 0.25 s doubling to 4 s:
 /// about 12 s in all), after which the update is given up and the
 /// dispatcher gets its feedback, as `RPActionInterface` does after its
 /// single failed call.
-const KB_RETRIES: u32 = 6;
+pub(crate) const KB_RETRIES: u32 = 6;
 
 /// Where the node registers and what it listens to.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -135,9 +135,26 @@ pub fn run(config: &NodeConfig, robot: Robot<'_>) -> Result<(), NodeError> {
 }
 
 /// Names the master would refuse, found before the first attempt rather
-/// than retried forever (ROS graph names: a letter, `/` or `~` first, then
-/// letters, digits, `_` and `/`, not ending in `/`).
+/// than retried forever.
 fn check_names(config: &NodeConfig) -> Result<(), NodeError> {
+    check_graph_names(
+        &[
+            ("--name", config.name.as_str(), false),
+            ("dispatch topic", &config.action_dispatch_topic, true),
+            ("feedback topic", &config.action_feedback_topic, true),
+            ("--knowledge-base", &config.knowledge_base, false),
+        ],
+        &config.master_uri,
+    )
+}
+
+/// Each `(what, name, private_ok)` must be a ROS graph name (a letter, `/`
+/// or, where private names are fine, `~` first, then letters, digits, `_`
+/// and `/`, not ending in `/`), and the master URI an `http://` one.
+pub(crate) fn check_graph_names(
+    checks: &[(&str, &str, bool)],
+    master_uri: &str,
+) -> Result<(), NodeError> {
     let valid = |name: &str, private_ok: bool| {
         let mut chars = name.chars();
         let first_ok = chars
@@ -149,23 +166,16 @@ fn check_names(config: &NodeConfig) -> Result<(), NodeError> {
             && !name.contains("//")
             && chars.all(|it| it.is_ascii_alphanumeric() || it == '_' || it == '/')
     };
-    let checks = [
-        ("--name", config.name.as_str(), false),
-        ("dispatch topic", &config.action_dispatch_topic, true),
-        ("feedback topic", &config.action_feedback_topic, true),
-        ("--knowledge-base", &config.knowledge_base, false),
-    ];
     for (what, name, private_ok) in checks {
-        if !valid(name, private_ok) {
+        if !valid(name, *private_ok) {
             return Err(NodeError::Config(format!(
                 "{what} `{name}` is not a ROS graph name"
             )));
         }
     }
-    if !config.master_uri.starts_with("http://") {
+    if !master_uri.starts_with("http://") {
         return Err(NodeError::Config(format!(
-            "the master URI `{}` does not start with http://",
-            config.master_uri
+            "the master URI `{master_uri}` does not start with http://"
         )));
     }
     Ok(())
@@ -184,10 +194,10 @@ pub(crate) fn global(name: &str, node: &str) -> String {
 }
 
 /// A SIGINT or SIGTERM arrived.
-struct Stopped;
+pub(crate) struct Stopped;
 
 /// A receiver that turns true on SIGINT or SIGTERM.
-fn stop_signal() -> watch::Receiver<bool> {
+pub(crate) fn stop_signal() -> watch::Receiver<bool> {
     let (sender, receiver) = watch::channel(false);
     tokio::spawn(async move {
         let interrupt = async {
@@ -214,7 +224,10 @@ fn stop_signal() -> watch::Receiver<bool> {
 }
 
 /// Waits `delay`, or less when a stop signal arrives.
-async fn pause(delay: Duration, stop: &mut watch::Receiver<bool>) -> Result<(), Stopped> {
+pub(crate) async fn pause(
+    delay: Duration,
+    stop: &mut watch::Receiver<bool>,
+) -> Result<(), Stopped> {
     if *stop.borrow() {
         return Err(Stopped);
     }
@@ -225,7 +238,7 @@ async fn pause(delay: Duration, stop: &mut watch::Receiver<bool>) -> Result<(), 
 }
 
 /// Why listening on one connection ended.
-enum Ended {
+pub(crate) enum Ended {
     Stopped,
     Lost(String),
     ShutDown(String),
@@ -278,23 +291,13 @@ impl Connection {
 
     /// Whether the master still answers and still lists our subscription.
     async fn check(&self) -> Result<(), Ended> {
-        if !self.node.is_ok() {
-            return Err(Ended::ShutDown(format!(
-                "another node named {} may have started",
-                self.node_name
-            )));
-        }
-        match tokio::time::timeout(CALL_TIMEOUT, self.master.get_system_state()).await {
-            Err(_) => Err(Ended::Lost(format!(
-                "no answer within {} s",
-                CALL_TIMEOUT.as_secs()
-            ))),
-            Ok(Err(err)) => Err(Ended::Lost(err.to_string())),
-            Ok(Ok(state)) if !state.is_subscribed(&self.dispatch_topic, &self.node_name) => Err(
-                Ended::Lost("it no longer lists this node (restarted?)".to_owned()),
-            ),
-            Ok(Ok(_)) => Ok(()),
-        }
+        check_registration(
+            &self.node,
+            &self.master,
+            &self.dispatch_topic,
+            &self.node_name,
+        )
+        .await
     }
 
     async fn publish(&self, action_id: u64, status: FeedbackStatus) {
@@ -302,6 +305,33 @@ impl Connection {
         if let Err(err) = self.feedback.publish(&msg).await {
             log::warn!("dispatch {action_id}: cannot publish feedback {status:?}: {err}");
         }
+    }
+}
+
+/// Whether the master still answers and still lists `node_name` as a
+/// subscriber of `topic`: a restarted master answers but knows nothing of
+/// the nodes registered with its predecessor.
+pub(crate) async fn check_registration(
+    node: &NodeHandle,
+    master: &MasterClient,
+    topic: &str,
+    node_name: &str,
+) -> Result<(), Ended> {
+    if !node.is_ok() {
+        return Err(Ended::ShutDown(format!(
+            "another node named {node_name} may have started"
+        )));
+    }
+    match tokio::time::timeout(CALL_TIMEOUT, master.get_system_state()).await {
+        Err(_) => Err(Ended::Lost(format!(
+            "no answer within {} s",
+            CALL_TIMEOUT.as_secs()
+        ))),
+        Ok(Err(err)) => Err(Ended::Lost(err.to_string())),
+        Ok(Ok(state)) if !state.is_subscribed(topic, node_name) => Err(Ended::Lost(
+            "it no longer lists this node (restarted?)".to_owned(),
+        )),
+        Ok(Ok(_)) => Ok(()),
     }
 }
 
@@ -544,42 +574,52 @@ fn status_word(status: FeedbackStatus) -> &'static str {
     }
 }
 
-enum KbError {
+pub(crate) enum KbError {
     Stopped,
     GaveUp(String),
 }
 
 /// The knowledge base's services, connected on first use and again after
 /// a failure.
-struct KnowledgeBase {
+pub(crate) struct KnowledgeBase {
     update_service: String,
     propositions_service: String,
     functions_service: String,
+    goals_service: String,
     update: Option<ServiceClient<KnowledgeUpdateServiceArray>>,
     propositions: Option<ServiceClient<GetAttributeService>>,
     functions: Option<ServiceClient<GetAttributeService>>,
+    goals: Option<ServiceClient<GetAttributeService>>,
 }
 
 impl KnowledgeBase {
-    fn new(name: &str) -> KnowledgeBase {
+    pub(crate) fn new(name: &str) -> KnowledgeBase {
         let name = global(name, "");
         KnowledgeBase {
             update_service: format!("{name}/update_array"),
             propositions_service: format!("{name}/state/propositions"),
             functions_service: format!("{name}/state/functions"),
+            goals_service: format!("{name}/state/goals"),
             update: None,
             propositions: None,
             functions: None,
+            goals: None,
         }
     }
 
-    fn forget(&mut self) {
+    /// The service whose provider tells one knowledge base from the next.
+    pub(crate) fn update_service(&self) -> &str {
+        &self.update_service
+    }
+
+    pub(crate) fn forget(&mut self) {
         self.update = None;
         self.propositions = None;
         self.functions = None;
+        self.goals = None;
     }
 
-    async fn update(
+    pub(crate) async fn update(
         &mut self,
         node: &NodeHandle,
         request: &<KnowledgeUpdateServiceArray as RosServiceType>::Request,
@@ -589,65 +629,139 @@ impl KnowledgeBase {
     }
 
     /// Every fact and function the knowledge base holds.
-    async fn state(
+    pub(crate) async fn state(
         &mut self,
         node: &NodeHandle,
         stop: &mut watch::Receiver<bool>,
     ) -> Result<State, KbError> {
-        // An empty name asks for every attribute.
+        let facts = self.facts(node, stop).await?;
+        let functions = self.functions(node, stop).await?;
+        Ok(knowledge::state_of(&facts, &functions))
+    }
+
+    /// The knowledge base's fact items (an empty name asks for all).
+    pub(crate) async fn facts(
+        &mut self,
+        node: &NodeHandle,
+        stop: &mut watch::Receiver<bool>,
+    ) -> Result<Vec<KnowledgeItem>, KbError> {
         let all = GetAttributeServiceRequest::default();
-        let facts = call(
-            node,
-            &mut self.propositions,
-            &self.propositions_service,
-            &all,
-            stop,
-        )
-        .await?;
-        let functions = call(
-            node,
-            &mut self.functions,
-            &self.functions_service,
-            &all,
-            stop,
-        )
-        .await?;
-        Ok(knowledge::state_of(
-            &facts.attributes,
-            &functions.attributes,
-        ))
+        let service = &self.propositions_service;
+        Ok(call(node, &mut self.propositions, service, &all, stop)
+            .await?
+            .attributes)
+    }
+
+    /// The knowledge base's function items.
+    pub(crate) async fn functions(
+        &mut self,
+        node: &NodeHandle,
+        stop: &mut watch::Receiver<bool>,
+    ) -> Result<Vec<KnowledgeItem>, KbError> {
+        let all = GetAttributeServiceRequest::default();
+        let service = &self.functions_service;
+        Ok(call(node, &mut self.functions, service, &all, stop)
+            .await?
+            .attributes)
+    }
+
+    /// The knowledge base's goal items.
+    pub(crate) async fn goals(
+        &mut self,
+        node: &NodeHandle,
+        stop: &mut watch::Receiver<bool>,
+    ) -> Result<Vec<KnowledgeItem>, KbError> {
+        let all = GetAttributeServiceRequest::default();
+        let service = &self.goals_service;
+        Ok(call(node, &mut self.goals, service, &all, stop)
+            .await?
+            .attributes)
     }
 }
 
 /// One service call, reconnecting and retrying with backoff. A retried
 /// update may be applied twice if only its answer was lost; facts and
 /// assignments do not mind, an increase would count twice.
-async fn call<T: RosServiceType>(
+pub(crate) async fn call<T: RosServiceType>(
     node: &NodeHandle,
     slot: &mut Option<ServiceClient<T>>,
     service: &str,
     request: &T::Request,
     stop: &mut watch::Receiver<bool>,
 ) -> Result<T::Response, KbError> {
+    let retry = Retry {
+        retries: KB_RETRIES,
+        refusals: true,
+        timeout: CALL_TIMEOUT,
+    };
+    call_with(node, slot, service, request, stop, retry)
+        .await
+        .map_err(|err| match err {
+            CallError::Stopped => KbError::Stopped,
+            CallError::Refused(message) | CallError::GaveUp(message) => KbError::GaveUp(message),
+        })
+}
+
+/// How [`call_with`] retries.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Retry {
+    /// Attempts after the first.
+    pub(crate) retries: u32,
+    /// Whether a provider's "false" (ROS's failure response) is retried too,
+    /// or is an answer.
+    pub(crate) refusals: bool,
+    /// How long one attempt may take.
+    pub(crate) timeout: Duration,
+}
+
+/// Why [`call_with`] has no response.
+#[derive(Debug)]
+pub(crate) enum CallError {
+    Stopped,
+    /// The provider answered with a failure (its handler returned false).
+    Refused(String),
+    GaveUp(String),
+}
+
+/// roslibrust reports a provider's failure response as an IO error with
+/// this text (`service_client.rs`), as opposed to a lost connection.
+const FAILURE_RESPONSE: &str = "Failure response from service server";
+
+/// One service call, reconnecting and retrying with backoff as `retry` says.
+pub(crate) async fn call_with<T: RosServiceType>(
+    node: &NodeHandle,
+    slot: &mut Option<ServiceClient<T>>,
+    service: &str,
+    request: &T::Request,
+    stop: &mut watch::Receiver<bool>,
+    retry: Retry,
+) -> Result<T::Response, CallError> {
     let mut backoff = Backoff::new(Duration::from_millis(250), Duration::from_secs(4));
     loop {
         let attempt = async {
-            let client = match slot {
-                Some(client) => client,
-                None => slot.insert(
-                    node.service_client::<T>(service)
-                        .await
-                        .map_err(|it| format!("cannot connect ({it}; is it advertised?)"))?,
-                ),
-            };
-            client
-                .call(request)
-                .await
-                .map_err(|it| format!("call failed ({it})"))
+            let client =
+                match slot {
+                    Some(client) => client,
+                    None => slot.insert(node.service_client::<T>(service).await.map_err(|it| {
+                        (false, format!("cannot connect ({it}; is it advertised?)"))
+                    })?),
+                };
+            client.call(request).await.map_err(|it| {
+                let text = it.to_string();
+                (
+                    text.contains(FAILURE_RESPONSE),
+                    format!("call failed ({text})"),
+                )
+            })
         };
-        let result = tokio::time::timeout(CALL_TIMEOUT, attempt)
+        let result = tokio::time::timeout(retry.timeout, attempt)
             .await
-            .unwrap_or_else(|_| Err(format!("no answer within {} s", CALL_TIMEOUT.as_secs())));
+            .unwrap_or_else(|_| {
+                Err((
+                    false,
+                    format!("no answer within {} s", retry.timeout.as_secs()),
+                ))
+            });
         match result {
             Ok(response) => {
                 if backoff.attempts() > 0 {
@@ -655,19 +769,27 @@ async fn call<T: RosServiceType>(
                 }
                 return Ok(response);
             }
-            Err(err) => {
+            Err((refused, err)) => {
                 *slot = None;
-                if backoff.attempts() >= KB_RETRIES {
-                    return Err(KbError::GaveUp(format!(
+                if refused && !retry.refusals {
+                    return Err(CallError::Refused(format!("{service}: {err}")));
+                }
+                if backoff.attempts() >= retry.retries {
+                    let message = format!(
                         "{service}: {err} (gave up after {} attempts)",
-                        KB_RETRIES + 1
-                    )));
+                        retry.retries + 1
+                    );
+                    return Err(if refused {
+                        CallError::Refused(message)
+                    } else {
+                        CallError::GaveUp(message)
+                    });
                 }
                 let delay = backoff.next_delay();
                 log::warn!("{service}: {err}; retrying in {:.2} s", delay.as_secs_f64());
                 pause(delay, stop)
                     .await
-                    .map_err(|Stopped| KbError::Stopped)?;
+                    .map_err(|Stopped| CallError::Stopped)?;
             }
         }
     }

@@ -108,6 +108,28 @@ fn vendored_types_have_rosplans_md5_sums() {
         GetAttributeService::MD5SUM,
         "3cc82ef324f36bd679ecec445033047e"
     );
+    // The planning system's services `ros adkra` calls.
+    assert_eq!(
+        crate::msg::rosplan_dispatch_msgs::DispatchService::MD5SUM,
+        "7e14a3412cb82ba736fcf0fad2853ed3"
+    );
+    assert_eq!(
+        crate::msg::rosplan_dispatch_msgs::PlanningService::MD5SUM,
+        "b620a1e7a07d465aa5a10fe0ee615756"
+    );
+    assert_eq!(
+        crate::msg::std_srvs::Empty::MD5SUM,
+        "d41d8cd98f00b204e9800998ecf8427e"
+    );
+    // The topics it hears the planning system's results on.
+    assert_eq!(
+        crate::msg::rosplan_dispatch_msgs::CompletePlan::DESCRIPTION.md5sum,
+        "18e478092c6dc720696935108af2bf4d"
+    );
+    assert_eq!(
+        crate::msg::std_msgs::String::DESCRIPTION.md5sum,
+        "992ce8a1687cec8c8bd883ec73ca41d1"
+    );
 }
 
 #[test]
@@ -554,4 +576,526 @@ fn backoff_doubles_up_to_its_cap_and_resets() {
     assert_eq!(backoff.attempts(), 5);
     backoff.reset();
     assert_eq!(backoff.next_delay().as_millis(), 500);
+}
+
+// ---------------------------------------------------------------------------
+// ros adkra: pairing dispatches with feedback, recording, refining
+
+mod closed_loop {
+    use std::collections::BTreeMap;
+    use std::path::PathBuf;
+
+    use adkra::experience::{Execution, FluentKey, Outcome};
+    use nao_exec::exec::ActionDispatch;
+    use nao_exec::experiment::kitchen;
+
+    use super::{msg, KITCHEN_P01};
+    use crate::dispatch::{convert, Served};
+    use crate::msg::diagnostic_msgs::KeyValue;
+    use crate::msg::rosplan_dispatch_msgs::ActionFeedback;
+    use crate::msg::rosplan_knowledge_msgs::{
+        KnowledgeItem, KnowledgeUpdateServiceArrayRequest as UpdateRequest,
+    };
+    use crate::refinement::{
+        bound_request, describe, state_problem, Learner, LearnerError, LearnerInputs, ReplanBudget,
+    };
+    use crate::tracker::{
+        execution, final_outcome, needed_fluents, observed, DispatchSeen, FeedbackSeen, Pending,
+        Tracker,
+    };
+
+    fn key(text: &str) -> FluentKey {
+        text.parse().unwrap()
+    }
+
+    fn feedback(id: i32, status: i32) -> ActionFeedback {
+        ActionFeedback {
+            action_id: id,
+            status,
+            ..ActionFeedback::default()
+        }
+    }
+
+    fn grip_from(stand: &str) -> crate::msg::rosplan_dispatch_msgs::ActionDispatch {
+        msg(
+            1,
+            "grip",
+            &[
+                ("r", "nao"),
+                ("obj", "redcup"),
+                ("waypoint1", stand),
+                ("waypoint2", "wp1"),
+                ("g", "grp"),
+            ],
+        )
+    }
+
+    fn converted(msg: &crate::msg::rosplan_dispatch_msgs::ActionDispatch) -> ActionDispatch {
+        let domain = kitchen::parse_domain_text(kitchen::KB_DOMAIN).unwrap();
+        convert(msg, &Served::new(&domain, &["goto", "grip"])).unwrap()
+    }
+
+    fn pending(dispatch: ActionDispatch) -> Pending {
+        Pending {
+            dispatch,
+            needed: Vec::new(),
+            planned: BTreeMap::new(),
+            kb_version: None,
+        }
+    }
+
+    fn function(name: &str, args: &[&str], value: f64) -> KnowledgeItem {
+        KnowledgeItem {
+            knowledge_type: KnowledgeItem::FUNCTION,
+            attribute_name: name.to_owned(),
+            values: args
+                .iter()
+                .map(|it| KeyValue {
+                    key: String::new(),
+                    value: (*it).to_owned(),
+                })
+                .collect(),
+            function_value: value,
+            ..KnowledgeItem::default()
+        }
+    }
+
+    fn fact(name: &str, args: &[&str]) -> KnowledgeItem {
+        KnowledgeItem {
+            knowledge_type: KnowledgeItem::FACT,
+            ..function(name, args, 0.0)
+        }
+    }
+
+    #[test]
+    fn only_success_and_failure_end_an_action() {
+        assert_eq!(final_outcome(2), Some(Outcome::Succeeded));
+        assert_eq!(final_outcome(10), Some(Outcome::Failed));
+        // Precondition false, enabled/dispatched, the start-state statuses.
+        for status in [0, 1, 3, 4, 7] {
+            assert_eq!(final_outcome(status), None, "{status}");
+        }
+    }
+
+    #[test]
+    fn feedback_ends_the_last_dispatch_of_its_action_id() {
+        let mut tracker = Tracker::default();
+        tracker.connected();
+        let grip = grip_from("wp2");
+        assert_eq!(tracker.dispatch(&grip), DispatchSeen::New);
+        assert_eq!(tracker.insert(1, pending(converted(&grip))), None);
+        assert_eq!(tracker.feedback(&feedback(1, 1)), FeedbackSeen::NotFinal);
+        assert_eq!(tracker.n_pending(), 1);
+        let FeedbackSeen::Finished(done, outcome) = tracker.feedback(&feedback(1, 10)) else {
+            panic!("the failure ends dispatch 1");
+        };
+        assert_eq!(outcome, Outcome::Failed);
+        assert_eq!(done.dispatch.to_pddl(), "(grip nao redcup wp2 wp1 grp)");
+        assert_eq!(tracker.n_pending(), 0);
+        // Once more, or for an id never dispatched: nobody waits for it.
+        assert_eq!(tracker.feedback(&feedback(1, 10)), FeedbackSeen::Unknown);
+        assert_eq!(tracker.feedback(&feedback(5, 2)), FeedbackSeen::Unknown);
+    }
+
+    #[test]
+    fn a_dispatch_under_a_waiting_id_hands_back_the_unanswered_one() {
+        let mut tracker = Tracker::default();
+        let grip = grip_from("wp2");
+        tracker.insert(1, pending(converted(&grip)));
+        let other = converted(&grip_from("wp4"));
+        let lost = tracker.insert(1, pending(other)).unwrap();
+        assert_eq!(lost.dispatch.to_pddl(), "(grip nao redcup wp2 wp1 grp)");
+        assert_eq!(tracker.drain().len(), 1);
+        assert_eq!(tracker.n_pending(), 0);
+    }
+
+    #[test]
+    fn latched_messages_heard_again_on_a_new_connection_are_replays() {
+        let mut tracker = Tracker::default();
+        tracker.connected();
+        let grip = grip_from("wp2");
+        assert_eq!(tracker.dispatch(&grip), DispatchSeen::New);
+        tracker.insert(1, pending(converted(&grip)));
+        assert!(matches!(
+            tracker.feedback(&feedback(1, 10)),
+            FeedbackSeen::Finished(..)
+        ));
+        // Reconnected: the latched last dispatch and feedback come again.
+        tracker.connected();
+        assert_eq!(tracker.dispatch(&grip), DispatchSeen::Replayed);
+        assert_eq!(tracker.feedback(&feedback(1, 10)), FeedbackSeen::Replayed);
+        // Past the first message of the connection, a repeat is real.
+        assert_eq!(tracker.dispatch(&grip), DispatchSeen::New);
+        tracker.insert(1, pending(converted(&grip)));
+        assert!(matches!(
+            tracker.feedback(&feedback(1, 10)),
+            FeedbackSeen::Finished(..)
+        ));
+        // A different first message is no replay; nor is a feedback a new
+        // dispatch waits for, even one repeating the last.
+        tracker.connected();
+        let other = grip_from("wp4");
+        assert_eq!(tracker.dispatch(&other), DispatchSeen::New);
+        tracker.insert(1, pending(converted(&other)));
+        assert!(matches!(
+            tracker.feedback(&feedback(1, 10)),
+            FeedbackSeen::Finished(..)
+        ));
+    }
+
+    #[test]
+    fn a_plan_parsed_without_the_knowledge_base_is_not_dispatched() {
+        let domain = kitchen::parse_domain_text(kitchen::KB_DOMAIN).unwrap();
+        let served = Served::new(&domain, &["goto", "grip"]);
+        let goto = msg(0, "goto", &[("r", "nao"), ("from", "wp0"), ("to", "wp4")]);
+        let plan = [goto.clone(), grip_from("wp4")];
+        assert_eq!(crate::dispatch::check_plan(&plan, &served), Ok(()));
+        assert_eq!(crate::dispatch::check_plan(&[], &served), Ok(()));
+        // ROSPlan's parser keys parameters by asking the knowledge base.
+        let unkeyed = msg(0, "goto", &[]);
+        let err = crate::dispatch::check_plan(&[unkeyed, grip_from("wp4")], &served).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "malformed dispatch of `goto`: missing parameter `r`"
+        );
+        let dance = msg(1, "dance", &[]);
+        assert!(crate::dispatch::check_plan(&[goto, dance], &served).is_err());
+    }
+
+    #[test]
+    fn a_grip_needs_its_sensed_distance_and_angle() {
+        let domain = kitchen::parse_domain_text(kitchen::KB_DOMAIN).unwrap();
+        let mut functions = adkra::attributes::ObservedFunctions::default();
+        functions
+            .0
+            .extend(["dist_to".to_owned(), "hwangle".to_owned()]);
+        let attributes = adkra::attributes::DomainAttributes::extract(&domain, &functions);
+        let observed_functions = functions.0.clone();
+        let grip = converted(&grip_from("wp2"));
+        assert_eq!(
+            needed_fluents(&attributes, &observed_functions, &grip),
+            [key("(dist_to wp2 wp1)"), key("(hwangle nao)")]
+        );
+        let goto = converted(&msg(
+            0,
+            "goto",
+            &[("r", "nao"), ("from", "wp0"), ("to", "wp2")],
+        ));
+        assert!(needed_fluents(&attributes, &observed_functions, &goto).is_empty());
+        // Only what is sensed: the bounds are knowledge, not readings.
+        let only_angle = ["hwangle".to_owned()].into_iter().collect();
+        assert_eq!(
+            needed_fluents(&attributes, &only_angle, &grip),
+            [key("(hwangle nao)")]
+        );
+    }
+
+    #[test]
+    fn observed_values_are_the_needed_function_items() {
+        let items = [
+            function("dist_to", &["wp2", "wp1"], 26.0),
+            function("dist_to", &["wp4", "wp1"], 19.0),
+            function("hwangle", &["nao"], -8.0),
+            function("maxdis", &["grp"], 27.0),
+            fact("dist_to", &["wp2", "wp1"]),
+        ];
+        let needed = [key("(dist_to wp2 wp1)"), key("(hwangle nao)")];
+        let values = observed(&items, &needed);
+        assert_eq!(
+            values.into_iter().collect::<Vec<_>>(),
+            [
+                (key("(dist_to wp2 wp1)"), 26.0),
+                (key("(hwangle nao)"), -8.0)
+            ]
+        );
+    }
+
+    #[test]
+    fn an_execution_records_what_was_sensed_not_what_was_planned() {
+        let mut waiting = pending(converted(&grip_from("wp2")));
+        waiting.needed = vec![key("(dist_to wp2 wp1)"), key("(hwangle nao)")];
+        waiting.planned.insert(key("(dist_to wp2 wp1)"), 25.0);
+        waiting.planned.insert(key("(hwangle nao)"), -10.0);
+        // The knowledge base lost the angle before the second read.
+        let sensed: BTreeMap<FluentKey, f64> = [(key("(dist_to wp2 wp1)"), 26.0)].into();
+        let record = execution(&waiting, Outcome::Failed, &sensed, 12.5);
+        assert_eq!(record.action, "grip");
+        assert_eq!(record.args, ["nao", "redcup", "wp2", "wp1", "grp"]);
+        assert_eq!(record.outcome, Outcome::Failed);
+        assert_eq!(record.observed, sensed);
+        assert_eq!(record.time, Some(12.5));
+    }
+
+    /// A store file of its own for one test (two connections need a file).
+    fn store_path(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("ros-unit-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir.join("exp.db")
+    }
+
+    fn grip_execution(stand: &str, distance: f64, angle: f64, outcome: Outcome) -> Execution {
+        Execution {
+            id: None,
+            action: "grip".into(),
+            args: ["nao", "redcup", stand, "wp1", "grp"]
+                .map(String::from)
+                .into(),
+            outcome,
+            observed: [
+                (key(&format!("(dist_to {stand} wp1)")), distance),
+                (key("(hwangle nao)"), angle),
+            ]
+            .into(),
+            time: None,
+            kb_version: None,
+        }
+    }
+
+    fn inputs(domain_text: &str, problem_text: &str) -> LearnerInputs {
+        LearnerInputs {
+            domain: kitchen::parse_domain_text(domain_text).unwrap(),
+            problem: kitchen::parse_problem_text(problem_text).unwrap(),
+            domain_text: domain_text.to_owned(),
+            problem_text: problem_text.to_owned(),
+            config: adkra::Config {
+                observed: vec!["dist_to".into(), "hwangle".into()],
+                ..adkra::Config::default()
+            },
+        }
+    }
+
+    /// A store holding five successful grips, 16 to 22 cm at -8 deg.
+    fn store_with_successes(name: &str) -> PathBuf {
+        let path = store_path(name);
+        let mut store = adkra::store::ExperienceStore::open(&path).unwrap();
+        for distance in [16.0, 18.0, 19.0, 21.0, 22.0] {
+            store
+                .insert_execution(&grip_execution("wp4", distance, -8.0, Outcome::Succeeded))
+                .unwrap();
+        }
+        path
+    }
+
+    #[test]
+    fn a_failed_grip_is_stored_then_refines_the_distance_bound() {
+        let path = store_with_successes("refines");
+        let (mut learner, history) =
+            Learner::new(inputs(kitchen::KB_DOMAIN, KITCHEN_P01), &path).unwrap();
+        assert_eq!(history.replayed, 5);
+        assert!(history.skipped.is_empty());
+        let failure = learner
+            .record(grip_execution("wp2", 26.0, -8.0, Outcome::Failed))
+            .unwrap();
+        assert_eq!(failure.id.map(|it| it.0), Some(6));
+        let learned = learner.learn(&failure).unwrap();
+        assert!(learned.changed);
+        assert!(!learned.domain_changed);
+        let lines: Vec<String> = learned.events.iter().filter_map(describe).collect();
+        assert_eq!(
+            lines,
+            [
+                "anomalous (dist_to ?waypoint1 ?waypoint2) = 26",
+                "refinement: (maxdis grp) 27 -> 25 [temporary] (paper learner: outlier 26 of \
+                 `(dist_to ?waypoint1 ?waypoint2)`, nearest success 22)",
+            ]
+        );
+        assert_eq!(learner.bound_assignments(), [(key("(maxdis grp)"), 25.0)]);
+        let texts = learner.refined_texts().unwrap();
+        assert!(
+            texts.problem.contains("(= (maxdis grp) 25)"),
+            "{}",
+            texts.problem
+        );
+        assert_eq!(texts.domain, kitchen::KB_DOMAIN);
+        let (request, undeclared) = bound_request(learner.domain(), &learner.bound_assignments());
+        assert!(undeclared.is_empty());
+        assert_eq!(request.update_type, [UpdateRequest::ADD_KNOWLEDGE]);
+        let item = &request.knowledge[0];
+        assert_eq!(
+            (
+                item.knowledge_type,
+                item.attribute_name.as_str(),
+                item.values[0].key.as_str(),
+                item.values[0].value.as_str(),
+                item.assign_op,
+                item.function_value
+            ),
+            (
+                KnowledgeItem::FUNCTION,
+                "maxdis",
+                "grp",
+                "grp",
+                KnowledgeItem::AP_ASSIGN,
+                25.0
+            )
+        );
+        // The store holds the failure and the refinement that came of it.
+        let store = adkra::store::ExperienceStore::open_read_only(&path).unwrap();
+        let stored = store.execution(failure.id.unwrap()).unwrap();
+        assert_eq!(stored.outcome, Outcome::Failed);
+        let refinements = store.refinements().unwrap();
+        assert_eq!(refinements.len(), 1);
+        assert_eq!(refinements[0].spec.execution, failure.id);
+    }
+
+    #[test]
+    fn a_success_the_refined_bound_admits_confirms_it() {
+        let path = store_with_successes("confirms");
+        let (mut learner, _) =
+            Learner::new(inputs(kitchen::KB_DOMAIN, KITCHEN_P01), &path).unwrap();
+        let failure = learner
+            .record(grip_execution("wp2", 26.0, -8.0, Outcome::Failed))
+            .unwrap();
+        learner.learn(&failure).unwrap();
+        let success = learner
+            .record(grip_execution("wp4", 19.0, -8.0, Outcome::Succeeded))
+            .unwrap();
+        let learned = learner.learn(&success).unwrap();
+        let lines: Vec<String> = learned.events.iter().filter_map(describe).collect();
+        assert_eq!(lines.len(), 1, "{lines:?}");
+        assert!(lines[0].contains("[confirmed]"), "{lines:?}");
+        assert_eq!(learner.bound_assignments(), [(key("(maxdis grp)"), 25.0)]);
+    }
+
+    #[test]
+    fn a_refined_domain_number_is_a_domain_change() {
+        let domain = kitchen::KB_DOMAIN.replace(
+            "(< (dist_to ?waypoint1 ?waypoint2) (maxdis ?g))",
+            "(< (dist_to ?waypoint1 ?waypoint2) 27)",
+        );
+        assert_ne!(domain, kitchen::KB_DOMAIN);
+        let path = store_with_successes("domain-number");
+        let (mut learner, _) = Learner::new(inputs(&domain, KITCHEN_P01), &path).unwrap();
+        let failure = learner
+            .record(grip_execution("wp2", 26.0, -8.0, Outcome::Failed))
+            .unwrap();
+        let learned = learner.learn(&failure).unwrap();
+        assert!(learned.changed && learned.domain_changed);
+        assert!(learner.bound_assignments().is_empty());
+        assert_eq!(learner.domain_changes().len(), 1);
+        let texts = learner.refined_texts().unwrap();
+        assert!(
+            texts
+                .domain
+                .contains("(< (dist_to ?waypoint1 ?waypoint2) 25)"),
+            "{}",
+            texts.domain
+        );
+    }
+
+    #[test]
+    fn nothing_observed_is_refused() {
+        let path = store_path("nothing-observed");
+        let mut inputs = inputs(kitchen::KB_DOMAIN, KITCHEN_P01);
+        inputs.config.observed.clear();
+        let err = Learner::new(inputs, &path).err().unwrap();
+        assert!(matches!(err, LearnerError::NothingObserved), "{err}");
+    }
+
+    #[test]
+    fn stored_executions_of_another_domain_are_skipped() {
+        let path = store_with_successes("skipped");
+        let mut store = adkra::store::ExperienceStore::open(&path).unwrap();
+        let mut dance = grip_execution("wp4", 19.0, -8.0, Outcome::Succeeded);
+        dance.action = "dance".into();
+        store.insert_execution(&dance).unwrap();
+        let (_, history) = Learner::new(inputs(kitchen::KB_DOMAIN, KITCHEN_P01), &path).unwrap();
+        assert_eq!(history.replayed, 5);
+        assert_eq!(history.skipped.len(), 1);
+        assert!(
+            history.skipped[0].1.contains("dance"),
+            "{:?}",
+            history.skipped
+        );
+    }
+
+    #[test]
+    fn the_state_problem_is_the_knowledge_base_with_the_refined_bounds() {
+        let domain = kitchen::parse_domain_text(kitchen::KB_DOMAIN).unwrap();
+        let problem = kitchen::parse_problem_text(KITCHEN_P01).unwrap();
+        let facts = [
+            fact("atrobby", &["nao", "wp2"]),
+            fact("pos", &["redcup", "wp1"]),
+            KnowledgeItem {
+                is_negative: true,
+                ..fact("free", &["nao", "grp"])
+            },
+        ];
+        let functions = [
+            function("dist_to", &["wp2", "wp1"], 26.0),
+            function("maxdis", &["grp"], 27.0),
+            function("hwangle", &["nao"], -8.5),
+            // Written by someone the domain does not know.
+            function("battery", &["nao"], 80.0),
+        ];
+        let goals = [fact("carry", &["nao", "redcup", "grp"])];
+        let bounds = [(key("(maxdis grp)"), 25.0)];
+        let text = state_problem(&domain, &problem, &facts, &functions, &goals, &bounds).unwrap();
+        assert!(
+            text.starts_with("; The knowledge base's state when"),
+            "{text}"
+        );
+        assert!(
+            !text.contains("Figure"),
+            "p01's comments are not about this state:\n{text}"
+        );
+        let parsed = kitchen::parse_problem_text(&text).unwrap();
+        assert_eq!(parsed.name.text, problem.name.text);
+        let objects = |problem: &pddl_parse::ast::Problem| {
+            let names: Vec<String> = problem.objects.iter().map(|it| it.name.key()).collect();
+            names
+        };
+        assert_eq!(objects(&parsed), objects(&problem));
+        let init: Vec<String> = parsed
+            .init
+            .iter()
+            .map(pddl_parse::print::print_init_element)
+            .collect();
+        assert_eq!(
+            init,
+            [
+                "(atrobby nao wp2)",
+                "(pos redcup wp1)",
+                "(= (dist_to wp2 wp1) 26)",
+                "(= (hwangle nao) -8.5)",
+                "(= (maxdis grp) 25)",
+            ]
+        );
+        let goal = pddl_parse::print::print_gd(parsed.goal.as_ref().unwrap());
+        assert_eq!(goal, "(and (carry nao redcup grp))");
+        // No goal in the knowledge base: the problem's stays.
+        let text = state_problem(&domain, &problem, &facts, &functions, &[], &bounds).unwrap();
+        let parsed = kitchen::parse_problem_text(&text).unwrap();
+        assert_eq!(
+            pddl_parse::print::print_gd(parsed.goal.as_ref().unwrap()),
+            "(carry nao redcup grp)"
+        );
+    }
+
+    #[test]
+    fn a_state_pddl_cannot_say_is_refused() {
+        let domain = kitchen::parse_domain_text(kitchen::KB_DOMAIN).unwrap();
+        let problem = kitchen::parse_problem_text(KITCHEN_P01).unwrap();
+        let facts = [fact("atrobby", &["nao", "wp 2"])];
+        assert!(state_problem(&domain, &problem, &facts, &[], &[], &[]).is_err());
+        let functions = [function("hwangle", &["nao"], f64::NAN)];
+        let err = state_problem(&domain, &problem, &[], &functions, &[], &[]).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "the knowledge base's state as a problem: (hwangle nao) is NaN"
+        );
+    }
+
+    #[test]
+    fn a_task_has_its_replans_and_no_more() {
+        let mut budget = ReplanBudget::new(2);
+        assert!(budget.take());
+        assert!(budget.take());
+        assert!(!budget.take());
+        assert_eq!(budget.used(), 2);
+        budget.reset();
+        assert!(budget.take());
+        assert!(!ReplanBudget::new(0).take());
+    }
 }

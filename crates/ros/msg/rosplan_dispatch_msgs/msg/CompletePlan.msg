@@ -1,0 +1,2 @@
+#completePlan message
+ActionDispatch[] plan
