@@ -77,7 +77,7 @@ pub enum Command {
         #[command(subcommand)]
         command: crate::cmd::nao::NaoCommand,
     },
-    /// ROS 1 nodes: the simulated NAO as a ROSPlan action interface.
+    /// ROS 1 nodes: the simulated NAO as a ROSPlan action interface, ADKRA over ROSPlan.
     Ros {
         #[command(subcommand)]
         command: crate::cmd::ros::RosCommand,
