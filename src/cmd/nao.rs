@@ -19,7 +19,7 @@ use crate::fsutil::write_atomic;
 use crate::load::Loaded;
 
 /// The world `serve` uses without `--problem`: the paper's Figure 11 task.
-const DEFAULT_PROBLEM: &str = include_str!("../../corpus/nao-kitchen/p01.pddl");
+pub(crate) const DEFAULT_PROBLEM: &str = include_str!("../../corpus/nao-kitchen/p01.pddl");
 
 #[derive(Debug, Subcommand)]
 pub enum NaoCommand {
@@ -114,15 +114,24 @@ fn idle_timeout_from(seconds: f64) -> Result<Option<Duration>, CliError> {
     })
 }
 
-fn run_serve(
-    host: &str,
-    port: u16,
+/// The simulated kitchen a command serves: the domain and problem (the
+/// corpus kitchen's without files), the world they place, and the simulator
+/// on it with exact or noisy sensors.
+pub(crate) struct SimulatedKitchen {
+    pub domain: pddl_parse::Domain,
+    pub problem: pddl_parse::Problem,
+    pub world: KitchenWorld,
+    pub robot: NaoBackend<NaoSim>,
+}
+
+/// Loads the files (reporting their errors: `Ok(None)`) and builds the
+/// simulator, for `nao serve` and `ros nao`.
+pub(crate) fn simulated_kitchen(
     domain_path: Option<&PathBuf>,
     problem_path: Option<&PathBuf>,
     noisy: bool,
     seed: u64,
-    idle_timeout: Option<Duration>,
-) -> Result<ExitCode, CliError> {
+) -> Result<Option<SimulatedKitchen>, CliError> {
     let model_error = |message: String| CliError::Message {
         message,
         code: exit::INPUT,
@@ -142,7 +151,7 @@ fn run_serve(
     };
     if loaded.has_errors() {
         loaded.report();
-        return Ok(ExitCode::from(exit::INPUT));
+        return Ok(None);
     }
     let world = KitchenWorld::from_problem(&domain, &problem)
         .map_err(|err| model_error(err.to_string()))?;
@@ -151,10 +160,32 @@ fn run_serve(
     } else {
         SensorConfig::exact(seed)
     };
-    let mut robot = NaoBackend::new(
+    let robot = NaoBackend::new(
         NaoSim::new(SceneConfig::calibrated(), sensors),
         world.clone(),
     );
+    Ok(Some(SimulatedKitchen {
+        domain,
+        problem,
+        world,
+        robot,
+    }))
+}
+
+fn run_serve(
+    host: &str,
+    port: u16,
+    domain_path: Option<&PathBuf>,
+    problem_path: Option<&PathBuf>,
+    noisy: bool,
+    seed: u64,
+    idle_timeout: Option<Duration>,
+) -> Result<ExitCode, CliError> {
+    let Some(kitchen) = simulated_kitchen(domain_path, problem_path, noisy, seed)? else {
+        return Ok(ExitCode::from(exit::INPUT));
+    };
+    let world = kitchen.world;
+    let mut robot = kitchen.robot;
     let listener = TcpListener::bind((host, port)).map_err(|err| CliError::Message {
         message: format!("cannot listen on {host}:{port}: {err}"),
         code: exit::INPUT,

@@ -7,10 +7,6 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::Subcommand;
-use nao_exec::backend::{KitchenWorld, NaoBackend};
-use nao_exec::sim::scene::SceneConfig;
-use nao_exec::sim::sensors::SensorConfig;
-use nao_exec::sim::NaoSim;
 use ros::adkra_node::{
     AdkraNodeConfig, RefinedFiles, DEFAULT_PARSING_INTERFACE, DEFAULT_PLANNER_INTERFACE,
     DEFAULT_PLAN_DISPATCHER, DEFAULT_PROBLEM_INTERFACE,
@@ -19,11 +15,10 @@ use ros::node::{DEFAULT_DISPATCH_TOPIC, DEFAULT_FEEDBACK_TOPIC, DEFAULT_KNOWLEDG
 use ros::refinement::{Learner, LearnerError, LearnerInputs};
 use ros::{NodeConfig, NodeError};
 
+use crate::cmd::nao::{simulated_kitchen, DEFAULT_PROBLEM};
 use crate::cmd::{exit, CliError};
 use crate::load::Loaded;
 
-/// The world without `--problem`, as for `nao serve`: the paper's Figure 11 task.
-const DEFAULT_PROBLEM: &str = include_str!("../../corpus/nao-kitchen/p01.pddl");
 /// The master without `--master` or `ROS_MASTER_URI`.
 const DEFAULT_MASTER: &str = "http://127.0.0.1:11311";
 
@@ -90,35 +85,10 @@ fn nao(args: &NaoArgs) -> Result<ExitCode, CliError> {
         knowledge_base,
         verbose,
     } = args;
-    let model_error = |message: String| CliError::Message {
-        message,
-        code: exit::INPUT,
-    };
-    let mut loaded = Loaded::default();
-    let domain = match domain {
-        Some(path) => loaded.domain(path)?.1,
-        None => nao_exec::experiment::kitchen::parse_domain_text(
-            nao_exec::experiment::kitchen::KB_DOMAIN,
-        )
-        .map_err(model_error)?,
-    };
-    let problem = match problem {
-        Some(path) => loaded.problem(path)?.1,
-        None => nao_exec::experiment::kitchen::parse_problem_text(DEFAULT_PROBLEM)
-            .map_err(model_error)?,
-    };
-    if loaded.has_errors() {
-        loaded.report();
+    let Some(kitchen) = simulated_kitchen(domain.as_ref(), problem.as_ref(), *noisy, *seed)? else {
         return Ok(ExitCode::from(exit::INPUT));
-    }
-    let world = KitchenWorld::from_problem(&domain, &problem)
-        .map_err(|err| model_error(err.to_string()))?;
-    let sensors = if *noisy {
-        SensorConfig::noisy(*seed)
-    } else {
-        SensorConfig::exact(*seed)
     };
-    let mut backend = NaoBackend::new(NaoSim::new(SceneConfig::calibrated(), sensors), world);
+    let (domain, problem, mut backend) = (kitchen.domain, kitchen.problem, kitchen.robot);
     let master_uri = master_uri(master.as_ref());
     let config = NodeConfig {
         master_uri,
