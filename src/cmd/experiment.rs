@@ -60,6 +60,21 @@ pub struct ExperimentArgs {
     /// attempted, more of them fail).
     #[arg(long, default_value_t = nao_exec::experiment::kitchen::DEFAULT_MARGIN_SD, value_parser = parse_margin_sd)]
     pub margin_sd: f64,
+    /// Run the kitchen scenarios through ROS 1: ROSPlan generates, plans
+    /// (with pddl-refine) and dispatches each task, `ros nao` executes it
+    /// and `ros adkra` learns (crates/ros/launch/experiment.launch starts
+    /// them all; docs/ROS.md).
+    #[arg(long)]
+    pub ros: bool,
+    /// With --ros: the ROS master [default: $ROS_MASTER_URI, else http://127.0.0.1:11311].
+    #[arg(long, value_name = "URI", requires = "ros")]
+    pub master: Option<String>,
+    /// With --ros: the `ros nao` node.
+    #[arg(long, value_name = "NODE", default_value = "nao_action_interface")]
+    pub nao_node: String,
+    /// With --ros: the `ros adkra` node.
+    #[arg(long, value_name = "NODE", default_value = "adkra")]
+    pub adkra_node: String,
 }
 
 fn parse_margin_sd(text: &str) -> Result<f64, String> {
@@ -141,6 +156,16 @@ fn select(text: &str) -> Result<Selection, CliError> {
 pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
     let started = Instant::now();
     let selection = select(&args.scenario)?;
+    if args.ros && !selection.benchmarks.is_empty() {
+        return Err(CliError::usage(
+            "--ros runs the kitchen scenarios only (the benchmarks run on the true-model backend)",
+        ));
+    }
+    if args.ros && args.robot == RobotArg::Truth {
+        return Err(CliError::usage(
+            "--ros drives the simulated NAO of `ros nao`; --robot truth runs in process only",
+        ));
+    }
     let benchmark_dir = args
         .benchmarks
         .clone()
@@ -185,6 +210,21 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
         ..planner::Config::default()
     };
 
+    let mut driver = if args.ros {
+        let config = ros::experiment::DriverConfig {
+            master_uri: crate::cmd::ros::master_uri(args.master.as_ref()),
+            nao_node: args.nao_node.clone(),
+            adkra_node: args.adkra_node.clone(),
+        };
+        Some(
+            ros::experiment::Driver::connect(&config).map_err(|message| CliError::Message {
+                message,
+                code: crate::cmd::exit::INPUT,
+            })?,
+        )
+    } else {
+        None
+    };
     let mut by_noise: Vec<(bool, Vec<ScenarioResult>)> = Vec::new();
     for &noise in noise_settings {
         let label = if noise { "noise-nao" } else { "noise-off" };
@@ -192,9 +232,6 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
         for &scenario in &selection.kitchen {
             progress.set_message(format!("{} ({label})", scenario.name()));
             let dir = args.out.join(label).join(scenario.name());
-            let (mut store, engine_store) = open_stores(&dir)?;
-            let mut engine_store = Some(engine_store);
-            let mut make_learner = learner_factory(&adkra_config, &mut engine_store);
             let config = KitchenConfig {
                 episodes: args.episodes,
                 seed: args.seed,
@@ -206,13 +243,34 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
                 planner: planner_config.clone(),
                 margin_sd: args.margin_sd,
             };
-            let result = run_kitchen(
-                scenario,
-                &config,
-                &mut make_learner,
-                Some(&mut store),
-                &mut |_, _| progress.inc(1),
-            )
+            let result = match &mut driver {
+                None => {
+                    let (mut store, engine_store) = open_stores(&dir)?;
+                    let mut engine_store = Some(engine_store);
+                    let mut make_learner = learner_factory(&adkra_config, &mut engine_store);
+                    run_kitchen(
+                        scenario,
+                        &config,
+                        &mut make_learner,
+                        Some(&mut store),
+                        &mut |_, _| progress.inc(1),
+                    )
+                }
+                Some(driver) => {
+                    // The ADKRA node opens the store, from its own working
+                    // directory.
+                    let store = std::path::absolute(fresh_store(&dir)?)
+                        .map_err(|err| CliError::io(&dir, err))?;
+                    ros::experiment::run_kitchen(
+                        driver,
+                        scenario,
+                        &config,
+                        &adkra_config,
+                        &store,
+                        &mut |_, _| progress.inc(1),
+                    )
+                }
+            }
             .map_err(experiment_error)?;
             write_scenario(&dir, &result)?;
             results.push(result);
@@ -253,6 +311,7 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
         "detector": format!("{:?}", args.detector).to_ascii_lowercase(),
         "robot": format!("{:?}", args.robot).to_ascii_lowercase(),
         "margin_sd": args.margin_sd,
+        "ros": args.ros,
     });
     // `scenarios` holds the first noise setting's kitchen rows and the
     // benchmarks; with `--noise both`, the noisy kitchen rows go to
@@ -321,9 +380,9 @@ fn progress_bar(total: u64) -> ProgressBar {
     bar
 }
 
-/// The experience database of one scenario, fresh: one connection for the
-/// executor's executions, one for the engine's KB versions and refinements.
-fn open_stores(dir: &Path) -> Result<(ExperienceStore, ExperienceStore), CliError> {
+/// The path of one scenario's experience database, the previous run's
+/// removed.
+fn fresh_store(dir: &Path) -> Result<PathBuf, CliError> {
     std::fs::create_dir_all(dir).map_err(|err| CliError::io(dir, err))?;
     let path = dir.join("experience.db");
     for suffix in ["", "-wal", "-shm"] {
@@ -332,6 +391,13 @@ fn open_stores(dir: &Path) -> Result<(ExperienceStore, ExperienceStore), CliErro
             std::fs::remove_file(&file).map_err(|err| CliError::io(&file, err))?;
         }
     }
+    Ok(path)
+}
+
+/// The experience database of one scenario, fresh: one connection for the
+/// executor's executions, one for the engine's KB versions and refinements.
+fn open_stores(dir: &Path) -> Result<(ExperienceStore, ExperienceStore), CliError> {
+    let path = fresh_store(dir)?;
     let open = |path: &Path| {
         ExperienceStore::open(path).map_err(|err| CliError::Message {
             message: format!("{}: {err}", path.display()),

@@ -10,8 +10,6 @@ use clap::Subcommand;
 use nao_exec::backend::{KitchenWorld, NaoBackend};
 use nao_exec::remote::{serve_with, ServeOptions};
 use nao_exec::sim::region::Grid;
-use nao_exec::sim::scene::SceneConfig;
-use nao_exec::sim::sensors::SensorConfig;
 use nao_exec::sim::NaoSim;
 
 use crate::cmd::{exit, CliError};
@@ -155,15 +153,8 @@ pub(crate) fn simulated_kitchen(
     }
     let world = KitchenWorld::from_problem(&domain, &problem)
         .map_err(|err| model_error(err.to_string()))?;
-    let sensors = if noisy {
-        SensorConfig::noisy(seed)
-    } else {
-        SensorConfig::exact(seed)
-    };
-    let robot = NaoBackend::new(
-        NaoSim::new(SceneConfig::calibrated(), sensors),
-        world.clone(),
-    );
+    let robot = nao_exec::experiment::simulated_nao(&domain, &problem, noisy, seed)
+        .map_err(|err| model_error(err.to_string()))?;
     Ok(Some(SimulatedKitchen {
         domain,
         problem,

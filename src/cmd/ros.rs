@@ -98,11 +98,19 @@ fn nao(args: &NaoArgs) -> Result<ExitCode, CliError> {
         knowledge_base: knowledge_base.clone(),
         verbose: *verbose,
     };
+    let reset_domain = domain.clone();
+    let reset = move |text: &str, noisy: bool, seed: u64| {
+        let problem = nao_exec::experiment::kitchen::parse_problem_text(text)?;
+        let robot = nao_exec::experiment::simulated_nao(&reset_domain, &problem, noisy, seed)
+            .map_err(|err| err.to_string())?;
+        Ok(Box::new(robot) as Box<dyn nao_exec::exec::Backend>)
+    };
     let robot = ros::node::Robot {
         domain: &domain,
         problem: &problem,
         backend: &mut backend,
         backend_actions: &ros::NAO_ACTIONS,
+        reset: Some(Box::new(reset)),
     };
     match ros::run(&config, robot) {
         Ok(()) => Ok(ExitCode::SUCCESS),
@@ -318,6 +326,7 @@ fn adkra(args: &AdkraArgs) -> Result<ExitCode, CliError> {
         domain_text,
         problem_text,
         config,
+        sensed: Vec::new(),
     };
     let (learner, history) = Learner::new(inputs, &args.experience).map_err(|err| match err {
         LearnerError::NothingObserved => CliError::usage(err.to_string()),
@@ -399,7 +408,7 @@ fn file_name(path: &Path) -> Result<String, CliError> {
         .ok_or_else(|| CliError::usage(format!("{}: not a file name", path.display())))
 }
 
-fn master_uri(master: Option<&String>) -> String {
+pub(crate) fn master_uri(master: Option<&String>) -> String {
     master
         .cloned()
         .or_else(|| std::env::var("ROS_MASTER_URI").ok())

@@ -24,12 +24,15 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use adkra::experience::{Execution, FluentKey, Outcome};
+use nao_exec::exec::{FeedbackStatus, Learning};
+use nao_exec::experiment::{kitchen, KnowledgeFunctions};
 use pddl_parse::ast::Domain;
-use roslibrust::ros1::{MasterClient, NodeHandle, ServiceClient, Subscriber};
-use tokio::sync::watch;
+use roslibrust::ros1::{MasterClient, NodeHandle, ServiceClient, ServiceServer, Subscriber};
+use tokio::sync::{mpsc, watch};
 use tokio::task::JoinHandle;
 use tokio::time::Instant;
 
+use crate::control::{self, AdkraCommand, KnowledgeWire, LearnMode, OutcomeWire, TaskWire};
 use crate::dispatch::{self, Refusal, Served};
 use crate::msg::rosplan_dispatch_msgs::{
     ActionDispatch as DispatchMsg, ActionFeedback as FeedbackMsg, CompletePlan, DispatchService,
@@ -163,6 +166,10 @@ pub fn run(
             tracker: Tracker::default(),
             budget: ReplanBudget::new(config.max_replans),
             replan: None,
+            fresh_task: false,
+            driven: None,
+            task: None,
+            mode: LearnMode::Learn,
             dispatching: None,
             planner_domain: None,
             kb: KnowledgeBase::new(&config.knowledge_base),
@@ -190,6 +197,9 @@ struct Connection {
     master: MasterClient,
     node_name: String,
     dispatch_topic: String,
+    /// `~control`, alive as long as the connection.
+    _control: ServiceServer,
+    requests: mpsc::UnboundedReceiver<control::Pending>,
 }
 
 impl Connection {
@@ -228,13 +238,14 @@ impl Connection {
                     .await
                     .map_err(|it| it.to_string())?,
             };
+            let control = control::advertise(&node, &format!("{node_name}/control")).await?;
             let client_uri = node.get_client_uri().await.map_err(|it| it.to_string())?;
             let master = MasterClient::new(&config.master_uri, client_uri, node_name.clone())
                 .await
                 .map_err(|it| it.to_string())?;
-            Ok::<_, String>((node, dispatches, feedback, handoffs, master))
+            Ok::<_, String>((node, dispatches, feedback, handoffs, control, master))
         };
-        let (node, dispatches, feedback, handoffs, master) =
+        let (node, dispatches, feedback, handoffs, (control, requests), master) =
             tokio::time::timeout(CONNECT_TIMEOUT, attempt)
                 .await
                 .map_err(|_| format!("no answer within {} s", CONNECT_TIMEOUT.as_secs()))??;
@@ -244,6 +255,8 @@ impl Connection {
             feedback,
             handoffs,
             master,
+            _control: control,
+            requests,
             dispatch_topic: global(&config.action_dispatch_topic, &node_name),
             node_name,
         })
@@ -340,8 +353,26 @@ impl Services {
 /// Why a replan did not get as far as dispatching.
 enum ReplanError {
     Stopped,
-    /// The task cannot go on (no plan, a service that stays away).
+    /// The task cannot go on (a service that stays away).
     Ends(String),
+    /// The planner found no plan; `proved`: it says none exists.
+    NoPlan {
+        proved: bool,
+    },
+}
+
+/// What a driver set with `begin` (see [`control`]).
+struct Driven {
+    knowledge: KnowledgeFunctions,
+}
+
+/// A task a driver asked for with `run-task`: answered when it ends.
+struct DrivenTask {
+    pending: control::Pending,
+    records: Vec<control::RecordWire>,
+    /// The goal was achieved: the answer waits (until then at most) for
+    /// the feedback still out.
+    ending: Option<(OutcomeWire, Instant)>,
 }
 
 struct Session<'a> {
@@ -354,6 +385,15 @@ struct Session<'a> {
     /// A replan is due: why, and not before when (a dispatch still waiting
     /// for its feedback gets a moment to finish).
     replan: Option<(String, Instant)>,
+    /// The due replan is a driven task's first plan (it takes no replan
+    /// from the budget).
+    fresh_task: bool,
+    /// Set by a driver's `begin`.
+    driven: Option<Driven>,
+    /// The driven task running.
+    task: Option<DrivenTask>,
+    /// How executions are learned from.
+    mode: LearnMode,
     /// `dispatch_plan` of a plan this node made, answered when it ends.
     dispatching: Option<JoinHandle<Result<DispatchServiceResponse, String>>>,
     /// The domain the knowledge base loaded (item keys follow it).
@@ -428,10 +468,18 @@ impl Session<'_> {
                 }
                 continue;
             }
-            let wake = self
-                .replan
-                .as_ref()
-                .map_or_else(|| Instant::now() + HEALTH_PERIOD, |(_, at)| *at);
+            self.finish_task_when_quiet();
+            let wake = [
+                self.replan.as_ref().map(|(_, at)| *at),
+                self.task
+                    .as_ref()
+                    .and_then(|it| it.ending.as_ref().map(|(_, at)| *at)),
+            ]
+            .into_iter()
+            .flatten()
+            .min();
+            let waiting = wake.is_some();
+            let wake = wake.unwrap_or_else(|| Instant::now() + HEALTH_PERIOD);
             tokio::select! {
                 msg = connection.dispatches.next() => match msg {
                     Some(Ok(msg)) => {
@@ -455,7 +503,12 @@ impl Session<'_> {
                     self.dispatching = None;
                     self.on_dispatch_done(done);
                 }
-                () = tokio::time::sleep_until(wake), if self.replan.is_some() => {}
+                () = tokio::time::sleep_until(wake), if waiting => {}
+                pending = control::next(&mut connection.requests) => {
+                    if self.on_control(connection, pending).await.is_err() {
+                        return Ended::Stopped;
+                    }
+                }
                 _ = health.tick() => {
                     let checked = node::check_registration(
                         &connection.node,
@@ -649,30 +702,61 @@ impl Session<'_> {
             id_text(&execution),
             values_text(&pending.planned, &sensed)
         );
-        self.learn(connection, &execution).await?;
+        let learning = match self.mode {
+            LearnMode::Learn => self.learn(connection, &execution).await?,
+            LearnMode::Record => {
+                if let Err(err) = self.learner.remember(&execution) {
+                    log::error!("execution {}: ADKRA: {err}", id_text(&execution));
+                }
+                Learning::default()
+            }
+            LearnMode::Store => Learning::default(),
+        };
+        if let Some(task) = &mut self.task {
+            let status = match outcome {
+                Outcome::Succeeded => FeedbackStatus::Achieved,
+                Outcome::Failed => FeedbackStatus::Failed,
+                Outcome::FailedUnknown => FeedbackStatus::FailedUnknown,
+            };
+            task.records.push(control::RecordWire {
+                dispatch: pending.dispatch.clone(),
+                feedback: control::feedback_of(
+                    pending.dispatch.action_id,
+                    status,
+                    sensed,
+                    control::causes_of(&msg.information),
+                ),
+                execution,
+                blamed: learning.blamed,
+                changed: learning.changed,
+            });
+        }
         if outcome == Outcome::Failed {
             self.schedule_replan(format!("{} failed", pending.dispatch.to_pddl()));
         }
         Ok(())
     }
 
+    /// Algorithm 1 on one execution, and what a change of knowledge means
+    /// for ROSPlan; what was learned.
     async fn learn(
         &mut self,
         connection: &Connection,
         execution: &Execution,
-    ) -> Result<(), Stopped> {
+    ) -> Result<Learning, Stopped> {
         let learned = match self.learner.learn(execution) {
             Ok(it) => it,
             Err(err) => {
                 log::error!("execution {}: ADKRA: {err}", id_text(execution));
-                return Ok(());
+                return Ok(Learning::default());
             }
         };
         for line in learned.events.iter().filter_map(refinement::describe) {
             log::info!("execution {}: {line}", id_text(execution));
         }
+        let learning = nao_exec::experiment::adkra_learner::learning_of(&learned.events);
         if !learned.changed {
-            return Ok(());
+            return Ok(learning);
         }
         match self.learner.refined_texts() {
             Ok(texts) => match self.files.write(&texts.domain, &texts.problem) {
@@ -688,7 +772,8 @@ impl Session<'_> {
         if learned.domain_changed {
             self.restart_knowledge_base(connection).await?;
         }
-        self.push_bounds(connection).await
+        self.push_bounds(connection).await?;
+        Ok(learning)
     }
 
     /// Every refined init bound into the knowledge base, as AP_ASSIGN of
@@ -799,14 +884,28 @@ impl Session<'_> {
                 return Ok(());
             }
         };
+        let why = format!("the domain changed ({})", changes.join("; "));
+        self.start_knowledge_base(connection, &command, &domain_path, &state_path, &why)
+            .await
+            .map(|_| ())
+    }
+
+    /// Runs the restart `command` on `domain_path` and `state_path` and
+    /// waits until a new knowledge base advertises its services; whether
+    /// one did.
+    async fn start_knowledge_base(
+        &mut self,
+        connection: &Connection,
+        command: &str,
+        domain_path: &Path,
+        state_path: &Path,
+        why: &str,
+    ) -> Result<bool, Stopped> {
         let before = connection.provider(self.kb.update_service()).await;
         let script = command
-            .replace("DOMAIN", &shell_quote(&domain_path))
-            .replace("PROBLEM", &shell_quote(&state_path));
-        log::info!(
-            "the domain changed ({}): restarting the knowledge base: {script}",
-            changes.join("; ")
-        );
+            .replace("DOMAIN", &shell_quote(domain_path))
+            .replace("PROBLEM", &shell_quote(state_path));
+        log::info!("{why}: restarting the knowledge base: {script}");
         // In the node's process group, so whoever stops the node stops the
         // knowledge base it started; never waited for (it may be the
         // knowledge base itself).
@@ -817,7 +916,7 @@ impl Session<'_> {
             .spawn();
         if let Err(err) = spawned {
             log::error!("cannot run the knowledge base restart command: {err}");
-            return Ok(());
+            return Ok(false);
         }
         let deadline = Instant::now() + KB_RESTART_TIMEOUT;
         loop {
@@ -831,19 +930,19 @@ impl Session<'_> {
                     self.kb.update_service(),
                     KB_RESTART_TIMEOUT.as_secs()
                 );
-                return Ok(());
+                return Ok(false);
             }
             pause(Duration::from_millis(200), &mut self.stop).await?;
         }
         self.kb.forget();
         self.kb_domain = self.learner.domain().clone();
-        self.planner_domain = Some(domain_path.clone());
+        self.planner_domain = Some(domain_path.to_path_buf());
         log::info!(
             "the knowledge base runs on {} from {}",
             domain_path.display(),
             state_path.display()
         );
-        Ok(())
+        Ok(true)
     }
 
     /// The knowledge base's state as a problem on the refined domain.
@@ -893,6 +992,9 @@ impl Session<'_> {
                     if self.budget.used() == 1 { "" } else { "s" }
                 );
                 self.budget.reset();
+                if let Some(task) = &mut self.task {
+                    task.ending = Some((OutcomeWire::Achieved, Instant::now() + FEEDBACK_GRACE));
+                }
             }
             Ok(Ok(response)) => {
                 log::info!(
@@ -923,28 +1025,38 @@ impl Session<'_> {
         for pending in self.tracker.drain() {
             self.lost(pending);
         }
-        if !self.budget.take() {
+        if std::mem::take(&mut self.fresh_task) {
+            log::info!("{reason}: planning");
+        } else if self.budget.take() {
+            log::info!(
+                "{reason}: replan {} of {}",
+                self.budget.used(),
+                self.budget.max()
+            );
+        } else {
             log::warn!(
                 "{reason}: giving up the task, its {} replan{} are spent",
                 self.budget.max(),
                 if self.budget.max() == 1 { "" } else { "s" }
             );
             self.budget.reset();
+            self.finish_task(OutcomeWire::GaveUp);
             return Ok(());
         }
-        log::info!(
-            "{reason}: replan {} of {}",
-            self.budget.used(),
-            self.budget.max()
-        );
-        match self.plan(connection).await {
-            Ok(()) => {}
+        let ended = match self.plan(connection).await {
+            Ok(()) => None,
             Err(ReplanError::Stopped) => return Err(Stopped),
-            Err(ReplanError::Ends(why)) => {
-                log::warn!("the task ends without its goal: {why}");
-                self.budget.reset();
-                return Ok(());
-            }
+            Err(ReplanError::Ends(why)) => Some(OutcomeWire::PlannerStopped(why)),
+            Err(ReplanError::NoPlan { proved: true }) => Some(OutcomeWire::Unsolvable),
+            Err(ReplanError::NoPlan { proved: false }) => Some(OutcomeWire::PlannerStopped(
+                "the planner found no plan".to_owned(),
+            )),
+        };
+        if let Some(outcome) = ended {
+            log::warn!("the task ends without its goal: {outcome:?}");
+            self.budget.reset();
+            self.finish_task(outcome);
+            return Ok(());
         }
         let node = connection.node.clone();
         let service = self.services.dispatch_plan.clone();
@@ -1036,7 +1148,7 @@ impl Session<'_> {
             refusals: false,
             timeout: PLANNING_TIMEOUT,
         };
-        let no_plan = || ReplanError::Ends("the planner found no plan".to_owned());
+        let no_plan = || ReplanError::NoPlan { proved: false };
         match &self.planner_domain {
             None => {
                 let service = self.services.planning.clone();
@@ -1075,7 +1187,14 @@ impl Session<'_> {
                 .await
                 .map_err(ends)?;
                 if !response.plan_found {
-                    return Err(no_plan());
+                    // ROSPlan says only "unsolvable"; the planner's own
+                    // output (`; reason: proved unsolvable`) tells a proof
+                    // from a limit.
+                    let output =
+                        std::fs::read_to_string(data.join("plan.pddl")).unwrap_or_default();
+                    return Err(ReplanError::NoPlan {
+                        proved: output.contains("proved unsolvable"),
+                    });
                 }
             }
         }
@@ -1115,6 +1234,247 @@ impl Session<'_> {
             .err()
             .map(|refusal| format!("the parsed plan cannot be dispatched: {refusal}")))
     }
+}
+
+impl Session<'_> {
+    /// A driver's request on `~control`; a `run-task` is answered when the
+    /// task ends.
+    async fn on_control(
+        &mut self,
+        connection: &mut Connection,
+        pending: control::Pending,
+    ) -> Result<(), Stopped> {
+        let command: AdkraCommand = match serde_json::from_str(&pending.request) {
+            Ok(it) => it,
+            Err(err) => {
+                pending.answer(Err(format!("not a request of this node: {err}")));
+                return Ok(());
+            }
+        };
+        if self.task.is_some() || self.dispatching.is_some() || self.replan.is_some() {
+            pending.answer(Err("a task is running; ask again when it ends".to_owned()));
+            return Ok(());
+        }
+        match command {
+            AdkraCommand::Begin {
+                store,
+                domain,
+                problem,
+                config,
+                bound_functions,
+                noise_margins,
+                sensor_noise,
+                max_replans,
+            } => {
+                let begun = self
+                    .begin(
+                        connection,
+                        Begin {
+                            store,
+                            domain,
+                            problem,
+                            config,
+                            bound_functions,
+                            noise_margins,
+                            sensor_noise,
+                            max_replans,
+                        },
+                    )
+                    .await?;
+                pending.answer(begun.map(|()| "{}".to_owned()));
+            }
+            AdkraCommand::RunTask { mode, problem } => {
+                match self.load_task(connection, &problem, mode).await? {
+                    Ok(()) => {
+                        self.mode = mode;
+                        self.budget.reset();
+                        self.fresh_task = true;
+                        self.replan = Some(("a task from the driver".to_owned(), Instant::now()));
+                        self.task = Some(DrivenTask {
+                            pending,
+                            records: Vec::new(),
+                            ending: None,
+                        });
+                    }
+                    Err(err) => pending.answer(Err(err)),
+                }
+            }
+            AdkraCommand::Knowledge => {
+                let wire = KnowledgeWire {
+                    domain: pddl_parse::print_domain(self.learner.domain()),
+                    problem: pddl_parse::print_problem(self.learner.problem()),
+                };
+                pending.answer(serde_json::to_string(&wire).map_err(|err| err.to_string()));
+            }
+        }
+        Ok(())
+    }
+
+    /// A fresh learner for a driver, its files written, and the knowledge
+    /// base on its domain.
+    async fn begin(
+        &mut self,
+        connection: &Connection,
+        begin: Begin,
+    ) -> Result<Result<(), String>, Stopped> {
+        let prepared = (|| {
+            let domain_tree = kitchen::parse_domain_text(&begin.domain)?;
+            let problem_tree = kitchen::parse_problem_text(&begin.problem)?;
+            let knowledge = KnowledgeFunctions::new(
+                begin.bound_functions.iter().cloned().collect(),
+                &domain_tree,
+            );
+            let inputs = refinement::LearnerInputs {
+                domain: domain_tree,
+                problem: problem_tree,
+                domain_text: begin.domain.clone(),
+                problem_text: begin.problem.clone(),
+                config: begin.config.clone(),
+                sensed: self.learner.observed().iter().cloned().collect(),
+            };
+            let (mut learner, _) =
+                Learner::new(inputs, Path::new(&begin.store)).map_err(|err| err.to_string())?;
+            learner
+                .set_noise(&begin.noise_margins, &begin.sensor_noise)
+                .map_err(|err| err.to_string())?;
+            let (domain_path, _) = self.files.write(&begin.domain, &begin.problem)?;
+            Ok::<_, String>((learner, knowledge, domain_path))
+        })();
+        let (learner, knowledge, domain_path) = match prepared {
+            Ok(it) => it,
+            Err(err) => return Ok(Err(err)),
+        };
+        let same_domain =
+            pddl_parse::print_domain(learner.domain()) == pddl_parse::print_domain(&self.kb_domain);
+        self.learner = learner;
+        self.driven = Some(Driven { knowledge });
+        self.mode = LearnMode::Learn;
+        self.budget = ReplanBudget::new(begin.max_replans);
+        if same_domain {
+            // Planned through `planning_server_params`, whose output file
+            // tells a proof of unsolvability from a limit.
+            self.planner_domain = Some(domain_path);
+        } else {
+            let Some(command) = self.config.restart_knowledge_base.clone() else {
+                return Ok(Err(
+                    "the knowledge base runs another domain, and no --restart-knowledge-base \
+                     command is given"
+                        .to_owned(),
+                ));
+            };
+            let state_path = match self.files.write_state(&begin.problem) {
+                Ok(it) => it,
+                Err(err) => return Ok(Err(err)),
+            };
+            let why = "a driver began on another domain";
+            if !self
+                .start_knowledge_base(connection, &command, &domain_path, &state_path, why)
+                .await?
+            {
+                return Ok(Err("the knowledge base did not restart".to_owned()));
+            }
+        }
+        log::info!(
+            "a driver began: store {}, {} bound functions",
+            begin.store,
+            begin.bound_functions.len()
+        );
+        Ok(Ok(()))
+    }
+
+    /// The knowledge base set to the task's problem: `problem` itself in
+    /// `record` mode, with the learner's knowledge otherwise.
+    async fn load_task(
+        &mut self,
+        connection: &Connection,
+        problem: &str,
+        mode: LearnMode,
+    ) -> Result<Result<(), String>, Stopped> {
+        let Some(driven) = &self.driven else {
+            return Ok(Err("no `begin` yet".to_owned()));
+        };
+        let episode = match kitchen::parse_problem_text(problem) {
+            Ok(it) => it,
+            Err(err) => return Ok(Err(err)),
+        };
+        let target = match mode {
+            LearnMode::Record => episode,
+            LearnMode::Learn | LearnMode::Store => {
+                nao_exec::experiment::learner::transplant_knowledge(
+                    self.learner.problem(),
+                    &episode,
+                    &driven.knowledge,
+                )
+            }
+        };
+        let node = &connection.node;
+        let read = async {
+            let facts = self.kb.facts(node, &mut self.stop).await?;
+            let functions = self.kb.functions(node, &mut self.stop).await?;
+            let goals = self.kb.goals(node, &mut self.stop).await?;
+            Ok::<_, KbError>((facts, functions, goals))
+        };
+        let (facts, functions, goals) = match read.await {
+            Ok(it) => it,
+            Err(KbError::Stopped) => return Err(Stopped),
+            Err(KbError::GaveUp(err)) => {
+                return Ok(Err(format!("reading the knowledge base: {err}")))
+            }
+        };
+        let request = match crate::knowledge::load_request(
+            &self.kb_domain,
+            &target,
+            &facts,
+            &functions,
+            &goals,
+        ) {
+            Ok(it) => it,
+            Err(err) => return Ok(Err(err)),
+        };
+        match self.kb.update(node, &request, &mut self.stop).await {
+            Ok(response) if response.success => Ok(Ok(())),
+            Ok(_) => Ok(Err("the knowledge base refused the task's state".to_owned())),
+            Err(KbError::Stopped) => Err(Stopped),
+            Err(KbError::GaveUp(err)) => Ok(Err(format!("writing the knowledge base: {err}"))),
+        }
+    }
+
+    /// Answers the driven task, if any.
+    fn finish_task(&mut self, outcome: OutcomeWire) {
+        let Some(task) = self.task.take() else {
+            return;
+        };
+        self.mode = LearnMode::Learn;
+        let wire = TaskWire {
+            outcome,
+            records: task.records,
+        };
+        task.pending
+            .answer(serde_json::to_string(&wire).map_err(|err| err.to_string()));
+    }
+
+    /// An achieved driven task is answered once every dispatch got its
+    /// feedback (or the grace time is over).
+    fn finish_task_when_quiet(&mut self) {
+        let Some((outcome, at)) = self.task.as_ref().and_then(|it| it.ending.clone()) else {
+            return;
+        };
+        if self.tracker.n_pending() == 0 || Instant::now() >= at {
+            self.finish_task(outcome);
+        }
+    }
+}
+
+/// The settings of a `begin`.
+struct Begin {
+    store: String,
+    domain: String,
+    problem: String,
+    config: adkra::Config,
+    bound_functions: Vec<String>,
+    noise_margins: Vec<(String, f64)>,
+    sensor_noise: Vec<(String, f64)>,
+    max_replans: usize,
 }
 
 fn ends(err: CallError) -> ReplanError {

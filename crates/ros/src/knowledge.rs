@@ -144,3 +144,131 @@ pub fn state_of(facts: &[KnowledgeItem], functions: &[KnowledgeItem]) -> State {
     }
     state
 }
+
+/// One `update_array` request that makes the knowledge base hold
+/// `problem` instead of its present state (`facts`, `functions`, `goals`
+/// as read from it): the problem's objects as instances, facts it lacks
+/// removed and the problem's added, every function value of the problem
+/// assigned and those it lacks removed, the goals replaced. ROSPlan's own
+/// `clear` is not used: it wipes the domain's constants too, and it is
+/// declared `bool` without returning (as `printPlan` was).
+pub fn load_request(
+    domain: &Domain,
+    problem: &pddl_parse::ast::Problem,
+    facts: &[KnowledgeItem],
+    functions: &[KnowledgeItem],
+    goals: &[KnowledgeItem],
+) -> Result<UpdateRequest, String> {
+    use pddl_parse::ast::{GdKind, Type};
+
+    let target =
+        planner::validate::initial_state(domain, problem).map_err(|err| err.to_string())?;
+    let ground = |item: &KnowledgeItem| {
+        let args: Vec<&str> = item.values.iter().map(|it| it.value.as_str()).collect();
+        GroundAtom::new(&item.attribute_name, &args)
+    };
+    let mut request = UpdateRequest::default();
+    let mut push = |update_type: u8, item: KnowledgeItem| {
+        request.update_type.push(update_type);
+        request.knowledge.push(item);
+    };
+    for object in &problem.objects {
+        let instance_type = match &object.ty {
+            Some(Type::Name(name)) => name.text.to_ascii_lowercase(),
+            Some(Type::Either(..)) => {
+                return Err(format!(
+                    "object {}: ROSPlan's knowledge base has no `either` instances",
+                    object.name.text
+                ))
+            }
+            None => "object".to_owned(),
+        };
+        push(
+            UpdateRequest::ADD_KNOWLEDGE,
+            KnowledgeItem {
+                knowledge_type: KnowledgeItem::INSTANCE,
+                instance_type,
+                instance_name: object.name.text.to_ascii_lowercase(),
+                ..KnowledgeItem::default()
+            },
+        );
+    }
+    let held: std::collections::BTreeSet<GroundAtom> = facts
+        .iter()
+        .filter(|it| it.knowledge_type == KnowledgeItem::FACT && !it.is_negative)
+        .map(ground)
+        .collect();
+    for item in facts {
+        if item.knowledge_type == KnowledgeItem::FACT
+            && (item.is_negative || !target.holds_atom(&item.attribute_name, &ground_args(item)))
+        {
+            push(UpdateRequest::REMOVE_KNOWLEDGE, item.clone());
+        }
+    }
+    for atom in target.atoms() {
+        if !held.contains(atom) {
+            push(
+                UpdateRequest::ADD_KNOWLEDGE,
+                fact(predicate_skeleton(domain, &atom.name), atom),
+            );
+        }
+    }
+    let assigned: std::collections::BTreeSet<&GroundAtom> =
+        target.fluents().map(|(fluent, _)| fluent).collect();
+    for item in functions {
+        if item.knowledge_type == KnowledgeItem::FUNCTION && !assigned.contains(&ground(item)) {
+            push(UpdateRequest::REMOVE_KNOWLEDGE, item.clone());
+        }
+    }
+    for (fluent, value) in target.fluents() {
+        let (update_type, item) = crate::knowledge::item(
+            domain,
+            &Change::Numeric {
+                fluent: fluent.clone(),
+                op: NumericOp::Assign,
+                value,
+            },
+        );
+        push(update_type, item);
+    }
+    for item in goals {
+        push(UpdateRequest::REMOVE_GOAL, item.clone());
+    }
+    let conjuncts = problem
+        .goal
+        .as_ref()
+        .map(planner::validate::goal_conjuncts)
+        .unwrap_or_default();
+    for conjunct in conjuncts {
+        let (atom, is_negative) = match &conjunct.kind {
+            GdKind::Atom(atom) => (atom, false),
+            GdKind::Not(inner) => match &inner.kind {
+                GdKind::Atom(atom) => (atom, true),
+                _ => return Err(unsupported_goal()),
+            },
+            _ => return Err(unsupported_goal()),
+        };
+        let args: Vec<String> = atom
+            .args
+            .iter()
+            .map(|it| it.name().text.to_ascii_lowercase())
+            .collect();
+        let atom = GroundAtom {
+            name: atom.predicate.text.to_ascii_lowercase(),
+            args,
+        };
+        let mut item = fact(predicate_skeleton(domain, &atom.name), &atom);
+        item.is_negative = is_negative;
+        push(UpdateRequest::ADD_GOAL, item);
+    }
+    Ok(request)
+}
+
+fn unsupported_goal() -> String {
+    "the goal is not a conjunction of literals, which is all ROSPlan's knowledge base holds"
+        .to_owned()
+}
+
+fn ground_args(item: &KnowledgeItem) -> Vec<&str> {
+    item.values.iter().map(|it| it.value.as_str()).collect()
+}

@@ -45,8 +45,10 @@
 //! ```
 
 pub mod adkra_node;
+pub mod control;
 pub mod dispatch;
 pub mod effects;
+pub mod experiment;
 pub mod knowledge;
 mod logger;
 pub mod node;

@@ -20,13 +20,17 @@ use adkra::experience::FluentKey;
 use nao_exec::exec::{ActionDispatch, Backend, FeedbackStatus};
 use pddl_parse::ast::{Domain, Problem};
 use planner::validate::{Bindings, State, World};
-use roslibrust::ros1::{MasterClient, NodeHandle, Publisher, ServiceClient, Subscriber};
+use roslibrust::ros1::{
+    MasterClient, NodeHandle, Publisher, ServiceClient, ServiceServer, Subscriber,
+};
 use roslibrust::RosServiceType;
-use tokio::sync::watch;
+use tokio::sync::{mpsc, watch};
 
+use crate::control::{self, NaoCommand};
 use crate::dispatch::{self, Refusal, Served};
 use crate::effects::{self, Change, Operator, Phase};
 use crate::knowledge;
+use crate::msg::diagnostic_msgs::KeyValue;
 use crate::msg::rosplan_dispatch_msgs::{
     ActionDispatch as DispatchMsg, ActionFeedback as FeedbackMsg,
 };
@@ -100,7 +104,13 @@ pub struct Robot<'a> {
     pub backend: &'a mut dyn Backend,
     /// The actions the backend has controllers for.
     pub backend_actions: &'a [&'a str],
+    /// Makes a new robot for a `reset` request on `~control` (a problem's
+    /// text, noisy sensors, a seed); `None`: the node refuses resets.
+    pub reset: Option<Box<ResetRobot<'a>>>,
 }
+
+/// See [`Robot::reset`].
+pub type ResetRobot<'a> = dyn FnMut(&str, bool, u64) -> Result<Box<dyn Backend>, String> + 'a;
 
 /// Runs the node until SIGINT or SIGTERM (`Ok`), or until it cannot go on.
 pub fn run(config: &NodeConfig, robot: Robot<'_>) -> Result<(), NodeError> {
@@ -127,6 +137,8 @@ pub fn run(config: &NodeConfig, robot: Robot<'_>) -> Result<(), NodeError> {
             world: World::new(robot.domain, robot.problem),
             served,
             backend: robot.backend,
+            replaced: None,
+            reset: robot.reset,
             stop: stop_signal(),
             kb: KnowledgeBase::new(&config.knowledge_base),
         };
@@ -249,6 +261,9 @@ struct Connection {
     node: NodeHandle,
     dispatches: Subscriber<DispatchMsg>,
     feedback: Publisher<FeedbackMsg>,
+    /// `~control`, alive as long as the connection.
+    _control: ServiceServer,
+    requests: mpsc::UnboundedReceiver<control::Pending>,
     master: MasterClient,
     node_name: String,
     dispatch_topic: String,
@@ -270,19 +285,23 @@ impl Connection {
                 .advertise::<FeedbackMsg>(&config.action_feedback_topic, 10, true)
                 .await
                 .map_err(|it| it.to_string())?;
+            let control = control::advertise(&node, &format!("{node_name}/control")).await?;
             let client_uri = node.get_client_uri().await.map_err(|it| it.to_string())?;
             let master = MasterClient::new(&config.master_uri, client_uri, node_name.clone())
                 .await
                 .map_err(|it| it.to_string())?;
-            Ok::<_, String>((node, dispatches, feedback, master))
+            Ok::<_, String>((node, dispatches, feedback, control, master))
         };
-        let (node, dispatches, feedback, master) = tokio::time::timeout(CONNECT_TIMEOUT, attempt)
-            .await
-            .map_err(|_| format!("no answer within {} s", CONNECT_TIMEOUT.as_secs()))??;
+        let (node, dispatches, feedback, (control, requests), master) =
+            tokio::time::timeout(CONNECT_TIMEOUT, attempt)
+                .await
+                .map_err(|_| format!("no answer within {} s", CONNECT_TIMEOUT.as_secs()))??;
         Ok(Connection {
             node,
             dispatches,
             feedback,
+            _control: control,
+            requests,
             master,
             dispatch_topic: global(&config.action_dispatch_topic, &node_name),
             node_name,
@@ -300,8 +319,15 @@ impl Connection {
         .await
     }
 
-    async fn publish(&self, action_id: u64, status: FeedbackStatus) {
-        let msg = dispatch::feedback(action_id, status);
+    async fn publish(&self, action_id: u64, status: FeedbackStatus, causes: &[FluentKey]) {
+        let mut msg = dispatch::feedback(action_id, status);
+        msg.information = causes
+            .iter()
+            .map(|cause| KeyValue {
+                key: control::CAUSE_KEY.to_owned(),
+                value: cause.to_string(),
+            })
+            .collect();
         if let Err(err) = self.feedback.publish(&msg).await {
             log::warn!("dispatch {action_id}: cannot publish feedback {status:?}: {err}");
         }
@@ -341,6 +367,9 @@ struct Session<'a> {
     world: World<'a>,
     served: Served,
     backend: &'a mut dyn Backend,
+    /// The robot of the last `reset`, which replaces `backend`.
+    replaced: Option<Box<dyn Backend>>,
+    reset: Option<Box<ResetRobot<'a>>>,
     stop: watch::Receiver<bool>,
     kb: KnowledgeBase,
 }
@@ -404,12 +433,40 @@ impl Session<'_> {
                     ),
                     None => return Ended::Lost("the dispatch subscription closed".to_owned()),
                 },
+                pending = control::next(&mut connection.requests) => {
+                    let answer = self.on_control(&pending.request);
+                    pending.answer(answer);
+                }
                 _ = health.tick() => {
                     if let Err(ended) = connection.check().await {
                         return ended;
                     }
                 }
                 _ = self.stop.changed() => return Ended::Stopped,
+            }
+        }
+    }
+
+    /// A `~control` request: a reset replaces the robot.
+    fn on_control(&mut self, request: &str) -> Result<String, String> {
+        let command: NaoCommand = serde_json::from_str(request)
+            .map_err(|err| format!("not a request of this node: {err}"))?;
+        match command {
+            NaoCommand::Reset {
+                problem,
+                noisy,
+                seed,
+            } => {
+                let Some(reset) = self.reset.as_deref_mut() else {
+                    return Err("this robot cannot be reset".to_owned());
+                };
+                let robot = reset(&problem, noisy, seed)?;
+                self.replaced = Some(robot);
+                log::info!(
+                    "reset: a new world, sensors {} (seed {seed})",
+                    if noisy { "noisy" } else { "exact" }
+                );
+                Ok("{}".to_owned())
             }
         }
     }
@@ -432,7 +489,7 @@ impl Session<'_> {
         let id = dispatch.action_id;
         let bindings = dispatch::bindings(&dispatch);
         log::info!("dispatch {id}: {}", dispatch.to_pddl());
-        connection.publish(id, FeedbackStatus::Enabled).await;
+        connection.publish(id, FeedbackStatus::Enabled, &[]).await;
         if operator.durative {
             let changes = self
                 .effects(
@@ -445,7 +502,7 @@ impl Session<'_> {
                 .await?;
             self.write(connection, id, &changes).await?;
         }
-        let (status, observed) = self.execute(&dispatch);
+        let (status, observed, causes) = self.execute(&dispatch);
         let (mut changes, undeclared) = knowledge::sensed(self.domain, &observed);
         for fluent in undeclared {
             log::warn!(
@@ -460,14 +517,22 @@ impl Session<'_> {
         }
         self.write(connection, id, &changes).await?;
         log::info!("dispatch {id}: {}", status_word(status));
-        connection.publish(id, status).await;
+        connection.publish(id, status, &causes).await;
         Ok(())
     }
 
-    /// The action on the backend: its final status and what it sensed.
-    fn execute(&mut self, dispatch: &ActionDispatch) -> (FeedbackStatus, BTreeMap<FluentKey, f64>) {
+    /// The action on the backend: its final status, what it sensed, and
+    /// what caused a failure when the robot knows.
+    fn execute(
+        &mut self,
+        dispatch: &ActionDispatch,
+    ) -> (FeedbackStatus, BTreeMap<FluentKey, f64>, Vec<FluentKey>) {
         let id = dispatch.action_id;
-        match self.backend.dispatch(dispatch) {
+        let backend: &mut dyn Backend = match &mut self.replaced {
+            Some(it) => &mut **it,
+            None => &mut *self.backend,
+        };
+        match backend.dispatch(dispatch) {
             Ok(feedback) => {
                 if feedback.action_id != id {
                     log::warn!(
@@ -480,11 +545,11 @@ impl Session<'_> {
                     FeedbackStatus::Enabled => FeedbackStatus::FailedUnknown,
                     other => other,
                 };
-                (status, feedback.observed)
+                (status, feedback.observed, feedback.causes)
             }
             Err(err) => {
                 log::error!("dispatch {id}: the robot did not start it: {err}");
-                (FeedbackStatus::Failed, BTreeMap::new())
+                (FeedbackStatus::Failed, BTreeMap::new(), Vec::new())
             }
         }
     }

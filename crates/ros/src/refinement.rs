@@ -44,6 +44,10 @@ pub struct LearnerInputs {
     pub problem_text: String,
     /// ADKRA's settings; its `observed` names the functions the robot senses.
     pub config: adkra::Config,
+    /// More functions the robot senses, read from the knowledge base after
+    /// each action but not handed to the engine as configuration (the
+    /// experiment's engine learns them from the executions, as in process).
+    pub sensed: Vec<String>,
 }
 
 /// Why the learner cannot start.
@@ -110,6 +114,7 @@ impl Learner {
             .config
             .observed
             .iter()
+            .chain(&inputs.sensed)
             .map(|it| it.to_ascii_lowercase())
             .collect();
         for execution in &stored {
@@ -178,6 +183,28 @@ impl Learner {
     pub fn record(&mut self, mut execution: Execution) -> Result<Execution, StoreError> {
         execution.id = Some(self.store.insert_execution(&execution)?);
         Ok(execution)
+    }
+
+    /// Hands one stored execution to the engine as experience only (the
+    /// experiment's pass without ADKRA).
+    pub fn remember(&mut self, execution: &Execution) -> Result<(), AdkraError> {
+        self.engine.record(execution).map(|_| ())
+    }
+
+    /// Tells the engine the robot's noise margins and its readings' sensing
+    /// noise, per observed function.
+    pub fn set_noise(
+        &mut self,
+        margins: &[(String, f64)],
+        sensor_noise: &[(String, f64)],
+    ) -> Result<(), AdkraError> {
+        for (function, margin) in margins {
+            self.engine.set_margin(function, *margin)?;
+        }
+        for (function, margin) in sensor_noise {
+            self.engine.set_sensor_noise(function, *margin)?;
+        }
+        Ok(())
     }
 
     /// Algorithm 1 on one stored execution; the engine records its KB

@@ -50,22 +50,7 @@ impl Learner for AdkraLearner {
             .engine
             .observe(execution)
             .map_err(|error| ExecError::Refine(error.to_string()))?;
-        let blamed = found_per_failure(&events, Found::Detected)
-            .into_iter()
-            .flat_map(|(_, attributes)| attributes)
-            .collect();
-        let changed = events
-            .iter()
-            .any(|event| matches!(event, Event::Refinement(_) | Event::Reverted { .. }));
-        let notes = events
-            .iter()
-            .map(|event| serde_json::to_string(event).unwrap_or_default())
-            .collect();
-        Ok(Learning {
-            blamed,
-            changed,
-            notes,
-        })
+        Ok(learning_of(&events))
     }
 
     fn set_noise_margins(&mut self, margins: &[(String, f64)]) -> Result<(), ExecError> {
@@ -91,5 +76,27 @@ impl Learner for AdkraLearner {
             .record(execution)
             .map_err(|error| ExecError::Refine(error.to_string()))?;
         Ok(())
+    }
+}
+
+/// What the engine's events for one execution say, as the executor
+/// reports it: the attributes blamed for a failure, and whether the
+/// knowledge changed.
+pub fn learning_of(events: &[Event]) -> Learning {
+    let blamed = found_per_failure(events, Found::Detected)
+        .into_iter()
+        .flat_map(|(_, attributes)| attributes)
+        .collect();
+    let changed = events
+        .iter()
+        .any(|event| matches!(event, Event::Refinement(_) | Event::Reverted { .. }));
+    let notes = events
+        .iter()
+        .map(|event| serde_json::to_string(event).unwrap_or_default())
+        .collect();
+    Learning {
+        blamed,
+        changed,
+        notes,
     }
 }

@@ -78,6 +78,15 @@ impl Pass {
         }
     }
 
+    /// The seed of the simulated NAO's noise in episode `index` of this
+    /// pass: one stream per (pass, episode), so runs are reproducible and
+    /// passes see independent noise.
+    pub fn noise_seed(self, seed: u64, index: usize) -> u64 {
+        seed.wrapping_mul(0x9e37_79b9_7f4a_7c15)
+            .wrapping_add(self.salt() << 32)
+            .wrapping_add(index as u64)
+    }
+
     fn salt(self) -> u64 {
         match self {
             Pass::Without => 0x5741,
@@ -118,12 +127,60 @@ pub struct Procedure<'a> {
     pub sensor_noise: Vec<(String, f64)>,
 }
 
-/// Runs the three passes; `on_episode` is called after each episode (for
-/// a progress bar).
+/// Runs one task of the procedure: the in-process loop ([`InProcess`]), or
+/// a planning system elsewhere (`ros`'s experiment over ROSPlan).
+pub trait TaskRunner {
+    /// Plans and executes episode `index` of `pass`; `problem` is the
+    /// episode under the faulty KB (the runner plans it with what its
+    /// learner knows in the learning and repeat passes).
+    fn run_task(
+        &mut self,
+        pass: Pass,
+        index: usize,
+        problem: &Problem,
+    ) -> Result<TaskReport, ExperimentError>;
+    /// The refined domain and the learner's problem (its bounds).
+    fn refined(&mut self) -> Result<(Domain, Problem), ExperimentError>;
+}
+
+/// Runs the three passes over `problems`; `on_episode` is called after each
+/// episode (for a progress bar).
+pub fn run_passes(
+    name: &str,
+    problems: &[Problem],
+    runner: &mut dyn TaskRunner,
+    on_episode: &mut dyn FnMut(Pass, usize),
+) -> Result<ScenarioResult, ExperimentError> {
+    if problems.is_empty() {
+        return Err(ExperimentError::Model("no episodes".into()));
+    }
+    let mut result = ScenarioResult::new(name, problems.len());
+    for pass in Pass::ALL {
+        for (index, problem) in problems.iter().enumerate() {
+            let report = runner.run_task(pass, index, problem)?;
+            match pass {
+                Pass::Without => result.without.add(&report),
+                Pass::Learning => {
+                    result.learning.add(&report);
+                    result.observations.extend(report::observations(&report));
+                }
+                Pass::Repeat => result.repeat.add(&report),
+            }
+            on_episode(pass, index);
+        }
+    }
+    let (domain, problem) = runner.refined()?;
+    result.refined_domain = Some(domain);
+    result.refined_problem = Some(problem);
+    Ok(result)
+}
+
+/// Runs the three passes in process; `on_episode` is called after each
+/// episode (for a progress bar).
 pub fn run_procedure(
     procedure: Procedure<'_>,
     make_learner: &mut LearnerFactory<'_>,
-    mut store: Option<&mut ExperienceStore>,
+    store: Option<&mut ExperienceStore>,
     on_episode: &mut dyn FnMut(Pass, usize),
 ) -> Result<ScenarioResult, ExperimentError> {
     let Procedure {
@@ -136,66 +193,83 @@ pub fn run_procedure(
         noise_margins,
         sensor_noise,
     } = procedure;
-    let knowledge_functions = KnowledgeFunctions::new(bound_functions, &domain);
-    let config = ExecutorConfig {
-        planner,
-        max_replans: 0,
-        max_unknown: 3,
-    };
     let Some(first) = problems.first() else {
         return Err(ExperimentError::Model("no episodes".into()));
     };
-    let mut result = ScenarioResult::new(&name, problems.len());
-
     // One experience for the whole procedure (step 4: every successful
     // execution joins TD, in every pass): the pass without ADKRA records
     // its executions, so the learning pass starts with that history.
     let mut learner = make_learner(&domain, first)?;
     learner.set_noise_margins(&noise_margins)?;
     learner.set_sensor_noise(&sensor_noise)?;
-    for (index, problem) in problems.iter().enumerate() {
-        let mut backend = robot(Pass::Without, index)?;
-        let mut knowledge = RecordingKnowledge {
-            learner: &mut *learner,
-            domain: domain.clone(),
-            problem: problem.clone(),
-        };
-        let report = Executor::new(&mut *backend, store.as_deref_mut(), config.clone())
-            .run_task(&mut knowledge)?;
-        result.without.add(&report);
-        on_episode(Pass::Without, index);
+    let mut runner = InProcess {
+        knowledge_functions: KnowledgeFunctions::new(bound_functions, &domain),
+        domain,
+        learner,
+        robot,
+        store,
+        config: ExecutorConfig {
+            planner,
+            max_replans: 0,
+            max_unknown: 3,
+        },
+    };
+    run_passes(&name, &problems, &mut runner, on_episode)
+}
+
+/// The procedure's tasks run by [`Executor::run_task`] on a robot from the
+/// factory, with the learner in this process.
+pub struct InProcess<'a, 's> {
+    domain: Domain,
+    knowledge_functions: KnowledgeFunctions,
+    learner: Box<dyn Learner>,
+    robot: &'a mut RobotFactory<'a>,
+    store: Option<&'s mut ExperienceStore>,
+    config: ExecutorConfig,
+}
+
+impl TaskRunner for InProcess<'_, '_> {
+    fn run_task(
+        &mut self,
+        pass: Pass,
+        index: usize,
+        problem: &Problem,
+    ) -> Result<TaskReport, ExperimentError> {
+        let mut backend = (self.robot)(pass, index)?;
+        let mut executor = Executor::new(
+            &mut *backend,
+            self.store.as_deref_mut(),
+            self.config.clone(),
+        );
+        let report = match pass {
+            Pass::Without => executor.run_task(&mut RecordingKnowledge {
+                learner: &mut *self.learner,
+                domain: self.domain.clone(),
+                problem: problem.clone(),
+            }),
+            Pass::Learning => executor.run_task(&mut EpisodeKnowledge::new(
+                &mut *self.learner,
+                problem.clone(),
+                self.knowledge_functions.clone(),
+            )),
+            Pass::Repeat => executor.run_task(&mut StaticKnowledge {
+                domain: self.learner.domain().clone(),
+                problem: learner::transplant_knowledge(
+                    self.learner.problem(),
+                    problem,
+                    &self.knowledge_functions,
+                ),
+            }),
+        }?;
+        Ok(report)
     }
 
-    for (index, problem) in problems.iter().enumerate() {
-        let mut backend = robot(Pass::Learning, index)?;
-        let mut knowledge =
-            EpisodeKnowledge::new(&mut *learner, problem.clone(), knowledge_functions.clone());
-        let report = Executor::new(&mut *backend, store.as_deref_mut(), config.clone())
-            .run_task(&mut knowledge)?;
-        result.learning.add(&report);
-        result.observations.extend(report::observations(&report));
-        on_episode(Pass::Learning, index);
+    fn refined(&mut self) -> Result<(Domain, Problem), ExperimentError> {
+        Ok((
+            self.learner.domain().clone(),
+            self.learner.problem().clone(),
+        ))
     }
-
-    let refined_domain = learner.domain().clone();
-    for (index, problem) in problems.iter().enumerate() {
-        let mut backend = robot(Pass::Repeat, index)?;
-        let mut knowledge = StaticKnowledge {
-            domain: refined_domain.clone(),
-            problem: learner::transplant_knowledge(
-                learner.problem(),
-                problem,
-                &knowledge_functions,
-            ),
-        };
-        let report = Executor::new(&mut *backend, store.as_deref_mut(), config.clone())
-            .run_task(&mut knowledge)?;
-        result.repeat.add(&report);
-        on_episode(Pass::Repeat, index);
-    }
-    result.refined_domain = Some(refined_domain);
-    result.refined_problem = Some(learner.problem().clone());
-    Ok(result)
 }
 
 /// Which robot the kitchen scenarios run on.
@@ -246,6 +320,126 @@ pub fn kitchen_bound_functions() -> BTreeSet<String> {
         .collect()
 }
 
+/// One kitchen scenario's inputs: its episodes, under the faulty KB and
+/// under the truth, and what its learner is told about the robot's noise.
+pub struct KitchenSetup {
+    /// The scenario.
+    pub scenario: KitchenScenario,
+    /// The faulty KB's domain.
+    pub domain: Domain,
+    /// The episodes.
+    pub episodes: Vec<kitchen::KitchenEpisode>,
+    /// Their problems under the faulty KB.
+    pub problems: Vec<Problem>,
+    /// The learner's noise margins ([`Learner::set_noise_margins`]).
+    pub noise_margins: Vec<(String, f64)>,
+    /// The readings' sensing noise ([`Learner::set_sensor_noise`]).
+    pub sensor_noise: Vec<(String, f64)>,
+    truth_domain: Domain,
+    truths: Vec<Problem>,
+}
+
+impl KitchenSetup {
+    /// The scenario's episodes for `config`.
+    pub fn new(
+        scenario: KitchenScenario,
+        config: &KitchenConfig,
+    ) -> Result<KitchenSetup, ExperimentError> {
+        let model = |error: String| ExperimentError::Model(error);
+        let episodes = scenario.episodes(config.episodes, config.seed);
+        let domain = kitchen::parse_domain_text(kitchen::KB_DOMAIN).map_err(model)?;
+        let truth_domain = kitchen::parse_domain_text(kitchen::TRUTH_DOMAIN).map_err(model)?;
+        let problems = episodes
+            .iter()
+            .map(|it| kitchen::parse_problem_text(&it.kb_problem_text).map_err(model))
+            .collect::<Result<Vec<_>, _>>()?;
+        let truths = episodes
+            .iter()
+            .map(|it| kitchen::parse_problem_text(&it.truth_problem_text).map_err(model))
+            .collect::<Result<Vec<_>, _>>()?;
+        let noisy_sim = config.noise && config.robot == KitchenRobot::Sim;
+        Ok(KitchenSetup {
+            scenario,
+            domain,
+            episodes,
+            problems,
+            noise_margins: if noisy_sim {
+                kitchen::nao_noise_margins(config.margin_sd)
+            } else {
+                Vec::new()
+            },
+            sensor_noise: if noisy_sim {
+                kitchen::nao_sensor_noise()
+            } else {
+                Vec::new()
+            },
+            truth_domain,
+            truths,
+        })
+    }
+
+    /// The simulated NAO of episode `index` of `pass`, as [`run_kitchen`]
+    /// makes it.
+    pub fn simulated_robot(
+        &self,
+        config: &KitchenConfig,
+        pass: Pass,
+        index: usize,
+    ) -> Result<NaoBackend<NaoSim>, ExperimentError> {
+        simulated_nao(
+            &self.domain,
+            &self.problems[index],
+            config.noise,
+            pass.noise_seed(config.seed, index),
+        )
+    }
+
+    /// Adds what the paper reports beside the passes: its Table 1 row, and
+    /// how many episodes the true robot cannot do.
+    pub fn finish(&self, result: &mut ScenarioResult, config: &KitchenConfig) {
+        result.paper = Some(self.scenario.paper_counts());
+        let reference_arm = NaoSim::default();
+        // Per episode: can the true robot do it (`None`: the planner could
+        // not tell within its limits).
+        let verdicts: Vec<Option<bool>> = self
+            .episodes
+            .iter()
+            .zip(&self.truths)
+            .map(|(episode, truth)| match config.robot {
+                KitchenRobot::Sim => Some(episode.candidate_distances_cm.iter().any(|distance| {
+                    crate::backend::ArmModel::grip_succeeds(
+                        &reference_arm,
+                        *distance,
+                        episode.angle_deg,
+                    )
+                })),
+                KitchenRobot::TrueModel => solvable(&self.truth_domain, truth, &config.planner),
+            })
+            .collect();
+        result.truly_unsolvable = Some(verdicts.iter().filter(|it| **it == Some(false)).count());
+        result.truth_undecided = Some(verdicts.iter().filter(|it| it.is_none()).count());
+    }
+}
+
+/// The simulated NAO (the calibrated scene) in the kitchen `problem`
+/// places, its sensors noisy or exact with noise stream `seed`.
+pub fn simulated_nao(
+    domain: &Domain,
+    problem: &Problem,
+    noisy: bool,
+    seed: u64,
+) -> Result<NaoBackend<NaoSim>, ExperimentError> {
+    let sensors = if noisy {
+        SensorConfig::noisy(seed)
+    } else {
+        SensorConfig::exact(seed)
+    };
+    let sim = NaoSim::new(crate::sim::scene::SceneConfig::calibrated(), sensors);
+    let world = KitchenWorld::from_problem(domain, problem)
+        .map_err(|it| ExperimentError::Model(it.to_string()))?;
+    Ok(NaoBackend::new(sim, world))
+}
+
 /// Runs one kitchen scenario.
 pub fn run_kitchen(
     scenario: KitchenScenario,
@@ -254,86 +448,30 @@ pub fn run_kitchen(
     store: Option<&mut ExperienceStore>,
     on_episode: &mut dyn FnMut(Pass, usize),
 ) -> Result<ScenarioResult, ExperimentError> {
-    let model = |error: String| ExperimentError::Model(error);
-    let episodes = scenario.episodes(config.episodes, config.seed);
-    let domain = kitchen::parse_domain_text(kitchen::KB_DOMAIN).map_err(model)?;
-    let truth_domain = kitchen::parse_domain_text(kitchen::TRUTH_DOMAIN).map_err(model)?;
-    let problems = episodes
-        .iter()
-        .map(|it| kitchen::parse_problem_text(&it.kb_problem_text).map_err(model))
-        .collect::<Result<Vec<_>, _>>()?;
-    let truths = episodes
-        .iter()
-        .map(|it| kitchen::parse_problem_text(&it.truth_problem_text).map_err(model))
-        .collect::<Result<Vec<_>, _>>()?;
-    let seed = config.seed;
-    let noise = config.noise;
-    let robot_kind = config.robot;
+    let setup = KitchenSetup::new(scenario, config)?;
     let mut robot = |pass: Pass, index: usize| -> Result<Box<dyn Backend>, ExperimentError> {
-        match robot_kind {
+        match config.robot {
             KitchenRobot::TrueModel => {
-                let backend = TrueModelBackend::new(truth_domain.clone(), truths[index].clone())
-                    .map_err(|it| ExperimentError::Model(it.to_string()))?;
+                let backend =
+                    TrueModelBackend::new(setup.truth_domain.clone(), setup.truths[index].clone())
+                        .map_err(|it| ExperimentError::Model(it.to_string()))?;
                 Ok(Box::new(backend))
             }
-            KitchenRobot::Sim => {
-                // One noise stream per (pass, episode): runs are
-                // reproducible and passes see independent noise.
-                let noise_seed = seed
-                    .wrapping_mul(0x9e37_79b9_7f4a_7c15)
-                    .wrapping_add(pass.salt() << 32)
-                    .wrapping_add(index as u64);
-                let sensors = if noise {
-                    SensorConfig::noisy(noise_seed)
-                } else {
-                    SensorConfig::exact(noise_seed)
-                };
-                let sim = NaoSim::new(crate::sim::scene::SceneConfig::calibrated(), sensors);
-                let world = KitchenWorld::from_problem(&domain, &problems[index])
-                    .map_err(|it| ExperimentError::Model(it.to_string()))?;
-                Ok(Box::new(NaoBackend::new(sim, world)))
-            }
+            KitchenRobot::Sim => Ok(Box::new(setup.simulated_robot(config, pass, index)?)),
         }
     };
     let procedure = Procedure {
         name: scenario.name().to_owned(),
-        domain: domain.clone(),
-        problems: problems.clone(),
+        domain: setup.domain.clone(),
+        problems: setup.problems.clone(),
         bound_functions: kitchen_bound_functions(),
         robot: &mut robot,
         planner: config.planner.clone(),
-        noise_margins: if noise && robot_kind == KitchenRobot::Sim {
-            kitchen::nao_noise_margins(config.margin_sd)
-        } else {
-            Vec::new()
-        },
-        sensor_noise: if noise && robot_kind == KitchenRobot::Sim {
-            kitchen::nao_sensor_noise()
-        } else {
-            Vec::new()
-        },
+        noise_margins: setup.noise_margins.clone(),
+        sensor_noise: setup.sensor_noise.clone(),
     };
     let mut result = run_procedure(procedure, make_learner, store, on_episode)?;
-    result.paper = Some(scenario.paper_counts());
-    let reference_arm = NaoSim::default();
-    // Per episode: can the true robot do it (`None`: the planner could not
-    // tell within its limits).
-    let verdicts: Vec<Option<bool>> = episodes
-        .iter()
-        .zip(&truths)
-        .map(|(episode, truth)| match robot_kind {
-            KitchenRobot::Sim => Some(episode.candidate_distances_cm.iter().any(|distance| {
-                crate::backend::ArmModel::grip_succeeds(
-                    &reference_arm,
-                    *distance,
-                    episode.angle_deg,
-                )
-            })),
-            KitchenRobot::TrueModel => solvable(&truth_domain, truth, &config.planner),
-        })
-        .collect();
-    result.truly_unsolvable = Some(verdicts.iter().filter(|it| **it == Some(false)).count());
-    result.truth_undecided = Some(verdicts.iter().filter(|it| it.is_none()).count());
+    setup.finish(&mut result, config);
     Ok(result)
 }
 
