@@ -32,7 +32,9 @@ use tokio::sync::{mpsc, watch};
 use tokio::task::JoinHandle;
 use tokio::time::Instant;
 
-use crate::control::{self, AdkraCommand, KnowledgeWire, LearnMode, OutcomeWire, TaskWire};
+use crate::control::{
+    self, AdkraCommand, BeginRequest, KnowledgeWire, LearnMode, OutcomeWire, TaskWire,
+};
 use crate::dispatch::{self, Refusal, Served};
 use crate::msg::rosplan_dispatch_msgs::{
     ActionDispatch as DispatchMsg, ActionFeedback as FeedbackMsg, CompletePlan, DispatchService,
@@ -1256,31 +1258,8 @@ impl Session<'_> {
             return Ok(());
         }
         match command {
-            AdkraCommand::Begin {
-                store,
-                domain,
-                problem,
-                config,
-                bound_functions,
-                noise_margins,
-                sensor_noise,
-                max_replans,
-            } => {
-                let begun = self
-                    .begin(
-                        connection,
-                        Begin {
-                            store,
-                            domain,
-                            problem,
-                            config,
-                            bound_functions,
-                            noise_margins,
-                            sensor_noise,
-                            max_replans,
-                        },
-                    )
-                    .await?;
+            AdkraCommand::Begin(begin) => {
+                let begun = self.begin(connection, *begin).await?;
                 pending.answer(begun.map(|()| "{}".to_owned()));
             }
             AdkraCommand::RunTask { mode, problem } => {
@@ -1315,7 +1294,7 @@ impl Session<'_> {
     async fn begin(
         &mut self,
         connection: &Connection,
-        begin: Begin,
+        begin: BeginRequest,
     ) -> Result<Result<(), String>, Stopped> {
         let prepared = (|| {
             let domain_tree = kitchen::parse_domain_text(&begin.domain)?;
@@ -1463,18 +1442,6 @@ impl Session<'_> {
             self.finish_task(outcome);
         }
     }
-}
-
-/// The settings of a `begin`.
-struct Begin {
-    store: String,
-    domain: String,
-    problem: String,
-    config: adkra::Config,
-    bound_functions: Vec<String>,
-    noise_margins: Vec<(String, f64)>,
-    sensor_noise: Vec<(String, f64)>,
-    max_replans: usize,
 }
 
 fn ends(err: CallError) -> ReplanError {

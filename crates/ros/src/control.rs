@@ -59,27 +59,7 @@ pub enum LearnMode {
 pub enum AdkraCommand {
     /// A fresh learner on `domain` and `problem` with its own store; the
     /// knowledge base is restarted on `domain` when it runs another one.
-    Begin {
-        /// The experience store (created if absent).
-        store: String,
-        /// The domain's text.
-        domain: String,
-        /// The first episode's problem text.
-        problem: String,
-        /// ADKRA's settings.
-        config: adkra::Config,
-        /// The bound functions whose `:init` values are the knowledge
-        /// carried from task to task (lower case).
-        bound_functions: Vec<String>,
-        /// The robot's noise margin per observed function.
-        #[serde(default)]
-        noise_margins: Vec<(String, f64)>,
-        /// The readings' sensing noise per observed function.
-        #[serde(default)]
-        sensor_noise: Vec<(String, f64)>,
-        /// Replans per task after failures.
-        max_replans: usize,
-    },
+    Begin(Box<BeginRequest>),
     /// One task: the knowledge base set to `problem` (with the learned
     /// knowledge in `learn` and `store` modes), then problem generation,
     /// planning, parsing and dispatch; answered with a [`TaskWire`] when the
@@ -92,6 +72,31 @@ pub enum AdkraCommand {
     },
     /// The learner's domain and problem now ([`KnowledgeWire`]).
     Knowledge,
+}
+
+/// The settings of [`AdkraCommand::Begin`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BeginRequest {
+    /// The experience store (created if absent).
+    pub store: String,
+    /// The domain's text.
+    pub domain: String,
+    /// The first episode's problem text.
+    pub problem: String,
+    /// ADKRA's settings.
+    pub config: adkra::Config,
+    /// The bound functions whose `:init` values are the knowledge carried
+    /// from task to task (lower case).
+    pub bound_functions: Vec<String>,
+    /// The robot's noise margin per observed function.
+    #[serde(default)]
+    pub noise_margins: Vec<(String, f64)>,
+    /// The readings' sensing noise per observed function.
+    #[serde(default)]
+    pub sensor_noise: Vec<(String, f64)>,
+    /// Replans per task after failures.
+    pub max_replans: usize,
 }
 
 /// How a task ended, as [`TaskOutcome`].

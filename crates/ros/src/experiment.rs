@@ -28,7 +28,7 @@ use pddl_parse::{Domain, Problem};
 use roslibrust::ros1::{NodeHandle, ServiceClient};
 use tokio::sync::watch;
 
-use crate::control::{AdkraCommand, KnowledgeWire, LearnMode, NaoCommand, TaskWire};
+use crate::control::{AdkraCommand, BeginRequest, KnowledgeWire, LearnMode, NaoCommand, TaskWire};
 use crate::msg::pddl_refine_msgs::{Command, CommandRequest};
 use crate::node::{call_with, global, stop_signal, CallError, Retry};
 
@@ -192,7 +192,7 @@ pub fn run_kitchen(
         .first()
         .ok_or_else(|| model("no episodes".to_owned()))?;
     driver
-        .adkra(&AdkraCommand::Begin {
+        .adkra(&AdkraCommand::Begin(Box::new(BeginRequest {
             store: store.display().to_string(),
             domain: kitchen::KB_DOMAIN.to_owned(),
             problem: first.kb_problem_text.clone(),
@@ -203,7 +203,7 @@ pub fn run_kitchen(
             noise_margins: setup.noise_margins.clone(),
             sensor_noise: setup.sensor_noise.clone(),
             max_replans: 0,
-        })
+        })))
         .map_err(model)?;
     let mut runner = RosRunner {
         driver,

@@ -562,6 +562,7 @@ fn bad_names_stop_the_node_before_it_connects() {
             problem: &problem,
             backend: &mut backend,
             backend_actions: &crate::NAO_ACTIONS,
+            reset: None,
         };
         let err = crate::run(&config(name, master), robot).unwrap_err();
         assert_eq!(err.to_string(), expected);
@@ -644,7 +645,7 @@ mod closed_loop {
         }
     }
 
-    fn function(name: &str, args: &[&str], value: f64) -> KnowledgeItem {
+    pub(super) fn function(name: &str, args: &[&str], value: f64) -> KnowledgeItem {
         KnowledgeItem {
             knowledge_type: KnowledgeItem::FUNCTION,
             attribute_name: name.to_owned(),
@@ -660,7 +661,7 @@ mod closed_loop {
         }
     }
 
-    fn fact(name: &str, args: &[&str]) -> KnowledgeItem {
+    pub(super) fn fact(name: &str, args: &[&str]) -> KnowledgeItem {
         KnowledgeItem {
             knowledge_type: KnowledgeItem::FACT,
             ..function(name, args, 0.0)
@@ -862,6 +863,7 @@ mod closed_loop {
                 observed: vec!["dist_to".into(), "hwangle".into()],
                 ..adkra::Config::default()
             },
+            sensed: Vec::new(),
         }
     }
 
@@ -1098,4 +1100,172 @@ mod closed_loop {
         assert!(budget.take());
         assert!(!ReplanBudget::new(0).take());
     }
+}
+
+/// A knowledge base after a task (the robot moved, the cup held, a
+/// reading written, a fluent the problem lacks, the old goal) set to p01 by
+/// one `load_request`: applied as ROSPlan applies it, it holds p01's state
+/// and goal, nothing else.
+#[test]
+fn load_request_makes_the_knowledge_base_hold_the_problem() {
+    let (domain, problem) = kitchen();
+    use closed_loop::{fact, function};
+    let facts = vec![
+        fact("atrobby", &["nao", "wp2"]),
+        fact("carry", &["nao", "redcup", "grp"]),
+    ];
+    let functions = vec![
+        function("dist_to", &["wp2", "wp1"], 26.5),
+        function("hwangle_narrowing", &["grp"], 2.6),
+    ];
+    let goals = vec![fact("carry", &["nao", "redcup", "grp"])];
+    let request = knowledge::load_request(&domain, &problem, &facts, &functions, &goals).unwrap();
+
+    let key = |item: &KnowledgeItem| {
+        atom(&format!("{} {}", item.attribute_name, {
+            let args: Vec<&str> = item.values.iter().map(|it| it.value.as_str()).collect();
+            args.join(" ")
+        }))
+    };
+    let mut held: std::collections::BTreeSet<GroundAtom> = facts.iter().map(key).collect();
+    let mut values: BTreeMap<GroundAtom, f64> = functions
+        .iter()
+        .map(|it| (key(it), it.function_value))
+        .collect();
+    let mut goal: Vec<(GroundAtom, bool)> = goals.iter().map(|it| (key(it), false)).collect();
+    let mut instances = Vec::new();
+    for (update, item) in request.update_type.iter().zip(&request.knowledge) {
+        match (*update, item.knowledge_type) {
+            (UpdateRequest::ADD_KNOWLEDGE, KnowledgeItem::INSTANCE) => {
+                instances.push(format!("{} - {}", item.instance_name, item.instance_type));
+            }
+            (UpdateRequest::ADD_KNOWLEDGE, KnowledgeItem::FACT) => {
+                held.insert(key(item));
+            }
+            (UpdateRequest::REMOVE_KNOWLEDGE, KnowledgeItem::FACT) => {
+                held.remove(&key(item));
+            }
+            (UpdateRequest::ADD_KNOWLEDGE, KnowledgeItem::FUNCTION) => {
+                assert_eq!(item.assign_op, KnowledgeItem::AP_ASSIGN);
+                values.insert(key(item), item.function_value);
+            }
+            (UpdateRequest::REMOVE_KNOWLEDGE, KnowledgeItem::FUNCTION) => {
+                values.remove(&key(item));
+            }
+            (UpdateRequest::REMOVE_GOAL, _) => goal.retain(|it| it.0 != key(item)),
+            (UpdateRequest::ADD_GOAL, _) => goal.push((key(item), item.is_negative)),
+            other => panic!("unexpected update {other:?}"),
+        }
+    }
+    let expected = planner::validate::initial_state(&domain, &problem).unwrap();
+    assert_eq!(held, expected.atoms().cloned().collect());
+    assert_eq!(
+        values,
+        expected
+            .fluents()
+            .map(|(fluent, value)| (fluent.clone(), value))
+            .collect::<BTreeMap<_, _>>()
+    );
+    assert_eq!(goal, vec![(atom("carry nao redcup grp"), false)]);
+    assert!(
+        instances.contains(&"wp4 - waypoint".to_owned()),
+        "{instances:?}"
+    );
+    // Items are keyed by the declaration's parameter names, as elsewhere.
+    let (_, added) = request
+        .update_type
+        .iter()
+        .zip(&request.knowledge)
+        .find(|(update, it)| {
+            **update == UpdateRequest::ADD_KNOWLEDGE && it.attribute_name == "atrobby"
+        })
+        .unwrap();
+    assert_eq!(added.values[0].key, "r");
+}
+
+/// A goal ROSPlan's knowledge base cannot hold is an error, not a task
+/// silently planned without it.
+#[test]
+fn load_request_refuses_a_goal_that_is_not_literals() {
+    let (domain, _) = kitchen();
+    let text = KITCHEN_P01.replace(
+        "(:goal (carry nao redcup grp))",
+        "(:goal (or (carry nao redcup grp) (atrobby nao wp2)))",
+    );
+    assert_ne!(text, KITCHEN_P01, "p01's goal changed; update the test");
+    let problem = kitchen::parse_problem_text(&text).unwrap();
+    let err = knowledge::load_request(&domain, &problem, &[], &[], &[]).unwrap_err();
+    assert!(err.contains("conjunction of literals"), "{err}");
+}
+
+/// The ADKRA node's answer to `run-task` comes back as the executor's
+/// report: outcome, records with the causes the robot listed, and blame.
+#[test]
+fn task_answer_round_trips_into_the_executor_report() {
+    use crate::control::{causes_of, OutcomeWire, RecordWire, TaskWire, CAUSE_KEY};
+    use nao_exec::exec::{ActionFeedback as Feedback, TaskOutcome};
+
+    let information = vec![
+        KeyValue {
+            key: CAUSE_KEY.to_owned(),
+            value: "(dist_to wp2 wp1)".to_owned(),
+        },
+        KeyValue {
+            key: "other".to_owned(),
+            value: "x".to_owned(),
+        },
+    ];
+    let causes = causes_of(&information);
+    assert_eq!(
+        causes,
+        vec!["(dist_to wp2 wp1)".parse::<FluentKey>().unwrap()]
+    );
+    let execution = adkra::experience::Execution {
+        id: Some(adkra::experience::ExecutionId(4)),
+        action: "grip".to_owned(),
+        args: ["nao", "redcup", "wp2", "wp1", "grp"]
+            .map(String::from)
+            .to_vec(),
+        outcome: adkra::experience::Outcome::Failed,
+        observed: BTreeMap::from([("(dist_to wp2 wp1)".parse().unwrap(), 26.0)]),
+        time: Some(1.5),
+        kb_version: None,
+    };
+    let wire = TaskWire {
+        outcome: OutcomeWire::GaveUp,
+        records: vec![RecordWire {
+            dispatch: ActionDispatch {
+                action_id: 1,
+                plan_id: 0,
+                name: "grip".to_owned(),
+                parameters: Vec::new(),
+            },
+            feedback: Feedback {
+                action_id: 1,
+                status: FeedbackStatus::Failed,
+                observed: execution.observed.clone(),
+                causes,
+            },
+            execution,
+            blamed: vec!["(dist_to ?wp ?obj)".to_owned()],
+            changed: true,
+        }],
+    };
+    let text = serde_json::to_string(&wire).unwrap();
+    assert!(text.contains(r#""outcome":"gave-up""#), "{text}");
+    let back: TaskWire = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, wire);
+    let report = back.into_report();
+    assert_eq!(report.outcome, TaskOutcome::GaveUp);
+    assert_eq!(report.failures().count(), 1);
+    let observations = nao_exec::experiment::report::observations(&report);
+    assert_eq!(observations[0].causes, ["dist_to".to_owned()].into());
+    assert_eq!(observations[0].found, ["dist_to".to_owned()].into());
+    let stopped: TaskWire =
+        serde_json::from_str(r#"{"outcome": "planner-stopped", "reason": "limit", "records": []}"#)
+            .unwrap();
+    assert_eq!(
+        stopped.into_report().outcome,
+        TaskOutcome::PlannerStopped("limit".to_owned())
+    );
 }
