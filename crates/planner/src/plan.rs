@@ -226,31 +226,54 @@ impl Plan {
     /// `time` and `duration` members on steps that have them. Names are
     /// lower case.
     pub fn to_json(&self) -> String {
-        let mut res = String::from("{\"steps\":[");
-        for (idx, step) in self.steps.iter().enumerate() {
-            if idx > 0 {
-                res.push(',');
-            }
-            res.push_str("{\"action\":");
-            push_json_string(&mut res, &step.action.to_ascii_lowercase());
-            res.push_str(",\"args\":[");
-            for (arg_idx, arg) in step.args.iter().enumerate() {
-                if arg_idx > 0 {
-                    res.push(',');
-                }
-                push_json_string(&mut res, &arg.to_ascii_lowercase());
-            }
-            res.push(']');
-            if let Some(time) = step.time.filter(|it| it.is_finite()) {
-                let _ = write!(res, ",\"time\":{time}");
-            }
-            if let Some(duration) = step.duration.filter(|it| it.is_finite()) {
-                let _ = write!(res, ",\"duration\":{duration}");
-            }
-            res.push('}');
+        let view = JsonPlan {
+            steps: self
+                .steps
+                .iter()
+                .map(|step| JsonStep {
+                    action: step.action.to_ascii_lowercase(),
+                    args: step
+                        .args
+                        .iter()
+                        .map(|arg| arg.to_ascii_lowercase())
+                        .collect(),
+                    time: step.time.filter(|it| it.is_finite()),
+                    duration: step.duration.filter(|it| it.is_finite()),
+                })
+                .collect(),
+        };
+        // Strings and finite numbers under string keys: nothing to refuse.
+        serde_json::to_string(&view).unwrap_or_default()
+    }
+}
+
+/// What [`Plan::to_json`] writes: names lower case, no time or duration
+/// members where the step has none.
+#[derive(serde::Serialize)]
+struct JsonPlan {
+    steps: Vec<JsonStep>,
+}
+
+#[derive(serde::Serialize)]
+struct JsonStep {
+    action: String,
+    args: Vec<String>,
+    #[serde(skip_serializing_if = "Option::is_none", serialize_with = "json_time")]
+    time: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none", serialize_with = "json_time")]
+    duration: Option<f64>,
+}
+
+/// A whole time as an integer (`2`, not serde_json's `2.0`), as the plan
+/// formats print it; any other as the shortest decimal that reads back.
+fn json_time<S: serde::Serializer>(value: &Option<f64>, serializer: S) -> Result<S::Ok, S::Error> {
+    match value {
+        // Below 2^53 every whole f64 is an exact i64.
+        Some(value) if value.fract() == 0.0 && value.abs() < 9_007_199_254_740_992.0 => {
+            serializer.serialize_i64(*value as i64)
         }
-        res.push_str("]}");
-        res
+        Some(value) => serializer.serialize_f64(*value),
+        None => serializer.serialize_none(),
     }
 }
 
@@ -591,24 +614,6 @@ fn column_of(line: &str, part: &str) -> usize {
     line[..offset].chars().count() + 1
 }
 
-fn push_json_string(out: &mut String, text: &str) {
-    out.push('"');
-    for ch in text.chars() {
-        match ch {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            '\r' => out.push_str("\\r"),
-            '\t' => out.push_str("\\t"),
-            ch if (ch as u32) < 0x20 => {
-                let _ = write!(out, "\\u{:04x}", ch as u32);
-            }
-            ch => out.push(ch),
-        }
-    }
-    out.push('"');
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -683,5 +688,20 @@ mod tests {
             error_of("0.000: (a)  [inf]\n"),
             "1:13: invalid duration `inf`, expected a finite number >= 0"
         );
+    }
+
+    #[test]
+    fn json_reads_back_as_the_plan_with_lower_case_names() {
+        let mut plan = Plan::parse("0.0000001: (GoTo nao wp0)  [3]\n").unwrap();
+        plan.steps[0].args[0] = "tab\t\u{1}back\\slash ünï".to_string();
+        plan.steps.push(PlanStep::new("wait", Vec::<String>::new()));
+        let text = plan.to_json();
+        assert!(text.contains(r#""duration":3}"#), "{text}");
+        let value: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let steps = value["steps"].as_array().unwrap();
+        assert_eq!(steps[0]["action"], "goto");
+        assert_eq!(steps[0]["args"][0], "tab\t\u{1}back\\slash ünï");
+        assert_eq!(steps[0]["time"].as_f64(), Some(1e-7));
+        assert_eq!(steps[1], serde_json::json!({"action": "wait", "args": []}));
     }
 }
