@@ -483,15 +483,20 @@ fn write_scenario(dir: &Path, result: &ScenarioResult) -> Result<(), CliError> {
         )?;
     }
     let curves = report::failure_curves(result);
-    let title = format!("{}: failures over episodes (paper Figure 18)", result.name);
-    let svg = nao_exec::svg::line_plot_svg(&title, "episode", "failures so far", &curves);
+    let title = format!(
+        "{}: failures per {} tasks (paper Figure 18)",
+        result.name,
+        report::FIGURE_BLOCK
+    );
+    let y_label = format!("failures per {} tasks", report::FIGURE_BLOCK);
+    let svg = nao_exec::svg::line_plot_svg(&title, "tasks", &y_label, &curves);
     write("failures.svg", svg.as_bytes())?;
-    let png = nao_exec::svg::line_plot_png(&title, "episode", "failures so far", &curves).map_err(
-        |err| CliError::Message {
+    let png = nao_exec::svg::line_plot_png(&title, "tasks", &y_label, &curves).map_err(|err| {
+        CliError::Message {
             message: format!("{}: {err}", dir.join("failures.png").display()),
             code: crate::cmd::exit::INPUT,
-        },
-    )?;
+        }
+    })?;
     write("failures.png", &png)
 }
 

@@ -64,6 +64,9 @@ pub struct ScenarioRow {
     /// Episodes the true robot cannot do at all.
     #[serde(default)]
     pub truly_impossible: Option<usize>,
+    /// Repeat-pass refusals of episodes the true robot can do.
+    #[serde(default)]
+    pub over_cautious: Option<usize>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -271,7 +274,7 @@ pub fn render(results: &[SeedResult]) -> String {
             .map_or(String::new(), |it| format!(", TPR >= {:.0}%", 100.0 * it));
         let _ = writeln!(
             res,
-            "Cells: failures without/learning/repeat, precision %, TPR %, repeat refusals (truly impossible). \
+            "Cells: failures without/learning/repeat, precision %, TPR %, repeat refusals (truly impossible) c over-cautious (refusals of episodes the true robot can do). \
              Targets: repeat failures <= {}, precision >= {:.0}%{tpr_note}.\n",
             bars.repeat,
             100.0 * bars.precision
@@ -315,7 +318,7 @@ fn seed_table(
                     |row| {
                         let ok = repeat_met(row) && precision_met(row) && tpr_met(row);
                         format!(
-                            "{}/{}/{} P{} T{} r{}({}){}",
+                            "{}/{}/{} P{} T{} r{}({}) c{}{}",
                             row.failures_without,
                             row.failures_learning,
                             row.failures_repeat,
@@ -323,6 +326,7 @@ fn seed_table(
                             percent(row.tpr),
                             row.repeat_refused.map_or("?".into(), |it| it.to_string()),
                             row.truly_impossible.map_or("?".into(), |it| it.to_string()),
+                            row.over_cautious.map_or("?".into(), |it| it.to_string()),
                             if ok { "" } else { " **x**" }
                         )
                     },
@@ -396,6 +400,7 @@ mod tests {
             tpr: precision,
             repeat_refused: Some(5),
             truly_impossible: Some(5),
+            over_cautious: Some(0),
         }
     }
 
@@ -428,7 +433,7 @@ mod tests {
         );
         assert!(
             text.contains(
-                "| 2 | 40/3/1 P100 T100 r5(5) **x** | 40/3/0 P50 T50 r5(5) **x** | NOT MET |"
+                "| 2 | 40/3/1 P100 T100 r5(5) c0 **x** | 40/3/0 P50 T50 r5(5) c0 **x** | NOT MET |"
             ),
             "{text}"
         );

@@ -107,8 +107,6 @@ pub fn run_benchmark(
         .iter()
         .map(|truth| super::solvable(&truth_domain, truth, &planner))
         .collect();
-    let truly_unsolvable = verdicts.iter().filter(|it| **it == Some(false)).count();
-    let truth_undecided = verdicts.iter().filter(|it| it.is_none()).count();
     let mut robot = |_pass: Pass, index: usize| -> Result<Box<dyn Backend>, ExperimentError> {
         let backend = TrueModelBackend::new(truth_domain.clone(), truths[index].clone())
             .map_err(|it| ExperimentError::Model(it.to_string()))?;
@@ -125,7 +123,6 @@ pub fn run_benchmark(
         sensor_noise: Vec::new(),
     };
     let mut result = run_procedure(procedure, make_learner, store, on_episode)?;
-    result.truly_unsolvable = Some(truly_unsolvable);
-    result.truth_undecided = Some(truth_undecided);
+    result.set_truth(&verdicts);
     Ok(result)
 }

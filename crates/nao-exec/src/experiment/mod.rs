@@ -416,8 +416,7 @@ impl KitchenSetup {
                 KitchenRobot::TrueModel => solvable(&self.truth_domain, truth, &config.planner),
             })
             .collect();
-        result.truly_unsolvable = Some(verdicts.iter().filter(|it| **it == Some(false)).count());
-        result.truth_undecided = Some(verdicts.iter().filter(|it| it.is_none()).count());
+        result.set_truth(&verdicts);
     }
 }
 

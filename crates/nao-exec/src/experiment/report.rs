@@ -24,6 +24,8 @@ pub struct PassResult {
     pub stopped: usize,
     /// Per episode, whether it failed (Figure 18's raw data).
     pub failed: Vec<bool>,
+    /// Per episode, whether the knowledge in force had no plan.
+    pub refused: Vec<bool>,
 }
 
 impl PassResult {
@@ -35,17 +37,15 @@ impl PassResult {
         self.achieved += usize::from(report.outcome == TaskOutcome::Achieved);
         self.stopped += usize::from(matches!(report.outcome, TaskOutcome::PlannerStopped(_)));
         self.failed.push(failed);
+        self.refused.push(report.outcome == TaskOutcome::Unsolvable);
     }
 
-    /// Failures among the first `n` episodes, for each `n`.
-    pub fn cumulative(&self) -> Vec<usize> {
-        let mut total = 0;
+    /// Failures per block of `size` consecutive episodes (the last block
+    /// may be shorter).
+    pub fn per_block(&self, size: usize) -> Vec<usize> {
         self.failed
-            .iter()
-            .map(|failed| {
-                total += usize::from(*failed);
-                total
-            })
+            .chunks(size.max(1))
+            .map(|block| block.iter().filter(|failed| **failed).count())
             .collect()
     }
 }
@@ -177,6 +177,11 @@ pub struct ScenarioResult {
     /// Episodes whose truth the planner could not decide within its limits
     /// (counted in neither of the above).
     pub truth_undecided: Option<usize>,
+    /// Episodes the true robot can do.
+    pub truly_feasible: Option<usize>,
+    /// Of those, the ones the refined knowledge refused in the repeat pass:
+    /// the price of caution.
+    pub over_cautious: Option<usize>,
     /// The refined domain.
     pub refined_domain: Option<Domain>,
     /// The learner's refined problem.
@@ -196,8 +201,33 @@ impl ScenarioResult {
             paper: None,
             truly_unsolvable: None,
             truth_undecided: None,
+            truly_feasible: None,
+            over_cautious: None,
             refined_domain: None,
             refined_problem: None,
+        }
+    }
+
+    /// Records what the true robot can do per episode (`None`: the planner
+    /// could not tell) and, from the repeat pass's refusals, over-caution.
+    pub fn set_truth(&mut self, feasible: &[Option<bool>]) {
+        self.truly_unsolvable = Some(feasible.iter().filter(|it| **it == Some(false)).count());
+        self.truth_undecided = Some(feasible.iter().filter(|it| it.is_none()).count());
+        self.truly_feasible = Some(feasible.iter().filter(|it| **it == Some(true)).count());
+        self.over_cautious = Some(
+            feasible
+                .iter()
+                .zip(&self.repeat.refused)
+                .filter(|(truth, refused)| **truth == Some(true) && **refused)
+                .count(),
+        );
+    }
+
+    /// The share of truly feasible episodes the refined knowledge refused.
+    pub fn over_caution(&self) -> Option<f64> {
+        match (self.over_cautious, self.truly_feasible) {
+            (Some(over), Some(feasible)) if feasible > 0 => Some(over as f64 / feasible as f64),
+            _ => None,
         }
     }
 
@@ -230,6 +260,9 @@ impl ScenarioResult {
             "truly_impossible": self.truly_unsolvable,
             "repeat_stopped": self.repeat.stopped,
             "truth_undecided": self.truth_undecided,
+            "truly_feasible": self.truly_feasible,
+            "over_cautious": self.over_cautious,
+            "over_caution": self.over_caution(),
         })
     }
 }
@@ -320,7 +353,7 @@ pub fn summary_table(results: &[ScenarioResult], targets: &[Target]) -> String {
         |value: Option<f64>| value.map_or("-".to_owned(), |it| format!("{:.1}%", 100.0 * it));
     let _ = writeln!(
         res,
-        "{:<22} {:>8} {:>8} {:>8} {:>8}   repeat: refused (truly impossible)",
+        "{:<22} {:>8} {:>8} {:>8} {:>8}   repeat: refused (truly impossible; over-caution)",
         "failures", "episodes", "without", "learning", "repeat"
     );
     for it in results {
@@ -338,9 +371,13 @@ pub fn summary_table(results: &[ScenarioResult], targets: &[Target]) -> String {
         } else {
             String::new()
         };
+        let caution = match (it.over_cautious, it.truly_feasible) {
+            (Some(over), Some(feasible)) => format!("{over} of {feasible} feasible"),
+            _ => "?".to_owned(),
+        };
         let _ = writeln!(
             res,
-            "{:<22} {:>8} {:>8} {:>8} {:>8}   {} ({truly}){stopped}",
+            "{:<22} {:>8} {:>8} {:>8} {:>8}   {} ({truly}; {caution}){stopped}",
             it.name,
             it.episodes,
             it.without.failures,
@@ -389,8 +426,11 @@ pub fn summary_table(results: &[ScenarioResult], targets: &[Target]) -> String {
     res
 }
 
-/// Figure 18 for one scenario: cumulative failures over the episodes of
-/// each pass, as (series name, points).
+/// Episodes per point of Figure 18.
+pub const FIGURE_BLOCK: usize = 10;
+
+/// Figure 18 for one scenario: failures per [`FIGURE_BLOCK`] tasks in each
+/// pass, as (series name, points), each point at the block's last task.
 pub fn failure_curves(result: &ScenarioResult) -> Vec<crate::svg::Series> {
     [
         ("without ADKRA", &result.without),
@@ -399,13 +439,16 @@ pub fn failure_curves(result: &ScenarioResult) -> Vec<crate::svg::Series> {
     ]
     .into_iter()
     .map(|(name, pass)| {
-        let mut points = vec![(0.0, 0.0)];
-        points.extend(
-            pass.cumulative()
-                .into_iter()
-                .enumerate()
-                .map(|(idx, total)| ((idx + 1) as f64, total as f64)),
-        );
+        let mut end = 0;
+        let points = pass
+            .failed
+            .chunks(FIGURE_BLOCK)
+            .zip(pass.per_block(FIGURE_BLOCK))
+            .map(|(block, failures)| {
+                end += block.len();
+                (end as f64, failures as f64)
+            })
+            .collect();
         (name.to_owned(), points)
     })
     .collect()

@@ -140,3 +140,47 @@ fn targets_have_a_verdict_only_when_all_four_scenarios_ran() {
         .iter()
         .all(|it| it.met.is_none() && it.name.contains("1 of 4")));
 }
+
+/// Over-caution counts the repeat pass's refusals of episodes the true
+/// robot can do, and only those: a refusal of an impossible episode is
+/// right, and an undecided truth is neither.
+#[test]
+fn over_caution_counts_refusals_of_feasible_episodes_only() {
+    use nao_exec::exec::{TaskOutcome, TaskReport};
+    let mut result = ScenarioResult::new("toy", 4);
+    for outcome in [
+        TaskOutcome::Unsolvable,
+        TaskOutcome::Unsolvable,
+        TaskOutcome::Achieved,
+        TaskOutcome::Unsolvable,
+    ] {
+        result.repeat.add(&TaskReport {
+            outcome,
+            records: Vec::new(),
+            plans: Vec::new(),
+        });
+    }
+    result.set_truth(&[Some(true), Some(false), Some(true), None]);
+    assert_eq!(result.truly_feasible, Some(2));
+    assert_eq!(result.truly_unsolvable, Some(1));
+    assert_eq!(result.truth_undecided, Some(1));
+    assert_eq!(result.over_cautious, Some(1));
+    assert_eq!(result.over_caution(), Some(0.5));
+    assert_eq!(result.to_json()["over_caution"], 0.5);
+}
+
+/// Figure 18 plots failures per 10 tasks, each point at its block's last
+/// task; a short last block keeps its own length.
+#[test]
+fn figure_points_are_failures_per_block_of_ten() {
+    use nao_exec::experiment::report::failure_curves;
+    let mut result = ScenarioResult::new("toy", 23);
+    result.without.failed = (0..23).map(|it| it % 4 == 0).collect();
+    let curves = failure_curves(&result);
+    assert_eq!(curves[0].0, "without ADKRA");
+    assert_eq!(curves[0].1, vec![(10.0, 3.0), (20.0, 2.0), (23.0, 1.0)]);
+    assert!(
+        curves[2].1.is_empty(),
+        "a pass that never ran has no points"
+    );
+}
