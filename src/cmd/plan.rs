@@ -75,8 +75,11 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
         Status::MemoryLimit => ("memory limit".to_owned(), exit::MEMORY),
         Status::Cancelled => ("cancelled".to_owned(), exit::TIMEOUT),
         Status::Error(error) => {
-            let diagnostic =
-                pddl_parse::Diagnostic::error("cannot-plan", error.span(), error.to_string());
+            let diagnostic = pddl_parse::Diagnostic::error(
+                pddl_parse::Code::CannotPlan,
+                error.span(),
+                error.to_string(),
+            );
             loaded.diagnostics.push(diagnostic);
             loaded.report();
             // A construct outside the planner's fragment is not the input's

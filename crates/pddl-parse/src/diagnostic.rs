@@ -5,6 +5,7 @@
 //! this crate's business: [`render`] takes a [`Palette`] and the binary
 //! passes one that emits ANSI escapes on a terminal.
 
+pub use crate::code::Code;
 use crate::span::{FileId, Span};
 
 /// How bad it is.
@@ -30,8 +31,9 @@ pub struct Label {
 pub struct Diagnostic {
     /// Error or warning.
     pub severity: Severity,
-    /// A stable kebab-case code, e.g. `unknown-predicate`.
-    pub code: &'static str,
+    /// What kind of problem it is, e.g. [`Code::UnknownPredicate`],
+    /// rendered as its stable kebab-case text (`unknown-predicate`).
+    pub code: Code,
     /// One line, lower case, no trailing period, in PDDL terms: what is
     /// wrong, then what was expected.
     pub message: String,
@@ -47,7 +49,7 @@ pub struct Diagnostic {
 
 impl Diagnostic {
     /// An error at `span`.
-    pub fn error(code: &'static str, span: Span, message: impl Into<String>) -> Diagnostic {
+    pub fn error(code: Code, span: Span, message: impl Into<String>) -> Diagnostic {
         Diagnostic {
             severity: Severity::Error,
             code,
@@ -63,7 +65,7 @@ impl Diagnostic {
     }
 
     /// A warning at `span`.
-    pub fn warning(code: &'static str, span: Span, message: impl Into<String>) -> Diagnostic {
+    pub fn warning(code: Code, span: Span, message: impl Into<String>) -> Diagnostic {
         Diagnostic {
             severity: Severity::Warning,
             ..Diagnostic::error(code, span, message)
@@ -216,7 +218,7 @@ impl SourceMap {
 fn invalid_utf8(file: FileId, offset: usize, byte: u8) -> Diagnostic {
     let replacement_len = '\u{fffd}'.len_utf8();
     Diagnostic::error(
-        "invalid-utf8",
+        Code::InvalidUtf8,
         Span::new(file, offset, offset + replacement_len),
         format!("byte 0x{byte:02X} at offset {offset} is not UTF-8, expected a UTF-8 text file"),
     )

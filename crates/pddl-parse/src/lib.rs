@@ -27,6 +27,7 @@
 
 pub mod ast;
 pub mod check;
+mod code;
 pub mod diagnostic;
 pub mod edit;
 mod lower;
@@ -37,6 +38,7 @@ pub mod visit;
 
 pub use ast::{Domain, PddlFile, Problem};
 pub use check::{check_domain, check_problem};
+pub use code::Code;
 pub use diagnostic::{Diagnostic, Parse, Severity, SourceFile, SourceMap};
 pub use lower::{parse_domain, parse_file, parse_problem};
 pub use print::{print_domain, print_problem};

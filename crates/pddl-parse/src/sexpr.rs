@@ -40,7 +40,7 @@ use nom::bytes::complete::take_till;
 use nom::IResult;
 use nom::Parser;
 
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 use crate::span::{FileId, Span};
 use crate::MAX_NESTING_DEPTH;
 
@@ -536,7 +536,7 @@ impl Builder<'_> {
                     let width = ch.len_utf8();
                     self.diagnostics.push(
                         Diagnostic::error(
-                            "unexpected-character",
+                            Code::UnexpectedCharacter,
                             self.span(start, start + width),
                             format!("unexpected character `{}`, expected a name, a number, `(` or `)`", ch.escape_default()),
                         )
@@ -562,7 +562,7 @@ impl Builder<'_> {
             let start = self.nodes[idx as usize].start as usize;
             self.diagnostics.push(
                 Diagnostic::error(
-                    "unclosed-list",
+                    Code::UnclosedList,
                     self.span(start, start + 1),
                     "unclosed list, expected `)` before the end of the file",
                 )
@@ -592,7 +592,7 @@ impl Builder<'_> {
         let variable_start = start + head.len();
         self.diagnostics.push(
             Diagnostic::warning(
-                "missing-space",
+                Code::MissingSpace,
                 self.span(variable_start, variable_start + variable.len()),
                 format!(
                     "`{variable}` follows `{head}` without a space, read as `{head} {variable}`"
@@ -642,7 +642,7 @@ impl Builder<'_> {
             }
             None => self.diagnostics.push(
                 Diagnostic::error(
-                    "unexpected-close-paren",
+                    Code::UnexpectedCloseParen,
                     self.span(start, start + 1),
                     "unexpected `)`, expected `(` or the end of the file",
                 )
@@ -685,7 +685,7 @@ impl Builder<'_> {
     fn skip_too_deep<'r>(&mut self, start: usize, mut rest: &'r str) -> &'r str {
         self.diagnostics.push(
             Diagnostic::error(
-                "nesting-too-deep",
+                Code::NestingTooDeep,
                 self.span(start, start + 1),
                 format!("lists nested more than {MAX_NESTING_DEPTH} deep, expected a flatter expression"),
             )

@@ -6,7 +6,7 @@ use super::names::{skeleton_text, typed_list_text};
 use super::requirements::{Feature, FeatureUse};
 use super::types::{Ty, TypeTable};
 use crate::ast::{Domain, FunctionDecl, FunctionType, Name, Skeleton, Structure, TypedName};
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 
 /// A declared constant or object.
 pub(super) struct Entity<'a> {
@@ -169,9 +169,9 @@ pub(super) fn entities<'a>(
             out.push(
                 Diagnostic::error(
                     if what == "object" {
-                        "duplicate-object"
+                        Code::DuplicateObject
                     } else {
-                        "duplicate-constant"
+                        Code::DuplicateConstant
                     },
                     entry.name.span,
                     format!(
@@ -200,9 +200,9 @@ fn insert_signature<'a>(
         out.push(
             Diagnostic::error(
                 if what == "predicate" {
-                    "duplicate-predicate"
+                    Code::DuplicatePredicate
                 } else {
-                    "duplicate-function"
+                    Code::DuplicateFunction
                 },
                 name.span,
                 format!(
@@ -260,7 +260,7 @@ fn repeated_names(params: &[TypedName]) -> impl Iterator<Item = (&TypedName, &Ty
 }
 
 fn duplicate_parameter(
-    severity: fn(&'static str, crate::span::Span, String) -> Diagnostic,
+    severity: fn(Code, crate::span::Span, String) -> Diagnostic,
     param: &TypedName,
     first: &TypedName,
 ) -> Diagnostic {
@@ -268,7 +268,7 @@ fn duplicate_parameter(
         "parameter `{}` is listed twice, expected distinct parameter names",
         param.name.text
     );
-    severity("duplicate-parameter", param.name.span, message)
+    severity(Code::DuplicateParameter, param.name.span, message)
         .with_label("listed again")
         .with_secondary(first.name.span, "first listed here")
 }
@@ -286,7 +286,7 @@ fn check_duplicate_structures(domain: &Domain, out: &mut Vec<Diagnostic>) {
         if let Err(first) = seen.insert(&name.text, name) {
             out.push(
                 Diagnostic::error(
-                    "duplicate-action",
+                    Code::DuplicateAction,
                     name.span,
                     format!(
                         "action `{}` is defined twice, expected each action name once",

@@ -11,7 +11,7 @@ use crate::ast::{
     AssignOp, Atom, CompOp, Effect, EffectKind, FluentTerm, Gd, GdKind, Name, NumExpr, NumExprKind,
     Term, TypedName,
 };
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 use crate::span::Span;
 
 /// Walks formulas of one file. `'e` is the lifetime of the domain index
@@ -111,7 +111,7 @@ impl<'e> Walker<'e> {
                 name.text, self.owner
             )
         };
-        let mut diagnostic = Diagnostic::error("undeclared-parameter", name.span, message)
+        let mut diagnostic = Diagnostic::error(Code::UndeclaredParameter, name.span, message)
             .with_label("not declared");
         let candidates = self.scope.iter().map(|(bound, _)| bound.text.as_str());
         if let Some(near) = similar(&name.text, candidates) {
@@ -139,7 +139,7 @@ impl<'e> Walker<'e> {
         let diagnostic = match self.objects {
             Some(objects) => {
                 let mut diagnostic = Diagnostic::error(
-                    "unknown-object",
+                    Code::UnknownObject,
                     name.span,
                     format!(
                         "unknown object `{}`, expected one declared in `:objects` or the domain's `:constants`",
@@ -160,7 +160,7 @@ impl<'e> Walker<'e> {
             }
             None => {
                 let mut diagnostic = Diagnostic::error(
-                    "unknown-constant",
+                    Code::UnknownConstant,
                     name.span,
                     format!(
                         "unknown constant `{}`, expected one declared in `:constants` (or a `?variable`)",
@@ -200,7 +200,7 @@ impl<'e> Walker<'e> {
         if args.len() != n_expected {
             self.out.push(
                 Diagnostic::error(
-                    "wrong-arity",
+                    Code::WrongArity,
                     span,
                     format!(
                         "wrong number of arguments for {what} `{}`: found {}, expected {n_expected}",
@@ -247,7 +247,7 @@ impl<'e> Walker<'e> {
         let slot_text = self.env.types.display(slot);
         self.out.push(
             Diagnostic::error(
-                "wrong-argument-type",
+                Code::WrongArgumentType,
                 arg.span,
                 format!(
                     "argument `{}` of {owner} has type `{value_text}`, expected `{slot_text}`",
@@ -290,7 +290,7 @@ impl<'e> Walker<'e> {
     fn unknown_predicate(&mut self, atom: &Atom) {
         let name = &atom.predicate;
         let mut diagnostic = Diagnostic::error(
-            "unknown-predicate",
+            Code::UnknownPredicate,
             name.span,
             format!(
                 "unknown predicate `{}`, expected one declared in `:predicates`",
@@ -456,7 +456,7 @@ impl<'e> Walker<'e> {
         let name = &fluent.function;
         let (code, message) = if assigned {
             (
-                "undeclared-fluent",
+                Code::UndeclaredFluent,
                 format!(
                     "fluent `{}` is assigned but never declared, expected it in `:functions`",
                     name.text
@@ -464,7 +464,7 @@ impl<'e> Walker<'e> {
             )
         } else {
             (
-                "unknown-function",
+                Code::UnknownFunction,
                 format!(
                     "unknown function `{}`, expected one declared in `:functions`",
                     name.text

@@ -7,7 +7,7 @@ use std::collections::HashMap;
 use super::names::placeholder_skeleton;
 use super::requirements::{self, Declared, Feature, FeatureUse};
 use crate::ast::{Domain, FluentTerm, InitElement, InitKind, Name, Problem, SectionKind, Term};
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 
 /// A function `:init` assigns although the domain never declares it.
 struct UndeclaredInit<'p> {
@@ -79,10 +79,10 @@ fn check_domain_name(problem: &Problem, domain: &Domain, out: &mut Vec<Diagnosti
         found.text
     );
     let diagnostic = if normalise(&found.text) == normalise(wanted) {
-        Diagnostic::warning("domain-name-mismatch", found.span, message)
+        Diagnostic::warning(Code::DomainNameMismatch, found.span, message)
             .with_note("the names differ only in `-` and `_`")
     } else {
-        Diagnostic::error("domain-name-mismatch", found.span, message)
+        Diagnostic::error(Code::DomainNameMismatch, found.span, message)
     };
     out.push(
         diagnostic
@@ -169,7 +169,7 @@ fn report_undeclared_init(
     for entry in entries {
         let name = entry.first;
         let mut diagnostic = Diagnostic::warning(
-            "undeclared-init-function",
+            Code::UndeclaredInitFunction,
             name.span,
             format!(
                 "`:init` assigns function `{}` that the domain never declares, expected it in the domain's `:functions`",
@@ -205,7 +205,7 @@ fn report_redeclared_constants(
         if let Some(constant) = env.constant(&object.name.text) {
             out.push(
                 Diagnostic::warning(
-                    "object-redeclares-constant",
+                    Code::ObjectRedeclaresConstant,
                     object.name.span,
                     format!(
                         "object `{}` repeats a domain constant, expected objects distinct from `:constants`",

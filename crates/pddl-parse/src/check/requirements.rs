@@ -5,7 +5,7 @@
 //! `or` in twenty actions gets one warning, not twenty.
 
 use crate::ast::Requirement;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 use crate::span::Span;
 
 /// A language feature that needs a requirement flag beyond `:strips`.
@@ -176,7 +176,7 @@ pub(super) fn check_flags(flags: &[Requirement], out: &mut Vec<Diagnostic>) {
             continue;
         }
         let mut diagnostic = Diagnostic::error(
-            "unknown-requirement",
+            Code::UnknownRequirement,
             flag.span,
             format!(
                 "unknown requirement `{}`, expected a PDDL requirement flag",
@@ -222,7 +222,7 @@ pub(super) fn report_missing(
         }
         let flag = feature.flags()[0];
         let mut diagnostic = Diagnostic::warning(
-            "missing-requirement",
+            Code::MissingRequirement,
             span,
             format!(
                 "{} needs requirement `{flag}`, expected it in `:requirements`",
@@ -255,7 +255,7 @@ pub(super) fn report_absent(used: &FeatureUse, at: Span, out: &mut Vec<Diagnosti
     }
     out.push(
         Diagnostic::warning(
-            "no-requirements",
+            Code::NoRequirements,
             at,
             "no `:requirements` declared, expected a `:requirements` section listing the features used",
         )

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use super::{check_all, check_domain, check_problem};
 use crate::ast::{Domain, Problem};
-use crate::diagnostic::{Diagnostic, Severity};
+use crate::diagnostic::{Code, Diagnostic, Severity};
 use crate::{parse_domain, parse_problem, FileId};
 
 const DOMAIN_FILE: FileId = FileId(0);
@@ -396,8 +396,8 @@ fn numeric_fluents_and_durative_actions_need_their_flags() {
     assert_eq!(check_domain_text(text), Vec::<String>::new());
     let without_durative = domain(&text.replace(" :durative-actions", ""));
     let diagnostics = check_domain(&without_durative);
-    let codes: Vec<&str> = diagnostics.iter().map(|it| it.code).collect();
-    assert_eq!(codes, vec!["missing-requirement"]);
+    let codes: Vec<Code> = diagnostics.iter().map(|it| it.code).collect();
+    assert_eq!(codes, vec![Code::MissingRequirement]);
     assert!(diagnostics[0].message.contains("`:durative-actions`"));
 }
 
@@ -476,8 +476,8 @@ fn check_all_is_the_domain_then_each_problem() {
     expected.extend(check_problem(&domain_tree, &second));
     let res = check_all(&domain_tree, &[&first, &second]);
     assert_eq!(res, expected);
-    let codes: Vec<&str> = res.iter().map(|it| it.code).collect();
-    assert_eq!(codes, vec!["unknown-object", "domain-name-mismatch"]);
+    let codes: Vec<Code> = res.iter().map(|it| it.code).collect();
+    assert_eq!(codes, vec![Code::UnknownObject, Code::DomainNameMismatch]);
 }
 
 #[test]
@@ -613,20 +613,20 @@ fn processes_derived_predicates_and_constraints_need_their_flags() {
 (:constraints (always (preference safe (not (full ?x))))))
 ";
     let diagnostics = check_domain(&domain(text));
-    let messages: Vec<(&str, &str)> = diagnostics
+    let messages: Vec<(Code, &str)> = diagnostics
         .iter()
         .map(|it| (it.code, it.primary.text.as_str()))
         .collect();
     assert_eq!(
         messages,
         vec![
-            ("undeclared-parameter", "not declared"),
-            ("missing-requirement", "needs `:negative-preconditions`"),
-            ("missing-requirement", "needs `:continuous-effects`"),
-            ("missing-requirement", "needs `:derived-predicates`"),
-            ("missing-requirement", "needs `:preferences`"),
-            ("missing-requirement", "needs `:constraints`"),
-            ("missing-requirement", "needs `:time`"),
+            (Code::UndeclaredParameter, "not declared"),
+            (Code::MissingRequirement, "needs `:negative-preconditions`"),
+            (Code::MissingRequirement, "needs `:continuous-effects`"),
+            (Code::MissingRequirement, "needs `:derived-predicates`"),
+            (Code::MissingRequirement, "needs `:preferences`"),
+            (Code::MissingRequirement, "needs `:constraints`"),
+            (Code::MissingRequirement, "needs `:time`"),
         ]
     );
 }

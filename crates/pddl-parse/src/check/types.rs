@@ -4,7 +4,7 @@
 use super::name_map::NameMap;
 use super::names::similar;
 use crate::ast::{Name, Type, TypedName};
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 use crate::span::Span;
 
 /// Dense index of a type; [`OBJECT`] is the root.
@@ -133,7 +133,7 @@ impl TypeTable {
                 continue;
             };
             let mut diagnostic = Diagnostic::error(
-                "type-cycle",
+                Code::TypeCycle,
                 span,
                 format!(
                     "type `{}` is its own supertype through `{}`, expected a hierarchy without cycles",
@@ -172,7 +172,7 @@ impl TypeTable {
             "type `{}` is declared twice, expected each type declared once in `:types`",
             entry.name.text
         );
-        let mut diagnostic = Diagnostic::warning("duplicate-type", entry.name.span, message);
+        let mut diagnostic = Diagnostic::warning(Code::DuplicateType, entry.name.span, message);
         if !same_parents {
             let mut names: Vec<&str> = earlier.iter().map(|it| self.name(*it)).collect();
             for parent in parents {
@@ -302,11 +302,11 @@ impl TypeTable {
         // unknown type once, not once per entry.
         let already_reported = out
             .last()
-            .is_some_and(|last| last.code == "unknown-type" && last.primary.span == name.span);
+            .is_some_and(|last| last.code == Code::UnknownType && last.primary.span == name.span);
         if found.is_none() && !already_reported {
             out.push(
                 Diagnostic::error(
-                    "unknown-type",
+                    Code::UnknownType,
                     name.span,
                     format!(
                         "unknown type `{}`, expected a type declared in `:types`",

@@ -6,7 +6,7 @@ use crate::ast::{
     Action, ActionKind, Derived, Domain, DurativeAction, Gd, GdKind, Name, Requirement, Section,
     SectionKind, Structure, Trivia, TypedName,
 };
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 use crate::sexpr::{AtomKind, NodeKind, Sexpr};
 use crate::span::Span;
 
@@ -76,7 +76,7 @@ impl Lowerer<'_> {
         if let Some(extra) = header.children().nth(2) {
             self.diag(
                 Diagnostic::error(
-                    "unexpected-item",
+                    Code::UnexpectedItem,
                     extra.span(),
                     format!(
                         "unexpected {} after the {word} name, expected `)`",
@@ -108,7 +108,7 @@ impl Lowerer<'_> {
                     node.span()
                 };
                 self.fail(
-                    "expected-section",
+                    Code::ExpectedSection,
                     span,
                     format!("expected a section such as `(:predicates ...)`, found {found}"),
                     help,
@@ -215,7 +215,7 @@ impl Lowerer<'_> {
         if let Some(earlier) = sections.iter().find(|it| it.kind == kind) {
             self.diag(
                 Diagnostic::warning(
-                    "duplicate-section",
+                    Code::DuplicateSection,
                     keyword.span(),
                     format!(
                         "`{}` appears twice, expected each section once",
@@ -253,7 +253,7 @@ impl Lowerer<'_> {
             };
             self.diag(
                 Diagnostic::error(
-                    "misplaced-section",
+                    Code::MisplacedSection,
                     keyword.span(),
                     format!(
                         "`{}` belongs in a {other} file, expected a {file_kind} section",
@@ -264,7 +264,7 @@ impl Lowerer<'_> {
             );
         } else {
             let diagnostic = Diagnostic::error(
-                "unknown-section",
+                Code::UnknownSection,
                 keyword.span(),
                 format!(
                     "unknown section `{}` in a {file_kind}, expected a {file_kind} section",
@@ -300,7 +300,7 @@ impl Lowerer<'_> {
             } else if item.kind() != NodeKind::Error {
                 self.diag(
                     Diagnostic::error(
-                        "expected-requirement",
+                        Code::ExpectedRequirement,
                         item.span(),
                         format!(
                             "expected a requirement flag such as `:typing`, found {}",
@@ -374,7 +374,7 @@ impl Lowerer<'_> {
             let Some(key) = key else {
                 let (code, message) = if item.atom_kind() == Some(AtomKind::Keyword) {
                     (
-                        "unexpected-key",
+                        Code::UnexpectedKey,
                         format!(
                             "unknown `{}` in this structure, expected {expected}",
                             item.text()
@@ -382,7 +382,7 @@ impl Lowerer<'_> {
                     )
                 } else if res.is_empty() {
                     (
-                        "expected-key",
+                        Code::ExpectedKey,
                         format!(
                             "expected `{}` after the {} name, found {}",
                             keys[0],
@@ -392,12 +392,12 @@ impl Lowerer<'_> {
                     )
                 } else {
                     (
-                        "expected-key",
+                        Code::ExpectedKey,
                         format!("expected {expected}, found {}", describe(item)),
                     )
                 };
                 let diagnostic = Diagnostic::error(code, item.span(), message).with_help(help);
-                let diagnostic = if code == "unexpected-key" {
+                let diagnostic = if code == Code::UnexpectedKey {
                     with_suggestion(diagnostic, item.text(), keys)
                 } else {
                     diagnostic
@@ -413,7 +413,7 @@ impl Lowerer<'_> {
             let Some(value) = items.next() else {
                 self.diag(
                     Diagnostic::error(
-                        "missing-value",
+                        Code::MissingValue,
                         item.span(),
                         format!("expected a value after `{}`, found `)`", item.text()),
                     )
@@ -426,7 +426,7 @@ impl Lowerer<'_> {
                 let earlier_span = earlier.span();
                 self.diag(
                     Diagnostic::error(
-                        "duplicate-key",
+                        Code::DuplicateKey,
                         item.span(),
                         format!("`{}` given twice, expected it at most once", item.text()),
                     )
@@ -454,7 +454,7 @@ impl Lowerer<'_> {
     fn parameters(&mut self, value: Sexpr<'_>) -> Option<Vec<TypedName>> {
         if !value.is_list() {
             return self.fail(
-                "expected-variable",
+                Code::ExpectedVariable,
                 value.span(),
                 format!(
                     "expected a parameter list `(?x - type ...)` after `:parameters`, found {}",

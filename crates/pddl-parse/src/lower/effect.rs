@@ -2,6 +2,7 @@
 use super::gd::GdContext;
 use super::{describe, Lowerer};
 use crate::ast::{AssignOp, Effect, EffectKind, Term, TimeSpec};
+use crate::diagnostic::Code;
 use crate::sexpr::{AtomKind, NodeKind, Sexpr};
 
 pub(crate) const EFFECT_HELP: &str = "an effect is `(PREDICATE ARG ...)`, `(not ATOM)`, `(and EFFECT ...)`, `(forall (?x - type) EFFECT)`, `(when GD EFFECT)` or `(OP (f ...) E)` with OP one of `assign`, `increase`, `decrease`, `scale-up`, `scale-down`";
@@ -13,7 +14,7 @@ impl Lowerer<'_> {
             NodeKind::Error => return None,
             NodeKind::Atom(_) => {
                 return self.fail(
-                    "expected-effect",
+                    Code::ExpectedEffect,
                     node.span(),
                     format!("expected an effect `( ... )`, found {}", describe(node)),
                     EFFECT_HELP,
@@ -68,7 +69,7 @@ impl Lowerer<'_> {
     #[inline(never)]
     fn bad_effect_head(&mut self, head: Sexpr<'_>) -> Option<EffectKind> {
         self.fail(
-            "expected-effect",
+            Code::ExpectedEffect,
             head.span(),
             format!(
                 "expected a predicate name or `and`, `not`, `forall`, `when`, `increase`, ..., found {}",

@@ -1,7 +1,7 @@
 //! Numeric expressions and fluent terms. BNF: `<f-exp>`, `<f-head>`.
 use super::{describe, Lowerer};
 use crate::ast::{ArithOp, FluentTerm, NumExpr, NumExprKind};
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 use crate::sexpr::{AtomKind, Sexpr};
 
 pub(crate) const EXPR_HELP: &str = "a numeric expression is a number, a fluent `(f ?x ...)`, `(+ E E ...)`, `(- E E)`, `(- E)`, `(* E E ...)` or `(/ E E)`";
@@ -23,7 +23,7 @@ impl Lowerer<'_> {
             // 0-ary fluent named `-`.
             Some(AtomKind::Name) if matches!(node.text(), "+" | "-" | "*" | "/") => {
                 return self.fail(
-                    "expected-expression",
+                    Code::ExpectedExpression,
                     span,
                     format!(
                         "expected a numeric expression, found the operator `{}` outside a list",
@@ -39,7 +39,7 @@ impl Lowerer<'_> {
             }),
             Some(_) => {
                 return self.fail(
-                    "expected-expression",
+                    Code::ExpectedExpression,
                     span,
                     format!("expected a numeric expression, found {}", describe(node)),
                     EXPR_HELP,
@@ -56,7 +56,7 @@ impl Lowerer<'_> {
         let span = node.span();
         let Some(head) = node.head() else {
             return self.fail(
-                "expected-expression",
+                Code::ExpectedExpression,
                 span,
                 "expected a numeric expression, found `()`".to_owned(),
                 EXPR_HELP,
@@ -105,7 +105,7 @@ impl Lowerer<'_> {
             (ArithOp::Add | ArithOp::Mul, 1) => {
                 self.diag(
                     Diagnostic::warning(
-                        "single-operand",
+                        Code::SingleOperand,
                         span,
                         format!("`{}` with one operand, read as the operand", op.symbol()),
                     )
@@ -135,7 +135,7 @@ impl Lowerer<'_> {
             ArithOp::Add | ArithOp::Mul => "at least two operands",
         };
         self.fail(
-            "wrong-operand-count",
+            Code::WrongOperandCount,
             node.span(),
             format!(
                 "`{}` with {n_operands} operand{}, expected {expected}",
@@ -170,7 +170,7 @@ impl Lowerer<'_> {
         }
         if !node.is_list() {
             return self.fail(
-                "expected-fluent",
+                Code::ExpectedFluent,
                 node.span(),
                 format!("expected a fluent `(f ...)`, found {}", describe(node)),
                 FLUENT_HELP,
@@ -182,7 +182,7 @@ impl Lowerer<'_> {
             Some(it) if it.atom_kind() == Some(AtomKind::Name) => self.to_name(it),
             _ => {
                 return self.fail(
-                    "expected-fluent",
+                    Code::ExpectedFluent,
                     head.map_or(node.span(), Sexpr::span),
                     format!(
                         "expected a function name, found {}",

@@ -2,6 +2,7 @@
 use super::typed::Entries;
 use super::{describe, describe_opt, Lowerer};
 use crate::ast::{Atom, CompOp, Gd, GdKind, ModalOp, Number, TimeSpec};
+use crate::diagnostic::Code;
 use crate::sexpr::{AtomKind, NodeKind, Sexpr};
 
 pub(crate) const GD_HELP: &str = "a goal is `(PREDICATE ARG ...)`, `(and GD ...)`, `(or GD ...)`, `(not GD)`, `(imply GD GD)`, `(exists (?x - type) GD)`, `(forall (?x - type) GD)` or a comparison `(< E E)` with `<`, `<=`, `=`, `>=`, `>`";
@@ -25,7 +26,7 @@ impl Lowerer<'_> {
             NodeKind::Error => return None,
             NodeKind::Atom(_) => {
                 return self.fail(
-                    "expected-goal",
+                    Code::ExpectedGoal,
                     node.span(),
                     format!("expected a goal `( ... )`, found {}", describe(node)),
                     GD_HELP,
@@ -91,7 +92,7 @@ impl Lowerer<'_> {
     #[inline(never)]
     fn bad_goal_head(&mut self, head: Sexpr<'_>) -> Option<GdKind> {
         self.fail(
-            "expected-goal",
+            Code::ExpectedGoal,
             head.span(),
             format!(
                 "expected a predicate name or a connective such as `and`, found {}",
@@ -181,7 +182,7 @@ impl Lowerer<'_> {
                 ))
             }
             _ => self.fail(
-                "wrong-operand-count",
+                Code::WrongOperandCount,
                 node.span(),
                 format!(
                     "`preference` with {} arguments, expected a name and a goal",
@@ -240,7 +241,7 @@ impl Lowerer<'_> {
         let help = modal_help(op);
         if args.len() != n_numbers + n_goals {
             return self.fail(
-                "wrong-operand-count",
+                Code::WrongOperandCount,
                 node.span(),
                 format!(
                     "`{}` with {} arguments, expected {}",
@@ -255,7 +256,7 @@ impl Lowerer<'_> {
         for arg in &args[..n_numbers] {
             if arg.atom_kind() != Some(AtomKind::Number) {
                 return self.fail(
-                    "expected-number",
+                    Code::ExpectedNumber,
                     arg.span(),
                     format!(
                         "expected a number in `{}`, found {}",
@@ -296,7 +297,7 @@ impl Lowerer<'_> {
             Err(_) => {
                 let head = node.head().map_or("", Sexpr::text);
                 self.fail(
-                    "wrong-operand-count",
+                    Code::WrongOperandCount,
                     node.span(),
                     format!(
                         "`{head}` with {} argument{}, expected {N}",
@@ -317,7 +318,7 @@ impl Lowerer<'_> {
     ) -> Option<Vec<crate::ast::TypedName>> {
         if !node.is_list() {
             return self.fail(
-                "expected-variable",
+                Code::ExpectedVariable,
                 node.span(),
                 format!(
                     "expected a variable list `(?x - type ...)`, found {}",
@@ -333,7 +334,7 @@ impl Lowerer<'_> {
     pub(crate) fn atom_parts(&mut self, node: Sexpr<'_>) -> Option<Atom> {
         if !node.is_list() {
             return self.fail(
-                "expected-atom",
+                Code::ExpectedAtom,
                 node.span(),
                 format!(
                     "expected an atom `(PREDICATE ...)`, found {}",
@@ -348,7 +349,7 @@ impl Lowerer<'_> {
             Some(it) if it.atom_kind() == Some(AtomKind::Name) => self.to_name(it),
             _ => {
                 return self.fail(
-                    "expected-atom",
+                    Code::ExpectedAtom,
                     head.map_or(node.span(), Sexpr::span),
                     format!("expected a predicate name, found {}", describe_opt(head)),
                     ATOM_HELP,

@@ -34,7 +34,7 @@ mod problem;
 mod typed;
 
 use crate::ast::{Comment, Domain, Name, Number, PddlFile, Problem, Term, Trivia};
-use crate::diagnostic::{Diagnostic, Parse};
+use crate::diagnostic::{Code, Diagnostic, Parse};
 use crate::sexpr::{parse_sexprs, AtomKind, NodeKind, Sexpr, SexprTree};
 use crate::span::{FileId, Span};
 
@@ -85,7 +85,7 @@ fn lower_domain(tree: &SexprTree<'_>, diagnostics: Vec<Diagnostic>) -> Parse<Dom
         Some((define, header)) if header.is_word("problem") => {
             lowerer.diag(
                 Diagnostic::error(
-                    "wrong-file-kind",
+                    Code::WrongFileKind,
                     header.span(),
                     "expected a domain file, found a problem",
                 )
@@ -111,7 +111,7 @@ fn lower_problem(tree: &SexprTree<'_>, diagnostics: Vec<Diagnostic>) -> Parse<Pr
         Some((define, header)) if header.is_word("domain") => {
             lowerer.diag(
                 Diagnostic::error(
-                    "wrong-file-kind",
+                    Code::WrongFileKind,
                     header.span(),
                     "expected a problem file, found a domain",
                 )
@@ -200,7 +200,7 @@ impl<'t> Lowerer<'t> {
     /// Emits an error and returns `None`, for `return lowerer.fail(...)`.
     pub(crate) fn fail<T>(
         &mut self,
-        code: &'static str,
+        code: Code,
         span: Span,
         message: String,
         help: &str,
@@ -285,7 +285,7 @@ impl<'t> Lowerer<'t> {
                 if root.kind() != NodeKind::Error {
                     self.diag(
                         Diagnostic::error(
-                            "extra-top-level",
+                            Code::ExtraTopLevel,
                             root.span(),
                             format!(
                                 "unexpected {} after `(define ...)`, expected the end of the file",
@@ -306,7 +306,7 @@ impl<'t> Lowerer<'t> {
             if !is_define {
                 self.diag(
                     Diagnostic::error(
-                        "expected-define",
+                        Code::ExpectedDefine,
                         root.span(),
                         format!("expected `(define ...)`, found {}", describe(root)),
                     )
@@ -327,7 +327,7 @@ impl<'t> Lowerer<'t> {
                     let span = header.map_or_else(|| self.end_of(root), |(it, _)| it.span());
                     self.diag(
                         Diagnostic::error(
-                            "expected-header",
+                            Code::ExpectedHeader,
                             span,
                             format!("expected `(domain NAME)` or `(problem NAME)` after `define`, found {found}"),
                         )
@@ -343,7 +343,7 @@ impl<'t> Lowerer<'t> {
             let at = self.tree.text().len();
             self.diag(
                 Diagnostic::error(
-                    "expected-define",
+                    Code::ExpectedDefine,
                     Span::new(self.file, at, at),
                     "expected `(define ...)`, found the end of the file",
                 )
@@ -430,13 +430,13 @@ impl<'t> Lowerer<'t> {
         match node {
             Some(it) if it.atom_kind() == Some(AtomKind::Name) => Some(self.to_name(it)),
             Some(it) => self.fail(
-                "expected-name",
+                Code::ExpectedName,
                 it.span(),
                 format!("expected {what}, found {}", describe(it)),
                 help,
             ),
             None => self.fail(
-                "expected-name",
+                Code::ExpectedName,
                 self.end_of(parent),
                 format!("expected {what}, found `)`"),
                 help,
@@ -465,7 +465,7 @@ impl<'t> Lowerer<'t> {
             Some(AtomKind::Name) => Some(Term::Name(self.to_name(node))),
             Some(AtomKind::Variable) => Some(Term::Variable(self.to_name(node))),
             _ => self.fail(
-                "expected-term",
+                Code::ExpectedTerm,
                 node.span(),
                 format!(
                     "expected an object name or a `?variable`, found {}",

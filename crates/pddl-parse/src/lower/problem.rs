@@ -4,7 +4,7 @@ use super::gd::GdContext;
 use super::typed::Entries;
 use super::{describe, Lowerer};
 use crate::ast::{InitElement, InitKind, Metric, Optimization, Problem, SectionKind};
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 use crate::sexpr::{AtomKind, NodeKind, Sexpr};
 
 const PROBLEM_HELP: &str = "a problem is `(define (problem NAME) (:domain NAME) (:objects ...) (:init ...) (:goal GD) (:metric minimize E))`";
@@ -62,7 +62,7 @@ impl Lowerer<'_> {
         if res.section(SectionKind::DomainRef).is_none() {
             self.diag(
                 Diagnostic::error(
-                    "missing-domain-ref",
+                    Code::MissingDomainRef,
                     self.end_of(define),
                     "missing `(:domain NAME)` in the problem, expected it after the problem name"
                         .to_owned(),
@@ -159,7 +159,7 @@ impl Lowerer<'_> {
         let head = node.head().filter(|_| node.is_list());
         let Some(head) = head else {
             return self.fail(
-                "expected-init-element",
+                Code::ExpectedInitElement,
                 node.span(),
                 format!(
                     "expected an initial fact `( ... )`, found {}",
@@ -202,7 +202,7 @@ impl Lowerer<'_> {
         } else {
             self.diag(
                 Diagnostic::error(
-                    "expected-metric",
+                    Code::ExpectedMetric,
                     direction.span(),
                     format!(
                         "expected `minimize` or `maximize`, found {}",

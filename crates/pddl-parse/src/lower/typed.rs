@@ -1,7 +1,7 @@
 //! Typed lists, types, skeletons and function declarations.
 use super::{describe, describe_opt, merge_trivia, Lowerer};
 use crate::ast::{FunctionDecl, FunctionType, Name, Skeleton, Type, TypedName};
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 use crate::sexpr::{AtomKind, Sexpr};
 use crate::span::Span;
 
@@ -44,7 +44,7 @@ impl Lowerer<'_> {
                 if res.len() == group_start && n_rejected == 0 {
                     self.diag(
                         Diagnostic::error(
-                            "expected-name",
+                            Code::ExpectedName,
                             item.span(),
                             format!("expected {} before `- type`, found `-`", entries.noun()),
                         )
@@ -75,9 +75,9 @@ impl Lowerer<'_> {
                 self.diag(
                     Diagnostic::error(
                         if entries == Entries::Variables {
-                            "expected-variable"
+                            Code::ExpectedVariable
                         } else {
-                            "expected-name"
+                            Code::ExpectedName
                         },
                         item.span(),
                         format!(
@@ -128,7 +128,7 @@ impl Lowerer<'_> {
         let meant = &item.text()[1..];
         self.diag(
             Diagnostic::warning(
-                "dashed-type-name",
+                Code::DashedTypeName,
                 item.span(),
                 format!(
                     "`{}` has no space after `-`, read as `- {meant}`",
@@ -152,7 +152,7 @@ impl Lowerer<'_> {
     pub(crate) fn ty(&mut self, node: Option<Sexpr<'_>>, dash: Sexpr<'_>) -> Option<Type> {
         let Some(node) = node else {
             return self.fail(
-                "expected-type",
+                Code::ExpectedType,
                 dash.span(),
                 "expected a type after `-`, found `)`".to_owned(),
                 TYPE_HELP,
@@ -166,7 +166,7 @@ impl Lowerer<'_> {
             for member in node.children().skip(1) {
                 if member.atom_kind() != Some(AtomKind::Name) {
                     return self.fail(
-                        "expected-type",
+                        Code::ExpectedType,
                         member.span(),
                         format!(
                             "expected a type name inside `either`, found {}",
@@ -179,7 +179,7 @@ impl Lowerer<'_> {
             }
             if names.is_empty() {
                 return self.fail(
-                    "expected-type",
+                    Code::ExpectedType,
                     node.span(),
                     "expected at least one type in `(either ...)`, found `)`".to_owned(),
                     TYPE_HELP,
@@ -188,7 +188,7 @@ impl Lowerer<'_> {
             return Some(Type::Either(names, node.span()));
         }
         self.fail(
-            "expected-type",
+            Code::ExpectedType,
             node.span(),
             format!("expected a type after `-`, found {}", describe(node)),
             TYPE_HELP,
@@ -199,7 +199,7 @@ impl Lowerer<'_> {
     pub(crate) fn skeleton(&mut self, node: Sexpr<'_>, what: &str, help: &str) -> Option<Skeleton> {
         if !node.is_list() {
             return self.fail(
-                "expected-skeleton",
+                Code::ExpectedSkeleton,
                 node.span(),
                 format!(
                     "expected a {what} declaration `(NAME ?x - type ...)`, found {}",
@@ -212,7 +212,7 @@ impl Lowerer<'_> {
         let head = children.next();
         if head.and_then(Sexpr::atom_kind) != Some(AtomKind::Name) {
             return self.fail(
-                "expected-skeleton",
+                Code::ExpectedSkeleton,
                 head.map_or(node.span(), Sexpr::span),
                 format!("expected the {what} name, found {}", describe_opt(head)),
                 help,
@@ -252,7 +252,7 @@ impl Lowerer<'_> {
                 if res.len() == group_start {
                     self.diag(
                         Diagnostic::error(
-                            "expected-skeleton",
+                            Code::ExpectedSkeleton,
                             item.span(),
                             "expected a function declaration `(NAME ?x - type ...)` before `- type`, found `-`",
                         )

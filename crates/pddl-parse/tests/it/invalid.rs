@@ -7,8 +7,8 @@
 //! goes through `parse_file` and, if it is a domain, `check_domain`.
 use pddl_parse::diagnostic::{render, Plain};
 use pddl_parse::{
-    check_domain, check_problem, parse_domain, parse_file, parse_problem, Diagnostic, PddlFile,
-    SourceMap,
+    check_domain, check_problem, parse_domain, parse_file, parse_problem, Code, Diagnostic,
+    PddlFile, SourceMap,
 };
 use std::path::Path;
 
@@ -81,7 +81,7 @@ fn syntax_error_cases_report_their_code() {
         };
         let code = name.trim_end_matches(".pddl").trim_end_matches(".problem");
         assert!(
-            diagnostics.iter().any(|it| it.code == code),
+            diagnostics.iter().any(|it| it.code.as_str() == code),
             "{name}: expected a `{code}` diagnostic, got {:?}",
             diagnostics.iter().map(|it| it.code).collect::<Vec<_>>()
         );
@@ -89,49 +89,50 @@ fn syntax_error_cases_report_their_code() {
 }
 
 /// Every code the parser (both levels) can emit.
-const PARSE_CODES: &[&str] = &[
-    "unclosed-list",
-    "missing-domain-ref",
-    "unexpected-close-paren",
-    "unexpected-character",
-    "nesting-too-deep",
-    "wrong-file-kind",
-    "extra-top-level",
-    "expected-define",
-    "expected-header",
-    "expected-name",
-    "expected-term",
-    "expected-type",
-    "expected-variable",
-    "expected-skeleton",
-    "expected-expression",
-    "wrong-operand-count",
-    "single-operand",
-    "expected-fluent",
-    "expected-goal",
-    "expected-number",
-    "expected-atom",
-    "expected-effect",
-    "unexpected-item",
-    "expected-section",
-    "duplicate-section",
-    "misplaced-section",
-    "unknown-section",
-    "expected-requirement",
-    "unexpected-key",
-    "expected-key",
-    "missing-value",
-    "duplicate-key",
-    "expected-init-element",
-    "expected-metric",
-    "dashed-type-name",
-    "missing-space",
+const PARSE_CODES: &[Code] = &[
+    Code::UnclosedList,
+    Code::MissingDomainRef,
+    Code::UnexpectedCloseParen,
+    Code::UnexpectedCharacter,
+    Code::NestingTooDeep,
+    Code::WrongFileKind,
+    Code::ExtraTopLevel,
+    Code::ExpectedDefine,
+    Code::ExpectedHeader,
+    Code::ExpectedName,
+    Code::ExpectedTerm,
+    Code::ExpectedType,
+    Code::ExpectedVariable,
+    Code::ExpectedSkeleton,
+    Code::ExpectedExpression,
+    Code::WrongOperandCount,
+    Code::SingleOperand,
+    Code::ExpectedFluent,
+    Code::ExpectedGoal,
+    Code::ExpectedNumber,
+    Code::ExpectedAtom,
+    Code::ExpectedEffect,
+    Code::UnexpectedItem,
+    Code::ExpectedSection,
+    Code::DuplicateSection,
+    Code::MisplacedSection,
+    Code::UnknownSection,
+    Code::ExpectedRequirement,
+    Code::UnexpectedKey,
+    Code::ExpectedKey,
+    Code::MissingValue,
+    Code::DuplicateKey,
+    Code::ExpectedInitElement,
+    Code::ExpectedMetric,
+    Code::DashedTypeName,
+    Code::MissingSpace,
 ];
 
 #[test]
 fn every_parse_diagnostic_has_an_invalid_case() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/invalid");
     for code in PARSE_CODES {
+        let code = code.as_str();
         let single = dir.join(format!("{code}.pddl"));
         let pair = dir.join(format!("{code}.problem.pddl"));
         assert!(
@@ -142,8 +143,7 @@ fn every_parse_diagnostic_has_an_invalid_case() {
 }
 
 /// The parser's codes are exactly [`PARSE_CODES`]: scan its sources for
-/// `Diagnostic::error("code"` and the like, so a new code cannot be added
-/// without a case.
+/// `Code::Variant`, so a new code cannot be added without a case.
 #[test]
 fn parse_codes_list_is_complete() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
@@ -154,26 +154,37 @@ fn parse_codes_list_is_complete() {
     let mut found = std::collections::BTreeSet::new();
     for path in files {
         let text = read(&path);
-        // Codes are the first string argument of a diagnostic constructor
-        // or of `fail`, always on the following line after rustfmt.
-        let lines: Vec<&str> = text.lines().collect();
-        for (idx, line) in lines.iter().enumerate() {
-            let opens = ["Diagnostic::error(", "Diagnostic::warning(", "self.fail("];
-            if !opens.iter().any(|it| line.trim_end().ends_with(it)) {
-                continue;
-            }
-            let next = lines.get(idx + 1).map_or("", |it| it.trim());
-            if let Some(code) = next.strip_prefix('"').and_then(|it| it.split('"').next()) {
-                found.insert(code.to_owned());
-            }
+        for (idx, _) in text.match_indices("Code::") {
+            let rest = &text[idx + "Code::".len()..];
+            let end = rest
+                .find(|ch: char| !ch.is_ascii_alphanumeric())
+                .unwrap_or(rest.len());
+            let variant = &rest[..end];
+            // A variant is its text's words in PascalCase.
+            let text = kebab_case(variant);
+            let code = Code::ALL.iter().find(|it| it.as_str() == text);
+            let code = code
+                .unwrap_or_else(|| panic!("{}: `Code::{variant}` is not a code", path.display()));
+            found.insert(*code);
         }
     }
-    let listed: std::collections::BTreeSet<String> =
-        PARSE_CODES.iter().map(|it| (*it).to_owned()).collect();
+    let listed: std::collections::BTreeSet<Code> = PARSE_CODES.iter().copied().collect();
     let missing: Vec<_> = found.difference(&listed).collect();
     assert!(
         missing.is_empty(),
         "codes without an entry in PARSE_CODES: {missing:?}"
     );
     assert!(found.len() >= 25, "scan found only {found:?}");
+}
+
+/// `ExpectedInitElement` -> `expected-init-element`.
+fn kebab_case(variant: &str) -> String {
+    let mut res = String::new();
+    for ch in variant.chars() {
+        if ch.is_ascii_uppercase() && !res.is_empty() {
+            res.push('-');
+        }
+        res.push(ch.to_ascii_lowercase());
+    }
+    res
 }

@@ -2,7 +2,9 @@
 //! and compare a compact sketch of the tree (STYLE.md section 6).
 use pddl_parse::ast::*;
 use pddl_parse::sexpr::lex_number;
-use pddl_parse::{parse_domain, parse_file, parse_problem, FileId, PddlFile, MAX_NESTING_DEPTH};
+use pddl_parse::{
+    parse_domain, parse_file, parse_problem, Code, FileId, PddlFile, MAX_NESTING_DEPTH,
+};
 
 // Sketches: a compact, span-free rendering of the tree.
 
@@ -145,7 +147,7 @@ fn init(element: &InitElement) -> String {
 fn codes(diagnostics: &[pddl_parse::Diagnostic]) -> String {
     diagnostics
         .iter()
-        .map(|it| it.code)
+        .map(|it| it.code.as_str())
         .collect::<Vec<_>>()
         .join(",")
 }
@@ -649,7 +651,7 @@ fn hostile_nesting_gives_a_diagnostic_not_a_crash() {
     assert!(parse
         .diagnostics
         .iter()
-        .any(|it| it.code == "nesting-too-deep"));
+        .any(|it| it.code == Code::NestingTooDeep));
     let text = format!(
         "(define (domain d) (:action a :parameters () :precondition {}))",
         nested(100_000)
