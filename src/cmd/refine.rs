@@ -46,7 +46,8 @@ pub struct Args {
     /// The experience store.
     #[arg(long, value_name = "EXP.db")]
     pub experience: PathBuf,
-    /// Anomaly detector.
+    /// Anomaly detector [default: collective, or the configuration's];
+    /// `paper` reproduces the paper.
     #[arg(long, value_enum)]
     pub detector: Option<Detector>,
     /// Learner.

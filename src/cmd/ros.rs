@@ -141,7 +141,7 @@ pub struct AdkraArgs {
     /// ADKRA configuration (JSON, as for `refine`).
     #[arg(long, value_name = "FILE")]
     config: Option<PathBuf>,
-    /// Anomaly detector.
+    /// Anomaly detector [default: collective, or the configuration's].
     #[arg(long, value_enum)]
     detector: Option<super::refine::Detector>,
     /// Learner.

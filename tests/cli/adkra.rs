@@ -154,29 +154,52 @@ fn refine_never_overwrites_an_input_unless_in_place() {
     assert!(read(&dir.join("problem.pddl")).contains("(= (minhwangle nao) -25)"));
 }
 
+/// The default detector learns the collective fault (each value normal
+/// alone, the pair outside the successes) that the paper's detector, kept
+/// for reproducing the paper, misses.
 #[test]
-fn collective_detector_adds_a_learned_precondition() {
-    let dir = kitchen("refine-collective", "collective");
-    let run = run_in(
-        &dir,
-        &[
+fn refine_without_flags_learns_the_collective_fault_the_paper_detector_misses() {
+    for (detector, learns) in [
+        (None, true),
+        (Some("collective"), true),
+        (Some("paper"), false),
+    ] {
+        let dir = kitchen(
+            &format!("refine-collective-{}", detector.unwrap_or("default")),
+            "collective",
+        );
+        let mut args = vec![
             "refine",
             "domain.pddl",
             "problem.pddl",
             "--experience",
             "exp.db",
-            "--detector",
-            "collective",
-        ],
-    );
-    assert_eq!(run.code, 0, "{}", run.stderr);
-    let domain = read(&dir.join("domain.refined.pddl"));
-    assert!(domain.contains("(grip_hwangle_c1 ?r - robot)"), "{domain}");
-    let check = run_in(
-        &dir,
-        &["check", "domain.refined.pddl", "problem.refined.pddl"],
-    );
-    assert_eq!(check.code, 0, "{}", check.stderr);
+        ];
+        if let Some(detector) = detector {
+            args.extend(["--detector", detector]);
+        }
+        let run = run_in(&dir, &args);
+        assert_eq!(run.code, 0, "{detector:?}: {}", run.stderr);
+        let refined = dir.join("domain.refined.pddl");
+        let domain = if refined.exists() {
+            read(&refined)
+        } else {
+            read(&dir.join("domain.pddl"))
+        };
+        assert_eq!(
+            domain.contains("(grip_hwangle_c1 ?r - robot)"),
+            learns,
+            "{detector:?}:\n{}\n{domain}",
+            run.stdout
+        );
+        if learns {
+            let check = run_in(
+                &dir,
+                &["check", "domain.refined.pddl", "problem.refined.pddl"],
+            );
+            assert_eq!(check.code, 0, "{}", check.stderr);
+        }
+    }
 }
 
 #[test]

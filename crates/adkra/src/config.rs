@@ -23,14 +23,17 @@ use crate::error::AdkraError;
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum DetectorKind {
-    /// The paper's value-not-in-TD test, with a per-attribute resolution.
-    #[default]
+    /// The paper's value-not-in-TD test, with a per-attribute resolution:
+    /// for reproducing the paper; it misses collective anomalies.
     Paper,
     /// k-nearest-neighbour distance over the TD column.
     Density,
     /// Point anomalies as `density`, plus collective anomalies over
     /// attribute pairs (each value normal alone, the pair outside the hull
-    /// of the successful pairs).
+    /// of the successful pairs). The default: the one detector that handles
+    /// all four fault kinds of the paper (a bound too wide, too narrow, a
+    /// group of bounds, a missing relationship).
+    #[default]
     Collective,
 }
 
