@@ -450,21 +450,7 @@ fn text_report(
                 anomalies,
                 ..
             } => {
-                let list: Vec<String> = anomalies
-                    .iter()
-                    .map(|it| match &it.partner {
-                        Some((partner, value)) => format!(
-                            "{} = {} with {partner} = {value} (collective)",
-                            it.attribute, it.value
-                        ),
-                        None => format!("{} = {}", it.attribute, it.value),
-                    })
-                    .collect();
-                let found = if list.is_empty() {
-                    "no anomaly".to_owned()
-                } else {
-                    format!("anomalous {}", list.join(", "))
-                };
+                let found = adkra::engine::detection_text(anomalies);
                 let _ = writeln!(res, "{} failed: {found}", describe(*execution));
             }
             Event::NotRefined {
@@ -482,13 +468,7 @@ fn text_report(
                 let _ = writeln!(res, "  {}", refinement_line(report));
             }
             Event::Reverted { kb_version } => {
-                let _ = writeln!(
-                    res,
-                    "  reverted to the last confirmed knowledge{}",
-                    kb_version
-                        .map(|it| format!(" (KB version {it})"))
-                        .unwrap_or_default()
-                );
+                let _ = writeln!(res, "  {}", adkra::engine::reverted_text(*kb_version));
             }
             _ => {}
         }

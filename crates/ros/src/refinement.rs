@@ -286,23 +286,7 @@ pub fn bound_request(domain: &Domain, bounds: &[(FluentKey, f64)]) -> (UpdateReq
 /// One line per event worth a log line, in the words of `refine`'s report.
 pub fn describe(event: &Event) -> Option<String> {
     match event {
-        Event::Detected { anomalies, .. } => {
-            let list: Vec<String> = anomalies
-                .iter()
-                .map(|it| match &it.partner {
-                    Some((partner, value)) => format!(
-                        "{} = {} with {partner} = {value} (collective)",
-                        it.attribute, it.value
-                    ),
-                    None => format!("{} = {}", it.attribute, it.value),
-                })
-                .collect();
-            Some(if list.is_empty() {
-                "no anomaly".to_owned()
-            } else {
-                format!("anomalous {}", list.join(", "))
-            })
-        }
+        Event::Detected { anomalies, .. } => Some(adkra::engine::detection_text(anomalies)),
         Event::NotRefined { reason, .. } => Some(format!("not refined: {reason}")),
         Event::Refinement(report) => {
             let old = report
@@ -313,12 +297,7 @@ pub fn describe(event: &Event) -> Option<String> {
                 report.bound, report.new_value, report.status, report.reason
             ))
         }
-        Event::Reverted { kb_version } => Some(format!(
-            "reverted to the last confirmed knowledge{}",
-            kb_version
-                .map(|it| format!(" (KB version {it})"))
-                .unwrap_or_default()
-        )),
+        Event::Reverted { kb_version } => Some(adkra::engine::reverted_text(*kb_version)),
         Event::TrainingData { .. } | Event::Ignored { .. } => None,
     }
 }

@@ -59,6 +59,40 @@ pub struct AnomalyReport {
     pub kind: AnomalyKind,
 }
 
+impl std::fmt::Display for AnomalyReport {
+    /// `(dist_to ?a ?b) = 24`, or with the partner of a collective anomaly.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.partner {
+            Some((partner, value)) => write!(
+                f,
+                "{} = {} with {partner} = {value} (collective)",
+                self.attribute, self.value
+            ),
+            None => write!(f, "{} = {}", self.attribute, self.value),
+        }
+    }
+}
+
+/// What the detection of one failure found, for people: `anomalous a = 1,
+/// b = 2`, or `no anomaly`.
+pub fn detection_text(anomalies: &[AnomalyReport]) -> String {
+    if anomalies.is_empty() {
+        return "no anomaly".to_owned();
+    }
+    let list: Vec<String> = anomalies.iter().map(ToString::to_string).collect();
+    format!("anomalous {}", list.join(", "))
+}
+
+/// An [`Event::Reverted`] for people.
+pub fn reverted_text(kb_version: Option<i64>) -> String {
+    format!(
+        "reverted to the last confirmed knowledge{}",
+        kb_version
+            .map(|it| format!(" (KB version {it})"))
+            .unwrap_or_default()
+    )
+}
+
 /// What one refinement did.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RefinementReport {
