@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use adkra::experience::{Execution, FluentKey, Outcome};
-use nao_exec::exec::{FeedbackStatus, Learning};
+use nao_exec::exec::{ActionFeedback, FeedbackStatus, Learning};
 use nao_exec::experiment::{kitchen, KnowledgeFunctions};
 use pddl_parse::ast::Domain;
 use roslibrust::ros1::{MasterClient, NodeHandle, ServiceClient, ServiceServer, Subscriber};
@@ -363,18 +363,13 @@ enum ReplanError {
     },
 }
 
-/// What a driver set with `begin` (see [`control`]).
-struct Driven {
-    knowledge: KnowledgeFunctions,
-}
-
 /// A task a driver asked for with `run-task`: answered when it ends.
 struct DrivenTask {
     pending: control::Pending,
     records: Vec<control::RecordWire>,
     /// The goal was achieved: the answer waits (until then at most) for
     /// the feedback still out.
-    ending: Option<(OutcomeWire, Instant)>,
+    achieved_by: Option<Instant>,
 }
 
 struct Session<'a> {
@@ -390,8 +385,8 @@ struct Session<'a> {
     /// The due replan is a driven task's first plan (it takes no replan
     /// from the budget).
     fresh_task: bool,
-    /// Set by a driver's `begin`.
-    driven: Option<Driven>,
+    /// The knowledge carried from task to task, set by a driver's `begin`.
+    driven: Option<KnowledgeFunctions>,
     /// The driven task running.
     task: Option<DrivenTask>,
     /// How executions are learned from.
@@ -473,9 +468,7 @@ impl Session<'_> {
             self.finish_task_when_quiet();
             let wake = [
                 self.replan.as_ref().map(|(_, at)| *at),
-                self.task
-                    .as_ref()
-                    .and_then(|it| it.ending.as_ref().map(|(_, at)| *at)),
+                self.task.as_ref().and_then(|it| it.achieved_by),
             ]
             .into_iter()
             .flatten()
@@ -722,12 +715,12 @@ impl Session<'_> {
             };
             task.records.push(control::RecordWire {
                 dispatch: pending.dispatch.clone(),
-                feedback: control::feedback_of(
-                    pending.dispatch.action_id,
+                feedback: ActionFeedback {
+                    action_id: pending.dispatch.action_id,
                     status,
-                    sensed,
-                    control::causes_of(&msg.information),
-                ),
+                    observed: sensed,
+                    causes: control::causes_of(&msg.information),
+                },
                 execution,
                 blamed: learning.blamed,
                 changed: learning.changed,
@@ -953,13 +946,7 @@ impl Session<'_> {
         connection: &Connection,
     ) -> Result<Result<String, String>, Stopped> {
         let node = &connection.node;
-        let read = async {
-            let facts = self.kb.facts(node, &mut self.stop).await?;
-            let functions = self.kb.functions(node, &mut self.stop).await?;
-            let goals = self.kb.goals(node, &mut self.stop).await?;
-            Ok::<_, KbError>((facts, functions, goals))
-        };
-        let (facts, functions, goals) = match read.await {
+        let (facts, functions, goals) = match self.kb.snapshot(node, &mut self.stop).await {
             Ok(it) => it,
             Err(KbError::Stopped) => return Err(Stopped),
             Err(KbError::GaveUp(err)) => return Ok(Err(format!("reading its state: {err}"))),
@@ -995,7 +982,7 @@ impl Session<'_> {
                 );
                 self.budget.reset();
                 if let Some(task) = &mut self.task {
-                    task.ending = Some((OutcomeWire::Achieved, Instant::now() + FEEDBACK_GRACE));
+                    task.achieved_by = Some(Instant::now() + FEEDBACK_GRACE);
                 }
             }
             Ok(Ok(response)) => {
@@ -1272,7 +1259,7 @@ impl Session<'_> {
                         self.task = Some(DrivenTask {
                             pending,
                             records: Vec::new(),
-                            ending: None,
+                            achieved_by: None,
                         });
                     }
                     Err(err) => pending.answer(Err(err)),
@@ -1326,7 +1313,7 @@ impl Session<'_> {
         let same_domain =
             pddl_parse::print_domain(learner.domain()) == pddl_parse::print_domain(&self.kb_domain);
         self.learner = learner;
-        self.driven = Some(Driven { knowledge });
+        self.driven = Some(knowledge);
         self.mode = LearnMode::Learn;
         self.budget = ReplanBudget::new(begin.max_replans);
         if same_domain {
@@ -1369,7 +1356,7 @@ impl Session<'_> {
         problem: &str,
         mode: LearnMode,
     ) -> Result<Result<(), String>, Stopped> {
-        let Some(driven) = &self.driven else {
+        let Some(knowledge) = &self.driven else {
             return Ok(Err("no `begin` yet".to_owned()));
         };
         let episode = match kitchen::parse_problem_text(problem) {
@@ -1382,18 +1369,12 @@ impl Session<'_> {
                 nao_exec::experiment::learner::transplant_knowledge(
                     self.learner.problem(),
                     &episode,
-                    &driven.knowledge,
+                    knowledge,
                 )
             }
         };
         let node = &connection.node;
-        let read = async {
-            let facts = self.kb.facts(node, &mut self.stop).await?;
-            let functions = self.kb.functions(node, &mut self.stop).await?;
-            let goals = self.kb.goals(node, &mut self.stop).await?;
-            Ok::<_, KbError>((facts, functions, goals))
-        };
-        let (facts, functions, goals) = match read.await {
+        let (facts, functions, goals) = match self.kb.snapshot(node, &mut self.stop).await {
             Ok(it) => it,
             Err(KbError::Stopped) => return Err(Stopped),
             Err(KbError::GaveUp(err)) => {
@@ -1435,11 +1416,11 @@ impl Session<'_> {
     /// An achieved driven task is answered once every dispatch got its
     /// feedback (or the grace time is over).
     fn finish_task_when_quiet(&mut self) {
-        let Some((outcome, at)) = self.task.as_ref().and_then(|it| it.ending.clone()) else {
+        let Some(at) = self.task.as_ref().and_then(|it| it.achieved_by) else {
             return;
         };
         if self.tracker.n_pending() == 0 || Instant::now() >= at {
-            self.finish_task(outcome);
+            self.finish_task(OutcomeWire::Achieved);
         }
     }
 }

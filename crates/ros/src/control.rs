@@ -7,7 +7,6 @@
 //! waits for its answer. So a request is served between two messages of
 //! the loop, never in the middle of handling an action.
 
-use std::collections::BTreeMap;
 use std::time::Duration;
 
 use adkra::experience::{Execution, FluentKey};
@@ -201,22 +200,6 @@ pub fn causes_of(information: &[crate::msg::diagnostic_msgs::KeyValue]) -> Vec<F
         .filter(|it| it.key == CAUSE_KEY)
         .filter_map(|it| it.value.parse().ok())
         .collect()
-}
-
-/// The feedback the ADKRA node reports: the final status, the values read
-/// from the knowledge base, the causes the robot gave.
-pub fn feedback_of(
-    action_id: u64,
-    status: nao_exec::exec::FeedbackStatus,
-    observed: BTreeMap<FluentKey, f64>,
-    causes: Vec<FluentKey>,
-) -> ActionFeedback {
-    ActionFeedback {
-        action_id,
-        status,
-        observed,
-        causes,
-    }
 }
 
 /// A request waiting for the node's loop: its JSON, and where the answer

@@ -52,11 +52,15 @@ pub struct DriverConfig {
 pub struct Driver {
     runtime: tokio::runtime::Runtime,
     node: NodeHandle,
-    nao_service: String,
-    adkra_service: String,
-    nao: Option<ServiceClient<Command>>,
-    adkra: Option<ServiceClient<Command>>,
+    nao: Control,
+    adkra: Control,
     stop: watch::Receiver<bool>,
+}
+
+/// One node's `~control`, connected once it is up.
+struct Control {
+    service: String,
+    client: Option<ServiceClient<Command>>,
 }
 
 impl Driver {
@@ -78,13 +82,15 @@ impl Driver {
             .map_err(|err| format!("registering with {}: {err}", config.master_uri))
         })?;
         let stop = runtime.block_on(async { stop_signal() });
+        let control = |name: &str| Control {
+            service: format!("{}/control", global(name, "")),
+            client: None,
+        };
         let mut driver = Driver {
             runtime,
             node,
-            nao_service: format!("{}/control", global(&config.nao_node, "")),
-            adkra_service: format!("{}/control", global(&config.adkra_node, "")),
-            nao: None,
-            adkra: None,
+            nao: control(&config.nao_node),
+            adkra: control(&config.adkra_node),
             stop,
         };
         driver.wait_for_nodes()?;
@@ -92,19 +98,26 @@ impl Driver {
     }
 
     fn wait_for_nodes(&mut self) -> Result<(), String> {
-        let services = [self.nao_service.clone(), self.adkra_service.clone()];
-        self.runtime.block_on(async {
+        let Driver {
+            runtime,
+            node,
+            nao,
+            adkra,
+            ..
+        } = self;
+        runtime.block_on(async {
             let deadline = tokio::time::Instant::now() + STARTUP;
-            for service in &services {
+            for control in [nao, adkra] {
                 loop {
-                    let client = self.node.service_client::<Command>(service).await;
-                    if client.is_ok() {
+                    if let Ok(client) = node.service_client::<Command>(&control.service).await {
+                        control.client = Some(client);
                         break;
                     }
                     if tokio::time::Instant::now() >= deadline {
                         return Err(format!(
-                            "no node provides {service} (start `pddl-refine ros nao` and \
-                             `pddl-refine ros adkra`, e.g. with crates/ros/launch/experiment.launch)"
+                            "no node provides {} (start `pddl-refine ros nao` and \
+                             `pddl-refine ros adkra`, e.g. with crates/ros/launch/experiment.launch)",
+                            control.service
                         ));
                     }
                     tokio::time::sleep(Duration::from_millis(250)).await;
@@ -117,34 +130,21 @@ impl Driver {
     /// One request to the NAO node.
     fn nao(&mut self, command: &NaoCommand) -> Result<String, String> {
         let request = serde_json::to_string(command).map_err(|err| err.to_string())?;
-        let service = self.nao_service.clone();
-        self.runtime.block_on(ask(
-            &self.node,
-            &mut self.nao,
-            &service,
-            request,
-            &mut self.stop,
-        ))
+        self.runtime
+            .block_on(ask(&self.node, &mut self.nao, request, &mut self.stop))
     }
 
     /// One request to the ADKRA node.
     fn adkra(&mut self, command: &AdkraCommand) -> Result<String, String> {
         let request = serde_json::to_string(command).map_err(|err| err.to_string())?;
-        let service = self.adkra_service.clone();
-        self.runtime.block_on(ask(
-            &self.node,
-            &mut self.adkra,
-            &service,
-            request,
-            &mut self.stop,
-        ))
+        self.runtime
+            .block_on(ask(&self.node, &mut self.adkra, request, &mut self.stop))
     }
 }
 
 async fn ask(
     node: &NodeHandle,
-    slot: &mut Option<ServiceClient<Command>>,
-    service: &str,
+    control: &mut Control,
     request: String,
     stop: &mut watch::Receiver<bool>,
 ) -> Result<String, String> {
@@ -153,9 +153,10 @@ async fn ask(
         refusals: false,
         timeout: TASK_TIMEOUT,
     };
+    let service = &control.service;
     let response = call_with(
         node,
-        slot,
+        &mut control.client,
         service,
         &CommandRequest { request },
         stop,

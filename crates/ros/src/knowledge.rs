@@ -128,10 +128,6 @@ fn function_skeleton<'d>(domain: &'d Domain, name: &str) -> Option<&'d Skeleton>
 /// function values.
 pub fn state_of(facts: &[KnowledgeItem], functions: &[KnowledgeItem]) -> State {
     let mut state = State::default();
-    let ground = |item: &KnowledgeItem| {
-        let args: Vec<&str> = item.values.iter().map(|it| it.value.as_str()).collect();
-        GroundAtom::new(&item.attribute_name, &args)
-    };
     for item in facts {
         if item.knowledge_type == KnowledgeItem::FACT && !item.is_negative {
             state.insert_atom(ground(item));
@@ -163,10 +159,6 @@ pub fn load_request(
 
     let target =
         planner::validate::initial_state(domain, problem).map_err(|err| err.to_string())?;
-    let ground = |item: &KnowledgeItem| {
-        let args: Vec<&str> = item.values.iter().map(|it| it.value.as_str()).collect();
-        GroundAtom::new(&item.attribute_name, &args)
-    };
     let mut request = UpdateRequest::default();
     let mut push = |update_type: u8, item: KnowledgeItem| {
         request.update_type.push(update_type);
@@ -198,9 +190,10 @@ pub fn load_request(
         .filter(|it| it.knowledge_type == KnowledgeItem::FACT && !it.is_negative)
         .map(ground)
         .collect();
+    let wanted: std::collections::BTreeSet<GroundAtom> = target.atoms().cloned().collect();
     for item in facts {
         if item.knowledge_type == KnowledgeItem::FACT
-            && (item.is_negative || !target.holds_atom(&item.attribute_name, &ground_args(item)))
+            && (item.is_negative || !wanted.contains(&ground(item)))
         {
             push(UpdateRequest::REMOVE_KNOWLEDGE, item.clone());
         }
@@ -221,7 +214,7 @@ pub fn load_request(
         }
     }
     for (fluent, value) in target.fluents() {
-        let (update_type, item) = crate::knowledge::item(
+        let (update_type, item) = item(
             domain,
             &Change::Numeric {
                 fluent: fluent.clone(),
@@ -269,6 +262,8 @@ fn unsupported_goal() -> String {
         .to_owned()
 }
 
-fn ground_args(item: &KnowledgeItem) -> Vec<&str> {
-    item.values.iter().map(|it| it.value.as_str()).collect()
+/// The atom or fluent an item names.
+fn ground(item: &KnowledgeItem) -> GroundAtom {
+    let args: Vec<&str> = item.values.iter().map(|it| it.value.as_str()).collect();
+    GroundAtom::new(&item.attribute_name, &args)
 }

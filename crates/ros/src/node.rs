@@ -704,6 +704,18 @@ impl KnowledgeBase {
         Ok(knowledge::state_of(&facts, &functions))
     }
 
+    /// Its facts, functions and goals, read one after another.
+    pub(crate) async fn snapshot(
+        &mut self,
+        node: &NodeHandle,
+        stop: &mut watch::Receiver<bool>,
+    ) -> Result<(Vec<KnowledgeItem>, Vec<KnowledgeItem>, Vec<KnowledgeItem>), KbError> {
+        let facts = self.facts(node, stop).await?;
+        let functions = self.functions(node, stop).await?;
+        let goals = self.goals(node, stop).await?;
+        Ok((facts, functions, goals))
+    }
+
     /// The knowledge base's fact items (an empty name asks for all).
     pub(crate) async fn facts(
         &mut self,
