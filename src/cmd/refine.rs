@@ -109,12 +109,17 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
         )));
     }
     check_training_data(&args.experience, &executions, &domain)?;
-    let mut engine =
-        Adkra::new(domain, problem, config, Some(store)).map_err(|err| message(err.to_string()))?;
+    let snapshot = store.snapshot().map_err(store_message)?;
+    let (mut engine, start) = Adkra::over_store(domain, problem, config, snapshot)
+        .map_err(|err| message(err.to_string()))?;
+    store.commit(&start).map_err(store_message)?;
     let mut events = Vec::new();
     for execution in &executions {
         match engine.observe(execution) {
-            Ok(found) => events.extend(found),
+            Ok(step) => {
+                store.commit(&step.ops).map_err(store_message)?;
+                events.extend(step.events);
+            }
             // Checked before the engine changes anything: the execution is
             // only not of this domain.
             Err(
@@ -143,9 +148,6 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
         (&problem_out, refined.problem.as_bytes()),
     ])
     .map_err(|err| message(format!("writing the refined files: {err}; nothing stored")))?;
-    let mut store = engine
-        .into_store()
-        .ok_or_else(|| message("the engine lost its experience store"))?;
     commit_with_files(&mut store, staged)?;
     if args.json {
         let json = serde_json::json!({

@@ -44,7 +44,6 @@
 //!     parse_domain(domain, FileId(0)).tree,
 //!     parse_problem(problem, FileId(1)).tree,
 //!     config,
-//!     None,
 //! )
 //! .unwrap();
 //! for (value, outcome) in [(1, "succeeded"), (4, "succeeded"), (7, "failed")] {
@@ -71,5 +70,5 @@ pub mod rules;
 pub mod store;
 
 pub use config::{Config, DetectorKind, LearnerKind};
-pub use engine::{Adkra, Event, RefinementReport};
+pub use engine::{Adkra, Event, RefinementReport, Step};
 pub use error::AdkraError;

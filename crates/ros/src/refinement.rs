@@ -11,10 +11,9 @@
 //!        restart the KB ◀──── Learned::domain_changed ┘ domain side
 //! ```
 //!
-//! The engine and the node's executions use two connections to one store,
-//! as the in-process experiment does: executions are the node's to insert
-//! (each in its own transaction, before the engine sees it), KB versions
-//! and refinements the engine's.
+//! One connection serves both: the node inserts each execution in its own
+//! transaction before the engine sees it, and commits what the engine
+//! decided about it (KB versions, refinements) in the next.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -107,8 +106,7 @@ impl Learner {
         inputs: LearnerInputs,
         store_path: &Path,
     ) -> Result<(Learner, History), LearnerError> {
-        let store = ExperienceStore::open(store_path)?;
-        let engine_store = ExperienceStore::open(store_path)?;
+        let mut store = ExperienceStore::open(store_path)?;
         let stored = store.executions(&ExecutionFilter::default())?;
         let mut observed: BTreeSet<String> = inputs
             .config
@@ -123,12 +121,13 @@ impl Learner {
         if observed.is_empty() {
             return Err(LearnerError::NothingObserved);
         }
-        let mut engine = Adkra::new(
+        let (mut engine, start) = Adkra::over_store(
             inputs.domain,
             inputs.problem,
             inputs.config,
-            Some(engine_store),
+            store.snapshot()?,
         )?;
+        store.commit(&start)?;
         let mut history = History::default();
         for execution in &stored {
             match engine.record(execution) {
@@ -207,11 +206,13 @@ impl Learner {
         Ok(())
     }
 
-    /// Algorithm 1 on one stored execution; the engine records its KB
-    /// versions and refinements in the store.
+    /// Algorithm 1 on one stored execution; what the engine decided (KB
+    /// versions, refinements) is committed in one transaction.
     pub fn learn(&mut self, execution: &Execution) -> Result<Learned, AdkraError> {
         let before = domain_side(&self.engine.changes());
-        let events = self.engine.observe(execution)?;
+        let step = self.engine.observe(execution)?;
+        self.store.commit(&step.ops)?;
+        let events = step.events;
         let changes = self.engine.changes();
         for change in &changes {
             if let Change::Bound(bound) = change {

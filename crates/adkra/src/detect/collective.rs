@@ -107,8 +107,8 @@ fn pair_anomaly(
     let xs: Vec<f64> = pairs.iter().map(|it| it.0).collect();
     let ys: Vec<f64> = pairs.iter().map(|it| it.1).collect();
     // Beyond by more than the resolution, as `range_anomalies` counts it: a
-    // reading equal to the TD's extreme but for rounding (-14.900000000000006
-    // against -14.899999999999999, noise-free seed 13) was neither.
+    // reading equal to the TD's extreme but for float rounding is neither a
+    // point nor a collective anomaly.
     if beyond(&xs, x, input.resolution[first]) || beyond(&ys, y, input.resolution[second]) {
         return None;
     }

@@ -4,6 +4,7 @@
 
 use planner::validate::State;
 
+use super::pair::{PairEnd, PairFailure};
 use super::*;
 
 impl Adkra {
@@ -74,16 +75,16 @@ impl Adkra {
         });
         let Some(chosen) = ranked.first().copied().cloned() else {
             if let Some((anomaly, constraint_idx, kind, ground)) = margin {
-                return self.refine_point(
-                    &table,
+                let point = PointFailure {
+                    table: &table,
                     execution,
-                    &input,
-                    &anomaly,
+                    column: input.column(anomaly.attribute),
+                    anomaly: &anomaly,
                     constraint_idx,
                     kind,
                     ground,
-                    events,
-                );
+                };
+                return self.refine_point(&point, events);
             }
             let reason = if anomalies.is_empty() {
                 "no anomaly"
@@ -102,36 +103,37 @@ impl Adkra {
                 let (constraint_idx, kind, ground) = self
                     .point_target(&table, &grounding, &state, &input, &chosen)
                     .expect("ranked as refinable");
-                self.refine_point(
-                    &table,
+                let point = PointFailure {
+                    table: &table,
                     execution,
-                    &input,
-                    &chosen,
+                    column: input.column(chosen.attribute),
+                    anomaly: &chosen,
                     constraint_idx,
                     kind,
                     ground,
-                    events,
-                )
+                };
+                self.refine_point(&point, events)
             }
             AnomalyKind::Collective => {
                 let (partner, partner_value) = chosen.partner.expect("collective has a partner");
                 let (master, slave) = graph.orient(chosen.attribute, partner);
-                let value_of = |idx: AttributeIdx| {
-                    if idx == chosen.attribute {
+                let end = |idx: AttributeIdx| PairEnd {
+                    idx,
+                    name: table.attribute_names[idx.0].clone(),
+                    value: if idx == chosen.attribute {
                         chosen.value
                     } else {
                         partner_value
-                    }
+                    },
                 };
-                self.refine_pair(
-                    &table,
+                let pair = PairFailure {
+                    table: &table,
                     execution,
-                    &td_rows,
-                    (master, value_of(master)),
-                    (slave, value_of(slave)),
-                    chosen.score,
-                    events,
-                )
+                    master: end(master),
+                    slave: end(slave),
+                    score: chosen.score,
+                };
+                self.refine_pair(&pair, &td_rows, events)
             }
         }
     }
@@ -198,12 +200,11 @@ impl Adkra {
         // standard deviation at most 1.5 times the noise's, the margin being
         // two), the planned values behind them were one value and a reading
         // beyond them by no more than the margin is no evidence for a bound
-        // (a 3-sigma distance reading in the angle experiment, where the
-        // distance is planned at 18 cm, used to cut maxdis to 17.97 and
-        // refuse every later task). Where the attribute really varies (the
-        // distance experiment) the reading is evidence as before. Either
-        // way the bound moves when it already excludes the reading by at
-        // most the margin (rule "execution margin", in `refine_point`).
+        // (it would cut the bound below the one planned value and refuse
+        // every later task). Where the attribute really varies the reading
+        // is evidence as before. Either way the bound moves when it already
+        // excludes the reading by at most the margin (rule "execution
+        // margin", in `learn_point`).
         let noise = self.noise_margin(table, anomaly.attribute);
         if gap <= resolution + noise && noise_dominated(&column, noise) {
             let (_, kind, ground) = best.as_ref()?;
@@ -258,30 +259,40 @@ impl Adkra {
             })
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// Algorithm 3 and 4 for a point anomaly: learn the bound's new value,
+    /// then make it a temporary refinement or reject it.
     fn refine_point(
         &mut self,
-        table: &ActionAttributes,
-        execution: &Execution,
-        input: &DetectionInput<'_>,
-        anomaly: &Anomaly,
-        constraint_idx: usize,
-        kind: BoundKind,
-        ground: crate::attributes::GroundBound,
+        point: &PointFailure<'_>,
         events: &mut Vec<Event>,
     ) -> Result<(), AdkraError> {
-        let constraint = &table.constraints[constraint_idx];
-        let attribute = table.attribute_names[anomaly.attribute.0].clone();
-        let column = input.column(anomaly.attribute);
+        match self.learn_point(point) {
+            Ok(learning) => self.adopt_bound(point, learning, events),
+            Err(reason) => {
+                events.push(Event::NotRefined {
+                    execution: point.execution.id.map(|it| it.0),
+                    action: point.table.action.clone(),
+                    reason,
+                });
+                Ok(())
+            }
+        }
+    }
+
+    /// The bound's learned value, or why the failure changes nothing.
+    fn learn_point(&mut self, point: &PointFailure<'_>) -> Result<PointLearning, String> {
+        let (anomaly, kind, ground) = (point.anomaly, point.kind, &point.ground);
+        let attribute = point.table.attribute_names[anomaly.attribute.0].clone();
+        let column = &point.column;
         let earlier = self
             .bound_failures
             .get(&ground.target)
             .cloned()
             .unwrap_or_default();
-        let problem = BoundProblem {
+        let mut problem = BoundProblem {
             kind,
             outlier: anomaly.value,
-            td: &column,
+            td: column,
             earlier_failures: &earlier,
             learning_rate: self.config.learning_rate_of(&attribute),
             resolution: self.config.resolution_of(&attribute),
@@ -289,7 +300,7 @@ impl Adkra {
             noise: 0.0,
         };
         let learner = self.config.learner;
-        let noise = self.noise_margin(table, anomaly.attribute);
+        let noise = self.noise_margin(point.table, anomaly.attribute);
         // Rule "execution margin": the planner compares the planned value
         // (a waypoint's nominal distance) with the bound, the robot fails
         // on where it really is, and the reading is what it saw there. A
@@ -302,38 +313,29 @@ impl Adkra {
         let learned = if margin_case {
             Some(learn::Learned {
                 value: anomaly.value,
-                nearest: learn::nearest_neighbour(&column, anomaly.value).unwrap_or(anomaly.value),
+                nearest: learn::nearest_neighbour(column, anomaly.value).unwrap_or(anomaly.value),
             })
         } else {
             learn::learn(learner, &problem)
         };
         let Some(mut learned) = learned else {
-            events.push(Event::NotRefined {
-                execution: execution.id.map(|it| it.0),
-                action: table.action.clone(),
-                reason: format!("the outlier of `{attribute}` equals its nearest success"),
-            });
-            return Ok(());
+            return Err(format!(
+                "the outlier of `{attribute}` equals its nearest success"
+            ));
         };
         self.bound_failures
             .entry(ground.target.clone())
             .or_default()
             .push(anomaly.value);
         if !margin_case && !learn::planner_admits(kind, anomaly.value, ground.bound_value) {
-            events.push(Event::NotRefined {
-                execution: execution.id.map(|it| it.0),
-                action: table.action.clone(),
-                reason: format!(
-                    "the current bound {} = {} already excludes the outlier {} of `{attribute}`",
-                    ground.target, ground.bound_value, anomaly.value
-                ),
-            });
-            return Ok(());
+            return Err(format!(
+                "the current bound {} = {} already excludes the outlier {} of `{attribute}`",
+                ground.target, ground.bound_value, anomaly.value
+            ));
         }
         // Rule "noise margin": the learned bound keeps the estimated sensor
         // noise inside it, and successes that close to it do not count as
         // excluded (they may be noisy readings of values that succeed).
-        let mut problem = problem;
         if (learner == LearnerKind::Paper || margin_case) && noise > 0.0 {
             learned.value = match kind {
                 BoundKind::Upper { .. } => learned.value - noise,
@@ -344,18 +346,55 @@ impl Adkra {
         }
         // A learned value equal to the bound in force changes nothing (the
         // safe learner's max TD is the bound itself for a failure the
-        // planner admitted at the bound, comparing with VAL's tolerance).
+        // planner admitted at the bound).
         if (learned.value - ground.bound_value).abs() <= problem.resolution {
-            events.push(Event::NotRefined {
-                execution: execution.id.map(|it| it.0),
-                action: table.action.clone(),
-                reason: format!(
-                    "the learned value of {} equals its current value {}",
-                    ground.target, ground.bound_value
-                ),
-            });
-            return Ok(());
+            return Err(format!(
+                "the learned value of {} equals its current value {}",
+                ground.target, ground.bound_value
+            ));
         }
+        let problem_noise = problem.noise;
+        Ok(PointLearning {
+            learned,
+            margin_case,
+            noise,
+            earlier,
+            problem_noise,
+        })
+    }
+
+    /// Algorithm 4 for a learned bound: a temporary refinement, or one
+    /// rejected outright (and a revert) when the learner's acceptance test
+    /// fails.
+    fn adopt_bound(
+        &mut self,
+        point: &PointFailure<'_>,
+        learning: PointLearning,
+        events: &mut Vec<Event>,
+    ) -> Result<(), AdkraError> {
+        let PointLearning {
+            learned,
+            margin_case,
+            noise,
+            earlier,
+            problem_noise,
+        } = learning;
+        let (table, execution, anomaly, kind) =
+            (point.table, point.execution, point.anomaly, point.kind);
+        let ground = &point.ground;
+        let constraint = &table.constraints[point.constraint_idx];
+        let attribute = table.attribute_names[anomaly.attribute.0].clone();
+        let learner = self.config.learner;
+        let problem = BoundProblem {
+            kind,
+            outlier: anomaly.value,
+            td: &point.column,
+            earlier_failures: &earlier,
+            learning_rate: self.config.learning_rate_of(&attribute),
+            resolution: self.config.resolution_of(&attribute),
+            margin: self.config.margin_of(&attribute),
+            noise: problem_noise,
+        };
         let new_handle = ground.handle_value + (learned.value - ground.bound_value);
         let mut report = RefinementReport {
             execution: execution.id.map(|it| it.0),
@@ -398,12 +437,12 @@ impl Adkra {
             Err(rejection) => {
                 report.status = RefinementStatus::Rejected;
                 report.reason = format!("{}; rejected: {}", report.reason, rejection.as_str());
-                if let Some(store) = &mut self.store {
+                if let Some(ledger) = &mut self.ledger {
                     let mut spec = spec;
                     spec.reason = report.reason.clone();
                     report.refinement = Some(
-                        store
-                            .record_refinement(&spec, RefinementStatus::Rejected)?
+                        ledger
+                            .record_refinement(&spec, RefinementStatus::Rejected)
                             .0,
                     );
                 }
@@ -413,12 +452,12 @@ impl Adkra {
             }
             Ok(()) => {
                 let mut ids = Vec::new();
-                if let (Some(store), Some(parent)) = (&mut self.store, self.current_version) {
-                    let applied = store.apply_refinement(
+                if let (Some(ledger), Some(parent)) = (&mut self.ledger, self.current_version) {
+                    let applied = ledger.apply_refinements(
                         parent,
-                        &spec,
+                        std::slice::from_ref(&spec),
                         &format!("refine {} of {}", report.bound, report.action),
-                    )?;
+                    )?[0];
                     self.current_version = Some(applied.kb_version);
                     report.refinement = Some(applied.refinement.0);
                     ids.push(applied.refinement);
@@ -471,4 +510,29 @@ fn noise_dominated(column: &[f64], margin: f64) -> bool {
     let mean = column.iter().sum::<f64>() / n;
     let sd = (column.iter().map(|it| (it - mean).powi(2)).sum::<f64>() / n).sqrt();
     sd <= 1.5 * margin / 2.0
+}
+
+/// A point anomaly and the bound chosen to refine for it.
+pub(super) struct PointFailure<'a> {
+    table: &'a ActionAttributes,
+    execution: &'a Execution,
+    /// The anomalous attribute's TD column.
+    column: Vec<f64>,
+    anomaly: &'a Anomaly,
+    constraint_idx: usize,
+    kind: BoundKind,
+    ground: crate::attributes::GroundBound,
+}
+
+/// What `learn_point` learned, for `adopt_bound`.
+struct PointLearning {
+    learned: learn::Learned,
+    /// Rule "execution margin" applied.
+    margin_case: bool,
+    /// The attribute's noise margin.
+    noise: f64,
+    /// The failures refined on this bound before.
+    earlier: Vec<f64>,
+    /// The noise the learned value keeps inside it.
+    problem_noise: f64,
 }

@@ -8,13 +8,16 @@
 //! on success:  TD += execution; confirm (or reject) the temporary refinements of that action
 //! ```
 //!
-//! The engine does no IO except through the optional [`ExperienceStore`]:
-//! every KB version and refinement it makes is recorded there, each in one
-//! transaction ([`ExperienceStore::apply_refinement`]), so a killed process
-//! leaves either the old or the new version. It does not insert the
+//! The engine does no IO. A step ([`Adkra::observe`]) returns its events
+//! and the store operations they imply ([`StoreOp`]); the caller commits
+//! those in one transaction ([`ExperienceStore::commit`]), so a killed
+//! process leaves either the step whole or nothing of it. Over a store
+//! ([`Adkra::over_store`]) the engine starts from a [`StoreSnapshot`] and
+//! keeps its own picture of it (`ledger`): it numbers the versions and
+//! refinements it creates, as the store will. It does not insert the
 //! executions it is fed: they are the caller's (a refinement refers to its
-//! failed execution by id, so that execution must be stored first, or have no
-//! id).
+//! failed execution by id, so that execution must be stored first, or have
+//! no id).
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -34,12 +37,17 @@ use crate::experience::{Execution, ExecutionId, FluentKey, KbVersionId, Outcome}
 use crate::learn::{self, BoundProblem, LineFit};
 use crate::rules::{RelationKind, RelationshipGraph};
 mod failure;
+mod ledger;
+mod line;
 mod pair;
 mod success;
 
+#[cfg(doc)]
+use crate::store::ExperienceStore;
 use crate::store::{
-    ExperienceStore, RefinementId, RefinementSpec, RefinementStatus, RelationshipSpec,
+    RefinementId, RefinementSpec, RefinementStatus, RelationshipSpec, StoreOp, StoreSnapshot,
 };
+use ledger::Ledger;
 
 /// Status of a refinement in reports.
 pub use crate::store::RefinementStatus as Status;
@@ -179,6 +187,16 @@ pub enum Event {
     },
 }
 
+/// What one step of Algorithm 1 decided: its events, and the writes to
+/// commit together ([`ExperienceStore::commit`]; none without a store).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Step {
+    /// What happened, in order.
+    pub events: Vec<Event>,
+    /// The store operations, in order.
+    pub ops: Vec<StoreOp>,
+}
+
 /// The refined knowledge: bound values that differ from the input files and
 /// learned preconditions.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -252,32 +270,52 @@ pub struct Adkra {
     /// Stored refinements that set each bound, for rejecting them later.
     refinements_of: BTreeMap<BoundTarget, Vec<RefinementId>>,
     reports: Vec<RefinementReport>,
-    store: Option<ExperienceStore>,
+    /// The store's picture, when the engine runs over one.
+    ledger: Option<Ledger>,
     /// The readings' own noise margin per function (sensing only, without
     /// execution error): what tells a collective anomaly from noise.
     sensor_noise: BTreeMap<String, f64>,
 }
 
 impl Adkra {
-    /// An engine starting from the input knowledge. With a store, the
-    /// observed fluents recorded there count as observed, its relationships
-    /// feed the refinement rules, and the input knowledge becomes a new
-    /// (confirmed) KB version.
+    /// An engine starting from the input knowledge, keeping no store.
     pub fn new(
         domain: ast::Domain,
         problem: ast::Problem,
         config: Config,
-        store: Option<ExperienceStore>,
+    ) -> Result<Adkra, AdkraError> {
+        Adkra::start(domain, problem, config, None)
+    }
+
+    /// An engine over a store: the observed fluents recorded there count as
+    /// observed, its relationships feed the refinement rules, and the input
+    /// knowledge becomes a new (confirmed) KB version. Returns the writes
+    /// that start makes (the engineer's relationships and that version), to
+    /// commit before the first step.
+    pub fn over_store(
+        domain: ast::Domain,
+        problem: ast::Problem,
+        config: Config,
+        snapshot: StoreSnapshot,
+    ) -> Result<(Adkra, Vec<StoreOp>), AdkraError> {
+        let mut engine = Adkra::start(domain, problem, config, Some(snapshot))?;
+        let ops = engine.take_ops();
+        Ok((engine, ops))
+    }
+
+    fn start(
+        domain: ast::Domain,
+        problem: ast::Problem,
+        config: Config,
+        snapshot: Option<StoreSnapshot>,
     ) -> Result<Adkra, AdkraError> {
         let config = config.validated()?;
         let mut observed = ObservedFunctions::default();
         observed
             .0
             .extend(config.observed.iter().map(|it| it.to_ascii_lowercase()));
-        if let Some(store) = &store {
-            for execution in store.executions(&crate::store::ExecutionFilter::default())? {
-                observed.extend_from_keys(execution.observed.keys());
-            }
+        if let Some(snapshot) = &snapshot {
+            observed.0.extend(snapshot.observed.iter().cloned());
         }
         let attributes = DomainAttributes::extract(&domain, &observed);
         let state = planner::validate::initial_state(&domain, &problem)
@@ -303,7 +341,7 @@ impl Adkra {
             td_cache: Default::default(),
             refinements_of: BTreeMap::new(),
             reports: Vec::new(),
-            store,
+            ledger: snapshot.map(Ledger::new),
             sensor_noise: BTreeMap::new(),
         };
         let bounds = engine.kb_bounds();
@@ -311,28 +349,31 @@ impl Adkra {
             "input knowledge: domain {}, problem {}",
             engine.domain.name.text, engine.problem.name.text
         );
-        if let Some(store) = &mut engine.store {
+        if let Some(ledger) = &mut engine.ledger {
             // The engineer's relationships join the store's, so later runs
             // and other tools see the same graph.
             for relationship in &engine.config.relationships {
-                let spec = RelationshipSpec {
+                ledger.add_relationship(&RelationshipSpec {
                     action: relationship.action.clone(),
                     master: normalise_attribute(&relationship.master),
                     slave: normalise_attribute(&relationship.slave),
                     kind: "master-slave".into(),
                     params: serde_json::Value::Null,
-                };
-                match store.add_relationship(&spec) {
-                    Ok(_) | Err(crate::store::StoreError::DuplicateRelationship { .. }) => {}
-                    Err(err) => return Err(err.into()),
-                }
+                })?;
             }
-            let parent = store.latest_kb_version()?.map(|it| it.id);
-            let id = store.create_kb_version(parent, &bounds, &note)?;
+            let parent = ledger.latest_at_start;
+            let id = ledger.create_kb_version(parent, &bounds, &note)?;
             engine.confirmed_version = Some(id);
             engine.current_version = Some(id);
         }
         Ok(engine)
+    }
+
+    fn take_ops(&mut self) -> Vec<StoreOp> {
+        self.ledger
+            .as_mut()
+            .map(Ledger::take_ops)
+            .unwrap_or_default()
     }
 
     /// Sets the sensor-noise margin of an attribute (its canonical text or
@@ -399,16 +440,6 @@ impl Adkra {
         &self.reports
     }
 
-    /// The store, if any.
-    pub fn store(&self) -> Option<&ExperienceStore> {
-        self.store.as_ref()
-    }
-
-    /// Gives the store back.
-    pub fn into_store(self) -> Option<ExperienceStore> {
-        self.store
-    }
-
     /// The store's current KB version.
     pub fn kb_version(&self) -> Option<KbVersionId> {
         self.current_version
@@ -452,8 +483,9 @@ impl Adkra {
         )
     }
 
-    /// Algorithm 1, one step.
-    pub fn observe(&mut self, execution: &Execution) -> Result<Vec<Event>, AdkraError> {
+    /// Algorithm 1, one step. On an error nothing of the step is to be
+    /// committed, and the engine, part way through it, is to be dropped.
+    pub fn observe(&mut self, execution: &Execution) -> Result<Step, AdkraError> {
         let action = self.check_execution(execution)?;
         let id = execution.id.map(|it| it.0);
         let mut events = Vec::new();
@@ -482,7 +514,10 @@ impl Adkra {
                 self.on_failure(&action, execution, &mut events)?
             }
         }
-        Ok(events)
+        Ok(Step {
+            events,
+            ops: self.take_ops(),
+        })
     }
 
     /// Adds an execution to the experience without running ADKRA on it
@@ -716,17 +751,16 @@ impl Adkra {
                 graph.add(master, slave, RelationKind::MasterSlave);
             }
         }
-        if let Some(store) = &self.store {
-            for relationship in store.relationships(Some(&table.action))? {
-                let kind = if relationship.spec.kind == "linear" {
+        if let Some(ledger) = &self.ledger {
+            for relationship in ledger.relationships_of(&table.action) {
+                let kind = if relationship.kind == "linear" {
                     RelationKind::Linear
                 } else {
                     RelationKind::MasterSlave
                 };
-                if let (Some(master), Some(slave)) = (
-                    idx_of(&relationship.spec.master),
-                    idx_of(&relationship.spec.slave),
-                ) {
+                if let (Some(master), Some(slave)) =
+                    (idx_of(&relationship.master), idx_of(&relationship.slave))
+                {
                     graph.add(master, slave, kind);
                 }
             }
@@ -788,9 +822,4 @@ fn learner_name(learner: LearnerKind) -> &'static str {
 
 fn describe_id(id: Option<ExecutionId>) -> String {
     id.map_or_else(|| "(unstored)".to_owned(), |it| it.to_string())
-}
-
-/// Rounds to six decimals, printed the shortest way.
-fn round_to(value: f64, _step: f64) -> f64 {
-    format!("{value:.6}").parse().unwrap_or(value)
 }

@@ -4,53 +4,98 @@
 
 use pddl_parse::ast::{self, CompOp};
 
+use super::line;
 use super::*;
 
+/// One end of a collective anomaly: the attribute, its name and its value
+/// in the failure.
+#[derive(Debug, Clone)]
+pub(super) struct PairEnd {
+    pub(super) idx: AttributeIdx,
+    pub(super) name: String,
+    pub(super) value: f64,
+}
+
+/// A collective failure to refine: the pair oriented master to slave.
+pub(super) struct PairFailure<'a> {
+    pub(super) table: &'a ActionAttributes,
+    pub(super) execution: &'a Execution,
+    pub(super) master: PairEnd,
+    pub(super) slave: PairEnd,
+    pub(super) score: f64,
+}
+
+impl PairFailure<'_> {
+    fn point(&self) -> (f64, f64) {
+        (self.master.value, self.slave.value)
+    }
+
+    fn not_refined(&self, reason: String) -> Event {
+        Event::NotRefined {
+            execution: self.execution.id.map(|it| it.0),
+            action: self.table.action.clone(),
+            reason,
+        }
+    }
+}
+
 impl Adkra {
-    #[allow(clippy::too_many_arguments)]
     pub(super) fn refine_pair(
         &mut self,
-        table: &ActionAttributes,
-        execution: &Execution,
+        pair: &PairFailure<'_>,
         td_rows: &[Vec<Option<f64>>],
-        (master, master_value): (AttributeIdx, f64),
-        (slave, slave_value): (AttributeIdx, f64),
-        score: f64,
         events: &mut Vec<Event>,
     ) -> Result<(), AdkraError> {
-        let master_name = table.attribute_names[master.0].clone();
-        let slave_name = table.attribute_names[slave.0].clone();
+        let (master, slave) = (&pair.master, &pair.slave);
         let successes: Vec<(f64, f64)> = td_rows
             .iter()
-            .filter_map(|row| Some((row[master.0]?, row[slave.0]?)))
+            .filter_map(|row| Some((row[master.idx.0]?, row[slave.idx.0]?)))
             .collect();
         let key = (
-            table.action.clone(),
-            master_name.clone(),
-            slave_name.clone(),
+            pair.table.action.clone(),
+            master.name.clone(),
+            slave.name.clone(),
         );
-        let mut failures = self.pair_failures.get(&key).cloned().unwrap_or_default();
+        let earlier = self.pair_failures.get(&key).cloned().unwrap_or_default();
         self.pair_failures
             .entry(key)
             .or_default()
-            .push((master_value, slave_value));
-        // A relationship the input files already state (a line an earlier
-        // run learned) may exclude this failure: refining the refined files
-        // over the same experience must not learn the same line again.
-        if let Some(conjunct) = self.input_relationship_excluding(table, execution, master, slave) {
-            events.push(Event::NotRefined {
-                execution: execution.id.map(|it| it.0),
-                action: table.action.clone(),
-                reason: format!("the input knowledge already excludes this failure: {conjunct}"),
-            });
+            .push(pair.point());
+        // Refining the refined files over the same experience must not learn
+        // a line the input files already state.
+        if let Some(conjunct) = self.input_relationship_excluding(pair) {
+            events.push(pair.not_refined(format!(
+                "the input knowledge already excludes this failure: {conjunct}"
+            )));
             return Ok(());
         }
-        // Every other failure of the action inside the successes' ranges
-        // counts as well (those of a pass without ADKRA included): a
-        // bound cannot exclude it, so the lines must, and a refit that
-        // would readmit one is added beside the old line instead (noise-free
-        // seed 20's group experiment readmitted a failure of the first pass
-        // that way and repeated it).
+        let failures = self.failures_to_exclude(pair, &successes, earlier);
+        let margins = (
+            self.config.margin_of(&master.name),
+            self.config.margin_of(&slave.name),
+        );
+        let line = match line::learn_line(&successes, &failures, pair.point(), margins) {
+            Ok(line) => line,
+            Err(no_line) => {
+                events.push(pair.not_refined(no_line.reason(&master.name, &slave.name)));
+                return Ok(());
+            }
+        };
+        let grounding = Grounding::new(pair.table, &pair.execution.args)?;
+        let replaced = self.line_replaced_by(pair, &grounding, &line.fit, &failures);
+        self.adopt_line(pair, &grounding, line, replaced, events)
+    }
+
+    /// Rule "failures stay excluded": besides the pair's earlier failures,
+    /// every other failure of the action inside the successes' ranges (those
+    /// of a pass without ADKRA included). No bound can exclude such a
+    /// failure, so the line must, or a refit would readmit it.
+    fn failures_to_exclude(
+        &self,
+        pair: &PairFailure<'_>,
+        successes: &[(f64, f64)],
+        mut failures: Vec<(f64, f64)>,
+    ) -> Vec<(f64, f64)> {
         let range = |values: &mut dyn Iterator<Item = f64>| {
             values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), it| {
                 (lo.min(it), hi.max(it))
@@ -61,92 +106,46 @@ impl Adkra {
             range(&mut successes.iter().map(|it| it.1)),
         );
         let within = |value: f64, (lo, hi): (f64, f64)| (lo..=hi).contains(&value);
-        for failure in self.failures.get(&table.action).into_iter().flatten() {
+        let execution = pair.execution;
+        for failure in self.failures.get(&pair.table.action).into_iter().flatten() {
             if failure.id.is_some() && failure.id == execution.id {
                 continue;
             }
-            let values = self.values(table, failure);
-            let (Some(x), Some(y)) = (values[master.0], values[slave.0]) else {
+            let values = self.values(pair.table, failure);
+            let (Some(x), Some(y)) = (values[pair.master.idx.0], values[pair.slave.idx.0]) else {
                 continue;
             };
             if within(x, x_range)
                 && within(y, y_range)
                 && !failures.contains(&(x, y))
-                && (x, y) != (master_value, slave_value)
+                && (x, y) != pair.point()
             {
                 failures.push((x, y));
             }
         }
-        // Rule "local line": a failure inside the hull of all successes
-        // (a success region that is not convex) is separated from its
-        // neighbourhood by a line that holds on an interval of the master.
-        let current = (master_value, slave_value);
-        let Some(mut fit) = learn::fit_line(&successes, &failures, current)
-            .or_else(|| learn::fit_local_line(&successes, &failures, current))
-        else {
-            events.push(Event::NotRefined {
-                execution: execution.id.map(|it| it.0),
-                action: table.action.clone(),
-                reason: format!(
-                    "no line separates the successes of `{slave_name}` against `{master_name}` from this failure"
-                ),
-            });
-            return Ok(());
-        };
-        // Rule "noise margin" for a line: a configured margin on either
-        // attribute moves the line inside the successes' side along its
-        // normal by the readings' noise in that direction, so a noisy
-        // reading of either does not carry a plan across the true edge.
-        let admitted = |line: &learn::LineFit| {
-            successes
-                .iter()
-                .filter(|(x, y)| line.admits(*x, *y))
-                .count()
-        };
-        let admitted_unmoved = admitted(&fit);
-        let unmoved_c0 = fit.c0;
-        fit.shift_by_noise(
-            self.config.margin_of(&master_name),
-            self.config.margin_of(&slave_name),
-        );
-        // Rule "line support": the margin shaves a noise band off the edge
-        // of the success region; a line whose band holds most of the
-        // successes it admitted is steeper than their spread resolves (seed
-        // 17's angle experiment fitted 51 deg/cm against a distance planned
-        // at one value, and the distance's 2 cm margin, seen through that
-        // slope, moved the line by some 100 degrees and refused every later
-        // task), so the failure is left unrefined instead.
-        if 2 * admitted(&fit) < admitted_unmoved {
-            events.push(Event::NotRefined {
-                execution: execution.id.map(|it| it.0),
-                action: table.action.clone(),
-                reason: format!(
-                    "the line of `{slave_name}` against `{master_name}` (slope {}), moved by its noise margin, excludes most of the successes it admitted",
-                    round_to(fit.c1, 1e-6)
-                ),
-            });
-            return Ok(());
-        }
-        // The sensed values' resolution bounds how finely a coefficient means anything.
-        fit.c0 = round_to(fit.c0, 1e-6);
-        fit.c1 = round_to(fit.c1, 1e-6);
-        fit.range = fit
-            .range
-            .map(|(lo, hi)| (round_to(lo, 1e-6), round_to(hi, 1e-6)));
-        let grounding = Grounding::new(table, &execution.args)?;
-        // Rule "piecewise boundary": a refit replaces a learned line of the
-        // pair only if it still excludes every earlier failure that line
-        // excluded; otherwise the new line is added beside it (a curved
-        // success region is bounded by several lines, each a precondition).
-        let existing = self
-            .knowledge
+        failures
+    }
+
+    /// Rule "piecewise boundary": a refit replaces a learned line of the
+    /// pair (same side, over every master value) only if it still excludes
+    /// every earlier failure that line excluded; otherwise the new line is
+    /// added beside it (a curved success region is bounded by several
+    /// lines, each a precondition).
+    fn line_replaced_by(
+        &self,
+        pair: &PairFailure<'_>,
+        grounding: &Grounding,
+        fit: &LineFit,
+        failures: &[(f64, f64)],
+    ) -> Option<Learned> {
+        self.knowledge
             .learned
             .iter()
             .filter(|it| fit.range.is_none() && it.precondition.range.is_none())
             .filter(|it| {
-                it.master == master_name
-                    && it.slave == slave_name
-                    && it.precondition.action == table.action
+                it.master == pair.master.name
+                    && it.slave == pair.slave.name
+                    && it.precondition.action == pair.table.action
                     && (it.precondition.op == CompOp::Gt) == fit.lower
             })
             .find(|it| {
@@ -172,14 +171,31 @@ impl Adkra {
                     .iter()
                     .all(|(x, y)| old.admits(*x, *y) || !fit.admits(*x, *y))
             })
-            .cloned();
-        let precondition = match &existing {
+            .cloned()
+    }
+
+    /// Algorithm 4 for a line: its coefficients (and interval) become
+    /// temporary refinements, the precondition joins the knowledge (or the
+    /// replaced line takes the new coefficients), and a success of the
+    /// action later confirms or rejects it.
+    fn adopt_line(
+        &mut self,
+        pair: &PairFailure<'_>,
+        grounding: &Grounding,
+        line: line::LearnedLine,
+        replaced: Option<Learned>,
+        events: &mut Vec<Event>,
+    ) -> Result<(), AdkraError> {
+        let (table, execution) = (pair.table, pair.execution);
+        let (master_name, slave_name) = (&pair.master.name, &pair.slave.name);
+        let fit = line.fit;
+        let precondition = match &replaced {
             Some(learned) => learned.precondition.clone(),
             None => self.new_precondition(
                 table,
-                &grounding,
-                master,
-                slave,
+                grounding,
+                pair.master.idx,
+                pair.slave.idx,
                 fit.lower,
                 fit.range.is_some(),
             ),
@@ -190,16 +206,13 @@ impl Adkra {
         ) else {
             return Ok(());
         };
-        let old_c0 = self
-            .knowledge
-            .bounds
-            .get(&BoundTarget::InitFluent(c0_key.clone()))
-            .copied();
-        let old_c1 = self
-            .knowledge
-            .bounds
-            .get(&BoundTarget::InitFluent(c1_key.clone()))
-            .copied();
+        let bound_of = |key: &FluentKey| {
+            self.knowledge
+                .bounds
+                .get(&BoundTarget::InitFluent(key.clone()))
+                .copied()
+        };
+        let (old_c0, old_c1) = (bound_of(&c0_key), bound_of(&c1_key));
         let op = if fit.lower { CompOp::Gt } else { CompOp::Lt };
         let constraint = format!(
             "{slave_name} {} {}",
@@ -211,8 +224,11 @@ impl Adkra {
             None => String::new(),
         };
         let reason = format!(
-            "collective anomaly ({master_name} = {master_value}, {slave_name} = {slave_value}, score {score:.3}): \
+            "collective anomaly ({master_name} = {}, {slave_name} = {}, score {:.3}): \
              learned {slave_name} {} {} + {} * {master_name}{within}",
+            pair.master.value,
+            pair.slave.value,
+            pair.score,
             op.symbol(),
             fit.c0,
             fit.c1
@@ -222,7 +238,7 @@ impl Adkra {
             action: table.action.clone(),
             args: execution.args.clone(),
             attribute: slave_name.clone(),
-            value: slave_value,
+            value: pair.slave.value,
             kind: AnomalyKind::Collective,
             constraint: constraint.clone(),
             bound: bound.to_string(),
@@ -252,7 +268,7 @@ impl Adkra {
                 values.push(value);
             }
         }
-        if existing.is_some() && old_c0 == Some(fit.c0) && old_c1 == Some(fit.c1) {
+        if replaced.is_some() && old_c0 == Some(fit.c0) && old_c1 == Some(fit.c1) {
             events.push(Event::NotRefined {
                 execution: execution.id.map(|it| it.0),
                 action: table.action.clone(),
@@ -261,10 +277,10 @@ impl Adkra {
             return Ok(());
         }
         let mut ids = Vec::new();
-        if let (Some(store), Some(parent)) = (&mut self.store, self.current_version) {
+        if let (Some(ledger), Some(parent)) = (&mut self.ledger, self.current_version) {
             let specs: Vec<RefinementSpec> =
                 reports.iter().map(|it| spec_of(it, execution.id)).collect();
-            let applied = store.apply_refinements(
+            let applied = ledger.apply_refinements(
                 parent,
                 &specs,
                 &format!(
@@ -277,7 +293,7 @@ impl Adkra {
                 ids.push(applied.refinement);
                 self.current_version = Some(applied.kb_version);
             }
-            if existing.is_none() {
+            if replaced.is_none() {
                 let spec = RelationshipSpec {
                     action: table.action.clone(),
                     master: master_name.clone(),
@@ -285,14 +301,11 @@ impl Adkra {
                     kind: "linear".into(),
                     params: serde_json::json!({ "c0": c0_key.to_string(), "c1": c1_key.to_string() }),
                 };
-                match store.add_relationship(&spec) {
-                    Ok(_) | Err(crate::store::StoreError::DuplicateRelationship { .. }) => {}
-                    Err(err) => return Err(err.into()),
-                }
+                ledger.add_relationship(&spec)?;
             }
         }
         let precondition_c0 = precondition.c0.clone();
-        if existing.is_none() {
+        if replaced.is_none() {
             self.knowledge.learned.push(Learned {
                 precondition,
                 master: master_name.clone(),
@@ -312,13 +325,13 @@ impl Adkra {
         self.pending.push(Pending {
             report: reports[0].clone(),
             refinement_ids: ids,
-            attribute: slave_name,
+            attribute: slave_name.clone(),
             targets,
             learned,
             check: PendingCheck::Line {
-                master: master_name,
+                master: master_name.clone(),
                 fit,
-                slack: (fit.c0 - unmoved_c0).abs(),
+                slack: line.slack,
             },
         });
         for report in reports {
@@ -328,19 +341,12 @@ impl Adkra {
         Ok(())
     }
 
-    /// The learned precondition for a pair: coefficient fluents named
-    /// `<action>_<slave function>_c0/c1`, with the parameters of the slave's
-    /// existing bound fluent on the same side (none if it has none).
     /// The first conjunct of the input precondition that relates the pair
     /// (reads both attributes' functions) and fails on the execution's
     /// observed values, as PDDL text.
-    fn input_relationship_excluding(
-        &self,
-        table: &ActionAttributes,
-        execution: &Execution,
-        master: AttributeIdx,
-        slave: AttributeIdx,
-    ) -> Option<String> {
+    fn input_relationship_excluding(&self, pair: &PairFailure<'_>) -> Option<String> {
+        let (table, execution) = (pair.table, pair.execution);
+        let (master, slave) = (pair.master.idx, pair.slave.idx);
         let n_input = crate::attributes::top_level_conjuncts(
             self.original_domain
                 .action(&table.action)?
@@ -374,6 +380,9 @@ impl Adkra {
             })
     }
 
+    /// The learned precondition for a pair: coefficient fluents named
+    /// `<action>_<slave function>_c0/c1`, with the parameters of the slave's
+    /// existing bound fluent on the same side (none if it has none).
     fn new_precondition(
         &self,
         table: &ActionAttributes,

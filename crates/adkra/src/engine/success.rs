@@ -66,9 +66,9 @@ impl Adkra {
                 contradicted = true;
                 RefinementStatus::Rejected
             };
-            if let Some(store) = &mut self.store {
+            if let Some(ledger) = &mut self.ledger {
                 for id in &pending.refinement_ids {
-                    store.set_refinement_status(*id, status)?;
+                    ledger.set_status(*id, status);
                 }
             }
             let mut report = pending.report.clone();
@@ -202,9 +202,9 @@ impl Adkra {
                 .refinements_of
                 .remove(&ground.target)
                 .unwrap_or_default();
-            if let Some(store) = &mut self.store {
+            if let Some(ledger) = &mut self.ledger {
                 for id in &ids {
-                    store.set_refinement_status(*id, RefinementStatus::Rejected)?;
+                    ledger.set_status(*id, RefinementStatus::Rejected);
                 }
             }
             let report = RefinementReport {
@@ -231,8 +231,8 @@ impl Adkra {
         }
         self.rebuild()?;
         let bounds = self.kb_bounds();
-        if let Some(store) = &mut self.store {
-            let id = store.create_kb_version(
+        if let Some(ledger) = &mut self.ledger {
+            let id = ledger.create_kb_version(
                 self.current_version,
                 &bounds,
                 "refined bounds contradicted by a success, widened to admit it",
@@ -266,9 +266,9 @@ impl Adkra {
     pub(super) fn revert(&mut self, events: &mut Vec<Event>) -> Result<(), AdkraError> {
         // Temporary refinements made after the confirmed knowledge go with it.
         for pending in std::mem::take(&mut self.pending) {
-            if let Some(store) = &mut self.store {
+            if let Some(ledger) = &mut self.ledger {
                 for id in &pending.refinement_ids {
-                    store.set_refinement_status(*id, RefinementStatus::Rejected)?;
+                    ledger.set_status(*id, RefinementStatus::Rejected);
                 }
             }
             let mut report = pending.report;
@@ -284,16 +284,16 @@ impl Adkra {
         self.rebuild()?;
         let mut kb_version = None;
         let bounds = self.kb_bounds();
-        if let Some(store) = &mut self.store {
+        if let Some(ledger) = &mut self.ledger {
             // The confirmed knowledge is a stored version unless confirmations
             // arrived out of order; then it is stored as a new version.
             let stored = match self.confirmed_version {
-                Some(confirmed) if store.kb_version(confirmed)?.bounds == bounds => Some(confirmed),
+                Some(confirmed) if ledger.bounds_of(confirmed) == Some(&bounds) => Some(confirmed),
                 _ => None,
             };
             let id = match stored {
-                Some(confirmed) => store.revert_to(confirmed)?,
-                None => store.create_kb_version(
+                Some(confirmed) => ledger.revert_to(confirmed),
+                None => ledger.create_kb_version(
                     self.current_version,
                     &bounds,
                     "revert to the last confirmed knowledge",

@@ -117,8 +117,8 @@ pub fn fit_line(
 /// [`fit_local_line`] and the collective detector's local test, largest
 /// first: the larger the neighbourhood, the longer the edge a line follows;
 /// the smaller, the less of the region's curvature lies between its
-/// successes (noise-free seed 29: a failure inside the hull of its 8
-/// nearest successes was outside that of its 4 nearest).
+/// successes (a failure inside the hull of its 8 nearest successes may lie
+/// outside that of its 4 nearest).
 pub const LOCAL_NEIGHBOURS: [usize; 3] = [8, 6, 4];
 
 /// A line restricted to an interval of `x` that excludes `current`, a

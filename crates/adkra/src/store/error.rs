@@ -71,6 +71,17 @@ pub enum StoreError {
         /// The version completing it.
         whole: KbVersionId,
     },
+    /// A row the writer numbered ahead exists already: another process
+    /// wrote to the store since the writer read it. Nothing was written.
+    #[error(
+        "{what} {id} exists already: another process wrote to the experience store since this one read it; nothing was written, start again from the store"
+    )]
+    ConcurrentWrite {
+        /// What the row is ("KB version", "refinement").
+        what: String,
+        /// Its id.
+        id: i64,
+    },
     /// No such refinement.
     #[error("no refinement {0} in the experience store")]
     UnknownRefinement(RefinementId),

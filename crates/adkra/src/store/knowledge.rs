@@ -9,7 +9,7 @@
 use std::collections::BTreeMap;
 use std::time::{SystemTime, UNIX_EPOCH};
 
-use rusqlite::{params, OptionalExtension, Row};
+use rusqlite::{params, Connection, OptionalExtension, Row};
 
 use crate::experience::{ExecutionId, KbVersionId};
 
@@ -101,18 +101,7 @@ impl ExperienceStore {
         note: &str,
     ) -> Result<KbVersionId> {
         let transaction = self.write_transaction()?;
-        if let Some(parent) = parent {
-            require_kb_version(&transaction, parent)?;
-        }
-        let bounds = canonical_bounds(bounds)?;
-        let id = insert_kb_version(
-            &transaction,
-            parent,
-            None,
-            note,
-            RefinementStatus::Confirmed,
-            &bounds,
-        )?;
+        let id = create_kb_version_in(&transaction, None, parent, bounds, note)?;
         transaction.commit()?;
         Ok(id)
     }
@@ -155,8 +144,7 @@ impl ExperienceStore {
         status: RefinementStatus,
     ) -> Result<RefinementId> {
         let transaction = self.write_transaction()?;
-        let spec = canonical_spec(spec)?;
-        let id = insert_refinement(&transaction, &spec, None, status)?;
+        let id = record_refinement_in(&transaction, None, spec, status)?;
         transaction.commit()?;
         Ok(id)
     }
@@ -193,57 +181,7 @@ impl ExperienceStore {
         note: &str,
     ) -> Result<Vec<AppliedRefinement>> {
         let transaction = self.write_transaction()?;
-        require_kb_version(&transaction, parent)?;
-        let specs = specs
-            .iter()
-            .map(canonical_spec)
-            .collect::<Result<Vec<_>>>()?;
-        let mut bounds = read_bounds(&transaction, parent)?;
-        let mut previous = parent;
-        let mut res = Vec::new();
-        let n_specs = specs.len();
-        for (idx, spec) in specs.iter().enumerate() {
-            let found = bounds.get(&spec.bound).copied();
-            if found != spec.old_value {
-                return Err(StoreError::BoundMismatch {
-                    bound: spec.bound.clone(),
-                    kb_version: previous,
-                    expected: spec.old_value,
-                    found,
-                });
-            }
-            bounds.insert(spec.bound.clone(), spec.new_value);
-            let part_note = if n_specs > 1 {
-                format!("{note} (part {} of {n_specs})", idx + 1)
-            } else {
-                note.to_owned()
-            };
-            let kb_version = insert_kb_version(
-                &transaction,
-                Some(previous),
-                None,
-                &part_note,
-                RefinementStatus::Temporary,
-                &bounds,
-            )?;
-            let refinement = insert_refinement(
-                &transaction,
-                spec,
-                Some(kb_version),
-                RefinementStatus::Temporary,
-            )?;
-            res.push(AppliedRefinement {
-                refinement,
-                kb_version,
-            });
-            previous = kb_version;
-        }
-        for part in res.iter().rev().skip(1) {
-            transaction.execute(
-                "UPDATE kb_versions SET part_of = ?1 WHERE id = ?2",
-                params![previous.0, part.kb_version.0],
-            )?;
-        }
+        let res = apply_refinements_in(&transaction, parent, specs, note, None)?;
         transaction.commit()?;
         Ok(res)
     }
@@ -256,24 +194,7 @@ impl ExperienceStore {
         status: RefinementStatus,
     ) -> Result<()> {
         let transaction = self.write_transaction()?;
-        let kb_version: Option<Option<i64>> = transaction
-            .query_row(
-                "SELECT kb_version FROM refinements WHERE id = ?1",
-                [id.0],
-                |row| row.get(0),
-            )
-            .optional()?;
-        let kb_version = kb_version.ok_or(StoreError::UnknownRefinement(id))?;
-        transaction.execute(
-            "UPDATE refinements SET status = ?1 WHERE id = ?2",
-            params![status.as_str(), id.0],
-        )?;
-        if let Some(kb_version) = kb_version {
-            transaction.execute(
-                "UPDATE kb_versions SET status = ?1 WHERE id = ?2",
-                params![status.as_str(), kb_version],
-            )?;
-        }
+        set_refinement_status_in(&transaction, id, status)?;
         transaction.commit()?;
         Ok(())
     }
@@ -330,29 +251,7 @@ impl ExperienceStore {
     /// Going back is a decision about what is true, so the copy is confirmed.
     pub fn revert_to(&mut self, target: KbVersionId) -> Result<KbVersionId> {
         let transaction = self.write_transaction()?;
-        require_kb_version(&transaction, target)?;
-        let whole: Option<i64> = transaction.query_row(
-            "SELECT part_of FROM kb_versions WHERE id = ?1",
-            [target.0],
-            |row| row.get(0),
-        )?;
-        if let Some(whole) = whole {
-            return Err(StoreError::PartialKbVersion {
-                version: target,
-                whole: KbVersionId(whole),
-            });
-        }
-        let bounds = read_bounds(&transaction, target)?;
-        let latest: Option<i64> =
-            transaction.query_row("SELECT MAX(id) FROM kb_versions", [], |row| row.get(0))?;
-        let id = insert_kb_version(
-            &transaction,
-            latest.map(KbVersionId),
-            Some(target),
-            &format!("revert to KB version {target}"),
-            RefinementStatus::Confirmed,
-            &bounds,
-        )?;
+        let id = revert_to_in(&transaction, None, target)?;
         transaction.commit()?;
         Ok(id)
     }
@@ -412,6 +311,164 @@ fn kb_version_header(row: &Row<'_>) -> rusqlite::Result<Result<KbVersion>> {
         }))
 }
 
+/// The writes behind the methods above, each on an open transaction, so
+/// [`ExperienceStore::commit`](super::ExperienceStore::commit) can run several
+/// as one. An `id` given is the row id the writer chose ahead (the engine
+/// numbers its versions and refinements itself); `None` lets SQLite choose.
+pub(super) fn create_kb_version_in(
+    transaction: &Connection,
+    id: Option<KbVersionId>,
+    parent: Option<KbVersionId>,
+    bounds: &BTreeMap<String, f64>,
+    note: &str,
+) -> Result<KbVersionId> {
+    if let Some(parent) = parent {
+        require_kb_version(transaction, parent)?;
+    }
+    let bounds = canonical_bounds(bounds)?;
+    insert_kb_version(
+        transaction,
+        id,
+        parent,
+        None,
+        note,
+        RefinementStatus::Confirmed,
+        &bounds,
+    )
+}
+
+pub(super) fn record_refinement_in(
+    transaction: &Connection,
+    id: Option<RefinementId>,
+    spec: &RefinementSpec,
+    status: RefinementStatus,
+) -> Result<RefinementId> {
+    let spec = canonical_spec(spec)?;
+    insert_refinement(transaction, id, &spec, None, status)
+}
+
+/// `ids`, when given, holds the (refinement, KB version) ids of each spec.
+pub(super) fn apply_refinements_in(
+    transaction: &Connection,
+    parent: KbVersionId,
+    specs: &[RefinementSpec],
+    note: &str,
+    ids: Option<&[AppliedRefinement]>,
+) -> Result<Vec<AppliedRefinement>> {
+    require_kb_version(transaction, parent)?;
+    let specs = specs
+        .iter()
+        .map(canonical_spec)
+        .collect::<Result<Vec<_>>>()?;
+    let mut bounds = read_bounds(transaction, parent)?;
+    let mut previous = parent;
+    let mut res = Vec::new();
+    let n_specs = specs.len();
+    for (idx, spec) in specs.iter().enumerate() {
+        let found = bounds.get(&spec.bound).copied();
+        if found != spec.old_value {
+            return Err(StoreError::BoundMismatch {
+                bound: spec.bound.clone(),
+                kb_version: previous,
+                expected: spec.old_value,
+                found,
+            });
+        }
+        bounds.insert(spec.bound.clone(), spec.new_value);
+        let part_note = if n_specs > 1 {
+            format!("{note} (part {} of {n_specs})", idx + 1)
+        } else {
+            note.to_owned()
+        };
+        let chosen = ids.and_then(|it| it.get(idx));
+        let kb_version = insert_kb_version(
+            transaction,
+            chosen.map(|it| it.kb_version),
+            Some(previous),
+            None,
+            &part_note,
+            RefinementStatus::Temporary,
+            &bounds,
+        )?;
+        let refinement = insert_refinement(
+            transaction,
+            chosen.map(|it| it.refinement),
+            spec,
+            Some(kb_version),
+            RefinementStatus::Temporary,
+        )?;
+        res.push(AppliedRefinement {
+            refinement,
+            kb_version,
+        });
+        previous = kb_version;
+    }
+    for part in res.iter().rev().skip(1) {
+        transaction.execute(
+            "UPDATE kb_versions SET part_of = ?1 WHERE id = ?2",
+            params![previous.0, part.kb_version.0],
+        )?;
+    }
+    Ok(res)
+}
+
+pub(super) fn set_refinement_status_in(
+    transaction: &Connection,
+    id: RefinementId,
+    status: RefinementStatus,
+) -> Result<()> {
+    let kb_version: Option<Option<i64>> = transaction
+        .query_row(
+            "SELECT kb_version FROM refinements WHERE id = ?1",
+            [id.0],
+            |row| row.get(0),
+        )
+        .optional()?;
+    let kb_version = kb_version.ok_or(StoreError::UnknownRefinement(id))?;
+    transaction.execute(
+        "UPDATE refinements SET status = ?1 WHERE id = ?2",
+        params![status.as_str(), id.0],
+    )?;
+    if let Some(kb_version) = kb_version {
+        transaction.execute(
+            "UPDATE kb_versions SET status = ?1 WHERE id = ?2",
+            params![status.as_str(), kb_version],
+        )?;
+    }
+    Ok(())
+}
+
+pub(super) fn revert_to_in(
+    transaction: &Connection,
+    id: Option<KbVersionId>,
+    target: KbVersionId,
+) -> Result<KbVersionId> {
+    require_kb_version(transaction, target)?;
+    let whole: Option<i64> = transaction.query_row(
+        "SELECT part_of FROM kb_versions WHERE id = ?1",
+        [target.0],
+        |row| row.get(0),
+    )?;
+    if let Some(whole) = whole {
+        return Err(StoreError::PartialKbVersion {
+            version: target,
+            whole: KbVersionId(whole),
+        });
+    }
+    let bounds = read_bounds(transaction, target)?;
+    let latest: Option<i64> =
+        transaction.query_row("SELECT MAX(id) FROM kb_versions", [], |row| row.get(0))?;
+    insert_kb_version(
+        transaction,
+        id,
+        latest.map(KbVersionId),
+        Some(target),
+        &format!("revert to KB version {target}"),
+        RefinementStatus::Confirmed,
+        &bounds,
+    )
+}
+
 fn require_kb_version(transaction: &rusqlite::Connection, id: KbVersionId) -> Result<()> {
     let found: Option<i64> = transaction
         .query_row("SELECT id FROM kb_versions WHERE id = ?1", [id.0], |row| {
@@ -430,8 +487,29 @@ fn read_bounds(conn: &rusqlite::Connection, id: KbVersionId) -> Result<BTreeMap<
     Ok(rows.collect::<rusqlite::Result<_>>()?)
 }
 
+/// A row id chosen ahead is only free when nobody else wrote since the
+/// writer read the store; finding it taken means the writer's picture of the
+/// store is stale, and writing anyway would mix two histories.
+fn require_free(transaction: &Connection, table: &str, what: &str, id: i64) -> Result<()> {
+    let taken: Option<i64> = transaction
+        .query_row(
+            &format!("SELECT id FROM {table} WHERE id = ?1"),
+            [id],
+            |row| row.get(0),
+        )
+        .optional()?;
+    match taken {
+        Some(_) => Err(StoreError::ConcurrentWrite {
+            what: what.to_owned(),
+            id,
+        }),
+        None => Ok(()),
+    }
+}
+
 fn insert_kb_version(
     transaction: &rusqlite::Connection,
+    id: Option<KbVersionId>,
     parent: Option<KbVersionId>,
     reverts_to: Option<KbVersionId>,
     note: &str,
@@ -442,9 +520,12 @@ fn insert_kb_version(
     let created = SystemTime::now()
         .duration_since(UNIX_EPOCH)
         .map_or(0.0, |it| it.as_secs_f64());
+    if let Some(id) = id {
+        require_free(transaction, "kb_versions", "KB version", id.0)?;
+    }
     transaction.execute(
-        "INSERT INTO kb_versions (parent, reverts_to, created, note, status) VALUES (?1, ?2, ?3, ?4, ?5)",
-        params![parent.map(|it| it.0), reverts_to.map(|it| it.0), created, note, status.as_str()],
+        "INSERT INTO kb_versions (id, parent, reverts_to, created, note, status) VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+        params![id.map(|it| it.0), parent.map(|it| it.0), reverts_to.map(|it| it.0), created, note, status.as_str()],
     )?;
     let id = KbVersionId(transaction.last_insert_rowid());
     let mut insert_bound = transaction
@@ -457,6 +538,7 @@ fn insert_kb_version(
 
 fn insert_refinement(
     transaction: &rusqlite::Connection,
+    id: Option<RefinementId>,
     spec: &RefinementSpec,
     kb_version: Option<KbVersionId>,
     status: RefinementStatus,
@@ -471,10 +553,14 @@ fn insert_refinement(
             .optional()?;
         found.ok_or(StoreError::UnknownExecution(execution))?;
     }
+    if let Some(id) = id {
+        require_free(transaction, "refinements", "refinement", id.0)?;
+    }
     transaction.execute(
-        "INSERT INTO refinements (kb_version, action, attribute, bound, old_value, new_value, learned_value, \
-         status, reason, execution) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)",
+        "INSERT INTO refinements (id, kb_version, action, attribute, bound, old_value, new_value, learned_value, \
+         status, reason, execution) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)",
         params![
+            id.map(|it| it.0),
             kb_version.map(|it| it.0),
             spec.action,
             spec.attribute,

@@ -27,6 +27,7 @@ mod error;
 mod executions;
 mod jsonl;
 mod knowledge;
+mod ops;
 mod pending;
 mod read_only;
 mod relationships;
@@ -49,7 +50,9 @@ pub use executions::{
     ActionStats, Attribute, AttributeArg, ExecutionFilter, Stats, TrainingData, TrainingRow,
 };
 pub use knowledge::{AppliedRefinement, History, KbVersion, Refinement, RefinementSpec};
+pub use ops::{StoreOp, StoreSnapshot};
 pub use pending::PendingRename;
+pub(crate) use relationships::canonical_spec as canonical_relationship;
 pub use relationships::{Relationship, RelationshipSpec};
 
 /// Result of store operations.
@@ -207,7 +210,7 @@ impl ExperienceStore {
 /// Bound names that parse as a ground fluent are kept in canonical form, so
 /// `(maxdis GRP)` and `(maxdis grp)` are the same bound; other names (for a
 /// domain constant, say `grip/precondition-2`) are kept as given, trimmed.
-fn canonical_bound(name: &str) -> Result<String> {
+pub(crate) fn canonical_bound(name: &str) -> Result<String> {
     let trimmed = require_text("bound", name)?;
     if trimmed.starts_with('(') {
         trimmed

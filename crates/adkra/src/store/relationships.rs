@@ -2,7 +2,7 @@
 //! slave attributes, Figure 13), which the refinement rules read to decide
 //! which bound to refine when several attributes are anomalous.
 
-use rusqlite::{params, OptionalExtension, Row};
+use rusqlite::{params, Connection, OptionalExtension, Row};
 
 use super::{canonical_action, require_text, ExperienceStore, RelationshipId, Result, StoreError};
 
@@ -34,23 +34,8 @@ pub struct Relationship {
 impl ExperienceStore {
     /// Stores a new relationship; the same (action, master, slave, kind) twice is an error.
     pub fn add_relationship(&mut self, spec: &RelationshipSpec) -> Result<RelationshipId> {
-        let spec = canonical_spec(spec)?;
         let transaction = self.write_transaction()?;
-        let existing: Option<i64> = transaction
-            .query_row(
-                "SELECT id FROM relationships WHERE action = ?1 AND master = ?2 AND slave = ?3 AND kind = ?4",
-                params![spec.action, spec.master, spec.slave, spec.kind],
-                |row| row.get(0),
-            )
-            .optional()?;
-        if existing.is_some() {
-            return Err(duplicate(spec));
-        }
-        transaction.execute(
-            "INSERT INTO relationships (action, master, slave, kind, params) VALUES (?1, ?2, ?3, ?4, ?5)",
-            params![spec.action, spec.master, spec.slave, spec.kind, spec.params.to_string()],
-        )?;
-        let id = RelationshipId(transaction.last_insert_rowid());
+        let id = add_relationship_in(&transaction, spec)?;
         transaction.commit()?;
         Ok(id)
     }
@@ -113,7 +98,30 @@ impl ExperienceStore {
     }
 }
 
-fn canonical_spec(spec: &RelationshipSpec) -> Result<RelationshipSpec> {
+pub(super) fn add_relationship_in(
+    transaction: &Connection,
+    spec: &RelationshipSpec,
+) -> Result<RelationshipId> {
+    let spec = canonical_spec(spec)?;
+    let existing: Option<i64> = transaction
+        .query_row(
+            "SELECT id FROM relationships WHERE action = ?1 AND master = ?2 AND slave = ?3 AND kind = ?4",
+            params![spec.action, spec.master, spec.slave, spec.kind],
+            |row| row.get(0),
+        )
+        .optional()?;
+    if existing.is_some() {
+        return Err(duplicate(spec));
+    }
+    transaction.execute(
+        "INSERT INTO relationships (action, master, slave, kind, params) VALUES (?1, ?2, ?3, ?4, ?5)",
+        params![spec.action, spec.master, spec.slave, spec.kind, spec.params.to_string()],
+    )?;
+    Ok(RelationshipId(transaction.last_insert_rowid()))
+}
+
+/// The relationship as the store keeps it (the engine mirrors the table).
+pub(crate) fn canonical_spec(spec: &RelationshipSpec) -> Result<RelationshipSpec> {
     Ok(RelationshipSpec {
         action: canonical_action(&spec.action)?,
         master: require_text("master attribute", &spec.master)?,

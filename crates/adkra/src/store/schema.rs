@@ -116,9 +116,7 @@ pub(crate) fn prepare(
         identify(&snapshot, path)?
     };
     // WAL must be switched on outside a transaction; it persists in the file.
-    let mode_set: String = conn
-        .pragma_update_and_check(None, "journal_mode", "WAL", |row| row.get(0))
-        .map_err(|source| open_error(path, source))?;
+    let mode_set = switch_to_wal(conn).map_err(|source| open_error(path, source))?;
     if !mode_set.eq_ignore_ascii_case(journal_mode) {
         return Err(StoreError::NotAStore {
             path: path.to_owned(),
@@ -130,6 +128,25 @@ pub(crate) fn prepare(
         Identity::Store { version } => version,
     };
     migrate(conn, from_version, LATEST_VERSION)
+}
+
+/// Switching the journal mode needs the file to itself for a moment, and
+/// SQLite reports a concurrent first open (another process creating the
+/// store) as busy at once, without waiting in the busy handler: so retry,
+/// as long as the busy timeout would have waited.
+fn switch_to_wal(conn: &Connection) -> rusqlite::Result<String> {
+    let started = std::time::Instant::now();
+    loop {
+        match conn.pragma_update_and_check(None, "journal_mode", "WAL", |row| row.get(0)) {
+            Err(rusqlite::Error::SqliteFailure(error, _))
+                if error.code == rusqlite::ErrorCode::DatabaseBusy
+                    && started.elapsed() < super::BUSY_TIMEOUT =>
+            {
+                std::thread::sleep(std::time::Duration::from_millis(5));
+            }
+            other => return other,
+        }
+    }
 }
 
 pub(crate) fn identify(conn: &Connection, path: &Path) -> Result<Identity, StoreError> {

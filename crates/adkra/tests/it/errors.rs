@@ -10,11 +10,13 @@ fn engine() -> Adkra {
     let domain = std::fs::read_to_string(root.join("domain.pddl")).unwrap();
     let problem = std::fs::read_to_string(root.join("faults/distance.pddl")).unwrap();
     let (domain, problem) = parse(&domain, &problem);
-    Adkra::new(domain, problem, Config::default(), None).unwrap()
+    Adkra::new(domain, problem, Config::default()).unwrap()
 }
 
 fn observe(engine: &mut Adkra, line: &str) -> Result<Vec<Event>, AdkraError> {
-    engine.observe(&parse_json_line(line).unwrap())
+    engine
+        .observe(&parse_json_line(line).unwrap())
+        .map(|step| step.events)
 }
 
 #[test]
@@ -98,12 +100,7 @@ fn configured_relationships_are_stored_and_rank_masters_first() {
     .concat();
     let first_refined = |config: Config| {
         let run = crate::run(&domain_text, &problem_text, &jsonl, config);
-        let relationships = run
-            .engine
-            .store()
-            .unwrap()
-            .relationships(Some("grip"))
-            .unwrap();
+        let relationships = run.store.relationships(Some("grip")).unwrap();
         (relationships.len(), run.engine.reports()[0].bound.clone())
     };
     assert_eq!(

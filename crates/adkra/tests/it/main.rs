@@ -5,6 +5,7 @@ mod comparisons;
 mod errors;
 mod faults;
 mod properties;
+mod sans_io;
 
 use std::path::PathBuf;
 
@@ -59,6 +60,8 @@ pub fn noisy_kitchen_config() -> adkra::Config {
 /// What a run produced.
 pub struct Run {
     pub engine: Adkra,
+    /// The store the run committed to.
+    pub store: ExperienceStore,
     pub events: Vec<Event>,
     pub domain: String,
     pub problem: String,
@@ -70,15 +73,20 @@ pub fn run(domain_text: &str, problem_text: &str, jsonl: &str, config: Config) -
     let mut store = ExperienceStore::open_in_memory().unwrap();
     store.import_jsonl(jsonl.as_bytes()).unwrap();
     let executions = store.executions(&ExecutionFilter::default()).unwrap();
-    let mut engine = Adkra::new(domain, problem, config, Some(store)).unwrap();
+    let (mut engine, start) =
+        Adkra::over_store(domain, problem, config, store.snapshot().unwrap()).unwrap();
+    store.commit(&start).unwrap();
     let mut events = Vec::new();
     for execution in &executions {
-        events.extend(engine.observe(execution).unwrap());
+        let step = engine.observe(execution).unwrap();
+        store.commit(&step.ops).unwrap();
+        events.extend(step.events);
     }
     let texts = engine.refined_texts(domain_text, problem_text).unwrap();
-    engine.store().unwrap().check_integrity().unwrap();
+    store.check_integrity().unwrap();
     Run {
         engine,
+        store,
         events,
         domain: texts.domain,
         problem: texts.problem,

@@ -10,9 +10,10 @@ use pddl_parse::{Domain, Problem};
 use super::{ExperimentError, Learner};
 use crate::exec::{ExecError, Learning};
 
-/// The engine, fed one execution at a time.
+/// The engine, fed one execution at a time, and the store it commits to.
 pub struct AdkraLearner {
     engine: Adkra,
+    store: Option<ExperienceStore>,
 }
 
 impl AdkraLearner {
@@ -25,9 +26,22 @@ impl AdkraLearner {
         config: adkra::Config,
         store: Option<ExperienceStore>,
     ) -> Result<AdkraLearner, ExperimentError> {
-        let engine = Adkra::new(domain, problem, config, store)
-            .map_err(|error| ExperimentError::Model(format!("ADKRA: {error}")))?;
-        Ok(AdkraLearner { engine })
+        let model = |error: adkra::AdkraError| ExperimentError::Model(format!("ADKRA: {error}"));
+        let Some(mut store) = store else {
+            let engine = Adkra::new(domain, problem, config).map_err(model)?;
+            return Ok(AdkraLearner {
+                engine,
+                store: None,
+            });
+        };
+        let snapshot = store.snapshot().map_err(|error| model(error.into()))?;
+        let (engine, start) =
+            Adkra::over_store(domain, problem, config, snapshot).map_err(model)?;
+        store.commit(&start).map_err(|error| model(error.into()))?;
+        Ok(AdkraLearner {
+            engine,
+            store: Some(store),
+        })
     }
 
     /// The engine.
@@ -46,11 +60,16 @@ impl Learner for AdkraLearner {
     }
 
     fn observe(&mut self, execution: &Execution) -> Result<Learning, ExecError> {
-        let events = self
+        let step = self
             .engine
             .observe(execution)
             .map_err(|error| ExecError::Refine(error.to_string()))?;
-        Ok(learning_of(&events))
+        if let Some(store) = &mut self.store {
+            store
+                .commit(&step.ops)
+                .map_err(|error| ExecError::Refine(error.to_string()))?;
+        }
+        Ok(learning_of(&step.events))
     }
 
     fn set_noise_margins(&mut self, margins: &[(String, f64)]) -> Result<(), ExecError> {
