@@ -11,7 +11,7 @@ use pddl_parse::ast::{self, CompOp, GdKind, NumExpr, NumExprKind};
 use pddl_parse::{edit, Span};
 use serde::Serialize;
 
-use crate::attributes::{top_level_conjuncts, BoundTarget, Side};
+use crate::attributes::{BoundTarget, Side};
 use crate::experience::FluentKey;
 
 /// One difference between the original and the refined knowledge.
@@ -265,7 +265,7 @@ fn domain_number<'a>(domain: &'a ast::Domain, target: &BoundTarget) -> Option<&'
         return None;
     };
     let action = domain.action(action)?;
-    let conjunct = *top_level_conjuncts(action.precondition.as_ref()).get(*conjunct_idx)?;
+    let conjunct = *ast::Gd::conjuncts_of(action.precondition.as_ref()).get(*conjunct_idx)?;
     let GdKind::Compare(_, lhs, rhs) = &conjunct.kind else {
         return None;
     };

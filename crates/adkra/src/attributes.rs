@@ -228,7 +228,7 @@ fn action_attributes(action: &ast::Action, observed: &ObservedFunctions) -> Acti
         attribute_names: Vec::new(),
         constraints: Vec::new(),
     };
-    for (conjunct_idx, conjunct) in top_level_conjuncts(action.precondition.as_ref())
+    for (conjunct_idx, conjunct) in ast::Gd::conjuncts_of(action.precondition.as_ref())
         .into_iter()
         .enumerate()
     {
@@ -261,19 +261,6 @@ fn action_attributes(action: &ast::Action, observed: &ObservedFunctions) -> Acti
         });
     }
     res
-}
-
-/// The top-level conjuncts of a precondition: the parts of an `and`, or the
-/// condition itself.
-pub fn top_level_conjuncts(precondition: Option<&ast::Gd>) -> Vec<&ast::Gd> {
-    match precondition {
-        None => Vec::new(),
-        Some(ast::Gd {
-            kind: GdKind::And(parts),
-            ..
-        }) => parts.iter().collect(),
-        Some(gd) => vec![gd],
-    }
 }
 
 fn attribute_side(lhs: &NumExpr, rhs: &NumExpr, observed: &ObservedFunctions) -> Option<Side> {
@@ -343,34 +330,7 @@ fn find_handle(bound: &NumExpr, observed: &ObservedFunctions) -> Option<(HandleP
 /// Canonical text of a numeric expression: lower-case names, single spaces,
 /// numbers as written. `(dist_to ?waypoint1 ?waypoint2)`.
 pub fn expr_text(expr: &NumExpr) -> String {
-    match &expr.kind {
-        NumExprKind::Number(number) => number.lexeme.clone(),
-        NumExprKind::Fluent(fluent) => fluent_text(fluent, |term| term.name().key()),
-        NumExprKind::Op(op, operands) => {
-            let mut res = format!("({}", op.symbol());
-            for operand in operands {
-                res.push(' ');
-                res.push_str(&expr_text(operand));
-            }
-            res.push(')');
-            res
-        }
-        NumExprKind::Neg(inner) => format!("(- {})", expr_text(inner)),
-        NumExprKind::Duration(_) => "?duration".to_owned(),
-        NumExprKind::TimeSharp(_) => "#t".to_owned(),
-        NumExprKind::TotalTime(_) => "total-time".to_owned(),
-        NumExprKind::IsViolated(name) => format!("(is-violated {})", name.key()),
-    }
-}
-
-fn fluent_text(fluent: &ast::FluentTerm, term_text: impl Fn(&ast::Term) -> String) -> String {
-    let mut res = format!("({}", fluent.function.key());
-    for arg in &fluent.args {
-        res.push(' ');
-        res.push_str(&term_text(arg));
-    }
-    res.push(')');
-    res
+    pddl_parse::print::num_expr_key(expr)
 }
 
 /// Parameter -> object bindings of one ground action.

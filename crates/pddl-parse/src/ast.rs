@@ -356,6 +356,31 @@ pub struct Gd {
     pub trivia: Trivia,
 }
 
+impl Gd {
+    /// The conjuncts of this condition, nested `and`s opened: what must all
+    /// hold. Anything else (an atom, `or`, `not`, a quantifier) is one
+    /// conjunct; `(and)` has none. Every tool that reads a condition
+    /// conjunct by conjunct (the validator's goal report, ADKRA's bounds,
+    /// the executor's truth model) counts them this way.
+    pub fn conjuncts(&self) -> Vec<&Gd> {
+        let mut res = Vec::new();
+        self.collect_conjuncts(&mut res);
+        res
+    }
+
+    /// [`Gd::conjuncts`] of an optional precondition (none: no conjunct).
+    pub fn conjuncts_of(gd: Option<&Gd>) -> Vec<&Gd> {
+        gd.map(Gd::conjuncts).unwrap_or_default()
+    }
+
+    fn collect_conjuncts<'g>(&'g self, res: &mut Vec<&'g Gd>) {
+        match &self.kind {
+            GdKind::And(parts) => parts.iter().for_each(|it| it.collect_conjuncts(res)),
+            _ => res.push(self),
+        }
+    }
+}
+
 /// The forms of [`Gd`].
 #[derive(Clone, Debug, PartialEq)]
 pub enum GdKind {

@@ -31,6 +31,7 @@ mod code;
 pub mod diagnostic;
 pub mod edit;
 mod lower;
+pub mod model;
 pub mod print;
 pub mod sexpr;
 pub mod span;

@@ -287,15 +287,24 @@ fn atom_node(atom: &Atom) -> Node {
 }
 
 fn fluent_node(fluent: &FluentTerm) -> Node {
+    fluent_spelled(fluent, Spelling::AsWritten)
+}
+
+fn fluent_spelled(fluent: &FluentTerm, spelling: Spelling) -> Node {
     // The parser reads a bare operator such as `-` in an expression as a
     // 0-ary fluent; with parentheses it would be an arithmetic operation
     // without operands, so such a fluent stays bare.
     let is_operator = ["+", "-", "*", "/"].contains(&fluent.function.text.as_str());
     if fluent.args.is_empty() && is_operator {
-        return name_node(&fluent.function);
+        return spelled(&fluent.function, spelling);
     }
-    let mut items = vec![name_node(&fluent.function)];
-    items.extend(fluent.args.iter().map(term_node));
+    let mut items = vec![spelled(&fluent.function, spelling)];
+    items.extend(
+        fluent
+            .args
+            .iter()
+            .map(|term| spelled(term.name(), spelling)),
+    );
     list(items, 1)
 }
 
@@ -397,20 +406,57 @@ fn variables_node(vars: &[TypedName]) -> Node {
 }
 
 fn num_expr_node(expr: &NumExpr) -> Node {
+    num_expr_spelled(expr, Spelling::AsWritten)
+}
+
+/// How names are printed.
+#[derive(Clone, Copy)]
+enum Spelling {
+    /// As the source spells them.
+    AsWritten,
+    /// As [`Name::key`] compares them (lower case).
+    Key,
+}
+
+fn spelled(name: &Name, spelling: Spelling) -> Node {
+    match spelling {
+        Spelling::AsWritten => name_node(name),
+        Spelling::Key => text(name.key()),
+    }
+}
+
+fn num_expr_spelled(expr: &NumExpr, spelling: Spelling) -> Node {
+    let recurse = |operand: &NumExpr| num_expr_spelled(operand, spelling);
     match &expr.kind {
         NumExprKind::Number(number) => text(number.lexeme.clone()),
-        NumExprKind::Fluent(fluent) => fluent_node(fluent),
+        NumExprKind::Fluent(fluent) => fluent_spelled(fluent, spelling),
         NumExprKind::Op(op, operands) => {
             let mut items = vec![text(op.symbol())];
-            items.extend(operands.iter().map(num_expr_node));
+            items.extend(operands.iter().map(recurse));
             list(items, 1)
         }
-        NumExprKind::Neg(operand) => list(vec![text("-"), num_expr_node(operand)], 1),
+        NumExprKind::Neg(operand) => list(vec![text("-"), recurse(operand)], 1),
         NumExprKind::Duration(_) => text("?duration"),
         NumExprKind::TimeSharp(_) => text("#t"),
         NumExprKind::TotalTime(_) => text("total-time"),
-        NumExprKind::IsViolated(name) => list(vec![text("is-violated"), name_node(name)], 1),
+        NumExprKind::IsViolated(name) => {
+            list(vec![text("is-violated"), spelled(name, spelling)], 1)
+        }
     }
+}
+
+/// A numeric expression as a key: on one line, names in lower case (as
+/// [`Name::key`] compares them), numbers as written:
+/// `(dist_to ?waypoint1 ?waypoint2)`. Tables keyed by expression text
+/// (ADKRA's attributes, stored by name) use this.
+pub fn num_expr_key(expr: &NumExpr) -> String {
+    let mut out = Out {
+        buf: String::new(),
+        column: 0,
+        after_comment: false,
+    };
+    out.flat(&num_expr_spelled(expr, Spelling::Key));
+    out.buf
 }
 
 fn keyword_list(keyword: &str, rest: impl IntoIterator<Item = Node>, head: usize) -> Node {

@@ -230,7 +230,7 @@ pub fn load_request(
     let conjuncts = problem
         .goal
         .as_ref()
-        .map(planner::validate::goal_conjuncts)
+        .map(pddl_parse::ast::Gd::conjuncts)
         .unwrap_or_default();
     for conjunct in conjuncts {
         let (atom, is_negative) = match &conjunct.kind {

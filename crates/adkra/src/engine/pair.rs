@@ -347,7 +347,7 @@ impl Adkra {
     fn input_relationship_excluding(&self, pair: &PairFailure<'_>) -> Option<String> {
         let (table, execution) = (pair.table, pair.execution);
         let (master, slave) = (pair.master.idx, pair.slave.idx);
-        let n_input = crate::attributes::top_level_conjuncts(
+        let n_input = ast::Gd::conjuncts_of(
             self.original_domain
                 .action(&table.action)?
                 .precondition
@@ -363,7 +363,7 @@ impl Adkra {
         for (parameter, arg) in action.parameters.iter().zip(&execution.args) {
             bindings.bind(&parameter.name.text, arg);
         }
-        crate::attributes::top_level_conjuncts(action.precondition.as_ref())
+        ast::Gd::conjuncts_of(action.precondition.as_ref())
             .into_iter()
             .take(n_input)
             .filter(|gd| {

@@ -505,3 +505,28 @@ fn long_typed_group_is_filled() {
     );
     assert!(printed.contains("object29 - thing)"), "{printed}");
 }
+
+#[test]
+fn an_expression_key_is_one_line_in_lower_case_with_numbers_as_written() {
+    let parsed = pddl_parse::parse_domain(
+        "(define (domain d) (:functions (Dist_To ?A ?B) (k))
+          (:action a :parameters (?From ?To)
+           :precondition (and (and (< (+ (Dist_To ?From ?To) 1E3 (* (k) (k) (k) (k) (k) (k) (k) (k) (k) (k) (k))) 5))
+                              (or (> (k) 0) (< (k) 9)))
+           :effect (and)))",
+        pddl_parse::FileId(0),
+    );
+    let action = parsed.tree.action("a").unwrap();
+    let conjuncts = pddl_parse::ast::Gd::conjuncts_of(action.precondition.as_ref());
+    // The nested `and` is opened; the `or` is one conjunct.
+    assert_eq!(conjuncts.len(), 2);
+    let GdKind::Compare(_, left, _) = &conjuncts[0].kind else {
+        panic!("{:?}", conjuncts[0]);
+    };
+    assert_eq!(
+        pddl_parse::print::num_expr_key(left),
+        "(+ (dist_to ?from ?to) 1E3 (* (k) (k) (k) (k) (k) (k) (k) (k) (k) (k) (k)))"
+    );
+    // The layout printer keeps the spelling.
+    assert!(print_num_expr(left).starts_with("(+ (Dist_To ?From ?To) 1E3"));
+}

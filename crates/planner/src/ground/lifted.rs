@@ -4,6 +4,7 @@
 use super::GroundError;
 use crate::fxhash::{FxHashMap, FxHashSet};
 use pddl_parse::ast::{self, ArithOp, AssignOp, CompOp, ModalOp};
+use pddl_parse::model::Typing;
 use pddl_parse::Span;
 use std::collections::{HashMap, HashSet};
 
@@ -119,8 +120,7 @@ pub struct LiftedTask {
 }
 
 struct Scope<'a> {
-    object_index: &'a HashMap<String, u32>,
-    type_objects: &'a HashMap<String, Vec<u32>>,
+    typing: &'a Typing,
     pred_index: &'a HashMap<String, u32>,
     func_index: &'a HashMap<String, u32>,
     preds: &'a [Symbol],
@@ -140,7 +140,8 @@ fn unsupported(construct: &str, span: Span) -> GroundError {
 
 impl LiftedTask {
     pub fn build(domain: &ast::Domain, problem: &ast::Problem) -> Result<LiftedTask, GroundError> {
-        let (objects, object_index, type_objects) = build_objects(domain, problem);
+        let typing = Typing::new(domain, problem);
+        let objects = typing.spellings().to_vec();
         let (changed_preds, changed_funcs) = changed_symbols(domain);
         let derived_preds: HashSet<String> = domain
             .structures
@@ -200,8 +201,7 @@ impl LiftedTask {
             });
         }
         let mut scope = Scope {
-            object_index: &object_index,
-            type_objects: &type_objects,
+            typing: &typing,
             pred_index: &pred_index,
             func_index: &func_index,
             preds: &preds,
@@ -339,58 +339,6 @@ impl LiftedTask {
     }
 }
 
-type Objects = (Vec<String>, HashMap<String, u32>, HashMap<String, Vec<u32>>);
-
-fn build_objects(domain: &ast::Domain, problem: &ast::Problem) -> Objects {
-    let mut parents: HashMap<String, Vec<String>> = HashMap::new();
-    for entry in &domain.types {
-        let list = parents.entry(entry.name.key()).or_default();
-        list.extend(type_names(entry.ty.as_ref()));
-    }
-    let mut objects = Vec::new();
-    let mut object_index = HashMap::new();
-    let mut type_objects: HashMap<String, Vec<u32>> = HashMap::new();
-    for entry in domain.constants.iter().chain(&problem.objects) {
-        let key = entry.name.key();
-        let id = match object_index.get(&key) {
-            Some(&id) => id,
-            None => {
-                let id = objects.len() as u32;
-                objects.push(entry.name.text.clone());
-                object_index.insert(key, id);
-                type_objects.entry("object".into()).or_default().push(id);
-                id
-            }
-        };
-        let mut stack: Vec<String> = type_names(entry.ty.as_ref());
-        let mut seen = HashSet::new();
-        while let Some(ty) = stack.pop() {
-            if !seen.insert(ty.clone()) {
-                continue;
-            }
-            if ty != "object" {
-                type_objects.entry(ty.clone()).or_default().push(id);
-            }
-            if let Some(ups) = parents.get(&ty) {
-                stack.extend(ups.iter().cloned());
-            }
-        }
-    }
-    for list in type_objects.values_mut() {
-        list.sort_unstable();
-        list.dedup();
-    }
-    (objects, object_index, type_objects)
-}
-
-fn type_names(ty: Option<&ast::Type>) -> Vec<String> {
-    match ty {
-        None => Vec::new(),
-        Some(ast::Type::Name(name)) => vec![name.key()],
-        Some(ast::Type::Either(names, _)) => names.iter().map(|it| it.key()).collect(),
-    }
-}
-
 fn changed_symbols(domain: &ast::Domain) -> (HashSet<String>, HashSet<String>) {
     fn walk(effect: &ast::Effect, preds: &mut HashSet<String>, funcs: &mut HashSet<String>) {
         match &effect.kind {
@@ -517,18 +465,12 @@ impl Scope<'_> {
         for var in vars {
             let slot = self.n_vars as u32;
             self.n_vars += 1;
-            let mut candidates = Vec::new();
-            let names = match &var.ty {
-                None => vec!["object".to_string()],
-                Some(ty) => type_names(Some(ty)),
-            };
-            for name in names {
-                if let Some(list) = self.type_objects.get(&name) {
-                    candidates.extend_from_slice(list);
-                }
-            }
-            candidates.sort_unstable();
-            candidates.dedup();
+            let candidates: Vec<u32> = self
+                .typing
+                .objects_of(var.ty.as_ref())
+                .into_iter()
+                .map(|it| it.0)
+                .collect();
             self.vars.push((var.name.key(), slot));
             res.push((slot, candidates));
         }
@@ -551,9 +493,9 @@ impl Scope<'_> {
                     })
             }
             ast::Term::Name(name) => self
-                .object_index
-                .get(&name.key())
-                .map(|&it| LTerm::Obj(it))
+                .typing
+                .object(&name.text)
+                .map(|it| LTerm::Obj(it.0))
                 .ok_or_else(|| GroundError::Undefined {
                     kind: "object",
                     name: name.text.clone(),

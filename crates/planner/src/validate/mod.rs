@@ -59,7 +59,7 @@ mod tests;
 
 use std::fmt;
 
-use pddl_parse::ast::{self, Domain, GdKind, InitKind, Problem};
+use pddl_parse::ast::{Domain, InitKind, Problem};
 
 pub use apply::StepFailure;
 pub use constraints::{FailedConstraint, TrajectoryState};
@@ -453,12 +453,4 @@ pub fn applicable(
     step: &PlanStep,
 ) -> Result<(), StepFailure> {
     World::new(domain, problem).applicable(state, step)
-}
-
-/// The conjuncts of a goal, for callers that report per conjunct.
-pub fn goal_conjuncts(goal: &ast::Gd) -> Vec<&ast::Gd> {
-    match &goal.kind {
-        GdKind::And(parts) => parts.iter().flat_map(goal_conjuncts).collect(),
-        _ => vec![goal],
-    }
 }

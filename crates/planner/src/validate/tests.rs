@@ -3,6 +3,7 @@
 use crate::plan::{detect_format, Plan, PlanFormat, PlanStep};
 
 use super::*;
+use pddl_parse::ast;
 
 fn goto_plan() -> Plan {
     Plan {

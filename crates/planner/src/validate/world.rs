@@ -4,7 +4,7 @@
 use super::derived::Axioms;
 use super::eval::EvalError;
 use crate::numeric::Tolerance;
-use std::collections::{HashMap, HashSet};
+use pddl_parse::model::Typing;
 
 use pddl_parse::ast::{self, Domain, Problem};
 
@@ -61,13 +61,8 @@ impl Bindings {
 pub struct World<'a> {
     pub(crate) domain: &'a Domain,
     pub(crate) problem: &'a Problem,
-    /// Object keys in declaration order (constants first), for
-    /// deterministic quantifier enumeration.
-    object_order: Vec<String>,
-    /// Object key to its declared types (lower case; `object` when none).
-    object_types: HashMap<String, Vec<String>>,
-    /// Type key to its direct supertypes.
-    supertypes: HashMap<String, Vec<String>>,
+    /// Objects and their types (quantifiers enumerate in its order).
+    typing: Typing,
     /// How comparisons decide (exact by default, see [`crate::numeric`]).
     pub(crate) tolerance: Tolerance,
     /// The derived predicates' rules in strata, or why they cannot be
@@ -78,36 +73,14 @@ pub struct World<'a> {
     pub(crate) epsilon: f64,
 }
 
-const ROOT_TYPE: &str = "object";
-
 impl<'a> World<'a> {
     /// Collects objects and types. Never fails: unknown types simply have
     /// no supertype but `object`.
     pub fn new(domain: &'a Domain, problem: &'a Problem) -> World<'a> {
-        let mut supertypes: HashMap<String, Vec<String>> = HashMap::new();
-        for declared in &domain.types {
-            let parents = supertypes.entry(declared.name.key()).or_default();
-            parents.extend(type_keys(declared.ty.as_ref()));
-        }
-        let mut object_order = Vec::new();
-        let mut object_types: HashMap<String, Vec<String>> = HashMap::new();
-        for declared in domain.constants.iter().chain(&problem.objects) {
-            let key = declared.name.key();
-            match object_types.get_mut(&key) {
-                // A name declared twice belongs to both types, as in VAL.
-                Some(types) => types.extend(type_keys(declared.ty.as_ref())),
-                None => {
-                    object_order.push(key.clone());
-                    object_types.insert(key, type_keys(declared.ty.as_ref()));
-                }
-            }
-        }
         World {
             domain,
             problem,
-            object_order,
-            object_types,
-            supertypes,
+            typing: Typing::new(domain, problem),
             tolerance: Tolerance::Exact,
             axioms: Axioms::of(domain),
             epsilon: super::temporal::DEFAULT_EPSILON,
@@ -152,41 +125,21 @@ impl<'a> World<'a> {
 
     /// Whether `object` is a declared object or constant.
     pub fn has_object(&self, object: &str) -> bool {
-        self.object_types.contains_key(&object.to_ascii_lowercase())
+        self.typing.object(object).is_some()
     }
 
     /// Whether `object` has type `ty` (`None` means `object`), following
     /// the type hierarchy; `either` accepts any of its members.
     pub fn has_type(&self, object: &str, ty: Option<&ast::Type>) -> bool {
-        let wanted = type_keys(ty);
-        if wanted.iter().any(|it| it == ROOT_TYPE) {
-            return self.has_object(object);
-        }
-        let Some(declared) = self.object_types.get(&object.to_ascii_lowercase()) else {
-            return false;
-        };
-        let mut seen: HashSet<&str> = HashSet::new();
-        let mut stack: Vec<&str> = declared.iter().map(String::as_str).collect();
-        while let Some(current) = stack.pop() {
-            if !seen.insert(current) {
-                continue;
-            }
-            if wanted.iter().any(|it| it == current) {
-                return true;
-            }
-            if let Some(parents) = self.supertypes.get(current) {
-                stack.extend(parents.iter().map(String::as_str));
-            }
-        }
-        false
+        self.typing.has_type(object, ty)
     }
 
-    /// The objects of type `ty`, in declaration order.
+    /// The objects of type `ty` (keys), in declaration order.
     pub fn objects_of_type(&self, ty: Option<&ast::Type>) -> Vec<&str> {
-        self.object_order
-            .iter()
-            .map(String::as_str)
-            .filter(|object| self.has_type(object, ty))
+        self.typing
+            .objects_of(ty)
+            .into_iter()
+            .map(|id| self.typing.keys()[id.0 as usize].as_str())
             .collect()
     }
 
@@ -213,19 +166,10 @@ impl<'a> World<'a> {
     }
 }
 
-/// The type names of a declaration, lower case; no type means `object`.
-fn type_keys(ty: Option<&ast::Type>) -> Vec<String> {
-    match ty {
-        None => vec![ROOT_TYPE.to_string()],
-        Some(ast::Type::Name(name)) => vec![name.key()],
-        Some(ast::Type::Either(names, _)) => names.iter().map(ast::Name::key).collect(),
-    }
-}
-
 /// `t`, or `(either a b)`, for messages.
 pub(crate) fn print_type(ty: Option<&ast::Type>) -> String {
     match ty {
-        None => ROOT_TYPE.to_string(),
+        None => pddl_parse::model::ROOT_TYPE.to_string(),
         Some(ast::Type::Name(name)) => name.text.clone(),
         Some(ast::Type::Either(names, _)) => {
             let members: Vec<&str> = names.iter().map(|it| it.text.as_str()).collect();
