@@ -1,12 +1,12 @@
 //! Everything a domain declares, in hash maps keyed by lower-case name,
 //! built once per domain and shared by the checks of all its problems.
 
-use super::name_map::NameMap;
 use super::names::{skeleton_text, typed_list_text};
 use super::requirements::{Feature, FeatureUse};
 use super::types::{Ty, TypeTable};
 use crate::ast::{Domain, FunctionDecl, FunctionType, Name, Skeleton, Structure, TypedName};
 use crate::diagnostic::{Code, Diagnostic};
+use crate::model::name_map::NameMap;
 
 /// A declared constant or object.
 pub(super) struct Entity<'a> {

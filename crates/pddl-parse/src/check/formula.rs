@@ -3,7 +3,6 @@
 //! `?variable` in scope. Also records which language features are used.
 
 use super::env::{type_span, DomainEnv, Entity, Signature};
-use super::name_map::NameMap;
 use super::names::{placeholder_skeleton, similar, skeleton_text};
 use super::requirements::{Feature, FeatureUse};
 use super::types::Ty;
@@ -12,6 +11,7 @@ use crate::ast::{
     Term, TypedName,
 };
 use crate::diagnostic::{Code, Diagnostic};
+use crate::model::name_map::NameMap;
 use crate::span::Span;
 
 /// Walks formulas of one file. `'e` is the lifetime of the domain index

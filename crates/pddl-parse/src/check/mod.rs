@@ -41,7 +41,6 @@
 mod domain;
 mod env;
 mod formula;
-mod name_map;
 pub(crate) mod names;
 mod problem;
 mod requirements;

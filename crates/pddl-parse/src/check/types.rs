@@ -1,17 +1,11 @@
-//! The type hierarchy of a domain, interned to dense ids so that "is `a` a
-//! subtype of `b`" is one lookup in a precomputed matrix.
+//! The checker's view of the type hierarchy: the shared
+//! [`TypeHierarchy`] plus where each type was declared, for diagnostics.
 
-use super::name_map::NameMap;
 use super::names::similar;
 use crate::ast::{Name, Type, TypedName};
 use crate::diagnostic::{Code, Diagnostic};
+use crate::model::{parent_names, TypeHierarchy, TypeId, OBJECT};
 use crate::span::Span;
-
-/// Dense index of a type; [`OBJECT`] is the root.
-pub(super) type TypeId = u32;
-
-/// The implicit root type `object`.
-pub(super) const OBJECT: TypeId = 0;
 
 /// The resolved type of a value or of a parameter slot.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,73 +29,51 @@ impl Ty {
     }
 }
 
-/// A declared type.
-struct TypeNode {
-    /// Spelling of the first mention, for messages.
-    name: String,
-    /// Where it was declared as an entry of `:types`; `None` for `object`
-    /// and for supertypes that are only mentioned after a `-`.
-    decl: Option<Span>,
-    parents: Vec<TypeId>,
-}
-
 /// All types of a domain.
 pub(super) struct TypeTable {
-    ids: NameMap<TypeId>,
-    nodes: Vec<TypeNode>,
-    /// `subtype[a * n + b]`: `a` is `b` or a descendant of `b`.
-    subtype: Vec<bool>,
+    hierarchy: TypeHierarchy,
+    /// Where each type was declared as an entry of `:types`; `None` for
+    /// `object` and for supertypes only mentioned after a `-`.
+    decl: Vec<Option<Span>>,
 }
 
 impl TypeTable {
-    /// Builds the table from `:types`. Supertypes that are never declared
-    /// themselves (`place vehicle - store` with no entry for `store`) are
-    /// declared implicitly as children of `object`, which is what every
-    /// planner does and what the benchmark domains rely on.
-    ///
-    /// **A type declared twice** (`area - object`, later `area - surface`,
-    /// as IPC-2006 storage does) has every supertype either declaration
-    /// gives: the hierarchy is a DAG, and a value of type `area` fits slots
-    /// of type `object` and `surface` alike. Only a cycle is an error. The
-    /// planner's grounder reads `:types` the same way (the union of the
-    /// parents of each name), so the checker and the planner agree.
+    /// Builds the table from `:types` (the rules are [`TypeHierarchy`]'s)
+    /// and reports types declared twice and cycles.
     pub(super) fn build(types: &[TypedName], out: &mut Vec<Diagnostic>) -> TypeTable {
+        let hierarchy = TypeHierarchy::new(types);
+        let n = hierarchy.names().len();
         let mut table = TypeTable {
-            ids: NameMap::default(),
-            nodes: Vec::new(),
-            subtype: Vec::new(),
+            hierarchy,
+            decl: vec![None; n],
         };
-        table.intern("object");
+        // The supertypes declared so far, for the message of a second
+        // declaration.
+        let mut earlier: Vec<Vec<TypeId>> = vec![Vec::new(); n];
         for entry in types {
-            let id = table.intern(&entry.name.text);
+            let Some(id) = table.id(&entry.name.text) else {
+                continue;
+            };
             if id == OBJECT || entry.name.is("number") {
-                // Redeclaring the built-ins is harmless; `object - x` would
-                // be a cycle and is ignored rather than reported twice.
+                // Redeclaring the built-ins is harmless.
                 continue;
             }
-            let parents: Vec<&Name> = match &entry.ty {
-                None => Vec::new(),
-                Some(Type::Name(parent)) => vec![parent],
-                Some(Type::Either(alternatives, _)) => alternatives.iter().collect(),
-            };
-            match table.nodes[id as usize].decl {
-                Some(first) => out.push(table.duplicate(entry, first, &parents)),
-                None => table.nodes[id as usize].decl = Some(entry.name.span),
+            let parents = parent_names(entry);
+            match table.decl[id as usize] {
+                Some(first) => {
+                    out.push(table.duplicate(entry, first, &parents, &earlier[id as usize]))
+                }
+                None => table.decl[id as usize] = Some(entry.name.span),
             }
             for parent in parents {
-                let parent_id = table.intern(&parent.text);
-                let known = &table.nodes[id as usize].parents;
-                if parent_id != id && !known.contains(&parent_id) {
-                    table.nodes[id as usize].parents.push(parent_id);
+                if let Some(parent_id) = table.id(&parent.text) {
+                    let known = &mut earlier[id as usize];
+                    if parent_id != id && !known.contains(&parent_id) {
+                        known.push(parent_id);
+                    }
                 }
             }
         }
-        for node in &mut table.nodes[1..] {
-            if node.parents.is_empty() {
-                node.parents.push(OBJECT);
-            }
-        }
-        table.compute_subtypes();
         table.report_cycles(out);
         table
     }
@@ -109,14 +81,14 @@ impl TypeTable {
     /// `a - b` and `b - a` make both types their own supertype. Reported
     /// once per cycle, at the first declaration that is part of it.
     fn report_cycles(&self, out: &mut Vec<Diagnostic>) {
-        let mut reported = vec![false; self.nodes.len()];
-        for (id, node) in self.nodes.iter().enumerate().skip(1) {
-            let id = id as TypeId;
+        let mut reported = vec![false; self.decl.len()];
+        for id in 1..self.decl.len() as TypeId {
             if reported[id as usize] {
                 continue;
             }
-            let Some(parent) = node
-                .parents
+            let Some(parent) = self
+                .hierarchy
+                .parents(id)
                 .iter()
                 .copied()
                 .find(|parent| *parent != OBJECT && self.is_subtype(*parent, id))
@@ -129,7 +101,7 @@ impl TypeTable {
                     *flag = true;
                 }
             }
-            let Some(span) = node.decl else {
+            let Some(span) = self.decl[id as usize] else {
                 continue;
             };
             let mut diagnostic = Diagnostic::error(
@@ -137,13 +109,13 @@ impl TypeTable {
                 span,
                 format!(
                     "type `{}` is its own supertype through `{}`, expected a hierarchy without cycles",
-                    node.name,
+                    self.name(id),
                     self.name(parent)
                 ),
             )
             .with_label("part of a cycle")
             .with_help("give every type one chain of supertypes ending at `object`: (:types a - b b - object)");
-            if let Some(parent_span) = self.nodes[parent as usize].decl {
+            if let Some(parent_span) = self.decl[parent as usize] {
                 diagnostic = diagnostic.with_secondary(
                     parent_span,
                     format!("`{}` declared here", self.name(parent)),
@@ -156,11 +128,15 @@ impl TypeTable {
     /// A type declared a second time, a warning: with the same supertypes
     /// it changes nothing, with others it adds them (see [`TypeTable::build`]),
     /// which the note says because it may not be what the author meant.
-    fn duplicate(&self, entry: &TypedName, first: Span, parents: &[&Name]) -> Diagnostic {
-        let id = self.id(&entry.name.text).unwrap_or(OBJECT);
-        let earlier = &self.nodes[id as usize].parents;
+    fn duplicate(
+        &self,
+        entry: &TypedName,
+        first: Span,
+        parents: &[&Name],
+        earlier: &[TypeId],
+    ) -> Diagnostic {
         let same_parents = if parents.is_empty() {
-            earlier.is_empty() || earlier.as_slice() == [OBJECT]
+            earlier.is_empty() || earlier == [OBJECT]
         } else {
             parents.len() == earlier.len()
                 && parents.iter().all(|parent| {
@@ -192,52 +168,18 @@ impl TypeTable {
             .with_help("declare each type once: (:types child1 child2 - parent ...)")
     }
 
-    fn intern(&mut self, text: &str) -> TypeId {
-        let id = self.nodes.len() as TypeId;
-        if let Err(existing) = self.ids.insert(text, id) {
-            return *existing;
-        }
-        self.nodes.push(TypeNode {
-            name: text.to_owned(),
-            decl: None,
-            parents: Vec::new(),
-        });
-        id
-    }
-
-    /// Transitive closure by a walk from every type; the visited marks make
-    /// a cyclic `:types` terminate instead of looping.
-    fn compute_subtypes(&mut self) {
-        let n = self.nodes.len();
-        self.subtype = vec![false; n * n];
-        let mut stack = Vec::new();
-        for start in 0..n {
-            stack.push(start as TypeId);
-            while let Some(current) = stack.pop() {
-                let cell = start * n + current as usize;
-                if self.subtype[cell] {
-                    continue;
-                }
-                self.subtype[cell] = true;
-                stack.extend(self.nodes[current as usize].parents.iter().copied());
-            }
-            // Everything is an object, even in a cyclic hierarchy.
-            self.subtype[start * n] = true;
-        }
-    }
-
     /// The id of a declared (or implicitly declared) type name.
     pub(super) fn id(&self, name: &str) -> Option<TypeId> {
-        self.ids.get(name).copied()
+        self.hierarchy.id(name)
     }
 
     /// The spelling used in messages.
     pub(super) fn name(&self, id: TypeId) -> &str {
-        &self.nodes[id as usize].name
+        self.hierarchy.name(id)
     }
 
     fn is_subtype(&self, sub: TypeId, sup: TypeId) -> bool {
-        self.subtype[sub as usize * self.nodes.len() + sup as usize]
+        self.hierarchy.is_subtype(sub, sup)
     }
 
     /// Whether a value of type `value` may fill a slot of type `slot`: every
@@ -316,7 +258,7 @@ impl TypeTable {
                 .with_label("not declared")
                 .with_help(format!("declare it: (:types ... {} - object)", name.text)),
             );
-            let candidates = self.nodes.iter().map(|node| node.name.as_str());
+            let candidates = self.hierarchy.names().iter().map(String::as_str);
             if let (Some(near), Some(last)) = (similar(&name.text, candidates), out.last_mut()) {
                 last.notes.push(format!("did you mean `{near}`?"));
             }

@@ -2,9 +2,15 @@
 //! so that every tool (grounder, validator, ADKRA, the executor) reads the
 //! same answer instead of deriving its own.
 //!
-//! - [`Typing`]: the objects and constants, their declared types and the
-//!   type hierarchy, and which objects have a type.
+//! - [`TypeHierarchy`]: the types and their supertypes (the checker's
+//!   type errors and the objects' types both read it).
+//! - [`Typing`]: the objects and constants, their declared types, and
+//!   which objects have a type.
 
+mod hierarchy;
+pub(crate) mod name_map;
 mod typing;
 
+pub(crate) use hierarchy::parent_names;
+pub use hierarchy::{TypeHierarchy, TypeId, OBJECT};
 pub use typing::{ObjectId, Typing, ROOT_TYPE};

@@ -1,18 +1,18 @@
 //! Objects, constants and the type hierarchy.
 //!
 //! The rules, as VAL and the IPC planners read PDDL:
-//! - every object has type `object`; an undeclared object type has no
-//!   supertype but `object`;
-//! - `(either a b)`, as an object's type or a type's parent, means both;
+//! - the hierarchy is [`TypeHierarchy`]'s; every object has type `object`,
+//!   and an undeclared object type has no supertype but `object`;
+//! - `(either a b)` as an object's type means both;
 //! - a name declared twice (a constant and an object, or two objects) is
 //!   one object with the types of both declarations;
 //! - objects are numbered in declaration order, constants first, so that
 //!   quantifiers and groundings enumerate them in the same order
 //!   everywhere;
-//! - a cycle in the hierarchy (which the checker reports) does not loop.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 
+use super::hierarchy::{TypeHierarchy, OBJECT};
 use crate::ast::{Domain, Name, Problem, Type};
 
 /// The type every object has.
@@ -41,13 +41,12 @@ impl Typing {
     /// Never fails: what the checker reports (unknown types, cycles) has a
     /// meaning here too.
     pub fn new(domain: &Domain, problem: &Problem) -> Typing {
-        let mut supertypes: HashMap<String, Vec<String>> = HashMap::new();
-        for declared in &domain.types {
-            supertypes
-                .entry(declared.name.key())
-                .or_default()
-                .extend(type_keys(declared.ty.as_ref()));
-        }
+        let hierarchy = TypeHierarchy::new(&domain.types);
+        let type_keys_by_id: Vec<String> = hierarchy
+            .names()
+            .iter()
+            .map(|it| it.to_ascii_lowercase())
+            .collect();
         let mut typing = Typing::default();
         for declared in domain.constants.iter().chain(&problem.objects) {
             let key = declared.name.key();
@@ -62,17 +61,22 @@ impl Typing {
                     id
                 }
             };
-            let mut stack = type_keys(declared.ty.as_ref());
-            let mut seen = HashSet::new();
-            while let Some(ty) = stack.pop() {
-                if !seen.insert(ty.clone()) {
-                    continue;
-                }
-                if let Some(parents) = supertypes.get(&ty) {
-                    stack.extend(parents.iter().cloned());
-                }
-                if ty != ROOT_TYPE {
-                    typing.members.entry(ty).or_default().push(id);
+            for ty in type_keys(declared.ty.as_ref()) {
+                match hierarchy.id(&ty) {
+                    Some(type_id) => {
+                        for ancestor in hierarchy.ancestors(type_id).filter(|it| *it != OBJECT) {
+                            let ancestor_key = &type_keys_by_id[ancestor as usize];
+                            typing
+                                .members
+                                .entry(ancestor_key.clone())
+                                .or_default()
+                                .push(id);
+                        }
+                    }
+                    // An undeclared type (the checker reports it) has its
+                    // own objects and no supertype but `object`.
+                    None if ty != ROOT_TYPE => typing.members.entry(ty).or_default().push(id),
+                    None => {}
                 }
             }
         }

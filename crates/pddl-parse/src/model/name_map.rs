@@ -18,7 +18,7 @@ struct Entry<V> {
 }
 
 /// Names (any case) to values, in insertion order.
-pub(super) struct NameMap<V> {
+pub(crate) struct NameMap<V> {
     /// Open addressing with linear probing: `entry index + 1`, 0 is empty.
     /// The length is a power of two and at least twice the entry count.
     slots: Vec<u32>,
@@ -35,7 +35,7 @@ impl<V> Default for NameMap<V> {
 
 impl<V> NameMap<V> {
     /// An empty map with room for `n` names before it grows.
-    pub(super) fn with_capacity(n: usize) -> NameMap<V> {
+    pub(crate) fn with_capacity(n: usize) -> NameMap<V> {
         NameMap {
             slots: vec![0; (2 * n).next_power_of_two().max(8)],
             entries: Vec::with_capacity(n),
@@ -44,14 +44,14 @@ impl<V> NameMap<V> {
     }
 
     /// The value for `name` in any case.
-    pub(super) fn get(&self, name: &str) -> Option<&V> {
+    pub(crate) fn get(&self, name: &str) -> Option<&V> {
         let idx = self.find(name, folded_hash(name))?;
         Some(&self.entries[idx].value)
     }
 
     /// Adds `name`, unless a name equal in any case is already there, in
     /// which case the earlier value is returned and nothing changes.
-    pub(super) fn insert(&mut self, name: &str, value: V) -> Result<(), &V> {
+    pub(crate) fn insert(&mut self, name: &str, value: V) -> Result<(), &V> {
         let hash = folded_hash(name);
         if let Some(idx) = self.find(name, hash) {
             return Err(&self.entries[idx].value);
@@ -74,12 +74,12 @@ impl<V> NameMap<V> {
     }
 
     /// All values, in insertion order.
-    pub(super) fn values(&self) -> impl Iterator<Item = &V> {
+    pub(crate) fn values(&self) -> impl Iterator<Item = &V> {
         self.entries.iter().map(|entry| &entry.value)
     }
 
     /// Whether the map is empty.
-    pub(super) fn is_empty(&self) -> bool {
+    pub(crate) fn is_empty(&self) -> bool {
         self.entries.is_empty()
     }
 
