@@ -5,7 +5,9 @@
 //! ids ([`FactId`], [`FluentId`], [`OpId`]); heuristics ([`heuristic`]) and
 //! search ([`search`]) only ever see the task. [`solve`] does both under a
 //! [`Config`] (engine, heuristic, limits, cancellation) and returns an
-//! [`Outcome`] with a [`Status`] and [`Statistics`].
+//! [`Outcome`] with a [`Status`] and [`Statistics`]. [`trace`] holds the
+//! records an executor makes of the plans it runs ([`trace::Execution`]),
+//! for whoever learns from them.
 //!
 //! ```
 //! use pddl_parse::{parse_domain, parse_problem, FileId};
@@ -62,6 +64,7 @@ pub mod schedule;
 pub mod search;
 pub mod state;
 pub mod task;
+pub mod trace;
 pub mod validate;
 
 pub use ground::{ground, GroundError};
