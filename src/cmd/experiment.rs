@@ -10,13 +10,13 @@ use std::time::{Duration, Instant};
 
 use adkra::store::ExperienceStore;
 use clap::{Args, ValueEnum};
-use indicatif::{ProgressBar, ProgressStyle};
-use nao_exec::experiment::adkra_learner::AdkraLearner;
-use nao_exec::experiment::benchmark::{self, BenchmarkInput};
-use nao_exec::experiment::report::{self, ScenarioResult, Target};
-use nao_exec::experiment::{
+use experiment::adkra_learner::AdkraLearner;
+use experiment::benchmark::{self, BenchmarkInput};
+use experiment::report::{self, ScenarioResult, Target};
+use experiment::{
     run_kitchen, ExperimentError, KitchenConfig, KitchenRobot, KitchenScenario, Learner,
 };
+use indicatif::{ProgressBar, ProgressStyle};
 use pddl_parse::{Domain, Problem};
 use serde_json::json;
 
@@ -58,7 +58,7 @@ pub struct ExperimentArgs {
     /// With noise: how many standard deviations of the readings' noise
     /// ADKRA keeps inside its learned bounds and lines (fewer: more tasks
     /// attempted, more of them fail).
-    #[arg(long, default_value_t = nao_exec::experiment::kitchen::DEFAULT_MARGIN_SD, value_parser = parse_margin_sd)]
+    #[arg(long, default_value_t = experiment::kitchen::DEFAULT_MARGIN_SD, value_parser = parse_margin_sd)]
     pub margin_sd: f64,
     /// Run the kitchen scenarios through ROS 1: ROSPlan generates, plans
     /// (with pddl-refine) and dispatches each task, `ros nao` executes it
@@ -489,14 +489,15 @@ fn write_scenario(dir: &Path, result: &ScenarioResult) -> Result<(), CliError> {
         report::FIGURE_BLOCK
     );
     let y_label = format!("failures per {} tasks", report::FIGURE_BLOCK);
-    let svg = nao_exec::svg::line_plot_svg(&title, "tasks", &y_label, &curves);
+    let svg = experiment::figure::line_plot_svg(&title, "tasks", &y_label, &curves);
     write("failures.svg", svg.as_bytes())?;
-    let png = nao_exec::svg::line_plot_png(&title, "tasks", &y_label, &curves).map_err(|err| {
-        CliError::Message {
-            message: format!("{}: {err}", dir.join("failures.png").display()),
-            code: crate::cmd::exit::INPUT,
-        }
-    })?;
+    let png =
+        experiment::figure::line_plot_png(&title, "tasks", &y_label, &curves).map_err(|err| {
+            CliError::Message {
+                message: format!("{}: {err}", dir.join("failures.png").display()),
+                code: crate::cmd::exit::INPUT,
+            }
+        })?;
     write("failures.png", &png)
 }
 

@@ -82,12 +82,12 @@ pub fn run(command: &NaoCommand) -> Result<ExitCode, CliError> {
                 .extension()
                 .is_some_and(|it| it.eq_ignore_ascii_case("png"));
             let bytes = if is_png {
-                nao_exec::svg::region_png(&region).map_err(|err| CliError::Message {
+                experiment::figure::region_png(&region).map_err(|err| CliError::Message {
                     message: format!("{}: {err}", out.display()),
                     code: exit::INPUT,
                 })?
             } else {
-                nao_exec::svg::region_svg(&region).into_bytes()
+                experiment::figure::region_svg(&region).into_bytes()
             };
             write_atomic(out, &bytes).map_err(|err| CliError::io(out, err))?;
             eprintln!("wrote {}", out.display());
@@ -137,15 +137,12 @@ pub(crate) fn simulated_kitchen(
     let mut loaded = Loaded::default();
     let domain = match domain_path {
         Some(path) => loaded.domain(path)?.1,
-        None => nao_exec::experiment::kitchen::parse_domain_text(
-            nao_exec::experiment::kitchen::KB_DOMAIN,
-        )
-        .map_err(model_error)?,
+        None => experiment::kitchen::parse_domain_text(experiment::kitchen::KB_DOMAIN)
+            .map_err(model_error)?,
     };
     let problem = match problem_path {
         Some(path) => loaded.problem(path)?.1,
-        None => nao_exec::experiment::kitchen::parse_problem_text(DEFAULT_PROBLEM)
-            .map_err(model_error)?,
+        None => experiment::kitchen::parse_problem_text(DEFAULT_PROBLEM).map_err(model_error)?,
     };
     if loaded.has_errors() {
         loaded.report();
@@ -153,7 +150,7 @@ pub(crate) fn simulated_kitchen(
     }
     let world = KitchenWorld::from_problem(&domain, &problem)
         .map_err(|err| model_error(err.to_string()))?;
-    let robot = nao_exec::experiment::simulated_nao(&domain, &problem, noisy, seed)
+    let robot = experiment::simulated_nao(&domain, &problem, noisy, seed)
         .map_err(|err| model_error(err.to_string()))?;
     Ok(Some(SimulatedKitchen {
         domain,

@@ -100,8 +100,8 @@ fn nao(args: &NaoArgs) -> Result<ExitCode, CliError> {
     };
     let reset_domain = domain.clone();
     let reset = move |text: &str, noisy: bool, seed: u64| {
-        let problem = nao_exec::experiment::kitchen::parse_problem_text(text)?;
-        let robot = nao_exec::experiment::simulated_nao(&reset_domain, &problem, noisy, seed)
+        let problem = experiment::kitchen::parse_problem_text(text)?;
+        let robot = experiment::simulated_nao(&reset_domain, &problem, noisy, seed)
             .map_err(|err| err.to_string())?;
         Ok(Box::new(robot) as Box<dyn nao_exec::exec::Backend>)
     };
@@ -271,9 +271,8 @@ fn adkra(args: &AdkraArgs) -> Result<ExitCode, CliError> {
             (domain, text, file_name(path)?)
         }
         None => {
-            let text = nao_exec::experiment::kitchen::KB_DOMAIN;
-            let domain =
-                nao_exec::experiment::kitchen::parse_domain_text(text).map_err(input_error)?;
+            let text = experiment::kitchen::KB_DOMAIN;
+            let domain = experiment::kitchen::parse_domain_text(text).map_err(input_error)?;
             (domain, text.to_owned(), "domain.pddl".into())
         }
     };
@@ -284,8 +283,8 @@ fn adkra(args: &AdkraArgs) -> Result<ExitCode, CliError> {
             (problem, text, file_name(path)?)
         }
         None => {
-            let problem = nao_exec::experiment::kitchen::parse_problem_text(DEFAULT_PROBLEM)
-                .map_err(input_error)?;
+            let problem =
+                experiment::kitchen::parse_problem_text(DEFAULT_PROBLEM).map_err(input_error)?;
             (problem, DEFAULT_PROBLEM.to_owned(), "p01.pddl".into())
         }
     };

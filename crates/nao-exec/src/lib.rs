@@ -2,9 +2,16 @@
 //! talks to a robot or a simulator.
 //!
 //! [`sim`] is a simulated NAO H25 V5 in the paper's kitchen: right-arm
-//! kinematics decide whether a grip succeeds, a camera model with seeded
-//! noise estimates distance and angle, and [`svg`] draws the success region
-//! and line plots.
+//! kinematics decide whether a grip succeeds, and a camera model with seeded
+//! noise estimates distance and angle. [`exec`] is the dispatch loop, which
+//! plans, dispatches each step to a [`exec::Backend`] ([`backend`]: the
+//! simulated NAO, a hidden true model; [`remote`]: a robot across a socket)
+//! and hands every execution to a [`exec::Recorder`] and a
+//! [`exec::Knowledge`].
+//!
+//! Architecture invariant: the crate knows no ADKRA. Its executions are
+//! [`planner::trace`]'s records, which ADKRA's store imports; the paper's
+//! experiments, which put the two together, live in `experiment`.
 //!
 //! ```
 //! use nao_exec::sim::{region::Grid, NaoSim};
@@ -20,12 +27,9 @@
 //! };
 //! let region = sim.success_region(&grid);
 //! assert!(region.contains(18.0, -5.0));
-//! assert!(nao_exec::svg::region_svg(&region).starts_with("<svg"));
 //! ```
 
 pub mod backend;
 pub mod exec;
-pub mod experiment;
 pub mod remote;
 pub mod sim;
-pub mod svg;

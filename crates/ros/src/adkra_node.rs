@@ -24,8 +24,8 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use adkra::experience::{Execution, FluentKey, Outcome};
+use experiment::{kitchen, KnowledgeFunctions};
 use nao_exec::exec::{ActionFeedback, FeedbackStatus, Learning};
-use nao_exec::experiment::{kitchen, KnowledgeFunctions};
 use pddl_parse::ast::Domain;
 use roslibrust::ros1::{MasterClient, NodeHandle, ServiceClient, ServiceServer, Subscriber};
 use tokio::sync::{mpsc, watch};
@@ -749,7 +749,7 @@ impl Session<'_> {
         for line in learned.events.iter().filter_map(refinement::describe) {
             log::info!("execution {}: {line}", id_text(execution));
         }
-        let learning = nao_exec::experiment::adkra_learner::learning_of(&learned.events);
+        let learning = experiment::adkra_learner::learning_of(&learned.events);
         if !learned.changed {
             return Ok(learning);
         }
@@ -1365,13 +1365,11 @@ impl Session<'_> {
         };
         let target = match mode {
             LearnMode::Record => episode,
-            LearnMode::Learn | LearnMode::Store => {
-                nao_exec::experiment::learner::transplant_knowledge(
-                    self.learner.problem(),
-                    &episode,
-                    knowledge,
-                )
-            }
+            LearnMode::Learn | LearnMode::Store => experiment::learner::transplant_knowledge(
+                self.learner.problem(),
+                &episode,
+                knowledge,
+            ),
         };
         let node = &connection.node;
         let (facts, functions, goals) = match self.kb.snapshot(node, &mut self.stop).await {

@@ -1,5 +1,5 @@
 //! The paper's experiment over ROS: the procedure of
-//! [`nao_exec::experiment`] with every task run by the planning system.
+//! the `experiment` crate with every task run by the planning system.
 //!
 //! ```text
 //!  driver ── reset (world, noise seed) ──▶ ros nao  ~control
@@ -19,11 +19,11 @@
 use std::path::Path;
 use std::time::Duration;
 
-use nao_exec::exec::TaskReport;
-use nao_exec::experiment::{
+use experiment::{
     kitchen, run_passes, ExperimentError, KitchenConfig, KitchenScenario, KitchenSetup, Pass,
     ScenarioResult, TaskRunner,
 };
+use nao_exec::exec::TaskReport;
 use pddl_parse::{Domain, Problem};
 use roslibrust::ros1::{NodeHandle, ServiceClient};
 use tokio::sync::watch;
@@ -198,9 +198,7 @@ pub fn run_kitchen(
             domain: kitchen::KB_DOMAIN.to_owned(),
             problem: first.kb_problem_text.clone(),
             config: adkra_config.clone(),
-            bound_functions: nao_exec::experiment::kitchen_bound_functions()
-                .into_iter()
-                .collect(),
+            bound_functions: experiment::kitchen_bound_functions().into_iter().collect(),
             noise_margins: setup.noise_margins.clone(),
             sensor_noise: setup.sensor_noise.clone(),
             max_replans: 0,

@@ -28,8 +28,8 @@
 //! use ros::dispatch::{convert, Served};
 //! use ros::msg::{diagnostic_msgs::KeyValue, rosplan_dispatch_msgs::ActionDispatch};
 //!
-//! let domain = nao_exec::experiment::kitchen::parse_domain_text(
-//!     nao_exec::experiment::kitchen::KB_DOMAIN,
+//! let domain = experiment::kitchen::parse_domain_text(
+//!     experiment::kitchen::KB_DOMAIN,
 //! )
 //! .unwrap();
 //! let served = Served::new(&domain, &["goto", "grip"]);

@@ -4,9 +4,9 @@ use std::collections::BTreeMap;
 use std::time::Duration;
 
 use adkra::experience::FluentKey;
+use experiment::kitchen;
 use nao_exec::backend::{KitchenWorld, NaoBackend};
 use nao_exec::exec::{ActionDispatch, Backend, BackendError, FeedbackStatus};
-use nao_exec::experiment::kitchen;
 use nao_exec::sim::NaoSim;
 use pddl_parse::ast::{Domain, Problem};
 use planner::validate::{GroundAtom, State, World};
@@ -587,8 +587,8 @@ mod closed_loop {
     use std::path::PathBuf;
 
     use adkra::experience::{Execution, FluentKey, Outcome};
+    use experiment::kitchen;
     use nao_exec::exec::ActionDispatch;
-    use nao_exec::experiment::kitchen;
 
     use super::{msg, KITCHEN_P01};
     use crate::dispatch::{convert, Served};
@@ -1258,7 +1258,7 @@ fn task_answer_round_trips_into_the_executor_report() {
     let report = back.into_report();
     assert_eq!(report.outcome, TaskOutcome::GaveUp);
     assert_eq!(report.failures().count(), 1);
-    let observations = nao_exec::experiment::report::observations(&report);
+    let observations = experiment::report::observations(&report);
     assert_eq!(observations[0].causes, ["dist_to".to_owned()].into());
     assert_eq!(observations[0].found, ["dist_to".to_owned()].into());
     let stopped: TaskWire =

@@ -16,8 +16,8 @@
 
 use std::collections::BTreeMap;
 
-use adkra::experience::FluentKey;
 use pddl_parse::ast::{Domain, Problem};
+use planner::trace::FluentKey;
 use planner::validate;
 
 use crate::exec::{ActionDispatch, ActionFeedback, Backend, BackendError, FeedbackStatus};

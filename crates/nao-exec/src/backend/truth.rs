@@ -20,8 +20,8 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use adkra::experience::FluentKey;
 use pddl_parse::ast::{Domain, GdKind, Problem};
+use planner::trace::FluentKey;
 use planner::validate::{self, Bindings, GroundAtom, State, StepFailure, World};
 use planner::PlanStep;
 

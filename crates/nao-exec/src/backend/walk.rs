@@ -1,8 +1,8 @@
 //! The numeric comparisons of a precondition and the fluents they read,
 //! ground under an action's bindings.
 
-use adkra::experience::FluentKey;
 use pddl_parse::ast::{self, GdKind, NumExprKind, Term};
+use planner::trace::FluentKey;
 use planner::validate::Bindings;
 
 /// The comparisons of a conjunctive precondition (nested `and`s opened;

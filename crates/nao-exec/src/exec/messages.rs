@@ -10,7 +10,7 @@
 
 use std::collections::BTreeMap;
 
-use adkra::experience::FluentKey;
+use planner::trace::FluentKey;
 use serde::{Deserialize, Serialize};
 
 /// One `diagnostic_msgs/KeyValue`.

@@ -5,7 +5,7 @@
 //!   Knowledge ──domain, problem──▶ planner::solve ──plan──▶ for each step:
 //!       ▲                                                   ActionDispatch ──▶ Backend
 //!       │                                                   ActionFeedback ◀──┘
-//!       │                                                   Execution ──▶ ExperienceStore
+//!       │                                                   Execution ──▶ Recorder
 //!       └──────────── observe(execution) ◀──────────────────┘
 //!   on failure: the knowledge has refined itself; replan from the state
 //!   reached (bounded by ExecutorConfig::max_replans)
@@ -16,6 +16,8 @@
 //! a socket. It knows nothing about ADKRA either: [`Knowledge`] is the
 //! domain and problem in force plus a hook that learns from one execution
 //! ([`StaticKnowledge`] never learns, which is the "without ADKRA" run).
+//! Nor does it know where executions are kept: a [`Recorder`] stores each
+//! one (ADKRA's experience store, behind an adapter in `experiment`).
 
 mod messages;
 mod state;
@@ -23,9 +25,8 @@ mod state;
 use std::collections::BTreeSet;
 use std::time::{SystemTime, UNIX_EPOCH};
 
-use adkra::experience::{Execution, ExecutionError, FluentKey, Outcome};
-use adkra::store::{ExperienceStore, StoreError};
 use pddl_parse::ast::{self, Domain, Problem};
+use planner::trace::{Execution, ExecutionError, ExecutionId, FluentKey, Outcome};
 use planner::{Plan, PlanStep, Status};
 
 pub use messages::{ActionDispatch, ActionFeedback, FeedbackStatus, KeyValue};
@@ -67,6 +68,17 @@ impl<B: Backend + ?Sized> Backend for Box<B> {
         (**self).dispatch(dispatch)
     }
 }
+
+/// Where the loop keeps every execution, before the knowledge sees it: an
+/// experience store, a log. The loop never reads it back.
+pub trait Recorder {
+    /// Stores one validated execution and returns the id it got.
+    fn record(&mut self, execution: &Execution) -> Result<ExecutionId, RecordError>;
+}
+
+/// Why a [`Recorder`] could not store an execution: the recorder's own
+/// error, shown as it is.
+pub type RecordError = Box<dyn std::error::Error + Send + Sync>;
 
 /// What learning from one execution found.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -116,7 +128,7 @@ impl Knowledge for StaticKnowledge {
 pub enum ExecError {
     /// Recording an execution failed.
     #[error("experience store: {0}")]
-    Store(#[from] StoreError),
+    Store(#[source] RecordError),
     /// An execution record is malformed (a name that is not PDDL).
     #[error("execution record: {0}")]
     Record(#[from] ExecutionError),
@@ -161,7 +173,7 @@ pub struct ExecutionRecord {
     pub dispatch: ActionDispatch,
     /// What came back.
     pub feedback: ActionFeedback,
-    /// What was stored (with its id when there is a store).
+    /// What was stored (with its id when there is a recorder).
     pub execution: Execution,
     /// What the knowledge learned from it.
     pub learning: Learning,
@@ -200,25 +212,25 @@ impl TaskReport {
     }
 }
 
-/// The dispatch loop over one backend and an optional experience store.
+/// The dispatch loop over one backend and an optional recorder.
 pub struct Executor<'a> {
     backend: &'a mut dyn Backend,
-    store: Option<&'a mut ExperienceStore>,
+    recorder: Option<&'a mut dyn Recorder>,
     config: ExecutorConfig,
     next_action_id: u64,
     next_plan_id: u64,
 }
 
 impl<'a> Executor<'a> {
-    /// A loop dispatching to `backend`, recording into `store` if given.
+    /// A loop dispatching to `backend`, recording into `recorder` if given.
     pub fn new(
         backend: &'a mut dyn Backend,
-        store: Option<&'a mut ExperienceStore>,
+        recorder: Option<&'a mut dyn Recorder>,
         config: ExecutorConfig,
     ) -> Executor<'a> {
         Executor {
             backend,
-            store,
+            recorder,
             config,
             next_action_id: 0,
             next_plan_id: 0,
@@ -356,8 +368,8 @@ impl<'a> Executor<'a> {
             kb_version: None,
         }
         .validated()?;
-        if let Some(store) = self.store.as_deref_mut() {
-            execution.id = Some(store.insert_execution(&execution)?);
+        if let Some(recorder) = self.recorder.as_deref_mut() {
+            execution.id = Some(recorder.record(&execution).map_err(ExecError::Store)?);
         }
         let learning = knowledge.observe(&execution)?;
         Ok(ExecutionRecord {

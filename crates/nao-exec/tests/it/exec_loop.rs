@@ -2,15 +2,14 @@
 
 use std::collections::VecDeque;
 
-use adkra::experience::{Execution, Outcome};
-use adkra::store::{ExecutionFilter, ExperienceStore};
 use nao_exec::exec::{
     ActionDispatch, ActionFeedback, Backend, BackendError, ExecError, Executor, ExecutorConfig,
     FeedbackStatus, Knowledge, Learning, StaticKnowledge, TaskOutcome,
 };
 use pddl_parse::{Domain, Problem};
+use planner::trace::{Execution, Outcome};
 
-use crate::support::{domain_at, problem_at, set_init};
+use crate::support::{domain_at, problem_at, set_init, Recorded};
 
 /// Answers dispatches from a script of statuses, logging what it got.
 struct Scripted {
@@ -94,12 +93,12 @@ fn a_failure_is_recorded_learned_from_and_replanned_from_the_state_reached() {
         problem,
         seen: Vec::new(),
     };
-    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let mut recorded = Recorded::default();
     let config = ExecutorConfig {
         max_replans: 1,
         ..ExecutorConfig::default()
     };
-    let mut executor = Executor::new(&mut backend, Some(&mut store), config);
+    let mut executor = Executor::new(&mut backend, Some(&mut recorded), config);
     let report = executor.run_task(&mut knowledge).unwrap();
     assert_eq!(report.outcome, TaskOutcome::Achieved);
     assert_eq!(report.plans.len(), 2);
@@ -120,7 +119,7 @@ fn a_failure_is_recorded_learned_from_and_replanned_from_the_state_reached() {
     assert_eq!(last.name, "grip");
     assert_eq!(last.parameter("waypoint1"), Some("wp3"));
     assert_eq!(knowledge.seen.len(), backend.log.len());
-    let stored = store.executions(&ExecutionFilter::default()).unwrap();
+    let stored = &recorded.executions;
     assert_eq!(stored.len(), backend.log.len());
     assert_eq!(stored[1].outcome, Outcome::Failed);
     assert!(report.records.iter().all(|it| it.execution.id.is_some()));
@@ -152,16 +151,11 @@ fn unknown_outcomes_are_recorded_and_retried() {
         domain: domain_at("domain.pddl"),
         problem: problem_at("p01.pddl"),
     };
-    let mut store = ExperienceStore::open_in_memory().unwrap();
-    let mut executor = Executor::new(&mut backend, Some(&mut store), ExecutorConfig::default());
+    let mut recorded = Recorded::default();
+    let mut executor = Executor::new(&mut backend, Some(&mut recorded), ExecutorConfig::default());
     let report = executor.run_task(&mut knowledge).unwrap();
     assert_eq!(report.outcome, TaskOutcome::Achieved);
-    let outcomes: Vec<Outcome> = store
-        .executions(&ExecutionFilter::default())
-        .unwrap()
-        .iter()
-        .map(|it| it.outcome)
-        .collect();
+    let outcomes: Vec<Outcome> = recorded.executions.iter().map(|it| it.outcome).collect();
     assert_eq!(
         outcomes,
         [

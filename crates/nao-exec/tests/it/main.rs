@@ -1,9 +1,7 @@
-//! Integration tests of nao-exec: the dispatch loop, the backends, the
-//! remote protocol and the experiment runner.
+//! Integration tests of nao-exec: the dispatch loop, the backends and the
+//! remote protocol.
 
 mod exec_loop;
-mod experiment;
 mod remote;
 mod support;
-mod targets;
 mod truth;

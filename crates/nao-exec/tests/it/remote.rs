@@ -4,8 +4,6 @@ use std::net::TcpListener;
 use std::thread;
 use std::time::Duration;
 
-use adkra::experience::Outcome;
-use adkra::store::{ExecutionFilter, ExperienceStore};
 use nao_exec::backend::{KitchenWorld, NaoBackend, TrueModelBackend};
 use nao_exec::exec::{
     ActionDispatch, ActionFeedback, Backend, BackendError, Executor, ExecutorConfig,
@@ -13,8 +11,9 @@ use nao_exec::exec::{
 };
 use nao_exec::remote::{serve, Backoff, RemoteBackend, ServeOptions};
 use nao_exec::sim::NaoSim;
+use planner::trace::Outcome;
 
-use crate::support::{domain_at, problem_at, set_init};
+use crate::support::{domain_at, problem_at, set_init, Recorded};
 
 /// A robot that loses power during its `fail_on`-th action (1-based).
 struct PowerCut<B> {
@@ -69,16 +68,16 @@ fn a_robot_lost_mid_action_is_failed_unknown_and_the_loop_resumes() {
     });
 
     let mut remote = RemoteBackend::new(address).with_backoff(quick_backoff());
-    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let mut recorded = Recorded::default();
     let mut knowledge = StaticKnowledge { domain, problem };
-    let report = Executor::new(&mut remote, Some(&mut store), ExecutorConfig::default())
+    let report = Executor::new(&mut remote, Some(&mut recorded), ExecutorConfig::default())
         .run_task(&mut knowledge)
         .unwrap();
     assert_eq!(report.outcome, TaskOutcome::Achieved);
     assert_eq!(remote.n_connects(), 2);
     assert_eq!(remote.robot_name(), Some("kitchen-truth"));
     drop(remote);
-    let stored = store.executions(&ExecutionFilter::default()).unwrap();
+    let stored = recorded.executions;
     let summary: Vec<(String, Outcome)> = stored
         .iter()
         .map(|it| (it.action.clone(), it.outcome))

@@ -1,8 +1,10 @@
-//! Loading the kitchen corpus.
+//! Loading the kitchen corpus; recording executions in memory.
 
 use std::path::PathBuf;
 
+use nao_exec::exec::{RecordError, Recorder};
 use pddl_parse::{parse_domain, parse_problem, Domain, FileId, Problem};
+use planner::trace::{Execution, ExecutionId};
 
 pub fn kitchen_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../corpus/nao-kitchen")
@@ -42,27 +44,16 @@ pub fn set_init(problem: &mut Problem, function: &str, args: &[&str], value: f64
     panic!("no init value for ({function} {args:?})");
 }
 
-/// One kitchen scenario with the collective detector (the paper's setup
-/// for the pair faults), counting episodes through `on_episode`.
-pub fn run_kitchen_collective(
-    scenario: nao_exec::experiment::KitchenScenario,
-    config: &nao_exec::experiment::KitchenConfig,
-    on_episode: &mut dyn FnMut(nao_exec::experiment::Pass, usize),
-) -> nao_exec::experiment::ScenarioResult {
-    use nao_exec::experiment::{adkra_learner::AdkraLearner, ExperimentError, Learner};
-    let mut make_learner =
-        |domain: &Domain, problem: &Problem| -> Result<Box<dyn Learner>, ExperimentError> {
-            let config = adkra::Config {
-                detector: adkra::DetectorKind::Collective,
-                ..adkra::Config::default()
-            };
-            Ok(Box::new(AdkraLearner::new(
-                domain.clone(),
-                problem.clone(),
-                config,
-                None,
-            )?))
-        };
-    nao_exec::experiment::run_kitchen(scenario, config, &mut make_learner, None, on_episode)
-        .unwrap()
+/// Keeps the executions in memory, numbered from 1 as a new experience
+/// store numbers them.
+#[derive(Debug, Default)]
+pub struct Recorded {
+    pub executions: Vec<Execution>,
+}
+
+impl Recorder for Recorded {
+    fn record(&mut self, execution: &Execution) -> Result<ExecutionId, RecordError> {
+        self.executions.push(execution.clone());
+        Ok(ExecutionId(self.executions.len() as i64))
+    }
 }

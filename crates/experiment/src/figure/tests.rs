@@ -1,6 +1,6 @@
 use super::*;
-use crate::sim::region::Grid;
-use crate::sim::NaoSim;
+use nao_exec::sim::region::Grid;
+use nao_exec::sim::NaoSim;
 
 /// The three passes of the paper's procedure as `failure_curves` names
 /// them, with cumulative failures like a noise-free run's.

@@ -19,15 +19,13 @@
 
 use std::fmt::Write as _;
 
+use nao_exec::sim::rng::SimRng;
 use pddl_parse::{parse_domain, parse_problem, Domain, FileId, Problem};
 
-use crate::sim::rng::SimRng;
-
 /// The kitchen domain the KB starts from (the paper's Figure 9).
-pub const KB_DOMAIN: &str = include_str!("../../../../corpus/nao-kitchen/domain.pddl");
+pub const KB_DOMAIN: &str = include_str!("../../../corpus/nao-kitchen/domain.pddl");
 /// The kitchen as the robot really behaves, for the true-model backend.
-pub const TRUTH_DOMAIN: &str =
-    include_str!("../../../../corpus/nao-kitchen/faults/truth-domain.pddl");
+pub const TRUTH_DOMAIN: &str = include_str!("../../../corpus/nao-kitchen/faults/truth-domain.pddl");
 
 /// One of the fault kinds of section 5.5.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -78,7 +76,7 @@ pub const DEFAULT_MARGIN_SD: f64 = 2.0;
 /// 0.8 cm (sd) of its target, so the distance at the grip is known to
 /// about 1.0 cm (sd); the bearing to about 0.1 deg.
 pub fn nao_noise_margins(sd: f64) -> Vec<(String, f64)> {
-    let levels = crate::sim::sensors::NoiseLevels::nao_v5();
+    let levels = nao_exec::sim::sensors::NoiseLevels::nao_v5();
     let distance_sd = (0.6f64.powi(2) + levels.placement_sigma_cm.powi(2)).sqrt();
     vec![
         ("dist_to".to_owned(), sd * distance_sd),

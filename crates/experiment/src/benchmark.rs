@@ -11,13 +11,13 @@
 use std::collections::BTreeSet;
 
 use adkra::store::ExperienceStore;
+use nao_exec::backend::TrueModelBackend;
+use nao_exec::exec::Backend;
 use pddl_parse::ast::{InitKind, Problem};
 use pddl_parse::edit;
 
-use super::kitchen::{parse_domain_text, parse_problem_text};
-use super::{run_procedure, ExperimentError, LearnerFactory, Pass, Procedure, ScenarioResult};
-use crate::backend::TrueModelBackend;
-use crate::exec::Backend;
+use crate::kitchen::{parse_domain_text, parse_problem_text};
+use crate::{run_procedure, ExperimentError, LearnerFactory, Pass, Procedure, ScenarioResult};
 
 /// How many of a benchmark's problems (its first, the small ones) an
 /// experiment uses: each is planned four times (truth, three passes).
@@ -105,7 +105,7 @@ pub fn run_benchmark(
     let truth_domain = domain.clone();
     let verdicts: Vec<Option<bool>> = truths
         .iter()
-        .map(|truth| super::solvable(&truth_domain, truth, &planner))
+        .map(|truth| crate::solvable(&truth_domain, truth, &planner))
         .collect();
     let mut robot = |_pass: Pass, index: usize| -> Result<Box<dyn Backend>, ExperimentError> {
         let backend = TrueModelBackend::new(truth_domain.clone(), truths[index].clone())

@@ -14,9 +14,8 @@
 use std::collections::BTreeSet;
 
 use adkra::experience::Execution;
+use nao_exec::exec::{ExecError, Knowledge, Learning};
 use pddl_parse::ast::{self, Domain, InitKind, Problem};
-
-use crate::exec::{ExecError, Knowledge, Learning};
 
 /// Refines a domain and problem from executions (ADKRA's Algorithm 1).
 pub trait Learner {

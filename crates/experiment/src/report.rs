@@ -4,11 +4,10 @@
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
 
+use nao_exec::exec::{TaskOutcome, TaskReport};
 use pddl_parse::{Domain, Problem};
 use serde::Serialize;
 use serde_json::{json, Value};
-
-use crate::exec::{TaskOutcome, TaskReport};
 
 /// One pass over the episodes.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -431,7 +430,7 @@ pub const FIGURE_BLOCK: usize = 10;
 
 /// Figure 18 for one scenario: failures per [`FIGURE_BLOCK`] tasks in each
 /// pass, as (series name, points), each point at the block's last task.
-pub fn failure_curves(result: &ScenarioResult) -> Vec<crate::svg::Series> {
+pub fn failure_curves(result: &ScenarioResult) -> Vec<crate::figure::Series> {
     [
         ("without ADKRA", &result.without),
         ("with ADKRA (learning)", &result.learning),

@@ -5,10 +5,10 @@ use adkra::experience::Execution;
 use adkra::metrics::{found_per_failure, Found};
 use adkra::store::ExperienceStore;
 use adkra::{Adkra, Event};
+use nao_exec::exec::{ExecError, Learning};
 use pddl_parse::{Domain, Problem};
 
-use super::{ExperimentError, Learner};
-use crate::exec::{ExecError, Learning};
+use crate::{ExperimentError, Learner};
 
 /// The engine, fed one execution at a time.
 pub struct AdkraLearner {

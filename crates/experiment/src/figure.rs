@@ -10,13 +10,12 @@
 
 use std::sync::Once;
 
+use nao_exec::sim::region::Region;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-
-use crate::sim::region::Region;
 
 /// Why a plot could not be produced.
 #[derive(Debug, thiserror::Error)]

@@ -2,8 +2,8 @@
 //! without ADKRA, and report.json has the shape.
 
 use crate::support::run_kitchen_collective;
-use nao_exec::experiment::report::{kitchen_targets, report_json};
-use nao_exec::experiment::{KitchenConfig, KitchenRobot, KitchenScenario, ScenarioResult};
+use experiment::report::{kitchen_targets, report_json};
+use experiment::{KitchenConfig, KitchenRobot, KitchenScenario, ScenarioResult};
 
 use serde_json::Value;
 
@@ -173,7 +173,7 @@ fn over_caution_counts_refusals_of_feasible_episodes_only() {
 /// task; a short last block keeps its own length.
 #[test]
 fn figure_points_are_failures_per_block_of_ten() {
-    use nao_exec::experiment::report::failure_curves;
+    use experiment::report::failure_curves;
     let mut result = ScenarioResult::new("toy", 23);
     result.without.failed = (0..23).map(|it| it % 4 == 0).collect();
     let curves = failure_curves(&result);

@@ -8,7 +8,7 @@
 //! noisy targets.
 
 use crate::support::run_kitchen_collective;
-use nao_exec::experiment::{KitchenConfig, KitchenScenario, ScenarioResult};
+use experiment::{KitchenConfig, KitchenScenario, ScenarioResult};
 
 fn run(scenario: KitchenScenario, seed: u64) -> ScenarioResult {
     let config = KitchenConfig {

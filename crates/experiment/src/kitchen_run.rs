@@ -1,0 +1,217 @@
+//! One kitchen scenario's run: its settings ([`KitchenConfig`]), its
+//! episodes under the faulty KB and under the truth ([`KitchenSetup`]), and
+//! the robot each episode runs on.
+
+use std::collections::BTreeSet;
+
+use adkra::store::ExperienceStore;
+use nao_exec::backend::{ArmModel, KitchenWorld, NaoBackend, TrueModelBackend};
+use nao_exec::exec::Backend;
+use nao_exec::sim::scene::SceneConfig;
+use nao_exec::sim::sensors::SensorConfig;
+use nao_exec::sim::NaoSim;
+use pddl_parse::{Domain, Problem};
+
+use crate::kitchen::{self, KitchenScenario};
+use crate::report::ScenarioResult;
+use crate::{run_procedure, solvable, ExperimentError, LearnerFactory, Pass, Procedure};
+
+/// Which robot the kitchen scenarios run on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KitchenRobot {
+    /// The kinematic simulator: IK decides, the camera senses.
+    Sim,
+    /// The true-model backend on `truth-domain.pddl`.
+    TrueModel,
+}
+
+/// Settings of a kitchen run.
+#[derive(Debug, Clone)]
+pub struct KitchenConfig {
+    /// Episodes per scenario.
+    pub episodes: usize,
+    /// Seed of the problems and of the sensor noise.
+    pub seed: u64,
+    /// Simulated NAO sensor noise (camera, encoder, placement) on or off.
+    pub noise: bool,
+    /// The robot.
+    pub robot: KitchenRobot,
+    /// Planner settings.
+    pub planner: planner::Config,
+    /// With noise: the learner's noise margins in standard deviations of
+    /// the readings' noise ([`kitchen::DEFAULT_MARGIN_SD`]).
+    pub margin_sd: f64,
+}
+
+impl Default for KitchenConfig {
+    fn default() -> KitchenConfig {
+        KitchenConfig {
+            episodes: 100,
+            seed: 1,
+            noise: false,
+            robot: KitchenRobot::Sim,
+            planner: planner::Config::default(),
+            margin_sd: kitchen::DEFAULT_MARGIN_SD,
+        }
+    }
+}
+
+/// The kitchen's bounds: the distance and angle rules.
+pub fn kitchen_bound_functions() -> BTreeSet<String> {
+    ["mindis", "maxdis", "minhwangle", "maxhwangle"]
+        .into_iter()
+        .map(String::from)
+        .collect()
+}
+
+/// One kitchen scenario's inputs: its episodes, under the faulty KB and
+/// under the truth, and what its learner is told about the robot's noise.
+pub struct KitchenSetup {
+    /// The scenario.
+    pub scenario: KitchenScenario,
+    /// The faulty KB's domain.
+    pub domain: Domain,
+    /// The episodes.
+    pub episodes: Vec<kitchen::KitchenEpisode>,
+    /// Their problems under the faulty KB.
+    pub problems: Vec<Problem>,
+    /// The learner's noise margins
+    /// ([`Learner::set_noise_margins`](crate::Learner::set_noise_margins)).
+    pub noise_margins: Vec<(String, f64)>,
+    /// The readings' sensing noise
+    /// ([`Learner::set_sensor_noise`](crate::Learner::set_sensor_noise)).
+    pub sensor_noise: Vec<(String, f64)>,
+    truth_domain: Domain,
+    truths: Vec<Problem>,
+}
+
+impl KitchenSetup {
+    /// The scenario's episodes for `config`.
+    pub fn new(
+        scenario: KitchenScenario,
+        config: &KitchenConfig,
+    ) -> Result<KitchenSetup, ExperimentError> {
+        let model = |error: String| ExperimentError::Model(error);
+        let episodes = scenario.episodes(config.episodes, config.seed);
+        let domain = kitchen::parse_domain_text(kitchen::KB_DOMAIN).map_err(model)?;
+        let truth_domain = kitchen::parse_domain_text(kitchen::TRUTH_DOMAIN).map_err(model)?;
+        let problems = episodes
+            .iter()
+            .map(|it| kitchen::parse_problem_text(&it.kb_problem_text).map_err(model))
+            .collect::<Result<Vec<_>, _>>()?;
+        let truths = episodes
+            .iter()
+            .map(|it| kitchen::parse_problem_text(&it.truth_problem_text).map_err(model))
+            .collect::<Result<Vec<_>, _>>()?;
+        let noisy_sim = config.noise && config.robot == KitchenRobot::Sim;
+        Ok(KitchenSetup {
+            scenario,
+            domain,
+            episodes,
+            problems,
+            noise_margins: if noisy_sim {
+                kitchen::nao_noise_margins(config.margin_sd)
+            } else {
+                Vec::new()
+            },
+            sensor_noise: if noisy_sim {
+                kitchen::nao_sensor_noise()
+            } else {
+                Vec::new()
+            },
+            truth_domain,
+            truths,
+        })
+    }
+
+    /// The simulated NAO of episode `index` of `pass`, as [`run_kitchen`]
+    /// makes it.
+    pub fn simulated_robot(
+        &self,
+        config: &KitchenConfig,
+        pass: Pass,
+        index: usize,
+    ) -> Result<NaoBackend<NaoSim>, ExperimentError> {
+        simulated_nao(
+            &self.domain,
+            &self.problems[index],
+            config.noise,
+            pass.noise_seed(config.seed, index),
+        )
+    }
+
+    /// Adds what the paper reports beside the passes: its Table 1 row, and
+    /// how many episodes the true robot cannot do.
+    pub fn finish(&self, result: &mut ScenarioResult, config: &KitchenConfig) {
+        result.paper = Some(self.scenario.paper_counts());
+        let reference_arm = NaoSim::default();
+        // Per episode: can the true robot do it (`None`: the planner could
+        // not tell within its limits).
+        let verdicts: Vec<Option<bool>> = self
+            .episodes
+            .iter()
+            .zip(&self.truths)
+            .map(|(episode, truth)| match config.robot {
+                KitchenRobot::Sim => Some(episode.candidate_distances_cm.iter().any(|distance| {
+                    ArmModel::grip_succeeds(&reference_arm, *distance, episode.angle_deg)
+                })),
+                KitchenRobot::TrueModel => solvable(&self.truth_domain, truth, &config.planner),
+            })
+            .collect();
+        result.set_truth(&verdicts);
+    }
+}
+
+/// The simulated NAO (the calibrated scene) in the kitchen `problem`
+/// places, its sensors noisy or exact with noise stream `seed`.
+pub fn simulated_nao(
+    domain: &Domain,
+    problem: &Problem,
+    noisy: bool,
+    seed: u64,
+) -> Result<NaoBackend<NaoSim>, ExperimentError> {
+    let sensors = if noisy {
+        SensorConfig::noisy(seed)
+    } else {
+        SensorConfig::exact(seed)
+    };
+    let sim = NaoSim::new(SceneConfig::calibrated(), sensors);
+    let world = KitchenWorld::from_problem(domain, problem)
+        .map_err(|it| ExperimentError::Model(it.to_string()))?;
+    Ok(NaoBackend::new(sim, world))
+}
+
+/// Runs one kitchen scenario.
+pub fn run_kitchen(
+    scenario: KitchenScenario,
+    config: &KitchenConfig,
+    make_learner: &mut LearnerFactory<'_>,
+    store: Option<&mut ExperienceStore>,
+    on_episode: &mut dyn FnMut(Pass, usize),
+) -> Result<ScenarioResult, ExperimentError> {
+    let setup = KitchenSetup::new(scenario, config)?;
+    let mut robot = |pass: Pass, index: usize| -> Result<Box<dyn Backend>, ExperimentError> {
+        match config.robot {
+            KitchenRobot::TrueModel => {
+                let backend =
+                    TrueModelBackend::new(setup.truth_domain.clone(), setup.truths[index].clone())
+                        .map_err(|it| ExperimentError::Model(it.to_string()))?;
+                Ok(Box::new(backend))
+            }
+            KitchenRobot::Sim => Ok(Box::new(setup.simulated_robot(config, pass, index)?)),
+        }
+    };
+    let procedure = Procedure {
+        name: scenario.name().to_owned(),
+        domain: setup.domain.clone(),
+        problems: setup.problems.clone(),
+        bound_functions: kitchen_bound_functions(),
+        robot: &mut robot,
+        planner: config.planner.clone(),
+        noise_margins: setup.noise_margins.clone(),
+        sensor_noise: setup.sensor_noise.clone(),
+    };
+    let mut result = run_procedure(procedure, make_learner, store, on_episode)?;
+    setup.finish(&mut result, config);
+    Ok(result)
+}
