@@ -12,7 +12,7 @@ use pddl_parse::{edit, Span};
 use serde::Serialize;
 
 use crate::attributes::{BoundTarget, Side};
-use crate::experience::FluentKey;
+use crate::experience::GroundAtom;
 
 /// One difference between the original and the refined knowledge.
 // Changes are few (one per refinement); boxing would only add noise.
@@ -62,7 +62,7 @@ pub struct NewPrecondition {
     pub functions: Vec<(String, Vec<(String, String)>)>,
     /// Init facts to add: the ground coefficient fluents (their values are
     /// the current bound values).
-    pub init: Vec<FluentKey>,
+    pub init: Vec<GroundAtom>,
 }
 
 impl NewPrecondition {
@@ -186,7 +186,7 @@ pub fn set_bound(
     Ok(())
 }
 
-fn init_value_mut<'a>(problem: &'a mut ast::Problem, key: &FluentKey) -> Option<&'a mut NumExpr> {
+fn init_value_mut<'a>(problem: &'a mut ast::Problem, key: &GroundAtom) -> Option<&'a mut NumExpr> {
     problem
         .init
         .iter_mut()
@@ -198,7 +198,7 @@ fn init_value_mut<'a>(problem: &'a mut ast::Problem, key: &FluentKey) -> Option<
         })
 }
 
-fn init_value<'a>(problem: &'a ast::Problem, key: &FluentKey) -> Option<&'a NumExpr> {
+fn init_value<'a>(problem: &'a ast::Problem, key: &GroundAtom) -> Option<&'a NumExpr> {
     problem.init.iter().find_map(|element| match &element.kind {
         ast::InitKind::Assign(fluent, expr) if fluent_key(fluent).as_ref() == Some(key) => {
             Some(expr)
@@ -208,9 +208,9 @@ fn init_value<'a>(problem: &'a ast::Problem, key: &FluentKey) -> Option<&'a NumE
 }
 
 /// The ground key of an init fluent.
-pub fn fluent_key(fluent: &ast::FluentTerm) -> Option<FluentKey> {
+pub fn fluent_key(fluent: &ast::FluentTerm) -> Option<GroundAtom> {
     let args: Vec<String> = fluent.args.iter().map(|it| it.name().key()).collect();
-    FluentKey::new(&fluent.function.key(), &args).ok()
+    GroundAtom::checked(&fluent.function.key(), &args).ok()
 }
 
 fn domain_number_mut<'a>(
@@ -470,7 +470,7 @@ pub fn rewrite(
     };
     let mut domain_edit = edit::DomainEdit::parse(domain_source).map_err(edit_error)?;
     let mut problem_edit = edit::ProblemEdit::parse(problem_text).map_err(edit_error)?;
-    let learned_init: Vec<&FluentKey> = changes
+    let learned_init: Vec<&GroundAtom> = changes
         .iter()
         .filter_map(|it| match it {
             Change::Precondition(new) => Some(&new.init),
@@ -478,7 +478,7 @@ pub fn rewrite(
         })
         .flatten()
         .collect();
-    let value_of = |key: &FluentKey| {
+    let value_of = |key: &GroundAtom| {
         changes.iter().find_map(|it| match it {
             Change::Bound(change) if change.target == BoundTarget::InitFluent(key.clone()) => {
                 Some(change.new)

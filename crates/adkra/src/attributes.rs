@@ -31,7 +31,7 @@ use pddl_parse::ast::{self, CompOp, GdKind, NumExpr, NumExprKind};
 use planner::validate::{eval_num_expr, State};
 
 use crate::error::AdkraError;
-use crate::experience::FluentKey;
+use crate::experience::GroundAtom;
 
 /// Which side of a comparison.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -164,7 +164,7 @@ impl ObservedFunctions {
     }
 
     /// Adds the function names of observed ground fluents.
-    pub fn extend_from_keys<'a>(&mut self, keys: impl IntoIterator<Item = &'a FluentKey>) {
+    pub fn extend_from_keys<'a>(&mut self, keys: impl IntoIterator<Item = &'a GroundAtom>) {
         self.0
             .extend(keys.into_iter().map(|key| key.name().to_owned()));
     }
@@ -365,7 +365,7 @@ impl Grounding {
     }
 
     /// The ground fluent a lifted fluent term denotes, if every variable is bound.
-    pub fn ground_fluent(&self, fluent: &ast::FluentTerm) -> Option<FluentKey> {
+    pub fn ground_fluent(&self, fluent: &ast::FluentTerm) -> Option<GroundAtom> {
         let mut args = Vec::new();
         for term in &fluent.args {
             match term {
@@ -377,7 +377,7 @@ impl Grounding {
                 }
             }
         }
-        FluentKey::new(&fluent.function.key(), &args).ok()
+        GroundAtom::checked(&fluent.function.key(), &args).ok()
     }
 
     /// The value of a lifted expression in `state`.
@@ -401,7 +401,7 @@ pub struct GroundBound {
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum BoundTarget {
     /// A fluent set in the problem's init, e.g. `(maxdis grp)`.
-    InitFluent(FluentKey),
+    InitFluent(GroundAtom),
     /// A number in an action's precondition.
     DomainNumber {
         /// The action, lower case.

@@ -1,5 +1,5 @@
 //! Execution records and the JSON Lines form other stacks use to feed them
-//! to us. The records themselves ([`Execution`], [`Outcome`], [`FluentKey`])
+//! to us. The records themselves ([`Execution`], [`Outcome`], [`GroundAtom`])
 //! are [`planner::trace`]'s, shared with the executor that produces them;
 //! this module re-exports them beside their import format.
 //!
@@ -19,7 +19,7 @@
 use serde_json::error::Category;
 
 pub use planner::trace::{
-    is_pddl_name, Execution, ExecutionError, ExecutionId, FluentKey, FluentKeyError, KbVersionId,
+    is_pddl_name, Execution, ExecutionError, ExecutionId, GroundAtom, GroundAtomError, KbVersionId,
     Outcome,
 };
 

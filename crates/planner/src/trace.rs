@@ -3,14 +3,14 @@
 //! executor that produces it and the learner that reads it share.
 //!
 //! ```
-//! use planner::trace::{Execution, FluentKey, Outcome};
+//! use planner::trace::{Execution, GroundAtom, Outcome};
 //!
 //! let execution = Execution {
 //!     id: None,
 //!     action: "GRIP".into(),
 //!     args: vec!["nao".into()],
 //!     outcome: Outcome::Failed,
-//!     observed: [("( HWANGLE  nao )".parse::<FluentKey>().unwrap(), -10.0)].into(),
+//!     observed: [("( HWANGLE  nao )".parse::<GroundAtom>().unwrap(), -10.0)].into(),
 //!     time: None,
 //!     kb_version: None,
 //! }
@@ -27,7 +27,9 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::str::FromStr;
 
-use serde::{Deserialize, Deserializer, Serialize, Serializer};
+pub use crate::validate::{is_pddl_name, GroundAtom, GroundAtomError};
+
+use serde::{Deserialize, Deserializer, Serialize};
 
 /// Row id of an execution in an experience store.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
@@ -100,133 +102,6 @@ impl FromStr for Outcome {
     }
 }
 
-/// A ground numeric fluent such as `(dist_to wp2 wp1)`, normalised: names in
-/// lower case, single spaces. Two keys are equal when they name the same
-/// fluent, whatever case and spacing they were written with.
-#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct FluentKey {
-    name: String,
-    args: Vec<String>,
-}
-
-/// Why a text is not a ground fluent.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum FluentKeyError {
-    /// The text does not start with `(` or end with `)`.
-    #[error("invalid fluent `{text}`: expected `(name arg ...)` in parentheses")]
-    NotParenthesised {
-        /// The text as given.
-        text: String,
-    },
-    /// `()` with nothing inside.
-    #[error("invalid fluent `{text}`: the fluent name is missing, expected `(name arg ...)`")]
-    MissingName {
-        /// The text as given.
-        text: String,
-    },
-    /// A token that is not a PDDL name (nested parentheses, a variable, a number...).
-    #[error("invalid fluent `{text}`: `{token}` is not a PDDL name (a letter, then letters, digits, `-` or `_`)")]
-    InvalidName {
-        /// The text as given.
-        text: String,
-        /// The offending token.
-        token: String,
-    },
-}
-
-impl FluentKey {
-    /// Builds a key from a fluent name and its object arguments.
-    pub fn new<S: AsRef<str>>(name: &str, args: &[S]) -> Result<FluentKey, FluentKeyError> {
-        let mut text = format!("({name}");
-        for arg in args {
-            text.push(' ');
-            text.push_str(arg.as_ref());
-        }
-        text.push(')');
-        text.parse()
-    }
-
-    /// The fluent (function) name, lower case.
-    pub fn name(&self) -> &str {
-        &self.name
-    }
-
-    /// The object arguments, lower case.
-    pub fn args(&self) -> &[String] {
-        &self.args
-    }
-}
-
-impl FromStr for FluentKey {
-    type Err = FluentKeyError;
-
-    fn from_str(text: &str) -> Result<Self, Self::Err> {
-        let inner = text
-            .trim()
-            .strip_prefix('(')
-            .and_then(|rest| rest.strip_suffix(')'))
-            .ok_or_else(|| FluentKeyError::NotParenthesised {
-                text: text.to_owned(),
-            })?;
-        let mut tokens = inner.split_whitespace().map(|token| {
-            if is_pddl_name(token) {
-                Ok(token.to_ascii_lowercase())
-            } else {
-                Err(FluentKeyError::InvalidName {
-                    text: text.to_owned(),
-                    token: token.to_owned(),
-                })
-            }
-        });
-        let name = tokens.next().ok_or_else(|| FluentKeyError::MissingName {
-            text: text.to_owned(),
-        })??;
-        let args = tokens.collect::<Result<Vec<_>, _>>()?;
-        Ok(FluentKey { name, args })
-    }
-}
-
-impl fmt::Display for FluentKey {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "({}", self.name)?;
-        for arg in &self.args {
-            write!(f, " {arg}")?;
-        }
-        f.write_str(")")
-    }
-}
-
-impl Serialize for FluentKey {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        serializer.collect_str(self)
-    }
-}
-
-impl<'de> Deserialize<'de> for FluentKey {
-    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        struct KeyVisitor;
-        impl serde::de::Visitor<'_> for KeyVisitor {
-            type Value = FluentKey;
-            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-                f.write_str("a ground fluent such as \"(dist_to wp2 wp1)\"")
-            }
-            fn visit_str<E: serde::de::Error>(self, text: &str) -> Result<FluentKey, E> {
-                text.parse().map_err(E::custom)
-            }
-        }
-        deserializer.deserialize_str(KeyVisitor)
-    }
-}
-
-/// A PDDL name: a letter followed by letters, digits, `-` or `_`.
-pub fn is_pddl_name(text: &str) -> bool {
-    let mut chars = text.chars();
-    chars
-        .next()
-        .is_some_and(|first| first.is_ascii_alphabetic())
-        && chars.all(|it| it.is_ascii_alphanumeric() || it == '-' || it == '_')
-}
-
 /// One dispatched ground action and what was sensed when it was dispatched.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -244,7 +119,7 @@ pub struct Execution {
     pub outcome: Outcome,
     /// Observed attribute values: ground fluent -> value sensed at dispatch.
     #[serde(deserialize_with = "deserialize_observed")]
-    pub observed: BTreeMap<FluentKey, f64>,
+    pub observed: BTreeMap<GroundAtom, f64>,
     /// When it ran, in seconds on the recorder's clock (e.g. Unix time).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub time: Option<f64>,
@@ -268,7 +143,7 @@ pub enum ExecutionError {
     #[error("observed value of `{fluent}` is {value}, expected a finite number")]
     NonFiniteValue {
         /// The fluent.
-        fluent: FluentKey,
+        fluent: GroundAtom,
         /// The value.
         value: f64,
     },
@@ -341,10 +216,10 @@ fn deserialize_names<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Vec<S
 /// same fluent are an error instead of the last one silently winning.
 fn deserialize_observed<'de, D: Deserializer<'de>>(
     deserializer: D,
-) -> Result<BTreeMap<FluentKey, f64>, D::Error> {
+) -> Result<BTreeMap<GroundAtom, f64>, D::Error> {
     struct ObservedVisitor;
     impl<'de> serde::de::Visitor<'de> for ObservedVisitor {
-        type Value = BTreeMap<FluentKey, f64>;
+        type Value = BTreeMap<GroundAtom, f64>;
         fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
             f.write_str("a map from ground fluents to numbers")
         }
@@ -353,7 +228,7 @@ fn deserialize_observed<'de, D: Deserializer<'de>>(
             mut map: A,
         ) -> Result<Self::Value, A::Error> {
             let mut res = BTreeMap::new();
-            while let Some((fluent, value)) = map.next_entry::<FluentKey, f64>()? {
+            while let Some((fluent, value)) = map.next_entry::<GroundAtom, f64>()? {
                 if !value.is_finite() {
                     return Err(serde::de::Error::custom(format_args!(
                         "value of `{fluent}` is {value}, expected a finite number"

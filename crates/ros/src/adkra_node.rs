@@ -23,7 +23,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
-use adkra::experience::{Execution, FluentKey, Outcome};
+use adkra::experience::{Execution, GroundAtom, Outcome};
 use experiment::{kitchen, KnowledgeFunctions};
 use nao_exec::exec::{ActionFeedback, FeedbackStatus, Learning};
 use pddl_parse::ast::Domain;
@@ -1483,7 +1483,7 @@ fn id_text(execution: &Execution) -> String {
 }
 
 /// ` (f a) = 26 (planned 25)` for each sensed fluent.
-fn values_text(planned: &BTreeMap<FluentKey, f64>, sensed: &BTreeMap<FluentKey, f64>) -> String {
+fn values_text(planned: &BTreeMap<GroundAtom, f64>, sensed: &BTreeMap<GroundAtom, f64>) -> String {
     let mut res = String::new();
     for (key, value) in sensed {
         res.push_str(&format!(", {key} = {value}"));

@@ -9,7 +9,7 @@
 
 use std::time::Duration;
 
-use adkra::experience::{Execution, FluentKey};
+use adkra::experience::{Execution, GroundAtom};
 use nao_exec::exec::{
     ActionDispatch, ActionFeedback, ExecutionRecord, Learning, TaskOutcome, TaskReport,
 };
@@ -194,7 +194,7 @@ impl TaskWire {
 pub const CAUSE_KEY: &str = "cause";
 
 /// The causes listed in a feedback's `information`.
-pub fn causes_of(information: &[crate::msg::diagnostic_msgs::KeyValue]) -> Vec<FluentKey> {
+pub fn causes_of(information: &[crate::msg::diagnostic_msgs::KeyValue]) -> Vec<GroundAtom> {
     information
         .iter()
         .filter(|it| it.key == CAUSE_KEY)

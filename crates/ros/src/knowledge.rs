@@ -8,9 +8,9 @@
 
 use std::collections::BTreeMap;
 
-use adkra::experience::FluentKey;
+use adkra::experience::GroundAtom;
 use pddl_parse::ast::{Domain, Skeleton};
-use planner::validate::{GroundAtom, State};
+use planner::validate::State;
 
 use crate::effects::{Change, NumericOp};
 use crate::msg::diagnostic_msgs::KeyValue;
@@ -22,7 +22,7 @@ use crate::msg::rosplan_knowledge_msgs::{
 /// value. Fluents whose function the domain does not declare are returned
 /// apart: the knowledge base would keep them, and a problem generated
 /// from it would then not parse.
-pub fn sensed(domain: &Domain, observed: &BTreeMap<FluentKey, f64>) -> (Vec<Change>, Vec<String>) {
+pub fn sensed(domain: &Domain, observed: &BTreeMap<GroundAtom, f64>) -> (Vec<Change>, Vec<String>) {
     let mut changes = Vec::new();
     let mut undeclared = Vec::new();
     for (key, value) in observed {

@@ -16,7 +16,7 @@
 use std::collections::BTreeMap;
 use std::time::Duration;
 
-use adkra::experience::FluentKey;
+use adkra::experience::GroundAtom;
 use nao_exec::exec::{ActionDispatch, Backend, FeedbackStatus};
 use pddl_parse::ast::{Domain, Problem};
 use planner::validate::{Bindings, State, World};
@@ -319,7 +319,7 @@ impl Connection {
         .await
     }
 
-    async fn publish(&self, action_id: u64, status: FeedbackStatus, causes: &[FluentKey]) {
+    async fn publish(&self, action_id: u64, status: FeedbackStatus, causes: &[GroundAtom]) {
         let mut msg = dispatch::feedback(action_id, status);
         msg.information = causes
             .iter()
@@ -526,7 +526,7 @@ impl Session<'_> {
     fn execute(
         &mut self,
         dispatch: &ActionDispatch,
-    ) -> (FeedbackStatus, BTreeMap<FluentKey, f64>, Vec<FluentKey>) {
+    ) -> (FeedbackStatus, BTreeMap<GroundAtom, f64>, Vec<GroundAtom>) {
         let id = dispatch.action_id;
         let backend: &mut dyn Backend = match &mut self.replaced {
             Some(it) => &mut **it,
@@ -563,7 +563,7 @@ impl Session<'_> {
         operator: &Operator<'_>,
         bindings: &Bindings,
         phase: Phase,
-        observed: &BTreeMap<FluentKey, f64>,
+        observed: &BTreeMap<GroundAtom, f64>,
     ) -> Result<Vec<Change>, Stopped> {
         let mut state = State::default();
         if effects::needs_state(operator) {
@@ -579,11 +579,7 @@ impl Session<'_> {
                 }
             }
             for (key, value) in observed {
-                let args: Vec<&str> = key.args().iter().map(String::as_str).collect();
-                state.set_value(
-                    planner::validate::GroundAtom::new(key.name(), &args),
-                    *value,
-                );
+                state.set_value(key.clone(), *value);
             }
         }
         match effects::ground(&self.world, &state, operator, bindings, phase) {

@@ -21,7 +21,7 @@ use std::path::Path;
 use adkra::apply::{self, ApplyError, Change, RefinedTexts};
 use adkra::attributes::BoundTarget;
 use adkra::engine::Event;
-use adkra::experience::{Execution, ExecutionId, FluentKey, KbVersionId};
+use adkra::experience::{Execution, ExecutionId, GroundAtom, KbVersionId};
 use adkra::store::{ExecutionFilter, ExperienceStore, StoreError};
 use adkra::{Adkra, AdkraError};
 use nao_exec::exec::ActionDispatch;
@@ -94,7 +94,7 @@ pub struct Learner {
     observed: BTreeSet<String>,
     /// Every init bound ever refined, so a revert to the input value is
     /// pushed too.
-    touched: BTreeSet<FluentKey>,
+    touched: BTreeSet<GroundAtom>,
 }
 
 impl Learner {
@@ -173,7 +173,7 @@ impl Learner {
     }
 
     /// The sensed fluents `dispatch`'s execution record needs.
-    pub fn needed(&self, dispatch: &ActionDispatch) -> Vec<FluentKey> {
+    pub fn needed(&self, dispatch: &ActionDispatch) -> Vec<GroundAtom> {
         crate::tracker::needed_fluents(self.engine.attributes(), &self.observed, dispatch)
     }
 
@@ -245,7 +245,7 @@ impl Learner {
 
     /// The value of every init bound refined so far (a reverted one back at
     /// its input value), for the knowledge base; learned coefficients too.
-    pub fn bound_assignments(&self) -> Vec<(FluentKey, f64)> {
+    pub fn bound_assignments(&self) -> Vec<(GroundAtom, f64)> {
         self.touched
             .iter()
             .filter_map(|key| {
@@ -274,8 +274,11 @@ fn domain_side(changes: &[Change]) -> Vec<Change> {
 /// of functions `domain` does not declare are returned apart (a knowledge
 /// base on that domain would keep them, and the problems it generates
 /// would then not parse).
-pub fn bound_request(domain: &Domain, bounds: &[(FluentKey, f64)]) -> (UpdateRequest, Vec<String>) {
-    let observed: BTreeMap<FluentKey, f64> = bounds.iter().cloned().collect();
+pub fn bound_request(
+    domain: &Domain,
+    bounds: &[(GroundAtom, f64)],
+) -> (UpdateRequest, Vec<String>) {
+    let observed: BTreeMap<GroundAtom, f64> = bounds.iter().cloned().collect();
     // Assigned like sensed values, and left out for the same reason.
     let (changes, undeclared) = crate::knowledge::sensed(domain, &observed);
     (
@@ -320,7 +323,7 @@ pub fn state_problem(
     facts: &[KnowledgeItem],
     functions: &[KnowledgeItem],
     goals: &[KnowledgeItem],
-    bounds: &[(FluentKey, f64)],
+    bounds: &[(GroundAtom, f64)],
 ) -> Result<String, StateError> {
     let ground = |item: &KnowledgeItem| {
         let mut res = format!("({}", item.attribute_name);
@@ -338,13 +341,13 @@ pub fn state_problem(
         }
     }
     let declared = |name: &str| domain.functions.iter().any(|it| it.skeleton.name.is(name));
-    let mut values: BTreeMap<FluentKey, f64> = BTreeMap::new();
+    let mut values: BTreeMap<GroundAtom, f64> = BTreeMap::new();
     for item in functions {
         if item.knowledge_type != KnowledgeItem::FUNCTION || !declared(&item.attribute_name) {
             continue;
         }
         let args: Vec<&str> = item.values.iter().map(|it| it.value.as_str()).collect();
-        let key = FluentKey::new(&item.attribute_name, &args)
+        let key = GroundAtom::checked(&item.attribute_name, &args)
             .map_err(|err| StateError(err.to_string()))?;
         if !item.function_value.is_finite() {
             return Err(StateError(format!("{key} is {}", item.function_value)));

@@ -3,13 +3,13 @@
 use std::collections::BTreeMap;
 use std::time::Duration;
 
-use adkra::experience::FluentKey;
+use adkra::experience::GroundAtom;
 use experiment::kitchen;
 use nao_exec::backend::{KitchenWorld, NaoBackend};
 use nao_exec::exec::{ActionDispatch, Backend, BackendError, FeedbackStatus};
 use nao_exec::sim::NaoSim;
 use pddl_parse::ast::{Domain, Problem};
-use planner::validate::{GroundAtom, State, World};
+use planner::validate::{State, World};
 use roslibrust::{RosMessageType, RosServiceType};
 
 use crate::dispatch::{self, convert, Refusal, Served};
@@ -347,9 +347,12 @@ fn show_item(item: &KnowledgeItem) -> String {
 fn sensed_fluents_are_assigned() {
     let (domain, _) = kitchen();
     let mut observed = BTreeMap::new();
-    observed.insert(FluentKey::new("dist_to", &["wp2", "wp1"]).unwrap(), 24.5);
-    observed.insert(FluentKey::new("hwangle", &["nao"]).unwrap(), -9.75);
-    observed.insert(FluentKey::new("battery", &["nao"]).unwrap(), 80.0);
+    observed.insert(
+        GroundAtom::checked("dist_to", &["wp2", "wp1"]).unwrap(),
+        24.5,
+    );
+    observed.insert(GroundAtom::checked("hwangle", &["nao"]).unwrap(), -9.75);
+    observed.insert(GroundAtom::checked("battery", &["nao"]).unwrap(), 80.0);
     let (changes, undeclared) = knowledge::sensed(&domain, &observed);
     assert_eq!(undeclared, ["(battery nao)"]);
     let request = knowledge::update_request(&domain, &changes);
@@ -586,7 +589,7 @@ mod closed_loop {
     use std::collections::BTreeMap;
     use std::path::PathBuf;
 
-    use adkra::experience::{Execution, FluentKey, Outcome};
+    use adkra::experience::{Execution, GroundAtom, Outcome};
     use experiment::kitchen;
     use nao_exec::exec::ActionDispatch;
 
@@ -605,7 +608,7 @@ mod closed_loop {
         Tracker,
     };
 
-    fn key(text: &str) -> FluentKey {
+    fn key(text: &str) -> GroundAtom {
         text.parse().unwrap()
     }
 
@@ -818,7 +821,7 @@ mod closed_loop {
         waiting.planned.insert(key("(dist_to wp2 wp1)"), 25.0);
         waiting.planned.insert(key("(hwangle nao)"), -10.0);
         // The knowledge base lost the angle before the second read.
-        let sensed: BTreeMap<FluentKey, f64> = [(key("(dist_to wp2 wp1)"), 26.0)].into();
+        let sensed: BTreeMap<GroundAtom, f64> = [(key("(dist_to wp2 wp1)"), 26.0)].into();
         let record = execution(&waiting, Outcome::Failed, &sensed, 12.5);
         assert_eq!(record.action, "grip");
         assert_eq!(record.args, ["nao", "redcup", "wp2", "wp1", "grp"]);
@@ -1218,7 +1221,7 @@ fn task_answer_round_trips_into_the_executor_report() {
     let causes = causes_of(&information);
     assert_eq!(
         causes,
-        vec!["(dist_to wp2 wp1)".parse::<FluentKey>().unwrap()]
+        vec!["(dist_to wp2 wp1)".parse::<GroundAtom>().unwrap()]
     );
     let execution = adkra::experience::Execution {
         id: Some(adkra::experience::ExecutionId(4)),

@@ -20,7 +20,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use adkra::attributes::DomainAttributes;
-use adkra::experience::{Execution, FluentKey, KbVersionId, Outcome};
+use adkra::experience::{Execution, GroundAtom, KbVersionId, Outcome};
 use nao_exec::exec::ActionDispatch;
 use pddl_parse::ast::{self, NumExpr, NumExprKind};
 
@@ -48,7 +48,7 @@ pub fn needed_fluents(
     attributes: &DomainAttributes,
     observed: &BTreeSet<String>,
     dispatch: &ActionDispatch,
-) -> Vec<FluentKey> {
+) -> Vec<GroundAtom> {
     let Some(table) = attributes.action(&dispatch.name) else {
         return Vec::new();
     };
@@ -81,14 +81,14 @@ fn visit_fluents(expr: &NumExpr, visit: &mut impl FnMut(&ast::FluentTerm)) {
 
 /// The values of the `needed` fluents among the knowledge base's function
 /// items; a fluent the knowledge base lacks is left out.
-pub fn observed(items: &[KnowledgeItem], needed: &[FluentKey]) -> BTreeMap<FluentKey, f64> {
+pub fn observed(items: &[KnowledgeItem], needed: &[GroundAtom]) -> BTreeMap<GroundAtom, f64> {
     let mut res = BTreeMap::new();
     for item in items {
         if item.knowledge_type != KnowledgeItem::FUNCTION || !item.function_value.is_finite() {
             continue;
         }
         let args: Vec<&str> = item.values.iter().map(|it| it.value.as_str()).collect();
-        if let Ok(key) = FluentKey::new(&item.attribute_name, &args) {
+        if let Ok(key) = GroundAtom::checked(&item.attribute_name, &args) {
             if needed.contains(&key) {
                 res.insert(key, item.function_value);
             }
@@ -103,9 +103,9 @@ pub struct Pending {
     /// The dispatch, parameters in the operator's order.
     pub dispatch: ActionDispatch,
     /// The fluents its execution record needs.
-    pub needed: Vec<FluentKey>,
+    pub needed: Vec<GroundAtom>,
     /// Their values in the knowledge base when the dispatch arrived.
-    pub planned: BTreeMap<FluentKey, f64>,
+    pub planned: BTreeMap<GroundAtom, f64>,
     /// The KB version in force when it was dispatched.
     pub kb_version: Option<KbVersionId>,
 }
@@ -122,7 +122,7 @@ pub struct Pending {
 pub fn execution(
     pending: &Pending,
     outcome: Outcome,
-    sensed: &BTreeMap<FluentKey, f64>,
+    sensed: &BTreeMap<GroundAtom, f64>,
     time: f64,
 ) -> Execution {
     Execution {

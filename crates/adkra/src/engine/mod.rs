@@ -33,7 +33,7 @@ use crate::attributes::{
 use crate::config::{Config, LearnerKind};
 use crate::detect::{self, Anomaly, AnomalyKind, DetectionInput};
 use crate::error::AdkraError;
-use crate::experience::{Execution, ExecutionId, FluentKey, KbVersionId, Outcome};
+use crate::experience::{Execution, ExecutionId, GroundAtom, KbVersionId, Outcome};
 use crate::learn::{self, BoundProblem, LineFit};
 use crate::rules::{RelationKind, RelationshipGraph};
 mod failure;
@@ -645,11 +645,7 @@ impl Adkra {
     fn execution_state(&self, execution: &Execution) -> State {
         let mut state = self.state.clone();
         for (key, value) in &execution.observed {
-            let args: Vec<&str> = key.args().iter().map(String::as_str).collect();
-            state.set_value(
-                planner::validate::GroundAtom::new(key.name(), &args),
-                *value,
-            );
+            state.set_value(key.clone(), *value);
         }
         state
     }

@@ -206,7 +206,7 @@ impl Adkra {
         ) else {
             return Ok(());
         };
-        let bound_of = |key: &FluentKey| {
+        let bound_of = |key: &GroundAtom| {
             self.knowledge
                 .bounds
                 .get(&BoundTarget::InitFluent(key.clone()))
@@ -233,7 +233,7 @@ impl Adkra {
             fit.c0,
             fit.c1
         );
-        let make_report = |bound: &FluentKey, old: Option<f64>, new: f64| RefinementReport {
+        let make_report = |bound: &GroundAtom, old: Option<f64>, new: f64| RefinementReport {
             execution: execution.id.map(|it| it.0),
             action: table.action.clone(),
             args: execution.args.clone(),

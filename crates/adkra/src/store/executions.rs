@@ -6,7 +6,7 @@ use std::fmt;
 
 use rusqlite::{params, OptionalExtension};
 
-use crate::experience::{Execution, ExecutionId, FluentKey, KbVersionId, Outcome};
+use crate::experience::{Execution, ExecutionId, GroundAtom, KbVersionId, Outcome};
 
 use super::{canonical_action, ExperienceStore, Result, StoreError};
 
@@ -56,7 +56,7 @@ impl fmt::Display for Attribute {
 
 impl Attribute {
     /// Lifts a ground fluent observed while running an action with `args`.
-    pub fn lift(fluent: &FluentKey, args: &[String]) -> Attribute {
+    pub fn lift(fluent: &GroundAtom, args: &[String]) -> Attribute {
         let args = fluent
             .args()
             .iter()
@@ -195,7 +195,7 @@ impl ExperienceStore {
         Ok(res)
     }
 
-    fn observations(&self, id: ExecutionId) -> Result<BTreeMap<FluentKey, f64>> {
+    fn observations(&self, id: ExecutionId) -> Result<BTreeMap<GroundAtom, f64>> {
         let mut statement = self
             .conn
             .prepare_cached("SELECT fluent, value FROM observations WHERE execution = ?1")?;

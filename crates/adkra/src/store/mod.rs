@@ -214,7 +214,7 @@ pub(crate) fn canonical_bound(name: &str) -> Result<String> {
     let trimmed = require_text("bound", name)?;
     if trimmed.starts_with('(') {
         trimmed
-            .parse::<crate::experience::FluentKey>()
+            .parse::<crate::experience::GroundAtom>()
             .map(|key| key.to_string())
             .map_err(|err| StoreError::InvalidName {
                 what: "bound".to_owned(),

@@ -10,7 +10,7 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use crate::experience::{FluentKey, KbVersionId};
+use crate::experience::{GroundAtom, KbVersionId};
 
 use super::knowledge::{
     apply_refinements_in, create_kb_version_in, record_refinement_in, revert_to_in,
@@ -103,7 +103,7 @@ impl ExperienceStore {
             .collect::<rusqlite::Result<Vec<_>>>()?;
         let mut observed = BTreeSet::new();
         for fluent in fluents {
-            let key: FluentKey = fluent.parse().map_err(|err| {
+            let key: GroundAtom = fluent.parse().map_err(|err| {
                 StoreError::InvalidData(format!("observed fluent `{fluent}`: {err}"))
             })?;
             observed.insert(key.name().to_owned());

@@ -4,7 +4,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use crate::experience::{parse_json_line, Execution, ExecutionId, FluentKey, KbVersionId, Outcome};
+use crate::experience::{
+    parse_json_line, Execution, ExecutionId, GroundAtom, KbVersionId, Outcome,
+};
 
 use super::schema::{self, APPLICATION_ID, LATEST_VERSION};
 use super::*;
@@ -34,7 +36,7 @@ impl Drop for TempDir {
     }
 }
 
-fn key(text: &str) -> FluentKey {
+fn key(text: &str) -> GroundAtom {
     text.parse().unwrap()
 }
 
@@ -88,7 +90,7 @@ fn fluent_keys_match_case_and_space_insensitively() {
     assert_eq!(key("(total-cost)").args().len(), 0);
     assert_ne!(key("(dist_to wp2 wp1)"), key("(dist_to wp1 wp2)"));
     assert_eq!(
-        FluentKey::new("HWANGLE", &["Nao"]).unwrap(),
+        GroundAtom::checked("HWANGLE", &["Nao"]).unwrap(),
         key("(hwangle nao)")
     );
 }
@@ -97,7 +99,7 @@ fn fluent_keys_match_case_and_space_insensitively() {
 fn bad_fluent_keys_say_what_is_wrong() {
     let check = |text: &str, expected: &str| {
         assert_eq!(
-            text.parse::<FluentKey>().unwrap_err().to_string(),
+            text.parse::<GroundAtom>().unwrap_err().to_string(),
             expected,
             "for {text:?}"
         );

@@ -17,7 +17,7 @@
 use std::collections::BTreeMap;
 
 use pddl_parse::ast::{Domain, Problem};
-use planner::trace::FluentKey;
+use planner::trace::GroundAtom;
 use planner::validate;
 
 use crate::exec::{ActionDispatch, ActionFeedback, Backend, BackendError, FeedbackStatus};
@@ -213,7 +213,8 @@ impl<A: ArmModel> NaoBackend<A> {
         let angle = self.world.cup_angle_deg;
         let (sensed_distance, sensed_angle) = self.arm.sense(self.robot_distance_cm, angle);
         let key = |name: &str, args: &[&str]| {
-            FluentKey::new(name, args).map_err(|error| BackendError::Protocol(error.to_string()))
+            GroundAtom::checked(name, args)
+                .map_err(|error| BackendError::Protocol(error.to_string()))
         };
         let distance_key = key("dist_to", &[&stand, &place])?;
         let angle_key = key("hwangle", &[&robot])?;

@@ -21,8 +21,8 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use pddl_parse::ast::{Domain, GdKind, Problem};
-use planner::trace::FluentKey;
-use planner::validate::{self, Bindings, GroundAtom, State, StepFailure, World};
+use planner::trace::GroundAtom;
+use planner::validate::{self, Bindings, State, StepFailure, World};
 use planner::PlanStep;
 
 use super::walk::{conjunct_comparisons, ground_fluents};
@@ -142,9 +142,8 @@ impl TrueModelBackend {
         }
     }
 
-    fn value(&self, fluent: &FluentKey) -> Option<f64> {
-        let args: Vec<&str> = fluent.args().iter().map(String::as_str).collect();
-        self.state.value(&GroundAtom::new(fluent.name(), &args))
+    fn value(&self, fluent: &GroundAtom) -> Option<f64> {
+        self.state.value(fluent)
     }
 }
 

@@ -2,35 +2,28 @@
 //! ground under an action's bindings.
 
 use pddl_parse::ast::{self, GdKind, NumExprKind, Term};
-use planner::trace::FluentKey;
+use planner::trace::GroundAtom;
 use planner::validate::Bindings;
 
-/// The comparisons of a conjunctive precondition (nested `and`s opened;
+/// The comparisons among a precondition's conjuncts ([`ast::Gd::conjuncts`]);
 /// comparisons under `or`, `not` or quantifiers are not conjuncts and are
-/// left out).
+/// left out.
 pub(crate) fn conjunct_comparisons(gd: &ast::Gd) -> Vec<&ast::Gd> {
-    let mut res = Vec::new();
-    collect(gd, &mut res);
-    res
-}
-
-fn collect<'g>(gd: &'g ast::Gd, res: &mut Vec<&'g ast::Gd>) {
-    match &gd.kind {
-        GdKind::And(parts) => parts.iter().for_each(|part| collect(part, res)),
-        GdKind::Compare(..) => res.push(gd),
-        _ => {}
-    }
+    gd.conjuncts()
+        .into_iter()
+        .filter(|it| matches!(it.kind, GdKind::Compare(..)))
+        .collect()
 }
 
 /// The ground fluents `expr` reads; fluents with an unbound variable are
 /// skipped.
-pub(crate) fn ground_fluents(expr: &ast::NumExpr, bindings: &Bindings) -> Vec<FluentKey> {
+pub(crate) fn ground_fluents(expr: &ast::NumExpr, bindings: &Bindings) -> Vec<GroundAtom> {
     let mut res = Vec::new();
     fluents_into(expr, bindings, &mut res);
     res
 }
 
-fn fluents_into(expr: &ast::NumExpr, bindings: &Bindings, res: &mut Vec<FluentKey>) {
+fn fluents_into(expr: &ast::NumExpr, bindings: &Bindings, res: &mut Vec<GroundAtom>) {
     match &expr.kind {
         NumExprKind::Fluent(term) => {
             let args: Option<Vec<String>> = term
@@ -41,7 +34,8 @@ fn fluents_into(expr: &ast::NumExpr, bindings: &Bindings, res: &mut Vec<FluentKe
                     Term::Variable(name) => bindings.get(&name.key()).map(str::to_owned),
                 })
                 .collect();
-            if let Some(key) = args.and_then(|args| FluentKey::new(&term.function.text, &args).ok())
+            if let Some(key) =
+                args.and_then(|args| GroundAtom::checked(&term.function.text, &args).ok())
             {
                 if !res.contains(&key) {
                     res.push(key);

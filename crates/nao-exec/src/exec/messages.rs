@@ -10,7 +10,7 @@
 
 use std::collections::BTreeMap;
 
-use planner::trace::FluentKey;
+use planner::trace::GroundAtom;
 use serde::{Deserialize, Serialize};
 
 /// One `diagnostic_msgs/KeyValue`.
@@ -98,13 +98,13 @@ pub struct ActionFeedback {
     /// Attribute values sensed at dispatch, as ground fluents of the domain
     /// (e.g. `(dist_to wp2 wp1)` -> 24.6).
     #[serde(default)]
-    pub observed: BTreeMap<FluentKey, f64>,
+    pub observed: BTreeMap<GroundAtom, f64>,
     /// For a failure, the attributes that really caused it when the robot
     /// knows (a simulator or a true-model backend does; a real robot
     /// usually does not). Used only to score detection (Table 1), never to
     /// learn.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub causes: Vec<FluentKey>,
+    pub causes: Vec<GroundAtom>,
 }
 
 impl ActionFeedback {

@@ -26,7 +26,7 @@ use std::collections::BTreeSet;
 use std::time::{SystemTime, UNIX_EPOCH};
 
 use pddl_parse::ast::{self, Domain, Problem};
-use planner::trace::{Execution, ExecutionError, ExecutionId, FluentKey, Outcome};
+use planner::trace::{Execution, ExecutionError, ExecutionId, GroundAtom, Outcome};
 use planner::{Plan, PlanStep, Status};
 
 pub use messages::{ActionDispatch, ActionFeedback, FeedbackStatus, KeyValue};
@@ -401,7 +401,7 @@ pub fn parameter_key(name: &ast::Name) -> String {
 }
 
 /// The function names of a set of fluents.
-pub fn function_names(fluents: &[FluentKey]) -> BTreeSet<String> {
+pub fn function_names(fluents: &[GroundAtom]) -> BTreeSet<String> {
     fluents.iter().map(|it| it.name().to_owned()).collect()
 }
 

@@ -65,7 +65,7 @@ pub use apply::StepFailure;
 pub use constraints::{FailedConstraint, TrajectoryState};
 pub use eval::{eval_num_expr, holds, EvalError};
 pub use explain::FailedCondition;
-pub use state::{GroundAtom, State};
+pub use state::{is_pddl_name, GroundAtom, GroundAtomError, State};
 pub use temporal::{HappeningKind, DEFAULT_EPSILON};
 pub use world::{Bindings, World};
 
