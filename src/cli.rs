@@ -136,13 +136,23 @@ pub struct PlanArgs {
     /// Heuristic (default: hmrp, or what `--preset` says).
     #[arg(long, value_enum)]
     pub heuristic: Option<HeuristicArg>,
-    /// Weight of h in weighted A*.
-    #[arg(long, default_value_t = 2.0)]
-    pub weight: f64,
-    /// Use of helpful actions in greedy and weighted search (A* never prunes); given alone it
-    /// means one greedy search, like --heuristic [default: prune].
+    /// Weight of h in weighted A* (only with --search wastar) [default: 2].
+    #[arg(long)]
+    pub weight: Option<f64>,
+    /// Use of helpful actions in gbfs, lazy-gbfs (which never prunes: prune and dual-queue both
+    /// put helpful successors in a preferred list) and wastar; not with astar or auto. Given
+    /// alone it means one greedy search, like --heuristic [default: prune].
     #[arg(long, value_enum)]
     pub helpful: Option<HelpfulArg>,
+    /// Greedy search (gbfs) with hadd or hmrp: alternate between open lists ordered by the
+    /// propagation's goal cost and by the relaxed plan cost. Given alone it means one greedy
+    /// search.
+    #[arg(long)]
+    pub alternation: bool,
+    /// Greedy search (gbfs): add an open list ordered by width-1 novelty, popped in turn with
+    /// the others. Given alone it means one greedy search.
+    #[arg(long)]
+    pub novelty: bool,
     /// Order among open nodes with equal keys, in every engine [default: lifo].
     #[arg(long, value_enum)]
     pub tie_breaking: Option<TieBreakingArg>,

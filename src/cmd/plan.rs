@@ -7,7 +7,12 @@
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-use planner::{Config, GroundError, HelpfulMode, HeuristicKind, SearchKind, Status, TieBreaking};
+use clap::ValueEnum;
+
+use planner::{
+    AStar, Config, Engine, Greedy, GroundError, HelpfulMode, HeuristicKind, Lazy, Portfolio,
+    Status, TieBreaking, WeightedAStar,
+};
 
 use crate::cli::{
     FormatArg, HelpfulArg, HeuristicArg, PlanArgs, PresetArg, SearchArg, TieBreakingArg,
@@ -96,69 +101,10 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
 }
 
 fn config_from_args(args: &PlanArgs) -> Result<Config, CliError> {
-    let mut config = Config::default();
-    if let Some(preset) = args.preset {
-        // ENHSP's names: `sat-*` is greedy best-first with helpful actions,
-        // `opt-*` is A* with an admissible heuristic.
-        let (search, heuristic) = match preset {
-            PresetArg::SatHadd => (SearchKind::Gbfs, HeuristicKind::Hadd),
-            PresetArg::SatHmrp | PresetArg::SatHmrph => (SearchKind::Gbfs, HeuristicKind::Hmrp),
-            PresetArg::OptHmax => (SearchKind::Astar, HeuristicKind::Hmax),
-            PresetArg::OptBlind => (SearchKind::Astar, HeuristicKind::Blind),
-        };
-        config.search = search;
-        config.heuristic = heuristic;
-        if preset == PresetArg::SatHmrp {
-            config.helpful = HelpfulMode::Off;
-        }
-    }
-    if let Some(search) = args.search {
-        config.search = match search {
-            SearchArg::Auto => SearchKind::Auto,
-            SearchArg::Gbfs => SearchKind::Gbfs,
-            SearchArg::LazyGbfs => SearchKind::LazyGbfs,
-            SearchArg::Wastar => SearchKind::Wastar,
-            SearchArg::Astar => SearchKind::Astar,
-        };
-    }
-    if let Some(heuristic) = args.heuristic {
-        // The default portfolio picks its own heuristics; a heuristic
-        // asked for alone means one greedy search with it.
-        if args.search.is_none() && args.preset.is_none() {
-            config.search = SearchKind::Gbfs;
-        }
-        config.heuristic = match heuristic {
-            HeuristicArg::Blind => HeuristicKind::Blind,
-            HeuristicArg::Hmax => HeuristicKind::Hmax,
-            HeuristicArg::Hadd => HeuristicKind::Hadd,
-            HeuristicArg::Hmrp => HeuristicKind::Hmrp,
-        };
-    }
-    if let Some(helpful) = args.helpful {
-        // The portfolio sets helpful actions per phase, so asking for a
-        // mode means one greedy search with it.
-        if args.search.is_none() && args.preset.is_none() {
-            config.search = SearchKind::Gbfs;
-        }
-        config.helpful = match helpful {
-            HelpfulArg::Off => HelpfulMode::Off,
-            HelpfulArg::Prune => HelpfulMode::Prune,
-            HelpfulArg::DualQueue => HelpfulMode::DualQueue,
-        };
-    }
-    if let Some(tie_breaking) = args.tie_breaking {
-        config.tie_breaking = match tie_breaking {
-            TieBreakingArg::Lifo => TieBreaking::Lifo,
-            TieBreakingArg::Fifo => TieBreaking::Fifo,
-        };
-    }
-    if !(args.weight.is_finite() && args.weight >= 1.0) {
-        return Err(CliError::usage(format!(
-            "--weight must be a number >= 1, found {}",
-            args.weight
-        )));
-    }
-    config.weight = args.weight;
+    let mut config = Config {
+        engine: engine_from_args(args)?,
+        ..Config::default()
+    };
     if let Some(seconds) = args.timeout {
         if !(seconds.is_finite() && seconds > 0.0) {
             return Err(CliError::usage(format!(
@@ -186,4 +132,140 @@ fn config_from_args(args: &PlanArgs) -> Result<Config, CliError> {
     }
     config.epsilon = args.epsilon;
     Ok(config)
+}
+
+/// The engine the flags ask for. Each engine takes only its own options,
+/// so a flag it would not read is refused rather than ignored.
+fn engine_from_args(args: &PlanArgs) -> Result<Engine, CliError> {
+    // ENHSP's names: `sat-*` is greedy best-first with helpful actions,
+    // `opt-*` is A* with an admissible heuristic.
+    let preset = args.preset.map(|preset| match preset {
+        PresetArg::SatHadd => (SearchArg::Gbfs, HeuristicKind::Hadd, HelpfulMode::Prune),
+        PresetArg::SatHmrp => (SearchArg::Gbfs, HeuristicKind::Hmrp, HelpfulMode::Off),
+        PresetArg::SatHmrph => (SearchArg::Gbfs, HeuristicKind::Hmrp, HelpfulMode::Prune),
+        PresetArg::OptHmax => (SearchArg::Astar, HeuristicKind::Hmax, HelpfulMode::Prune),
+        PresetArg::OptBlind => (SearchArg::Astar, HeuristicKind::Blind, HelpfulMode::Prune),
+    });
+    // The default portfolio picks its own heuristics and helpful modes, so
+    // asking for one of those alone means one greedy search with it.
+    let wants_greedy =
+        args.heuristic.is_some() || args.helpful.is_some() || args.alternation || args.novelty;
+    let search = match (args.search, preset) {
+        (Some(search), _) => search,
+        (None, Some((search, _, _))) => search,
+        (None, None) if wants_greedy => SearchArg::Gbfs,
+        (None, None) => SearchArg::Auto,
+    };
+    let heuristic = match (args.heuristic, preset) {
+        (Some(heuristic), _) => match heuristic {
+            HeuristicArg::Blind => HeuristicKind::Blind,
+            HeuristicArg::Hmax => HeuristicKind::Hmax,
+            HeuristicArg::Hadd => HeuristicKind::Hadd,
+            HeuristicArg::Hmrp => HeuristicKind::Hmrp,
+        },
+        (None, Some((_, heuristic, _))) => heuristic,
+        (None, None) => HeuristicKind::Hmrp,
+    };
+    let helpful = match (args.helpful, preset) {
+        (Some(helpful), _) => match helpful {
+            HelpfulArg::Off => HelpfulMode::Off,
+            HelpfulArg::Prune => HelpfulMode::Prune,
+            HelpfulArg::DualQueue => HelpfulMode::DualQueue,
+        },
+        (None, Some((_, _, helpful))) => helpful,
+        (None, None) => HelpfulMode::Prune,
+    };
+    let tie_breaking = match args.tie_breaking {
+        Some(TieBreakingArg::Fifo) => TieBreaking::Fifo,
+        Some(TieBreakingArg::Lifo) | None => TieBreaking::Lifo,
+    };
+    if let Some(weight) = args.weight {
+        if !(weight.is_finite() && weight >= 1.0) {
+            return Err(CliError::usage(format!(
+                "--weight must be a number >= 1, found {weight}"
+            )));
+        }
+    }
+    let given = [
+        ("--heuristic", args.heuristic.is_some()),
+        ("--preset", args.preset.is_some()),
+        ("--helpful", args.helpful.is_some()),
+        ("--weight", args.weight.is_some()),
+        ("--alternation", args.alternation),
+        ("--novelty", args.novelty),
+    ];
+    let (engine, uses): (Engine, &[&str]) = match search {
+        SearchArg::Auto => (Engine::Auto(Portfolio { tie_breaking }), &[]),
+        SearchArg::Gbfs => (
+            Engine::Greedy(Greedy {
+                heuristic,
+                helpful,
+                alternation: args.alternation,
+                novelty: args.novelty,
+                tie_breaking,
+            }),
+            &[
+                "--heuristic",
+                "--preset",
+                "--helpful",
+                "--alternation",
+                "--novelty",
+            ],
+        ),
+        SearchArg::LazyGbfs => (
+            // Lazy search has a preferred list but never prunes: `prune`
+            // and `dual-queue` both mean that list.
+            Engine::Lazy(Lazy {
+                heuristic,
+                preferred: helpful != HelpfulMode::Off,
+                tie_breaking,
+            }),
+            &["--heuristic", "--preset", "--helpful"],
+        ),
+        SearchArg::Wastar => (
+            Engine::WeightedAStar(WeightedAStar {
+                w: args.weight.unwrap_or(2.0),
+                heuristic,
+                helpful,
+                tie_breaking,
+            }),
+            &["--heuristic", "--preset", "--helpful", "--weight"],
+        ),
+        SearchArg::Astar => (
+            Engine::AStar(AStar {
+                heuristic,
+                tie_breaking,
+            }),
+            &["--heuristic", "--preset"],
+        ),
+    };
+    if let Some((flag, _)) = given
+        .iter()
+        .find(|(flag, given)| *given && !uses.contains(flag))
+    {
+        let origin = match (args.search, args.preset) {
+            (Some(_), _) => String::new(),
+            (None, Some(preset)) => match preset.to_possible_value() {
+                Some(value) => format!(" (what '--preset {}' runs)", value.get_name()),
+                None => String::new(),
+            },
+            (None, None) => " (the default)".to_owned(),
+        };
+        return Err(CliError::usage(format!(
+            "the argument '{flag}' cannot be used with '--search {}'{origin}; {}",
+            engine.name(),
+            users(flag)
+        )));
+    }
+    Ok(engine)
+}
+
+/// Which engines read `flag`, for the message refusing it.
+fn users(flag: &str) -> &'static str {
+    match flag {
+        "--weight" => "only wastar uses it",
+        "--alternation" | "--novelty" => "only gbfs uses it",
+        "--helpful" => "gbfs, lazy-gbfs and wastar use it",
+        _ => "gbfs, lazy-gbfs, wastar and astar use it",
+    }
 }

@@ -4,12 +4,12 @@
 //! [`ground`] turns a parsed domain and problem into a [`Task`] with dense
 //! ids ([`FactId`], [`FluentId`], [`OpId`]); heuristics ([`heuristic`]) and
 //! search ([`search`]) only ever see the task. [`solve`] does both under a
-//! [`Config`] (engine, heuristic, limits, cancellation) and returns an
+//! [`Config`] (an [`Engine`] with its options, limits, cancellation) and returns an
 //! [`Outcome`] with a [`Status`] and [`Statistics`].
 //!
 //! ```
 //! use pddl_parse::{parse_domain, parse_problem, FileId};
-//! use planner::{solve, Config, HeuristicKind, SearchKind, Status};
+//! use planner::{solve, AStar, Config, Engine, HeuristicKind, Status};
 //!
 //! let domain = parse_domain(
 //!     "(define (domain counter) (:requirements :numeric-fluents)
@@ -23,8 +23,10 @@
 //!     FileId(1),
 //! );
 //! let config = Config {
-//!     search: SearchKind::Astar,
-//!     heuristic: HeuristicKind::Hmax,
+//!     engine: Engine::AStar(AStar {
+//!         heuristic: HeuristicKind::Hmax,
+//!         ..AStar::default()
+//!     }),
 //!     ..Config::default()
 //! };
 //! let outcome = solve(&domain.tree, &problem.tree, &config);
@@ -69,7 +71,7 @@ pub use heuristic::HeuristicKind;
 pub use numeric::Tolerance;
 pub use plan::{Plan, PlanStep};
 pub use search::{
-    solve, solve_task, Config, HelpfulMode, HeuristicCosts, Outcome, SearchKind, Statistics,
-    Status, TieBreaking,
+    solve, solve_task, AStar, Config, Engine, Greedy, HelpfulMode, HeuristicCosts, Lazy, Outcome,
+    Portfolio, Statistics, Status, TieBreaking, WeightedAStar,
 };
 pub use task::{FactId, FluentId, OpId, Task};

@@ -1,28 +1,39 @@
 //! Best-first search over the ground task, and the library entry point
 //! [`solve`].
 //!
-//! Engines: eager greedy best-first, lazy greedy best-first, weighted A*
-//! and A* (the last two reopen states reached more cheaply), and the
-//! default [`SearchKind::Auto`], a portfolio of searches interleaved in
-//! time slices (`portfolio`). Greedy search breaks ties on `h` by the lower
-//! `g`, then by [`TieBreaking`]; with [`Config::novelty`] it adds an open
-//! list ordered by width-1 novelty relative to `h` (`novelty`). Duplicate
-//! detection goes through the [`StateRegistry`](crate::state::StateRegistry).
-//! States whose heuristic value is infinite are pruned as dead ends; all
-//! heuristics here only report infinity when the relaxation proves the goal
-//! unreachable, so exhausting the open lists proves unsolvability.
+//! The search is built from parts, in Fast Downward's shape: open lists
+//! (`open_list`: a trait, a heap on a key, a preferred-only filter,
+//! round-robin alternation, lazy search's preferred split), evaluators
+//! (`evaluator`: the heuristic called once per state, the key functions
+//! greedy `h`, `g + w h` and `g + h`, novelty in `novelty`), and engines
+//! that assemble them. [`Config::engine`] picks one [`Engine`], and each
+//! variant carries only the options that engine reads, so a knob an
+//! engine would ignore cannot be set:
 //!
-//! Helpful actions: with [`HelpfulMode::Prune`], successors by helpful
-//! operators are generated first and the rest of an expanded state's
-//! successors are generated only when nothing preferred is left (so the
-//! search stays complete). [`HelpfulMode::DualQueue`] generates every
-//! successor and alternates between a preferred and a regular open list.
+//! | engine | loop | options |
+//! |---|---|---|
+//! | [`Greedy`] | eager (`eager`) | heuristic, helpful mode, alternation, novelty, tie-breaking |
+//! | [`Lazy`] | lazy (`lazy`) | heuristic, preferred list on or off, tie-breaking |
+//! | [`WeightedAStar`] | eager, reopening | `w`, heuristic, helpful mode, tie-breaking |
+//! | [`AStar`] | eager, reopening | heuristic, tie-breaking |
+//! | [`Portfolio`] | five of the above interleaved (`portfolio`) | tie-breaking |
+//!
+//! Greedy search breaks ties on `h` by the lower `g`, the reopening
+//! engines ties on `f` by `h`, and all of them then by [`TieBreaking`].
+//! Duplicate detection goes through the
+//! [`StateRegistry`](crate::state::StateRegistry). States whose heuristic
+//! value is infinite are pruned as dead ends; all heuristics here only
+//! report infinity when the relaxation proves the goal unreachable, so
+//! exhausting the open lists proves unsolvability.
 
 mod eager;
+mod evaluator;
 mod interleave;
 mod lazy;
 mod limits;
+mod node;
 mod novelty;
+mod open_list;
 mod portfolio;
 mod successors;
 
@@ -39,22 +50,177 @@ use std::time::{Duration, Instant};
 pub use limits::Limits;
 pub use successors::SuccessorGenerator;
 
-/// Which search engine.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
-pub enum SearchKind {
-    /// The default portfolio of searches interleaved in time slices (see
-    /// `portfolio`); the heuristic and helpful settings of the config are
-    /// replaced by each phase's own.
-    #[default]
-    Auto,
+/// Which search runs, with the options it reads.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Engine {
+    /// The default portfolio of searches interleaved in time slices; each
+    /// of them brings its own heuristic and helpful mode.
+    Auto(Portfolio),
     /// Eager greedy best-first search on `h`.
-    Gbfs,
+    Greedy(Greedy),
     /// Lazy greedy best-first search (successors evaluated when popped).
-    LazyGbfs,
-    /// Weighted A*: `f = g + weight * h`.
-    Wastar,
-    /// A*: `f = g + h`.
-    Astar,
+    Lazy(Lazy),
+    /// Weighted A*: `f = g + w h`, reopening.
+    WeightedAStar(WeightedAStar),
+    /// A*: `f = g + h`, reopening.
+    AStar(AStar),
+}
+
+impl Default for Engine {
+    fn default() -> Engine {
+        Engine::Auto(Portfolio::default())
+    }
+}
+
+impl Engine {
+    /// The engine's short name, as the command line spells it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Engine::Auto(_) => "auto",
+            Engine::Greedy(_) => "gbfs",
+            Engine::Lazy(_) => "lazy-gbfs",
+            Engine::WeightedAStar(_) => "wastar",
+            Engine::AStar(_) => "astar",
+        }
+    }
+
+    /// The heuristic it searches with (`None` for the portfolio, whose
+    /// searches pick their own).
+    pub fn heuristic(&self) -> Option<HeuristicKind> {
+        match self {
+            Engine::Auto(_) => None,
+            Engine::Greedy(it) => Some(it.heuristic),
+            Engine::Lazy(it) => Some(it.heuristic),
+            Engine::WeightedAStar(it) => Some(it.heuristic),
+            Engine::AStar(it) => Some(it.heuristic),
+        }
+    }
+
+    /// Whether its plans are optimal: A* with an admissible heuristic.
+    pub fn is_optimal(&self) -> bool {
+        matches!(self, Engine::AStar(it) if it.heuristic.is_admissible())
+    }
+
+    pub(crate) fn search(
+        &self,
+        task: &Task,
+        costs: HeuristicCosts,
+        limits: &Limits,
+        statistics: &mut Statistics,
+    ) -> SearchResult {
+        match self {
+            Engine::Auto(it) => it.search(task, costs, limits, statistics),
+            Engine::Greedy(it) => it.search(task, costs, limits, statistics),
+            Engine::Lazy(it) => it.search(task, costs, limits, statistics),
+            Engine::WeightedAStar(it) => it.search(task, costs, limits, statistics),
+            Engine::AStar(it) => it.search(task, costs, limits, statistics),
+        }
+    }
+}
+
+/// Options of the default portfolio (see `portfolio`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct Portfolio {
+    /// Tie-breaking in every search of the portfolio.
+    pub tie_breaking: TieBreaking,
+}
+
+/// Options of eager greedy best-first search.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Greedy {
+    /// Heuristic.
+    pub heuristic: HeuristicKind,
+    /// Use of helpful actions (`Blind` has none: then always off).
+    pub helpful: HelpfulMode,
+    /// With `Hadd` or `Hmrp`: alternate between an open list ordered by
+    /// the propagation's goal cost and one ordered by the relaxed plan
+    /// cost (both come from the same propagation, so this costs no extra
+    /// evaluation; with `Hmrp` the goal cost is max-based). The other
+    /// heuristics have one value only, and one list.
+    pub alternation: bool,
+    /// Add an open list ordered by (novelty, h) (see `novelty`), popped in
+    /// turn with the others.
+    pub novelty: bool,
+    /// Order among equal keys.
+    pub tie_breaking: TieBreaking,
+}
+
+impl Default for Greedy {
+    fn default() -> Greedy {
+        Greedy {
+            heuristic: HeuristicKind::Hmrp,
+            helpful: HelpfulMode::Prune,
+            alternation: false,
+            novelty: false,
+            tie_breaking: TieBreaking::Lifo,
+        }
+    }
+}
+
+/// Options of lazy greedy best-first search.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Lazy {
+    /// Heuristic.
+    pub heuristic: HeuristicKind,
+    /// Put the successors by helpful operators into a preferred list,
+    /// popped in turn with the regular one (lazy search never prunes;
+    /// `Blind` has no helpful operators: then off).
+    pub preferred: bool,
+    /// Order among equal keys.
+    pub tie_breaking: TieBreaking,
+}
+
+impl Default for Lazy {
+    fn default() -> Lazy {
+        Lazy {
+            heuristic: HeuristicKind::Hmrp,
+            preferred: true,
+            tie_breaking: TieBreaking::Lifo,
+        }
+    }
+}
+
+/// Options of weighted A*.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WeightedAStar {
+    /// The weight of `h` (negative counts as 0).
+    pub w: f64,
+    /// Heuristic.
+    pub heuristic: HeuristicKind,
+    /// Use of helpful actions (`Blind` has none: then always off).
+    pub helpful: HelpfulMode,
+    /// Order among equal keys.
+    pub tie_breaking: TieBreaking,
+}
+
+impl Default for WeightedAStar {
+    fn default() -> WeightedAStar {
+        WeightedAStar {
+            w: 2.0,
+            heuristic: HeuristicKind::Hmrp,
+            helpful: HelpfulMode::Prune,
+            tie_breaking: TieBreaking::Lifo,
+        }
+    }
+}
+
+/// Options of A* (which never prunes by helpful actions).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct AStar {
+    /// Heuristic (optimal plans need an admissible one and
+    /// [`HeuristicCosts::Actual`] or `Auto`).
+    pub heuristic: HeuristicKind,
+    /// Order among equal keys.
+    pub tie_breaking: TieBreaking,
+}
+
+impl Default for AStar {
+    fn default() -> AStar {
+        AStar {
+            heuristic: HeuristicKind::Hmrp,
+            tie_breaking: TieBreaking::Lifo,
+        }
+    }
 }
 
 /// How helpful actions are used.
@@ -93,12 +259,11 @@ pub enum HeuristicCosts {
 }
 
 impl HeuristicCosts {
-    pub(crate) fn unit_for(self, search: SearchKind) -> bool {
+    /// Whether the heuristic of a greedy (or else a cost-aware) search
+    /// counts every action as 1.
+    pub(crate) fn unit_for(self, greedy: bool) -> bool {
         match self {
-            HeuristicCosts::Auto => matches!(
-                search,
-                SearchKind::Auto | SearchKind::Gbfs | SearchKind::LazyGbfs
-            ),
+            HeuristicCosts::Auto => greedy,
             HeuristicCosts::Actual => false,
             HeuristicCosts::Unit => true,
         }
@@ -108,24 +273,8 @@ impl HeuristicCosts {
 /// Planner configuration.
 #[derive(Clone, Debug)]
 pub struct Config {
-    /// Search engine.
-    pub search: SearchKind,
-    /// Heuristic.
-    pub heuristic: HeuristicKind,
-    /// Weight of `h` for [`SearchKind::Wastar`].
-    pub weight: f64,
-    /// Use of helpful actions (ignored by A*, which never prunes).
-    pub helpful: HelpfulMode,
-    /// Tie-breaking among equal keys.
-    pub tie_breaking: TieBreaking,
-    /// Greedy search with `Hadd` or `Hmrp`: alternate between an open list
-    /// ordered by the propagation's goal cost and one ordered by the
-    /// relaxed plan cost (both come from the same propagation, so this
-    /// costs no extra evaluation; with `Hmrp` the goal cost is max-based).
-    pub alternation: bool,
-    /// Greedy search: add an open list ordered by (novelty, h) (see
-    /// `novelty`), popped in turn with the others.
-    pub novelty: bool,
+    /// Search engine and its options.
+    pub engine: Engine,
     /// Action costs used inside the heuristic (A* with an admissible
     /// heuristic needs [`HeuristicCosts::Actual`] or `Auto` to stay optimal).
     pub heuristic_costs: HeuristicCosts,
@@ -148,14 +297,8 @@ pub struct Config {
 impl Default for Config {
     fn default() -> Config {
         Config {
-            search: SearchKind::Auto,
-            heuristic: HeuristicKind::Hmrp,
-            weight: 2.0,
-            helpful: HelpfulMode::Prune,
-            tie_breaking: TieBreaking::Lifo,
+            engine: Engine::default(),
             heuristic_costs: HeuristicCosts::Auto,
-            alternation: false,
-            novelty: false,
             timeout: None,
             memory_limit: None,
             memory_probe: None,
@@ -267,11 +410,9 @@ pub fn solve_task(task: &Task, config: &Config, limits: &Limits) -> Outcome {
         n_fluents: task.n_fluents(),
         ..Statistics::default()
     };
-    let result = match config.search {
-        SearchKind::LazyGbfs => lazy::search(task, config, limits, &mut statistics),
-        SearchKind::Auto => portfolio::search(task, config, limits, &mut statistics),
-        _ => eager::search(task, config, limits, &mut statistics),
-    };
+    let result = config
+        .engine
+        .search(task, config.heuristic_costs, limits, &mut statistics);
     statistics.search_time = search_start.elapsed();
     let status = match result {
         SearchResult::Plan(ops) => solved(task, &ops, config.epsilon),

@@ -1,5 +1,5 @@
-//! The default engine, [`SearchKind::Auto`](super::SearchKind::Auto):
-//! configurations that complement each other, interleaved in time slices
+//! The default engine, [`Engine::Auto`](super::Engine::Auto): engines
+//! configured to complement each other, interleaved in time slices
 //! (`interleave`) so each resumes where it paused instead of restarting:
 //!
 //! 1. GBFS, `hmrp`, helpful-action pruning: fast on most tasks, with the
@@ -26,7 +26,10 @@
 //! whose growth crosses it stops and frees its data for the others.
 
 use super::interleave::{Gate, Progress, Turn};
-use super::{eager, Config, HelpfulMode, Limits, SearchKind, SearchResult, Statistics, Status};
+use super::{
+    Engine, Greedy, HelpfulMode, HeuristicCosts, Limits, Portfolio, SearchResult, Statistics,
+    Status, TieBreaking, WeightedAStar,
+};
 use crate::heuristic::HeuristicKind;
 use crate::task::Task;
 use std::sync::mpsc;
@@ -49,115 +52,114 @@ pub const HEAD_START: Duration = Duration::from_millis(1000);
 /// The weight of the weighted-A* phase.
 const WASTAR_WEIGHT: f64 = 3.0;
 
+/// Number of phases.
+const N_PHASES: usize = 5;
+
 struct Phase {
-    search: SearchKind,
-    heuristic: HeuristicKind,
-    helpful: HelpfulMode,
-    novelty: bool,
+    engine: Engine,
     /// Relative share of the time.
     weight: u32,
 }
 
-const PHASES: [Phase; 5] = [
-    Phase {
-        search: SearchKind::Gbfs,
-        heuristic: HeuristicKind::Hmrp,
-        helpful: HelpfulMode::Prune,
-        novelty: false,
-        weight: 3,
-    },
-    Phase {
-        search: SearchKind::Gbfs,
-        heuristic: HeuristicKind::Hadd,
-        helpful: HelpfulMode::Prune,
-        novelty: true,
-        weight: 2,
-    },
-    Phase {
-        search: SearchKind::Gbfs,
-        heuristic: HeuristicKind::Hmrp,
-        helpful: HelpfulMode::DualQueue,
-        novelty: true,
-        weight: 2,
-    },
-    Phase {
-        search: SearchKind::Wastar,
-        heuristic: HeuristicKind::Hadd,
-        helpful: HelpfulMode::Prune,
-        novelty: false,
-        weight: 1,
-    },
-    Phase {
-        search: SearchKind::Gbfs,
-        heuristic: HeuristicKind::Hadd,
-        helpful: HelpfulMode::Off,
-        novelty: true,
-        weight: 2,
-    },
-];
+/// The phases, in turn order.
+fn phases(tie_breaking: TieBreaking) -> [Phase; N_PHASES] {
+    let greedy = |heuristic, helpful, novelty| {
+        Engine::Greedy(Greedy {
+            heuristic,
+            helpful,
+            alternation: false,
+            novelty,
+            tie_breaking,
+        })
+    };
+    [
+        Phase {
+            engine: greedy(HeuristicKind::Hmrp, HelpfulMode::Prune, false),
+            weight: 3,
+        },
+        Phase {
+            engine: greedy(HeuristicKind::Hadd, HelpfulMode::Prune, true),
+            weight: 2,
+        },
+        Phase {
+            engine: greedy(HeuristicKind::Hmrp, HelpfulMode::DualQueue, true),
+            weight: 2,
+        },
+        Phase {
+            engine: Engine::WeightedAStar(WeightedAStar {
+                w: WASTAR_WEIGHT,
+                heuristic: HeuristicKind::Hadd,
+                helpful: HelpfulMode::Prune,
+                tie_breaking,
+            }),
+            weight: 1,
+        },
+        Phase {
+            engine: greedy(HeuristicKind::Hadd, HelpfulMode::Off, true),
+            weight: 2,
+        },
+    ]
+}
 
-pub(crate) fn search(
-    task: &Task,
-    config: &Config,
-    limits: &Limits,
-    statistics: &mut Statistics,
-) -> SearchResult {
-    let gate = Arc::new(Gate::default());
-    let progress: Vec<Arc<Progress>> = PHASES.iter().map(|_| Arc::new(Progress::new())).collect();
-    let (done_tx, done_rx) = mpsc::channel::<(usize, SearchResult, Statistics)>();
-    std::thread::scope(|scope| {
-        for (idx, phase) in PHASES.iter().enumerate() {
-            let phase_config = Config {
-                search: phase.search,
-                weight: WASTAR_WEIGHT,
-                heuristic: phase.heuristic,
-                helpful: phase.helpful,
-                novelty: phase.novelty,
-                ..config.clone()
-            };
-            let phase_limits =
-                limits.taking_turns(Turn::new(gate.clone(), idx, progress[idx].clone()));
-            let done_tx = done_tx.clone();
-            scope.spawn(move || {
-                let mut phase_statistics = Statistics::default();
-                // Wait for the first turn before building anything.
-                let result = match phase_limits.check(0) {
-                    Some(status) => SearchResult::Stopped(status),
-                    None => {
-                        eager::search(task, &phase_config, &phase_limits, &mut phase_statistics)
-                    }
-                };
-                phase_limits.release();
-                // The scheduler may be gone already; nothing to tell then.
-                let _ = done_tx.send((idx, result, phase_statistics));
-            });
-        }
-        let result = schedule(&gate, &progress, &done_rx, limits, statistics);
-        gate.stop();
-        // Count the work of the searches stopped now, too.
-        drop(done_tx);
-        for (_, _, phase_statistics) in done_rx.iter() {
-            add(statistics, &phase_statistics);
-        }
-        result
-    })
+impl Portfolio {
+    pub(crate) fn search(
+        &self,
+        task: &Task,
+        costs: HeuristicCosts,
+        limits: &Limits,
+        statistics: &mut Statistics,
+    ) -> SearchResult {
+        let phases = phases(self.tie_breaking);
+        let gate = Arc::new(Gate::default());
+        let progress: Vec<Arc<Progress>> =
+            phases.iter().map(|_| Arc::new(Progress::new())).collect();
+        let (done_tx, done_rx) = mpsc::channel::<(usize, SearchResult, Statistics)>();
+        std::thread::scope(|scope| {
+            for (idx, phase) in phases.iter().enumerate() {
+                let engine = phase.engine;
+                let phase_limits =
+                    limits.taking_turns(Turn::new(gate.clone(), idx, progress[idx].clone()));
+                let done_tx = done_tx.clone();
+                scope.spawn(move || {
+                    let mut phase_statistics = Statistics::default();
+                    // Wait for the first turn before building anything.
+                    let result = match phase_limits.check(0) {
+                        Some(status) => SearchResult::Stopped(status),
+                        None => engine.search(task, costs, &phase_limits, &mut phase_statistics),
+                    };
+                    phase_limits.release();
+                    // The scheduler may be gone already; nothing to tell then.
+                    let _ = done_tx.send((idx, result, phase_statistics));
+                });
+            }
+            let result = schedule(&phases, &gate, &progress, &done_rx, limits, statistics);
+            gate.stop();
+            // Count the work of the searches stopped now, too.
+            drop(done_tx);
+            for (_, _, phase_statistics) in done_rx.iter() {
+                add(statistics, &phase_statistics);
+            }
+            result
+        })
+    }
 }
 
 /// Hands out turns until one search answers, all give up, or the run's
 /// own limits end it.
 fn schedule(
+    phases: &[Phase; N_PHASES],
     gate: &Gate,
     progress: &[Arc<Progress>],
     done: &mpsc::Receiver<(usize, SearchResult, Statistics)>,
     limits: &Limits,
     statistics: &mut Statistics,
 ) -> SearchResult {
-    let mut alive = [true; PHASES.len()];
+    let mut alive = [true; N_PHASES];
     let mut last_failure = Status::Timeout;
     let mut first_turn = true;
-    let mut boost = [0u32; PHASES.len()];
+    let mut boost = [0u32; N_PHASES];
     loop {
-        for (idx, phase) in PHASES.iter().enumerate() {
+        for (idx, phase) in phases.iter().enumerate() {
             if !alive[idx] {
                 continue;
             }

@@ -4,7 +4,7 @@
 //! never planned, and the temporal operators are refused.
 
 use crate::support::{parse, workspace_root};
-use planner::{ground, solve, Config, GroundError, HeuristicKind, SearchKind, Status};
+use planner::{ground, solve, AStar, Config, Engine, GroundError, HeuristicKind, Status};
 
 fn patrol_domain() -> String {
     std::fs::read_to_string(workspace_root().join("corpus/patrol/domain.pddl")).expect("corpus")
@@ -28,8 +28,10 @@ fn grounded(domain: &str, problem: &str) -> planner::Task {
 fn optimum(domain: &str, problem: &str) -> Option<usize> {
     let (domain, problem) = parse(domain, problem);
     let config = Config {
-        search: SearchKind::Astar,
-        heuristic: HeuristicKind::Hmax,
+        engine: Engine::AStar(AStar {
+            heuristic: HeuristicKind::Hmax,
+            ..AStar::default()
+        }),
         ..Config::default()
     };
     match solve(&domain, &problem, &config).status {

@@ -4,9 +4,9 @@
 //! A* must hit the optimum; a task no sequential schedule solves is
 //! refused as needing concurrency, never called unsolvable.
 
-use crate::support::{configs, corpus_problems};
+use crate::support::{configs, corpus_problems, label};
 use pddl_parse::{parse_domain, parse_problem, FileId};
-use planner::{solve, SearchKind, Status};
+use planner::{solve, Status};
 use std::time::Duration;
 
 enum Expected {
@@ -49,12 +49,7 @@ fn every_pair_on_the_corpus() {
             let expected = expected(&problem_text);
             for mut config in configs() {
                 config.timeout = Some(Duration::from_secs(20));
-                let label = format!(
-                    "{} {:?}/{:?}",
-                    problem_path.display(),
-                    config.search,
-                    config.heuristic
-                );
+                let label = format!("{} {}", problem_path.display(), label(&config));
                 let outcome = solve(&domain.tree, &problem.tree, &config);
                 match (&outcome.status, &expected) {
                     (
@@ -72,9 +67,7 @@ fn every_pair_on_the_corpus() {
                             "{label}: planner says {cost}, validator {validated}"
                         );
                         if let Expected::Optimal(optimal) = expected {
-                            let optimal_pair = config.search == SearchKind::Astar
-                                && config.heuristic.is_admissible();
-                            if optimal_pair {
+                            if config.engine.is_optimal() {
                                 assert!(
                                     (validated - optimal).abs() < 1e-6,
                                     "{label}: cost {validated}, optimum {optimal}"
@@ -92,7 +85,7 @@ fn every_pair_on_the_corpus() {
                     // Exhaustive search on a large unsolvable space may time
                     // out; anything else is a failure.
                     (Status::Timeout, Expected::Unsolvable)
-                        if config.heuristic == planner::HeuristicKind::Blind => {}
+                        if config.engine.heuristic() == Some(planner::HeuristicKind::Blind) => {}
                     (status, _) => panic!("{label}: unexpected {status:?}"),
                 }
                 n_checked += 1;

@@ -1,7 +1,7 @@
 //! The search stops cleanly on cancellation and on the memory limit.
 
 use crate::support::parse;
-use planner::{solve, Config, HeuristicKind, SearchKind, Status};
+use planner::{solve, AStar, Config, Engine, HeuristicKind, Portfolio, Status};
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
@@ -20,8 +20,10 @@ const FAR: &str = r#"
 
 fn blind_astar() -> Config {
     Config {
-        search: SearchKind::Astar,
-        heuristic: HeuristicKind::Blind,
+        engine: Engine::AStar(AStar {
+            heuristic: HeuristicKind::Blind,
+            ..AStar::default()
+        }),
         ..Config::default()
     }
 }
@@ -52,7 +54,7 @@ fn the_memory_limit_stops_the_search() {
 fn a_set_cancel_flag_stops_the_interleaved_portfolio() {
     let (domain, problem) = parse(DOMAIN, FAR);
     let config = Config {
-        search: SearchKind::Auto,
+        engine: Engine::Auto(Portfolio::default()),
         cancel: Some(Arc::new(AtomicBool::new(true))),
         ..Config::default()
     };
@@ -63,7 +65,7 @@ fn a_set_cancel_flag_stops_the_interleaved_portfolio() {
 fn the_portfolio_stops_at_the_memory_limit_once_every_search_hit_it() {
     let (domain, problem) = parse(DOMAIN, FAR);
     let config = Config {
-        search: SearchKind::Auto,
+        engine: Engine::Auto(Portfolio::default()),
         memory_limit: Some(1),
         ..Config::default()
     };

@@ -1,7 +1,7 @@
 //! Small problems with known optimal costs, solved by every (search,
 //! heuristic) pair; plans are replayed on the ground task.
 
-use crate::support::{configs, parse};
+use crate::support::{configs, label, parse};
 use planner::replay::replay;
 use planner::{ground, solve, Status};
 
@@ -192,15 +192,13 @@ fn every_pair_on_every_case() {
         let task = ground(&domain, &problem).expect("grounds");
         for config in configs() {
             let outcome = solve(&domain, &problem, &config);
-            let label = format!("{} {:?}/{:?}", case.name, config.search, config.heuristic);
+            let label = format!("{} {}", case.name, label(&config));
             match (&outcome.status, case.optimal) {
                 (Status::Solved { plan, cost }, Some(optimal)) => {
                     let (_, replayed) =
                         replay(&task, plan).unwrap_or_else(|e| panic!("{label}: {e}"));
                     assert_eq!(replayed, cost.into_inner(), "{label}");
-                    let optimal_pair = config.search == planner::SearchKind::Astar
-                        && config.heuristic.is_admissible();
-                    if optimal_pair {
+                    if config.engine.is_optimal() {
                         assert_eq!(cost.into_inner(), optimal, "{label}");
                     } else {
                         assert!(cost.into_inner() >= optimal, "{label}");

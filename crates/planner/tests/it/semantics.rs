@@ -117,8 +117,10 @@ fn three_increases_of_a_tenth_reach_three_tenths() {
         let problem = format!("(define (problem t) (:domain t) (:init (= (x) 0)) (:goal {goal}))");
         let (domain, problem) = parse(domain, &problem);
         let config = planner::Config {
-            search: planner::SearchKind::Astar,
-            heuristic: planner::HeuristicKind::Blind,
+            engine: planner::Engine::AStar(planner::AStar {
+                heuristic: planner::HeuristicKind::Blind,
+                ..planner::AStar::default()
+            }),
             ..planner::Config::default()
         };
         let outcome = planner::solve(&domain, &problem, &config);

@@ -1,7 +1,7 @@
-//! Parsing helpers and the (search, heuristic) grid.
+//! Parsing helpers and the (engine, heuristic) grid.
 
 use pddl_parse::{ast, parse_domain, parse_problem, FileId};
-use planner::{Config, HeuristicKind, SearchKind};
+use planner::{AStar, Config, Engine, Greedy, HeuristicKind, Lazy, Portfolio, WeightedAStar};
 use std::path::PathBuf;
 
 pub fn parse(domain: &str, problem: &str) -> (ast::Domain, ast::Problem) {
@@ -12,14 +12,6 @@ pub fn parse(domain: &str, problem: &str) -> (ast::Domain, ast::Problem) {
     (domain.tree, problem.tree)
 }
 
-pub const SEARCHES: [SearchKind; 5] = [
-    SearchKind::Auto,
-    SearchKind::Gbfs,
-    SearchKind::LazyGbfs,
-    SearchKind::Wastar,
-    SearchKind::Astar,
-];
-
 pub const HEURISTICS: [HeuristicKind; 4] = [
     HeuristicKind::Blind,
     HeuristicKind::Hmax,
@@ -27,13 +19,45 @@ pub const HEURISTICS: [HeuristicKind; 4] = [
     HeuristicKind::Hmrp,
 ];
 
+/// Every engine with its default options: the portfolio, and each of the
+/// others with every heuristic.
+pub fn engines() -> Vec<Engine> {
+    let mut res = vec![Engine::Auto(Portfolio::default())];
+    for heuristic in HEURISTICS {
+        res.extend([
+            Engine::Greedy(Greedy {
+                heuristic,
+                ..Greedy::default()
+            }),
+            Engine::Lazy(Lazy {
+                heuristic,
+                ..Lazy::default()
+            }),
+            Engine::WeightedAStar(WeightedAStar {
+                heuristic,
+                ..WeightedAStar::default()
+            }),
+            Engine::AStar(AStar {
+                heuristic,
+                ..AStar::default()
+            }),
+        ]);
+    }
+    res
+}
+
+/// `gbfs/Hmrp`, or `auto`.
+pub fn label(config: &Config) -> String {
+    match config.engine.heuristic() {
+        Some(heuristic) => format!("{}/{heuristic:?}", config.engine.name()),
+        None => config.engine.name().to_owned(),
+    }
+}
+
 pub fn configs() -> impl Iterator<Item = Config> {
-    SEARCHES.into_iter().flat_map(|search| {
-        HEURISTICS.into_iter().map(move |heuristic| Config {
-            search,
-            heuristic,
-            ..Config::default()
-        })
+    engines().into_iter().map(|engine| Config {
+        engine,
+        ..Config::default()
     })
 }
 
