@@ -240,3 +240,118 @@ fn assigning_a_fluent_twice_is_an_input_error() {
     );
     assert!(res.stderr.contains("domain.pddl:4:3"), "{}", res.stderr);
 }
+
+/// `flags -> exit code, then the last stderr line` for each flag set, on
+/// a small task.
+fn verdicts(flag_sets: &[&[&str]]) -> String {
+    let mut res = String::new();
+    for flags in flag_sets {
+        let mut args = vec!["plan", "corpus/jugs/domain.pddl", "corpus/jugs/p03.pddl"];
+        args.extend(*flags);
+        let run = run(&args);
+        let last_line = run.stderr.lines().last().unwrap_or("");
+        let label = if flags.is_empty() {
+            "(no flags)".to_owned()
+        } else {
+            flags.join(" ")
+        };
+        res.push_str(&format!("{label} -> {}: {last_line}\n", run.code));
+    }
+    res
+}
+
+#[test]
+fn a_flag_the_engine_does_not_use_is_a_usage_error() {
+    let res = verdicts(&[
+        &["--search", "astar", "--novelty"],
+        &["--search", "astar", "--helpful", "prune"],
+        &["--weight", "3"],
+        &["--search", "gbfs", "--weight", "3"],
+        &["--search", "lazy-gbfs", "--alternation"],
+        &["--search", "wastar", "--novelty"],
+        &["--search", "auto", "--heuristic", "hadd"],
+        &["--preset", "opt-hmax", "--helpful", "off"],
+        &["--preset", "sat-hadd", "--search", "auto"],
+    ]);
+    insta::assert_snapshot!(res, @r"
+    --search astar --novelty -> 2: error: the argument '--novelty' cannot be used with '--search astar'; only gbfs uses it
+    --search astar --helpful prune -> 2: error: the argument '--helpful' cannot be used with '--search astar'; gbfs, lazy-gbfs and wastar use it
+    --weight 3 -> 2: error: the argument '--weight' cannot be used with '--search auto' (the default); only wastar uses it
+    --search gbfs --weight 3 -> 2: error: the argument '--weight' cannot be used with '--search gbfs'; only wastar uses it
+    --search lazy-gbfs --alternation -> 2: error: the argument '--alternation' cannot be used with '--search lazy-gbfs'; only gbfs uses it
+    --search wastar --novelty -> 2: error: the argument '--novelty' cannot be used with '--search wastar'; only gbfs uses it
+    --search auto --heuristic hadd -> 2: error: the argument '--heuristic' cannot be used with '--search auto'; gbfs, lazy-gbfs, wastar and astar use it
+    --preset opt-hmax --helpful off -> 2: error: the argument '--helpful' cannot be used with '--search astar' (what '--preset opt-hmax' runs); gbfs, lazy-gbfs and wastar use it
+    --preset sat-hadd --search auto -> 2: error: the argument '--preset' cannot be used with '--search auto'; gbfs, lazy-gbfs, wastar and astar use it
+    ");
+}
+
+#[test]
+fn every_flag_an_engine_uses_is_accepted() {
+    let res = verdicts(&[
+        &[],
+        &["--search", "auto", "--tie-breaking", "fifo"],
+        &["--heuristic", "hadd"],
+        &["--novelty"],
+        &[
+            "--search",
+            "gbfs",
+            "--heuristic",
+            "hadd",
+            "--helpful",
+            "dual-queue",
+            "--alternation",
+            "--novelty",
+            "--tie-breaking",
+            "fifo",
+        ],
+        &[
+            "--search",
+            "lazy-gbfs",
+            "--heuristic",
+            "hadd",
+            "--helpful",
+            "prune",
+        ],
+        &["--search", "lazy-gbfs", "--helpful", "dual-queue"],
+        &["--search", "lazy-gbfs", "--helpful", "off"],
+        &["--search", "wastar"],
+        &[
+            "--search",
+            "wastar",
+            "--weight",
+            "3",
+            "--heuristic",
+            "hadd",
+            "--helpful",
+            "dual-queue",
+        ],
+        &[
+            "--search",
+            "astar",
+            "--heuristic",
+            "hmax",
+            "--tie-breaking",
+            "fifo",
+        ],
+        &["--preset", "opt-hmax"],
+        &[
+            "--preset", "sat-hmrp", "--search", "wastar", "--weight", "1",
+        ],
+    ]);
+    insta::assert_snapshot!(res, @r"
+    (no flags) -> 0: ; plan length 7, cost 7
+    --search auto --tie-breaking fifo -> 0: ; plan length 7, cost 7
+    --heuristic hadd -> 0: ; plan length 7, cost 7
+    --novelty -> 0: ; plan length 7, cost 7
+    --search gbfs --heuristic hadd --helpful dual-queue --alternation --novelty --tie-breaking fifo -> 0: ; plan length 7, cost 7
+    --search lazy-gbfs --heuristic hadd --helpful prune -> 0: ; plan length 11, cost 11
+    --search lazy-gbfs --helpful dual-queue -> 0: ; plan length 7, cost 7
+    --search lazy-gbfs --helpful off -> 0: ; plan length 7, cost 7
+    --search wastar -> 0: ; plan length 7, cost 7
+    --search wastar --weight 3 --heuristic hadd --helpful dual-queue -> 0: ; plan length 7, cost 7
+    --search astar --heuristic hmax --tie-breaking fifo -> 0: ; plan length 7, cost 7
+    --preset opt-hmax -> 0: ; plan length 7, cost 7
+    --preset sat-hmrp --search wastar --weight 1 -> 0: ; plan length 7, cost 7
+    ");
+}
