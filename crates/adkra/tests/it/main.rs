@@ -44,7 +44,7 @@ pub fn grip_line(distance: f64, angle: f64, outcome: &str) -> String {
 }
 
 /// The collective detector and the paper learner with the NAO experiment's
-/// noise margins (nao-exec `nao_noise_margins`): 2 cm on the distance,
+/// noise margins (`experiment::kitchen`'s `nao_noise_margins`): 2 cm on the distance,
 /// 0.2 deg on the angle.
 pub fn noisy_kitchen_config() -> adkra::Config {
     let mut config = adkra::Config {
