@@ -289,16 +289,7 @@ impl Adkra {
             .get(&ground.target)
             .cloned()
             .unwrap_or_default();
-        let mut problem = BoundProblem {
-            kind,
-            outlier: anomaly.value,
-            td: column,
-            earlier_failures: &earlier,
-            learning_rate: self.config.learning_rate_of(&attribute),
-            resolution: self.config.resolution_of(&attribute),
-            margin: self.config.margin_of(&attribute),
-            noise: 0.0,
-        };
+        let mut problem = self.bound_problem(point, &attribute, &earlier, 0.0);
         let learner = self.config.learner;
         let noise = self.noise_margin(point.table, anomaly.attribute);
         // Rule "execution margin": the planner compares the planned value
@@ -363,6 +354,27 @@ impl Adkra {
         })
     }
 
+    /// Algorithm 3's input for the point's bound: the attribute's TD column
+    /// and the config's learning rate, resolution and margin.
+    fn bound_problem<'a>(
+        &self,
+        point: &'a PointFailure<'_>,
+        attribute: &str,
+        earlier: &'a [f64],
+        noise: f64,
+    ) -> BoundProblem<'a> {
+        BoundProblem {
+            kind: point.kind,
+            outlier: point.anomaly.value,
+            td: &point.column,
+            earlier_failures: earlier,
+            learning_rate: self.config.learning_rate_of(attribute),
+            resolution: self.config.resolution_of(attribute),
+            margin: self.config.margin_of(attribute),
+            noise,
+        }
+    }
+
     /// Algorithm 4 for a learned bound: a temporary refinement, or one
     /// rejected outright (and a revert) when the learner's acceptance test
     /// fails.
@@ -385,16 +397,7 @@ impl Adkra {
         let constraint = &table.constraints[point.constraint_idx];
         let attribute = table.attribute_names[anomaly.attribute.0].clone();
         let learner = self.config.learner;
-        let problem = BoundProblem {
-            kind,
-            outlier: anomaly.value,
-            td: &point.column,
-            earlier_failures: &earlier,
-            learning_rate: self.config.learning_rate_of(&attribute),
-            resolution: self.config.resolution_of(&attribute),
-            margin: self.config.margin_of(&attribute),
-            noise: problem_noise,
-        };
+        let problem = self.bound_problem(point, &attribute, &earlier, problem_noise);
         let new_handle = ground.handle_value + (learned.value - ground.bound_value);
         let mut report = RefinementReport {
             execution: execution.id.map(|it| it.0),
