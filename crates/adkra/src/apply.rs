@@ -138,7 +138,7 @@ impl NewPrecondition {
     }
 
     /// Whether the conjunct needs `:disjunctive-preconditions`.
-    pub fn is_disjunctive(&self) -> bool {
+    pub(crate) fn is_disjunctive(&self) -> bool {
         self.range.is_some()
     }
 }
@@ -165,7 +165,7 @@ pub enum ApplyError {
 // AST edits
 
 /// Sets a bound in the ASTs.
-pub fn set_bound(
+pub(crate) fn set_bound(
     domain: &mut ast::Domain,
     problem: &mut ast::Problem,
     target: &BoundTarget,
@@ -414,7 +414,7 @@ struct Patch {
 /// those are inserted first, on lines of their own after the last declaration
 /// with its indentation, and the domain is parsed again before editing.
 /// Everything else is kept byte for byte.
-pub fn rewrite(
+pub(crate) fn rewrite(
     domain_text: &str,
     domain: &ast::Domain,
     problem_text: &str,

@@ -101,7 +101,7 @@ pub struct AttributeIdx(pub usize);
 
 /// Where the handle of a bound is: a path of operand indices from the bound
 /// expression down to the handle node (empty: the bound itself).
-pub type HandlePath = Vec<usize>;
+pub(crate) type HandlePath = Vec<usize>;
 
 /// The handle of a bound, lifted.
 #[derive(Debug, Clone, PartialEq)]
@@ -116,11 +116,11 @@ pub enum Handle {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Constraint {
     /// Position among the top-level conjuncts of the precondition (0-based).
-    pub conjunct_idx: usize,
+    pub(crate) conjunct_idx: usize,
     /// The attribute compared.
     pub attribute: AttributeIdx,
     /// Where the attribute was written.
-    pub attribute_side: Side,
+    pub(crate) attribute_side: Side,
     /// The operator of the normalised form `attribute OP bound`.
     pub op: CompOp,
     /// The bound expression, lifted.
@@ -144,7 +144,7 @@ pub struct ActionAttributes {
     /// Parameter variables (`?r`), lower case, in order.
     pub params: Vec<String>,
     /// Parameter types (`robot`), lower case; `object` when untyped.
-    pub param_types: Vec<String>,
+    pub(crate) param_types: Vec<String>,
     /// Distinct attribute expressions, lifted, in order of first use.
     pub attributes: Vec<NumExpr>,
     /// Canonical text of each attribute (see [`expr_text`]).
@@ -388,11 +388,11 @@ impl Grounding {
 
 /// The bound of a constraint grounded for one execution.
 #[derive(Debug, Clone, PartialEq)]
-pub struct GroundBound {
+pub(crate) struct GroundBound {
     /// What a refinement edits.
     pub target: BoundTarget,
     /// The handle's current value.
-    pub handle_value: f64,
+    pub(crate) handle_value: f64,
     /// The whole bound expression's current value.
     pub bound_value: f64,
 }
@@ -419,7 +419,7 @@ impl BoundTarget {
     /// The name the experience store keeps the bound under: the ground fluent,
     /// or `action/pre<N>` (1-based conjunct) with the side and path for a
     /// domain number.
-    pub fn store_name(&self) -> String {
+    pub(crate) fn store_name(&self) -> String {
         match self {
             BoundTarget::InitFluent(key) => key.to_string(),
             BoundTarget::DomainNumber {
@@ -450,7 +450,7 @@ impl fmt::Display for BoundTarget {
 
 impl Constraint {
     /// Grounds the bound for an execution, reading values from `state`.
-    pub fn ground_bound(
+    pub(crate) fn ground_bound(
         &self,
         action: &str,
         grounding: &Grounding,

@@ -7,7 +7,7 @@
 //! (`dist_to`); the full text wins. A small JSON file can set any of them:
 //!
 //! ```
-//! let config = adkra::config::Config::from_json(
+//! let config = adkra::Config::from_json(
 //!     r#"{"observed": ["dist_to", "hwangle"], "learning_rate": {"dist_to": 1.0}}"#,
 //! ).unwrap();
 //! assert_eq!(config.observed, ["dist_to", "hwangle"]);
@@ -107,10 +107,10 @@ impl Default for Config {
 
 impl Config {
     /// The paper's examples step by 1 (centimetre, degree).
-    pub const DEFAULT_LEARNING_RATE: f64 = 1.0;
+    pub(crate) const DEFAULT_LEARNING_RATE: f64 = 1.0;
     /// Sensed values are real numbers; two values this close are "the same
     /// value" for the paper's `value in TD` test.
-    pub const DEFAULT_RESOLUTION: f64 = 1e-6;
+    pub(crate) const DEFAULT_RESOLUTION: f64 = 1e-6;
 
     /// Parses the JSON form.
     pub fn from_json(text: &str) -> Result<Config, AdkraError> {
@@ -162,17 +162,17 @@ impl Config {
     }
 
     /// Eta of an attribute.
-    pub fn learning_rate_of(&self, attribute: &str) -> f64 {
+    pub(crate) fn learning_rate_of(&self, attribute: &str) -> f64 {
         Self::lookup(&self.learning_rate, attribute, Self::DEFAULT_LEARNING_RATE)
     }
 
     /// Resolution of an attribute.
-    pub fn resolution_of(&self, attribute: &str) -> f64 {
+    pub(crate) fn resolution_of(&self, attribute: &str) -> f64 {
         Self::lookup(&self.resolution, attribute, Self::DEFAULT_RESOLUTION)
     }
 
     /// Noise margin of an attribute.
-    pub fn margin_of(&self, attribute: &str) -> f64 {
+    pub(crate) fn margin_of(&self, attribute: &str) -> f64 {
         Self::lookup(&self.margin, attribute, 0.0)
     }
 }

@@ -55,7 +55,7 @@ pub fn parse_json_line(line: &str) -> Result<Execution, JsonLineError> {
 
 /// The canonical JSON Lines form of a record (no trailing newline): fields
 /// in declaration order, absent optional fields left out, fluents sorted.
-pub fn to_json_line(execution: &Execution) -> String {
+pub(crate) fn to_json_line(execution: &Execution) -> String {
     // Serialising plain strings, numbers and maps with string keys cannot fail.
     serde_json::to_string(execution).unwrap_or_default()
 }

@@ -57,16 +57,16 @@
 
 pub mod apply;
 pub mod attributes;
-pub mod config;
-pub mod detect;
+mod config;
+mod detect;
 pub mod engine;
 mod error;
 pub mod experience;
 #[cfg(test)]
 mod fixtures;
-pub mod learn;
+mod learn;
 pub mod metrics;
-pub mod rules;
+mod rules;
 pub mod store;
 
 pub use config::{Config, DetectorKind, LearnerKind};

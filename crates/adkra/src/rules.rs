@@ -30,13 +30,9 @@ use petgraph::Direction;
 use crate::attributes::AttributeIdx;
 use crate::detect::{Anomaly, AnomalyKind};
 
-/// A node of the relationship graph.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct AttributeNode(NodeIndex);
-
 /// The kind of an edge.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub enum RelationKind {
+pub(crate) enum RelationKind {
     /// Given by the engineer.
     MasterSlave,
     /// Learned by the linear learner.
@@ -45,7 +41,7 @@ pub enum RelationKind {
 
 /// The master/slave graph of one action's attributes.
 #[derive(Debug, Clone, Default)]
-pub struct RelationshipGraph {
+pub(crate) struct RelationshipGraph {
     graph: StableGraph<AttributeIdx, RelationKind>,
 }
 
@@ -80,7 +76,7 @@ impl RelationshipGraph {
     }
 
     /// Whether `master -> slave` is an edge.
-    pub fn is_master_of(&self, master: AttributeIdx, slave: AttributeIdx) -> bool {
+    pub(crate) fn is_master_of(&self, master: AttributeIdx, slave: AttributeIdx) -> bool {
         match (self.node(master), self.node(slave)) {
             (Some(from), Some(to)) => self.graph.contains_edge(from, to),
             _ => false,
@@ -88,7 +84,7 @@ impl RelationshipGraph {
     }
 
     /// The masters of an attribute.
-    pub fn masters(&self, slave: AttributeIdx) -> Vec<AttributeIdx> {
+    pub(crate) fn masters(&self, slave: AttributeIdx) -> Vec<AttributeIdx> {
         let Some(node) = self.node(slave) else {
             return Vec::new();
         };
@@ -99,7 +95,7 @@ impl RelationshipGraph {
     }
 
     /// For a collective anomaly over `(a, b)`: `(master, slave)`.
-    pub fn orient(&self, a: AttributeIdx, b: AttributeIdx) -> (AttributeIdx, AttributeIdx) {
+    pub(crate) fn orient(&self, a: AttributeIdx, b: AttributeIdx) -> (AttributeIdx, AttributeIdx) {
         // With no edge, the later attribute in precondition order is the slave.
         let b_is_master = self.is_master_of(b, a) || (!self.is_master_of(a, b) && b < a);
         if b_is_master {
@@ -110,7 +106,7 @@ impl RelationshipGraph {
     }
 
     /// Orders the refinable anomalies by the rule above (best first).
-    pub fn rank<'a>(
+    pub(crate) fn rank<'a>(
         &self,
         anomalies: &'a [Anomaly],
         refinable: impl Fn(&Anomaly) -> bool,

@@ -32,7 +32,7 @@ pub struct BenchmarkFault {
     /// The bound function.
     pub function: &'static str,
     /// Its true value.
-    pub truth_value: f64,
+    pub(crate) truth_value: f64,
     /// What the fault means, for reports.
     pub description: &'static str,
 }
@@ -70,7 +70,7 @@ pub struct BenchmarkInput {
 }
 
 /// `problem` with every `:init` value of `function` set to `value`.
-pub fn with_bound(problem: &Problem, function: &str, value: f64) -> Problem {
+pub(crate) fn with_bound(problem: &Problem, function: &str, value: f64) -> Problem {
     let mut res = problem.clone();
     for element in &mut res.init {
         if let InitKind::Assign(term, expr) = &mut element.kind {

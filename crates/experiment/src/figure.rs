@@ -32,7 +32,7 @@ pub enum PlotError {
 
 /// The success box the paper reports for the right hand: 15..23 cm,
 /// 0..-25 deg (section 5.5).
-pub const PAPER_BOX: PaperBox = PaperBox {
+pub(crate) const PAPER_BOX: PaperBox = PaperBox {
     distance_min_cm: 15.0,
     distance_max_cm: 23.0,
     angle_min_deg: -25.0,
@@ -41,7 +41,7 @@ pub const PAPER_BOX: PaperBox = PaperBox {
 
 /// A rectangle in (distance, angle) space.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PaperBox {
+pub(crate) struct PaperBox {
     /// Nearest distance (cm).
     pub distance_min_cm: f64,
     /// Farthest distance (cm).
@@ -53,7 +53,7 @@ pub struct PaperBox {
 }
 
 /// One named series of (x, y) points.
-pub type Series = (String, Vec<(f64, f64)>);
+pub(crate) type Series = (String, Vec<(f64, f64)>);
 
 /// A line plot as an SVG document: one polyline per series (with a marker
 /// every few points), axes with ticks and tick labels, axis labels, a title
@@ -98,7 +98,7 @@ pub fn region_png(region: &Region) -> Result<Vec<u8>, PlotError> {
 /// Width of every figure, in pixels (SVG user units).
 pub const WIDTH: u32 = 720;
 /// Height of every figure, in pixels (SVG user units).
-pub const HEIGHT: u32 = 540;
+pub(crate) const HEIGHT: u32 = 540;
 
 const FONT: &str = "sans-serif";
 const FONT_DATA: &[u8] = include_bytes!("../assets/fonts/DejaVuSans-subset.ttf");

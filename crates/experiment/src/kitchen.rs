@@ -25,7 +25,8 @@ use pddl_parse::{parse_domain, parse_problem, Domain, FileId, Problem};
 /// The kitchen domain the KB starts from (the paper's Figure 9).
 pub const KB_DOMAIN: &str = include_str!("../../../corpus/nao-kitchen/domain.pddl");
 /// The kitchen as the robot really behaves, for the true-model backend.
-pub const TRUTH_DOMAIN: &str = include_str!("../../../corpus/nao-kitchen/faults/truth-domain.pddl");
+pub(crate) const TRUTH_DOMAIN: &str =
+    include_str!("../../../corpus/nao-kitchen/faults/truth-domain.pddl");
 
 /// One of the fault kinds of section 5.5.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -54,7 +55,7 @@ pub struct Bounds {
 }
 
 /// The true bounds the paper measured on the right hand.
-pub const TRUE_BOUNDS: Bounds = Bounds {
+pub(crate) const TRUE_BOUNDS: Bounds = Bounds {
     mindis: 15.0,
     maxdis: 23.0,
     minhwangle: -25.0,
@@ -62,7 +63,7 @@ pub const TRUE_BOUNDS: Bounds = Bounds {
 };
 
 /// The paper's narrowing of the angle range with distance (deg per cm).
-pub const TRUE_NARROWING: f64 = 2.6;
+pub(crate) const TRUE_NARROWING: f64 = 2.6;
 
 /// How many standard deviations of the readings' noise the learner keeps
 /// inside its bounds by default: a grip planned at a learned bound then
@@ -89,7 +90,7 @@ pub fn nao_noise_margins(sd: f64) -> Vec<(String, f64)> {
 /// reading about where the robot really is. Placement error is real
 /// variation of the distance, which the reading sees, so it is no noise to
 /// a detector that compares readings with readings.
-pub fn nao_sensor_noise() -> Vec<(String, f64)> {
+pub(crate) fn nao_sensor_noise() -> Vec<(String, f64)> {
     vec![
         // 0.3 to 0.6 cm over the grip range (README, Sensors).
         ("dist_to".to_owned(), 2.0 * 0.5),
@@ -103,13 +104,13 @@ pub struct KitchenEpisode {
     /// 0-based.
     pub index: usize,
     /// Distances (cm) of the candidate waypoints wp2, wp3 to the cup.
-    pub candidate_distances_cm: [f64; 2],
+    pub(crate) candidate_distances_cm: [f64; 2],
     /// The cup's angle (deg).
     pub angle_deg: f64,
     /// The problem under the faulty KB.
     pub kb_problem_text: String,
     /// The same world under the true knowledge (for `truth-domain.pddl`).
-    pub truth_problem_text: String,
+    pub(crate) truth_problem_text: String,
 }
 
 impl KitchenScenario {
@@ -159,7 +160,7 @@ impl KitchenScenario {
     }
 
     /// The truth's narrowing (deg/cm).
-    pub fn truth_narrowing(self) -> f64 {
+    pub(crate) fn truth_narrowing(self) -> f64 {
         match self {
             KitchenScenario::Collective => TRUE_NARROWING,
             _ => 0.0,
@@ -167,7 +168,7 @@ impl KitchenScenario {
     }
 
     /// The paper's Table 1 row: (Obs, TP, FN).
-    pub fn paper_counts(self) -> (u64, u64, u64) {
+    pub(crate) fn paper_counts(self) -> (u64, u64, u64) {
         match self {
             KitchenScenario::Distance => (65, 61, 2),
             KitchenScenario::Angle => (34, 15, 2),

@@ -77,7 +77,7 @@ impl KnowledgeFunctions {
 }
 
 /// The functions a domain declares, lower case.
-pub fn declared_functions(domain: &Domain) -> BTreeSet<String> {
+pub(crate) fn declared_functions(domain: &Domain) -> BTreeSet<String> {
     domain
         .functions
         .iter()

@@ -41,7 +41,7 @@ impl PassResult {
 
     /// Failures per block of `size` consecutive episodes (the last block
     /// may be shorter).
-    pub fn per_block(&self, size: usize) -> Vec<usize> {
+    pub(crate) fn per_block(&self, size: usize) -> Vec<usize> {
         self.failed
             .chunks(size.max(1))
             .map(|block| block.iter().filter(|failed| **failed).count())
@@ -84,7 +84,7 @@ pub fn observations(report: &TaskReport) -> Vec<FailureObservation> {
 /// The function names an attribute's text reads: `dist_to` in
 /// `(dist_to ?a ?b)`, `current_load` and `weight` in `(+ (current_load ?b)
 /// (weight ?i))`.
-pub fn functions_in(attribute: &str) -> BTreeSet<String> {
+pub(crate) fn functions_in(attribute: &str) -> BTreeSet<String> {
     attribute
         .split('(')
         .skip(1)
@@ -106,11 +106,11 @@ pub struct DetectionCounts {
     /// Failure observations.
     pub obs: u64,
     /// Causes found.
-    pub tp: u64,
+    pub(crate) tp: u64,
     /// Causes missed.
-    pub fn_: u64,
+    pub(crate) fn_: u64,
     /// Wrong attribute blamed.
-    pub fp: u64,
+    pub(crate) fp: u64,
     /// TP / (TP + FP).
     pub precision: Option<f64>,
     /// TP / Obs.

@@ -69,11 +69,6 @@ impl Name {
     pub fn is(&self, other: &str) -> bool {
         self.text.eq_ignore_ascii_case(other)
     }
-
-    /// Whether this is a `?variable`.
-    pub fn is_variable(&self) -> bool {
-        self.text.starts_with('?')
-    }
 }
 
 /// A number literal. BNF: `<number>`.
@@ -597,7 +592,7 @@ pub struct Section {
 }
 
 /// A `:requirements` flag, text including the `:`.
-pub type Requirement = Name;
+pub(crate) type Requirement = Name;
 
 /// A domain file. BNF: `<domain>`.
 #[derive(Clone, Debug, PartialEq)]

@@ -73,13 +73,13 @@ impl Diagnostic {
     }
 
     /// Sets the text under the primary carets.
-    pub fn with_label(mut self, text: impl Into<String>) -> Diagnostic {
+    pub(crate) fn with_label(mut self, text: impl Into<String>) -> Diagnostic {
         self.primary.text = text.into();
         self
     }
 
     /// Adds a related place.
-    pub fn with_secondary(mut self, span: Span, text: impl Into<String>) -> Diagnostic {
+    pub(crate) fn with_secondary(mut self, span: Span, text: impl Into<String>) -> Diagnostic {
         self.secondary.push(Label {
             span,
             text: text.into(),
@@ -88,13 +88,13 @@ impl Diagnostic {
     }
 
     /// Sets the `help:` line.
-    pub fn with_help(mut self, help: impl Into<String>) -> Diagnostic {
+    pub(crate) fn with_help(mut self, help: impl Into<String>) -> Diagnostic {
         self.help = Some(help.into());
         self
     }
 
     /// Adds a `note:` line.
-    pub fn with_note(mut self, note: impl Into<String>) -> Diagnostic {
+    pub(crate) fn with_note(mut self, note: impl Into<String>) -> Diagnostic {
         self.notes.push(note.into());
         self
     }
@@ -162,7 +162,7 @@ impl SourceFile {
     }
 
     /// The text of a 1-based line, without its line break.
-    pub fn line_text(&self, line: usize) -> &str {
+    pub(crate) fn line_text(&self, line: usize) -> &str {
         let start = self.line_starts[line - 1] as usize;
         let end = self
             .line_starts

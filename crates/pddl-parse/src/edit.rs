@@ -110,11 +110,11 @@ pub enum EditError {
 
 /// One replacement in the original text. An empty range is an insertion.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct TextEdit {
+pub(crate) struct TextEdit {
     /// Byte range of the original text.
     pub range: Range<usize>,
     /// What replaces it.
-    pub replacement: String,
+    pub(crate) replacement: String,
     /// Marks the one insertion that holds a container's appended children,
     /// so it can be regenerated.
     tag: Option<usize>,
@@ -162,14 +162,6 @@ impl<'a> NodeRef<'a> {
         match self {
             NodeRef::Gd(gd) => same_for_matching(gd, template),
             NodeRef::NumExpr(_) => false,
-        }
-    }
-
-    /// Whether this is the expression `template` (compared like [`Self::is_gd`]).
-    pub fn is_num_expr(self, template: &NumExpr) -> bool {
-        match self {
-            NodeRef::NumExpr(expr) => same_for_matching(expr, template),
-            NodeRef::Gd(_) => false,
         }
     }
 
@@ -678,11 +670,6 @@ impl DomainEdit {
         &self.recorder.source
     }
 
-    /// The text edits recorded so far, in the order they were made.
-    pub fn text_edits(&self) -> &[TextEdit] {
-        &self.recorder.edits
-    }
-
     /// The edited tree, printed canonically.
     pub fn to_canonical(&self) -> String {
         crate::print_domain(&self.tree)
@@ -723,7 +710,7 @@ impl DomainEdit {
 
     /// The paths of every node (pre-order) in the precondition of `action`
     /// for which `matches` holds.
-    pub fn find_all_in_precondition(
+    pub(crate) fn find_all_in_precondition(
         &self,
         action: &str,
         mut matches: impl FnMut(NodeRef<'_>) -> bool,
@@ -1208,11 +1195,6 @@ impl ProblemEdit {
         &self.recorder.source
     }
 
-    /// The text edits recorded so far, in the order they were made.
-    pub fn text_edits(&self) -> &[TextEdit] {
-        &self.recorder.edits
-    }
-
     /// The edited tree, printed canonically.
     pub fn to_canonical(&self) -> String {
         crate::print_problem(&self.tree)
@@ -1221,16 +1203,6 @@ impl ProblemEdit {
     /// The original text with only the edited ranges replaced.
     pub fn to_preserving(&self) -> String {
         self.recorder.apply()
-    }
-
-    /// The initial value expression of `(function args...)`, matched
-    /// case-insensitively.
-    pub fn init_fluent(&self, function: &str, args: &[&str]) -> Option<&NumExpr> {
-        let idx = self.fluent_idx(function, args)?;
-        match &self.tree.init[idx].kind {
-            InitKind::Assign(_, expr) => Some(expr),
-            _ => None,
-        }
     }
 
     /// Sets the initial value of `(function args...)` to `value`; fails when
@@ -1312,7 +1284,7 @@ impl ProblemEdit {
 
     /// Adds `element` at the end of `:init` (creating the section when the
     /// problem has none).
-    pub fn add_init_element(&mut self, mut element: InitElement) {
+    pub(crate) fn add_init_element(&mut self, mut element: InitElement) {
         visit::make_synthetic(&mut element);
         let record = self.appended_record().or_else(|| {
             let section_span = self.init_section_span()?;

@@ -34,7 +34,7 @@ mod lower;
 pub mod model;
 pub mod print;
 pub mod sexpr;
-pub mod span;
+mod span;
 pub mod visit;
 
 pub use ast::{Domain, PddlFile, Problem};

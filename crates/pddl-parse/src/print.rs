@@ -101,16 +101,14 @@ pub struct Placement {
     /// Column of the first character.
     pub column: usize,
     /// Indentation (in spaces) of the line the text starts on.
-    pub line_indent: usize,
+    pub(crate) line_indent: usize,
 }
 
 /// What to print, for [`print_at`].
 #[derive(Clone, Copy, Debug)]
-pub enum Printable<'a> {
+pub(crate) enum Printable<'a> {
     /// A goal description.
     Gd(&'a Gd),
-    /// An effect.
-    Effect(&'a Effect),
     /// A numeric expression.
     NumExpr(&'a NumExpr),
     /// An init element.
@@ -124,10 +122,13 @@ pub enum Printable<'a> {
 /// Prints a node as it would appear at `placement` inside a larger text,
 /// optionally without its own comments (the span-preserving writer keeps
 /// those in the source text). No line break at the end.
-pub fn print_at(node: Printable<'_>, placement: Placement, with_own_comments: bool) -> String {
+pub(crate) fn print_at(
+    node: Printable<'_>,
+    placement: Placement,
+    with_own_comments: bool,
+) -> String {
     let mut doc = match node {
         Printable::Gd(gd) => gd_node(gd),
-        Printable::Effect(effect) => effect_node(effect),
         Printable::NumExpr(expr) => num_expr_node(expr),
         Printable::InitElement(element) => init_node(element),
         Printable::Structure(structure) => structure_node(structure),
@@ -141,7 +142,7 @@ pub fn print_at(node: Printable<'_>, placement: Placement, with_own_comments: bo
 }
 
 /// The position of a section in canonical order.
-pub fn section_rank(kind: SectionKind) -> usize {
+pub(crate) fn section_rank(kind: SectionKind) -> usize {
     match kind {
         SectionKind::Name => 0,
         SectionKind::DomainRef => 1,
@@ -159,7 +160,7 @@ pub fn section_rank(kind: SectionKind) -> usize {
 }
 
 /// The PDDL spelling of a time specifier.
-pub fn time_spec_keyword(spec: TimeSpec) -> &'static str {
+pub(crate) fn time_spec_keyword(spec: TimeSpec) -> &'static str {
     match spec {
         TimeSpec::AtStart => "at start",
         TimeSpec::AtEnd => "at end",

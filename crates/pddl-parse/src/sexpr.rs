@@ -80,7 +80,7 @@ struct Node {
 
 /// Whether a comment leads its owner (it comes before it) or trails it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CommentRole {
+pub(crate) enum CommentRole {
     /// The comment precedes its owner, or is dangling inside it.
     Leading,
     /// End-of-line comment after its owner.
@@ -97,7 +97,7 @@ pub struct RawComment {
     /// Owning node index, `None` at top level with nothing after it.
     pub owner: Option<u32>,
     /// Leading or trailing.
-    pub role: CommentRole,
+    pub(crate) role: CommentRole,
 }
 
 /// The s-expression tree of one file.
@@ -150,7 +150,7 @@ impl<'src> SexprTree<'src> {
 
     /// How deeply lists nest (0 when there is no list), at most
     /// [`MAX_NESTING_DEPTH`].
-    pub fn max_depth(&self) -> usize {
+    pub(crate) fn max_depth(&self) -> usize {
         self.max_depth
     }
 
@@ -177,7 +177,7 @@ impl<'t> Sexpr<'t> {
     }
 
     /// Index one past this node's subtree.
-    pub fn subtree_end(self) -> u32 {
+    pub(crate) fn subtree_end(self) -> u32 {
         self.raw().next
     }
 
@@ -215,12 +215,12 @@ impl<'t> Sexpr<'t> {
     }
 
     /// Whether this is a list.
-    pub fn is_list(self) -> bool {
+    pub(crate) fn is_list(self) -> bool {
         self.kind() == NodeKind::List
     }
 
     /// Whether this is an atom of any kind.
-    pub fn is_atom(self) -> bool {
+    pub(crate) fn is_atom(self) -> bool {
         matches!(self.kind(), NodeKind::Atom(_))
     }
 
@@ -233,7 +233,7 @@ impl<'t> Sexpr<'t> {
     }
 
     /// Whether this is an atom spelled `word`, ignoring ASCII case.
-    pub fn is_word(self, word: &str) -> bool {
+    pub(crate) fn is_word(self, word: &str) -> bool {
         self.is_atom() && self.text().eq_ignore_ascii_case(word)
     }
 
@@ -328,7 +328,7 @@ pub fn lex_number(text: &str) -> Option<f64> {
 }
 
 /// nom parser for the lexeme of a number literal (see [`lex_number`]).
-pub fn number_lexeme(input: &str) -> IResult<&str, &str> {
+pub(crate) fn number_lexeme(input: &str) -> IResult<&str, &str> {
     let bytes = input.as_bytes();
     let fail = || {
         Err(nom::Err::Error(nom::error::Error::new(

@@ -10,7 +10,7 @@
 //!
 //! ```
 //! use pddl_parse::ast::Name;
-//! use pddl_parse::span::{FileId, Span};
+//! use pddl_parse::{FileId, Span};
 //! use pddl_parse::visit::eq_ignoring_spans;
 //!
 //! let parsed = Name { text: "truck".into(), span: Span::new(FileId(0), 4, 9) };
@@ -48,7 +48,7 @@ pub trait Walk {
 }
 
 /// Calls `f` on every span of `node` (comment spans included), mutably.
-pub fn for_each_span_mut<T: Walk + ?Sized>(node: &mut T, f: impl FnMut(&mut Span)) {
+pub(crate) fn for_each_span_mut<T: Walk + ?Sized>(node: &mut T, f: impl FnMut(&mut Span)) {
     struct Spans<F>(F);
     impl<F: FnMut(&mut Span)> VisitMut for Spans<F> {
         fn span(&mut self, span: &mut Span) {
@@ -56,13 +56,6 @@ pub fn for_each_span_mut<T: Walk + ?Sized>(node: &mut T, f: impl FnMut(&mut Span
         }
     }
     node.walk_mut(&mut Spans(f));
-}
-
-/// Calls `f` on every span of `node` (comment spans included). The walk
-/// runs over a copy, so that one traversal serves both mutabilities.
-pub fn for_each_span<T: Walk + Clone>(node: &T, mut f: impl FnMut(Span)) {
-    let mut copy = node.clone();
-    for_each_span_mut(&mut copy, |span| f(*span));
 }
 
 /// Every comment attached anywhere in `node`, in walk order.
@@ -87,25 +80,14 @@ pub fn clear_spans<T: Walk + ?Sized>(node: &mut T) {
 
 /// Sets every span of `node` to [`Span::SYNTHETIC`], as for a node built by
 /// an edit.
-pub fn make_synthetic<T: Walk + ?Sized>(node: &mut T) {
+pub(crate) fn make_synthetic<T: Walk + ?Sized>(node: &mut T) {
     for_each_span_mut(node, |span| *span = Span::SYNTHETIC);
-}
-
-/// Removes every comment from `node`.
-pub fn clear_comments<T: Walk + ?Sized>(node: &mut T) {
-    struct Clear;
-    impl VisitMut for Clear {
-        fn trivia(&mut self, trivia: &mut Trivia) {
-            *trivia = Trivia::default();
-        }
-    }
-    node.walk_mut(&mut Clear);
 }
 
 /// Puts `node` in the form used to compare a tree with a template: no
 /// spans, no comments, names lower-cased, numbers spelled canonically
 /// (so `27.0` matches `27`).
-pub fn normalize_for_matching<T: Walk + ?Sized>(node: &mut T) {
+pub(crate) fn normalize_for_matching<T: Walk + ?Sized>(node: &mut T) {
     struct Normalize;
     impl VisitMut for Normalize {
         fn span(&mut self, span: &mut Span) {
@@ -174,16 +156,6 @@ pub fn eq_ignoring_layout<T: Walk + Sections + Clone + PartialEq>(a: &T, b: &T) 
         *sections = merged;
     }
     a == b
-}
-
-/// [`eq_ignoring_layout`] for domains.
-pub fn eq_ignoring_spans_domain(a: &Domain, b: &Domain) -> bool {
-    eq_ignoring_layout(a, b)
-}
-
-/// [`eq_ignoring_layout`] for problems.
-pub fn eq_ignoring_spans_problem(a: &Problem, b: &Problem) -> bool {
-    eq_ignoring_layout(a, b)
 }
 
 impl<T: Walk> Walk for Vec<T> {

@@ -11,8 +11,7 @@
 //! `BENCHMARKS` defaults to `/work/shared/benchmarks/numeric`.
 
 use planner::heuristic::{Heuristic, HeuristicKind};
-use planner::search::SuccessorGenerator;
-use planner::state::{apply, ApplyScratch, State};
+use planner::state::{successor, State};
 use planner::task::{OpId, Task};
 use planner::{solve, Config, Status};
 use std::path::{Path, PathBuf};
@@ -108,9 +107,6 @@ fn main() {
 /// Up to `n_states` states (with repeats) visited by random walks of at
 /// most 200 steps from the initial state, driven by a xorshift generator.
 fn sample_states(task: &Task, n_states: usize, seed: u64) -> Vec<State> {
-    let generator = SuccessorGenerator::new(task);
-    let mut scratch = ApplyScratch::default();
-    let mut applicable: Vec<OpId> = Vec::new();
     let mut random = seed;
     let mut next_random = move || {
         random ^= random << 13;
@@ -129,21 +125,16 @@ fn sample_states(task: &Task, n_states: usize, seed: u64) -> Vec<State> {
             if res.len() >= n_states {
                 break;
             }
-            generator.applicable(task, &state, &mut applicable);
-            if applicable.is_empty() {
+            // Every successor, through the public one-step semantics: the
+            // walk only picks states, it is not what is timed.
+            let mut successors: Vec<State> = (0..task.ops.len() as u32)
+                .filter_map(|op| successor(task, OpId(op), &state))
+                .collect();
+            if successors.is_empty() {
                 break;
             }
-            let op = applicable[(next_random() % applicable.len() as u64) as usize];
-            let mut next = state.clone();
-            if !apply(
-                task,
-                &task.ops[op.0 as usize],
-                &state,
-                &mut next,
-                &mut scratch,
-            ) {
-                break;
-            }
+            let pick = (next_random() % successors.len() as u64) as usize;
+            let next = successors.swap_remove(pick);
             state = next;
             res.push(state.clone());
         }

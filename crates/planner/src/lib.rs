@@ -54,15 +54,15 @@
 //! costs (plan length) for the search; the reported cost is then the plan
 //! length. `maximize` is treated as minimising the negated expression.
 
-pub mod axioms;
+mod axioms;
 mod fxhash;
 pub mod ground;
 pub mod heuristic;
 pub mod monitor;
 pub mod numeric;
-pub mod plan;
+mod plan;
 pub mod replay;
-pub mod schedule;
+mod schedule;
 pub mod search;
 pub mod state;
 pub mod task;

@@ -89,7 +89,7 @@ impl Monitor {
     }
 
     /// Renames facts (used when grounding renumbers them).
-    pub fn map_facts(&self, map: &dyn Fn(FactId) -> FactId) -> Monitor {
+    pub(crate) fn map_facts(&self, map: &dyn Fn(FactId) -> FactId) -> Monitor {
         match *self {
             Monitor::Always { phi } => Monitor::Always { phi: map(phi) },
             Monitor::Sometime { phi, seen } => Monitor::Sometime {
@@ -138,7 +138,7 @@ pub fn start(monitors: &[Monitor], bits: &mut [u64]) -> bool {
 /// Updates the monitor facts of `next` (copied from `prev`, derived facts
 /// already closed) after a step from `prev`; false when the step violates
 /// a constraint.
-pub fn advance(monitors: &[Monitor], prev: &[u64], next: &mut [u64]) -> bool {
+pub(crate) fn advance(monitors: &[Monitor], prev: &[u64], next: &mut [u64]) -> bool {
     for monitor in monitors {
         match *monitor {
             Monitor::Always { phi } => {

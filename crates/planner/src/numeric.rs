@@ -27,10 +27,11 @@
 /// Rounding forgiven, relative to the magnitude of the operands: about
 /// 4500 ulps, far above what a chain of a few thousand float operations
 /// accumulates, far below any difference a modeller writes.
-pub const ROUNDING: f64 = 1e-9;
+pub(crate) const ROUNDING: f64 = 1e-9;
 
+#[cfg(test)]
 /// VAL's absolute comparison slack (`tooSmall` in VAL's `Comparison`).
-pub const VAL_EPSILON: f64 = 1e-4;
+pub(crate) const VAL_EPSILON: f64 = 1e-4;
 
 /// Which rule judges a comparison.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -45,7 +46,7 @@ pub enum Tolerance {
 /// Whether `value >= 0`, for a value computed from numbers whose absolute
 /// values add up to `scale`. False for NaN (undefined).
 #[inline]
-pub fn non_negative(value: f64, scale: f64) -> bool {
+pub(crate) fn non_negative(value: f64, scale: f64) -> bool {
     value >= -slack(scale)
 }
 

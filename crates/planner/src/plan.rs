@@ -41,7 +41,7 @@ pub struct Plan {
 
 /// The plan formats [`Plan::parse`] understands.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum PlanFormat {
+pub(crate) enum PlanFormat {
     /// POPF/OPTIC output as ROSPlan's POPF interface reads it.
     Popf,
     /// ENHSP's standard output or its `-sp` plan file.
@@ -95,9 +95,10 @@ impl PlanStep {
         res
     }
 
+    #[cfg(test)]
     /// Whether both steps name the same action instance (case-insensitive,
     /// times and durations ignored).
-    pub fn same_instance(&self, other: &PlanStep) -> bool {
+    pub(crate) fn same_instance(&self, other: &PlanStep) -> bool {
         self.action.eq_ignore_ascii_case(&other.action)
             && self.args.len() == other.args.len()
             && self
@@ -115,7 +116,7 @@ impl Plan {
     }
 
     /// Reads a plan in the given format.
-    pub fn parse_as(text: &str, format: PlanFormat) -> Result<Plan, PlanParseError> {
+    pub(crate) fn parse_as(text: &str, format: PlanFormat) -> Result<Plan, PlanParseError> {
         let lines: Vec<&str> = text.lines().collect();
         match format {
             PlanFormat::MetricFf => parse_metric_ff(&lines),
@@ -137,7 +138,7 @@ impl Plan {
     /// they were written in, as VAL does), else as written. POPF and ENHSP
     /// plans are not always written in time order, and a plan without
     /// times has only its line order.
-    pub fn execution_order(&self) -> Vec<usize> {
+    pub(crate) fn execution_order(&self) -> Vec<usize> {
         let mut res: Vec<usize> = (0..self.steps.len()).collect();
         let times: Option<Vec<f64>> = self.steps.iter().map(|it| it.time).collect();
         if let Some(times) = times {
@@ -157,9 +158,10 @@ impl Plan {
         self.steps.is_empty()
     }
 
+    #[cfg(test)]
     /// Whether both plans have the same action instances in the same order
     /// (case-insensitive, times and durations ignored).
-    pub fn same_actions(&self, other: &Plan) -> bool {
+    pub(crate) fn same_actions(&self, other: &Plan) -> bool {
         self.steps.len() == other.steps.len()
             && self
                 .steps
@@ -295,7 +297,7 @@ fn time_text(value: f64) -> String {
 /// POPF when `; Plan found`/`;;;; Solution Found` appears or a step carries a
 /// `[duration]`; ENHSP when its log markers appear or steps carry times but
 /// no durations; otherwise IPC.
-pub fn detect_format(text: &str) -> PlanFormat {
+pub(crate) fn detect_format(text: &str) -> PlanFormat {
     let mut timed_without_duration = false;
     for line in text.lines() {
         let trimmed = line.trim();

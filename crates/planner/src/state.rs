@@ -78,13 +78,13 @@ pub fn is_goal(task: &Task, state: &State) -> bool {
 
 /// Whether `op`'s precondition holds (effects may still fail, see [`apply`]).
 #[inline]
-pub fn is_applicable(task: &Task, op: &Operator, state: &State) -> bool {
+pub(crate) fn is_applicable(task: &Task, op: &Operator, state: &State) -> bool {
     holds(task, &op.pre, &state.bits, &state.values)
 }
 
 /// Scratch space for [`apply`], reused to avoid allocating per successor.
 #[derive(Default)]
-pub struct ApplyScratch {
+pub(crate) struct ApplyScratch {
     fired: Vec<usize>,
     updates: Vec<(u32, AssignOp, f64)>,
     axioms: AxiomScratch,
@@ -97,7 +97,7 @@ pub struct ApplyScratch {
 /// undefined or not finite (undefined read, division by zero) or the step
 /// violates a constraint, which makes the action inapplicable. The
 /// precondition is not checked.
-pub fn apply(
+pub(crate) fn apply(
     task: &Task,
     op: &Operator,
     state: &State,
@@ -192,14 +192,14 @@ pub fn successor(task: &Task, op_id: OpId, state: &State) -> Option<State> {
 
 /// Index of a state in a [`StateRegistry`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct StateId(pub u32);
+pub(crate) struct StateId(pub u32);
 
 const EMPTY: u32 = u32::MAX;
 
 /// Stores each distinct state once, packed into one arena of `u64` words
 /// (fact bits, then fluent values as bit patterns with `-0.0` and every
 /// NaN canonicalised, so equal values hash equally).
-pub struct StateRegistry {
+pub(crate) struct StateRegistry {
     n_words: usize,
     n_values: usize,
     arena: Vec<u64>,
@@ -221,16 +221,6 @@ impl StateRegistry {
 
     fn stride(&self) -> usize {
         self.n_words + self.n_values
-    }
-
-    /// Number of stored states.
-    pub fn len(&self) -> usize {
-        self.len as usize
-    }
-
-    /// Whether no state is stored.
-    pub fn is_empty(&self) -> bool {
-        self.len == 0
     }
 
     /// Approximate heap bytes used.
@@ -286,7 +276,7 @@ impl StateRegistry {
     }
 
     /// Unpacks state `id` into `out` (whose vectors are resized as needed).
-    pub fn get_into(&self, id: StateId, out: &mut State) {
+    pub(crate) fn get_into(&self, id: StateId, out: &mut State) {
         let start = id.0 as usize * self.stride();
         let words = &self.arena[start..start + self.stride()];
         out.bits.clear();
@@ -294,16 +284,6 @@ impl StateRegistry {
         out.values.clear();
         out.values
             .extend(words[self.n_words..].iter().map(|&it| f64::from_bits(it)));
-    }
-
-    /// State `id` as a fresh value.
-    pub fn get(&self, id: StateId) -> State {
-        let mut out = State {
-            bits: Vec::new(),
-            values: Vec::new(),
-        };
-        self.get_into(id, &mut out);
-        out
     }
 }
 

@@ -153,7 +153,7 @@ impl Expr {
     }
 
     /// Renames fluents (used when grounding drops irrelevant ones).
-    pub fn map_fluents(&mut self, map: &dyn Fn(FluentId) -> FluentId) {
+    pub(crate) fn map_fluents(&mut self, map: &dyn Fn(FluentId) -> FluentId) {
         match self {
             Expr::Linear(lin) => {
                 for term in &mut lin.terms {
@@ -329,12 +329,12 @@ pub struct Operator {
     /// Facts the durative action changes at its start and back at its
     /// end: no net effect, but the schedule must not let another action
     /// use them while it runs.
-    pub transient: Vec<FactId>,
+    pub(crate) transient: Vec<FactId>,
 }
 
 /// How operator costs were obtained.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CostModel {
+pub(crate) enum CostModel {
     /// No usable metric: every action costs 1 (plan length).
     Unit,
     /// `:metric minimize` of a linear expression over fluents that actions
@@ -358,7 +358,7 @@ pub struct Task {
     /// Operators.
     pub ops: Vec<Operator>,
     /// Initially true facts.
-    pub init_facts: Vec<FactId>,
+    pub(crate) init_facts: Vec<FactId>,
     /// Initial fluent values (NaN = undefined).
     pub init_values: Vec<f64>,
     /// The goal, a disjunction of conjunctions (empty = unreachable).
@@ -380,15 +380,15 @@ pub struct Task {
     pub temporal: bool,
     /// Why the sequential compression may miss plans that need actions to
     /// overlap: a "no plan" is then no proof.
-    pub concurrency_risk: Option<(String, pddl_parse::Span)>,
+    pub(crate) concurrency_risk: Option<(String, pddl_parse::Span)>,
     /// The metric is `total-time`: the cost of a temporal plan is its
     /// makespan.
-    pub makespan_metric: bool,
+    pub(crate) makespan_metric: bool,
     /// Where operator costs came from.
-    pub cost_model: CostModel,
+    pub(crate) cost_model: CostModel,
     /// Metric value contributed by fluents dropped from the state, in the
     /// initial state (added to the plan cost when reporting the metric).
-    pub metric_offset: f64,
+    pub(crate) metric_offset: f64,
 }
 
 impl Task {
@@ -400,10 +400,5 @@ impl Task {
     /// Number of fluents.
     pub fn n_fluents(&self) -> usize {
         self.fluent_names.len()
-    }
-
-    /// Whether every operator costs the same non-zero amount.
-    pub fn has_unit_costs(&self) -> bool {
-        self.ops.iter().all(|op| op.cost == 1.0)
     }
 }

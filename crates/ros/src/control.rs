@@ -42,7 +42,7 @@ pub enum NaoCommand {
 /// How the ADKRA node learns from the task's executions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum LearnMode {
+pub(crate) enum LearnMode {
     /// Store them and hand them to ADKRA as experience only (the pass
     /// without ADKRA: successes become training data).
     Record,
@@ -55,7 +55,7 @@ pub enum LearnMode {
 /// A request to the ADKRA node.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "command", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum AdkraCommand {
+pub(crate) enum AdkraCommand {
     /// A fresh learner on `domain` and `problem` with its own store; the
     /// knowledge base is restarted on `domain` when it runs another one.
     Begin(Box<BeginRequest>),
@@ -76,7 +76,7 @@ pub enum AdkraCommand {
 /// The settings of [`AdkraCommand::Begin`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct BeginRequest {
+pub(crate) struct BeginRequest {
     /// The experience store (created if absent).
     pub store: String,
     /// The domain's text.
@@ -101,7 +101,7 @@ pub struct BeginRequest {
 /// How a task ended, as [`TaskOutcome`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "outcome", content = "reason", rename_all = "kebab-case")]
-pub enum OutcomeWire {
+pub(crate) enum OutcomeWire {
     /// The plan achieved the goal.
     Achieved,
     /// A step failed and the replans are spent.
@@ -114,7 +114,7 @@ pub enum OutcomeWire {
 
 /// One executed action of a task.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RecordWire {
+pub(crate) struct RecordWire {
     /// What the dispatcher sent.
     pub dispatch: ActionDispatch,
     /// The final feedback, with what was sensed and the causes the robot
@@ -130,7 +130,7 @@ pub struct RecordWire {
 
 /// The answer to [`AdkraCommand::RunTask`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct TaskWire {
+pub(crate) struct TaskWire {
     /// How the task ended.
     #[serde(flatten)]
     pub outcome: OutcomeWire,
@@ -140,7 +140,7 @@ pub struct TaskWire {
 
 /// The answer to [`AdkraCommand::Knowledge`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct KnowledgeWire {
+pub(crate) struct KnowledgeWire {
     /// The refined domain, printed.
     pub domain: String,
     /// The learner's problem with the refined bounds, printed.
@@ -161,7 +161,7 @@ impl From<&TaskOutcome> for OutcomeWire {
 impl TaskWire {
     /// The executor's report of the same task (without its plans, which
     /// stay with ROSPlan).
-    pub fn into_report(self) -> TaskReport {
+    pub(crate) fn into_report(self) -> TaskReport {
         TaskReport {
             outcome: match self.outcome {
                 OutcomeWire::Achieved => TaskOutcome::Achieved,
@@ -191,10 +191,10 @@ impl TaskWire {
 /// The key under which the NAO node lists a failure's true causes in its
 /// feedback's `information` (one entry per fluent): ROSPlan's dispatchers
 /// ignore it; the experiment scores detection with it (Table 1).
-pub const CAUSE_KEY: &str = "cause";
+pub(crate) const CAUSE_KEY: &str = "cause";
 
 /// The causes listed in a feedback's `information`.
-pub fn causes_of(information: &[crate::msg::diagnostic_msgs::KeyValue]) -> Vec<GroundAtom> {
+pub(crate) fn causes_of(information: &[crate::msg::diagnostic_msgs::KeyValue]) -> Vec<GroundAtom> {
     information
         .iter()
         .filter(|it| it.key == CAUSE_KEY)

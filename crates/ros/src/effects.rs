@@ -145,7 +145,7 @@ pub fn ground(
 /// Whether grounding `operator` reads the state: a `when`, a right-hand
 /// side with a fluent, or a scaling (which is sent as an assignment of the
 /// product: ROSPlan's knowledge base adds where it should multiply).
-pub fn needs_state(operator: &Operator<'_>) -> bool {
+pub(crate) fn needs_state(operator: &Operator<'_>) -> bool {
     operator.effect.is_some_and(effect_reads_state)
 }
 

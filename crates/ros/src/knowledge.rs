@@ -48,7 +48,7 @@ pub fn sensed(domain: &Domain, observed: &BTreeMap<GroundAtom, f64>) -> (Vec<Cha
 }
 
 /// One `update_array` request writing `changes` in order.
-pub fn update_request(domain: &Domain, changes: &[Change]) -> UpdateRequest {
+pub(crate) fn update_request(domain: &Domain, changes: &[Change]) -> UpdateRequest {
     let mut request = UpdateRequest::default();
     for change in changes {
         let (update_type, item) = item(domain, change);
@@ -126,7 +126,7 @@ fn function_skeleton<'d>(domain: &'d Domain, name: &str) -> Option<&'d Skeleton>
 /// The state the knowledge base holds: its true facts (explicitly false
 /// ones left out, as the closed world has them false anyway) and its
 /// function values.
-pub fn state_of(facts: &[KnowledgeItem], functions: &[KnowledgeItem]) -> State {
+pub(crate) fn state_of(facts: &[KnowledgeItem], functions: &[KnowledgeItem]) -> State {
     let mut state = State::default();
     for item in facts {
         if item.knowledge_type == KnowledgeItem::FACT && !item.is_negative {
@@ -148,7 +148,7 @@ pub fn state_of(facts: &[KnowledgeItem], functions: &[KnowledgeItem]) -> State {
 /// assigned and those it lacks removed, the goals replaced. ROSPlan's own
 /// `clear` is not used: it wipes the domain's constants too, and it is
 /// declared `bool` without returning (as `printPlan` was).
-pub fn load_request(
+pub(crate) fn load_request(
     domain: &Domain,
     problem: &pddl_parse::ast::Problem,
     facts: &[KnowledgeItem],

@@ -45,16 +45,16 @@
 //! ```
 
 pub mod adkra_node;
-pub mod control;
+mod control;
 pub mod dispatch;
-pub mod effects;
+mod effects;
 pub mod experiment;
-pub mod knowledge;
+mod knowledge;
 mod logger;
 pub mod node;
 pub mod refinement;
 mod retry;
-pub mod tracker;
+mod tracker;
 
 pub use node::{run, NodeConfig, NodeError};
 

@@ -110,7 +110,8 @@ pub struct Robot<'a> {
 }
 
 /// See [`Robot::reset`].
-pub type ResetRobot<'a> = dyn FnMut(&str, bool, u64) -> Result<Box<dyn Backend>, String> + 'a;
+pub(crate) type ResetRobot<'a> =
+    dyn FnMut(&str, bool, u64) -> Result<Box<dyn Backend>, String> + 'a;
 
 /// Runs the node until SIGINT or SIGTERM (`Ok`), or until it cannot go on.
 pub fn run(config: &NodeConfig, robot: Robot<'_>) -> Result<(), NodeError> {

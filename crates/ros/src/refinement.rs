@@ -192,7 +192,7 @@ impl Learner {
 
     /// Tells the engine the robot's noise margins and its readings' sensing
     /// noise, per observed function.
-    pub fn set_noise(
+    pub(crate) fn set_noise(
         &mut self,
         margins: &[(String, f64)],
         sensor_noise: &[(String, f64)],
@@ -239,7 +239,7 @@ impl Learner {
     }
 
     /// The refinements so far that change the domain.
-    pub fn domain_changes(&self) -> Vec<Change> {
+    pub(crate) fn domain_changes(&self) -> Vec<Change> {
         domain_side(&self.engine.changes())
     }
 
@@ -274,7 +274,7 @@ fn domain_side(changes: &[Change]) -> Vec<Change> {
 /// of functions `domain` does not declare are returned apart (a knowledge
 /// base on that domain would keep them, and the problems it generates
 /// would then not parse).
-pub fn bound_request(
+pub(crate) fn bound_request(
     domain: &Domain,
     bounds: &[(GroundAtom, f64)],
 ) -> (UpdateRequest, Vec<String>) {
@@ -309,7 +309,7 @@ pub fn describe(event: &Event) -> Option<String> {
 /// Why the state problem cannot be written.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("the knowledge base's state as a problem: {0}")]
-pub struct StateError(String);
+pub(crate) struct StateError(String);
 
 /// A problem holding what the knowledge base holds now, for a knowledge
 /// base restarted on the refined domain: `problem`'s name, objects and
@@ -317,7 +317,7 @@ pub struct StateError(String);
 /// functions `domain` declares, with `bounds` over them (and added where
 /// the knowledge base lacks them: a learned coefficient it could not hold);
 /// its goals, or `problem`'s goal when it has none.
-pub fn state_problem(
+pub(crate) fn state_problem(
     domain: &Domain,
     problem: &Problem,
     facts: &[KnowledgeItem],
@@ -409,7 +409,7 @@ pub fn state_problem(
 
 /// How many replans one task may still make.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct ReplanBudget {
+pub(crate) struct ReplanBudget {
     max: usize,
     used: usize,
 }

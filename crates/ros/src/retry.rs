@@ -26,7 +26,7 @@ impl Backoff {
     }
 
     /// The delay before the next attempt.
-    pub fn next_delay(&mut self) -> Duration {
+    pub(crate) fn next_delay(&mut self) -> Duration {
         let res = self.next;
         self.next = (self.next * 2).min(self.max);
         self.attempts += 1;

@@ -32,7 +32,7 @@ use crate::msg::rosplan_knowledge_msgs::KnowledgeItem;
 /// The outcome a feedback status ends an action with; `None` for the
 /// statuses that do not end it (enabled, dispatched, precondition false:
 /// the dispatcher's, sent instead of a dispatch).
-pub fn final_outcome(status: i32) -> Option<Outcome> {
+pub(crate) fn final_outcome(status: i32) -> Option<Outcome> {
     match status {
         FeedbackMsg::ACTION_SUCCEEDED_TO_GOAL_STATE => Some(Outcome::Succeeded),
         FeedbackMsg::ACTION_FAILED => Some(Outcome::Failed),
@@ -44,7 +44,7 @@ pub fn final_outcome(status: i32) -> Option<Outcome> {
 /// `observed` (the robot senses it): what the execution record needs.
 /// Empty for an action without numeric conditions, or one `attributes`
 /// does not know.
-pub fn needed_fluents(
+pub(crate) fn needed_fluents(
     attributes: &DomainAttributes,
     observed: &BTreeSet<String>,
     dispatch: &ActionDispatch,
@@ -138,7 +138,7 @@ pub fn execution(
 
 /// What a dispatch message is to the tracker.
 #[derive(Debug, Clone, PartialEq)]
-pub enum DispatchSeen {
+pub(crate) enum DispatchSeen {
     /// A new dispatch: read the knowledge base and [`Tracker::insert`] it.
     New,
     /// The latched replay of the last dispatch heard before this connection.
@@ -147,7 +147,7 @@ pub enum DispatchSeen {
 
 /// What a feedback message is to the tracker.
 #[derive(Debug, Clone, PartialEq)]
-pub enum FeedbackSeen {
+pub(crate) enum FeedbackSeen {
     /// Not an end (enabled, dispatched, precondition false).
     NotFinal,
     /// The latched replay of the last final feedback heard before this
@@ -163,7 +163,7 @@ pub enum FeedbackSeen {
 /// The dispatches waiting for their feedback, and what was heard last on
 /// each topic (to recognise latched replays).
 #[derive(Debug, Default)]
-pub struct Tracker {
+pub(crate) struct Tracker {
     pending: BTreeMap<i32, Pending>,
     last_dispatch: Option<DispatchMsg>,
     last_final: Option<(i32, i32)>,
@@ -222,7 +222,7 @@ impl Tracker {
     }
 
     /// How many dispatches wait for their feedback.
-    pub fn n_pending(&self) -> usize {
+    pub(crate) fn n_pending(&self) -> usize {
         self.pending.len()
     }
 }

@@ -22,12 +22,12 @@ pub struct DensityDetector {
     /// Neighbours.
     pub k: usize,
     /// Score threshold.
-    pub threshold: f64,
+    pub(crate) threshold: f64,
 }
 
 impl DensityDetector {
     /// The detector with the configuration's parameters.
-    pub fn from_config(config: &Config) -> DensityDetector {
+    pub(crate) fn from_config(config: &Config) -> DensityDetector {
         DensityDetector {
             k: config.density_k,
             threshold: config.density_threshold,

@@ -22,13 +22,17 @@ pub use density::DensityDetector;
 pub use paper::PaperDetector;
 
 /// The convex hull (counter-clockwise) of points, shared with the linear learner.
-pub fn collective_hull(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+pub(crate) fn collective_hull(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     collective::convex_hull(points)
 }
 
 /// The `k` points nearest to `center` as the collective detector measures
 /// (axes normalised by the points' spread), shared with the local line fit.
-pub fn nearest_successes(points: &[(f64, f64)], center: (f64, f64), k: usize) -> Vec<(f64, f64)> {
+pub(crate) fn nearest_successes(
+    points: &[(f64, f64)],
+    center: (f64, f64),
+    k: usize,
+) -> Vec<(f64, f64)> {
     collective::nearest_successes(points, center, k)
 }
 
@@ -55,7 +59,7 @@ pub struct Anomaly {
     /// Its value in the failed execution.
     pub value: f64,
     /// For a collective anomaly, the other attribute of the pair and its value.
-    pub partner: Option<(AttributeIdx, f64)>,
+    pub(crate) partner: Option<(AttributeIdx, f64)>,
     /// How unusual (detector-specific; larger is more unusual).
     pub score: f64,
     /// Point or collective.
@@ -66,7 +70,7 @@ pub struct Anomaly {
 #[derive(Debug, Clone, Copy)]
 pub struct DetectionInput<'a> {
     /// TD rows: one per success, a value per attribute (`None`: not observed).
-    pub td_rows: &'a [Vec<Option<f64>>],
+    pub(crate) td_rows: &'a [Vec<Option<f64>>],
     /// The failed execution's values, per attribute.
     pub failed: &'a [Option<f64>],
     /// Resolution per attribute.

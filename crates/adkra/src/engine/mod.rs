@@ -60,7 +60,7 @@ pub struct AnomalyReport {
     /// Its value in the failed execution.
     pub value: f64,
     /// For a collective anomaly, the other attribute and its value.
-    pub partner: Option<(String, f64)>,
+    pub(crate) partner: Option<(String, f64)>,
     /// Detector score.
     pub score: f64,
     /// Point or collective.
@@ -125,7 +125,7 @@ pub struct RefinementReport {
     /// Its value after (for a rejected refinement: what it would have been).
     pub new_value: f64,
     /// The learned value LV.
-    pub learned_value: f64,
+    pub(crate) learned_value: f64,
     /// Temporary, confirmed or rejected.
     #[serde(serialize_with = "serialize_status")]
     pub status: RefinementStatus,

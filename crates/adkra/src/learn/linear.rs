@@ -47,7 +47,7 @@ impl LineFit {
     /// than the larger margin, so the line moves along its normal by that
     /// much. (Adding the slope times `margin_x` to the slave's margin, as
     /// before, counted the two worst cases at once.)
-    pub fn shift_by_noise(&mut self, margin_x: f64, margin_y: f64) {
+    pub(crate) fn shift_by_noise(&mut self, margin_x: f64, margin_y: f64) {
         // `y - c1 * x - c0 = 0`: unit normal `(-c1, 1) / norm`.
         let norm = (1.0 + self.c1 * self.c1).sqrt();
         let (a, b) = (-self.c1 / norm, 1.0 / norm);
@@ -59,9 +59,10 @@ impl LineFit {
         }
     }
 
+    #[cfg(test)]
     /// The distance between two parallel lines of this slope whose
     /// intercepts differ by `delta_c0`, measured along their normal.
-    pub fn normal_distance(&self, delta_c0: f64) -> f64 {
+    pub(crate) fn normal_distance(&self, delta_c0: f64) -> f64 {
         delta_c0.abs() / (1.0 + self.c1 * self.c1).sqrt()
     }
 

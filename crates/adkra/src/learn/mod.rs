@@ -73,7 +73,7 @@ pub struct BoundProblem<'a> {
     /// The TD column of the attribute.
     pub td: &'a [f64],
     /// Earlier failures refined on this bound (values of the attribute).
-    pub earlier_failures: &'a [f64],
+    pub(crate) earlier_failures: &'a [f64],
     /// Learning rate eta.
     pub learning_rate: f64,
     /// Resolution.
@@ -122,7 +122,7 @@ impl Rejection {
 /// rounding, strict comparisons strict). ADKRA's tests of "the bound
 /// excludes this value" must agree with the planner, or a plan the planner
 /// makes is judged already excluded and never refined.
-pub fn planner_admits(kind: BoundKind, value: f64, bound: f64) -> bool {
+pub(crate) fn planner_admits(kind: BoundKind, value: f64, bound: f64) -> bool {
     let op = match kind {
         BoundKind::Upper { strict: true } => CompOp::Lt,
         BoundKind::Upper { strict: false } => CompOp::Le,
@@ -134,7 +134,7 @@ pub fn planner_admits(kind: BoundKind, value: f64, bound: f64) -> bool {
 }
 
 /// Nearest TD value to `value` (`None` for an empty TD).
-pub fn nearest_neighbour(td: &[f64], value: f64) -> Option<f64> {
+pub(crate) fn nearest_neighbour(td: &[f64], value: f64) -> Option<f64> {
     td.iter()
         .copied()
         .min_by(|a, b| (a - value).abs().total_cmp(&(b - value).abs()))

@@ -65,12 +65,4 @@ impl ExperienceStore {
         self.conn.execute_batch("COMMIT")?;
         Ok(())
     }
-
-    /// Discards the batch started by [`ExperienceStore::begin_batch`].
-    pub fn rollback_batch(&mut self) -> Result<()> {
-        if !self.conn.is_autocommit() {
-            self.conn.execute_batch("ROLLBACK")?;
-        }
-        Ok(())
-    }
 }

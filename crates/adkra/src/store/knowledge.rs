@@ -52,7 +52,7 @@ pub struct RefinementSpec {
     /// The bound's value after.
     pub new_value: f64,
     /// The learned value LV it was derived from.
-    pub learned_value: f64,
+    pub(crate) learned_value: f64,
     /// Human-readable reason (detector, outlier, nearest neighbour...).
     pub reason: String,
     /// The failed execution that caused it.
@@ -91,10 +91,11 @@ pub struct History {
 }
 
 impl ExperienceStore {
+    #[cfg(test)]
     /// Stores a KB version holding exactly `bounds`, derived from `parent`.
     /// A version made this way is the user's (or the domain's) knowledge and
     /// counts as confirmed.
-    pub fn create_kb_version(
+    pub(crate) fn create_kb_version(
         &mut self,
         parent: Option<KbVersionId>,
         bounds: &BTreeMap<String, f64>,
@@ -126,8 +127,9 @@ impl ExperienceStore {
         self.kb_version_where("SELECT MAX(id) FROM kb_versions")
     }
 
+    #[cfg(test)]
     /// The newest confirmed KB version: what Algorithm 4 reverts to.
-    pub fn confirmed_kb_version(&self) -> Result<Option<KbVersion>> {
+    pub(crate) fn confirmed_kb_version(&self) -> Result<Option<KbVersion>> {
         self.kb_version_where("SELECT MAX(id) FROM kb_versions WHERE status = 'confirmed'")
     }
 
@@ -136,9 +138,10 @@ impl ExperienceStore {
         id.map(|id| self.kb_version(KbVersionId(id))).transpose()
     }
 
+    #[cfg(test)]
     /// Records a refinement that changes no KB version (for one rejected
     /// outright because its learned value is already in the training data).
-    pub fn record_refinement(
+    pub(crate) fn record_refinement(
         &mut self,
         spec: &RefinementSpec,
         status: RefinementStatus,
@@ -149,11 +152,12 @@ impl ExperienceStore {
         Ok(id)
     }
 
+    #[cfg(test)]
     /// Applies a refinement to `parent`: creates a temporary KB version equal
     /// to `parent` with `spec.bound` set to `spec.new_value`, and the
     /// refinement pointing at it, both in one transaction. `spec.old_value`
     /// must be what `parent` holds for the bound (`None`: it has none).
-    pub fn apply_refinement(
+    pub(crate) fn apply_refinement(
         &mut self,
         parent: KbVersionId,
         spec: &RefinementSpec,
@@ -165,6 +169,7 @@ impl ExperienceStore {
         Ok(applied.remove(0))
     }
 
+    #[cfg(test)]
     /// Applies several refinements in one transaction (a learned
     /// precondition introduces its coefficients together): each makes its
     /// own temporary KB version, derived from the previous one, so either all
@@ -174,7 +179,7 @@ impl ExperienceStore {
     /// but the last name it as the version they are part of: only the last
     /// holds the whole learned precondition, and
     /// [`ExperienceStore::revert_to`] refuses the others.
-    pub fn apply_refinements(
+    pub(crate) fn apply_refinements(
         &mut self,
         parent: KbVersionId,
         specs: &[RefinementSpec],
@@ -186,9 +191,10 @@ impl ExperienceStore {
         Ok(res)
     }
 
+    #[cfg(test)]
     /// Confirms or rejects a refinement; the KB version it created takes the
     /// same status in the same transaction.
-    pub fn set_refinement_status(
+    pub(crate) fn set_refinement_status(
         &mut self,
         id: RefinementId,
         status: RefinementStatus,

@@ -199,8 +199,9 @@ impl ExperienceStore {
         }
     }
 
+    #[cfg(test)]
     /// The schema version of the open file.
-    pub fn schema_version(&self) -> Result<i64> {
+    pub(crate) fn schema_version(&self) -> Result<i64> {
         Ok(self
             .conn
             .pragma_query_value(None, "user_version", |row| row.get(0))?)

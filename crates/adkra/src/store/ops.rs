@@ -86,9 +86,9 @@ pub struct StoreSnapshot {
     /// The newest KB version.
     pub latest_kb_version: Option<KbVersionId>,
     /// The id the next KB version gets.
-    pub next_kb_version: KbVersionId,
+    pub(crate) next_kb_version: KbVersionId,
     /// The id the next refinement gets.
-    pub next_refinement: RefinementId,
+    pub(crate) next_refinement: RefinementId,
 }
 
 impl ExperienceStore {

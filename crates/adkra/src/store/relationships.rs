@@ -32,8 +32,9 @@ pub struct Relationship {
 }
 
 impl ExperienceStore {
+    #[cfg(test)]
     /// Stores a new relationship; the same (action, master, slave, kind) twice is an error.
-    pub fn add_relationship(&mut self, spec: &RelationshipSpec) -> Result<RelationshipId> {
+    pub(crate) fn add_relationship(&mut self, spec: &RelationshipSpec) -> Result<RelationshipId> {
         let transaction = self.write_transaction()?;
         let id = add_relationship_in(&transaction, spec)?;
         transaction.commit()?;
@@ -51,8 +52,9 @@ impl ExperienceStore {
         rows.map(|row| row?).collect()
     }
 
+    #[cfg(test)]
     /// Replaces a relationship.
-    pub fn update_relationship(
+    pub(crate) fn update_relationship(
         &mut self,
         id: RelationshipId,
         spec: &RelationshipSpec,
@@ -86,8 +88,9 @@ impl ExperienceStore {
         Ok(())
     }
 
+    #[cfg(test)]
     /// Deletes a relationship.
-    pub fn delete_relationship(&mut self, id: RelationshipId) -> Result<()> {
+    pub(crate) fn delete_relationship(&mut self, id: RelationshipId) -> Result<()> {
         let transaction = self.write_transaction()?;
         let n_deleted = transaction.execute("DELETE FROM relationships WHERE id = ?1", [id.0])?;
         if n_deleted == 0 {

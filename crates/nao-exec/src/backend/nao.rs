@@ -46,13 +46,13 @@ pub struct GripVerdict {
     /// Whether it succeeded.
     pub success: bool,
     /// The distance is a cause: alone, or in combination with the angle.
-    pub distance_cause: bool,
+    pub(crate) distance_cause: bool,
     /// The angle is a cause: alone, or in combination with the distance.
-    pub angle_cause: bool,
+    pub(crate) angle_cause: bool,
 }
 
 /// Decides a grip and its causes.
-pub fn grip_verdict(arm: &dyn ArmModel, distance_cm: f64, angle_deg: f64) -> GripVerdict {
+pub(crate) fn grip_verdict(arm: &dyn ArmModel, distance_cm: f64, angle_deg: f64) -> GripVerdict {
     if arm.grip_succeeds(distance_cm, angle_deg) {
         return GripVerdict {
             success: true,
@@ -75,15 +75,15 @@ pub fn grip_verdict(arm: &dyn ArmModel, distance_cm: f64, angle_deg: f64) -> Gri
 #[derive(Debug, Clone, PartialEq)]
 pub struct KitchenWorld {
     /// Waypoint -> distance (cm) to the cup's waypoint.
-    pub waypoint_distance_cm: BTreeMap<String, f64>,
+    pub(crate) waypoint_distance_cm: BTreeMap<String, f64>,
     /// The waypoint the cup stands at.
-    pub cup_waypoint: String,
+    pub(crate) cup_waypoint: String,
     /// The cup.
     pub cup: String,
     /// The cup's true angle (deg).
-    pub cup_angle_deg: f64,
+    pub(crate) cup_angle_deg: f64,
     /// The robot's start waypoint.
-    pub robot_waypoint: String,
+    pub(crate) robot_waypoint: String,
 }
 
 impl KitchenWorld {
@@ -165,11 +165,6 @@ impl<A: ArmModel> NaoBackend<A> {
     /// The arm.
     pub fn arm(&self) -> &A {
         &self.arm
-    }
-
-    /// The true distance of the robot to the table now (cm).
-    pub fn robot_distance_cm(&self) -> f64 {
-        self.robot_distance_cm
     }
 
     fn goto(&mut self, dispatch: &ActionDispatch) -> Result<ActionFeedback, BackendError> {

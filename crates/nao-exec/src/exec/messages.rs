@@ -83,7 +83,7 @@ pub enum FeedbackStatus {
 
 impl FeedbackStatus {
     /// Whether the status ends an action.
-    pub fn is_final(self) -> bool {
+    pub(crate) fn is_final(self) -> bool {
         self != FeedbackStatus::Enabled
     }
 }

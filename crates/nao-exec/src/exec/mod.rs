@@ -382,7 +382,7 @@ impl<'a> Executor<'a> {
 }
 
 /// The action named `name` (case-insensitive).
-pub fn find_action<'d>(domain: &'d Domain, name: &str) -> Option<&'d ast::Action> {
+pub(crate) fn find_action<'d>(domain: &'d Domain, name: &str) -> Option<&'d ast::Action> {
     domain
         .structures
         .iter()

@@ -33,7 +33,7 @@ pub fn problem_at_state(domain: &Domain, problem: &Problem, achieved: &[PlanStep
 }
 
 /// The `:init` entries describing `state`.
-pub fn init_of(state: &State) -> Vec<InitElement> {
+pub(crate) fn init_of(state: &State) -> Vec<InitElement> {
     let element = |kind| InitElement {
         kind,
         span: Span::SYNTHETIC,

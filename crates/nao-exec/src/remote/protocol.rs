@@ -43,7 +43,7 @@ pub enum Message {
 
 impl Message {
     /// The message as one line (with its newline).
-    pub fn to_line(&self) -> String {
+    pub(crate) fn to_line(&self) -> String {
         // Plain strings, numbers and string-keyed maps always serialise.
         let mut res = serde_json::to_string(self).unwrap_or_default();
         res.push('\n');
@@ -51,7 +51,7 @@ impl Message {
     }
 
     /// Parses one line.
-    pub fn from_line(line: &str) -> Result<Message, String> {
+    pub(crate) fn from_line(line: &str) -> Result<Message, String> {
         serde_json::from_str(line.trim_end()).map_err(|error| error.to_string())
     }
 }

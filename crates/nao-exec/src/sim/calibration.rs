@@ -13,28 +13,28 @@ use super::region::Grid;
 use super::NaoSim;
 
 /// Distances at which the angle range is measured (cm).
-pub const PROBE_DISTANCES_CM: [f64; 4] = [15.0, 17.0, 20.0, 23.0];
+pub(crate) const PROBE_DISTANCES_CM: [f64; 4] = [15.0, 17.0, 20.0, 23.0];
 
 /// How far the simulator may deviate from the paper's approximate numbers.
-pub const DISTANCE_TOLERANCE_CM: f64 = 1.5;
+pub(crate) const DISTANCE_TOLERANCE_CM: f64 = 1.5;
 /// Angle tolerance (deg).
-pub const ANGLE_TOLERANCE_DEG: f64 = 4.0;
+pub(crate) const ANGLE_TOLERANCE_DEG: f64 = 4.0;
 
 /// The simulator's version of the paper's observations.
 #[derive(Debug, Clone, PartialEq)]
-pub struct CalibrationReport {
+pub(crate) struct CalibrationReport {
     /// Successful distances at angle 0, nearest and farthest (cm).
-    pub distance_range_at_zero: Option<(f64, f64)>,
+    pub(crate) distance_range_at_zero: Option<(f64, f64)>,
     /// Successful angles (lowest, highest) at each of
     /// [`PROBE_DISTANCES_CM`].
-    pub angle_ranges: Vec<(f64, Option<(f64, f64)>)>,
+    pub(crate) angle_ranges: Vec<(f64, Option<(f64, f64)>)>,
     /// Whether some positive angle succeeded at some probe distance.
-    pub positive_angle_succeeds: bool,
+    pub(crate) positive_angle_succeeds: bool,
 }
 
 /// Sweeps the row at angle 0 (10..30 cm by 0.5 cm) and the columns at
 /// [`PROBE_DISTANCES_CM`] (-40..+10 deg by 1 deg).
-pub fn calibration_report(sim: &NaoSim) -> CalibrationReport {
+pub(crate) fn calibration_report(sim: &NaoSim) -> CalibrationReport {
     let row = Grid {
         distance_min_cm: 10.0,
         distance_max_cm: 30.0,
@@ -72,7 +72,7 @@ pub fn calibration_report(sim: &NaoSim) -> CalibrationReport {
 
 /// Every way `report` misses the paper's observations; empty when the
 /// calibration holds.
-pub fn paper_mismatches(report: &CalibrationReport) -> Vec<String> {
+pub(crate) fn paper_mismatches(report: &CalibrationReport) -> Vec<String> {
     let mut res = Vec::new();
     match report.distance_range_at_zero {
         Some((near, far)) => {

@@ -19,46 +19,37 @@
 //! what a grasp needs.
 
 /// A 3-vector in millimetres (or a unit direction).
-pub type Vec3 = [f64; 3];
+pub(crate) type Vec3 = [f64; 3];
 
 /// Shoulder offset from the torso (ShoulderOffsetY 98, ShoulderOffsetZ 100).
-pub const SHOULDER_OFFSET: Vec3 = [0.0, -98.0, 100.0];
+pub(crate) const SHOULDER_OFFSET: Vec3 = [0.0, -98.0, 100.0];
 /// UpperArmLength along x and ElbowOffsetY (to the right for the right arm).
-pub const UPPER_ARM: Vec3 = [105.0, -15.0, 0.0];
+pub(crate) const UPPER_ARM: Vec3 = [105.0, -15.0, 0.0];
 /// LowerArmLength.
-pub const LOWER_ARM: Vec3 = [55.95, 0.0, 0.0];
+pub(crate) const LOWER_ARM: Vec3 = [55.95, 0.0, 0.0];
 /// HandOffsetX and HandOffsetZ (the grasp point, `r_gripper`).
-pub const HAND_OFFSET: Vec3 = [57.75, 0.0, -12.31];
+pub(crate) const HAND_OFFSET: Vec3 = [57.75, 0.0, -12.31];
 /// NeckOffsetZ: torso to the HeadYaw joint.
-pub const NECK_OFFSET: Vec3 = [0.0, 0.0, 126.5];
+pub(crate) const NECK_OFFSET: Vec3 = [0.0, 0.0, 126.5];
 /// Head to the top camera (V5).
-pub const TOP_CAMERA_OFFSET: Vec3 = [58.71, 0.0, 63.64];
+pub(crate) const TOP_CAMERA_OFFSET: Vec3 = [58.71, 0.0, 63.64];
 /// Fixed downward pitch of the top camera in the head, radians (1.2 deg).
-pub const TOP_CAMERA_PITCH: f64 = 0.0209;
+pub(crate) const TOP_CAMERA_PITCH: f64 = 0.0209;
 /// Head to the bottom camera (V5).
-pub const BOTTOM_CAMERA_OFFSET: Vec3 = [50.71, 0.0, 17.74];
+pub(crate) const BOTTOM_CAMERA_OFFSET: Vec3 = [50.71, 0.0, 17.74];
 /// Fixed downward pitch of the bottom camera in the head, radians (39.7 deg).
-pub const BOTTOM_CAMERA_PITCH: f64 = 0.6929;
+pub(crate) const BOTTOM_CAMERA_PITCH: f64 = 0.6929;
 
 /// Number of right-arm joints we model (the hand open/close is not a joint
 /// of the chain).
-pub const N_ARM_JOINTS: usize = 5;
-
-/// Names of the right-arm joints in the order of [`ArmAngles`].
-pub const ARM_JOINT_NAMES: [&str; N_ARM_JOINTS] = [
-    "RShoulderPitch",
-    "RShoulderRoll",
-    "RElbowYaw",
-    "RElbowRoll",
-    "RWristYaw",
-];
+pub(crate) const N_ARM_JOINTS: usize = 5;
 
 /// Right-arm joint angles in radians, in the order of [`ARM_JOINT_NAMES`].
-pub type ArmAngles = [f64; N_ARM_JOINTS];
+pub(crate) type ArmAngles = [f64; N_ARM_JOINTS];
 
 /// An inclusive joint range in radians.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct JointRange {
+pub(crate) struct JointRange {
     /// Lowest angle.
     pub min: f64,
     /// Highest angle.
@@ -75,6 +66,7 @@ impl JointRange {
     }
 
     /// Whether `angle` lies inside, with a tiny slack for rounding.
+    #[cfg(test)]
     pub fn contains(&self, angle: f64) -> bool {
         angle >= self.min - 1e-9 && angle <= self.max + 1e-9
     }
@@ -91,7 +83,7 @@ impl JointRange {
 }
 
 /// Right-arm limits of the NAO H25 V5 (degrees in the documentation).
-pub fn right_arm_limits() -> [JointRange; N_ARM_JOINTS] {
+pub(crate) fn right_arm_limits() -> [JointRange; N_ARM_JOINTS] {
     [
         JointRange::degrees(-119.5, 119.5),
         JointRange::degrees(-76.0, 18.0),
@@ -102,18 +94,19 @@ pub fn right_arm_limits() -> [JointRange; N_ARM_JOINTS] {
 }
 
 /// HeadYaw limits (degrees +-119.5).
-pub fn head_yaw_limits() -> JointRange {
+pub(crate) fn head_yaw_limits() -> JointRange {
     JointRange::degrees(-119.5, 119.5)
 }
 
 /// HeadPitch limits at HeadYaw 0 (the anti-collision table narrows them at
 /// large yaw; we use the central row because the cup is always in front).
-pub fn head_pitch_limits() -> JointRange {
+pub(crate) fn head_pitch_limits() -> JointRange {
     JointRange::degrees(-38.5, 29.5)
 }
 
+#[cfg(test)]
 /// Whether every angle is inside its right-arm limit.
-pub fn within_arm_limits(angles: &ArmAngles) -> bool {
+pub(crate) fn within_arm_limits(angles: &ArmAngles) -> bool {
     right_arm_limits()
         .iter()
         .zip(angles)
@@ -123,16 +116,16 @@ pub fn within_arm_limits(angles: &ArmAngles) -> bool {
 /// A rigid transform: rotation (row-major, columns are the frame's axes)
 /// and translation.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Pose {
+pub(crate) struct Pose {
     /// Rotation matrix; column `i` is the frame's i-th axis in the parent.
     pub rotation: [[f64; 3]; 3],
     /// Origin of the frame in the parent.
-    pub translation: Vec3,
+    pub(crate) translation: Vec3,
 }
 
 impl Pose {
     /// The identity transform.
-    pub const IDENTITY: Pose = Pose {
+    pub(crate) const IDENTITY: Pose = Pose {
         rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
         translation: [0.0, 0.0, 0.0],
     };
@@ -170,7 +163,7 @@ impl Pose {
     }
 
     /// Rotates about the frame's own axis `index` by `angle` radians.
-    pub fn rotate_about(&self, index: usize, angle: f64) -> Pose {
+    pub(crate) fn rotate_about(&self, index: usize, angle: f64) -> Pose {
         let local = elementary_rotation(index, angle);
         Pose {
             rotation: mat_mul(&self.rotation, &local),
@@ -181,7 +174,7 @@ impl Pose {
 
 /// World-frame data of one revolute joint, enough for a Jacobian column.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct JointFrame {
+pub(crate) struct JointFrame {
     /// Joint centre in the torso frame.
     pub origin: Vec3,
     /// Unit rotation axis in the torso frame.
@@ -190,31 +183,31 @@ pub struct JointFrame {
 
 /// Forward kinematics of the right arm with every joint frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ArmKinematics {
+pub(crate) struct ArmKinematics {
     /// The five joint frames, shoulder to wrist.
-    pub joints: [JointFrame; N_ARM_JOINTS],
+    pub(crate) joints: [JointFrame; N_ARM_JOINTS],
     /// Elbow centre (ElbowYaw/ElbowRoll) in the torso frame.
-    pub elbow: Vec3,
+    pub(crate) elbow: Vec3,
     /// Wrist centre (WristYaw) in the torso frame.
-    pub wrist: Vec3,
+    pub(crate) wrist: Vec3,
     /// The hand (`r_gripper`) pose in the torso frame.
     pub hand: Pose,
 }
 
 impl ArmKinematics {
     /// The grasp point in the torso frame.
-    pub fn hand_position(&self) -> Vec3 {
+    pub(crate) fn hand_position(&self) -> Vec3 {
         self.hand.translation
     }
 
     /// The direction the fingers point in (the hand's x axis).
-    pub fn hand_direction(&self) -> Vec3 {
+    pub(crate) fn hand_direction(&self) -> Vec3 {
         self.hand.axis(0)
     }
 }
 
 /// Forward kinematics of the right arm for the given joint angles.
-pub fn right_arm_fk(angles: &ArmAngles) -> ArmKinematics {
+pub(crate) fn right_arm_fk(angles: &ArmAngles) -> ArmKinematics {
     // Joint axis per chain step: pitch about y, roll about z, yaw about x.
     const AXES: [usize; N_ARM_JOINTS] = [1, 2, 0, 2, 0];
     let shoulder = Pose::IDENTITY.translate(SHOULDER_OFFSET);
@@ -255,14 +248,15 @@ pub enum HeadCamera {
     Bottom,
 }
 
+#[cfg(test)]
 /// Pose of the top camera for the given head angles (radians). The camera
 /// frame looks along its x axis, y to the left of the image, z up.
-pub fn top_camera_pose(head_yaw: f64, head_pitch: f64) -> Pose {
+pub(crate) fn top_camera_pose(head_yaw: f64, head_pitch: f64) -> Pose {
     camera_pose(HeadCamera::Top, head_yaw, head_pitch)
 }
 
 /// Pose of either head camera for the given head angles (radians).
-pub fn camera_pose(camera: HeadCamera, head_yaw: f64, head_pitch: f64) -> Pose {
+pub(crate) fn camera_pose(camera: HeadCamera, head_yaw: f64, head_pitch: f64) -> Pose {
     let (offset, pitch) = match camera {
         HeadCamera::Top => (TOP_CAMERA_OFFSET, TOP_CAMERA_PITCH),
         HeadCamera::Bottom => (BOTTOM_CAMERA_OFFSET, BOTTOM_CAMERA_PITCH),
@@ -277,36 +271,37 @@ pub fn camera_pose(camera: HeadCamera, head_yaw: f64, head_pitch: f64) -> Pose {
 
 /// How the hand must point when it reaches the target.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Approach {
+pub(crate) enum Approach {
     /// Only the position counts.
     Free,
     /// The fingers point along `direction` within `tolerance` radians.
+    #[cfg_attr(
+        not(test),
+        expect(
+            dead_code,
+            reason = "the grasp asks for Free; tests hold the solver's direction term"
+        )
+    )]
     Along {
         /// Unit direction the hand's x axis should have.
         direction: Vec3,
         /// Largest accepted angle between the hand's x axis and `direction`.
         tolerance: f64,
     },
-    /// The fingers point within `tolerance` radians of horizontal, in any
-    /// compass direction (a side grasp of an upright cup).
-    Level {
-        /// Largest accepted tilt of the hand's x axis (radians).
-        tolerance: f64,
-    },
 }
 
 /// Settings of the numerical solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct IkSettings {
+pub(crate) struct IkSettings {
     /// Position residual (mm) below which the target counts as reached.
-    pub position_tolerance_mm: f64,
+    pub(crate) position_tolerance_mm: f64,
     /// Iterations per seed.
-    pub max_iterations: usize,
+    pub(crate) max_iterations: usize,
     /// Levenberg-Marquardt damping (mm^2), keeps steps sane near
     /// singularities (a stretched arm).
-    pub damping: f64,
+    pub(crate) damping: f64,
     /// Weight of one radian of direction error against one millimetre.
-    pub direction_weight: f64,
+    pub(crate) direction_weight: f64,
 }
 
 impl Default for IkSettings {
@@ -323,14 +318,14 @@ impl Default for IkSettings {
 /// The result of [`solve_ik`]: the best configuration found, always inside
 /// the joint limits, and how far it is from the target.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct IkSolution {
+pub(crate) struct IkSolution {
     /// Joint angles (radians), inside the limits.
-    pub angles: ArmAngles,
+    pub(crate) angles: ArmAngles,
     /// Distance between the hand and the target (mm).
-    pub position_error_mm: f64,
+    pub(crate) position_error_mm: f64,
     /// Angle between the hand's x axis and the wanted direction beyond the
     /// tolerance (radians; 0 when inside the tolerance or for a free approach).
-    pub direction_error_rad: f64,
+    pub(crate) direction_error_rad: f64,
     /// Whether both errors are within tolerance.
     pub reached: bool,
 }
@@ -344,7 +339,7 @@ pub struct IkSolution {
 /// Several seeds spread over the workspace avoid the local minima a single
 /// start runs into (for example an elbow bent the wrong way); the solver
 /// stops at the first seed that reaches the target.
-pub fn solve_ik(target: Vec3, approach: Approach, settings: &IkSettings) -> IkSolution {
+pub(crate) fn solve_ik(target: Vec3, approach: Approach, settings: &IkSettings) -> IkSolution {
     let limits = right_arm_limits();
     let mut best: Option<IkSolution> = None;
     for seed in ik_seeds(target, &limits) {
@@ -476,19 +471,6 @@ fn linearise(
             n_rows = 6;
         }
     }
-    if let Approach::Level { tolerance } = approach {
-        let pointing = kinematics.hand_direction();
-        let limit = tolerance.sin();
-        let tilt = pointing[2];
-        if tilt.abs() > limit {
-            let weight = settings.direction_weight;
-            residual[3] = weight * (tilt.clamp(-limit, limit) - tilt);
-            for (column, joint) in kinematics.joints.iter().enumerate() {
-                jacobian[3][column] = weight * cross(joint.axis, pointing)[2];
-            }
-            n_rows = 4;
-        }
-    }
     (jacobian, residual, n_rows)
 }
 
@@ -563,10 +545,6 @@ fn evaluate(
             direction,
             tolerance,
         } => (angle_between(kinematics.hand_direction(), direction) - tolerance).max(0.0),
-        Approach::Level { tolerance } => {
-            let tilt = kinematics.hand_direction()[2].clamp(-1.0, 1.0).asin().abs();
-            (tilt - tolerance).max(0.0)
-        }
     };
     IkSolution {
         angles: *angles,
@@ -611,7 +589,7 @@ pub fn scale(v: Vec3, factor: f64) -> Vec3 {
 }
 
 /// Dot product.
-pub fn dot(a: Vec3, b: Vec3) -> f64 {
+pub(crate) fn dot(a: Vec3, b: Vec3) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
@@ -630,7 +608,7 @@ pub fn norm(v: Vec3) -> f64 {
 }
 
 /// Angle between two directions, radians.
-pub fn angle_between(a: Vec3, b: Vec3) -> f64 {
+pub(crate) fn angle_between(a: Vec3, b: Vec3) -> f64 {
     let lengths = norm(a) * norm(b);
     if lengths == 0.0 {
         return 0.0;

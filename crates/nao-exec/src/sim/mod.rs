@@ -24,7 +24,8 @@
 //! call it directly. For tight loops, sweep a [`region::Region`] once and
 //! query [`region::Region::contains`], a constant-time lookup.
 
-pub mod calibration;
+#[cfg(test)]
+mod calibration;
 pub mod kinematics;
 pub mod region;
 pub mod rng;
@@ -65,7 +66,7 @@ pub struct GripResult {
     /// The grasp point the hand had to reach (torso frame, mm).
     pub target: Vec3,
     /// The best IK configuration found and its residual.
-    pub solution: IkSolution,
+    pub(crate) solution: IkSolution,
 }
 
 /// The simulated robot in the kitchen.

@@ -30,7 +30,7 @@ impl Grid {
     }
 
     /// Angles of the grid rows, smallest first.
-    pub fn angles(&self) -> Vec<f64> {
+    pub(crate) fn angles(&self) -> Vec<f64> {
         axis(self.angle_min_deg, self.angle_max_deg, self.angle_step_deg)
     }
 
@@ -55,7 +55,7 @@ impl Default for Grid {
 }
 
 /// Most points one grid axis can have.
-pub const MAX_AXIS_POINTS: usize = 10_000;
+pub(crate) const MAX_AXIS_POINTS: usize = 10_000;
 
 fn axis(min: f64, max: f64, step: f64) -> Vec<f64> {
     if !min.is_finite() || !max.is_finite() || step.is_nan() || step <= 0.0 || max < min {
@@ -119,9 +119,10 @@ impl Region {
         self.success.iter().flatten().filter(|ok| **ok).count()
     }
 
+    #[cfg(test)]
     /// The successful angles at the grid column nearest `distance_cm`, as
     /// (lowest, highest); `None` when no angle succeeds there.
-    pub fn angle_range_at(&self, distance_cm: f64) -> Option<(f64, f64)> {
+    pub(crate) fn angle_range_at(&self, distance_cm: f64) -> Option<(f64, f64)> {
         let column = nearest(&self.distances_cm, distance_cm, self.grid.distance_step_cm)?;
         let ok_angles: Vec<f64> = self
             .angles_deg
@@ -133,9 +134,10 @@ impl Region {
         Some((*ok_angles.first()?, *ok_angles.last()?))
     }
 
+    #[cfg(test)]
     /// The successful distances in the grid row nearest `angle_deg`, as
     /// (nearest, farthest); `None` when no distance succeeds there.
-    pub fn distance_range_at(&self, angle_deg: f64) -> Option<(f64, f64)> {
+    pub(crate) fn distance_range_at(&self, angle_deg: f64) -> Option<(f64, f64)> {
         let row = nearest(&self.angles_deg, angle_deg, self.grid.angle_step_deg)?;
         let ok_distances: Vec<f64> = self
             .distances_cm

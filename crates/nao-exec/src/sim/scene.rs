@@ -13,29 +13,29 @@ use super::kinematics::{IkSettings, Vec3};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SceneConfig {
     /// Height of the torso origin above the floor in StandInit (mm).
-    pub torso_height_mm: f64,
+    pub(crate) torso_height_mm: f64,
     /// Height of the table top above the floor (mm).
-    pub table_height_mm: f64,
+    pub(crate) table_height_mm: f64,
     /// Height of the cup (mm).
-    pub cup_height_mm: f64,
+    pub(crate) cup_height_mm: f64,
     /// Diameter of the cup (mm); the camera uses it to estimate range.
-    pub cup_diameter_mm: f64,
+    pub(crate) cup_diameter_mm: f64,
     /// Height of the grasp point above the table top (mm).
-    pub grasp_height_mm: f64,
+    pub(crate) grasp_height_mm: f64,
     /// Torso-frame x of the cup axis minus the paper's distance `d` (mm):
     /// the robot's distance reading is taken from a reference point behind
     /// the cup, see README.md.
-    pub distance_offset_mm: f64,
+    pub(crate) distance_offset_mm: f64,
     /// Distance from the table edge to the cup axis (mm).
-    pub cup_from_edge_mm: f64,
+    pub(crate) cup_from_edge_mm: f64,
     /// How far the robot's body reaches in front of the torso origin at
     /// table height (mm); the table edge cannot be nearer.
-    pub body_front_mm: f64,
+    pub(crate) body_front_mm: f64,
     /// The largest angle (paper's convention, deg) at which the right hand
     /// still closes on the cup from its outer side; see README.md.
-    pub max_angle_deg: f64,
+    pub(crate) max_angle_deg: f64,
     /// Solver settings, including the reach tolerance.
-    pub ik: IkSettings,
+    pub(crate) ik: IkSettings,
 }
 
 impl SceneConfig {
@@ -56,17 +56,17 @@ impl SceneConfig {
     }
 
     /// Torso-frame x of the table edge for distance `distance_cm`.
-    pub fn table_edge_x_mm(&self, distance_cm: f64) -> f64 {
+    pub(crate) fn table_edge_x_mm(&self, distance_cm: f64) -> f64 {
         self.cup_x_mm(distance_cm) - self.cup_from_edge_mm
     }
 
     /// Whether the robot's body would be inside the table.
-    pub fn body_hits_table(&self, distance_cm: f64) -> bool {
+    pub(crate) fn body_hits_table(&self, distance_cm: f64) -> bool {
         self.table_edge_x_mm(distance_cm) < self.body_front_mm
     }
 
     /// Height of the grasp point in the torso frame (mm).
-    pub fn grasp_z_mm(&self) -> f64 {
+    pub(crate) fn grasp_z_mm(&self) -> f64 {
         self.table_height_mm + self.grasp_height_mm - self.torso_height_mm
     }
 
@@ -80,14 +80,14 @@ impl SceneConfig {
     /// its angle positive to the robot's right (the opposite of NAOqi's
     /// HeadYaw), so negative angles put the cup on the body side of the
     /// right arm.
-    pub fn grasp_point(&self, distance_cm: f64, angle_deg: f64) -> Vec3 {
+    pub(crate) fn grasp_point(&self, distance_cm: f64, angle_deg: f64) -> Vec3 {
         let x = self.cup_x_mm(distance_cm);
         let y = -x * angle_deg.to_radians().tan();
         [x, y, self.grasp_z_mm()]
     }
 
     /// The cup's centre (half its height), which the camera looks at.
-    pub fn cup_centre(&self, distance_cm: f64, angle_deg: f64) -> Vec3 {
+    pub(crate) fn cup_centre(&self, distance_cm: f64, angle_deg: f64) -> Vec3 {
         let x = self.cup_x_mm(distance_cm);
         let y = -x * angle_deg.to_radians().tan();
         let z = self.table_height_mm + 0.5 * self.cup_height_mm - self.torso_height_mm;
@@ -102,8 +102,9 @@ impl SceneConfig {
         (distance_cm, angle_deg)
     }
 
+    #[cfg(test)]
     /// Paper angle of a NAOqi HeadYaw reading (radians).
-    pub fn angle_of_head_yaw(head_yaw: f64) -> f64 {
+    pub(crate) fn angle_of_head_yaw(head_yaw: f64) -> f64 {
         -head_yaw.to_degrees()
     }
 }

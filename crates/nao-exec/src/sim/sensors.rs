@@ -20,17 +20,17 @@ use super::scene::SceneConfig;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
     /// Image width (px).
-    pub width_px: u32,
+    pub(crate) width_px: u32,
     /// Image height (px).
-    pub height_px: u32,
+    pub(crate) height_px: u32,
     /// Horizontal field of view (deg).
-    pub horizontal_fov_deg: f64,
+    pub(crate) horizontal_fov_deg: f64,
 }
 
 impl Camera {
     /// NAO V5 top camera at full resolution (MT9M114: 1280x960,
     /// 60.9 deg HFOV, 47.6 deg VFOV).
-    pub fn nao_v5_top() -> Camera {
+    pub(crate) fn nao_v5_top() -> Camera {
         Camera {
             width_px: 1280,
             height_px: 960,
@@ -39,12 +39,12 @@ impl Camera {
     }
 
     /// Focal length in pixels.
-    pub fn focal_px(&self) -> f64 {
+    pub(crate) fn focal_px(&self) -> f64 {
         0.5 * self.width_px as f64 / (0.5 * self.horizontal_fov_deg.to_radians()).tan()
     }
 
     /// Principal point (image centre), (u, v) in pixels.
-    pub fn centre_px(&self) -> (f64, f64) {
+    pub(crate) fn centre_px(&self) -> (f64, f64) {
         (0.5 * self.width_px as f64, 0.5 * self.height_px as f64)
     }
 }
@@ -53,11 +53,11 @@ impl Camera {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NoiseLevels {
     /// Cup centre in the image, per axis (px).
-    pub centroid_sigma_px: f64,
+    pub(crate) centroid_sigma_px: f64,
     /// Apparent cup diameter, as a fraction of the diameter: a blob's
     /// edge error grows with the blob (shading, the cup's rim), so the
     /// range error is a fixed fraction of the range.
-    pub size_sigma_fraction: f64,
+    pub(crate) size_sigma_fraction: f64,
     /// Where `goto` really ends, along the approach (cm).
     pub placement_sigma_cm: f64,
 }
@@ -94,7 +94,7 @@ pub struct SensorConfig {
     pub noise: NoiseLevels,
     /// Round pixel positions and sizes to whole pixels and HeadYaw to the
     /// encoder resolution (360/4096 deg).
-    pub quantise: bool,
+    pub(crate) quantise: bool,
     /// Seed of the noise; the same seed replays the same run.
     pub seed: u64,
     /// The camera.
@@ -130,27 +130,27 @@ impl Default for SensorConfig {
 }
 
 /// Resolution of NAO's 12-bit magnetic joint encoders (deg).
-pub const ENCODER_RESOLUTION_DEG: f64 = 360.0 / 4096.0;
+pub(crate) const ENCODER_RESOLUTION_DEG: f64 = 360.0 / 4096.0;
 
 /// What the robot perceives of the cup.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Observation {
     /// Estimated distance (cm), in the scene's convention.
-    pub distance_cm: f64,
+    pub(crate) distance_cm: f64,
     /// Estimated head-yaw angle to the cup (deg), in the scene's convention.
     pub angle_deg: f64,
     /// Cup centre in the image as measured (px).
-    pub centre_px: (f64, f64),
+    pub(crate) centre_px: (f64, f64),
     /// Apparent cup diameter as measured (px).
-    pub size_px: f64,
+    pub(crate) size_px: f64,
     /// HeadYaw read from the encoder (rad).
-    pub head_yaw: f64,
+    pub(crate) head_yaw: f64,
     /// HeadPitch commanded (rad).
-    pub head_pitch: f64,
+    pub(crate) head_pitch: f64,
     /// The camera that saw the cup.
     pub camera: HeadCamera,
     /// Whether the cup centre lies inside the image.
-    pub in_view: bool,
+    pub(crate) in_view: bool,
 }
 
 /// Seeded sensor simulator.

@@ -86,7 +86,7 @@ impl TypeHierarchy {
     }
 
     /// Whether `sub` is `sup` or a descendant of it.
-    pub fn is_subtype(&self, sub: TypeId, sup: TypeId) -> bool {
+    pub(crate) fn is_subtype(&self, sub: TypeId, sup: TypeId) -> bool {
         self.subtype[sub as usize * self.names.len() + sup as usize]
     }
 

@@ -14,7 +14,7 @@ use std::rc::Rc;
 /// A condition whose disjunctive normal form is larger than this is not
 /// split into one operator per disjunct: its disjunctions become auxiliary
 /// derived facts instead (see [`Grounder::auxiliary`]).
-pub const DNF_LIMIT: usize = 10_000;
+pub(crate) const DNF_LIMIT: usize = 10_000;
 
 /// Disjuncts of one auxiliary fact's alternative multiplied out before
 /// nested disjunctions get auxiliary facts of their own.
@@ -22,14 +22,14 @@ const AUX_DNF_LIMIT: usize = 16;
 
 /// `facts[id][0]` of an auxiliary fact (`[AUX, n]`): no predicate has
 /// this id.
-pub const AUX: u32 = u32::MAX;
+pub(crate) const AUX: u32 = u32::MAX;
 
 /// `facts[id][0]` of a constraint's monitor fact (`[MONITOR, n]`).
-pub const MONITOR: u32 = u32::MAX - 1;
+pub(crate) const MONITOR: u32 = u32::MAX - 1;
 
 /// A conjunction over raw ids.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct RawConj {
+pub(crate) struct RawConj {
     pub pos: Vec<u32>,
     pub neg: Vec<u32>,
     pub num: Vec<NumCond>,
@@ -37,14 +37,14 @@ pub struct RawConj {
 
 /// A conditional effect over raw ids.
 #[derive(Clone, Debug, PartialEq)]
-pub struct RawCondEffect {
+pub(crate) struct RawCondEffect {
     pub condition: Vec<RawConj>,
     pub effects: Effects,
 }
 
 /// A ground operator over raw ids.
 #[derive(Clone, Debug, PartialEq)]
-pub struct RawOp {
+pub(crate) struct RawOp {
     pub action: u32,
     pub args: Vec<u32>,
     pub pre: RawConj,
@@ -55,17 +55,17 @@ pub struct RawOp {
     /// Facts a durative action changes at its start and back at its end
     /// (a resource it holds): no net effect, but no other action may
     /// use them meanwhile.
-    pub transient: Vec<u32>,
+    pub(crate) transient: Vec<u32>,
 }
 
 /// Everything instantiated.
-pub struct RawTask {
+pub(crate) struct RawTask {
     /// `[pred, args...]` of each raw fact.
     pub facts: Vec<Vec<u32>>,
     /// `[func, args...]` of each raw fluent.
     pub fluents: Vec<Vec<u32>>,
-    pub fluent_init: Vec<f64>,
-    pub init_facts: Vec<u32>,
+    pub(crate) fluent_init: Vec<f64>,
+    pub(crate) init_facts: Vec<u32>,
     pub ops: Vec<RawOp>,
     /// The rules of derived facts, as operators adding their head: for a
     /// derived predicate `action` indexes `LiftedTask::axioms`; for an
@@ -150,7 +150,7 @@ fn next_growth(len: usize, capacity: usize, entry_bytes: usize) -> usize {
     }
 }
 
-pub fn instantiate(lifted: &LiftedTask, limits: &Limits) -> Result<RawTask, Halt> {
+pub(crate) fn instantiate(lifted: &LiftedTask, limits: &Limits) -> Result<RawTask, Halt> {
     let mut grounder = Grounder {
         lifted,
         fact_index: FxHashMap::default(),

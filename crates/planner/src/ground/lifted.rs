@@ -13,7 +13,7 @@ pub use durative::LTemporal;
 
 /// A term with its variable or object resolved.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum LTerm {
+pub(crate) enum LTerm {
     /// An object id.
     Obj(u32),
     /// A variable slot of the binding array.
@@ -22,7 +22,7 @@ pub enum LTerm {
 
 /// A numeric expression with resolved names.
 #[derive(Clone, Debug, PartialEq)]
-pub enum LExpr {
+pub(crate) enum LExpr {
     Const(f64),
     Fluent(u32, Vec<LTerm>),
     Op(ArithOp, Vec<LExpr>),
@@ -31,7 +31,7 @@ pub enum LExpr {
 
 /// A condition in negation normal form.
 #[derive(Clone, Debug, PartialEq)]
-pub enum LCond {
+pub(crate) enum LCond {
     Atom {
         pred: u32,
         args: Vec<LTerm>,
@@ -48,7 +48,7 @@ pub enum LCond {
 
 /// An effect with resolved names.
 #[derive(Clone, Debug, PartialEq)]
-pub enum LEffect {
+pub(crate) enum LEffect {
     Add(u32, Vec<LTerm>),
     Del(u32, Vec<LTerm>),
     Num(AssignOp, u32, Vec<LTerm>, LExpr),
@@ -59,7 +59,7 @@ pub enum LEffect {
 /// A state-trajectory constraint (PDDL 3 `:constraints`) with resolved
 /// names.
 #[derive(Clone, Debug, PartialEq)]
-pub enum LConstraint {
+pub(crate) enum LConstraint {
     /// `always`, `sometime`, `at end`, `at-most-once` (one condition) or
     /// `sometime-after`, `sometime-before` (two).
     Modal(ModalOp, Vec<LCond>),
@@ -70,13 +70,13 @@ pub enum LConstraint {
 /// A lifted action ready to instantiate (also the rule of a derived
 /// predicate: its parameters are the head's, its precondition the body,
 /// its one effect adds the head).
-pub struct LAction {
+pub(crate) struct LAction {
     pub name: String,
     pub span: Span,
     /// Candidate objects of each parameter (by type).
     pub params: Vec<Vec<u32>>,
     /// Size of the binding array (parameters plus quantified variables).
-    pub n_vars: usize,
+    pub(crate) n_vars: usize,
     pub pre: LCond,
     pub effects: Vec<LEffect>,
     /// For a durative action: its parts by time (`pre` is then its `at
@@ -85,15 +85,15 @@ pub struct LAction {
 }
 
 /// A predicate or function symbol.
-pub struct Symbol {
+pub(crate) struct Symbol {
     pub name: String,
     pub arity: usize,
     /// No effect of any action mentions it, and no rule derives it.
-    pub is_static: bool,
+    pub(crate) is_static: bool,
 }
 
 /// The whole lifted task.
-pub struct LiftedTask {
+pub(crate) struct LiftedTask {
     pub objects: Vec<String>,
     pub preds: Vec<Symbol>,
     pub funcs: Vec<Symbol>,
@@ -107,14 +107,14 @@ pub struct LiftedTask {
     /// Whether any action is durative.
     pub temporal: bool,
     /// The metric is (or reads) `total-time`.
-    pub makespan_metric: bool,
+    pub(crate) makespan_metric: bool,
     pub goal: LCond,
-    pub goal_n_vars: usize,
+    pub(crate) goal_n_vars: usize,
     /// The domain's and the problem's constraints, all of which hold.
     pub constraints: Vec<LConstraint>,
     /// Size of the binding array the constraints' variables need.
-    pub constraints_n_vars: usize,
-    pub goal_span: Span,
+    pub(crate) constraints_n_vars: usize,
+    pub(crate) goal_span: Span,
     /// `minimize` expression (maximize is negated); `None` = plan length.
     pub metric: Option<LExpr>,
 }
@@ -380,7 +380,7 @@ fn mentions_total_time(expr: &ast::NumExpr) -> bool {
 }
 
 /// The value of an expression without fluents or variables.
-pub fn constant_value(expr: &LExpr) -> Option<f64> {
+pub(crate) fn constant_value(expr: &LExpr) -> Option<f64> {
     Some(match expr {
         LExpr::Const(value) => *value,
         LExpr::Fluent(..) => return None,

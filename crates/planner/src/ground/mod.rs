@@ -109,7 +109,7 @@ impl GroundError {
 
 /// Why grounding stopped without a task.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Halt {
+pub(crate) enum Halt {
     /// The input cannot be grounded.
     Error(GroundError),
     /// A time or memory limit, or cancellation ([`Status::Timeout`],
@@ -125,7 +125,7 @@ impl From<GroundError> for Halt {
 
 /// Counts reported by grounding.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct GroundStats {
+pub(crate) struct GroundStats {
     /// Operators instantiated before reachability pruning.
     pub n_instantiated: usize,
     /// Operators left after pruning.
@@ -173,7 +173,7 @@ pub fn ground(domain: &ast::Domain, problem: &ast::Problem) -> Result<Task, Grou
 }
 
 /// [`ground`], also returning counts.
-pub fn ground_with_stats(
+pub(crate) fn ground_with_stats(
     domain: &ast::Domain,
     problem: &ast::Problem,
 ) -> Result<(Task, GroundStats), GroundError> {
@@ -203,7 +203,7 @@ fn instantiate_and_reach(
 
 /// [`ground_with_stats`] under `limits` (polled while bindings are
 /// enumerated and during reachability).
-pub fn ground_within(
+pub(crate) fn ground_within(
     domain: &ast::Domain,
     problem: &ast::Problem,
     limits: &Limits,

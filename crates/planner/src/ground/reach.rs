@@ -19,7 +19,7 @@ const POLL_EVERY: usize = 8192;
 
 /// A closed interval; empty when `lo > hi` (an undefined fluent).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Interval {
+pub(crate) struct Interval {
     pub lo: f64,
     pub hi: f64,
 }

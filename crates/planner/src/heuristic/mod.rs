@@ -24,10 +24,12 @@
 
 mod queue;
 mod relax;
+#[cfg(test)]
+mod tests;
 
 use crate::state::{is_goal, State};
 use crate::task::{OpId, Task};
-pub use relax::Relaxation;
+pub(crate) use relax::Relaxation;
 
 /// Which heuristic.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -45,7 +47,7 @@ pub enum HeuristicKind {
 
 impl HeuristicKind {
     /// Whether A* with it returns optimal plans.
-    pub fn is_admissible(self) -> bool {
+    pub(crate) fn is_admissible(self) -> bool {
         matches!(self, HeuristicKind::Blind | HeuristicKind::Hmax)
     }
 }
@@ -102,7 +104,7 @@ impl Heuristic {
     /// The additive goal cost and the relaxed plan cost of one propagation
     /// (`(hadd, hmrp)` for `Hadd`/`Hmrp`); `None` = dead end. For `Blind`
     /// both are the blind value.
-    pub fn evaluate_pair(
+    pub(crate) fn evaluate_pair(
         &mut self,
         task: &Task,
         state: &State,

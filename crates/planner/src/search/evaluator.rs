@@ -109,7 +109,7 @@ impl Evaluator {
     }
 
     /// Whether the second value differs from the first (two greedy lists).
-    pub fn has_pair(&self) -> bool {
+    pub(crate) fn has_pair(&self) -> bool {
         self.pair.is_some()
     }
 
@@ -156,7 +156,7 @@ impl HelpfulMarks {
 
     /// Forgets every mark.
     #[inline]
-    pub fn next_state(&mut self) {
+    pub(crate) fn next_state(&mut self) {
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
             self.mark.fill(0);
@@ -170,7 +170,7 @@ impl HelpfulMarks {
     }
 
     #[inline]
-    pub fn is_marked(&self, op: u32) -> bool {
+    pub(crate) fn is_marked(&self, op: u32) -> bool {
         self.mark[op as usize] == self.stamp
     }
 }
@@ -197,7 +197,7 @@ impl HelpfulStore {
     /// Records a dead end, which is never expanded: it keeps its slot
     /// with no operators.
     #[inline]
-    pub fn push_dead_end(&mut self) {
+    pub(crate) fn push_dead_end(&mut self) {
         self.range.push((self.ops.len() as u32, 0));
     }
 

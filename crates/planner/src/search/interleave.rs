@@ -35,7 +35,7 @@ impl Gate {
     }
 
     /// Lets search `idx` run (and pauses the one that ran before).
-    pub fn give_turn(&self, idx: usize) {
+    pub(crate) fn give_turn(&self, idx: usize) {
         self.lock().turn = idx;
         self.changed.notify_all();
     }
@@ -101,7 +101,7 @@ impl Turn {
 
     /// Records that this search now holds `bytes` of search data; returns
     /// what all the searches hold together.
-    pub fn hold_bytes(&self, bytes: usize) -> usize {
+    pub(crate) fn hold_bytes(&self, bytes: usize) -> usize {
         let before = self.progress.bytes.swap(bytes, Ordering::Relaxed);
         let total = &self.gate.total_bytes;
         total.fetch_add(bytes, Ordering::Relaxed);
@@ -110,7 +110,7 @@ impl Turn {
     }
 
     /// This search has ended and its data is freed.
-    pub fn release_bytes(&self) {
+    pub(crate) fn release_bytes(&self) {
         self.hold_bytes(0);
     }
 

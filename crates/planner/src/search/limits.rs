@@ -90,7 +90,7 @@ impl Limits {
     /// Like [`Limits::check`], with `headroom` more bytes about to be
     /// allocated at once (a table's next doubling) counted against the
     /// memory limit, so the limit stops the work before the jump.
-    pub fn check_with_headroom(&self, bytes: usize, headroom: usize) -> Option<Status> {
+    pub(crate) fn check_with_headroom(&self, bytes: usize, headroom: usize) -> Option<Status> {
         if let Some(status) = self.check(bytes) {
             return Some(status);
         }

@@ -48,7 +48,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 pub use limits::Limits;
-pub use successors::SuccessorGenerator;
+pub(crate) use successors::SuccessorGenerator;
 
 /// Which search runs, with the options it reads.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -355,7 +355,7 @@ pub struct Statistics {
     /// Heuristic evaluations.
     pub evaluated: u64,
     /// Approximate bytes of search data at the end.
-    pub search_bytes: usize,
+    pub(crate) search_bytes: usize,
 }
 
 /// The result of [`solve`].
@@ -486,7 +486,7 @@ pub fn plan_cost(task: &Task, ops: &[OpId]) -> f64 {
 }
 
 /// The plan for a sequence of operators.
-pub fn to_plan(task: &Task, ops: &[OpId]) -> Plan {
+pub(crate) fn to_plan(task: &Task, ops: &[OpId]) -> Plan {
     Plan {
         steps: ops
             .iter()

@@ -47,7 +47,7 @@ const MAX_BOOST: u32 = 4;
 /// The first configuration runs alone this long before the interleaving
 /// starts: most tasks are solved by it in well under a second, and they
 /// should not wait for the others.
-pub const HEAD_START: Duration = Duration::from_millis(1000);
+pub(crate) const HEAD_START: Duration = Duration::from_millis(1000);
 
 /// The weight of the weighted-A* phase.
 const WASTAR_WEIGHT: f64 = 3.0;

@@ -159,17 +159,11 @@ impl<'a> World<'a> {
 
     /// The goal conjuncts that do not hold in `state` (empty when the goal
     /// holds).
-    pub fn goal_failures(&self, state: &State) -> Result<Vec<FailedCondition>, EvalError> {
+    pub(crate) fn goal_failures(&self, state: &State) -> Result<Vec<FailedCondition>, EvalError> {
         match &self.problem.goal {
             None => Ok(Vec::new()),
             Some(goal) => explain::failures(self, state, goal, &Bindings::default()),
         }
-    }
-
-    /// The `:metric` expression's value in `state` after `n_steps` steps,
-    /// `None` without a metric.
-    pub fn metric_value(&self, state: &State, n_steps: usize) -> Option<Result<f64, EvalError>> {
-        self.metric_at(state, n_steps as f64)
     }
 
     /// The `:metric` expression's value in `state` with `total-time` equal
@@ -341,46 +335,43 @@ impl ValidationReport {
         }
     }
 
+    #[cfg(test)]
     /// The 0-based index of the first step that cannot be applied.
-    pub fn failing_step(&self) -> Option<usize> {
+    pub(crate) fn failing_step(&self) -> Option<usize> {
         match self.outcome {
             Outcome::StepFailed { step_idx, .. } => Some(step_idx),
             _ => None,
         }
     }
 
-    /// Why the failing step cannot be applied.
-    pub fn step_failure(&self) -> Option<&StepFailure> {
-        match &self.outcome {
-            Outcome::StepFailed { failure, .. } => Some(failure),
-            _ => None,
-        }
-    }
-
+    #[cfg(test)]
     /// The goal conjuncts that fail after the last step.
-    pub fn goal_failures(&self) -> &[FailedCondition] {
+    pub(crate) fn goal_failures(&self) -> &[FailedCondition] {
         match &self.outcome {
             Outcome::GoalNotSatisfied { failures } => failures,
             _ => &[],
         }
     }
 
+    #[cfg(test)]
     /// The state-trajectory constraints the plan violates.
-    pub fn constraint_failures(&self) -> &[FailedConstraint] {
+    pub(crate) fn constraint_failures(&self) -> &[FailedConstraint] {
         match &self.outcome {
             Outcome::ConstraintViolated { failures } => failures,
             _ => &[],
         }
     }
 
+    #[cfg(test)]
     /// How many steps were applied successfully (in a temporal plan, the
     /// steps whose last happening was applied).
-    pub fn n_steps_applied(&self) -> usize {
+    pub(crate) fn n_steps_applied(&self) -> usize {
         self.n_steps_applied
     }
 
+    #[cfg(test)]
     /// The state after the last step, when every step applied.
-    pub fn final_state(&self) -> Option<&State> {
+    pub(crate) fn final_state(&self) -> Option<&State> {
         self.final_state.as_ref()
     }
 }
@@ -417,8 +408,9 @@ pub fn validate(domain: &Domain, problem: &Problem, plan: &Plan) -> ValidationRe
     World::new(domain, problem).validate(plan)
 }
 
+#[cfg(test)]
 /// [`validate`] with comparisons judged by `tolerance`.
-pub fn validate_with(
+pub(crate) fn validate_with(
     domain: &Domain,
     problem: &Problem,
     plan: &Plan,

@@ -220,7 +220,10 @@ impl State {
     }
 
     /// The true atoms of one predicate (lower case), sorted.
-    pub fn atoms_named<'s>(&'s self, predicate: &'s str) -> impl Iterator<Item = &'s GroundAtom> {
+    pub(crate) fn atoms_named<'s>(
+        &'s self,
+        predicate: &'s str,
+    ) -> impl Iterator<Item = &'s GroundAtom> {
         let start = GroundAtom {
             name: predicate.to_string(),
             args: Vec::new(),

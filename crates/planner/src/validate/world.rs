@@ -124,7 +124,7 @@ impl<'a> World<'a> {
     }
 
     /// Whether `object` is a declared object or constant.
-    pub fn has_object(&self, object: &str) -> bool {
+    pub(crate) fn has_object(&self, object: &str) -> bool {
         self.typing.object(object).is_some()
     }
 

@@ -1,8 +1,9 @@
 //! Parsing helpers and the (engine, heuristic) grid.
 
+pub use crate::paths::{benchmark_dir, corpus_problems, shared_benchmarks, workspace_root};
+
 use pddl_parse::{ast, parse_domain, parse_problem, FileId};
 use planner::{AStar, Config, Engine, Greedy, HeuristicKind, Lazy, Portfolio, WeightedAStar};
-use std::path::PathBuf;
 
 pub fn parse(domain: &str, problem: &str) -> (ast::Domain, ast::Problem) {
     let domain = parse_domain(domain, FileId(0));
@@ -59,70 +60,4 @@ pub fn configs() -> impl Iterator<Item = Config> {
         engine,
         ..Config::default()
     })
-}
-
-/// `<workspace>/../shared/benchmarks/numeric` (or one level further up,
-/// for git worktrees kept in a sibling folder), if present.
-pub fn benchmark_dir() -> Option<PathBuf> {
-    let candidates = [
-        "../shared/benchmarks/numeric",
-        "../../shared/benchmarks/numeric",
-    ];
-    let found = candidates
-        .iter()
-        .map(|it| workspace_root().join(it))
-        .find(|it| it.is_dir());
-    if found.is_none() {
-        eprintln!("skipping: ../shared/benchmarks/numeric is absent");
-    }
-    found
-}
-
-pub fn workspace_root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-/// The corpus's problems (`p*.pddl`) grouped under their domain folder,
-/// both sorted; `None` (with a notice) when `corpus/` is absent.
-pub fn corpus_problems() -> Option<Vec<(PathBuf, Vec<PathBuf>)>> {
-    let dir = workspace_root().join("corpus");
-    let Ok(entries) = std::fs::read_dir(&dir) else {
-        eprintln!("skipping: {} is absent", dir.display());
-        return None;
-    };
-    let mut domains: Vec<PathBuf> = entries
-        .filter_map(|it| it.ok())
-        .map(|it| it.path())
-        .filter(|it| it.join("domain.pddl").is_file())
-        .collect();
-    domains.sort();
-    let res = domains
-        .into_iter()
-        .map(|domain_dir| {
-            let mut problems: Vec<PathBuf> = std::fs::read_dir(&domain_dir)
-                .expect("readable")
-                .filter_map(|it| it.ok())
-                .map(|it| it.path())
-                .filter(|it| {
-                    let name = it.file_name().and_then(|n| n.to_str()).unwrap_or("");
-                    name.starts_with('p') && name.ends_with(".pddl")
-                })
-                .collect();
-            problems.sort();
-            (domain_dir, problems)
-        })
-        .collect();
-    Some(res)
-}
-
-/// `<workspace>/../shared/benchmarks/<folder>` if present, else a notice.
-pub fn shared_benchmarks(folder: &str) -> Option<PathBuf> {
-    let found = ["../shared/benchmarks", "../../shared/benchmarks"]
-        .iter()
-        .map(|it| workspace_root().join(it).join(folder))
-        .find(|it| it.is_dir());
-    if found.is_none() {
-        eprintln!("skipping: ../shared/benchmarks/{folder} is absent");
-    }
-    found
 }

@@ -14,19 +14,19 @@ use pddl_parse::ast::{self, CompOp, EffectKind, GdKind, TimeSpec};
 #[derive(Clone, Debug, PartialEq)]
 pub struct LTemporal {
     /// `over all` conditions.
-    pub over_all: LCond,
+    pub(crate) over_all: LCond,
     /// `at end` conditions.
-    pub at_end: LCond,
+    pub(crate) at_end: LCond,
     /// `at start` effects.
-    pub start_effects: Vec<LEffect>,
+    pub(crate) start_effects: Vec<LEffect>,
     /// `at end` effects.
-    pub end_effects: Vec<LEffect>,
+    pub(crate) end_effects: Vec<LEffect>,
     /// The duration, read in the state the action starts in.
     pub duration: LExpr,
     /// Why a plan for this domain may need actions to overlap (an effect
     /// undone at the end, an end condition the start does not provide), so
     /// that the compression's "no plan" is no proof.
-    pub concurrency_risk: Option<(String, pddl_parse::Span)>,
+    pub(crate) concurrency_risk: Option<(String, pddl_parse::Span)>,
 }
 
 impl Scope<'_> {

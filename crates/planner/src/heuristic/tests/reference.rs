@@ -1,13 +1,13 @@
 //! The relaxed propagation as it was before the speed work (binary heap,
 //! one array per scratch field, every array filled per evaluation), kept
 //! verbatim apart from imports as the reference the optimised
-//! `planner::heuristic::Relaxation` must agree with bit for bit
+//! `crate::heuristic::Relaxation` must agree with bit for bit
 //! (`heuristic_equality`).
 
+use crate::heuristic::HeuristicKind;
+use crate::state::State;
+use crate::task::{Effects, FluentId, LinExpr, NumCondId, OpId, Task};
 use pddl_parse::ast::AssignOp;
-use planner::heuristic::HeuristicKind;
-use planner::state::State;
-use planner::task::{Effects, FluentId, LinExpr, NumCondId, OpId, Task};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -117,7 +117,7 @@ impl ReferenceRelaxation {
             .map(|clause| goal_node + 1 + clause as u32)
             .collect();
         let pseudo =
-            |builder: &mut Builder, conj: &planner::task::Conjunction, extra: &[u32], node: u32| {
+            |builder: &mut Builder, conj: &crate::task::Conjunction, extra: &[u32], node: u32| {
                 let start = builder.pre_nodes.len() as u32;
                 builder.pre_conj(conj);
                 builder.pre_nodes.extend_from_slice(extra);
@@ -140,8 +140,8 @@ impl ReferenceRelaxation {
         }
         // `sometime φ` is seen once φ is.
         for monitor in &task.monitors {
-            if let planner::monitor::Monitor::Sometime { phi, seen } = *monitor {
-                let reached = planner::task::Conjunction {
+            if let crate::monitor::Monitor::Sometime { phi, seen } = *monitor {
+                let reached = crate::task::Conjunction {
                     pos: vec![phi],
                     ..Default::default()
                 };
@@ -228,7 +228,7 @@ impl ReferenceRelaxation {
         }
     }
 
-    /// As `planner::heuristic::Heuristic::evaluate`.
+    /// As `crate::heuristic::Heuristic::evaluate`.
     pub fn evaluate(
         &mut self,
         task: &Task,
@@ -470,7 +470,7 @@ struct Builder<'a> {
 }
 
 impl Builder<'_> {
-    fn pre_conj(&mut self, conj: &planner::task::Conjunction) {
+    fn pre_conj(&mut self, conj: &crate::task::Conjunction) {
         let start = self.pre_nodes.len();
         self.pre_nodes.extend(conj.pos.iter().map(|it| it.0));
         self.pre_nodes
@@ -487,15 +487,9 @@ impl Builder<'_> {
         self.pre_nodes.truncate(unique);
     }
 
-    fn push(
-        &mut self,
-        op: u32,
-        cost: f64,
-        pres: &[&planner::task::Conjunction],
-        effects: &Effects,
-    ) {
+    fn push(&mut self, op: u32, cost: f64, pres: &[&crate::task::Conjunction], effects: &Effects) {
         let pre_start = self.pre_nodes.len() as u32;
-        let mut merged = planner::task::Conjunction::default();
+        let mut merged = crate::task::Conjunction::default();
         for conj in pres {
             merged.pos.extend_from_slice(&conj.pos);
             merged.num.extend_from_slice(&conj.num);

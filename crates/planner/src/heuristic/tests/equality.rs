@@ -4,13 +4,13 @@
 //! hadd and hmrp, with unit and actual costs, over states sampled by
 //! seeded random walks on the corpus and on benchmark instances.
 
-use crate::heuristic_reference::ReferenceRelaxation;
-use crate::support::{benchmark_dir, corpus_problems, workspace_root};
+use super::paths::{benchmark_dir, corpus_problems, workspace_root};
+use super::reference::ReferenceRelaxation;
+use crate::heuristic::{HeuristicKind, Relaxation};
+use crate::search::SuccessorGenerator;
+use crate::state::{apply, ApplyScratch, State};
+use crate::task::{OpId, Task};
 use pddl_parse::{parse_domain, parse_problem, FileId};
-use planner::heuristic::{HeuristicKind, Relaxation};
-use planner::search::SuccessorGenerator;
-use planner::state::{apply, ApplyScratch, State};
-use planner::task::{OpId, Task};
 use std::path::Path;
 
 const KINDS: [HeuristicKind; 3] = [
@@ -116,7 +116,7 @@ fn load(domain_path: &Path, problem_path: &Path) -> Option<Task> {
     let problem_text = std::fs::read_to_string(problem_path).ok()?;
     let domain = parse_domain(&domain_text, FileId(0));
     let problem = parse_problem(&problem_text, FileId(1));
-    planner::ground(&domain.tree, &problem.tree).ok()
+    crate::ground(&domain.tree, &problem.tree).ok()
 }
 
 #[test]
