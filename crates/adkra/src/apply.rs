@@ -209,7 +209,11 @@ fn init_value<'a>(problem: &'a ast::Problem, key: &GroundAtom) -> Option<&'a Num
 
 /// The ground key of an init fluent.
 pub fn fluent_key(fluent: &ast::FluentTerm) -> Option<GroundAtom> {
-    let args: Vec<String> = fluent.args.iter().map(|it| it.name().key()).collect();
+    let args: Vec<String> = fluent
+        .args
+        .iter()
+        .map(|it| it.name().key().into_owned())
+        .collect();
     GroundAtom::checked(&fluent.function.key(), &args).ok()
 }
 

@@ -24,7 +24,7 @@
 //! first operand when that qualifies. The handle enters the bound with
 //! coefficient +1, so moving the bound by `delta` moves the handle by `delta`.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, HashMap};
 use std::fmt;
 
 use pddl_parse::ast::{self, CompOp, GdKind, NumExpr, NumExprKind};
@@ -95,6 +95,49 @@ pub fn flip(op: CompOp) -> CompOp {
     }
 }
 
+/// An action of the domain, by its place among the domain's actions. It
+/// stays the same for an engine's whole life: refinements add and edit
+/// preconditions, never actions, and the attribute tables are extracted
+/// again in domain order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct ActionId(pub(crate) usize);
+
+/// An attribute by its canonical text, interned: one id for one expression
+/// across the re-extractions of the attribute tables, which may renumber an
+/// action's [`AttributeIdx`]s (a learned precondition adds attributes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub(crate) struct AttributeId(u32);
+
+/// The interner of [`AttributeId`]s.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct AttributeNames {
+    names: Vec<String>,
+    ids: HashMap<String, AttributeId>,
+}
+
+impl AttributeNames {
+    /// The id of the attribute with canonical text `name`, new if unseen.
+    pub(crate) fn intern(&mut self, name: &str) -> AttributeId {
+        if let Some(id) = self.ids.get(name) {
+            return *id;
+        }
+        let id = AttributeId(u32::try_from(self.names.len()).expect("fewer than 2^32 attributes"));
+        self.names.push(name.to_owned());
+        self.ids.insert(name.to_owned(), id);
+        id
+    }
+
+    /// The id of `name`, if it was interned.
+    pub(crate) fn get(&self, name: &str) -> Option<AttributeId> {
+        self.ids.get(name).copied()
+    }
+
+    /// The canonical text of `id`.
+    pub(crate) fn name(&self, id: AttributeId) -> &str {
+        &self.names[id.0 as usize]
+    }
+}
+
 /// Index of an attribute in [`ActionAttributes::attributes`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct AttributeIdx(pub usize);
@@ -139,6 +182,8 @@ impl Constraint {
 /// The attributes and constraints of one action.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ActionAttributes {
+    /// The action's place in the domain.
+    pub(crate) id: ActionId,
     /// The action name, lower case.
     pub action: String,
     /// Parameter variables (`?r`), lower case, in order.
@@ -177,13 +222,22 @@ pub struct DomainAttributes {
     pub actions: Vec<ActionAttributes>,
 }
 
+impl std::ops::Index<ActionId> for DomainAttributes {
+    type Output = ActionAttributes;
+
+    fn index(&self, id: ActionId) -> &ActionAttributes {
+        &self.actions[id.0]
+    }
+}
+
 impl DomainAttributes {
     /// Extracts the attributes of every action of `domain`.
     pub fn extract(domain: &ast::Domain, observed: &ObservedFunctions) -> DomainAttributes {
         DomainAttributes {
             actions: domain
                 .actions()
-                .map(|action| action_attributes(action, observed))
+                .enumerate()
+                .map(|(idx, action)| action_attributes(ActionId(idx), action, observed))
                 .collect(),
         }
     }
@@ -202,25 +256,34 @@ impl DomainAttributes {
             .iter()
             .flat_map(|action| &action.constraints)
             .filter_map(|constraint| match &constraint.handle {
-                Some((_, Handle::Fluent(fluent))) => Some(fluent.function.key()),
+                Some((_, Handle::Fluent(fluent))) => Some(fluent.function.key().into_owned()),
                 _ => None,
             })
             .collect()
     }
 }
 
-fn action_attributes(action: &ast::Action, observed: &ObservedFunctions) -> ActionAttributes {
+fn action_attributes(
+    id: ActionId,
+    action: &ast::Action,
+    observed: &ObservedFunctions,
+) -> ActionAttributes {
     let mut res = ActionAttributes {
-        action: action.name.key(),
-        params: action.parameters.iter().map(|it| it.name.key()).collect(),
+        id,
+        action: action.name.key().into_owned(),
+        params: action
+            .parameters
+            .iter()
+            .map(|it| it.name.key().into_owned())
+            .collect(),
         param_types: action
             .parameters
             .iter()
             .map(|it| match &it.ty {
-                Some(ast::Type::Name(name)) => name.key(),
+                Some(ast::Type::Name(name)) => name.key().into_owned(),
                 Some(ast::Type::Either(names, _)) => names
                     .first()
-                    .map_or_else(|| "object".to_owned(), ast::Name::key),
+                    .map_or_else(|| "object".to_owned(), |it| it.key().into_owned()),
                 None => "object".to_owned(),
             })
             .collect(),
@@ -286,7 +349,7 @@ fn attribute_side(lhs: &NumExpr, rhs: &NumExpr, observed: &ObservedFunctions) ->
 pub fn fluent_names(expr: &NumExpr) -> BTreeSet<String> {
     let mut res = BTreeSet::new();
     collect_fluents(expr, &mut |fluent| {
-        res.insert(fluent.function.key());
+        res.insert(fluent.function.key().into_owned());
     });
     res
 }
@@ -369,7 +432,7 @@ impl Grounding {
         let mut args = Vec::new();
         for term in &fluent.args {
             match term {
-                ast::Term::Name(name) => args.push(name.key()),
+                ast::Term::Name(name) => args.push(name.key().into_owned()),
                 ast::Term::Variable(variable) => {
                     let key = variable.key();
                     let (_, object) = self.pairs.iter().find(|(param, _)| *param == key)?;

@@ -81,7 +81,7 @@ pub(crate) fn declared_functions(domain: &Domain) -> BTreeSet<String> {
     domain
         .functions
         .iter()
-        .map(|it| it.skeleton.name.key())
+        .map(|it| it.skeleton.name.key().into_owned())
         .collect()
 }
 

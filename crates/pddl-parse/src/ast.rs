@@ -13,6 +13,8 @@
 //! lists of an action's parameters) attach to the nearest enclosing node
 //! that has one.
 
+use std::borrow::Cow;
+
 use crate::span::Span;
 
 /// A `;` comment, with its text exactly as written (starting at `;`, without
@@ -60,9 +62,15 @@ impl Name {
         }
     }
 
-    /// The case-folded form used for every comparison and lookup.
-    pub fn key(&self) -> String {
-        self.text.to_ascii_lowercase()
+    /// The case-folded form used for every comparison and lookup. Borrowed
+    /// when the spelling is lower case already, as nearly every PDDL file
+    /// writes it, so lookups allocate only for the rare upper-case name.
+    pub fn key(&self) -> Cow<'_, str> {
+        if self.text.bytes().any(|it| it.is_ascii_uppercase()) {
+            Cow::Owned(self.text.to_ascii_lowercase())
+        } else {
+            Cow::Borrowed(&self.text)
+        }
     }
 
     /// Case-insensitive comparison with a string.

@@ -151,7 +151,11 @@ pub fn run(
 ) -> Result<(), NodeError> {
     crate::logger::init(config.verbose);
     check(config)?;
-    let names: Vec<String> = learner.domain().actions().map(|it| it.name.key()).collect();
+    let names: Vec<String> = learner
+        .domain()
+        .actions()
+        .map(|it| it.name.key().into_owned())
+        .collect();
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
     let served = Served::new(learner.domain(), &names);
     let runtime = tokio::runtime::Builder::new_current_thread()

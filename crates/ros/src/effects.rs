@@ -285,7 +285,7 @@ impl Walk<'_, '_> {
 
 fn resolve(term: &ast::Term, bindings: &Bindings) -> Result<String, EvalError> {
     match term {
-        ast::Term::Name(name) => Ok(name.key()),
+        ast::Term::Name(name) => Ok(name.key().into_owned()),
         ast::Term::Variable(name) => bindings
             .get(&name.key())
             .map(str::to_owned)
@@ -295,7 +295,7 @@ fn resolve(term: &ast::Term, bindings: &Bindings) -> Result<String, EvalError> {
 
 fn ground_atom(atom: &ast::Atom, bindings: &Bindings) -> Result<GroundAtom, EvalError> {
     Ok(GroundAtom {
-        name: atom.predicate.key(),
+        name: atom.predicate.key().into_owned(),
         args: atom
             .args
             .iter()
@@ -306,7 +306,7 @@ fn ground_atom(atom: &ast::Atom, bindings: &Bindings) -> Result<GroundAtom, Eval
 
 fn ground_fluent(fluent: &ast::FluentTerm, bindings: &Bindings) -> Result<GroundAtom, EvalError> {
     Ok(GroundAtom {
-        name: fluent.function.key(),
+        name: fluent.function.key().into_owned(),
         args: fluent
             .args
             .iter()

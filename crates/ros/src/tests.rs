@@ -1048,7 +1048,11 @@ mod closed_loop {
         let parsed = kitchen::parse_problem_text(&text).unwrap();
         assert_eq!(parsed.name.text, problem.name.text);
         let objects = |problem: &pddl_parse::ast::Problem| {
-            let names: Vec<String> = problem.objects.iter().map(|it| it.name.key()).collect();
+            let names: Vec<String> = problem
+                .objects
+                .iter()
+                .map(|it| it.name.key().into_owned())
+                .collect();
             names
         };
         assert_eq!(objects(&parsed), objects(&problem));

@@ -58,7 +58,7 @@ pub(crate) fn needed_fluents(
     let mut res = BTreeSet::new();
     for attribute in &table.attributes {
         visit_fluents(attribute, &mut |fluent| {
-            if observed.contains(&fluent.function.key()) {
+            if observed.contains(&*fluent.function.key()) {
                 res.extend(grounding.ground_fluent(fluent));
             }
         });

@@ -10,19 +10,20 @@ use super::*;
 impl Adkra {
     pub(super) fn on_failure(
         &mut self,
-        action: &str,
+        action: ActionId,
         execution: &Execution,
         events: &mut Vec<Event>,
     ) -> Result<(), AdkraError> {
         let id = execution.id.map(|it| it.0);
-        let table = self.attributes.action(action).expect("checked").clone();
+        let table = self.attributes[action].clone();
         let td_rows = self.td_rows(&table);
         if td_rows.is_empty() {
             events.push(Event::NotRefined {
                 execution: id,
-                action: action.to_owned(),
+                action: table.action.clone(),
                 reason: format!(
-                    "no successful execution of `{action}` yet: the training data is empty"
+                    "no successful execution of `{}` yet: the training data is empty",
+                    table.action
                 ),
             });
             return Ok(());
@@ -66,7 +67,7 @@ impl Adkra {
         };
         events.push(Event::Detected {
             execution: id,
-            action: action.to_owned(),
+            action: table.action.clone(),
             anomalies: anomalies
                 .iter()
                 .chain(margin.as_ref().map(|it| &it.0))
@@ -93,7 +94,7 @@ impl Adkra {
             };
             events.push(Event::NotRefined {
                 execution: id,
-                action: action.to_owned(),
+                action: table.action.clone(),
                 reason: reason.into(),
             });
             return Ok(());
@@ -117,8 +118,10 @@ impl Adkra {
             AnomalyKind::Collective => {
                 let (partner, partner_value) = chosen.partner.expect("collective has a partner");
                 let (master, slave) = graph.orient(chosen.attribute, partner);
-                let end = |idx: AttributeIdx| PairEnd {
+                let attribute_ids = &mut self.attribute_ids;
+                let mut end = |idx: AttributeIdx| PairEnd {
                     idx,
+                    id: attribute_ids.intern(&table.attribute_names[idx.0]),
                     name: table.attribute_names[idx.0].clone(),
                     value: if idx == chosen.attribute {
                         chosen.value
@@ -474,9 +477,10 @@ impl Adkra {
                     .insert(ground.target.clone(), new_handle);
                 self.rebuild()?;
                 self.pending.push(Pending {
+                    action: table.id,
                     report: report.clone(),
                     refinement_ids: ids,
-                    attribute,
+                    attribute: self.attribute_ids.intern(&attribute),
                     targets: vec![ground.target.clone()],
                     learned: None,
                     // A success planned under this bound and read within

@@ -27,8 +27,8 @@ use serde::Serialize;
 
 use crate::apply::{self, BoundChange, Change, NewPrecondition};
 use crate::attributes::{
-    expr_text, fluent_names, ActionAttributes, AttributeIdx, BoundKind, BoundTarget,
-    DomainAttributes, Grounding, Handle, ObservedFunctions,
+    expr_text, fluent_names, ActionAttributes, ActionId, AttributeId, AttributeIdx, AttributeNames,
+    BoundKind, BoundTarget, DomainAttributes, Grounding, Handle, ObservedFunctions,
 };
 use crate::config::{Config, LearnerKind};
 use crate::detect::{self, Anomaly, AnomalyKind, DetectionInput};
@@ -41,6 +41,7 @@ mod ledger;
 mod line;
 mod pair;
 mod success;
+mod verdict;
 
 #[cfg(doc)]
 use crate::store::ExperienceStore;
@@ -48,6 +49,7 @@ use crate::store::{
     RefinementId, RefinementSpec, RefinementStatus, RelationshipSpec, StoreOp, StoreSnapshot,
 };
 use ledger::Ledger;
+use verdict::PendingCheck;
 
 /// Status of a refinement in reports.
 pub use crate::store::RefinementStatus as Status;
@@ -208,35 +210,20 @@ struct Knowledge {
 #[derive(Debug, Clone, PartialEq)]
 struct Learned {
     precondition: NewPrecondition,
-    master: String,
-    slave: String,
+    master: AttributeId,
+    slave: AttributeId,
 }
 
 /// A temporary refinement waiting for a success of its action.
 #[derive(Debug, Clone)]
 struct Pending {
+    action: ActionId,
     report: RefinementReport,
     refinement_ids: Vec<RefinementId>,
-    attribute: String,
+    attribute: AttributeId,
     targets: Vec<BoundTarget>,
     learned: Option<Learned>,
     check: PendingCheck,
-}
-
-#[derive(Debug, Clone)]
-enum PendingCheck {
-    Bound {
-        kind: BoundKind,
-        bound: f64,
-        resolution: f64,
-    },
-    Line {
-        master: String,
-        fit: LineFit,
-        /// How far the noise margin moved the line (along the slave): a
-        /// success that far beyond it was planned inside it.
-        slack: f64,
-    },
 }
 
 /// TD rows of one action and the attribute names they were computed for.
@@ -251,22 +238,24 @@ pub struct Adkra {
     config: Config,
     observed: ObservedFunctions,
     attributes: DomainAttributes,
+    /// Ids of the attributes refinements are keyed by.
+    attribute_ids: AttributeNames,
     state: State,
     knowledge: Knowledge,
     confirmed: Knowledge,
     confirmed_version: Option<KbVersionId>,
     current_version: Option<KbVersionId>,
-    successes: BTreeMap<String, Vec<Execution>>,
+    successes: BTreeMap<ActionId, Vec<Execution>>,
     /// Every failure per action, refined or only recorded: what a learned
     /// line must keep excluding.
-    failures: BTreeMap<String, Vec<Execution>>,
+    failures: BTreeMap<ActionId, Vec<Execution>>,
     /// Failure values refined on each bound, for the version space.
     bound_failures: BTreeMap<BoundTarget, Vec<f64>>,
     /// Collective failures per (action, master, slave).
-    pair_failures: BTreeMap<(String, String, String), Vec<(f64, f64)>>,
+    pair_failures: BTreeMap<(ActionId, AttributeId, AttributeId), Vec<(f64, f64)>>,
     pending: Vec<Pending>,
     /// TD rows per action, with the attribute names they were computed for.
-    td_cache: std::cell::RefCell<BTreeMap<String, CachedRows>>,
+    td_cache: std::cell::RefCell<BTreeMap<ActionId, CachedRows>>,
     /// Stored refinements that set each bound, for rejecting them later.
     refinements_of: BTreeMap<BoundTarget, Vec<RefinementId>>,
     reports: Vec<RefinementReport>,
@@ -328,6 +317,7 @@ impl Adkra {
             config,
             observed,
             attributes,
+            attribute_ids: AttributeNames::default(),
             state,
             knowledge: Knowledge::default(),
             confirmed: Knowledge::default(),
@@ -496,22 +486,22 @@ impl Adkra {
             }),
             Outcome::Succeeded => {
                 self.successes
-                    .entry(action.clone())
+                    .entry(action)
                     .or_default()
                     .push(execution.clone());
                 events.push(Event::TrainingData {
                     execution: id,
-                    action: action.clone(),
+                    action: self.attributes[action].action.clone(),
                 });
-                self.validate_pending(&action, execution, &mut events)?;
-                self.drop_contradicted(&action, execution, &mut events)?;
+                self.validate_pending(action, execution, &mut events)?;
+                self.drop_contradicted(action, execution, &mut events)?;
             }
             Outcome::Failed => {
                 self.failures
-                    .entry(action.clone())
+                    .entry(action)
                     .or_default()
                     .push(execution.clone());
-                self.on_failure(&action, execution, &mut events)?
+                self.on_failure(action, execution, &mut events)?
             }
         }
         Ok(Step {
@@ -531,12 +521,12 @@ impl Adkra {
         let event = match execution.outcome {
             Outcome::Succeeded => {
                 self.successes
-                    .entry(action.clone())
+                    .entry(action)
                     .or_default()
                     .push(execution.clone());
                 Event::TrainingData {
                     execution: id,
-                    action,
+                    action: self.attributes[action].action.clone(),
                 }
             }
             Outcome::Failed => {
@@ -557,14 +547,14 @@ impl Adkra {
         Ok(vec![event])
     }
 
-    fn check_execution(&mut self, execution: &Execution) -> Result<String, AdkraError> {
-        let action = execution.action.to_ascii_lowercase();
-        let table = self
-            .attributes
-            .action(&action)
-            .ok_or_else(|| AdkraError::UnknownAction {
-                action: action.clone(),
-            })?;
+    fn check_execution(&mut self, execution: &Execution) -> Result<ActionId, AdkraError> {
+        let table =
+            self.attributes
+                .action(&execution.action)
+                .ok_or_else(|| AdkraError::UnknownAction {
+                    action: execution.action.to_ascii_lowercase(),
+                })?;
+        let action = table.id;
         Grounding::new(table, &execution.args)?;
         let mut new_names = false;
         for key in execution.observed.keys() {
@@ -625,13 +615,10 @@ impl Adkra {
     /// cached and only computed for new successes, unless the attributes
     /// changed; refining a bound does not change an attribute's value.
     fn td_rows(&self, table: &ActionAttributes) -> Vec<Vec<Option<f64>>> {
-        let successes = self
-            .successes
-            .get(&table.action)
-            .map_or(&[][..], Vec::as_slice);
+        let successes = self.successes.get(&table.id).map_or(&[][..], Vec::as_slice);
         let mut cache = self.td_cache.borrow_mut();
         let entry = cache
-            .entry(table.action.clone())
+            .entry(table.id)
             .or_insert_with(|| (table.attribute_names.clone(), Vec::new()));
         if entry.0 != table.attribute_names {
             *entry = (table.attribute_names.clone(), Vec::new());
@@ -688,7 +675,7 @@ impl Adkra {
         for element in &self.problem.init {
             if let ast::InitKind::Assign(fluent, expr) = &element.kind {
                 if let (true, Some(key), ast::NumExprKind::Number(number)) = (
-                    functions.contains(&fluent.function.key()),
+                    functions.contains(&*fluent.function.key()),
                     apply::fluent_key(fluent),
                     &expr.kind,
                 ) {

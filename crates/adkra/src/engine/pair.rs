@@ -12,6 +12,7 @@ use super::*;
 #[derive(Debug, Clone)]
 pub(super) struct PairEnd {
     pub(super) idx: AttributeIdx,
+    pub(super) id: AttributeId,
     pub(super) name: String,
     pub(super) value: f64,
 }
@@ -39,6 +40,19 @@ impl PairFailure<'_> {
     }
 }
 
+/// The values a learned line sets, with their reports (see
+/// `Adkra::line_change`).
+struct LineChange {
+    /// The old coefficients equal the new ones.
+    unchanged: bool,
+    precondition: NewPrecondition,
+    c0_key: GroundAtom,
+    c1_key: GroundAtom,
+    reports: Vec<RefinementReport>,
+    targets: Vec<BoundTarget>,
+    values: Vec<f64>,
+}
+
 impl Adkra {
     pub(super) fn refine_pair(
         &mut self,
@@ -51,11 +65,7 @@ impl Adkra {
             .iter()
             .filter_map(|row| Some((row[master.idx.0]?, row[slave.idx.0]?)))
             .collect();
-        let key = (
-            pair.table.action.clone(),
-            master.name.clone(),
-            slave.name.clone(),
-        );
+        let key = (pair.table.id, master.id, slave.id);
         let earlier = self.pair_failures.get(&key).cloned().unwrap_or_default();
         self.pair_failures
             .entry(key)
@@ -107,7 +117,7 @@ impl Adkra {
         );
         let within = |value: f64, (lo, hi): (f64, f64)| (lo..=hi).contains(&value);
         let execution = pair.execution;
-        for failure in self.failures.get(&pair.table.action).into_iter().flatten() {
+        for failure in self.failures.get(&pair.table.id).into_iter().flatten() {
             if failure.id.is_some() && failure.id == execution.id {
                 continue;
             }
@@ -143,8 +153,8 @@ impl Adkra {
             .iter()
             .filter(|it| fit.range.is_none() && it.precondition.range.is_none())
             .filter(|it| {
-                it.master == pair.master.name
-                    && it.slave == pair.slave.name
+                it.master == pair.master.id
+                    && it.slave == pair.slave.id
                     && it.precondition.action == pair.table.action
                     && (it.precondition.op == CompOp::Gt) == fit.lower
             })
@@ -189,7 +199,106 @@ impl Adkra {
         let (table, execution) = (pair.table, pair.execution);
         let (master_name, slave_name) = (&pair.master.name, &pair.slave.name);
         let fit = line.fit;
-        let precondition = match &replaced {
+        let Some(LineChange {
+            unchanged,
+            precondition,
+            c0_key,
+            c1_key,
+            mut reports,
+            targets,
+            values,
+        }) = self.line_change(pair, grounding, fit, replaced.as_ref())
+        else {
+            return Ok(());
+        };
+        if replaced.is_some() && unchanged {
+            events.push(Event::NotRefined {
+                execution: execution.id.map(|it| it.0),
+                action: table.action.clone(),
+                reason: "the learned relationship already excludes this failure".into(),
+            });
+            return Ok(());
+        }
+        let mut ids = Vec::new();
+        if let (Some(ledger), Some(parent)) = (&mut self.ledger, self.current_version) {
+            let specs: Vec<RefinementSpec> =
+                reports.iter().map(|it| spec_of(it, execution.id)).collect();
+            let applied = ledger.apply_refinements(
+                parent,
+                &specs,
+                &format!(
+                    "learned relationship {slave_name} / {master_name} of {}",
+                    table.action
+                ),
+            )?;
+            for (report, applied) in reports.iter_mut().zip(&applied) {
+                report.refinement = Some(applied.refinement.0);
+                ids.push(applied.refinement);
+                self.current_version = Some(applied.kb_version);
+            }
+            if replaced.is_none() {
+                let spec = RelationshipSpec {
+                    action: table.action.clone(),
+                    master: master_name.clone(),
+                    slave: slave_name.clone(),
+                    kind: "linear".into(),
+                    params: serde_json::json!({ "c0": c0_key.to_string(), "c1": c1_key.to_string() }),
+                };
+                ledger.add_relationship(&spec)?;
+            }
+        }
+        let precondition_c0 = precondition.c0.clone();
+        if replaced.is_none() {
+            self.knowledge.learned.push(Learned {
+                precondition,
+                master: pair.master.id,
+                slave: pair.slave.id,
+            });
+        }
+        for (target, value) in targets.iter().zip(&values) {
+            self.knowledge.bounds.insert(target.clone(), *value);
+        }
+        self.rebuild()?;
+        let learned = self
+            .knowledge
+            .learned
+            .iter()
+            .find(|it| it.precondition.c0 == precondition_c0)
+            .cloned();
+        self.pending.push(Pending {
+            action: pair.table.id,
+            report: reports[0].clone(),
+            refinement_ids: ids,
+            attribute: pair.slave.id,
+            targets,
+            learned,
+            check: PendingCheck::Line {
+                master: pair.master.id,
+                fit,
+                slack: line.slack,
+            },
+        });
+        for report in reports {
+            self.reports.push(report.clone());
+            events.push(Event::Refinement(report));
+        }
+        Ok(())
+    }
+
+    /// What a learned line changes: the precondition (new, or the replaced
+    /// line's), the ground coefficients and range ends it sets, and a
+    /// temporary report per value. `None` when a coefficient does not
+    /// ground in this execution.
+    fn line_change(
+        &self,
+        pair: &PairFailure<'_>,
+        grounding: &Grounding,
+        fit: LineFit,
+        replaced: Option<&Learned>,
+    ) -> Option<LineChange> {
+        let (table, execution) = (pair.table, pair.execution);
+        let (master_name, slave_name) = (&pair.master.name, &pair.slave.name);
+        let precondition = match replaced {
             Some(learned) => learned.precondition.clone(),
             None => self.new_precondition(
                 table,
@@ -204,7 +313,7 @@ impl Adkra {
             grounding.ground_fluent(&precondition.c0),
             grounding.ground_fluent(&precondition.c1),
         ) else {
-            return Ok(());
+            return None;
         };
         let bound_of = |key: &GroundAtom| {
             self.knowledge
@@ -260,85 +369,21 @@ impl Adkra {
         let mut values = vec![fit.c0, fit.c1];
         if let (Some((lo_term, hi_term)), Some((lo, hi))) = (&precondition.range, fit.range) {
             for (term, value) in [(lo_term, lo), (hi_term, hi)] {
-                let Some(key) = grounding.ground_fluent(term) else {
-                    return Ok(());
-                };
+                let key = grounding.ground_fluent(term)?;
                 reports.push(make_report(&key, None, value));
                 targets.push(BoundTarget::InitFluent(key));
                 values.push(value);
             }
         }
-        if replaced.is_some() && old_c0 == Some(fit.c0) && old_c1 == Some(fit.c1) {
-            events.push(Event::NotRefined {
-                execution: execution.id.map(|it| it.0),
-                action: table.action.clone(),
-                reason: "the learned relationship already excludes this failure".into(),
-            });
-            return Ok(());
-        }
-        let mut ids = Vec::new();
-        if let (Some(ledger), Some(parent)) = (&mut self.ledger, self.current_version) {
-            let specs: Vec<RefinementSpec> =
-                reports.iter().map(|it| spec_of(it, execution.id)).collect();
-            let applied = ledger.apply_refinements(
-                parent,
-                &specs,
-                &format!(
-                    "learned relationship {slave_name} / {master_name} of {}",
-                    table.action
-                ),
-            )?;
-            for (report, applied) in reports.iter_mut().zip(&applied) {
-                report.refinement = Some(applied.refinement.0);
-                ids.push(applied.refinement);
-                self.current_version = Some(applied.kb_version);
-            }
-            if replaced.is_none() {
-                let spec = RelationshipSpec {
-                    action: table.action.clone(),
-                    master: master_name.clone(),
-                    slave: slave_name.clone(),
-                    kind: "linear".into(),
-                    params: serde_json::json!({ "c0": c0_key.to_string(), "c1": c1_key.to_string() }),
-                };
-                ledger.add_relationship(&spec)?;
-            }
-        }
-        let precondition_c0 = precondition.c0.clone();
-        if replaced.is_none() {
-            self.knowledge.learned.push(Learned {
-                precondition,
-                master: master_name.clone(),
-                slave: slave_name.clone(),
-            });
-        }
-        for (target, value) in targets.iter().zip(&values) {
-            self.knowledge.bounds.insert(target.clone(), *value);
-        }
-        self.rebuild()?;
-        let learned = self
-            .knowledge
-            .learned
-            .iter()
-            .find(|it| it.precondition.c0 == precondition_c0)
-            .cloned();
-        self.pending.push(Pending {
-            report: reports[0].clone(),
-            refinement_ids: ids,
-            attribute: slave_name.clone(),
+        Some(LineChange {
+            unchanged: old_c0 == Some(fit.c0) && old_c1 == Some(fit.c1),
+            precondition,
+            c0_key,
+            c1_key,
+            reports,
             targets,
-            learned,
-            check: PendingCheck::Line {
-                master: master_name.clone(),
-                fit,
-                slack: line.slack,
-            },
-        });
-        for report in reports {
-            self.reports.push(report.clone());
-            events.push(Event::Refinement(report));
-        }
-        Ok(())
+            values,
+        })
     }
 
     /// The first conjunct of the input precondition that relates the pair
@@ -417,7 +462,7 @@ impl Adkra {
             .filter_map(|term| {
                 let key = term.name().key();
                 let idx = table.params.iter().position(|it| *it == key)?;
-                Some((key, table.param_types[idx].clone()))
+                Some((key.into_owned(), table.param_types[idx].clone()))
             })
             .collect();
         let unique = |suffix: &str| {

@@ -4,6 +4,7 @@
 
 use std::collections::BTreeSet;
 
+use super::verdict::{widened_handle, Contradiction};
 use super::*;
 
 impl Adkra {
@@ -12,23 +13,23 @@ impl Adkra {
     /// contradicts.
     pub(super) fn validate_pending(
         &mut self,
-        action: &str,
+        action: ActionId,
         execution: &Execution,
         events: &mut Vec<Event>,
     ) -> Result<(), AdkraError> {
-        let table = self.attributes.action(action).expect("checked").clone();
+        let table = self.attributes[action].clone();
         let values = self.values(&table, execution);
-        let value_of = |name: &str| {
-            table
-                .attribute_names
-                .iter()
-                .position(|it| it == name)
-                .and_then(|idx| values[idx])
-        };
+        let values_by_id: BTreeMap<AttributeId, f64> = table
+            .attribute_names
+            .iter()
+            .zip(&values)
+            .filter_map(|(name, value)| Some((self.attribute_ids.get(name)?, (*value)?)))
+            .collect();
+        let value_of = |id: &AttributeId| values_by_id.get(id).copied();
         let mut contradicted = false;
         let mut idx = 0;
         while idx < self.pending.len() {
-            if self.pending[idx].report.action != action {
+            if self.pending[idx].action != action {
                 idx += 1;
                 continue;
             }
@@ -37,27 +38,13 @@ impl Adkra {
                 idx += 1;
                 continue;
             };
-            let admitted = match &pending.check {
-                PendingCheck::Bound {
-                    kind,
-                    bound,
-                    resolution,
-                } => match kind {
-                    BoundKind::Upper { .. } => value <= bound + resolution,
-                    BoundKind::Lower { .. } => value >= bound - resolution,
-                    BoundKind::Equal => true,
-                },
-                PendingCheck::Line { master, fit, slack } => match value_of(master) {
-                    Some(master_value) => {
-                        let mut unmoved = *fit;
-                        unmoved.c0 += if fit.lower { -slack } else { *slack };
-                        unmoved.admits(master_value, value)
-                    }
-                    None => {
-                        idx += 1;
-                        continue;
-                    }
-                },
+            let master = match &pending.check {
+                PendingCheck::Line { master, .. } => value_of(master),
+                PendingCheck::Bound { .. } => None,
+            };
+            let Some(admitted) = pending.check.admits(value, master) else {
+                idx += 1;
+                continue;
             };
             let pending = self.pending.remove(idx);
             let status = if admitted {
@@ -82,7 +69,7 @@ impl Adkra {
                 format!(
                     "rejected: execution {} succeeded with `{}` = {value}, outside the refined bound",
                     describe_id(execution.id),
-                    pending.attribute
+                    self.attribute_ids.name(pending.attribute)
                 )
             };
             if admitted {
@@ -105,11 +92,11 @@ impl Adkra {
     /// alone: the line was fitted with a margin from all successes then known.
     pub(super) fn drop_contradicted(
         &mut self,
-        action: &str,
+        action: ActionId,
         execution: &Execution,
         events: &mut Vec<Event>,
     ) -> Result<(), AdkraError> {
-        let table = self.attributes.action(action).expect("checked").clone();
+        let table = self.attributes[action].clone();
         let values = self.values(&table, execution);
         let grounding = Grounding::new(&table, &execution.args)?;
         let state = self.execution_state(execution);
@@ -144,20 +131,14 @@ impl Adkra {
             } else {
                 0.0
             };
-            let resolution = self.config.resolution_of(attribute) + noise;
-            let excluded = match constraint.kind() {
-                BoundKind::Upper { .. } => value > ground.bound_value + resolution,
-                BoundKind::Lower { .. } => value < ground.bound_value - resolution,
-                BoundKind::Equal => false,
+            let contradiction = Contradiction {
+                kind: constraint.kind(),
+                bound: ground.bound_value,
+                value,
+                resolution: self.config.resolution_of(attribute),
+                noise,
             };
-            if excluded {
-                // Rule "widen, never reset": the bound moves just far enough
-                // to admit the success (less the noise margin), not back to
-                // the faulty input value.
-                let widened = match constraint.kind() {
-                    BoundKind::Upper { .. } => value - noise + self.config.resolution_of(attribute),
-                    _ => value + noise - self.config.resolution_of(attribute),
-                };
+            if let Some(widened) = contradiction.widened() {
                 dropped.push((
                     ground,
                     value,
@@ -179,12 +160,13 @@ impl Adkra {
             ) else {
                 continue;
             };
-            let new_handle = ground.handle_value + (widened - ground.bound_value);
-            // Never past the input knowledge: that is where the fault was.
-            let new_handle = match kind {
-                BoundKind::Upper { .. } => new_handle.min(input_value),
-                _ => new_handle.max(input_value),
-            };
+            let new_handle = widened_handle(
+                kind,
+                ground.handle_value,
+                ground.bound_value,
+                widened,
+                input_value,
+            );
             if new_handle == input_value {
                 self.knowledge.bounds.remove(&ground.target);
                 self.confirmed.bounds.remove(&ground.target);

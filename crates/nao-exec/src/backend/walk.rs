@@ -30,7 +30,7 @@ fn fluents_into(expr: &ast::NumExpr, bindings: &Bindings, res: &mut Vec<GroundAt
                 .args
                 .iter()
                 .map(|arg| match arg {
-                    Term::Name(name) => Some(name.key()),
+                    Term::Name(name) => Some(name.key().into_owned()),
                     Term::Variable(name) => bindings.get(&name.key()).map(str::to_owned),
                 })
                 .collect();

@@ -141,8 +141,8 @@ fn init_fluent<'p>(
     for arg in &fluent.args {
         walker.term(arg);
     }
-    let key = fluent.function.key();
-    match undeclared.get_mut(&key) {
+    let key = fluent.function.key().into_owned();
+    match undeclared.get_mut(&*key) {
         Some(entry) => entry.n_assignments += 1,
         None => {
             undeclared.insert(

@@ -13,7 +13,7 @@
 use std::collections::HashMap;
 
 use super::hierarchy::{TypeHierarchy, OBJECT};
-use crate::ast::{Domain, Name, Problem, Type};
+use crate::ast::{Domain, Problem, Type};
 
 /// The type every object has.
 pub const ROOT_TYPE: &str = "object";
@@ -49,8 +49,8 @@ impl Typing {
             .collect();
         let mut typing = Typing::default();
         for declared in domain.constants.iter().chain(&problem.objects) {
-            let key = declared.name.key();
-            let id = match typing.ids.get(&key) {
+            let key = declared.name.key().into_owned();
+            let id = match typing.ids.get(&*key) {
                 Some(id) => *id,
                 None => {
                     let id = ObjectId(typing.spellings.len() as u32);
@@ -144,14 +144,15 @@ impl Typing {
 fn type_keys(ty: Option<&Type>) -> Vec<String> {
     match ty {
         None => vec![ROOT_TYPE.to_owned()],
-        Some(Type::Name(name)) => vec![name.key()],
-        Some(Type::Either(names, _)) => names.iter().map(Name::key).collect(),
+        Some(Type::Name(name)) => vec![name.key().into_owned()],
+        Some(Type::Either(names, _)) => names.iter().map(|it| it.key().into_owned()).collect(),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ast::Name;
     use crate::{parse_domain, parse_problem, FileId};
 
     fn typing(domain: &str, problem: &str) -> Typing {

@@ -147,14 +147,14 @@ impl LiftedTask {
             .structures
             .iter()
             .filter_map(|it| match it {
-                ast::Structure::Derived(rule) => Some(rule.head.name.key()),
+                ast::Structure::Derived(rule) => Some(rule.head.name.key().into_owned()),
                 _ => None,
             })
             .collect();
         let mut preds = Vec::new();
         let mut pred_index = HashMap::new();
         for skeleton in &domain.predicates {
-            let key = skeleton.name.key();
+            let key = skeleton.name.key().into_owned();
             if pred_index.contains_key(&key) {
                 continue;
             }
@@ -162,7 +162,7 @@ impl LiftedTask {
             preds.push(Symbol {
                 name: skeleton.name.text.clone(),
                 arity: skeleton.params.len(),
-                is_static: !changed_preds.contains(&key) && !derived_preds.contains(&key),
+                is_static: !changed_preds.contains(&*key) && !derived_preds.contains(&*key),
             });
         }
         let mut funcs = Vec::new();
@@ -189,15 +189,15 @@ impl LiftedTask {
             if let ast::FunctionType::Object(_) = decl.ty {
                 return Err(unsupported("object fluents", decl.skeleton.span));
             }
-            let key = decl.skeleton.name.key();
-            if func_index.contains_key(&key) {
+            let key = decl.skeleton.name.key().into_owned();
+            if func_index.contains_key(&*key) {
                 continue;
             }
             func_index.insert(key.clone(), funcs.len() as u32);
             funcs.push(Symbol {
                 name: decl.skeleton.name.text.clone(),
                 arity: decl.skeleton.params.len(),
-                is_static: !changed_funcs.contains(&key),
+                is_static: !changed_funcs.contains(&*key),
             });
         }
         let mut scope = Scope {
@@ -216,12 +216,12 @@ impl LiftedTask {
             match &element.kind {
                 // Atoms and values of undeclared symbols cannot influence
                 // anything; some benchmark files have them, so skip them.
-                ast::InitKind::Atom(atom) if !pred_index.contains_key(&atom.predicate.key()) => {}
+                ast::InitKind::Atom(atom) if !pred_index.contains_key(&*atom.predicate.key()) => {}
                 // Derived atoms are recomputed in every state, the initial
                 // one included (as the validator does).
-                ast::InitKind::Atom(atom) if derived_preds.contains(&atom.predicate.key()) => {}
+                ast::InitKind::Atom(atom) if derived_preds.contains(&*atom.predicate.key()) => {}
                 ast::InitKind::Assign(fluent, _)
-                    if !func_index.contains_key(&fluent.function.key()) => {}
+                    if !func_index.contains_key(&*fluent.function.key()) => {}
                 ast::InitKind::Atom(atom) => {
                     let (pred, args) = scope.atom(atom)?;
                     let mut key = vec![pred];
@@ -343,14 +343,14 @@ fn changed_symbols(domain: &ast::Domain) -> (HashSet<String>, HashSet<String>) {
     fn walk(effect: &ast::Effect, preds: &mut HashSet<String>, funcs: &mut HashSet<String>) {
         match &effect.kind {
             ast::EffectKind::Add(atom) | ast::EffectKind::Delete(atom) => {
-                preds.insert(atom.predicate.key());
+                preds.insert(atom.predicate.key().into_owned());
             }
             ast::EffectKind::And(list) => list.iter().for_each(|it| walk(it, preds, funcs)),
             ast::EffectKind::Forall(_, inner)
             | ast::EffectKind::When(_, inner)
             | ast::EffectKind::Timed(_, inner) => walk(inner, preds, funcs),
             ast::EffectKind::Assign(_, fluent, _) | ast::EffectKind::AssignObject(fluent, _) => {
-                funcs.insert(fluent.function.key());
+                funcs.insert(fluent.function.key().into_owned());
             }
         }
     }
@@ -431,7 +431,7 @@ impl Scope<'_> {
         let pred =
             *self
                 .pred_index
-                .get(&rule.head.name.key())
+                .get(&*rule.head.name.key())
                 .ok_or_else(|| GroundError::Undefined {
                     kind: "predicate",
                     name: rule.head.name.text.clone(),
@@ -471,7 +471,7 @@ impl Scope<'_> {
                 .into_iter()
                 .map(|it| it.0)
                 .collect();
-            self.vars.push((var.name.key(), slot));
+            self.vars.push((var.name.key().into_owned(), slot));
             res.push((slot, candidates));
         }
         Ok(res)
@@ -512,7 +512,7 @@ impl Scope<'_> {
         let pred =
             *self
                 .pred_index
-                .get(&atom.predicate.key())
+                .get(&*atom.predicate.key())
                 .ok_or_else(|| GroundError::Undefined {
                     kind: "predicate",
                     name: atom.predicate.text.clone(),
@@ -531,15 +531,14 @@ impl Scope<'_> {
     }
 
     fn fluent(&self, fluent: &ast::FluentTerm) -> Result<(u32, Vec<LTerm>), GroundError> {
-        let func =
-            *self
-                .func_index
-                .get(&fluent.function.key())
-                .ok_or_else(|| GroundError::Undefined {
-                    kind: "function",
-                    name: fluent.function.text.clone(),
-                    span: fluent.function.span,
-                })?;
+        let func = *self
+            .func_index
+            .get(&*fluent.function.key())
+            .ok_or_else(|| GroundError::Undefined {
+                kind: "function",
+                name: fluent.function.text.clone(),
+                span: fluent.function.span,
+            })?;
         let expected = self.funcs[func as usize].arity;
         if expected != fluent.args.len() {
             return Err(GroundError::Arity {

@@ -7,7 +7,7 @@
 //! evaluation allocates nothing once the queue's buckets have grown.
 //!
 //! Speed (the propagation dominates search time), with results bit for
-//! bit those of the plain version kept in `tests/it/heuristic_reference.rs`:
+//! bit those of the plain version kept in `heuristic/tests/reference.rs`:
 //! * each relaxed action has an unsatisfied-precondition counter,
 //!   decremented when a precondition settles (Fast Downward's additive
 //!   heuristic), reset per evaluation by copying a template; with max-based

@@ -39,7 +39,7 @@ impl<'a> Axioms<'a> {
         let top = strata.values().copied().max().map_or(0, |it| it + 1);
         let mut layers = vec![Vec::new(); top];
         for rule in rules {
-            layers[strata[&rule.head.name.key()]].push(rule);
+            layers[strata[&*rule.head.name.key()]].push(rule);
         }
         Ok(Axioms {
             layers,
@@ -111,8 +111,10 @@ pub(crate) fn close(world: &World<'_>, state: &mut State) -> Result<(), EvalErro
 
 /// The stratum of each derived predicate (lower-case name).
 fn strata(rules: &[&ast::Derived]) -> Result<HashMap<String, usize>, EvalError> {
-    let mut strata: HashMap<String, usize> =
-        rules.iter().map(|rule| (rule.head.name.key(), 0)).collect();
+    let mut strata: HashMap<String, usize> = rules
+        .iter()
+        .map(|rule| (rule.head.name.key().into_owned(), 0))
+        .collect();
     let mut reads = Vec::new();
     // Every pass raises at least one stratum; more passes than predicates
     // means a cycle through negation.
@@ -121,13 +123,13 @@ fn strata(rules: &[&ast::Derived]) -> Result<HashMap<String, usize>, EvalError> 
         for rule in rules {
             reads.clear();
             predicate_reads(&rule.body, true, &mut reads);
-            let head = rule.head.name.key();
+            let head = rule.head.name.key().into_owned();
             for (predicate, positive) in &reads {
                 let Some(&below) = strata.get(predicate) else {
                     continue;
                 };
                 let needed = if *positive { below } else { below + 1 };
-                if strata[&head] < needed {
+                if strata[&*head] < needed {
                     strata.insert(head.clone(), needed);
                     changed = true;
                 }
@@ -145,7 +147,7 @@ fn strata(rules: &[&ast::Derived]) -> Result<HashMap<String, usize>, EvalError> 
 /// Each predicate `gd` reads, with whether it is read positively.
 fn predicate_reads(gd: &Gd, positive: bool, out: &mut Vec<(String, bool)>) {
     match &gd.kind {
-        GdKind::Atom(atom) => out.push((atom.predicate.key(), positive)),
+        GdKind::Atom(atom) => out.push((atom.predicate.key().into_owned(), positive)),
         GdKind::Not(inner) => predicate_reads(inner, !positive, out),
         GdKind::And(list) | GdKind::Or(list) => list
             .iter()

@@ -266,7 +266,7 @@ fn atom_truth(state: &State, atom: &ast::Atom, bindings: &Bindings) -> Result<Tr
 /// The object a term denotes, lower case.
 pub(crate) fn resolve_term(term: &ast::Term, bindings: &Bindings) -> Result<String, EvalError> {
     match term {
-        ast::Term::Name(name) => Ok(name.key()),
+        ast::Term::Name(name) => Ok(name.key().into_owned()),
         ast::Term::Variable(name) => bindings
             .get(&name.key())
             .map(str::to_string)
@@ -280,7 +280,7 @@ fn ground_args(args: &[ast::Term], bindings: &Bindings) -> Result<Vec<String>, E
 
 pub(crate) fn ground_atom(atom: &ast::Atom, bindings: &Bindings) -> Result<GroundAtom, EvalError> {
     Ok(GroundAtom {
-        name: atom.predicate.key(),
+        name: atom.predicate.key().into_owned(),
         args: ground_args(&atom.args, bindings)?,
     })
 }
@@ -290,7 +290,7 @@ pub(crate) fn ground_fluent(
     bindings: &Bindings,
 ) -> Result<GroundAtom, EvalError> {
     Ok(GroundAtom {
-        name: fluent.function.key(),
+        name: fluent.function.key().into_owned(),
         args: ground_args(&fluent.args, bindings)?,
     })
 }

@@ -168,7 +168,9 @@ impl DerivedReads {
         let mut by_predicate: HashMap<String, (BTreeSet<String>, BTreeSet<String>)> =
             HashMap::new();
         for rule in axioms.rules() {
-            let entry = by_predicate.entry(rule.head.name.key()).or_default();
+            let entry = by_predicate
+                .entry(rule.head.name.key().into_owned())
+                .or_default();
             names_read(&rule.body, &mut entry.0, &mut entry.1);
         }
         loop {
@@ -200,7 +202,7 @@ impl DerivedReads {
 fn names_read(gd: &Gd, predicates: &mut BTreeSet<String>, functions: &mut BTreeSet<String>) {
     match &gd.kind {
         GdKind::Atom(atom) => {
-            predicates.insert(atom.predicate.key());
+            predicates.insert(atom.predicate.key().into_owned());
         }
         GdKind::Not(inner)
         | GdKind::Preference(_, inner)
@@ -226,7 +228,7 @@ fn names_read(gd: &Gd, predicates: &mut BTreeSet<String>, functions: &mut BTreeS
 fn function_names(expr: &NumExpr, functions: &mut BTreeSet<String>) {
     match &expr.kind {
         NumExprKind::Fluent(fluent) => {
-            functions.insert(fluent.function.key());
+            functions.insert(fluent.function.key().into_owned());
         }
         NumExprKind::Op(_, operands) => {
             for operand in operands {

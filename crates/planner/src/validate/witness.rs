@@ -25,7 +25,10 @@ pub(crate) fn candidates(
     body: &Gd,
     base: &Bindings,
 ) -> Vec<Bindings> {
-    let targets: Vec<String> = variables.iter().map(|it| it.name.key()).collect();
+    let targets: Vec<String> = variables
+        .iter()
+        .map(|it| it.name.key().into_owned())
+        .collect();
     let mut shadowed = Vec::new();
     let Some((atom, shadowed)) = anchor(body, &targets, &mut shadowed) else {
         return world.instantiations(variables, base);
@@ -46,7 +49,7 @@ pub(crate) fn candidates(
                     }
                 }
                 ast::Term::Variable(name) => {
-                    let key = name.key();
+                    let key = name.key().into_owned();
                     if shadowed.contains(&key) {
                         continue;
                     }
@@ -107,7 +110,7 @@ fn anchor<'g>(
         GdKind::Atom(atom) => {
             let mentions = atom.args.iter().any(|term| match term {
                 ast::Term::Variable(name) => {
-                    let key = name.key();
+                    let key = name.key().into_owned();
                     !shadowed.contains(&key) && targets.contains(&key)
                 }
                 ast::Term::Name(_) => false,
@@ -117,7 +120,7 @@ fn anchor<'g>(
         GdKind::And(parts) => parts.iter().find_map(|it| anchor(it, targets, shadowed)),
         GdKind::Exists(variables, body) => {
             let depth = shadowed.len();
-            shadowed.extend(variables.iter().map(|it| it.name.key()));
+            shadowed.extend(variables.iter().map(|it| it.name.key().into_owned()));
             let res = anchor(body, targets, shadowed);
             shadowed.truncate(depth);
             res

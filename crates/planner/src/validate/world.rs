@@ -40,7 +40,8 @@ impl Bindings {
     /// A copy with one more binding.
     pub(crate) fn with(&self, variable: &ast::Name, object: &str) -> Bindings {
         let mut res = self.clone();
-        res.pairs.push((variable.key(), object.to_string()));
+        res.pairs
+            .push((variable.key().into_owned(), object.to_string()));
         res
     }
 

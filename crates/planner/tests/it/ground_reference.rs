@@ -57,22 +57,22 @@ fn atom_key(pred: &str, args: &[String]) -> String {
 fn type_list(ty: Option<&ast::Type>) -> Vec<String> {
     match ty {
         None => vec!["object".to_string()],
-        Some(ast::Type::Name(name)) => vec![name.key()],
-        Some(ast::Type::Either(names, _)) => names.iter().map(|it| it.key()).collect(),
+        Some(ast::Type::Name(name)) => vec![name.key().into_owned()],
+        Some(ast::Type::Either(names, _)) => names.iter().map(|it| it.key().into_owned()).collect(),
     }
 }
 
 fn effect_symbols(effect: &ast::Effect, preds: &mut HashSet<String>, funcs: &mut HashSet<String>) {
     match &effect.kind {
         ast::EffectKind::Add(atom) | ast::EffectKind::Delete(atom) => {
-            preds.insert(atom.predicate.key());
+            preds.insert(atom.predicate.key().into_owned());
         }
         ast::EffectKind::And(list) => list.iter().for_each(|it| effect_symbols(it, preds, funcs)),
         ast::EffectKind::Forall(_, inner)
         | ast::EffectKind::When(_, inner)
         | ast::EffectKind::Timed(_, inner) => effect_symbols(inner, preds, funcs),
         ast::EffectKind::Assign(_, fluent, _) | ast::EffectKind::AssignObject(fluent, _) => {
-            funcs.insert(fluent.function.key());
+            funcs.insert(fluent.function.key().into_owned());
         }
     }
 }
@@ -96,14 +96,14 @@ impl Reference {
         let mut parents: HashMap<String, HashSet<String>> = HashMap::new();
         for entry in &domain.types {
             parents
-                .entry(entry.name.key())
+                .entry(entry.name.key().into_owned())
                 .or_default()
                 .extend(type_list(entry.ty.as_ref()));
         }
         let mut objects = Vec::new();
         let mut object_types: HashMap<String, HashSet<String>> = HashMap::new();
         for entry in domain.constants.iter().chain(&problem.objects) {
-            let name = entry.name.key();
+            let name = entry.name.key().into_owned();
             if !object_types.contains_key(&name) {
                 objects.push(name.clone());
             }
@@ -125,24 +125,26 @@ impl Reference {
         }
         // Derived predicates change with the state; their atoms in :init
         // mean nothing (they are recomputed).
-        let derived: HashSet<String> = rules(domain).map(|it| it.head.name.key()).collect();
+        let derived: HashSet<String> = rules(domain)
+            .map(|it| it.head.name.key().into_owned())
+            .collect();
         dynamic_preds.extend(derived.iter().cloned());
         let static_preds = domain
             .predicates
             .iter()
-            .map(|it| it.name.key())
+            .map(|it| it.name.key().into_owned())
             .filter(|it| !dynamic_preds.contains(it))
             .collect();
         let static_funcs = domain
             .functions
             .iter()
-            .map(|it| it.skeleton.name.key())
+            .map(|it| it.skeleton.name.key().into_owned())
             .filter(|it| !dynamic_funcs.contains(it))
             .collect();
         let ground_args = |args: &[ast::Term]| -> Vec<String> {
             args.iter()
                 .map(|it| match it {
-                    ast::Term::Name(name) | ast::Term::Variable(name) => name.key(),
+                    ast::Term::Name(name) | ast::Term::Variable(name) => name.key().into_owned(),
                 })
                 .collect()
         };
@@ -150,7 +152,9 @@ impl Reference {
         let mut init_values = HashMap::new();
         for element in &problem.init {
             match &element.kind {
-                ast::InitKind::Atom(atom) if !derived.contains(&atom.predicate.key()) => {
+                ast::InitKind::Atom(atom)
+                    if !derived.contains(&atom.predicate.key().into_owned()) =>
+                {
                     init_atoms.insert(atom_key(&atom.predicate.key(), &ground_args(&atom.args)));
                 }
                 ast::InitKind::Assign(fluent, expr) => {
@@ -204,14 +208,14 @@ impl Reference {
     fn term(&self, term: &ast::Term, env: &[(String, String)]) -> String {
         match term {
             ast::Term::Variable(name) => {
-                let key = name.key();
+                let key = name.key().into_owned();
                 env.iter()
                     .rev()
                     .find(|it| it.0 == key)
                     .map(|it| it.1.clone())
                     .unwrap_or(key)
             }
-            ast::Term::Name(name) => name.key(),
+            ast::Term::Name(name) => name.key().into_owned(),
         }
     }
 
@@ -223,7 +227,7 @@ impl Reference {
         let mut env = env.to_vec();
         env.extend(
             vars.iter()
-                .map(|it| it.name.key())
+                .map(|it| it.name.key().into_owned())
                 .zip(tuple.iter().cloned()),
         );
         env
@@ -234,7 +238,7 @@ impl Reference {
         Some(match &expr.kind {
             ast::NumExprKind::Number(number) => number.value,
             ast::NumExprKind::Fluent(fluent) => {
-                let name = fluent.function.key();
+                let name = fluent.function.key().into_owned();
                 if !self.static_funcs.contains(&name) {
                     return None;
                 }
@@ -267,7 +271,7 @@ impl Reference {
         match &gd.kind {
             ast::GdKind::Atom(atom) => {
                 let args: Vec<String> = atom.args.iter().map(|it| self.term(it, env)).collect();
-                let name = atom.predicate.key();
+                let name = atom.predicate.key().into_owned();
                 if name == "=" && args.len() == 2 {
                     return Formula::Const((args[0] == args[1]) == positive);
                 }
@@ -466,7 +470,7 @@ fn reference(domain: &ast::Domain, problem: &ast::Problem, max_tuples: usize) ->
             if let Some(effect) = &action.effect {
                 reference.adds(effect, &env, &[BTreeSet::new()], &mut adds);
             }
-            ground.push((Some((action.name.key(), tuple)), pre, adds));
+            ground.push((Some((action.name.key().into_owned(), tuple)), pre, adds));
         }
     }
     // A rule is an action adding its head, with no instance of its own.
@@ -528,10 +532,11 @@ fn reference(domain: &ast::Domain, problem: &ast::Problem, max_tuples: usize) ->
         }
         instances.instantiated.insert(instance.clone());
     }
-    let reach_comparable = domain
-        .functions
-        .iter()
-        .all(|it| reference.static_funcs.contains(&it.skeleton.name.key()));
+    let reach_comparable = domain.functions.iter().all(|it| {
+        reference
+            .static_funcs
+            .contains(&it.skeleton.name.key().into_owned())
+    });
     if reference.inexact {
         return None;
     }

@@ -276,9 +276,11 @@ fn concurrency_risk(
 
 fn effect_names(effect: &ast::Effect, out: &mut Vec<String>) {
     match &effect.kind {
-        EffectKind::Add(atom) | EffectKind::Delete(atom) => out.push(atom.predicate.key()),
+        EffectKind::Add(atom) | EffectKind::Delete(atom) => {
+            out.push(atom.predicate.key().into_owned())
+        }
         EffectKind::Assign(_, fluent, _) | EffectKind::AssignObject(fluent, _) => {
-            out.push(fluent.function.key())
+            out.push(fluent.function.key().into_owned())
         }
         EffectKind::And(list) => list.iter().for_each(|it| effect_names(it, out)),
         EffectKind::Forall(_, inner) | EffectKind::When(_, inner) | EffectKind::Timed(_, inner) => {
@@ -289,7 +291,7 @@ fn effect_names(effect: &ast::Effect, out: &mut Vec<String>) {
 
 fn condition_names(gd: &ast::Gd, out: &mut Vec<String>) {
     match &gd.kind {
-        GdKind::Atom(atom) => out.push(atom.predicate.key()),
+        GdKind::Atom(atom) => out.push(atom.predicate.key().into_owned()),
         GdKind::Compare(_, lhs, rhs) => {
             expr_names(lhs, out);
             expr_names(rhs, out);
@@ -311,7 +313,7 @@ fn condition_names(gd: &ast::Gd, out: &mut Vec<String>) {
 
 fn expr_names(expr: &ast::NumExpr, out: &mut Vec<String>) {
     match &expr.kind {
-        ast::NumExprKind::Fluent(fluent) => out.push(fluent.function.key()),
+        ast::NumExprKind::Fluent(fluent) => out.push(fluent.function.key().into_owned()),
         ast::NumExprKind::Op(_, args) => args.iter().for_each(|it| expr_names(it, out)),
         ast::NumExprKind::Neg(inner) => expr_names(inner, out),
         _ => {}

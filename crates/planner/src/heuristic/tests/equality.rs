@@ -1,5 +1,5 @@
 //! The optimised relaxation agrees bit for bit with the reference
-//! implementation (`heuristic_reference`): same goal cost, same relaxed
+//! implementation (`reference.rs`): same goal cost, same relaxed
 //! plan cost and the same helpful operators in the same order, for hmax,
 //! hadd and hmrp, with unit and actual costs, over states sampled by
 //! seeded random walks on the corpus and on benchmark instances.

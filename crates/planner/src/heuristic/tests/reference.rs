@@ -2,7 +2,7 @@
 //! one array per scratch field, every array filled per evaluation), kept
 //! verbatim apart from imports as the reference the optimised
 //! `crate::heuristic::Relaxation` must agree with bit for bit
-//! (`heuristic_equality`).
+//! (`equality.rs`).
 
 use crate::heuristic::HeuristicKind;
 use crate::state::State;
