@@ -288,6 +288,7 @@ impl Adkra {
         let attribute = point.table.attribute_names[anomaly.attribute.0].clone();
         let column = &point.column;
         let earlier = self
+            .experience
             .bound_failures
             .get(&ground.target)
             .cloned()
@@ -317,7 +318,8 @@ impl Adkra {
                 "the outlier of `{attribute}` equals its nearest success"
             ));
         };
-        self.bound_failures
+        self.experience
+            .bound_failures
             .entry(ground.target.clone())
             .or_default()
             .push(anomaly.value);

@@ -226,6 +226,41 @@ struct Pending {
     check: PendingCheck,
 }
 
+/// What the engine has seen: the training data and every failure, per
+/// action, and the failure values each refinement was learned from.
+#[derive(Debug, Default)]
+struct Experience {
+    successes: BTreeMap<ActionId, Vec<Execution>>,
+    /// Every failure per action, refined or only recorded: what a learned
+    /// line must keep excluding.
+    failures: BTreeMap<ActionId, Vec<Execution>>,
+    /// Failure values refined on each bound, for the version space.
+    bound_failures: BTreeMap<BoundTarget, Vec<f64>>,
+    /// Collective failures per (action, master, slave).
+    pair_failures: BTreeMap<(ActionId, AttributeId, AttributeId), Vec<(f64, f64)>>,
+}
+
+impl Experience {
+    /// Keeps a success as training data and a failure as one to exclude;
+    /// an unknown outcome teaches nothing.
+    fn record(&mut self, action: ActionId, execution: &Execution) {
+        let by_action = match execution.outcome {
+            Outcome::Succeeded => &mut self.successes,
+            Outcome::Failed => &mut self.failures,
+            Outcome::FailedUnknown => return,
+        };
+        by_action.entry(action).or_default().push(execution.clone());
+    }
+
+    fn successes_of(&self, action: ActionId) -> &[Execution] {
+        self.successes.get(&action).map_or(&[], Vec::as_slice)
+    }
+
+    fn failures_of(&self, action: ActionId) -> &[Execution] {
+        self.failures.get(&action).map_or(&[], Vec::as_slice)
+    }
+}
+
 /// TD rows of one action and the attribute names they were computed for.
 type CachedRows = (Vec<String>, Vec<Vec<Option<f64>>>);
 
@@ -245,14 +280,7 @@ pub struct Adkra {
     confirmed: Knowledge,
     confirmed_version: Option<KbVersionId>,
     current_version: Option<KbVersionId>,
-    successes: BTreeMap<ActionId, Vec<Execution>>,
-    /// Every failure per action, refined or only recorded: what a learned
-    /// line must keep excluding.
-    failures: BTreeMap<ActionId, Vec<Execution>>,
-    /// Failure values refined on each bound, for the version space.
-    bound_failures: BTreeMap<BoundTarget, Vec<f64>>,
-    /// Collective failures per (action, master, slave).
-    pair_failures: BTreeMap<(ActionId, AttributeId, AttributeId), Vec<(f64, f64)>>,
+    experience: Experience,
     pending: Vec<Pending>,
     /// TD rows per action, with the attribute names they were computed for.
     td_cache: std::cell::RefCell<BTreeMap<ActionId, CachedRows>>,
@@ -323,10 +351,7 @@ impl Adkra {
             confirmed: Knowledge::default(),
             confirmed_version: None,
             current_version: None,
-            successes: BTreeMap::new(),
-            failures: BTreeMap::new(),
-            bound_failures: BTreeMap::new(),
-            pair_failures: BTreeMap::new(),
+            experience: Experience::default(),
             pending: Vec::new(),
             td_cache: Default::default(),
             refinements_of: BTreeMap::new(),
@@ -485,10 +510,7 @@ impl Adkra {
                 reason: "the outcome is unknown".into(),
             }),
             Outcome::Succeeded => {
-                self.successes
-                    .entry(action)
-                    .or_default()
-                    .push(execution.clone());
+                self.experience.record(action, execution);
                 events.push(Event::TrainingData {
                     execution: id,
                     action: self.attributes[action].action.clone(),
@@ -497,10 +519,7 @@ impl Adkra {
                 self.drop_contradicted(action, execution, &mut events)?;
             }
             Outcome::Failed => {
-                self.failures
-                    .entry(action)
-                    .or_default()
-                    .push(execution.clone());
+                self.experience.record(action, execution);
                 self.on_failure(action, execution, &mut events)?
             }
         }
@@ -520,20 +539,14 @@ impl Adkra {
         let id = execution.id.map(|it| it.0);
         let event = match execution.outcome {
             Outcome::Succeeded => {
-                self.successes
-                    .entry(action)
-                    .or_default()
-                    .push(execution.clone());
+                self.experience.record(action, execution);
                 Event::TrainingData {
                     execution: id,
                     action: self.attributes[action].action.clone(),
                 }
             }
             Outcome::Failed => {
-                self.failures
-                    .entry(action)
-                    .or_default()
-                    .push(execution.clone());
+                self.experience.record(action, execution);
                 Event::Ignored {
                     execution: id,
                     reason: "recorded without ADKRA".into(),
@@ -615,7 +628,7 @@ impl Adkra {
     /// cached and only computed for new successes, unless the attributes
     /// changed; refining a bound does not change an attribute's value.
     fn td_rows(&self, table: &ActionAttributes) -> Vec<Vec<Option<f64>>> {
-        let successes = self.successes.get(&table.id).map_or(&[][..], Vec::as_slice);
+        let successes = self.experience.successes_of(table.id);
         let mut cache = self.td_cache.borrow_mut();
         let entry = cache
             .entry(table.id)

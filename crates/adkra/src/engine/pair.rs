@@ -66,8 +66,14 @@ impl Adkra {
             .filter_map(|row| Some((row[master.idx.0]?, row[slave.idx.0]?)))
             .collect();
         let key = (pair.table.id, master.id, slave.id);
-        let earlier = self.pair_failures.get(&key).cloned().unwrap_or_default();
-        self.pair_failures
+        let earlier = self
+            .experience
+            .pair_failures
+            .get(&key)
+            .cloned()
+            .unwrap_or_default();
+        self.experience
+            .pair_failures
             .entry(key)
             .or_default()
             .push(pair.point());
@@ -117,7 +123,7 @@ impl Adkra {
         );
         let within = |value: f64, (lo, hi): (f64, f64)| (lo..=hi).contains(&value);
         let execution = pair.execution;
-        for failure in self.failures.get(&pair.table.id).into_iter().flatten() {
+        for failure in self.experience.failures_of(pair.table.id) {
             if failure.id.is_some() && failure.id == execution.id {
                 continue;
             }
