@@ -257,7 +257,44 @@ fn engine_from_args(args: &PlanArgs) -> Result<Engine, CliError> {
             users(flag)
         )));
     }
+    heuristic_reads_flags(args, heuristic, uses)?;
     Ok(engine)
+}
+
+/// Refuses the engine flags that `--heuristic` gives nothing to act on:
+/// blind computes no helpful actions, and only hadd and hmrp give two
+/// values to alternate between.
+fn heuristic_reads_flags(
+    args: &PlanArgs,
+    heuristic: HeuristicKind,
+    uses: &[&str],
+) -> Result<(), CliError> {
+    let Some(chosen) = args.heuristic.and_then(|it| it.to_possible_value()) else {
+        return Ok(());
+    };
+    let refused = if heuristic == HeuristicKind::Blind
+        && uses.contains(&"--helpful")
+        && args.helpful.is_some_and(|it| it != HelpfulArg::Off)
+    {
+        Some(("--helpful", "blind computes no helpful actions"))
+    } else if args.alternation
+        && uses.contains(&"--alternation")
+        && !matches!(heuristic, HeuristicKind::Hadd | HeuristicKind::Hmrp)
+    {
+        Some((
+            "--alternation",
+            "only hadd and hmrp give two values to alternate between",
+        ))
+    } else {
+        None
+    };
+    match refused {
+        Some((flag, why)) => Err(CliError::usage(format!(
+            "the argument '{flag}' cannot be used with '--heuristic {}'; {why}",
+            chosen.get_name()
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// Which engines read `flag`, for the message refusing it.

@@ -272,6 +272,17 @@ fn a_flag_the_engine_does_not_use_is_a_usage_error() {
         &["--search", "auto", "--heuristic", "hadd"],
         &["--preset", "opt-hmax", "--helpful", "off"],
         &["--preset", "sat-hadd", "--search", "auto"],
+        &["--heuristic", "blind", "--helpful", "prune"],
+        &[
+            "--search",
+            "wastar",
+            "--heuristic",
+            "blind",
+            "--helpful",
+            "dual-queue",
+        ],
+        &["--heuristic", "hmax", "--alternation"],
+        &["--heuristic", "blind", "--alternation"],
     ]);
     insta::assert_snapshot!(res, @r"
     --search astar --novelty -> 2: error: the argument '--novelty' cannot be used with '--search astar'; only gbfs uses it
@@ -283,6 +294,10 @@ fn a_flag_the_engine_does_not_use_is_a_usage_error() {
     --search auto --heuristic hadd -> 2: error: the argument '--heuristic' cannot be used with '--search auto'; gbfs, lazy-gbfs, wastar and astar use it
     --preset opt-hmax --helpful off -> 2: error: the argument '--helpful' cannot be used with '--search astar' (what '--preset opt-hmax' runs); gbfs, lazy-gbfs and wastar use it
     --preset sat-hadd --search auto -> 2: error: the argument '--preset' cannot be used with '--search auto'; gbfs, lazy-gbfs, wastar and astar use it
+    --heuristic blind --helpful prune -> 2: error: the argument '--helpful' cannot be used with '--heuristic blind'; blind computes no helpful actions
+    --search wastar --heuristic blind --helpful dual-queue -> 2: error: the argument '--helpful' cannot be used with '--heuristic blind'; blind computes no helpful actions
+    --heuristic hmax --alternation -> 2: error: the argument '--alternation' cannot be used with '--heuristic hmax'; only hadd and hmrp give two values to alternate between
+    --heuristic blind --alternation -> 2: error: the argument '--alternation' cannot be used with '--heuristic blind'; only hadd and hmrp give two values to alternate between
     ");
 }
 
@@ -338,6 +353,8 @@ fn every_flag_an_engine_uses_is_accepted() {
         &[
             "--preset", "sat-hmrp", "--search", "wastar", "--weight", "1",
         ],
+        &["--heuristic", "blind", "--helpful", "off"],
+        &["--heuristic", "hmrp", "--alternation"],
     ]);
     insta::assert_snapshot!(res, @r"
     (no flags) -> 0: ; plan length 7, cost 7
@@ -353,5 +370,7 @@ fn every_flag_an_engine_uses_is_accepted() {
     --search astar --heuristic hmax --tie-breaking fifo -> 0: ; plan length 7, cost 7
     --preset opt-hmax -> 0: ; plan length 7, cost 7
     --preset sat-hmrp --search wastar --weight 1 -> 0: ; plan length 7, cost 7
+    --heuristic blind --helpful off -> 0: ; plan length 7, cost 7
+    --heuristic hmrp --alternation -> 0: ; plan length 7, cost 7
     ");
 }
