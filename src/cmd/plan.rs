@@ -257,30 +257,23 @@ fn engine_from_args(args: &PlanArgs) -> Result<Engine, CliError> {
             users(flag)
         )));
     }
-    heuristic_reads_flags(args, heuristic, uses)?;
+    heuristic_reads_flags(args, heuristic)?;
     Ok(engine)
 }
 
 /// Refuses the engine flags that `--heuristic` gives nothing to act on:
 /// blind computes no helpful actions, and only hadd and hmrp give two
-/// values to alternate between.
-fn heuristic_reads_flags(
-    args: &PlanArgs,
-    heuristic: HeuristicKind,
-    uses: &[&str],
-) -> Result<(), CliError> {
+/// values to alternate between. Runs after the engine's own check, so a
+/// flag given here is one the engine reads.
+fn heuristic_reads_flags(args: &PlanArgs, heuristic: HeuristicKind) -> Result<(), CliError> {
     let Some(chosen) = args.heuristic.and_then(|it| it.to_possible_value()) else {
         return Ok(());
     };
     let refused = if heuristic == HeuristicKind::Blind
-        && uses.contains(&"--helpful")
         && args.helpful.is_some_and(|it| it != HelpfulArg::Off)
     {
         Some(("--helpful", "blind computes no helpful actions"))
-    } else if args.alternation
-        && uses.contains(&"--alternation")
-        && !matches!(heuristic, HeuristicKind::Hadd | HeuristicKind::Hmrp)
-    {
+    } else if args.alternation && !matches!(heuristic, HeuristicKind::Hadd | HeuristicKind::Hmrp) {
         Some((
             "--alternation",
             "only hadd and hmrp give two values to alternate between",

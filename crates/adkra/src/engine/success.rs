@@ -38,10 +38,7 @@ impl Adkra {
                 idx += 1;
                 continue;
             };
-            let master = match &pending.check {
-                PendingCheck::Line { master, .. } => value_of(master),
-                PendingCheck::Bound { .. } => None,
-            };
+            let master = pending.check.master().and_then(|it| value_of(&it));
             let Some(admitted) = pending.check.admits(value, master) else {
                 idx += 1;
                 continue;

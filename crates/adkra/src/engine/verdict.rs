@@ -29,6 +29,15 @@ pub(super) enum PendingCheck {
 }
 
 impl PendingCheck {
+    /// The line's master attribute, whose value [`PendingCheck::admits`]
+    /// needs; a bound has none.
+    pub(super) fn master(&self) -> Option<AttributeId> {
+        match self {
+            PendingCheck::Line { master, .. } => Some(*master),
+            PendingCheck::Bound { .. } => None,
+        }
+    }
+
     /// Whether a success with `value` (the refined attribute, or the
     /// line's slave) admits the refinement. `master` is the line's master
     /// value; `None` when a line is judged without one, which decides

@@ -4,9 +4,10 @@
 //! `crate::heuristic::Relaxation` must agree with bit for bit
 //! (`equality.rs`).
 
+use crate::ground::add_linear;
 use crate::heuristic::HeuristicKind;
 use crate::state::State;
-use crate::task::{Effects, FluentId, LinExpr, NumCondId, OpId, Task};
+use crate::task::{Effects, LinExpr, NumCondId, OpId, Task};
 use pddl_parse::ast::AssignOp;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -571,28 +572,4 @@ fn csr(n_nodes: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone) -> (Vec<
         fill[node as usize] += 1;
     }
     (items, start)
-}
-
-/// `a + factor * b`, terms merged and sorted (as the grounder's).
-fn add_linear(a: &LinExpr, b: &LinExpr, factor: f64) -> LinExpr {
-    let mut terms: Vec<(FluentId, f64)> = a.terms.clone();
-    terms.extend(
-        b.terms
-            .iter()
-            .map(|&(fluent, weight)| (fluent, weight * factor)),
-    );
-    terms.sort_by_key(|it| it.0);
-    let mut merged: Vec<(FluentId, f64)> = Vec::with_capacity(terms.len());
-    for (fluent, weight) in terms {
-        match merged.last_mut() {
-            Some(last) if last.0 == fluent => last.1 += weight,
-            _ => merged.push((fluent, weight)),
-        }
-    }
-    merged.retain(|it| it.1 != 0.0);
-    LinExpr {
-        terms: merged,
-        constant: a.constant + factor * b.constant,
-        magnitude: a.magnitude + factor.abs() * b.magnitude,
-    }
 }
