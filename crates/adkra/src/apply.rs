@@ -294,7 +294,7 @@ pub fn add_precondition(
     new: &NewPrecondition,
 ) -> Result<(), ApplyError> {
     for (name, params) in &new.functions {
-        if domain.functions.iter().any(|it| it.skeleton.name.is(name)) {
+        if domain.function(name).is_some() {
             continue;
         }
         domain.functions.push(ast::FunctionDecl {
@@ -431,7 +431,7 @@ pub(crate) fn rewrite(
             continue;
         };
         for (name, params) in &new.functions {
-            if domain.functions.iter().any(|it| it.skeleton.name.is(name)) {
+            if domain.function(name).is_some() {
                 continue;
             }
             let mut text = format!("({name}");

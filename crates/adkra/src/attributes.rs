@@ -28,6 +28,7 @@ use std::collections::{BTreeSet, HashMap};
 use std::fmt;
 
 use pddl_parse::ast::{self, CompOp, GdKind, NumExpr, NumExprKind};
+pub(crate) use pddl_parse::model::ActionId;
 use planner::validate::{eval_num_expr, State};
 
 use crate::error::AdkraError;
@@ -94,13 +95,6 @@ pub fn flip(op: CompOp) -> CompOp {
         CompOp::Eq => CompOp::Eq,
     }
 }
-
-/// An action of the domain, by its place among the domain's actions. It
-/// stays the same for an engine's whole life: refinements add and edit
-/// preconditions, never actions, and the attribute tables are extracted
-/// again in domain order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct ActionId(pub(crate) usize);
 
 /// An attribute by its canonical text, interned: one id for one expression
 /// across the re-extractions of the attribute tables, which may renumber an
@@ -226,7 +220,7 @@ impl std::ops::Index<ActionId> for DomainAttributes {
     type Output = ActionAttributes;
 
     fn index(&self, id: ActionId) -> &ActionAttributes {
-        &self.actions[id.0]
+        &self.actions[id.0 as usize]
     }
 }
 
@@ -237,7 +231,7 @@ impl DomainAttributes {
             actions: domain
                 .actions()
                 .enumerate()
-                .map(|(idx, action)| action_attributes(ActionId(idx), action, observed))
+                .map(|(idx, action)| action_attributes(ActionId(idx as u32), action, observed))
                 .collect(),
         }
     }

@@ -640,6 +640,18 @@ impl Domain {
         })
     }
 
+    /// The predicate declared as `name` (case-insensitive; the first
+    /// declaration if there are two).
+    pub fn predicate(&self, name: &str) -> Option<&Skeleton> {
+        self.predicates.iter().find(|it| it.name.is(name))
+    }
+
+    /// The function declared as `name` (case-insensitive; the first
+    /// declaration if there are two).
+    pub fn function(&self, name: &str) -> Option<&FunctionDecl> {
+        self.functions.iter().find(|it| it.skeleton.name.is(name))
+    }
+
     /// The action, process or event named `name` (case-insensitive).
     pub fn action(&self, name: &str) -> Option<&Action> {
         self.structures.iter().find_map(|it| match it {

@@ -34,7 +34,7 @@ pub fn sensed(domain: &Domain, observed: &BTreeMap<GroundAtom, f64>) -> (Vec<Cha
                 .map(|it| it.to_ascii_lowercase())
                 .collect(),
         };
-        if function_skeleton(domain, &fluent.name).is_some() {
+        if domain.function(&fluent.name).is_some() {
             changes.push(Change::Numeric {
                 fluent,
                 op: NumericOp::Assign,
@@ -63,17 +63,20 @@ pub fn item(domain: &Domain, change: &Change) -> (u8, KnowledgeItem) {
     match change {
         Change::Add(atom) => (
             UpdateRequest::ADD_KNOWLEDGE,
-            fact(predicate_skeleton(domain, &atom.name), atom),
+            fact(domain.predicate(&atom.name), atom),
         ),
         Change::Delete(atom) => (
             UpdateRequest::REMOVE_KNOWLEDGE,
-            fact(predicate_skeleton(domain, &atom.name), atom),
+            fact(domain.predicate(&atom.name), atom),
         ),
         Change::Numeric { fluent, op, value } => {
             let mut item = KnowledgeItem {
                 knowledge_type: KnowledgeItem::FUNCTION,
                 attribute_name: fluent.name.clone(),
-                values: values(function_skeleton(domain, &fluent.name), &fluent.args),
+                values: values(
+                    domain.function(&fluent.name).map(|it| &it.skeleton),
+                    &fluent.args,
+                ),
                 function_value: *value,
                 ..KnowledgeItem::default()
             };
@@ -109,18 +112,6 @@ fn values(skeleton: Option<&Skeleton>, args: &[String]) -> Vec<KeyValue> {
             value: value.clone(),
         })
         .collect()
-}
-
-fn predicate_skeleton<'d>(domain: &'d Domain, name: &str) -> Option<&'d Skeleton> {
-    domain.predicates.iter().find(|it| it.name.is(name))
-}
-
-fn function_skeleton<'d>(domain: &'d Domain, name: &str) -> Option<&'d Skeleton> {
-    domain
-        .functions
-        .iter()
-        .map(|it| &it.skeleton)
-        .find(|it| it.name.is(name))
 }
 
 /// The state the knowledge base holds: its true facts (explicitly false
@@ -202,7 +193,7 @@ pub(crate) fn load_request(
         if !held.contains(atom) {
             push(
                 UpdateRequest::ADD_KNOWLEDGE,
-                fact(predicate_skeleton(domain, &atom.name), atom),
+                fact(domain.predicate(&atom.name), atom),
             );
         }
     }
@@ -250,7 +241,7 @@ pub(crate) fn load_request(
             name: atom.predicate.text.to_ascii_lowercase(),
             args,
         };
-        let mut item = fact(predicate_skeleton(domain, &atom.name), &atom);
+        let mut item = fact(domain.predicate(&atom.name), &atom);
         item.is_negative = is_negative;
         push(UpdateRequest::ADD_GOAL, item);
     }

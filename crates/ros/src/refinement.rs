@@ -340,7 +340,7 @@ pub(crate) fn state_problem(
             init.push(ground(item));
         }
     }
-    let declared = |name: &str| domain.functions.iter().any(|it| it.skeleton.name.is(name));
+    let declared = |name: &str| domain.function(name).is_some();
     let mut values: BTreeMap<GroundAtom, f64> = BTreeMap::new();
     for item in functions {
         if item.knowledge_type != KnowledgeItem::FUNCTION || !declared(&item.attribute_name) {

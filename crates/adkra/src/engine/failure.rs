@@ -5,6 +5,7 @@
 use planner::validate::State;
 
 use super::pair::{PairEnd, PairFailure};
+use super::point::{execution_margin, Outlier};
 use super::*;
 
 impl Adkra {
@@ -152,70 +153,30 @@ impl Adkra {
         anomaly: &Anomaly,
     ) -> Option<(usize, BoundKind, crate::attributes::GroundBound)> {
         let column = input.column(anomaly.attribute);
-        learn::nearest_neighbour(&column, anomaly.value)?;
-        // A bound separates an outlier from the successes only when it lies
-        // beyond all of them: a value inside the TD's range (a density
-        // anomaly in a gap, or a noisy reading) cannot be excluded without
-        // excluding a success, so it is not refinable as a point anomaly.
-        let min = column.iter().copied().fold(f64::INFINITY, f64::min);
-        let max = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let resolution = input.resolution[anomaly.attribute.0];
-        let (upper, gap) = if anomaly.value > max + resolution {
-            (true, anomaly.value - max)
-        } else if anomaly.value < min - resolution {
-            (false, min - anomaly.value)
-        } else {
-            return None;
-        };
+        let outlier = Outlier::beyond(&column, anomaly.value, resolution)?;
         let mut best: Option<(usize, BoundKind, crate::attributes::GroundBound)> = None;
         for (idx, constraint) in table.constraints.iter().enumerate() {
-            if constraint.attribute != anomaly.attribute {
-                continue;
-            }
             let kind = constraint.kind();
-            let matches = match kind {
-                BoundKind::Upper { .. } => upper,
-                BoundKind::Lower { .. } => !upper,
-                BoundKind::Equal => false,
-            };
-            if !matches {
+            if constraint.attribute != anomaly.attribute || !outlier.faces(kind) {
                 continue;
             }
             let Some(ground) = constraint.ground_bound(&table.action, grounding, state) else {
                 continue;
             };
-            let tighter = match &best {
-                None => true,
-                Some((_, _, it)) => {
-                    if upper {
-                        ground.bound_value < it.bound_value
-                    } else {
-                        ground.bound_value > it.bound_value
-                    }
-                }
-            };
+            let tighter = best
+                .as_ref()
+                .is_none_or(|(_, _, it)| outlier.tighter(ground.bound_value, it.bound_value));
             if tighter {
                 best = Some((idx, kind, ground));
             }
         }
-        // Rule "noise margin" on the detection side: when the successes'
-        // readings of the attribute vary by no more than its noise (their
-        // standard deviation at most 1.5 times the noise's, the margin being
-        // two), the planned values behind them were one value and a reading
-        // beyond them by no more than the margin is no evidence for a bound
-        // (it would cut the bound below the one planned value and refuse
-        // every later task). Where the attribute really varies the reading
-        // is evidence as before. Either way the bound moves when it already
-        // excludes the reading by at most the margin (rule "execution
-        // margin", in `learn_point`).
+        let (_, kind, ground) = best.as_ref()?;
         let noise = self.noise_margin(table, anomaly.attribute);
-        if gap <= resolution + noise && noise_dominated(&column, noise) {
-            let (_, kind, ground) = best.as_ref()?;
-            if !execution_margin(*kind, anomaly.value, ground.bound_value, noise) {
-                return None;
-            }
-        }
-        best
+        let against = (*kind, anomaly.value, ground.bound_value);
+        outlier
+            .is_evidence(&column, resolution, noise, against)
+            .then_some(best)?
     }
 
     /// A bound of the input knowledge that the failure's reading lies
@@ -296,14 +257,8 @@ impl Adkra {
         let mut problem = self.bound_problem(point, &attribute, &earlier, 0.0);
         let learner = self.config.learner;
         let noise = self.noise_margin(point.table, anomaly.attribute);
-        // Rule "execution margin": the planner compares the planned value
-        // (a waypoint's nominal distance) with the bound, the robot fails
-        // on where it really is, and the reading is what it saw there. A
-        // failure read beyond the current bound by at most the noise margin
-        // was planned inside it and carried across by placement error or
-        // sensing: the bound lacks the margin, so it moves to the reading
-        // minus the margin (outward readings farther than the margin are
-        // left to the bound as it is).
+        // Rule "execution margin" (see `point`): the bound moves to the
+        // reading minus the margin.
         let margin_case = execution_margin(kind, anomaly.value, ground.bound_value, noise);
         let learned = if margin_case {
             Some(learn::Learned {
@@ -460,19 +415,13 @@ impl Adkra {
             }
             Ok(()) => {
                 let mut ids = Vec::new();
-                if let (Some(ledger), Some(parent)) = (&mut self.ledger, self.current_version) {
-                    let applied = ledger.apply_refinements(
-                        parent,
-                        std::slice::from_ref(&spec),
-                        &format!("refine {} of {}", report.bound, report.action),
-                    )?[0];
-                    self.current_version = Some(applied.kb_version);
-                    report.refinement = Some(applied.refinement.0);
-                    ids.push(applied.refinement);
-                    self.refinements_of
-                        .entry(ground.target.clone())
-                        .or_default()
-                        .push(applied.refinement);
+                if let Some(ledger) = &mut self.ledger {
+                    let note = format!("refine {} of {}", report.bound, report.action);
+                    for applied in ledger.apply_refinements(std::slice::from_ref(&spec), &note)? {
+                        report.refinement = Some(applied.refinement.0);
+                        ids.push(applied.refinement);
+                        ledger.track(&ground.target, applied.refinement);
+                    }
                 }
                 self.knowledge
                     .bounds
@@ -500,25 +449,6 @@ impl Adkra {
         }
         Ok(())
     }
-}
-
-/// Whether a failure read at `value` is beyond the current `bound` by at
-/// most the noise margin (and the margin is not zero): rule "execution
-/// margin" of `refine_point`.
-fn execution_margin(kind: BoundKind, value: f64, bound: f64, noise: f64) -> bool {
-    noise > 0.0 && !learn::planner_admits(kind, value, bound) && (value - bound).abs() <= noise
-}
-
-/// Whether a TD column varies by no more than its noise: its standard
-/// deviation at most 1.5 times the noise's (`margin` is two of them).
-fn noise_dominated(column: &[f64], margin: f64) -> bool {
-    if column.is_empty() || margin <= 0.0 {
-        return false;
-    }
-    let n = column.len() as f64;
-    let mean = column.iter().sum::<f64>() / n;
-    let sd = (column.iter().map(|it| (it - mean).powi(2)).sum::<f64>() / n).sqrt();
-    sd <= 1.5 * margin / 2.0
 }
 
 /// A point anomaly and the bound chosen to refine for it.

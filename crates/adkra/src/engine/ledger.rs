@@ -1,10 +1,12 @@
 //! The engine's picture of its store: the ids it hands out, the stored
-//! relationships, the bounds of the versions it made, and the writes of the
-//! step in progress. Keeping the picture here is what lets the engine decide
+//! relationships, the bounds of the versions it made, which version the
+//! engine's knowledge and its confirmed knowledge are, the refinements that
+//! set each bound, and the writes of the step in progress. Keeping the picture here is what lets the engine decide
 //! without reading the store in the middle of Algorithm 1.
 
 use std::collections::BTreeMap;
 
+use crate::attributes::BoundTarget;
 use crate::error::AdkraError;
 use crate::experience::KbVersionId;
 use crate::store::{
@@ -20,6 +22,12 @@ pub(super) struct Ledger {
     relationships: Vec<RelationshipSpec>,
     /// Bounds of each version this engine made, as the store keeps them.
     bounds: BTreeMap<KbVersionId, BTreeMap<String, f64>>,
+    /// The version the engine's knowledge is (`None` before the first).
+    pub(super) current: Option<KbVersionId>,
+    /// The version of the last confirmed knowledge.
+    pub(super) confirmed: Option<KbVersionId>,
+    /// Stored refinements that set each bound, for rejecting them later.
+    refinements_of: BTreeMap<BoundTarget, Vec<RefinementId>>,
     ops: Vec<StoreOp>,
 }
 
@@ -31,6 +39,9 @@ impl Ledger {
             latest_at_start: snapshot.latest_kb_version,
             relationships: snapshot.relationships,
             bounds: BTreeMap::new(),
+            current: None,
+            confirmed: None,
+            refinements_of: BTreeMap::new(),
             ops: Vec::new(),
         }
     }
@@ -65,21 +76,38 @@ impl Ledger {
         Ok(())
     }
 
+    /// A new version with `bounds`, derived from the current one (the
+    /// store's latest at start for the first), which becomes current; and
+    /// confirmed too when `confirmed`.
     pub(super) fn create_kb_version(
         &mut self,
-        parent: Option<KbVersionId>,
         bounds: &BTreeMap<String, f64>,
         note: &str,
+        confirmed: bool,
     ) -> Result<KbVersionId, AdkraError> {
         let id = self.kb_version_id();
         self.bounds.insert(id, canonical(bounds)?);
         self.ops.push(StoreOp::CreateKbVersion {
             id,
-            parent,
+            parent: self.current.or(self.latest_at_start),
             bounds: bounds.clone(),
             note: note.to_owned(),
         });
+        self.current = Some(id);
+        if confirmed {
+            self.confirmed = Some(id);
+        }
         Ok(id)
+    }
+
+    /// The current version becomes the confirmed one.
+    pub(super) fn confirm_current(&mut self) {
+        self.confirmed = self.current;
+    }
+
+    /// Whether the current version is the confirmed one.
+    pub(super) fn at_confirmed(&self) -> bool {
+        self.current == self.confirmed
     }
 
     pub(super) fn record_refinement(
@@ -97,13 +125,17 @@ impl Ledger {
     }
 
     /// Each spec makes its own temporary version, derived from the one
-    /// before (as [`crate::store::ExperienceStore::apply_refinements`]).
+    /// before (as [`crate::store::ExperienceStore::apply_refinements`]),
+    /// starting from the current one; the last becomes current. Nothing
+    /// before the first version exists.
     pub(super) fn apply_refinements(
         &mut self,
-        parent: KbVersionId,
         specs: &[RefinementSpec],
         note: &str,
     ) -> Result<Vec<AppliedRefinement>, AdkraError> {
+        let Some(parent) = self.current else {
+            return Ok(Vec::new());
+        };
         let mut bounds = self.bounds.get(&parent).cloned().unwrap_or_default();
         let mut parts = Vec::new();
         for spec in specs {
@@ -115,7 +147,10 @@ impl Ledger {
             self.bounds.insert(applied.kb_version, bounds.clone());
             parts.push((applied, spec.clone()));
         }
-        let applied = parts.iter().map(|(it, _)| *it).collect();
+        let applied: Vec<AppliedRefinement> = parts.iter().map(|(it, _)| *it).collect();
+        if let Some(last) = applied.last() {
+            self.current = Some(last.kb_version);
+        }
         self.ops.push(StoreOp::ApplyRefinements {
             parent,
             parts,
@@ -128,13 +163,32 @@ impl Ledger {
         self.ops.push(StoreOp::SetRefinementStatus { id, status });
     }
 
-    /// A confirmed copy of `target`.
+    /// Remembers that refinement `id` set `target`.
+    pub(super) fn track(&mut self, target: &BoundTarget, id: RefinementId) {
+        self.refinements_of
+            .entry(target.clone())
+            .or_default()
+            .push(id);
+    }
+
+    /// Rejects every refinement that set `target`; returns them.
+    pub(super) fn reject_refinements_of(&mut self, target: &BoundTarget) -> Vec<RefinementId> {
+        let ids = self.refinements_of.remove(target).unwrap_or_default();
+        for id in &ids {
+            self.set_status(*id, RefinementStatus::Rejected);
+        }
+        ids
+    }
+
+    /// A confirmed copy of `target`, which becomes current.
     pub(super) fn revert_to(&mut self, target: KbVersionId) -> KbVersionId {
         let id = self.kb_version_id();
         if let Some(bounds) = self.bounds.get(&target).cloned() {
             self.bounds.insert(id, bounds);
         }
         self.ops.push(StoreOp::RevertTo { id, target });
+        self.current = Some(id);
+        self.confirmed = Some(id);
         id
     }
 

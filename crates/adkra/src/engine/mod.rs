@@ -40,6 +40,7 @@ mod failure;
 mod ledger;
 mod line;
 mod pair;
+mod point;
 mod success;
 mod verdict;
 
@@ -278,14 +279,10 @@ pub struct Adkra {
     state: State,
     knowledge: Knowledge,
     confirmed: Knowledge,
-    confirmed_version: Option<KbVersionId>,
-    current_version: Option<KbVersionId>,
     experience: Experience,
     pending: Vec<Pending>,
     /// TD rows per action, with the attribute names they were computed for.
     td_cache: std::cell::RefCell<BTreeMap<ActionId, CachedRows>>,
-    /// Stored refinements that set each bound, for rejecting them later.
-    refinements_of: BTreeMap<BoundTarget, Vec<RefinementId>>,
     reports: Vec<RefinementReport>,
     /// The store's picture, when the engine runs over one.
     ledger: Option<Ledger>,
@@ -349,12 +346,9 @@ impl Adkra {
             state,
             knowledge: Knowledge::default(),
             confirmed: Knowledge::default(),
-            confirmed_version: None,
-            current_version: None,
             experience: Experience::default(),
             pending: Vec::new(),
             td_cache: Default::default(),
-            refinements_of: BTreeMap::new(),
             reports: Vec::new(),
             ledger: snapshot.map(Ledger::new),
             sensor_noise: BTreeMap::new(),
@@ -376,10 +370,7 @@ impl Adkra {
                     params: serde_json::Value::Null,
                 })?;
             }
-            let parent = ledger.latest_at_start;
-            let id = ledger.create_kb_version(parent, &bounds, &note)?;
-            engine.confirmed_version = Some(id);
-            engine.current_version = Some(id);
+            ledger.create_kb_version(&bounds, &note, true)?;
         }
         Ok(engine)
     }
@@ -457,7 +448,7 @@ impl Adkra {
 
     /// The store's current KB version.
     pub fn kb_version(&self) -> Option<KbVersionId> {
-        self.current_version
+        self.ledger.as_ref().and_then(|it| it.current)
     }
 
     /// The differences between the input and the refined knowledge: learned
@@ -571,15 +562,13 @@ impl Adkra {
         Grounding::new(table, &execution.args)?;
         let mut new_names = false;
         for key in execution.observed.keys() {
-            let declaration = self
-                .domain
-                .functions
-                .iter()
-                .find(|it| it.skeleton.name.is(key.name()))
-                .ok_or_else(|| AdkraError::ObservedFluent {
-                    fluent: key.to_string(),
-                    reason: format!("the domain declares no function `{}`", key.name()),
-                })?;
+            let declaration =
+                self.domain
+                    .function(key.name())
+                    .ok_or_else(|| AdkraError::ObservedFluent {
+                        fluent: key.to_string(),
+                        reason: format!("the domain declares no function `{}`", key.name()),
+                    })?;
             if declaration.skeleton.params.len() != key.args().len() {
                 return Err(AdkraError::ObservedFluent {
                     fluent: key.to_string(),

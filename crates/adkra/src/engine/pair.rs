@@ -226,11 +226,10 @@ impl Adkra {
             return Ok(());
         }
         let mut ids = Vec::new();
-        if let (Some(ledger), Some(parent)) = (&mut self.ledger, self.current_version) {
+        if let Some(ledger) = &mut self.ledger {
             let specs: Vec<RefinementSpec> =
                 reports.iter().map(|it| spec_of(it, execution.id)).collect();
             let applied = ledger.apply_refinements(
-                parent,
                 &specs,
                 &format!(
                     "learned relationship {slave_name} / {master_name} of {}",
@@ -240,7 +239,6 @@ impl Adkra {
             for (report, applied) in reports.iter_mut().zip(&applied) {
                 report.refinement = Some(applied.refinement.0);
                 ids.push(applied.refinement);
-                self.current_version = Some(applied.kb_version);
             }
             if replaced.is_none() {
                 let spec = RelationshipSpec {
@@ -473,12 +471,7 @@ impl Adkra {
             .collect();
         let unique = |suffix: &str| {
             let mut name = format!("{}_{slave_function}_{suffix}", table.action);
-            while self
-                .domain
-                .functions
-                .iter()
-                .any(|it| it.skeleton.name.is(&name))
-            {
+            while self.domain.function(&name).is_some() {
                 name.push('_');
             }
             name

@@ -177,15 +177,10 @@ impl Adkra {
             }
             self.pending
                 .retain(|it| !it.targets.contains(&ground.target));
-            let ids = self
-                .refinements_of
-                .remove(&ground.target)
-                .unwrap_or_default();
-            if let Some(ledger) = &mut self.ledger {
-                for id in &ids {
-                    ledger.set_status(*id, RefinementStatus::Rejected);
-                }
-            }
+            let ids = match &mut self.ledger {
+                Some(ledger) => ledger.reject_refinements_of(&ground.target),
+                None => Vec::new(),
+            };
             let report = RefinementReport {
                 execution: execution.id.map(|it| it.0),
                 action: table.action.clone(),
@@ -211,15 +206,11 @@ impl Adkra {
         self.rebuild()?;
         let bounds = self.kb_bounds();
         if let Some(ledger) = &mut self.ledger {
-            let id = ledger.create_kb_version(
-                self.current_version,
+            ledger.create_kb_version(
                 &bounds,
                 "refined bounds contradicted by a success, widened to admit it",
+                self.pending.is_empty(),
             )?;
-            self.current_version = Some(id);
-            if self.pending.is_empty() {
-                self.confirmed_version = Some(id);
-            }
         }
         Ok(())
     }
@@ -237,7 +228,9 @@ impl Adkra {
             }
         }
         if self.pending.is_empty() && self.confirmed == self.knowledge {
-            self.confirmed_version = self.current_version;
+            if let Some(ledger) = &mut self.ledger {
+                ledger.confirm_current();
+            }
         }
     }
 
@@ -256,7 +249,8 @@ impl Adkra {
             self.reports.push(report.clone());
             events.push(Event::Refinement(report));
         }
-        if self.knowledge == self.confirmed && self.current_version == self.confirmed_version {
+        let at_confirmed = self.ledger.as_ref().is_none_or(Ledger::at_confirmed);
+        if self.knowledge == self.confirmed && at_confirmed {
             return Ok(());
         }
         self.knowledge = self.confirmed.clone();
@@ -266,20 +260,18 @@ impl Adkra {
         if let Some(ledger) = &mut self.ledger {
             // The confirmed knowledge is a stored version unless confirmations
             // arrived out of order; then it is stored as a new version.
-            let stored = match self.confirmed_version {
+            let stored = match ledger.confirmed {
                 Some(confirmed) if ledger.bounds_of(confirmed) == Some(&bounds) => Some(confirmed),
                 _ => None,
             };
             let id = match stored {
                 Some(confirmed) => ledger.revert_to(confirmed),
                 None => ledger.create_kb_version(
-                    self.current_version,
                     &bounds,
                     "revert to the last confirmed knowledge",
+                    true,
                 )?,
             };
-            self.current_version = Some(id);
-            self.confirmed_version = Some(id);
             kb_version = Some(id.0);
         }
         events.push(Event::Reverted { kb_version });

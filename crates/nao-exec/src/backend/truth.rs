@@ -26,9 +26,7 @@ use planner::validate::{self, Bindings, State, StepFailure, World};
 use planner::PlanStep;
 
 use super::walk::{conjunct_comparisons, ground_fluents};
-use crate::exec::{
-    find_action, ActionDispatch, ActionFeedback, Backend, BackendError, FeedbackStatus,
-};
+use crate::exec::{ActionDispatch, ActionFeedback, Backend, BackendError, FeedbackStatus};
 
 /// Which fluents the robot reports.
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
@@ -86,7 +84,7 @@ impl TrueModelBackend {
     pub fn evaluate(&self, action_id: u64, step: &PlanStep) -> (ActionFeedback, Option<State>) {
         let world = World::new(&self.domain, &self.problem);
         let mut feedback = ActionFeedback::new(action_id, FeedbackStatus::Failed);
-        let Some(action) = find_action(&self.domain, &step.action) else {
+        let Some(action) = self.domain.action(&step.action) else {
             return (feedback, None);
         };
         let mut bindings = Bindings::default();
@@ -149,7 +147,7 @@ impl TrueModelBackend {
 
 impl Backend for TrueModelBackend {
     fn dispatch(&mut self, dispatch: &ActionDispatch) -> Result<ActionFeedback, BackendError> {
-        if find_action(&self.domain, &dispatch.name).is_none() {
+        if self.domain.action(&dispatch.name).is_none() {
             return Err(BackendError::Unsupported(dispatch.name.clone()));
         }
         let step = PlanStep::new(dispatch.name.clone(), dispatch.args());

@@ -322,7 +322,8 @@ impl<'a> Executor<'a> {
         plan_id: u64,
         step: &PlanStep,
     ) -> Result<ActionDispatch, ExecError> {
-        let action = find_action(domain, &step.action)
+        let action = domain
+            .action(&step.action)
             .ok_or_else(|| ExecError::UnknownAction(step.to_pddl()))?;
         if action.parameters.len() != step.args.len() {
             return Err(ExecError::UnknownAction(step.to_pddl()));
@@ -379,17 +380,6 @@ impl<'a> Executor<'a> {
             learning,
         })
     }
-}
-
-/// The action named `name` (case-insensitive).
-pub(crate) fn find_action<'d>(domain: &'d Domain, name: &str) -> Option<&'d ast::Action> {
-    domain
-        .structures
-        .iter()
-        .find_map(|structure| match structure {
-            ast::Structure::Action(action) if action.name.is(name) => Some(action),
-            _ => None,
-        })
 }
 
 /// A parameter's dispatch key: its name without `?`, lower case.

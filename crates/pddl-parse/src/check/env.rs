@@ -7,6 +7,7 @@ use super::types::{Ty, TypeTable};
 use crate::ast::{Domain, FunctionDecl, FunctionType, Name, Skeleton, Structure, TypedName};
 use crate::diagnostic::{Code, Diagnostic};
 use crate::model::name_map::NameMap;
+use crate::model::Symbols;
 
 /// A declared constant or object.
 pub(super) struct Entity<'a> {
@@ -32,8 +33,12 @@ pub(super) struct DomainEnv<'a> {
     pub domain: &'a Domain,
     pub types: TypeTable,
     pub constants: NameMap<Entity<'a>>,
-    pub predicates: NameMap<Signature<'a>>,
-    pub functions: NameMap<Signature<'a>>,
+    /// The ids the signatures below are indexed by.
+    pub symbols: Symbols,
+    /// By [`crate::model::PredicateId`].
+    pub predicates: Vec<Signature<'a>>,
+    /// By [`crate::model::FunctionId`].
+    pub functions: Vec<Signature<'a>>,
 }
 
 impl<'a> DomainEnv<'a> {
@@ -53,28 +58,52 @@ impl<'a> DomainEnv<'a> {
             domain,
             types,
             constants: NameMap::default(),
-            predicates: NameMap::default(),
-            functions: NameMap::default(),
+            symbols: Symbols::new(domain),
+            predicates: Vec::new(),
+            functions: Vec::new(),
         };
         env.constants = entities(&env.types, &domain.constants, "constant", out, features);
-        for skeleton in &domain.predicates {
+        for (idx, skeleton) in domain.predicates.iter().enumerate() {
+            // A duplicate's types are still checked, so resolve it first.
             let signature = env.signature(skeleton, None, out, features);
-            insert_signature(
-                &mut env.predicates,
-                signature,
-                "predicate",
-                ":predicates",
-                out,
-            );
+            let first = env
+                .symbols
+                .predicate(&skeleton.name.text)
+                .map(|id| &env.symbols[id]);
+            match first {
+                Some(first) if first.declaration != idx => {
+                    let first = &domain.predicates[first.declaration];
+                    out.push(duplicate_signature(
+                        skeleton,
+                        first,
+                        "predicate",
+                        ":predicates",
+                    ));
+                }
+                _ => env.predicates.push(signature),
+            }
         }
-        for function in &domain.functions {
+        for (idx, function) in domain.functions.iter().enumerate() {
             note_function_features(function, features);
             let value = match &function.ty {
                 FunctionType::Implicit | FunctionType::Number(_) => None,
                 FunctionType::Object(ty) => Some(env.types.resolve(Some(ty), out)),
             };
             let signature = env.signature(&function.skeleton, value, out, features);
-            insert_signature(&mut env.functions, signature, "function", ":functions", out);
+            let name = &function.skeleton.name.text;
+            let first = env.symbols.function(name).map(|id| &env.symbols[id]);
+            match first {
+                Some(first) if first.declaration != idx => {
+                    let first = &domain.functions[first.declaration].skeleton;
+                    out.push(duplicate_signature(
+                        &function.skeleton,
+                        first,
+                        "function",
+                        ":functions",
+                    ));
+                }
+                _ => env.functions.push(signature),
+            }
         }
         check_duplicate_structures(domain, out);
         env
@@ -107,12 +136,14 @@ impl<'a> DomainEnv<'a> {
 
     /// The predicate named `name`, any case.
     pub(super) fn predicate(&self, name: &str) -> Option<&Signature<'a>> {
-        self.predicates.get(name)
+        let id = self.symbols.predicate(name)?;
+        Some(&self.predicates[id.0 as usize])
     }
 
     /// The function named `name`, any case.
     pub(super) fn function(&self, name: &str) -> Option<&Signature<'a>> {
-        self.functions.get(name)
+        let id = self.symbols.function(name)?;
+        Some(&self.functions[id.0 as usize])
     }
 
     /// The constant named `name`, any case.
@@ -188,36 +219,32 @@ pub(super) fn entities<'a>(
     res
 }
 
-fn insert_signature<'a>(
-    map: &mut NameMap<Signature<'a>>,
-    signature: Signature<'a>,
+/// `skeleton` declares again what `first` declared.
+fn duplicate_signature(
+    skeleton: &Skeleton,
+    first: &Skeleton,
     what: &str,
     section: &str,
-    out: &mut Vec<Diagnostic>,
-) {
-    let name = &signature.skeleton.name;
-    if let Err(first) = map.insert(&name.text, signature) {
-        out.push(
-            Diagnostic::error(
-                if what == "predicate" {
-                    Code::DuplicatePredicate
-                } else {
-                    Code::DuplicateFunction
-                },
-                name.span,
-                format!(
-                    "{what} `{}` is declared twice, expected each {what} declared once in `{section}`",
-                    name.text
-                ),
-            )
-            .with_label("declared again")
-            .with_secondary(first.skeleton.name.span, "first declared here")
-            .with_help(format!(
-                "keep one declaration: ({section} {} ...)",
-                skeleton_text(first.skeleton)
-            )),
-        );
-    }
+) -> Diagnostic {
+    let name = &skeleton.name;
+    Diagnostic::error(
+        if what == "predicate" {
+            Code::DuplicatePredicate
+        } else {
+            Code::DuplicateFunction
+        },
+        name.span,
+        format!(
+            "{what} `{}` is declared twice, expected each {what} declared once in `{section}`",
+            name.text
+        ),
+    )
+    .with_label("declared again")
+    .with_secondary(first.name.span, "first declared here")
+    .with_help(format!(
+        "keep one declaration: ({section} {} ...)",
+        skeleton_text(first)
+    ))
 }
 
 /// Reports a `?variable` listed twice in one parameter list that binds

@@ -305,7 +305,7 @@ impl<'e> Walker<'e> {
         let env = self.env;
         let candidates = env
             .predicates
-            .values()
+            .iter()
             .map(|it| it.skeleton.name.text.as_str());
         if let Some(near) = similar(&name.text, candidates) {
             if let Some(signature) = env.predicate(near) {
@@ -480,7 +480,7 @@ impl<'e> Walker<'e> {
         let env = self.env;
         let candidates = env
             .functions
-            .values()
+            .iter()
             .map(|it| it.skeleton.name.text.as_str());
         if let Some(near) = similar(&name.text, candidates) {
             if let Some(signature) = env.function(near) {

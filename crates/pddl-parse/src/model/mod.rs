@@ -6,11 +6,15 @@
 //!   type errors and the objects' types both read it).
 //! - [`Typing`]: the objects and constants, their declared types, and
 //!   which objects have a type.
+//! - [`Symbols`]: the predicates, functions and actions, interned, with
+//!   their arity and whether any effect changes them.
 
 mod hierarchy;
 pub(crate) mod name_map;
+mod symbols;
 mod typing;
 
 pub(crate) use hierarchy::parent_names;
 pub use hierarchy::{TypeHierarchy, TypeId, OBJECT};
+pub use symbols::{ActionId, FunctionId, PredicateId, Symbol, Symbols};
 pub use typing::{ObjectId, Typing, ROOT_TYPE};

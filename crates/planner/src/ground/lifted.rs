@@ -4,9 +4,8 @@
 use super::GroundError;
 use crate::fxhash::{FxHashMap, FxHashSet};
 use pddl_parse::ast::{self, ArithOp, AssignOp, CompOp, ModalOp};
-use pddl_parse::model::Typing;
+use pddl_parse::model::{Symbols, Typing};
 use pddl_parse::Span;
-use std::collections::{HashMap, HashSet};
 
 mod durative;
 pub use durative::LTemporal;
@@ -121,8 +120,10 @@ pub(crate) struct LiftedTask {
 
 struct Scope<'a> {
     typing: &'a Typing,
-    pred_index: &'a HashMap<String, u32>,
-    func_index: &'a HashMap<String, u32>,
+    symbols: &'a Symbols,
+    /// Ground function numbers are the model's ids plus this: 1 when a
+    /// synthetic `total-time` takes number 0.
+    func_shift: u32,
     preds: &'a [Symbol],
     funcs: &'a [Symbol],
     vars: Vec<(String, u32)>,
@@ -142,68 +143,40 @@ impl LiftedTask {
     pub fn build(domain: &ast::Domain, problem: &ast::Problem) -> Result<LiftedTask, GroundError> {
         let typing = Typing::new(domain, problem);
         let objects = typing.spellings().to_vec();
-        let (changed_preds, changed_funcs) = changed_symbols(domain);
-        let derived_preds: HashSet<String> = domain
-            .structures
-            .iter()
-            .filter_map(|it| match it {
-                ast::Structure::Derived(rule) => Some(rule.head.name.key().into_owned()),
-                _ => None,
-            })
-            .collect();
-        let mut preds = Vec::new();
-        let mut pred_index = HashMap::new();
-        for skeleton in &domain.predicates {
-            let key = skeleton.name.key().into_owned();
-            if pred_index.contains_key(&key) {
-                continue;
-            }
-            pred_index.insert(key.clone(), preds.len() as u32);
-            preds.push(Symbol {
-                name: skeleton.name.text.clone(),
-                arity: skeleton.params.len(),
-                is_static: !changed_preds.contains(&*key) && !derived_preds.contains(&*key),
-            });
-        }
-        let mut funcs = Vec::new();
-        let mut func_index = HashMap::new();
+        let symbols = Symbols::new(domain);
         // `total-time` in the metric of a non-temporal domain means plan
         // length: model it as a fluent every action increases by 1.
         let uses_total_time = problem
             .metric
             .as_ref()
             .is_some_and(|metric| mentions_total_time(&metric.expr))
-            && !domain
-                .functions
-                .iter()
-                .any(|it| it.skeleton.name.is("total-time"));
+            && symbols.function("total-time").is_none();
+        let mut funcs = Vec::new();
         if uses_total_time {
-            func_index.insert("total-time".to_string(), 0);
             funcs.push(Symbol {
                 name: "total-time".to_string(),
                 arity: 0,
                 is_static: false,
             });
         }
-        for decl in &domain.functions {
-            if let ast::FunctionType::Object(_) = decl.ty {
-                return Err(unsupported("object fluents", decl.skeleton.span));
-            }
-            let key = decl.skeleton.name.key().into_owned();
-            if func_index.contains_key(&*key) {
-                continue;
-            }
-            func_index.insert(key.clone(), funcs.len() as u32);
-            funcs.push(Symbol {
-                name: decl.skeleton.name.text.clone(),
-                arity: decl.skeleton.params.len(),
-                is_static: !changed_funcs.contains(&*key),
-            });
+        if let Some(decl) = domain
+            .functions
+            .iter()
+            .find(|it| matches!(it.ty, ast::FunctionType::Object(_)))
+        {
+            return Err(unsupported("object fluents", decl.skeleton.span));
         }
+        let lifted_symbol = |symbol: &pddl_parse::model::Symbol| Symbol {
+            name: symbol.spelling.clone(),
+            arity: symbol.arity,
+            is_static: symbol.is_static,
+        };
+        funcs.extend(symbols.functions().iter().map(lifted_symbol));
+        let preds: Vec<Symbol> = symbols.predicates().iter().map(lifted_symbol).collect();
         let mut scope = Scope {
             typing: &typing,
-            pred_index: &pred_index,
-            func_index: &func_index,
+            symbols: &symbols,
+            func_shift: u32::from(uses_total_time),
             preds: &preds,
             funcs: &funcs,
             vars: Vec::new(),
@@ -216,12 +189,14 @@ impl LiftedTask {
             match &element.kind {
                 // Atoms and values of undeclared symbols cannot influence
                 // anything; some benchmark files have them, so skip them.
-                ast::InitKind::Atom(atom) if !pred_index.contains_key(&*atom.predicate.key()) => {}
                 // Derived atoms are recomputed in every state, the initial
                 // one included (as the validator does).
-                ast::InitKind::Atom(atom) if derived_preds.contains(&*atom.predicate.key()) => {}
+                ast::InitKind::Atom(atom)
+                    if symbols
+                        .predicate(&atom.predicate.text)
+                        .is_none_or(|id| symbols.is_derived(id)) => {}
                 ast::InitKind::Assign(fluent, _)
-                    if !func_index.contains_key(&*fluent.function.key()) => {}
+                    if symbols.function(&fluent.function.text).is_none() => {}
                 ast::InitKind::Atom(atom) => {
                     let (pred, args) = scope.atom(atom)?;
                     let mut key = vec![pred];
@@ -339,36 +314,6 @@ impl LiftedTask {
     }
 }
 
-fn changed_symbols(domain: &ast::Domain) -> (HashSet<String>, HashSet<String>) {
-    fn walk(effect: &ast::Effect, preds: &mut HashSet<String>, funcs: &mut HashSet<String>) {
-        match &effect.kind {
-            ast::EffectKind::Add(atom) | ast::EffectKind::Delete(atom) => {
-                preds.insert(atom.predicate.key().into_owned());
-            }
-            ast::EffectKind::And(list) => list.iter().for_each(|it| walk(it, preds, funcs)),
-            ast::EffectKind::Forall(_, inner)
-            | ast::EffectKind::When(_, inner)
-            | ast::EffectKind::Timed(_, inner) => walk(inner, preds, funcs),
-            ast::EffectKind::Assign(_, fluent, _) | ast::EffectKind::AssignObject(fluent, _) => {
-                funcs.insert(fluent.function.key().into_owned());
-            }
-        }
-    }
-    let mut preds = HashSet::new();
-    let mut funcs = HashSet::new();
-    for structure in &domain.structures {
-        let effect = match structure {
-            ast::Structure::Action(it) => it.effect.as_ref(),
-            ast::Structure::Durative(it) => it.effect.as_ref(),
-            ast::Structure::Derived(_) => None,
-        };
-        if let Some(effect) = effect {
-            walk(effect, &mut preds, &mut funcs);
-        }
-    }
-    (preds, funcs)
-}
-
 fn mentions_total_time(expr: &ast::NumExpr) -> bool {
     match &expr.kind {
         ast::NumExprKind::TotalTime(_) => true,
@@ -428,15 +373,13 @@ impl Scope<'_> {
         self.vars.clear();
         self.n_vars = 0;
         let params = self.bind(&rule.head.params)?;
-        let pred =
-            *self
-                .pred_index
-                .get(&*rule.head.name.key())
-                .ok_or_else(|| GroundError::Undefined {
-                    kind: "predicate",
-                    name: rule.head.name.text.clone(),
-                    span: rule.head.name.span,
-                })?;
+        let pred = self
+            .predicate(&rule.head.name.text)
+            .ok_or_else(|| GroundError::Undefined {
+                kind: "predicate",
+                name: rule.head.name.text.clone(),
+                span: rule.head.name.span,
+            })?;
         let expected = self.preds[pred as usize].arity;
         if expected != params.len() {
             return Err(GroundError::Arity {
@@ -504,20 +447,33 @@ impl Scope<'_> {
         }
     }
 
+    /// The predicate's number in the lifted task.
+    fn predicate(&self, name: &str) -> Option<u32> {
+        self.symbols.predicate(name).map(|id| id.0)
+    }
+
+    /// The function's number in the lifted task; the synthetic
+    /// `total-time` is number 0.
+    fn function(&self, name: &str) -> Option<u32> {
+        match self.symbols.function(name) {
+            Some(id) => Some(id.0 + self.func_shift),
+            None if self.func_shift == 1 && name.eq_ignore_ascii_case("total-time") => Some(0),
+            None => None,
+        }
+    }
+
     fn terms(&self, terms: &[ast::Term]) -> Result<Vec<LTerm>, GroundError> {
         terms.iter().map(|it| self.term(it)).collect()
     }
 
     fn atom(&self, atom: &ast::Atom) -> Result<(u32, Vec<LTerm>), GroundError> {
-        let pred =
-            *self
-                .pred_index
-                .get(&*atom.predicate.key())
-                .ok_or_else(|| GroundError::Undefined {
-                    kind: "predicate",
-                    name: atom.predicate.text.clone(),
-                    span: atom.predicate.span,
-                })?;
+        let pred = self
+            .predicate(&atom.predicate.text)
+            .ok_or_else(|| GroundError::Undefined {
+                kind: "predicate",
+                name: atom.predicate.text.clone(),
+                span: atom.predicate.span,
+            })?;
         let expected = self.preds[pred as usize].arity;
         if expected != atom.args.len() {
             return Err(GroundError::Arity {
@@ -531,9 +487,8 @@ impl Scope<'_> {
     }
 
     fn fluent(&self, fluent: &ast::FluentTerm) -> Result<(u32, Vec<LTerm>), GroundError> {
-        let func = *self
-            .func_index
-            .get(&*fluent.function.key())
+        let func = self
+            .function(&fluent.function.text)
             .ok_or_else(|| GroundError::Undefined {
                 kind: "function",
                 name: fluent.function.text.clone(),
@@ -572,8 +527,8 @@ impl Scope<'_> {
             ast::NumExprKind::TimeSharp(span) => {
                 return Err(unsupported("continuous effects (#t)", *span))
             }
-            ast::NumExprKind::TotalTime(span) => match self.func_index.get("total-time") {
-                Some(&func) => LExpr::Fluent(func, Vec::new()),
+            ast::NumExprKind::TotalTime(span) => match self.function("total-time") {
+                Some(func) => LExpr::Fluent(func, Vec::new()),
                 None => return Err(unsupported("total-time in an expression", *span)),
             },
             ast::NumExprKind::IsViolated(name) => {

@@ -147,9 +147,8 @@ impl<'a> World<'a> {
         let total_cost = GroundAtom::new("total-cost", &[]);
         let declares_total_cost = self
             .domain
-            .functions
-            .iter()
-            .any(|it| it.skeleton.name.is("total-cost") && it.skeleton.params.is_empty());
+            .function("total-cost")
+            .is_some_and(|it| it.skeleton.params.is_empty());
         if declares_total_cost && res.value(&total_cost).is_none() {
             res.set_value(total_cost, 0.0);
         }
