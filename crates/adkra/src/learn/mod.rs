@@ -202,8 +202,7 @@ pub fn learn(learner: LearnerKind, problem: &BoundProblem<'_>) -> Option<Learned
             // Without a margin, the middle of the gap between the last
             // success and the nearest failure: the bound at the failure
             // itself (what a strict comparison would allow) admits the
-            // whole untested gap, and the repeat pass failed in it
-            // (noise-free distance and angle, every seed 1-10).
+            // whole untested gap, where a repeated task can fail again.
             if problem.margin == 0.0 {
                 (td_extreme + nearest_failure) / 2.0
             } else if upper {
