@@ -30,11 +30,11 @@ use crate::state::State;
 use crate::task::{Effects, LinExpr, NumCondId, OpId, Task};
 use pddl_parse::ast::AssignOp;
 
-const NO_OP: u32 = u32::MAX;
+pub(super) const NO_OP: u32 = u32::MAX;
 
 /// How much one application of an action moves a numeric condition.
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum Contribution {
+pub(super) enum Contribution {
     /// A fixed positive amount.
     Const(f64),
     /// A linear function of the state (index into `dynamic`).
@@ -45,13 +45,13 @@ enum Contribution {
 }
 
 #[derive(Clone, Copy, Debug)]
-struct RelaxedAction {
-    op: u32,
-    cost: f64,
-    n_pre: u32,
-    pre: (u32, u32),
-    add: (u32, u32),
-    num: (u32, u32),
+pub(super) struct RelaxedAction {
+    pub(super) op: u32,
+    pub(super) cost: f64,
+    pub(super) n_pre: u32,
+    pub(super) pre: (u32, u32),
+    pub(super) add: (u32, u32),
+    pub(super) num: (u32, u32),
 }
 
 /// What enabling a relaxed action reads, in 16 bytes (the full
@@ -150,77 +150,21 @@ pub struct Relaxation {
 impl Relaxation {
     /// Builds the relaxed task for `kind` (not `Blind`).
     pub fn new(task: &Task, kind: HeuristicKind, unit_costs: bool) -> Relaxation {
-        let n_facts = task.n_facts();
         let n_num = task.num_conds.len();
-        let goal_node = (n_facts + n_num) as u32;
-        // One node per goal clause after the goal node: reached through any
-        // of its disjuncts, all of them needed by the goal.
-        let n_nodes = n_facts + n_num + 1 + task.goal_clauses.len();
-        let clause_node = |clause: usize| goal_node + 1 + clause as u32;
-        // Which numeric conditions read each fluent.
-        let mut readers: Vec<Vec<u32>> = vec![Vec::new(); task.n_fluents()];
-        let mut buffer = Vec::new();
-        for (idx, cond) in task.num_conds.iter().enumerate() {
-            buffer.clear();
-            cond.expr.fluents(&mut buffer);
-            buffer.sort_unstable();
-            buffer.dedup();
-            for fluent in &buffer {
-                readers[fluent.0 as usize].push(idx as u32);
-            }
-        }
-        let mut builder = Builder {
-            task,
-            n_facts: n_facts as u32,
-            readers: &readers,
-            actions: Vec::new(),
-            pre_nodes: Vec::new(),
-            add_nodes: Vec::new(),
-            num_effects: Vec::new(),
-            dynamic: Vec::new(),
-        };
-        for (op_idx, op) in task.ops.iter().enumerate() {
-            let cost = if unit_costs { 1.0 } else { op.cost };
-            builder.push(op_idx as u32, cost, &[&op.pre], &op.effects);
-            for cond in &op.cond_effects {
-                for disjunct in &cond.condition {
-                    builder.push(op_idx as u32, cost, &[&op.pre, disjunct], &cond.effects);
-                }
-            }
-        }
-        // A rule is a free action adding its derived fact; its negated
-        // conditions are relaxed away like every other negative one.
-        for rule in task.axioms.rules() {
-            builder.pseudo_action(&rule.body, &[], rule.head.0);
-        }
-        // `sometime φ` is seen once φ is reached; the other monitors only
-        // forbid, which the relaxation ignores.
-        for monitor in &task.monitors {
-            if let crate::monitor::Monitor::Sometime { phi, seen } = *monitor {
-                let reached = crate::task::Conjunction {
-                    pos: vec![phi],
-                    ..Default::default()
-                };
-                builder.pseudo_action(&reached, &[], seen.0);
-            }
-        }
-        for (clause, disjuncts) in task.goal_clauses.iter().enumerate() {
-            for conj in disjuncts {
-                builder.pseudo_action(conj, &[], clause_node(clause));
-            }
-        }
-        let clause_nodes: Vec<u32> = (0..task.goal_clauses.len()).map(clause_node).collect();
-        for conj in &task.goal {
-            builder.pseudo_action(conj, &clause_nodes, goal_node);
-        }
-        let Builder {
+        let relaxed = RelaxedTask::new(task, unit_costs);
+        let (consumers, consumer_start) = relaxed.consumers();
+        let (achievers, achiever_start) = relaxed.achievers();
+        let min_ratio = relaxed.min_ratio();
+        let RelaxedTask {
+            n_facts,
+            n_nodes,
+            goal_node,
             actions,
             pre_nodes,
             add_nodes,
             num_effects,
             dynamic,
-            ..
-        } = builder;
+        } = relaxed;
         let Renumbered {
             actions: sorted_actions,
             pre_nodes: sorted_pre_nodes,
@@ -228,40 +172,8 @@ impl Relaxation {
             num_effects: sorted_num_effects,
             new_idx,
         } = renumber(&actions, &pre_nodes, &add_nodes, &num_effects);
-        let (consumers, consumer_start) = csr(
-            n_nodes,
-            actions.iter().enumerate().flat_map(|(idx, action)| {
-                pre_nodes[action.pre.0 as usize..action.pre.1 as usize]
-                    .iter()
-                    .map(move |&node| (node, idx as u32))
-            }),
-        );
         let consumers: Vec<u32> = consumers.iter().map(|&it| new_idx[it as usize]).collect();
-        let (achievers, achiever_start) = csr(
-            n_nodes,
-            actions.iter().enumerate().flat_map(|(idx, action)| {
-                let adds = add_nodes[action.add.0 as usize..action.add.1 as usize]
-                    .iter()
-                    .copied();
-                let nums = num_effects[action.num.0 as usize..action.num.1 as usize]
-                    .iter()
-                    .map(|it| it.0);
-                adds.chain(nums).map(move |node| (node, idx as u32))
-            }),
-        );
         let achievers: Vec<u32> = achievers.iter().map(|&it| new_idx[it as usize]).collect();
-        let mut min_ratio = vec![f64::INFINITY; n_num];
-        for action in &actions {
-            for &(node, contribution) in &num_effects[action.num.0 as usize..action.num.1 as usize]
-            {
-                let slot = &mut min_ratio[node as usize - n_facts];
-                let ratio = match contribution {
-                    Contribution::Const(net) => action.cost / net,
-                    _ => 0.0,
-                };
-                *slot = slot.min(ratio);
-            }
-        }
         let (actions, pre_nodes, add_nodes, num_effects) = (
             sorted_actions,
             sorted_pre_nodes,
@@ -646,6 +558,147 @@ impl Relaxation {
             }
         }
         res
+    }
+}
+
+/// The relaxed task both propagations (this one and the plain reference in
+/// `tests/reference.rs`) run over: relaxed actions (one per operator, one
+/// per disjunct of each conditional effect, the free pseudo-actions) over
+/// condition nodes (facts, numeric conditions, the goal, one per goal
+/// clause), in build order.
+pub(super) struct RelaxedTask {
+    pub(super) n_facts: usize,
+    pub(super) n_nodes: usize,
+    pub(super) goal_node: u32,
+    pub(super) actions: Vec<RelaxedAction>,
+    pub(super) pre_nodes: Vec<u32>,
+    pub(super) add_nodes: Vec<u32>,
+    pub(super) num_effects: Vec<(u32, Contribution)>,
+    pub(super) dynamic: Vec<LinExpr>,
+}
+
+impl RelaxedTask {
+    pub(super) fn new(task: &Task, unit_costs: bool) -> RelaxedTask {
+        let n_facts = task.n_facts();
+        let n_num = task.num_conds.len();
+        let goal_node = (n_facts + n_num) as u32;
+        // One node per goal clause after the goal node: reached through any
+        // of its disjuncts, all of them needed by the goal.
+        let n_nodes = n_facts + n_num + 1 + task.goal_clauses.len();
+        let clause_node = |clause: usize| goal_node + 1 + clause as u32;
+        // Which numeric conditions read each fluent.
+        let mut readers: Vec<Vec<u32>> = vec![Vec::new(); task.n_fluents()];
+        let mut buffer = Vec::new();
+        for (idx, cond) in task.num_conds.iter().enumerate() {
+            buffer.clear();
+            cond.expr.fluents(&mut buffer);
+            buffer.sort_unstable();
+            buffer.dedup();
+            for fluent in &buffer {
+                readers[fluent.0 as usize].push(idx as u32);
+            }
+        }
+        let mut builder = Builder {
+            task,
+            n_facts: n_facts as u32,
+            readers: &readers,
+            actions: Vec::new(),
+            pre_nodes: Vec::new(),
+            add_nodes: Vec::new(),
+            num_effects: Vec::new(),
+            dynamic: Vec::new(),
+        };
+        for (op_idx, op) in task.ops.iter().enumerate() {
+            let cost = if unit_costs { 1.0 } else { op.cost };
+            builder.push(op_idx as u32, cost, &[&op.pre], &op.effects);
+            for cond in &op.cond_effects {
+                for disjunct in &cond.condition {
+                    builder.push(op_idx as u32, cost, &[&op.pre, disjunct], &cond.effects);
+                }
+            }
+        }
+        // A rule is a free action adding its derived fact; its negated
+        // conditions are relaxed away like every other negative one.
+        for rule in task.axioms.rules() {
+            builder.pseudo_action(&rule.body, &[], rule.head.0);
+        }
+        // `sometime φ` is seen once φ is reached; the other monitors only
+        // forbid, which the relaxation ignores.
+        for monitor in &task.monitors {
+            if let crate::monitor::Monitor::Sometime { phi, seen } = *monitor {
+                let reached = crate::task::Conjunction {
+                    pos: vec![phi],
+                    ..Default::default()
+                };
+                builder.pseudo_action(&reached, &[], seen.0);
+            }
+        }
+        for (clause, disjuncts) in task.goal_clauses.iter().enumerate() {
+            for conj in disjuncts {
+                builder.pseudo_action(conj, &[], clause_node(clause));
+            }
+        }
+        let clause_nodes: Vec<u32> = (0..task.goal_clauses.len()).map(clause_node).collect();
+        for conj in &task.goal {
+            builder.pseudo_action(conj, &clause_nodes, goal_node);
+        }
+        RelaxedTask {
+            n_facts,
+            n_nodes,
+            goal_node,
+            actions: builder.actions,
+            pre_nodes: builder.pre_nodes,
+            add_nodes: builder.add_nodes,
+            num_effects: builder.num_effects,
+            dynamic: builder.dynamic,
+        }
+    }
+
+    /// CSR: node -> the actions with it as a precondition, in build order.
+    pub(super) fn consumers(&self) -> (Vec<u32>, Vec<u32>) {
+        csr(
+            self.n_nodes,
+            self.actions.iter().enumerate().flat_map(|(idx, action)| {
+                self.pre_nodes[action.pre.0 as usize..action.pre.1 as usize]
+                    .iter()
+                    .map(move |&node| (node, idx as u32))
+            }),
+        )
+    }
+
+    /// CSR: node -> the actions achieving it, in build order.
+    pub(super) fn achievers(&self) -> (Vec<u32>, Vec<u32>) {
+        csr(
+            self.n_nodes,
+            self.actions.iter().enumerate().flat_map(|(idx, action)| {
+                let adds = self.add_nodes[action.add.0 as usize..action.add.1 as usize]
+                    .iter()
+                    .copied();
+                let nums = self.num_effects[action.num.0 as usize..action.num.1 as usize]
+                    .iter()
+                    .map(|it| it.0);
+                adds.chain(nums).map(move |node| (node, idx as u32))
+            }),
+        )
+    }
+
+    /// Per numeric condition: `min cost(a) / net(a)` over its achievers,
+    /// 0 where some achiever's contribution is not a constant (hmax).
+    pub(super) fn min_ratio(&self) -> Vec<f64> {
+        let n_num = self.goal_node as usize - self.n_facts;
+        let mut min_ratio = vec![f64::INFINITY; n_num];
+        for action in &self.actions {
+            let effects = &self.num_effects[action.num.0 as usize..action.num.1 as usize];
+            for &(node, contribution) in effects {
+                let slot = &mut min_ratio[node as usize - self.n_facts];
+                let ratio = match contribution {
+                    Contribution::Const(net) => action.cost / net,
+                    _ => 0.0,
+                };
+                *slot = slot.min(ratio);
+            }
+        }
+        min_ratio
     }
 }
 

@@ -1,43 +1,16 @@
 //! The relaxed propagation as it was before the speed work (binary heap,
 //! one array per scratch field, every array filled per evaluation), kept
-//! verbatim apart from imports as the reference the optimised
-//! `crate::heuristic::Relaxation` must agree with bit for bit
-//! (`equality.rs`).
+//! as the reference the optimised `crate::heuristic::Relaxation` must agree
+//! with bit for bit (`equality.rs`). Both run over the same
+//! [`RelaxedTask`]: what this checks is the propagation and the
+//! extraction, the renumbering, the radix queue and the counters.
 
-use crate::ground::add_linear;
+use crate::heuristic::relax::{Contribution, RelaxedAction, RelaxedTask, NO_OP};
 use crate::heuristic::HeuristicKind;
 use crate::state::State;
-use crate::task::{Effects, LinExpr, NumCondId, OpId, Task};
-use pddl_parse::ast::AssignOp;
+use crate::task::{LinExpr, OpId, Task};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
-
-const NO_OP: u32 = u32::MAX;
-
-/// How much one application of an action moves a numeric condition.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Contribution {
-    /// A fixed positive amount.
-    Const(f64),
-    /// A linear function of the state (index into `dynamic`).
-    Dynamic(u32),
-    /// Not computable (assign, scale, non-linear): one application assumed
-    /// to suffice.
-    Unknown,
-}
-
-#[derive(Clone, Copy, Debug)]
-struct RelaxedAction {
-    op: u32,
-    cost: f64,
-    n_pre: u32,
-    pre: (u32, u32),
-    add: (u32, u32),
-    num: (u32, u32),
-}
-
-const _: () = assert!(std::mem::size_of::<RelaxedAction>() == 40);
-const _: () = assert!(std::mem::size_of::<Contribution>() == 16);
 
 /// Precomputed relaxed task plus per-evaluation scratch arrays.
 pub struct ReferenceRelaxation {
@@ -77,126 +50,21 @@ pub struct ReferenceRelaxation {
 impl ReferenceRelaxation {
     /// Builds the relaxed task for `kind` (not `Blind`).
     pub fn new(task: &Task, kind: HeuristicKind, unit_costs: bool) -> ReferenceRelaxation {
-        let n_facts = task.n_facts();
         let n_num = task.num_conds.len();
-        let goal_node = (n_facts + n_num) as u32;
-        let n_nodes = n_facts + n_num + 1 + task.goal_clauses.len();
-        // Which numeric conditions read each fluent.
-        let mut readers: Vec<Vec<u32>> = vec![Vec::new(); task.n_fluents()];
-        let mut buffer = Vec::new();
-        for (idx, cond) in task.num_conds.iter().enumerate() {
-            buffer.clear();
-            cond.expr.fluents(&mut buffer);
-            buffer.sort_unstable();
-            buffer.dedup();
-            for fluent in &buffer {
-                readers[fluent.0 as usize].push(idx as u32);
-            }
-        }
-        let mut builder = Builder {
-            task,
-            n_facts: n_facts as u32,
-            readers: &readers,
-            actions: Vec::new(),
-            pre_nodes: Vec::new(),
-            add_nodes: Vec::new(),
-            num_effects: Vec::new(),
-            dynamic: Vec::new(),
-        };
-        for (op_idx, op) in task.ops.iter().enumerate() {
-            let cost = if unit_costs { 1.0 } else { op.cost };
-            builder.push(op_idx as u32, cost, &[&op.pre], &op.effects);
-            for cond in &op.cond_effects {
-                for disjunct in &cond.condition {
-                    builder.push(op_idx as u32, cost, &[&op.pre, disjunct], &cond.effects);
-                }
-            }
-        }
-        // Goal clauses as the relaxation models them: a node per clause,
-        // reached by any disjunct, all needed by the goal.
-        let clause_nodes: Vec<u32> = (0..task.goal_clauses.len())
-            .map(|clause| goal_node + 1 + clause as u32)
-            .collect();
-        let pseudo =
-            |builder: &mut Builder, conj: &crate::task::Conjunction, extra: &[u32], node: u32| {
-                let start = builder.pre_nodes.len() as u32;
-                builder.pre_conj(conj);
-                builder.pre_nodes.extend_from_slice(extra);
-                let end = builder.pre_nodes.len() as u32;
-                let add = builder.add_nodes.len() as u32;
-                builder.add_nodes.push(node);
-                let num = builder.num_effects.len() as u32;
-                builder.actions.push(RelaxedAction {
-                    op: NO_OP,
-                    cost: 0.0,
-                    n_pre: end - start,
-                    pre: (start, end),
-                    add: (add, add + 1),
-                    num: (num, num),
-                });
-            };
-        // Axioms as free actions adding their derived fact.
-        for rule in task.axioms.rules() {
-            pseudo(&mut builder, &rule.body, &[], rule.head.0);
-        }
-        // `sometime φ` is seen once φ is.
-        for monitor in &task.monitors {
-            if let crate::monitor::Monitor::Sometime { phi, seen } = *monitor {
-                let reached = crate::task::Conjunction {
-                    pos: vec![phi],
-                    ..Default::default()
-                };
-                pseudo(&mut builder, &reached, &[], seen.0);
-            }
-        }
-        for (clause, disjuncts) in task.goal_clauses.iter().enumerate() {
-            for conj in disjuncts {
-                pseudo(&mut builder, conj, &[], clause_nodes[clause]);
-            }
-        }
-        for conj in &task.goal {
-            pseudo(&mut builder, conj, &clause_nodes, goal_node);
-        }
-        let Builder {
+        let relaxed = RelaxedTask::new(task, unit_costs);
+        let (consumers, consumer_start) = relaxed.consumers();
+        let (achievers, achiever_start) = relaxed.achievers();
+        let min_ratio = relaxed.min_ratio();
+        let RelaxedTask {
+            n_facts,
+            n_nodes,
+            goal_node,
             actions,
             pre_nodes,
             add_nodes,
             num_effects,
             dynamic,
-            ..
-        } = builder;
-        let (consumers, consumer_start) = csr(
-            n_nodes,
-            actions.iter().enumerate().flat_map(|(idx, action)| {
-                pre_nodes[action.pre.0 as usize..action.pre.1 as usize]
-                    .iter()
-                    .map(move |&node| (node, idx as u32))
-            }),
-        );
-        let (achievers, achiever_start) = csr(
-            n_nodes,
-            actions.iter().enumerate().flat_map(|(idx, action)| {
-                let adds = add_nodes[action.add.0 as usize..action.add.1 as usize]
-                    .iter()
-                    .copied();
-                let nums = num_effects[action.num.0 as usize..action.num.1 as usize]
-                    .iter()
-                    .map(|it| it.0);
-                adds.chain(nums).map(move |node| (node, idx as u32))
-            }),
-        );
-        let mut min_ratio = vec![f64::INFINITY; n_num];
-        for action in &actions {
-            for &(node, contribution) in &num_effects[action.num.0 as usize..action.num.1 as usize]
-            {
-                let slot = &mut min_ratio[node as usize - n_facts];
-                let ratio = match contribution {
-                    Contribution::Const(net) => action.cost / net,
-                    _ => 0.0,
-                };
-                *slot = slot.min(ratio);
-            }
-        }
+        } = relaxed;
         let n_actions = actions.len();
         ReferenceRelaxation {
             kind,
@@ -457,119 +325,4 @@ impl ReferenceRelaxation {
         }
         res
     }
-}
-
-struct Builder<'a> {
-    task: &'a Task,
-    n_facts: u32,
-    readers: &'a [Vec<u32>],
-    actions: Vec<RelaxedAction>,
-    pre_nodes: Vec<u32>,
-    add_nodes: Vec<u32>,
-    num_effects: Vec<(u32, Contribution)>,
-    dynamic: Vec<LinExpr>,
-}
-
-impl Builder<'_> {
-    fn pre_conj(&mut self, conj: &crate::task::Conjunction) {
-        let start = self.pre_nodes.len();
-        self.pre_nodes.extend(conj.pos.iter().map(|it| it.0));
-        self.pre_nodes
-            .extend(conj.num.iter().map(|it: &NumCondId| self.n_facts + it.0));
-        let slice = &mut self.pre_nodes[start..];
-        slice.sort_unstable();
-        let mut unique = start;
-        for idx in start..self.pre_nodes.len() {
-            if idx == start || self.pre_nodes[idx] != self.pre_nodes[unique - 1] {
-                self.pre_nodes[unique] = self.pre_nodes[idx];
-                unique += 1;
-            }
-        }
-        self.pre_nodes.truncate(unique);
-    }
-
-    fn push(&mut self, op: u32, cost: f64, pres: &[&crate::task::Conjunction], effects: &Effects) {
-        let pre_start = self.pre_nodes.len() as u32;
-        let mut merged = crate::task::Conjunction::default();
-        for conj in pres {
-            merged.pos.extend_from_slice(&conj.pos);
-            merged.num.extend_from_slice(&conj.num);
-        }
-        self.pre_conj(&merged);
-        let pre_end = self.pre_nodes.len() as u32;
-        let add_start = self.add_nodes.len() as u32;
-        self.add_nodes.extend(effects.add.iter().map(|it| it.0));
-        let add_end = self.add_nodes.len() as u32;
-        let num_start = self.num_effects.len() as u32;
-        let mut candidates: Vec<u32> = effects
-            .num
-            .iter()
-            .flat_map(|it| self.readers[it.target.0 as usize].iter().copied())
-            .collect();
-        candidates.sort_unstable();
-        candidates.dedup();
-        for cond_idx in candidates {
-            if let Some(contribution) = self.contribution(cond_idx, effects) {
-                self.num_effects
-                    .push((self.n_facts + cond_idx, contribution));
-            }
-        }
-        let num_end = self.num_effects.len() as u32;
-        self.actions.push(RelaxedAction {
-            op,
-            cost,
-            n_pre: pre_end - pre_start,
-            pre: (pre_start, pre_end),
-            add: (add_start, add_end),
-            num: (num_start, num_end),
-        });
-    }
-
-    /// The net effect of `effects` on condition `cond_idx`, `None` when it
-    /// does not help.
-    fn contribution(&mut self, cond_idx: u32, effects: &Effects) -> Option<Contribution> {
-        let cond = &self.task.num_conds[cond_idx as usize];
-        let Some(lin) = cond.expr.as_linear() else {
-            return Some(Contribution::Unknown);
-        };
-        let mut net = LinExpr::default();
-        for effect in &effects.num {
-            let Ok(pos) = lin.terms.binary_search_by_key(&effect.target, |it| it.0) else {
-                continue;
-            };
-            let weight = lin.terms[pos].1;
-            let sign = match effect.op {
-                AssignOp::Increase => 1.0,
-                AssignOp::Decrease => -1.0,
-                _ => return Some(Contribution::Unknown),
-            };
-            let Some(rhs) = effect.rhs.as_linear() else {
-                return Some(Contribution::Unknown);
-            };
-            net = add_linear(&net, rhs, sign * weight);
-        }
-        if net.is_constant() {
-            (net.constant > 0.0).then_some(Contribution::Const(net.constant))
-        } else {
-            self.dynamic.push(net);
-            Some(Contribution::Dynamic(self.dynamic.len() as u32 - 1))
-        }
-    }
-}
-
-fn csr(n_nodes: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone) -> (Vec<u32>, Vec<u32>) {
-    let mut start = vec![0u32; n_nodes + 1];
-    for (node, _) in pairs.clone() {
-        start[node as usize + 1] += 1;
-    }
-    for idx in 0..n_nodes {
-        start[idx + 1] += start[idx];
-    }
-    let mut fill = start.clone();
-    let mut items = vec![0u32; start[n_nodes] as usize];
-    for (node, item) in pairs {
-        items[fill[node as usize] as usize] = item;
-        fill[node as usize] += 1;
-    }
-    (items, start)
 }
