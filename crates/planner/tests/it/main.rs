@@ -2,7 +2,6 @@
 //! heuristic) pair on small problems, the shared benchmarks and corpus.
 
 mod benchmarks;
-mod classical;
 mod constraints;
 mod corpus;
 mod derived;
@@ -15,3 +14,4 @@ mod problems;
 mod semantics;
 mod support;
 mod temporal;
+mod verdicts;
