@@ -43,9 +43,9 @@ use crate::msg::rosplan_dispatch_msgs::{
 use crate::msg::std_msgs::String as StringMsg;
 use crate::msg::std_srvs::Empty;
 use crate::node::{
-    self, call_with, check_graph_names, global, pause, stop_signal, CallError, Ended, KbError,
-    KnowledgeBase, NodeError, Retry, Stopped, CALL_TIMEOUT, CONNECT_TIMEOUT, HEALTH_PERIOD,
-    KB_RETRIES,
+    self, call_with, check_graph_names, global, pause, register, stop_signal, CallError, Ended,
+    KbError, KnowledgeBase, NodeError, Retry, Stopped, CALL_TIMEOUT, CONNECT_TIMEOUT,
+    HEALTH_PERIOD, KB_RETRIES,
 };
 use crate::refinement::{self, Learner, ReplanBudget};
 use crate::retry::Backoff;
@@ -416,21 +416,13 @@ impl Session<'_> {
         let uri = self.config.master_uri.clone();
         let mut backoff = Backoff::new(Duration::from_millis(500), Duration::from_secs(10));
         loop {
-            let connection = match Connection::open(self.config).await {
-                Ok(it) => it,
-                Err(err) => {
-                    let delay = backoff.next_delay();
-                    log::warn!(
-                        "cannot register with the ROS master at {uri}: {err}; retrying in {:.1} s",
-                        delay.as_secs_f64()
-                    );
-                    if pause(delay, &mut self.stop).await.is_err() {
-                        return Ok(());
-                    }
-                    continue;
-                }
+            let config = self.config;
+            let opened = register(&uri, &mut backoff, &mut self.stop, || {
+                Connection::open(config)
+            });
+            let Ok(connection) = opened.await else {
+                return Ok(());
             };
-            backoff.reset();
             self.tracker.connected();
             log::info!(
                 "{} registered with {uri}: learning from {} and {}, knowledge base /{}, \

@@ -250,6 +250,38 @@ pub(crate) async fn pause(
     }
 }
 
+/// Opens a connection to the master at `uri` with `open`, waiting
+/// `backoff`'s next delay after each failure so a master that is down is
+/// polled at a slow steady pace; the backoff is reset on success.
+/// `Err(Stopped)` when a stop signal comes first.
+pub(crate) async fn register<C, E, F>(
+    uri: &str,
+    backoff: &mut Backoff,
+    stop: &mut watch::Receiver<bool>,
+    mut open: impl FnMut() -> F,
+) -> Result<C, Stopped>
+where
+    E: std::fmt::Display,
+    F: std::future::Future<Output = Result<C, E>>,
+{
+    loop {
+        match open().await {
+            Ok(connection) => {
+                backoff.reset();
+                return Ok(connection);
+            }
+            Err(err) => {
+                let delay = backoff.next_delay();
+                log::warn!(
+                    "cannot register with the ROS master at {uri}: {err}; retrying in {:.1} s",
+                    delay.as_secs_f64()
+                );
+                pause(delay, stop).await?;
+            }
+        }
+    }
+}
+
 /// Why listening on one connection ended.
 pub(crate) enum Ended {
     Stopped,
@@ -380,21 +412,13 @@ impl Session<'_> {
         let uri = self.config.master_uri.clone();
         let mut backoff = Backoff::new(Duration::from_millis(500), Duration::from_secs(10));
         loop {
-            let connection = match Connection::open(self.config).await {
-                Ok(it) => it,
-                Err(err) => {
-                    let delay = backoff.next_delay();
-                    log::warn!(
-                        "cannot register with the ROS master at {uri}: {err}; retrying in {:.1} s",
-                        delay.as_secs_f64()
-                    );
-                    if pause(delay, &mut self.stop).await.is_err() {
-                        return Ok(());
-                    }
-                    continue;
-                }
+            let config = self.config;
+            let opened = register(&uri, &mut backoff, &mut self.stop, || {
+                Connection::open(config)
+            });
+            let Ok(connection) = opened.await else {
+                return Ok(());
             };
-            backoff.reset();
             let actions: Vec<&str> = self.served.names().collect();
             log::info!(
                 "{} registered with {uri}: serving {} from {}, feedback on {}, knowledge base /{}",
