@@ -97,7 +97,7 @@ impl Heuristic {
                     self.min_cost
                 })
             }
-            Some(relaxation) => relaxation.evaluate(task, state, helpful),
+            Some(relaxation) => relaxation.evaluate(state, helpful),
         }
     }
 
@@ -112,7 +112,7 @@ impl Heuristic {
     ) -> Option<(f64, f64)> {
         match &mut self.relaxation {
             None => self.evaluate(task, state, helpful).map(|it| (it, it)),
-            Some(relaxation) => relaxation.evaluate_both(task, state, helpful, true),
+            Some(relaxation) => relaxation.evaluate_both(state, helpful, true),
         }
     }
 

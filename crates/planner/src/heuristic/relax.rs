@@ -6,6 +6,17 @@
 //! disjunct). Every array is allocated once; an
 //! evaluation allocates nothing once the queue's buckets have grown.
 //!
+//! A state-dependent numeric effect (`(increase (value ?c) (rate ?c))`)
+//! moves a condition by its net change evaluated in the state. Where that
+//! net is not positive the action does not help now: it helps only once
+//! the net has been made positive. So each such contribution gets a
+//! condition node "net > 0" and a copy of its action that needs it; the
+//! original counts `deficit / net` applications where the net is positive,
+//! the copy `deficit / raised net` where it is not. (Taking one application
+//! as enough whatever the net, as ENHSP does, leaves the actions that raise
+//! the net out of every relaxed plan, and counts an action that moves a
+//! condition the wrong way as one that achieves it.)
+//!
 //! Speed (the propagation dominates search time), with results bit for
 //! bit those of the plain version kept in `heuristic/tests/reference.rs`:
 //! * each relaxed action has an unsatisfied-precondition counter,
@@ -27,7 +38,7 @@
 use super::queue::NodeQueue;
 use super::HeuristicKind;
 use crate::state::State;
-use crate::task::{Effects, LinExpr, NumCondId, OpId, Task};
+use crate::task::{Effects, Expr, LinExpr, NumCond, NumCondId, OpId, Task};
 use pddl_parse::ast::AssignOp;
 
 pub(super) const NO_OP: u32 = u32::MAX;
@@ -37,8 +48,18 @@ pub(super) const NO_OP: u32 = u32::MAX;
 pub(super) enum Contribution {
     /// A fixed positive amount.
     Const(f64),
-    /// A linear function of the state (index into `dynamic`).
+    /// A linear function of the state (index into `dynamic`), offered only
+    /// where it is positive.
     Dynamic(u32),
+    /// The same function (`expr`), on the copy of the action that also
+    /// needs it to be positive (condition node `positivity`), offered only
+    /// where it is not positive in the evaluated state (elsewhere `Dynamic`
+    /// is the better offer). It counts `deficit / net` applications, with
+    /// the net the relaxed plan's raise makes of it (`raised_net`), so a
+    /// state that has raised the net is not charged more than one that has
+    /// yet to, and a net that must change sign first is not a cheap way
+    /// round the actions that move the condition the right way.
+    Dormant { expr: u32, positivity: u32 },
     /// Not computable (assign, scale, non-linear): one application assumed
     /// to suffice.
     Unknown,
@@ -112,6 +133,8 @@ pub struct Relaxation {
     add_nodes: Vec<u32>,
     num_effects: Vec<(u32, Contribution)>,
     dynamic: Vec<LinExpr>,
+    /// The numeric condition of each numeric node (`RelaxedTask::conds`).
+    conds: Vec<NumCond>,
     /// CSR: node -> relaxed actions with it as a precondition.
     consumers: Vec<u32>,
     consumer_start: Vec<u32>,
@@ -150,8 +173,8 @@ pub struct Relaxation {
 impl Relaxation {
     /// Builds the relaxed task for `kind` (not `Blind`).
     pub fn new(task: &Task, kind: HeuristicKind, unit_costs: bool) -> Relaxation {
-        let n_num = task.num_conds.len();
         let relaxed = RelaxedTask::new(task, unit_costs);
+        let n_num = relaxed.conds.len();
         let (consumers, consumer_start) = relaxed.consumers();
         let (achievers, achiever_start) = relaxed.achievers();
         let min_ratio = relaxed.min_ratio();
@@ -164,6 +187,7 @@ impl Relaxation {
             add_nodes,
             num_effects,
             dynamic,
+            conds,
         } = relaxed;
         let Renumbered {
             actions: sorted_actions,
@@ -231,6 +255,7 @@ impl Relaxation {
             add_nodes,
             num_effects,
             dynamic,
+            conds,
             consumers,
             consumer_start,
             achievers,
@@ -256,13 +281,8 @@ impl Relaxation {
     }
 
     /// See [`super::Heuristic::evaluate`].
-    pub fn evaluate(
-        &mut self,
-        task: &Task,
-        state: &State,
-        helpful: Option<&mut Vec<OpId>>,
-    ) -> Option<f64> {
-        let (goal_cost, plan_cost) = self.evaluate_both(task, state, helpful, false)?;
+    pub fn evaluate(&mut self, state: &State, helpful: Option<&mut Vec<OpId>>) -> Option<f64> {
+        let (goal_cost, plan_cost) = self.evaluate_both(state, helpful, false)?;
         Some(if self.kind == HeuristicKind::Hmrp {
             plan_cost
         } else {
@@ -276,12 +296,11 @@ impl Relaxation {
     /// otherwise the second value repeats the first.
     pub fn evaluate_both(
         &mut self,
-        task: &Task,
         state: &State,
         helpful: Option<&mut Vec<OpId>>,
         both: bool,
     ) -> Option<(f64, f64)> {
-        let goal_cost = self.propagate(task, state);
+        let goal_cost = self.propagate(state);
         if !goal_cost.is_finite() {
             if let Some(helpful) = helpful {
                 helpful.clear();
@@ -296,7 +315,7 @@ impl Relaxation {
         Some((goal_cost, plan_cost))
     }
 
-    fn propagate(&mut self, task: &Task, state: &State) -> f64 {
+    fn propagate(&mut self, state: &State) -> f64 {
         // hadd sums precondition costs; hmax and hmrp take the maximum
         // (hmrp only needs supporters, and max settles the goal much
         // earlier, as ENHSP's `conjunctionsMax`). Numeric repetition costs
@@ -312,7 +331,7 @@ impl Relaxation {
         self.heap.clear();
         // The conditions first, then the facts, each largest node first:
         // the queue takes nodes of equal cost fastest in that order.
-        for (idx, cond) in task.num_conds.iter().enumerate().rev() {
+        for (idx, cond) in self.conds.iter().enumerate().rev() {
             let (value, scale) = cond.expr.eval_scaled(&state.values);
             let node = self.n_facts + idx;
             if cond.holds_for(value, scale) {
@@ -465,7 +484,17 @@ impl Relaxation {
                     Contribution::Const(net) => Some(net),
                     Contribution::Dynamic(expr) => {
                         let net = self.dynamic[expr as usize].eval(&state.values);
-                        (net > 0.0).then_some(net)
+                        if net <= 0.0 {
+                            continue;
+                        }
+                        Some(net)
+                    }
+                    Contribution::Dormant { expr, positivity } => {
+                        let now = self.dynamic[expr as usize].eval(&state.values);
+                        if now > 0.0 {
+                            continue;
+                        }
+                        self.raised_net(now, positivity)
                     }
                     Contribution::Unknown => None,
                 };
@@ -493,6 +522,31 @@ impl Relaxation {
                 self.heap.push(value, node as u32);
             }
         }
+    }
+
+    /// A net change worth `now` (not positive) in the evaluated state,
+    /// after its positivity node's supporter has raised it by the fewest
+    /// whole steps that make it positive; `None` (one application counted)
+    /// when that supporter's step is not a constant.
+    fn raised_net(&self, now: f64, positivity: u32) -> Option<f64> {
+        let node = positivity as usize;
+        let supporter = self.nodes[node].supporter as usize;
+        if supporter == NO_OP as usize {
+            return None;
+        }
+        let (start, end) = (
+            self.hot[supporter].num_start as usize,
+            self.hot[supporter + 1].num_start as usize,
+        );
+        let step = self.num_effects[start..end]
+            .iter()
+            .find_map(|&(target, contribution)| match contribution {
+                Contribution::Const(step) if target == positivity => Some(step),
+                _ => None,
+            })?;
+        // The fewest whole steps that make the net positive: `now` is not.
+        let steps = (-now / step).floor() + 1.0;
+        Some(now + steps * step)
     }
 
     /// Extracts the relaxed plan from the goal's supporters; returns its
@@ -575,32 +629,33 @@ pub(super) struct RelaxedTask {
     pub(super) add_nodes: Vec<u32>,
     pub(super) num_effects: Vec<(u32, Contribution)>,
     pub(super) dynamic: Vec<LinExpr>,
+    /// The condition of each numeric node: the task's, then "net > 0" for
+    /// each distinct state-dependent net change of an action on one of
+    /// them.
+    pub(super) conds: Vec<NumCond>,
 }
 
 impl RelaxedTask {
     pub(super) fn new(task: &Task, unit_costs: bool) -> RelaxedTask {
         let n_facts = task.n_facts();
-        let n_num = task.num_conds.len();
+        let positivity = positivity_conditions(task);
+        let mut conds = task.num_conds.clone();
+        conds.extend(positivity.iter().map(|net| NumCond {
+            expr: Expr::Linear(net.clone()),
+            strict: true,
+        }));
+        let n_num = conds.len();
         let goal_node = (n_facts + n_num) as u32;
         // One node per goal clause after the goal node: reached through any
         // of its disjuncts, all of them needed by the goal.
         let n_nodes = n_facts + n_num + 1 + task.goal_clauses.len();
         let clause_node = |clause: usize| goal_node + 1 + clause as u32;
-        // Which numeric conditions read each fluent.
-        let mut readers: Vec<Vec<u32>> = vec![Vec::new(); task.n_fluents()];
-        let mut buffer = Vec::new();
-        for (idx, cond) in task.num_conds.iter().enumerate() {
-            buffer.clear();
-            cond.expr.fluents(&mut buffer);
-            buffer.sort_unstable();
-            buffer.dedup();
-            for fluent in &buffer {
-                readers[fluent.0 as usize].push(idx as u32);
-            }
-        }
+        let readers = readers(&conds, task.n_fluents());
         let mut builder = Builder {
             task,
             n_facts: n_facts as u32,
+            conds: &conds,
+            positivity: &positivity,
             readers: &readers,
             actions: Vec::new(),
             pre_nodes: Vec::new(),
@@ -651,6 +706,7 @@ impl RelaxedTask {
             add_nodes: builder.add_nodes,
             num_effects: builder.num_effects,
             dynamic: builder.dynamic,
+            conds,
         }
     }
 
@@ -702,9 +758,76 @@ impl RelaxedTask {
     }
 }
 
+/// Which numeric conditions read each fluent.
+fn readers(conds: &[NumCond], n_fluents: usize) -> Vec<Vec<u32>> {
+    let mut readers: Vec<Vec<u32>> = vec![Vec::new(); n_fluents];
+    let mut buffer = Vec::new();
+    for (idx, cond) in conds.iter().enumerate() {
+        buffer.clear();
+        cond.expr.fluents(&mut buffer);
+        buffer.sort_unstable();
+        buffer.dedup();
+        for fluent in &buffer {
+            readers[fluent.0 as usize].push(idx as u32);
+        }
+    }
+    readers
+}
+
+/// The net change of a linear `condition` under `effects`, `None` when it
+/// is not linear in the state (an assign, a scale, a non-linear
+/// right-hand side).
+fn net_change(condition: &LinExpr, effects: &Effects) -> Option<LinExpr> {
+    let mut net = LinExpr::default();
+    for effect in &effects.num {
+        let Ok(pos) = condition
+            .terms
+            .binary_search_by_key(&effect.target, |it| it.0)
+        else {
+            continue;
+        };
+        let weight = condition.terms[pos].1;
+        let sign = match effect.op {
+            AssignOp::Increase => 1.0,
+            AssignOp::Decrease => -1.0,
+            _ => return None,
+        };
+        net = crate::ground::add_linear(&net, effect.rhs.as_linear()?, sign * weight);
+    }
+    Some(net)
+}
+
+/// The distinct state-dependent net changes of the actions (conditional
+/// effects included) on the task's conditions, in first-seen order.
+fn positivity_conditions(task: &Task) -> Vec<LinExpr> {
+    let readers = readers(&task.num_conds, task.n_fluents());
+    let mut found: Vec<LinExpr> = Vec::new();
+    let effect_sets = task.ops.iter().flat_map(|op| {
+        std::iter::once(&op.effects).chain(op.cond_effects.iter().map(|it| &it.effects))
+    });
+    for effects in effect_sets {
+        for effect in &effects.num {
+            for &cond_idx in &readers[effect.target.0 as usize] {
+                let Some(lin) = task.num_conds[cond_idx as usize].expr.as_linear() else {
+                    continue;
+                };
+                match net_change(lin, effects) {
+                    Some(net) if !net.is_constant() && !found.contains(&net) => found.push(net),
+                    _ => {}
+                }
+            }
+        }
+    }
+    found
+}
+
 struct Builder<'a> {
     task: &'a Task,
     n_facts: u32,
+    /// `RelaxedTask::conds`.
+    conds: &'a [NumCond],
+    /// The nets whose positivity conditions follow the task's in `conds`.
+    positivity: &'a [LinExpr],
     readers: &'a [Vec<u32>],
     actions: Vec<RelaxedAction>,
     pre_nodes: Vec<u32>,
@@ -771,10 +894,14 @@ impl Builder<'_> {
             .collect();
         candidates.sort_unstable();
         candidates.dedup();
+        let mut dormant = Vec::new();
         for cond_idx in candidates {
             if let Some(contribution) = self.contribution(cond_idx, effects) {
-                self.num_effects
-                    .push((self.n_facts + cond_idx, contribution));
+                let node = self.n_facts + cond_idx;
+                self.num_effects.push((node, contribution));
+                if let Contribution::Dynamic(expr) = contribution {
+                    dormant.push((node, expr));
+                }
             }
         }
         let num_end = self.num_effects.len() as u32;
@@ -786,33 +913,48 @@ impl Builder<'_> {
             add: (add_start, add_end),
             num: (num_start, num_end),
         });
+        // The copies that need their net change to be positive first.
+        for (node, expr) in dormant {
+            let net = &self.dynamic[expr as usize];
+            let Some(positive) = self.positivity.iter().position(|it| it == net) else {
+                continue;
+            };
+            let positive = (self.task.num_conds.len() + positive) as u32;
+            let mut needs = merged.clone();
+            needs.num.push(NumCondId(positive));
+            let pre_start = self.pre_nodes.len() as u32;
+            self.pre_conj(&needs);
+            let pre_end = self.pre_nodes.len() as u32;
+            let add = self.add_nodes.len() as u32;
+            let num = self.num_effects.len() as u32;
+            let positivity = self.n_facts + positive;
+            self.num_effects
+                .push((node, Contribution::Dormant { expr, positivity }));
+            self.actions.push(RelaxedAction {
+                op,
+                cost,
+                n_pre: pre_end - pre_start,
+                pre: (pre_start, pre_end),
+                add: (add, add),
+                num: (num, num + 1),
+            });
+        }
     }
 
     /// The net effect of `effects` on condition `cond_idx`, `None` when it
-    /// does not help.
+    /// does not help. A state-dependent net on a positivity condition
+    /// counts as unknown: positivity conditions do not nest.
     fn contribution(&mut self, cond_idx: u32, effects: &Effects) -> Option<Contribution> {
-        let cond = &self.task.num_conds[cond_idx as usize];
-        let Some(lin) = cond.expr.as_linear() else {
+        let Some(lin) = self.conds[cond_idx as usize].expr.as_linear() else {
             return Some(Contribution::Unknown);
         };
-        let mut net = LinExpr::default();
-        for effect in &effects.num {
-            let Ok(pos) = lin.terms.binary_search_by_key(&effect.target, |it| it.0) else {
-                continue;
-            };
-            let weight = lin.terms[pos].1;
-            let sign = match effect.op {
-                AssignOp::Increase => 1.0,
-                AssignOp::Decrease => -1.0,
-                _ => return Some(Contribution::Unknown),
-            };
-            let Some(rhs) = effect.rhs.as_linear() else {
-                return Some(Contribution::Unknown);
-            };
-            net = crate::ground::add_linear(&net, rhs, sign * weight);
-        }
+        let Some(net) = net_change(lin, effects) else {
+            return Some(Contribution::Unknown);
+        };
         if net.is_constant() {
             (net.constant > 0.0).then_some(Contribution::Const(net.constant))
+        } else if cond_idx as usize >= self.task.num_conds.len() {
+            Some(Contribution::Unknown)
         } else {
             self.dynamic.push(net);
             Some(Contribution::Dynamic(self.dynamic.len() as u32 - 1))

@@ -12,6 +12,7 @@ mod limits;
 mod paths;
 mod problems;
 mod semantics;
+mod state_dependent;
 mod support;
 mod temporal;
 mod verdicts;

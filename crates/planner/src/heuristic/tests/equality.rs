@@ -87,9 +87,9 @@ fn compare_on(name: &str, task: &Task, states: &[State]) -> usize {
             for (state_idx, state) in states.iter().enumerate() {
                 let context = format!("{name} {kind:?} unit={unit_costs} state {state_idx}");
                 // With the plan and helpful actions.
-                let fast_pair = fast.evaluate_both(task, state, Some(&mut fast_helpful), true);
+                let fast_pair = fast.evaluate_both(state, Some(&mut fast_helpful), true);
                 let reference_pair =
-                    reference.evaluate_both(task, state, Some(&mut reference_helpful), true);
+                    reference.evaluate_both(state, Some(&mut reference_helpful), true);
                 assert_eq!(
                     fast_pair.map(|(a, b)| (a.to_bits(), b.to_bits())),
                     reference_pair.map(|(a, b)| (a.to_bits(), b.to_bits())),
@@ -97,8 +97,8 @@ fn compare_on(name: &str, task: &Task, states: &[State]) -> usize {
                 );
                 assert_eq!(fast_helpful, reference_helpful, "{context}: helpful");
                 // The plain value (no plan extracted unless the kind needs it).
-                let fast_value = fast.evaluate(task, state, None);
-                let reference_value = reference.evaluate(task, state, None);
+                let fast_value = fast.evaluate(state, None);
+                let reference_value = reference.evaluate(state, None);
                 assert_eq!(
                     fast_value.map(f64::to_bits),
                     reference_value.map(f64::to_bits),

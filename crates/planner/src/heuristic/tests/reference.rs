@@ -8,7 +8,7 @@
 use crate::heuristic::relax::{Contribution, RelaxedAction, RelaxedTask, NO_OP};
 use crate::heuristic::HeuristicKind;
 use crate::state::State;
-use crate::task::{LinExpr, OpId, Task};
+use crate::task::{LinExpr, NumCond, OpId, Task};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -22,6 +22,7 @@ pub struct ReferenceRelaxation {
     add_nodes: Vec<u32>,
     num_effects: Vec<(u32, Contribution)>,
     dynamic: Vec<LinExpr>,
+    conds: Vec<NumCond>,
     /// CSR: node -> relaxed actions with it as a precondition.
     consumers: Vec<u32>,
     consumer_start: Vec<u32>,
@@ -50,8 +51,8 @@ pub struct ReferenceRelaxation {
 impl ReferenceRelaxation {
     /// Builds the relaxed task for `kind` (not `Blind`).
     pub fn new(task: &Task, kind: HeuristicKind, unit_costs: bool) -> ReferenceRelaxation {
-        let n_num = task.num_conds.len();
         let relaxed = RelaxedTask::new(task, unit_costs);
+        let n_num = relaxed.conds.len();
         let (consumers, consumer_start) = relaxed.consumers();
         let (achievers, achiever_start) = relaxed.achievers();
         let min_ratio = relaxed.min_ratio();
@@ -64,6 +65,7 @@ impl ReferenceRelaxation {
             add_nodes,
             num_effects,
             dynamic,
+            conds,
         } = relaxed;
         let n_actions = actions.len();
         ReferenceRelaxation {
@@ -75,6 +77,7 @@ impl ReferenceRelaxation {
             add_nodes,
             num_effects,
             dynamic,
+            conds,
             consumers,
             consumer_start,
             achievers,
@@ -98,13 +101,8 @@ impl ReferenceRelaxation {
     }
 
     /// As `crate::heuristic::Heuristic::evaluate`.
-    pub fn evaluate(
-        &mut self,
-        task: &Task,
-        state: &State,
-        helpful: Option<&mut Vec<OpId>>,
-    ) -> Option<f64> {
-        let (goal_cost, plan_cost) = self.evaluate_both(task, state, helpful, false)?;
+    pub fn evaluate(&mut self, state: &State, helpful: Option<&mut Vec<OpId>>) -> Option<f64> {
+        let (goal_cost, plan_cost) = self.evaluate_both(state, helpful, false)?;
         Some(if self.kind == HeuristicKind::Hmrp {
             plan_cost
         } else {
@@ -118,12 +116,11 @@ impl ReferenceRelaxation {
     /// otherwise the second value repeats the first.
     pub fn evaluate_both(
         &mut self,
-        task: &Task,
         state: &State,
         helpful: Option<&mut Vec<OpId>>,
         both: bool,
     ) -> Option<(f64, f64)> {
-        let goal_cost = self.propagate(task, state);
+        let goal_cost = self.propagate(state);
         if !goal_cost.is_finite() {
             if let Some(helpful) = helpful {
                 helpful.clear();
@@ -138,7 +135,7 @@ impl ReferenceRelaxation {
         Some((goal_cost, plan_cost))
     }
 
-    fn propagate(&mut self, task: &Task, state: &State) -> f64 {
+    fn propagate(&mut self, state: &State) -> f64 {
         // hadd sums precondition costs; hmax and hmrp take the maximum
         // (hmrp only needs supporters, and max settles the goal much
         // earlier, as ENHSP's `conjunctionsMax`). Numeric repetition costs
@@ -160,7 +157,7 @@ impl ReferenceRelaxation {
                 self.heap.push(Reverse((0, fact as u32)));
             }
         }
-        for (idx, cond) in task.num_conds.iter().enumerate() {
+        for (idx, cond) in self.conds.iter().enumerate() {
             let (value, scale) = cond.expr.eval_scaled(&state.values);
             let node = self.n_facts + idx;
             if cond.holds_for(value, scale) {
@@ -232,7 +229,17 @@ impl ReferenceRelaxation {
                     Contribution::Const(net) => Some(net),
                     Contribution::Dynamic(expr) => {
                         let net = self.dynamic[expr as usize].eval(&state.values);
-                        (net > 0.0).then_some(net)
+                        if net <= 0.0 {
+                            continue;
+                        }
+                        Some(net)
+                    }
+                    Contribution::Dormant { expr, positivity } => {
+                        let now = self.dynamic[expr as usize].eval(&state.values);
+                        if now > 0.0 {
+                            continue;
+                        }
+                        self.raised_net(now, positivity)
                     }
                     Contribution::Unknown => None,
                 };
@@ -259,6 +266,25 @@ impl ReferenceRelaxation {
                 self.heap.push(Reverse((value.to_bits(), node as u32)));
             }
         }
+    }
+
+    /// As `Relaxation::raised_net`.
+    fn raised_net(&self, now: f64, positivity: u32) -> Option<f64> {
+        let node = positivity as usize;
+        let supporter = self.supporter[node];
+        if supporter == NO_OP {
+            return None;
+        }
+        let action = self.actions[supporter as usize];
+        let step = self.num_effects[action.num.0 as usize..action.num.1 as usize]
+            .iter()
+            .find_map(|&(target, contribution)| match contribution {
+                Contribution::Const(step) if target == positivity => Some(step),
+                _ => None,
+            })?;
+        // The fewest whole steps that make the net positive: `now` is not.
+        let steps = (-now / step).floor() + 1.0;
+        Some(now + steps * step)
     }
 
     /// Extracts the relaxed plan from the goal's supporters; returns its
