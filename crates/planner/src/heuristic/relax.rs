@@ -896,12 +896,19 @@ impl Builder<'_> {
         candidates.dedup();
         let mut dormant = Vec::new();
         for cond_idx in candidates {
-            if let Some(contribution) = self.contribution(cond_idx, effects) {
+            if let Some(mut contribution) = self.contribution(cond_idx, effects) {
                 let node = self.n_facts + cond_idx;
-                self.num_effects.push((node, contribution));
                 if let Contribution::Dynamic(expr) = contribution {
-                    dormant.push((node, expr));
+                    match self.positivity_cond(expr) {
+                        Some(positive) => dormant.push((node, expr, positive)),
+                        // No copy can be built without the node (a net
+                        // that equals no interned one, say with a NaN
+                        // weight): one application, so the relaxation
+                        // never calls a reachable condition unreachable.
+                        None => contribution = Contribution::Unknown,
+                    }
                 }
+                self.num_effects.push((node, contribution));
             }
         }
         let num_end = self.num_effects.len() as u32;
@@ -914,12 +921,7 @@ impl Builder<'_> {
             num: (num_start, num_end),
         });
         // The copies that need their net change to be positive first.
-        for (node, expr) in dormant {
-            let net = &self.dynamic[expr as usize];
-            let Some(positive) = self.positivity.iter().position(|it| it == net) else {
-                continue;
-            };
-            let positive = (self.task.num_conds.len() + positive) as u32;
+        for (node, expr, positive) in dormant {
             let mut needs = merged.clone();
             needs.num.push(NumCondId(positive));
             let pre_start = self.pre_nodes.len() as u32;
@@ -939,6 +941,14 @@ impl Builder<'_> {
                 num: (num, num + 1),
             });
         }
+    }
+
+    /// The condition (index into `conds`) that the net change `dynamic[expr]`
+    /// is positive.
+    fn positivity_cond(&self, expr: u32) -> Option<u32> {
+        let net = &self.dynamic[expr as usize];
+        let position = self.positivity.iter().position(|it| it == net)?;
+        Some((self.task.num_conds.len() + position) as u32)
     }
 
     /// The net effect of `effects` on condition `cond_idx`, `None` when it
