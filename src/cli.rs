@@ -127,9 +127,10 @@ pub struct PlanArgs {
     pub domain: PathBuf,
     /// The problem file.
     pub problem: PathBuf,
-    /// Search engine (default: auto, a portfolio of five searches interleaved in time slices:
-    /// GBFS+hmrp, GBFS+hadd with novelty, GBFS+hmrp dual queue with novelty, weighted A*, unpruned
-    /// GBFS+hadd; or what `--preset` says). Past its first second, which search of the portfolio
+    /// Search engine (default: auto, a portfolio of searches interleaved in time slices:
+    /// GBFS+hmrp, GBFS+hlp where actions consume bounded resources, GBFS+hadd with novelty,
+    /// GBFS+hmrp dual queue with novelty, weighted A*, unpruned GBFS+hadd; or what `--preset`
+    /// says). Past its first second, which search of the portfolio
     /// answers depends on the clock: pick one engine for plans reproducible bit for bit.
     #[arg(long, value_enum)]
     pub search: Option<SearchArg>,
@@ -192,6 +193,9 @@ pub enum HeuristicArg {
     Hmax,
     Hadd,
     Hmrp,
+    /// Operator counting (a linear program over action counts); helpful
+    /// actions and dead ends from hmrp.
+    Hlp,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

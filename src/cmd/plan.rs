@@ -162,6 +162,7 @@ fn engine_from_args(args: &PlanArgs) -> Result<Engine, CliError> {
             HeuristicArg::Hmax => HeuristicKind::Hmax,
             HeuristicArg::Hadd => HeuristicKind::Hadd,
             HeuristicArg::Hmrp => HeuristicKind::Hmrp,
+            HeuristicArg::Hlp => HeuristicKind::Hlp,
         },
         (None, Some((_, heuristic, _))) => heuristic,
         (None, None) => HeuristicKind::Hmrp,

@@ -6,6 +6,7 @@
 //! | `hmax` | yes | linear conditions with constant `increase`/`decrease` counted by repetitions; anything else (non-linear, `assign`, `scale-*`, state-dependent right-hand sides) | assumed to satisfy the condition in one application at no extra cost |
 //! | `hadd` | no | as `hmax`; state-dependent linear increments are evaluated in the current state | one application, at the action's cost |
 //! | `hmrp` | no | as `hadd` | one application; repetitions rounded up in the relaxed plan |
+//! | `hlp` | no | linear conditions and `increase`/`decrease` (state-dependent amounts read in the evaluated state) | the row of an expression an unknown effect touches is dropped; where no precondition bounds what actions consume, the value is `hmrp`'s |
 //!
 //! Propagation: `hadd` sums precondition costs; `hmax` and `hmrp` take
 //! their maximum (`hmrp` only uses the propagation to pick supporters, as
@@ -22,6 +23,7 @@
 //! Helpful actions: every operator applicable in `s` that achieves a
 //! condition the relaxed plan needs.
 
+mod counting;
 mod queue;
 mod relax;
 #[cfg(test)]
@@ -43,6 +45,11 @@ pub enum HeuristicKind {
     /// Multi-repetition relaxed plan (ENHSP's hmrp).
     #[default]
     Hmrp,
+    /// Operator counting: a linear program over operator counts that sees
+    /// what actions consume (see `counting`); dead ends and helpful
+    /// actions come from `hmrp`, and so does the value on tasks where no
+    /// precondition bounds what actions consume.
+    Hlp,
 }
 
 impl HeuristicKind {
@@ -52,11 +59,19 @@ impl HeuristicKind {
     }
 }
 
+/// Whether `hlp` sees more than the goal in `task`: some linear expression
+/// that preconditions bound from below and actions consume (see
+/// `counting`).
+pub(crate) fn counting_sees_consumption(task: &Task) -> bool {
+    counting::OperatorCounting::new(task, true).sees_consumption()
+}
+
 /// A heuristic evaluator with its scratch space.
 pub struct Heuristic {
     kind: HeuristicKind,
     min_cost: f64,
     relaxation: Option<Relaxation>,
+    counting: Option<counting::OperatorCounting>,
 }
 
 impl Heuristic {
@@ -73,8 +88,14 @@ impl Heuristic {
         Heuristic {
             kind,
             min_cost: if min_cost.is_finite() { min_cost } else { 0.0 },
-            relaxation: (kind != HeuristicKind::Blind)
-                .then(|| Relaxation::new(task, kind, unit_costs)),
+            relaxation: match kind {
+                HeuristicKind::Blind => None,
+                HeuristicKind::Hlp => Some(Relaxation::new(task, HeuristicKind::Hmrp, unit_costs)),
+                _ => Some(Relaxation::new(task, kind, unit_costs)),
+            },
+            counting: (kind == HeuristicKind::Hlp)
+                .then(|| counting::OperatorCounting::new(task, unit_costs))
+                .filter(counting::OperatorCounting::sees_consumption),
         }
     }
 
@@ -97,7 +118,17 @@ impl Heuristic {
                     self.min_cost
                 })
             }
-            Some(relaxation) => relaxation.evaluate(state, helpful),
+            Some(relaxation) => {
+                let relaxed = relaxation.evaluate(state, helpful)?;
+                let Some(counting) = &self.counting else {
+                    return Some(relaxed);
+                };
+                Some(match counting.evaluate(state) {
+                    Some(Ok(optimum)) => optimum,
+                    Some(Err(())) => counting::INFEASIBLE_PENALTY + relaxed,
+                    None => relaxed,
+                })
+            }
         }
     }
 

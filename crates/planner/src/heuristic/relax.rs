@@ -777,7 +777,7 @@ fn readers(conds: &[NumCond], n_fluents: usize) -> Vec<Vec<u32>> {
 /// The net change of a linear `condition` under `effects`, `None` when it
 /// is not linear in the state (an assign, a scale, a non-linear
 /// right-hand side).
-fn net_change(condition: &LinExpr, effects: &Effects) -> Option<LinExpr> {
+pub(super) fn net_change(condition: &LinExpr, effects: &Effects) -> Option<LinExpr> {
     let mut net = LinExpr::default();
     for effect in &effects.num {
         let Ok(pos) = condition

@@ -100,7 +100,7 @@ impl Evaluator {
             _ if !alternation => None,
             HeuristicKind::Hadd => Some(PairOrder::GoalFirst),
             HeuristicKind::Hmrp => Some(PairOrder::PlanFirst),
-            HeuristicKind::Blind | HeuristicKind::Hmax => None,
+            HeuristicKind::Blind | HeuristicKind::Hmax | HeuristicKind::Hlp => None,
         };
         Evaluator {
             heuristic: Heuristic::new(task, kind, unit_costs),

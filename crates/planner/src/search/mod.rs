@@ -16,7 +16,7 @@
 //! | [`Lazy`] | lazy (`lazy`) | heuristic, preferred list on or off, tie-breaking |
 //! | [`WeightedAStar`] | eager, reopening | `w`, heuristic, helpful mode, tie-breaking |
 //! | [`AStar`] | eager, reopening | heuristic, tie-breaking |
-//! | [`Portfolio`] | five of the above interleaved (`portfolio`) | tie-breaking |
+//! | [`Portfolio`] | five or six of the above interleaved (`portfolio`) | tie-breaking |
 //!
 //! Greedy search breaks ties on `h` by the lower `g`, the reopening
 //! engines ties on `f` by `h`, and all of them then by [`TieBreaking`].

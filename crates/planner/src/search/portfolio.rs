@@ -13,7 +13,12 @@
 //!    corners the relaxation does not see (consumption is relaxed away);
 //! 4. weighted A* (`w = 3`), `hadd`, helpful-action pruning: the `g` term
 //!    stops the greedy drift into long resource-wasting prefixes;
-//! 5. GBFS, `hadd`, no pruning, novelty list.
+//! 5. GBFS, `hadd`, no pruning, novelty list;
+//! 6. GBFS, `hlp` (operator counting), no pruning, on tasks where it sees
+//!    what actions consume: the relaxations count an action that earns a
+//!    resource as progress even when what it spends costs as much, and
+//!    their relaxed plans (hence their helpful actions) are built on that.
+//!    It takes its turns second, after the first configuration.
 //!
 //! A configuration's slice is proportional to its weight, so one that
 //! solves a task alone in time `t` solves it here in at most about
@@ -52,17 +57,14 @@ pub(crate) const HEAD_START: Duration = Duration::from_millis(1000);
 /// The weight of the weighted-A* phase.
 const WASTAR_WEIGHT: f64 = 3.0;
 
-/// Number of phases.
-const N_PHASES: usize = 5;
-
 struct Phase {
     engine: Engine,
     /// Relative share of the time.
     weight: u32,
 }
 
-/// The phases, in turn order.
-fn phases(tie_breaking: TieBreaking) -> [Phase; N_PHASES] {
+/// The phases, in turn order; the operator-counting one only `with_counting`.
+fn phases(tie_breaking: TieBreaking, with_counting: bool) -> Vec<Phase> {
     let greedy = |heuristic, helpful, novelty| {
         Engine::Greedy(Greedy {
             heuristic,
@@ -72,7 +74,7 @@ fn phases(tie_breaking: TieBreaking) -> [Phase; N_PHASES] {
             tie_breaking,
         })
     };
-    [
+    let mut phases = vec![
         Phase {
             engine: greedy(HeuristicKind::Hmrp, HelpfulMode::Prune, false),
             weight: 3,
@@ -98,7 +100,17 @@ fn phases(tie_breaking: TieBreaking) -> [Phase; N_PHASES] {
             engine: greedy(HeuristicKind::Hadd, HelpfulMode::Off, true),
             weight: 2,
         },
-    ]
+    ];
+    if with_counting {
+        phases.insert(
+            1,
+            Phase {
+                engine: greedy(HeuristicKind::Hlp, HelpfulMode::Off, false),
+                weight: 2,
+            },
+        );
+    }
+    phases
 }
 
 impl Portfolio {
@@ -109,7 +121,10 @@ impl Portfolio {
         limits: &Limits,
         statistics: &mut Statistics,
     ) -> SearchResult {
-        let phases = phases(self.tie_breaking);
+        let phases = phases(
+            self.tie_breaking,
+            crate::heuristic::counting_sees_consumption(task),
+        );
         let gate = Arc::new(Gate::default());
         let progress: Vec<Arc<Progress>> =
             phases.iter().map(|_| Arc::new(Progress::new())).collect();
@@ -147,17 +162,17 @@ impl Portfolio {
 /// Hands out turns until one search answers, all give up, or the run's
 /// own limits end it.
 fn schedule(
-    phases: &[Phase; N_PHASES],
+    phases: &[Phase],
     gate: &Gate,
     progress: &[Arc<Progress>],
     done: &mpsc::Receiver<(usize, SearchResult, Statistics)>,
     limits: &Limits,
     statistics: &mut Statistics,
 ) -> SearchResult {
-    let mut alive = [true; N_PHASES];
+    let mut alive = vec![true; phases.len()];
     let mut last_failure = Status::Timeout;
     let mut first_turn = true;
-    let mut boost = [0u32; N_PHASES];
+    let mut boost = vec![0u32; phases.len()];
     loop {
         for (idx, phase) in phases.iter().enumerate() {
             if !alive[idx] {

@@ -4,6 +4,7 @@
 mod benchmarks;
 mod constraints;
 mod corpus;
+mod counting;
 mod derived;
 mod disjunctive_goals;
 mod errors;

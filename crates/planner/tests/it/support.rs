@@ -13,11 +13,12 @@ pub fn parse(domain: &str, problem: &str) -> (ast::Domain, ast::Problem) {
     (domain.tree, problem.tree)
 }
 
-pub const HEURISTICS: [HeuristicKind; 4] = [
+pub const HEURISTICS: [HeuristicKind; 5] = [
     HeuristicKind::Blind,
     HeuristicKind::Hmax,
     HeuristicKind::Hadd,
     HeuristicKind::Hmrp,
+    HeuristicKind::Hlp,
 ];
 
 /// Every engine with its default options: the portfolio, and each of the
