@@ -25,6 +25,9 @@ use crate::heuristic::HeuristicKind;
 use crate::state::{apply, is_goal, ApplyScratch, State, StateId, StateRegistry};
 use crate::task::Task;
 
+/// Evaluations between two limit polls within an expansion.
+const EVALUATIONS_PER_POLL: u64 = 32;
+
 impl Greedy {
     pub(crate) fn search(
         &self,
@@ -285,6 +288,15 @@ impl<K: Key> Eager<K> {
                         return SearchResult::Plan(trace(&nodes, succ_id.0));
                     }
                     statistics.evaluated += 1;
+                    // One expansion can evaluate hundreds of successors,
+                    // which with an LP per state outlasts a portfolio
+                    // turn: polling here too keeps each search to its
+                    // share.
+                    if statistics.evaluated % EVALUATIONS_PER_POLL == 0 {
+                        if let Some(status) = limits.check(statistics.search_bytes) {
+                            return SearchResult::Stopped(status);
+                        }
+                    }
                     let values = self.evaluator.evaluate(
                         task,
                         &successor,
