@@ -120,6 +120,25 @@ impl OperatorCounting {
         self.has_invariants
     }
 
+    /// Whether every coefficient is a constant: then every plan from a
+    /// state satisfies the program, and its optimum is a lower bound on
+    /// the plan's cost (conditional effects counted as firing only make
+    /// it lower).
+    #[cfg(test)]
+    pub(crate) fn is_relaxation(&self) -> bool {
+        self.rows.iter().all(|row| {
+            row.entries
+                .iter()
+                .all(|(_, coefficient)| matches!(coefficient, Coefficient::Const(_)))
+        })
+    }
+
+    /// [`Self::sees_consumption`] without building the goal's rows.
+    pub(crate) fn would_see_consumption(task: &Task) -> bool {
+        !task.num_conds.is_empty()
+            && !invariant_rows(task, &updaters(task), &mut Columns::default()).is_empty()
+    }
+
     /// The optimum in `state`: `Some(Ok(cost))`, `Some(Err(()))` when the
     /// program is infeasible, `None` when the solver failed.
     pub(crate) fn evaluate(&self, state: &State) -> Option<Result<f64, ()>> {

@@ -63,7 +63,7 @@ impl HeuristicKind {
 /// that preconditions bound from below and actions consume (see
 /// `counting`).
 pub(crate) fn counting_sees_consumption(task: &Task) -> bool {
-    counting::OperatorCounting::new(task, true).sees_consumption()
+    counting::OperatorCounting::would_see_consumption(task)
 }
 
 /// A heuristic evaluator with its scratch space.

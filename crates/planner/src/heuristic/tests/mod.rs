@@ -2,6 +2,7 @@
 //! the corpus and the shared benchmarks. Unit tests, so the relaxation's
 //! internals stay private to the crate.
 
+mod counting;
 mod equality;
 #[path = "../../../tests/it/paths.rs"]
 #[allow(
