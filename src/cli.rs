@@ -23,6 +23,10 @@ pub enum Command {
         domain: PathBuf,
         /// Problem files checked against the domain.
         problems: Vec<PathBuf>,
+        /// `json`: the diagnostics on stdout as one JSON object (file,
+        /// line, column, code, message of each) instead of text on stderr.
+        #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+        format: ReportFormat,
     },
     /// Print files in canonical layout.
     Fmt {
@@ -101,6 +105,23 @@ pub struct ValidatePlanArgs {
     /// as simultaneous.
     #[arg(long, value_name = "SECONDS", default_value_t = 0.001, value_parser = parse_epsilon)]
     pub epsilon: f64,
+    /// Judge as PDDL 2.1 and unified-planning's validator do: an
+    /// `increase`, `decrease` or `scale-*` of a fluent with no value fails
+    /// the step. Without it, such an update starts from 0 (VAL's reading)
+    /// and the verdict names the fluents it happened to.
+    #[arg(long)]
+    pub strict: bool,
+    /// `json`: the verdict (and any input diagnostics) on stdout as one
+    /// JSON object.
+    #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+    pub format: ReportFormat,
+}
+
+/// How `check` and `validate` write what they found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ReportFormat {
+    Text,
+    Json,
 }
 
 /// `--tolerance`: a finite number >= 0 (0 means exact).

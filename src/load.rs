@@ -4,7 +4,27 @@ use std::path::Path;
 
 use pddl_parse::{ast, Diagnostic, FileId, SourceFile, SourceMap};
 
-use crate::cmd::CliError;
+use crate::cmd::{exit, CliError};
+
+/// The checker found errors in the input (they have been printed).
+#[derive(Clone, Copy, Debug)]
+pub struct InputRejected {
+    pub n_errors: usize,
+}
+
+impl InputRejected {
+    /// The error a command returns when it stops on rejected input:
+    /// `the input has N error(s); nothing <done>` with exit 1.
+    pub fn into_error(self, nothing_done: &str) -> CliError {
+        CliError::Message {
+            message: format!(
+                "the input has {} error(s) (see above; `pddl-refine check` reports the same); {nothing_done}",
+                self.n_errors
+            ),
+            code: exit::INPUT,
+        }
+    }
+}
 
 /// Reads a text file that is not PDDL (a plan, a JSON config). A file that
 /// is not UTF-8 is an input error located like a diagnostic:
@@ -25,7 +45,7 @@ pub fn read_text(path: &Path) -> Result<String, CliError> {
                 "{}:{line}:{column}: not UTF-8: byte 0x{byte:02x} at offset {offset}",
                 path.display(),
             ),
-            code: crate::cmd::exit::INPUT,
+            code: exit::INPUT,
         }
     })
 }
@@ -35,6 +55,9 @@ pub fn read_text(path: &Path) -> Result<String, CliError> {
 pub struct Loaded {
     pub sources: SourceMap,
     pub diagnostics: Vec<Diagnostic>,
+    /// Keep the diagnostics instead of printing them, for a command that
+    /// writes them as JSON.
+    pub hold: bool,
 }
 
 impl Loaded {
@@ -77,14 +100,54 @@ impl Loaded {
         Ok((file, parse.tree))
     }
 
+    /// Runs the checker over a domain and its problems, keeping its
+    /// diagnostics. Every command that reads PDDL calls this before it
+    /// uses the files, so its input verdict is `check`'s: the same errors
+    /// stop it (exit 1) and the same warnings are printed.
+    pub fn check(&mut self, domain: &ast::Domain, problems: &[&ast::Problem]) {
+        self.diagnostics
+            .extend(pddl_parse::check::check_all(domain, problems));
+    }
+
+    /// Reads, parses and checks a domain and one problem: the input of
+    /// `plan`, `validate`, `refine` and `attributes`. The diagnostics are
+    /// printed; any error is an [`InputRejected`].
+    pub fn checked_pair(
+        &mut self,
+        domain_path: &Path,
+        problem_path: &Path,
+    ) -> Result<Result<(ast::Domain, ast::Problem), InputRejected>, CliError> {
+        let (_, domain) = self.domain(domain_path)?;
+        let (_, problem) = self.problem(problem_path)?;
+        self.check(&domain, &[&problem]);
+        let rejected = self.rejection();
+        self.report();
+        Ok(match rejected {
+            Some(rejected) => Err(rejected),
+            None => Ok((domain, problem)),
+        })
+    }
+
+    /// [`InputRejected`] when an error has been found.
+    pub fn rejection(&self) -> Option<InputRejected> {
+        let n_errors = self.diagnostics.iter().filter(|it| it.is_error()).count();
+        (n_errors > 0).then_some(InputRejected { n_errors })
+    }
+
     /// Whether any error has been found.
     pub fn has_errors(&self) -> bool {
         self.diagnostics.iter().any(Diagnostic::is_error)
     }
 
-    /// Prints the diagnostics found so far to stderr and forgets them.
+    /// The diagnostics found so far, as `--format json` writes them.
+    pub fn diagnostics_json(&self) -> serde_json::Value {
+        crate::render::diagnostics_json(&self.diagnostics, &self.sources)
+    }
+
+    /// Prints the diagnostics found so far to stderr and forgets them
+    /// (unless they are held for JSON).
     pub fn report(&mut self) {
-        if !self.diagnostics.is_empty() {
+        if !self.hold && !self.diagnostics.is_empty() {
             eprint!(
                 "{}",
                 crate::render::diagnostics(&self.diagnostics, &self.sources)

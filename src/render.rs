@@ -46,3 +46,47 @@ pub fn error_line(message: &str) -> String {
         format!("error: {message}")
     }
 }
+
+/// Diagnostics as JSON for `--format json`: one object each with the
+/// severity, the code, the message, where the primary span starts and
+/// ends (file, 1-based line and column in characters), and the label,
+/// help and notes shown in text.
+pub fn diagnostics_json(diagnostics: &[Diagnostic], sources: &SourceMap) -> serde_json::Value {
+    let place = |span: pddl_parse::Span| match sources.get(span.file) {
+        Some(file) => {
+            let (line, column) = file.line_col(span.start);
+            let (end_line, end_column) = file.line_col(span.end);
+            serde_json::json!({
+                "file": file.name,
+                "line": line,
+                "column": column,
+                "end_line": end_line,
+                "end_column": end_column,
+            })
+        }
+        None => serde_json::Value::Null,
+    };
+    diagnostics
+        .iter()
+        .map(|it| {
+            let severity = match it.severity {
+                Severity::Error => "error",
+                Severity::Warning => "warning",
+            };
+            let mut value = serde_json::json!({
+                "severity": severity,
+                "code": it.code.as_str(),
+                "message": it.message,
+                "label": it.primary.text,
+                "help": it.help,
+                "notes": it.notes,
+            });
+            if let (Some(object), serde_json::Value::Object(at)) =
+                (value.as_object_mut(), place(it.primary.span))
+            {
+                object.extend(at);
+            }
+            value
+        })
+        .collect()
+}

@@ -29,13 +29,9 @@ pub struct Args {
 
 pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     let mut loaded = Loaded::default();
-    let (_, domain) = loaded.domain(&args.domain)?;
-    let (_, problem) = loaded.problem(&args.problem)?;
-    if loaded.has_errors() {
-        loaded.report();
+    let Ok((domain, problem)) = loaded.checked_pair(&args.domain, &args.problem)? else {
         return Ok(ExitCode::from(exit::INPUT));
-    }
-    loaded.report();
+    };
     let mut observed = ObservedFunctions(
         args.observed
             .iter()

@@ -107,16 +107,11 @@ fn import(store: &Path, file: &Path, domain: Option<&Path>) -> Result<(), CliErr
         Some(path) => {
             let mut loaded = Loaded::default();
             let (_, domain) = loaded.domain(path)?;
-            let has_errors = loaded.has_errors();
+            loaded.check(&domain, &[]);
+            let rejected = loaded.rejection();
             loaded.report();
-            if has_errors {
-                return Err(CliError::Message {
-                    message: format!(
-                        "{}: the domain has errors; nothing imported",
-                        path.display()
-                    ),
-                    code: exit::INPUT,
-                });
+            if let Some(rejected) = rejected {
+                return Err(rejected.into_error("nothing imported"));
             }
             Some((path, domain))
         }

@@ -33,6 +33,9 @@ pub mod exit {
     pub const MEMORY: u8 = 5;
     /// `plan`: the task uses a construct the planner cannot plan with.
     pub const UNSUPPORTED: u8 = 6;
+    /// `plan`: the plan found failed the validator's check, a bug in the
+    /// planner; no plan is printed.
+    pub const INTERNAL: u8 = 7;
 }
 
 /// A failure that is not a diagnostic.
@@ -92,7 +95,11 @@ impl std::fmt::Display for CliError {
 
 pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
-        Command::Check { domain, problems } => check::run(&domain, &problems),
+        Command::Check {
+            domain,
+            problems,
+            format,
+        } => check::run(&domain, &problems, format),
         Command::Fmt {
             files,
             check,

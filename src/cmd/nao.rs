@@ -144,8 +144,10 @@ pub(crate) fn simulated_kitchen(
         Some(path) => loaded.problem(path)?.1,
         None => experiment::kitchen::parse_problem_text(DEFAULT_PROBLEM).map_err(model_error)?,
     };
-    if loaded.has_errors() {
-        loaded.report();
+    loaded.check(&domain, &[&problem]);
+    let failed = loaded.has_errors();
+    loaded.report();
+    if failed {
         return Ok(None);
     }
     let world = KitchenWorld::from_problem(&domain, &problem)

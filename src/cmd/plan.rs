@@ -28,14 +28,13 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
         crate::fsutil::check_output_not_input(path, &[&args.domain, &args.problem])?;
     }
     let mut loaded = Loaded::default();
-    let (_, domain) = loaded.domain(&args.domain)?;
-    let (_, problem) = loaded.problem(&args.problem)?;
-    if loaded.has_errors() {
-        loaded.report();
-        print_stdout("; No plan found\n; reason: the input has errors\n\n")?;
-        return Ok(ExitCode::from(exit::INPUT));
-    }
-    loaded.report();
+    let (domain, problem) = match loaded.checked_pair(&args.domain, &args.problem)? {
+        Ok(pair) => pair,
+        Err(_) => {
+            print_stdout("; No plan found\n; reason: the input has errors\n\n")?;
+            return Ok(ExitCode::from(exit::INPUT));
+        }
+    };
     let outcome = planner::solve(&domain, &problem, &config);
     let stats = &outcome.statistics;
     if stats.grounded {
@@ -62,6 +61,13 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
     let elapsed = started.elapsed().as_secs_f64();
     let (reason, code) = match outcome.status {
         Status::Solved { plan, cost } => {
+            if let Err(rejection) = own_check(&domain, &problem, &plan, config.epsilon) {
+                eprintln!("{}", crate::render::error_line(&rejection));
+                print_stdout(&format!(
+                    "; No plan found\n; reason: internal error: {rejection}\n\n"
+                ))?;
+                return Ok(ExitCode::from(exit::INTERNAL));
+            }
             let text = match args.format {
                 FormatArg::Popf => plan.to_popf(elapsed),
                 FormatArg::Enhsp => plan.to_enhsp(),
@@ -98,6 +104,46 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
     };
     print_stdout(&format!("; No plan found\n; reason: {reason}\n\n"))?;
     Ok(ExitCode::from(code))
+}
+
+/// The planner's plan judged by the independent validator under the same
+/// semantics, before anything is printed: a plan our own `validate` would
+/// reject is a bug, reported as one instead of handed to a robot. A plan
+/// the validator cannot judge (a construct it does not evaluate) is
+/// printed with a warning saying so; one that relied on VAL's reading of
+/// an update of an unset fluent gets a note.
+fn own_check(
+    domain: &pddl_parse::Domain,
+    problem: &pddl_parse::Problem,
+    plan: &planner::Plan,
+    epsilon: f64,
+) -> Result<(), String> {
+    use planner::validate::{Outcome, World};
+    let report = World::new(domain, problem)
+        .with_epsilon(epsilon)
+        .validate(plan);
+    match report.outcome() {
+        Outcome::Valid { .. } => {
+            if let Some(note) = report.lenient_note() {
+                eprintln!("; note: the plan is {note}");
+            }
+            Ok(())
+        }
+        Outcome::BadTask(error) => {
+            eprintln!("; warning: the validator cannot check this plan: {error}");
+            Ok(())
+        }
+        Outcome::StepFailed {
+            failure: planner::validate::StepFailure::Unsupported { construct },
+            ..
+        } => {
+            eprintln!("; warning: the validator cannot check this plan: it does not evaluate {construct}");
+            Ok(())
+        }
+        _ => Err(format!(
+            "the plan found fails validation ({report}); it is not printed. This is a bug in the planner: please report it with the domain and problem"
+        )),
+    }
 }
 
 fn config_from_args(args: &PlanArgs) -> Result<Config, CliError> {

@@ -86,11 +86,12 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     let mut loaded = Loaded::default();
     let (domain_file, domain) = loaded.domain(&args.domain)?;
     let (problem_file, problem) = loaded.problem(&args.problem)?;
-    if loaded.has_errors() {
-        loaded.report();
-        return Err(message("the domain or problem has errors; nothing refined"));
-    }
+    loaded.check(&domain, &[&problem]);
+    let rejected = loaded.rejection();
     loaded.report();
+    if let Some(rejected) = rejected {
+        return Err(rejected.into_error("nothing refined"));
+    }
     let config = config(args)?;
     // Everything the engine records stays uncommitted until the refined
     // files are written; any error before that (the store is dropped)

@@ -288,6 +288,7 @@ fn adkra(args: &AdkraArgs) -> Result<ExitCode, CliError> {
             (problem, DEFAULT_PROBLEM.to_owned(), "p01.pddl".into())
         }
     };
+    loaded.check(&domain, &[&problem]);
     if loaded.has_errors() {
         loaded.report();
         return Ok(ExitCode::from(exit::INPUT));

@@ -263,6 +263,33 @@ pub fn parse_domain_text(text: &str) -> Result<Domain, String> {
     Ok(parse.tree)
 }
 
+/// Parses a domain and a problem a driver sent and checks them as
+/// `pddl-refine check` would: the node refuses what the CLI refuses.
+pub fn parse_checked_pair(
+    domain_text: &str,
+    problem_text: &str,
+) -> Result<(Domain, Problem), String> {
+    let domain = parse_domain_text(domain_text)?;
+    let problem = parse_problem_text(problem_text)?;
+    check_problem_against(&domain, &problem)?;
+    Ok((domain, problem))
+}
+
+/// The checker's errors for `domain` and `problem`, one per line, as
+/// `error[code]: message`; `Ok` when there are none.
+pub fn check_problem_against(domain: &Domain, problem: &Problem) -> Result<(), String> {
+    let errors: Vec<String> = pddl_parse::check::check_all(domain, &[problem])
+        .into_iter()
+        .filter(|it| it.is_error())
+        .map(|it| format!("error[{}]: {}", it.code, it.message))
+        .collect();
+    if errors.is_empty() {
+        Ok(())
+    } else {
+        Err(errors.join("\n"))
+    }
+}
+
 /// Parses a problem the experiment generated.
 pub fn parse_problem_text(text: &str) -> Result<Problem, String> {
     let parse = parse_problem(text, FileId(1));

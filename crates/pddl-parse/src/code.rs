@@ -146,7 +146,9 @@ codes! {
     DuplicateType => "duplicate-type",
     /// A type used but not declared in `:types`.
     UnknownType => "unknown-type",
-    /// A problem object declared twice.
+    /// A problem object declared twice; a warning when the second
+    /// declaration gives another type (the object then has both, as VAL
+    /// reads it). Constants follow the same rule.
     DuplicateObject => "duplicate-object",
     /// A domain constant declared twice.
     DuplicateConstant => "duplicate-constant",
@@ -194,6 +196,19 @@ codes! {
     UndeclaredInitFunction => "undeclared-init-function",
     /// Warning: a problem object with the name of a domain constant.
     ObjectRedeclaresConstant => "object-redeclares-constant",
+    /// A number literal beyond the largest finite 64-bit float (`1e400`).
+    NumberOutOfRange => "number-out-of-range",
+    /// An `:init` value that is not a finite number (`(/ 1 0)`).
+    UndefinedInitValue => "undefined-init-value",
+    /// Warning: a function read by an action or the goal that never has
+    /// a value (no `:init` entry, no effect assigns it).
+    NeverDefinedFunction => "never-defined-function",
+    /// Warning: a function updated by `increase`, `decrease` or
+    /// `scale-*` that `:init` never sets (VAL's reading starts it at 0).
+    UpdateOfUnsetFluent => "update-of-unset-fluent",
+    /// Warning: an object or constant named by a PDDL keyword (`number`,
+    /// `either`, `undefined`), which other tools may misread.
+    ReservedName => "reserved-name",
 
     // Raised by the binary.
     /// `plan`: the planner cannot ground the task (a construct outside

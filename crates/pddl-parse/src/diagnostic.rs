@@ -249,6 +249,71 @@ pub struct Plain;
 
 impl Palette for Plain {}
 
+/// The most characters of a source line a snippet shows: a minified file
+/// or a 400-digit literal would otherwise fill the terminal.
+const SNIPPET_WIDTH: usize = 160;
+
+/// Which characters of a long line a snippet shows: `first..last` (0-based
+/// characters), with `…` standing for what is cut on either side.
+struct SnippetWindow {
+    first: usize,
+    last: usize,
+    cut_before: bool,
+    cut_after: bool,
+}
+
+impl SnippetWindow {
+    /// The window over a line of `line_chars` characters that starts a
+    /// little before the 1-based `column`.
+    fn around(line_chars: usize, column: usize) -> SnippetWindow {
+        if line_chars <= SNIPPET_WIDTH {
+            return SnippetWindow {
+                first: 0,
+                last: line_chars,
+                cut_before: false,
+                cut_after: false,
+            };
+        }
+        let first = column
+            .saturating_sub(1)
+            .saturating_sub(SNIPPET_WIDTH / 5)
+            .min(line_chars - SNIPPET_WIDTH);
+        let last = first + SNIPPET_WIDTH;
+        SnippetWindow {
+            first,
+            last,
+            cut_before: first > 0,
+            cut_after: last < line_chars,
+        }
+    }
+
+    fn text(&self, line_text: &str) -> String {
+        let mut res = String::new();
+        if self.cut_before {
+            res.push('…');
+        }
+        res.extend(
+            line_text
+                .chars()
+                .skip(self.first)
+                .take(self.last - self.first),
+        );
+        if self.cut_after {
+            res.push('…');
+        }
+        res
+    }
+
+    /// The 1-based column and the width of the carets under
+    /// `column..end_column` within the window (at least one caret).
+    fn span(&self, column: usize, end_column: usize) -> (usize, usize) {
+        let shift = usize::from(self.cut_before);
+        let start = (column - 1).clamp(self.first, self.last) - self.first + shift;
+        let end = (end_column - 1).clamp(self.first, self.last) - self.first + shift;
+        (start + 1, end.saturating_sub(start).max(1))
+    }
+}
+
 /// Renders one diagnostic:
 ///
 /// ```text
@@ -295,13 +360,6 @@ pub fn render(diagnostic: &Diagnostic, sources: &SourceMap, palette: &dyn Palett
             file.name
         );
         let _ = writeln!(res, "{pad} {}", palette.accent("|"));
-        let _ = writeln!(
-            res,
-            "{} {} {}",
-            palette.accent(&line.to_string()),
-            palette.accent("|"),
-            line_text.replace('\t', " ")
-        );
         let line_chars = line_text.chars().count();
         let (end_line, end_column) = file.line_col(label.span.end);
         let end_column = if end_line == line {
@@ -309,9 +367,17 @@ pub fn render(diagnostic: &Diagnostic, sources: &SourceMap, palette: &dyn Palett
         } else {
             line_chars + 1
         };
-        let width = end_column.saturating_sub(column).max(1);
+        let window = SnippetWindow::around(line_chars, column);
+        let _ = writeln!(
+            res,
+            "{} {} {}",
+            palette.accent(&line.to_string()),
+            palette.accent("|"),
+            window.text(line_text).replace('\t', " ")
+        );
+        let (caret_column, width) = window.span(column, end_column);
         let carets: String = std::iter::repeat_n(caret, width).collect();
-        let mut under = format!("{}{}", " ".repeat(column - 1), carets);
+        let mut under = format!("{}{}", " ".repeat(caret_column - 1), carets);
         if !label.text.is_empty() {
             under.push(' ');
             under.push_str(&label.text);

@@ -19,10 +19,13 @@
 //! undefined (NaN in the ground task); every comparison of an undefined
 //! value is false, so an action that reads one in its condition or in the
 //! right-hand side of an effect is not applicable (PDDL 2.1). One reading
-//! is VAL's rather than PDDL 2.1's, in every mode: `increase`, `decrease`
-//! and `scale-*` of a fluent `:init` leaves unset start from 0. Public
-//! benchmarks rely on it (IPC-2023 sugar never sets `in-storage`), and
-//! planner and validator agree on it.
+//! is VAL's rather than PDDL 2.1's: `increase`, `decrease` and `scale-*`
+//! of a fluent `:init` leaves unset start from 0. Public benchmarks rely on
+//! it (IPC-2023 sugar never sets `in-storage`), and planner and validator
+//! agree on it; the checker warns where a domain does it
+//! (`update-of-unset-fluent`), the validator names every fluent a plan
+//! started so, and its strict mode judges as PDDL 2.1 and
+//! unified-planning do.
 
 /// Rounding forgiven, relative to the magnitude of the operands: about
 /// 4500 ulps, far above what a chain of a few thousand float operations

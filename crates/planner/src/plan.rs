@@ -7,9 +7,10 @@
 //! | format | step line | surrounding text |
 //! |---|---|---|
 //! | POPF | `0.000: (goto nao wp0 wp2)  [0.001]` | `; Plan found`, `; Time 0.00`, progress lines; only the block after the last `; Time` is read, as ROSPlan does |
-//! | ENHSP | `0.0: (goto nao wp0 wp2)` | log lines, `Found Plan:` header, `Plan-Length:12` summary |
+//! | ENHSP | `0.0: (goto nao wp0 wp2)`; temporal `0.000: (calibrate s i) [5.000]` | log lines, `Found Plan:` header, `Plan-Length:12` summary |
 //! | IPC (VAL) | `(goto nao wp0 wp2)` | `;` comments such as `; cost = 3 (unit cost)` |
 //! | Metric-FF | `step    0: GOTO NAO WP0 WP2`, then `1: ...` | the rest of FF's log |
+//! | JSON | `{"action":"goto","args":["nao","wp0","wp2"],"time":0,"duration":1}` in `"steps"` | what `plan --format json` writes; other members ignored |
 //!
 //! The writers ([`Plan::to_popf`], [`Plan::to_ipc`], [`Plan::to_enhsp`],
 //! [`Plan::to_json`]) print names in lower case, separated by single spaces,
@@ -51,6 +52,8 @@ pub(crate) enum PlanFormat {
     Ipc,
     /// Metric-FF's `step N: ACTION ARGS` listing.
     MetricFf,
+    /// What [`Plan::to_json`] writes: an object with a `steps` array.
+    Json,
 }
 
 /// Why a plan text could not be read. Lines and columns count from 1;
@@ -120,6 +123,7 @@ impl Plan {
         let lines: Vec<&str> = text.lines().collect();
         match format {
             PlanFormat::MetricFf => parse_metric_ff(&lines),
+            PlanFormat::Json => parse_json(text),
             PlanFormat::Popf => parse_paren_block(&lines, popf_block(&lines)),
             PlanFormat::Enhsp => parse_paren_block(&lines, enhsp_block(&lines)),
             PlanFormat::Ipc => parse_paren_block(
@@ -218,7 +222,21 @@ impl Plan {
     pub fn to_enhsp(&self) -> String {
         let mut res = String::from("Found Plan:\n");
         for (idx, step) in self.steps.iter().enumerate() {
-            let _ = writeln!(res, "{idx}.0: {}", step.to_pddl());
+            match (step.time, step.duration) {
+                // A temporal plan as ENHSP prints one: start and duration.
+                (Some(start), Some(duration)) => {
+                    let _ = writeln!(
+                        res,
+                        "{}: {} [{}]",
+                        time_text(start),
+                        step.to_pddl(),
+                        time_text(duration)
+                    );
+                }
+                _ => {
+                    let _ = writeln!(res, "{idx}.0: {}", step.to_pddl());
+                }
+            }
         }
         let _ = write!(res, "\nPlan-Length:{}\n", self.steps.len());
         res
@@ -291,6 +309,61 @@ fn time_text(value: f64) -> String {
     }
 }
 
+/// A plan as [`Plan::to_json`] writes it; members other than `steps`
+/// (a status, a cost) are not the plan and are ignored.
+#[derive(serde::Deserialize)]
+struct JsonPlanIn {
+    steps: Option<Vec<JsonStepIn>>,
+}
+
+#[derive(serde::Deserialize)]
+struct JsonStepIn {
+    action: String,
+    #[serde(default)]
+    args: Vec<String>,
+    time: Option<f64>,
+    duration: Option<f64>,
+}
+
+fn parse_json(text: &str) -> Result<Plan, PlanParseError> {
+    let plan: JsonPlanIn = serde_json::from_str(text).map_err(|err| PlanParseError {
+        line: err.line(),
+        column: err.column(),
+        message: format!("not a JSON plan: {err}"),
+    })?;
+    let Some(steps) = plan.steps else {
+        return Err(PlanParseError {
+            line: 1,
+            column: 1,
+            message: "the JSON holds no `steps`, expected a plan as `plan --format json` writes it"
+                .to_owned(),
+        });
+    };
+    let mut res = Plan::default();
+    for (idx, step) in steps.into_iter().enumerate() {
+        for (what, value) in [("time", step.time), ("duration", step.duration)] {
+            if value.is_some_and(|it| !(it.is_finite() && it >= 0.0)) {
+                return Err(PlanParseError {
+                    line: 1,
+                    column: 1,
+                    message: format!(
+                        "step {} has {what} {}, expected a finite number >= 0",
+                        idx + 1,
+                        value.unwrap_or_default()
+                    ),
+                });
+            }
+        }
+        res.steps.push(PlanStep {
+            action: step.action,
+            args: step.args,
+            time: step.time,
+            duration: step.duration,
+        });
+    }
+    Ok(res)
+}
+
 /// Guesses the format of a plan text from its markers and step lines.
 ///
 /// Metric-FF wins when a line looks like `N: NAME` without a parenthesis;
@@ -298,6 +371,10 @@ fn time_text(value: f64) -> String {
 /// `[duration]`; ENHSP when its log markers appear or steps carry times but
 /// no durations; otherwise IPC.
 pub(crate) fn detect_format(text: &str) -> PlanFormat {
+    // No other format starts with a brace.
+    if text.trim_start().starts_with('{') {
+        return PlanFormat::Json;
+    }
     let mut timed_without_duration = false;
     for line in text.lines() {
         let trimmed = line.trim();

@@ -1280,8 +1280,8 @@ impl Session<'_> {
         begin: BeginRequest,
     ) -> Result<Result<(), String>, Stopped> {
         let prepared = (|| {
-            let domain_tree = kitchen::parse_domain_text(&begin.domain)?;
-            let problem_tree = kitchen::parse_problem_text(&begin.problem)?;
+            let (domain_tree, problem_tree) =
+                kitchen::parse_checked_pair(&begin.domain, &begin.problem)?;
             let knowledge = KnowledgeFunctions::new(
                 begin.bound_functions.iter().cloned().collect(),
                 &domain_tree,
@@ -1355,7 +1355,9 @@ impl Session<'_> {
         let Some(knowledge) = &self.driven else {
             return Ok(Err("no `begin` yet".to_owned()));
         };
-        let episode = match kitchen::parse_problem_text(problem) {
+        let episode = match kitchen::parse_problem_text(problem).and_then(|episode| {
+            kitchen::check_problem_against(self.learner.domain(), &episode).map(|()| episode)
+        }) {
             Ok(it) => it,
             Err(err) => return Ok(Err(err)),
         };

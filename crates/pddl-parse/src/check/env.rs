@@ -192,11 +192,44 @@ pub(super) fn entities<'a>(
             features.note(Feature::Typing, type_span(ty));
         }
         let ty = types.resolve(entry.ty.as_ref(), out);
+        super::values::reserved_name(&entry.name, what, out);
         let entity = Entity {
             name: &entry.name,
-            ty,
+            ty: ty.clone(),
         };
         if let Err(first) = res.insert(&entry.name.text, entity) {
+            if first.ty != ty {
+                // IPC-2011's temporal machine shop gives an object two
+                // types this way; VAL and the model (`Typing`) read it as
+                // one object with both. The checker stops judging its
+                // arguments' types rather than pick one of the two.
+                let first_span = first.name.span;
+                out.push(
+                    Diagnostic::warning(
+                        if what == "object" {
+                            Code::DuplicateObject
+                        } else {
+                            Code::DuplicateConstant
+                        },
+                        entry.name.span,
+                        format!(
+                            "{what} `{}` is declared again with another type, expected each {what} declared once in `{section}`",
+                            entry.name.text
+                        ),
+                    )
+                    .with_label("declared again")
+                    .with_secondary(first_span, "first declared here")
+                    .with_note("it has the types of both declarations, as VAL reads it")
+                    .with_help(format!(
+                        "declare it once, with both types: ({section} {} - (either ...))",
+                        entry.name.text
+                    )),
+                );
+                if let Some(entity) = res.get_mut(&entry.name.text) {
+                    entity.ty = Ty::Any;
+                }
+                continue;
+            }
             out.push(
                 Diagnostic::error(
                     if what == "object" {

@@ -156,6 +156,17 @@ impl<'e> Walker<'e> {
                     diagnostic = diagnostic
                         .with_note(format!("an object with a similar name exists: `{near}`"));
                 }
+                // Where a number was meant: PDDL's numbers are finite
+                // decimals, and this spelling reads as a name.
+                if ["nan", "inf", "infinity", "-inf", "+inf"]
+                    .iter()
+                    .any(|it| name.is(it))
+                {
+                    diagnostic = diagnostic.with_note(format!(
+                        "`{}` is not a PDDL number: numbers are finite decimals such as `0`, `2.5` or `1e6`",
+                        name.text
+                    ));
+                }
                 diagnostic
             }
             None => {
@@ -376,8 +387,11 @@ impl<'e> Walker<'e> {
                 self.gd(body);
             }
             GdKind::Timed(_, body) => self.gd(body),
-            GdKind::Modal(_, _, bodies) => {
+            GdKind::Modal(_, numbers, bodies) => {
                 self.features.note(Feature::Constraints, gd.span);
+                for number in numbers {
+                    super::values::number(number, self.out);
+                }
                 for body in bodies {
                     self.gd(body);
                 }
@@ -408,7 +422,8 @@ impl<'e> Walker<'e> {
     /// A numeric expression.
     pub(super) fn num(&mut self, expr: &NumExpr) {
         match &expr.kind {
-            NumExprKind::Number(_) | NumExprKind::Duration(_) | NumExprKind::TotalTime(_) => {}
+            NumExprKind::Number(number) => super::values::number(number, self.out),
+            NumExprKind::Duration(_) | NumExprKind::TotalTime(_) => {}
             NumExprKind::Fluent(fluent) => self.fluent(fluent, false),
             NumExprKind::Op(_, operands) => {
                 for operand in operands {

@@ -47,6 +47,7 @@ mod requirements;
 #[cfg(test)]
 mod tests;
 mod types;
+mod values;
 
 use crate::ast::{Domain, Problem, SectionKind};
 use crate::diagnostic::Diagnostic;

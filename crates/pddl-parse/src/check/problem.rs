@@ -46,6 +46,7 @@ pub(super) fn check(env: &DomainEnv<'_>, problem: &Problem, out: &mut Vec<Diagno
         }
     }
     report_undeclared_init(undeclared, out);
+    super::values::definitions(domain, problem, out);
     let domain_section = domain.section(SectionKind::Requirements);
     let problem_section = problem.section(SectionKind::Requirements);
     // A domain without `:requirements` already got its one warning from
@@ -102,6 +103,7 @@ fn init_element<'p>(
         InitKind::Assign(fluent, value) => {
             if init_fluent(walker, fluent, undeclared) {
                 walker.num(value);
+                super::values::init_value(fluent, value, walker.out);
             }
         }
         InitKind::AssignObject(fluent, value) => {
@@ -110,7 +112,8 @@ fn init_element<'p>(
                 walker.object_value(fluent, &Term::Name(value.clone()));
             }
         }
-        InitKind::At(_, inner) => {
+        InitKind::At(time, inner) => {
+            super::values::number(time, walker.out);
             walker
                 .features
                 .note(Feature::TimedInitialLiterals, element.span);

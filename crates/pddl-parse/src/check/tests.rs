@@ -458,7 +458,10 @@ fn unknown_object_types_are_reported() {
 ";
     assert_eq!(
         check_problem_text(ROOMS, problem_text),
-        vec!["error unknown-type `robt`"]
+        vec![
+            "error unknown-type `robt`",
+            "warning update-of-unset-fluent `(battery ?r)`"
+        ]
     );
 }
 
@@ -477,7 +480,16 @@ fn check_all_is_the_domain_then_each_problem() {
     let res = check_all(&domain_tree, &[&first, &second]);
     assert_eq!(res, expected);
     let codes: Vec<Code> = res.iter().map(|it| it.code).collect();
-    assert_eq!(codes, vec![Code::UnknownObject, Code::DomainNameMismatch]);
+    // Neither problem sets `battery`, which `move` decreases.
+    assert_eq!(
+        codes,
+        vec![
+            Code::UnknownObject,
+            Code::UpdateOfUnsetFluent,
+            Code::DomainNameMismatch,
+            Code::UpdateOfUnsetFluent
+        ]
+    );
 }
 
 #[test]
@@ -672,5 +684,107 @@ fn identical_duplicate_types_and_dash_underscore_domain_names_only_warn() {
     assert_eq!(
         check_problem_text(domain_text, problem_text),
         vec!["warning domain-name-mismatch `Sailing-LN`"]
+    );
+}
+
+/// A domain whose actions read, assign and update functions, for the
+/// value checks.
+const METER: &str = "
+(define (domain meter)
+(:requirements :typing :numeric-fluents :action-costs)
+(:types box)
+(:predicates (done ?b - box))
+(:functions (weight ?b - box) (counter) (limit) (price ?b - box) (total-cost))
+(:action weigh :parameters (?b - box)
+ :precondition (< (weight ?b) (limit))
+ :effect (and (done ?b) (increase (counter) 1) (increase (total-cost) (price ?b)))))
+";
+
+#[test]
+fn literals_beyond_a_float_are_errors_quoted_by_a_prefix() {
+    let long = "9".repeat(400);
+    let problem_text = format!(
+        "(define (problem p) (:domain meter) (:objects a - box)
+(:init (= (weight a) 1e400) (= (limit) {long}) (= (counter) 0) (= (price a) 1e-400))
+(:goal (done a)))"
+    );
+    let res = check_problem(&domain(METER), &problem(&problem_text));
+    let messages: Vec<&str> = res
+        .iter()
+        .filter(|it| it.code == Code::NumberOutOfRange)
+        .map(|it| it.message.as_str())
+        .collect();
+    assert_eq!(
+        messages,
+        vec![
+            "number `1e400` is beyond the largest 64-bit float (about 1.8e308), expected a finite number",
+            "number `9999999999999999…` (400 characters) is beyond the largest 64-bit float (about 1.8e308), expected a finite number",
+        ]
+    );
+    // 1e-400 rounds to 0: no comparison a modeller writes tells them apart.
+    assert!(res.iter().all(|it| it.code == Code::NumberOutOfRange));
+}
+
+#[test]
+fn an_init_value_that_divides_by_zero_is_an_error() {
+    let problem_text = "(define (problem p) (:domain meter) (:objects a - box)
+(:init (= (weight a) (/ 1 0)) (= (limit) (* 1e200 1e200)) (= (counter) (/ 4 2)) (= (price a) 1))
+(:goal (done a)))";
+    assert_eq!(
+        check_problem_text(METER, problem_text),
+        vec![
+            "error undefined-init-value `(/ 1 0)`",
+            "error undefined-init-value `(* 1e200 1e200)`",
+        ]
+    );
+}
+
+#[test]
+fn a_function_read_but_never_set_and_one_updated_from_unset_are_warnings() {
+    // `limit` is read by the precondition and set nowhere; `counter` is
+    // increased and never set; `price` is set for no box either, but
+    // `total-cost` is exempt (IPC-2008 fixes it at 0).
+    let problem_text = "(define (problem p) (:domain meter) (:objects a - box)
+(:init (= (weight a) 1))
+(:goal (done a)))";
+    assert_eq!(
+        check_problem_text(METER, problem_text),
+        vec![
+            "warning never-defined-function `(limit)`",
+            "warning update-of-unset-fluent `(counter)`",
+            "warning never-defined-function `(price ?b)`",
+        ]
+    );
+    // Setting each for some arguments is enough.
+    let problem_text = "(define (problem p) (:domain meter) (:objects a b - box)
+(:init (= (weight a) 1) (= (limit) 3) (= (counter) 0) (= (price b) 2))
+(:goal (done a)))";
+    assert_eq!(
+        check_problem_text(METER, problem_text),
+        Vec::<String>::new()
+    );
+}
+
+#[test]
+fn objects_named_by_keywords_are_warned_and_nan_is_not_a_number() {
+    let problem_text = "(define (problem p) (:domain meter) (:objects number either - box)
+(:init (= (weight number) nan) (= (limit) 3) (= (counter) 0) (= (price either) 2))
+(:goal (done number)))";
+    let res = check_problem(&domain(METER), &problem(problem_text));
+    let codes: Vec<Code> = res.iter().map(|it| it.code).collect();
+    assert!(
+        codes.starts_with(&[Code::ReservedName, Code::ReservedName]),
+        "{codes:?}"
+    );
+    let nan = res
+        .iter()
+        .find(|it| it.code == Code::UnknownObject)
+        .expect("`nan` is no object");
+    assert!(
+        nan.notes
+            .iter()
+            .any(|it| it.contains("`nan` is not a PDDL number")),
+        "{:?}",
+        nan.notes
     );
 }

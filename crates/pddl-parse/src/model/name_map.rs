@@ -49,6 +49,12 @@ impl<V> NameMap<V> {
         Some(&self.entries[idx].value)
     }
 
+    /// The value for `name` in any case, to change.
+    pub(crate) fn get_mut(&mut self, name: &str) -> Option<&mut V> {
+        let idx = self.find(name, folded_hash(name))?;
+        Some(&mut self.entries[idx].value)
+    }
+
     /// Adds `name`, unless a name equal in any case is already there, in
     /// which case the earlier value is returned and nothing changes.
     pub(crate) fn insert(&mut self, name: &str, value: V) -> Result<(), &V> {

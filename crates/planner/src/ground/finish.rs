@@ -109,6 +109,15 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
         let Some(pre) = simplify(&op.pre) else {
             continue;
         };
+        let effects = fold_effects(&op.effects);
+        // An update by a value that is not a finite number (an undefined
+        // static fluent, a division by zero) makes the action inapplicable
+        // (PDDL 2.1, and `state::apply`). Dropped here, it never reaches
+        // the cost model, where it would read as an unknown or infinite
+        // cost and the plan would be one the validator rejects.
+        if effects.num.iter().any(|it| is_non_finite(&it.rhs)) {
+            continue;
+        }
         let cond = op
             .cond
             .iter()
@@ -121,7 +130,7 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
             raw: op,
             pre,
             cond,
-            effects: fold_effects(&op.effects),
+            effects,
         });
     }
     // Rules whose body can hold, simplified like preconditions.
@@ -176,6 +185,16 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
         }
     };
     for op in &simple_ops {
+        // A conditional update by a value that is not finite makes the
+        // action inapplicable where its condition holds: its target stays
+        // in the state so that `state::apply` sees the update and refuses.
+        for (_, effects) in &op.cond {
+            for effect in &effects.num {
+                if is_non_finite(&effect.rhs) {
+                    fluent_read[effect.target.0 as usize] = true;
+                }
+            }
+        }
         // The schedule reads durations in the state an action starts in.
         if let Some(duration) = &op.raw.duration {
             let mut read = Vec::new();
@@ -518,6 +537,11 @@ fn metric_costs(
             })
             .sum::<f64>();
     (CostModel::Metric, costs, offset)
+}
+
+/// Whether `expr` is a constant that is not a finite number.
+fn is_non_finite(expr: &Expr) -> bool {
+    constant(expr).is_some_and(|it| !it.is_finite())
 }
 
 fn constant(expr: &Expr) -> Option<f64> {

@@ -4,7 +4,7 @@
 //! then adds (so an atom both deleted and added ends true), then numeric
 //! updates.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 
 use pddl_parse::ast::{self, AssignOp, EffectKind};
@@ -67,6 +67,13 @@ pub enum StepFailure {
     },
     /// An effect reads or updates an undefined fluent.
     UndefinedInEffect {
+        /// The fluent.
+        fluent: GroundAtom,
+    },
+    /// Strict reading: an `increase`, `decrease` or `scale-*` of a fluent
+    /// with no value (PDDL 2.1 calls its result undefined; VAL starts it
+    /// from 0).
+    UpdateOfUnset {
         /// The fluent.
         fluent: GroundAtom,
     },
@@ -191,6 +198,10 @@ impl fmt::Display for StepFailure {
             StepFailure::ConflictingEffects { fluent } => write!(
                 f,
                 "effects write fluent `{fluent}` more than once in ways that do not commute"
+            ),
+            StepFailure::UpdateOfUnset { fluent } => write!(
+                f,
+                "effect updates `{fluent}`, which has no value (undefined in PDDL 2.1 and unified-planning; VAL would start it from 0)"
             ),
             StepFailure::NonFiniteValue { fluent } => {
                 write!(f, "effect makes fluent `{fluent}` infinite or NaN")
@@ -396,6 +407,17 @@ impl<'a> World<'a> {
 
     /// The successor of `state` under `step`.
     pub fn apply(&self, state: &State, step: &PlanStep) -> Result<State, StepFailure> {
+        self.apply_noting(state, step, &mut LenientStarts::default())
+    }
+
+    /// [`World::apply`], adding to `lenient` each fluent an update started
+    /// from 0 because it had no value (VAL's reading; see [`World::strict`]).
+    pub(super) fn apply_noting(
+        &self,
+        state: &State,
+        step: &PlanStep,
+        lenient: &mut LenientStarts,
+    ) -> Result<State, StepFailure> {
         let (action, bindings) = self.bind_step(step)?;
         if let Some(precondition) = &action.precondition {
             if !eval::truth(self, state, precondition, &bindings)?.is_true() {
@@ -407,7 +429,7 @@ impl<'a> World<'a> {
         if let Some(effect) = &action.effect {
             self.collect_effects(state, effect, &bindings, &mut record)?;
         }
-        let mut next = enact(state, record)?;
+        let mut next = self.enact(state, record, lenient)?;
         super::derived::close(self, &mut next)?;
         Ok(next)
     }
@@ -465,8 +487,37 @@ impl<'a> World<'a> {
     }
 }
 
+/// The fluents that an `increase`, `decrease` or `scale-*` found unset
+/// and started from 0, in the order of their names.
+pub(super) type LenientStarts = BTreeSet<GroundAtom>;
+
+impl World<'_> {
+    /// Applies deletes, then adds, then numeric updates. An update of a
+    /// fluent with no value starts from 0 and is noted in `lenient`, or,
+    /// when the world is [`World::strict`], fails the step as PDDL 2.1
+    /// says.
+    pub(super) fn enact(
+        &self,
+        pre_state: &State,
+        record: EffectRecord,
+        lenient: &mut LenientStarts,
+    ) -> Result<State, StepFailure> {
+        for (fluent, op, _) in &record.updates {
+            if *op != AssignOp::Assign && pre_state.value(fluent).is_none() {
+                if self.strict {
+                    return Err(StepFailure::UpdateOfUnset {
+                        fluent: fluent.clone(),
+                    });
+                }
+                lenient.insert(fluent.clone());
+            }
+        }
+        enact(pre_state, record)
+    }
+}
+
 /// Applies deletes, then adds, then numeric updates.
-pub(super) fn enact(pre_state: &State, record: EffectRecord) -> Result<State, StepFailure> {
+fn enact(pre_state: &State, record: EffectRecord) -> Result<State, StepFailure> {
     let mut res = pre_state.clone();
     for atom in &record.deletes {
         res.remove_atom(atom);

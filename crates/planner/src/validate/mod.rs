@@ -16,8 +16,13 @@
 //!   three-valued so that `(not (> (f) 0))` with `(f)` undefined is false
 //!   too (see [`holds`]);
 //! - division by zero, in a precondition or an effect, makes the step
-//!   inapplicable; an update of an undefined fluent too (VAL would start it
-//!   at 0), except that `(total-cost)` starts at 0 when `:init` omits it;
+//!   inapplicable; so does reading an undefined fluent. An `increase`,
+//!   `decrease` or `scale-*` of a fluent with no value starts it from 0,
+//!   as VAL and the planner read it, and the report names each such
+//!   fluent ([`ValidationReport::lenient_starts`]); a world built
+//!   [`World::with_strict`] fails the step instead, as PDDL 2.1 and
+//!   unified-planning do. `(total-cost)` starts at 0 when `:init` omits
+//!   it, in both readings (IPC-2008);
 //! - derived predicates (`:derived`) are recomputed in every state,
 //!   stratum by stratum (see `derived`);
 //! - writing one fluent twice in one step in ways that do not commute is an
@@ -224,9 +229,10 @@ impl<'a> World<'a> {
         // Only constraints read past states; without them none is kept.
         let mut trajectory = constraints::any(self).then(|| vec![state.clone()]);
         let order = plan.execution_order();
+        let mut lenient = apply::LenientStarts::default();
         for (n_applied, &step_idx) in order.iter().enumerate() {
             let step = &plan.steps[step_idx];
-            match self.apply(&state, step) {
+            match self.apply_noting(&state, step, &mut lenient) {
                 Ok(next) => {
                     if let Some(states) = &mut trajectory {
                         states.push(next.clone());
@@ -259,6 +265,7 @@ impl<'a> World<'a> {
         });
         let mut report = ValidationReport::new(outcome, n_steps);
         report.final_state = Some(state);
+        report.lenient_starts = lenient.into_iter().collect();
         report
     }
 }
@@ -305,6 +312,9 @@ pub struct ValidationReport {
     outcome: Outcome,
     n_steps_applied: usize,
     final_state: Option<State>,
+    /// Fluents an update found with no value and started from 0 (VAL's
+    /// reading, not PDDL 2.1's; empty in a strict world).
+    lenient_starts: Vec<GroundAtom>,
 }
 
 impl ValidationReport {
@@ -313,7 +323,33 @@ impl ValidationReport {
             outcome,
             n_steps_applied,
             final_state: None,
+            lenient_starts: Vec::new(),
         }
+    }
+
+    /// The fluents an `increase`, `decrease` or `scale-*` found with no
+    /// value and started from 0, as VAL reads it. PDDL 2.1 and
+    /// unified-planning call a plan that does this invalid; a world
+    /// built [`World::with_strict`] fails it instead.
+    pub fn lenient_starts(&self) -> &[GroundAtom] {
+        &self.lenient_starts
+    }
+
+    /// For a valid plan that relied on VAL's reading, the sentence that
+    /// says so (`None` otherwise).
+    pub fn lenient_note(&self) -> Option<String> {
+        if !self.is_valid() || self.lenient_starts.is_empty() {
+            return None;
+        }
+        let fluents: Vec<String> = self
+            .lenient_starts
+            .iter()
+            .map(|it| format!("`{it}`"))
+            .collect();
+        Some(format!(
+            "valid as VAL reads it: an update of {} started from 0 because `:init` gives no value; PDDL 2.1 and unified-planning call such a plan invalid (`validate --strict` judges as they do)",
+            fluents.join(", ")
+        ))
     }
 
     /// What was found.

@@ -48,7 +48,7 @@ use std::collections::BTreeSet;
 
 use pddl_parse::ast::{self, TimeSpec};
 
-use super::apply::{enact, EffectRecord, Operator, StepFailure};
+use super::apply::{EffectRecord, Operator, StepFailure};
 use super::durative::{self, Scope, TimedEffect, Timeline};
 use super::eval::{self, EvalError};
 use super::explain::{self, FailedCondition};
@@ -174,10 +174,11 @@ impl<'a> World<'a> {
         };
         let derived = DerivedReads::of(self);
         let mut active: BTreeSet<usize> = BTreeSet::new();
+        let mut lenient = super::apply::LenientStarts::default();
         let mut n_steps_done = 0;
         for set in happening_sets(&steps, self.epsilon) {
             let next = self
-                .happen(plan, &state, &set, &steps, &derived)
+                .happen(plan, &state, &set, &steps, &derived, &mut lenient)
                 .and_then(|next| {
                     for happening in &set.happenings {
                         match happening.kind {
@@ -206,6 +207,7 @@ impl<'a> World<'a> {
             .unwrap_or_else(|| self.valid(&state, n_steps, makespan));
         let mut report = ValidationReport::new(outcome, n_steps);
         report.final_state = Some(state);
+        report.lenient_starts = lenient.into_iter().collect();
         report
     }
 
@@ -257,6 +259,7 @@ impl<'a> World<'a> {
         set: &HappeningSet,
         steps: &[Scheduled<'_>],
         derived: &DerivedReads,
+        lenient: &mut super::apply::LenientStarts,
     ) -> Result<State, Stop> {
         let happenings = &set.happenings;
         // Effects are computed first: whether two happenings interfere
@@ -306,7 +309,9 @@ impl<'a> World<'a> {
             // Happenings that do not interfere write disjoint atoms and
             // fluents, or add to the same fluents: one after the other is
             // the same as all at once.
-            next = enact(&next, record).map_err(|failure| Stop::at(happening, failure))?;
+            next = self
+                .enact(&next, record, lenient)
+                .map_err(|failure| Stop::at(happening, failure))?;
         }
         if let Err(error) = super::derived::close(self, &mut next) {
             return Err(Stop::at(&happenings[0], error.into()));

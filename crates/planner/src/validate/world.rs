@@ -72,6 +72,9 @@ pub struct World<'a> {
     /// How far apart happenings of a temporal plan must be to count as
     /// separate (see `temporal`).
     pub(crate) epsilon: f64,
+    /// Whether an update of a fluent with no value fails the step (PDDL
+    /// 2.1, unified-planning) instead of starting it from 0 (VAL).
+    pub(crate) strict: bool,
 }
 
 impl<'a> World<'a> {
@@ -85,7 +88,23 @@ impl<'a> World<'a> {
             tolerance: Tolerance::Exact,
             axioms: Axioms::of(domain),
             epsilon: super::temporal::DEFAULT_EPSILON,
+            strict: false,
         }
+    }
+
+    /// The same world judging an `increase`, `decrease` or `scale-*` of a
+    /// fluent that has no value as PDDL 2.1 and unified-planning do: the
+    /// step fails. By default such an update starts from 0, as in VAL and
+    /// the planner, and the report names each fluent it happened to.
+    pub fn with_strict(mut self, strict: bool) -> World<'a> {
+        self.strict = strict;
+        self
+    }
+
+    /// Whether updates of fluents with no value fail (see
+    /// [`World::with_strict`]).
+    pub fn strict(&self) -> bool {
+        self.strict
     }
 
     /// The same world judging comparisons by `tolerance` (VAL's slack, for
