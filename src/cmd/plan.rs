@@ -61,7 +61,12 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
     let elapsed = started.elapsed().as_secs_f64();
     let (reason, code) = match outcome.status {
         Status::Solved { plan, cost } => {
-            if let Err(rejection) = own_check(&domain, &problem, &plan, config.epsilon) {
+            // What is left of `--timeout`, so the check keeps the limit a
+            // stack gave the planner.
+            let budget = config
+                .timeout
+                .map(|limit| limit.saturating_sub(started.elapsed()).max(MIN_CHECK_TIME));
+            if let Err(rejection) = own_check(&domain, &problem, &plan, config.epsilon, budget) {
                 eprintln!("{}", crate::render::error_line(&rejection));
                 print_stdout(&format!(
                     "; No plan found\n; reason: internal error: {rejection}\n\n"
@@ -106,22 +111,44 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
     Ok(ExitCode::from(code))
 }
 
+/// The least time the validator gets to check a plan found just before
+/// the time limit.
+const MIN_CHECK_TIME: Duration = Duration::from_millis(500);
+
 /// The planner's plan judged by the independent validator under the same
 /// semantics, before anything is printed: a plan our own `validate` would
 /// reject is a bug, reported as one instead of handed to a robot. A plan
-/// the validator cannot judge (a construct it does not evaluate) is
-/// printed with a warning saying so; one that relied on VAL's reading of
-/// an update of an unset fluent gets a note.
+/// the validator cannot judge (a construct it does not evaluate), or not
+/// within `budget`, is printed with a warning saying so; one that relied on
+/// VAL's reading of an update of an unset fluent gets a note.
+///
+/// The validator evaluates the lifted task (heavy derived predicates take
+/// it seconds where the search took milliseconds), so it runs on its own
+/// thread and is abandoned, not waited for, when the budget runs out.
 fn own_check(
     domain: &pddl_parse::Domain,
     problem: &pddl_parse::Problem,
     plan: &planner::Plan,
     epsilon: f64,
+    budget: Option<Duration>,
 ) -> Result<(), String> {
-    use planner::validate::{Outcome, World};
-    let report = World::new(domain, problem)
-        .with_epsilon(epsilon)
-        .validate(plan);
+    use planner::validate::{Outcome, StepFailure, World};
+    let (domain, problem, plan) = (domain.clone(), problem.clone(), plan.clone());
+    let (sender, receiver) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let report = World::new(&domain, &problem)
+            .with_epsilon(epsilon)
+            .validate(&plan);
+        let _ = sender.send(report);
+    });
+    let report = match budget {
+        Some(budget) => receiver.recv_timeout(budget).ok(),
+        None => receiver.recv().ok(),
+    };
+    let Some(report) = report else {
+        eprintln!("; warning: the validator did not finish checking the plan within the time limit; it is printed unchecked");
+        return Ok(());
+    };
     match report.outcome() {
         Outcome::Valid { .. } => {
             if let Some(note) = report.lenient_note() {
@@ -134,10 +161,12 @@ fn own_check(
             Ok(())
         }
         Outcome::StepFailed {
-            failure: planner::validate::StepFailure::Unsupported { construct },
+            failure: StepFailure::Unsupported { construct },
             ..
         } => {
-            eprintln!("; warning: the validator cannot check this plan: it does not evaluate {construct}");
+            eprintln!(
+                "; warning: the validator cannot check this plan: it does not evaluate {construct}"
+            );
             Ok(())
         }
         _ => Err(format!(

@@ -12,6 +12,7 @@ mod plan;
 mod serve;
 mod store;
 mod validate_plan;
+mod verdict;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -234,11 +234,13 @@ fn assigning_a_fluent_twice_is_an_input_error() {
     assert_eq!(res.code, 1, "{}", res.stderr);
     assert!(
         res.stderr
-            .contains("action `inc` assigns `(x)` more than once"),
+            .contains("error[conflicting-effects]: action `inc` writes `(x)` twice"),
         "{}",
         res.stderr
     );
-    assert!(res.stderr.contains("domain.pddl:4:3"), "{}", res.stderr);
+    assert!(res.stderr.contains("domain.pddl:5:34"), "{}", res.stderr);
+    let check = run(&["check", domain.to_str().unwrap(), problem.to_str().unwrap()]);
+    assert_eq!(check.code, 1, "{}", check.stderr);
 }
 
 /// `flags -> exit code, then the last stderr line` for each flag set, on

@@ -196,6 +196,11 @@ codes! {
     UndeclaredInitFunction => "undeclared-init-function",
     /// Warning: a problem object with the name of a domain constant.
     ObjectRedeclaresConstant => "object-redeclares-constant",
+    /// One action writing one fluent twice, an `assign` among the writes,
+    /// with identical arguments in one happening.
+    ConflictingEffects => "conflicting-effects",
+    /// A problem without a `:goal` section.
+    MissingGoal => "missing-goal",
     /// A number literal beyond the largest finite 64-bit float (`1e400`).
     NumberOutOfRange => "number-out-of-range",
     /// An `:init` value that is not a finite number (`(/ 1 0)`).

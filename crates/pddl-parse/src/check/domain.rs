@@ -25,6 +25,8 @@ pub(super) fn check_structures<'e>(domain: &'e Domain, walker: &mut Walker<'e>) 
                 }
                 if let Some(effect) = &action.effect {
                     walker.effect(effect);
+                    let owner = format!("{keyword} `{}`", action.name.text);
+                    super::effects::conflicting_writes(&owner, effect, walker.out);
                 }
             }
             Structure::Durative(action) => {
@@ -39,6 +41,8 @@ pub(super) fn check_structures<'e>(domain: &'e Domain, walker: &mut Walker<'e>) 
                 }
                 if let Some(effect) = &action.effect {
                     walker.effect(effect);
+                    let owner = format!("durative action `{}`", action.name.text);
+                    super::effects::conflicting_writes(&owner, effect, walker.out);
                 }
             }
             Structure::Derived(derived) => {

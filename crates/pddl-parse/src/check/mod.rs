@@ -39,6 +39,7 @@
 //! index between problems), so checking is linear in the size of the input.
 
 mod domain;
+mod effects;
 mod env;
 mod formula;
 pub(crate) mod names;

@@ -31,9 +31,25 @@ pub(super) fn check(env: &DomainEnv<'_>, problem: &Problem, out: &mut Vec<Diagno
         for element in &problem.init {
             init_element(&mut walker, element, &mut undeclared);
         }
-        if let Some(goal) = &problem.goal {
-            walker.enter("the goal".to_owned(), false);
-            walker.gd(goal);
+        match &problem.goal {
+            Some(goal) => {
+                walker.enter("the goal".to_owned(), false);
+                walker.gd(goal);
+            }
+            // A problem is its goal: nothing plans or validates without one.
+            None if !problem.name.text.is_empty() => walker.out.push(
+                Diagnostic::error(
+                    Code::MissingGoal,
+                    problem.name.span,
+                    format!(
+                        "problem `{}` has no `:goal`, expected a `(:goal ...)` section",
+                        problem.name.text
+                    ),
+                )
+                .with_label("no goal")
+                .with_help("add one: (:goal (and ...))"),
+            ),
+            None => {}
         }
         if let Some(constraints) = &problem.constraints {
             walker.features.note(Feature::Constraints, constraints.span);

@@ -466,14 +466,13 @@ impl Grounder<'_> {
             }
         }
         let args: Vec<u32> = self.binding[..action.params.len()].to_vec();
-        check_double_assignment(&effects).map_err(|fluent| {
-            let key = &self.fluents[fluent as usize];
-            GroundError::DoubleAssignment {
-                action: action.name.clone(),
-                fluent: self.fluent_name(key),
-                span: action.span,
-            }
-        })?;
+        // Writes of one fluent that do not commute fail every step of this
+        // instance, as the validator (and VAL) judge it: the instance is
+        // inapplicable. Where the writes are spelled alike every instance
+        // collides, and the checker has refused the domain already.
+        if writes_conflict(&effects) {
+            return Ok(());
+        }
         let mut cond = Vec::new();
         for (condition, cond_effects) in conditional {
             let condition = self.normal_form(&condition);
@@ -692,16 +691,6 @@ impl Grounder<'_> {
                 }
             }
         }
-    }
-
-    fn fluent_name(&self, key: &[u32]) -> String {
-        let mut name = format!("({}", self.lifted.funcs[key[0] as usize].name);
-        for arg in &key[1..] {
-            name.push(' ');
-            name.push_str(&self.lifted.objects[*arg as usize]);
-        }
-        name.push(')');
-        name
     }
 
     fn effects(
@@ -1032,17 +1021,19 @@ fn plan_steps(
     steps
 }
 
-fn check_double_assignment(effects: &Effects) -> Result<(), u32> {
-    for (idx, effect) in effects.num.iter().enumerate() {
-        for other in &effects.num[..idx] {
-            if other.target == effect.target
-                && (effect.op == AssignOp::Assign || other.op == AssignOp::Assign)
-            {
-                return Err(effect.target.0);
-            }
-        }
-    }
-    Ok(())
+/// Whether two of the numeric effects write one fluent in ways that do not
+/// commute: an `assign` and any other write, or an additive update and a
+/// scaling (the validator's `combine` rule).
+fn writes_conflict(effects: &Effects) -> bool {
+    let additive = |op: AssignOp| matches!(op, AssignOp::Increase | AssignOp::Decrease);
+    let scaling = |op: AssignOp| matches!(op, AssignOp::ScaleUp | AssignOp::ScaleDown);
+    effects.num.iter().enumerate().any(|(idx, effect)| {
+        effects.num[..idx].iter().any(|other| {
+            other.target == effect.target
+                && !(additive(effect.op) && additive(other.op)
+                    || scaling(effect.op) && scaling(other.op))
+        })
+    })
 }
 
 /// `cond` in the state after `start`: facts it sets are constants; `None`

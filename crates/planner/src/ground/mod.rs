@@ -66,16 +66,6 @@ pub enum GroundError {
         /// Where it was.
         span: Span,
     },
-    /// One action assigns a fluent twice (or assigns and updates it).
-    #[error("action `{action}` assigns `{fluent}` more than once")]
-    DoubleAssignment {
-        /// The ground action, `(name args)`.
-        action: String,
-        /// The fluent, `(f args)`.
-        fluent: String,
-        /// The action's span.
-        span: Span,
-    },
     /// The problem has no `:goal`.
     #[error("the problem has no :goal")]
     MissingGoal {
@@ -100,7 +90,6 @@ impl GroundError {
             GroundError::Unsupported { span, .. }
             | GroundError::Undefined { span, .. }
             | GroundError::Arity { span, .. }
-            | GroundError::DoubleAssignment { span, .. }
             | GroundError::MissingGoal { span }
             | GroundError::UndefinedInit { span, .. } => *span,
         }

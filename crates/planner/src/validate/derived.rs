@@ -73,8 +73,13 @@ pub(crate) fn close(world: &World<'_>, state: &mut State) -> Result<(), EvalErro
         state.remove_atom(atom);
     }
     for layer in &axioms.layers {
+        // Within a stratum rules read each other's heads only positively,
+        // so the fixpoint is monotone and an atom may be added the moment
+        // it is derived: later rules of the same round already see it,
+        // which takes a chain of n derivations in far fewer than n rounds
+        // (PSR's `updated` and `fed` chains took seconds per state).
         loop {
-            let mut derived = Vec::new();
+            let mut changed = false;
             for rule in layer {
                 let candidates = super::witness::candidates(
                     world,
@@ -94,15 +99,13 @@ pub(crate) fn close(world: &World<'_>, state: &mut State) -> Result<(), EvalErro
                     if !state.contains(&head)
                         && eval::truth(world, state, &rule.body, &bindings)?.is_true()
                     {
-                        derived.push(head);
+                        state.insert_atom(head);
+                        changed = true;
                     }
                 }
             }
-            if derived.is_empty() {
+            if !changed {
                 break;
-            }
-            for atom in derived {
-                state.insert_atom(atom);
             }
         }
     }

@@ -22,17 +22,36 @@ fn continuous_effects_of_durative_actions_are_unsupported() {
 }
 
 #[test]
-fn assigning_twice_is_an_input_error() {
+fn an_instance_whose_writes_conflict_is_inapplicable() {
+    // `(f ?a)` and `(f ?b)` meet only where both name one object: that
+    // instance fails in every state (as the validator judges the step),
+    // the others apply.
     let domain = r#"
 (define (domain d) (:requirements :numeric-fluents)
-  (:functions (x))
-  (:action a :parameters () :effect (and (assign (x) 1) (assign (x) 2))))"#;
-    let problem = "(define (problem q) (:domain d) (:init (= (x) 0)) (:goal (> (x) 0)))";
+  (:functions (f ?o))
+  (:predicates (done))
+  (:action a :parameters (?a ?b) :effect (and (done) (assign (f ?a) 1) (assign (f ?b) 2))))"#;
+    let problem = "(define (problem q) (:domain d) (:objects x y) (:init (= (f x) 0) (= (f y) 0)) (:goal (done)))";
     let (domain, problem) = parse(domain, problem);
-    assert!(matches!(
-        ground(&domain, &problem),
-        Err(GroundError::DoubleAssignment { .. })
-    ));
+    let task = ground(&domain, &problem).expect("grounds");
+    let mut names: Vec<String> = task
+        .ops
+        .iter()
+        .map(|op| {
+            let args: Vec<&str> = op
+                .args
+                .iter()
+                .map(|it| task.object_names[*it as usize].as_str())
+                .collect();
+            format!(
+                "({} {})",
+                task.action_names[op.action as usize],
+                args.join(" ")
+            )
+        })
+        .collect();
+    names.sort();
+    assert_eq!(names, vec!["(a x y)", "(a y x)"]);
 }
 
 #[test]
