@@ -22,11 +22,10 @@ pub struct Instance {
 }
 
 /// Every problem `<dir>/<domain>/*.pddl` with its domain, sorted by domain
-/// then problem; `set` names the set in each instance. A problem's domain is
-/// `domain-<problem file name>` beside it when that exists (classical IPC
-/// folders where each problem has its own), else `domain.pddl` beside it;
-/// files whose name starts with `domain` are never problems, and a problem
-/// with neither domain file is skipped. `domains` (lower case names)
+/// then problem; `set` names the set in each instance. The pairing rule is
+/// `pddl_fuzz::seeds::pairs_in_folder`'s (the fuzzer mutates the same
+/// pairs): a problem's domain is `domain-<problem file name>` beside it
+/// when that exists, else `domain.pddl` beside it. `domains` (lower case names)
 /// restricts the domains; `max_problems` keeps the first N problems of each.
 pub fn discover(
     set: &str,
@@ -48,24 +47,9 @@ pub fn discover(
                 continue;
             }
         }
-        let shared_domain = domain_dir.join("domain.pddl");
-        let problems: Vec<(PathBuf, PathBuf)> = sorted_entries(&domain_dir)?
+        let problems: Vec<(PathBuf, PathBuf)> = pddl_fuzz::seeds::pairs_in_folder(&domain_dir)
+            .map_err(|err| TaskError::io("read folder", &domain_dir, err))?
             .into_iter()
-            .filter(|it| {
-                it.is_file()
-                    && it.extension().is_some_and(|ext| ext == "pddl")
-                    && !file_name(it).to_ascii_lowercase().starts_with("domain")
-            })
-            .filter_map(|problem_path| {
-                let own_domain = domain_dir.join(format!("domain-{}", file_name(&problem_path)));
-                if own_domain.is_file() {
-                    Some((own_domain, problem_path))
-                } else if shared_domain.is_file() {
-                    Some((shared_domain.clone(), problem_path))
-                } else {
-                    None
-                }
-            })
             .take(max_problems.unwrap_or(usize::MAX))
             .collect();
         for (domain_path, problem_path) in problems {

@@ -7,11 +7,14 @@
 //! - `cargo xtask bench parse`: `pddl-parse` against the `pddl` crate.
 //! - `cargo xtask bench experiment`: `pddl-refine experiment` over a range
 //!   of seeds, checked against the issue's targets.
+//! - `cargo xtask fuzz`: mutants of the benchmark files through every
+//!   command that reads PDDL, judged against `check`'s verdict.
 //!
 //! See `xtask/README.md` for the flags and the output files.
 
 mod bench_experiment;
 mod bench_planner;
+mod fuzz;
 mod instance;
 mod parse_bench;
 mod peers;
@@ -40,6 +43,16 @@ enum Command {
         #[command(subcommand)]
         which: Bench,
     },
+    /// Mutants of the shared benchmark files through `check`, `plan`,
+    /// `attributes` and `validate`: no panic, hang or exit outside the
+    /// README's table, one input verdict, every printed plan valid.
+    #[command(after_help = "Examples:\n  \
+        cargo xtask fuzz --mutants 20000\n  \
+        cargo xtask fuzz --mutants 300 --binary ../main/target/release/pddl-refine --out /tmp/fuzz-out\n  \
+        cargo xtask fuzz --seed 1 --only 137\n\n\
+        Each failing mutant is a folder (domain.pddl, problem.pddl, plan.txt, what.txt) under \
+        --out. See xtask/README.md.")]
+    Fuzz(fuzz::Args),
     /// Solves one instance in process and prints the plan in IPC format.
     /// The planner benchmark spawns this as the child for our planner when
     /// `pddl-refine plan` is not available.
@@ -93,6 +106,7 @@ fn main() -> ExitCode {
         Command::Bench {
             which: Bench::Experiment(args),
         } => bench_experiment::run(args),
+        Command::Fuzz(args) => fuzz::run(args),
         Command::SolveOne(args) => return solve_one::run(args),
     };
     match res {
