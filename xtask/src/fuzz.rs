@@ -24,6 +24,11 @@ pub struct Args {
     /// Judge only this mutant (repeatable), to reproduce a failure.
     #[arg(long, value_name = "INDEX")]
     only: Vec<u64>,
+    /// Judge the `domain.pddl` and `problem.pddl` of this folder instead of
+    /// mutants (repeatable): a repro folder after a fix, or
+    /// `../shared/input-defects/NN`.
+    #[arg(long, value_name = "DIR", conflicts_with = "only", num_args = 1..)]
+    judge: Vec<PathBuf>,
     /// The binary to judge; without it, `target/release/pddl-refine`,
     /// rebuilt first. `PDDL_REFINE_BIN` does the same as the flag.
     #[arg(long, value_name = "PATH")]
@@ -58,6 +63,10 @@ pub struct Args {
     /// Write every mutant to `--out`, not only the failing ones.
     #[arg(long)]
     keep_all: bool,
+    /// `plan --format` values, one per mutant in turn; `validate` must
+    /// read back what each writes.
+    #[arg(long, value_delimiter = ',', default_value = "popf,enhsp,ipc,json")]
+    plan_formats: Vec<String>,
     /// Wall-clock limit of every command, seconds; a command still running
     /// then is killed and counted as a hang.
     #[arg(long, default_value_t = 10.0)]
@@ -66,6 +75,26 @@ pub struct Args {
 
 /// Runs the campaign, prints the summary; an error when anything failed.
 pub fn run(args: Args) -> Result<(), TaskError> {
+    let explicit = args
+        .binary
+        .or_else(|| std::env::var_os("PDDL_REFINE_BIN").map(PathBuf::from));
+    let binary = crate::ours_binary(explicit)?;
+    if !binary.is_file() {
+        return Err(TaskError(format!(
+            "binary `{}` not found",
+            binary.display()
+        )));
+    }
+    let oracle = Oracle {
+        binary: binary.clone(),
+        plan_timeout: args.plan_timeout,
+        plan_memory_mb: args.plan_memory,
+        wall_limit: Duration::from_secs_f64(args.wall_limit),
+        plan_formats: args.plan_formats.clone(),
+    };
+    if !args.judge.is_empty() {
+        return judge_folders(&oracle, &args.judge);
+    }
     let benchmarks = match args.benchmarks {
         Some(dir) => dir,
         None => {
@@ -86,16 +115,6 @@ pub fn run(args: Args) -> Result<(), TaskError> {
             benchmarks.display()
         )));
     }
-    let explicit = args
-        .binary
-        .or_else(|| std::env::var_os("PDDL_REFINE_BIN").map(PathBuf::from));
-    let binary = crate::ours_binary(explicit)?;
-    if !binary.is_file() {
-        return Err(TaskError(format!(
-            "binary `{}` not found",
-            binary.display()
-        )));
-    }
     let indices: Vec<u64> = if args.only.is_empty() {
         (0..args.mutants).collect()
     } else {
@@ -104,19 +123,17 @@ pub fn run(args: Args) -> Result<(), TaskError> {
     let out = args
         .out
         .unwrap_or_else(|| crate::workspace_root().join("target/fuzz-out"));
-    clear_old_repros(&out)?;
+    // Reproducing one mutant keeps the other folders of its run.
+    if args.only.is_empty() {
+        clear_old_repros(&out)?;
+    }
     let work_dir = std::env::temp_dir().join(format!("xtask-fuzz-{}", std::process::id()));
     let campaign = Campaign {
         seeds,
         seed: args.seed,
         indices,
         jobs: args.jobs,
-        oracle: Oracle {
-            binary: binary.clone(),
-            plan_timeout: args.plan_timeout,
-            plan_memory_mb: args.plan_memory,
-            wall_limit: Duration::from_secs_f64(args.wall_limit),
-        },
+        oracle,
         work_dir: work_dir.clone(),
         out_dir: Some(out.clone()),
         keep_all: args.keep_all,
@@ -169,6 +186,32 @@ pub fn run(args: Args) -> Result<(), TaskError> {
         Err(TaskError(format!(
             "{failing} of {total} mutants failing; each is a folder under `{}`",
             out.display()
+        )))
+    }
+}
+
+/// `--judge`: each folder's verdict, one line per broken property.
+fn judge_folders(oracle: &Oracle, folders: &[PathBuf]) -> Result<(), TaskError> {
+    let work_dir = std::env::temp_dir().join(format!("xtask-fuzz-judge-{}", std::process::id()));
+    let mut failing = 0;
+    for folder in folders {
+        let judgement = pddl_fuzz::campaign::judge_folder(oracle, folder, &work_dir)
+            .map_err(|err| TaskError::io("judge", folder, err))?;
+        if judgement.failures.is_empty() {
+            println!("{}: ok", folder.display());
+        } else {
+            failing += 1;
+            for failure in &judgement.failures {
+                println!("{}: {}: {}", folder.display(), failure.kind, failure.detail);
+            }
+        }
+    }
+    if failing == 0 {
+        Ok(())
+    } else {
+        Err(TaskError(format!(
+            "{failing} of {} folders failing",
+            folders.len()
         )))
     }
 }

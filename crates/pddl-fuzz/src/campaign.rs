@@ -191,7 +191,7 @@ impl Campaign {
         std::fs::create_dir_all(&dir)?;
         std::fs::write(dir.join("domain.pddl"), &mutant.domain)?;
         std::fs::write(dir.join("problem.pddl"), &mutant.problem)?;
-        let judgement = self.oracle.judge(&dir)?;
+        let judgement = self.oracle.judge(&dir, index)?;
         let folder = match &self.out_dir {
             Some(out) if self.keep_all || !judgement.failures.is_empty() => {
                 let folder = out.join(format!("{index:06}"));
@@ -207,6 +207,30 @@ impl Campaign {
             folder,
         })
     }
+}
+
+/// Judges `folder/domain.pddl` and `folder/problem.pddl` (a repro folder
+/// of an earlier run, or `../shared/input-defects/NN`) once per plan
+/// format, in a copy under `work_dir` so the folder itself is left as it
+/// is; the failures of all the formats together.
+pub fn judge_folder(oracle: &Oracle, folder: &Path, work_dir: &Path) -> io::Result<Judgement> {
+    let mut res = Judgement::default();
+    for turn in 0..oracle.plan_formats.len().max(1) as u64 {
+        let _ = std::fs::remove_dir_all(work_dir);
+        std::fs::create_dir_all(work_dir)?;
+        for name in ["domain.pddl", "problem.pddl"] {
+            std::fs::copy(folder.join(name), work_dir.join(name))?;
+        }
+        let judgement = oracle.judge(work_dir, turn)?;
+        for failure in judgement.failures {
+            if !res.failures.contains(&failure) {
+                res.failures.push(failure);
+            }
+        }
+        res.runs.extend(judgement.runs);
+    }
+    let _ = std::fs::remove_dir_all(work_dir);
+    Ok(res)
 }
 
 fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
@@ -270,7 +294,10 @@ fn write_repro(
             let _ = writeln!(what, "--- {name}:");
             let lines: Vec<&str> = text.lines().collect();
             for line in lines.iter().take(40) {
-                let _ = writeln!(what, "{}", line.chars().take(300).collect::<String>());
+                // A NUL the mutant put in a file comes back in quoted
+                // source lines; spelled out, what.txt stays a text file.
+                let line: String = line.chars().take(300).collect();
+                let _ = writeln!(what, "{}", line.replace('\0', "\\0"));
             }
             if lines.len() > 40 {
                 let _ = writeln!(what, "... ({} more lines)", lines.len() - 40);

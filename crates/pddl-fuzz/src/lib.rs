@@ -24,6 +24,7 @@
 //!         plan_timeout: 2.0,
 //!         plan_memory_mb: 1024,
 //!         wall_limit: Duration::from_secs(10),
+//!         plan_formats: vec!["popf".into(), "ipc".into()],
 //!     },
 //!     work_dir: std::env::temp_dir().join("pddl-fuzz-work"),
 //!     out_dir: Some("fuzz-out".into()),

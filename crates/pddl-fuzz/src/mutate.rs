@@ -334,7 +334,13 @@ pub fn apply(kind: Kind, text: &[u8], rng: &mut Rng) -> Option<(Vec<u8>, String)
                 .copied()
                 .collect();
             let token = *pick(&numbers, rng)?;
-            let extreme = rng.pick(&EXTREME_NUMBERS);
+            let old = &text[token.start..token.end];
+            let others: Vec<&str> = EXTREME_NUMBERS
+                .iter()
+                .copied()
+                .filter(|it| it.as_bytes() != old)
+                .collect();
+            let extreme = rng.pick(&others);
             Some((
                 splice(text, token.start..token.end, extreme.as_bytes()),
                 format!(

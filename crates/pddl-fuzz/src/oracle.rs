@@ -32,6 +32,10 @@ pub struct Oracle {
     pub plan_memory_mb: u64,
     /// Wall-clock limit of every child; one killed there is a hang.
     pub wall_limit: Duration,
+    /// `plan --format` values, one per mutant in turn (empty: the
+    /// default format): `validate` must read back every format `plan`
+    /// writes.
+    pub plan_formats: Vec<String>,
 }
 
 /// How a child ended.
@@ -133,7 +137,9 @@ impl Failure {
             "crash" => Class::Crash,
             "hang" => Class::Hang,
             "exit outside the table" => Class::ExitOutsideTable,
-            "invalid plan" | "plan=0 without a plan file" => Class::InvalidPlan,
+            it if it.starts_with("invalid plan") || it == "plan=0 without a plan file" => {
+                Class::InvalidPlan
+            }
             _ => Class::Disagreement,
         }
     }
@@ -151,9 +157,9 @@ pub struct Judgement {
 impl Oracle {
     /// Runs every command on `domain.pddl` and `problem.pddl` in `dir`
     /// (relative names, so diagnostics of different commands name the same
-    /// files) and judges them. `plan.txt` and `empty-plan.txt` are written
-    /// there.
-    pub fn judge(&self, dir: &Path) -> std::io::Result<Judgement> {
+    /// files) and judges them; mutant `index` gets the plan format of its
+    /// turn. `plan.txt` and `empty-plan.txt` are written there.
+    pub fn judge(&self, dir: &Path, index: u64) -> std::io::Result<Judgement> {
         const D: &str = "domain.pddl";
         const P: &str = "problem.pddl";
         std::fs::write(dir.join("empty-plan.txt"), b"")?;
@@ -161,20 +167,23 @@ impl Oracle {
         let memory = self.plan_memory_mb.to_string();
         let mut judgement = Judgement::default();
         let check = self.run(dir, &["check", D, P])?;
-        let plan = self.run(
-            dir,
-            &[
-                "plan",
-                D,
-                P,
-                "--timeout",
-                &timeout,
-                "--memory-limit",
-                &memory,
-                "--plan-file",
-                "plan.txt",
-            ],
-        )?;
+        let mut plan_args = vec![
+            "plan",
+            D,
+            P,
+            "--timeout",
+            &timeout,
+            "--memory-limit",
+            &memory,
+            "--plan-file",
+            "plan.txt",
+        ];
+        let format = (!self.plan_formats.is_empty())
+            .then(|| self.plan_formats[(index % self.plan_formats.len() as u64) as usize].as_str());
+        if let Some(format) = format {
+            plan_args.extend(["--format", format]);
+        }
+        let plan = self.run(dir, &plan_args)?;
         let attributes = self.run(dir, &["attributes", D, P])?;
         let validate_empty = self.run(dir, &["validate", D, P, "empty-plan.txt"])?;
         let planned = plan.code() == Some(0);
@@ -216,7 +225,10 @@ impl Oracle {
                         "plan exited 0 but wrote no plan.txt",
                     )),
                     Some(run) if run.code() != Some(0) => judgement.failures.push(Failure::new(
-                        "invalid plan",
+                        match format {
+                            Some(format) => format!("invalid plan (--format {format})"),
+                            None => "invalid plan".to_string(),
+                        },
                         format!(
                             "validate of the printed plan: {}: {}",
                             run.end,
@@ -353,11 +365,7 @@ fn agreement(
         if code != 1 {
             return Some(Failure::new(
                 format!("check=1, {name}={code}"),
-                format!(
-                    "check: {}; {name}: {}",
-                    join(errors),
-                    first_lines(&format!("{}{}", other.stdout, other.stderr), 2)
-                ),
+                format!("check: {}; {name}: {}", join(errors), said(other)),
             ));
         }
         if &other_errors != errors {
@@ -390,10 +398,27 @@ fn agreement(
     if refused || !allowed.contains(&code) {
         return Some(Failure::new(
             format!("check=0, {name}={code}"),
-            format!("{name}: {}", first_lines(&other.stderr, 3)),
+            format!("{name}: {}", said(other)),
         ));
     }
     None
+}
+
+/// What a run said, shortly: the headers of its error diagnostics, else
+/// its first lines.
+fn said(run: &Run) -> String {
+    let headers: Vec<String> = run
+        .stderr
+        .lines()
+        .filter(|it| it.starts_with("error"))
+        .take(3)
+        .map(|it| it.chars().take(200).collect())
+        .collect();
+    if headers.is_empty() {
+        first_lines(&format!("{}{}", run.stdout, run.stderr), 2)
+    } else {
+        headers.join(" | ")
+    }
 }
 
 /// `error[code] file:line:col` per error diagnostic of a rendered stream.
@@ -426,12 +451,15 @@ pub fn error_keys(stderr: &str) -> BTreeSet<String> {
     res
 }
 
+/// The first few keys, then how many more: a truncated domain makes
+/// every name of the problem unknown.
 fn join<'a>(items: impl IntoIterator<Item = &'a String>) -> String {
+    const SHOWN: usize = 4;
     let items: Vec<&str> = items.into_iter().map(String::as_str).collect();
-    if items.is_empty() {
-        "(none)".to_string()
-    } else {
-        items.join(", ")
+    match items.len() {
+        0 => "(none)".to_string(),
+        n if n <= SHOWN => items.join(", "),
+        n => format!("{} and {} more", items[..SHOWN].join(", "), n - SHOWN),
     }
 }
 
