@@ -79,12 +79,10 @@ pub fn run(args: Args) -> Result<(), TaskError> {
         .binary
         .or_else(|| std::env::var_os("PDDL_REFINE_BIN").map(PathBuf::from));
     let binary = crate::ours_binary(explicit)?;
-    if !binary.is_file() {
-        return Err(TaskError(format!(
-            "binary `{}` not found",
-            binary.display()
-        )));
-    }
+    // Commands run inside each mutant's folder, so a relative path would
+    // name nothing there.
+    let binary = std::fs::canonicalize(&binary)
+        .map_err(|err| TaskError::io("find the binary", &binary, err))?;
     let oracle = Oracle {
         binary: binary.clone(),
         plan_timeout: args.plan_timeout,

@@ -91,7 +91,7 @@ impl<'a> Groups<'a> {
     fn draw(&self, rng: &mut Rng) -> &'a SeedPair {
         let set = rng.pick(&self.sets);
         let domain = rng.pick(set);
-        *rng.pick(domain)
+        domain[rng.below(domain.len())]
     }
 }
 

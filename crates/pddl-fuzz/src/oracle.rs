@@ -258,7 +258,12 @@ impl Oracle {
             .stdout(Stdio::piped())
             .stderr(Stdio::piped());
         let start = Instant::now();
-        let mut child = command.spawn()?;
+        let mut child = command.spawn().map_err(|err| {
+            std::io::Error::new(
+                err.kind(),
+                format!("cannot run `{}`: {err}", self.binary.display()),
+            )
+        })?;
         // Both pipes are drained while the child runs, so a chatty child
         // never blocks on a full pipe and looks hung.
         let drain = |stream: Option<Box<dyn Read + Send>>| {
