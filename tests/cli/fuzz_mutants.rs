@@ -16,7 +16,7 @@ use crate::{root, scratch};
 
 /// Enough to draw every mutation kind several times from every set, and
 /// quick on 2 cores (plans stop at 1 s, the seed files are small).
-const MUTANTS: u64 = 120;
+const MUTANTS: u64 = 200;
 const SEED: u64 = 24;
 
 /// The campaign, run once for both tests (they read the same mutants),

@@ -373,14 +373,17 @@ impl Summary {
         row("check accepted (exit 0)", self.check_verdicts.0);
         row("check refused (exit 1)", self.check_verdicts.1);
         row("plans printed", self.planned);
-        row("panics", self.count(Class::Panic));
-        row("crashes (signal)", self.count(Class::Crash));
-        row("hangs", self.count(Class::Hang));
+        row("panics (runs)", self.count(Class::Panic));
+        row("crashes (signal; runs)", self.count(Class::Crash));
+        row("hangs (runs)", self.count(Class::Hang));
         row(
-            "exits outside the table",
+            "exits outside the table (runs)",
             self.count(Class::ExitOutsideTable),
         );
-        row("disagreements with check", self.count(Class::Disagreement));
+        row(
+            "disagreements with check (mutant x command)",
+            self.count(Class::Disagreement),
+        );
         for ((class, kind), count) in &self.kinds {
             if *class == Class::Disagreement {
                 row(&format!("- {kind}"), *count);
