@@ -18,6 +18,7 @@ use crate::{root, scratch};
 /// quick on 2 cores (plans stop at 1 s, the seed files are small).
 const MUTANTS: u64 = 200;
 const SEED: u64 = 24;
+const MAX_BYTES: u64 = 16 * 1024;
 
 /// The campaign, run once for both tests (they read the same mutants),
 /// or `None` (with a notice) without `../shared/benchmarks`.
@@ -30,7 +31,7 @@ fn campaign() -> Option<&'static (Summary, PathBuf)> {
                 eprintln!("notice: {} is absent; skipping", benchmarks.display());
                 return None;
             }
-            let seeds = seeds::discover(&benchmarks, &seeds::SETS, Some(16 * 1024))
+            let seeds = seeds::discover(&benchmarks, &seeds::SETS, Some(MAX_BYTES))
                 .expect("the benchmark folders are readable");
             let dir = scratch("fuzz-mutants");
             let out = dir.join("failing");
@@ -52,6 +53,10 @@ fn campaign() -> Option<&'static (Summary, PathBuf)> {
                 work_dir: dir.join("work"),
                 out_dir: Some(out.clone()),
                 keep_all: false,
+                again: format!(
+                    "cargo xtask fuzz --seed {SEED} --max-bytes {MAX_BYTES} --plan-timeout 1 \
+                     --binary target/debug/pddl-refine"
+                ),
             };
             let summary = campaign.run(&|_| {}).expect("the campaign runs");
             Some((summary, out))

@@ -11,6 +11,9 @@ use pddl_fuzz::seeds;
 
 use crate::TaskError;
 
+const DEFAULT_SETS: &str = "numeric,classical,temporal";
+const DEFAULT_FORMATS: &str = "popf,enhsp,ipc,json";
+
 /// Flags of `cargo xtask fuzz`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -48,7 +51,7 @@ pub struct Args {
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "numeric,classical,temporal"
+        default_value = DEFAULT_SETS
     )]
     sets: Vec<String>,
     /// Leave out seed pairs with a file larger than this many bytes.
@@ -65,7 +68,7 @@ pub struct Args {
     keep_all: bool,
     /// `plan --format` values, one per mutant in turn; `validate` must
     /// read back what each writes.
-    #[arg(long, value_delimiter = ',', default_value = "popf,enhsp,ipc,json")]
+    #[arg(long, value_delimiter = ',', default_value = DEFAULT_FORMATS)]
     plan_formats: Vec<String>,
     /// Wall-clock limit of every command, seconds; a command still running
     /// then is killed and counted as a hang.
@@ -93,6 +96,7 @@ pub fn run(args: Args) -> Result<(), TaskError> {
     if !args.judge.is_empty() {
         return judge_folders(&oracle, &args.judge);
     }
+    let benchmarks_given = args.benchmarks.is_some();
     let benchmarks = match args.benchmarks {
         Some(dir) => dir,
         None => {
@@ -126,6 +130,20 @@ pub fn run(args: Args) -> Result<(), TaskError> {
         clear_old_repros(&out)?;
     }
     let work_dir = std::env::temp_dir().join(format!("xtask-fuzz-{}", std::process::id()));
+    let mut again = format!("cargo xtask fuzz --seed {}", args.seed);
+    if benchmarks_given {
+        again.push_str(&format!(" --benchmarks {}", benchmarks.display()));
+    }
+    if args.sets.join(",") != DEFAULT_SETS {
+        again.push_str(&format!(" --sets {}", args.sets.join(",")));
+    }
+    if let Some(max) = args.max_bytes {
+        again.push_str(&format!(" --max-bytes {max}"));
+    }
+    if args.plan_formats.join(",") != DEFAULT_FORMATS {
+        again.push_str(&format!(" --plan-formats {}", args.plan_formats.join(",")));
+    }
+    again.push_str(&format!(" --binary {}", binary.display()));
     let campaign = Campaign {
         seeds,
         seed: args.seed,
@@ -135,6 +153,7 @@ pub fn run(args: Args) -> Result<(), TaskError> {
         work_dir: work_dir.clone(),
         out_dir: Some(out.clone()),
         keep_all: args.keep_all,
+        again,
     };
     eprintln!(
         "fuzz: {} mutants of {} seed pairs under {}, seed {}, binary {}, {} jobs",

@@ -34,6 +34,9 @@ pub struct Campaign {
     /// Write every mutant there, not only the failing ones (to see what
     /// the fuzzer makes and what the commands say to it).
     pub keep_all: bool,
+    /// The command line that makes the same mutants (`cargo xtask fuzz
+    /// --seed S ...`); each repro folder says it with its `--only I`.
+    pub again: String,
 }
 
 /// One mutant: which files it came from and what was done to them.
@@ -195,7 +198,7 @@ impl Campaign {
         let folder = match &self.out_dir {
             Some(out) if self.keep_all || !judgement.failures.is_empty() => {
                 let folder = out.join(format!("{index:06}"));
-                write_repro(&folder, &dir, &mutant, &judgement, self.seed)?;
+                write_repro(&folder, &dir, &mutant, &judgement, &self.again)?;
                 Some(folder)
             }
             _ => None,
@@ -246,7 +249,7 @@ fn write_repro(
     work: &Path,
     mutant: &Mutant,
     judgement: &Judgement,
-    seed: u64,
+    again: &str,
 ) -> io::Result<()> {
     let _ = std::fs::remove_dir_all(folder);
     std::fs::create_dir_all(folder)?;
@@ -258,7 +261,7 @@ fn write_repro(
     let mut what = String::new();
     let _ = writeln!(
         what,
-        "mutant {} of seed {seed} (again: cargo xtask fuzz --seed {seed} --only {})",
+        "mutant {} (again: {again} --only {})",
         mutant.index, mutant.index
     );
     let _ = writeln!(

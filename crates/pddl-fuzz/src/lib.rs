@@ -29,6 +29,7 @@
 //!     work_dir: std::env::temp_dir().join("pddl-fuzz-work"),
 //!     out_dir: Some("fuzz-out".into()),
 //!     keep_all: false,
+//!     again: "cargo xtask fuzz --seed 1".into(),
 //! };
 //! let summary = campaign.run(&|_| {})?;
 //! print!("{}", summary.render());
