@@ -83,12 +83,7 @@ pub fn discover(
 
 /// The entries of `dir`, sorted by name.
 pub fn sorted_entries(dir: &Path) -> Result<Vec<PathBuf>, TaskError> {
-    let reader = std::fs::read_dir(dir).map_err(|err| TaskError::io("read folder", dir, err))?;
-    let mut res: Vec<PathBuf> = reader
-        .filter_map(|it| it.ok().map(|entry| entry.path()))
-        .collect();
-    res.sort();
-    Ok(res)
+    pddl_fuzz::seeds::sorted_entries(dir).map_err(|err| TaskError::io("read folder", dir, err))
 }
 
 fn file_name(path: &Path) -> String {

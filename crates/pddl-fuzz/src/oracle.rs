@@ -248,6 +248,10 @@ impl Oracle {
         Ok(judgement)
     }
 
+    /// One child under the wall-clock limit. Not xtask's `run_limited`:
+    /// that one measures peak memory through `wait4` (unsafe, allowed in
+    /// xtask alone), which a verdict does not need, and this crate must
+    /// not depend on xtask; polling `try_wait` costs at most 20 ms a run.
     fn run(&self, dir: &Path, args: &[&str]) -> std::io::Result<Run> {
         let mut command = Command::new(&self.binary);
         command
