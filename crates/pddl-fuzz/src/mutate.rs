@@ -290,14 +290,15 @@ pub fn apply(kind: Kind, text: &[u8], rng: &mut Rng) -> Option<(Vec<u8>, String)
             ))
         }
         Kind::SwapSiblings => {
+            // One pass: a large problem file has tens of thousands of lists.
+            let mut children_of = vec![0usize; lists.len()];
+            for list in &lists {
+                if let Some(parent) = list.parent {
+                    children_of[parent] += 1;
+                }
+            }
             let parents: Vec<usize> = (0..lists.len())
-                .filter(|parent| {
-                    lists
-                        .iter()
-                        .filter(|it| it.parent == Some(*parent))
-                        .nth(1)
-                        .is_some()
-                })
+                .filter(|it| children_of[*it] >= 2)
                 .collect();
             let parent = *pick(&parents, rng)?;
             let children: Vec<&List> = lists
