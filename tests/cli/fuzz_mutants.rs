@@ -85,13 +85,7 @@ fn mutants_never_panic_hang_or_exit_outside_the_table() {
     }
 }
 
-// FIXME(issue 24, items 1 and 2): today `check` passes non-finite numbers
-// and `(/ 1 0)` in `:init` that `plan` refuses, and `plan` prints plans
-// (`cost inf`) that `validate` rejects. Remove the `ignore` when those
-// land; run it meanwhile with `cargo test --test cli fuzz_mutants --
-// --include-ignored`.
 #[test]
-#[ignore = "fails until issue 24 items 1-2 (one input verdict, no plan validate rejects) land"]
 fn mutants_get_one_input_verdict_and_only_valid_plans() {
     let Some((summary, out)) = campaign() else {
         return;
