@@ -238,7 +238,7 @@ fn assigning_a_fluent_twice_is_an_input_error() {
         "{}",
         res.stderr
     );
-    assert!(res.stderr.contains("domain.pddl:5:34"), "{}", res.stderr);
+    assert!(res.stderr.contains("domain.pddl:5:43"), "{}", res.stderr);
     let check = run(&["check", domain.to_str().unwrap(), problem.to_str().unwrap()]);
     assert_eq!(check.code, 1, "{}", check.stderr);
 }

@@ -148,7 +148,7 @@ fn a_typo_in_the_goal_is_an_input_error_never_proved_unsolvable() {
     assert!(plan.stdout.contains("; reason: the input has errors"));
     assert_eq!(
         errors(&plan.stderr),
-        vec!["unknown-predicate at problem.pddl:3:12"]
+        vec!["unknown-predicate at problem.pddl:3:14"]
     );
     assert_one_verdict(&dir);
 }
