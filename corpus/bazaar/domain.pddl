@@ -6,8 +6,9 @@
   (:requirements :typing :numeric-fluents)
   (:types market good)
   (:predicates (at ?m - market) (road ?from ?to - market))
-  (:functions (cash) (room) (carried ?g - good)
-              (price ?g - good ?m - market) (toll ?from ?to - market))
+  (:functions
+    (cash) (room) (carried ?g - good) (price ?g - good ?m - market) (toll
+      ?from ?to - market))
 
   (:action travel
     :parameters (?from ?to - market)
@@ -17,11 +18,15 @@
   (:action buy
     :parameters (?g - good ?m - market)
     :precondition (and (at ?m) (>= (room) 1) (>= (cash) (price ?g ?m)))
-    :effect (and (decrease (room) 1) (increase (carried ?g) 1)
-                 (decrease (cash) (price ?g ?m))))
+    :effect (and
+      (decrease (room) 1)
+      (increase (carried ?g) 1)
+      (decrease (cash) (price ?g ?m))))
 
   (:action sell
     :parameters (?g - good ?m - market)
     :precondition (and (at ?m) (>= (carried ?g) 1))
-    :effect (and (increase (room) 1) (decrease (carried ?g) 1)
-                 (increase (cash) (price ?g ?m)))))
+    :effect (and
+      (increase (room) 1)
+      (decrease (carried ?g) 1)
+      (increase (cash) (price ?g ?m)))))

@@ -9,12 +9,15 @@
 ; document at once (when + equality), elsewhere it must be filed later at the
 ; office. The office can be locked once every document is filed.
 (define (domain cond-quant)
-  (:requirements :typing :negative-preconditions :equality
-                 :universal-preconditions :existential-preconditions
-                 :conditional-effects :numeric-fluents)
-  (:types
-    location item - object
-    document pen - item)
+  (:requirements
+    :typing
+    :negative-preconditions
+    :equality
+    :universal-preconditions
+    :existential-preconditions
+    :conditional-effects
+    :numeric-fluents)
+  (:types location item - object document pen - item)
   (:constants office - location)
   (:predicates
     (case-at ?l - location)
@@ -23,20 +26,15 @@
     (signed ?d - document)
     (filed ?d - document)
     (locked))
-  (:functions
-    (load)
-    (capacity)
-    (weight ?x - item))
+  (:functions (load) (capacity) (weight ?x - item))
 
   (:action move
-    :parameters (?from - location ?to - location)
+    :parameters (?from ?to - location)
     :precondition (and (case-at ?from) (not (= ?from ?to)))
     :effect (and
       (not (case-at ?from))
       (case-at ?to)
-      (forall (?x - item)
-        (when (in ?x)
-          (and (at ?x ?to) (not (at ?x ?from)))))))
+      (forall (?x - item) (when (in ?x) (and (at ?x ?to) (not (at ?x ?from)))))))
 
   ; (either document pen) is the same set as item; the spelling is the point.
   (:action put-in
@@ -46,16 +44,12 @@
       (at ?x ?l)
       (not (in ?x))
       (<= (+ (load) (weight ?x)) (capacity)))
-    :effect (and
-      (in ?x)
-      (increase (load) (weight ?x))))
+    :effect (and (in ?x) (increase (load) (weight ?x))))
 
   (:action take-out
     :parameters (?x - item)
     :precondition (in ?x)
-    :effect (and
-      (not (in ?x))
-      (decrease (load) (weight ?x))))
+    :effect (and (not (in ?x)) (decrease (load) (weight ?x))))
 
   (:action sign
     :parameters (?d - document ?l - location)
@@ -64,9 +58,7 @@
       (not (in ?d))
       (not (signed ?d))
       (exists (?p - pen) (and (at ?p ?l) (not (in ?p)))))
-    :effect (and
-      (signed ?d)
-      (when (= ?l office) (filed ?d))))
+    :effect (and (signed ?d) (when (= ?l office) (filed ?d))))
 
   (:action file
     :parameters (?d - document)

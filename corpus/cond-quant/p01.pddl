@@ -9,10 +9,7 @@
 ;   lock-office = 6 (the pen route costs 7).
 (define (problem cond-quant-p01)
   (:domain cond-quant)
-  (:objects
-    home - location
-    d1 - document
-    p1 - pen)
+  (:objects home - location d1 - document p1 - pen)
   (:init
     (case-at home)
     (at d1 home)

@@ -7,10 +7,7 @@
 ;   there) and fetching the pen costs more.
 (define (problem cond-quant-p02)
   (:domain cond-quant)
-  (:objects
-    home - location
-    d1 d2 - document
-    p1 - pen)
+  (:objects home - location d1 d2 - document p1 - pen)
   (:init
     (case-at home)
     (at d1 home)

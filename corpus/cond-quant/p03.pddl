@@ -9,10 +9,7 @@
 ;   exhaustive search (see corpus/README.md).
 (define (problem cond-quant-p03)
   (:domain cond-quant)
-  (:objects
-    home shop - location
-    d1 d2 - document
-    p1 - pen)
+  (:objects home shop - location d1 d2 - document p1 - pen)
   (:init
     (case-at shop)
     (at p1 shop)

@@ -10,36 +10,32 @@
     (truck-at ?t - truck ?l - location)
     (pkg-at ?p - package ?l - location)
     (in ?p - package ?t - truck)
-    (road ?from - location ?to - location)
+    (road ?from ?to - location)
     (airport ?l - location))
-  (:functions
-    (road-length ?from - location ?to - location) - number
-    (total-cost) - number)
+  (:functions (road-length ?from ?to - location) (total-cost) - number)
+
   (:action drive
-    :parameters (?t - truck ?from - location ?to - location)
+    :parameters (?t - truck ?from ?to - location)
     :precondition (and (truck-at ?t ?from) (road ?from ?to))
     :effect (and
       (not (truck-at ?t ?from))
       (truck-at ?t ?to)
       (increase (total-cost) (road-length ?from ?to))))
+
   (:action fly
-    :parameters (?t - truck ?from - location ?to - location)
+    :parameters (?t - truck ?from ?to - location)
     :precondition (and (truck-at ?t ?from) (airport ?from) (airport ?to))
     :effect (and
       (not (truck-at ?t ?from))
       (truck-at ?t ?to)
       (increase (total-cost) 10)))
+
   (:action load
     :parameters (?p - package ?t - truck ?l - location)
     :precondition (and (truck-at ?t ?l) (pkg-at ?p ?l))
-    :effect (and
-      (not (pkg-at ?p ?l))
-      (in ?p ?t)
-      (increase (total-cost) 1)))
+    :effect (and (not (pkg-at ?p ?l)) (in ?p ?t) (increase (total-cost) 1)))
+
   (:action unload
     :parameters (?p - package ?t - truck ?l - location)
     :precondition (and (truck-at ?t ?l) (in ?p ?t))
-    :effect (and
-      (not (in ?p ?t))
-      (pkg-at ?p ?l)
-      (increase (total-cost) 1))))
+    :effect (and (not (in ?p ?t)) (pkg-at ?p ?l) (increase (total-cost) 1))))

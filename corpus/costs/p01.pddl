@@ -6,15 +6,17 @@
 ;   has cost 5.
 (define (problem costs-p01)
   (:domain costs)
-  (:objects
-    a b c d - location
-    t1 - truck)
+  (:objects a b c d - location t1 - truck)
   (:init
     (truck-at t1 a)
-    (road a b) (= (road-length a b) 1)
-    (road b c) (= (road-length b c) 1)
-    (road c d) (= (road-length c d) 1)
-    (road a d) (= (road-length a d) 5)
+    (road a b)
+    (= (road-length a b) 1)
+    (road b c)
+    (= (road-length b c) 1)
+    (road c d)
+    (= (road-length c d) 1)
+    (road a d)
+    (= (road-length a d) 5)
     (= (total-cost) 0))
   (:goal (truck-at t1 d))
   (:metric minimize (total-cost)))

@@ -7,13 +7,13 @@
 (define (domain counters-lite)
   (:requirements :typing :numeric-fluents)
   (:types counter)
-  (:functions
-    (value ?c - counter)
-    (max_int))
+  (:functions (value ?c - counter) (max_int))
+
   (:action increment
     :parameters (?c - counter)
     :precondition (<= (+ (value ?c) 1) (max_int))
     :effect (and (increase (value ?c) 1)))
+
   (:action decrement
     :parameters (?c - counter)
     :precondition (>= (value ?c) 1)

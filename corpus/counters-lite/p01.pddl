@@ -5,8 +5,5 @@
 (define (problem counters-lite-p01)
   (:domain counters-lite)
   (:objects c0 c1 - counter)
-  (:init
-    (= (max_int) 4)
-    (= (value c0) 0)
-    (= (value c1) 0))
+  (:init (= (max_int) 4) (= (value c0) 0) (= (value c1) 0))
   (:goal (<= (+ (value c0) 1) (value c1))))

@@ -6,11 +6,6 @@
 (define (problem counters-lite-p02)
   (:domain counters-lite)
   (:objects c0 c1 c2 - counter)
-  (:init
-    (= (max_int) 4)
-    (= (value c0) 0)
-    (= (value c1) 0)
-    (= (value c2) 0))
-  (:goal (and
-    (<= (+ (value c0) 1) (value c1))
-    (<= (+ (value c1) 1) (value c2)))))
+  (:init (= (max_int) 4) (= (value c0) 0) (= (value c1) 0) (= (value c2) 0))
+  (:goal
+    (and (<= (+ (value c0) 1) (value c1)) (<= (+ (value c1) 1) (value c2)))))

@@ -15,7 +15,8 @@
     (= (value c1) 2)
     (= (value c2) 1)
     (= (value c3) 0))
-  (:goal (and
-    (<= (+ (value c0) 1) (value c1))
-    (<= (+ (value c1) 1) (value c2))
-    (<= (+ (value c2) 1) (value c3)))))
+  (:goal
+    (and
+      (<= (+ (value c0) 1) (value c1))
+      (<= (+ (value c1) 1) (value c2))
+      (<= (+ (value c2) 1) (value c3)))))

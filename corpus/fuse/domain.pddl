@@ -5,7 +5,12 @@
 (define (domain fuse)
   (:requirements :typing :durative-actions)
   (:types match fuse)
-  (:predicates (handfree) (unused ?m - match) (light ?m - match) (mended ?f - fuse))
+  (:predicates
+    (handfree)
+    (unused ?m - match)
+    (light ?m - match)
+    (mended ?f - fuse))
+
   (:durative-action light-match
     :parameters (?m - match)
     :duration (= ?duration 8)
@@ -14,12 +19,11 @@
       (at start (not (unused ?m)))
       (at start (light ?m))
       (at end (not (light ?m)))))
+
   (:durative-action mend-fuse
     :parameters (?f - fuse ?m - match)
     :duration (= ?duration 5)
-    :condition (and
-      (at start (handfree))
-      (over all (light ?m)))
+    :condition (and (at start (handfree)) (over all (light ?m)))
     :effect (and
       (at start (not (handfree)))
       (at end (mended ?f))

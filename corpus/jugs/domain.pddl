@@ -12,21 +12,21 @@
 (define (domain jugs)
   (:requirements :typing :equality :numeric-fluents)
   (:types jug)
-  (:predicates
-    (at-tap ?j - jug))
-  (:functions
-    (amount ?j - jug)
-    (capacity ?j - jug))
+  (:predicates (at-tap ?j - jug))
+  (:functions (amount ?j - jug) (capacity ?j - jug))
+
   (:action fill
     :parameters (?j - jug)
     :precondition (and (at-tap ?j) (< (amount ?j) (capacity ?j)))
     :effect (and (assign (amount ?j) (capacity ?j))))
+
   (:action empty
     :parameters (?j - jug)
     :precondition (and (at-tap ?j) (> (amount ?j) 0))
     :effect (and (assign (amount ?j) 0)))
+
   (:action pour-all
-    :parameters (?from - jug ?to - jug)
+    :parameters (?from ?to - jug)
     :precondition (and
       (not (= ?from ?to))
       (> (amount ?from) 0)
@@ -34,8 +34,9 @@
     :effect (and
       (increase (amount ?to) (amount ?from))
       (assign (amount ?from) 0)))
+
   (:action pour-fill
-    :parameters (?from - jug ?to - jug)
+    :parameters (?from ?to - jug)
     :precondition (and
       (not (= ?from ?to))
       (< (amount ?to) (capacity ?to))

@@ -16,6 +16,4 @@
     (= (amount j8) 8)
     (= (amount j5) 0)
     (= (amount j3) 0))
-  (:goal (and
-    (= (amount j8) 4)
-    (= (amount j5) 4))))
+  (:goal (and (= (amount j8) 4) (= (amount j5) 4))))

@@ -7,34 +7,32 @@
 (define (domain linear)
   (:requirements :typing :equality :numeric-fluents)
   (:types tank)
-  (:functions
-    (level ?t - tank)
-    (heat ?t - tank)
-    (step))
+  (:functions (level ?t - tank) (heat ?t - tank) (step))
+
   ; move 1.5 units of liquid between two different tanks
   (:action pump
-    :parameters (?from - tank ?to - tank)
-    :precondition (and
-      (not (= ?from ?to))
-      (>= (level ?from) 1.5))
-    :effect (and
-      (decrease (level ?from) 1.5)
-      (increase (level ?to) 1.5)))
+    :parameters (?from ?to - tank)
+    :precondition (and (not (= ?from ?to)) (>= (level ?from) 1.5))
+    :effect (and (decrease (level ?from) 1.5) (increase (level ?to) 1.5)))
+
   ; heat by the current step (an increase by a fluent)
   (:action warm
     :parameters (?t - tank)
     :precondition (<= (heat ?t) 10)
     :effect (and (increase (heat ?t) (step))))
+
   ; double the heater step while it is below 4
   (:action boost
     :parameters ()
     :precondition (< (step) 4)
     :effect (and (scale-up (step) 2)))
+
   ; set a tank's heat to a fixed negative value
   (:action chill
     :parameters (?t - tank)
     :precondition (> (heat ?t) -2.5)
     :effect (and (assign (heat ?t) -2.5)))
+
   ; lower the heat a little, down to a floor
   (:action vent
     :parameters (?t - tank)

@@ -16,6 +16,4 @@
     (= (heat t1) 0)
     (= (heat t2) 0)
     (= (step) 0.5))
-  (:goal (and
-    (>= (+ (level t2) (* 2 (heat t1))) 7)
-    (<= (heat t2) -3.0))))
+  (:goal (and (>= (+ (level t2) (* 2 (heat t1))) 7) (<= (heat t2) -3.0))))

@@ -17,7 +17,8 @@
     (= (heat t1) 0)
     (= (heat t2) 0)
     (= (step) 1))
-  (:goal (and
-    (>= (- (heat t1) (heat t2)) 7.5)
-    (<= (+ (heat t1) (heat t2)) 2)
-    (>= (level t2) (level t1)))))
+  (:goal
+    (and
+      (>= (- (heat t1) (heat t2)) 7.5)
+      (<= (+ (heat t1) (heat t2)) 2)
+      (>= (level t2) (level t1)))))

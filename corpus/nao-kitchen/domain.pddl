@@ -20,40 +20,38 @@
   (:requirements :strips :typing :numeric-fluents)
   (:types waypoint thing robot gripper)
   (:predicates
-    (atrobby ?r - robot ?x - waypoint)          ; the robot stands at waypoint ?x
-    (pos ?o - thing ?x - waypoint)              ; object ?o is placed at waypoint ?x
-    (free ?r - robot ?g - gripper)              ; gripper ?g of ?r holds nothing
+    (atrobby ?r - robot ?x - waypoint) ; the robot stands at waypoint ?x
+    (pos ?o - thing ?x - waypoint) ; object ?o is placed at waypoint ?x
+    (free ?r - robot ?g - gripper) ; gripper ?g of ?r holds nothing
     (carry ?r - robot ?o - thing ?g - gripper)) ; ?r holds ?o in gripper ?g
   (:functions
     ; sensed distance (cm) between two waypoints; static in the model
-    (dist_to ?x1 - waypoint ?x2 - waypoint)
+    (dist_to ?x1 ?x2 - waypoint)
     ; KB bounds of the distance rule "dis" for a gripper (cm)
-    (maxdis ?grp - gripper)
-    (mindis ?grp - gripper)
+    (maxdis ?grp - gripper) (mindis ?grp - gripper)
     ; sensed HeadYaw angle (deg) to the target cup; static in the model
     (hwangle ?r - robot)
     ; KB bounds of the "HeadYawAngle" rule (deg)
-    (maxhwangle ?r - robot)
-    (minhwangle ?r - robot))
+    (maxhwangle ?r - robot) (minhwangle ?r - robot))
 
   ; Walking has no numeric precondition: any waypoint can be reached. Its
   ; choice of ?to is what the distance rule of grip constrains, so a wrong
   ; bound surfaces as a plan whose goto leads to a bad grip position.
   (:action goto
-    :parameters (?r - robot ?from - waypoint ?to - waypoint)
-    :precondition (and
-      (atrobby ?r ?from))
-    :effect (and
-      (atrobby ?r ?to)
-      (not (atrobby ?r ?from))))
+    :parameters (?r - robot ?from ?to - waypoint)
+    :precondition (and (atrobby ?r ?from))
+    :effect (and (atrobby ?r ?to) (not (atrobby ?r ?from))))
 
   ; Gripping ?obj, standing at ?waypoint1, the cup at ?waypoint2. The four
   ; numeric conditions are the paper's plan rules: strict comparisons, as in
   ; Figure 9 and in the paper's notation (23cm > dis > 15cm,
   ; 0.0 > HeadYawAngle > -25).
   (:action grip
-    :parameters (?r - robot ?obj - thing
-                 ?waypoint1 - waypoint ?waypoint2 - waypoint ?g - gripper)
+    :parameters (
+      ?r - robot
+      ?obj - thing
+      ?waypoint1 ?waypoint2 - waypoint
+      ?g - gripper)
     :precondition (and
       (atrobby ?r ?waypoint1)
       (pos ?obj ?waypoint2)
@@ -64,6 +62,4 @@
       ; HeadYawAngle rule
       (< (hwangle ?r) (maxhwangle ?r))
       (> (hwangle ?r) (minhwangle ?r)))
-    :effect (and
-      (carry ?r ?obj ?g)
-      (not (free ?r ?g)))))
+    :effect (and (carry ?r ?obj ?g) (not (free ?r ?g)))))

@@ -5,13 +5,23 @@
 (define (domain patrol)
   (:requirements :strips :typing :negative-preconditions :constraints)
   (:types room)
-  (:predicates (at ?r - room) (adj ?a ?b - room) (carrying) (parcel-at ?r - room))
-  (:action move :parameters (?a ?b - room)
+  (:predicates
+    (at ?r - room)
+    (adj ?a ?b - room)
+    (carrying)
+    (parcel-at ?r - room))
+
+  (:action move
+    :parameters (?a ?b - room)
     :precondition (and (at ?a) (adj ?a ?b))
     :effect (and (not (at ?a)) (at ?b)))
-  (:action pick :parameters (?r - room)
+
+  (:action pick
+    :parameters (?r - room)
     :precondition (and (at ?r) (parcel-at ?r) (not (carrying)))
     :effect (and (carrying) (not (parcel-at ?r))))
-  (:action drop :parameters (?r - room)
+
+  (:action drop
+    :parameters (?r - room)
     :precondition (and (at ?r) (carrying))
     :effect (and (not (carrying)) (parcel-at ?r))))

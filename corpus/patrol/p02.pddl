@@ -2,10 +2,24 @@
 ; Pass r6 before picking the parcel up: out the long way, back the short.
 ; The second constraint holds anyway (the parcel is only ever carried
 ; once).
-(define (problem p02) (:domain patrol)
+(define (problem p02)
+  (:domain patrol)
   (:objects r1 r2 r3 r4 r5 r6 - room)
-  (:init (at r1) (parcel-at r5)
-    (adj r1 r2) (adj r2 r1) (adj r2 r3) (adj r3 r2) (adj r3 r5) (adj r5 r3)
-    (adj r1 r4) (adj r4 r1) (adj r4 r6) (adj r6 r4) (adj r6 r3) (adj r3 r6))
+  (:init
+    (at r1)
+    (parcel-at r5)
+    (adj r1 r2)
+    (adj r2 r1)
+    (adj r2 r3)
+    (adj r3 r2)
+    (adj r3 r5)
+    (adj r5 r3)
+    (adj r1 r4)
+    (adj r4 r1)
+    (adj r4 r6)
+    (adj r6 r4)
+    (adj r6 r3)
+    (adj r3 r6))
   (:goal (parcel-at r1))
-  (:constraints (sometime-before (carrying) (at r6)) (at-most-once (carrying))))
+  (:constraints
+    (and (sometime-before (carrying) (at r6)) (at-most-once (carrying)))))

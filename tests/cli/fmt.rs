@@ -63,6 +63,19 @@ fn every_corpus_file_is_already_canonical_or_formats_to_a_fixpoint() {
     }
 }
 
+/// What we ship is what `fmt` prints: a newcomer's first `fmt --check`
+/// runs on the corpus.
+#[test]
+fn every_corpus_file_passes_fmt_check() {
+    let files = glob_pddl(&crate::root().join("corpus"));
+    assert!(files.len() > 40, "{files:?}");
+    let mut args = vec!["fmt", "--check"];
+    args.extend(files.iter().map(|it| it.to_str().unwrap()));
+    let res = run(&args);
+    assert_eq!(res.code, 0, "would change:\n{}{}", res.stdout, res.stderr);
+    assert_eq!(res.stdout, "");
+}
+
 fn glob_pddl(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
     let mut res = Vec::new();
     let mut stack = vec![dir.to_path_buf()];

@@ -8,11 +8,7 @@
 ; range 0 > angle > -25 at 18 cm).
 (define (problem nao-fault-angle-truth)
   (:domain NAO)
-  (:objects
-    nao - robot
-    grp - gripper
-    redcup - thing
-    wp0 wp1 wp2 wp3 - waypoint)
+  (:objects nao - robot grp - gripper redcup - thing wp0 wp1 wp2 wp3 - waypoint)
   (:init
     (atrobby nao wp0)
     (pos redcup wp1)

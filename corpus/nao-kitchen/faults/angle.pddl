@@ -11,11 +11,7 @@
 ; truth: (= (minhwangle nao) -25)
 (define (problem nao-fault-angle-faulty)
   (:domain NAO)
-  (:objects
-    nao - robot
-    grp - gripper
-    redcup - thing
-    wp0 wp1 wp2 wp3 - waypoint)
+  (:objects nao - robot grp - gripper redcup - thing wp0 wp1 wp2 wp3 - waypoint)
   (:init
     (atrobby nao wp0)
     (pos redcup wp1)

@@ -7,11 +7,7 @@
 ; domain: truth-domain.pddl.
 (define (problem nao-fault-collective-truth)
   (:domain NAO)
-  (:objects
-    nao - robot
-    grp - gripper
-    redcup - thing
-    wp0 wp1 wp2 wp3 - waypoint)
+  (:objects nao - robot grp - gripper redcup - thing wp0 wp1 wp2 wp3 - waypoint)
   (:init
     (atrobby nao wp0)
     (pos redcup wp1)

@@ -12,11 +12,7 @@
 ; truth: relationship (> (hwangle nao) (+ (minhwangle nao) (* 2.6 (- (dist_to ?w1 ?w2) (mindis grp)))))
 (define (problem nao-fault-collective-faulty)
   (:domain NAO)
-  (:objects
-    nao - robot
-    grp - gripper
-    redcup - thing
-    wp0 wp1 wp2 wp3 - waypoint)
+  (:objects nao - robot grp - gripper redcup - thing wp0 wp1 wp2 wp3 - waypoint)
   (:init
     (atrobby nao wp0)
     (pos redcup wp1)

@@ -7,11 +7,7 @@
 ; (hwangle_narrowing 0: independent ranges, as in the paper's experiment).
 (define (problem nao-fault-distance-truth)
   (:domain NAO)
-  (:objects
-    nao - robot
-    grp - gripper
-    redcup - thing
-    wp0 wp1 wp2 wp3 - waypoint)
+  (:objects nao - robot grp - gripper redcup - thing wp0 wp1 wp2 wp3 - waypoint)
   (:init
     (atrobby nao wp0)
     (pos redcup wp1)

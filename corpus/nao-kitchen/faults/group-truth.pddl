@@ -6,11 +6,7 @@
 ; The world of group.pddl with the true knowledge; domain: truth-domain.pddl.
 (define (problem nao-fault-group-truth)
   (:domain NAO)
-  (:objects
-    nao - robot
-    grp - gripper
-    redcup - thing
-    wp0 wp1 wp2 wp3 - waypoint)
+  (:objects nao - robot grp - gripper redcup - thing wp0 wp1 wp2 wp3 - waypoint)
   (:init
     (atrobby nao wp0)
     (pos redcup wp1)

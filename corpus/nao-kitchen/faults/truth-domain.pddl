@@ -20,27 +20,23 @@
     (free ?r - robot ?g - gripper)
     (carry ?r - robot ?o - thing ?g - gripper))
   (:functions
-    (dist_to ?x1 - waypoint ?x2 - waypoint)
-    (maxdis ?grp - gripper)
-    (mindis ?grp - gripper)
-    (hwangle ?r - robot)
-    (maxhwangle ?r - robot)
-    (minhwangle ?r - robot)
+    (dist_to ?x1 ?x2 - waypoint) (maxdis ?grp - gripper) (mindis ?grp - gripper) (hwangle
+      ?r - robot) (maxhwangle ?r - robot) (minhwangle ?r - robot)
     ; degrees per centimetre; the attribute relationship (angle is the
     ; "slave" of distance in the paper's Figure 13)
     (hwangle_narrowing ?grp - gripper))
 
   (:action goto
-    :parameters (?r - robot ?from - waypoint ?to - waypoint)
-    :precondition (and
-      (atrobby ?r ?from))
-    :effect (and
-      (atrobby ?r ?to)
-      (not (atrobby ?r ?from))))
+    :parameters (?r - robot ?from ?to - waypoint)
+    :precondition (and (atrobby ?r ?from))
+    :effect (and (atrobby ?r ?to) (not (atrobby ?r ?from))))
 
   (:action grip
-    :parameters (?r - robot ?obj - thing
-                 ?waypoint1 - waypoint ?waypoint2 - waypoint ?g - gripper)
+    :parameters (
+      ?r - robot
+      ?obj - thing
+      ?waypoint1 ?waypoint2 - waypoint
+      ?g - gripper)
     :precondition (and
       (atrobby ?r ?waypoint1)
       (pos ?obj ?waypoint2)
@@ -49,10 +45,11 @@
       (< (dist_to ?waypoint1 ?waypoint2) (maxdis ?g))
       (< (hwangle ?r) (maxhwangle ?r))
       ; the lower angle bound rises linearly with the distance
-      (> (hwangle ?r)
-         (+ (minhwangle ?r)
-            (* (hwangle_narrowing ?g)
-               (- (dist_to ?waypoint1 ?waypoint2) (mindis ?g))))))
-    :effect (and
-      (carry ?r ?obj ?g)
-      (not (free ?r ?g)))))
+      (>
+        (hwangle ?r)
+        (+
+          (minhwangle ?r)
+          (*
+            (hwangle_narrowing ?g)
+            (- (dist_to ?waypoint1 ?waypoint2) (mindis ?g))))))
+    :effect (and (carry ?r ?obj ?g) (not (free ?r ?g)))))
