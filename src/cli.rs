@@ -9,7 +9,13 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 /// PDDL tooling with an in-process numeric planner that refines its
 /// knowledge from execution.
 #[derive(Debug, Parser)]
-#[command(name = "pddl-refine", version, about, propagate_version = true)]
+#[command(
+    name = "pddl-refine",
+    version,
+    about,
+    propagate_version = true,
+    after_help = FOREIGN_SPELLINGS
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -36,7 +42,8 @@ pub enum Command {
         #[arg(long)]
         write: bool,
     },
-    /// Run ADKRA over stored experience; write the refined domain and problem.
+    /// Run ADKRA over stored experience; write the refined domain and problem
+    /// (beside the inputs as X.refined.pddl unless --out-dir or --in-place).
     Refine(crate::cmd::refine::Args),
     /// List each action's attributes, comparisons and bounds.
     Attributes(crate::cmd::attributes::Args),
@@ -82,6 +89,67 @@ pub enum Command {
         #[command(subcommand)]
         command: crate::cmd::ros::RosCommand,
     },
+    /// Print a shell completion script (e.g. `pddl-refine completions bash > ~/.local/share/bash-completion/completions/pddl-refine`).
+    Completions {
+        /// The shell to complete in.
+        #[arg(value_enum)]
+        shell: ShellArg,
+    },
+}
+
+/// The shells `completions` writes for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ShellArg {
+    Bash,
+    Zsh,
+    Fish,
+}
+
+/// The other command lines the binary answers to; they are rewritten into
+/// `plan` before clap sees them, so clap cannot list them itself.
+const FOREIGN_SPELLINGS: &str = "\
+Planner spellings (both run `plan`, for stacks written for these planners):
+  pddl-refine -o DOMAIN -f PROBLEM [-sp FILE] [-planner sat-hadd|sat-hmrp|sat-hmrph|opt-hmax|opt-blind]
+      ENHSP's command line
+  pddl-refine -n DOMAIN PROBLEM, or the binary installed as popf: popf [-n] DOMAIN PROBLEM
+      POPF's command line (ROSPlan's common/bin/popf)";
+
+/// Parses a command line in any of its spellings. `plan`'s usage line
+/// follows the spelling used, so `popf --help` shows how popf is called
+/// rather than the `popf plan` it was rewritten into.
+pub fn parse(args: impl IntoIterator<Item = OsString>) -> Cli {
+    use clap::{CommandFactory, FromArgMatches};
+    let args: Vec<OsString> = args.into_iter().collect();
+    let mut command = Cli::command();
+    if let Some(usage) = foreign_usage(&args) {
+        command = command.mut_subcommand("plan", |plan| plan.override_usage(usage));
+    }
+    let matches = command.get_matches_from(translate_foreign_spelling(args));
+    Cli::from_arg_matches(&matches).unwrap_or_else(|err| err.exit())
+}
+
+/// `plan`'s usage line in the spelling of `args`, or `None` for ours.
+fn foreign_usage(args: &[OsString]) -> Option<String> {
+    let program = std::path::Path::new(args.first()?);
+    let said_plan = args.get(1).is_some_and(|it| it == "plan");
+    let rewritten = translate_foreign_spelling(args.iter().cloned());
+    if said_plan || rewritten.get(1).is_none_or(|it| it != "plan") {
+        return None;
+    }
+    let name = program.file_name()?.to_string_lossy();
+    let is_enhsp = args
+        .iter()
+        .skip(1)
+        .any(|it| it == "-o" || it == "-f" || it == "-planner");
+    Some(if is_enhsp {
+        format!(
+            "{name} -o DOMAIN -f PROBLEM [-sp FILE] [-planner sat-hadd|sat-hmrp|sat-hmrph|opt-hmax|opt-blind] [OPTIONS]"
+        )
+    } else if program.file_stem().is_some_and(|it| it == "popf") {
+        format!("{name} [-n] DOMAIN PROBLEM [OPTIONS]")
+    } else {
+        format!("{name} -n DOMAIN PROBLEM [OPTIONS]")
+    })
 }
 
 /// The plan `validate` checks and the comparison rule it judges by (one

@@ -11,10 +11,8 @@ mod render;
 
 use std::process::ExitCode;
 
-use clap::Parser;
-
 fn main() -> ExitCode {
-    let args = cli::Cli::parse_from(cli::translate_foreign_spelling(std::env::args_os()));
+    let args = cli::parse(std::env::args_os());
     match cmd::run(args) {
         Ok(code) => code,
         Err(err) => {

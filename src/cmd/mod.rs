@@ -112,7 +112,23 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Experiment(args) => experiment::run(&args),
         Command::Nao { command } => nao::run(&command),
         Command::Ros { command } => ros::run(&command),
+        Command::Completions { shell } => completions(shell),
     }
+}
+
+/// Writes the completion script for `shell` to stdout.
+fn completions(shell: crate::cli::ShellArg) -> Result<ExitCode, CliError> {
+    use clap::CommandFactory;
+    use clap_complete::Shell;
+    let shell = match shell {
+        crate::cli::ShellArg::Bash => Shell::Bash,
+        crate::cli::ShellArg::Zsh => Shell::Zsh,
+        crate::cli::ShellArg::Fish => Shell::Fish,
+    };
+    let mut script = Vec::new();
+    clap_complete::generate(shell, &mut Cli::command(), "pddl-refine", &mut script);
+    print_stdout(&String::from_utf8_lossy(&script))?;
+    Ok(ExitCode::SUCCESS)
 }
 
 /// Writes to stdout, turning a closed pipe into an error `main` ignores.

@@ -56,7 +56,8 @@ pub struct Args {
     /// ADKRA configuration (JSON: observed, learning_rate, resolution, margin, relationships...).
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
-    /// Write the refined files as DIR/<domain file name> and DIR/<problem file name>.
+    /// Write the refined files as DIR/<domain file name> and DIR/<problem file name>
+    /// [default: beside each input as <name>.refined.pddl, e.g. domain.refined.pddl].
     #[arg(long, value_name = "DIR", conflicts_with = "in_place")]
     pub out_dir: Option<PathBuf>,
     /// Overwrite the input files.

@@ -5,6 +5,7 @@ mod check;
 mod experiment;
 mod fmt;
 mod fuzz;
+mod help;
 mod limits;
 mod not_utf8;
 mod parse_wild;
