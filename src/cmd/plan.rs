@@ -32,7 +32,11 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
     let (_, problem) = loaded.problem(&args.problem)?;
     if loaded.has_errors() {
         loaded.report();
-        print_stdout("; No plan found\n; reason: the input has errors\n\n")?;
+        print_stdout(&no_plan_text(
+            args.format,
+            "input-error",
+            "the input has errors",
+        ))?;
         return Ok(ExitCode::from(exit::INPUT));
     }
     loaded.report();
@@ -60,13 +64,13 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
         );
     }
     let elapsed = started.elapsed().as_secs_f64();
-    let (reason, code) = match outcome.status {
+    let (reason, status, code) = match outcome.status {
         Status::Solved { plan, cost } => {
             let text = match args.format {
                 FormatArg::Popf => plan.to_popf(elapsed),
                 FormatArg::Enhsp => plan.to_enhsp(),
                 FormatArg::Ipc => plan.to_ipc(),
-                FormatArg::Json => plan.to_json(),
+                FormatArg::Json => solved_json(&plan, cost.into_inner()),
             };
             if let Some(path) = &args.plan_file {
                 write_atomic(path, text.as_bytes()).map_err(|err| CliError::io(path, err))?;
@@ -75,10 +79,14 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
             print_stdout(&text)?;
             return Ok(ExitCode::SUCCESS);
         }
-        Status::Unsolvable => ("proved unsolvable".to_owned(), exit::UNSOLVABLE),
-        Status::Timeout => ("timeout".to_owned(), exit::TIMEOUT),
-        Status::MemoryLimit => ("memory limit".to_owned(), exit::MEMORY),
-        Status::Cancelled => ("cancelled".to_owned(), exit::TIMEOUT),
+        Status::Unsolvable => (
+            "proved unsolvable".to_owned(),
+            "unsolvable",
+            exit::UNSOLVABLE,
+        ),
+        Status::Timeout => ("timeout".to_owned(), "timeout", exit::TIMEOUT),
+        Status::MemoryLimit => ("memory limit".to_owned(), "memory-limit", exit::MEMORY),
+        Status::Cancelled => ("cancelled".to_owned(), "timeout", exit::TIMEOUT),
         Status::Error(error) => {
             let diagnostic = pddl_parse::Diagnostic::error(
                 pddl_parse::Code::CannotPlan,
@@ -89,15 +97,49 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
             loaded.report();
             // A construct outside the planner's fragment is not the input's
             // fault; an undefined name or a double assignment is.
-            let code = match error {
-                GroundError::Unsupported { .. } => exit::UNSUPPORTED,
-                _ => exit::INPUT,
+            let (status, code) = match error {
+                GroundError::Unsupported { .. } => ("unsupported", exit::UNSUPPORTED),
+                _ => ("input-error", exit::INPUT),
             };
-            (error.to_string(), code)
+            (error.to_string(), status, code)
         }
     };
-    print_stdout(&format!("; No plan found\n; reason: {reason}\n\n"))?;
+    print_stdout(&no_plan_text(args.format, status, &reason))?;
     Ok(ExitCode::from(code))
+}
+
+/// What stdout says when there is no plan: POPF's two comment lines, or
+/// for `--format json` one object (`status` as in [`solved_json`], and
+/// the `reason`), so a JSON reader gets JSON whatever happened.
+fn no_plan_text(format: FormatArg, status: &str, reason: &str) -> String {
+    match format {
+        FormatArg::Json => {
+            let (status, reason) = (
+                serde_json::Value::from(status),
+                serde_json::Value::from(reason),
+            );
+            format!("{{\"status\":{status},\"reason\":{reason}}}\n")
+        }
+        _ => format!("; No plan found\n; reason: {reason}\n\n"),
+    }
+}
+
+/// `{"status":"solved","cost":C,"steps":[...]}` and a newline: the steps
+/// as [`planner::Plan::to_json`] writes them (`time` and `duration` on the
+/// steps of a temporal plan). The other statuses, from [`no_plan_text`]:
+/// `unsolvable`, `timeout`, `memory-limit`, `unsupported`, `input-error`.
+fn solved_json(plan: &planner::Plan, cost: f64) -> String {
+    let steps = serde_json::from_str::<serde_json::Value>(&plan.to_json())
+        .ok()
+        .and_then(|mut it| it.get_mut("steps").map(serde_json::Value::take))
+        .unwrap_or_default();
+    // A whole cost as an integer (`3`, not `3.0`), as the plan formats print it.
+    let cost = if cost.fract() == 0.0 && cost.abs() < 9_007_199_254_740_992.0 {
+        serde_json::Value::from(cost as i64)
+    } else {
+        serde_json::Value::from(cost)
+    };
+    format!("{{\"status\":\"solved\",\"cost\":{cost},\"steps\":{steps}}}\n")
 }
 
 fn config_from_args(args: &PlanArgs) -> Result<Config, CliError> {

@@ -374,3 +374,70 @@ fn every_flag_an_engine_uses_is_accepted() {
     --heuristic hmrp --alternation -> 0: ; plan length 7, cost 7
     ");
 }
+
+#[test]
+fn json_output_is_one_object_with_status_cost_and_steps() {
+    let res = run(&[
+        "plan",
+        "corpus/nao-kitchen/domain.pddl",
+        "corpus/nao-kitchen/p02.pddl",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    insta::assert_snapshot!(res.stdout, @r#"{"status":"solved","cost":2,"steps":[{"action":"goto","args":["nao","wp0","wp4"]},{"action":"grip","args":["nao","redcup","wp4","wp1","grp"]}]}"#);
+    assert!(res.stdout.ends_with("}\n"), "{:?}", res.stdout);
+    assert_eq!(res.stdout.lines().count(), 1);
+
+    // A temporal plan's steps carry their start times and durations.
+    let dir = "crates/planner/tests/data/rosplan-turtlebot";
+    let res = run(&[
+        "plan",
+        &format!("{dir}/domain.pddl"),
+        &format!("{dir}/initial_state_problem.pddl"),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    let value: serde_json::Value = serde_json::from_str(&res.stdout).unwrap();
+    assert_eq!(value["status"], "solved");
+    assert!(value["cost"].is_number(), "{value}");
+    assert_eq!(
+        value["steps"][0],
+        serde_json::json!({"action": "undock", "args": ["kenny", "wp0"], "time": 0, "duration": 2})
+    );
+    assert_eq!(value["steps"][1]["time"], 2.001, "{value}");
+}
+
+#[test]
+fn json_output_without_a_plan_is_an_object_with_the_same_exit_code() {
+    let res = run(&[
+        "plan",
+        "corpus/jugs/domain.pddl",
+        "corpus/jugs/p02.pddl",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(res.code, 3, "{}", res.stderr);
+    assert_eq!(
+        res.stdout,
+        "{\"status\":\"unsolvable\",\"reason\":\"proved unsolvable\"}\n"
+    );
+    let (domain, problem) = counter_task(
+        "plan-json-process",
+        "(define (domain d)\n  (:requirements :time :numeric-fluents)\n  (:functions (x))\n  \
+         (:process grow :parameters ()\n    \
+         :precondition (< (x) 10) :effect (increase (x) (* #t 1))))\n",
+    );
+    let (domain, problem) = (domain.to_str().unwrap(), problem.to_str().unwrap());
+    let res = run(&["plan", domain, problem, "--format", "json"]);
+    assert_eq!(res.code, 6, "{}", res.stderr);
+    let value: serde_json::Value = serde_json::from_str(&res.stdout).unwrap();
+    assert_eq!(value["status"], "unsupported", "{value}");
+    let broken = std::path::Path::new(problem).with_file_name("broken.pddl");
+    std::fs::write(&broken, "(define (problem p) (:domain d) (:init (= (x) 0))").unwrap();
+    let res = run(&["plan", domain, broken.to_str().unwrap(), "--format", "json"]);
+    assert_eq!(res.code, 1, "{}", res.stderr);
+    let value: serde_json::Value = serde_json::from_str(&res.stdout).unwrap();
+    assert_eq!(value["status"], "input-error", "{value}");
+}
