@@ -74,13 +74,19 @@ pub fn run(action: &Action) -> Result<ExitCode, CliError> {
         Action::Stats { store } => {
             let opened = open_to_read(store)?;
             let stats = opened.stats().map_err(store_error)?;
-            let mut text = String::from("action  succeeded  failed  failed-unknown\n");
-            for action in &stats.per_action {
-                text.push_str(&format!(
-                    "{}  {}  {}  {}\n",
-                    action.action, action.succeeded, action.failed, action.failed_unknown
-                ));
-            }
+            let rows: Vec<[String; 4]> = stats
+                .per_action
+                .iter()
+                .map(|it| {
+                    [
+                        it.action.clone(),
+                        it.succeeded.to_string(),
+                        it.failed.to_string(),
+                        it.failed_unknown.to_string(),
+                    ]
+                })
+                .collect();
+            let mut text = stats_table(&rows);
             text.push_str(&format!(
                 "KB versions: {}, refinements: {}, relationships: {}\n",
                 stats.n_kb_versions, stats.n_refinements, stats.n_relationships
@@ -99,6 +105,29 @@ pub fn run(action: &Action) -> Result<ExitCode, CliError> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The per-action counts as columns: names left-aligned, counts
+/// right-aligned under their headers, two spaces between columns.
+fn stats_table(rows: &[[String; 4]]) -> String {
+    let header = ["action", "succeeded", "failed", "failed-unknown"].map(str::to_owned);
+    let mut widths = [0; 4];
+    for row in std::iter::once(&header).chain(rows) {
+        for (width, cell) in widths.iter_mut().zip(row) {
+            *width = (*width).max(cell.chars().count());
+        }
+    }
+    let mut text = String::new();
+    for row in std::iter::once(&header).chain(rows) {
+        let [name, cells @ ..] = row;
+        let mut line = format!("{name:<width$}", width = widths[0]);
+        for (cell, width) in cells.iter().zip(&widths[1..]) {
+            line.push_str(&format!("  {cell:>width$}"));
+        }
+        text.push_str(line.trim_end());
+        text.push('\n');
+    }
+    text
 }
 
 fn import(store: &Path, file: &Path, domain: Option<&Path>) -> Result<(), CliError> {

@@ -203,13 +203,36 @@ fn refine_without_flags_learns_the_collective_fault_the_paper_detector_misses() 
 }
 
 #[test]
+fn experience_stats_aligns_names_left_and_counts_right() {
+    let dir = scratch("experience-stats-columns");
+    let line = |action: &str, outcome: &str| {
+        format!("{{\"action\": \"{action}\", \"args\": [], \"outcome\": \"{outcome}\", \"observed\": {{}}}}\n")
+    };
+    let mut text = String::new();
+    for _ in 0..12 {
+        text.push_str(&line("goto", "succeeded"));
+    }
+    text.push_str(&line("goto", "failed"));
+    text.push_str(&line("handover_to_person", "failed-unknown"));
+    for _ in 0..105 {
+        text.push_str(&line("grip", "failed"));
+    }
+    std::fs::write(dir.join("mixed.jsonl"), text).unwrap();
+    let import = run_in(&dir, &["experience", "import", "exp.db", "mixed.jsonl"]);
+    assert_eq!(import.code, 0, "{}", import.stderr);
+    let stats = run_in(&dir, &["experience", "stats", "exp.db"]);
+    assert_eq!(stats.code, 0, "{}", stats.stderr);
+    insta::assert_snapshot!(stats.stdout);
+}
+
+#[test]
 fn experience_stats_export_and_revert() {
     let dir = kitchen("experience", "distance");
     let stats = run_in(&dir, &["experience", "stats", "exp.db"]);
     assert_eq!(stats.code, 0, "{}", stats.stderr);
     insta::assert_snapshot!(stats.stdout, @r"
     action  succeeded  failed  failed-unknown
-    grip  41  19  0
+    grip           41      19               0
     KB versions: 0, refinements: 0, relationships: 0
     ");
     let export = run_in(&dir, &["experience", "export", "exp.db"]);
