@@ -52,8 +52,9 @@ pub struct ExperimentArgs {
     /// Output directory.
     #[arg(long, default_value = "experiment-out")]
     pub out: PathBuf,
-    /// The benchmark folder (default: ../shared/benchmarks/numeric).
-    #[arg(long)]
+    /// The benchmark folder, holding delivery/ and counters/ (default:
+    /// ../shared/benchmarks/numeric).
+    #[arg(long, value_name = "DIR")]
     pub benchmarks: Option<PathBuf>,
     /// With noise: how many standard deviations of the readings' noise
     /// ADKRA keeps inside its learned bounds and lines (fewer: more tasks
@@ -173,6 +174,19 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
     let mut benchmark_inputs = Vec::new();
     for fault in &selection.benchmarks {
         let dir = benchmark_dir.join(fault.domain);
+        // A newcomer without the shared folder would otherwise see only a
+        // missing domain.pddl, with no hint of the flag that names it.
+        if !dir.is_dir() {
+            return Err(CliError::Message {
+                message: format!(
+                    "benchmark folder {} not found (benchmark:{} reads its domain.pddl and p*.pddl); pass --benchmarks DIR, the folder holding {}/",
+                    dir.display(),
+                    fault.domain,
+                    fault.domain
+                ),
+                code: crate::cmd::exit::INPUT,
+            });
+        }
         let n_problems = args.episodes.min(benchmark::MAX_PROBLEMS);
         refuse_out_holding(&args.out, &dir)?;
         benchmark_inputs.push((*fault, read_benchmark(&dir, n_problems)?));

@@ -108,3 +108,60 @@ fn the_noise_margin_is_a_setting_and_a_bad_one_is_a_usage_error() {
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(report["settings"]["margin_sd"], 1.5, "{report}");
 }
+
+#[test]
+fn benchmarks_without_the_shared_folder_name_it_and_the_flag() {
+    let dir = scratch("experiment-no-benchmarks");
+    let res = crate::run_in(
+        &dir,
+        &["experiment", "--scenario", "benchmarks", "--out", "out"],
+    );
+    assert_eq!(res.code, 1, "{}", res.stderr);
+    assert_eq!(
+        res.stderr,
+        "error: benchmark folder ../shared/benchmarks/numeric/delivery not found (benchmark:delivery reads its domain.pddl and p*.pddl); pass --benchmarks DIR, the folder holding delivery/\n"
+    );
+    assert!(!dir.join("out").exists(), "nothing is written");
+}
+
+#[test]
+fn the_summary_names_each_column_once_and_aligns_the_counts_under_it() {
+    let dir = scratch("experiment-columns");
+    let out = dir.join("out");
+    let res = run(&[
+        "experiment",
+        "--scenario",
+        "distance,angle",
+        "--episodes",
+        "4",
+        "--noise",
+        "off",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    let lines: Vec<&str> = res.stdout.lines().collect();
+    let header_idx = lines
+        .iter()
+        .position(|it| it.starts_with("scenario "))
+        .unwrap_or_else(|| panic!("no header: {}", res.stdout));
+    let header = lines[header_idx];
+    let columns = ["episodes", "without-ADKRA", "learning", "repeat"];
+    let names: Vec<&str> = header.split_whitespace().take(5).collect();
+    assert_eq!(names[0], "scenario");
+    assert_eq!(names[1..], columns, "{header}");
+    // Each count ends where its header ends.
+    let ends: Vec<usize> = columns
+        .iter()
+        .map(|name| header.find(&format!(" {name} ")).unwrap() + 1 + name.len())
+        .collect();
+    for row in &lines[header_idx + 1..header_idx + 3] {
+        for &end in &ends {
+            let cell = &row[..end];
+            assert!(
+                cell.ends_with(|c: char| c.is_ascii_digit()) && row[end..].starts_with(' '),
+                "{row:?} is not aligned under {header:?}"
+            );
+        }
+    }
+}

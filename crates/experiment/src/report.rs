@@ -350,10 +350,16 @@ pub fn summary_table(results: &[ScenarioResult], targets: &[Target]) -> String {
     let mut res = String::new();
     let percent =
         |value: Option<f64>| value.map_or("-".to_owned(), |it| format!("{:.1}%", 100.0 * it));
+    // One token per column header: "without learning repeat" read as
+    // one column.
     let _ = writeln!(
         res,
-        "{:<22} {:>8} {:>8} {:>8} {:>8}   repeat: refused (truly impossible; over-caution)",
-        "failures", "episodes", "without", "learning", "repeat"
+        "failures per pass: without ADKRA, with ADKRA (learning), repeat with the refined KB"
+    );
+    let _ = writeln!(
+        res,
+        "{:<22} {:>8} {:>13} {:>10} {:>10}   repeat-refused (truly impossible; over-caution)",
+        "scenario", "episodes", "without-ADKRA", "learning", "repeat"
     );
     for it in results {
         let truly = it
@@ -376,7 +382,7 @@ pub fn summary_table(results: &[ScenarioResult], targets: &[Target]) -> String {
         };
         let _ = writeln!(
             res,
-            "{:<22} {:>8} {:>8} {:>8} {:>8}   {} ({truly}; {caution}){stopped}",
+            "{:<22} {:>8} {:>13} {:>10} {:>10}   {:>14} ({truly}; {caution}){stopped}",
             it.name,
             it.episodes,
             it.without.failures,
