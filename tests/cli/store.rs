@@ -188,16 +188,68 @@ fn refine_in_place_writes_through_a_symlink() {
     );
 }
 
-/// Runs the binary as an unprivileged user when the tests run as root
-/// (root writes through any permission bits, so read-only would not be).
-fn run_unprivileged(dir: &Path, args: &[&str]) -> Run {
+const NOBODY: u32 = 65534;
+
+fn is_root() -> bool {
     use std::os::unix::fs::MetadataExt;
+    std::fs::metadata("/proc/self").is_ok_and(|it| it.uid() == 0)
+}
+
+/// Whether a user who is neither owner nor in the group may enter every
+/// directory down to `dir`.
+fn others_can_reach(dir: &Path) -> bool {
+    use std::os::unix::fs::PermissionsExt;
+    dir.ancestors()
+        .all(|it| std::fs::metadata(it).is_ok_and(|meta| meta.permissions().mode() & 0o001 != 0))
+}
+
+/// The binary to run as the unprivileged user, or `None` (with a notice)
+/// when that user could not run it in `dir`. As root the build's own
+/// binary will not do: a clone made in a private directory (root's home,
+/// any `mktemp -d`, mode 700) keeps every other user out of
+/// `target/`, so the binary is copied once into a fresh world-readable
+/// directory under the temp dir.
+fn unprivileged_binary(dir: &Path) -> Option<PathBuf> {
+    static COPY: std::sync::OnceLock<Option<PathBuf>> = std::sync::OnceLock::new();
+    if !is_root() {
+        return Some(PathBuf::from(env!("CARGO_BIN_EXE_pddl-refine")));
+    }
+    let copy = COPY.get_or_init(|| {
+        use std::os::unix::fs::PermissionsExt;
+        let bin_dir = std::env::temp_dir().join(format!(
+            "pddl-refine-cli-unprivileged-bin-{}",
+            std::process::id()
+        ));
+        let _ = std::fs::remove_dir_all(&bin_dir);
+        std::fs::create_dir_all(&bin_dir).ok()?;
+        std::fs::set_permissions(&bin_dir, std::fs::Permissions::from_mode(0o755)).ok()?;
+        let copy = bin_dir.join("pddl-refine");
+        std::fs::copy(env!("CARGO_BIN_EXE_pddl-refine"), &copy).ok()?;
+        std::fs::set_permissions(&copy, std::fs::Permissions::from_mode(0o755)).ok()?;
+        Some(copy)
+    });
+    match copy {
+        Some(copy) if others_can_reach(copy.parent()?) && others_can_reach(dir) => {
+            Some(copy.clone())
+        }
+        _ => {
+            eprintln!(
+                "notice: uid {NOBODY} cannot reach a copy of the binary and {} (set TMPDIR to a directory every user may enter); skipping",
+                dir.display()
+            );
+            None
+        }
+    }
+}
+
+/// Runs `binary` as an unprivileged user when the tests run as root
+/// (root writes through any permission bits, so read-only would not be).
+fn run_unprivileged(binary: &Path, dir: &Path, args: &[&str]) -> Run {
     use std::os::unix::process::CommandExt;
-    let mut command = Command::new(env!("CARGO_BIN_EXE_pddl-refine"));
+    let mut command = Command::new(binary);
     command.args(args).current_dir(dir).env("NO_COLOR", "1");
-    let is_root = std::fs::metadata("/proc/self").is_ok_and(|it| it.uid() == 0);
-    if is_root {
-        command.uid(65534).gid(65534);
+    if is_root() {
+        command.uid(NOBODY).gid(NOBODY);
     }
     let output = command.output().expect("the binary runs");
     Run {
@@ -221,15 +273,20 @@ fn a_read_only_store_is_read_and_left_as_it_was() {
     let set_mode = |path: &Path, mode: u32| {
         std::fs::set_permissions(path, std::fs::Permissions::from_mode(mode)).unwrap()
     };
+    let Some(binary) = unprivileged_binary(&store_dir) else {
+        return;
+    };
     set_mode(&store_dir.join("exp.db"), 0o444);
     set_mode(&store_dir, 0o555);
-    let stats = run_unprivileged(&store_dir, &["experience", "stats", "exp.db"]);
-    let export = run_unprivileged(&store_dir, &["experience", "export", "exp.db"]);
-    let history = run_unprivileged(&store_dir, &["history", "exp.db"]);
+    let stats = run_unprivileged(&binary, &store_dir, &["experience", "stats", "exp.db"]);
+    let export = run_unprivileged(&binary, &store_dir, &["experience", "export", "exp.db"]);
+    let history = run_unprivileged(&binary, &store_dir, &["history", "exp.db"]);
     set_mode(&store_dir, 0o755);
     assert_eq!(stats.code, 0, "{}", stats.stderr);
     assert!(
-        stats.stdout.starts_with("action  succeeded"),
+        stats
+            .stdout
+            .starts_with("action  succeeded  failed  failed-unknown\n"),
         "{}",
         stats.stdout
     );
@@ -488,7 +545,11 @@ fn refine_into_a_directory_it_may_not_write_stores_nothing() {
         "--out-dir",
         "out",
     ];
-    let run = run_unprivileged(&dir, &args);
+    let Some(binary) = unprivileged_binary(&dir) else {
+        set_mode(&dir.join("out"), 0o755);
+        return;
+    };
+    let run = run_unprivileged(&binary, &dir, &args);
     set_mode(&dir.join("out"), 0o755);
     assert_eq!(run.code, 1, "{}", run.stderr);
     assert!(
