@@ -9,6 +9,8 @@
         domain_path:=$PWD/corpus/nao-kitchen/domain.pddl \
         problem_path:=$PWD/corpus/nao-kitchen/p01.pddl data_path:=/tmp/rosplan/
 
+  data_path (ending in /) is created if absent.
+
   ROSPlan's default parser and dispatcher are the Esterel ones; the simple
   ones are the default here because our plans are sequential (each step
   starts after the previous one ends), which the simple dispatcher runs as
@@ -19,8 +21,13 @@
   <arg name="domain_path" />
   <!-- an initial state loaded into the knowledge base at start (optional) -->
   <arg name="problem_path" default="" />
-  <!-- where the problem interface writes problem.pddl and the planner plan.pddl -->
+  <!-- where the problem interface writes problem.pddl and the planner plan.pddl
+       (created if absent: without it ROSPlan writes no problem and every
+       task ends without a plan) -->
   <arg name="data_path" />
+  <!-- roslaunch runs no commands of its own, so the two nodes that write
+       into data_path create it first; $0 "$@" is the node's own command -->
+  <arg name="make_data_path" value="bash -c 'mkdir -p -- &quot;$(arg data_path)&quot; &amp;&amp; exec &quot;$0&quot; &quot;$@&quot;'" />
   <!-- the planner: DOMAIN and PROBLEM are replaced by the planner interface -->
   <arg name="planner_command" default="timeout 10 pddl-refine plan DOMAIN PROBLEM" />
   <!-- pddl_simple_plan_parser or pddl_esterel_plan_parser -->
@@ -34,7 +41,8 @@
     <param name="use_unknowns" value="false" />
   </node>
 
-  <node name="rosplan_problem_interface" pkg="rosplan_planning_system" type="problemInterface" respawn="false" output="screen">
+  <node name="rosplan_problem_interface" pkg="rosplan_planning_system" type="problemInterface" respawn="false" output="screen"
+        launch-prefix="$(arg make_data_path)">
     <param name="knowledge_base" value="rosplan_knowledge_base" />
     <param name="domain_path" value="$(arg domain_path)" />
     <param name="problem_path" value="$(arg data_path)problem.pddl" />
@@ -42,7 +50,8 @@
     <param name="planning_language" value="PDDL" />
   </node>
 
-  <node name="rosplan_planner_interface" pkg="rosplan_planning_system" type="popf_planner_interface" respawn="false" output="screen">
+  <node name="rosplan_planner_interface" pkg="rosplan_planning_system" type="popf_planner_interface" respawn="false" output="screen"
+        launch-prefix="$(arg make_data_path)">
     <param name="use_problem_topic" value="true" />
     <param name="problem_topic" value="/rosplan_problem_interface/problem_instance" />
     <param name="planner_topic" value="planner_output" />

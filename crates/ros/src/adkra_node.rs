@@ -357,6 +357,21 @@ impl Services {
 }
 
 /// Why a replan did not get as far as dispatching.
+/// Why a task ends when the planner found no plan and the problem
+/// generator published no problem: ROSPlan's problem interface writes its
+/// file into `data_path` and publishes only once that worked.
+pub(crate) fn no_problem_reason(problem_service: &str) -> String {
+    format!(
+        "{NO_PROBLEM}: {problem_service} published no problem, so ROSPlan's problem interface \
+         most likely could not write its problem file (its data_path must be an existing, \
+         writable directory; planning_system.launch creates it)"
+    )
+}
+
+/// The start of [`no_problem_reason`], which the experiment's driver looks
+/// for: a stack where every task ends so cannot plan at all.
+pub const NO_PROBLEM: &str = "the planner found no plan for want of a problem";
+
 enum ReplanError {
     Stopped,
     /// The task cannot go on (a service that stays away).
@@ -1118,22 +1133,30 @@ impl Session<'_> {
         )
         .await
         .map_err(ends)?;
-        if heard(&mut handoffs.problems, HANDOFF_TIMEOUT)
+        let problem_heard = heard(&mut handoffs.problems, HANDOFF_TIMEOUT)
             .await
-            .is_none()
-        {
+            .is_some();
+        if !problem_heard {
             log::warn!(
                 "no problem heard from {service} within {} s; planning anyway",
                 HANDOFF_TIMEOUT.as_secs()
             );
         }
-        // A planner that answers "false" found no plan: that is an answer.
+        // A planner that answers "false" found no plan: that is an answer,
+        // unless no problem was heard, when it most likely had no problem
+        // file to read: that stack cannot plan, whatever the task.
         let planning = Retry {
             retries: KB_RETRIES,
             refusals: false,
             timeout: PLANNING_TIMEOUT,
         };
-        let no_plan = || ReplanError::NoPlan { proved: false };
+        let no_plan = || {
+            if problem_heard {
+                ReplanError::NoPlan { proved: false }
+            } else {
+                ReplanError::Ends(no_problem_reason(&service))
+            }
+        };
         match &self.planner_domain {
             None => {
                 let service = self.services.planning.clone();
@@ -1177,9 +1200,10 @@ impl Session<'_> {
                     // from a limit.
                     let output =
                         std::fs::read_to_string(data.join("plan.pddl")).unwrap_or_default();
-                    return Err(ReplanError::NoPlan {
-                        proved: output.contains("proved unsolvable"),
-                    });
+                    if output.contains("proved unsolvable") {
+                        return Err(ReplanError::NoPlan { proved: true });
+                    }
+                    return Err(no_plan());
                 }
             }
         }

@@ -23,7 +23,7 @@ use experiment::{
     kitchen, run_passes, ExperimentError, KitchenConfig, KitchenScenario, KitchenSetup, Pass,
     ScenarioResult, TaskRunner,
 };
-use nao_exec::exec::TaskReport;
+use nao_exec::exec::{TaskOutcome, TaskReport};
 use pddl_parse::{Domain, Problem};
 use roslibrust::ros1::{NodeHandle, ServiceClient};
 use tokio::sync::watch;
@@ -34,6 +34,8 @@ use crate::node::{call_with, global, stop_signal, CallError, Retry};
 
 /// How long a task may take end to end (planning, a plan on the robot).
 const TASK_TIMEOUT: Duration = Duration::from_secs(600);
+/// How many first tasks all ending for want of a problem stop the run.
+const FAIL_FAST_TASKS: usize = 3;
 /// How long the nodes may take to come up.
 const STARTUP: Duration = Duration::from_secs(60);
 
@@ -208,16 +210,39 @@ pub fn run_kitchen(
         driver,
         setup: &setup,
         config,
+        outcomes: Vec::new(),
     };
     let mut result = run_passes(scenario.name(), &setup.problems, &mut runner, on_episode)?;
+    if let Some(why) = stack_cannot_plan(&runner.outcomes) {
+        return Err(model(why));
+    }
     setup.finish(&mut result, config);
     Ok(result)
+}
+
+/// Why the stack could not plan at all, when every task ended for want
+/// of a problem file: a report of such a run would hold no experiment,
+/// only a misconfigured stack.
+pub fn stack_cannot_plan(outcomes: &[TaskOutcome]) -> Option<String> {
+    let first = outcomes.first()?;
+    let all_without_problem = outcomes.iter().all(|it| {
+        matches!(it, TaskOutcome::PlannerStopped(why) if why.starts_with(crate::adkra_node::NO_PROBLEM))
+    });
+    match first {
+        TaskOutcome::PlannerStopped(why) if all_without_problem => Some(format!(
+            "ROSPlan planned none of the {} tasks: {why}",
+            outcomes.len()
+        )),
+        _ => None,
+    }
 }
 
 struct RosRunner<'a> {
     driver: &'a mut Driver,
     setup: &'a KitchenSetup,
     config: &'a KitchenConfig,
+    /// How each task ended, in order.
+    outcomes: Vec<TaskOutcome>,
 }
 
 impl TaskRunner for RosRunner<'_> {
@@ -250,7 +275,16 @@ impl TaskRunner for RosRunner<'_> {
             .map_err(model)?;
         let wire: TaskWire = serde_json::from_str(&answer)
             .map_err(|err| model(format!("the ADKRA node's task report: {err}")))?;
-        Ok(wire.into_report())
+        let report = wire.into_report();
+        self.outcomes.push(report.outcome.clone());
+        // Three tasks in a row without a problem is a stack that cannot
+        // plan: stop now rather than after every episode's timeouts.
+        if self.outcomes.len() == FAIL_FAST_TASKS {
+            if let Some(why) = stack_cannot_plan(&self.outcomes) {
+                return Err(model(why));
+            }
+        }
+        Ok(report)
     }
 
     fn refined(&mut self) -> Result<(Domain, Problem), ExperimentError> {

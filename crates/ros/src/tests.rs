@@ -1276,3 +1276,68 @@ fn task_answer_round_trips_into_the_executor_report() {
         TaskOutcome::PlannerStopped("limit".to_owned())
     );
 }
+
+#[test]
+fn a_stack_where_no_task_got_a_problem_cannot_plan() {
+    use crate::experiment::stack_cannot_plan;
+    use nao_exec::exec::TaskOutcome;
+    let without = || {
+        TaskOutcome::PlannerStopped(crate::adkra_node::no_problem_reason(
+            "/rosplan_problem_interface/problem_generation_server",
+        ))
+    };
+    let why = stack_cannot_plan(&[without(), without(), without()]).expect("cannot plan");
+    assert!(
+        why.starts_with("ROSPlan planned none of the 3 tasks: the planner found no plan for want of a problem: /rosplan_problem_interface/problem_generation_server published no problem"),
+        "{why}"
+    );
+    assert!(why.contains("data_path must be an existing"), "{why}");
+    // One task that got a problem, or a planner that stopped for another
+    // reason, is an experiment, however poor.
+    assert_eq!(stack_cannot_plan(&[without(), TaskOutcome::Achieved]), None);
+    assert_eq!(
+        stack_cannot_plan(&[TaskOutcome::PlannerStopped("timeout".to_owned())]),
+        None
+    );
+    assert_eq!(stack_cannot_plan(&[]), None);
+}
+
+/// ROSPlan's problem interface and planner write into `data_path`, which
+/// the README's command names but nothing else creates: both nodes run
+/// behind a prefix that creates it, run here as roslaunch runs it (split
+/// as a shell splits it, the node's command line after it).
+#[test]
+fn the_planning_system_launch_file_creates_its_data_path() {
+    let launch = include_str!("../launch/planning_system.launch");
+    let prefix_arg = "<arg name=\"make_data_path\" value=\"";
+    let start = launch.find(prefix_arg).expect("make_data_path") + prefix_arg.len();
+    let prefix = &launch[start..start + launch[start..].find('"').unwrap()];
+    for node in ["rosplan_problem_interface", "rosplan_planner_interface"] {
+        let start = launch
+            .find(&format!("<node name=\"{node}\""))
+            .unwrap_or_else(|| panic!("no {node}"));
+        let tag = &launch[start..start + launch[start..].find('>').unwrap()];
+        assert!(
+            tag.contains("launch-prefix=\"$(arg make_data_path)\""),
+            "{tag}"
+        );
+    }
+    let dir = std::env::temp_dir().join(format!("pddl-refine-data-path-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let data_path = format!("{}/with space/rosplan/", dir.display());
+    let prefix = prefix
+        .replace("&quot;", "\"")
+        .replace("&amp;", "&")
+        .replace("$(arg data_path)", &data_path);
+    let marker = format!("{data_path}node-ran");
+    let status = std::process::Command::new("sh")
+        .arg("-c")
+        .arg(format!("{prefix} touch \"$1\"",))
+        .arg("sh")
+        .arg(&marker)
+        .status()
+        .expect("sh runs");
+    assert!(status.success());
+    assert!(std::path::Path::new(&marker).is_file(), "{prefix}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
