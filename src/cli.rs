@@ -89,7 +89,9 @@ pub enum Command {
         #[command(subcommand)]
         command: crate::cmd::ros::RosCommand,
     },
-    /// Print a shell completion script (e.g. `pddl-refine completions bash > ~/.local/share/bash-completion/completions/pddl-refine`).
+    /// Print a shell completion script on stdout.
+    ///
+    /// For bash: `pddl-refine completions bash > ~/.local/share/bash-completion/completions/pddl-refine`.
     Completions {
         /// The shell to complete in.
         #[arg(value_enum)]

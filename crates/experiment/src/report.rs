@@ -358,7 +358,7 @@ pub fn summary_table(results: &[ScenarioResult], targets: &[Target]) -> String {
     );
     let _ = writeln!(
         res,
-        "{:<22} {:>8} {:>13} {:>10} {:>10}   repeat-refused (truly impossible; over-caution)",
+        "{:<22} {:>8}  {:>13}  {:>10}  {:>10}   repeat-refused (truly impossible; over-caution)",
         "scenario", "episodes", "without-ADKRA", "learning", "repeat"
     );
     for it in results {
@@ -382,7 +382,7 @@ pub fn summary_table(results: &[ScenarioResult], targets: &[Target]) -> String {
         };
         let _ = writeln!(
             res,
-            "{:<22} {:>8} {:>13} {:>10} {:>10}   {:>14} ({truly}; {caution}){stopped}",
+            "{:<22} {:>8}  {:>13}  {:>10}  {:>10}   {:>14} ({truly}; {caution}){stopped}",
             it.name,
             it.episodes,
             it.without.failures,
