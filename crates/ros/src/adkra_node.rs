@@ -358,19 +358,17 @@ impl Services {
 
 /// Why a replan did not get as far as dispatching.
 /// Why a task ends when the planner found no plan and the problem
-/// generator published no problem: ROSPlan's problem interface writes its
-/// file into `data_path` and publishes only once that worked.
+/// generator published no problem: a problem interface that cannot write
+/// its file into `data_path` publishes none, and the planner then reads
+/// no problem at all (a missing `data_path` did exactly that).
 pub(crate) fn no_problem_reason(problem_service: &str) -> String {
     format!(
-        "{NO_PROBLEM}: {problem_service} published no problem, so ROSPlan's problem interface \
-         most likely could not write its problem file (its data_path must be an existing, \
-         writable directory; planning_system.launch creates it)"
+        "the planner found no plan for want of a problem: {problem_service} published no \
+         problem, so ROSPlan's problem interface most likely could not write its problem file \
+         (its data_path must be an existing, writable directory; planning_system.launch \
+         creates it)"
     )
 }
-
-/// The start of [`no_problem_reason`], which the experiment's driver looks
-/// for: a stack where every task ends so cannot plan at all.
-pub const NO_PROBLEM: &str = "the planner found no plan for want of a problem";
 
 enum ReplanError {
     Stopped,

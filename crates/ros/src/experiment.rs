@@ -220,21 +220,33 @@ pub fn run_kitchen(
     Ok(result)
 }
 
-/// Why the stack could not plan at all, when every task ended for want
-/// of a problem file: a report of such a run would hold no experiment,
-/// only a misconfigured stack.
-pub fn stack_cannot_plan(outcomes: &[TaskOutcome]) -> Option<String> {
-    let first = outcomes.first()?;
-    let all_without_problem = outcomes.iter().all(|it| {
-        matches!(it, TaskOutcome::PlannerStopped(why) if why.starts_with(crate::adkra_node::NO_PROBLEM))
-    });
-    match first {
-        TaskOutcome::PlannerStopped(why) if all_without_problem => Some(format!(
-            "ROSPlan planned none of the {} tasks: {why}",
-            outcomes.len()
-        )),
-        _ => None,
-    }
+/// Why the stack could not plan at all, when every task ended without a
+/// plan and without dispatching anything (no problem file, a planning
+/// service that stays away): a report of such a run would hold no
+/// experiment, only a stack that cannot work.
+pub fn stack_cannot_plan(tasks: &[Ended]) -> Option<String> {
+    let first = match &tasks.first()?.outcome {
+        TaskOutcome::PlannerStopped(why) => why,
+        _ => return None,
+    };
+    let none_planned = tasks
+        .iter()
+        .all(|it| it.dispatched == 0 && matches!(it.outcome, TaskOutcome::PlannerStopped(_)));
+    none_planned.then(|| {
+        format!(
+            "ROSPlan planned none of the {} tasks, so the stack cannot run the experiment: {first}",
+            tasks.len()
+        )
+    })
+}
+
+/// How one task ended, as [`stack_cannot_plan`] reads it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ended {
+    /// The outcome.
+    pub outcome: TaskOutcome,
+    /// How many actions were dispatched.
+    pub dispatched: usize,
 }
 
 struct RosRunner<'a> {
@@ -242,7 +254,7 @@ struct RosRunner<'a> {
     setup: &'a KitchenSetup,
     config: &'a KitchenConfig,
     /// How each task ended, in order.
-    outcomes: Vec<TaskOutcome>,
+    outcomes: Vec<Ended>,
 }
 
 impl TaskRunner for RosRunner<'_> {
@@ -276,9 +288,12 @@ impl TaskRunner for RosRunner<'_> {
         let wire: TaskWire = serde_json::from_str(&answer)
             .map_err(|err| model(format!("the ADKRA node's task report: {err}")))?;
         let report = wire.into_report();
-        self.outcomes.push(report.outcome.clone());
-        // Three tasks in a row without a problem is a stack that cannot
-        // plan: stop now rather than after every episode's timeouts.
+        self.outcomes.push(Ended {
+            outcome: report.outcome.clone(),
+            dispatched: report.records.len(),
+        });
+        // Three first tasks none of which got a plan is a stack that
+        // cannot plan: stop now rather than after every episode's timeouts.
         if self.outcomes.len() == FAIL_FAST_TASKS {
             if let Some(why) = stack_cannot_plan(&self.outcomes) {
                 return Err(model(why));

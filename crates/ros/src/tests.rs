@@ -1278,27 +1278,33 @@ fn task_answer_round_trips_into_the_executor_report() {
 }
 
 #[test]
-fn a_stack_where_no_task_got_a_problem_cannot_plan() {
-    use crate::experiment::stack_cannot_plan;
+fn a_stack_where_no_task_got_a_plan_cannot_plan() {
+    use crate::experiment::{stack_cannot_plan, Ended};
     use nao_exec::exec::TaskOutcome;
-    let without = || {
-        TaskOutcome::PlannerStopped(crate::adkra_node::no_problem_reason(
-            "/rosplan_problem_interface/problem_generation_server",
-        ))
+    let stopped = |why: &str, dispatched: usize| Ended {
+        outcome: TaskOutcome::PlannerStopped(why.to_owned()),
+        dispatched,
     };
-    let why = stack_cannot_plan(&[without(), without(), without()]).expect("cannot plan");
+    let without = crate::adkra_node::no_problem_reason(
+        "/rosplan_problem_interface/problem_generation_server",
+    );
+    let why =
+        stack_cannot_plan(&[stopped(&without, 0), stopped(&without, 0)]).expect("cannot plan");
     assert!(
-        why.starts_with("ROSPlan planned none of the 3 tasks: the planner found no plan for want of a problem: /rosplan_problem_interface/problem_generation_server published no problem"),
+        why.starts_with("ROSPlan planned none of the 2 tasks, so the stack cannot run the experiment: the planner found no plan for want of a problem: /rosplan_problem_interface/problem_generation_server published no problem"),
         "{why}"
     );
     assert!(why.contains("data_path must be an existing"), "{why}");
-    // One task that got a problem, or a planner that stopped for another
-    // reason, is an experiment, however poor.
-    assert_eq!(stack_cannot_plan(&[without(), TaskOutcome::Achieved]), None);
-    assert_eq!(
-        stack_cannot_plan(&[TaskOutcome::PlannerStopped("timeout".to_owned())]),
-        None
-    );
+    let absent = stack_cannot_plan(&[stopped("the knowledge base does not answer: gone", 0)]);
+    assert!(absent.is_some_and(|it| it.ends_with("does not answer: gone")));
+    // One task that got a plan, or one that ran actions before its
+    // replans stopped, is an experiment, however poor.
+    let achieved = Ended {
+        outcome: TaskOutcome::Achieved,
+        dispatched: 2,
+    };
+    assert_eq!(stack_cannot_plan(&[stopped(&without, 0), achieved]), None);
+    assert_eq!(stack_cannot_plan(&[stopped("timeout", 1)]), None);
     assert_eq!(stack_cannot_plan(&[]), None);
 }
 
