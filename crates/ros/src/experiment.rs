@@ -23,7 +23,7 @@ use experiment::{
     kitchen, run_passes, ExperimentError, KitchenConfig, KitchenScenario, KitchenSetup, Pass,
     ScenarioResult, TaskRunner,
 };
-use nao_exec::exec::TaskReport;
+use nao_exec::exec::{TaskOutcome, TaskReport};
 use pddl_parse::{Domain, Problem};
 use roslibrust::ros1::{NodeHandle, ServiceClient};
 use tokio::sync::watch;
@@ -34,6 +34,8 @@ use crate::node::{call_with, global, stop_signal, CallError, Retry};
 
 /// How long a task may take end to end (planning, a plan on the robot).
 const TASK_TIMEOUT: Duration = Duration::from_secs(600);
+/// How many first tasks all ending for want of a problem stop the run.
+const FAIL_FAST_TASKS: usize = 3;
 /// How long the nodes may take to come up.
 const STARTUP: Duration = Duration::from_secs(60);
 
@@ -208,16 +210,51 @@ pub fn run_kitchen(
         driver,
         setup: &setup,
         config,
+        outcomes: Vec::new(),
     };
     let mut result = run_passes(scenario.name(), &setup.problems, &mut runner, on_episode)?;
+    if let Some(why) = stack_cannot_plan(&runner.outcomes) {
+        return Err(model(why));
+    }
     setup.finish(&mut result, config);
     Ok(result)
+}
+
+/// Why the stack could not plan at all, when every task ended without a
+/// plan and without dispatching anything (no problem file, a planning
+/// service that stays away): a report of such a run would hold no
+/// experiment, only a stack that cannot work.
+pub fn stack_cannot_plan(tasks: &[Ended]) -> Option<String> {
+    let first = match &tasks.first()?.outcome {
+        TaskOutcome::PlannerStopped(why) => why,
+        _ => return None,
+    };
+    let none_planned = tasks
+        .iter()
+        .all(|it| it.dispatched == 0 && matches!(it.outcome, TaskOutcome::PlannerStopped(_)));
+    none_planned.then(|| {
+        format!(
+            "ROSPlan planned none of the {} tasks, so the stack cannot run the experiment: {first}",
+            tasks.len()
+        )
+    })
+}
+
+/// How one task ended, as [`stack_cannot_plan`] reads it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ended {
+    /// The outcome.
+    pub outcome: TaskOutcome,
+    /// How many actions were dispatched.
+    pub dispatched: usize,
 }
 
 struct RosRunner<'a> {
     driver: &'a mut Driver,
     setup: &'a KitchenSetup,
     config: &'a KitchenConfig,
+    /// How each task ended, in order.
+    outcomes: Vec<Ended>,
 }
 
 impl TaskRunner for RosRunner<'_> {
@@ -250,7 +287,19 @@ impl TaskRunner for RosRunner<'_> {
             .map_err(model)?;
         let wire: TaskWire = serde_json::from_str(&answer)
             .map_err(|err| model(format!("the ADKRA node's task report: {err}")))?;
-        Ok(wire.into_report())
+        let report = wire.into_report();
+        self.outcomes.push(Ended {
+            outcome: report.outcome.clone(),
+            dispatched: report.records.len(),
+        });
+        // Three first tasks none of which got a plan is a stack that
+        // cannot plan: stop now rather than after every episode's timeouts.
+        if self.outcomes.len() == FAIL_FAST_TASKS {
+            if let Some(why) = stack_cannot_plan(&self.outcomes) {
+                return Err(model(why));
+            }
+        }
+        Ok(report)
     }
 
     fn refined(&mut self) -> Result<(Domain, Problem), ExperimentError> {
