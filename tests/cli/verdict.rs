@@ -315,7 +315,7 @@ fn check_and_validate_write_json_with_file_line_column_and_code() {
     assert_eq!(first["file"], "problem.pddl");
     assert_eq!(
         (first["line"].clone(), first["column"].clone()),
-        (3.into(), 12.into())
+        (3.into(), 9.into())
     );
     std::fs::write(dir.join("p.plan"), "(switch-on a)\n").unwrap();
     let validate = run_in(
