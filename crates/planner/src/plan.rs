@@ -187,13 +187,7 @@ impl Plan {
                 (Some(start), Some(duration)) => (start, duration),
                 _ => (idx as f64 * POPF_STEP, POPF_STEP),
             };
-            let _ = writeln!(
-                res,
-                "{}: {}  [{}]",
-                time_text(start),
-                step.to_pddl(),
-                time_text(duration)
-            );
+            let _ = writeln!(res, "{}", timed_line(start, step, duration, "  "));
         }
         res.push('\n');
         res
@@ -206,9 +200,7 @@ impl Plan {
         for step in &self.steps {
             // Temporal plans as the IPC temporal tracks write them.
             if let (Some(start), Some(duration)) = (step.time, step.duration) {
-                let _ = write!(res, "{}: ", time_text(start));
-                res.push_str(&step.to_pddl());
-                let _ = write!(res, " [{}]", time_text(duration));
+                res.push_str(&timed_line(start, step, duration, " "));
             } else {
                 res.push_str(&step.to_pddl());
             }
@@ -225,13 +217,7 @@ impl Plan {
             match (step.time, step.duration) {
                 // A temporal plan as ENHSP prints one: start and duration.
                 (Some(start), Some(duration)) => {
-                    let _ = writeln!(
-                        res,
-                        "{}: {} [{}]",
-                        time_text(start),
-                        step.to_pddl(),
-                        time_text(duration)
-                    );
+                    let _ = writeln!(res, "{}", timed_line(start, step, duration, " "));
                 }
                 _ => {
                     let _ = writeln!(res, "{idx}.0: {}", step.to_pddl());
@@ -295,6 +281,17 @@ fn json_time<S: serde::Serializer>(value: &Option<f64>, serializer: S) -> Result
         Some(value) => serializer.serialize_f64(*value),
         None => serializer.serialize_none(),
     }
+}
+
+/// `start: (action args)<gap>[duration]`, the step line of temporal plans
+/// (POPF puts two spaces before the duration, VAL and ENHSP one).
+fn timed_line(start: f64, step: &PlanStep, duration: f64, gap: &str) -> String {
+    format!(
+        "{}: {}{gap}[{}]",
+        time_text(start),
+        step.to_pddl(),
+        time_text(duration)
+    )
 }
 
 /// A time or duration with POPF's three decimals when that is exact (up to

@@ -198,55 +198,44 @@ pub(super) fn entities<'a>(
             ty: ty.clone(),
         };
         if let Err(first) = res.insert(&entry.name.text, entity) {
-            if first.ty != ty {
-                // IPC-2011's temporal machine shop gives an object two
-                // types this way; VAL and the model (`Typing`) read it as
-                // one object with both. The checker stops judging its
-                // arguments' types rather than pick one of the two.
-                let first_span = first.name.span;
-                out.push(
-                    Diagnostic::warning(
-                        if what == "object" {
-                            Code::DuplicateObject
-                        } else {
-                            Code::DuplicateConstant
-                        },
-                        entry.name.span,
-                        format!(
-                            "{what} `{}` is declared again with another type, expected each {what} declared once in `{section}`",
-                            entry.name.text
-                        ),
-                    )
+            let code = if what == "object" {
+                Code::DuplicateObject
+            } else {
+                Code::DuplicateConstant
+            };
+            let first_span = first.name.span;
+            let name = &entry.name.text;
+            // IPC-2011's temporal machine shop gives an object two types
+            // this way; VAL and the model (`Typing`) read it as one object
+            // with both. The checker stops judging its arguments' types
+            // rather than pick one of the two.
+            let other_type = first.ty != ty;
+            let diagnostic = if other_type {
+                Diagnostic::warning(
+                    code,
+                    entry.name.span,
+                    format!("{what} `{name}` is declared again with another type, expected each {what} declared once in `{section}`"),
+                )
+                .with_note("it has the types of both declarations, as VAL reads it")
+                .with_help(format!("declare it once, with both types: ({section} {name} - (either ...))"))
+            } else {
+                Diagnostic::error(
+                    code,
+                    entry.name.span,
+                    format!("{what} `{name}` is declared twice, expected each {what} declared once in `{section}`"),
+                )
+                .with_help(format!("declare it once: ({section} {name} - type ...)"))
+            };
+            out.push(
+                diagnostic
                     .with_label("declared again")
-                    .with_secondary(first_span, "first declared here")
-                    .with_note("it has the types of both declarations, as VAL reads it")
-                    .with_help(format!(
-                        "declare it once, with both types: ({section} {} - (either ...))",
-                        entry.name.text
-                    )),
-                );
-                if let Some(entity) = res.get_mut(&entry.name.text) {
+                    .with_secondary(first_span, "first declared here"),
+            );
+            if other_type {
+                if let Some(entity) = res.get_mut(name) {
                     entity.ty = Ty::Any;
                 }
-                continue;
             }
-            out.push(
-                Diagnostic::error(
-                    if what == "object" {
-                        Code::DuplicateObject
-                    } else {
-                        Code::DuplicateConstant
-                    },
-                    entry.name.span,
-                    format!(
-                        "{what} `{}` is declared twice, expected each {what} declared once in `{section}`",
-                        entry.name.text
-                    ),
-                )
-                .with_label("declared again")
-                .with_secondary(first.name.span, "first declared here")
-                .with_help(format!("declare it once: ({section} {} - type ...)", entry.name.text)),
-            );
         }
     }
     res
