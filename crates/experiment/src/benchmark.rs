@@ -96,7 +96,12 @@ pub fn run_benchmark(
     let problems = input
         .problem_texts
         .iter()
-        .map(|text| parse_problem_text(text).map_err(model))
+        .map(|text| {
+            let problem = parse_problem_text(text).map_err(model)?;
+            // The benchmark files are judged as `check` judges them.
+            crate::kitchen::check_problem_against(&domain, &problem).map_err(model)?;
+            Ok::<_, ExperimentError>(problem)
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let truths: Vec<Problem> = problems
         .iter()
