@@ -60,6 +60,11 @@ pub struct ExperimentArgs {
     /// attempted, more of them fail).
     #[arg(long, default_value_t = experiment::kitchen::DEFAULT_MARGIN_SD, value_parser = parse_margin_sd)]
     pub margin_sd: f64,
+    /// Exploration's risk budget (the estimate learner): at most F expected
+    /// failures per 100 tasks from trying refused tasks with optimistic
+    /// bounds; 0 never explores.
+    #[arg(long, value_name = "F", default_value_t = experiment::kitchen::DEFAULT_EXPLORE_BUDGET, value_parser = parse_margin_sd)]
+    pub explore_budget: f64,
     /// Run the kitchen scenarios through ROS 1: ROSPlan generates, plans
     /// (with pddl-refine) and dispatches each task, `ros nao` executes it
     /// and `ros adkra` learns (crates/ros/launch/experiment.launch starts
@@ -98,6 +103,7 @@ pub enum LearnerArg {
     Paper,
     Safe,
     VersionSpace,
+    Estimate,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -202,6 +208,7 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
             LearnerArg::Paper => adkra::LearnerKind::Paper,
             LearnerArg::Safe => adkra::LearnerKind::Safe,
             LearnerArg::VersionSpace => adkra::LearnerKind::VersionSpace,
+            LearnerArg::Estimate => adkra::LearnerKind::Estimate,
         },
         ..adkra::Config::default()
     };
@@ -242,6 +249,10 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
                 },
                 planner: planner_config.clone(),
                 margin_sd: args.margin_sd,
+                explore_budget: match args.learner {
+                    LearnerArg::Estimate => args.explore_budget,
+                    _ => 0.0,
+                },
             };
             let result = match &mut driver {
                 None => {
@@ -311,6 +322,7 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
         "detector": format!("{:?}", args.detector).to_ascii_lowercase(),
         "robot": format!("{:?}", args.robot).to_ascii_lowercase(),
         "margin_sd": args.margin_sd,
+        "explore_budget": args.explore_budget,
         "ros": args.ros,
     });
     // `scenarios` holds the first noise setting's kitchen rows and the

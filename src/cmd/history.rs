@@ -69,8 +69,19 @@ fn refinement_line(refinement: &adkra::store::Refinement) -> String {
         .execution
         .map(|it| format!(", execution {it}"))
         .unwrap_or_default();
+    // How sure a fitted value is: the boundary's interval and the noise
+    // the fit found in the readings.
+    let fit = spec
+        .fit
+        .map(|it| {
+            format!(
+                ", 95% interval {:.3} to {:.3}, reading noise sd {:.3}",
+                it.interval.0, it.interval.1, it.noise_sd
+            )
+        })
+        .unwrap_or_default();
     format!(
-        "refinement {}: {} {} {old} -> {} [{}]{execution}",
+        "refinement {}: {} {} {old} -> {} [{}]{execution}{fit}",
         refinement.id, spec.action, spec.bound, spec.new_value, refinement.status
     )
 }

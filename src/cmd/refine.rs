@@ -34,6 +34,9 @@ pub enum Learner {
     Safe,
     /// Bounds between the last success and the nearest failure.
     VersionSpace,
+    /// Bounds fitted to every success and failure (a noisy threshold
+    /// classifier), with a confidence interval.
+    Estimate,
 }
 
 /// Flags of `refine`.
@@ -288,6 +291,7 @@ fn config(args: &Args) -> Result<Config, CliError> {
             Learner::Paper => adkra::LearnerKind::Paper,
             Learner::Safe => adkra::LearnerKind::Safe,
             Learner::VersionSpace => adkra::LearnerKind::VersionSpace,
+            Learner::Estimate => adkra::LearnerKind::Estimate,
         };
     }
     Ok(config)

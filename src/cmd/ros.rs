@@ -314,6 +314,7 @@ fn adkra(args: &AdkraArgs) -> Result<ExitCode, CliError> {
             super::refine::Learner::Paper => adkra::LearnerKind::Paper,
             super::refine::Learner::Safe => adkra::LearnerKind::Safe,
             super::refine::Learner::VersionSpace => adkra::LearnerKind::VersionSpace,
+            super::refine::Learner::Estimate => adkra::LearnerKind::Estimate,
         };
     }
     config

@@ -67,6 +67,9 @@ pub struct ScenarioRow {
     /// Repeat-pass refusals of episodes the true robot can do.
     #[serde(default)]
     pub over_cautious: Option<usize>,
+    /// Episodes the true robot can do.
+    #[serde(default)]
+    pub truly_feasible: Option<usize>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -227,18 +230,32 @@ struct Bars {
     repeat: usize,
     precision: f64,
     tpr: Option<f64>,
+    /// Over-caution: refused episodes the true robot can do, as a share
+    /// of those it can do (issue 25).
+    over_caution: f64,
 }
 
 const EXACT_BARS: Bars = Bars {
     repeat: 0,
     precision: 0.98,
     tpr: Some(0.98),
+    over_caution: 0.0,
 };
 const NOISY_BARS: Bars = Bars {
     repeat: 3,
     precision: 0.90,
-    tpr: None,
+    tpr: Some(0.90),
+    over_caution: 0.05,
 };
+
+/// Whether a row's over-caution meets the bar; unknown truth counts as met
+/// (older reports do not say).
+fn caution_met(row: &ScenarioRow, bar: f64) -> bool {
+    match (row.over_cautious, row.truly_feasible) {
+        (Some(over), Some(feasible)) if feasible > 0 => over as f64 <= bar * feasible as f64,
+        _ => true,
+    }
+}
 
 /// Whether a rate meets a bar; no failure observation at all (nothing to
 /// detect) counts as met, since nothing was blamed wrongly.
@@ -275,9 +292,10 @@ pub fn render(results: &[SeedResult]) -> String {
         let _ = writeln!(
             res,
             "Cells: failures without/learning/repeat, precision %, TPR %, repeat refusals (truly impossible) c over-cautious (refusals of episodes the true robot can do). \
-             Targets: repeat failures <= {}, precision >= {:.0}%{tpr_note}.\n",
+             Targets: repeat failures <= {}, precision >= {:.0}%{tpr_note}, over-caution <= {:.0}% of feasible.\n",
             bars.repeat,
-            100.0 * bars.precision
+            100.0 * bars.precision,
+            100.0 * bars.over_caution
         );
         res.push_str(&seed_table(results, bars, pick));
         res.push('\n');
@@ -306,6 +324,10 @@ fn seed_table(
     let repeat_met = |row: &ScenarioRow| row.failures_repeat <= bars.repeat;
     let precision_met = |row: &ScenarioRow| rate_met(row.precision, bars.precision);
     let tpr_met = |row: &ScenarioRow| bars.tpr.is_none_or(|bar| rate_met(row.tpr, bar));
+    let cautious_met = |row: &ScenarioRow| caution_met(row, bars.over_caution);
+    let every = |row: &ScenarioRow| {
+        repeat_met(row) && precision_met(row) && tpr_met(row) && cautious_met(row)
+    };
     for result in results {
         let scenario_rows = pick(result);
         let mut cells = vec![result.seed.to_string()];
@@ -316,7 +338,7 @@ fn seed_table(
                 .map_or_else(
                     || "-".to_string(),
                     |row| {
-                        let ok = repeat_met(row) && precision_met(row) && tpr_met(row);
+                        let ok = every(row);
                         format!(
                             "{}/{}/{} P{} T{} r{}({}) c{}{}",
                             row.failures_without,
@@ -333,10 +355,7 @@ fn seed_table(
                 );
             cells.push(cell);
         }
-        let all = scenario_rows.len() == names.len()
-            && scenario_rows
-                .iter()
-                .all(|row| repeat_met(row) && precision_met(row) && tpr_met(row));
+        let all = scenario_rows.len() == names.len() && scenario_rows.iter().all(every);
         cells.push(if all { "met" } else { "NOT MET" }.to_string());
         rows.push(cells);
     }
@@ -362,16 +381,17 @@ fn seed_table(
         summary.push((format!("TPR >= {:.0}%", 100.0 * bar), count(&tpr_met)));
     }
     summary.push((
-        "all".to_string(),
-        count(&|row| repeat_met(row) && precision_met(row) && tpr_met(row)),
+        format!("over-caution <= {:.0}%", 100.0 * bars.over_caution),
+        count(&cautious_met),
     ));
+    summary.push(("all".to_string(), count(&every)));
     let mut summary_cells = vec!["**seeds met**".to_string()];
     for name in &names {
         let rows_of = |it: &SeedResult| pick(it).iter().find(|row| &row.name == name).cloned();
         let met = results
             .iter()
             .filter_map(rows_of)
-            .filter(|row| repeat_met(row) && precision_met(row) && tpr_met(row))
+            .filter(|row| every(row))
             .count();
         summary_cells.push(format!("{met}/{n_seeds}"));
     }
@@ -401,6 +421,7 @@ mod tests {
             repeat_refused: Some(5),
             truly_impossible: Some(5),
             over_cautious: Some(0),
+            truly_feasible: Some(95),
         }
     }
 
@@ -428,7 +449,7 @@ mod tests {
         ];
         let text = render(&results);
         assert!(
-            text.contains("| **seeds met** | 1/2 | 1/2 | repeat failures <= 0: 1/2; precision >= 98%: 1/2; TPR >= 98%: 1/2; all: 1/2 |"),
+            text.contains("| **seeds met** | 1/2 | 1/2 | repeat failures <= 0: 1/2; precision >= 98%: 1/2; TPR >= 98%: 1/2; over-caution <= 0%: 2/2; all: 1/2 |"),
             "{text}"
         );
         assert!(
@@ -438,7 +459,9 @@ mod tests {
             "{text}"
         );
         assert!(
-            text.contains("repeat failures <= 3: 1/2; precision >= 90%: 2/2; all: 1/2"),
+            text.contains(
+                "repeat failures <= 3: 1/2; precision >= 90%: 2/2; TPR >= 90%: 2/2; over-caution <= 5%: 2/2; all: 1/2"
+            ),
             "{text}"
         );
     }

@@ -48,6 +48,13 @@ pub enum LearnerKind {
     Safe,
     /// The bound jumps between the last success and the nearest failure.
     VersionSpace,
+    /// The bound is the boundary of a noisy threshold classifier fitted to
+    /// every success and failure of the bound (maximum likelihood, the
+    /// readings' noise estimated from where they overlap), moved inside by
+    /// the planned-versus-read noise; re-estimated as evidence arrives, so
+    /// a success beyond it gives back what a noisy failure took
+    /// ([`crate::learn::estimate`]).
+    Estimate,
 }
 
 /// A master/slave relationship between two attributes of an action, given
@@ -81,6 +88,11 @@ pub struct Config {
     /// Margin for sensor noise per attribute, used by the version-space and
     /// linear learners (default 0).
     pub margin: BTreeMap<String, f64>,
+    /// The readings' own sensing noise per attribute (two standard
+    /// deviations, without execution error; default 0), as
+    /// [`crate::Adkra::set_sensor_noise`] sets it: the estimate learner's
+    /// least reading noise, and what tells a collective anomaly from noise.
+    pub sensor_noise: BTreeMap<String, f64>,
     /// Neighbours of the density detector.
     pub density_k: usize,
     /// Score above which the density detector reports an anomaly.
@@ -98,6 +110,7 @@ impl Default for Config {
             learning_rate: BTreeMap::new(),
             resolution: BTreeMap::new(),
             margin: BTreeMap::new(),
+            sensor_noise: BTreeMap::new(),
             density_k: 3,
             density_threshold: 3.0,
             relationships: Vec::new(),
@@ -125,6 +138,7 @@ impl Config {
             ("learning_rate", &self.learning_rate),
             ("resolution", &self.resolution),
             ("margin", &self.margin),
+            ("sensor_noise", &self.sensor_noise),
         ] {
             if let Some((key, value)) = map
                 .iter()

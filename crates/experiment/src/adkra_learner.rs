@@ -90,6 +90,14 @@ impl Learner for AdkraLearner {
         Ok(())
     }
 
+    fn probe_knowledge(&self, risk: f64) -> Option<(Domain, Problem)> {
+        self.engine.probe_knowledge(risk)
+    }
+
+    fn probe_risk(&self, step: &Execution) -> (f64, f64) {
+        self.engine.probe_risk(step)
+    }
+
     fn record(&mut self, execution: &Execution) -> Result<(), ExecError> {
         self.engine
             .record(execution)

@@ -121,6 +121,7 @@ pub fn run_benchmark(
         planner,
         noise_margins: Vec::new(),
         sensor_noise: Vec::new(),
+        explore_budget: 0.0,
     };
     let mut result = run_procedure(procedure, make_learner, store, on_episode)?;
     result.set_truth(&verdicts);

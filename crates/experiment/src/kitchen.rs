@@ -71,6 +71,10 @@ pub(crate) const TRUE_NARROWING: f64 = 2.6;
 /// (`--margin-sd` trades failures against refused tasks).
 pub const DEFAULT_MARGIN_SD: f64 = 2.0;
 
+/// Exploration's default risk budget: expected probe failures per 100
+/// tasks (see the experiment README for the measurements behind it).
+pub const DEFAULT_EXPLORE_BUDGET: f64 = 1.0;
+
 /// The noise margins of the simulated NAO's readings, `sd` standard
 /// deviations (`NoiseLevels::nao_v5`): the distance estimate scatters by up
 /// to 0.6 cm in the grip range (README, Sensors) and `goto` ends within

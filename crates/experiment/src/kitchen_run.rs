@@ -41,6 +41,9 @@ pub struct KitchenConfig {
     /// With noise: the learner's noise margins in standard deviations of
     /// the readings' noise ([`kitchen::DEFAULT_MARGIN_SD`]).
     pub margin_sd: f64,
+    /// Exploration's risk budget, expected probe failures per 100 tasks
+    /// (0: never; [`kitchen::DEFAULT_EXPLORE_BUDGET`]).
+    pub explore_budget: f64,
 }
 
 impl Default for KitchenConfig {
@@ -52,6 +55,7 @@ impl Default for KitchenConfig {
             robot: KitchenRobot::Sim,
             planner: planner::Config::default(),
             margin_sd: kitchen::DEFAULT_MARGIN_SD,
+            explore_budget: 0.0,
         }
     }
 }
@@ -159,7 +163,72 @@ impl KitchenSetup {
             })
             .collect();
         result.set_truth(&verdicts);
+        if let (Some(domain), Some(problem)) = (&result.refined_domain, &result.refined_problem) {
+            result.bound_errors = bound_errors(domain, problem, &self.true_bounds(config));
+        }
     }
+
+    /// The bounds the robot really has. The simulator's are where its arm
+    /// stops reaching, found by bisection at the scenario's typical other
+    /// value (the angle at -2 deg, the distance at 18 cm); the true-model
+    /// backend's are `truth-domain.pddl`'s.
+    pub fn true_bounds(&self, config: &KitchenConfig) -> kitchen::Bounds {
+        match config.robot {
+            KitchenRobot::TrueModel => kitchen::TRUE_BOUNDS,
+            KitchenRobot::Sim => {
+                let arm = NaoSim::default();
+                let grips =
+                    |distance: f64, angle: f64| ArmModel::grip_succeeds(&arm, distance, angle);
+                kitchen::Bounds {
+                    mindis: edge(|it| grips(it, -2.0), 18.0, 5.0),
+                    maxdis: edge(|it| grips(it, -2.0), 18.0, 35.0),
+                    minhwangle: edge(|it| grips(18.0, it), -2.0, -45.0),
+                    maxhwangle: edge(|it| grips(18.0, it), -2.0, 10.0),
+                }
+            }
+        }
+    }
+}
+
+/// Where `succeeds` stops holding between `inside` (it holds) and
+/// `outside` (it does not), to a thousandth of a unit.
+fn edge(succeeds: impl Fn(f64) -> bool, mut inside: f64, mut outside: f64) -> f64 {
+    while (outside - inside).abs() > 1e-3 {
+        let mid = (inside + outside) / 2.0;
+        if succeeds(mid) {
+            inside = mid;
+        } else {
+            outside = mid;
+        }
+    }
+    (inside + outside) / 2.0
+}
+
+/// The refined problem's kitchen bounds beside `truth`.
+fn bound_errors(
+    domain: &Domain,
+    problem: &Problem,
+    truth: &kitchen::Bounds,
+) -> Vec<crate::report::BoundError> {
+    [
+        ("mindis", "grp", truth.mindis),
+        ("maxdis", "grp", truth.maxdis),
+        ("minhwangle", "nao", truth.minhwangle),
+        ("maxhwangle", "nao", truth.maxhwangle),
+    ]
+    .into_iter()
+    .filter_map(|(function, object, truth)| {
+        let key = planner::validate::GroundAtom::new(function, &[object]);
+        let target = adkra::attributes::BoundTarget::InitFluent(key.clone());
+        let learned = adkra::apply::bound_value(domain, problem, &target)?;
+        Some(crate::report::BoundError {
+            bound: key.to_string(),
+            learned,
+            truth,
+            error: (learned - truth).abs(),
+        })
+    })
+    .collect()
 }
 
 /// The simulated NAO (the calibrated scene) in the kitchen `problem`
@@ -210,6 +279,7 @@ pub fn run_kitchen(
         planner: config.planner.clone(),
         noise_margins: setup.noise_margins.clone(),
         sensor_noise: setup.sensor_noise.clone(),
+        explore_budget: config.explore_budget,
     };
     let mut result = run_procedure(procedure, make_learner, store, on_episode)?;
     setup.finish(&mut result, config);

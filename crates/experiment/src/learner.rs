@@ -40,6 +40,17 @@ pub trait Learner {
     fn set_sensor_noise(&mut self, _margins: &[(String, f64)]) -> Result<(), ExecError> {
         Ok(())
     }
+    /// Exploration: optimistic knowledge, every fitted bound out to where
+    /// a plan fails with probability `risk`; `None` when there is nothing
+    /// to explore (the default).
+    fn probe_knowledge(&self, _risk: f64) -> Option<(Domain, Problem)> {
+        None
+    }
+    /// Exploration: a planned step's failure probability and how much its
+    /// outcome would tell (`(0, 0)` by default).
+    fn probe_risk(&self, _step: &Execution) -> (f64, f64) {
+        (0.0, 0.0)
+    }
 }
 
 /// The knowledge of one episode: the learner's domain, and the episode's

@@ -48,6 +48,7 @@
 
 pub mod adkra_learner;
 pub mod benchmark;
+mod explore;
 pub mod figure;
 pub mod kitchen;
 mod kitchen_run;

@@ -11,6 +11,9 @@ use nao_exec::exec::{
 };
 use pddl_parse::{Domain, Problem};
 
+use adkra::ExploreBudget;
+
+use crate::explore;
 use crate::learner::{self, EpisodeKnowledge, KnowledgeFunctions, Learner, RecordingKnowledge};
 use crate::report::{self, ScenarioResult};
 use crate::{ExperimentError, StoreRecorder};
@@ -86,6 +89,9 @@ pub struct Procedure<'a> {
     /// The readings' own sensing noise margin per observed function
     /// ([`Learner::set_sensor_noise`]); empty when exact.
     pub sensor_noise: Vec<(String, f64)>,
+    /// Exploration's risk budget: at most this many expected probe
+    /// failures per 100 tasks of the learning pass (0: never).
+    pub explore_budget: f64,
 }
 
 /// Runs one task of the procedure: the in-process loop ([`InProcess`]), or
@@ -153,6 +159,7 @@ pub fn run_procedure(
         planner,
         noise_margins,
         sensor_noise,
+        explore_budget,
     } = procedure;
     let Some(first) = problems.first() else {
         return Err(ExperimentError::Model("no episodes".into()));
@@ -174,8 +181,12 @@ pub fn run_procedure(
             max_replans: 0,
             max_unknown: 3,
         },
+        budget: ExploreBudget::new(explore_budget),
+        probes: Vec::new(),
     };
-    run_passes(&name, &problems, &mut runner, on_episode)
+    let mut result = run_passes(&name, &problems, &mut runner, on_episode)?;
+    result.probes = runner.probes;
+    Ok(result)
 }
 
 /// The procedure's tasks run by [`Executor::run_task`] on a robot from the
@@ -187,6 +198,10 @@ pub struct InProcess<'a, 's> {
     robot: &'a mut RobotFactory<'a>,
     store: Option<&'s mut ExperienceStore>,
     config: ExecutorConfig,
+    budget: ExploreBudget,
+    /// Every probe taken: its pass, episode, predicted risk and whether
+    /// its task failed.
+    probes: Vec<report::ProbeRecord>,
 }
 
 impl TaskRunner for InProcess<'_, '_> {
@@ -223,6 +238,50 @@ impl TaskRunner for InProcess<'_, '_> {
                 ),
             }),
         }?;
+        // Exploration belongs to learning: the repeat pass measures the
+        // refined knowledge as it stands, as the paper's does.
+        if pass != Pass::Learning {
+            return Ok(report);
+        }
+        self.budget.count_task();
+        if report.outcome != TaskOutcome::Unsolvable {
+            return Ok(report);
+        }
+        let Some(probe) = explore::plan_probe(
+            &*self.learner,
+            problem,
+            &self.knowledge_functions,
+            self.budget.allowance(),
+            &self.config.planner,
+        ) else {
+            return Ok(report);
+        };
+        if !self.budget.try_spend(probe.risk) {
+            return Ok(report);
+        }
+        // The refused attempt dispatched nothing: the probe meets the same
+        // robot and noise the task would have.
+        let mut backend = (self.robot)(pass, index)?;
+        let mut store_recorder = self.store.as_deref_mut().map(StoreRecorder::new);
+        let mut recorder = store_recorder.as_mut().map(|it| explore::ProbeRecorder {
+            inner: it as &mut dyn Recorder,
+        });
+        let mut executor = Executor::new(
+            &mut *backend,
+            recorder.as_mut().map(|it| it as &mut dyn Recorder),
+            self.config.clone(),
+        );
+        let report = executor.run_task(&mut explore::ProbeKnowledge {
+            learner: &mut *self.learner,
+            domain: probe.domain,
+            problem: probe.problem,
+        })?;
+        self.probes.push(report::ProbeRecord {
+            pass: pass.name().to_owned(),
+            episode: index,
+            risk: probe.risk,
+            failed: task_failed(&report),
+        });
         Ok(report)
     }
 

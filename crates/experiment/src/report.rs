@@ -185,6 +185,36 @@ pub struct ScenarioResult {
     pub refined_domain: Option<Domain>,
     /// The learner's refined problem.
     pub refined_problem: Option<Problem>,
+    /// The refined bounds against the robot's truth (kitchen scenarios).
+    pub bound_errors: Vec<BoundError>,
+    /// The probes exploration took.
+    pub probes: Vec<ProbeRecord>,
+}
+
+/// One probe: a refused task tried with optimistic knowledge.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ProbeRecord {
+    /// The pass (`learning`, `repeat`).
+    pub pass: String,
+    /// The episode (0-based).
+    pub episode: usize,
+    /// Its predicted failure probability, charged to the budget.
+    pub risk: f64,
+    /// Whether it failed.
+    pub failed: bool,
+}
+
+/// A learned bound beside the value the robot really has.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BoundError {
+    /// The bound (`(maxdis grp)`).
+    pub bound: String,
+    /// Its value in the refined knowledge.
+    pub learned: f64,
+    /// The robot's true value.
+    pub truth: f64,
+    /// `|learned - truth|`.
+    pub error: f64,
 }
 
 impl ScenarioResult {
@@ -204,6 +234,8 @@ impl ScenarioResult {
             over_cautious: None,
             refined_domain: None,
             refined_problem: None,
+            bound_errors: Vec::new(),
+            probes: Vec::new(),
         }
     }
 
@@ -262,6 +294,11 @@ impl ScenarioResult {
             "truly_feasible": self.truly_feasible,
             "over_cautious": self.over_cautious,
             "over_caution": self.over_caution(),
+            "bounds": self.bound_errors,
+            "probes": self.probes.len(),
+            "probe_failures": self.probes.iter().filter(|it| it.failed).count(),
+            "probe_failures_repeat": self.probes.iter().filter(|it| it.failed && it.pass == "repeat").count(),
+            "probe_risk": self.probes.iter().map(|it| it.risk).sum::<f64>(),
         })
     }
 }

@@ -13,6 +13,7 @@
 //!     observed: [("( HWANGLE  nao )".parse::<GroundAtom>().unwrap(), -10.0)].into(),
 //!     time: None,
 //!     kb_version: None,
+//!     probe: false,
 //! }
 //! .validated()
 //! .unwrap();
@@ -126,6 +127,10 @@ pub struct Execution {
     /// The knowledge-base version the plan was made with.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub kb_version: Option<KbVersionId>,
+    /// Whether it ran as an exploration probe: planned with optimistic
+    /// knowledge beyond a learned bound's safe value, under a risk budget.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub probe: bool,
 }
 
 /// Why an execution record cannot be stored.

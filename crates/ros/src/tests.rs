@@ -853,6 +853,7 @@ mod closed_loop {
             .into(),
             time: None,
             kb_version: None,
+            probe: false,
         }
     }
 
@@ -1237,6 +1238,7 @@ fn task_answer_round_trips_into_the_executor_report() {
         observed: BTreeMap::from([("(dist_to wp2 wp1)".parse().unwrap(), 26.0)]),
         time: Some(1.5),
         kb_version: None,
+        probe: false,
     };
     let wire = TaskWire {
         outcome: OutcomeWire::GaveUp,

@@ -133,6 +133,7 @@ pub fn execution(
         observed: sensed.clone(),
         time: Some(time),
         kb_version: pending.kb_version,
+        probe: false,
     }
 }
 

@@ -260,10 +260,12 @@ impl Adkra {
         // Rule "execution margin" (see `point`): the bound moves to the
         // reading minus the margin.
         let margin_case = execution_margin(kind, anomaly.value, ground.bound_value, noise);
-        let learned = if margin_case {
+        let estimating = learner == LearnerKind::Estimate;
+        let learned = if margin_case && !estimating {
             Some(learn::Learned {
                 value: anomaly.value,
                 nearest: learn::nearest_neighbour(column, anomaly.value).unwrap_or(anomaly.value),
+                estimate: None,
             })
         } else {
             learn::learn(learner, &problem)
@@ -278,7 +280,13 @@ impl Adkra {
             .entry(ground.target.clone())
             .or_default()
             .push(anomaly.value);
-        if !margin_case && !learn::planner_admits(kind, anomaly.value, ground.bound_value) {
+        // A failure the bound in force already excludes was planned inside
+        // it and read beyond it: to the estimate learner that is evidence
+        // like any other reading.
+        if !margin_case
+            && !estimating
+            && !learn::planner_admits(kind, anomaly.value, ground.bound_value)
+        {
             return Err(format!(
                 "the current bound {} = {} already excludes the outlier {} of `{attribute}`",
                 ground.target, ground.bound_value, anomaly.value
@@ -287,7 +295,12 @@ impl Adkra {
         // Rule "noise margin": the learned bound keeps the estimated sensor
         // noise inside it, and successes that close to it do not count as
         // excluded (they may be noisy readings of values that succeed).
-        if (learner == LearnerKind::Paper || margin_case) && noise > 0.0 {
+        if let Some(estimate) = &learned.estimate {
+            // Successes read beyond the planning bound by the room kept for
+            // execution, plus two of the readings' own deviations, agree
+            // with the fit.
+            problem.noise = (estimate.value - learned.value).abs() + 2.0 * estimate.sd;
+        } else if (learner == LearnerKind::Paper || margin_case) && noise > 0.0 {
             learned.value = match kind {
                 BoundKind::Upper { .. } => learned.value - noise,
                 BoundKind::Lower { .. } => learned.value + noise,
@@ -332,6 +345,8 @@ impl Adkra {
             resolution: self.config.resolution_of(attribute),
             margin: self.config.margin_of(attribute),
             noise,
+            noise_floor: self.sensor_noise_of(attribute) / 2.0,
+            execution_sd: self.config.margin_of(attribute) / 2.0,
         }
     }
 
@@ -372,7 +387,18 @@ impl Adkra {
             new_value: new_handle,
             learned_value: learned.value,
             status: RefinementStatus::Temporary,
-            reason: if margin_case {
+            reason: if let Some(estimate) = &learned.estimate {
+                format!(
+                    "estimate learner: boundary {:.3} of `{attribute}` (95% interval {:.3} to {:.3}, reading noise sd {:.3}) from {} successes and {} failures, planned {:.3} inside it",
+                    estimate.value,
+                    estimate.interval.0,
+                    estimate.interval.1,
+                    estimate.sd,
+                    point.column.len(),
+                    earlier.len() + 1,
+                    (estimate.value - learned.value).abs()
+                )
+            } else if margin_case {
                 format!(
                     "execution margin: outlier {} of `{attribute}` read beyond the bound {} by at most the noise margin {noise}",
                     anomaly.value, ground.bound_value
@@ -386,6 +412,7 @@ impl Adkra {
                 )
             },
             refinement: None,
+            estimate: learned.estimate,
         };
         let spec = spec_of(&report, execution.id);
         // In the margin case the failure was planned inside the bound, and a
@@ -393,7 +420,7 @@ impl Adkra {
         // planned as close to it (the readings of successes and failures
         // overlap there): only a success farther out contradicts it.
         let mut acceptance_problem = problem;
-        if margin_case {
+        if margin_case && learned.estimate.is_none() {
             acceptance_problem.noise = 2.0 * noise;
         }
         match learn::accept(learner, &acceptance_problem, learned.value) {
@@ -426,6 +453,22 @@ impl Adkra {
                 self.knowledge
                     .bounds
                     .insert(ground.target.clone(), new_handle);
+                if let Some(estimate) = learned.estimate {
+                    let fit = learn::explore::FittedBound {
+                        kind,
+                        estimate,
+                        execution_sd: problem.execution_sd,
+                    };
+                    let handle_offset = ground.handle_value - ground.bound_value;
+                    self.fits.insert(
+                        ground.target.clone(),
+                        Fit {
+                            action: table.id,
+                            bound: fit,
+                            handle_offset,
+                        },
+                    );
+                }
                 self.rebuild()?;
                 self.pending.push(Pending {
                     action: table.id,

@@ -12,6 +12,8 @@ pub(super) struct LearnedLine {
     /// How far the margin moved it along the slave: a success that far
     /// beyond it was planned inside it.
     pub(super) slack: f64,
+    /// The estimate learner's fit of the offset `c0` (before the move).
+    pub(super) estimate: Option<learn::Estimate>,
 }
 
 /// Why no line is learned.
@@ -60,6 +62,7 @@ pub(super) fn learn_line(
     failures: &[(f64, f64)],
     current: (f64, f64),
     (master_margin, slave_margin): (f64, f64),
+    noise: Option<LineNoise>,
 ) -> Result<LearnedLine, NoLine> {
     let mut fit = learn::fit_line(successes, failures, current)
         .or_else(|| learn::fit_local_line(successes, failures, current))
@@ -69,6 +72,17 @@ pub(super) fn learn_line(
             .iter()
             .filter(|(x, y)| line.admits(*x, *y))
             .count()
+    };
+    let mut estimate = None;
+    let (master_margin, slave_margin) = match noise {
+        Some(noise) => {
+            estimate = place_line(&mut fit, successes, failures, current, &noise);
+            (
+                learn::PLAN_SD * noise.execution_sd.0,
+                learn::PLAN_SD * noise.execution_sd.1,
+            )
+        }
+        None => (master_margin, slave_margin),
     };
     let admitted_unmoved = admitted(&fit);
     let unmoved_c0 = fit.c0;
@@ -84,7 +98,57 @@ pub(super) fn learn_line(
     Ok(LearnedLine {
         fit,
         slack: (fit.c0 - unmoved_c0).abs(),
+        estimate,
     })
+}
+
+/// The estimate learner's noise for a line: per attribute (master, slave),
+/// the least standard deviation of a reading and the planned-versus-read
+/// standard deviation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct LineNoise {
+    pub(super) floor: (f64, f64),
+    pub(super) execution_sd: (f64, f64),
+}
+
+/// The estimate learner's line: the separating edge gives the slope, and
+/// the offset is the boundary of a noisy threshold classifier over every
+/// reading's residual `slave - slope * master` (a reading's noise along
+/// the slave is `sqrt(sd_slave^2 + (slope * sd_master)^2)`), so the line
+/// sits where successes and failures on both sides put it, not halfway to
+/// the nearest failure. On an interval of the master only the readings on
+/// it count. The fitted offset's interval is returned.
+fn place_line(
+    fit: &mut LineFit,
+    successes: &[(f64, f64)],
+    failures: &[(f64, f64)],
+    current: (f64, f64),
+    noise: &LineNoise,
+) -> Option<learn::Estimate> {
+    let on_range = |(x, _): &&(f64, f64)| fit.range.is_none_or(|(lo, hi)| (lo..=hi).contains(x));
+    let residual = |(x, y): &(f64, f64)| y - fit.c1 * x;
+    let success_residuals: Vec<f64> = successes.iter().filter(on_range).map(residual).collect();
+    let failure_residuals: Vec<f64> = failures
+        .iter()
+        .chain(std::iter::once(&current))
+        .filter(on_range)
+        .map(residual)
+        .collect();
+    let floor = (noise.floor.1.powi(2) + (fit.c1 * noise.floor.0).powi(2)).sqrt();
+    // `y > c0 + c1 x` is `residual > c0`: a lower bound of the residual.
+    let kind = if fit.lower {
+        crate::attributes::BoundKind::Lower { strict: true }
+    } else {
+        crate::attributes::BoundKind::Upper { strict: true }
+    };
+    let estimate = learn::estimate::estimate(&learn::Evidence {
+        kind,
+        successes: &success_residuals,
+        failures: &failure_residuals,
+        noise_floor: floor,
+    })?;
+    fit.c0 = estimate.value;
+    Some(estimate)
 }
 
 /// Rounds to six decimals, printed the shortest way.
@@ -110,7 +174,7 @@ mod tests {
 
     #[test]
     fn a_failure_below_the_sloped_edge_learns_a_lower_line() {
-        let line = learn_line(&sloped_successes(), &[], (15.0, -16.0), (0.0, 0.0)).unwrap();
+        let line = learn_line(&sloped_successes(), &[], (15.0, -16.0), (0.0, 0.0), None).unwrap();
         assert!(line.fit.lower);
         assert!(line.fit.c1 > 0.0, "{line:?}");
         assert!(line.fit.admits(15.0, -14.0) && !line.fit.admits(15.0, -16.0));
@@ -119,8 +183,9 @@ mod tests {
 
     #[test]
     fn the_margin_moves_the_line_into_the_successes_and_records_how_far() {
-        let unmoved = learn_line(&sloped_successes(), &[], (15.0, -16.0), (0.0, 0.0)).unwrap();
-        let moved = learn_line(&sloped_successes(), &[], (15.0, -16.0), (0.5, 0.2)).unwrap();
+        let unmoved =
+            learn_line(&sloped_successes(), &[], (15.0, -16.0), (0.0, 0.0), None).unwrap();
+        let moved = learn_line(&sloped_successes(), &[], (15.0, -16.0), (0.5, 0.2), None).unwrap();
         assert!(moved.fit.c0 > unmoved.fit.c0);
         assert!((moved.slack - (moved.fit.c0 - unmoved.fit.c0)).abs() < 1e-6);
     }
@@ -134,7 +199,7 @@ mod tests {
             .collect();
         let failures = [(15.0, -15.0)];
         assert_eq!(
-            learn_line(&successes, &failures, (15.0, -15.0), (0.0, 0.0)),
+            learn_line(&successes, &failures, (15.0, -15.0), (0.0, 0.0), None),
             Err(NoLine::Inseparable)
         );
     }
@@ -153,9 +218,10 @@ mod tests {
             (18.05, -16.0),
         ];
         let current = (17.9, -20.0);
-        let unmoved = learn_line(&successes, &[], current, (0.0, 0.0)).unwrap();
+        let unmoved = learn_line(&successes, &[], current, (0.0, 0.0), None).unwrap();
         assert!(unmoved.fit.c1.abs() > 10.0, "{unmoved:?}");
-        let Err(NoLine::Unsupported { slope }) = learn_line(&successes, &[], current, (2.0, 0.2))
+        let Err(NoLine::Unsupported { slope }) =
+            learn_line(&successes, &[], current, (2.0, 0.2), None)
         else {
             panic!("a 2 cm margin on a steep line is unsupported");
         };

@@ -36,6 +36,7 @@ use crate::error::AdkraError;
 use crate::experience::{Execution, ExecutionId, GroundAtom, KbVersionId, Outcome};
 use crate::learn::{self, BoundProblem, LineFit};
 use crate::rules::{RelationKind, RelationshipGraph};
+mod explore;
 mod failure;
 mod ledger;
 mod line;
@@ -136,6 +137,10 @@ pub struct RefinementReport {
     pub reason: String,
     /// The refinement's id in the store.
     pub refinement: Option<i64>,
+    /// The estimate learner's fit behind the new value: the boundary, the
+    /// readings' noise and the boundary's 95% interval.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub estimate: Option<learn::Estimate>,
 }
 
 fn serialize_status<S: serde::Serializer>(
@@ -289,6 +294,19 @@ pub struct Adkra {
     /// The readings' own noise margin per function (sensing only, without
     /// execution error): what tells a collective anomaly from noise.
     sensor_noise: BTreeMap<String, f64>,
+    /// The estimate learner's latest fit per bound: what exploration
+    /// reads to offer optimistic knowledge and to price a probe.
+    fits: BTreeMap<BoundTarget, Fit>,
+}
+
+/// The estimate learner's latest fit of one bound.
+#[derive(Debug, Clone, Copy)]
+struct Fit {
+    action: ActionId,
+    bound: learn::explore::FittedBound,
+    /// The handle's value minus the whole bound's, when fitted: what moves
+    /// a bound value to the handle value that makes it.
+    handle_offset: f64,
 }
 
 impl Adkra {
@@ -352,7 +370,13 @@ impl Adkra {
             reports: Vec::new(),
             ledger: snapshot.map(Ledger::new),
             sensor_noise: BTreeMap::new(),
+            fits: BTreeMap::new(),
         };
+        for (attribute, noise) in &engine.config.sensor_noise {
+            engine
+                .sensor_noise
+                .insert(attribute.to_ascii_lowercase(), *noise);
+        }
         let bounds = engine.kb_bounds();
         let note = format!(
             "input knowledge: domain {}, problem {}",
@@ -507,11 +531,18 @@ impl Adkra {
                     action: self.attributes[action].action.clone(),
                 });
                 self.validate_pending(action, execution, &mut events)?;
-                self.drop_contradicted(action, execution, &mut events)?;
+                if self.config.learner == LearnerKind::Estimate {
+                    self.reestimate(action, execution, &mut events)?;
+                } else {
+                    self.drop_contradicted(action, execution, &mut events)?;
+                }
             }
             Outcome::Failed => {
                 self.experience.record(action, execution);
-                self.on_failure(action, execution, &mut events)?
+                self.on_failure(action, execution, &mut events)?;
+                if execution.probe && self.config.learner == LearnerKind::Estimate {
+                    self.probe_failed(action, execution, &mut events)?;
+                }
             }
         }
         Ok(Step {
@@ -794,6 +825,10 @@ fn spec_of(report: &RefinementReport, execution: Option<ExecutionId>) -> Refinem
         learned_value: report.learned_value,
         reason: report.reason.clone(),
         execution,
+        fit: report.estimate.map(|it| crate::store::FitRecord {
+            interval: it.interval,
+            noise_sd: it.sd,
+        }),
     }
 }
 
@@ -802,6 +837,7 @@ fn learner_name(learner: LearnerKind) -> &'static str {
         LearnerKind::Paper => "paper",
         LearnerKind::Safe => "safe",
         LearnerKind::VersionSpace => "version-space",
+        LearnerKind::Estimate => "estimate",
     }
 }
 

@@ -90,7 +90,14 @@ impl Adkra {
             self.config.margin_of(&master.name),
             self.config.margin_of(&slave.name),
         );
-        let line = match line::learn_line(&successes, &failures, pair.point(), margins) {
+        let noise = (self.config.learner == LearnerKind::Estimate).then(|| line::LineNoise {
+            floor: (
+                self.sensor_noise_of(&master.name) / 2.0,
+                self.sensor_noise_of(&slave.name) / 2.0,
+            ),
+            execution_sd: (margins.0 / 2.0, margins.1 / 2.0),
+        });
+        let line = match line::learn_line(&successes, &failures, pair.point(), margins, noise) {
             Ok(line) => line,
             Err(no_line) => {
                 events.push(pair.not_refined(no_line.reason(&master.name, &slave.name)));
@@ -217,6 +224,10 @@ impl Adkra {
         else {
             return Ok(());
         };
+        // The offset's fit belongs to the `c0` coefficient's report.
+        if let Some(first) = reports.first_mut() {
+            first.estimate = line.estimate;
+        }
         if replaced.is_some() && unchanged {
             events.push(Event::NotRefined {
                 execution: execution.id.map(|it| it.0),
@@ -361,6 +372,7 @@ impl Adkra {
             status: RefinementStatus::Temporary,
             reason: reason.clone(),
             refinement: None,
+            estimate: None,
         };
         let mut reports = vec![
             make_report(&c0_key, old_c0, fit.c0),

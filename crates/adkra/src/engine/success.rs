@@ -4,7 +4,7 @@
 
 use std::collections::BTreeSet;
 
-use super::verdict::{widened_handle, Contradiction};
+use super::verdict::{widened_handle, Contradiction, PendingCheck};
 use super::*;
 
 impl Adkra {
@@ -199,6 +199,7 @@ impl Adkra {
                     describe_id(execution.id)
                 ),
                 refinement: ids.last().map(|it| it.0),
+                estimate: None,
             };
             self.reports.push(report.clone());
             events.push(Event::Refinement(report));
@@ -275,6 +276,249 @@ impl Adkra {
             kb_version = Some(id.0);
         }
         events.push(Event::Reverted { kb_version });
+        Ok(())
+    }
+}
+
+/// A bound the estimate learner re-fits after a success.
+struct Refit {
+    constraint_idx: usize,
+    ground: crate::attributes::GroundBound,
+    attribute: String,
+    value: f64,
+    estimate: learn::Estimate,
+    new_handle: f64,
+    new_bound: f64,
+    tolerance: f64,
+    n_successes: usize,
+    n_failures: usize,
+    execution_sd: f64,
+}
+
+impl Adkra {
+    /// The estimate learner on a success: every bound it refined for this
+    /// action is fitted again to all the evidence, this success included,
+    /// when the success can move the fit (it is read near or beyond the
+    /// planning bound, or beyond every earlier success). What a noisy
+    /// failure took is given back this way, and a success beyond the
+    /// bound moves it only as far as the evidence as a whole says, not to
+    /// the reading (rule "widen, never reset" for the other learners).
+    pub(super) fn reestimate(
+        &mut self,
+        action: ActionId,
+        execution: &Execution,
+        events: &mut Vec<Event>,
+    ) -> Result<(), AdkraError> {
+        let table = self.attributes[action].clone();
+        let values = self.values(&table, execution);
+        let grounding = Grounding::new(&table, &execution.args)?;
+        let state = self.execution_state(execution);
+        let td_rows = self.td_rows(&table);
+        let learned_targets: BTreeSet<BoundTarget> = self
+            .knowledge
+            .learned
+            .iter()
+            .flat_map(|it| {
+                it.precondition
+                    .init
+                    .iter()
+                    .cloned()
+                    .map(BoundTarget::InitFluent)
+            })
+            .collect();
+        let mut refits = Vec::new();
+        for (constraint_idx, constraint) in table.constraints.iter().enumerate() {
+            let kind = constraint.kind();
+            let Some(value) = values[constraint.attribute.0] else {
+                continue;
+            };
+            let Some(ground) = constraint.ground_bound(&table.action, &grounding, &state) else {
+                continue;
+            };
+            if kind == BoundKind::Equal
+                || !self.knowledge.bounds.contains_key(&ground.target)
+                || learned_targets.contains(&ground.target)
+            {
+                continue;
+            }
+            let Some(failures) = self.experience.bound_failures.get(&ground.target) else {
+                continue;
+            };
+            let attribute = table.attribute_names[constraint.attribute.0].clone();
+            let column: Vec<f64> = td_rows
+                .iter()
+                .filter_map(|row| row.get(constraint.attribute.0).copied().flatten())
+                .collect();
+            let floor = self.sensor_noise_of(&attribute) / 2.0;
+            let execution_sd = self.config.margin_of(&attribute) / 2.0;
+            let resolution = self.config.resolution_of(&attribute);
+            let upper = matches!(kind, BoundKind::Upper { .. });
+            let reach = 4.0 * (floor + execution_sd) + resolution;
+            let near = if upper {
+                value > ground.bound_value - reach
+            } else {
+                value < ground.bound_value + reach
+            };
+            let extreme = if upper {
+                column.iter().all(|it| *it <= value)
+            } else {
+                column.iter().all(|it| *it >= value)
+            };
+            if !(near || extreme) {
+                continue;
+            }
+            let Some(estimate) = learn::estimate::estimate(&learn::Evidence {
+                kind,
+                successes: &column,
+                failures,
+                noise_floor: floor,
+            }) else {
+                continue;
+            };
+            let Some(input_value) = apply::bound_value(
+                &self.original_domain,
+                &self.original_problem,
+                &ground.target,
+            ) else {
+                continue;
+            };
+            let planned = learn::planning_bound(kind, &estimate, execution_sd);
+            // The fault was at the input value: a fit never goes past it.
+            let new_handle = widened_handle(
+                kind,
+                ground.handle_value,
+                ground.bound_value,
+                planned,
+                input_value,
+            );
+            let new_bound = ground.bound_value + (new_handle - ground.handle_value);
+            // Moves smaller than a tenth of the execution noise are churn.
+            if (new_bound - ground.bound_value).abs() <= resolution.max(0.1 * execution_sd) {
+                continue;
+            }
+            refits.push(Refit {
+                constraint_idx,
+                ground,
+                attribute,
+                value,
+                tolerance: (estimate.value - planned).abs() + 2.0 * estimate.sd + resolution,
+                estimate,
+                new_handle,
+                new_bound,
+                n_successes: column.len(),
+                n_failures: failures.len(),
+                execution_sd,
+            });
+        }
+        for refit in refits {
+            self.apply_refit(&table, execution, refit, events)?;
+        }
+        Ok(())
+    }
+
+    /// A refit as a temporary refinement (Algorithm 4): the next success
+    /// confirms it, one it excludes rejects it; a temporary refinement of
+    /// the same bound is superseded (rejected: the new fit holds its
+    /// evidence too).
+    fn apply_refit(
+        &mut self,
+        table: &ActionAttributes,
+        execution: &Execution,
+        refit: Refit,
+        events: &mut Vec<Event>,
+    ) -> Result<(), AdkraError> {
+        let target = refit.ground.target.clone();
+        let mut idx = 0;
+        while idx < self.pending.len() {
+            if !self.pending[idx].targets.contains(&target) {
+                idx += 1;
+                continue;
+            }
+            let pending = self.pending.remove(idx);
+            if let Some(ledger) = &mut self.ledger {
+                for id in &pending.refinement_ids {
+                    ledger.set_status(*id, RefinementStatus::Rejected);
+                }
+            }
+            let mut report = pending.report;
+            report.status = RefinementStatus::Rejected;
+            report.reason = "rejected: superseded by a fit to more evidence".into();
+            self.reports.push(report.clone());
+            events.push(Event::Refinement(report));
+        }
+        let constraint = &table.constraints[refit.constraint_idx];
+        let kind = constraint.kind();
+        let estimate = refit.estimate;
+        let mut report = RefinementReport {
+            execution: execution.id.map(|it| it.0),
+            action: table.action.clone(),
+            args: execution.args.clone(),
+            attribute: refit.attribute.clone(),
+            value: refit.value,
+            kind: AnomalyKind::Point,
+            constraint: constraint.describe(&refit.attribute),
+            bound: target.store_name(),
+            old_value: Some(refit.ground.handle_value),
+            new_value: refit.new_handle,
+            learned_value: refit.new_bound,
+            status: RefinementStatus::Temporary,
+            reason: format!(
+                "estimate learner, refit after the success of execution {}: boundary {:.3} of `{}` (95% interval {:.3} to {:.3}, reading noise sd {:.3}) from {} successes and {} failures",
+                describe_id(execution.id),
+                estimate.value,
+                refit.attribute,
+                estimate.interval.0,
+                estimate.interval.1,
+                estimate.sd,
+                refit.n_successes,
+                refit.n_failures
+            ),
+            refinement: None,
+            estimate: Some(estimate),
+        };
+        let spec = spec_of(&report, execution.id);
+        let mut ids = Vec::new();
+        if let Some(ledger) = &mut self.ledger {
+            let note = format!("refit {} of {}", report.bound, report.action);
+            for applied in ledger.apply_refinements(std::slice::from_ref(&spec), &note)? {
+                report.refinement = Some(applied.refinement.0);
+                ids.push(applied.refinement);
+                ledger.track(&target, applied.refinement);
+            }
+        }
+        self.knowledge
+            .bounds
+            .insert(target.clone(), refit.new_handle);
+        let fit = learn::explore::FittedBound {
+            kind,
+            estimate,
+            execution_sd: refit.execution_sd,
+        };
+        let handle_offset = refit.ground.handle_value - refit.ground.bound_value;
+        self.fits.insert(
+            target.clone(),
+            Fit {
+                action: table.id,
+                bound: fit,
+                handle_offset,
+            },
+        );
+        self.rebuild()?;
+        self.pending.push(Pending {
+            action: table.id,
+            report: report.clone(),
+            refinement_ids: ids,
+            attribute: self.attribute_ids.intern(&refit.attribute),
+            targets: vec![target],
+            learned: None,
+            check: PendingCheck::Bound {
+                kind,
+                bound: refit.new_bound,
+                resolution: refit.tolerance,
+            },
+        });
+        self.reports.push(report.clone());
+        events.push(Event::Refinement(report));
         Ok(())
     }
 }

@@ -55,8 +55,11 @@
 //! sensing), and rejected, with a revert to the last confirmed KB, by a
 //! success the refined constraint would have excluded.
 
+pub mod estimate;
+pub mod explore;
 mod linear;
 
+pub use estimate::{Estimate, Evidence};
 pub use linear::{fit_line, fit_local_line, LineFit, LOCAL_NEIGHBOURS};
 
 use crate::attributes::BoundKind;
@@ -84,6 +87,12 @@ pub struct BoundProblem<'a> {
     /// do not make [`accept`] reject it: the paper learner's noise margin
     /// (0 without noise).
     pub noise: f64,
+    /// The estimate learner: the least standard deviation of a reading
+    /// (the sensors' stated noise; 0 when exact).
+    pub noise_floor: f64,
+    /// The estimate learner: the standard deviation between a planned value
+    /// and its reading (placement and sensing; 0 when exact).
+    pub execution_sd: f64,
 }
 
 /// A learned bound value and why.
@@ -93,6 +102,28 @@ pub struct Learned {
     pub value: f64,
     /// The nearest TD neighbour of the outlier.
     pub nearest: f64,
+    /// The estimate learner's fitted boundary, its noise and interval.
+    pub estimate: Option<Estimate>,
+}
+
+/// How many planned-versus-read standard deviations the estimate learner
+/// keeps between its fitted boundary and the bound it plans with. A plan at
+/// the bound then fails about `Phi(-PLAN_SD)` of the time; tasks planned
+/// there are few, so over the kitchen's repeat pass that is well under the
+/// failure target, while the planning bound stays close enough to the
+/// boundary to refuse few tasks the robot can do (measured in
+/// `docs/benchmarks`; the README of this crate has the table).
+pub const PLAN_SD: f64 = 0.75;
+
+/// The estimate learner's planning bound for a fitted boundary: inside it
+/// by [`PLAN_SD`] execution standard deviations.
+pub fn planning_bound(kind: BoundKind, estimate: &Estimate, execution_sd: f64) -> f64 {
+    let inside = PLAN_SD * execution_sd;
+    match kind {
+        BoundKind::Upper { .. } => estimate.value - inside,
+        BoundKind::Lower { .. } => estimate.value + inside,
+        BoundKind::Equal => estimate.value,
+    }
 }
 
 /// Why a learned value was rejected (Algorithm 4).
@@ -197,6 +228,7 @@ pub fn learn(learner: LearnerKind, problem: &BoundProblem<'_>) -> Option<Learned
                 return Some(Learned {
                     value: td_extreme,
                     nearest,
+                    estimate: None,
                 });
             }
             // Without a margin, the middle of the gap between the last
@@ -211,8 +243,31 @@ pub fn learn(learner: LearnerKind, problem: &BoundProblem<'_>) -> Option<Learned
                 td_extreme.min(nearest_failure + problem.margin)
             }
         }
+        LearnerKind::Estimate => {
+            let failures: Vec<f64> = problem
+                .earlier_failures
+                .iter()
+                .copied()
+                .chain(std::iter::once(problem.outlier))
+                .collect();
+            let estimate = estimate::estimate(&Evidence {
+                kind: problem.kind,
+                successes: problem.td,
+                failures: &failures,
+                noise_floor: problem.noise_floor,
+            })?;
+            return Some(Learned {
+                value: planning_bound(problem.kind, &estimate, problem.execution_sd),
+                nearest,
+                estimate: Some(estimate),
+            });
+        }
     };
-    Some(Learned { value, nearest })
+    Some(Learned {
+        value,
+        nearest,
+        estimate: None,
+    })
 }
 
 /// Algorithm 4's test: `Ok(())` when `new_bound` may replace the bound.
@@ -239,7 +294,19 @@ pub fn accept(
     {
         return Err(Rejection::InTrainingData);
     }
-    if problem.kind.admits(problem.outlier, new_bound) {
+    // The estimate learner weighs a failure against every other reading:
+    // one read inside its fitted boundary by no more than the readings'
+    // noise (`noise`) is a noisy reading, not a reason to reject the fit.
+    let admits_outlier = match (learner, problem.kind) {
+        (LearnerKind::Estimate, BoundKind::Upper { .. }) => {
+            problem.outlier < new_bound - problem.noise
+        }
+        (LearnerKind::Estimate, BoundKind::Lower { .. }) => {
+            problem.outlier > new_bound + problem.noise
+        }
+        _ => problem.kind.admits(problem.outlier, new_bound),
+    };
+    if admits_outlier {
         return Err(Rejection::AdmitsOutlier);
     }
     let tolerance = problem.resolution + problem.noise;

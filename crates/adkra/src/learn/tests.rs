@@ -12,6 +12,8 @@ fn problem<'a>(op: CompOp, outlier: f64, td: &'a [f64], earlier: &'a [f64]) -> B
         resolution: 1e-6,
         margin: 0.0,
         noise: 0.0,
+        noise_floor: 0.0,
+        execution_sd: 0.0,
     }
 }
 

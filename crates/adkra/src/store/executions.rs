@@ -156,7 +156,7 @@ impl ExperienceStore {
         let action = filter.action.as_deref().map(str::to_ascii_lowercase);
         let outcome = filter.outcome.map(Outcome::as_str);
         let mut statement = self.conn.prepare_cached(
-            "SELECT id, action, args, outcome, time, kb_version FROM executions
+            "SELECT id, action, args, outcome, time, kb_version, probe FROM executions
              WHERE (?1 IS NULL OR action = ?1) AND (?2 IS NULL OR outcome = ?2) AND (?3 IS NULL OR id = ?3)
              ORDER BY id",
         )?;
@@ -169,11 +169,12 @@ impl ExperienceStore {
                     row.get::<_, String>(3)?,
                     row.get::<_, Option<f64>>(4)?,
                     row.get::<_, Option<i64>>(5)?,
+                    row.get::<_, bool>(6)?,
                 ))
             })?;
         let mut res = Vec::new();
         for row in rows {
-            let (id, action, args_json, outcome, time, kb_version) = row?;
+            let (id, action, args_json, outcome, time, kb_version, probe) = row?;
             let args: Vec<String> = serde_json::from_str(&args_json).map_err(|err| {
                 StoreError::InvalidData(format!(
                     "arguments of execution {id} are not a JSON list of names: {err}"
@@ -190,6 +191,7 @@ impl ExperienceStore {
                 observed: self.observations(ExecutionId(id))?,
                 time,
                 kb_version: kb_version.map(KbVersionId),
+                probe,
             });
         }
         Ok(res)
@@ -347,7 +349,8 @@ pub(super) fn insert_execution_in(
     let args_json = serde_json::to_string(&execution.args).unwrap_or_default();
     transaction
         .prepare_cached(
-            "INSERT INTO executions (id, action, args, outcome, time, kb_version) VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+            "INSERT INTO executions (id, action, args, outcome, time, kb_version, probe) \
+             VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
         )?
         .execute(params![
             id,
@@ -356,6 +359,7 @@ pub(super) fn insert_execution_in(
             execution.outcome.as_str(),
             execution.time,
             execution.kb_version.map(|id| id.0),
+            execution.probe,
         ])?;
     let id = ExecutionId(transaction.last_insert_rowid());
     let mut insert_observation = transaction.prepare_cached(

@@ -57,6 +57,19 @@ pub struct RefinementSpec {
     pub reason: String,
     /// The failed execution that caused it.
     pub execution: Option<ExecutionId>,
+    /// The fit behind a noisy estimate (the estimate learner): the
+    /// boundary's 95% interval and the readings' estimated standard
+    /// deviation; `None` for the other learners.
+    pub fit: Option<FitRecord>,
+}
+
+/// The fit behind a learned value (schema 5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FitRecord {
+    /// The 95% interval of the fitted boundary.
+    pub interval: (f64, f64),
+    /// The readings' estimated standard deviation.
+    pub noise_sd: f64,
 }
 
 /// A stored refinement.
@@ -269,7 +282,7 @@ impl ExperienceStore {
 
 const REFINEMENT_COLUMNS: &str =
     "SELECT id, kb_version, action, attribute, bound, old_value, new_value, \
-     learned_value, status, reason, execution FROM refinements";
+     learned_value, status, reason, execution, interval_lo, interval_hi, noise_sd FROM refinements";
 
 fn refinement_row(row: &Row<'_>) -> rusqlite::Result<Result<Refinement>> {
     let id = RefinementId(row.get(0)?);
@@ -283,6 +296,17 @@ fn refinement_row(row: &Row<'_>) -> rusqlite::Result<Result<Refinement>> {
         learned_value: row.get(7)?,
         reason: row.get(9)?,
         execution: row.get::<_, Option<i64>>(10)?.map(ExecutionId),
+        fit: match (
+            row.get::<_, Option<f64>>(11)?,
+            row.get::<_, Option<f64>>(12)?,
+            row.get::<_, Option<f64>>(13)?,
+        ) {
+            (Some(lo), Some(hi), Some(noise_sd)) => Some(FitRecord {
+                interval: (lo, hi),
+                noise_sd,
+            }),
+            _ => None,
+        },
     };
     let kb_version = row.get::<_, Option<i64>>(1)?.map(KbVersionId);
     Ok(status
@@ -564,7 +588,8 @@ fn insert_refinement(
     }
     transaction.execute(
         "INSERT INTO refinements (id, kb_version, action, attribute, bound, old_value, new_value, learned_value, \
-         status, reason, execution) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)",
+         status, reason, execution, interval_lo, interval_hi, noise_sd) \
+         VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)",
         params![
             id.map(|it| it.0),
             kb_version.map(|it| it.0),
@@ -577,6 +602,9 @@ fn insert_refinement(
             status.as_str(),
             spec.reason,
             spec.execution.map(|it| it.0),
+            spec.fit.map(|it| it.interval.0),
+            spec.fit.map(|it| it.interval.1),
+            spec.fit.map(|it| it.noise_sd),
         ],
     )?;
     Ok(RefinementId(transaction.last_insert_rowid()))
@@ -609,6 +637,11 @@ fn canonical_spec(spec: &RefinementSpec) -> Result<RefinementSpec> {
         format_args!("learned value for `{bound}`"),
         spec.learned_value,
     )?;
+    if let Some(fit) = spec.fit {
+        check_finite(format_args!("interval of `{bound}`"), fit.interval.0)?;
+        check_finite(format_args!("interval of `{bound}`"), fit.interval.1)?;
+        check_finite(format_args!("noise of `{bound}`"), fit.noise_sd)?;
+    }
     Ok(RefinementSpec {
         action: canonical_action(&spec.action)?,
         attribute: require_text("attribute", &spec.attribute)?,
@@ -618,5 +651,6 @@ fn canonical_spec(spec: &RefinementSpec) -> Result<RefinementSpec> {
         learned_value: spec.learned_value,
         reason: spec.reason.clone(),
         execution: spec.execution,
+        fit: spec.fit,
     })
 }

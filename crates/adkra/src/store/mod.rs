@@ -49,7 +49,7 @@ pub use error::StoreError;
 pub use executions::{
     ActionStats, Attribute, AttributeArg, ExecutionFilter, Stats, TrainingData, TrainingRow,
 };
-pub use knowledge::{AppliedRefinement, History, KbVersion, Refinement, RefinementSpec};
+pub use knowledge::{AppliedRefinement, FitRecord, History, KbVersion, Refinement, RefinementSpec};
 pub use ops::{StoreOp, StoreSnapshot};
 pub use pending::PendingRename;
 pub(crate) use relationships::canonical_spec as canonical_relationship;

@@ -35,6 +35,7 @@ fn spec(old_value: f64, new_value: f64, execution: Option<ExecutionId>) -> Refin
         learned_value: new_value,
         reason: "test".into(),
         execution,
+        fit: None,
     }
 }
 

@@ -85,6 +85,15 @@ pub(crate) const MIGRATIONS: &[&str] = &[
         temporary TEXT PRIMARY KEY,  -- a complete, synced file
         target TEXT NOT NULL
     );",
+    // 5: a refinement fitted to noisy evidence keeps its fit: the boundary's
+    // 95% interval and the readings' estimated noise (NULL for the other
+    // learners), so `history` shows how sure each learned value is; an
+    // execution run as an exploration probe (planned with optimistic
+    // knowledge under a risk budget) says so.
+    "ALTER TABLE refinements ADD COLUMN interval_lo REAL;
+    ALTER TABLE refinements ADD COLUMN interval_hi REAL;
+    ALTER TABLE refinements ADD COLUMN noise_sd REAL;
+    ALTER TABLE executions ADD COLUMN probe INTEGER NOT NULL DEFAULT 0 CHECK (probe IN (0, 1));",
 ];
 
 /// The schema version this program writes.

@@ -52,6 +52,7 @@ fn execution(action: &str, args: &[&str], outcome: Outcome, observed: &[(&str, f
             .collect(),
         time: None,
         kb_version: None,
+        probe: false,
     }
 }
 
@@ -461,6 +462,7 @@ fn invalid_executions_are_refused() {
         &mut store,
         Execution {
             kb_version: Some(KbVersionId(2)),
+            probe: false,
             ..grip(Outcome::Failed, 1.0, 0.0)
         },
         "execution refers to KB version 2, which this store does not have",
@@ -498,6 +500,7 @@ fn maxdis_refinement(
         learned_value: new_value,
         reason: "distance 26 not in TD".into(),
         execution,
+        fit: None,
     }
 }
 
@@ -940,6 +943,7 @@ fn old_schema_is_migrated_and_keeps_its_data() {
     store
         .insert_execution(&Execution {
             kb_version: Some(version),
+            probe: false,
             ..grip(Outcome::Failed, 26.0, -5.0)
         })
         .unwrap();
@@ -1193,4 +1197,74 @@ fn the_versions_of_a_learned_line_say_which_part_they_are() {
     store.revert_to(whole).unwrap();
     store.revert_to(initial).unwrap();
     store.check_integrity().unwrap();
+}
+
+// Exploration probes and fitted refinements (schema 5).
+
+#[test]
+fn a_probe_round_trips_through_export_and_import() {
+    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let mut probe = grip(Outcome::Failed, 23.4, -2.0);
+    probe.probe = true;
+    store
+        .insert_execution(&grip(Outcome::Succeeded, 20.0, -2.0))
+        .unwrap();
+    let id = store.insert_execution(&probe).unwrap();
+    assert!(store.execution(id).unwrap().probe);
+    let exported = export_text(&store);
+    let lines: Vec<&str> = exported.lines().collect();
+    assert!(
+        !lines[0].contains("probe"),
+        "an ordinary execution says nothing"
+    );
+    assert!(lines[1].contains(r#""probe":true"#), "{}", lines[1]);
+
+    let mut copy = ExperienceStore::open_in_memory().unwrap();
+    copy.import_jsonl(BufReader::new(exported.as_bytes()))
+        .unwrap();
+    let imported = copy.executions(&ExecutionFilter::default()).unwrap();
+    assert_eq!(
+        imported.iter().map(|it| it.probe).collect::<Vec<_>>(),
+        [false, true]
+    );
+    assert_eq!(export_text(&copy), exported);
+}
+
+#[test]
+fn a_fitted_refinement_keeps_its_interval_and_noise() {
+    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let initial = store
+        .create_kb_version(None, &bounds(&[("(maxdis grp)", 27.0)]), "initial")
+        .unwrap();
+    let fit = FitRecord {
+        interval: (22.6, 23.5),
+        noise_sd: 0.45,
+    };
+    let spec = RefinementSpec {
+        fit: Some(fit),
+        ..maxdis_refinement(Some(27.0), 22.3, None)
+    };
+    let applied = store.apply_refinement(initial, &spec, "fit").unwrap();
+    assert_eq!(
+        store.refinement(applied.refinement).unwrap().spec.fit,
+        Some(fit)
+    );
+    let plain = store
+        .apply_refinement(
+            applied.kb_version,
+            &maxdis_refinement(Some(22.3), 22.0, None),
+            "plain",
+        )
+        .unwrap();
+    assert_eq!(store.refinement(plain.refinement).unwrap().spec.fit, None);
+    let bad = RefinementSpec {
+        fit: Some(FitRecord {
+            interval: (f64::NAN, 1.0),
+            noise_sd: 0.1,
+        }),
+        ..maxdis_refinement(Some(22.0), 21.0, None)
+    };
+    assert!(store
+        .apply_refinement(plain.kb_version, &bad, "bad")
+        .is_err());
 }

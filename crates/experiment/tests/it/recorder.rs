@@ -54,6 +54,7 @@ fn a_store_that_refuses_a_row_stops_the_loop_with_its_message() {
         observed: Default::default(),
         time: None,
         kb_version: None,
+        probe: false,
     };
     let refused = store.insert_execution(&row).unwrap_err();
     let mut recorder = StoreRecorder::new(&mut store);

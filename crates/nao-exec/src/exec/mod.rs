@@ -367,6 +367,7 @@ impl<'a> Executor<'a> {
             observed: feedback.observed.clone(),
             time: Some(unix_time()),
             kb_version: None,
+            probe: false,
         }
         .validated()?;
         if let Some(recorder) = self.recorder.as_deref_mut() {

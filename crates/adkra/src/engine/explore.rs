@@ -1,0 +1,132 @@
+//! Bounded exploration over the estimate learner's fits: optimistic
+//! knowledge for a probe, and a planned step's failure risk and
+//! information, which the caller weighs against its risk budget
+//! ([`crate::learn::explore::ExploreBudget`]). The engine plans nothing
+//! and decides nothing here: the caller asks, plans with the optimistic
+//! knowledge, prices the plan and, if it runs it, feeds the execution back
+//! marked as a probe.
+
+use super::*;
+
+impl Adkra {
+    /// Optimistic knowledge for a probe: every fitted bound moved out to
+    /// where a plan fails with probability `risk` (see
+    /// [`learn::explore::FittedBound::optimistic_bound`]), where that lies
+    /// beyond the bound in force, and never past the input value, where
+    /// the fault was. `None` when no bound moves (no fit, exact readings,
+    /// or the safe bound is already as far out).
+    pub fn probe_knowledge(&self, risk: f64) -> Option<(ast::Domain, ast::Problem)> {
+        let mut domain = self.domain.clone();
+        let mut problem = self.problem.clone();
+        let mut moved = false;
+        for (target, fit) in &self.fits {
+            let Some(current) = apply::bound_value(&self.domain, &self.problem, target) else {
+                continue;
+            };
+            let Some(optimistic) = fit.bound.optimistic_bound(risk) else {
+                continue;
+            };
+            let upper = matches!(fit.bound.kind, BoundKind::Upper { .. });
+            let input = apply::bound_value(&self.original_domain, &self.original_problem, target)
+                .map(|it| it - fit.handle_offset);
+            let optimistic = match input {
+                Some(input) if upper => optimistic.min(input),
+                Some(input) => optimistic.max(input),
+                None => optimistic,
+            };
+            let beyond = if upper {
+                optimistic > current - fit.handle_offset
+            } else {
+                optimistic < current - fit.handle_offset
+            };
+            if beyond
+                && apply::set_bound(
+                    &mut domain,
+                    &mut problem,
+                    target,
+                    optimistic + fit.handle_offset,
+                )
+                .is_ok()
+            {
+                moved = true;
+            }
+        }
+        moved.then_some((domain, problem))
+    }
+
+    /// For a planned step (`execution`: its action and arguments, and the
+    /// world's values of the observed fluents as `observed`; the outcome
+    /// is ignored): the probability it fails on a fitted bound, and the
+    /// largest information its outcome would give about one
+    /// ([`learn::explore::FittedBound::information`]). `(0, 0)` for an
+    /// action with no fitted bound.
+    pub fn probe_risk(&self, execution: &Execution) -> (f64, f64) {
+        let Some(table) = self.attributes.action(&execution.action) else {
+            return (0.0, 0.0);
+        };
+        let Ok(grounding) = Grounding::new(table, &execution.args) else {
+            return (0.0, 0.0);
+        };
+        let values = self.values(table, execution);
+        let state = self.execution_state(execution);
+        let (mut survives, mut information) = (1.0, 0.0f64);
+        for constraint in &table.constraints {
+            let Some(value) = values[constraint.attribute.0] else {
+                continue;
+            };
+            let Some(ground) = constraint.ground_bound(&table.action, &grounding, &state) else {
+                continue;
+            };
+            let Some(fit) = self.fits.get(&ground.target) else {
+                continue;
+            };
+            if fit.action != table.id {
+                continue;
+            }
+            survives *= 1.0 - fit.bound.failure_probability(value);
+            information = information.max(fit.bound.information(value));
+        }
+        (1.0 - survives, information)
+    }
+
+    /// A probe's failure is evidence against every fitted bound of its
+    /// action it was planned beyond, whatever the detector made of it (a
+    /// reading inside the successes' range is no anomaly, yet the probe
+    /// was there because the bound said it might fail): each such bound
+    /// counts it and is fitted again, which narrows its interval.
+    pub(super) fn probe_failed(
+        &mut self,
+        action: ActionId,
+        execution: &Execution,
+        events: &mut Vec<Event>,
+    ) -> Result<(), AdkraError> {
+        let table = self.attributes[action].clone();
+        let Ok(grounding) = Grounding::new(&table, &execution.args) else {
+            return Ok(());
+        };
+        let values = self.values(&table, execution);
+        let state = self.execution_state(execution);
+        for constraint in &table.constraints {
+            let Some(value) = values[constraint.attribute.0] else {
+                continue;
+            };
+            let Some(ground) = constraint.ground_bound(&table.action, &grounding, &state) else {
+                continue;
+            };
+            if !self.fits.contains_key(&ground.target)
+                || learn::planner_admits(constraint.kind(), value, ground.bound_value)
+            {
+                continue;
+            }
+            let failures = self
+                .experience
+                .bound_failures
+                .entry(ground.target.clone())
+                .or_default();
+            if failures.last() != Some(&value) {
+                failures.push(value);
+            }
+        }
+        self.reestimate(action, execution, events)
+    }
+}

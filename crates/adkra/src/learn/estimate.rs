@@ -1,0 +1,409 @@
+//! A bound placed from all the evidence on both sides: the boundary of a
+//! noisy threshold classifier fitted by maximum likelihood, with a
+//! profile-likelihood confidence interval.
+//!
+//! For an upper bound `x < B` a reading `y` of a success lies below `B`
+//! up to the reading's noise, and a failure's above it, so
+//!
+//! ```text
+//! P(success | y) = lapse + (1 - 2 lapse) * Phi((B - y) / sd)
+//! ```
+//!
+//! (mirrored for a lower bound). `sd` is the readings' scatter about the
+//! value that decided the outcome; it is estimated from the data (where
+//! successes and failures overlap, how far), never below the floor the
+//! engineer states for the sensors: separable readings alone would drive it
+//! to zero and the interval with it. The small `lapse` lets a failure with
+//! another cause (an angle failure read at an ordinary distance) cost a
+//! constant instead of dragging the boundary to it.
+//!
+//! With a floor of 0 and separable data the likelihood is flat on the gap
+//! between the last success and the first failure: the estimate is its
+//! midpoint (the maximum-margin boundary, what the version-space learner
+//! takes) and the interval is the gap itself, which holds the truth.
+
+use crate::attributes::BoundKind;
+
+/// The probability that an outcome contradicts its reading whatever the
+/// boundary: failures with other causes, wild readings.
+const LAPSE: f64 = 0.01;
+
+/// The likelihood-ratio statistic of a 95% interval (chi-square, 1 dof).
+const CHI2_95: f64 = 3.841_458_820_694_124;
+
+/// The readings on both sides of one bound.
+#[derive(Debug, Clone, Copy)]
+pub struct Evidence<'a> {
+    /// Upper (`x < B`) or lower (`x > B`); an equality has no side.
+    pub kind: BoundKind,
+    /// Readings of successes.
+    pub successes: &'a [f64],
+    /// Readings of failures blamed on this bound.
+    pub failures: &'a [f64],
+    /// The least standard deviation of a reading (the sensors' stated
+    /// noise; 0 when readings are exact).
+    pub noise_floor: f64,
+}
+
+/// A fitted boundary.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Estimate {
+    /// The maximum-likelihood boundary (the middle of the flat maximum).
+    pub value: f64,
+    /// The estimated standard deviation of the readings about it.
+    pub sd: f64,
+    /// The 95% profile-likelihood interval of the boundary.
+    pub interval: (f64, f64),
+}
+
+impl Estimate {
+    /// Half the interval's width.
+    pub fn half_width(&self) -> f64 {
+        (self.interval.1 - self.interval.0) / 2.0
+    }
+}
+
+/// The standard normal CDF (Abramowitz and Stegun 26.2.17, error below
+/// 7.5e-8, ample against the lapse).
+pub(crate) fn normal_cdf(z: f64) -> f64 {
+    if z.is_nan() {
+        return 0.5;
+    }
+    let t = 1.0 / (1.0 + 0.231_641_9 * z.abs());
+    let poly = t
+        * (0.319_381_530
+            + t * (-0.356_563_782
+                + t * (1.781_477_937 + t * (-1.821_255_978 + t * 1.330_274_429))));
+    let tail = (-0.5 * z * z).exp() / (2.0 * std::f64::consts::PI).sqrt() * poly;
+    if z >= 0.0 {
+        1.0 - tail
+    } else {
+        tail
+    }
+}
+
+/// Log-likelihood of boundary `bound` and spread `sd` over readings in
+/// "upper" orientation (success below the boundary). `sd == 0` is a step.
+fn log_likelihood(successes: &[f64], failures: &[f64], bound: f64, sd: f64) -> f64 {
+    let p_success = |y: f64| {
+        let phi = if sd > 0.0 {
+            normal_cdf((bound - y) / sd)
+        } else if y < bound {
+            1.0
+        } else if y > bound {
+            0.0
+        } else {
+            0.5
+        };
+        LAPSE + (1.0 - 2.0 * LAPSE) * phi
+    };
+    let mut res = 0.0;
+    for y in successes {
+        res += p_success(*y).ln();
+    }
+    for y in failures {
+        res += (1.0 - p_success(*y)).ln();
+    }
+    res
+}
+
+/// Fits the boundary; `None` without readings on both sides.
+pub fn estimate(evidence: &Evidence<'_>) -> Option<Estimate> {
+    let sign = match evidence.kind {
+        BoundKind::Upper { .. } => 1.0,
+        BoundKind::Lower { .. } => -1.0,
+        BoundKind::Equal => return None,
+    };
+    if evidence.successes.is_empty() || evidence.failures.is_empty() {
+        return None;
+    }
+    // In "upper" orientation a lower bound's readings are negated.
+    let successes: Vec<f64> = evidence.successes.iter().map(|it| sign * it).collect();
+    let failures: Vec<f64> = evidence.failures.iter().map(|it| sign * it).collect();
+    let all = successes.iter().chain(&failures).copied();
+    let min = all.clone().fold(f64::INFINITY, f64::min);
+    let max = all.fold(f64::NEG_INFINITY, f64::max);
+    if !(min.is_finite() && max.is_finite()) {
+        return None;
+    }
+    let span = (max - min).max(1e-9);
+    let floor = evidence.noise_floor.max(0.0);
+    let sds = sd_grid(floor, span);
+    let profile = |bound: f64| -> (f64, f64) {
+        sds.iter()
+            .map(|sd| (log_likelihood(&successes, &failures, bound, *sd), *sd))
+            .fold((f64::NEG_INFINITY, floor), |best, it| {
+                if it.0 > best.0 {
+                    it
+                } else {
+                    best
+                }
+            })
+    };
+    // The boundary can lie a few spreads beyond the readings at most.
+    let pad = 4.0 * sds.last().copied().unwrap_or(0.0).min(span) + span * 0.05;
+    let (lo, hi) = (min - pad, max + pad);
+    let mut candidates = grid(lo, hi, 400);
+    // Between readings the step likelihood is flat; the readings and the
+    // midpoints between neighbours are where it changes.
+    let mut sorted: Vec<f64> = successes.iter().chain(&failures).copied().collect();
+    sorted.sort_by(f64::total_cmp);
+    for pair in sorted.windows(2) {
+        candidates.push((pair[0] + pair[1]) / 2.0);
+    }
+    candidates.extend(sorted.iter().copied());
+    candidates.sort_by(f64::total_cmp);
+    candidates.dedup();
+    let scored: Vec<(f64, f64, f64)> = candidates
+        .iter()
+        .map(|bound| {
+            let (ll, sd) = profile(*bound);
+            (*bound, ll, sd)
+        })
+        .collect();
+    let best_ll = scored
+        .iter()
+        .map(|it| it.1)
+        .fold(f64::NEG_INFINITY, f64::max);
+    // The flat top (within rounding): its middle is the max-margin choice.
+    let tolerance = 1e-9 * best_ll.abs().max(1.0);
+    let top: Vec<&(f64, f64, f64)> = scored
+        .iter()
+        .filter(|it| it.1 >= best_ll - tolerance)
+        .collect();
+    let top_lo = top.first()?.0;
+    let top_hi = top.last()?.0;
+    let mut value = (top_lo + top_hi) / 2.0;
+    // Refine around a single peak (a smooth likelihood) by golden section.
+    if top.len() == 1 {
+        let idx = scored.iter().position(|it| it.0 == top_lo)?;
+        let left = scored[idx.saturating_sub(1)].0;
+        let right = scored[(idx + 1).min(scored.len() - 1)].0;
+        value = golden_max(left, right, |it| profile(it).0);
+    }
+    let (best_ll, sd) = {
+        let (ll, sd) = profile(value);
+        (ll.max(best_ll), sd)
+    };
+    let inside = |bound: f64| 2.0 * (best_ll - profile(bound).0) <= CHI2_95;
+    let left_out = scored
+        .iter()
+        .rev()
+        .find(|it| it.0 < value && !inside(it.0))
+        .map_or(lo, |it| it.0);
+    let right_out = scored
+        .iter()
+        .find(|it| it.0 > value && !inside(it.0))
+        .map_or(hi, |it| it.0);
+    let interval_lo = bisect_edge(left_out, value, &inside);
+    let interval_hi = bisect_edge(right_out, value, &inside);
+    let (value, interval) = if sign > 0.0 {
+        (value, (interval_lo, interval_hi))
+    } else {
+        (-value, (-interval_hi, -interval_lo))
+    };
+    Some(Estimate {
+        value,
+        sd,
+        interval,
+    })
+}
+
+/// Spreads to profile over: the floor (0 included when readings are exact)
+/// and a geometric ladder up to a quarter of the readings' span.
+fn sd_grid(floor: f64, span: f64) -> Vec<f64> {
+    let mut res = vec![floor];
+    let mut sd = if floor > 0.0 { floor } else { span * 1e-3 };
+    while sd < span / 4.0 {
+        sd *= 1.25;
+        res.push(sd);
+    }
+    res
+}
+
+fn grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..=n)
+        .map(|idx| lo + (hi - lo) * idx as f64 / n as f64)
+        .collect()
+}
+
+fn golden_max(mut a: f64, mut b: f64, f: impl Fn(f64) -> f64) -> f64 {
+    let ratio = (5f64.sqrt() - 1.0) / 2.0;
+    let mut c = b - ratio * (b - a);
+    let mut d = a + ratio * (b - a);
+    for _ in 0..40 {
+        if f(c) > f(d) {
+            b = d;
+        } else {
+            a = c;
+        }
+        c = b - ratio * (b - a);
+        d = a + ratio * (b - a);
+    }
+    (a + b) / 2.0
+}
+
+/// The edge of the interval between `outside` (not in it) and `inside_at`
+/// (in it), to a thousandth of their distance.
+fn bisect_edge(mut outside: f64, mut inside_at: f64, inside: impl Fn(f64) -> bool) -> f64 {
+    for _ in 0..30 {
+        let mid = (outside + inside_at) / 2.0;
+        if inside(mid) {
+            inside_at = mid;
+        } else {
+            outside = mid;
+        }
+    }
+    inside_at
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const UPPER: BoundKind = BoundKind::Upper { strict: true };
+    const LOWER: BoundKind = BoundKind::Lower { strict: true };
+
+    /// A small deterministic generator (splitmix64), so fixtures need no
+    /// dependency and every seed is reproducible.
+    struct Rng(u64);
+
+    impl Rng {
+        fn next_u64(&mut self) -> u64 {
+            self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^ (z >> 31)
+        }
+        fn uniform(&mut self) -> f64 {
+            (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn normal(&mut self) -> f64 {
+            let u1 = self.uniform().max(1e-300);
+            let u2 = self.uniform();
+            (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+        }
+    }
+
+    /// Values uniform on `range`; outcome by the true value against
+    /// `truth`; readings with noise `sd`.
+    fn noisy_threshold(seed: u64, n: usize, truth: f64, sd: f64) -> (Vec<f64>, Vec<f64>) {
+        let mut rng = Rng(seed);
+        let (mut successes, mut failures) = (Vec::new(), Vec::new());
+        for _ in 0..n {
+            let value = 15.0 + 12.0 * rng.uniform();
+            let reading = value + sd * rng.normal();
+            if value < truth {
+                successes.push(reading);
+            } else {
+                failures.push(reading);
+            }
+        }
+        (successes, failures)
+    }
+
+    #[test]
+    fn the_normal_cdf_matches_known_values() {
+        for (z, expected) in [(0.0, 0.5), (1.0, 0.841_344_746), (-1.959_964, 0.025)] {
+            assert!((normal_cdf(z) - expected).abs() < 1e-7, "{z}");
+        }
+    }
+
+    #[test]
+    fn exact_separable_readings_give_the_gap_and_its_middle() {
+        let evidence = Evidence {
+            kind: UPPER,
+            successes: &[16.0, 19.0, 22.0],
+            failures: &[24.0, 26.0],
+            noise_floor: 0.0,
+        };
+        let it = estimate(&evidence).unwrap();
+        assert!((it.value - 23.0).abs() < 1e-9, "{it:?}");
+        assert!((it.interval.0 - 22.0).abs() < 1e-6, "{it:?}");
+        assert!((it.interval.1 - 24.0).abs() < 1e-6, "{it:?}");
+        assert_eq!(it.sd, 0.0);
+        // A lower bound is the mirror image.
+        let lower = Evidence {
+            kind: LOWER,
+            successes: &[-16.0, -19.0, -22.0],
+            failures: &[-24.0, -26.0],
+            noise_floor: 0.0,
+        };
+        let it = estimate(&lower).unwrap();
+        assert!((it.value + 23.0).abs() < 1e-9, "{it:?}");
+        assert!((it.interval.0 + 24.0).abs() < 1e-6, "{it:?}");
+    }
+
+    #[test]
+    fn a_failure_with_another_cause_does_not_drag_the_boundary() {
+        let evidence = Evidence {
+            kind: UPPER,
+            successes: &[16.0, 17.0, 18.0, 19.0, 20.0, 21.0, 22.0],
+            failures: &[17.5, 24.0, 25.0],
+            noise_floor: 0.0,
+        };
+        let it = estimate(&evidence).unwrap();
+        assert!((it.value - 23.0).abs() < 1e-9, "{it:?}");
+    }
+
+    #[test]
+    fn no_evidence_on_one_side_is_no_estimate() {
+        let one_sided = Evidence {
+            kind: UPPER,
+            successes: &[1.0],
+            failures: &[],
+            noise_floor: 0.1,
+        };
+        assert_eq!(estimate(&one_sided), None);
+        let equal = Evidence {
+            kind: BoundKind::Equal,
+            failures: &[2.0],
+            ..one_sided
+        };
+        assert_eq!(estimate(&equal), None);
+    }
+
+    #[test]
+    fn overlapping_noisy_readings_estimate_the_noise_and_the_truth() {
+        let (successes, failures) = noisy_threshold(7, 400, 23.0, 0.5);
+        let it = estimate(&Evidence {
+            kind: UPPER,
+            successes: &successes,
+            failures: &failures,
+            noise_floor: 0.0,
+        })
+        .unwrap();
+        assert!((it.value - 23.0).abs() < 0.25, "{it:?}");
+        assert!(it.sd > 0.2 && it.sd < 1.0, "{it:?}");
+        assert!(it.interval.0 < it.value && it.value < it.interval.1);
+    }
+
+    /// The interval's stated rate: over many seeds a 95% interval holds
+    /// the truth about 95 times in 100 (allowing the sampling spread of
+    /// 200 trials and the approximation of a profile likelihood at small n).
+    #[test]
+    fn the_interval_holds_the_truth_at_its_stated_rate() {
+        let (truth, sd) = (23.0, 0.5);
+        let trials = 200;
+        let mut held = 0;
+        for seed in 0..trials {
+            let (successes, failures) = noisy_threshold(1000 + seed, 80, truth, sd);
+            if successes.is_empty() || failures.is_empty() {
+                continue;
+            }
+            let it = estimate(&Evidence {
+                kind: UPPER,
+                successes: &successes,
+                failures: &failures,
+                noise_floor: sd,
+            })
+            .unwrap();
+            if it.interval.0 <= truth && truth <= it.interval.1 {
+                held += 1;
+            }
+        }
+        let rate = held as f64 / trials as f64;
+        assert!((0.88..=1.0).contains(&rate), "coverage {rate}");
+    }
+}
