@@ -254,7 +254,28 @@ impl Adkra {
             .get(&ground.target)
             .cloned()
             .unwrap_or_default();
-        let mut problem = self.bound_problem(point, &attribute, &earlier, 0.0);
+        // The estimate learner weighs every failure that speaks about the
+        // bound, not only those refined on it.
+        let mut evidence = if self.config.learner == LearnerKind::Estimate {
+            self.bound_evidence(point.table, point.constraint_idx, column)
+        } else {
+            earlier.clone()
+        };
+        // A soft fit over every failure means some of them have another
+        // cause still unknown: the failures refined on this bound alone
+        // are the evidence then, as for the other learners.
+        if self.config.learner == LearnerKind::Estimate {
+            let probe = self.bound_problem(point, &attribute, &evidence, 0.0);
+            let sharp = learn::learn(LearnerKind::Estimate, &probe)
+                .and_then(|it| it.estimate)
+                .is_some_and(|it| {
+                    it.is_sharp(probe.noise_floor, probe.execution_sd, probe.resolution)
+                });
+            if !sharp {
+                evidence = earlier.clone();
+            }
+        }
+        let mut problem = self.bound_problem(point, &attribute, &evidence, 0.0);
         let learner = self.config.learner;
         let noise = self.noise_margin(point.table, anomaly.attribute);
         // Rule "execution margin" (see `point`): the bound moves to the
@@ -322,7 +343,7 @@ impl Adkra {
             learned,
             margin_case,
             noise,
-            earlier,
+            earlier: evidence,
             problem_noise,
         })
     }
@@ -395,7 +416,7 @@ impl Adkra {
                     estimate.interval.1,
                     estimate.sd,
                     point.column.len(),
-                    earlier.len() + 1,
+                    earlier.len(),
                     (estimate.value - learned.value).abs()
                 )
             } else if margin_case {

@@ -542,6 +542,8 @@ impl Adkra {
                 self.on_failure(action, execution, &mut events)?;
                 if execution.probe && self.config.learner == LearnerKind::Estimate {
                     self.probe_failed(action, execution, &mut events)?;
+                } else if self.config.learner == LearnerKind::Estimate {
+                    self.reestimate(action, execution, &mut events)?;
                 }
             }
         }

@@ -296,13 +296,76 @@ struct Refit {
 }
 
 impl Adkra {
-    /// The estimate learner on a success: every bound it refined for this
-    /// action is fitted again to all the evidence, this success included,
-    /// when the success can move the fit (it is read near or beyond the
-    /// planning bound, or beyond every earlier success). What a noisy
+    /// The failures that speak about the bound of constraint
+    /// `constraint_idx`: every recorded failure of the action (those of a
+    /// pass without ADKRA included) read near or beyond the successes'
+    /// edge on the bound's side (within four of the readings' deviations,
+    /// or beyond every success when readings are exact), unless another
+    /// precondition of the action, as it stands now, excludes it (its cause
+    /// is known). Only the failures the detector refined were used before:
+    /// with noise that kept the failures read inside the successes' range
+    /// out, and the fit sat beyond the true edge.
+    pub(super) fn bound_evidence(
+        &self,
+        table: &ActionAttributes,
+        constraint_idx: usize,
+        column: &[f64],
+    ) -> Vec<f64> {
+        let constraint = &table.constraints[constraint_idx];
+        let attribute = &table.attribute_names[constraint.attribute.0];
+        let floor = self.sensor_noise_of(attribute) / 2.0;
+        let execution_sd = self.config.margin_of(attribute) / 2.0;
+        let resolution = self.config.resolution_of(attribute);
+        let band = 4.0 * (floor.powi(2) + execution_sd.powi(2)).sqrt() + resolution;
+        let upper = matches!(constraint.kind(), BoundKind::Upper { .. });
+        let edge = if upper {
+            column.iter().copied().fold(f64::NEG_INFINITY, f64::max) - band
+        } else {
+            column.iter().copied().fold(f64::INFINITY, f64::min) + band
+        };
+        let mut res = Vec::new();
+        for failure in self.experience.failures_of(table.id) {
+            let values = self.values(table, failure);
+            let Some(value) = values[constraint.attribute.0] else {
+                continue;
+            };
+            let near = if upper { value > edge } else { value < edge };
+            if !near {
+                continue;
+            }
+            let Ok(grounding) = Grounding::new(table, &failure.args) else {
+                continue;
+            };
+            let state = self.execution_state(failure);
+            let explained = table.constraints.iter().enumerate().any(|(idx, other)| {
+                if idx == constraint_idx || other.kind() == BoundKind::Equal {
+                    return false;
+                }
+                let (Some(other_value), Some(ground)) = (
+                    values[other.attribute.0],
+                    other.ground_bound(&table.action, &grounding, &state),
+                ) else {
+                    return false;
+                };
+                !learn::planner_admits(other.kind(), other_value, ground.bound_value)
+            });
+            if !explained {
+                res.push(value);
+            }
+        }
+        res
+    }
+
+    /// The estimate learner after an execution: every bound of the action
+    /// is fitted to all the evidence ([`Adkra::bound_evidence`] and every
+    /// success), and moved where the fit says, never past its input value.
+    /// After a success only bounds it can move are fitted (it is read near
+    /// or beyond the bound, or beyond every earlier success). What a noisy
     /// failure took is given back this way, and a success beyond the
     /// bound moves it only as far as the evidence as a whole says, not to
-    /// the reading (rule "widen, never reset" for the other learners).
+    /// the reading (rule "widen, never reset" for the other learners); a
+    /// bound the detector never blamed is still refined when the history's
+    /// failures show it wrong.
     pub(super) fn reestimate(
         &mut self,
         action: ActionId,
@@ -335,20 +398,19 @@ impl Adkra {
             let Some(ground) = constraint.ground_bound(&table.action, &grounding, &state) else {
                 continue;
             };
-            if kind == BoundKind::Equal
-                || !self.knowledge.bounds.contains_key(&ground.target)
-                || learned_targets.contains(&ground.target)
-            {
+            if kind == BoundKind::Equal || learned_targets.contains(&ground.target) {
                 continue;
             }
-            let Some(failures) = self.experience.bound_failures.get(&ground.target) else {
-                continue;
-            };
             let attribute = table.attribute_names[constraint.attribute.0].clone();
             let column: Vec<f64> = td_rows
                 .iter()
                 .filter_map(|row| row.get(constraint.attribute.0).copied().flatten())
                 .collect();
+            let failures = self.bound_evidence(&table, constraint_idx, &column);
+            if failures.is_empty() {
+                continue;
+            }
+            let failures = &failures;
             let floor = self.sensor_noise_of(&attribute) / 2.0;
             let execution_sd = self.config.margin_of(&attribute) / 2.0;
             let resolution = self.config.resolution_of(&attribute);
@@ -364,7 +426,7 @@ impl Adkra {
             } else {
                 column.iter().all(|it| *it >= value)
             };
-            if !(near || extreme) {
+            if execution.outcome == Outcome::Succeeded && !(near || extreme) {
                 continue;
             }
             let Some(estimate) = learn::estimate::estimate(&learn::Evidence {
@@ -375,6 +437,16 @@ impl Adkra {
             }) else {
                 continue;
             };
+            // A threshold the readings only scatter about has the sensors'
+            // spread; a wide, soft one (failures growing more frequent
+            // along an attribute that only correlates with their cause,
+            // as a missing relationship makes them) or one chance explains
+            // is no bound to move.
+            if !estimate.is_sharp(floor, execution_sd, resolution)
+                || estimate.support < learn::estimate::SIGNIFICANT_SUPPORT
+            {
+                continue;
+            }
             let Some(input_value) = apply::bound_value(
                 &self.original_domain,
                 &self.original_problem,

@@ -54,9 +54,31 @@ pub struct Estimate {
     pub sd: f64,
     /// The 95% profile-likelihood interval of the boundary.
     pub interval: (f64, f64),
+    /// How much better the boundary explains the outcomes than one success
+    /// rate everywhere: the likelihood-ratio statistic `2 (l_fit - l_null)`
+    /// (chi-square with 2 degrees of freedom when the attribute has nothing
+    /// to do with the outcomes).
+    pub support: f64,
 }
 
+/// The support a fit needs before a bound the detector never blamed is
+/// moved for it: the 99.9% point of chi-square with 2 degrees of freedom,
+/// since every bound of an action is tried after every execution and
+/// chance alone must not move one.
+pub const SIGNIFICANT_SUPPORT: f64 = 13.815_510_557_964_274;
+
 impl Estimate {
+    /// Whether the fitted spread is what the sensors make of a sharp
+    /// threshold: readings scatter about the value that decided the
+    /// outcome by the sensing noise (`noise_floor`, a standard deviation),
+    /// while execution error (`execution_sd`) moves the value itself,
+    /// which the reading sees. A wider, softer boundary is failures
+    /// growing more frequent along an attribute that only correlates with
+    /// their cause (a missing relationship makes them so): no bound.
+    pub fn is_sharp(&self, noise_floor: f64, execution_sd: f64, resolution: f64) -> bool {
+        self.sd <= 2.0 * noise_floor + 0.5 * execution_sd + resolution
+    }
+
     /// Half the interval's width.
     pub fn half_width(&self) -> f64 {
         (self.interval.1 - self.interval.0) / 2.0
@@ -202,10 +224,14 @@ pub fn estimate(evidence: &Evidence<'_>) -> Option<Estimate> {
     } else {
         (-value, (-interval_hi, -interval_lo))
     };
+    let (n_successes, n_failures) = (successes.len() as f64, failures.len() as f64);
+    let rate = n_successes / (n_successes + n_failures);
+    let null = n_successes * rate.ln() + n_failures * (1.0 - rate).ln();
     Some(Estimate {
         value,
         sd,
         interval,
+        support: 2.0 * (best_ll - null),
     })
 }
 

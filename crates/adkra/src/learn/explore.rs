@@ -194,6 +194,7 @@ mod tests {
                 value: 23.0,
                 sd: 0.5,
                 interval: (22.0, 24.0),
+                support: 50.0,
             },
             execution_sd: 0.8,
         }
@@ -230,6 +231,7 @@ mod tests {
                 value: 23.0,
                 sd: 0.0,
                 interval: (23.0, 23.0),
+                support: 50.0,
             },
             execution_sd: 0.0,
             ..fitted()

@@ -113,7 +113,7 @@ pub struct Learned {
 /// failure target, while the planning bound stays close enough to the
 /// boundary to refuse few tasks the robot can do (measured in
 /// `docs/benchmarks`; the README of this crate has the table).
-pub const PLAN_SD: f64 = 0.75;
+pub const PLAN_SD: f64 = 0.4;
 
 /// The estimate learner's planning bound for a fitted boundary: inside it
 /// by [`PLAN_SD`] execution standard deviations.
@@ -244,12 +244,10 @@ pub fn learn(learner: LearnerKind, problem: &BoundProblem<'_>) -> Option<Learned
             }
         }
         LearnerKind::Estimate => {
-            let failures: Vec<f64> = problem
-                .earlier_failures
-                .iter()
-                .copied()
-                .chain(std::iter::once(problem.outlier))
-                .collect();
+            let mut failures = problem.earlier_failures.to_vec();
+            if !failures.contains(&problem.outlier) {
+                failures.push(problem.outlier);
+            }
             let estimate = estimate::estimate(&Evidence {
                 kind: problem.kind,
                 successes: problem.td,
