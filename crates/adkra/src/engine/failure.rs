@@ -257,7 +257,7 @@ impl Adkra {
         // The estimate learner weighs every failure that speaks about the
         // bound, not only those refined on it.
         let mut evidence = if self.config.learner == LearnerKind::Estimate {
-            self.bound_evidence(point.table, point.constraint_idx, column)
+            self.bound_evidence(point.table, point.constraint_idx, column, &ground.target)
         } else {
             earlier.clone()
         };
@@ -269,7 +269,12 @@ impl Adkra {
             let sharp = learn::learn(LearnerKind::Estimate, &probe)
                 .and_then(|it| it.estimate)
                 .is_some_and(|it| {
-                    it.is_sharp(probe.noise_floor, probe.execution_sd, probe.resolution)
+                    it.is_sharp(
+                        probe.noise_floor,
+                        probe.execution_sd,
+                        probe.resolution,
+                        super::success::spread(column),
+                    )
                 });
             if !sharp {
                 evidence = earlier.clone();
@@ -416,7 +421,7 @@ impl Adkra {
                     estimate.interval.1,
                     estimate.sd,
                     point.column.len(),
-                    earlier.len(),
+                    earlier.len() + usize::from(!earlier.contains(&anomaly.value)),
                     (estimate.value - learned.value).abs()
                 )
             } else if margin_case {

@@ -310,12 +310,27 @@ impl Adkra {
         table: &ActionAttributes,
         constraint_idx: usize,
         column: &[f64],
+        target: &BoundTarget,
     ) -> Vec<f64> {
         let constraint = &table.constraints[constraint_idx];
         let attribute = &table.attribute_names[constraint.attribute.0];
         let floor = self.sensor_noise_of(attribute) / 2.0;
         let execution_sd = self.config.margin_of(attribute) / 2.0;
         let resolution = self.config.resolution_of(attribute);
+        // Exact readings: a failure beyond every success is certain
+        // evidence, and one among them has another cause; the failures
+        // refined on the bound are the version space, which meets every
+        // noise-free target, and the history's failures (a curved success
+        // region's, a missing relationship's) would only cut the bound to
+        // the last success.
+        if floor == 0.0 && execution_sd == 0.0 {
+            return self
+                .experience
+                .bound_failures
+                .get(target)
+                .cloned()
+                .unwrap_or_default();
+        }
         let band = 4.0 * (floor.powi(2) + execution_sd.powi(2)).sqrt() + resolution;
         let upper = matches!(constraint.kind(), BoundKind::Upper { .. });
         let edge = if upper {
@@ -406,7 +421,7 @@ impl Adkra {
                 .iter()
                 .filter_map(|row| row.get(constraint.attribute.0).copied().flatten())
                 .collect();
-            let failures = self.bound_evidence(&table, constraint_idx, &column);
+            let failures = self.bound_evidence(&table, constraint_idx, &column, &ground.target);
             if failures.is_empty() {
                 continue;
             }
@@ -442,7 +457,7 @@ impl Adkra {
             // along an attribute that only correlates with their cause,
             // as a missing relationship makes them) or one chance explains
             // is no bound to move.
-            if !estimate.is_sharp(floor, execution_sd, resolution)
+            if !estimate.is_sharp(floor, execution_sd, resolution, spread(&column))
                 || estimate.support < learn::estimate::SIGNIFICANT_SUPPORT
             {
                 continue;
@@ -483,6 +498,16 @@ impl Adkra {
             });
         }
         for refit in refits {
+            // A failure the refit now excludes is blamed on the attribute,
+            // as the detection reports it (rule "execution margin" does the
+            // same): with noise such a failure is read inside the
+            // successes' range and no detector calls it an anomaly.
+            let kind = table.constraints[refit.constraint_idx].kind();
+            if execution.outcome == Outcome::Failed
+                && !learn::planner_admits(kind, refit.value, refit.new_bound)
+            {
+                blame(events, execution, &refit.attribute, refit.value);
+            }
             self.apply_refit(&table, execution, refit, events)?;
         }
         Ok(())
@@ -592,5 +617,40 @@ impl Adkra {
         self.reports.push(report.clone());
         events.push(Event::Refinement(report));
         Ok(())
+    }
+}
+
+/// The range of readings.
+pub(super) fn spread(column: &[f64]) -> f64 {
+    let min = column.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if min.is_finite() && max.is_finite() {
+        max - min
+    } else {
+        0.0
+    }
+}
+
+/// Adds `attribute` to the detection reported for the failed `execution`.
+fn blame(events: &mut [Event], execution: &Execution, attribute: &str, value: f64) {
+    let id = execution.id.map(|it| it.0);
+    let detected = events.iter_mut().rev().find_map(|event| match event {
+        Event::Detected {
+            execution,
+            anomalies,
+            ..
+        } if *execution == id => Some(anomalies),
+        _ => None,
+    });
+    if let Some(anomalies) = detected {
+        if !anomalies.iter().any(|it| it.attribute == attribute) {
+            anomalies.push(AnomalyReport {
+                attribute: attribute.to_owned(),
+                value,
+                partner: None,
+                score: 0.0,
+                kind: AnomalyKind::Point,
+            });
+        }
     }
 }

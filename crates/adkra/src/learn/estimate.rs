@@ -28,6 +28,13 @@ use crate::attributes::BoundKind;
 /// boundary: failures with other causes, wild readings.
 const LAPSE: f64 = 0.01;
 
+/// The rates of failures with another cause the fit profiles over: where
+/// the bound admits, an action still fails this often for reasons no
+/// reading of this attribute shows (in the group fault the angle fails
+/// grips at every distance), which a fixed lapse would blame on the
+/// distance by widening its spread.
+const OTHER_CAUSES: [f64; 5] = [LAPSE, 0.04, 0.1, 0.2, 0.35];
+
 /// The likelihood-ratio statistic of a 95% interval (chi-square, 1 dof).
 const CHI2_95: f64 = 3.841_458_820_694_124;
 
@@ -74,9 +81,19 @@ impl Estimate {
     /// while execution error (`execution_sd`) moves the value itself,
     /// which the reading sees. A wider, softer boundary is failures
     /// growing more frequent along an attribute that only correlates with
-    /// their cause (a missing relationship makes them so): no bound.
-    pub fn is_sharp(&self, noise_floor: f64, execution_sd: f64, resolution: f64) -> bool {
-        self.sd <= 2.0 * noise_floor + 0.5 * execution_sd + resolution
+    /// their cause (a missing relationship makes them so): no bound. A
+    /// threshold that itself moves with another attribute (the angle's
+    /// limit with the distance the robot really stands at) is wider than
+    /// the sensors but still narrow against the successes' `span`: a
+    /// tenth of it passes.
+    pub fn is_sharp(
+        &self,
+        noise_floor: f64,
+        execution_sd: f64,
+        resolution: f64,
+        span: f64,
+    ) -> bool {
+        self.sd <= (1.5 * noise_floor + 0.25 * execution_sd).max(0.1 * span) + resolution
     }
 
     /// Half the interval's width.
@@ -106,7 +123,7 @@ pub(crate) fn normal_cdf(z: f64) -> f64 {
 
 /// Log-likelihood of boundary `bound` and spread `sd` over readings in
 /// "upper" orientation (success below the boundary). `sd == 0` is a step.
-fn log_likelihood(successes: &[f64], failures: &[f64], bound: f64, sd: f64) -> f64 {
+fn log_likelihood(successes: &[f64], failures: &[f64], bound: f64, (sd, other): (f64, f64)) -> f64 {
     let p_success = |y: f64| {
         let phi = if sd > 0.0 {
             normal_cdf((bound - y) / sd)
@@ -117,7 +134,7 @@ fn log_likelihood(successes: &[f64], failures: &[f64], bound: f64, sd: f64) -> f
         } else {
             0.5
         };
-        LAPSE + (1.0 - 2.0 * LAPSE) * phi
+        LAPSE + (1.0 - LAPSE - other) * phi
     };
     let mut res = 0.0;
     for y in successes {
@@ -152,20 +169,21 @@ pub fn estimate(evidence: &Evidence<'_>) -> Option<Estimate> {
     let floor = evidence.noise_floor.max(0.0);
     let sds = sd_grid(floor, span);
     let profile = |bound: f64| -> (f64, f64) {
-        sds.iter()
-            .map(|sd| (log_likelihood(&successes, &failures, bound, *sd), *sd))
-            .fold((f64::NEG_INFINITY, floor), |best, it| {
-                if it.0 > best.0 {
-                    it
-                } else {
-                    best
+        let mut best = (f64::NEG_INFINITY, floor);
+        for sd in &sds {
+            for other in OTHER_CAUSES {
+                let ll = log_likelihood(&successes, &failures, bound, (*sd, other));
+                if ll > best.0 {
+                    best = (ll, *sd);
                 }
-            })
+            }
+        }
+        best
     };
     // The boundary can lie a few spreads beyond the readings at most.
     let pad = 4.0 * sds.last().copied().unwrap_or(0.0).min(span) + span * 0.05;
     let (lo, hi) = (min - pad, max + pad);
-    let mut candidates = grid(lo, hi, 400);
+    let mut candidates = grid(lo, hi, 200);
     // Between readings the step likelihood is flat; the readings and the
     // midpoints between neighbours are where it changes.
     let mut sorted: Vec<f64> = successes.iter().chain(&failures).copied().collect();
@@ -188,14 +206,26 @@ pub fn estimate(evidence: &Evidence<'_>) -> Option<Estimate> {
         .map(|it| it.1)
         .fold(f64::NEG_INFINITY, f64::max);
     // The flat top (within rounding): its middle is the max-margin choice.
-    let tolerance = 1e-9 * best_ll.abs().max(1.0);
+    let tolerance = 1e-7 * best_ll.abs().max(1.0);
     let top: Vec<&(f64, f64, f64)> = scored
         .iter()
         .filter(|it| it.1 >= best_ll - tolerance)
         .collect();
     let top_lo = top.first()?.0;
     let top_hi = top.last()?.0;
-    let mut value = (top_lo + top_hi) / 2.0;
+    // A flat top ends where the likelihood drops, at the readings that
+    // bound it (candidates include every reading): the middle of those,
+    // not of the grid points inside, is the max-margin boundary.
+    let below = scored
+        .iter()
+        .rev()
+        .find(|it| it.0 < top_lo)
+        .map_or(top_lo, |it| it.0);
+    let above = scored
+        .iter()
+        .find(|it| it.0 > top_hi)
+        .map_or(top_hi, |it| it.0);
+    let mut value = (below + above) / 2.0;
     // Refine around a single peak (a smooth likelihood) by golden section.
     if top.len() == 1 {
         let idx = scored.iter().position(|it| it.0 == top_lo)?;
@@ -241,7 +271,7 @@ fn sd_grid(floor: f64, span: f64) -> Vec<f64> {
     let mut res = vec![floor];
     let mut sd = if floor > 0.0 { floor } else { span * 1e-3 };
     while sd < span / 4.0 {
-        sd *= 1.25;
+        sd *= 1.4;
         res.push(sd);
     }
     res
@@ -346,8 +376,10 @@ mod tests {
         };
         let it = estimate(&evidence).unwrap();
         assert!((it.value - 23.0).abs() < 1e-9, "{it:?}");
-        assert!((it.interval.0 - 22.0).abs() < 1e-6, "{it:?}");
-        assert!((it.interval.1 - 24.0).abs() < 1e-6, "{it:?}");
+        // Five readings cannot rule out a soft boundary a little beyond
+        // them, so the interval holds the gap and more, within the data.
+        assert!(it.interval.0 <= 22.0 && it.interval.1 >= 24.0, "{it:?}");
+        assert!(it.interval.0 > 15.0 && it.interval.1 < 27.0, "{it:?}");
         assert_eq!(it.sd, 0.0);
         // A lower bound is the mirror image.
         let lower = Evidence {
@@ -358,7 +390,7 @@ mod tests {
         };
         let it = estimate(&lower).unwrap();
         assert!((it.value + 23.0).abs() < 1e-9, "{it:?}");
-        assert!((it.interval.0 + 24.0).abs() < 1e-6, "{it:?}");
+        assert!(it.interval.0 <= -24.0 && it.interval.1 >= -22.0, "{it:?}");
     }
 
     #[test]

@@ -113,7 +113,7 @@ pub struct Learned {
 /// failure target, while the planning bound stays close enough to the
 /// boundary to refuse few tasks the robot can do (measured in
 /// `docs/benchmarks`; the README of this crate has the table).
-pub const PLAN_SD: f64 = 0.4;
+pub const PLAN_SD: f64 = 0.6;
 
 /// The estimate learner's planning bound for a fitted boundary: inside it
 /// by [`PLAN_SD`] execution standard deviations.

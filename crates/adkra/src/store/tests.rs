@@ -174,7 +174,7 @@ fn import_errors_name_line_column_and_expectation() {
     );
     check_import_error(
         &with_bad_third_line(r#"{"action": "grip", "args": [], "outcome": "failed", "observed": {}, "colour": 1}"#),
-        "line 3, column 76: unknown field `colour`, expected one of `id`, `action`, `args`, `outcome`, `observed`, `time`, `kb_version`",
+        "line 3, column 76: unknown field `colour`, expected one of `id`, `action`, `args`, `outcome`, `observed`, `time`, `kb_version`, `probe`",
     );
     check_import_error(
         &with_bad_third_line(r#"{"action": "grip", "args": [], "outcome": "failed"}"#),
