@@ -510,7 +510,23 @@ fn write_scenario(dir: &Path, result: &ScenarioResult) -> Result<(), CliError> {
                 code: crate::cmd::exit::INPUT,
             }
         })?;
-    write("failures.png", &png)
+    write("failures.png", &png)?;
+    // How far each bound the learner moved is from the robot's truth
+    // after each learning-pass task; with noise it should fall towards
+    // the readings' noise.
+    let errors = result.bound_error_curves();
+    if errors.is_empty() {
+        return Ok(());
+    }
+    let title = format!("{}: |learned bound - truth| over the learning pass", result.name);
+    let svg = experiment::figure::line_plot_svg(&title, "tasks", "bound error", &errors);
+    write("bound-error.svg", svg.as_bytes())?;
+    let png = experiment::figure::line_plot_png(&title, "tasks", "bound error", &errors)
+        .map_err(|err| CliError::Message {
+            message: format!("{}: {err}", dir.join("bound-error.png").display()),
+            code: crate::cmd::exit::INPUT,
+        })?;
+    write("bound-error.png", &png)
 }
 
 fn experiment_error(error: ExperimentError) -> CliError {

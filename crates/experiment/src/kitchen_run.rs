@@ -163,8 +163,18 @@ impl KitchenSetup {
             })
             .collect();
         result.set_truth(&verdicts);
+        let truth = self.true_bounds(config);
+        result.true_bounds = [
+            ("(mindis grp)", truth.mindis),
+            ("(maxdis grp)", truth.maxdis),
+            ("(minhwangle nao)", truth.minhwangle),
+            ("(maxhwangle nao)", truth.maxhwangle),
+        ]
+        .into_iter()
+        .map(|(bound, value)| (bound.to_owned(), value))
+        .collect();
         if let (Some(domain), Some(problem)) = (&result.refined_domain, &result.refined_problem) {
-            result.bound_errors = bound_errors(domain, problem, &self.true_bounds(config));
+            result.bound_errors = bound_errors(domain, problem, &truth);
         }
     }
 

@@ -183,9 +183,11 @@ pub fn run_procedure(
         },
         budget: ExploreBudget::new(explore_budget),
         probes: Vec::new(),
+        trajectory: Vec::new(),
     };
     let mut result = run_passes(&name, &problems, &mut runner, on_episode)?;
     result.probes = runner.probes;
+    result.bound_trajectory = runner.trajectory;
     Ok(result)
 }
 
@@ -202,6 +204,8 @@ pub struct InProcess<'a, 's> {
     /// Every probe taken: its pass, episode, predicted risk and whether
     /// its task failed.
     probes: Vec<report::ProbeRecord>,
+    /// The learner's bound values after each learning-pass task.
+    trajectory: Vec<std::collections::BTreeMap<String, f64>>,
 }
 
 impl TaskRunner for InProcess<'_, '_> {
@@ -243,6 +247,64 @@ impl TaskRunner for InProcess<'_, '_> {
         if pass != Pass::Learning {
             return Ok(report);
         }
+        let report = self.explore(pass, index, problem, report)?;
+        self.trajectory.push(bound_values(
+            self.learner.problem(),
+            &self.knowledge_functions,
+        ));
+        Ok(report)
+    }
+
+    fn refined(&mut self) -> Result<(Domain, Problem), ExperimentError> {
+        Ok((
+            self.learner.domain().clone(),
+            self.learner.problem().clone(),
+        ))
+    }
+}
+
+/// The values of the knowledge's bound functions in `problem`, by fluent.
+fn bound_values(
+    problem: &Problem,
+    knowledge: &KnowledgeFunctions,
+) -> std::collections::BTreeMap<String, f64> {
+    problem
+        .init
+        .iter()
+        .filter_map(|element| match &element.kind {
+            pddl_parse::ast::InitKind::Assign(term, expr) => {
+                let function = term.function.key().into_owned();
+                let pddl_parse::ast::NumExprKind::Number(number) = &expr.kind else {
+                    return None;
+                };
+                knowledge.bounds.contains(&function).then(|| {
+                    let args: Vec<String> = term
+                        .args
+                        .iter()
+                        .map(|it| it.name().key().into_owned())
+                        .collect();
+                    let text = std::iter::once(function)
+                        .chain(args)
+                        .collect::<Vec<_>>()
+                        .join(" ");
+                    (format!("({text})"), number.value)
+                })
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+impl InProcess<'_, '_> {
+    /// A refused learning-pass task, tried as a probe when the budget and
+    /// the learner allow (`explore.rs`); otherwise `report` as it is.
+    fn explore(
+        &mut self,
+        pass: Pass,
+        index: usize,
+        problem: &Problem,
+        report: TaskReport,
+    ) -> Result<TaskReport, ExperimentError> {
         self.budget.count_task();
         if report.outcome != TaskOutcome::Unsolvable {
             return Ok(report);
@@ -283,13 +345,6 @@ impl TaskRunner for InProcess<'_, '_> {
             failed: task_failed(&report),
         });
         Ok(report)
-    }
-
-    fn refined(&mut self) -> Result<(Domain, Problem), ExperimentError> {
-        Ok((
-            self.learner.domain().clone(),
-            self.learner.problem().clone(),
-        ))
     }
 }
 

@@ -189,6 +189,11 @@ pub struct ScenarioResult {
     pub bound_errors: Vec<BoundError>,
     /// The probes exploration took.
     pub probes: Vec<ProbeRecord>,
+    /// The learner's bound values after each learning-pass task (in
+    /// process only): the bound-error curve's data.
+    pub bound_trajectory: Vec<std::collections::BTreeMap<String, f64>>,
+    /// The robot's true bound values, by fluent, when known (kitchen).
+    pub true_bounds: std::collections::BTreeMap<String, f64>,
 }
 
 /// One probe: a refused task tried with optimistic knowledge.
@@ -236,7 +241,36 @@ impl ScenarioResult {
             refined_problem: None,
             bound_errors: Vec::new(),
             probes: Vec::new(),
+            bound_trajectory: Vec::new(),
+            true_bounds: std::collections::BTreeMap::new(),
         }
+    }
+
+    /// The bound-error curves: per bound the learner ever moved, `|value -
+    /// truth|` after each learning-pass task.
+    pub fn bound_error_curves(&self) -> Vec<crate::figure::Series> {
+        let Some(first) = self.bound_trajectory.first() else {
+            return Vec::new();
+        };
+        self.true_bounds
+            .iter()
+            .filter(|(bound, _)| {
+                self.bound_trajectory
+                    .iter()
+                    .any(|it| it.get(*bound) != first.get(*bound))
+            })
+            .map(|(bound, truth)| {
+                let points = self
+                    .bound_trajectory
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(idx, values)| {
+                        Some(((idx + 1) as f64, (values.get(bound)? - truth).abs()))
+                    })
+                    .collect();
+                (bound.clone(), points)
+            })
+            .collect()
     }
 
     /// Records what the true robot can do per episode (`None`: the planner
@@ -297,7 +331,6 @@ impl ScenarioResult {
             "bounds": self.bound_errors,
             "probes": self.probes.len(),
             "probe_failures": self.probes.iter().filter(|it| it.failed).count(),
-            "probe_failures_repeat": self.probes.iter().filter(|it| it.failed && it.pass == "repeat").count(),
             "probe_risk": self.probes.iter().map(|it| it.risk).sum::<f64>(),
         })
     }

@@ -78,8 +78,8 @@ pub(super) fn learn_line(
         Some(noise) => {
             estimate = place_line(&mut fit, successes, failures, current, &noise);
             (
-                learn::PLAN_SD * noise.execution_sd.0,
-                learn::PLAN_SD * noise.execution_sd.1,
+                learn::LINE_PLAN_SD * noise.execution_sd.0,
+                learn::LINE_PLAN_SD * noise.execution_sd.1,
             )
         }
         None => (master_margin, slave_margin),

@@ -115,6 +115,14 @@ pub struct Learned {
 /// `docs/benchmarks`; the README of this crate has the table).
 pub const PLAN_SD: f64 = 0.6;
 
+/// [`PLAN_SD`] for a learned line. A line is crossed along its normal by
+/// both attributes' execution noise at once, the master's scaled by the
+/// slope (2.6 deg/cm in the kitchen: a 0.8 cm placement error is 2 deg of
+/// angle limit), so the same number of deviations would cut a band many
+/// tasks wide along the whole line; tasks planned near a line are as few as
+/// near a bound, so it keeps fewer deviations inside.
+pub const LINE_PLAN_SD: f64 = 0.25;
+
 /// The estimate learner's planning bound for a fitted boundary: inside it
 /// by [`PLAN_SD`] execution standard deviations.
 pub fn planning_bound(kind: BoundKind, estimate: &Estimate, execution_sd: f64) -> f64 {
