@@ -40,8 +40,9 @@ pub struct ExperimentArgs {
     /// Simulated NAO sensor noise; `both` runs the kitchen twice.
     #[arg(long, value_enum, default_value_t = NoiseArg::Both)]
     pub noise: NoiseArg,
-    /// ADKRA's learner.
-    #[arg(long, value_enum, default_value_t = LearnerArg::Paper)]
+    /// ADKRA's learner: `estimate` fits each bound to all the evidence
+    /// under noise (issue 25); `paper` reproduces the paper.
+    #[arg(long, value_enum, default_value_t = LearnerArg::Estimate)]
     pub learner: LearnerArg,
     /// ADKRA's anomaly detector.
     #[arg(long, value_enum, default_value_t = DetectorArg::Collective)]
@@ -518,14 +519,18 @@ fn write_scenario(dir: &Path, result: &ScenarioResult) -> Result<(), CliError> {
     if errors.is_empty() {
         return Ok(());
     }
-    let title = format!("{}: |learned bound - truth| over the learning pass", result.name);
+    let title = format!(
+        "{}: |learned bound - truth| over the learning pass",
+        result.name
+    );
     let svg = experiment::figure::line_plot_svg(&title, "tasks", "bound error", &errors);
     write("bound-error.svg", svg.as_bytes())?;
-    let png = experiment::figure::line_plot_png(&title, "tasks", "bound error", &errors)
-        .map_err(|err| CliError::Message {
+    let png = experiment::figure::line_plot_png(&title, "tasks", "bound error", &errors).map_err(
+        |err| CliError::Message {
             message: format!("{}: {err}", dir.join("bound-error.png").display()),
             code: crate::cmd::exit::INPUT,
-        })?;
+        },
+    )?;
     write("bound-error.png", &png)
 }
 

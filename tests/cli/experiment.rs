@@ -50,11 +50,11 @@ fn an_unknown_scenario_is_a_usage_error() {
 }
 
 /// The true-model backend on a benchmark with an injected fault: the
-/// default (paper) learner repairs delivery's non-strict `load <= limit`
-/// (it used to refuse the learned 3 as "already in the training data") and
-/// the repeat pass does not fail.
+/// paper learner repairs delivery's non-strict `load <= limit` (it used to
+/// refuse the learned 3 as "already in the training data") and the repeat
+/// pass does not fail.
 #[test]
-fn the_benchmark_fault_is_repaired_by_the_default_learner() {
+fn the_benchmark_fault_is_repaired_by_the_paper_learner() {
     let Some(benchmarks) = crate::benchmarks() else {
         return;
     };
@@ -66,6 +66,8 @@ fn the_benchmark_fault_is_repaired_by_the_default_learner() {
         "benchmark:delivery",
         "--benchmarks",
         benchmarks.to_str().unwrap(),
+        "--learner",
+        "paper",
         "--out",
         out.to_str().unwrap(),
     ]);

@@ -438,7 +438,7 @@ impl Adkra {
                 )
             },
             refinement: None,
-            estimate: learned.estimate,
+            estimate: learned.estimate.map(Box::new),
         };
         let spec = spec_of(&report, execution.id);
         // In the margin case the failure was planned inside the bound, and a

@@ -140,7 +140,7 @@ pub struct RefinementReport {
     /// The estimate learner's fit behind the new value: the boundary, the
     /// readings' noise and the boundary's 95% interval.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub estimate: Option<learn::Estimate>,
+    pub estimate: Option<Box<learn::Estimate>>,
 }
 
 fn serialize_status<S: serde::Serializer>(
@@ -827,10 +827,13 @@ fn spec_of(report: &RefinementReport, execution: Option<ExecutionId>) -> Refinem
         learned_value: report.learned_value,
         reason: report.reason.clone(),
         execution,
-        fit: report.estimate.map(|it| crate::store::FitRecord {
-            interval: it.interval,
-            noise_sd: it.sd,
-        }),
+        fit: report
+            .estimate
+            .as_deref()
+            .map(|it| crate::store::FitRecord {
+                interval: it.interval,
+                noise_sd: it.sd,
+            }),
     }
 }
 

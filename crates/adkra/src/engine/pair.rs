@@ -226,7 +226,7 @@ impl Adkra {
         };
         // The offset's fit belongs to the `c0` coefficient's report.
         if let Some(first) = reports.first_mut() {
-            first.estimate = line.estimate;
+            first.estimate = line.estimate.map(Box::new);
         }
         if replaced.is_some() && unchanged {
             events.push(Event::NotRefined {

@@ -571,7 +571,7 @@ impl Adkra {
                 refit.n_failures
             ),
             refinement: None,
-            estimate: Some(estimate),
+            estimate: Some(Box::new(estimate)),
         };
         let spec = spec_of(&report, execution.id);
         let mut ids = Vec::new();

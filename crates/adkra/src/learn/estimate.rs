@@ -301,7 +301,7 @@ fn golden_max(mut a: f64, mut b: f64, f: impl Fn(f64) -> f64) -> f64 {
 
 /// The edge of the interval between `outside` (not in it) and `inside_at`
 /// (in it), to a thousandth of their distance.
-fn bisect_edge(mut outside: f64, mut inside_at: f64, inside: impl Fn(f64) -> bool) -> f64 {
+fn bisect_edge(mut outside: f64, mut inside_at: f64, inside: &dyn Fn(f64) -> bool) -> f64 {
     for _ in 0..30 {
         let mid = (outside + inside_at) / 2.0;
         if inside(mid) {
