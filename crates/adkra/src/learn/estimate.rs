@@ -184,14 +184,19 @@ pub fn estimate(evidence: &Evidence<'_>) -> Option<Estimate> {
     let pad = 4.0 * sds.last().copied().unwrap_or(0.0).min(span) + span * 0.05;
     let (lo, hi) = (min - pad, max + pad);
     let mut candidates = grid(lo, hi, 200);
-    // Between readings the step likelihood is flat; the readings and the
-    // midpoints between neighbours are where it changes.
-    let mut sorted: Vec<f64> = successes.iter().chain(&failures).copied().collect();
-    sorted.sort_by(f64::total_cmp);
-    for pair in sorted.windows(2) {
-        candidates.push((pair[0] + pair[1]) / 2.0);
+    // Between readings the step likelihood (exact readings: no floor) is
+    // flat; the readings and the midpoints between neighbours are where it
+    // changes. With a floor it is smooth, and the grid with a golden-section
+    // refinement finds its peak at a fraction of the cost (a long run has
+    // a thousand readings).
+    if floor == 0.0 {
+        let mut sorted: Vec<f64> = successes.iter().chain(&failures).copied().collect();
+        sorted.sort_by(f64::total_cmp);
+        for pair in sorted.windows(2) {
+            candidates.push((pair[0] + pair[1]) / 2.0);
+        }
+        candidates.extend(sorted.iter().copied());
     }
-    candidates.extend(sorted.iter().copied());
     candidates.sort_by(f64::total_cmp);
     candidates.dedup();
     let scored: Vec<(f64, f64, f64)> = candidates
