@@ -383,3 +383,82 @@ fn a_failure_read_just_past_a_bound_moves_it_even_among_successes() {
         "{found:?}"
     );
 }
+
+/// The estimate learner on the four fault fixtures (exact readings): it
+/// refines each faulty bound between the last success and the first
+/// failure (its fit is the version space's midpoint there) and reports the
+/// fit's interval, which holds the learned boundary.
+#[test]
+fn the_estimate_learner_refines_every_fault_and_reports_its_interval() {
+    let domain = corpus("domain.pddl");
+    for (fault, detector, name, range) in [
+        ("distance", DetectorKind::Paper, "(maxdis grp)", 22.0..=23.0),
+        (
+            "angle",
+            DetectorKind::Paper,
+            "(minhwangle nao)",
+            -25.0..=-24.0,
+        ),
+        ("group", DetectorKind::Paper, "(maxdis grp)", 22.0..=23.0),
+    ] {
+        let config = Config {
+            detector,
+            learner: LearnerKind::Estimate,
+            ..Config::default()
+        };
+        let run = run(
+            &domain,
+            &corpus(&format!("faults/{fault}.pddl")),
+            &data(&format!("{fault}.jsonl")),
+            config,
+        );
+        let value = bound(&run.engine.changes(), name).unwrap();
+        assert!(range.contains(&value), "{fault}: {name} = {value}");
+        let fitted = run
+            .engine
+            .reports()
+            .iter()
+            .filter(|it| it.bound == name)
+            .filter_map(|it| it.estimate.as_deref())
+            .last()
+            .unwrap_or_else(|| panic!("{fault}: no fit reported for {name}"));
+        assert!(
+            fitted.interval.0 <= fitted.value && fitted.value <= fitted.interval.1,
+            "{fault}: {fitted:?}"
+        );
+        // The fit is stored with its refinement (schema 5).
+        let history = run.store.history().unwrap();
+        assert!(
+            history.refinements.iter().any(|it| it.spec.fit.is_some()),
+            "{fault}: no stored fit"
+        );
+    }
+}
+
+/// The estimate learner on the noisy seed-17 angle replay, told the NAO's
+/// noise: it keeps 18 cm at -10 deg (a grip that succeeded) admitted, as the
+/// paper learner with its margins does, and its bounds stay within the
+/// input's.
+#[test]
+fn the_estimate_learner_on_the_noisy_angle_replay_refuses_no_success() {
+    let domain = corpus("domain.pddl");
+    let problem = corpus("faults/angle.pddl");
+    let jsonl = data("angle-noisy-seed17.jsonl");
+    let mut config = noisy_kitchen_config();
+    config.learner = LearnerKind::Estimate;
+    config.sensor_noise.insert("dist_to".into(), 1.0);
+    config.sensor_noise.insert("hwangle".into(), 0.2);
+    let run = run(&domain, &problem, &jsonl, config);
+    let bounds = run.engine.kb_bounds();
+    let bound = |name: &str| bounds.get(name).copied();
+    let slope = bound("(grip_hwangle_c1 nao)").unwrap_or(0.0);
+    let line_at_18 =
+        bound("(grip_hwangle_c0 nao)").map_or(f64::NEG_INFINITY, |c0| c0 + slope * 18.0);
+    let lower = bound("(minhwangle nao)").unwrap_or(-29.0).max(line_at_18);
+    assert!(lower < -10.0, "18 cm at -10 deg is refused: {bounds:?}");
+    assert!(
+        bound("(minhwangle nao)").unwrap_or(-29.0) >= -29.0,
+        "{bounds:?}"
+    );
+    assert!(bound("(maxdis grp)").unwrap_or(23.0) > 18.0, "{bounds:?}");
+}
