@@ -418,9 +418,9 @@ fn the_estimate_learner_refines_every_fault_and_reports_its_interval() {
             .engine
             .reports()
             .iter()
+            .rev()
             .filter(|it| it.bound == name)
-            .filter_map(|it| it.estimate.as_deref())
-            .last()
+            .find_map(|it| it.estimate.as_deref())
             .unwrap_or_else(|| panic!("{fault}: no fit reported for {name}"));
         assert!(
             fitted.interval.0 <= fitted.value && fitted.value <= fitted.interval.1,
