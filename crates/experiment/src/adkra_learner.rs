@@ -98,6 +98,14 @@ impl Learner for AdkraLearner {
         self.engine.probe_risk(step)
     }
 
+    fn intervals(&self) -> std::collections::BTreeMap<String, (f64, f64)> {
+        self.engine
+            .reports()
+            .iter()
+            .filter_map(|report| Some((report.bound.clone(), report.estimate.as_ref()?.interval)))
+            .collect()
+    }
+
     fn record(&mut self, execution: &Execution) -> Result<(), ExecError> {
         self.engine
             .record(execution)

@@ -175,6 +175,9 @@ impl KitchenSetup {
         .collect();
         if let (Some(domain), Some(problem)) = (&result.refined_domain, &result.refined_problem) {
             result.bound_errors = bound_errors(domain, problem, &truth);
+            for error in &mut result.bound_errors {
+                error.interval = result.intervals.get(&error.bound).copied();
+            }
         }
     }
 
@@ -236,6 +239,7 @@ fn bound_errors(
             learned,
             truth,
             error: (learned - truth).abs(),
+            interval: None,
         })
     })
     .collect()

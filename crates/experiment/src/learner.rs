@@ -51,6 +51,11 @@ pub trait Learner {
     fn probe_risk(&self, _step: &Execution) -> (f64, f64) {
         (0.0, 0.0)
     }
+    /// The latest fit per bound (store name): the fitted boundary's 95%
+    /// interval (empty for a learner that fits nothing).
+    fn intervals(&self) -> std::collections::BTreeMap<String, (f64, f64)> {
+        std::collections::BTreeMap::new()
+    }
 }
 
 /// The knowledge of one episode: the learner's domain, and the episode's

@@ -188,6 +188,7 @@ pub fn run_procedure(
     let mut result = run_passes(&name, &problems, &mut runner, on_episode)?;
     result.probes = runner.probes;
     result.bound_trajectory = runner.trajectory;
+    result.intervals = runner.learner.intervals();
     Ok(result)
 }
 

@@ -194,6 +194,8 @@ pub struct ScenarioResult {
     pub bound_trajectory: Vec<std::collections::BTreeMap<String, f64>>,
     /// The robot's true bound values, by fluent, when known (kitchen).
     pub true_bounds: std::collections::BTreeMap<String, f64>,
+    /// The learner's latest fitted boundary interval per bound (in process).
+    pub intervals: std::collections::BTreeMap<String, (f64, f64)>,
 }
 
 /// One probe: a refused task tried with optimistic knowledge.
@@ -220,6 +222,11 @@ pub struct BoundError {
     pub truth: f64,
     /// `|learned - truth|`.
     pub error: f64,
+    /// The 95% interval of the boundary the learner fitted (the estimate
+    /// learner; the bound it plans with lies inside it by its execution
+    /// room), when it fitted one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub interval: Option<(f64, f64)>,
 }
 
 impl ScenarioResult {
@@ -243,6 +250,7 @@ impl ScenarioResult {
             probes: Vec::new(),
             bound_trajectory: Vec::new(),
             true_bounds: std::collections::BTreeMap::new(),
+            intervals: std::collections::BTreeMap::new(),
         }
     }
 
