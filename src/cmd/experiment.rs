@@ -40,8 +40,9 @@ pub struct ExperimentArgs {
     /// Simulated NAO sensor noise; `both` runs the kitchen twice.
     #[arg(long, value_enum, default_value_t = NoiseArg::Both)]
     pub noise: NoiseArg,
-    /// ADKRA's learner.
-    #[arg(long, value_enum, default_value_t = LearnerArg::Paper)]
+    /// ADKRA's learner: `estimate` fits each bound to all the evidence
+    /// under noise (issue 25); `paper` reproduces the paper.
+    #[arg(long, value_enum, default_value_t = LearnerArg::Estimate)]
     pub learner: LearnerArg,
     /// ADKRA's anomaly detector.
     #[arg(long, value_enum, default_value_t = DetectorArg::Collective)]
@@ -61,6 +62,11 @@ pub struct ExperimentArgs {
     /// attempted, more of them fail).
     #[arg(long, default_value_t = experiment::kitchen::DEFAULT_MARGIN_SD, value_parser = parse_margin_sd)]
     pub margin_sd: f64,
+    /// Exploration's risk budget (the estimate learner): at most F expected
+    /// failures per 100 tasks from trying refused tasks with optimistic
+    /// bounds; 0 never explores.
+    #[arg(long, value_name = "F", default_value_t = experiment::kitchen::DEFAULT_EXPLORE_BUDGET, value_parser = parse_margin_sd)]
+    pub explore_budget: f64,
     /// Run the kitchen scenarios through ROS 1: ROSPlan generates, plans
     /// (with pddl-refine) and dispatches each task, `ros nao` executes it
     /// and `ros adkra` learns (crates/ros/launch/experiment.launch starts
@@ -99,6 +105,7 @@ pub enum LearnerArg {
     Paper,
     Safe,
     VersionSpace,
+    Estimate,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -216,6 +223,7 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
             LearnerArg::Paper => adkra::LearnerKind::Paper,
             LearnerArg::Safe => adkra::LearnerKind::Safe,
             LearnerArg::VersionSpace => adkra::LearnerKind::VersionSpace,
+            LearnerArg::Estimate => adkra::LearnerKind::Estimate,
         },
         ..adkra::Config::default()
     };
@@ -256,6 +264,10 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
                 },
                 planner: planner_config.clone(),
                 margin_sd: args.margin_sd,
+                explore_budget: match args.learner {
+                    LearnerArg::Estimate => args.explore_budget,
+                    _ => 0.0,
+                },
             };
             let result = match &mut driver {
                 None => {
@@ -325,6 +337,7 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
         "detector": format!("{:?}", args.detector).to_ascii_lowercase(),
         "robot": format!("{:?}", args.robot).to_ascii_lowercase(),
         "margin_sd": args.margin_sd,
+        "explore_budget": args.explore_budget,
         "ros": args.ros,
     });
     // `scenarios` holds the first noise setting's kitchen rows and the
@@ -512,7 +525,27 @@ fn write_scenario(dir: &Path, result: &ScenarioResult) -> Result<(), CliError> {
                 code: crate::cmd::exit::INPUT,
             }
         })?;
-    write("failures.png", &png)
+    write("failures.png", &png)?;
+    // How far each bound the learner moved is from the robot's truth
+    // after each learning-pass task; with noise it should fall towards
+    // the readings' noise.
+    let errors = result.bound_error_curves();
+    if errors.is_empty() {
+        return Ok(());
+    }
+    let title = format!(
+        "{}: |learned bound - truth| over the learning pass",
+        result.name
+    );
+    let svg = experiment::figure::line_plot_svg(&title, "tasks", "bound error", &errors);
+    write("bound-error.svg", svg.as_bytes())?;
+    let png = experiment::figure::line_plot_png(&title, "tasks", "bound error", &errors).map_err(
+        |err| CliError::Message {
+            message: format!("{}: {err}", dir.join("bound-error.png").display()),
+            code: crate::cmd::exit::INPUT,
+        },
+    )?;
+    write("bound-error.png", &png)
 }
 
 fn experiment_error(error: ExperimentError) -> CliError {

@@ -11,6 +11,9 @@ use nao_exec::exec::{
 };
 use pddl_parse::{Domain, Problem};
 
+use adkra::ExploreBudget;
+
+use crate::explore;
 use crate::learner::{self, EpisodeKnowledge, KnowledgeFunctions, Learner, RecordingKnowledge};
 use crate::report::{self, ScenarioResult};
 use crate::{ExperimentError, StoreRecorder};
@@ -86,6 +89,9 @@ pub struct Procedure<'a> {
     /// The readings' own sensing noise margin per observed function
     /// ([`Learner::set_sensor_noise`]); empty when exact.
     pub sensor_noise: Vec<(String, f64)>,
+    /// Exploration's risk budget: at most this many expected probe
+    /// failures per 100 tasks of the learning pass (0: never).
+    pub explore_budget: f64,
 }
 
 /// Runs one task of the procedure: the in-process loop ([`InProcess`]), or
@@ -153,6 +159,7 @@ pub fn run_procedure(
         planner,
         noise_margins,
         sensor_noise,
+        explore_budget,
     } = procedure;
     let Some(first) = problems.first() else {
         return Err(ExperimentError::Model("no episodes".into()));
@@ -174,8 +181,15 @@ pub fn run_procedure(
             max_replans: 0,
             max_unknown: 3,
         },
+        budget: ExploreBudget::new(explore_budget),
+        probes: Vec::new(),
+        trajectory: Vec::new(),
     };
-    run_passes(&name, &problems, &mut runner, on_episode)
+    let mut result = run_passes(&name, &problems, &mut runner, on_episode)?;
+    result.probes = runner.probes;
+    result.bound_trajectory = runner.trajectory;
+    result.intervals = runner.learner.intervals();
+    Ok(result)
 }
 
 /// The procedure's tasks run by [`Executor::run_task`] on a robot from the
@@ -187,6 +201,12 @@ pub struct InProcess<'a, 's> {
     robot: &'a mut RobotFactory<'a>,
     store: Option<&'s mut ExperienceStore>,
     config: ExecutorConfig,
+    budget: ExploreBudget,
+    /// Every probe taken: its pass, episode, predicted risk and whether
+    /// its task failed.
+    probes: Vec<report::ProbeRecord>,
+    /// The learner's bound values after each learning-pass task.
+    trajectory: Vec<std::collections::BTreeMap<String, f64>>,
 }
 
 impl TaskRunner for InProcess<'_, '_> {
@@ -223,6 +243,16 @@ impl TaskRunner for InProcess<'_, '_> {
                 ),
             }),
         }?;
+        // Exploration belongs to learning: the repeat pass measures the
+        // refined knowledge as it stands, as the paper's does.
+        if pass != Pass::Learning {
+            return Ok(report);
+        }
+        let report = self.explore(pass, index, problem, report)?;
+        self.trajectory.push(bound_values(
+            self.learner.problem(),
+            &self.knowledge_functions,
+        ));
         Ok(report)
     }
 
@@ -231,6 +261,91 @@ impl TaskRunner for InProcess<'_, '_> {
             self.learner.domain().clone(),
             self.learner.problem().clone(),
         ))
+    }
+}
+
+/// The values of the knowledge's bound functions in `problem`, by fluent.
+fn bound_values(
+    problem: &Problem,
+    knowledge: &KnowledgeFunctions,
+) -> std::collections::BTreeMap<String, f64> {
+    problem
+        .init
+        .iter()
+        .filter_map(|element| match &element.kind {
+            pddl_parse::ast::InitKind::Assign(term, expr) => {
+                let function = term.function.key().into_owned();
+                let pddl_parse::ast::NumExprKind::Number(number) = &expr.kind else {
+                    return None;
+                };
+                knowledge.bounds.contains(&function).then(|| {
+                    let args: Vec<String> = term
+                        .args
+                        .iter()
+                        .map(|it| it.name().key().into_owned())
+                        .collect();
+                    let text = std::iter::once(function)
+                        .chain(args)
+                        .collect::<Vec<_>>()
+                        .join(" ");
+                    (format!("({text})"), number.value)
+                })
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+impl InProcess<'_, '_> {
+    /// A refused learning-pass task, tried as a probe when the budget and
+    /// the learner allow (`explore.rs`); otherwise `report` as it is.
+    fn explore(
+        &mut self,
+        pass: Pass,
+        index: usize,
+        problem: &Problem,
+        report: TaskReport,
+    ) -> Result<TaskReport, ExperimentError> {
+        self.budget.count_task();
+        if report.outcome != TaskOutcome::Unsolvable {
+            return Ok(report);
+        }
+        let Some(probe) = explore::plan_probe(
+            &*self.learner,
+            problem,
+            &self.knowledge_functions,
+            self.budget.allowance(),
+            &self.config.planner,
+        ) else {
+            return Ok(report);
+        };
+        if !self.budget.try_spend(probe.risk) {
+            return Ok(report);
+        }
+        // The refused attempt dispatched nothing: the probe meets the same
+        // robot and noise the task would have.
+        let mut backend = (self.robot)(pass, index)?;
+        let mut store_recorder = self.store.as_deref_mut().map(StoreRecorder::new);
+        let mut recorder = store_recorder.as_mut().map(|it| explore::ProbeRecorder {
+            inner: it as &mut dyn Recorder,
+        });
+        let mut executor = Executor::new(
+            &mut *backend,
+            recorder.as_mut().map(|it| it as &mut dyn Recorder),
+            self.config.clone(),
+        );
+        let report = executor.run_task(&mut explore::ProbeKnowledge {
+            learner: &mut *self.learner,
+            domain: probe.domain,
+            problem: probe.problem,
+        })?;
+        self.probes.push(report::ProbeRecord {
+            pass: pass.name().to_owned(),
+            episode: index,
+            risk: probe.risk,
+            failed: task_failed(&report),
+        });
+        Ok(report)
     }
 }
 

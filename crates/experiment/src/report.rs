@@ -185,6 +185,48 @@ pub struct ScenarioResult {
     pub refined_domain: Option<Domain>,
     /// The learner's refined problem.
     pub refined_problem: Option<Problem>,
+    /// The refined bounds against the robot's truth (kitchen scenarios).
+    pub bound_errors: Vec<BoundError>,
+    /// The probes exploration took.
+    pub probes: Vec<ProbeRecord>,
+    /// The learner's bound values after each learning-pass task (in
+    /// process only): the bound-error curve's data.
+    pub bound_trajectory: Vec<std::collections::BTreeMap<String, f64>>,
+    /// The robot's true bound values, by fluent, when known (kitchen).
+    pub true_bounds: std::collections::BTreeMap<String, f64>,
+    /// The learner's latest fitted boundary interval per bound (in process).
+    pub intervals: std::collections::BTreeMap<String, (f64, f64)>,
+}
+
+/// One probe: a refused task tried with optimistic knowledge.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ProbeRecord {
+    /// The pass (`learning`, `repeat`).
+    pub pass: String,
+    /// The episode (0-based).
+    pub episode: usize,
+    /// Its predicted failure probability, charged to the budget.
+    pub risk: f64,
+    /// Whether it failed.
+    pub failed: bool,
+}
+
+/// A learned bound beside the value the robot really has.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BoundError {
+    /// The bound (`(maxdis grp)`).
+    pub bound: String,
+    /// Its value in the refined knowledge.
+    pub learned: f64,
+    /// The robot's true value.
+    pub truth: f64,
+    /// `|learned - truth|`.
+    pub error: f64,
+    /// The 95% interval of the boundary the learner fitted (the estimate
+    /// learner; the bound it plans with lies inside it by its execution
+    /// room), when it fitted one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub interval: Option<(f64, f64)>,
 }
 
 impl ScenarioResult {
@@ -204,7 +246,39 @@ impl ScenarioResult {
             over_cautious: None,
             refined_domain: None,
             refined_problem: None,
+            bound_errors: Vec::new(),
+            probes: Vec::new(),
+            bound_trajectory: Vec::new(),
+            true_bounds: std::collections::BTreeMap::new(),
+            intervals: std::collections::BTreeMap::new(),
         }
+    }
+
+    /// The bound-error curves: per bound the learner ever moved, `|value -
+    /// truth|` after each learning-pass task.
+    pub fn bound_error_curves(&self) -> Vec<crate::figure::Series> {
+        let Some(first) = self.bound_trajectory.first() else {
+            return Vec::new();
+        };
+        self.true_bounds
+            .iter()
+            .filter(|(bound, _)| {
+                self.bound_trajectory
+                    .iter()
+                    .any(|it| it.get(*bound) != first.get(*bound))
+            })
+            .map(|(bound, truth)| {
+                let points = self
+                    .bound_trajectory
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(idx, values)| {
+                        Some(((idx + 1) as f64, (values.get(bound)? - truth).abs()))
+                    })
+                    .collect();
+                (bound.clone(), points)
+            })
+            .collect()
     }
 
     /// Records what the true robot can do per episode (`None`: the planner
@@ -262,6 +336,10 @@ impl ScenarioResult {
             "truly_feasible": self.truly_feasible,
             "over_cautious": self.over_cautious,
             "over_caution": self.over_caution(),
+            "bounds": self.bound_errors,
+            "probes": self.probes.len(),
+            "probe_failures": self.probes.iter().filter(|it| it.failed).count(),
+            "probe_risk": self.probes.iter().map(|it| it.risk).sum::<f64>(),
         })
     }
 }

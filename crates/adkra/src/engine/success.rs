@@ -4,7 +4,7 @@
 
 use std::collections::BTreeSet;
 
-use super::verdict::{widened_handle, Contradiction};
+use super::verdict::{widened_handle, Contradiction, PendingCheck};
 use super::*;
 
 impl Adkra {
@@ -199,6 +199,7 @@ impl Adkra {
                     describe_id(execution.id)
                 ),
                 refinement: ids.last().map(|it| it.0),
+                estimate: None,
             };
             self.reports.push(report.clone());
             events.push(Event::Refinement(report));
@@ -276,5 +277,380 @@ impl Adkra {
         }
         events.push(Event::Reverted { kb_version });
         Ok(())
+    }
+}
+
+/// A bound the estimate learner re-fits after a success.
+struct Refit {
+    constraint_idx: usize,
+    ground: crate::attributes::GroundBound,
+    attribute: String,
+    value: f64,
+    estimate: learn::Estimate,
+    new_handle: f64,
+    new_bound: f64,
+    tolerance: f64,
+    n_successes: usize,
+    n_failures: usize,
+    execution_sd: f64,
+}
+
+impl Adkra {
+    /// The failures that speak about the bound of constraint
+    /// `constraint_idx`: every recorded failure of the action (those of a
+    /// pass without ADKRA included) read near or beyond the successes'
+    /// edge on the bound's side (within four of the readings' deviations,
+    /// or beyond every success when readings are exact), unless another
+    /// precondition of the action, as it stands now, excludes it (its cause
+    /// is known). Only the failures the detector refined were used before:
+    /// with noise that kept the failures read inside the successes' range
+    /// out, and the fit sat beyond the true edge.
+    pub(super) fn bound_evidence(
+        &self,
+        table: &ActionAttributes,
+        constraint_idx: usize,
+        column: &[f64],
+        target: &BoundTarget,
+    ) -> Vec<f64> {
+        let constraint = &table.constraints[constraint_idx];
+        let attribute = &table.attribute_names[constraint.attribute.0];
+        let floor = self.sensor_noise_of(attribute) / 2.0;
+        let execution_sd = self.config.margin_of(attribute) / 2.0;
+        let resolution = self.config.resolution_of(attribute);
+        // Exact readings: a failure beyond every success is certain
+        // evidence, and one among them has another cause; the failures
+        // refined on the bound are the version space, which meets every
+        // noise-free target, and the history's failures (a curved success
+        // region's, a missing relationship's) would only cut the bound to
+        // the last success.
+        if floor == 0.0 && execution_sd == 0.0 {
+            return self
+                .experience
+                .bound_failures
+                .get(target)
+                .cloned()
+                .unwrap_or_default();
+        }
+        let band = 4.0 * (floor.powi(2) + execution_sd.powi(2)).sqrt() + resolution;
+        let upper = matches!(constraint.kind(), BoundKind::Upper { .. });
+        let edge = if upper {
+            column.iter().copied().fold(f64::NEG_INFINITY, f64::max) - band
+        } else {
+            column.iter().copied().fold(f64::INFINITY, f64::min) + band
+        };
+        let mut res = Vec::new();
+        for failure in self.experience.failures_of(table.id) {
+            let values = self.values(table, failure);
+            let Some(value) = values[constraint.attribute.0] else {
+                continue;
+            };
+            let near = if upper { value > edge } else { value < edge };
+            if !near {
+                continue;
+            }
+            let Ok(grounding) = Grounding::new(table, &failure.args) else {
+                continue;
+            };
+            let state = self.execution_state(failure);
+            let explained = table.constraints.iter().enumerate().any(|(idx, other)| {
+                if idx == constraint_idx || other.kind() == BoundKind::Equal {
+                    return false;
+                }
+                let (Some(other_value), Some(ground)) = (
+                    values[other.attribute.0],
+                    other.ground_bound(&table.action, &grounding, &state),
+                ) else {
+                    return false;
+                };
+                !learn::planner_admits(other.kind(), other_value, ground.bound_value)
+            });
+            if !explained {
+                res.push(value);
+            }
+        }
+        res
+    }
+
+    /// The estimate learner after an execution: every bound of the action
+    /// is fitted to all the evidence ([`Adkra::bound_evidence`] and every
+    /// success), and moved where the fit says, never past its input value.
+    /// After a success only bounds it can move are fitted (it is read near
+    /// or beyond the bound, or beyond every earlier success). What a noisy
+    /// failure took is given back this way, and a success beyond the
+    /// bound moves it only as far as the evidence as a whole says, not to
+    /// the reading (rule "widen, never reset" for the other learners); a
+    /// bound the detector never blamed is still refined when the history's
+    /// failures show it wrong.
+    pub(super) fn reestimate(
+        &mut self,
+        action: ActionId,
+        execution: &Execution,
+        events: &mut Vec<Event>,
+    ) -> Result<(), AdkraError> {
+        let table = self.attributes[action].clone();
+        let values = self.values(&table, execution);
+        let grounding = Grounding::new(&table, &execution.args)?;
+        let state = self.execution_state(execution);
+        let td_rows = self.td_rows(&table);
+        let learned_targets: BTreeSet<BoundTarget> = self
+            .knowledge
+            .learned
+            .iter()
+            .flat_map(|it| {
+                it.precondition
+                    .init
+                    .iter()
+                    .cloned()
+                    .map(BoundTarget::InitFluent)
+            })
+            .collect();
+        let mut refits = Vec::new();
+        for (constraint_idx, constraint) in table.constraints.iter().enumerate() {
+            let kind = constraint.kind();
+            let Some(value) = values[constraint.attribute.0] else {
+                continue;
+            };
+            let Some(ground) = constraint.ground_bound(&table.action, &grounding, &state) else {
+                continue;
+            };
+            if kind == BoundKind::Equal || learned_targets.contains(&ground.target) {
+                continue;
+            }
+            let attribute = table.attribute_names[constraint.attribute.0].clone();
+            let column: Vec<f64> = td_rows
+                .iter()
+                .filter_map(|row| row.get(constraint.attribute.0).copied().flatten())
+                .collect();
+            let failures = self.bound_evidence(&table, constraint_idx, &column, &ground.target);
+            if failures.is_empty() {
+                continue;
+            }
+            let failures = &failures;
+            let floor = self.sensor_noise_of(&attribute) / 2.0;
+            let execution_sd = self.config.margin_of(&attribute) / 2.0;
+            let resolution = self.config.resolution_of(&attribute);
+            let upper = matches!(kind, BoundKind::Upper { .. });
+            let reach = 4.0 * (floor + execution_sd) + resolution;
+            let near = if upper {
+                value > ground.bound_value - reach
+            } else {
+                value < ground.bound_value + reach
+            };
+            let extreme = if upper {
+                column.iter().all(|it| *it <= value)
+            } else {
+                column.iter().all(|it| *it >= value)
+            };
+            if execution.outcome == Outcome::Succeeded && !(near || extreme) {
+                continue;
+            }
+            let Some(estimate) = learn::estimate::estimate(&learn::Evidence {
+                kind,
+                successes: &column,
+                failures,
+                noise_floor: floor,
+            }) else {
+                continue;
+            };
+            // A threshold the readings only scatter about has the sensors'
+            // spread; a wide, soft one (failures growing more frequent
+            // along an attribute that only correlates with their cause,
+            // as a missing relationship makes them) or one chance explains
+            // is no bound to move.
+            if !estimate.is_sharp(floor, execution_sd, resolution, spread(&column))
+                || estimate.support < learn::estimate::SIGNIFICANT_SUPPORT
+            {
+                continue;
+            }
+            let Some(input_value) = apply::bound_value(
+                &self.original_domain,
+                &self.original_problem,
+                &ground.target,
+            ) else {
+                continue;
+            };
+            let planned = learn::planning_bound(kind, &estimate, execution_sd);
+            // The fault was at the input value: a fit never goes past it.
+            let new_handle = widened_handle(
+                kind,
+                ground.handle_value,
+                ground.bound_value,
+                planned,
+                input_value,
+            );
+            let new_bound = ground.bound_value + (new_handle - ground.handle_value);
+            // Moves smaller than a tenth of the execution noise are churn.
+            if (new_bound - ground.bound_value).abs() <= resolution.max(0.1 * execution_sd) {
+                continue;
+            }
+            refits.push(Refit {
+                constraint_idx,
+                ground,
+                attribute,
+                value,
+                tolerance: (estimate.value - planned).abs() + 2.0 * estimate.sd + resolution,
+                estimate,
+                new_handle,
+                new_bound,
+                n_successes: column.len(),
+                n_failures: failures.len(),
+                execution_sd,
+            });
+        }
+        for refit in refits {
+            // A failure the refit now excludes is blamed on the attribute,
+            // as the detection reports it (rule "execution margin" does the
+            // same): with noise such a failure is read inside the
+            // successes' range and no detector calls it an anomaly.
+            let kind = table.constraints[refit.constraint_idx].kind();
+            if execution.outcome == Outcome::Failed
+                && !learn::planner_admits(kind, refit.value, refit.new_bound)
+            {
+                blame(events, execution, &refit.attribute, refit.value);
+            }
+            self.apply_refit(&table, execution, refit, events)?;
+        }
+        Ok(())
+    }
+
+    /// A refit as a temporary refinement (Algorithm 4): the next success
+    /// confirms it, one it excludes rejects it; a temporary refinement of
+    /// the same bound is superseded (rejected: the new fit holds its
+    /// evidence too).
+    fn apply_refit(
+        &mut self,
+        table: &ActionAttributes,
+        execution: &Execution,
+        refit: Refit,
+        events: &mut Vec<Event>,
+    ) -> Result<(), AdkraError> {
+        let target = refit.ground.target.clone();
+        let mut idx = 0;
+        while idx < self.pending.len() {
+            if !self.pending[idx].targets.contains(&target) {
+                idx += 1;
+                continue;
+            }
+            let pending = self.pending.remove(idx);
+            if let Some(ledger) = &mut self.ledger {
+                for id in &pending.refinement_ids {
+                    ledger.set_status(*id, RefinementStatus::Rejected);
+                }
+            }
+            let mut report = pending.report;
+            report.status = RefinementStatus::Rejected;
+            report.reason = "rejected: superseded by a fit to more evidence".into();
+            self.reports.push(report.clone());
+            events.push(Event::Refinement(report));
+        }
+        let constraint = &table.constraints[refit.constraint_idx];
+        let kind = constraint.kind();
+        let estimate = refit.estimate;
+        let mut report = RefinementReport {
+            execution: execution.id.map(|it| it.0),
+            action: table.action.clone(),
+            args: execution.args.clone(),
+            attribute: refit.attribute.clone(),
+            value: refit.value,
+            kind: AnomalyKind::Point,
+            constraint: constraint.describe(&refit.attribute),
+            bound: target.store_name(),
+            old_value: Some(refit.ground.handle_value),
+            new_value: refit.new_handle,
+            learned_value: refit.new_bound,
+            status: RefinementStatus::Temporary,
+            reason: format!(
+                "estimate learner, refit after the success of execution {}: boundary {:.3} of `{}` (95% interval {:.3} to {:.3}, reading noise sd {:.3}) from {} successes and {} failures",
+                describe_id(execution.id),
+                estimate.value,
+                refit.attribute,
+                estimate.interval.0,
+                estimate.interval.1,
+                estimate.sd,
+                refit.n_successes,
+                refit.n_failures
+            ),
+            refinement: None,
+            estimate: Some(Box::new(estimate)),
+        };
+        let spec = spec_of(&report, execution.id);
+        let mut ids = Vec::new();
+        if let Some(ledger) = &mut self.ledger {
+            let note = format!("refit {} of {}", report.bound, report.action);
+            for applied in ledger.apply_refinements(std::slice::from_ref(&spec), &note)? {
+                report.refinement = Some(applied.refinement.0);
+                ids.push(applied.refinement);
+                ledger.track(&target, applied.refinement);
+            }
+        }
+        self.knowledge
+            .bounds
+            .insert(target.clone(), refit.new_handle);
+        let fit = learn::explore::FittedBound {
+            kind,
+            estimate,
+            execution_sd: refit.execution_sd,
+        };
+        let handle_offset = refit.ground.handle_value - refit.ground.bound_value;
+        self.fits.insert(
+            target.clone(),
+            Fit {
+                action: table.id,
+                bound: fit,
+                handle_offset,
+            },
+        );
+        self.rebuild()?;
+        self.pending.push(Pending {
+            action: table.id,
+            report: report.clone(),
+            refinement_ids: ids,
+            attribute: self.attribute_ids.intern(&refit.attribute),
+            targets: vec![target],
+            learned: None,
+            check: PendingCheck::Bound {
+                kind,
+                bound: refit.new_bound,
+                resolution: refit.tolerance,
+            },
+        });
+        self.reports.push(report.clone());
+        events.push(Event::Refinement(report));
+        Ok(())
+    }
+}
+
+/// The range of readings.
+pub(super) fn spread(column: &[f64]) -> f64 {
+    let min = column.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if min.is_finite() && max.is_finite() {
+        max - min
+    } else {
+        0.0
+    }
+}
+
+/// Adds `attribute` to the detection reported for the failed `execution`.
+fn blame(events: &mut [Event], execution: &Execution, attribute: &str, value: f64) {
+    let id = execution.id.map(|it| it.0);
+    let detected = events.iter_mut().rev().find_map(|event| match event {
+        Event::Detected {
+            execution,
+            anomalies,
+            ..
+        } if *execution == id => Some(anomalies),
+        _ => None,
+    });
+    if let Some(anomalies) = detected {
+        if !anomalies.iter().any(|it| it.attribute == attribute) {
+            anomalies.push(AnomalyReport {
+                attribute: attribute.to_owned(),
+                value,
+                partner: None,
+                score: 0.0,
+                kind: AnomalyKind::Point,
+            });
+        }
     }
 }
