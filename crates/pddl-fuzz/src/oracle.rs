@@ -14,7 +14,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// The README's exit codes; anything else is a failure of its own.
-pub const EXIT_TABLE: [i32; 7] = [0, 1, 2, 3, 4, 5, 6];
+pub const EXIT_TABLE: [i32; 8] = [0, 1, 2, 3, 4, 5, 6, 7];
 
 /// The exit codes of `plan` on an input `check` accepts: a plan, proved
 /// unsolvable, timeout, memory limit, unsupported construct.
@@ -218,6 +218,14 @@ impl Oracle {
                 &validate_empty,
                 Reading::WithDiagnostics,
             ));
+            // Exit 7: the planner found a plan our validator rejects, and
+            // `plan` caught it before printing; still a planner bug.
+            if plan.code() == Some(7) {
+                judgement.failures.push(Failure::new(
+                    "invalid plan (caught by plan's own check, exit 7)",
+                    first_lines(&format!("{}{}", plan.stdout, plan.stderr), 3),
+                ));
+            }
             if verdict == 0 && planned {
                 match &validate_plan {
                     None => judgement.failures.push(Failure::new(
@@ -574,7 +582,7 @@ error: cannot read `x.pddl`
             kinds(run(&["plan"], 101, "thread 'main' panicked at x")),
             ["panic"]
         );
-        assert_eq!(kinds(run(&["plan"], 7, "")), ["exit outside the table"]);
+        assert_eq!(kinds(run(&["plan"], 8, "")), ["exit outside the table"]);
         let mut hung = run(&["plan"], 0, "");
         hung.end = End::Hung;
         assert_eq!(kinds(hung), ["hang"]);

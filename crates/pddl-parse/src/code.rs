@@ -199,6 +199,8 @@ codes! {
     /// One action writing one fluent twice, an `assign` among the writes,
     /// with identical arguments in one happening.
     ConflictingEffects => "conflicting-effects",
+    /// An effect that adds or deletes `(= a b)`.
+    EqualityInEffect => "equality-in-effect",
     /// A problem without a `:goal` section.
     MissingGoal => "missing-goal",
     /// A number literal beyond the largest finite 64-bit float (`1e400`).

@@ -513,6 +513,22 @@ impl<'e> Walker<'e> {
     /// An effect.
     pub(super) fn effect(&mut self, effect: &'e Effect) {
         match &effect.kind {
+            // Equality is decided by the objects, not stored in a state:
+            // no effect can make it true or false.
+            EffectKind::Add(atom) | EffectKind::Delete(atom) if atom.predicate.is("=") => {
+                self.out.push(
+                    Diagnostic::error(
+                        Code::EqualityInEffect,
+                        atom.span,
+                        format!(
+                            "{} adds or deletes an equality, expected a predicate atom in an effect",
+                            self.owner
+                        ),
+                    )
+                    .with_label("`=` is no predicate an effect can change")
+                    .with_help("move the comparison into the precondition"),
+                );
+            }
             EffectKind::Add(atom) | EffectKind::Delete(atom) => self.atom(atom),
             EffectKind::And(parts) => {
                 for part in parts {

@@ -788,3 +788,16 @@ fn objects_named_by_keywords_are_warned_and_nan_is_not_a_number() {
         nan.notes
     );
 }
+
+#[test]
+fn an_effect_that_changes_an_equality_is_an_error() {
+    let domain_text = "
+(define (domain eq)
+(:predicates (p ?x))
+(:action a :parameters (?x ?y) :precondition (p ?x) :effect (and (not (= ?x ?y)) (p ?y))))
+";
+    assert_eq!(
+        check_domain_text(domain_text),
+        vec!["error equality-in-effect `(= ?x ?y)`"]
+    );
+}
