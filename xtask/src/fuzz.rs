@@ -172,12 +172,7 @@ pub fn run(args: Args) -> Result<(), TaskError> {
         let done = done.fetch_add(1, Ordering::Relaxed) + 1;
         if !outcome.judgement.failures.is_empty() {
             failed.fetch_add(1, Ordering::Relaxed);
-            let kinds: Vec<&str> = outcome
-                .judgement
-                .failures
-                .iter()
-                .map(|it| it.kind.as_str())
-                .collect();
+            let kinds = outcome.judgement.kinds();
             eprintln!(
                 "[{done}/{total}] mutant {} ({}): {}",
                 outcome.mutant.index,

@@ -404,12 +404,7 @@ impl Summary {
             res.push_str("\nfailing mutants:\n");
         }
         for outcome in failing {
-            let kinds: Vec<&str> = outcome
-                .judgement
-                .failures
-                .iter()
-                .map(|it| it.kind.as_str())
-                .collect();
+            let kinds = outcome.judgement.kinds();
             let _ = writeln!(
                 res,
                 "- {} {} [{}]{}: {}",

@@ -154,6 +154,13 @@ pub struct Judgement {
     pub failures: Vec<Failure>,
 }
 
+impl Judgement {
+    /// The kind of each broken property, in order.
+    pub fn kinds(&self) -> Vec<&str> {
+        self.failures.iter().map(|it| it.kind.as_str()).collect()
+    }
+}
+
 impl Oracle {
     /// Runs every command on `domain.pddl` and `problem.pddl` in `dir`
     /// (relative names, so diagnostics of different commands name the same

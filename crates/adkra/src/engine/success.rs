@@ -97,18 +97,7 @@ impl Adkra {
         let values = self.values(&table, execution);
         let grounding = Grounding::new(&table, &execution.args)?;
         let state = self.execution_state(execution);
-        let learned_targets: BTreeSet<BoundTarget> = self
-            .knowledge
-            .learned
-            .iter()
-            .flat_map(|it| {
-                it.precondition
-                    .init
-                    .iter()
-                    .cloned()
-                    .map(BoundTarget::InitFluent)
-            })
-            .collect();
+        let learned_targets = self.learned_init_targets();
         let mut dropped = Vec::new();
         for constraint in &table.constraints {
             let Some(value) = values[constraint.attribute.0] else {
@@ -217,6 +206,22 @@ impl Adkra {
     }
 
     /// Adds a confirmed refinement's change to the confirmed knowledge.
+    /// The `:init` fluents of the preconditions ADKRA learned: bounds that
+    /// are its own, never judged or refitted as the domain's.
+    fn learned_init_targets(&self) -> BTreeSet<BoundTarget> {
+        self.knowledge
+            .learned
+            .iter()
+            .flat_map(|it| {
+                it.precondition
+                    .init
+                    .iter()
+                    .cloned()
+                    .map(BoundTarget::InitFluent)
+            })
+            .collect()
+    }
+
     fn confirm(&mut self, pending: &Pending) {
         if let Some(learned) = &pending.learned {
             if !self.confirmed.learned.contains(learned) {
@@ -392,18 +397,7 @@ impl Adkra {
         let grounding = Grounding::new(&table, &execution.args)?;
         let state = self.execution_state(execution);
         let td_rows = self.td_rows(&table);
-        let learned_targets: BTreeSet<BoundTarget> = self
-            .knowledge
-            .learned
-            .iter()
-            .flat_map(|it| {
-                it.precondition
-                    .init
-                    .iter()
-                    .cloned()
-                    .map(BoundTarget::InitFluent)
-            })
-            .collect();
+        let learned_targets = self.learned_init_targets();
         let mut refits = Vec::new();
         for (constraint_idx, constraint) in table.constraints.iter().enumerate() {
             let kind = constraint.kind();
