@@ -81,7 +81,7 @@ impl Footprint {
         };
         res.reads(task, &op.pre);
         res.writes(&op.effects);
-        res.write_facts.extend(&op.transient);
+        res.write_facts.extend(&op.touched);
         for cond in &op.cond_effects {
             for conj in &cond.condition {
                 res.reads(task, conj);

@@ -326,10 +326,10 @@ pub struct Operator {
     /// The duration of the durative action this operator compresses, in
     /// the state it starts in (`None`: an instantaneous action).
     pub duration: Option<Expr>,
-    /// Facts the durative action changes at its start and back at its
-    /// end: no net effect, but the schedule must not let another action
-    /// use them while it runs.
-    pub(crate) transient: Vec<FactId>,
+    /// Facts the durative action writes at its start or end, with a net
+    /// effect or none (changed and changed back, added while required):
+    /// the schedule must not let another action use them at the same time.
+    pub(crate) touched: Vec<FactId>,
 }
 
 /// How operator costs were obtained.

@@ -83,13 +83,15 @@ pub(super) fn compose(start: &Effects, end: &Effects, span: Span) -> Result<Effe
     Ok(res)
 }
 
-/// Facts the start changes and the end changes back.
-pub(super) fn transient(start: &Effects, end: &Effects) -> Vec<u32> {
-    let mut res: Vec<u32> = start
-        .del
-        .iter()
-        .filter(|it| end.add.contains(it))
-        .chain(start.add.iter().filter(|it| end.del.contains(it)))
+/// Every fact the start or the end writes, whether or not the composed
+/// effect shows it: one changed and changed back, or added while it is
+/// already required, has no net effect, yet another action that reads it
+/// at the same time interferes (VAL's mutex rule), so the schedule must
+/// see the write.
+pub(super) fn touched(start: &Effects, end: &Effects) -> Vec<u32> {
+    let mut res: Vec<u32> = [start, end]
+        .into_iter()
+        .flat_map(|effects| effects.add.iter().chain(&effects.del))
         .map(|it| it.0)
         .collect();
     res.sort_unstable();

@@ -36,8 +36,10 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
                 deleted[del.0 as usize] = true;
             }
         }
-        // Held and given back by a durative action: false meanwhile.
-        for &fact in &op.transient {
+        // Written by a durative action, perhaps with no net effect: false
+        // meanwhile, or read and written by others at one time; the
+        // schedule needs both its reads and its writes, so it is not static.
+        for &fact in &op.touched {
             deleted[fact as usize] = true;
         }
     }
@@ -204,8 +206,8 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
             }
         }
         mark_conj(&op.pre, &mut fact_read, &mut fluent_read);
-        // The schedule reads what durative actions hold.
-        for &fact in &op.raw.transient {
+        // The schedule reads what durative actions write.
+        for &fact in &op.raw.touched {
             fact_read[fact as usize] = true;
         }
         for (disjuncts, _) in &op.cond {
@@ -381,9 +383,9 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
                 .duration
                 .as_ref()
                 .map(|it| remap_expr(&fold(it, &constant))),
-            transient: op
+            touched: op
                 .raw
-                .transient
+                .touched
                 .iter()
                 .filter(|it| fact_map[**it as usize] != NONE)
                 .map(|it| FactId(fact_map[*it as usize]))

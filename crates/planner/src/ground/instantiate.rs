@@ -55,7 +55,7 @@ pub(crate) struct RawOp {
     /// Facts a durative action changes at its start and back at its end
     /// (a resource it holds): no net effect, but no other action may
     /// use them meanwhile.
-    pub(crate) transient: Vec<u32>,
+    pub(crate) touched: Vec<u32>,
 }
 
 /// Everything instantiated.
@@ -449,7 +449,7 @@ impl Grounder<'_> {
         let mut effects = Effects::default();
         let mut conditional = Vec::new();
         let mut duration = None;
-        let mut transient = Vec::new();
+        let mut touched = Vec::new();
         match &action.temporal {
             None => self.effects(
                 &action.effects,
@@ -461,7 +461,7 @@ impl Grounder<'_> {
                 let Some(compressed) = self.compress(action, temporal, pre)? else {
                     return Ok(());
                 };
-                (pre, effects, conditional, transient) = compressed;
+                (pre, effects, conditional, touched) = compressed;
                 duration = Some(self.expr(&temporal.duration));
             }
         }
@@ -491,7 +491,7 @@ impl Grounder<'_> {
                 effects: effects.clone(),
                 cond: cond.clone(),
                 duration: duration.clone(),
-                transient: transient.clone(),
+                touched: touched.clone(),
             });
             self.n_emitted += 1;
         }
@@ -549,8 +549,8 @@ impl Grounder<'_> {
             return Ok(None);
         }
         let effects = super::compress::compose(&start, &end, action.span)?;
-        let transient = super::compress::transient(&start, &end);
-        Ok(Some((pre, effects, end_conditional, transient)))
+        let touched = super::compress::touched(&start, &end);
+        Ok(Some((pre, effects, end_conditional, touched)))
     }
 
     /// Unconditional and conditional effects of `list`.
@@ -638,7 +638,7 @@ impl Grounder<'_> {
                     },
                     cond: Vec::new(),
                     duration: None,
-                    transient: Vec::new(),
+                    touched: Vec::new(),
                 });
             }
         }

@@ -181,3 +181,34 @@ fn the_temporal_benchmarks_plan_validly() {
     eprintln!("temporal: {counts:?}");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// A start that adds a fact it already requires has no net effect, and
+/// when nothing deletes the fact the grounder sees it as static; yet VAL
+/// and our validator count that add as a write, so two such starts at one
+/// time interfere. The schedule must keep them apart (found by `cargo
+/// xtask fuzz` on a rovers mutant, where `plan` caught its own invalid
+/// plan and exited 7).
+#[test]
+fn a_start_that_re_adds_a_required_fact_is_kept_apart_from_its_readers() {
+    let domain = "(define (domain reassert)
+      (:requirements :durative-actions :typing)
+      (:types place)
+      (:predicates (at ?p - place) (visited ?p - place))
+      (:durative-action go
+        :parameters (?from ?to - place)
+        :duration (= ?duration 5)
+        :condition (at start (at ?from))
+        :effect (and (at start (at ?from)) (at end (at ?to)) (at end (visited ?to)))))";
+    let problem = "(define (problem two) (:domain reassert)
+      (:objects home a b - place)
+      (:init (at home))
+      (:goal (and (visited a) (visited b))))";
+    let plan = temporal_plan(domain, problem);
+    let starts: Vec<f64> = plan.steps.iter().filter_map(|it| it.time).collect();
+    assert_eq!(plan.steps.len(), 2, "{}", plan.to_ipc());
+    assert!(
+        (starts[0] - starts[1]).abs() >= 5.0,
+        "the two starts overlap: {}",
+        plan.to_ipc()
+    );
+}
