@@ -277,6 +277,10 @@ def check(domain: Source, problem: Optional[Source] = None) -> List[Diagnostic]:
     return [Diagnostic.from_json(it) for it in json.loads(answer)]
 
 
+def _float_or_none(value: Optional[float]) -> Optional[float]:
+    return None if value is None else float(value)
+
+
 def _plan_from_json(answer: Mapping[str, Any]) -> Union[Plan, NoPlan]:
     statistics = answer.get("statistics") or {}
     if answer["status"] != "solved":
@@ -291,8 +295,8 @@ def _plan_from_json(answer: Mapping[str, Any]) -> Union[Plan, NoPlan]:
         Action(
             name=step["action"],
             arguments=tuple(step.get("args") or ()),
-            time=step.get("time"),
-            duration=step.get("duration"),
+            time=_float_or_none(step.get("time")),
+            duration=_float_or_none(step.get("duration")),
         )
         for step in answer["steps"]
     )
