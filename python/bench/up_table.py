@@ -27,17 +27,25 @@ from unified_planning.shortcuts import OneshotPlanner, get_environment  # noqa: 
 
 import pddl_refine  # noqa: E402
 
-TINY_DOMAIN = """(define (domain counter) (:requirements :numeric-fluents)
-  (:functions (x))
-  (:action inc :parameters () :effect (increase (x) 1)))
+# Classical, so every engine of the loop (Fast Downward too) can plan it.
+TINY_DOMAIN = """(define (domain line) (:requirements :strips :typing)
+  (:types cell)
+  (:predicates (at ?c - cell) (next ?a ?b - cell))
+  (:action step :parameters (?a ?b - cell)
+    :precondition (and (at ?a) (next ?a ?b)) :effect (and (not (at ?a)) (at ?b))))
 """
-TINY_PROBLEM = "(define (problem p) (:domain counter) (:init (= (x) 0)) (:goal (>= (x) 3)))\n"
+TINY_PROBLEM = """(define (problem p) (:domain line) (:objects c0 c1 c2 c3 - cell)
+  (:init (at c0) (next c0 c1) (next c1 c2) (next c2 c3)) (:goal (at c3)))
+"""
 
 
 def engines() -> list:
     names = ["pddl-refine", "enhsp", "fast-downward"]
     try:
-        import up_kairos  # noqa: F401
+        import up_kairos
+
+        # Kairos registers itself only when asked.
+        up_kairos.register()
         names.append("kairos")
     except ImportError:
         pass

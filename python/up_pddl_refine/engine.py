@@ -136,11 +136,9 @@ class PddlRefineEngine(Engine, OneshotPlannerMixin, PlanValidatorMixin):
                 log_messages=logs,
             )
         logs.extend(LogMessage(LogLevel.WARNING, it) for it in result.warnings)
-        reader = PDDLReader(problem.environment)
-        plan = reader.parse_plan_string(problem, result.to_ipc(), writer.get_item_named)
         return PlanGenerationResult(
             PlanGenerationResultStatus.SOLVED_SATISFICING,
-            plan,
+            _up_plan(problem, result, writer),
             self.name,
             metrics=metrics,
             log_messages=logs,
@@ -169,3 +167,22 @@ class PddlRefineEngine(Engine, OneshotPlannerMixin, PlanValidatorMixin):
         import warnings
 
         warnings.warn(text, stacklevel=3)
+
+
+def _up_plan(problem: "up.model.Problem", found: pddl_refine.Plan, writer: PDDLWriter) -> "up.plans.Plan":
+    """The plan in UP's objects, through the writer's renaming. A sequential
+    plan is built directly (UP's PDDL reader builds its whole grammar on
+    every construction, most of a tiny call's time); a temporal one, which
+    only a forced run outside our kind gives, goes through the reader."""
+    if any(it.time is not None for it in found.actions):
+        reader = PDDLReader(problem.environment)
+        return reader.parse_plan_string(problem, found.to_ipc(), writer.get_item_named)
+    objects = problem.environment.expression_manager.ObjectExp
+    steps = [
+        up.plans.ActionInstance(
+            writer.get_item_named(step.name),
+            tuple(objects(writer.get_item_named(arg)) for arg in step.arguments),
+        )
+        for step in found.actions
+    ]
+    return up.plans.SequentialPlan(steps, problem.environment)
