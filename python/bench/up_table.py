@@ -61,10 +61,25 @@ def problem_table(timeout: float) -> str:
     for engine in names:
         for case in cases:
             outcomes.append(harness.run(engine, case, timeout=timeout))
-    wrong = [it for it in outcomes if it.wrong]
+    # Ours on every case whatever its kind: what the planner really refuses,
+    # and that outside the declared kind it is still never wrong.
+    forced = [harness.run("pddl-refine", case, timeout=timeout, force=True) for case in cases]
+    wrong = [it for it in outcomes + forced if it.wrong]
     failed = [it for it in outcomes if it.applicable and not it.passed and not it.wrong]
     lines = [harness.table(outcomes, names), ""]
     lines.append(f"timeout {timeout} s per case; wall time of OneshotPlanner.solve (engine start included)")
+    attempted = [it for it in forced if it.status is not None]
+    lines.append(
+        f"pddl-refine forced on all {len(cases)} cases (skip_checks): {sum(it.passed for it in forced)} passed, "
+        f"{sum(it.wrong for it in forced)} wrong, {len(attempted)} reached the planner"
+        " (the others UP's PDDL writer cannot write: object fluents, int parameters, ICE, scheduling, ...)"
+    )
+    refusals: dict = {}
+    for it in attempted:
+        if not it.passed:
+            refusals.setdefault(it.status.name, []).append(it.case.name)
+    for status, names in sorted(refusals.items()):
+        lines.append(f"  forced, {status}: {', '.join(names)}")
     lines.append("not collected (up_test_cases modules that fail to load): " + "; ".join(skipped))
     for it in wrong:
         lines.append(f"WRONG {it.engine} {it.case.name}: {it.detail}")

@@ -188,13 +188,23 @@ fn own_check(
         let _ = sender.send(report);
     });
     let report = match budget {
-        Some(budget) => receiver.recv_timeout(budget).ok(),
-        None => receiver.recv().ok(),
+        Some(budget) => receiver.recv_timeout(budget),
+        None => receiver
+            .recv()
+            .map_err(|_| std::sync::mpsc::RecvTimeoutError::Disconnected),
     };
-    let Some(report) = report else {
-        return Ok(vec![
-            "the validator did not finish checking the plan within the time limit; it is returned unchecked".to_owned(),
-        ]);
+    let report = match report {
+        Ok(report) => report,
+        Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+            return Ok(vec![
+                "the validator did not finish checking the plan within the time limit; it is returned unchecked".to_owned(),
+            ])
+        }
+        // A validator that panicked judged nothing: no plan goes out unjudged
+        // for want of a verdict.
+        Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+            return Err("the validator failed while checking the plan found; it is not returned. This is a bug: please report it with the domain and problem".to_owned())
+        }
     };
     match report.outcome() {
         Outcome::Valid { .. } => Ok(report
