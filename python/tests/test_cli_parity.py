@@ -45,3 +45,20 @@ def test_check_diagnostics_are_the_clis(tmp_path):
     theirs = cli("check", str(domain), "--format", "json")
     assert theirs["diagnostics"], theirs
     assert [it.__dict__ | {"notes": list(it.notes)} for it in ours] == theirs["diagnostics"]
+
+
+def test_refine_reports_as_the_clis(corpus, tmp_path):
+    jsonl = REPO / "crates" / "adkra" / "tests" / "data" / "distance.jsonl"
+    domain = tmp_path / "domain.pddl"
+    problem = tmp_path / "distance.pddl"
+    domain.write_bytes((corpus / "nao-kitchen" / "domain.pddl").read_bytes())
+    problem.write_bytes((corpus / "nao-kitchen" / "faults" / "distance.pddl").read_bytes())
+    store = pddl_refine.ExperienceStore(tmp_path / "ours.db")
+    assert store.import_jsonl(jsonl.read_text()) == 60
+    ours = pddl_refine.refine(domain, problem, store)
+    subprocess.run([str(BINARY), "experience", "import", str(tmp_path / "cli.db"), str(jsonl)], check=True, capture_output=True)
+    theirs = cli("refine", str(domain), str(problem), "--experience", str(tmp_path / "cli.db"), "--json")
+    for key in ("events", "changes", "kb_version", "skipped"):
+        assert ours.json[key] == theirs[key], key
+    assert ours.problem == (tmp_path / "distance.refined.pddl").read_text()
+    assert ours.domain == (tmp_path / "domain.refined.pddl").read_text()
