@@ -241,3 +241,16 @@ def test_refine_without_experience_says_why(tmp_path):
     with pytest.raises(pddl_refine.RefineError, match="unknown learner"):
         record_gated(empty)
         pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, empty, learner="magic")
+
+
+def test_a_missing_file_is_an_os_error(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        pddl_refine.plan(tmp_path / "absent.pddl", counter_problem("(>= (x) 1)"))
+
+
+def test_bytes_that_are_not_utf8_are_a_located_error():
+    problem = counter_problem("(>= (x) 1)").encode().replace(b"(problem p)", b"(problem \xff)")
+    with pytest.raises(pddl_refine.PddlError) as raised:
+        pddl_refine.plan(COUNTER_DOMAIN, problem)
+    [error] = [it for it in raised.value.errors if it.code == "invalid-utf8"]
+    assert (error.file, error.line, error.column) == ("<problem>", 1, problem.index(b"\xff") + 1)
