@@ -143,3 +143,60 @@ def test_plan_validator_judges_plans():
     with PlanValidator(name="pddl-refine") as validator:
         assert validator.validate(problem, plan).status == ValidationResultStatus.VALID
         assert validator.validate(problem, short).status == ValidationResultStatus.INVALID
+
+
+def constrained(add):
+    """`counter(2)` with two flags to set, and `add(problem, x, a, b)`."""
+    from unified_planning.shortcuts import BoolType as Bool
+
+    problem = counter(2)
+    x = problem.fluent("x")
+    a, b = Fluent("a", Bool()), Fluent("b", Bool())
+    for flag in (a, b):
+        problem.add_fluent(flag, default_initial_value=False)
+        action = InstantaneousAction(f"set{flag.name}")
+        action.add_effect(flag, True)
+        problem.add_action(action)
+    add(problem, x, a, b)
+    return problem
+
+
+def names(result):
+    return [it.action.name for it in result.plan.actions]
+
+
+def test_pddl3_constraints_and_invariants_shape_the_plan():
+    from unified_planning.shortcuts import LE, AtMostOnce, Sometime, SometimeAfter, SometimeBefore
+
+    def solve(add):
+        with OneshotPlanner(name="pddl-refine") as planner:
+            return planner.solve(constrained(add))
+
+    assert "seta" in names(solve(lambda p, x, a, b: p.add_trajectory_constraint(Sometime(a))))
+    before = names(solve(lambda p, x, a, b: (
+        p.add_trajectory_constraint(Sometime(b)), p.add_trajectory_constraint(SometimeBefore(b, a)))))
+    assert before.index("seta") < before.index("setb")
+    after = names(solve(lambda p, x, a, b: (
+        p.add_trajectory_constraint(Sometime(a)), p.add_trajectory_constraint(SometimeAfter(a, b)))))
+    assert after.index("seta") < after.index("setb")
+    assert names(solve(lambda p, x, a, b: p.add_trajectory_constraint(AtMostOnce(a)))).count("seta") <= 1
+    invariant = constrained(lambda p, x, a, b: p.add_state_invariant(LE(x, 5)))
+    with OneshotPlanner(name="pddl-refine") as planner:
+        result = planner.solve(invariant)
+    assert up_valid(invariant, result.plan)
+    # An invariant the goal must break: no plan, and proved so.
+    assert solve(lambda p, x, a, b: p.add_state_invariant(LE(x, 1))).status == Status.UNSOLVABLE_PROVEN
+
+
+def test_fluent_action_costs_and_final_value_metrics_are_planned():
+    from unified_planning.model.metrics import MinimizeActionCosts, MinimizeExpressionOnFinalState
+
+    for metric in (
+        lambda p, x: MinimizeActionCosts({p.action("inc"): x, p.action("seta"): 1, p.action("setb"): 1}),
+        lambda p, x: MinimizeExpressionOnFinalState(x),
+    ):
+        problem = constrained(lambda p, x, a, b: p.add_quality_metric(metric(p, x)))
+        with OneshotPlanner(name="pddl-refine") as planner:
+            result = planner.solve(problem)
+        assert result.status == Status.SOLVED_SATISFICING
+        assert up_valid(problem, result.plan)
