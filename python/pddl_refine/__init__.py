@@ -229,6 +229,8 @@ class Refinement:
 
 
 def _write_atomic(path: Path, text: str) -> None:
+    # Through a symlink to its target, as the binary writes: the link stays.
+    path = Path(os.path.realpath(path))
     temporary = path.with_name(f".{path.name}.pddl-refine-{os.getpid()}.tmp")
     try:
         with open(temporary, "w", encoding="utf-8") as out:

@@ -254,3 +254,15 @@ def test_bytes_that_are_not_utf8_are_a_located_error():
         pddl_refine.plan(COUNTER_DOMAIN, problem)
     [error] = [it for it in raised.value.errors if it.code == "invalid-utf8"]
     assert (error.file, error.line, error.column) == ("<problem>", 1, problem.index(b"\xff") + 1)
+
+
+def test_refined_files_are_written_through_symlinks(tmp_path):
+    store = pddl_refine.ExperienceStore(tmp_path / "exp.db")
+    record_gated(store)
+    refined = pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, store, config={"observed": ["x"]})
+    target = tmp_path / "kept.pddl"
+    target.write_text("old")
+    link = tmp_path / "link.pddl"
+    link.symlink_to(target)
+    refined.write(tmp_path / "d.pddl", link)
+    assert link.is_symlink() and target.read_text() == refined.problem
