@@ -499,6 +499,11 @@ impl Relaxation {
                     Contribution::Unknown => None,
                 };
                 match net {
+                    // The condition reads a fluent with no value yet, which
+                    // a relative update starts from 0 (VAL's reading): how
+                    // far it is cannot be told, one application is counted
+                    // (never a dead end the search would take as proof).
+                    _ if deficit.is_nan() => (h + action.cost, 1.0),
                     Some(net) if deficit.is_finite() => {
                         let repetitions = (deficit / net).max(1e-9);
                         (h + repetitions * action.cost, repetitions)
@@ -508,10 +513,14 @@ impl Relaxation {
                 }
             } else {
                 let ratio = self.min_ratio[cond_idx];
-                if ratio > 0.0 && !deficit.is_finite() {
+                if ratio > 0.0 && deficit.is_infinite() {
                     continue;
                 }
-                let extra = if ratio == 0.0 { 0.0 } else { deficit * ratio };
+                let extra = if ratio == 0.0 || deficit.is_nan() {
+                    0.0
+                } else {
+                    deficit * ratio
+                };
                 (h + extra, 1.0)
             };
             let scratch = &mut self.nodes[node];

@@ -139,3 +139,43 @@ fn reading_an_undefined_fluent_is_false() {
     let outcome = planner::solve(&domain, &problem, &planner::Config::default());
     assert_eq!(outcome.status, planner::Status::Unsolvable);
 }
+
+/// An `increase` of a fluent `:init` never sets starts it from 0, as VAL
+/// and our validator read it, so the goal is three steps away: every
+/// heuristic took the goal's unknown distance for an unreachable one and
+/// the planner said "proved unsolvable" (found by the Python engine's UP
+/// harness).
+#[test]
+fn a_goal_on_a_fluent_increased_from_no_value_is_reached() {
+    let domain = "(define (domain unset) (:requirements :numeric-fluents)
+      (:functions (x))
+      (:action inc :parameters () :effect (increase (x) 1)))";
+    let problem = "(define (problem u) (:domain unset) (:init) (:goal (>= (x) 3)))";
+    let (domain, problem) = parse(domain, problem);
+    for heuristic in [
+        planner::HeuristicKind::Hmrp,
+        planner::HeuristicKind::Hadd,
+        planner::HeuristicKind::Hmax,
+    ] {
+        let config = planner::Config {
+            engine: planner::Engine::AStar(planner::AStar {
+                heuristic,
+                ..planner::AStar::default()
+            }),
+            ..planner::Config::default()
+        };
+        let outcome = planner::solve(&domain, &problem, &config);
+        let planner::Status::Solved { plan, .. } = outcome.status else {
+            panic!("{heuristic:?}: {:?}", outcome.status);
+        };
+        assert_eq!(plan.steps.len(), 3, "{heuristic:?}");
+        let report = planner::validate::validate(&domain, &problem, &plan);
+        assert!(report.is_valid(), "{report}");
+    }
+    let outcome = planner::solve(&domain, &problem, &planner::Config::default());
+    assert!(
+        matches!(outcome.status, planner::Status::Solved { .. }),
+        "{:?}",
+        outcome.status
+    );
+}

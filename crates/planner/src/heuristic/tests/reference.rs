@@ -244,6 +244,7 @@ impl ReferenceRelaxation {
                     Contribution::Unknown => None,
                 };
                 match net {
+                    _ if deficit.is_nan() => (h + action.cost, 1.0),
                     Some(net) if deficit.is_finite() => {
                         let repetitions = (deficit / net).max(1e-9);
                         (h + repetitions * action.cost, repetitions)
@@ -253,10 +254,14 @@ impl ReferenceRelaxation {
                 }
             } else {
                 let ratio = self.min_ratio[cond_idx];
-                if ratio > 0.0 && !deficit.is_finite() {
+                if ratio > 0.0 && deficit.is_infinite() {
                     continue;
                 }
-                let extra = if ratio == 0.0 { 0.0 } else { deficit * ratio };
+                let extra = if ratio == 0.0 || deficit.is_nan() {
+                    0.0
+                } else {
+                    deficit * ratio
+                };
                 (h + extra, 1.0)
             };
             if value < self.cost[node] {
