@@ -163,7 +163,7 @@ fn import(store: &Path, file: &Path, domain: Option<&Path>) -> Result<(), CliErr
         })?;
     print_stdout(&format!(
         "imported {n_imported} executions into {}\n",
-        store.display()
+        store_name(store)
     ))
 }
 
@@ -181,6 +181,11 @@ pub fn misfit(execution: &Execution, domain: &pddl_parse::Domain) -> Option<Stri
             if expected == 1 { "" } else { "s" }
         )
     })
+}
+
+/// How messages name a store: its path, or its URL without the password.
+pub fn store_name(path: &Path) -> String {
+    adkra::store::redact(&path.display().to_string())
 }
 
 /// Opens a store that must exist, for reading only (no file is created or

@@ -307,13 +307,21 @@ pub fn open_existing(path: &Path) -> Result<ExperienceStore, CliError> {
 
 /// Refuses a store path with no file there, saying how to make one.
 pub fn require_store(path: &Path) -> Result<(), CliError> {
-    if path.exists() {
+    let name = super::experience::store_name(path);
+    let exists = if adkra::store::ServerUrl::from_store_arg(path).is_some() {
+        match ExperienceStore::open_read_only(path) {
+            Ok(_) => true,
+            Err(adkra::store::StoreError::NoStore { .. }) => false,
+            Err(err) => return Err(store_message(err)),
+        }
+    } else {
+        path.exists()
+    };
+    if exists {
         return Ok(());
     }
     Err(message(format!(
-        "{}: no experience store there; create one with `pddl-refine experience import {} FILE.jsonl`",
-        path.display(),
-        path.display()
+        "{name}: no experience store there; create one with `pddl-refine experience import {name} FILE.jsonl`"
     )))
 }
 

@@ -8,46 +8,78 @@
 
 use std::ops::Deref;
 
-use rusqlite::{Connection, Savepoint, Transaction, TransactionBehavior};
-
+use super::db::Db;
 use super::{ExperienceStore, Result};
 
-/// A write transaction of its own, or a savepoint inside a batch.
-pub(crate) enum Write<'a> {
-    Transaction(Transaction<'a>),
-    Savepoint(Savepoint<'a>),
+/// A write transaction of its own, or a savepoint inside a batch. Dropped
+/// without [`Write::commit`], it is undone: the transaction rolled back,
+/// the savepoint rolled back to and released (what rusqlite's own
+/// `Transaction` and `Savepoint` do, on either back end).
+pub(crate) struct Write<'a> {
+    db: &'a Db,
+    /// The savepoint's name; `None` for a transaction of its own.
+    savepoint: Option<String>,
+    finished: bool,
 }
 
 impl Write<'_> {
-    pub(crate) fn commit(self) -> rusqlite::Result<()> {
-        match self {
-            Write::Transaction(it) => it.commit(),
-            Write::Savepoint(it) => it.commit(),
+    pub(crate) fn commit(mut self) -> Result<()> {
+        self.finished = true;
+        match &self.savepoint {
+            Some(name) => self.db.batch(&format!("RELEASE {name}")),
+            None => {
+                let res = self.db.commit();
+                if res.is_err() && self.db.in_transaction() {
+                    self.db.rollback();
+                }
+                res
+            }
+        }
+    }
+}
+
+impl Drop for Write<'_> {
+    fn drop(&mut self) {
+        if self.finished {
+            return;
+        }
+        match &self.savepoint {
+            Some(name) => {
+                let _ = self
+                    .db
+                    .batch(&format!("ROLLBACK TO {name}; RELEASE {name}"));
+            }
+            None => self.db.rollback(),
         }
     }
 }
 
 impl Deref for Write<'_> {
-    type Target = Connection;
+    type Target = Db;
 
-    fn deref(&self) -> &Connection {
-        match self {
-            Write::Transaction(it) => it,
-            Write::Savepoint(it) => it,
-        }
+    fn deref(&self) -> &Db {
+        self.db
     }
 }
 
 impl ExperienceStore {
     pub(crate) fn write_transaction(&mut self) -> Result<Write<'_>> {
-        if self.conn.is_autocommit() {
-            // IMMEDIATE takes the write lock up front, so two processes
-            // never deadlock upgrading read locks.
-            Ok(Write::Transaction(self.conn.transaction_with_behavior(
-                TransactionBehavior::Immediate,
-            )?))
+        if self.conn.in_transaction() {
+            self.savepoints += 1;
+            let name = format!("store_write_{}", self.savepoints);
+            self.conn.batch(&format!("SAVEPOINT {name}"))?;
+            Ok(Write {
+                db: &self.conn,
+                savepoint: Some(name),
+                finished: false,
+            })
         } else {
-            Ok(Write::Savepoint(self.conn.savepoint()?))
+            self.conn.begin_write()?;
+            Ok(Write {
+                db: &self.conn,
+                savepoint: None,
+                finished: false,
+            })
         }
     }
 
@@ -56,13 +88,11 @@ impl ExperienceStore {
     /// Dropping the store (or [`ExperienceStore::rollback_batch`]) before
     /// the commit discards all of it.
     pub fn begin_batch(&mut self) -> Result<()> {
-        self.conn.execute_batch("BEGIN IMMEDIATE")?;
-        Ok(())
+        self.conn.begin_write()
     }
 
     /// Commits the batch started by [`ExperienceStore::begin_batch`].
     pub fn commit_batch(&mut self) -> Result<()> {
-        self.conn.execute_batch("COMMIT")?;
-        Ok(())
+        self.conn.commit()
     }
 }

@@ -4,10 +4,10 @@
 
 use std::time::{SystemTime, UNIX_EPOCH};
 
-use rusqlite::{params, OptionalExtension};
-
 use crate::experience::{to_json_line, ExecutionId};
 
+use super::db::params;
+use super::knowledge::next_id;
 use super::{ExperienceStore, Result, StoreError};
 
 /// One deleted execution.
@@ -37,13 +37,11 @@ impl ExperienceStore {
             .map_or(0.0, |it| it.as_secs_f64());
         let mut res = Vec::new();
         for (id, record) in records {
-            let refinement: Option<i64> = transaction
-                .query_row(
-                    "SELECT id FROM refinements WHERE execution = ?1 ORDER BY id LIMIT 1",
-                    [id.0],
-                    |row| row.get(0),
-                )
-                .optional()?;
+            let refinement: Option<i64> = transaction.query_opt(
+                "SELECT id FROM refinements WHERE execution = ?1 ORDER BY id LIMIT 1",
+                params![id.0],
+                |row| row.get(0),
+            )?;
             if let Some(refinement) = refinement {
                 return Err(StoreError::ExecutionInUse {
                     execution: id,
@@ -51,12 +49,13 @@ impl ExperienceStore {
                 });
             }
             // Already deleted when an id is given twice.
-            if transaction.execute("DELETE FROM executions WHERE id = ?1", [id.0])? == 0 {
+            if transaction.execute("DELETE FROM executions WHERE id = ?1", params![id.0])? == 0 {
                 continue;
             }
+            let deletion_id = next_id(&transaction, "deleted_executions")?;
             transaction.execute(
-                "INSERT INTO deleted_executions (execution, deleted, record) VALUES (?1, ?2, ?3)",
-                params![id.0, deleted, record],
+                "INSERT INTO deleted_executions (id, execution, deleted, record) VALUES (?1, ?2, ?3, ?4)",
+                params![deletion_id, id.0, deleted, &record],
             )?;
             res.push(Deletion {
                 execution: id,
@@ -70,16 +69,16 @@ impl ExperienceStore {
 
     /// Every deleted execution, oldest deletion first.
     pub fn deletions(&self) -> Result<Vec<Deletion>> {
-        let mut statement = self
-            .conn
-            .prepare("SELECT execution, deleted, record FROM deleted_executions ORDER BY id")?;
-        let rows = statement.query_map([], |row| {
-            Ok(Deletion {
-                execution: ExecutionId(row.get(0)?),
-                deleted: row.get(1)?,
-                record: row.get(2)?,
-            })
-        })?;
-        Ok(rows.collect::<rusqlite::Result<_>>()?)
+        self.conn.query(
+            "SELECT execution, deleted, record FROM deleted_executions ORDER BY id",
+            params![],
+            |row| {
+                Ok(Deletion {
+                    execution: ExecutionId(row.get(0)?),
+                    deleted: row.get(1)?,
+                    record: row.get(2)?,
+                })
+            },
+        )
     }
 }

@@ -24,6 +24,22 @@ pub enum StoreError {
         /// What SQLite said.
         source: rusqlite::Error,
     },
+    /// The server could not be reached, or refused the connection. The
+    /// URL is shown with its password redacted.
+    #[error("cannot open experience store {url}: {message}")]
+    OpenServer {
+        /// The URL, redacted.
+        url: String,
+        /// What the client or the server said.
+        message: String,
+    },
+    /// A store opened to read is not there: the server's database has no
+    /// tables (a file that is missing the CLI reports itself).
+    #[error("no experience store in {location}: the database has no tables")]
+    NoStore {
+        /// The URL, redacted.
+        location: String,
+    },
     /// The store was written by a newer program.
     #[error(
         "experience store {} has schema version {found}, newer than the {supported} this program knows; upgrade pddl-refine",
@@ -45,6 +61,18 @@ pub enum StoreError {
         /// What SQLite said.
         source: rusqlite::Error,
     },
+    /// A schema migration on a server failed; the store stays at the
+    /// previous version.
+    #[error("migrating the experience store to schema version {version} failed: {message}")]
+    ServerMigration {
+        /// The version the migration would have reached.
+        version: i64,
+        /// What went wrong.
+        message: String,
+    },
+    /// A query or update on a server failed.
+    #[error("experience store: {}", server_message(.0))]
+    Server(#[from] postgres::Error),
     /// A query or update failed.
     #[error("experience store: {0}")]
     Sqlite(#[from] rusqlite::Error),
@@ -170,6 +198,28 @@ pub enum StoreError {
     /// `PRAGMA integrity_check` or `foreign_key_check` found problems.
     #[error("experience store is damaged: {}", .0.join("; "))]
     Damaged(Vec<String>),
+}
+
+/// The server's own words (`ERROR: ...` with its detail and hint), or the
+/// client's with its cause: the client's `Display` alone says "db error".
+pub(crate) fn server_message(err: &postgres::Error) -> String {
+    if let Some(db) = err.as_db_error() {
+        let mut res = format!("{}: {}", db.severity(), db.message());
+        if let Some(detail) = db.detail() {
+            res.push_str(&format!(" ({detail})"));
+        }
+        if let Some(hint) = db.hint() {
+            res.push_str(&format!("; hint: {hint}"));
+        }
+        return res;
+    }
+    let mut res = err.to_string();
+    let mut source = std::error::Error::source(err);
+    while let Some(cause) = source {
+        res.push_str(&format!(": {cause}"));
+        source = cause.source();
+    }
+    res
 }
 
 fn describe(value: Option<f64>) -> String {

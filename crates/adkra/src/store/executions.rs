@@ -4,10 +4,9 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 
-use rusqlite::{params, OptionalExtension};
-
 use crate::experience::{Execution, ExecutionId, GroundAtom, KbVersionId, Outcome};
 
+use super::db::{params, Db};
 use super::{canonical_action, ExperienceStore, Result, StoreError};
 
 /// Which executions [`ExperienceStore::executions`] returns; `None` matches all.
@@ -155,26 +154,29 @@ impl ExperienceStore {
     ) -> Result<Vec<Execution>> {
         let action = filter.action.as_deref().map(str::to_ascii_lowercase);
         let outcome = filter.outcome.map(Outcome::as_str);
-        let mut statement = self.conn.prepare_cached(
+        // The casts tell PostgreSQL each parameter's type where it first
+        // meets it; to SQLite they change nothing.
+        let rows = self.conn.query(
             "SELECT id, action, args, outcome, time, kb_version, probe FROM executions
-             WHERE (?1 IS NULL OR action = ?1) AND (?2 IS NULL OR outcome = ?2) AND (?3 IS NULL OR id = ?3)
+             WHERE (CAST(?1 AS TEXT) IS NULL OR action = ?1) AND (CAST(?2 AS TEXT) IS NULL OR outcome = ?2)
+               AND (CAST(?3 AS BIGINT) IS NULL OR id = ?3)
              ORDER BY id",
-        )?;
-        let rows =
-            statement.query_map(params![action, outcome, only_id.map(|id| id.0)], |row| {
+            params![action, outcome, only_id.map(|id| id.0)],
+            |row| {
                 Ok((
-                    row.get::<_, i64>(0)?,
-                    row.get::<_, String>(1)?,
-                    row.get::<_, String>(2)?,
-                    row.get::<_, String>(3)?,
-                    row.get::<_, Option<f64>>(4)?,
-                    row.get::<_, Option<i64>>(5)?,
-                    row.get::<_, bool>(6)?,
+                    row.get::<i64>(0)?,
+                    row.get::<String>(1)?,
+                    row.get::<String>(2)?,
+                    row.get::<String>(3)?,
+                    row.get::<Option<f64>>(4)?,
+                    row.get::<Option<i64>>(5)?,
+                    row.get::<bool>(6)?,
                 ))
-            })?;
+            },
+        )?;
         let mut res = Vec::new();
         for row in rows {
-            let (id, action, args_json, outcome, time, kb_version, probe) = row?;
+            let (id, action, args_json, outcome, time, kb_version, probe) = row;
             let args: Vec<String> = serde_json::from_str(&args_json).map_err(|err| {
                 StoreError::InvalidData(format!(
                     "arguments of execution {id} are not a JSON list of names: {err}"
@@ -198,15 +200,13 @@ impl ExperienceStore {
     }
 
     fn observations(&self, id: ExecutionId) -> Result<BTreeMap<GroundAtom, f64>> {
-        let mut statement = self
-            .conn
-            .prepare_cached("SELECT fluent, value FROM observations WHERE execution = ?1")?;
-        let rows = statement.query_map([id.0], |row| {
-            Ok((row.get::<_, String>(0)?, row.get::<_, f64>(1)?))
-        })?;
+        let rows = self.conn.query(
+            "SELECT fluent, value FROM observations WHERE execution = ?1",
+            params![id.0],
+            |row| Ok((row.get::<String>(0)?, row.get::<f64>(1)?)),
+        )?;
         let mut res = BTreeMap::new();
-        for row in rows {
-            let (fluent, value) = row?;
+        for (fluent, value) in rows {
             let key = fluent
                 .parse()
                 .map_err(|err| StoreError::InvalidData(format!("execution {id}: {err}")))?;
@@ -261,18 +261,18 @@ impl ExperienceStore {
     /// Execution counts per action and outcome, and the sizes of the other tables.
     pub fn stats(&self) -> Result<Stats> {
         let mut per_action: BTreeMap<String, ActionStats> = BTreeMap::new();
-        let mut statement = self
-            .conn
-            .prepare("SELECT action, outcome, COUNT(*) FROM executions GROUP BY action, outcome")?;
-        let rows = statement.query_map([], |row| {
-            Ok((
-                row.get::<_, String>(0)?,
-                row.get::<_, String>(1)?,
-                count_of(row.get(2)?),
-            ))
-        })?;
-        for row in rows {
-            let (action, outcome, count) = row?;
+        let rows = self.conn.query(
+            "SELECT action, outcome, COUNT(*) FROM executions GROUP BY action, outcome",
+            params![],
+            |row| {
+                Ok((
+                    row.get::<String>(0)?,
+                    row.get::<String>(1)?,
+                    count_of(row.get(2)?),
+                ))
+            },
+        )?;
+        for (action, outcome, count) in rows {
             let entry = per_action
                 .entry(action.clone())
                 .or_insert_with(|| ActionStats {
@@ -286,11 +286,11 @@ impl ExperienceStore {
             }
         }
         let count = |table: &str| -> Result<u64> {
-            let count: i64 =
-                self.conn
-                    .query_row(&format!("SELECT COUNT(*) FROM {table}"), [], |row| {
-                        row.get(0)
-                    })?;
+            let count: i64 = self.conn.query_row(
+                &format!("SELECT COUNT(*) FROM {table}"),
+                params![],
+                |row| row.get(0),
+            )?;
             Ok(count_of(count))
         };
         Ok(Stats {
@@ -308,51 +308,46 @@ fn count_of(count: i64) -> u64 {
 }
 
 /// Inserts inside a caller's transaction (so an import is all or nothing).
-pub(super) fn insert_execution_in(
-    transaction: &rusqlite::Connection,
-    execution: Execution,
-) -> Result<ExecutionId> {
+pub(super) fn insert_execution_in(transaction: &Db, execution: Execution) -> Result<ExecutionId> {
     let execution = execution.validated()?;
     if let Some(id) = execution.id {
-        let taken: Option<i64> = transaction
-            .query_row("SELECT id FROM executions WHERE id = ?1", [id.0], |row| {
-                row.get(0)
-            })
-            .optional()?;
+        let taken: Option<i64> = transaction.query_opt(
+            "SELECT id FROM executions WHERE id = ?1",
+            params![id.0],
+            |row| row.get(0),
+        )?;
         if taken.is_some() {
             return Err(StoreError::DuplicateExecution(id));
         }
     }
     if let Some(kb_version) = execution.kb_version {
-        let known: Option<i64> = transaction
-            .query_row(
-                "SELECT id FROM kb_versions WHERE id = ?1",
-                [kb_version.0],
-                |row| row.get(0),
-            )
-            .optional()?;
+        let known: Option<i64> = transaction.query_opt(
+            "SELECT id FROM kb_versions WHERE id = ?1",
+            params![kb_version.0],
+            |row| row.get(0),
+        )?;
         if known.is_none() {
             return Err(StoreError::ExecutionKbVersionMissing(kb_version));
         }
     }
     // A deleted execution's id stays its own: history names it, and a
-    // new execution under it would read as the deleted one.
+    // new execution under it would read as the deleted one. The id is
+    // chosen here, not left to SQLite's rowid, as PostgreSQL has none; it is
+    // the one SQLite would choose (1 in an empty store).
     let id = match execution.id {
-        Some(id) => Some(id.0),
+        Some(id) => id.0,
         None => transaction.query_row(
-            "SELECT MAX(id) + 1 FROM (SELECT id FROM executions UNION ALL SELECT execution FROM deleted_executions)",
-            [],
-            |row| row.get::<_, Option<i64>>(0),
+            "SELECT COALESCE(MAX(id), 0) + 1 FROM (SELECT id FROM executions UNION ALL SELECT execution FROM deleted_executions) AS taken",
+            params![],
+            |row| row.get::<i64>(0),
         )?,
     };
     // Serialising a list of strings cannot fail.
     let args_json = serde_json::to_string(&execution.args).unwrap_or_default();
-    transaction
-        .prepare_cached(
-            "INSERT INTO executions (id, action, args, outcome, time, kb_version, probe) \
+    transaction.execute(
+        "INSERT INTO executions (id, action, args, outcome, time, kb_version, probe) \
              VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
-        )?
-        .execute(params![
+        params![
             id,
             execution.action,
             args_json,
@@ -360,13 +355,14 @@ pub(super) fn insert_execution_in(
             execution.time,
             execution.kb_version.map(|id| id.0),
             execution.probe,
-        ])?;
-    let id = ExecutionId(transaction.last_insert_rowid());
-    let mut insert_observation = transaction.prepare_cached(
-        "INSERT INTO observations (execution, fluent, value) VALUES (?1, ?2, ?3)",
+        ],
     )?;
+    let id = ExecutionId(id);
     for (fluent, value) in &execution.observed {
-        insert_observation.execute(params![id.0, fluent.to_string(), value])?;
+        transaction.execute(
+            "INSERT INTO observations (execution, fluent, value) VALUES (?1, ?2, ?3)",
+            params![id.0, fluent.to_string(), *value],
+        )?;
     }
     Ok(id)
 }

@@ -9,10 +9,9 @@
 use std::collections::BTreeMap;
 use std::time::{SystemTime, UNIX_EPOCH};
 
-use rusqlite::{params, Connection, OptionalExtension, Row};
-
 use crate::experience::{ExecutionId, KbVersionId};
 
+use super::db::{params, Db, Row};
 use super::{
     canonical_action, canonical_bound, check_finite, require_text, ExperienceStore, RefinementId,
     RefinementStatus, Result, StoreError,
@@ -122,14 +121,11 @@ impl ExperienceStore {
 
     /// One KB version.
     pub fn kb_version(&self, id: KbVersionId) -> Result<KbVersion> {
-        let found = self
-            .conn
-            .query_row(
-                "SELECT id, parent, reverts_to, created, note, status FROM kb_versions WHERE id = ?1",
-                [id.0],
-                kb_version_header,
-            )
-            .optional()?;
+        let found = self.conn.query_opt(
+            "SELECT id, parent, reverts_to, created, note, status FROM kb_versions WHERE id = ?1",
+            params![id.0],
+            kb_version_header,
+        )?;
         let mut version = found.ok_or(StoreError::UnknownKbVersion(id))??;
         version.bounds = self.bounds_of(id)?;
         Ok(version)
@@ -147,7 +143,7 @@ impl ExperienceStore {
     }
 
     fn kb_version_where(&self, id_query: &str) -> Result<Option<KbVersion>> {
-        let id: Option<i64> = self.conn.query_row(id_query, [], |row| row.get(0))?;
+        let id: Option<i64> = self.conn.query_row(id_query, params![], |row| row.get(0))?;
         id.map(|id| self.kb_version(KbVersionId(id))).transpose()
     }
 
@@ -220,34 +216,34 @@ impl ExperienceStore {
 
     /// One refinement.
     pub fn refinement(&self, id: RefinementId) -> Result<Refinement> {
-        let found = self
-            .conn
-            .query_row(
-                &format!("{REFINEMENT_COLUMNS} WHERE id = ?1"),
-                [id.0],
-                refinement_row,
-            )
-            .optional()?;
+        let found = self.conn.query_opt(
+            &format!("{REFINEMENT_COLUMNS} WHERE id = ?1"),
+            params![id.0],
+            refinement_row,
+        )?;
         found.ok_or(StoreError::UnknownRefinement(id))?
     }
 
     /// Every refinement, oldest first.
     pub fn refinements(&self) -> Result<Vec<Refinement>> {
-        let mut statement = self
-            .conn
-            .prepare(&format!("{REFINEMENT_COLUMNS} ORDER BY id"))?;
-        let rows = statement.query_map([], refinement_row)?;
-        rows.map(|row| row?).collect()
+        let rows = self.conn.query(
+            &format!("{REFINEMENT_COLUMNS} ORDER BY id"),
+            params![],
+            refinement_row,
+        )?;
+        rows.into_iter().collect()
     }
 
     /// Every KB version, oldest first.
     pub fn kb_versions(&self) -> Result<Vec<KbVersion>> {
-        let mut statement = self.conn.prepare(
-            "SELECT id, parent, reverts_to, created, note, status FROM kb_versions ORDER BY id",
-        )?;
-        let headers = statement
-            .query_map([], kb_version_header)?
-            .map(|row| row?)
+        let headers = self
+            .conn
+            .query(
+                "SELECT id, parent, reverts_to, created, note, status FROM kb_versions ORDER BY id",
+                params![],
+                kb_version_header,
+            )?
+            .into_iter()
             .collect::<Result<Vec<_>>>()?;
         headers
             .into_iter()
@@ -284,7 +280,7 @@ const REFINEMENT_COLUMNS: &str =
     "SELECT id, kb_version, action, attribute, bound, old_value, new_value, \
      learned_value, status, reason, execution, interval_lo, interval_hi, noise_sd FROM refinements";
 
-fn refinement_row(row: &Row<'_>) -> rusqlite::Result<Result<Refinement>> {
+fn refinement_row(row: &Row) -> Result<Result<Refinement>> {
     let id = RefinementId(row.get(0)?);
     let status: String = row.get(8)?;
     let spec = RefinementSpec {
@@ -295,11 +291,11 @@ fn refinement_row(row: &Row<'_>) -> rusqlite::Result<Result<Refinement>> {
         new_value: row.get(6)?,
         learned_value: row.get(7)?,
         reason: row.get(9)?,
-        execution: row.get::<_, Option<i64>>(10)?.map(ExecutionId),
+        execution: row.get::<Option<i64>>(10)?.map(ExecutionId),
         fit: match (
-            row.get::<_, Option<f64>>(11)?,
-            row.get::<_, Option<f64>>(12)?,
-            row.get::<_, Option<f64>>(13)?,
+            row.get::<Option<f64>>(11)?,
+            row.get::<Option<f64>>(12)?,
+            row.get::<Option<f64>>(13)?,
         ) {
             (Some(lo), Some(hi), Some(noise_sd)) => Some(FitRecord {
                 interval: (lo, hi),
@@ -308,7 +304,7 @@ fn refinement_row(row: &Row<'_>) -> rusqlite::Result<Result<Refinement>> {
             _ => None,
         },
     };
-    let kb_version = row.get::<_, Option<i64>>(1)?.map(KbVersionId);
+    let kb_version = row.get::<Option<i64>>(1)?.map(KbVersionId);
     Ok(status
         .parse()
         .map_err(|err| StoreError::InvalidData(format!("refinement {id}: {err}")))
@@ -320,11 +316,11 @@ fn refinement_row(row: &Row<'_>) -> rusqlite::Result<Result<Refinement>> {
         }))
 }
 
-fn kb_version_header(row: &Row<'_>) -> rusqlite::Result<Result<KbVersion>> {
+fn kb_version_header(row: &Row) -> Result<Result<KbVersion>> {
     let id = KbVersionId(row.get(0)?);
     let status: String = row.get(5)?;
-    let parent = row.get::<_, Option<i64>>(1)?.map(KbVersionId);
-    let reverts_to = row.get::<_, Option<i64>>(2)?.map(KbVersionId);
+    let parent = row.get::<Option<i64>>(1)?.map(KbVersionId);
+    let reverts_to = row.get::<Option<i64>>(2)?.map(KbVersionId);
     let created = row.get(3)?;
     let note = row.get(4)?;
     Ok(status
@@ -346,7 +342,7 @@ fn kb_version_header(row: &Row<'_>) -> rusqlite::Result<Result<KbVersion>> {
 /// as one. An `id` given is the row id the writer chose ahead (the engine
 /// numbers its versions and refinements itself); `None` lets SQLite choose.
 pub(super) fn create_kb_version_in(
-    transaction: &Connection,
+    transaction: &Db,
     id: Option<KbVersionId>,
     parent: Option<KbVersionId>,
     bounds: &BTreeMap<String, f64>,
@@ -368,7 +364,7 @@ pub(super) fn create_kb_version_in(
 }
 
 pub(super) fn record_refinement_in(
-    transaction: &Connection,
+    transaction: &Db,
     id: Option<RefinementId>,
     spec: &RefinementSpec,
     status: RefinementStatus,
@@ -379,7 +375,7 @@ pub(super) fn record_refinement_in(
 
 /// `ids`, when given, holds the (refinement, KB version) ids of each spec.
 pub(super) fn apply_refinements_in(
-    transaction: &Connection,
+    transaction: &Db,
     parent: KbVersionId,
     specs: &[RefinementSpec],
     note: &str,
@@ -443,17 +439,15 @@ pub(super) fn apply_refinements_in(
 }
 
 pub(super) fn set_refinement_status_in(
-    transaction: &Connection,
+    transaction: &Db,
     id: RefinementId,
     status: RefinementStatus,
 ) -> Result<()> {
-    let kb_version: Option<Option<i64>> = transaction
-        .query_row(
-            "SELECT kb_version FROM refinements WHERE id = ?1",
-            [id.0],
-            |row| row.get(0),
-        )
-        .optional()?;
+    let kb_version: Option<Option<i64>> = transaction.query_opt(
+        "SELECT kb_version FROM refinements WHERE id = ?1",
+        params![id.0],
+        |row| row.get(0),
+    )?;
     let kb_version = kb_version.ok_or(StoreError::UnknownRefinement(id))?;
     transaction.execute(
         "UPDATE refinements SET status = ?1 WHERE id = ?2",
@@ -469,14 +463,14 @@ pub(super) fn set_refinement_status_in(
 }
 
 pub(super) fn revert_to_in(
-    transaction: &Connection,
+    transaction: &Db,
     id: Option<KbVersionId>,
     target: KbVersionId,
 ) -> Result<KbVersionId> {
     require_kb_version(transaction, target)?;
     let whole: Option<i64> = transaction.query_row(
         "SELECT part_of FROM kb_versions WHERE id = ?1",
-        [target.0],
+        params![target.0],
         |row| row.get(0),
     )?;
     if let Some(whole) = whole {
@@ -487,7 +481,9 @@ pub(super) fn revert_to_in(
     }
     let bounds = read_bounds(transaction, target)?;
     let latest: Option<i64> =
-        transaction.query_row("SELECT MAX(id) FROM kb_versions", [], |row| row.get(0))?;
+        transaction.query_row("SELECT MAX(id) FROM kb_versions", params![], |row| {
+            row.get(0)
+        })?;
     insert_kb_version(
         transaction,
         id,
@@ -499,35 +495,33 @@ pub(super) fn revert_to_in(
     )
 }
 
-fn require_kb_version(transaction: &rusqlite::Connection, id: KbVersionId) -> Result<()> {
-    let found: Option<i64> = transaction
-        .query_row("SELECT id FROM kb_versions WHERE id = ?1", [id.0], |row| {
-            row.get(0)
-        })
-        .optional()?;
+fn require_kb_version(transaction: &Db, id: KbVersionId) -> Result<()> {
+    let found: Option<i64> = transaction.query_opt(
+        "SELECT id FROM kb_versions WHERE id = ?1",
+        params![id.0],
+        |row| row.get(0),
+    )?;
     found.map(|_| ()).ok_or(StoreError::UnknownKbVersion(id))
 }
 
-fn read_bounds(conn: &rusqlite::Connection, id: KbVersionId) -> Result<BTreeMap<String, f64>> {
-    let mut statement =
-        conn.prepare_cached("SELECT bound, value FROM kb_bounds WHERE kb_version = ?1")?;
-    let rows = statement.query_map([id.0], |row| {
-        Ok((row.get::<_, String>(0)?, row.get::<_, f64>(1)?))
-    })?;
-    Ok(rows.collect::<rusqlite::Result<_>>()?)
+fn read_bounds(conn: &Db, id: KbVersionId) -> Result<BTreeMap<String, f64>> {
+    let rows = conn.query(
+        "SELECT bound, value FROM kb_bounds WHERE kb_version = ?1",
+        params![id.0],
+        |row| Ok((row.get::<String>(0)?, row.get::<f64>(1)?)),
+    )?;
+    Ok(rows.into_iter().collect())
 }
 
 /// A row id chosen ahead is only free when nobody else wrote since the
 /// writer read the store; finding it taken means the writer's picture of the
 /// store is stale, and writing anyway would mix two histories.
-fn require_free(transaction: &Connection, table: &str, what: &str, id: i64) -> Result<()> {
-    let taken: Option<i64> = transaction
-        .query_row(
-            &format!("SELECT id FROM {table} WHERE id = ?1"),
-            [id],
-            |row| row.get(0),
-        )
-        .optional()?;
+fn require_free(transaction: &Db, table: &str, what: &str, id: i64) -> Result<()> {
+    let taken: Option<i64> = transaction.query_opt(
+        &format!("SELECT id FROM {table} WHERE id = ?1"),
+        params![id],
+        |row| row.get(0),
+    )?;
     match taken {
         Some(_) => Err(StoreError::ConcurrentWrite {
             what: what.to_owned(),
@@ -538,7 +532,7 @@ fn require_free(transaction: &Connection, table: &str, what: &str, id: i64) -> R
 }
 
 fn insert_kb_version(
-    transaction: &rusqlite::Connection,
+    transaction: &Db,
     id: Option<KbVersionId>,
     parent: Option<KbVersionId>,
     reverts_to: Option<KbVersionId>,
@@ -550,64 +544,81 @@ fn insert_kb_version(
     let created = SystemTime::now()
         .duration_since(UNIX_EPOCH)
         .map_or(0.0, |it| it.as_secs_f64());
-    if let Some(id) = id {
-        require_free(transaction, "kb_versions", "KB version", id.0)?;
-    }
+    let id = match id {
+        Some(id) => {
+            require_free(transaction, "kb_versions", "KB version", id.0)?;
+            id
+        }
+        None => KbVersionId(next_id(transaction, "kb_versions")?),
+    };
     transaction.execute(
         "INSERT INTO kb_versions (id, parent, reverts_to, created, note, status) VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
-        params![id.map(|it| it.0), parent.map(|it| it.0), reverts_to.map(|it| it.0), created, note, status.as_str()],
+        params![id.0, parent.map(|it| it.0), reverts_to.map(|it| it.0), created, note, status.as_str()],
     )?;
-    let id = KbVersionId(transaction.last_insert_rowid());
-    let mut insert_bound = transaction
-        .prepare_cached("INSERT INTO kb_bounds (kb_version, bound, value) VALUES (?1, ?2, ?3)")?;
     for (bound, value) in bounds {
-        insert_bound.execute(params![id.0, bound, value])?;
+        transaction.execute(
+            "INSERT INTO kb_bounds (kb_version, bound, value) VALUES (?1, ?2, ?3)",
+            params![id.0, bound, *value],
+        )?;
     }
     Ok(id)
 }
 
 fn insert_refinement(
-    transaction: &rusqlite::Connection,
+    transaction: &Db,
     id: Option<RefinementId>,
     spec: &RefinementSpec,
     kb_version: Option<KbVersionId>,
     status: RefinementStatus,
 ) -> Result<RefinementId> {
     if let Some(execution) = spec.execution {
-        let found: Option<i64> = transaction
-            .query_row(
-                "SELECT id FROM executions WHERE id = ?1",
-                [execution.0],
-                |row| row.get(0),
-            )
-            .optional()?;
+        let found: Option<i64> = transaction.query_opt(
+            "SELECT id FROM executions WHERE id = ?1",
+            params![execution.0],
+            |row| row.get(0),
+        )?;
         found.ok_or(StoreError::UnknownExecution(execution))?;
     }
-    if let Some(id) = id {
-        require_free(transaction, "refinements", "refinement", id.0)?;
-    }
+    let id = match id {
+        Some(id) => {
+            require_free(transaction, "refinements", "refinement", id.0)?;
+            id
+        }
+        None => RefinementId(next_id(transaction, "refinements")?),
+    };
     transaction.execute(
         "INSERT INTO refinements (id, kb_version, action, attribute, bound, old_value, new_value, learned_value, \
          status, reason, execution, interval_lo, interval_hi, noise_sd) \
          VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)",
         params![
-            id.map(|it| it.0),
+            id.0,
             kb_version.map(|it| it.0),
-            spec.action,
-            spec.attribute,
-            spec.bound,
+            &spec.action,
+            &spec.attribute,
+            &spec.bound,
             spec.old_value,
             spec.new_value,
             spec.learned_value,
             status.as_str(),
-            spec.reason,
+            &spec.reason,
             spec.execution.map(|it| it.0),
             spec.fit.map(|it| it.interval.0),
             spec.fit.map(|it| it.interval.1),
             spec.fit.map(|it| it.noise_sd),
         ],
     )?;
-    Ok(RefinementId(transaction.last_insert_rowid()))
+    Ok(id)
+}
+
+/// The id SQLite would give a row inserted without one (one more than the
+/// largest), chosen here because PostgreSQL has no rowid. Unique because
+/// writers hold the store's write lock.
+pub(super) fn next_id(transaction: &Db, table: &str) -> Result<i64> {
+    transaction.query_row(
+        &format!("SELECT COALESCE(MAX(id), 0) + 1 FROM {table}"),
+        params![],
+        |row| row.get(0),
+    )
 }
 
 fn canonical_bounds(bounds: &BTreeMap<String, f64>) -> Result<BTreeMap<String, f64>> {

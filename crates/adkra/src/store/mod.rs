@@ -1,11 +1,14 @@
 //! The experience store: executions (the training data), knowledge-base
-//! versions, refinements and attribute relationships in one SQLite file.
+//! versions, refinements and attribute relationships in one SQLite file,
+//! or in one PostgreSQL database a fleet of robots shares (a store argument
+//! that is a `postgres://` URL; see `docs/STORE.md`).
 //!
 //! Durability is the point of this module. The file runs in WAL mode with
 //! `synchronous=FULL`, every change is one transaction, and an operation that
 //! touches several tables (a refinement and the KB version it creates) is a
 //! single transaction, so a crash or kill at any moment loses no committed
-//! execution and never leaves a half-applied refinement.
+//! execution and never leaves a half-applied refinement. Both back ends run
+//! the same statements ([`db`]) over the same schema ([`schema`]).
 //!
 //! ```
 //! use adkra::experience::parse_json_line;
@@ -22,6 +25,7 @@
 //! The schema is described in this crate's README.
 
 mod batch;
+mod db;
 mod deletions;
 mod error;
 mod executions;
@@ -34,6 +38,13 @@ mod relationships;
 #[cfg(test)]
 mod safety_tests;
 mod schema;
+mod server;
+mod server_schema;
+#[cfg(test)]
+mod server_tests;
+mod server_url;
+#[cfg(test)]
+pub(crate) mod test_server;
 #[cfg(test)]
 mod tests;
 
@@ -43,6 +54,8 @@ use std::str::FromStr;
 use std::time::Duration;
 
 use rusqlite::Connection;
+
+use db::Db;
 
 pub use deletions::Deletion;
 pub use error::StoreError;
@@ -54,6 +67,7 @@ pub use ops::{StoreOp, StoreSnapshot};
 pub use pending::PendingRename;
 pub(crate) use relationships::canonical_spec as canonical_relationship;
 pub use relationships::{Relationship, RelationshipSpec};
+pub use server_url::{is_server_url, redact, ServerUrl};
 
 /// Result of store operations.
 pub type Result<T, E = StoreError> = std::result::Result<T, E>;
@@ -127,7 +141,9 @@ impl FromStr for RefinementStatus {
 /// An open experience store. Writes take `&mut self` because each one runs
 /// in its own transaction on the single connection.
 pub struct ExperienceStore {
-    conn: Connection,
+    conn: Db,
+    /// Savepoints opened so far, to name the next one.
+    savepoints: u64,
 }
 
 /// How long a write waits for another process (an executor and the CLI on
@@ -137,9 +153,13 @@ const BUSY_TIMEOUT: Duration = Duration::from_secs(5);
 impl ExperienceStore {
     /// Opens the store at `path`, creating it if the file does not exist and
     /// migrating an older schema. A file that is not an experience store is
-    /// refused with [`StoreError::NotAStore`] and left untouched.
+    /// refused with [`StoreError::NotAStore`] and left untouched. A
+    /// `postgres://` URL opens (and creates) the store in that database.
     pub fn open(path: impl AsRef<Path>) -> Result<ExperienceStore> {
         let path = path.as_ref();
+        if let Some(url) = ServerUrl::from_store_arg(path) {
+            return server::open(&url, server::Access::ReadWrite);
+        }
         if path.is_dir() {
             return Err(StoreError::NotAStore {
                 path: path.to_owned(),
@@ -170,18 +190,31 @@ impl ExperienceStore {
         };
         configure(&conn).map_err(|source| schema::open_error(path, source))?;
         schema::prepare(&mut conn, path, journal_mode)?;
-        Ok(ExperienceStore { conn })
+        Ok(ExperienceStore::on(Db::sqlite(conn)))
     }
 
-    /// Runs SQLite's `integrity_check` and `foreign_key_check`.
+    fn on(conn: Db) -> ExperienceStore {
+        ExperienceStore {
+            conn,
+            savepoints: 0,
+        }
+    }
+
+    /// Runs SQLite's `integrity_check` and `foreign_key_check`. A server
+    /// checks both itself on every write (its foreign keys are always on),
+    /// so there it is the identity check of opening, done again.
     pub fn check_integrity(&self) -> Result<()> {
+        let conn = match &self.conn.backend {
+            db::Backend::Sqlite(conn) => conn,
+            db::Backend::Postgres(_) => return server_schema::check(&self.conn),
+        };
         let mut problems: Vec<String> = {
-            let mut statement = self.conn.prepare("PRAGMA integrity_check")?;
+            let mut statement = conn.prepare("PRAGMA integrity_check")?;
             let rows = statement.query_map([], |row| row.get::<_, String>(0))?;
             rows.collect::<rusqlite::Result<Vec<_>>>()?
         };
         problems.retain(|line| line != "ok");
-        let mut statement = self.conn.prepare("PRAGMA foreign_key_check")?;
+        let mut statement = conn.prepare("PRAGMA foreign_key_check")?;
         let dangling = statement.query_map([], |row| {
             Ok(format!(
                 "row {} of table {} refers to a missing row of {}",
@@ -202,9 +235,12 @@ impl ExperienceStore {
     #[cfg(test)]
     /// The schema version of the open file.
     pub(crate) fn schema_version(&self) -> Result<i64> {
-        Ok(self
-            .conn
-            .pragma_query_value(None, "user_version", |row| row.get(0))?)
+        match &self.conn.backend {
+            db::Backend::Sqlite(conn) => {
+                Ok(conn.pragma_query_value(None, "user_version", |row| row.get(0))?)
+            }
+            db::Backend::Postgres(_) => server_schema::version(&self.conn),
+        }
     }
 }
 

@@ -12,6 +12,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use crate::experience::{GroundAtom, KbVersionId};
 
+use super::db::params;
 use super::knowledge::{
     apply_refinements_in, create_kb_version_in, record_refinement_in, revert_to_in,
     set_refinement_status_in,
@@ -95,12 +96,11 @@ impl ExperienceStore {
     /// The store as the engine starts from it. Ids continue after the
     /// largest taken, as SQLite numbers rows.
     pub fn snapshot(&self) -> Result<StoreSnapshot> {
-        let mut statement = self
-            .conn
-            .prepare("SELECT DISTINCT fluent FROM observations ORDER BY fluent")?;
-        let fluents = statement
-            .query_map([], |row| row.get::<_, String>(0))?
-            .collect::<rusqlite::Result<Vec<_>>>()?;
+        let fluents = self.conn.query(
+            "SELECT DISTINCT fluent FROM observations ORDER BY fluent",
+            params![],
+            |row| row.get::<String>(0),
+        )?;
         let mut observed = BTreeSet::new();
         for fluent in fluents {
             let key: GroundAtom = fluent.parse().map_err(|err| {
@@ -111,7 +111,7 @@ impl ExperienceStore {
         let max_id = |table: &str| -> Result<i64> {
             let max: Option<i64> =
                 self.conn
-                    .query_row(&format!("SELECT MAX(id) FROM {table}"), [], |row| {
+                    .query_row(&format!("SELECT MAX(id) FROM {table}"), params![], |row| {
                         row.get(0)
                     })?;
             Ok(max.unwrap_or(0))

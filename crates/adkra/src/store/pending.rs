@@ -6,8 +6,7 @@
 
 use std::path::PathBuf;
 
-use rusqlite::params;
-
+use super::db::params;
 use super::{ExperienceStore, Result, StoreError};
 
 /// A complete temporary file and the path it is to be renamed to.
@@ -24,10 +23,24 @@ impl ExperienceStore {
     pub fn add_pending_renames(&mut self, renames: &[PendingRename]) -> Result<()> {
         let transaction = self.write_transaction()?;
         for rename in renames {
-            transaction.execute(
-                "INSERT OR REPLACE INTO pending_renames (temporary, target) VALUES (?1, ?2)",
-                params![path_text(&rename.temporary)?, path_text(&rename.target)?],
-            )?;
+            let (temporary, target) = (path_text(&rename.temporary)?, path_text(&rename.target)?);
+            if transaction.is_postgres() {
+                // SQLite's REPLACE deletes and inserts, so the rename goes
+                // last in the order; the same on the server.
+                transaction.execute(
+                    "DELETE FROM pending_renames WHERE temporary = ?1",
+                    params![&temporary],
+                )?;
+                transaction.execute(
+                    "INSERT INTO pending_renames (temporary, target) VALUES (?1, ?2)",
+                    params![temporary, target],
+                )?;
+            } else {
+                transaction.execute(
+                    "INSERT OR REPLACE INTO pending_renames (temporary, target) VALUES (?1, ?2)",
+                    params![temporary, target],
+                )?;
+            }
         }
         transaction.commit()?;
         Ok(())
@@ -35,22 +48,22 @@ impl ExperienceStore {
 
     /// Renames recorded and not yet marked done, in the order recorded.
     pub fn pending_renames(&self) -> Result<Vec<PendingRename>> {
-        let mut statement = self
-            .conn
-            .prepare("SELECT temporary, target FROM pending_renames ORDER BY rowid")?;
-        let rows = statement.query_map([], |row| {
-            Ok(PendingRename {
-                temporary: PathBuf::from(row.get::<_, String>(0)?),
-                target: PathBuf::from(row.get::<_, String>(1)?),
-            })
-        })?;
-        Ok(rows.collect::<rusqlite::Result<_>>()?)
+        self.conn.query(
+            "SELECT temporary, target FROM pending_renames ORDER BY rowid",
+            params![],
+            |row| {
+                Ok(PendingRename {
+                    temporary: PathBuf::from(row.get::<String>(0)?),
+                    target: PathBuf::from(row.get::<String>(1)?),
+                })
+            },
+        )
     }
 
     /// Marks every pending rename done.
     pub fn clear_pending_renames(&mut self) -> Result<()> {
         let transaction = self.write_transaction()?;
-        transaction.execute("DELETE FROM pending_renames", [])?;
+        transaction.execute("DELETE FROM pending_renames", params![])?;
         transaction.commit()?;
         Ok(())
     }

@@ -24,6 +24,9 @@ impl ExperienceStore {
     /// [`ExperienceStore::open`] instead, which migrates it.
     pub fn open_read_only(path: impl AsRef<Path>) -> Result<ExperienceStore> {
         let path = path.as_ref();
+        if let Some(url) = super::ServerUrl::from_store_arg(path) {
+            return super::server::open(&url, super::server::Access::ReadOnly);
+        }
         if path.is_dir() {
             return Err(StoreError::NotAStore {
                 path: path.to_owned(),
@@ -52,7 +55,7 @@ impl ExperienceStore {
         };
         match identity {
             Identity::Store { version } if version == LATEST_VERSION => {
-                Ok(ExperienceStore { conn })
+                Ok(ExperienceStore::on(super::db::Db::sqlite(conn)))
             }
             Identity::Fresh | Identity::Store { .. } => {
                 drop(conn);

@@ -2,8 +2,8 @@
 //! slave attributes, Figure 13), which the refinement rules read to decide
 //! which bound to refine when several attributes are anomalous.
 
-use rusqlite::{params, Connection, OptionalExtension, Row};
-
+use super::db::{params, Db, Row};
+use super::knowledge::next_id;
 use super::{canonical_action, require_text, ExperienceStore, RelationshipId, Result, StoreError};
 
 /// A relationship between two attributes of one action.
@@ -44,12 +44,13 @@ impl ExperienceStore {
     /// Relationships, of one action or of all, in id order.
     pub fn relationships(&self, action: Option<&str>) -> Result<Vec<Relationship>> {
         let action = action.map(canonical_action).transpose()?;
-        let mut statement = self.conn.prepare(
+        let rows = self.conn.query(
             "SELECT id, action, master, slave, kind, params FROM relationships
-             WHERE ?1 IS NULL OR action = ?1 ORDER BY id",
+             WHERE CAST(?1 AS TEXT) IS NULL OR action = ?1 ORDER BY id",
+            params![action],
+            relationship_row,
         )?;
-        let rows = statement.query_map([action], relationship_row)?;
-        rows.map(|row| row?).collect()
+        rows.into_iter().collect()
     }
 
     #[cfg(test)]
@@ -61,28 +62,24 @@ impl ExperienceStore {
     ) -> Result<()> {
         let spec = canonical_spec(spec)?;
         let transaction = self.write_transaction()?;
-        let exists: Option<i64> = transaction
-            .query_row(
-                "SELECT id FROM relationships WHERE id = ?1",
-                [id.0],
-                |row| row.get(0),
-            )
-            .optional()?;
+        let exists: Option<i64> = transaction.query_opt(
+            "SELECT id FROM relationships WHERE id = ?1",
+            params![id.0],
+            |row| row.get(0),
+        )?;
         exists.ok_or(StoreError::UnknownRelationship(id))?;
-        let clash: Option<i64> = transaction
-            .query_row(
-                "SELECT id FROM relationships
+        let clash: Option<i64> = transaction.query_opt(
+            "SELECT id FROM relationships
                  WHERE action = ?1 AND master = ?2 AND slave = ?3 AND kind = ?4 AND id != ?5",
-                params![spec.action, spec.master, spec.slave, spec.kind, id.0],
-                |row| row.get(0),
-            )
-            .optional()?;
+            params![&spec.action, &spec.master, &spec.slave, &spec.kind, id.0],
+            |row| row.get(0),
+        )?;
         if clash.is_some() {
             return Err(duplicate(spec));
         }
         transaction.execute(
             "UPDATE relationships SET action = ?1, master = ?2, slave = ?3, kind = ?4, params = ?5 WHERE id = ?6",
-            params![spec.action, spec.master, spec.slave, spec.kind, spec.params.to_string(), id.0],
+            params![&spec.action, &spec.master, &spec.slave, &spec.kind, spec.params.to_string(), id.0],
         )?;
         transaction.commit()?;
         Ok(())
@@ -92,7 +89,8 @@ impl ExperienceStore {
     /// Deletes a relationship.
     pub(crate) fn delete_relationship(&mut self, id: RelationshipId) -> Result<()> {
         let transaction = self.write_transaction()?;
-        let n_deleted = transaction.execute("DELETE FROM relationships WHERE id = ?1", [id.0])?;
+        let n_deleted =
+            transaction.execute("DELETE FROM relationships WHERE id = ?1", params![id.0])?;
         if n_deleted == 0 {
             return Err(StoreError::UnknownRelationship(id));
         }
@@ -102,25 +100,24 @@ impl ExperienceStore {
 }
 
 pub(super) fn add_relationship_in(
-    transaction: &Connection,
+    transaction: &Db,
     spec: &RelationshipSpec,
 ) -> Result<RelationshipId> {
     let spec = canonical_spec(spec)?;
-    let existing: Option<i64> = transaction
-        .query_row(
-            "SELECT id FROM relationships WHERE action = ?1 AND master = ?2 AND slave = ?3 AND kind = ?4",
-            params![spec.action, spec.master, spec.slave, spec.kind],
-            |row| row.get(0),
-        )
-        .optional()?;
+    let existing: Option<i64> = transaction.query_opt(
+        "SELECT id FROM relationships WHERE action = ?1 AND master = ?2 AND slave = ?3 AND kind = ?4",
+        params![&spec.action, &spec.master, &spec.slave, &spec.kind],
+        |row| row.get(0),
+    )?;
     if existing.is_some() {
         return Err(duplicate(spec));
     }
+    let id = next_id(transaction, "relationships")?;
     transaction.execute(
-        "INSERT INTO relationships (action, master, slave, kind, params) VALUES (?1, ?2, ?3, ?4, ?5)",
-        params![spec.action, spec.master, spec.slave, spec.kind, spec.params.to_string()],
+        "INSERT INTO relationships (id, action, master, slave, kind, params) VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+        params![id, &spec.action, &spec.master, &spec.slave, &spec.kind, spec.params.to_string()],
     )?;
-    Ok(RelationshipId(transaction.last_insert_rowid()))
+    Ok(RelationshipId(id))
 }
 
 /// The relationship as the store keeps it (the engine mirrors the table).
@@ -143,7 +140,7 @@ fn duplicate(spec: RelationshipSpec) -> StoreError {
     }
 }
 
-fn relationship_row(row: &Row<'_>) -> rusqlite::Result<Result<Relationship>> {
+fn relationship_row(row: &Row) -> Result<Result<Relationship>> {
     let id = RelationshipId(row.get(0)?);
     let params_json: String = row.get(5)?;
     let params = match serde_json::from_str(&params_json) {

@@ -5,7 +5,14 @@ use std::path::PathBuf;
 
 use crate::experience::{parse_json_line, ExecutionId};
 
+use super::test_server::{fresh_location, fresh_store, on_both_back_ends};
 use super::*;
+
+on_both_back_ends!(
+    a_batch_dropped_before_its_commit_leaves_nothing,
+    a_failed_write_inside_a_batch_undoes_only_itself,
+    deleted_executions_stay_on_record_and_their_ids_are_not_reused,
+);
 
 fn scratch(label: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("adkra-safety-{label}-{}", std::process::id()));
@@ -39,10 +46,9 @@ fn spec(old_value: f64, new_value: f64, execution: Option<ExecutionId>) -> Refin
     }
 }
 
-#[test]
 fn a_batch_dropped_before_its_commit_leaves_nothing() {
     let dir = scratch("batch-dropped");
-    let path = dir.join("exp.db");
+    let path = fresh_location(&dir, "exp.db");
     let mut store = ExperienceStore::open(&path).unwrap();
     store.insert_execution(&grip_line("failed", 26.0)).unwrap();
     store.begin_batch().unwrap();
@@ -62,10 +68,9 @@ fn a_batch_dropped_before_its_commit_leaves_nothing() {
     );
 }
 
-#[test]
 fn a_failed_write_inside_a_batch_undoes_only_itself() {
     let dir = scratch("batch-partial");
-    let path = dir.join("exp.db");
+    let path = fresh_location(&dir, "exp.db");
     let mut store = ExperienceStore::open(&path).unwrap();
     store.begin_batch().unwrap();
     let version = store
@@ -95,9 +100,8 @@ fn a_failed_write_inside_a_batch_undoes_only_itself() {
     assert!(store.pending_renames().unwrap().is_empty());
 }
 
-#[test]
 fn deleted_executions_stay_on_record_and_their_ids_are_not_reused() {
-    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let mut store = fresh_store();
     for distance in [18.0, 19.0, 26.0] {
         store
             .insert_execution(&grip_line("succeeded", distance))

@@ -9,7 +9,28 @@ use crate::experience::{
 };
 
 use super::schema::{self, APPLICATION_ID, LATEST_VERSION};
+use super::test_server::{fresh_location, fresh_store, on_both_back_ends};
 use super::*;
+
+on_both_back_ends!(
+    json_line_optional_fields_and_outcomes,
+    import_errors_name_line_column_and_expectation,
+    jsonl_round_trip_is_byte_identical,
+    export_of_file_store_survives_reopen,
+    executions_filter_by_action_and_outcome,
+    training_data_lifts_fluents_to_parameters,
+    stats_count_per_action_and_outcome,
+    invalid_executions_are_refused,
+    refinement_lifecycle_and_revert,
+    refinement_that_introduces_a_bound,
+    failed_refinement_leaves_nothing_behind,
+    relationships_crud,
+    concurrent_first_opens_migrate_once,
+    killed_writer_loses_no_commit_and_leaves_no_half_refinement,
+    the_versions_of_a_learned_line_say_which_part_they_are,
+    a_probe_round_trips_through_export_and_import,
+    a_fitted_refinement_keeps_its_interval_and_noise,
+);
 
 /// A fresh directory under the system temp dir, removed on drop.
 struct TempDir(PathBuf);
@@ -139,7 +160,6 @@ fn json_line_parses_the_issue_example() {
     );
 }
 
-#[test]
 fn json_line_optional_fields_and_outcomes() {
     let line = r#"{"id": 7, "action": "Goto", "args": ["NAO", "wp1"], "outcome": "failed-unknown", "observed": {}, "time": 12.5, "kb_version": 3}"#;
     let parsed = parse_json_line(line).unwrap();
@@ -154,7 +174,7 @@ fn json_line_optional_fields_and_outcomes() {
 /// Imports `text` into a fresh store, expects it to fail with `expected`, and
 /// checks that nothing was imported.
 fn check_import_error(text: &str, expected: &str) {
-    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let mut store = fresh_store();
     let err = store.import_jsonl(text.as_bytes()).unwrap_err();
     assert_eq!(err.to_string(), expected, "for {text:?}");
     assert!(store
@@ -165,7 +185,6 @@ fn check_import_error(text: &str, expected: &str) {
 
 const GOOD_LINE: &str = r#"{"action": "grip", "args": ["nao"], "outcome": "succeeded", "observed": {"(hwangle nao)": -3}}"#;
 
-#[test]
 fn import_errors_name_line_column_and_expectation() {
     let with_bad_third_line = |bad: &str| format!("{GOOD_LINE}\n\n{bad}\n{GOOD_LINE}\n");
     check_import_error(
@@ -244,14 +263,13 @@ const CANONICAL_EXPERIENCE: &str = r#"{"id":1,"action":"grip","args":["nao","red
 "#;
 
 fn store_with_one_kb_version() -> ExperienceStore {
-    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let mut store = fresh_store();
     store
         .create_kb_version(None, &bounds(&[("(maxdis grp)", 27.0)]), "initial")
         .unwrap();
     store
 }
 
-#[test]
 fn jsonl_round_trip_is_byte_identical() {
     let mut first = store_with_one_kb_version();
     assert_eq!(first.import_jsonl(MESSY_EXPERIENCE.as_bytes()).unwrap(), 4);
@@ -267,10 +285,9 @@ fn jsonl_round_trip_is_byte_identical() {
     );
 }
 
-#[test]
 fn export_of_file_store_survives_reopen() {
     let dir = TempDir::new("reopen");
-    let path = dir.file("exp.db");
+    let path = fresh_location(&dir.0, "exp.db");
     {
         let mut store = ExperienceStore::open(&path).unwrap();
         store
@@ -284,9 +301,8 @@ fn export_of_file_store_survives_reopen() {
 
 // Executions, training data and stats.
 
-#[test]
 fn executions_filter_by_action_and_outcome() {
-    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let mut store = fresh_store();
     store
         .insert_execution(&grip(Outcome::Succeeded, 18.0, -5.0))
         .unwrap();
@@ -330,9 +346,8 @@ fn executions_filter_by_action_and_outcome() {
     );
 }
 
-#[test]
 fn training_data_lifts_fluents_to_parameters() {
-    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let mut store = fresh_store();
     store
         .insert_execution(&grip(Outcome::Succeeded, 18.0, -5.0))
         .unwrap();
@@ -384,9 +399,8 @@ fn training_data_lifts_fluents_to_parameters() {
     assert!(store.training_data("pour").unwrap().rows.is_empty());
 }
 
-#[test]
 fn stats_count_per_action_and_outcome() {
-    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let mut store = fresh_store();
     for outcome in [
         Outcome::Succeeded,
         Outcome::Succeeded,
@@ -426,7 +440,6 @@ fn stats_count_per_action_and_outcome() {
     );
 }
 
-#[test]
 fn invalid_executions_are_refused() {
     let mut store = store_with_one_kb_version();
     let check = |store: &mut ExperienceStore, execution: Execution, expected: &str| {
@@ -504,9 +517,8 @@ fn maxdis_refinement(
     }
 }
 
-#[test]
 fn refinement_lifecycle_and_revert() {
-    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let mut store = fresh_store();
     assert_eq!(store.latest_kb_version().unwrap(), None);
     let initial = store
         .create_kb_version(
@@ -605,9 +617,8 @@ fn refinement_lifecycle_and_revert() {
     assert_eq!(store.stats().unwrap().n_refinements, 2);
 }
 
-#[test]
 fn refinement_that_introduces_a_bound() {
-    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let mut store = fresh_store();
     let initial = store
         .create_kb_version(None, &BTreeMap::new(), "empty")
         .unwrap();
@@ -624,9 +635,8 @@ fn refinement_that_introduces_a_bound() {
     );
 }
 
-#[test]
 fn failed_refinement_leaves_nothing_behind() {
-    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let mut store = fresh_store();
     let initial = store
         .create_kb_version(None, &bounds(&[("(maxdis grp)", 27.0)]), "initial")
         .unwrap();
@@ -709,9 +719,8 @@ fn failed_refinement_leaves_nothing_behind() {
 
 // Relationships.
 
-#[test]
 fn relationships_crud() {
-    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let mut store = fresh_store();
     let angle_follows_distance = RelationshipSpec {
         action: "Grip".into(),
         master: "(dist_to ?w1 ?w2)".into(),
@@ -781,16 +790,19 @@ fn file_store_runs_in_wal_mode_with_foreign_keys() {
         .unwrap();
     let journal_mode: String = store
         .conn
+        .sqlite_conn()
         .pragma_query_value(None, "journal_mode", |row| row.get(0))
         .unwrap();
     assert_eq!(journal_mode, "wal");
     let foreign_keys: i64 = store
         .conn
+        .sqlite_conn()
         .pragma_query_value(None, "foreign_keys", |row| row.get(0))
         .unwrap();
     assert_eq!(foreign_keys, 1);
     let application_id: i32 = store
         .conn
+        .sqlite_conn()
         .pragma_query_value(None, "application_id", |row| row.get(0))
         .unwrap();
     assert_eq!(application_id, APPLICATION_ID);
@@ -884,6 +896,7 @@ fn corrupt_files_are_refused() {
         // Move everything from the WAL into the main file before damaging it.
         store
             .conn
+            .sqlite_conn()
             .pragma_update(None, "journal_mode", "DELETE")
             .unwrap();
     }
@@ -970,10 +983,9 @@ fn newer_schema_is_refused() {
     );
 }
 
-#[test]
 fn concurrent_first_opens_migrate_once() {
     let dir = TempDir::new("concurrent");
-    let path = dir.file("exp.db");
+    let path = fresh_location(&dir.0, "exp.db");
     let writers: Vec<_> = (0..4)
         .map(|_| {
             let path = path.clone();
@@ -1083,11 +1095,10 @@ impl Committed {
     }
 }
 
-#[test]
 fn killed_writer_loses_no_commit_and_leaves_no_half_refinement() {
     const N_BEFORE_KILL: usize = 20;
     let dir = TempDir::new("crash");
-    let path = dir.file("exp.db");
+    let path = fresh_location(&dir.0, "exp.db");
     let mut child = Command::new(std::env::current_exe().unwrap())
         .args([
             "store::tests::crash_child_writer",
@@ -1159,9 +1170,8 @@ fn killed_writer_loses_no_commit_and_leaves_no_half_refinement() {
     assert_eq!(versions.len(), refinements.len() + 1);
 }
 
-#[test]
 fn the_versions_of_a_learned_line_say_which_part_they_are() {
-    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let mut store = fresh_store();
     let initial = store
         .create_kb_version(None, &BTreeMap::new(), "empty")
         .unwrap();
@@ -1201,9 +1211,8 @@ fn the_versions_of_a_learned_line_say_which_part_they_are() {
 
 // Exploration probes and fitted refinements (schema 5).
 
-#[test]
 fn a_probe_round_trips_through_export_and_import() {
-    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let mut store = fresh_store();
     let mut probe = grip(Outcome::Failed, 23.4, -2.0);
     probe.probe = true;
     store
@@ -1219,7 +1228,7 @@ fn a_probe_round_trips_through_export_and_import() {
     );
     assert!(lines[1].contains(r#""probe":true"#), "{}", lines[1]);
 
-    let mut copy = ExperienceStore::open_in_memory().unwrap();
+    let mut copy = fresh_store();
     copy.import_jsonl(BufReader::new(exported.as_bytes()))
         .unwrap();
     let imported = copy.executions(&ExecutionFilter::default()).unwrap();
@@ -1230,9 +1239,8 @@ fn a_probe_round_trips_through_export_and_import() {
     assert_eq!(export_text(&copy), exported);
 }
 
-#[test]
 fn a_fitted_refinement_keeps_its_interval_and_noise() {
-    let mut store = ExperienceStore::open_in_memory().unwrap();
+    let mut store = fresh_store();
     let initial = store
         .create_kb_version(None, &bounds(&[("(maxdis grp)", 27.0)]), "initial")
         .unwrap();

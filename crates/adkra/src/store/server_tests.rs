@@ -1,0 +1,178 @@
+//! What only a store on a server has: a database of another program, the
+//! header table, read-only sessions, credentials kept out of messages.
+
+use std::collections::BTreeMap;
+
+use super::test_server::{fresh_database, server_url, with_database};
+use super::*;
+
+/// The test server, or `None` (the PostgreSQL tests skip, outside CI).
+fn server() -> Option<&'static str> {
+    server_url()
+}
+
+fn admin(url: &Path) -> postgres::Client {
+    postgres::Client::connect(url.to_str().unwrap(), postgres::NoTls).unwrap()
+}
+
+#[test]
+fn a_database_of_another_application_is_refused_and_left_alone() {
+    if server().is_none() {
+        return;
+    }
+    let url = fresh_database();
+    admin(&url)
+        .batch_execute("CREATE TABLE invoices (id BIGINT PRIMARY KEY, total DOUBLE PRECISION)")
+        .unwrap();
+    let err = ExperienceStore::open(&url).err().expect("refused");
+    assert_eq!(
+        err.to_string(),
+        format!(
+            "not an experience store: {}: it is a PostgreSQL database of another application (tables: invoices)",
+            redact(url.to_str().unwrap())
+        )
+    );
+    let n_tables: i64 = admin(&url)
+        .query_one(
+            "SELECT COUNT(*) FROM pg_tables WHERE schemaname = current_schema()",
+            &[],
+        )
+        .unwrap()
+        .get(0);
+    assert_eq!(n_tables, 1, "nothing was created");
+}
+
+#[test]
+fn a_newer_store_on_a_server_is_refused() {
+    if server().is_none() {
+        return;
+    }
+    let url = fresh_database();
+    let store = ExperienceStore::open(&url).unwrap();
+    assert_eq!(store.schema_version().unwrap(), schema::LATEST_VERSION);
+    drop(store);
+    admin(&url)
+        .batch_execute("UPDATE store_identity SET version = version + 5")
+        .unwrap();
+    let err = ExperienceStore::open(&url).err().expect("refused");
+    assert!(matches!(err, StoreError::TooNew { .. }), "{err:?}");
+    assert!(
+        err.to_string().contains(&format!(
+            "has schema version {}, newer than the {}",
+            schema::LATEST_VERSION + 5,
+            schema::LATEST_VERSION
+        )),
+        "{err}"
+    );
+}
+
+#[test]
+fn an_old_store_on_a_server_is_migrated() {
+    if server().is_none() {
+        return;
+    }
+    let url = fresh_database();
+    {
+        let mut client = admin(&url);
+        client.batch_execute(&server_schema::migration(0)).unwrap();
+        client
+            .batch_execute(&format!(
+                "CREATE TABLE store_identity (application_id BIGINT NOT NULL, version BIGINT NOT NULL);
+                 INSERT INTO store_identity VALUES ({}, 1);
+                 INSERT INTO executions (id, action, args, outcome, time) VALUES (1, 'grip', '[\"nao\"]', 'succeeded', 5.0);
+                 INSERT INTO observations VALUES (1, '(hwangle nao)', -4.0);",
+                schema::APPLICATION_ID
+            ))
+            .unwrap();
+    }
+    let mut store = ExperienceStore::open(&url).unwrap();
+    assert_eq!(store.schema_version().unwrap(), schema::LATEST_VERSION);
+    let mut out = Vec::new();
+    store.export_jsonl(&mut out).unwrap();
+    assert_eq!(
+        String::from_utf8(out).unwrap(),
+        "{\"id\":1,\"action\":\"grip\",\"args\":[\"nao\"],\"outcome\":\"succeeded\",\"observed\":{\"(hwangle nao)\":-4.0},\"time\":5.0}\n"
+    );
+    store
+        .create_kb_version(None, &BTreeMap::new(), "after migration")
+        .unwrap();
+    store.check_integrity().unwrap();
+}
+
+#[test]
+fn a_store_on_a_server_opened_to_read_refuses_writes() {
+    if server().is_none() {
+        return;
+    }
+    let url = fresh_database();
+    drop(ExperienceStore::open(&url).unwrap());
+    let mut reader = ExperienceStore::open_read_only(&url).unwrap();
+    let line = r#"{"action": "grip", "args": ["nao"], "outcome": "succeeded", "observed": {}}"#;
+    let err = reader
+        .insert_execution(&crate::experience::parse_json_line(line).unwrap())
+        .unwrap_err();
+    assert!(err.to_string().contains("read-only transaction"), "{err}");
+    assert_eq!(reader.stats().unwrap(), Stats::default());
+}
+
+#[test]
+fn a_wrong_password_is_an_error_that_does_not_show_it() {
+    let Some(base) = server() else {
+        return;
+    };
+    let secret = "not-the-password-1f3a";
+    let url = base.replacen(
+        &base[base.find("://").unwrap() + 3..base.find('@').unwrap()],
+        &format!("postgres:{secret}"),
+        1,
+    );
+    let err = ExperienceStore::open(&url).err().expect("refused");
+    let message = format!("{err} {err:?}");
+    assert!(!message.contains(secret), "{message}");
+    assert!(message.contains("postgres:***@"), "{message}");
+    assert!(
+        message.contains("password authentication failed"),
+        "{message}"
+    );
+}
+
+#[test]
+fn a_server_that_is_not_there_is_an_open_error() {
+    // A port nothing listens on: bound, then released.
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let url = format!("postgres://robot:s3cret@127.0.0.1:{port}/kitchen");
+    let err = ExperienceStore::open(&url).err().expect("refused");
+    assert!(matches!(err, StoreError::OpenServer { .. }), "{err:?}");
+    let message = err.to_string();
+    assert!(
+        message.starts_with(&format!(
+            "cannot open experience store postgres://robot:***@127.0.0.1:{port}/kitchen: "
+        )),
+        "{message}"
+    );
+    assert!(!message.contains("s3cret"), "{message}");
+}
+
+#[test]
+fn the_password_comes_from_pgpassword_when_the_url_has_none() {
+    let Some(base) = server() else {
+        return;
+    };
+    let password = &base[base.find(':').unwrap() + 3..];
+    let password = &password[password.find(':').unwrap() + 1..password.find('@').unwrap()];
+    let without = base.replacen(&format!(":{password}@"), "@", 1);
+    let database = fresh_database();
+    let url = with_database(&without, database.file_name().unwrap().to_str().unwrap());
+    let config = ServerUrl::from_store_arg(Path::new(&url)).unwrap();
+    // The environment is the process's; set it only for this config.
+    std::env::set_var("PGPASSWORD", password);
+    let built = config.config();
+    std::env::remove_var("PGPASSWORD");
+    let built = built.unwrap();
+    assert_eq!(built.get_password(), Some(password.as_bytes()));
+    built.connect(postgres::NoTls).unwrap();
+}
