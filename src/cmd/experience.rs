@@ -12,7 +12,8 @@ use crate::load::Loaded;
 /// Subcommands of `experience`.
 #[derive(Debug, clap::Subcommand)]
 pub enum Action {
-    /// Import executions from JSON Lines (creates the store if absent).
+    /// Import executions from JSON Lines (creates the store if absent), or
+    /// restore a whole store written by `export --all` into an empty one.
     Import {
         /// The experience store.
         store: PathBuf,
@@ -28,6 +29,10 @@ pub enum Action {
         store: PathBuf,
         /// The output file; stdout when absent.
         file: Option<PathBuf>,
+        /// Every table (KB versions, refinements, relationships, deletions
+        /// too), for `import` into another store, on either back end.
+        #[arg(long)]
+        all: bool,
     },
     /// Counts per action and outcome.
     Stats {
@@ -58,13 +63,17 @@ pub fn run(action: &Action) -> Result<ExitCode, CliError> {
             file,
             domain,
         } => import(store, file, domain.as_deref())?,
-        Action::Export { store, file } => {
+        Action::Export { store, file, all } => {
             if let Some(path) = file {
                 crate::fsutil::check_output_not_input(path, &[store])?;
             }
             let opened = open_to_read(store)?;
             let mut out = Vec::new();
-            opened.export_jsonl(&mut out).map_err(store_error)?;
+            if *all {
+                opened.export_all(&mut out).map_err(store_error)?;
+            } else {
+                opened.export_jsonl(&mut out).map_err(store_error)?;
+            }
             match file {
                 Some(path) => crate::fsutil::write_atomic(path, &out)
                     .map_err(|err| CliError::io(path, err))?,
@@ -147,6 +156,34 @@ fn import(store: &Path, file: &Path, domain: Option<&Path>) -> Result<(), CliErr
         None => None,
     };
     let reader = std::fs::File::open(file).map_err(|err| CliError::io(file, err))?;
+    let mut reader = std::io::BufReader::new(reader);
+    // The header is the first line and short: the first chunk holds it.
+    let is_dump = std::io::BufRead::fill_buf(&mut reader).is_ok_and(|chunk| {
+        String::from_utf8_lossy(chunk)
+            .lines()
+            .find(|it| !it.trim().is_empty())
+            .is_some_and(adkra::store::is_dump)
+    });
+    if is_dump {
+        if domain.is_some() {
+            return Err(CliError::Message {
+                message: format!(
+                    "{}: a whole-store export is restored as it is; --domain checks files of executions",
+                    file.display()
+                ),
+                code: exit::USAGE,
+            });
+        }
+        let mut opened = ExperienceStore::open(store).map_err(store_error)?;
+        let n_rows = opened.import_all(reader).map_err(|err| CliError::Message {
+            message: format!("{}: {err}; nothing imported", file.display()),
+            code: exit::INPUT,
+        })?;
+        return print_stdout(&format!(
+            "restored {n_rows} rows into {}\n",
+            store_name(store)
+        ));
+    }
     let mut opened = ExperienceStore::open(store).map_err(store_error)?;
     let check = |execution: &Execution| match &domain {
         Some((path, domain)) => match misfit(execution, domain) {
@@ -155,12 +192,13 @@ fn import(store: &Path, file: &Path, domain: Option<&Path>) -> Result<(), CliErr
         },
         None => Ok(()),
     };
-    let n_imported = opened
-        .import_jsonl_checked(std::io::BufReader::new(reader), check)
-        .map_err(|err| CliError::Message {
-            message: format!("{}: {err}; nothing imported", file.display()),
-            code: exit::INPUT,
-        })?;
+    let n_imported =
+        opened
+            .import_jsonl_checked(reader, check)
+            .map_err(|err| CliError::Message {
+                message: format!("{}: {err}; nothing imported", file.display()),
+                code: exit::INPUT,
+            })?;
     print_stdout(&format!(
         "imported {n_imported} executions into {}\n",
         store_name(store)

@@ -12,6 +12,7 @@ mod not_utf8;
 mod parse_wild;
 mod plan;
 mod serve;
+mod server_store;
 mod store;
 mod validate_plan;
 mod verdict;

@@ -27,6 +27,7 @@
 mod batch;
 mod db;
 mod deletions;
+mod dump;
 mod error;
 mod executions;
 mod jsonl;
@@ -58,6 +59,7 @@ use rusqlite::Connection;
 use db::Db;
 
 pub use deletions::Deletion;
+pub use dump::{is_dump, DUMP_HEADER};
 pub use error::StoreError;
 pub use executions::{
     ActionStats, Attribute, AttributeArg, ExecutionFilter, Stats, TrainingData, TrainingRow,

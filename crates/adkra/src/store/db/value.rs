@@ -99,6 +99,11 @@ impl Row {
         Ok(Row(values))
     }
 
+    /// Every column's value, in order.
+    pub(crate) fn values(&self) -> &[Value] {
+        &self.0
+    }
+
     /// The value of column `column_idx` as a `T`.
     pub(crate) fn get<T: FromValue>(&self, column_idx: usize) -> Result<T> {
         let value = self.0.get(column_idx).unwrap_or(&Value::Null);
