@@ -83,6 +83,32 @@ impl ExperienceStore {
         }
     }
 
+    /// Runs `write` in a write transaction and commits it. On a server, a
+    /// connection lost before the commit was sent took the transaction with
+    /// it (the server rolled it back), so it is run again, whole, on a new
+    /// connection; a connection lost during the commit is the caller's
+    /// error, its outcome unknown. Inside a batch nothing is retried: the
+    /// batch went with the connection.
+    pub(crate) fn write<T>(&mut self, mut write: impl FnMut(&Db) -> Result<T>) -> Result<T> {
+        const ATTEMPTS: usize = 5;
+        let mut attempt = 0;
+        loop {
+            attempt += 1;
+            let retry = attempt < ATTEMPTS && !self.conn.in_transaction();
+            let transaction = match self.write_transaction() {
+                // Lost while taking the lock, before anything was written.
+                Err(err) if retry && Db::lost_connection(&err) => continue,
+                other => other?,
+            };
+            match write(&transaction) {
+                // Not retried: a commit lost on the way has an unknown outcome.
+                Ok(value) => return transaction.commit().map(|()| value),
+                Err(err) if retry && Db::lost_connection(&err) => {}
+                Err(err) => return Err(err),
+            }
+        }
+    }
+
     /// Starts a batch: every write until [`ExperienceStore::commit_batch`]
     /// is one transaction, holding the store's write lock throughout.
     /// Dropping the store (or [`ExperienceStore::rollback_batch`]) before

@@ -130,10 +130,7 @@ impl ExperienceStore {
     /// Stores one execution in its own transaction and returns its id (the
     /// record's own id when it has one).
     pub fn insert_execution(&mut self, execution: &Execution) -> Result<ExecutionId> {
-        let transaction = self.write_transaction()?;
-        let id = insert_execution_in(&transaction, execution.clone())?;
-        transaction.commit()?;
-        Ok(id)
+        self.write(|transaction| insert_execution_in(transaction, execution.clone()))
     }
 
     /// Executions matching `filter`, in id order, with their observations.

@@ -131,47 +131,51 @@ impl ExperienceStore {
     }
 
     /// Writes `ops` in order, in one transaction (a savepoint inside a
-    /// batch): all of them or, on any error, none.
+    /// batch): all of them or, on any error, none. On a server, a
+    /// connection lost before the commit is retried whole
+    /// ([`ExperienceStore::write`]).
     pub fn commit(&mut self, ops: &[StoreOp]) -> Result<()> {
         if ops.is_empty() {
             return Ok(());
         }
-        let transaction = self.write_transaction()?;
-        for op in ops {
-            match op {
-                StoreOp::AddRelationship(spec) => match add_relationship_in(&transaction, spec) {
-                    Ok(_) | Err(StoreError::DuplicateRelationship { .. }) => {}
-                    Err(err) => return Err(err),
-                },
-                StoreOp::CreateKbVersion {
-                    id,
-                    parent,
-                    bounds,
-                    note,
-                } => {
-                    create_kb_version_in(&transaction, Some(*id), *parent, bounds, note)?;
-                }
-                StoreOp::RecordRefinement { id, spec, status } => {
-                    record_refinement_in(&transaction, Some(*id), spec, *status)?;
-                }
-                StoreOp::ApplyRefinements {
-                    parent,
-                    parts,
-                    note,
-                } => {
-                    let (ids, specs): (Vec<AppliedRefinement>, Vec<RefinementSpec>) =
-                        parts.iter().cloned().unzip();
-                    apply_refinements_in(&transaction, *parent, &specs, note, Some(&ids))?;
-                }
-                StoreOp::SetRefinementStatus { id, status } => {
-                    set_refinement_status_in(&transaction, *id, *status)?;
-                }
-                StoreOp::RevertTo { id, target } => {
-                    revert_to_in(&transaction, Some(*id), *target)?;
+        self.write(|transaction| {
+            for op in ops {
+                match op {
+                    StoreOp::AddRelationship(spec) => {
+                        match add_relationship_in(transaction, spec) {
+                            Ok(_) | Err(StoreError::DuplicateRelationship { .. }) => {}
+                            Err(err) => return Err(err),
+                        }
+                    }
+                    StoreOp::CreateKbVersion {
+                        id,
+                        parent,
+                        bounds,
+                        note,
+                    } => {
+                        create_kb_version_in(transaction, Some(*id), *parent, bounds, note)?;
+                    }
+                    StoreOp::RecordRefinement { id, spec, status } => {
+                        record_refinement_in(transaction, Some(*id), spec, *status)?;
+                    }
+                    StoreOp::ApplyRefinements {
+                        parent,
+                        parts,
+                        note,
+                    } => {
+                        let (ids, specs): (Vec<AppliedRefinement>, Vec<RefinementSpec>) =
+                            parts.iter().cloned().unzip();
+                        apply_refinements_in(transaction, *parent, &specs, note, Some(&ids))?;
+                    }
+                    StoreOp::SetRefinementStatus { id, status } => {
+                        set_refinement_status_in(transaction, *id, *status)?;
+                    }
+                    StoreOp::RevertTo { id, target } => {
+                        revert_to_in(transaction, Some(*id), *target)?;
+                    }
                 }
             }
-        }
-        transaction.commit()?;
-        Ok(())
+            Ok(())
+        })
     }
 }

@@ -51,7 +51,7 @@ pub(crate) fn connect(url: &ServerUrl) -> Result<Server> {
             url: url.redacted(),
             message: scrub(&err, &config),
         })?;
-    Ok(Server::new(client))
+    Ok(Server::new(client, config, url.redacted()))
 }
 
 /// A client error as text, with the password taken out should the server

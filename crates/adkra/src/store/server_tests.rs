@@ -176,3 +176,76 @@ fn the_password_comes_from_pgpassword_when_the_url_has_none() {
     assert_eq!(built.get_password(), Some(password.as_bytes()));
     built.connect(postgres::NoTls).unwrap();
 }
+
+/// Ends every other session on the store's database, as an operator's
+/// `pg_terminate_backend` or a failover would.
+fn terminate_store_sessions(url: &Path) {
+    admin(url)
+        .batch_execute(
+            "SELECT pg_terminate_backend(pid) FROM pg_stat_activity
+             WHERE datname = current_database() AND pid <> pg_backend_pid()",
+        )
+        .unwrap();
+}
+
+#[test]
+fn a_dropped_connection_is_opened_again_and_nothing_is_lost_or_doubled() {
+    if server().is_none() {
+        return;
+    }
+    let url = fresh_database();
+    let mut store = ExperienceStore::open(&url).unwrap();
+    let line = |n: usize| {
+        crate::experience::parse_json_line(&format!(
+            r#"{{"action": "grip", "args": ["nao", "e{n}"], "outcome": "succeeded", "observed": {{}}}}"#
+        ))
+        .unwrap()
+    };
+    store.insert_execution(&line(0)).unwrap();
+    terminate_store_sessions(&url);
+    // A write: its transaction starts on a new connection.
+    store.insert_execution(&line(1)).unwrap();
+    terminate_store_sessions(&url);
+    // A read.
+    assert_eq!(store.stats().unwrap().per_action[0].succeeded, 2);
+    terminate_store_sessions(&url);
+    // The engine's step.
+    let snapshot = store.snapshot().unwrap();
+    store
+        .commit(&[StoreOp::CreateKbVersion {
+            id: snapshot.next_kb_version,
+            parent: None,
+            bounds: BTreeMap::from([("(maxdis grp)".to_owned(), 27.0)]),
+            note: "input".to_owned(),
+        }])
+        .unwrap();
+    let executions = store.executions(&ExecutionFilter::default()).unwrap();
+    let args: Vec<_> = executions.iter().map(|it| it.args[1].clone()).collect();
+    assert_eq!(args, ["e0", "e1"]);
+    assert_eq!(store.kb_versions().unwrap().len(), 1);
+}
+
+#[test]
+fn a_connection_lost_inside_a_batch_is_an_error_and_leaves_nothing() {
+    if server().is_none() {
+        return;
+    }
+    let url = fresh_database();
+    let mut store = ExperienceStore::open(&url).unwrap();
+    store.begin_batch().unwrap();
+    store
+        .create_kb_version(
+            None,
+            &BTreeMap::from([("(maxdis grp)".to_owned(), 27.0)]),
+            "input",
+        )
+        .unwrap();
+    terminate_store_sessions(&url);
+    let err = store
+        .create_kb_version(None, &BTreeMap::new(), "second")
+        .unwrap_err();
+    assert!(matches!(err, StoreError::Server(_)), "{err:?}");
+    drop(store);
+    let store = ExperienceStore::open(&url).unwrap();
+    assert!(store.kb_versions().unwrap().is_empty());
+}

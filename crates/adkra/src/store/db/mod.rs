@@ -69,7 +69,7 @@ impl Db {
             Backend::Sqlite(conn) => Ok(conn
                 .prepare_cached(sql)?
                 .execute(rusqlite::params_from_iter(params))?),
-            Backend::Postgres(server) => server.execute(sql, params),
+            Backend::Postgres(server) => server.execute(sql, params, !self.in_transaction()),
         }
     }
 
@@ -91,7 +91,7 @@ impl Db {
                 }
                 res
             }
-            Backend::Postgres(server) => server.query(sql, params)?,
+            Backend::Postgres(server) => server.query(sql, params, !self.in_transaction())?,
         };
         rows.iter().map(map).collect()
     }
@@ -130,7 +130,7 @@ impl Db {
     pub(crate) fn batch(&self, sql: &str) -> Result<()> {
         match &self.backend {
             Backend::Sqlite(conn) => Ok(conn.execute_batch(sql)?),
-            Backend::Postgres(server) => server.batch(sql),
+            Backend::Postgres(server) => server.batch(sql, !self.in_transaction()),
         }
     }
 
@@ -149,7 +149,8 @@ impl Db {
         match &self.backend {
             Backend::Sqlite(conn) => Ok(conn.execute_batch("BEGIN IMMEDIATE")?),
             Backend::Postgres(server) => {
-                server.batch("BEGIN")?;
+                // Nothing is lost if the connection went before BEGIN: retried.
+                server.batch("BEGIN", true)?;
                 self.server_in_transaction.set(true);
                 if let Err(err) = server.lock_store() {
                     self.rollback();
@@ -161,16 +162,37 @@ impl Db {
     }
 
     pub(crate) fn commit(&self) -> Result<()> {
-        // A failed COMMIT ends the transaction on PostgreSQL (rolled back);
-        // SQLite keeps it open, and the caller's rollback ends it.
-        self.server_in_transaction.set(false);
-        self.batch("COMMIT")
+        match &self.backend {
+            // SQLite keeps a transaction whose COMMIT failed open; the
+            // caller's rollback ends it.
+            Backend::Sqlite(conn) => Ok(conn.execute_batch("COMMIT")?),
+            // A failed COMMIT ends the transaction on PostgreSQL (rolled
+            // back or, when the connection went, with an outcome unknown:
+            // never sent again).
+            Backend::Postgres(server) => {
+                self.server_in_transaction.set(false);
+                server.batch("COMMIT", false)
+            }
+        }
     }
 
     /// Ends the open transaction, discarding it. Errors are ignored: a
     /// connection lost mid-transaction has rolled back on the server already.
     pub(crate) fn rollback(&self) {
-        self.server_in_transaction.set(false);
-        let _ = self.batch("ROLLBACK");
+        match &self.backend {
+            Backend::Sqlite(conn) => {
+                let _ = conn.execute_batch("ROLLBACK");
+            }
+            Backend::Postgres(server) => {
+                self.server_in_transaction.set(false);
+                let _ = server.batch("ROLLBACK", false);
+            }
+        }
+    }
+
+    /// Whether `err` is a lost connection to the server (during a
+    /// transaction, one the server has rolled back).
+    pub(crate) fn lost_connection(err: &StoreError) -> bool {
+        matches!(err, StoreError::Server(err) if postgres::connection_lost(err))
     }
 }

@@ -8,6 +8,7 @@
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::error::Error;
+use std::time::{Duration, Instant};
 
 use postgres::types::{IsNull, ToSql, Type};
 
@@ -22,21 +23,31 @@ use super::{Row, Value};
 /// (`ConcurrentWrite`). It is "PDRX", the store's SQLite application id.
 pub(crate) const STORE_LOCK: i64 = super::super::schema::APPLICATION_ID as i64;
 
-/// An open connection to the server.
+/// An open connection to the server, and what it takes to open it again.
 pub(crate) struct Server {
     client: RefCell<postgres::Client>,
+    /// Prepared on this connection; a new connection starts without.
     statements: RefCell<HashMap<String, postgres::Statement>>,
+    config: postgres::Config,
+    /// The store's URL, redacted, for what is said on stderr.
+    name: String,
 }
 
+/// How long a client keeps trying to reach a server that went away (a
+/// restart, a failover) before the error reaches the caller.
+const RECONNECT_FOR: Duration = Duration::from_secs(60);
+
 impl Server {
-    pub(crate) fn new(client: postgres::Client) -> Server {
+    pub(crate) fn new(client: postgres::Client, config: postgres::Config, name: String) -> Server {
         Server {
             client: RefCell::new(client),
             statements: RefCell::new(HashMap::new()),
+            config,
+            name,
         }
     }
 
-    fn statement(&self, sql: &str) -> Result<postgres::Statement> {
+    fn statement(&self, sql: &str) -> std::result::Result<postgres::Statement, postgres::Error> {
         if let Some(statement) = self.statements.borrow().get(sql) {
             return Ok(statement.clone());
         }
@@ -47,22 +58,76 @@ impl Server {
         Ok(statement)
     }
 
-    pub(crate) fn execute(&self, sql: &str, params: &[Value]) -> Result<usize> {
-        let statement = self.statement(sql)?;
+    /// Runs `operation`; a connection lost before it ran (`retry`: outside
+    /// a transaction, where nothing of the caller's is lost with it) is
+    /// opened again, with backoff, and the operation run once more.
+    /// Inside a transaction the loss is the caller's error: the server has
+    /// rolled the transaction back.
+    fn run<T>(
+        &self,
+        retry: bool,
+        mut operation: impl FnMut(&Server) -> std::result::Result<T, postgres::Error>,
+    ) -> Result<T> {
+        match operation(self) {
+            Err(err) if retry && connection_lost(&err) => {
+                self.reconnect(&err)?;
+                Ok(operation(self)?)
+            }
+            other => Ok(other?),
+        }
+    }
+
+    /// Opens a new connection, waiting 0.1 s, 0.2 s, 0.4 s ... (at most 5 s)
+    /// between attempts, for up to [`RECONNECT_FOR`]; says so on stderr.
+    pub(crate) fn reconnect(&self, cause: &postgres::Error) -> Result<()> {
+        let started = Instant::now();
+        let mut delay = Duration::from_millis(100);
+        let mut reason = super::super::error::server_message(cause);
+        loop {
+            eprintln!(
+                "experience store {}: connection lost ({reason}); reconnecting in {:.1} s",
+                self.name,
+                delay.as_secs_f64()
+            );
+            std::thread::sleep(delay);
+            match self.config.connect(postgres::NoTls) {
+                Ok(client) => {
+                    *self.client.borrow_mut() = client;
+                    self.statements.borrow_mut().clear();
+                    eprintln!("experience store {}: reconnected", self.name);
+                    return Ok(());
+                }
+                Err(err) if started.elapsed() < RECONNECT_FOR => {
+                    reason = super::super::error::server_message(&err);
+                    delay = (delay * 2).min(Duration::from_secs(5));
+                }
+                Err(err) => return Err(err.into()),
+            }
+        }
+    }
+
+    pub(crate) fn execute(&self, sql: &str, params: &[Value], retry: bool) -> Result<usize> {
         let params: Vec<&(dyn ToSql + Sync)> = params.iter().map(|it| it as _).collect();
-        let n_changed = self.client.borrow_mut().execute(&statement, &params)?;
+        let n_changed = self.run(retry, |server| {
+            let statement = server.statement(sql)?;
+            server.client.borrow_mut().execute(&statement, &params)
+        })?;
         Ok(usize::try_from(n_changed).unwrap_or(usize::MAX))
     }
 
-    pub(crate) fn query(&self, sql: &str, params: &[Value]) -> Result<Vec<Row>> {
-        let statement = self.statement(sql)?;
+    pub(crate) fn query(&self, sql: &str, params: &[Value], retry: bool) -> Result<Vec<Row>> {
         let params: Vec<&(dyn ToSql + Sync)> = params.iter().map(|it| it as _).collect();
-        let rows = self.client.borrow_mut().query(&statement, &params)?;
+        let rows = self.run(retry, |server| {
+            let statement = server.statement(sql)?;
+            server.client.borrow_mut().query(&statement, &params)
+        })?;
         rows.iter().map(decode_row).collect()
     }
 
-    pub(crate) fn batch(&self, sql: &str) -> Result<()> {
-        Ok(self.client.borrow_mut().batch_execute(sql)?)
+    pub(crate) fn batch(&self, sql: &str, retry: bool) -> Result<()> {
+        self.run(retry, |server| {
+            server.client.borrow_mut().batch_execute(sql)
+        })
     }
 
     /// Waits for the store's write lock; the server releases it when the
@@ -71,9 +136,35 @@ impl Server {
         self.execute(
             "SELECT pg_advisory_xact_lock(?1)",
             &[Value::Int(STORE_LOCK)],
+            false,
         )
         .map(|_| ())
     }
+}
+
+/// Whether `err` means the connection is gone (closed, the server shut
+/// down or restarting, the backend terminated), not that a statement failed.
+pub(crate) fn connection_lost(err: &postgres::Error) -> bool {
+    use postgres::error::SqlState;
+    if err.is_closed() {
+        return true;
+    }
+    if let Some(code) = err.code() {
+        return [
+            SqlState::ADMIN_SHUTDOWN,
+            SqlState::CRASH_SHUTDOWN,
+            SqlState::CANNOT_CONNECT_NOW,
+        ]
+        .contains(code);
+    }
+    let mut source = Error::source(err);
+    while let Some(cause) = source {
+        if cause.is::<std::io::Error>() {
+            return true;
+        }
+        source = cause.source();
+    }
+    false
 }
 
 /// `?N` placeholders as PostgreSQL's `$N`. The store's statements hold no
