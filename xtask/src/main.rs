@@ -7,6 +7,8 @@
 //! - `cargo xtask bench parse`: `pddl-parse` against the `pddl` crate.
 //! - `cargo xtask bench experiment`: `pddl-refine experiment` over a range
 //!   of seeds, checked against the targets.
+//! - `cargo xtask bench store`: the experience store, SQLite beside
+//!   PostgreSQL (writers at once, `refine` over a large store).
 //! - `cargo xtask fuzz`: mutants of the benchmark files through every
 //!   command that reads PDDL, judged against `check`'s verdict.
 //!
@@ -14,6 +16,7 @@
 
 mod bench_experiment;
 mod bench_planner;
+mod bench_store;
 mod fuzz;
 mod instance;
 mod parse_bench;
@@ -75,6 +78,9 @@ enum Bench {
     Parse(parse_bench::Args),
     /// The paper's experiment over a range of seeds, against the targets.
     Experiment(bench_experiment::Args),
+    /// The experience store, SQLite beside PostgreSQL: executions per
+    /// second with 1, 4 and 16 writers, `refine` over 100,000 executions.
+    Store(bench_store::Args),
 }
 
 /// A failure that ends an xtask command with a message (never a panic).
@@ -106,6 +112,9 @@ fn main() -> ExitCode {
         Command::Bench {
             which: Bench::Experiment(args),
         } => bench_experiment::run(args),
+        Command::Bench {
+            which: Bench::Store(args),
+        } => bench_store::run(args),
         Command::Fuzz(args) => fuzz::run(args),
         Command::SolveOne(args) => return solve_one::run(args),
     };
