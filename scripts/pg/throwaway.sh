@@ -38,15 +38,22 @@ chmod 600 "$pwfile"
 "${as_owner[@]}" "$bin/initdb" -D "$data_dir" -U postgres --pwfile="$pwfile" \
     --auth-local=trust --auth-host=scram-sha-256 -E UTF8 --no-sync >"$data_dir.log" 2>&1
 rm -f "$pwfile"
-# Durability is not what the tests measure; fsync off keeps them quick.
-# THROWAWAY_DURABLE=1 keeps it on (a benchmark against SQLite's FULL sync).
-no_sync="-c fsync=off -c synchronous_commit=off -c full_page_writes=off"
-if [[ "${THROWAWAY_DURABLE:-}" == 1 ]]; then
-    no_sync=""
-fi
-"${as_owner[@]}" "$bin/pg_ctl" -D "$data_dir" -l "$data_dir/server.log" -w -t 60 \
-    -o "-p $port -c listen_addresses=127.0.0.1 -k $data_dir $no_sync -c max_connections=200" \
-    start >>"$data_dir.log" 2>&1
+# The settings go into the cluster's own postgresql.conf, so a restart
+# (scripts/pg/ctl.sh) keeps them. Durability is not what the tests measure;
+# fsync off keeps them quick. THROWAWAY_DURABLE=1 keeps it on (a benchmark
+# against SQLite's synchronous=FULL).
+{
+    echo "port = $port"
+    echo "listen_addresses = '127.0.0.1'"
+    echo "unix_socket_directories = '$data_dir'"
+    echo "max_connections = 200"
+    if [[ "${THROWAWAY_DURABLE:-}" != 1 ]]; then
+        echo "fsync = off"
+        echo "synchronous_commit = off"
+        echo "full_page_writes = off"
+    fi
+} >>"$data_dir/postgresql.conf"
+"${as_owner[@]}" "$bin/pg_ctl" -D "$data_dir" -l "$data_dir/server.log" -w -t 60 start >>"$data_dir.log" 2>&1
 
 if [[ -n "$watch_pid" ]]; then
     # setsid: the watcher outlives the test binary's process group.

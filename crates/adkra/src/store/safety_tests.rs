@@ -12,6 +12,7 @@ on_both_back_ends!(
     a_batch_dropped_before_its_commit_leaves_nothing,
     a_failed_write_inside_a_batch_undoes_only_itself,
     deleted_executions_stay_on_record_and_their_ids_are_not_reused,
+    racing_refinements_never_mix_histories,
 );
 
 fn scratch(label: &str) -> PathBuf {
@@ -160,4 +161,39 @@ fn a_store_read_only_creates_no_file_and_refuses_writes() {
     writer.insert_execution(&grip_line("failed", 26.0)).unwrap();
     let reader = ExperienceStore::open_read_only(&path).unwrap();
     assert_eq!(reader.stats().unwrap().per_action[0].failed, 1);
+}
+
+/// Two engines start from the same state and both decide on the next KB
+/// version: the first to commit wins; the other's commit is refused whole
+/// (never applied on the state it no longer sees), and computed again from
+/// a new snapshot it goes in after the winner's.
+fn racing_refinements_never_mix_histories() {
+    let dir = scratch("race");
+    let path = fresh_location(&dir, "exp.db");
+    let mut first = ExperienceStore::open(&path).unwrap();
+    let mut second = ExperienceStore::open(&path).unwrap();
+    let decide = |store: &ExperienceStore, value: f64| {
+        let snapshot = store.snapshot().unwrap();
+        vec![StoreOp::CreateKbVersion {
+            id: snapshot.next_kb_version,
+            parent: snapshot.latest_kb_version,
+            bounds: one_bound(value),
+            note: format!("refined to {value}"),
+        }]
+    };
+    let first_ops = decide(&first, 24.0);
+    let second_ops = decide(&second, 22.0);
+    first.commit(&first_ops).unwrap();
+    let err = second.commit(&second_ops).unwrap_err();
+    assert!(matches!(err, StoreError::ConcurrentWrite { .. }), "{err}");
+    let versions = first.kb_versions().unwrap();
+    assert_eq!(versions.len(), 1, "the loser wrote nothing");
+    assert_eq!(versions[0].bounds, one_bound(24.0));
+    // Recomputed on the new state, it follows the winner's version.
+    let again = decide(&second, 22.0);
+    second.commit(&again).unwrap();
+    let versions = second.kb_versions().unwrap();
+    assert_eq!(versions.len(), 2);
+    assert_eq!(versions[1].parent, Some(versions[0].id));
+    assert_eq!(versions[1].bounds, one_bound(22.0));
 }

@@ -2,6 +2,7 @@
 //! header table, read-only sessions, credentials kept out of messages.
 
 use std::collections::BTreeMap;
+use std::path::PathBuf;
 
 use super::test_server::{fresh_database, server_url, with_database};
 use super::*;
@@ -248,4 +249,83 @@ fn a_connection_lost_inside_a_batch_is_an_error_and_leaves_nothing() {
     drop(store);
     let store = ExperienceStore::open(&url).unwrap();
     assert!(store.kb_versions().unwrap().is_empty());
+}
+
+/// A cluster of this test's own (it is stopped and started), and its data
+/// directory.
+fn own_cluster(label: &str) -> (String, PathBuf) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let data_dir =
+        std::env::temp_dir().join(format!("adkra-test-pg-{label}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&data_dir);
+    let output = std::process::Command::new("bash")
+        .arg(root.join("scripts/pg/throwaway.sh"))
+        .arg(&data_dir)
+        .arg(port.to_string())
+        .arg(std::process::id().to_string())
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let url = String::from_utf8_lossy(&output.stdout).trim().to_owned();
+    (url, data_dir)
+}
+
+fn ctl(action: &str, data_dir: &Path) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let status = std::process::Command::new("bash")
+        .arg(root.join("scripts/pg/ctl.sh"))
+        .arg(action)
+        .arg(data_dir)
+        .status()
+        .unwrap();
+    assert!(status.success(), "pg_ctl {action}");
+}
+
+#[test]
+fn a_server_restarted_twice_mid_run_loses_nothing() {
+    if server().is_none() {
+        return;
+    }
+    let (url, data_dir) = own_cluster("restart");
+    let mut store = ExperienceStore::open(&url).unwrap();
+    let line = |n: usize| {
+        crate::experience::parse_json_line(&format!(
+            r#"{{"action": "grip", "args": ["nao", "e{n}"], "outcome": "succeeded", "observed": {{"(d nao)": {n}}}}}"#
+        ))
+        .unwrap()
+    };
+    let mut n_written = 0;
+    for _restart in 0..2 {
+        for _ in 0..20 {
+            store.insert_execution(&line(n_written)).unwrap();
+            n_written += 1;
+        }
+        // Down for a second, as a restart or failover is: the next write
+        // waits, reconnecting with backoff, and goes in once it is back.
+        ctl("stop", &data_dir);
+        let restarter = {
+            let data_dir = data_dir.clone();
+            std::thread::spawn(move || {
+                std::thread::sleep(std::time::Duration::from_secs(1));
+                ctl("start", &data_dir);
+            })
+        };
+        store.insert_execution(&line(n_written)).unwrap();
+        n_written += 1;
+        restarter.join().unwrap();
+    }
+    let executions = store.executions(&ExecutionFilter::default()).unwrap();
+    let args: Vec<String> = executions.iter().map(|it| it.args[1].clone()).collect();
+    let expected: Vec<String> = (0..n_written).map(|n| format!("e{n}")).collect();
+    assert_eq!(args, expected, "each execution once, in order");
+    store.check_integrity().unwrap();
 }

@@ -83,9 +83,10 @@ impl Server {
         let started = Instant::now();
         let mut delay = Duration::from_millis(100);
         let mut reason = super::super::error::server_message(cause);
+        let mut what = "connection lost";
         loop {
             eprintln!(
-                "experience store {}: connection lost ({reason}); reconnecting in {:.1} s",
+                "experience store {}: {what} ({reason}); reconnecting in {:.1} s",
                 self.name,
                 delay.as_secs_f64()
             );
@@ -99,6 +100,7 @@ impl Server {
                 }
                 Err(err) if started.elapsed() < RECONNECT_FOR => {
                     reason = super::super::error::server_message(&err);
+                    what = "cannot reconnect yet";
                     delay = (delay * 2).min(Duration::from_secs(5));
                 }
                 Err(err) => return Err(err.into()),
