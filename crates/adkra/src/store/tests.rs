@@ -30,6 +30,7 @@ on_both_back_ends!(
     the_versions_of_a_learned_line_say_which_part_they_are,
     a_probe_round_trips_through_export_and_import,
     a_fitted_refinement_keeps_its_interval_and_noise,
+    a_writer_killed_at_twenty_points_loses_no_commit,
 );
 
 /// A fresh directory under the system temp dir, removed on drop.
@@ -1275,4 +1276,86 @@ fn a_fitted_refinement_keeps_its_interval_and_noise() {
     assert!(store
         .apply_refinement(plain.kb_version, &bad, "bad")
         .is_err());
+}
+
+/// The crash child killed at 20 points, each after a different number of
+/// commits and a different pause, all on one store: after every kill the
+/// store holds every commit the child reported, whole, and no half-applied
+/// refinement.
+fn a_writer_killed_at_twenty_points_loses_no_commit() {
+    let dir = TempDir::new("crash-twenty");
+    let path = fresh_location(&dir.0, "exp.db");
+    let mut committed = Committed::default();
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    for _kill in 0..20 {
+        let n_before_kill = committed.executions.len() + 1 + (next() % 6) as usize;
+        let pause = std::time::Duration::from_micros(next() % 3000);
+        let mut child = Command::new(std::env::current_exe().unwrap())
+            .args([
+                "store::tests::crash_child_writer",
+                "--exact",
+                "--nocapture",
+                "--test-threads=1",
+                "-q",
+            ])
+            .env(CRASH_CHILD_ENV, &path)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
+        for line in lines.by_ref() {
+            committed.record(&line.unwrap());
+            if committed.executions.len() >= n_before_kill {
+                break;
+            }
+        }
+        std::thread::sleep(pause);
+        child.kill().unwrap();
+        child.wait().unwrap();
+        for line in lines {
+            committed.record(&line.unwrap());
+        }
+
+        let store = ExperienceStore::open(&path).unwrap();
+        store.check_integrity().unwrap();
+        let executions = store.executions(&ExecutionFilter::default()).unwrap();
+        for id in &committed.executions {
+            assert!(
+                executions.iter().any(|it| it.id == Some(*id)),
+                "committed execution {id} is missing"
+            );
+        }
+        assert!(
+            executions.iter().all(|it| it.observed.len() == 50),
+            "half-written"
+        );
+        let refinements = store.refinements().unwrap();
+        let versions = store.kb_versions().unwrap();
+        for (refinement, kb_version) in &committed.refinements {
+            let stored = refinements.iter().find(|it| it.id == *refinement);
+            assert_eq!(stored.and_then(|it| it.kb_version), Some(*kb_version));
+        }
+        for refinement in &refinements {
+            let version = versions
+                .iter()
+                .find(|it| Some(it.id) == refinement.kb_version)
+                .expect("refinement without its KB version");
+            assert_eq!(version.bounds["(maxdis grp)"], refinement.spec.new_value);
+        }
+        // Every version but each run's first was made by one refinement.
+        let n_derived = versions.iter().filter(|it| it.parent.is_some()).count();
+        assert_eq!(n_derived, refinements.len());
+    }
+    assert!(
+        committed.executions.len() >= 20,
+        "{:?}",
+        committed.executions
+    );
 }
