@@ -110,7 +110,7 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
         warn_skipped(&skipped);
         return Err(message(format!(
             "{}: none of the {n_stored} stored executions fits the domain",
-            args.experience.display()
+            super::experience::store_name(&args.experience)
         )));
     }
     check_training_data(&args.experience, &executions, &domain)?;
@@ -335,7 +335,7 @@ fn check_training_data(
     if executions.is_empty() {
         return Err(message(format!(
             "{}: the experience store holds no executions",
-            path.display()
+            super::experience::store_name(path)
         )));
     }
     let failed: std::collections::BTreeSet<&str> = executions
@@ -350,7 +350,7 @@ fn check_training_data(
         if !has_success {
             return Err(message(format!(
                 "{}: `{action}` failed but never succeeded: the training data of `{action}` is empty, so there is nothing to compare its failures with",
-                path.display()
+                super::experience::store_name(path)
             )));
         }
     }

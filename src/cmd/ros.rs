@@ -331,7 +331,10 @@ fn adkra(args: &AdkraArgs) -> Result<ExitCode, CliError> {
     };
     let (learner, history) = Learner::new(inputs, &args.experience).map_err(|err| match err {
         LearnerError::NothingObserved => CliError::usage(err.to_string()),
-        other => input_error(format!("{}: {other}", args.experience.display())),
+        other => input_error(format!(
+            "{}: {other}",
+            super::experience::store_name(&args.experience)
+        )),
     })?;
     for (id, reason) in &history.skipped {
         let id = id.map_or_else(|| "?".to_owned(), |it| it.to_string());
@@ -340,7 +343,7 @@ fn adkra(args: &AdkraArgs) -> Result<ExitCode, CliError> {
     eprintln!(
         "info: {} stored executions from {} are the experience ADKRA starts with",
         history.replayed,
-        args.experience.display()
+        super::experience::store_name(&args.experience)
     );
     match ros::adkra_node::run(&node_config, learner, &mut files) {
         Ok(()) => Ok(ExitCode::SUCCESS),
@@ -354,6 +357,10 @@ fn adkra(args: &AdkraArgs) -> Result<ExitCode, CliError> {
 fn out_dir(args: &AdkraArgs, domain: &str, problem: &str) -> Result<OutDir, CliError> {
     let dir = match &args.out_dir {
         Some(dir) => dir.clone(),
+        // A store on a server has no folder: the current one.
+        None if adkra::store::ServerUrl::from_store_arg(&args.experience).is_some() => {
+            PathBuf::from(".")
+        }
         None => args
             .experience
             .parent()
