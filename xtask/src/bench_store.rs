@@ -114,23 +114,36 @@ pub fn run(args: Args) -> Result<(), TaskError> {
     );
     let _ = writeln!(text, "|---:|---:|---:|---:|");
     for &n_writers in &args.writers {
+        let mut cells = Vec::new();
         let mut rates = Vec::new();
         for backend in [Backend::Sqlite, Backend::Postgres] {
             let store = bench.fresh(backend, "writers")?;
-            let rate = writers_rate(&store, n_writers, args.executions)?;
-            eprintln!(
-                "{} writers on {}: {rate:.0} executions/s",
-                n_writers,
-                backend.name()
-            );
-            rates.push(rate);
+            // A writer that gives up (SQLite's busy timeout) is a result,
+            // not the end of the benchmark.
+            match writers_rate(&store, n_writers, args.executions) {
+                Ok(rate) => {
+                    eprintln!(
+                        "{n_writers} writers on {}: {rate:.0} executions/s",
+                        backend.name()
+                    );
+                    cells.push(format!("{rate:.0}"));
+                    rates.push(Some(rate));
+                }
+                Err(err) => {
+                    eprintln!("{n_writers} writers on {}: {err}", backend.name());
+                    cells.push(format!("failed: {err}"));
+                    rates.push(None);
+                }
+            }
         }
+        let ratio = match (rates[0], rates[1]) {
+            (Some(sqlite), Some(server)) => format!("{:.2}", server / sqlite),
+            _ => "-".to_owned(),
+        };
         let _ = writeln!(
             text,
-            "| {n_writers} | {:.0} | {:.0} | {:.2} |",
-            rates[0],
-            rates[1],
-            rates[1] / rates[0]
+            "| {n_writers} | {} | {} | {ratio} |",
+            cells[0], cells[1]
         );
     }
 
