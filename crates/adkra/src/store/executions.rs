@@ -334,7 +334,11 @@ pub(super) fn insert_execution_in(transaction: &Db, execution: Execution) -> Res
     let id = match execution.id {
         Some(id) => id.0,
         None => transaction.query_row(
-            "SELECT COALESCE(MAX(id), 0) + 1 FROM (SELECT id FROM executions UNION ALL SELECT execution FROM deleted_executions) AS taken",
+            // The largest of the two maxima: each an index lookup on
+            // executions, where a MAX over the union scanned every id
+            // (importing 100,000 executions had not ended after 3 minutes).
+            "SELECT COALESCE(MAX(taken), 0) + 1 FROM \
+             (SELECT MAX(id) AS taken FROM executions UNION ALL SELECT MAX(execution) FROM deleted_executions) AS maxima",
             params![],
             |row| row.get::<i64>(0),
         )?,
