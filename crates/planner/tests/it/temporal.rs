@@ -181,3 +181,31 @@ fn the_temporal_benchmarks_plan_validly() {
     eprintln!("temporal: {counts:?}");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+#[test]
+fn a_static_fact_held_over_all_is_no_reason_for_concurrency() {
+    // `possible` is static (no action changes it): it reads the same at
+    // the start as over the whole interval, so `choose` is temporally
+    // simple, as in IPC-2006 pathways.
+    let domain = "(define (domain pathways) (:requirements :durative-actions :typing)
+      (:types simple)
+      (:predicates (possible ?x - simple) (chosen ?x - simple) (made ?x - simple))
+      (:durative-action choose :parameters (?x - simple)
+        :duration (= ?duration 1)
+        :condition (and (over all (possible ?x)) (at start (not (chosen ?x))))
+        :effect (at end (chosen ?x)))
+      (:durative-action make :parameters (?x - simple)
+        :duration (= ?duration 2)
+        :condition (and (at start (chosen ?x)) (at end (possible ?x)))
+        :effect (at end (made ?x))))";
+    let problem = "(define (problem p1) (:domain pathways)
+      (:objects a b - simple)
+      (:init (possible a))
+      (:goal (made a)))";
+    let plan = temporal_plan(domain, problem);
+    assert_eq!(plan.steps.len(), 2, "{}", plan.to_ipc());
+    // Without `possible b`, nothing makes `b`: a proof, not a refusal.
+    let (domain, problem) = parse(domain, &problem.replace("(made a)", "(made b)"));
+    let status = solve(&domain, &problem, &Config::default()).status;
+    assert_eq!(status, Status::Unsolvable);
+}

@@ -89,8 +89,9 @@ impl Scope<'_> {
         for effect in &effects[1] {
             self.effect_into(effect, &mut end_effects)?;
         }
+        let is_static = |name: &str| self.is_static_name(name);
         let concurrency_risk =
-            concurrency_risk(action, &conditions, &effects).map(|it| (it, action.span));
+            concurrency_risk(action, &conditions, &effects, &is_static).map(|it| (it, action.span));
         Ok(LAction {
             name: action.name.text.clone(),
             span: action.span,
@@ -107,6 +108,23 @@ impl Scope<'_> {
                 concurrency_risk,
             }),
         })
+    }
+
+    /// Whether every predicate and function spelled `name` is static (no
+    /// effect changes it); an unknown name is not.
+    fn is_static_name(&self, name: &str) -> bool {
+        let predicate = self
+            .symbols
+            .predicate(name)
+            .map(|id| self.symbols.predicates()[id.0 as usize].is_static);
+        let function = self
+            .symbols
+            .function(name)
+            .map(|id| self.symbols.functions()[id.0 as usize].is_static);
+        match (predicate, function) {
+            (None, None) => false,
+            (predicate, function) => predicate.unwrap_or(true) && function.unwrap_or(true),
+        }
     }
 
     /// The duration a plan gives the action and the conditions that make
@@ -234,11 +252,14 @@ fn split_effect<'e>(
 /// function name (conservative): an `at end` effect undoing an `at start`
 /// one (another action could use the interval), or an `at end` / `over
 /// all` condition the action's own start neither requires nor provides
-/// (another action could provide it meanwhile).
+/// (another action could provide it meanwhile). A static fact or fluent
+/// (no effect changes it) reads the same at the start as later, so it is
+/// never such a reason.
 fn concurrency_risk(
     action: &ast::DurativeAction,
     conditions: &[Vec<&ast::Gd>; 3],
     effects: &[Vec<&ast::Effect>; 2],
+    is_static: &dyn Fn(&str) -> bool,
 ) -> Option<String> {
     let mut start_writes = Vec::new();
     effects[0]
@@ -265,7 +286,7 @@ fn concurrency_risk(
         .for_each(|it| condition_names(it, &mut later));
     later
         .into_iter()
-        .find(|it| !provided.contains(it))
+        .find(|it| !provided.contains(it) && !is_static(it))
         .map(|name| {
             format!(
                 "`{}` needs `{name}` after its start without requiring it at its start",
