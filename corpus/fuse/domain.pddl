@@ -1,7 +1,6 @@
 ; The classic task that needs concurrency: a fuse can only be mended while
 ; a match burns, and the match goes out at the end of its own action. No
-; sequential plan exists, so a planner that compresses durative actions
-; must not call it unsolvable.
+; sequential plan exists: the mending must run inside the burning.
 (define (domain fuse)
   (:requirements :typing :durative-actions)
   (:types match fuse)

@@ -1,4 +1,3 @@
-; needs-concurrency
 (define (problem p01)
   (:domain fuse)
   (:objects m1 - match f1 - fuse)

@@ -330,6 +330,30 @@ pub struct Operator {
     /// end: no net effect, but the schedule must not let another action
     /// use them while it runs.
     pub(crate) transient: Vec<FactId>,
+    /// For a snap action (the start or the end of a durative action
+    /// grounded for the temporal search): which, and what it runs.
+    pub(crate) snap: Option<Box<Snap>>,
+    /// For the operator of timed initial literals: their time (it is not
+    /// an action of the plan).
+    pub(crate) at: Option<f64>,
+}
+
+/// A snap action: a durative action's start (which adds its `running`
+/// fact) or end (which requires and deletes it). See [`crate::search::temporal`].
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Snap {
+    /// A start, or else an end.
+    pub start: bool,
+    /// The fact that holds while the action runs.
+    pub running: FactId,
+    /// A start's bounds on the duration, read in the state it starts in
+    /// (`None`: unbounded; the network always keeps an end after its
+    /// start).
+    pub lower: Option<Expr>,
+    pub upper: Option<Expr>,
+    /// A start's `over all` condition, a disjunction of conjunctions: it
+    /// must hold in every state while the action runs.
+    pub invariant: Vec<Conjunction>,
 }
 
 /// How operator costs were obtained.
@@ -381,6 +405,9 @@ pub struct Task {
     /// Why the sequential compression may miss plans that need actions to
     /// overlap: a "no plan" is then no proof.
     pub(crate) concurrency_risk: Option<(String, pddl_parse::Span)>,
+    /// Why no plan runs the actions one at a time (a fact holds only while
+    /// another action runs): the compression is then not searched.
+    pub(crate) required_concurrency: Option<(String, pddl_parse::Span)>,
     /// The metric is `total-time`: the cost of a temporal plan is its
     /// makespan.
     pub(crate) makespan_metric: bool,

@@ -2,14 +2,14 @@
 //! fluents nothing reachable changes, metric -> operator costs, removal of
 //! facts and fluents nothing reads, dense renumbering.
 
-use super::instantiate::{binary, RawConj, RawTask, AUX, MONITOR};
+use super::instantiate::{binary, RawConj, RawTask, AUX, MONITOR, RUNNING, TIL};
 use super::lifted::LiftedTask;
 use super::reach::Reached;
 use super::GroundError;
 use crate::axioms::{Axiom, Axioms};
 use crate::task::{
     CondEffect, Conjunction, CostModel, Effects, Expr, ExprTree, FactId, FluentId, LinExpr,
-    NumCond, NumCondId, NumEffect, Operator, Task,
+    NumCond, NumCondId, NumEffect, Operator, Snap, Task,
 };
 use pddl_parse::ast::{ArithOp, AssignOp};
 use std::collections::HashMap;
@@ -90,6 +90,7 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
         pre: RawConj,
         cond: Vec<(Vec<RawConj>, Effects)>,
         effects: Effects,
+        snap: Option<super::instantiate::RawSnap>,
     }
     let fold_effects = |effects: &Effects| Effects {
         add: effects.add.clone(),
@@ -126,11 +127,29 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
                 (!disjuncts.is_empty()).then(|| (disjuncts, fold_effects(&cond.effects)))
             })
             .collect();
+        // A start whose invariant can never hold cannot run.
+        let snap = match &op.snap {
+            None => None,
+            Some(snap) => {
+                let invariant: Vec<RawConj> = snap.invariant.iter().filter_map(simplify).collect();
+                if snap.start && invariant.is_empty() {
+                    continue;
+                }
+                Some(super::instantiate::RawSnap {
+                    start: snap.start,
+                    running: snap.running,
+                    lower: snap.lower.as_ref().map(|it| fold(it, &constant)),
+                    upper: snap.upper.as_ref().map(|it| fold(it, &constant)),
+                    invariant,
+                })
+            }
+        };
         simple_ops.push(Simple {
             raw: op,
             pre,
             cond,
             effects,
+            snap,
         });
     }
     // Rules whose body can hold, simplified like preconditions.
@@ -204,6 +223,20 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
             }
         }
         mark_conj(&op.pre, &mut fact_read, &mut fluent_read);
+        // The temporal search reads invariants, bounds and running facts.
+        if let Some(snap) = &op.snap {
+            fact_read[snap.running as usize] = true;
+            for conj in &snap.invariant {
+                mark_conj(conj, &mut fact_read, &mut fluent_read);
+            }
+            let mut read = Vec::new();
+            for bound in snap.lower.iter().chain(&snap.upper) {
+                bound.fluents(&mut read);
+            }
+            for fluent in read {
+                fluent_read[fluent.0 as usize] = true;
+            }
+        }
         // The schedule reads what durative actions hold.
         for &fact in &op.raw.transient {
             fact_read[fact as usize] = true;
@@ -270,6 +303,8 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
             fact_map[idx] = fact_names.len() as u32;
             fact_names.push(match key[0] {
                 AUX => format!("(disjunction-{})", key[1]),
+                RUNNING => format!("(running-{})", key[1]),
+                TIL => format!("(timed-literals-{})", key[1]),
                 MONITOR => format!("(monitor-{})", key[1]),
                 pred => symbol_name(&lifted.preds[pred as usize].name, key, lifted),
             });
@@ -388,6 +423,16 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
                 .filter(|it| fact_map[**it as usize] != NONE)
                 .map(|it| FactId(fact_map[*it as usize]))
                 .collect(),
+            snap: op.snap.as_ref().map(|snap| {
+                Box::new(Snap {
+                    start: snap.start,
+                    running: FactId(fact_map[snap.running as usize]),
+                    lower: snap.lower.as_ref().map(&remap_expr),
+                    upper: snap.upper.as_ref().map(&remap_expr),
+                    invariant: snap.invariant.iter().map(&mut convert_conj).collect(),
+                })
+            }),
+            at: op.raw.at,
         });
     }
     let mut axioms = Vec::new();
@@ -444,7 +489,12 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
         .map(|it| FactId(fact_map[*it as usize]))
         .collect();
     let mut task = Task {
-        action_names: lifted.actions.iter().map(|it| it.name.clone()).collect(),
+        action_names: lifted
+            .actions
+            .iter()
+            .map(|it| it.name.clone())
+            .chain((!lifted.tils.is_empty()).then(|| "timed initial literals".to_string()))
+            .collect(),
         object_names: lifted.objects.clone(),
         fact_names,
         fluent_names,
@@ -462,6 +512,7 @@ pub fn finish(lifted: &LiftedTask, raw: RawTask, reached: &Reached) -> Result<Ta
             .actions
             .iter()
             .find_map(|it| it.temporal.as_ref()?.concurrency_risk.clone()),
+        required_concurrency: lifted.required_concurrency.clone(),
         cost_model,
         metric_offset,
     };

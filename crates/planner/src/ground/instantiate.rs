@@ -27,6 +27,24 @@ pub(crate) const AUX: u32 = u32::MAX;
 /// `facts[id][0]` of a constraint's monitor fact (`[MONITOR, n]`).
 pub(crate) const MONITOR: u32 = u32::MAX - 1;
 
+/// `facts[id][0]` of a snap action's running fact (`[RUNNING, n]`, one
+/// per ground durative action).
+pub(crate) const RUNNING: u32 = u32::MAX - 2;
+
+/// `facts[id][0]` of the fact saying that the `n`-th time of timed
+/// literals has passed (`[TIL, n]`).
+pub(crate) const TIL: u32 = u32::MAX - 3;
+
+/// A snap action over raw ids (see `task::Snap`).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct RawSnap {
+    pub start: bool,
+    pub running: u32,
+    pub lower: Option<Expr>,
+    pub upper: Option<Expr>,
+    pub invariant: Vec<RawConj>,
+}
+
 /// A conjunction over raw ids.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(crate) struct RawConj {
@@ -56,6 +74,10 @@ pub(crate) struct RawOp {
     /// (a resource it holds): no net effect, but no other action may
     /// use them meanwhile.
     pub(crate) transient: Vec<u32>,
+    /// A snap action's part (`None` for every other operator).
+    pub(crate) snap: Option<Box<RawSnap>>,
+    /// The time of the timed initial literals this operator applies.
+    pub(crate) at: Option<f64>,
 }
 
 /// Everything instantiated.
@@ -125,6 +147,8 @@ struct Grounder<'a> {
     aux_rules: Vec<RawOp>,
     /// Monitor facts made so far.
     n_monitors: u32,
+    /// Running facts of snap actions made so far.
+    n_running: u32,
 }
 
 /// Bindings tried between two polls of the limits: often enough to stop
@@ -168,6 +192,7 @@ pub(crate) fn instantiate(lifted: &LiftedTask, limits: &Limits) -> Result<RawTas
         aux_index: FxHashMap::default(),
         aux_rules: Vec::new(),
         n_monitors: 0,
+        n_running: 0,
     };
     // Intern initial atoms of changing predicates first so their ids exist.
     let mut init_facts = Vec::new();
@@ -185,6 +210,9 @@ pub(crate) fn instantiate(lifted: &LiftedTask, limits: &Limits) -> Result<RawTas
     let mut ops = Vec::new();
     for (action_idx, action) in lifted.actions.iter().enumerate() {
         grounder.action(action_idx as u32, action, &mut ops)?;
+    }
+    if lifted.snap {
+        grounder.timed_literals(&mut ops);
     }
     let mut axioms = Vec::new();
     for (rule_idx, rule) in lifted.axioms.iter().enumerate() {
@@ -451,6 +479,9 @@ impl Grounder<'_> {
         let mut duration = None;
         let mut transient = Vec::new();
         match &action.temporal {
+            Some(temporal) if self.lifted.snap => {
+                return self.emit_snap(action_idx, action, temporal, pre, ops);
+            }
             None => self.effects(
                 &action.effects,
                 &GCond::True,
@@ -473,16 +504,7 @@ impl Grounder<'_> {
         if writes_conflict(&effects) {
             return Ok(());
         }
-        let mut cond = Vec::new();
-        for (condition, cond_effects) in conditional {
-            let condition = self.normal_form(&condition);
-            if !condition.is_empty() {
-                cond.push(RawCondEffect {
-                    condition,
-                    effects: cond_effects,
-                });
-            }
-        }
+        let cond = self.raw_cond_effects(conditional);
         for conj in self.normal_form(&pre) {
             ops.push(RawOp {
                 action: action_idx,
@@ -492,8 +514,161 @@ impl Grounder<'_> {
                 cond: cond.clone(),
                 duration: duration.clone(),
                 transient: transient.clone(),
+                snap: None,
+                at: None,
             });
             self.n_emitted += 1;
+        }
+        self.ops_growth = next_growth(ops.len(), ops.capacity(), size_of::<RawOp>());
+        Ok(())
+    }
+
+    /// One operator per distinct time of the timed literals, applied in
+    /// time order (each requires the one before): the temporal search
+    /// places it at its time. Its action index is one past the domain's
+    /// actions.
+    fn timed_literals(&mut self, ops: &mut Vec<RawOp>) {
+        let mut tils: Vec<&super::lifted::LTil> = self.lifted.tils.iter().collect();
+        tils.sort_by(|a, b| a.time.total_cmp(&b.time));
+        let mut previous: Option<u32> = None;
+        let mut n_times = 0;
+        let mut idx = 0;
+        while idx < tils.len() {
+            let time = tils[idx].time;
+            let mut effects = Effects::default();
+            while idx < tils.len() && tils[idx].time == time {
+                match &tils[idx].kind {
+                    super::lifted::LTilKind::Add(key) => {
+                        effects.add.push(FactId(self.intern_fact(key)))
+                    }
+                    super::lifted::LTilKind::Delete(key) => {
+                        effects.del.push(FactId(self.intern_fact(key)))
+                    }
+                    super::lifted::LTilKind::Assign(key, value) => effects.num.push(NumEffect {
+                        target: FluentId(self.intern_fluent(key)),
+                        op: AssignOp::Assign,
+                        rhs: Expr::Linear(LinExpr::constant(*value)),
+                    }),
+                }
+                idx += 1;
+            }
+            // As in any happening, an add of a fact the same set deletes wins.
+            effects.del.retain(|it| !effects.add.contains(it));
+            let done = self.intern_fact(&[TIL, n_times]);
+            n_times += 1;
+            effects.add.push(FactId(done));
+            let pre = RawConj {
+                pos: previous.into_iter().collect(),
+                neg: vec![done],
+                num: Vec::new(),
+            };
+            ops.push(RawOp {
+                action: self.lifted.actions.len() as u32,
+                args: Vec::new(),
+                pre,
+                effects,
+                cond: Vec::new(),
+                duration: None,
+                transient: Vec::new(),
+                snap: None,
+                at: Some(time),
+            });
+            previous = Some(done);
+        }
+    }
+
+    fn raw_cond_effects(&mut self, conditional: Vec<(GCond, Effects)>) -> Vec<RawCondEffect> {
+        let mut res = Vec::new();
+        for (condition, cond_effects) in conditional {
+            let condition = self.normal_form(&condition);
+            if !condition.is_empty() {
+                res.push(RawCondEffect {
+                    condition,
+                    effects: cond_effects,
+                });
+            }
+        }
+        res
+    }
+
+    /// A ground durative action as two snap operators: its start (the `at
+    /// start` condition, not running already; the start effects, running)
+    /// and its end (the `at end` and `over all` conditions, which hold
+    /// just before the end, and running; the end effects, no longer
+    /// running). The `over all` condition rides on the start as the
+    /// invariant the search keeps while the action runs, and the duration
+    /// bounds as the network's.
+    fn emit_snap(
+        &mut self,
+        action_idx: u32,
+        action: &LAction,
+        temporal: &super::lifted::LTemporal,
+        at_start: GCond,
+        ops: &mut Vec<RawOp>,
+    ) -> Result<(), Halt> {
+        let over_all = self.cond(&temporal.over_all);
+        let at_end = self.cond(&temporal.at_end);
+        if over_all == GCond::False || at_end == GCond::False {
+            return Ok(());
+        }
+        let (mut start, start_conditional) = self.ground_effects(&temporal.start_effects);
+        let (mut end, end_conditional) = self.ground_effects(&temporal.end_effects);
+        if writes_conflict(&start) || writes_conflict(&end) {
+            return Ok(());
+        }
+        let args: Vec<u32> = self.binding[..action.params.len()].to_vec();
+        let running = self.intern_fact(&[RUNNING, self.n_running]);
+        self.n_running += 1;
+        start.add.push(FactId(running));
+        end.del.push(FactId(running));
+        // An effect or condition that reads `?duration` reads the chosen
+        // duration: the network must then give the action exactly that.
+        let (lower, upper) = if temporal.reads_duration {
+            let chosen = self.expr(&temporal.duration);
+            (Some(chosen.clone()), Some(chosen))
+        } else {
+            (
+                temporal.lower.as_ref().map(|it| self.expr(it)),
+                temporal.upper.as_ref().map(|it| self.expr(it)),
+            )
+        };
+        let invariant = self.normal_form(&over_all);
+        let start_snap = Box::new(RawSnap {
+            start: true,
+            running,
+            lower,
+            upper,
+            invariant,
+        });
+        let end_snap = Box::new(RawSnap {
+            start: false,
+            running,
+            lower: None,
+            upper: None,
+            invariant: Vec::new(),
+        });
+        let start_pre = and(vec![at_start, GCond::Lit(running, false)]);
+        let end_pre = and(vec![at_end, over_all, GCond::Lit(running, true)]);
+        let parts = [
+            (start_pre, start, start_conditional, start_snap),
+            (end_pre, end, end_conditional, end_snap),
+        ];
+        for (pre, effects, conditional, snap) in parts {
+            let cond = self.raw_cond_effects(conditional);
+            for conj in self.normal_form(&pre) {
+                ops.push(RawOp {
+                    action: action_idx,
+                    args: args.clone(),
+                    pre: conj,
+                    effects: effects.clone(),
+                    cond: cond.clone(),
+                    duration: None,
+                    transient: Vec::new(),
+                    snap: Some(snap.clone()),
+                    at: None,
+                });
+                self.n_emitted += 1;
+            }
         }
         self.ops_growth = next_growth(ops.len(), ops.capacity(), size_of::<RawOp>());
         Ok(())
@@ -639,6 +814,8 @@ impl Grounder<'_> {
                     cond: Vec::new(),
                     duration: None,
                     transient: Vec::new(),
+                    snap: None,
+                    at: None,
                 });
             }
         }

@@ -83,6 +83,23 @@ pub(crate) struct LAction {
     pub temporal: Option<LTemporal>,
 }
 
+/// One timed initial literal or fluent: at `time`, an atom (`[pred,
+/// objects...]`) becomes true or false, or a fluent (`[func,
+/// objects...]`) takes a value.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct LTil {
+    pub time: f64,
+    pub span: Span,
+    pub kind: LTilKind,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum LTilKind {
+    Add(Vec<u32>),
+    Delete(Vec<u32>),
+    Assign(Vec<u32>, f64),
+}
+
 /// A predicate or function symbol.
 pub(crate) struct Symbol {
     pub name: String,
@@ -107,6 +124,15 @@ pub(crate) struct LiftedTask {
     pub temporal: bool,
     /// The metric is (or reads) `total-time`.
     pub(crate) makespan_metric: bool,
+    /// Why the domain needs overlapping actions by its structure (see
+    /// `durative::required_concurrency`).
+    pub(crate) required_concurrency: Option<(String, Span)>,
+    /// Timed initial literals and fluents (`(at T (p))`, `(at T (not
+    /// (p)))`, `(at T (= (f) v))`), in the order written.
+    pub(crate) tils: Vec<LTil>,
+    /// Ground durative actions as snap actions (a start and an end
+    /// operator each) rather than compressed into one operator.
+    pub(crate) snap: bool,
     pub goal: LCond,
     pub(crate) goal_n_vars: usize,
     /// The domain's and the problem's constraints, all of which hold.
@@ -130,6 +156,8 @@ struct Scope<'a> {
     n_vars: usize,
     /// What `?duration` stands for inside a durative action.
     duration: Option<LExpr>,
+    /// Whether `?duration` was read since the action began.
+    duration_read: std::cell::Cell<bool>,
 }
 
 fn unsupported(construct: &str, span: Span) -> GroundError {
@@ -172,7 +200,27 @@ impl LiftedTask {
             is_static: symbol.is_static,
         };
         funcs.extend(symbols.functions().iter().map(lifted_symbol));
-        let preds: Vec<Symbol> = symbols.predicates().iter().map(lifted_symbol).collect();
+        let mut preds: Vec<Symbol> = symbols.predicates().iter().map(lifted_symbol).collect();
+        // What a timed literal changes is not static, whatever the
+        // domain's effects say.
+        for element in &problem.init {
+            let ast::InitKind::At(_, inner) = &element.kind else {
+                continue;
+            };
+            match &inner.kind {
+                ast::InitKind::Atom(atom) | ast::InitKind::Not(atom) => {
+                    if let Some(id) = symbols.predicate(&atom.predicate.text) {
+                        preds[id.0 as usize].is_static = false;
+                    }
+                }
+                ast::InitKind::Assign(fluent, _) => {
+                    if let Some(id) = symbols.function(&fluent.function.text) {
+                        funcs[id.0 as usize + usize::from(uses_total_time)].is_static = false;
+                    }
+                }
+                _ => {}
+            }
+        }
         let mut scope = Scope {
             typing: &typing,
             symbols: &symbols,
@@ -182,9 +230,11 @@ impl LiftedTask {
             vars: Vec::new(),
             n_vars: 0,
             duration: None,
+            duration_read: std::cell::Cell::new(false),
         };
         let mut init_atoms = FxHashSet::default();
         let mut init_values = FxHashMap::default();
+        let mut tils = Vec::new();
         for element in &problem.init {
             match &element.kind {
                 // Atoms and values of undeclared symbols cannot influence
@@ -228,8 +278,10 @@ impl LiftedTask {
                 ast::InitKind::AssignObject(..) => {
                     return Err(unsupported("object fluents", element.span))
                 }
-                ast::InitKind::At(..) => {
-                    return Err(unsupported("timed initial literals", element.span))
+                ast::InitKind::At(time, inner) => {
+                    if let Some(til) = scope.til(time, inner)? {
+                        tils.push(til);
+                    }
                 }
             }
         }
@@ -302,6 +354,9 @@ impl LiftedTask {
             init_values,
             temporal: actions.iter().any(|it| it.temporal.is_some()),
             makespan_metric: uses_total_time,
+            required_concurrency: durative::required_concurrency(domain),
+            tils,
+            snap: false,
             actions,
             axioms,
             goal,
@@ -311,6 +366,70 @@ impl LiftedTask {
             goal_span: goal_gd.span,
             metric,
         })
+    }
+}
+
+impl Scope<'_> {
+    /// A timed initial literal or fluent (`None` for one of an undeclared
+    /// symbol, which cannot influence anything, as in `:init`).
+    fn til(
+        &mut self,
+        time: &ast::Number,
+        inner: &ast::InitElement,
+    ) -> Result<Option<LTil>, GroundError> {
+        if !time.value.is_finite() || time.value < 0.0 {
+            return Err(unsupported(
+                "a timed initial literal at a negative time",
+                time.span,
+            ));
+        }
+        let key = |pred: u32, args: &[LTerm]| {
+            let mut key = vec![pred];
+            key.extend(args.iter().map(|it| match it {
+                LTerm::Obj(obj) => *obj,
+                LTerm::Var(_) => u32::MAX,
+            }));
+            key
+        };
+        let kind = match &inner.kind {
+            ast::InitKind::Atom(atom) | ast::InitKind::Not(atom) => {
+                match self.symbols.predicate(&atom.predicate.text) {
+                    None => return Ok(None),
+                    Some(id) if self.symbols.is_derived(id) => {
+                        return Err(unsupported(
+                            "a timed initial literal of a derived predicate",
+                            inner.span,
+                        ))
+                    }
+                    Some(_) => {}
+                }
+                let (pred, args) = self.atom(atom)?;
+                if matches!(inner.kind, ast::InitKind::Atom(_)) {
+                    LTilKind::Add(key(pred, &args))
+                } else {
+                    LTilKind::Delete(key(pred, &args))
+                }
+            }
+            ast::InitKind::Assign(fluent, expr) => {
+                if self.symbols.function(&fluent.function.text).is_none() {
+                    return Ok(None);
+                }
+                let (func, args) = self.fluent(fluent)?;
+                let lifted = self.expr(expr)?;
+                let value = constant_value(&lifted)
+                    .filter(|it| it.is_finite())
+                    .ok_or_else(|| {
+                        unsupported("a timed fluent whose value is not a number", expr.span)
+                    })?;
+                LTilKind::Assign(key(func, &args), value)
+            }
+            _ => return Err(unsupported("this timed initial literal", inner.span)),
+        };
+        Ok(Some(LTil {
+            time: time.value,
+            span: inner.span,
+            kind,
+        }))
     }
 }
 
@@ -521,7 +640,10 @@ impl Scope<'_> {
             ),
             ast::NumExprKind::Neg(inner) => LExpr::Neg(Box::new(self.expr(inner)?)),
             ast::NumExprKind::Duration(span) => match &self.duration {
-                Some(value) => value.clone(),
+                Some(value) => {
+                    self.duration_read.set(true);
+                    value.clone()
+                }
                 None => return Err(unsupported("?duration outside a durative action", *span)),
             },
             ast::NumExprKind::TimeSharp(span) => {

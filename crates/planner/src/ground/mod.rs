@@ -136,7 +136,7 @@ pub struct Instances {
 /// reasons a reference grounder need not model).
 pub fn instances(domain: &ast::Domain, problem: &ast::Problem) -> Result<Instances, GroundError> {
     let (lifted, raw, reached) =
-        instantiate_and_reach(domain, problem, &Limits::none()).map_err(unlimited)?;
+        instantiate_and_reach(domain, problem, &Limits::none(), false).map_err(unlimited)?;
     let name = |op: &instantiate::RawOp| {
         (
             lifted.actions[op.action as usize].name.to_ascii_lowercase(),
@@ -183,8 +183,18 @@ fn instantiate_and_reach(
     domain: &ast::Domain,
     problem: &ast::Problem,
     limits: &Limits,
+    snap: bool,
 ) -> Result<(lifted::LiftedTask, instantiate::RawTask, reach::Reached), Halt> {
-    let lifted = lifted::LiftedTask::build(domain, problem)?;
+    let mut lifted = lifted::LiftedTask::build(domain, problem)?;
+    // Timed literals need the temporal search, which places them at their
+    // times; a compressed plan is scheduled without them.
+    if let Some(til) = lifted.tils.first().filter(|_| !snap) {
+        return Err(Halt::Error(GroundError::Unsupported {
+            construct: "timed initial literals in a sequential plan".into(),
+            span: til.span,
+        }));
+    }
+    lifted.snap = snap && (lifted.temporal || !lifted.tils.is_empty());
     let raw = instantiate::instantiate(&lifted, limits)?;
     let reached = reach::reachable(&raw, limits)?;
     Ok((lifted, raw, reached))
@@ -197,7 +207,19 @@ pub(crate) fn ground_within(
     problem: &ast::Problem,
     limits: &Limits,
 ) -> Result<(Task, GroundStats), Halt> {
-    let (lifted, raw, reached) = instantiate_and_reach(domain, problem, limits)?;
+    ground_as(domain, problem, limits, false)
+}
+
+/// [`ground_within`], durative actions as snap actions (a start and an
+/// end operator each, for the temporal search) when `snap` is set, else
+/// compressed into one operator each.
+pub(crate) fn ground_as(
+    domain: &ast::Domain,
+    problem: &ast::Problem,
+    limits: &Limits,
+    snap: bool,
+) -> Result<(Task, GroundStats), Halt> {
+    let (lifted, raw, reached) = instantiate_and_reach(domain, problem, limits, snap)?;
     let n_instantiated = raw.ops.len();
     let mut task = finish::finish(&lifted, raw, &reached)?;
     relevance::prune_irrelevant(&mut task);

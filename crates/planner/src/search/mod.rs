@@ -36,8 +36,9 @@ mod novelty;
 mod open_list;
 mod portfolio;
 mod successors;
+pub(crate) mod temporal;
 
-use crate::ground::{ground_within, GroundError, Halt};
+use crate::ground::{ground_as, ground_within, GroundError, Halt};
 use crate::heuristic::HeuristicKind;
 use crate::plan::{Plan, PlanStep};
 use crate::task::{CostModel, OpId, Task};
@@ -379,6 +380,15 @@ pub fn solve(domain: &ast::Domain, problem: &ast::Problem, config: &Config) -> O
     let start = Instant::now();
     let mut statistics = Statistics::default();
     let limits = Limits::new(start, config);
+    // Timed literals happen at their times: only the temporal search
+    // places them.
+    if problem
+        .init
+        .iter()
+        .any(|it| matches!(it.kind, ast::InitKind::At(..)))
+    {
+        return solve_snap(domain, problem, config, &limits, statistics);
+    }
     let (task, ground_stats) = match ground_within(domain, problem, &limits) {
         Ok(it) => it,
         Err(halt) => {
@@ -394,14 +404,114 @@ pub fn solve(domain: &ast::Domain, problem: &ast::Problem, config: &Config) -> O
     };
     statistics.grounding_time = start.elapsed();
     statistics.n_instantiated = ground_stats.n_instantiated;
-    let mut outcome = solve_task(&task, config, &limits);
+    let (mut outcome, needs_concurrency) = solve_compressed(&task, config, &limits);
     outcome.statistics.grounding_time = statistics.grounding_time;
     outcome.statistics.n_instantiated = statistics.n_instantiated;
+    if needs_concurrency {
+        // No plan runs the actions one at a time: the snap actions' search
+        // looks for one in which they overlap.
+        drop(task);
+        return solve_snap(domain, problem, config, &limits, outcome.statistics);
+    }
     outcome
+}
+
+/// Grounds `problem` into snap actions and plans with the temporal search
+/// (`temporal`), after `earlier` (the compression's run) found no plan.
+fn solve_snap(
+    domain: &ast::Domain,
+    problem: &ast::Problem,
+    config: &Config,
+    limits: &Limits,
+    earlier: Statistics,
+) -> Outcome {
+    let mut statistics = earlier;
+    let ground_start = Instant::now();
+    let grounded = ground_as(domain, problem, limits, true);
+    statistics.grounding_time += ground_start.elapsed();
+    let task = match grounded {
+        Ok((task, _)) => task,
+        Err(halt) => {
+            return Outcome {
+                status: match halt {
+                    Halt::Error(error) => Status::Error(error),
+                    Halt::Limit(status) => status,
+                },
+                statistics,
+            }
+        }
+    };
+    statistics.n_ops = task.ops.len();
+    statistics.n_facts = task.n_facts();
+    statistics.n_fluents = task.n_fluents();
+    let search_start = Instant::now();
+    let result = temporal::search(&task, config.epsilon, limits, &mut statistics);
+    statistics.search_time += search_start.elapsed();
+    let status = match result {
+        temporal::TemporalResult::Plan(happenings) => {
+            let plan = temporal::to_plan(&task, &happenings);
+            let ops: Vec<OpId> = happenings.iter().map(|it| it.op).collect();
+            let cost = if task.makespan_metric {
+                let times: Vec<(f64, f64)> = plan
+                    .steps
+                    .iter()
+                    .map(|it| (it.time.unwrap_or(0.0), it.duration.unwrap_or(0.0)))
+                    .collect();
+                crate::schedule::makespan(&times)
+            } else if task.cost_model == CostModel::Unit {
+                plan.steps.len() as f64
+            } else {
+                plan_cost(&task, &ops)
+            };
+            Status::Solved {
+                plan,
+                cost: NotNan::new(cost).unwrap_or_default(),
+            }
+        }
+        temporal::TemporalResult::NoPlan { proof: true } => Status::Unsolvable,
+        temporal::TemporalResult::NoPlan { proof: false } => {
+            let (reason, span) = task
+                .required_concurrency
+                .clone()
+                .or_else(|| task.concurrency_risk.clone())
+                .unwrap_or_else(|| ("timed literals".into(), pddl_parse::Span::default()));
+            Status::Error(GroundError::Unsupported {
+                construct: format!(
+                    "a task that may need concurrent actions ({reason}): no plan runs them one at a time, \
+                     and the temporal search found none either, which is no proof that none exists"
+                ),
+                span,
+            })
+        }
+        temporal::TemporalResult::Stopped(status) => status,
+    };
+    Outcome { status, statistics }
 }
 
 /// Solves an already ground task.
 pub fn solve_task(task: &Task, config: &Config, limits: &Limits) -> Outcome {
+    solve_compressed(task, config, limits).0
+}
+
+/// [`solve_task`], and whether the task may need concurrent actions that
+/// its compression cannot express (the outcome is then a refusal).
+fn solve_compressed(task: &Task, config: &Config, limits: &Limits) -> (Outcome, bool) {
+    if let Some((reason, span)) = &task.required_concurrency {
+        let status = Status::Error(crate::GroundError::Unsupported {
+            construct: format!(
+                "a task that needs concurrent actions ({reason}): no plan runs them one at a time"
+            ),
+            span: *span,
+        });
+        let statistics = Statistics {
+            grounded: true,
+            n_ops: task.ops.len(),
+            n_facts: task.n_facts(),
+            n_fluents: task.n_fluents(),
+            ..Statistics::default()
+        };
+        return (Outcome { status, statistics }, true);
+    }
     let search_start = Instant::now();
     let mut statistics = Statistics {
         grounded: true,
@@ -414,6 +524,8 @@ pub fn solve_task(task: &Task, config: &Config, limits: &Limits) -> Outcome {
         .engine
         .search(task, config.heuristic_costs, limits, &mut statistics);
     statistics.search_time = search_start.elapsed();
+    let needs_concurrency =
+        matches!(result, SearchResult::Unsolvable) && task.concurrency_risk.is_some();
     let status = match result {
         SearchResult::Plan(ops) => solved(task, &ops, config.epsilon),
         // The compression only proves that no plan without overlapping
@@ -429,7 +541,7 @@ pub fn solve_task(task: &Task, config: &Config, limits: &Limits) -> Outcome {
         },
         SearchResult::Stopped(status) => status,
     };
-    Outcome { status, statistics }
+    (Outcome { status, statistics }, needs_concurrency)
 }
 
 /// The plan of `ops`, scheduled into a temporal plan when the task has

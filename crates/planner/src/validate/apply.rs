@@ -146,6 +146,19 @@ pub enum StepFailure {
         /// by the other ``.
         reason: String,
     },
+    /// A happening of this step is in one happening set with timed
+    /// initial literals (less than epsilon / 2 from their time) and
+    /// interferes with them (VAL's mutex rule).
+    TimedLiteralInterference {
+        /// This step's happening.
+        kind: HappeningKind,
+        /// Its time.
+        time: f64,
+        /// The literals' time.
+        literal_time: f64,
+        /// What both touch.
+        reason: String,
+    },
     /// A failure at one happening of a step in a temporal plan (a false
     /// precondition of an instantaneous step, an effect that cannot be
     /// applied).
@@ -269,6 +282,24 @@ impl fmt::Display for StepFailure {
                     other_step_idx + 1,
                     other_step.to_pddl(),
                     print::value(*time)
+                )
+            }
+            StepFailure::TimedLiteralInterference {
+                kind,
+                time,
+                literal_time,
+                reason,
+            } => {
+                let subject = match kind {
+                    HappeningKind::Start => "its start",
+                    HappeningKind::End => "its end",
+                    HappeningKind::Instant => "it",
+                };
+                write!(
+                    f,
+                    "{subject} at time {} and the timed initial literals at {} interfere: {reason}",
+                    print::value(*time),
+                    print::value(*literal_time)
                 )
             }
             StepFailure::At {

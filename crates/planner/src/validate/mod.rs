@@ -110,6 +110,16 @@ pub enum ModelError {
 impl<'a> World<'a> {
     /// The state described by the problem's `:init`.
     pub fn initial_state(&self) -> Result<State, ModelError> {
+        self.initial_state_but(false)
+    }
+
+    /// [`World::initial_state`]; `timed_literals_apart`: without the timed
+    /// initial literals, which the temporal validator applies at their
+    /// times, rather than refusing them.
+    pub(crate) fn initial_state_but(
+        &self,
+        timed_literals_apart: bool,
+    ) -> Result<State, ModelError> {
         let mut res = State::default();
         let no_bindings = Bindings::default();
         for element in &self.problem.init {
@@ -139,6 +149,9 @@ impl<'a> World<'a> {
                         fluent.function.text
                     )))
                 }
+                // The temporal validator applies them at their times
+                // (`timed_literals`); a sequential plan has no times.
+                InitKind::At(..) if timed_literals_apart => {}
                 InitKind::At(..) => {
                     return Err(ModelError::UnsupportedInit(
                         "timed initial literal".to_string(),

@@ -159,10 +159,15 @@ impl<'a> World<'a> {
 
     /// Validates a temporal plan by its happenings (see the module doc).
     pub(super) fn validate_temporal(&self, plan: &Plan) -> ValidationReport {
-        let mut state = match self.initial_state() {
+        let mut state = match self.initial_state_but(true) {
             Ok(state) => state,
             Err(error) => return ValidationReport::new(Outcome::BadTask(error), 0),
         };
+        let tils = match self.timed_literals() {
+            Ok(tils) => tils,
+            Err(error) => return ValidationReport::new(Outcome::BadTask(error), 0),
+        };
+        let mut pending_tils = tils.into_iter().peekable();
         if super::constraints::any(self) {
             let error =
                 ModelError::Temporal("state-trajectory constraints (`:constraints`)".into());
@@ -177,6 +182,25 @@ impl<'a> World<'a> {
         let mut lenient = super::apply::LenientStarts::default();
         let mut n_steps_done = 0;
         for set in happening_sets(&steps, self.epsilon) {
+            // Timed literals before the set happen first; those in the set
+            // (less than epsilon / 2 away) must not interfere with it.
+            while let Some((time, _)) = pending_tils.peek() {
+                if *time - set.time >= self.epsilon / 2.0 {
+                    break;
+                }
+                let (time, record) = pending_tils.next().expect("peeked");
+                let applied = self
+                    .coincide(&state, &set, &steps, &record, time, &derived)
+                    .and_then(|()| self.apply_literals(&state, record, &mut lenient, &set))
+                    .and_then(|next| {
+                        self.check_over_all(&next, &active, &steps, time)?;
+                        Ok(next)
+                    });
+                match applied {
+                    Ok(next) => state = next,
+                    Err(stop) => return stopped(plan, stop, n_steps_done),
+                }
+            }
             let next = self
                 .happen(plan, &state, &set, &steps, &derived, &mut lenient)
                 .and_then(|next| {
@@ -200,6 +224,18 @@ impl<'a> World<'a> {
                 .filter(|it| it.kind != HappeningKind::Start)
                 .count();
         }
+        // VAL applies every timed literal, those after the plan's last
+        // happening too, before it checks the goal.
+        let last = HappeningSet {
+            time: f64::INFINITY,
+            happenings: Vec::new(),
+        };
+        for (_, record) in pending_tils {
+            match self.apply_literals(&state, record, &mut lenient, &last) {
+                Ok(next) => state = next,
+                Err(stop) => return stopped(plan, stop, n_steps_done),
+            }
+        }
         let makespan = steps.iter().map(|it| it.end).fold(0.0, f64::max);
         let n_steps = plan.steps.len();
         let outcome = self
@@ -209,6 +245,109 @@ impl<'a> World<'a> {
         report.final_state = Some(state);
         report.lenient_starts = lenient.into_iter().collect();
         report
+    }
+
+    /// The timed initial literals and fluents of `:init`, one record per
+    /// time, in time order.
+    fn timed_literals(&self) -> Result<Vec<(f64, EffectRecord)>, ModelError> {
+        let no_bindings = Bindings::default();
+        let mut res: Vec<(f64, EffectRecord)> = Vec::new();
+        for element in &self.problem.init {
+            let ast::InitKind::At(time, inner) = &element.kind else {
+                continue;
+            };
+            let idx = match res.iter().position(|it| it.0 == time.value) {
+                Some(idx) => idx,
+                None => {
+                    res.push((time.value, EffectRecord::default()));
+                    res.len() - 1
+                }
+            };
+            let record = &mut res[idx].1;
+            match &inner.kind {
+                ast::InitKind::Atom(atom) | ast::InitKind::Not(atom) => {
+                    let ground = eval::ground_atom(atom, &no_bindings)
+                        .map_err(|_| ModelError::NotGround(atom.predicate.text.clone()))?;
+                    if matches!(inner.kind, ast::InitKind::Atom(_)) {
+                        record.adds.push(ground);
+                    } else {
+                        record.deletes.push(ground);
+                    }
+                }
+                ast::InitKind::Assign(fluent, expr) => {
+                    let ground = eval::ground_fluent(fluent, &no_bindings)
+                        .map_err(|_| ModelError::NotGround(fluent.function.text.clone()))?;
+                    let value = eval::eval_num_expr(&State::default(), expr, &no_bindings)
+                        .map_err(|source| ModelError::InitValue {
+                            fluent: ground.to_string(),
+                            source,
+                        })?;
+                    record.updates.push((ground, ast::AssignOp::Assign, value));
+                }
+                _ => {
+                    return Err(ModelError::UnsupportedInit(
+                        "this timed initial literal".to_string(),
+                    ))
+                }
+            }
+        }
+        res.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Ok(res)
+    }
+
+    /// Fails when a happening of `set` interferes with the timed literals
+    /// `record` at `time` (they are in one happening set).
+    fn coincide(
+        &self,
+        state: &State,
+        set: &HappeningSet,
+        steps: &[Scheduled<'_>],
+        record: &EffectRecord,
+        time: f64,
+        derived: &DerivedReads,
+    ) -> Result<(), Stop> {
+        if (set.time - time).abs() >= self.epsilon / 2.0 {
+            return Ok(());
+        }
+        let mut literals = Footprint::default();
+        literals.add_writes(record);
+        for happening in &set.happenings {
+            let step = &steps[happening.step_idx];
+            let Ok(effects) = self.effects(state, step, happening.kind) else {
+                continue;
+            };
+            let print = self.footprint(state, step, happening.kind, &effects);
+            if let Some(reason) = footprint::interference(&print, &literals, derived) {
+                return Err(Stop::step(
+                    happening.step_idx,
+                    StepFailure::TimedLiteralInterference {
+                        kind: happening.kind,
+                        time: happening.time,
+                        literal_time: time,
+                        reason,
+                    },
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The state after the timed literals `record` (the next set is `set`,
+    /// whose first happening a failure is reported at).
+    fn apply_literals(
+        &self,
+        state: &State,
+        record: EffectRecord,
+        lenient: &mut super::apply::LenientStarts,
+        set: &HappeningSet,
+    ) -> Result<State, Stop> {
+        let fail = |failure: StepFailure| match set.happenings.first() {
+            Some(first) => Stop::at(first, failure),
+            None => Stop::Unsupported(format!("timed initial literals that fail: {failure}")),
+        };
+        let mut next = self.enact(state, record, lenient).map_err(fail)?;
+        super::derived::close(self, &mut next).map_err(|error| fail(error.into()))?;
+        Ok(next)
     }
 
     /// Binds every step and takes its durative action apart.

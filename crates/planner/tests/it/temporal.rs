@@ -83,19 +83,163 @@ fn independent_work_overlaps_and_durations_come_from_the_state() {
     assert_eq!(step(&plan, "unload").duration, Some(1.0));
 }
 
+/// `(start, end)` of the step of `action` with first argument `arg`.
+fn interval(plan: &planner::Plan, action: &str, arg: &str) -> (f64, f64) {
+    let step = plan
+        .steps
+        .iter()
+        .find(|it| {
+            it.action.eq_ignore_ascii_case(action)
+                && it.args.first().map_or("", String::as_str) == arg
+        })
+        .unwrap_or_else(|| panic!("no {action} {arg} in {}", plan.to_ipc()));
+    let (start, duration) = (step.time.expect("timed"), step.duration.expect("duration"));
+    (start, start + duration)
+}
+
 #[test]
-fn a_task_that_needs_concurrency_is_refused_not_called_unsolvable() {
+fn a_fuse_is_mended_while_the_match_burns() {
     let dir = workspace_root().join("corpus/fuse");
     let domain = std::fs::read_to_string(dir.join("domain.pddl")).expect("corpus");
     let problem = std::fs::read_to_string(dir.join("p01.pddl")).expect("corpus");
-    let (domain, problem) = parse(&domain, &problem);
-    match solve(&domain, &problem, &Config::default()).status {
+    let plan = temporal_plan(&domain, &problem);
+    let (light, out) = interval(&plan, "light-match", "m1");
+    let (mend, mended) = interval(&plan, "mend-fuse", "f1");
+    assert!(light < mend && mended < out, "{}", plan.to_ipc());
+    assert_eq!(out - light, 8.0);
+}
+
+/// A door opens only while its knob is held; the knob is let go at the
+/// end of the turn (IPC-2011 turn-and-open, one room and one door).
+const DOOR: &str = "(define (domain door) (:requirements :typing :durative-actions)
+  (:types door)
+  (:predicates (closed ?d - door) (open ?d - door) (turned ?d - door) (free))
+  (:durative-action turn-knob :parameters (?d - door)
+    :duration (= ?duration 3)
+    :condition (and (at start (free)) (at start (closed ?d)))
+    :effect (and (at start (not (free))) (at start (turned ?d))
+                 (at end (not (turned ?d))) (at end (free))))
+  (:durative-action open-door :parameters (?d - door)
+    :duration (= ?duration 2)
+    :condition (and (over all (turned ?d)) (at start (closed ?d)))
+    :effect (and (at start (not (closed ?d))) (at end (open ?d)))))";
+
+#[test]
+fn a_door_opens_while_its_knob_is_held() {
+    let problem = "(define (problem p) (:domain door) (:objects d1 d2 - door)
+      (:init (free) (closed d1) (closed d2)) (:goal (and (open d1) (open d2))))";
+    let plan = temporal_plan(DOOR, problem);
+    for door in ["d1", "d2"] {
+        let (turn, release) = interval(&plan, "turn-knob", door);
+        let (open, opened) = interval(&plan, "open-door", door);
+        assert!(turn < open && opened < release, "{}", plan.to_ipc());
+    }
+}
+
+#[test]
+fn a_duration_between_bounds_is_stretched_to_cover_the_work() {
+    // The match burns between 1 and 10: the shortest (1) is too short for
+    // the mending (5), so the network stretches it.
+    let domain = std::fs::read_to_string(workspace_root().join("corpus/fuse/domain.pddl"))
+        .expect("corpus")
+        .replace(
+            "(= ?duration 8)",
+            "(and (>= ?duration 1) (<= ?duration 10))",
+        );
+    let problem =
+        std::fs::read_to_string(workspace_root().join("corpus/fuse/p01.pddl")).expect("corpus");
+    let plan = temporal_plan(&domain, &problem);
+    let (light, out) = interval(&plan, "light-match", "m1");
+    let (mend, mended) = interval(&plan, "mend-fuse", "f1");
+    assert!(light < mend && mended < out, "{}", plan.to_ipc());
+    assert!(
+        out - light > 5.0 && out - light <= 10.0,
+        "{}",
+        plan.to_ipc()
+    );
+    // At most 4 is too short for any mending: the search finds no plan,
+    // and says that this is no proof.
+    let short = domain.replace("(<= ?duration 10)", "(<= ?duration 4)");
+    let (short, problem) = parse(&short, &problem);
+    match solve(&short, &problem, &Config::default()).status {
         Status::Error(GroundError::Unsupported { construct, .. }) => {
-            assert!(construct.contains("concurrent actions"), "{construct}");
-            assert!(construct.contains("light-match"), "{construct}");
+            assert!(construct.contains("no proof"), "{construct}")
         }
         other => panic!("{other:?}"),
     }
+}
+
+/// A shop that opens at 5 and closes at 12: buying takes 4 and needs the
+/// shop open throughout.
+const SHOP: &str = "(define (domain shop) (:requirements :durative-actions :timed-initial-literals)
+  (:predicates (open) (bought))
+  (:durative-action buy :parameters ()
+    :duration (= ?duration 4)
+    :condition (over all (open))
+    :effect (at end (bought))))";
+
+#[test]
+fn timed_literals_open_and_close_a_window() {
+    let problem = "(define (problem p) (:domain shop)
+      (:init (at 5 (open)) (at 12 (not (open)))) (:goal (bought)))";
+    let plan = temporal_plan(SHOP, problem);
+    let (start, end) = interval(&plan, "buy", "");
+    assert!(start >= 5.0 && end <= 12.0, "{}", plan.to_ipc());
+    // The validator applies the literals: the same plan a little earlier
+    // runs while the shop is shut.
+    let (domain, problem) = parse(SHOP, problem);
+    let mut early = plan.clone();
+    early.steps[0].time = Some(3.0);
+    let report = planner::validate::validate(&domain, &problem, &early);
+    assert!(!report.is_valid(), "{report}");
+}
+
+#[test]
+fn a_deadline_too_early_is_no_plan_and_no_false_proof() {
+    // The shop is open for 3 only: buying (4) cannot fit. The search's
+    // duplicate pruning ignores time, so it cannot call this unsolvable.
+    // FIXME: a temporal relaxation (windows of facts only timed literals
+    // change) would prove it; until then the verdict is "no proof".
+    let problem = "(define (problem p) (:domain shop)
+      (:init (at 5 (open)) (at 8 (not (open)))) (:goal (bought)))";
+    let (domain, problem) = parse(SHOP, problem);
+    match solve(&domain, &problem, &Config::default()).status {
+        Status::Error(GroundError::Unsupported { construct, .. }) => {
+            assert!(construct.contains("no proof"), "{construct}")
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn a_concurrent_plan_with_an_end_moved_before_its_condition_is_rejected() {
+    let dir = workspace_root().join("corpus/fuse");
+    let domain = std::fs::read_to_string(dir.join("domain.pddl")).expect("corpus");
+    let problem = std::fs::read_to_string(dir.join("p01.pddl")).expect("corpus");
+    let plan = temporal_plan(&domain, &problem);
+    let (domain, problem) = parse(&domain, &problem);
+    // The mending starts before the match is lit: its `over all (light)`
+    // fails right after its start.
+    let mut corrupted = plan.clone();
+    let light = corrupted
+        .steps
+        .iter()
+        .position(|it| it.action == "light-match")
+        .expect("lit");
+    let mend = corrupted
+        .steps
+        .iter()
+        .position(|it| it.action == "mend-fuse")
+        .expect("mended");
+    corrupted.steps[mend].time = Some(corrupted.steps[light].time.expect("timed") - 1.0);
+    let report = planner::validate::validate(&domain, &problem, &corrupted);
+    assert!(!report.is_valid(), "{report}");
+    assert!(report.to_string().contains("light"), "{report}");
+    // The mending ends after the match went out.
+    let mut late = plan.clone();
+    late.steps[mend].time = Some(4.0);
+    let report = planner::validate::validate(&domain, &problem, &late);
+    assert!(!report.is_valid(), "{report}");
 }
 
 #[test]

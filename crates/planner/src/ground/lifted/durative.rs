@@ -23,6 +23,14 @@ pub struct LTemporal {
     pub(crate) end_effects: Vec<LEffect>,
     /// The duration, read in the state the action starts in.
     pub duration: LExpr,
+    /// The bounds of `:duration` (both the value of `(= ?duration E)`),
+    /// read in the state the action starts in: what the snap actions'
+    /// temporal network allows.
+    pub(crate) lower: Option<LExpr>,
+    pub(crate) upper: Option<LExpr>,
+    /// Whether a condition or effect reads `?duration`: it then stands for
+    /// `duration`, and the snap actions' network fixes the duration to it.
+    pub(crate) reads_duration: bool,
     /// Why a plan for this domain may need actions to overlap (an effect
     /// undone at the end, an end condition the start does not provide), so
     /// that the compression's "no plan" is no proof.
@@ -37,7 +45,7 @@ impl Scope<'_> {
         self.vars.clear();
         self.n_vars = 0;
         let params = self.bind(&action.parameters)?;
-        let (duration, allowed) = match &action.duration {
+        let (duration, allowed, bounds) = match &action.duration {
             Some(gd) => self.duration_of(gd)?,
             None => {
                 return Err(unsupported(
@@ -47,9 +55,15 @@ impl Scope<'_> {
             }
         };
         self.duration = Some(duration.clone());
+        self.duration_read.set(false);
         let res = self.durative_parts(action, params, duration, allowed);
         self.duration = None;
-        res
+        let mut res = res?;
+        if let Some(temporal) = &mut res.temporal {
+            (temporal.lower, temporal.upper) = bounds;
+            temporal.reads_duration = self.duration_read.get();
+        }
+        Ok(res)
     }
 
     fn durative_parts(
@@ -105,22 +119,25 @@ impl Scope<'_> {
                 start_effects,
                 end_effects,
                 duration,
+                lower: None,
+                upper: None,
+                reads_duration: false,
                 concurrency_risk,
             }),
         })
     }
 
     /// Whether every predicate and function spelled `name` is static (no
-    /// effect changes it); an unknown name is not.
+    /// effect and no timed literal changes it); an unknown name is not.
     fn is_static_name(&self, name: &str) -> bool {
         let predicate = self
             .symbols
             .predicate(name)
-            .map(|id| self.symbols.predicates()[id.0 as usize].is_static);
+            .map(|id| self.preds[id.0 as usize].is_static);
         let function = self
             .symbols
             .function(name)
-            .map(|id| self.symbols.functions()[id.0 as usize].is_static);
+            .map(|id| self.funcs[(id.0 + self.func_shift) as usize].is_static);
         match (predicate, function) {
             (None, None) => false,
             (predicate, function) => predicate.unwrap_or(true) && function.unwrap_or(true),
@@ -131,7 +148,11 @@ impl Scope<'_> {
     /// it allowed: `(= ?duration E)` is `E`; bounds `(>= ?duration L)` and
     /// `(<= ?duration U)` give the shortest allowed duration, `L` (or `U`
     /// without a lower bound), with `L <= U` required.
-    fn duration_of(&mut self, gd: &ast::Gd) -> Result<(LExpr, Vec<LCond>), GroundError> {
+    #[allow(clippy::type_complexity)]
+    fn duration_of(
+        &mut self,
+        gd: &ast::Gd,
+    ) -> Result<(LExpr, Vec<LCond>, (Option<LExpr>, Option<LExpr>)), GroundError> {
         let mut parts = Vec::new();
         flatten(gd, &mut parts);
         let mut exact = None;
@@ -162,6 +183,8 @@ impl Scope<'_> {
         if exact.is_some() && !(lower.is_empty() && upper.is_empty()) || lower.len() > 1 {
             return Err(unsupported("this combination of duration bounds", gd.span));
         }
+        let flexible = exact.is_none() && upper.len() <= 1;
+        let bounds = (lower.first().cloned(), upper.first().cloned());
         let chosen = match (exact, lower.pop(), upper.first()) {
             (Some(value), _, _) => value,
             (None, Some(value), _) => value,
@@ -172,7 +195,14 @@ impl Scope<'_> {
             .into_iter()
             .map(|bound| LCond::Cmp(CompOp::Le, chosen.clone(), bound))
             .collect();
-        Ok((chosen, allowed))
+        // Several upper bounds are not one interval: the network fixes the
+        // duration to the chosen one, which the start requires below all.
+        let bounds = if flexible {
+            bounds
+        } else {
+            (Some(chosen.clone()), Some(chosen.clone()))
+        };
+        Ok((chosen, allowed, bounds))
     }
 }
 
@@ -337,6 +367,75 @@ fn expr_names(expr: &ast::NumExpr, out: &mut Vec<String>) {
         ast::NumExprKind::Fluent(fluent) => out.push(fluent.function.key().into_owned()),
         ast::NumExprKind::Op(_, args) => args.iter().for_each(|it| expr_names(it, out)),
         ast::NumExprKind::Neg(inner) => expr_names(inner, out),
+        _ => {}
+    }
+}
+
+/// Why the domain needs actions to overlap, by its structure: an action
+/// reads a predicate that some other durative action makes true at its
+/// start and false again at its end (a match lit while a fuse is mended,
+/// a door knob held while the door opens). Such a fact holds only while
+/// its holder runs, so no plan that runs one action at a time can use it:
+/// the compression would search in vain.
+pub(crate) fn required_concurrency(domain: &ast::Domain) -> Option<(String, pddl_parse::Span)> {
+    let mut envelopes: Vec<(String, &str)> = Vec::new();
+    for structure in &domain.structures {
+        let ast::Structure::Durative(action) = structure else {
+            continue;
+        };
+        let mut effects: [Vec<&ast::Effect>; 2] = Default::default();
+        if let Some(effect) = &action.effect {
+            if split_effect(effect, &mut effects).is_err() {
+                continue;
+            }
+        }
+        let mut start_adds = Vec::new();
+        effects[0]
+            .iter()
+            .for_each(|it| literal_names(it, true, &mut start_adds));
+        let mut end_deletes = Vec::new();
+        effects[1]
+            .iter()
+            .for_each(|it| literal_names(it, false, &mut end_deletes));
+        for name in start_adds {
+            if end_deletes.contains(&name) {
+                envelopes.push((name, &action.name.text));
+            }
+        }
+    }
+    for structure in &domain.structures {
+        let (name, condition, span) = match structure {
+            ast::Structure::Durative(action) => (&action.name.text, &action.condition, action.span),
+            ast::Structure::Action(action) => {
+                (&action.name.text, &action.precondition, action.span)
+            }
+            ast::Structure::Derived(_) => continue,
+        };
+        let mut read = Vec::new();
+        if let Some(gd) = condition {
+            condition_names(gd, &mut read);
+        }
+        for (predicate, holder) in &envelopes {
+            if !holder.eq_ignore_ascii_case(name) && read.contains(predicate) {
+                return Some((
+                    format!("`{name}` needs `{predicate}`, which holds only while `{holder}` runs"),
+                    span,
+                ));
+            }
+        }
+    }
+    None
+}
+
+/// The predicates `effect` adds (`positive`) or deletes.
+fn literal_names(effect: &ast::Effect, positive: bool, out: &mut Vec<String>) {
+    match &effect.kind {
+        EffectKind::Add(atom) if positive => out.push(atom.predicate.key().into_owned()),
+        EffectKind::Delete(atom) if !positive => out.push(atom.predicate.key().into_owned()),
+        EffectKind::And(list) => list.iter().for_each(|it| literal_names(it, positive, out)),
+        EffectKind::Forall(_, inner) | EffectKind::When(_, inner) | EffectKind::Timed(_, inner) => {
+            literal_names(inner, positive, out)
+        }
         _ => {}
     }
 }

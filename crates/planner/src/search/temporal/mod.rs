@@ -1,0 +1,417 @@
+//! Temporal planning with snap actions, for durative tasks whose actions
+//! may have to overlap (POPF's and OPTIC's forward search, on a total
+//! order of happenings): every durative action is a start and an end
+//! operator (`task::Snap`) linked by its running fact. A state is the
+//! facts and fluents plus the running facts of the actions started and
+//! not yet ended; its successors are the applicable starts, ends,
+//! instantaneous actions and the next timed literal. A successor is kept
+//! only when
+//! - the `over all` condition of every action running in it holds
+//!   (the invariants hold on the open interval of each action, and each
+//!   state of the path is one state of that interval), and
+//! - the simple temporal network of its path is consistent (`stn`):
+//!   happenings in path order, `epsilon` apart, ends within their
+//!   duration bounds read at the start, timed literals at their times.
+//!
+//! The heuristic is the relaxed heuristic of the snap task (starts and
+//! ends are operators, so a relaxed plan counts both), plus one per
+//! running action (each must still end). The goal is the task's goal with
+//! nothing running and every timed literal applied (VAL applies them all,
+//! those after the plan's last happening too, before it checks the goal);
+//! a path whose last happening is not `epsilon` before the next timed
+//! literal it has not applied is inconsistent, since that literal happens
+//! anyway.
+//!
+//! Duplicate states are pruned on facts and fluents alone, as POPF does:
+//! two paths to one state may differ in time, so an exhausted search is
+//! no proof that no plan exists (only the heuristic's dead end at the
+//! initial state is).
+
+mod stn;
+
+use super::evaluator::{HelpfulMarks, HelpfulStore};
+use super::{Limits, Statistics};
+use crate::fxhash::FxHashMap;
+use crate::heuristic::{Heuristic, HeuristicKind};
+use crate::plan::{Plan, PlanStep};
+use crate::state::{apply, holds, is_goal, ApplyScratch, State, StateRegistry};
+use crate::task::{Conjunction, FactId, OpId, Task};
+use crate::Status;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// Expansions between two limit polls.
+const EXPANSIONS_PER_POLL: u64 = 64;
+
+/// How the temporal search ended.
+pub(crate) enum TemporalResult {
+    /// The happenings of a plan and their times.
+    Plan(Vec<Happening>),
+    /// No plan: `proof` when the relaxation shows none exists, else the
+    /// search ran out of states, which proves nothing (see the module
+    /// documentation).
+    NoPlan { proof: bool },
+    /// A limit or cancellation.
+    Stopped(Status),
+}
+
+/// One happening of a plan.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Happening {
+    pub op: OpId,
+    pub time: f64,
+    /// For a start: its duration bounds.
+    pub lower: f64,
+    pub upper: f64,
+}
+
+/// One search node (indexed like its state in the registry).
+#[derive(Clone, Copy, Debug)]
+struct TNode {
+    parent: u32,
+    op: u32,
+    /// For a start: its duration bounds, read in the state it started in.
+    lower: f64,
+    upper: f64,
+}
+
+const NO_PARENT: u32 = u32::MAX;
+
+/// What the search knows of the snap actions and timed literals.
+struct Snaps<'t> {
+    /// Per fact: the invariant of the action it is the running fact of.
+    invariant: Vec<Option<&'t [Conjunction]>>,
+    /// The timed literals' operators by time: their time and the fact
+    /// their operator adds to say it has happened.
+    tils: Vec<(f64, FactId)>,
+}
+
+impl<'t> Snaps<'t> {
+    fn new(task: &'t Task) -> Snaps<'t> {
+        let mut invariant = vec![None; task.n_facts()];
+        for op in &task.ops {
+            if let Some(snap) = &op.snap {
+                if snap.start {
+                    invariant[snap.running.0 as usize] = Some(snap.invariant.as_slice());
+                }
+            }
+        }
+        let mut tils: Vec<(f64, FactId)> = task
+            .ops
+            .iter()
+            .filter_map(|op| Some((op.at?, *op.effects.add.last()?)))
+            .collect();
+        tils.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Snaps { invariant, tils }
+    }
+
+    /// The time of the first timed literal that has not happened in
+    /// `state`.
+    fn next_til(&self, state: &State) -> Option<f64> {
+        self.tils
+            .iter()
+            .find(|(_, done)| !state.has(done.0))
+            .map(|it| it.0)
+    }
+
+    /// The running facts true in `state`.
+    fn running<'s>(&'s self, state: &'s State) -> impl Iterator<Item = FactId> + 's {
+        state
+            .bits
+            .iter()
+            .enumerate()
+            .flat_map(|(word_idx, &word)| {
+                let mut rest = word;
+                std::iter::from_fn(move || {
+                    (rest != 0).then(|| {
+                        let bit = rest.trailing_zeros();
+                        rest &= rest - 1;
+                        (word_idx * 64 + bit as usize) as u32
+                    })
+                })
+            })
+            .filter(|&fact| self.invariant[fact as usize].is_some())
+            .map(FactId)
+    }
+
+    /// Whether the invariant of every running action holds in `state`;
+    /// the number of them.
+    fn invariants_hold(&self, task: &Task, state: &State) -> Option<usize> {
+        let mut n_running = 0;
+        for fact in self.running(state) {
+            n_running += 1;
+            let invariant = self.invariant[fact.0 as usize].unwrap_or_default();
+            if !invariant
+                .iter()
+                .any(|conj| holds(task, conj, &state.bits, &state.values))
+            {
+                return None;
+            }
+        }
+        Some(n_running)
+    }
+}
+
+/// Greedy best-first search on snap actions (see the module
+/// documentation).
+pub(crate) fn search(
+    task: &Task,
+    epsilon: f64,
+    limits: &Limits,
+    statistics: &mut Statistics,
+) -> TemporalResult {
+    let snaps = Snaps::new(task);
+    let mut heuristic = Heuristic::new(task, HeuristicKind::Hmrp, true);
+    let mut helpful_store = HelpfulStore::default();
+    let mut helpful = Vec::new();
+    let mut registry = StateRegistry::new(task);
+    let mut nodes: Vec<TNode> = Vec::new();
+    // The earliest times of each node's path (its network's solution).
+    let mut node_times: Vec<Box<[f64]>> = Vec::new();
+    let mut n_times: usize = 0;
+    // Two lists, as POPF and Fast Downward keep them: every successor, and
+    // those reached by a helpful operator (or by ending an action), popped
+    // in turn.
+    let mut open: [BinaryHeap<Reverse<(u64, u32, u64, u32)>>; 2] = Default::default();
+    let mut turn = 0;
+    let initial = State::initial(task);
+    let Some(n_running) = snaps.invariants_hold(task, &initial) else {
+        return TemporalResult::NoPlan { proof: true };
+    };
+    let Some(h) = heuristic.evaluate(task, &initial, Some(&mut helpful)) else {
+        return TemporalResult::NoPlan { proof: true };
+    };
+    helpful_store.push(&helpful);
+    statistics.evaluated += 1;
+    registry.insert(&initial);
+    nodes.push(TNode {
+        parent: NO_PARENT,
+        op: 0,
+        lower: 0.0,
+        upper: 0.0,
+    });
+    node_times.push(Box::new([]));
+    let mut counter: u64 = 0;
+    open[0].push(Reverse((key(h, n_running), 0, u64::MAX - counter, 0)));
+    open[1].push(Reverse((key(h, n_running), 0, u64::MAX - counter, 0)));
+    let mut marks = HelpfulMarks::new(task.ops.len());
+    let mut state = initial.clone();
+    let mut child = initial;
+    let mut scratch = ApplyScratch::default();
+    let mut applicable = Vec::new();
+    let generator = super::SuccessorGenerator::new(task);
+    let mut closed = vec![false; 1];
+    loop {
+        turn = 1 - turn;
+        let popped = match open[turn].pop() {
+            Some(it) => Some(it),
+            None => open[1 - turn].pop(),
+        };
+        let Some(Reverse((_, depth, _, id))) = popped else {
+            break;
+        };
+        if std::mem::replace(&mut closed[id as usize], true) {
+            continue;
+        }
+        if statistics.expanded % EXPANSIONS_PER_POLL == 0 {
+            let bytes = registry.bytes()
+                + nodes.capacity() * size_of::<TNode>()
+                + node_times.capacity() * size_of::<Box<[f64]>>()
+                + n_times * size_of::<f64>();
+            if let Some(status) = limits.check(bytes) {
+                return TemporalResult::Stopped(status);
+            }
+        }
+        statistics.expanded += 1;
+        registry.get_into(crate::state::StateId(id), &mut state);
+        // VAL applies every timed literal before it checks the goal.
+        if is_goal(task, &state)
+            && snaps.running(&state).next().is_none()
+            && snaps.next_til(&state).is_none()
+        {
+            let path = path_to(&nodes, id);
+            let times = &node_times[id as usize];
+            return TemporalResult::Plan(
+                path.iter()
+                    .zip(times.iter().copied())
+                    .map(|(node, time)| {
+                        let node = &nodes[*node as usize];
+                        Happening {
+                            op: OpId(node.op),
+                            time,
+                            lower: node.lower,
+                            upper: node.upper,
+                        }
+                    })
+                    .collect(),
+            );
+        }
+        marks.next_state();
+        for &op in helpful_store.of(id) {
+            marks.mark(op);
+        }
+        generator.applicable(task, &state, &mut applicable);
+        for &op_id in &applicable {
+            let op = &task.ops[op_id.0 as usize];
+            if !apply(task, op, &state, &mut child, &mut scratch) {
+                continue;
+            }
+            statistics.generated += 1;
+            let Some(n_running) = snaps.invariants_hold(task, &child) else {
+                continue;
+            };
+            let (lower, upper) = match &op.snap {
+                Some(snap) if snap.start => {
+                    let bound = |expr: &Option<crate::task::Expr>, default: f64| {
+                        expr.as_ref().map_or(default, |it| it.eval(&state.values))
+                    };
+                    let (lower, upper) =
+                        (bound(&snap.lower, 0.0), bound(&snap.upper, f64::INFINITY));
+                    // An undefined bound makes the start inapplicable; PDDL
+                    // 2.1 durations are positive.
+                    if lower.is_nan() || upper.is_nan() || upper <= 0.0 || upper < lower {
+                        continue;
+                    }
+                    (lower, upper)
+                }
+                _ => (0.0, 0.0),
+            };
+            let candidate = TNode {
+                parent: id,
+                op: op_id.0,
+                lower,
+                upper,
+            };
+            let deadline = snaps.next_til(&child);
+            let known = &node_times[id as usize];
+            let Some(times) = times_of(task, &nodes, id, &candidate, known, epsilon, deadline)
+            else {
+                continue;
+            };
+            let (child_id, new) = registry.insert(&child);
+            if !new {
+                continue;
+            }
+            debug_assert_eq!(child_id.0 as usize, nodes.len());
+            nodes.push(candidate);
+            closed.push(false);
+            n_times += times.len();
+            node_times.push(times.into_boxed_slice());
+            statistics.evaluated += 1;
+            let Some(h) = heuristic.evaluate(task, &child, Some(&mut helpful)) else {
+                helpful_store.push_dead_end();
+                continue;
+            };
+            helpful_store.push(&helpful);
+            counter += 1;
+            let entry = Reverse((key(h, n_running), depth + 1, u64::MAX - counter, child_id.0));
+            let is_end = op.snap.as_ref().is_some_and(|it| !it.start);
+            if is_end || marks.is_marked(op_id.0) {
+                open[1].push(entry);
+            }
+            open[0].push(entry);
+        }
+    }
+    TemporalResult::NoPlan { proof: false }
+}
+
+/// The open list's key: `h` plus one per running action (each must still
+/// end), as the bits of a non-negative float, which order as the floats.
+fn key(h: f64, n_running: usize) -> u64 {
+    (h + n_running as f64).max(0.0).to_bits()
+}
+
+/// The nodes from the initial state's (excluded: it is no happening) to
+/// `last`.
+fn path_to(nodes: &[TNode], last: u32) -> Vec<u32> {
+    let mut path = Vec::new();
+    let mut current = last;
+    while nodes[current as usize].parent != NO_PARENT {
+        path.push(current);
+        current = nodes[current as usize].parent;
+    }
+    path.reverse();
+    path
+}
+
+/// The earliest times of the happenings of the path to `parent` followed
+/// by `extra`, from the parent path's times `known`, or `None` when the
+/// network is inconsistent.
+fn times_of(
+    task: &Task,
+    nodes: &[TNode],
+    parent: u32,
+    extra: &TNode,
+    known: &[f64],
+    epsilon: f64,
+    deadline: Option<f64>,
+) -> Option<Vec<f64>> {
+    let path = path_to(nodes, parent);
+    let mut links = Vec::with_capacity(path.len() + 1);
+    let mut open_starts: FxHashMap<FactId, usize> = FxHashMap::default();
+    let all = path
+        .iter()
+        .map(|it| &nodes[*it as usize])
+        .chain(std::iter::once(extra))
+        .enumerate();
+    for (idx, node) in all {
+        let op = &task.ops[node.op as usize];
+        let mut link = stn::Link {
+            partner: None,
+            fixed: op.at,
+        };
+        if let Some(snap) = &op.snap {
+            if snap.start {
+                open_starts.insert(snap.running, idx);
+            } else if let Some(start) = open_starts.remove(&snap.running) {
+                let start_node = &nodes[path[start] as usize];
+                link.partner = Some((start, start_node.lower, start_node.upper));
+            }
+        }
+        links.push(link);
+    }
+    stn::extend(&links, known, epsilon, deadline)
+}
+
+/// The temporal plan of `happenings`: each start paired with its end (by
+/// running fact) as one step at the start's time with the duration
+/// between them, instantaneous actions at their times; listed by time.
+pub(crate) fn to_plan(task: &Task, happenings: &[Happening]) -> Plan {
+    let mut steps: Vec<PlanStep> = Vec::new();
+    let mut open_starts: FxHashMap<FactId, (usize, f64, f64)> = FxHashMap::default();
+    for happening in happenings {
+        let op = &task.ops[happening.op.0 as usize];
+        let step = PlanStep {
+            action: task.action_names[op.action as usize].clone(),
+            args: op
+                .args
+                .iter()
+                .map(|&arg| task.object_names[arg as usize].clone())
+                .collect(),
+            time: Some(happening.time),
+            duration: Some(0.0),
+        };
+        match &op.snap {
+            // Timed literals are the problem's, not the plan's.
+            None if op.at.is_some() => {}
+            None => steps.push(step),
+            Some(snap) if snap.start => {
+                open_starts.insert(
+                    snap.running,
+                    (steps.len(), happening.lower, happening.upper),
+                );
+                steps.push(step);
+            }
+            Some(snap) => {
+                if let Some((start, lower, upper)) = open_starts.remove(&snap.running) {
+                    let start_time = steps[start].time.unwrap_or(0.0);
+                    // A fixed duration is printed as written, not as a
+                    // difference of sums that rounding moved.
+                    steps[start].duration = Some((happening.time - start_time).clamp(lower, upper));
+                }
+            }
+        }
+    }
+    steps.sort_by(|a, b| a.time.unwrap_or(0.0).total_cmp(&b.time.unwrap_or(0.0)));
+    Plan { steps }
+}
