@@ -616,6 +616,18 @@ impl Grounder<'_> {
         if writes_conflict(&start) || writes_conflict(&end) {
             return Ok(());
         }
+        // The invariant holds right after the start: what the start leaves
+        // alone must hold before it too, which the start then requires (a
+        // sharper successor test and heuristic; exact, since the start
+        // effects are known unless some are conditional).
+        let mut at_start = at_start;
+        if start_conditional.is_empty() {
+            match after_start(&over_all, &start) {
+                Some(GCond::False) => return Ok(()),
+                Some(before) => at_start = and(vec![at_start, before]),
+                None => {}
+            }
+        }
         let args: Vec<u32> = self.binding[..action.params.len()].to_vec();
         let running = self.intern_fact(&[RUNNING, self.n_running]);
         self.n_running += 1;

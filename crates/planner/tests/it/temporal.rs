@@ -268,9 +268,9 @@ fn each_condition_time_and_effect_time_is_honoured() {
     // `seal` reads what `run` writes: it waits for run's end plus epsilon.
     let seal = step(&plan, "seal").time.expect("timed");
     assert!((seal - 2.001).abs() < 1e-9, "{}", plan.to_ipc());
-    // An over-all condition its own start deletes: `run` never applies,
-    // and since `run` also undoes at its end what it does at its start,
-    // the verdict is "may need concurrency", not "unsolvable".
+    // An over-all condition its own start deletes: `run` never runs, in
+    // any plan, overlapping or not; nothing else makes `done`, so the snap
+    // actions' relaxation proves that no plan exists.
     let broken = domain
         .replace("(over all (busy))", "(over all (ready))")
         .replace(
@@ -278,12 +278,8 @@ fn each_condition_time_and_effect_time_is_honoured() {
             "(at start (busy)) (at start (not (ready)))",
         );
     let (broken, problem) = parse(&broken, problem);
-    match solve(&broken, &problem, &Config::default()).status {
-        Status::Error(GroundError::Unsupported { construct, .. }) => {
-            assert!(construct.contains("concurrent actions"), "{construct}")
-        }
-        other => panic!("{other:?}"),
-    }
+    let status = solve(&broken, &problem, &Config::default()).status;
+    assert_eq!(status, Status::Unsolvable);
 }
 
 #[test]

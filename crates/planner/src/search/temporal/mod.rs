@@ -305,6 +305,8 @@ pub(crate) fn search(
             helpful_store.push(&helpful);
             counter += 1;
             let entry = Reverse((key(h, n_running), depth + 1, u64::MAX - counter, child_id.0));
+            // Every action must end: ends are always preferred (without
+            // them match-cellar p05 times out at 20 s).
             let is_end = op.snap.as_ref().is_some_and(|it| !it.start);
             if is_end || marks.is_marked(op_id.0) {
                 open[1].push(entry);
