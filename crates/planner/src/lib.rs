@@ -46,10 +46,13 @@
 //!
 //! # Limitations
 //!
-//! Durative actions, processes, events, preferences, temporal constraints
-//! (`within`, `hold-during`, ...), object fluents and timed initial
-//! literals are rejected with
-//! [`GroundError::Unsupported`]. A `:metric` that is not a linear
+//! Processes, events, continuous effects, preferences, temporal
+//! constraints (`within`, `hold-during`, ...) and object fluents are
+//! rejected with [`GroundError::Unsupported`]. Durative actions plan as
+//! their sequential compression where the task is temporally simple, and
+//! as snap actions (`search::temporal`) where actions must overlap or
+//! timed initial literals fix times; the snap search ignores the
+//! configured engine and heuristic. A `:metric` that is not a linear
 //! expression over fluents increased by constant amounts falls back to unit
 //! costs (plan length) for the search; the reported cost is then the plan
 //! length. `maximize` is treated as minimising the negated expression.

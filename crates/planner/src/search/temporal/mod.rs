@@ -77,6 +77,10 @@ struct TNode {
 
 const NO_PARENT: u32 = u32::MAX;
 
+/// An open list's entry: the key (see [`key`]), the depth, the newest
+/// first among equal keys, and the node.
+type Entry = (u64, u32, u64, u32);
+
 /// What the search knows of the snap actions and timed literals.
 struct Snaps<'t> {
     /// Per fact: the invariant of the action it is the running fact of.
@@ -172,7 +176,7 @@ pub(crate) fn search(
     // Two lists, as POPF and Fast Downward keep them: every successor, and
     // those reached by a helpful operator (or by ending an action), popped
     // in turn.
-    let mut open: [BinaryHeap<Reverse<(u64, u32, u64, u32)>>; 2] = Default::default();
+    let mut open: [BinaryHeap<Reverse<Entry>>; 2] = Default::default();
     let mut turn = 0;
     let initial = State::initial(task);
     let Some(n_running) = snaps.invariants_hold(task, &initial) else {
