@@ -73,7 +73,7 @@ pub(crate) struct RawOp {
     /// Facts a durative action changes at its start and back at its end
     /// (a resource it holds): no net effect, but no other action may
     /// use them meanwhile.
-    pub(crate) transient: Vec<u32>,
+    pub(crate) touched: Vec<u32>,
     /// A snap action's part (`None` for every other operator).
     pub(crate) snap: Option<Box<RawSnap>>,
     /// The time of the timed initial literals this operator applies.
@@ -477,7 +477,7 @@ impl Grounder<'_> {
         let mut effects = Effects::default();
         let mut conditional = Vec::new();
         let mut duration = None;
-        let mut transient = Vec::new();
+        let mut touched = Vec::new();
         match &action.temporal {
             Some(temporal) if self.lifted.snap => {
                 return self.emit_snap(action_idx, action, temporal, pre, ops);
@@ -492,7 +492,7 @@ impl Grounder<'_> {
                 let Some(compressed) = self.compress(action, temporal, pre)? else {
                     return Ok(());
                 };
-                (pre, effects, conditional, transient) = compressed;
+                (pre, effects, conditional, touched) = compressed;
                 duration = Some(self.expr(&temporal.duration));
             }
         }
@@ -513,7 +513,7 @@ impl Grounder<'_> {
                 effects: effects.clone(),
                 cond: cond.clone(),
                 duration: duration.clone(),
-                transient: transient.clone(),
+                touched: touched.clone(),
                 snap: None,
                 at: None,
             });
@@ -569,7 +569,7 @@ impl Grounder<'_> {
                 effects,
                 cond: Vec::new(),
                 duration: None,
-                transient: Vec::new(),
+                touched: Vec::new(),
                 snap: None,
                 at: Some(time),
             });
@@ -675,7 +675,7 @@ impl Grounder<'_> {
                     effects: effects.clone(),
                     cond: cond.clone(),
                     duration: None,
-                    transient: Vec::new(),
+                    touched: Vec::new(),
                     snap: Some(snap.clone()),
                     at: None,
                 });
@@ -736,8 +736,8 @@ impl Grounder<'_> {
             return Ok(None);
         }
         let effects = super::compress::compose(&start, &end, action.span)?;
-        let transient = super::compress::transient(&start, &end);
-        Ok(Some((pre, effects, end_conditional, transient)))
+        let touched = super::compress::touched(&start, &end);
+        Ok(Some((pre, effects, end_conditional, touched)))
     }
 
     /// Unconditional and conditional effects of `list`.
@@ -825,7 +825,7 @@ impl Grounder<'_> {
                     },
                     cond: Vec::new(),
                     duration: None,
-                    transient: Vec::new(),
+                    touched: Vec::new(),
                     snap: None,
                     at: None,
                 });
