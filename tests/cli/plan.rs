@@ -52,6 +52,18 @@ fn popf_output_is_what_rosplan_parses() {
 }
 
 #[test]
+fn a_task_that_needs_concurrency_plans_with_overlapping_actions() {
+    let res = run(&["plan", "corpus/fuse/domain.pddl", "corpus/fuse/p01.pddl"]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    // The mending (0.001 to 5.001) runs inside the burning (0 to 8).
+    insta::assert_snapshot!(without_time_line(&res.stdout), @r"
+    ; Plan found
+    0.000: (light-match m1)  [8.000]
+    0.001: (mend-fuse f1 m1)  [5.000]
+    ");
+}
+
+#[test]
 fn enhsp_spelling_writes_the_plan_file_and_it_validates() {
     let dir = scratch("plan-enhsp");
     let plan_file = dir.join("plan.txt");
