@@ -155,6 +155,12 @@ impl Adkra {
         let column = input.column(anomaly.attribute);
         let resolution = input.resolution[anomaly.attribute.0];
         let outlier = Outlier::beyond(&column, anomaly.value, resolution)?;
+        // A learned line's coefficient is no bound of the attribute alone:
+        // moving its offset by a threshold fitted to the slave's readings
+        // ignores the master, and cut successes elsewhere on the line
+        // (noise-free seed 2 of the collective experiment refused five
+        // tasks it had done). A line is refitted as a line (`pair.rs`).
+        let learned_targets = self.learned_init_targets();
         let mut best: Option<(usize, BoundKind, crate::attributes::GroundBound)> = None;
         for (idx, constraint) in table.constraints.iter().enumerate() {
             let kind = constraint.kind();
@@ -164,6 +170,9 @@ impl Adkra {
             let Some(ground) = constraint.ground_bound(&table.action, grounding, state) else {
                 continue;
             };
+            if learned_targets.contains(&ground.target) {
+                continue;
+            }
             let tighter = best
                 .as_ref()
                 .is_none_or(|(_, _, it)| outlier.tighter(ground.bound_value, it.bound_value));

@@ -52,6 +52,10 @@ impl NoLine {
 ///   successes' side along its normal by the readings' noise in that
 ///   direction, so a noisy reading of either attribute does not carry a
 ///   plan across the true edge.
+/// - Rule "bracketing line" (exact readings only): when no hull edge, even
+///   of the failure's nearest successes, separates it, the line through
+///   two successes on either side of it along the master
+///   ([`learn::fit_bracketed_line`]).
 /// - Rule "line support": a line whose margin band holds most of the
 ///   successes it admitted is steeper than their spread resolves; it is
 ///   not learned.
@@ -64,8 +68,14 @@ pub(super) fn learn_line(
     (master_margin, slave_margin): (f64, f64),
     noise: Option<LineNoise>,
 ) -> Result<LearnedLine, NoLine> {
+    let exact = noise.is_none_or(|it| it.is_exact()) && (master_margin, slave_margin) == (0.0, 0.0);
     let mut fit = learn::fit_line(successes, failures, current)
         .or_else(|| learn::fit_local_line(successes, failures, current))
+        .or_else(|| {
+            exact
+                .then(|| learn::fit_bracketed_line(successes, failures, current))
+                .flatten()
+        })
         .ok_or(NoLine::Inseparable)?;
     let admitted = |line: &LineFit| {
         successes
@@ -76,7 +86,19 @@ pub(super) fn learn_line(
     let mut estimate = None;
     let (master_margin, slave_margin) = match noise {
         Some(noise) => {
+            let hull_offset = fit.c0;
             estimate = place_line(&mut fit, successes, failures, current, &noise);
+            // Exact readings: every success is certain, so the line keeps
+            // the hull edge's maximum margin, which admits them all; the
+            // likelihood's boundary lies where a curved region's successes
+            // and failures overlap the line's residuals, and cut successes
+            // (noise-free seed 4 of the collective experiment).
+            if noise.is_exact() {
+                fit.c0 = hull_offset;
+                // Its interval is reported only when it holds that offset.
+                estimate =
+                    estimate.filter(|it| (it.interval.0..=it.interval.1).contains(&hull_offset));
+            }
             (
                 learn::LINE_PLAN_SD * noise.execution_sd.0,
                 learn::LINE_PLAN_SD * noise.execution_sd.1,
@@ -109,6 +131,13 @@ pub(super) fn learn_line(
 pub(super) struct LineNoise {
     pub(super) floor: (f64, f64),
     pub(super) execution_sd: (f64, f64),
+}
+
+impl LineNoise {
+    /// Whether both attributes are read exactly.
+    pub(super) fn is_exact(&self) -> bool {
+        self.floor == (0.0, 0.0) && self.execution_sd == (0.0, 0.0)
+    }
 }
 
 /// The estimate learner's line: the separating edge gives the slope, and
@@ -226,6 +255,41 @@ mod tests {
             panic!("a 2 cm margin on a steep line is unsupported");
         };
         assert!(slope.abs() > 10.0);
+    }
+
+    /// Exact readings: a failure whose residual lies among the successes'
+    /// (a curved region's, beyond their range of the master) does not pull
+    /// the offset into them; the line keeps the hull edge's margin and
+    /// admits every success (noise-free seed 4 of the collective
+    /// experiment refused successes the likelihood's offset cut).
+    #[test]
+    fn with_exact_readings_a_line_admits_every_success() {
+        let successes = sloped_successes();
+        // Residuals just above the lowest successes' (-29), many of them.
+        let failures: Vec<(f64, f64)> = (0..40)
+            .map(|idx| {
+                let x = 21.0 + 0.1 * f64::from(idx);
+                (x, -30.0 + x + 1.4 + 0.015 * f64::from(idx))
+            })
+            .collect();
+        let exact = LineNoise {
+            floor: (0.0, 0.0),
+            execution_sd: (0.0, 0.0),
+        };
+        let line = learn_line(
+            &successes,
+            &failures,
+            (15.0, -16.0),
+            (0.0, 0.0),
+            Some(exact),
+        )
+        .unwrap();
+        assert!(!line.fit.admits(15.0, -16.0), "{line:?}");
+        for (x, y) in &successes {
+            assert!(line.fit.admits(*x, *y), "success ({x}, {y}): {line:?}");
+        }
+        let plain = learn_line(&successes, &failures, (15.0, -16.0), (0.0, 0.0), None).unwrap();
+        assert_eq!(line.fit, plain.fit);
     }
 
     #[test]

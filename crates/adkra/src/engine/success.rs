@@ -208,7 +208,7 @@ impl Adkra {
     /// Adds a confirmed refinement's change to the confirmed knowledge.
     /// The `:init` fluents of the preconditions ADKRA learned: bounds that
     /// are its own, never judged or refitted as the domain's.
-    fn learned_init_targets(&self) -> BTreeSet<BoundTarget> {
+    pub(super) fn learned_init_targets(&self) -> BTreeSet<BoundTarget> {
         self.knowledge
             .learned
             .iter()

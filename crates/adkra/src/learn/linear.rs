@@ -145,6 +145,68 @@ pub fn fit_local_line(
         .find_map(|k| fit_in_neighbourhood(successes, failures, current, *k))
 }
 
+/// Rule "bracketing line", with exact readings the last resort after
+/// [`fit_local_line`] (the detector's separability test does not use it:
+/// between columns of successes most interior points would pass): where
+/// the region bends so that the failure lies inside the hull of even its
+/// four nearest successes, the line through two successes on either side
+/// of it along the master, holding between them (widened as a local
+/// line's), when it has the failure beyond it and every success between
+/// them on its other side (noise-free seed 40 of the group experiment:
+/// a failure at 21.8 cm, -5.4 deg between successes at 21.4 cm, -2.6 deg
+/// and 22.3 cm, -4.2 deg, planned again in the repeat pass). Of such
+/// lines, the one excluding the most recorded failures, then the one with
+/// the larger gap to the failure.
+pub fn fit_bracketed_line(
+    successes: &[(f64, f64)],
+    failures: &[(f64, f64)],
+    current: (f64, f64),
+) -> Option<LineFit> {
+    let mut by_x: Vec<(f64, f64)> = successes.to_vec();
+    by_x.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let left: Vec<&(f64, f64)> = by_x.iter().filter(|it| it.0 < current.0 - COLUMN).collect();
+    let right: Vec<&(f64, f64)> = by_x.iter().filter(|it| it.0 > current.0 + COLUMN).collect();
+    let mut best: Option<(usize, f64, LineFit)> = None;
+    for a in &left {
+        for b in &right {
+            let c1 = (b.1 - a.1) / (b.0 - a.0);
+            let c0 = a.1 - c1 * a.0;
+            let on_line = c0 + c1 * current.0;
+            let lower = current.1 < on_line;
+            let mut line = LineFit {
+                lower,
+                c0,
+                c1,
+                range: None,
+            };
+            let gap = line.gap(current);
+            if gap <= 0.0 {
+                continue;
+            }
+            line.c0 += if lower { -gap / 2.0 } else { gap / 2.0 };
+            let Some(range) = widest_range(&line, &by_x, [a.0, b.0, current.0]) else {
+                continue;
+            };
+            line.range = Some(range);
+            let excluded = failures
+                .iter()
+                .chain(std::iter::once(&current))
+                .filter(|(x, y)| !line.admits(*x, *y))
+                .count();
+            let better = match &best {
+                None => true,
+                Some((n_best, gap_best, _)) => {
+                    excluded > *n_best || (excluded == *n_best && gap > *gap_best)
+                }
+            };
+            if better {
+                best = Some((excluded, gap, line));
+            }
+        }
+    }
+    best.map(|(_, _, line)| line)
+}
+
 fn fit_in_neighbourhood(
     successes: &[(f64, f64)],
     failures: &[(f64, f64)],
@@ -185,6 +247,10 @@ fn fit_in_neighbourhood(
 }
 
 type Point = (f64, f64);
+
+/// Master values closer than this are one column of successes (learned
+/// coefficients are rounded to six decimals).
+const COLUMN: f64 = 1e-5;
 
 /// The line through each non-vertical edge of the points' convex hull,
 /// with the edge's end points, as a limit on the side away from the
@@ -244,10 +310,16 @@ fn widest_range(line: &LineFit, by_x: &[(f64, f64)], core: [f64; 3]) -> Option<(
         return None;
     }
     // `by_x` is sorted by x; a column excludes if any of its successes does.
+    // Readings of one value differ in their last bits (19.9 and
+    // 19.900000000000002 in noise-free seed 9 of the collective
+    // experiment): halfway between two such columns is no gap, and the
+    // interval, rounded to six decimals, took in the column it was to stop
+    // before. Values within `COLUMN` of each other are one column.
+    let same_column = |a: f64, b: f64| (a - b).abs() <= COLUMN;
     let widen = |start: f64, column_xs: &mut dyn Iterator<Item = f64>| {
         let mut end = start;
         for x in column_xs {
-            let cut = by_x.iter().any(|it| it.0 == x && excluded(it));
+            let cut = by_x.iter().any(|it| same_column(it.0, x) && excluded(it));
             if cut {
                 return (end + x) / 2.0;
             }
@@ -256,7 +328,7 @@ fn widest_range(line: &LineFit, by_x: &[(f64, f64)], core: [f64; 3]) -> Option<(
         end
     };
     let mut xs: Vec<f64> = by_x.iter().map(|it| it.0).collect();
-    xs.dedup();
+    xs.dedup_by(|b, a| same_column(*a, *b));
     let range_lo = widen(lo, &mut xs.iter().rev().copied().filter(|it| *it < lo));
     let range_hi = widen(hi, &mut xs.iter().copied().filter(|it| *it > hi));
     Some((range_lo, range_hi))

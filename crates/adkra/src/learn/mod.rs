@@ -60,7 +60,7 @@ pub mod explore;
 mod linear;
 
 pub use estimate::{Estimate, Evidence};
-pub use linear::{fit_line, fit_local_line, LineFit, LOCAL_NEIGHBOURS};
+pub use linear::{fit_bracketed_line, fit_line, fit_local_line, LineFit, LOCAL_NEIGHBOURS};
 
 use crate::attributes::BoundKind;
 use crate::config::LearnerKind;

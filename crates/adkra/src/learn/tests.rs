@@ -258,3 +258,56 @@ fn local_line_interval_ends_at_a_success_or_halfway_to_one() {
         );
     }
 }
+
+/// Two readings of one master value that differ in their last bits are
+/// one column: a local line's interval stops before the column holding a
+/// success it would cut, never inside it (noise-free seed 9 of the
+/// collective experiment: the interval ended "halfway" between 19.9 and
+/// 19.900000000000002, rounded to 19.9, and refused a success there).
+#[test]
+fn a_local_line_interval_never_takes_in_a_column_it_cuts() {
+    // The notch: successes above -4 everywhere, and low ones at x <= 19.9
+    // and x >= 23 only, so a failure at (21, -5) is inside the hull of all
+    // successes and a line under the high ones holds on an interval.
+    let mut successes: Vec<(f64, f64)> = vec![
+        (19.9, -10.1),
+        (19.900000000000002, -0.9),
+        (20.4, -3.0),
+        (21.0, -3.5),
+        (21.6, -3.0),
+        (23.0, -10.0),
+        (23.2, -1.0),
+        (18.0, -12.0),
+        (18.5, -1.0),
+    ];
+    successes.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let failure = (21.0, -5.0);
+    let fit = fit_local_line(&successes, &[], failure).expect("a local line");
+    assert!(!fit.admits(failure.0, failure.1), "{fit:?}");
+    for (x, y) in &successes {
+        assert!(fit.admits(*x, *y), "success ({x}, {y}): {fit:?}");
+    }
+    let (lo, _) = fit.range.unwrap();
+    assert!(lo > 19.9 + 1e-3, "{fit:?}");
+}
+
+/// Rule "bracketing line": a failure inside the hull of even its four
+/// nearest successes (the region bends there) is excluded by the line
+/// through a success on either side of it along the master, on the
+/// interval between them, which admits every success (noise-free seed 40
+/// of the group experiment, whose repeat pass planned the failure again).
+#[test]
+fn a_bracketing_line_separates_a_failure_the_local_hulls_hold() {
+    let successes = crate::fixtures::SEED40_SUCCESSES;
+    let failure = (21.8, -5.3999999999999995);
+    assert_eq!(fit_line(&successes, &[], failure), None);
+    assert_eq!(fit_local_line(&successes, &[], failure), None);
+    let fit = fit_bracketed_line(&successes, &[], failure).expect("a bracketing line");
+    assert!(fit.lower, "{fit:?}");
+    assert!(!fit.admits(failure.0, failure.1), "{fit:?}");
+    for (x, y) in &successes {
+        assert!(fit.admits(*x, *y), "success ({x}, {y}): {fit:?}");
+    }
+    let (lo, hi) = fit.range.unwrap();
+    assert!(lo <= failure.0 && failure.0 <= hi, "{fit:?}");
+}
