@@ -1,7 +1,7 @@
 //! Batches, deletions on record, pending renames and read-only opening.
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use crate::experience::{parse_json_line, ExecutionId};
 
@@ -15,11 +15,41 @@ on_both_back_ends!(
     racing_refinements_never_mix_histories,
 );
 
-fn scratch(label: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("adkra-safety-{label}-{}", std::process::id()));
+/// A scratch folder removed when the test ends, pass or fail. Each call
+/// gets its own: the SQLite and PostgreSQL variants of a test run at once
+/// in one process.
+struct Scratch(PathBuf);
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl AsRef<Path> for Scratch {
+    fn as_ref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn scratch(label: &str) -> Scratch {
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let serial = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!(
+        "adkra-safety-{label}-{}-{serial}",
+        std::process::id()
+    ));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    dir
+    Scratch(dir)
 }
 
 fn grip_line(outcome: &str, distance: f64) -> crate::experience::Execution {
