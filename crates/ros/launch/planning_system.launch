@@ -34,6 +34,10 @@
   <arg name="plan_parser" default="pddl_simple_plan_parser" />
   <!-- pddl_simple_plan_dispatcher or pddl_esterel_plan_dispatcher -->
   <arg name="plan_dispatcher" default="pddl_simple_plan_dispatcher" />
+  <!-- how far the Esterel dispatcher lets a happening stray past its planned
+       time, as a fraction of that time; ROSPlan's default 0 makes it ask for a
+       replan whenever an action ends a few milliseconds after its duration -->
+  <arg name="action_timeout_fraction" default="0" />
 
   <node name="rosplan_knowledge_base" pkg="rosplan_knowledge_base" type="knowledgeBase" respawn="false" output="screen">
     <param name="domain_path" value="$(arg domain_path)" />
@@ -72,5 +76,6 @@
     <param name="plan_topic" value="/rosplan_parsing_interface/complete_plan" />
     <param name="action_dispatch_topic" value="action_dispatch" />
     <param name="action_feedback_topic" value="action_feedback" />
+    <param name="action_timeout_fraction" value="$(arg action_timeout_fraction)" />
   </node>
 </launch>
