@@ -141,7 +141,7 @@ impl Loaded {
 
     /// The diagnostics found so far, as `--format json` writes them.
     pub fn diagnostics_json(&self) -> serde_json::Value {
-        crate::render::diagnostics_json(&self.diagnostics, &self.sources)
+        driver::json::diagnostics(&self.diagnostics, &self.sources)
     }
 
     /// Prints the diagnostics found so far to stderr and forgets them

@@ -4,12 +4,15 @@
 
 mod cli;
 mod cmd;
-mod fsutil;
 mod load;
 mod memory;
 mod render;
 
 use std::process::ExitCode;
+
+// Atomic writes live in the library the Python module shares; the binary's
+// commands keep naming them `crate::fsutil`.
+use driver::fsutil;
 
 fn main() -> ExitCode {
     let args = cli::parse(std::env::args_os());

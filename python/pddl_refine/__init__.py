@@ -209,9 +209,11 @@ class Verdict:
 
 @dataclass(frozen=True)
 class Refinement:
-    """ADKRA's refinement over a store: the refined texts (span-preserving
-    rewrites of the inputs: only edited bytes change), the changes, and the
-    report's events, as ``refine --json`` gives them."""
+    """ADKRA's refinement over a store, as ``refine --json`` gives it: the
+    refined texts (span-preserving rewrites of the inputs: only edited bytes
+    change), the changes, the report's events, and where the files were
+    written (``None`` after a dry run). ``report`` is the text ``refine``
+    prints, ``warnings`` what it prints on stderr."""
 
     domain: str
     problem: str
@@ -219,11 +221,16 @@ class Refinement:
     events: Tuple[Mapping[str, Any], ...]
     kb_version: Optional[int]
     skipped: Tuple[Mapping[str, Any], ...] = ()
+    domain_path: Optional[Path] = None
+    problem_path: Optional[Path] = None
+    report: str = ""
+    warnings: Tuple[str, ...] = ()
     json: Mapping[str, Any] = field(default_factory=dict, repr=False)
 
     def write(self, domain: "os.PathLike[str]", problem: "os.PathLike[str]") -> None:
-        """Writes both refined files, each atomically (a temporary file beside
-        it, synced, then renamed over it)."""
+        """Writes both refined texts elsewhere, each atomically (a temporary
+        file beside it, synced, then renamed over it). The store knows
+        nothing of these copies."""
         _write_atomic(Path(domain), self.domain)
         _write_atomic(Path(problem), self.problem)
 
@@ -445,46 +452,81 @@ def refine(
     problem: Source,
     store: "Union[ExperienceStore, str, os.PathLike[str]]",
     *,
+    out_dir: "Optional[Union[str, os.PathLike[str]]]" = None,
+    in_place: bool = False,
+    dry_run: bool = False,
     detector: Optional[str] = None,
     learner: Optional[str] = None,
     config: Optional[Union[str, Mapping[str, Any]]] = None,
 ) -> Refinement:
-    """ADKRA over the stored experience, in stored order, as ``pddl-refine
-    refine --json``: ``detector`` ``paper``, ``density`` or ``collective``;
-    ``learner`` ``paper``, ``safe``, ``version-space`` or ``estimate``;
-    ``config`` the JSON (or a dict) ``refine --config`` reads.
+    """ADKRA over the stored experience, in stored order, exactly as
+    ``pddl-refine refine --json`` (the same Rust code): ``detector``
+    ``paper``, ``density`` or ``collective``; ``learner`` ``paper``, ``safe``,
+    ``version-space`` or ``estimate``; ``config`` the JSON (or a dict)
+    ``refine --config`` reads.
 
-    A dry run: the store is left as it was (the CLI's ``refine`` records the
-    KB versions it makes together with the files it writes); write the
-    texts with ``Refinement.write``. Raises ``PddlError`` for errors in the
-    input, ``RefineError`` when ADKRA cannot run over the store."""
+    The store records the KB versions, refinements and relationships
+    together with the two refined files, so the next call goes on from
+    them (Algorithm 4 confirms or rejects what this one learned): the files
+    go beside the inputs as ``<name>.refined.pddl``, into ``out_dir``, or
+    over the inputs with ``in_place``, which must then be paths. A
+    ``dry_run`` stores and writes nothing and takes PDDL text too; write its
+    texts with ``Refinement.write``.
+
+    Raises ``PddlError`` for errors in the input, ``RefineError`` when ADKRA
+    cannot run over the store, ``ValueError`` for outputs that would
+    overwrite an input or each other."""
     if isinstance(store, ExperienceStore):
         path = store.path
     else:
         path = Path(store)
-        if not path.exists():
-            raise RefineError(f"{path}: no experience store there")
     if config is not None and not isinstance(config, str):
         config = json.dumps(config)
+    if dry_run:
+        if out_dir is not None or in_place:
+            raise ValueError("a dry run writes no file: out_dir and in_place go without dry_run")
+        destination = None
+        pair = (_source(domain, "<domain>"), _source(problem, "<problem>"))
+    else:
+        if not (isinstance(domain, os.PathLike) and isinstance(problem, os.PathLike)):
+            raise ValueError(
+                "refine stores what it learns together with the refined files it writes, "
+                "so it needs the domain and problem as paths (pathlib.Path); "
+                "for PDDL text, pass dry_run=True and write the texts yourself"
+            )
+        if out_dir is not None and in_place:
+            raise ValueError("out_dir and in_place exclude each other")
+        destination = "in-place" if in_place else "out-dir" if out_dir is not None else "beside"
+        # Read by the module once the store is open: an interrupted in-place
+        # run is finished first, as the binary does.
+        pair = ((str(Path(domain)), None), (str(Path(problem)), None))
     answer = json.loads(
         _native.refine(
-            _source(domain, "<domain>"),
-            _source(problem, "<problem>"),
+            pair[0],
+            pair[1],
             path,
             detector=detector,
             learner=learner,
             config=config,
+            destination=destination,
+            out_dir=None if out_dir is None else Path(out_dir),
         )
     )
     _raise_on_input_error(answer)
     if answer["status"] == "error":
+        if answer.get("kind") == "usage":
+            raise ValueError(answer["reason"])
         raise RefineError(answer["reason"])
     return Refinement(
-        domain=answer["domain"],
-        problem=answer["problem"],
+        domain=answer["refined"]["domain"],
+        problem=answer["refined"]["problem"],
         changes=tuple(answer["changes"]),
         events=tuple(answer["events"]),
         kb_version=answer.get("kb_version"),
         skipped=tuple(answer.get("skipped") or ()),
+        domain_path=None if answer.get("domain") is None else Path(answer["domain"]),
+        problem_path=None if answer.get("problem") is None else Path(answer["problem"]),
+        report=answer.get("report", ""),
+        warnings=tuple(answer.get("warnings") or ()),
         json=answer,
     )

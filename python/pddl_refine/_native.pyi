@@ -31,13 +31,15 @@ def validate(
     strict: bool = False,
 ) -> str: ...
 def refine(
-    domain: Source,
-    problem: Source,
+    domain: Tuple[str, Optional[bytes]],
+    problem: Tuple[str, Optional[bytes]],
     store: "PathLike[str]",
     *,
     detector: Optional[str] = None,
     learner: Optional[str] = None,
     config: Optional[str] = None,
+    destination: Optional[str] = None,
+    out_dir: "Optional[PathLike[str]]" = None,
 ) -> str: ...
 
 class ExperienceStore:

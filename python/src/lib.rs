@@ -109,33 +109,44 @@ fn py_validate(
     })
 }
 
+/// `destination`: `None` is a dry run; `"beside"`, `"out-dir"` (with
+/// `out_dir`) or `"in-place"` commit as `pddl-refine refine` does, reading
+/// the inputs (given as paths, with no bytes) once the store is open.
 #[pyfunction(name = "refine")]
-#[pyo3(signature = (domain, problem, store, *, detector=None, learner=None, config=None))]
+#[pyo3(signature = (
+    domain, problem, store, *, detector=None, learner=None, config=None,
+    destination=None, out_dir=None
+))]
+#[allow(clippy::too_many_arguments)]
 fn py_refine(
     py: Python<'_>,
-    domain: (String, Vec<u8>),
-    problem: (String, Vec<u8>),
+    domain: (String, Option<Vec<u8>>),
+    problem: (String, Option<Vec<u8>>),
     store: std::path::PathBuf,
     detector: Option<String>,
     learner: Option<String>,
     config: Option<String>,
-) -> String {
+    destination: Option<String>,
+    out_dir: Option<std::path::PathBuf>,
+) -> PyResult<String> {
+    let destination = match (destination.as_deref(), out_dir) {
+        (None, None) => None,
+        (Some("beside"), None) => Some(refine::Target::Beside),
+        (Some("in-place"), None) => Some(refine::Target::InPlace),
+        (Some("out-dir"), Some(dir)) => Some(refine::Target::OutDir(dir)),
+        _ => {
+            return Err(pyo3::exceptions::PyValueError::new_err(
+                "destination is None, 'beside', 'in-place', or 'out-dir' with out_dir",
+            ))
+        }
+    };
     let options = refine::Options {
         detector,
         learner,
         config,
+        destination,
     };
-    py.detach(move || {
-        match refine::run(
-            (&domain.0, domain.1),
-            (&problem.0, problem.1),
-            &store,
-            &options,
-        ) {
-            Ok(answer) => answer.to_string(),
-            Err(reason) => serde_json::json!({"status": "error", "reason": reason}).to_string(),
-        }
-    })
+    Ok(py.detach(move || refine::run(domain, problem, &store, &options).to_string()))
 }
 
 #[pymodule]

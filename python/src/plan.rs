@@ -115,39 +115,32 @@ pub fn run(
     Ok(answer)
 }
 
-/// `{"status":"solved","cost":C,"steps":[...]}` as the binary prints it,
-/// with the warnings it would print on stderr.
+/// The binary's `{"status":"solved","cost":C,"steps":[...]}`, with the
+/// warnings it would print on stderr and the diagnostics.
 fn solved(
     plan: &planner::Plan,
     cost: f64,
     check: Option<Result<Vec<String>, String>>,
     inputs: &Inputs,
 ) -> Value {
-    let steps = serde_json::from_str::<Value>(&plan.to_json())
-        .ok()
-        .and_then(|mut it| it.get_mut("steps").map(Value::take))
-        .unwrap_or_default();
-    // A whole cost as an integer (`3`, not `3.0`), as the plan formats print it.
-    let cost = if cost.fract() == 0.0 && cost.abs() < 9_007_199_254_740_992.0 {
-        json!(cost as i64)
-    } else {
-        json!(cost)
-    };
-    json!({
-        "status": "solved",
-        "cost": cost,
-        "steps": steps,
-        "warnings": check.and_then(Result::ok).unwrap_or_default(),
-        "diagnostics": inputs.diagnostics_json(),
-    })
+    let mut res: Value =
+        serde_json::from_str(&driver::json::plan_solved(plan, cost)).unwrap_or_default();
+    if let Some(object) = res.as_object_mut() {
+        let warnings = check.and_then(Result::ok).unwrap_or_default();
+        object.insert("warnings".to_owned(), json!(warnings));
+        object.insert("diagnostics".to_owned(), inputs.diagnostics_json());
+    }
+    res
 }
 
+/// The binary's `{"status":S,"reason":R}`, with the diagnostics.
 fn no_plan(status: &str, reason: &str, inputs: &Inputs) -> Value {
-    json!({
-        "status": status,
-        "reason": reason,
-        "diagnostics": inputs.diagnostics_json(),
-    })
+    let mut res: Value =
+        serde_json::from_str(&driver::json::plan_not_solved(status, reason)).unwrap_or_default();
+    if let Some(object) = res.as_object_mut() {
+        object.insert("diagnostics".to_owned(), inputs.diagnostics_json());
+    }
+    res
 }
 
 fn statistics_json(stats: &planner::Statistics) -> Value {
@@ -165,10 +158,10 @@ fn statistics_json(stats: &planner::Statistics) -> Value {
     })
 }
 
-/// The plan found, judged by the independent validator under the same
-/// semantics before it is handed out, as the binary's `own_check`: `Err`
-/// is a rejection (a planner bug: no plan is returned); `Ok` carries the
-/// warnings of a plan the validator could not judge, or not in time.
+/// The plan found, judged by the independent validator
+/// (`driver::plan_check`), as the binary judges it: `Err` is a rejection (a
+/// planner bug: no plan is returned); `Ok` carries the warnings of a plan
+/// the validator could not judge, or not in time.
 fn own_check(
     domain: &pddl_parse::Domain,
     problem: &pddl_parse::Problem,
@@ -176,52 +169,20 @@ fn own_check(
     epsilon: f64,
     budget: Option<Duration>,
 ) -> Result<Vec<String>, String> {
-    use planner::validate::{Outcome, StepFailure, World};
-    let (domain, problem, plan) = (domain.clone(), problem.clone(), plan.clone());
-    let (sender, receiver) = std::sync::mpsc::channel();
-    // Heavy derived predicates take the lifted validator seconds where the
-    // search took milliseconds: past the budget it is abandoned.
-    std::thread::spawn(move || {
-        let report = World::new(&domain, &problem)
-            .with_epsilon(epsilon)
-            .validate(&plan);
-        let _ = sender.send(report);
-    });
-    let report = match budget {
-        Some(budget) => receiver.recv_timeout(budget),
-        None => receiver
-            .recv()
-            .map_err(|_| std::sync::mpsc::RecvTimeoutError::Disconnected),
-    };
-    let report = match report {
-        Ok(report) => report,
-        Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
-            return Ok(vec![
-                "the validator did not finish checking the plan within the time limit; it is returned unchecked".to_owned(),
-            ])
-        }
-        // A validator that panicked judged nothing: no plan goes out unjudged
-        // for want of a verdict.
-        Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
-            return Err("the validator failed while checking the plan found; it is not returned. This is a bug: please report it with the domain and problem".to_owned())
-        }
-    };
-    match report.outcome() {
-        Outcome::Valid { .. } => Ok(report
-            .lenient_note()
+    use driver::plan_check::PlanCheck;
+    match driver::plan_check::check_plan(domain, problem, plan, epsilon, budget) {
+        PlanCheck::Valid { note } => Ok(note
             .map(|note| format!("the plan is {note}"))
             .into_iter()
             .collect()),
-        Outcome::BadTask(error) => Ok(vec![format!(
-            "the validator cannot check this plan: {error}"
-        )]),
-        Outcome::StepFailed {
-            failure: StepFailure::Unsupported { construct },
-            ..
-        } => Ok(vec![format!(
-            "the validator cannot check this plan: it does not evaluate {construct}"
-        )]),
-        _ => Err(format!(
+        PlanCheck::CannotJudge(why) => Ok(vec![why]),
+        PlanCheck::OutOfTime => Ok(vec![
+            "the validator did not finish checking the plan within the time limit; it is returned unchecked".to_owned(),
+        ]),
+        // A validator that panicked judged nothing: no plan goes out unjudged
+        // for want of a verdict.
+        PlanCheck::ValidatorFailed => Err("the validator failed while checking the plan found; it is not returned. This is a bug: please report it with the domain and problem".to_owned()),
+        PlanCheck::Rejected(report) => Err(format!(
             "the plan found fails validation ({report}); it is not returned. This is a bug in the planner: please report it with the domain and problem"
         )),
     }

@@ -1,13 +1,14 @@
-//! `refine(...)`: the binary's `refine --json` over a store, in process,
-//! as a dry run: the engine works inside a batch on its own connection
-//! that is never committed, so the store keeps no KB version for files
-//! nobody wrote; the refined texts come back to the caller.
+//! `refine(...)`: the binary's `refine` in process, through the same
+//! `driver::refine`: the KB versions, refinements and relationships the
+//! engine makes are stored together with the two refined files it writes,
+//! so Algorithm 4's temporary and confirmed rules go on from one call to
+//! the next as they do between runs of the binary. A dry run works in a
+//! batch it never commits and writes nothing.
 
-use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
 
-use adkra::experience::{Execution, Outcome};
-use adkra::store::{ExecutionFilter, ExperienceStore};
-use adkra::{Adkra, AdkraError, Config};
+use adkra::Config;
+use driver::refine::{Destination, Failure};
 use serde_json::{json, Value};
 
 use crate::source::{input_error, Inputs};
@@ -17,68 +18,69 @@ pub struct Options {
     pub learner: Option<String>,
     /// The configuration JSON `refine --config` reads.
     pub config: Option<String>,
+    /// Where the refined files go; `None` is a dry run.
+    pub destination: Option<Target>,
 }
 
-/// `Ok` is the report; `Err` a reason the refinement could not run.
-pub fn run(
-    domain: (&str, Vec<u8>),
-    problem: (&str, Vec<u8>),
-    store_path: &std::path::Path,
+/// The binary's `--in-place`, `--out-dir DIR` or neither.
+pub enum Target {
+    Beside,
+    OutDir(PathBuf),
+    InPlace,
+}
+
+/// A domain or problem: its name (a path when `bytes` is `None`, which
+/// reads the file only once the store has finished an interrupted run).
+pub type Input = (String, Option<Vec<u8>>);
+
+/// The answer: `refine --json`'s object with `status`, the refined texts,
+/// the notices the binary prints on stderr and the diagnostics; or
+/// `{"status":"error","kind":"usage"|"input","reason":...}`.
+pub fn run(domain: Input, problem: Input, store_path: &Path, options: &Options) -> Value {
+    match refine(domain, problem, store_path, options) {
+        Ok(answer) => answer,
+        Err(Failure::Usage(reason)) => {
+            json!({"status": "error", "kind": "usage", "reason": reason})
+        }
+        Err(Failure::Input(reason)) => {
+            json!({"status": "error", "kind": "input", "reason": reason})
+        }
+    }
+}
+
+fn refine(
+    domain: Input,
+    problem: Input,
+    store_path: &Path,
     options: &Options,
-) -> Result<Value, String> {
+) -> Result<Value, Failure> {
+    let config = config(options).map_err(Failure::Input)?;
+    let outputs = match &options.destination {
+        Some(target) => {
+            let destination = match target {
+                Target::Beside => Destination::Beside,
+                Target::OutDir(dir) => Destination::OutDir(dir),
+                Target::InPlace => Destination::InPlace,
+            };
+            Some(driver::refine::output_paths(
+                Path::new(&domain.0),
+                Path::new(&problem.0),
+                destination,
+                store_path,
+                None,
+            )?)
+        }
+        None => None,
+    };
+    let mut notices = Vec::new();
+    let mut notice = |line: String| notices.push(line);
+    let mut store = driver::refine::open_store(store_path, outputs.as_ref(), &mut notice)?;
     let mut inputs = Inputs::default();
-    let (domain_file, domain) = inputs.domain(domain.0, domain.1);
-    let (problem_file, problem) = inputs.problem(problem.0, problem.1);
+    let (domain_file, domain) = inputs.domain(&domain.0, read(domain.1, &domain.0)?);
+    let (problem_file, problem) = inputs.problem(&problem.0, read(problem.1, &problem.0)?);
     inputs.check(&domain, &[&problem]);
     if inputs.has_errors() {
         return Ok(input_error(&inputs, "nothing refined"));
-    }
-    let config = config(options)?;
-    let mut store = ExperienceStore::open(store_path).map_err(|err| err.to_string())?;
-    // Dropped uncommitted at the end: nothing of the run stays.
-    store.begin_batch().map_err(|err| err.to_string())?;
-    let stored = store
-        .executions(&ExecutionFilter::default())
-        .map_err(|err| err.to_string())?;
-    let n_stored = stored.len();
-    let mut skipped = Vec::new();
-    let mut executions = Vec::new();
-    for execution in stored {
-        match misfit(&execution, &domain) {
-            Some(reason) => skipped.push((execution.id, reason)),
-            None => executions.push(execution),
-        }
-    }
-    let place = store_path.display();
-    if executions.is_empty() {
-        return Err(if n_stored > 0 {
-            format!("{place}: none of the {n_stored} stored executions fits the domain")
-        } else {
-            format!("{place}: the experience store holds no executions")
-        });
-    }
-    check_training_data(&executions).map_err(|reason| format!("{place}: {reason}"))?;
-    let snapshot = store.snapshot().map_err(|err| err.to_string())?;
-    let (mut engine, start) =
-        Adkra::over_store(domain, problem, config, snapshot).map_err(|err| err.to_string())?;
-    store.commit(&start).map_err(|err| err.to_string())?;
-    let mut events = Vec::new();
-    for execution in &executions {
-        match engine.observe(execution) {
-            Ok(step) => {
-                store.commit(&step.ops).map_err(|err| err.to_string())?;
-                events.extend(step.events);
-            }
-            Err(
-                err @ (AdkraError::UnknownAction { .. }
-                | AdkraError::Arity { .. }
-                | AdkraError::ObservedFluent { .. }),
-            ) => skipped.push((execution.id, err.to_string())),
-            Err(err) => {
-                let id = execution.id.map_or("?".to_owned(), |it| it.to_string());
-                return Err(format!("execution {id}: {err}"));
-            }
-        }
     }
     let text = |file| {
         inputs
@@ -86,59 +88,39 @@ pub fn run(
             .get(file)
             .map_or("", |it: &pddl_parse::SourceFile| it.text.as_str())
     };
-    let refined = engine
-        .refined_texts(text(domain_file), text(problem_file))
-        .map_err(|err| err.to_string())?;
-    Ok(json!({
-        "status": "refined",
-        "events": events,
-        "changes": engine.changes().iter().map(change_json).collect::<Vec<_>>(),
-        "kb_version": engine.kb_version().map(|it| it.0),
-        "skipped": skipped.iter().map(|(id, reason)| json!({
-            "execution": id.map(|it| it.0),
-            "reason": reason,
-        })).collect::<Vec<_>>(),
-        "domain": refined.domain,
-        "problem": refined.problem,
-        "diagnostics": inputs.diagnostics_json(),
-    }))
-}
-
-/// Why an execution is not of this domain (the binary's
-/// `experience::misfit`).
-fn misfit(execution: &Execution, domain: &pddl_parse::Domain) -> Option<String> {
-    let Some(action) = domain.action(&execution.action) else {
-        return Some(format!("the domain has no action `{}`", execution.action));
+    let request = driver::refine::Request {
+        store_path,
+        domain,
+        problem,
+        domain_text: text(domain_file),
+        problem_text: text(problem_file),
+        config,
+        outputs: outputs.as_ref(),
     };
-    let (expected, given) = (action.parameters.len(), execution.args.len());
-    (expected != given).then(|| {
-        format!(
-            "`{}` takes {expected} argument{}, {given} given",
-            execution.action,
-            if expected == 1 { "" } else { "s" }
-        )
-    })
+    let refined = driver::refine::run(&mut store, request, &mut notice)?;
+    let mut answer = refined.json(outputs.as_ref());
+    if let Some(object) = answer.as_object_mut() {
+        object.insert("status".to_owned(), json!("refined"));
+        object.insert(
+            "refined".to_owned(),
+            json!({"domain": refined.texts.domain, "problem": refined.texts.problem}),
+        );
+        object.insert(
+            "report".to_owned(),
+            json!(refined.text_report(outputs.as_ref())),
+        );
+        object.insert("warnings".to_owned(), json!(notices));
+        object.insert("diagnostics".to_owned(), inputs.diagnostics_json());
+    }
+    Ok(answer)
 }
 
-/// An action that failed but never succeeded cannot be refined: its
-/// training data is empty.
-fn check_training_data(executions: &[Execution]) -> Result<(), String> {
-    let failed: BTreeSet<&str> = executions
-        .iter()
-        .filter(|it| it.outcome == Outcome::Failed)
-        .map(|it| it.action.as_str())
-        .collect();
-    for action in failed {
-        let has_success = executions
-            .iter()
-            .any(|it| it.action == action && it.outcome == Outcome::Succeeded);
-        if !has_success {
-            return Err(format!(
-                "`{action}` failed but never succeeded: the training data of `{action}` is empty, so there is nothing to compare its failures with"
-            ));
-        }
+/// The bytes given, or the file's (what the binary reads).
+fn read(bytes: Option<Vec<u8>>, path: &str) -> Result<Vec<u8>, Failure> {
+    match bytes {
+        Some(bytes) => Ok(bytes),
+        None => std::fs::read(path).map_err(|err| Failure::Input(format!("{path}: {err}"))),
     }
-    Ok(())
 }
 
 fn config(options: &Options) -> Result<Config, String> {
@@ -172,20 +154,4 @@ fn config(options: &Options) -> Result<Config, String> {
         };
     }
     Ok(config)
-}
-
-fn change_json(change: &adkra::apply::Change) -> Value {
-    match change {
-        adkra::apply::Change::Bound(bound) => json!({
-            "kind": "bound",
-            "bound": bound.target.to_string(),
-            "old": bound.old,
-            "new": bound.new,
-        }),
-        adkra::apply::Change::Precondition(new) => json!({
-            "kind": "precondition",
-            "action": new.action,
-            "precondition": new.text(),
-        }),
-    }
 }

@@ -1,8 +1,7 @@
 //! PDDL handed over from Python (text or a file's bytes, with the name its
 //! diagnostics carry), parsed and checked as the binary's `load.rs` does,
-//! and diagnostics in the shape of `render::diagnostics_json`.
+//! and diagnostics in the shape of `driver::json::diagnostics`.
 
-use pddl_parse::diagnostic::Severity;
 use pddl_parse::{ast, Diagnostic, SourceMap, Span};
 use serde_json::{json, Value};
 
@@ -75,46 +74,8 @@ impl Inputs {
 
     /// The diagnostics as `check --format json` writes them.
     pub fn diagnostics_json(&self) -> Value {
-        diagnostics_json(&self.diagnostics, &self.sources)
+        driver::json::diagnostics(&self.diagnostics, &self.sources)
     }
-}
-
-/// One object per diagnostic: severity, code, message, label, help, notes
-/// and where the primary span starts and ends (file, 1-based line and
-/// column in characters). The same members as the binary's
-/// `render::diagnostics_json`, which `tests/test_api.py` compares with.
-pub fn diagnostics_json(diagnostics: &[Diagnostic], sources: &SourceMap) -> Value {
-    diagnostics
-        .iter()
-        .map(|it| {
-            let severity = match it.severity {
-                Severity::Error => "error",
-                Severity::Warning => "warning",
-            };
-            let mut value = json!({
-                "severity": severity,
-                "code": it.code.as_str(),
-                "message": it.message,
-                "label": it.primary.text,
-                "help": it.help,
-                "notes": it.notes,
-            });
-            if let (Some(object), Some(file)) =
-                (value.as_object_mut(), sources.get(it.primary.span.file))
-            {
-                let (line, column) = file.line_col(it.primary.span.start);
-                let (end_line, end_column) = file.line_col(it.primary.span.end);
-                object.extend([
-                    ("file".to_owned(), json!(file.name)),
-                    ("line".to_owned(), json!(line)),
-                    ("column".to_owned(), json!(column)),
-                    ("end_line".to_owned(), json!(end_line)),
-                    ("end_column".to_owned(), json!(end_column)),
-                ]);
-            }
-            value
-        })
-        .collect()
 }
 
 /// `{"status":"input-error","reason":...,"diagnostics":[...]}`: what every

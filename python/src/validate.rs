@@ -1,6 +1,5 @@
 //! `validate(...)`: the binary's `validate --format json` in process.
 
-use planner::numeric::Tolerance;
 use planner::Plan;
 use serde_json::{json, Value};
 
@@ -18,17 +17,8 @@ pub fn run(
     plan: (&str, &str),
     options: &Options,
 ) -> Value {
-    let tolerance = match options.tolerance {
-        Some(epsilon) if epsilon > 0.0 => Tolerance::Val(epsilon),
-        _ => Tolerance::Exact,
-    };
-    let mut mode = match tolerance {
-        Tolerance::Exact => "exact comparisons".to_owned(),
-        Tolerance::Val(epsilon) => format!("VAL's tolerance {epsilon}"),
-    };
-    if options.strict {
-        mode.push_str(", strict");
-    }
+    let tolerance = driver::json::tolerance(options.tolerance);
+    let mode = driver::json::judged_by(tolerance, options.strict);
     let mut inputs = Inputs::default();
     let (_, domain) = inputs.domain(domain.0, domain.1);
     let (_, problem) = inputs.problem(problem.0, problem.1);
@@ -66,18 +56,5 @@ pub fn run(
         .with_epsilon(options.epsilon)
         .with_strict(options.strict)
         .validate(&plan);
-    let lenient: Vec<String> = report
-        .lenient_starts()
-        .iter()
-        .map(ToString::to_string)
-        .collect();
-    json!({
-        "valid": report.is_valid(),
-        "verdict": report.to_string(),
-        "cost": report.cost().filter(|it| it.is_finite()),
-        "judged_by": mode,
-        "lenient_starts": lenient,
-        "note": report.lenient_note(),
-        "diagnostics": inputs.diagnostics_json(),
-    })
+    driver::json::validation(&report, &mode, inputs.diagnostics_json())
 }

@@ -1,6 +1,7 @@
 """The module's API: what each call answers, in the CLI's shapes."""
 
 import json
+import sqlite3
 import os
 import signal
 import threading
@@ -214,19 +215,23 @@ def test_store_refuses_a_bad_record(tmp_path):
     assert store.executions() == []
 
 
-def test_refine_moves_the_bound_and_leaves_the_store_as_it_was(tmp_path):
+def test_a_dry_run_moves_the_bound_and_leaves_the_store_as_it_was(tmp_path):
     store = pddl_refine.ExperienceStore(tmp_path / "exp.db")
     record_gated(store)
     config = {"observed": ["x"]}
-    refined = pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, store, learner="paper", config=config)
+    refined = pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, store, learner="paper", config=config, dry_run=True)
     assert "(= (b) 6)" in refined.problem
     assert refined.domain == GATED_DOMAIN
     [change] = refined.changes
     assert (change["kind"], change["old"], change["new"]) == ("bound", 9, 6)
     assert any("refinement" in json.dumps(it) for it in refined.events)
     # A dry run: the same store refines the same way again.
-    again = pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, tmp_path / "exp.db", learner="paper", config=config)
+    again = pddl_refine.refine(
+        GATED_DOMAIN, GATED_PROBLEM, tmp_path / "exp.db", learner="paper", config=config, dry_run=True
+    )
     assert again.problem == refined.problem and again.kb_version == refined.kb_version
+    assert refined.domain_path is None and refined.json["problem"] is None
+    assert store_rows(tmp_path / "exp.db", "kb_versions") == []
     refined.write(tmp_path / "d.pddl", tmp_path / "p.pddl")
     assert (tmp_path / "p.pddl").read_text() == refined.problem
     assert sorted(it.name for it in tmp_path.iterdir() if it.name.endswith(".tmp")) == []
@@ -235,12 +240,12 @@ def test_refine_moves_the_bound_and_leaves_the_store_as_it_was(tmp_path):
 def test_refine_without_experience_says_why(tmp_path):
     empty = pddl_refine.ExperienceStore(tmp_path / "exp.db")
     with pytest.raises(pddl_refine.RefineError, match="no executions"):
-        pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, empty)
+        pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, empty, dry_run=True)
     with pytest.raises(pddl_refine.RefineError, match="no experience store"):
-        pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, tmp_path / "missing.db")
+        pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, tmp_path / "missing.db", dry_run=True)
     with pytest.raises(pddl_refine.RefineError, match="unknown learner"):
         record_gated(empty)
-        pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, empty, learner="magic")
+        pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, empty, learner="magic", dry_run=True)
 
 
 def test_a_missing_file_is_an_os_error(tmp_path):
@@ -259,10 +264,72 @@ def test_bytes_that_are_not_utf8_are_a_located_error():
 def test_refined_files_are_written_through_symlinks(tmp_path):
     store = pddl_refine.ExperienceStore(tmp_path / "exp.db")
     record_gated(store)
-    refined = pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, store, config={"observed": ["x"]})
+    refined = pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, store, config={"observed": ["x"]}, dry_run=True)
     target = tmp_path / "kept.pddl"
     target.write_text("old")
     link = tmp_path / "link.pddl"
     link.symlink_to(target)
     refined.write(tmp_path / "d.pddl", link)
     assert link.is_symlink() and target.read_text() == refined.problem
+
+
+def store_rows(path, table):
+    """A table of a store as tuples, in rowid order (read with Python's own
+    sqlite3, not through the module)."""
+    with sqlite3.connect(path) as connection:
+        return connection.execute(f"SELECT * FROM {table} ORDER BY rowid").fetchall()
+
+
+def gated_files(folder):
+    folder.mkdir(exist_ok=True)
+    domain, problem = folder / "domain.pddl", folder / "p.pddl"
+    domain.write_text(GATED_DOMAIN)
+    problem.write_text(GATED_PROBLEM)
+    return domain, problem
+
+
+def test_refine_stores_the_kb_version_with_the_files_it_writes(tmp_path):
+    store = pddl_refine.ExperienceStore(tmp_path / "exp.db")
+    record_gated(store)
+    domain, problem = gated_files(tmp_path / "kb")
+    refined = pddl_refine.refine(domain, problem, store, learner="paper", config={"observed": ["x"]})
+    assert refined.problem_path == tmp_path / "kb" / "p.refined.pddl"
+    assert refined.problem_path.read_text() == refined.problem and "(= (b) 6)" in refined.problem
+    assert refined.domain_path.read_text() == GATED_DOMAIN
+    # The input files are untouched; the store holds the refinement.
+    assert problem.read_text() == GATED_PROBLEM
+    [row] = [it for it in store_rows(tmp_path / "exp.db", "refinements")]
+    assert (row[4], row[5], row[6]) == ("(b)", 9.0, 6.0)
+    assert refined.kb_version == max(it[0] for it in store_rows(tmp_path / "exp.db", "kb_versions"))
+    assert store_rows(tmp_path / "exp.db", "pending_renames") == []
+    assert "wrote " + str(refined.problem_path) in refined.report
+
+
+def test_refine_in_place_goes_on_from_the_last_call(tmp_path):
+    store = pddl_refine.ExperienceStore(tmp_path / "exp.db")
+    record_gated(store)
+    domain, problem = gated_files(tmp_path / "kb")
+    config = {"observed": ["x"]}
+    first = pddl_refine.refine(domain, problem, store, learner="paper", config=config, in_place=True)
+    assert problem.read_text() == first.problem and "(= (b) 6)" in first.problem
+    [(status,)] = sqlite3.connect(tmp_path / "exp.db").execute("SELECT status FROM refinements").fetchall()
+    assert status == "temporary"
+    # A success under the new bound confirms it (Algorithm 4) on the next call.
+    store.record({"action": "act", "args": [], "outcome": "succeeded", "observed": {"(x)": 5}})
+    second = pddl_refine.refine(domain, problem, store, learner="paper", config=config, in_place=True)
+    assert second.problem == first.problem
+    statuses = [it[0] for it in sqlite3.connect(tmp_path / "exp.db").execute("SELECT status FROM kb_versions ORDER BY id")]
+    assert "confirmed" in statuses[1:], statuses
+
+
+def test_refine_writes_only_where_it_may(tmp_path):
+    store = pddl_refine.ExperienceStore(tmp_path / "exp.db")
+    record_gated(store)
+    domain, problem = gated_files(tmp_path / "kb")
+    with pytest.raises(ValueError, match="dry_run"):
+        pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, store)
+    # The out_dir is the inputs' own folder: the outputs would be the inputs.
+    with pytest.raises(ValueError, match="input"):
+        pddl_refine.refine(domain, problem, store, out_dir=tmp_path / "kb")
+    assert store_rows(tmp_path / "exp.db", "kb_versions") == []
+    assert sorted(it.name for it in (tmp_path / "kb").iterdir()) == ["domain.pddl", "p.pddl"]

@@ -4,6 +4,8 @@ values, for the same files (the binary `cargo test` builds, or
 
 import json
 import os
+import shutil
+import sqlite3
 import subprocess
 from pathlib import Path
 
@@ -55,10 +57,67 @@ def test_refine_reports_as_the_clis(corpus, tmp_path):
     problem.write_bytes((corpus / "nao-kitchen" / "faults" / "distance.pddl").read_bytes())
     store = pddl_refine.ExperienceStore(tmp_path / "ours.db")
     assert store.import_jsonl(jsonl.read_text()) == 60
-    ours = pddl_refine.refine(domain, problem, store)
+    ours = pddl_refine.refine(domain, problem, store, dry_run=True)
     subprocess.run([str(BINARY), "experience", "import", str(tmp_path / "cli.db"), str(jsonl)], check=True, capture_output=True)
     theirs = cli("refine", str(domain), str(problem), "--experience", str(tmp_path / "cli.db"), "--json")
     for key in ("events", "changes", "kb_version", "skipped"):
         assert ours.json[key] == theirs[key], key
     assert ours.problem == (tmp_path / "distance.refined.pddl").read_text()
     assert ours.domain == (tmp_path / "domain.refined.pddl").read_text()
+
+
+# Every table of a store, sorted (some have no rowid), but for the times a row was
+# written (`kb_versions.created`), which two runs never share.
+STORE_TABLES = {
+    "executions": "*", "observations": "*", "kb_bounds": "*", "refinements": "*",
+    "relationships": "*", "pending_renames": "*", "deleted_executions": "*",
+    "kb_versions": "id, parent, reverts_to, note, status, part_of",
+}
+
+
+def store_contents(path: Path) -> dict:
+    with sqlite3.connect(path) as connection:
+        return {
+            table: sorted(connection.execute(f"SELECT {columns} FROM {table}").fetchall(), key=repr)
+            for table, columns in STORE_TABLES.items()
+        }
+
+
+# After the first 10 executions both refinements are rejected and the
+# second call learns again and confirms; after 12 the first call leaves a
+# temporary refinement for the second to judge.
+@pytest.mark.parametrize("split", [10, 12])
+def test_successive_refines_store_what_the_clis_store(corpus, tmp_path, split):
+    """Two refines in place from Python and from the binary, each over its own
+    copy of one store, with more experience recorded in between: after each,
+    the same JSON, the same files and the same store rows."""
+    lines = (REPO / "crates" / "adkra" / "tests" / "data" / "distance.jsonl").read_text().splitlines(keepends=True)
+    first, second = "".join(lines[:split]), "".join(lines[split:])
+    folders = {side: tmp_path / side for side in ("ours", "cli")}
+    for folder in folders.values():
+        folder.mkdir()
+        shutil.copy(corpus / "nao-kitchen" / "domain.pddl", folder / "domain.pddl")
+        shutil.copy(corpus / "nao-kitchen" / "faults" / "distance.pddl", folder / "distance.pddl")
+        (folder / "first.jsonl").write_text(first)
+        (folder / "second.jsonl").write_text(second)
+    store = pddl_refine.ExperienceStore(folders["ours"] / "exp.db")
+    store.import_jsonl(first)
+    subprocess.run([str(BINARY), "experience", "import", str(folders["cli"] / "exp.db"), str(folders["cli"] / "first.jsonl")], check=True, capture_output=True)
+    history = []
+    for step in ("first", "second"):
+        if step == "second":
+            store.import_jsonl(second)
+            subprocess.run([str(BINARY), "experience", "import", str(folders["cli"] / "exp.db"), str(folders["cli"] / "second.jsonl")], check=True, capture_output=True)
+        ours = pddl_refine.refine(folders["ours"] / "domain.pddl", folders["ours"] / "distance.pddl", store, in_place=True)
+        cli_folder = folders["cli"]
+        theirs = cli("refine", str(cli_folder / "domain.pddl"), str(cli_folder / "distance.pddl"), "--experience", str(cli_folder / "exp.db"), "--in-place", "--json")
+        # The paths written are each side's own folder.
+        theirs = json.loads(json.dumps(theirs).replace(str(folders["cli"]), str(folders["ours"])))
+        assert {key: ours.json[key] for key in theirs} == theirs, step
+        for name in ("domain.pddl", "distance.pddl"):
+            assert (folders["ours"] / name).read_text() == (folders["cli"] / name).read_text(), (step, name)
+        contents = store_contents(folders["ours"] / "exp.db")
+        assert contents == store_contents(folders["cli"] / "exp.db"), step
+        history.append(contents)
+    # The second call went on from the first: it judged what the first learned.
+    assert history[0]["kb_versions"] and history[1]["kb_versions"] != history[0]["kb_versions"]

@@ -205,21 +205,7 @@ fn import(store: &Path, file: &Path, domain: Option<&Path>) -> Result<(), CliErr
     ))
 }
 
-/// Why an execution cannot be of `domain`: an action it lacks, or the
-/// wrong number of arguments.
-pub fn misfit(execution: &Execution, domain: &pddl_parse::Domain) -> Option<String> {
-    let Some(action) = domain.action(&execution.action) else {
-        return Some(format!("the domain has no action `{}`", execution.action));
-    };
-    let (expected, given) = (action.parameters.len(), execution.args.len());
-    (expected != given).then(|| {
-        format!(
-            "`{}` takes {expected} argument{}, {given} given",
-            execution.action,
-            if expected == 1 { "" } else { "s" }
-        )
-    })
-}
+pub use driver::refine::misfit;
 
 /// How messages name a store: its path, or its URL without the password.
 pub fn store_name(path: &Path) -> String {

@@ -80,7 +80,9 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
                 FormatArg::Popf => plan.to_popf(elapsed),
                 FormatArg::Enhsp => plan.to_enhsp(),
                 FormatArg::Ipc => plan.to_ipc(),
-                FormatArg::Json => solved_json(&plan, cost.into_inner()),
+                FormatArg::Json => {
+                    format!("{}\n", driver::json::plan_solved(&plan, cost.into_inner()))
+                }
             };
             if let Some(path) = &args.plan_file {
                 write_atomic(path, text.as_bytes()).map_err(|err| CliError::io(path, err))?;
@@ -123,15 +125,10 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
 const MIN_CHECK_TIME: Duration = Duration::from_millis(500);
 
 /// The planner's plan judged by the independent validator under the same
-/// semantics, before anything is printed: a plan our own `validate` would
-/// reject is a bug, reported as one instead of handed to a robot. A plan
-/// the validator cannot judge (a construct it does not evaluate), or not
-/// within `budget`, is printed with a warning saying so; one that relied on
-/// VAL's reading of an update of an unset fluent gets a note.
-///
-/// The validator evaluates the lifted task (heavy derived predicates take
-/// it seconds where the search took milliseconds), so it runs on its own
-/// thread and is abandoned, not waited for, when the budget runs out.
+/// semantics, before anything is printed (`driver::plan_check`): a
+/// rejection is an error; a plan the validator cannot judge, or not within
+/// `budget`, is printed with a warning saying so; one that relied on VAL's
+/// reading of an update of an unset fluent gets a note.
 fn own_check(
     domain: &pddl_parse::Domain,
     problem: &pddl_parse::Problem,
@@ -139,81 +136,36 @@ fn own_check(
     epsilon: f64,
     budget: Option<Duration>,
 ) -> Result<(), String> {
-    use planner::validate::{Outcome, StepFailure, World};
-    let (domain, problem, plan) = (domain.clone(), problem.clone(), plan.clone());
-    let (sender, receiver) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let report = World::new(&domain, &problem)
-            .with_epsilon(epsilon)
-            .validate(&plan);
-        let _ = sender.send(report);
-    });
-    let report = match budget {
-        Some(budget) => receiver.recv_timeout(budget).ok(),
-        None => receiver.recv().ok(),
-    };
-    let Some(report) = report else {
-        eprintln!("; warning: the validator did not finish checking the plan within the time limit; it is printed unchecked");
-        return Ok(());
-    };
-    match report.outcome() {
-        Outcome::Valid { .. } => {
-            if let Some(note) = report.lenient_note() {
+    use driver::plan_check::PlanCheck;
+    match driver::plan_check::check_plan(domain, problem, plan, epsilon, budget) {
+        PlanCheck::Valid { note } => {
+            if let Some(note) = note {
                 eprintln!("; note: the plan is {note}");
             }
             Ok(())
         }
-        Outcome::BadTask(error) => {
-            eprintln!("; warning: the validator cannot check this plan: {error}");
+        PlanCheck::CannotJudge(why) => {
+            eprintln!("; warning: {why}");
             Ok(())
         }
-        Outcome::StepFailed {
-            failure: StepFailure::Unsupported { construct },
-            ..
-        } => {
-            eprintln!(
-                "; warning: the validator cannot check this plan: it does not evaluate {construct}"
-            );
+        PlanCheck::OutOfTime | PlanCheck::ValidatorFailed => {
+            eprintln!("; warning: the validator did not finish checking the plan within the time limit; it is printed unchecked");
             Ok(())
         }
-        _ => Err(format!(
+        PlanCheck::Rejected(report) => Err(format!(
             "the plan found fails validation ({report}); it is not printed. This is a bug in the planner: please report it with the domain and problem"
         )),
     }
 }
 
 /// What stdout says when there is no plan: POPF's two comment lines, or
-/// for `--format json` one object (`status` as in [`solved_json`], and
-/// the `reason`), so a JSON reader gets JSON whatever happened.
+/// for `--format json` one object (`driver::json::plan_not_solved`), so a
+/// JSON reader gets JSON whatever happened.
 fn no_plan_text(format: FormatArg, status: &str, reason: &str) -> String {
     match format {
-        FormatArg::Json => {
-            let (status, reason) = (
-                serde_json::Value::from(status),
-                serde_json::Value::from(reason),
-            );
-            format!("{{\"status\":{status},\"reason\":{reason}}}\n")
-        }
+        FormatArg::Json => format!("{}\n", driver::json::plan_not_solved(status, reason)),
         _ => format!("; No plan found\n; reason: {reason}\n\n"),
     }
-}
-
-/// `{"status":"solved","cost":C,"steps":[...]}` and a newline: the steps
-/// as [`planner::Plan::to_json`] writes them (`time` and `duration` on the
-/// steps of a temporal plan). The other statuses, from [`no_plan_text`]:
-/// `unsolvable`, `timeout`, `memory-limit`, `unsupported`, `input-error`.
-fn solved_json(plan: &planner::Plan, cost: f64) -> String {
-    let steps = serde_json::from_str::<serde_json::Value>(&plan.to_json())
-        .ok()
-        .and_then(|mut it| it.get_mut("steps").map(serde_json::Value::take))
-        .unwrap_or_default();
-    // A whole cost as an integer (`3`, not `3.0`), as the plan formats print it.
-    let cost = if cost.fract() == 0.0 && cost.abs() < 9_007_199_254_740_992.0 {
-        serde_json::Value::from(cost as i64)
-    } else {
-        serde_json::Value::from(cost)
-    };
-    format!("{{\"status\":\"solved\",\"cost\":{cost},\"steps\":{steps}}}\n")
 }
 
 fn config_from_args(args: &PlanArgs) -> Result<Config, CliError> {

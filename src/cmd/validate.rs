@@ -12,7 +12,6 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use planner::numeric::Tolerance;
 use planner::validate::ValidationReport;
 use planner::Plan;
 
@@ -20,35 +19,14 @@ use crate::cli::{ReportFormat, ValidatePlanArgs};
 use crate::cmd::{exit, print_stdout, CliError};
 use crate::load::Loaded;
 
-/// The rule `--tolerance` selects: absent or 0 is exact.
-fn tolerance(flag: Option<f64>) -> Tolerance {
-    match flag {
-        Some(epsilon) if epsilon > 0.0 => Tolerance::Val(epsilon),
-        _ => Tolerance::Exact,
-    }
-}
-
-/// How the verdict line names the rules that judged.
-fn mode_text(tolerance: Tolerance, strict: bool) -> String {
-    let comparisons = match tolerance {
-        Tolerance::Exact => "exact comparisons".to_string(),
-        Tolerance::Val(epsilon) => format!("VAL's tolerance {epsilon}"),
-    };
-    if strict {
-        format!("{comparisons}, strict")
-    } else {
-        comparisons
-    }
-}
-
 pub fn run(
     domain_path: &Path,
     problem_path: &Path,
     plan_args: &ValidatePlanArgs,
 ) -> Result<ExitCode, CliError> {
     let json = plan_args.format == ReportFormat::Json;
-    let tolerance = tolerance(plan_args.tolerance);
-    let mode = mode_text(tolerance, plan_args.strict);
+    let tolerance = driver::json::tolerance(plan_args.tolerance);
+    let mode = driver::json::judged_by(tolerance, plan_args.strict);
     let mut loaded = Loaded {
         hold: json,
         ..Loaded::default()
@@ -108,20 +86,7 @@ pub fn run(
 }
 
 fn report_json(report: &ValidationReport, mode: &str, loaded: &Loaded) -> serde_json::Value {
-    let lenient: Vec<String> = report
-        .lenient_starts()
-        .iter()
-        .map(ToString::to_string)
-        .collect();
-    serde_json::json!({
-        "valid": report.is_valid(),
-        "verdict": report.to_string(),
-        "cost": report.cost().filter(|it| it.is_finite()),
-        "judged_by": mode,
-        "lenient_starts": lenient,
-        "note": report.lenient_note(),
-        "diagnostics": loaded.diagnostics_json(),
-    })
+    driver::json::validation(report, mode, loaded.diagnostics_json())
 }
 
 fn print_json(value: &serde_json::Value) -> Result<(), CliError> {
