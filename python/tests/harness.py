@@ -6,8 +6,11 @@ the unified-planning 1.3.0 wheel does not ship: "Detected 0 domains").
 
 A case passes when the engine returns a plan UP's own validator accepts,
 or proves an unsolvable case unsolvable; it is wrong when the engine
-returns an invalid plan or claims a solvable case unsolvable. A case is
-applicable when the engine declares its kind supported."""
+returns an invalid plan or claims a solvable case unsolvable. Where UP's
+validators cannot judge a plan (UP 1.3.0's time-triggered validator
+refuses some temporal kinds, and fails on some plans it accepts the kind
+of), our own validator judges it and the outcome says so (``judge``). A
+case is applicable when the engine declares its kind supported."""
 
 from __future__ import annotations
 
@@ -45,6 +48,9 @@ class Outcome:
     wrong: bool = False
     seconds: float = 0.0
     detail: str = ""
+    # Whose validator judged the plan: "up", or "pddl-refine" where UP's
+    # could not.
+    judge: str = ""
 
 
 def example_cases() -> Iterator[Case]:
@@ -119,6 +125,22 @@ def up_accepts(problem, plan) -> Tuple[Optional[bool], str]:
     return result.status == ValidationResultStatus.VALID, str(result.reason or "")
 
 
+def our_validator_accepts(problem, plan) -> Tuple[Optional[bool], str]:
+    """Our own validator on the plan (strict, exact comparisons), for the
+    plans UP's validators cannot judge: ``None`` when it cannot either."""
+    import up_pddl_refine  # noqa: F401  (registers the engine)
+
+    try:
+        with PlanValidator(name="pddl-refine") as validator:
+            result = validator.validate(problem, plan)
+    except Exception as error:
+        return None, f"failed: {error}"
+    if result.status == ValidationResultStatus.UNKNOWN:
+        return None, "cannot judge it"
+    reason = "; ".join(str(it.message) for it in result.log_messages or [])
+    return result.status == ValidationResultStatus.VALID, reason
+
+
 def run(engine: str, case: Case, timeout: float = 10.0, force: bool = False) -> Outcome:
     """Solves ``case`` with ``engine``; ``force`` runs it even outside the
     declared kind (to find what the engine really refuses)."""
@@ -142,8 +164,13 @@ def run(engine: str, case: Case, timeout: float = 10.0, force: bool = False) -> 
     outcome.status = result.status
     if result.plan is not None:
         accepted, why = up_accepts(problem, result.plan)
+        outcome.judge = "up"
         if accepted is None:
-            outcome.detail = why
+            accepted, ours = our_validator_accepts(problem, result.plan)
+            outcome.judge = "pddl-refine"
+            outcome.detail = f"{why}; judged by pddl-refine's validator: {ours}"
+        if accepted is None:
+            outcome.judge = ""
         elif accepted:
             outcome.passed = True
         else:
@@ -176,13 +203,15 @@ def table(outcomes: List[Outcome], engines: List[str]) -> str:
             applicable = [it for it in mine if it.applicable]
             passed = sum(it.passed for it in applicable)
             wrong = sum(it.wrong for it in applicable)
+            by_ours = sum(it.passed and it.judge == "pddl-refine" for it in applicable)
             seconds = sum(it.seconds for it in applicable)
             total = totals[engine]
             total[0] += passed
             total[1] += len(applicable)
             total[2] += wrong
             total[3] += seconds
-            cells.append(f"{passed}/{len(applicable)}" + (f" ({wrong} wrong)" if wrong else ""))
+            note = (f" ({wrong} wrong)" if wrong else "") + (f" ({by_ours} judged by ours)" if by_ours else "")
+            cells.append(f"{passed}/{len(applicable)}" + note)
             cells.append(f"{seconds:.2f}")
         rows.append("| " + " | ".join(cells) + " |")
     cells = ["all", str(len({it.case.name for it in outcomes}))]

@@ -124,9 +124,19 @@ def test_kind_outside_ours_is_refused():
     assert not up_pddl_refine.PddlRefineEngine.supports(
         up.model.ProblemKind(["ACTION_BASED", "OBJECT_FLUENTS"])
     )
-    assert not up_pddl_refine.PddlRefineEngine.supports(
-        up.model.ProblemKind(["ACTION_BASED", "CONTINUOUS_TIME"])
+    # Time only in the combinations UP's temporal examples pass with.
+    assert up_pddl_refine.PddlRefineEngine.supports(
+        up.model.ProblemKind(["ACTION_BASED", "CONTINUOUS_TIME", "INT_TYPE_DURATIONS", "TIMED_EFFECTS"])
     )
+    for features in (
+        ["CONDITIONAL_EFFECTS"],
+        ["INT_FLUENTS", "SIMPLE_NUMERIC_PLANNING", "TIMED_EFFECTS"],
+        ["INCREASE_CONTINUOUS_EFFECTS"],
+        ["TRAJECTORY_CONSTRAINTS"],
+        ["HIERARCHICAL_TYPING"],
+    ):
+        kind = up.model.ProblemKind(["ACTION_BASED", "CONTINUOUS_TIME", *features])
+        assert not up_pddl_refine.PddlRefineEngine.supports(kind), features
     assert up_pddl_refine.PddlRefineEngine.supports(counter(1).kind)
 
 

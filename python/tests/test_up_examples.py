@@ -17,9 +17,12 @@ OURS = [it for it in CASES if up_pddl_refine.PddlRefineEngine.supports(it.test.p
 
 
 def test_our_kind_covers_the_cases_we_plan():
-    # Fifty-two cases on unified-planning 1.3.0; fewer would mean the
-    # kind or the collection broke, not that the planner got better.
-    assert len(OURS) >= 50, [it.name for it in OURS]
+    # Fifty-six cases on unified-planning 1.3.0, four of them temporal;
+    # fewer would mean the kind or the collection broke, not that the
+    # planner got better.
+    assert len(OURS) >= 56, [it.name for it in OURS]
+    temporal = sorted(it.name for it in OURS if it.test.problem.kind.has_continuous_time())
+    assert temporal == ["basic_tils", "matchcellar", "matchcellar_static_duration", "robot_with_static_fluents_duration"]
 
 
 @pytest.mark.parametrize("case", OURS, ids=[it.name for it in OURS])
@@ -27,6 +30,8 @@ def test_case_inside_our_kind_passes(case):
     outcome = harness.run("pddl-refine", case, timeout=20)
     assert outcome.applicable
     assert outcome.passed, (outcome.status, outcome.detail)
+    # UP's own validators judge every plan inside our kind, temporal ones too.
+    assert outcome.judge == "up" or outcome.status.name == "UNSOLVABLE_PROVEN", outcome.detail
 
 
 WITH_PLANS = [it for it in OURS if it.test.valid_plans or it.test.invalid_plans]

@@ -24,6 +24,7 @@ from unified_planning.model import ProblemKind
 
 import pddl_refine
 
+from . import kind
 from .kind import SUPPORTED_KIND
 
 NAME = "pddl-refine"
@@ -81,7 +82,7 @@ class PddlRefineEngine(Engine, OneshotPlannerMixin, PlanValidatorMixin):
 
     @staticmethod
     def supports(problem_kind: ProblemKind) -> bool:
-        return problem_kind <= SUPPORTED_KIND
+        return kind.supports(problem_kind)
 
     @staticmethod
     def supports_plan(plan_kind: "up.plans.PlanKind") -> bool:
