@@ -18,6 +18,7 @@ file name must come as a ``Path``.
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 from dataclasses import dataclass, field
@@ -496,6 +497,10 @@ def refine(
             )
         if out_dir is not None and in_place:
             raise ValueError("out_dir and in_place exclude each other")
+        for given in (domain, problem):
+            # Missing like any file `plan` reads: an OSError, before the store is touched.
+            if not Path(given).is_file():
+                raise FileNotFoundError(errno.ENOENT, os.strerror(errno.ENOENT), str(given))
         destination = "in-place" if in_place else "out-dir" if out_dir is not None else "beside"
         # Read by the module once the store is open: an interrupted in-place
         # run is finished first, as the binary does.

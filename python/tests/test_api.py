@@ -331,5 +331,7 @@ def test_refine_writes_only_where_it_may(tmp_path):
     # The out_dir is the inputs' own folder: the outputs would be the inputs.
     with pytest.raises(ValueError, match="input"):
         pddl_refine.refine(domain, problem, store, out_dir=tmp_path / "kb")
+    with pytest.raises(FileNotFoundError):
+        pddl_refine.refine(domain, tmp_path / "kb" / "absent.pddl", store)
     assert store_rows(tmp_path / "exp.db", "kb_versions") == []
     assert sorted(it.name for it in (tmp_path / "kb").iterdir()) == ["domain.pddl", "p.pddl"]
