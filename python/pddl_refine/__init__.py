@@ -203,6 +203,10 @@ class Verdict:
     note: Optional[str] = None
     diagnostics: Tuple[Diagnostic, ...] = ()
     json: Mapping[str, Any] = field(default_factory=dict, repr=False)
+    # False when the validator could not evaluate the plan (a construct it
+    # does not support): ``valid`` is then false without the plan being
+    # invalid.
+    judged: bool = True
 
     def __bool__(self) -> bool:
         return self.valid
@@ -413,6 +417,7 @@ def validate(
         note=answer.get("note"),
         diagnostics=_diagnostics(answer),
         json=answer,
+        judged=answer.get("judged", True),
     )
 
 

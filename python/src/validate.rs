@@ -56,5 +56,18 @@ pub fn run(
         .with_epsilon(options.epsilon)
         .with_strict(options.strict)
         .validate(&plan);
-    driver::json::validation(&report, &mode, inputs.diagnostics_json())
+    let mut res = driver::json::validation(&report, &mode, inputs.diagnostics_json());
+    // Beside the binary's members: whether the validator judged the plan at
+    // all, so a plan it cannot evaluate is no "invalid" to UP.
+    use planner::validate::{Outcome, StepFailure};
+    let judged = !matches!(
+        report.outcome(),
+        Outcome::BadTask(_)
+            | Outcome::StepFailed {
+                failure: StepFailure::Unsupported { .. },
+                ..
+            }
+    );
+    res["judged"] = json!(judged);
+    res
 }

@@ -128,8 +128,12 @@ def up_accepts(problem, plan) -> Tuple[Optional[bool], str]:
 def our_validator_accepts(problem, plan) -> Tuple[Optional[bool], str]:
     """Our own validator on the plan (strict, exact comparisons), for the
     plans UP's validators cannot judge: ``None`` when it cannot either."""
-    import up_pddl_refine  # noqa: F401  (registers the engine)
+    import up_pddl_refine
 
+    # Only inside our kind: outside it (PDDL+, bounds UP's writer drops,
+    # undefined values) our verdict would be no better than a guess.
+    if not up_pddl_refine.PddlRefineEngine.supports(problem.kind):
+        return None, "outside its kind"
     try:
         with PlanValidator(name="pddl-refine") as validator:
             result = validator.validate(problem, plan)

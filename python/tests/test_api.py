@@ -175,7 +175,7 @@ def test_the_json_shapes_are_the_clis():
     assert {"status", "cost", "steps"} <= set(solved)
     assert solved["steps"] == [{"action": "inc", "args": []}]
     verdict = pddl_refine.validate(COUNTER_DOMAIN, counter_problem("(>= (x) 1)"), "(inc)").json
-    assert set(verdict) == {"valid", "verdict", "cost", "judged_by", "lenient_starts", "note", "diagnostics"}
+    assert set(verdict) == {"valid", "verdict", "cost", "judged_by", "lenient_starts", "note", "diagnostics", "judged"}
     [diagnostic] = [it for it in pddl_refine.parse("(define (domain d) (:predicates (p))") if it.is_error]
     assert diagnostic.end_line is not None and diagnostic.label
 

@@ -36,8 +36,10 @@ def test_plan_and_validate_answer_as_the_cli(corpus, tmp_path, folder, problem):
     plan_file.write_text(json.dumps(theirs))
     ours = pddl_refine.validate(domain, problem, plan_file).json
     theirs = cli("validate", str(domain), str(problem), str(plan_file), "--format", "json")
-    # The file names in diagnostics are the paths each was given.
-    assert ours == theirs
+    # The file names in diagnostics are the paths each was given; `judged`
+    # is the module's own member.
+    assert {key: ours[key] for key in theirs} == theirs
+    assert set(ours) - set(theirs) == {"judged"} and ours["judged"]
 
 
 def test_check_diagnostics_are_the_clis(tmp_path):

@@ -45,3 +45,13 @@ def test_our_validator_agrees_with_the_known_plans(case):
             assert validator.validate(problem, plan).status == ValidationResultStatus.VALID
         for plan in case.test.invalid_plans:
             assert validator.validate(problem, plan).status == ValidationResultStatus.INVALID
+
+
+def test_our_validator_gives_no_verdict_where_it_cannot_evaluate():
+    # Continuous change (`#t`): the validator cannot replay it, so UP hears
+    # UNKNOWN, never INVALID, for the case's known valid plan.
+    [case] = [it for it in CASES if it.name == "robot_continuous"]
+    with PlanValidator(name="pddl-refine") as validator:
+        validator.skip_checks = True
+        result = validator.validate(case.test.problem, case.test.valid_plans[0])
+    assert result.status == ValidationResultStatus.UNKNOWN, result.log_messages

@@ -159,7 +159,14 @@ class PddlRefineEngine(Engine, OneshotPlannerMixin, PlanValidatorMixin):
                 self.name,
                 [LogMessage(LogLevel.ERROR, str(error))],
             )
-        status = ValidationResultStatus.VALID if verdict.valid else ValidationResultStatus.INVALID
+        if verdict.valid:
+            status = ValidationResultStatus.VALID
+        elif verdict.judged:
+            status = ValidationResultStatus.INVALID
+        else:
+            # A construct our validator does not evaluate (continuous
+            # change, ...): no verdict, never "invalid".
+            status = ValidationResultStatus.UNKNOWN
         return ValidationResult(
             status, self.name, [LogMessage(LogLevel.INFO, verdict.verdict)]
         )
