@@ -172,7 +172,8 @@ def run(engine: str, case: Case, timeout: float = 10.0, force: bool = False) -> 
         if accepted is None:
             accepted, ours = our_validator_accepts(problem, result.plan)
             outcome.judge = "pddl-refine"
-            outcome.detail = f"{why}; judged by pddl-refine's validator: {ours}"
+            judged = "judged by" if accepted is not None else "not judged by"
+            outcome.detail = f"{why}; {judged} pddl-refine's validator: {ours}"
         if accepted is None:
             outcome.judge = ""
         elif accepted:
