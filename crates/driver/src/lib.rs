@@ -21,3 +21,6 @@ pub mod fsutil;
 pub mod json;
 pub mod plan_check;
 pub mod refine;
+
+#[cfg(test)]
+mod tests;
