@@ -148,10 +148,13 @@ fn own_check(
             eprintln!("; warning: {why}");
             Ok(())
         }
-        PlanCheck::OutOfTime | PlanCheck::ValidatorFailed => {
+        PlanCheck::OutOfTime => {
             eprintln!("; warning: the validator did not finish checking the plan within the time limit; it is printed unchecked");
             Ok(())
         }
+        // A validator that panicked judged nothing, and is a bug like a
+        // rejection: the plan is withheld, as the Python module withholds it.
+        PlanCheck::ValidatorFailed => Err("the validator failed while checking the plan found; it is not printed. This is a bug: please report it with the domain and problem".to_owned()),
         PlanCheck::Rejected(report) => Err(format!(
             "the plan found fails validation ({report}); it is not printed. This is a bug in the planner: please report it with the domain and problem"
         )),
