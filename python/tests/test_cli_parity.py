@@ -87,12 +87,14 @@ def store_contents(path: Path) -> dict:
 
 # After the first 10 executions both refinements are rejected and the
 # second call learns again and confirms; after 12 the first call leaves a
-# temporary refinement for the second to judge.
+# temporary refinement, which the second confirms when it refines the same
+# inputs again, and leaves alone when it reads its own output (in place).
 @pytest.mark.parametrize("split", [10, 12])
-def test_successive_refines_store_what_the_clis_store(corpus, tmp_path, split):
-    """Two refines in place from Python and from the binary, each over its own
-    copy of one store, with more experience recorded in between: after each,
-    the same JSON, the same files and the same store rows."""
+@pytest.mark.parametrize("in_place", [True, False], ids=["in-place", "beside"])
+def test_successive_refines_store_what_the_clis_store(corpus, tmp_path, split, in_place):
+    """Two refines from Python and from the binary, each over its own copy of
+    one store, with more experience recorded in between: after each, the
+    same JSON, the same files and the same store rows."""
     lines = (REPO / "crates" / "adkra" / "tests" / "data" / "distance.jsonl").read_text().splitlines(keepends=True)
     first, second = "".join(lines[:split]), "".join(lines[split:])
     folders = {side: tmp_path / side for side in ("ours", "cli")}
@@ -110,16 +112,18 @@ def test_successive_refines_store_what_the_clis_store(corpus, tmp_path, split):
         if step == "second":
             store.import_jsonl(second)
             subprocess.run([str(BINARY), "experience", "import", str(folders["cli"] / "exp.db"), str(folders["cli"] / "second.jsonl")], check=True, capture_output=True)
-        ours = pddl_refine.refine(folders["ours"] / "domain.pddl", folders["ours"] / "distance.pddl", store, in_place=True)
+        ours = pddl_refine.refine(folders["ours"] / "domain.pddl", folders["ours"] / "distance.pddl", store, in_place=in_place)
         cli_folder = folders["cli"]
-        theirs = cli("refine", str(cli_folder / "domain.pddl"), str(cli_folder / "distance.pddl"), "--experience", str(cli_folder / "exp.db"), "--in-place", "--json")
+        flags = ["--in-place"] if in_place else []
+        theirs = cli("refine", str(cli_folder / "domain.pddl"), str(cli_folder / "distance.pddl"), "--experience", str(cli_folder / "exp.db"), *flags, "--json")
         # The paths written are each side's own folder.
         theirs = json.loads(json.dumps(theirs).replace(str(folders["cli"]), str(folders["ours"])))
         assert {key: ours.json[key] for key in theirs} == theirs, step
-        for name in ("domain.pddl", "distance.pddl"):
+        written = ("domain.pddl", "distance.pddl") if in_place else ("domain.refined.pddl", "distance.refined.pddl")
+        for name in written:
             assert (folders["ours"] / name).read_text() == (folders["cli"] / name).read_text(), (step, name)
         contents = store_contents(folders["ours"] / "exp.db")
         assert contents == store_contents(folders["cli"] / "exp.db"), step
         history.append(contents)
-    # The second call went on from the first: it judged what the first learned.
+    # The second call went on from what the first stored.
     assert history[0]["kb_versions"] and history[1]["kb_versions"] != history[0]["kb_versions"]
