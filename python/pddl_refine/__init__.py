@@ -472,8 +472,10 @@ def refine(
     ``refine --config`` reads.
 
     The store records the KB versions, refinements and relationships
-    together with the two refined files, so the next call goes on from
-    them (Algorithm 4 confirms or rejects what this one learned): the files
+    together with the two refined files, so the next call over the same
+    inputs replays the experience with them (Algorithm 4 confirms or rejects
+    what this one learned; refining its own output in place, it starts from
+    the bounds that output holds): the files
     go beside the inputs as ``<name>.refined.pddl``, into ``out_dir``, or
     over the inputs with ``in_place``, which must then be paths. A
     ``dry_run`` stores and writes nothing and takes PDDL text too; write its
