@@ -1,6 +1,7 @@
 """The module's API: what each call answers, in the CLI's shapes."""
 
 import json
+import sqlite3
 import os
 import signal
 import threading
@@ -174,7 +175,7 @@ def test_the_json_shapes_are_the_clis():
     assert {"status", "cost", "steps"} <= set(solved)
     assert solved["steps"] == [{"action": "inc", "args": []}]
     verdict = pddl_refine.validate(COUNTER_DOMAIN, counter_problem("(>= (x) 1)"), "(inc)").json
-    assert set(verdict) == {"valid", "verdict", "cost", "judged_by", "lenient_starts", "note", "diagnostics"}
+    assert set(verdict) == {"valid", "verdict", "cost", "judged_by", "lenient_starts", "note", "diagnostics", "judged"}
     [diagnostic] = [it for it in pddl_refine.parse("(define (domain d) (:predicates (p))") if it.is_error]
     assert diagnostic.end_line is not None and diagnostic.label
 
@@ -214,19 +215,23 @@ def test_store_refuses_a_bad_record(tmp_path):
     assert store.executions() == []
 
 
-def test_refine_moves_the_bound_and_leaves_the_store_as_it_was(tmp_path):
+def test_a_dry_run_moves_the_bound_and_leaves_the_store_as_it_was(tmp_path):
     store = pddl_refine.ExperienceStore(tmp_path / "exp.db")
     record_gated(store)
     config = {"observed": ["x"]}
-    refined = pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, store, learner="paper", config=config)
+    refined = pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, store, learner="paper", config=config, dry_run=True)
     assert "(= (b) 6)" in refined.problem
     assert refined.domain == GATED_DOMAIN
     [change] = refined.changes
     assert (change["kind"], change["old"], change["new"]) == ("bound", 9, 6)
     assert any("refinement" in json.dumps(it) for it in refined.events)
     # A dry run: the same store refines the same way again.
-    again = pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, tmp_path / "exp.db", learner="paper", config=config)
+    again = pddl_refine.refine(
+        GATED_DOMAIN, GATED_PROBLEM, tmp_path / "exp.db", learner="paper", config=config, dry_run=True
+    )
     assert again.problem == refined.problem and again.kb_version == refined.kb_version
+    assert refined.domain_path is None and refined.json["problem"] is None
+    assert store_rows(tmp_path / "exp.db", "kb_versions") == []
     refined.write(tmp_path / "d.pddl", tmp_path / "p.pddl")
     assert (tmp_path / "p.pddl").read_text() == refined.problem
     assert sorted(it.name for it in tmp_path.iterdir() if it.name.endswith(".tmp")) == []
@@ -235,12 +240,12 @@ def test_refine_moves_the_bound_and_leaves_the_store_as_it_was(tmp_path):
 def test_refine_without_experience_says_why(tmp_path):
     empty = pddl_refine.ExperienceStore(tmp_path / "exp.db")
     with pytest.raises(pddl_refine.RefineError, match="no executions"):
-        pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, empty)
+        pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, empty, dry_run=True)
     with pytest.raises(pddl_refine.RefineError, match="no experience store"):
-        pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, tmp_path / "missing.db")
+        pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, tmp_path / "missing.db", dry_run=True)
     with pytest.raises(pddl_refine.RefineError, match="unknown learner"):
         record_gated(empty)
-        pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, empty, learner="magic")
+        pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, empty, learner="magic", dry_run=True)
 
 
 def test_a_missing_file_is_an_os_error(tmp_path):
@@ -259,10 +264,95 @@ def test_bytes_that_are_not_utf8_are_a_located_error():
 def test_refined_files_are_written_through_symlinks(tmp_path):
     store = pddl_refine.ExperienceStore(tmp_path / "exp.db")
     record_gated(store)
-    refined = pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, store, config={"observed": ["x"]})
+    refined = pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, store, config={"observed": ["x"]}, dry_run=True)
     target = tmp_path / "kept.pddl"
     target.write_text("old")
     link = tmp_path / "link.pddl"
     link.symlink_to(target)
     refined.write(tmp_path / "d.pddl", link)
     assert link.is_symlink() and target.read_text() == refined.problem
+
+
+def store_rows(path, table):
+    """A table of a store as tuples, in rowid order (read with Python's own
+    sqlite3, not through the module)."""
+    with sqlite3.connect(path) as connection:
+        return connection.execute(f"SELECT * FROM {table} ORDER BY rowid").fetchall()
+
+
+def gated_files(folder):
+    folder.mkdir(exist_ok=True)
+    domain, problem = folder / "domain.pddl", folder / "p.pddl"
+    domain.write_text(GATED_DOMAIN)
+    problem.write_text(GATED_PROBLEM)
+    return domain, problem
+
+
+def test_refine_stores_the_kb_version_with_the_files_it_writes(tmp_path):
+    store = pddl_refine.ExperienceStore(tmp_path / "exp.db")
+    record_gated(store)
+    domain, problem = gated_files(tmp_path / "kb")
+    refined = pddl_refine.refine(domain, problem, store, learner="paper", config={"observed": ["x"]})
+    assert refined.problem_path == tmp_path / "kb" / "p.refined.pddl"
+    assert refined.problem_path.read_text() == refined.problem and "(= (b) 6)" in refined.problem
+    assert refined.domain_path.read_text() == GATED_DOMAIN
+    # The input files are untouched; the store holds the refinement.
+    assert problem.read_text() == GATED_PROBLEM
+    [row] = [it for it in store_rows(tmp_path / "exp.db", "refinements")]
+    assert (row[4], row[5], row[6]) == ("(b)", 9.0, 6.0)
+    assert refined.kb_version == max(it[0] for it in store_rows(tmp_path / "exp.db", "kb_versions"))
+    assert store_rows(tmp_path / "exp.db", "pending_renames") == []
+    assert "wrote " + str(refined.problem_path) in refined.report
+
+
+def refinement_statuses(path):
+    return [it[0] for it in sqlite3.connect(path).execute("SELECT status FROM refinements ORDER BY id")]
+
+
+def test_the_next_refine_judges_what_the_last_one_learned(tmp_path):
+    store = pddl_refine.ExperienceStore(tmp_path / "exp.db")
+    record_gated(store)
+    domain, problem = gated_files(tmp_path / "kb")
+    config = {"observed": ["x"]}
+    first = pddl_refine.refine(domain, problem, store, learner="paper", config=config)
+    assert "(= (b) 6)" in first.problem
+    assert refinement_statuses(tmp_path / "exp.db") == ["temporary"]
+    # A success under the new bound confirms it (Algorithm 4) on the next call.
+    store.record({"action": "act", "args": [], "outcome": "succeeded", "observed": {"(x)": 5}})
+    second = pddl_refine.refine(domain, problem, store, learner="paper", config=config)
+    [confirmed] = [it for it in second.events if it.get("status") == "confirmed"]
+    assert "confirmed by the success of execution 4" in confirmed["reason"]
+    # FIXME: each call replays the stored experience from its input files and
+    # records its refinements anew, so the first call's row stays temporary
+    # beside the confirmed one (the binary does the same: test_cli_parity).
+    assert refinement_statuses(tmp_path / "exp.db") == ["temporary", "confirmed"]
+
+
+def test_refine_in_place_refines_its_own_output(tmp_path):
+    store = pddl_refine.ExperienceStore(tmp_path / "exp.db")
+    record_gated(store)
+    domain, problem = gated_files(tmp_path / "kb")
+    config = {"observed": ["x"]}
+    first = pddl_refine.refine(domain, problem, store, learner="paper", config=config, in_place=True)
+    assert problem.read_text() == first.problem and "(= (b) 6)" in first.problem
+    store.record({"action": "act", "args": [], "outcome": "succeeded", "observed": {"(x)": 5}})
+    second = pddl_refine.refine(domain, problem, store, learner="paper", config=config, in_place=True)
+    # The bound read from the file already excludes the failure: nothing new.
+    assert second.problem == first.problem and second.changes == ()
+    # FIXME: the stored refinement behind that bound is judged by no one.
+    assert refinement_statuses(tmp_path / "exp.db") == ["temporary"]
+
+
+def test_refine_writes_only_where_it_may(tmp_path):
+    store = pddl_refine.ExperienceStore(tmp_path / "exp.db")
+    record_gated(store)
+    domain, problem = gated_files(tmp_path / "kb")
+    with pytest.raises(ValueError, match="dry_run"):
+        pddl_refine.refine(GATED_DOMAIN, GATED_PROBLEM, store)
+    # The out_dir is the inputs' own folder: the outputs would be the inputs.
+    with pytest.raises(ValueError, match="input"):
+        pddl_refine.refine(domain, problem, store, out_dir=tmp_path / "kb")
+    with pytest.raises(FileNotFoundError):
+        pddl_refine.refine(domain, tmp_path / "kb" / "absent.pddl", store)
+    assert store_rows(tmp_path / "exp.db", "kb_versions") == []
+    assert sorted(it.name for it in (tmp_path / "kb").iterdir()) == ["domain.pddl", "p.pddl"]

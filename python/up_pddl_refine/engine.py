@@ -24,6 +24,7 @@ from unified_planning.model import ProblemKind
 
 import pddl_refine
 
+from . import kind
 from .kind import SUPPORTED_KIND
 
 NAME = "pddl-refine"
@@ -81,7 +82,7 @@ class PddlRefineEngine(Engine, OneshotPlannerMixin, PlanValidatorMixin):
 
     @staticmethod
     def supports(problem_kind: ProblemKind) -> bool:
-        return problem_kind <= SUPPORTED_KIND
+        return kind.supports(problem_kind)
 
     @staticmethod
     def supports_plan(plan_kind: "up.plans.PlanKind") -> bool:
@@ -158,7 +159,14 @@ class PddlRefineEngine(Engine, OneshotPlannerMixin, PlanValidatorMixin):
                 self.name,
                 [LogMessage(LogLevel.ERROR, str(error))],
             )
-        status = ValidationResultStatus.VALID if verdict.valid else ValidationResultStatus.INVALID
+        if verdict.valid:
+            status = ValidationResultStatus.VALID
+        elif verdict.judged:
+            status = ValidationResultStatus.INVALID
+        else:
+            # A construct our validator does not evaluate (continuous
+            # change, ...): no verdict, never "invalid".
+            status = ValidationResultStatus.UNKNOWN
         return ValidationResult(
             status, self.name, [LogMessage(LogLevel.INFO, verdict.verdict)]
         )
