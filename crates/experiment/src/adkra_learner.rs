@@ -1,19 +1,23 @@
 //! ADKRA's engine ([`adkra::Adkra`], Algorithm 1) as the experiment's
 //! [`Learner`].
 
-use adkra::experience::Execution;
+use adkra::experience::{Execution, ExecutionId};
 use adkra::metrics::{found_per_failure, Found};
 use adkra::store::ExperienceStore;
 use adkra::{Adkra, Event};
 use nao_exec::exec::{ExecError, Learning};
 use pddl_parse::{Domain, Problem};
 
+use crate::learner::CatchUp;
 use crate::{ExperimentError, Learner};
 
 /// The engine, fed one execution at a time, and the store it commits to.
 pub struct AdkraLearner {
     engine: Adkra,
     store: Option<ExperienceStore>,
+    /// The newest execution the engine has taken in (its own or, in a
+    /// fleet, another robot's): where [`Learner::catch_up`] reads on.
+    seen: Option<ExecutionId>,
 }
 
 impl AdkraLearner {
@@ -27,21 +31,47 @@ impl AdkraLearner {
         store: Option<ExperienceStore>,
     ) -> Result<AdkraLearner, ExperimentError> {
         let model = |error: adkra::AdkraError| ExperimentError::Model(format!("ADKRA: {error}"));
-        let Some(mut store) = store else {
+        let Some(store) = store else {
             let engine = Adkra::new(domain, problem, config).map_err(model)?;
             return Ok(AdkraLearner {
                 engine,
                 store: None,
+                seen: None,
             });
         };
         let snapshot = store.snapshot().map_err(|error| model(error.into()))?;
+        AdkraLearner::over_snapshot(domain, problem, config, store, snapshot, true)
+    }
+
+    /// One robot's engine of a fleet sharing `store`: every engine starts
+    /// from the same `snapshot` (taken before any of them wrote), and only
+    /// the first (`writes_start`) commits the start's writes (the input
+    /// knowledge as the first KB version), which every engine computes
+    /// alike. From then on the engines are replicas of one engine over the
+    /// store's executions, in id order ([`Learner::catch_up`]).
+    pub fn over_snapshot(
+        domain: Domain,
+        problem: Problem,
+        config: adkra::Config,
+        mut store: ExperienceStore,
+        snapshot: adkra::store::StoreSnapshot,
+        writes_start: bool,
+    ) -> Result<AdkraLearner, ExperimentError> {
+        let model = |error: adkra::AdkraError| ExperimentError::Model(format!("ADKRA: {error}"));
         let (engine, start) =
             Adkra::over_store(domain, problem, config, snapshot).map_err(model)?;
-        store.commit(&start).map_err(|error| model(error.into()))?;
+        if writes_start {
+            store.commit(&start).map_err(|error| model(error.into()))?;
+        }
         Ok(AdkraLearner {
             engine,
             store: Some(store),
+            seen: None,
         })
+    }
+
+    fn saw(&mut self, execution: &Execution) {
+        self.seen = self.seen.max(execution.id);
     }
 
     /// The engine.
@@ -69,6 +99,7 @@ impl Learner for AdkraLearner {
                 .commit(&step.ops)
                 .map_err(|error| ExecError::Refine(error.to_string()))?;
         }
+        self.saw(execution);
         Ok(learning_of(&step.events))
     }
 
@@ -110,7 +141,72 @@ impl Learner for AdkraLearner {
         self.engine
             .record(execution)
             .map_err(|error| ExecError::Refine(error.to_string()))?;
+        self.saw(execution);
         Ok(())
+    }
+
+    /// Replays the other robots' new executions. Their writer committed
+    /// each step's writes already; this engine, in the state the writer was
+    /// in, decides the same step, so its writes are dropped, not stored
+    /// twice. That the replay agrees is checked, not assumed: afterwards
+    /// the engine's KB version and bounds must be the store's newest.
+    fn catch_up(&mut self, how: CatchUp) -> Result<usize, ExecError> {
+        let refine = |error: String| ExecError::Refine(error);
+        let Some(store) = &self.store else {
+            return Ok(0);
+        };
+        let news = store
+            .executions_after(self.seen)
+            .map_err(|error| refine(error.to_string()))?;
+        for execution in &news {
+            match how {
+                CatchUp::Observe => {
+                    self.engine
+                        .observe(execution)
+                        .map_err(|error| refine(error.to_string()))?;
+                }
+                CatchUp::Record => {
+                    self.engine
+                        .record(execution)
+                        .map_err(|error| refine(error.to_string()))?;
+                }
+                CatchUp::Skip => {}
+            }
+            self.seen = self.seen.max(execution.id);
+        }
+        if !news.is_empty() {
+            self.check_agrees_with_store()?;
+        }
+        Ok(news.len())
+    }
+}
+
+impl AdkraLearner {
+    /// A replica whose knowledge is not the store's newest has decided a
+    /// step differently from the robot that stored it: going on would
+    /// learn from a history no robot had.
+    fn check_agrees_with_store(&self) -> Result<(), ExecError> {
+        let Some(store) = &self.store else {
+            return Ok(());
+        };
+        let latest = store
+            .latest_kb_version()
+            .map_err(|error| ExecError::Refine(error.to_string()))?;
+        let ours = self.engine.kb_version();
+        let agrees = match &latest {
+            Some(version) => Some(version.id) == ours && version.bounds == self.engine.kb_bounds(),
+            None => ours.is_none(),
+        };
+        if agrees {
+            return Ok(());
+        }
+        Err(ExecError::Refine(format!(
+            "fleet: this robot's engine is at KB version {}, the store's newest is {}; \
+             the engines replaying the store disagree (was the store written by \
+             something outside the fleet?)",
+            ours.map_or_else(|| "none".to_owned(), |it| it.0.to_string()),
+            latest.map_or_else(|| "none".to_owned(), |it| it.id.0.to_string()),
+        )))
     }
 }
 

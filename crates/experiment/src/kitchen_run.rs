@@ -144,6 +144,25 @@ impl KitchenSetup {
         )
     }
 
+    /// The robot of episode `index` of `pass`: the simulated NAO or the
+    /// true-model backend, as `config` says.
+    pub(crate) fn robot(
+        &self,
+        config: &KitchenConfig,
+        pass: Pass,
+        index: usize,
+    ) -> Result<Box<dyn Backend>, ExperimentError> {
+        match config.robot {
+            KitchenRobot::TrueModel => {
+                let backend =
+                    TrueModelBackend::new(self.truth_domain.clone(), self.truths[index].clone())
+                        .map_err(|it| ExperimentError::Model(it.to_string()))?;
+                Ok(Box::new(backend))
+            }
+            KitchenRobot::Sim => Ok(Box::new(self.simulated_robot(config, pass, index)?)),
+        }
+    }
+
     /// Adds what the paper reports beside the passes: its Table 1 row, and
     /// how many episodes the true robot cannot do.
     pub fn finish(&self, result: &mut ScenarioResult, config: &KitchenConfig) {
@@ -273,17 +292,7 @@ pub fn run_kitchen(
     on_episode: &mut dyn FnMut(Pass, usize),
 ) -> Result<ScenarioResult, ExperimentError> {
     let setup = KitchenSetup::new(scenario, config)?;
-    let mut robot = |pass: Pass, index: usize| -> Result<Box<dyn Backend>, ExperimentError> {
-        match config.robot {
-            KitchenRobot::TrueModel => {
-                let backend =
-                    TrueModelBackend::new(setup.truth_domain.clone(), setup.truths[index].clone())
-                        .map_err(|it| ExperimentError::Model(it.to_string()))?;
-                Ok(Box::new(backend))
-            }
-            KitchenRobot::Sim => Ok(Box::new(setup.simulated_robot(config, pass, index)?)),
-        }
-    };
+    let mut robot = |pass: Pass, index: usize| setup.robot(config, pass, index);
     let procedure = Procedure {
         name: scenario.name().to_owned(),
         domain: setup.domain.clone(),

@@ -56,6 +56,27 @@ pub trait Learner {
     fn intervals(&self) -> std::collections::BTreeMap<String, (f64, f64)> {
         std::collections::BTreeMap::new()
     }
+    /// A fleet's learner, before its robot plans: takes in, as `how` says,
+    /// the executions the other robots stored since it last looked, and
+    /// returns how many. A learner that shares no store has none (the
+    /// default).
+    fn catch_up(&mut self, _how: CatchUp) -> Result<usize, ExecError> {
+        Ok(0)
+    }
+}
+
+/// How a fleet's learner takes the executions other robots stored: as the
+/// robot that ran them did in that pass of the procedure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CatchUp {
+    /// Learning: run ADKRA on each ([`Learner::observe`]).
+    Observe,
+    /// History only: successes join TD, nothing is refined
+    /// ([`Learner::record`]).
+    Record,
+    /// Not at all (the repeat pass measures the knowledge, it does not
+    /// learn).
+    Skip,
 }
 
 /// The knowledge of one episode: the learner's domain, and the episode's

@@ -27,7 +27,8 @@
 //! on benchmark domains. [`report`] holds the results, Table 1 and
 //! `report.json`; [`figure`] draws the success region and Figure 18.
 //! [`StoreRecorder`] records the executor's executions in ADKRA's
-//! experience store.
+//! experience store; [`fleet`] runs a kitchen scenario with several robots
+//! (one engine each) sharing one store.
 //!
 //! ```
 //! use experiment::{run_kitchen, KitchenConfig, KitchenScenario, Learner, NoLearning};
@@ -50,6 +51,7 @@ pub mod adkra_learner;
 pub mod benchmark;
 mod explore;
 pub mod figure;
+pub mod fleet;
 pub mod kitchen;
 mod kitchen_run;
 pub mod learner;
@@ -63,7 +65,9 @@ pub use kitchen::KitchenScenario;
 pub use kitchen_run::{
     kitchen_bound_functions, run_kitchen, simulated_nao, KitchenConfig, KitchenRobot, KitchenSetup,
 };
-pub use learner::{EpisodeKnowledge, KnowledgeFunctions, Learner, NoLearning, RecordingKnowledge};
+pub use learner::{
+    CatchUp, EpisodeKnowledge, KnowledgeFunctions, Learner, NoLearning, RecordingKnowledge,
+};
 pub use procedure::{
     run_passes, run_procedure, solvable, task_failed, InProcess, LearnerFactory, Pass, Procedure,
     RobotFactory, TaskRunner,

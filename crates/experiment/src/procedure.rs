@@ -167,24 +167,20 @@ pub fn run_procedure(
     // One experience for the whole procedure (step 4: every successful
     // execution joins TD, in every pass): the pass without ADKRA records
     // its executions, so the learning pass starts with that history.
-    let mut learner = make_learner(&domain, first)?;
-    learner.set_noise_margins(&noise_margins)?;
-    learner.set_sensor_noise(&sensor_noise)?;
-    let mut runner = InProcess {
-        knowledge_functions: KnowledgeFunctions::new(bound_functions, &domain),
-        domain,
+    let learner = make_learner(&domain, first)?;
+    let mut runner = InProcess::new(
+        RobotSettings {
+            domain,
+            bound_functions,
+            planner,
+            noise_margins,
+            sensor_noise,
+            explore_budget,
+        },
         learner,
         robot,
         store,
-        config: ExecutorConfig {
-            planner,
-            max_replans: 0,
-            max_unknown: 3,
-        },
-        budget: ExploreBudget::new(explore_budget),
-        probes: Vec::new(),
-        trajectory: Vec::new(),
-    };
+    )?;
     let mut result = run_passes(&name, &problems, &mut runner, on_episode)?;
     result.probes = runner.probes;
     result.bound_trajectory = runner.trajectory;
@@ -192,21 +188,64 @@ pub fn run_procedure(
     Ok(result)
 }
 
+/// What a robot of the procedure is given besides its learner, robot and
+/// store: the parts of [`Procedure`] every robot of a fleet shares.
+pub(crate) struct RobotSettings {
+    pub(crate) domain: Domain,
+    pub(crate) bound_functions: BTreeSet<String>,
+    pub(crate) planner: planner::Config,
+    pub(crate) noise_margins: Vec<(String, f64)>,
+    pub(crate) sensor_noise: Vec<(String, f64)>,
+    pub(crate) explore_budget: f64,
+}
+
 /// The procedure's tasks run by [`Executor::run_task`] on a robot from the
 /// factory, with the learner in this process.
 pub struct InProcess<'a, 's> {
     domain: Domain,
     knowledge_functions: KnowledgeFunctions,
-    learner: Box<dyn Learner>,
+    pub(crate) learner: Box<dyn Learner>,
     robot: &'a mut RobotFactory<'a>,
     store: Option<&'s mut ExperienceStore>,
     config: ExecutorConfig,
-    budget: ExploreBudget,
+    pub(crate) budget: ExploreBudget,
     /// Every probe taken: its pass, episode, predicted risk and whether
     /// its task failed.
-    probes: Vec<report::ProbeRecord>,
+    pub(crate) probes: Vec<report::ProbeRecord>,
     /// The learner's bound values after each learning-pass task.
-    trajectory: Vec<std::collections::BTreeMap<String, f64>>,
+    pub(crate) trajectory: Vec<std::collections::BTreeMap<String, f64>>,
+}
+
+impl<'a, 's> InProcess<'a, 's> {
+    /// A robot running the procedure's tasks with `learner`, told the
+    /// robot's noise, recording into `store`.
+    pub(crate) fn new(
+        settings: RobotSettings,
+        mut learner: Box<dyn Learner>,
+        robot: &'a mut RobotFactory<'a>,
+        store: Option<&'s mut ExperienceStore>,
+    ) -> Result<InProcess<'a, 's>, ExperimentError> {
+        learner.set_noise_margins(&settings.noise_margins)?;
+        learner.set_sensor_noise(&settings.sensor_noise)?;
+        Ok(InProcess {
+            knowledge_functions: KnowledgeFunctions::new(
+                settings.bound_functions,
+                &settings.domain,
+            ),
+            domain: settings.domain,
+            learner,
+            robot,
+            store,
+            config: ExecutorConfig {
+                planner: settings.planner,
+                max_replans: 0,
+                max_unknown: 3,
+            },
+            budget: ExploreBudget::new(settings.explore_budget),
+            probes: Vec::new(),
+            trajectory: Vec::new(),
+        })
+    }
 }
 
 impl TaskRunner for InProcess<'_, '_> {

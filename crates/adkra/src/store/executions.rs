@@ -144,10 +144,27 @@ impl ExperienceStore {
         found.pop().ok_or(StoreError::UnknownExecution(id))
     }
 
+    /// The executions stored after `after` (all of them for `None`), in id
+    /// order: what a fleet's engine has not seen yet. Ids only grow (each
+    /// is one more than the largest, chosen under the store's write lock),
+    /// so nothing committed before the newest id read is ever skipped.
+    pub fn executions_after(&self, after: Option<ExecutionId>) -> Result<Vec<Execution>> {
+        self.query_executions_from(&ExecutionFilter::default(), None, after)
+    }
+
     fn query_executions(
         &self,
         filter: &ExecutionFilter,
         only_id: Option<ExecutionId>,
+    ) -> Result<Vec<Execution>> {
+        self.query_executions_from(filter, only_id, None)
+    }
+
+    fn query_executions_from(
+        &self,
+        filter: &ExecutionFilter,
+        only_id: Option<ExecutionId>,
+        after: Option<ExecutionId>,
     ) -> Result<Vec<Execution>> {
         let action = filter.action.as_deref().map(str::to_ascii_lowercase);
         let outcome = filter.outcome.map(Outcome::as_str);
@@ -157,8 +174,9 @@ impl ExperienceStore {
             "SELECT id, action, args, outcome, time, kb_version, probe FROM executions
              WHERE (CAST(?1 AS TEXT) IS NULL OR action = ?1) AND (CAST(?2 AS TEXT) IS NULL OR outcome = ?2)
                AND (CAST(?3 AS BIGINT) IS NULL OR id = ?3)
+               AND (CAST(?4 AS BIGINT) IS NULL OR id > ?4)
              ORDER BY id",
-            params![action, outcome, only_id.map(|id| id.0)],
+            params![action, outcome, only_id.map(|id| id.0), after.map(|id| id.0)],
             |row| {
                 Ok((
                     row.get::<i64>(0)?,

@@ -18,6 +18,7 @@ on_both_back_ends!(
     jsonl_round_trip_is_byte_identical,
     export_of_file_store_survives_reopen,
     executions_filter_by_action_and_outcome,
+    executions_after_an_id_are_the_newer_ones_in_order,
     training_data_lifts_fluents_to_parameters,
     stats_count_per_action_and_outcome,
     invalid_executions_are_refused,
@@ -344,6 +345,35 @@ fn executions_filter_by_action_and_outcome() {
     assert_eq!(
         store.execution(ExecutionId(9)).unwrap_err().to_string(),
         "no execution 9 in the experience store"
+    );
+}
+
+fn executions_after_an_id_are_the_newer_ones_in_order() {
+    let mut store = fresh_store();
+    assert!(store.executions_after(None).unwrap().is_empty());
+    for distance in [18.0, 26.0, 19.0] {
+        store
+            .insert_execution(&grip(Outcome::Succeeded, distance, -5.0))
+            .unwrap();
+    }
+    let ids = |after: Option<i64>| -> Vec<i64> {
+        store
+            .executions_after(after.map(ExecutionId))
+            .unwrap()
+            .iter()
+            .map(|it| it.id.unwrap().0)
+            .collect()
+    };
+    assert_eq!(ids(None), [1, 2, 3]);
+    assert_eq!(ids(Some(1)), [2, 3]);
+    assert_eq!(ids(Some(3)), Vec::<i64>::new());
+    // What a fleet's engine reads is the execution as stored, observations too.
+    assert_eq!(
+        store.executions_after(Some(ExecutionId(1))).unwrap()[0],
+        Execution {
+            id: Some(ExecutionId(2)),
+            ..grip(Outcome::Succeeded, 26.0, -5.0)
+        }
     );
 }
 
