@@ -12,6 +12,7 @@ use adkra::store::ExperienceStore;
 use clap::{Args, ValueEnum};
 use experiment::adkra_learner::AdkraLearner;
 use experiment::benchmark::{self, BenchmarkInput};
+use experiment::fleet::FleetComparison;
 use experiment::report::{self, ScenarioResult, Target};
 use experiment::{
     run_kitchen, ExperimentError, KitchenConfig, KitchenRobot, KitchenScenario, Learner,
@@ -82,6 +83,18 @@ pub struct ExperimentArgs {
     /// With --ros: the `ros adkra` node.
     #[arg(long, value_name = "NODE", default_value = "adkra")]
     pub adkra_node: String,
+    /// Also run each kitchen scenario with a fleet of N simulated robots
+    /// sharing one experience store (tasks dealt round-robin), and the same
+    /// N robots each learning alone; reports failures per robot beside the
+    /// one-robot run and draws fleet-learning.svg/png.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=64))]
+    pub fleet: Option<u16>,
+    /// With --fleet: the fleet's store, a new SQLite file or an empty
+    /// PostgreSQL database (`postgres://...`) [default: fleet.db beside
+    /// each scenario's results]. It holds one run: select one scenario and
+    /// one noise setting.
+    #[arg(long, value_name = "STORE", requires = "fleet")]
+    pub store: Option<PathBuf>,
 }
 
 fn parse_margin_sd(text: &str) -> Result<f64, String> {
@@ -169,6 +182,20 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
             "--ros runs the kitchen scenarios only (the benchmarks run on the true-model backend)",
         ));
     }
+    if args.fleet.is_some() && (args.ros || !selection.benchmarks.is_empty()) {
+        return Err(CliError::usage(
+            "--fleet runs the kitchen scenarios in process (not --ros, not the benchmarks)",
+        ));
+    }
+    let noise_runs = if args.noise == NoiseArg::Both { 2 } else { 1 };
+    if args.store.is_some() && selection.kitchen.len() * noise_runs > 1 {
+        // One store per run: runs sharing one would learn from each
+        // other's scenarios, and a second run would find the store used.
+        return Err(CliError::usage(format!(
+            "--store holds one fleet run, but {} scenario(s) x {noise_runs} noise setting(s) are selected; pass one --scenario and --noise off or nao (or leave out --store: each run gets its own fleet.db under --out)",
+            selection.kitchen.len()
+        )));
+    }
     if args.ros && args.robot == RobotArg::Truth {
         return Err(CliError::usage(
             "--ros drives the simulated NAO of `ros nao`; --robot truth runs in process only",
@@ -204,8 +231,11 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
         NoiseArg::Both => &[false, true],
     };
     let n_kitchen_runs = selection.kitchen.len() * noise_settings.len();
+    // A fleet runs each kitchen scenario twice more: the fleet, and its
+    // robots alone.
+    let kitchen_runs_each = if args.fleet.is_some() { 3 } else { 1 };
     let total_episodes = 3
-        * (n_kitchen_runs * args.episodes
+        * (n_kitchen_runs * kitchen_runs_each * args.episodes
             + benchmark_inputs
                 .iter()
                 .map(|(_, input)| input.problem_texts.len())
@@ -248,9 +278,11 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
         None
     };
     let mut by_noise: Vec<(bool, Vec<ScenarioResult>)> = Vec::new();
+    let mut fleets: Vec<(bool, Vec<FleetComparison>)> = Vec::new();
     for &noise in noise_settings {
         let label = if noise { "noise-nao" } else { "noise-off" };
         let mut results = Vec::new();
+        let mut comparisons = Vec::new();
         for &scenario in &selection.kitchen {
             progress.set_message(format!("{} ({label})", scenario.name()));
             let dir = args.out.join(label).join(scenario.name());
@@ -299,9 +331,24 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
             }
             .map_err(experiment_error)?;
             write_scenario(&dir, &result)?;
+            if let Some(robots) = args.fleet {
+                let comparison = run_fleet(
+                    args,
+                    usize::from(robots),
+                    scenario,
+                    &config,
+                    &adkra_config,
+                    &dir,
+                    result.clone(),
+                    &progress,
+                )?;
+                write_fleet_figure(&dir, &comparison)?;
+                comparisons.push(comparison);
+            }
             results.push(result);
         }
         by_noise.push((noise, results));
+        fleets.push((noise, comparisons));
     }
 
     let mut benchmark_results = Vec::new();
@@ -356,6 +403,19 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
             .collect::<Vec<_>>()
             .into();
     }
+    if args.fleet.is_some() {
+        report_value["fleet"] = fleets
+            .iter()
+            .flat_map(|(noise, comparisons)| {
+                comparisons.iter().map(move |it| {
+                    let mut value = it.to_json();
+                    value["noise"] = (*noise).into();
+                    value
+                })
+            })
+            .collect::<Vec<_>>()
+            .into();
+    }
     let report_path = args.out.join("report.json");
     let mut report_text = serde_json::to_string_pretty(&report_value).unwrap_or_default();
     report_text.push('\n');
@@ -372,6 +432,19 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
         summary.push_str(&format!("== {label}\n"));
         let own_targets = report::kitchen_targets(results, *noise);
         summary.push_str(&report::summary_table(results, &own_targets));
+        summary.push('\n');
+    }
+    for (noise, comparisons) in fleets.iter().filter(|(_, it)| !it.is_empty()) {
+        let label = if *noise {
+            "simulated NAO sensor noise"
+        } else {
+            "noise-free"
+        };
+        summary.push_str(&format!(
+            "== fleet of {} sharing one store, {label}\n",
+            comparisons[0].robots
+        ));
+        summary.push_str(&experiment::fleet::fleet_table(comparisons));
         summary.push('\n');
     }
     if !benchmark_results.is_empty() {
@@ -410,8 +483,14 @@ fn progress_bar(total: u64) -> ProgressBar {
 /// The path of one scenario's experience database, the previous run's
 /// removed.
 fn fresh_store(dir: &Path) -> Result<PathBuf, CliError> {
+    fresh_store_named(dir, "experience.db")
+}
+
+/// The path of the store `name` under `dir` (the experiment's own output),
+/// the previous run's removed.
+fn fresh_store_named(dir: &Path, name: &str) -> Result<PathBuf, CliError> {
     std::fs::create_dir_all(dir).map_err(|err| CliError::io(dir, err))?;
-    let path = dir.join("experience.db");
+    let path = dir.join(name);
     for suffix in ["", "-wal", "-shm"] {
         let file = PathBuf::from(format!("{}{suffix}", path.display()));
         if file.exists() {
@@ -546,6 +625,73 @@ fn write_scenario(dir: &Path, result: &ScenarioResult) -> Result<(), CliError> {
         },
     )?;
     write("bound-error.png", &png)
+}
+
+/// The fleet beside `single`: `robots` robots sharing `--store` (or a
+/// fresh `fleet.db` under `dir`), then the same robots each alone.
+#[allow(clippy::too_many_arguments)]
+fn run_fleet(
+    args: &ExperimentArgs,
+    robots: usize,
+    scenario: KitchenScenario,
+    config: &KitchenConfig,
+    adkra_config: &adkra::Config,
+    dir: &Path,
+    single: ScenarioResult,
+    progress: &ProgressBar,
+) -> Result<FleetComparison, CliError> {
+    let store = match &args.store {
+        Some(store) => store.clone(),
+        None => fresh_store_named(dir, "fleet.db")?,
+    };
+    progress.set_message(format!("{} (fleet of {robots})", scenario.name()));
+    let fleet = experiment::fleet::run_kitchen_fleet(
+        scenario,
+        config,
+        robots,
+        &store,
+        adkra_config,
+        &mut |_, _| progress.inc(1),
+    )
+    .map_err(experiment_error)?;
+    progress.set_message(format!("{} ({robots} robots alone)", scenario.name()));
+    let alone = experiment::fleet::run_kitchen_alone(
+        scenario,
+        config,
+        robots,
+        adkra_config,
+        &mut |_, _| progress.inc(1),
+    )
+    .map_err(experiment_error)?;
+    Ok(FleetComparison {
+        robots,
+        single,
+        fleet,
+        alone,
+    })
+}
+
+/// The fleet's learning curve: failures per 10 learning-pass tasks, one
+/// robot beside the fleet and its robots alone.
+fn write_fleet_figure(dir: &Path, comparison: &FleetComparison) -> Result<(), CliError> {
+    let title = format!(
+        "{}: failures per {} tasks while learning, fleet of {} vs one robot",
+        comparison.fleet.name,
+        report::FIGURE_BLOCK,
+        comparison.robots
+    );
+    let y_label = format!("failures per {} tasks", report::FIGURE_BLOCK);
+    let curves = comparison.learning_curves();
+    let svg = experiment::figure::line_plot_svg(&title, "tasks (all robots)", &y_label, &curves);
+    let svg_path = dir.join("fleet-learning.svg");
+    write_atomic(&svg_path, svg.as_bytes()).map_err(|err| CliError::io(&svg_path, err))?;
+    let png_path = dir.join("fleet-learning.png");
+    let png = experiment::figure::line_plot_png(&title, "tasks (all robots)", &y_label, &curves)
+        .map_err(|err| CliError::Message {
+            message: format!("{}: {err}", png_path.display()),
+            code: crate::cmd::exit::INPUT,
+        })?;
+    write_atomic(&png_path, &png).map_err(|err| CliError::io(&png_path, err))
 }
 
 fn experiment_error(error: ExperimentError) -> CliError {

@@ -3,6 +3,7 @@
 mod adkra;
 mod check;
 mod experiment;
+mod fleet;
 mod fmt;
 mod fuzz;
 mod fuzz_mutants;

@@ -9,7 +9,7 @@ use std::process::{Command, Stdio};
 use crate::{root, run_in, scratch};
 
 /// The URL of a new, empty database on the test server.
-fn fresh_database(label: &str) -> Option<String> {
+pub(crate) fn fresh_database(label: &str) -> Option<String> {
     let Ok(base) = std::env::var("PDDL_REFINE_TEST_POSTGRES") else {
         if std::env::var("CI").is_ok_and(|it| it == "true") {
             panic!("CI runs the store's PostgreSQL tests: set PDDL_REFINE_TEST_POSTGRES");
