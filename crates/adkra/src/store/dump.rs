@@ -4,7 +4,7 @@
 //! overwritten, and a bad line leaves nothing behind.
 //!
 //! ```text
-//! {"pddl_refine_store":5}
+//! {"pddl_refine_store":6}
 //! {"table":"kb_versions","row":[1,null,null,1700000000.5,"input","confirmed",null]}
 //! ```
 //!
@@ -50,6 +50,7 @@ const TABLES: &[(&str, &[&str], &str)] = &[
             "time",
             "kb_version",
             "probe",
+            "idempotency_key",
         ],
         "id",
     ),
@@ -90,6 +91,10 @@ const TABLES: &[(&str, &[&str], &str)] = &[
     ),
     ("pending_renames", &["temporary", "target"], "rowid"),
 ];
+
+/// The oldest dump version restored: the last before executions had
+/// idempotency keys.
+const KEYLESS_VERSION: i64 = 5;
 
 /// The key of the header line, which tells a dump from an executions file.
 pub const DUMP_HEADER: &str = "pddl_refine_store";
@@ -150,6 +155,7 @@ impl ExperienceStore {
         let mut n_rows = 0;
         let mut part_of = Vec::new();
         let mut header_seen = false;
+        let mut dump_version = LATEST_VERSION;
         for (line_idx, line) in reader.lines().enumerate() {
             let line_number = line_idx + 1;
             let bad = |message: String| StoreError::Import {
@@ -173,10 +179,13 @@ impl ExperienceStore {
             if !header_seen {
                 let version = object.header;
                 match version {
-                    Some(version) if version == LATEST_VERSION => header_seen = true,
+                    Some(version) if (KEYLESS_VERSION..=LATEST_VERSION).contains(&version) => {
+                        header_seen = true;
+                        dump_version = version;
+                    }
                     Some(version) => {
                         return Err(bad(format!(
-                            "the dump is of schema version {version}; this program restores version {LATEST_VERSION}"
+                            "the dump is of schema version {version}; this program restores versions {KEYLESS_VERSION} to {LATEST_VERSION}"
                         )))
                     }
                     None => return Err(bad(format!("expected the header {{\"{DUMP_HEADER}\":{LATEST_VERSION}}}"))),
@@ -191,11 +200,14 @@ impl ExperienceStore {
             let Some((_, columns, _)) = TABLES.iter().find(|(name, _, _)| *name == table) else {
                 return Err(bad(format!("unknown table `{table}`")));
             };
-            if row.len() != columns.len() {
+            // A version 5 dump's executions have no idempotency key: they
+            // are restored without one, as migrating that store would leave them.
+            let keyless = table == "executions" && dump_version == KEYLESS_VERSION;
+            let n_expected = columns.len() - usize::from(keyless);
+            if row.len() != n_expected {
                 return Err(bad(format!(
-                    "a row of `{table}` has {} values, expected {}",
+                    "a row of `{table}` has {} values, expected {n_expected}",
                     row.len(),
-                    columns.len()
                 )));
             }
             let mut values = row
@@ -205,6 +217,9 @@ impl ExperienceStore {
                         .ok_or_else(|| bad(format!("`{}` is not a column value", it.get())))
                 })
                 .collect::<Result<Vec<_>>>()?;
+            if keyless {
+                values.push(Value::Null);
+            }
             if table == "kb_versions" {
                 let later = std::mem::replace(&mut values[6], Value::Null);
                 if later != Value::Null {
@@ -419,6 +434,19 @@ mod tests {
                 "no row of {table}"
             );
         }
+        // Each execution's idempotency key travels with it (the dump's last
+        // column is a 32-digit key, not null), so a write retried against
+        // the copy is still matched.
+        let executions: Vec<&str> = text
+            .lines()
+            .filter(|it| it.contains("\"table\":\"executions\""))
+            .collect();
+        assert!(!executions.is_empty());
+        for line in executions {
+            let row: serde_json::Value = serde_json::from_str(line).unwrap();
+            let key = row["row"][7].as_str().unwrap_or_default();
+            assert_eq!(key.len(), 32, "{line}");
+        }
         // Restoring again, into the copy that now holds it, is refused.
         let err = copy.import_all(text.as_bytes()).unwrap_err();
         assert!(err.to_string().contains("only into an empty one"), "{err}");
@@ -436,6 +464,48 @@ mod tests {
         }
         round_trip(Backend::Sqlite, Backend::Postgres);
         round_trip(Backend::Postgres, Backend::Sqlite);
+    }
+
+    #[test]
+    fn a_version_5_dump_restores_its_executions_without_keys() {
+        let text = dump(&filled(Backend::Sqlite));
+        let old: String = text
+            .lines()
+            .map(|line| {
+                let mut value: serde_json::Value = serde_json::from_str(line).unwrap();
+                if value.get(DUMP_HEADER).is_some() {
+                    value[DUMP_HEADER] = 5.into();
+                } else if value["table"] == "executions" {
+                    value["row"].as_array_mut().unwrap().pop();
+                }
+                format!("{value}\n")
+            })
+            .collect();
+        let mut copy = open(Backend::Sqlite);
+        copy.import_all(old.as_bytes()).unwrap();
+        let n_keyed: i64 = copy
+            .conn
+            .query_row(
+                "SELECT COUNT(idempotency_key) FROM executions",
+                params![],
+                |row| row.get(0),
+            )
+            .unwrap();
+        assert_eq!(n_keyed, 0);
+        assert_eq!(copy.executions(&Default::default()).unwrap().len(), 2);
+        let future = text.replacen(
+            &format!("{{\"{DUMP_HEADER}\":{LATEST_VERSION}}}"),
+            &format!("{{\"{DUMP_HEADER}\":{}}}", LATEST_VERSION + 1),
+            1,
+        );
+        let err = open(Backend::Sqlite)
+            .import_all(future.as_bytes())
+            .unwrap_err();
+        assert!(
+            err.to_string()
+                .contains("this program restores versions 5 to 6"),
+            "{err}"
+        );
     }
 
     #[test]

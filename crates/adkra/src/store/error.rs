@@ -82,6 +82,18 @@ pub enum StoreError {
     /// An execution id that is already taken.
     #[error("execution {0} already exists")]
     DuplicateExecution(ExecutionId),
+    /// An idempotency key that names another execution than the one given:
+    /// a key is one execution's, and reusing it would lose this one.
+    #[error("idempotency key `{key}` is execution {id}'s, which differs from the execution given; nothing stored")]
+    KeyReused {
+        /// The key.
+        key: String,
+        /// The execution stored under it.
+        id: ExecutionId,
+    },
+    /// A text that cannot be an idempotency key.
+    #[error("`{0}` is not an idempotency key: expected 1 to 64 letters, digits, `-` or `_`")]
+    InvalidKey(String),
     /// An execution names a KB version the store does not have.
     #[error("execution refers to KB version {0}, which this store does not have")]
     ExecutionKbVersionMissing(KbVersionId),

@@ -126,11 +126,101 @@ pub struct Stats {
     pub n_relationships: u64,
 }
 
+/// An execution's idempotency key: chosen by its writer before the first
+/// attempt to store it, and stored with it, so an attempt whose outcome the
+/// writer never learned (the connection lost during the COMMIT) can be made
+/// again and is matched to the row it made, never stored twice.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct ExecutionKey(String);
+
+impl ExecutionKey {
+    /// A new key, 128 bits from the standard library's randomly seeded
+    /// hashers over this process, the time and a counter: unique across
+    /// robots and restarts without a dependency for random numbers.
+    pub fn random() -> ExecutionKey {
+        use std::hash::BuildHasher;
+        use std::sync::atomic::{AtomicU64, Ordering};
+        static COUNTER: AtomicU64 = AtomicU64::new(0);
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |it| it.as_nanos());
+        let seed = (
+            std::process::id(),
+            nanos,
+            COUNTER.fetch_add(1, Ordering::Relaxed),
+        );
+        let high = std::collections::hash_map::RandomState::new().hash_one(seed);
+        let low = std::collections::hash_map::RandomState::new().hash_one(seed);
+        ExecutionKey(format!("{high:016x}{low:016x}"))
+    }
+
+    /// A key the caller keeps (1 to 64 letters, digits, `-` or `_`): a
+    /// robot that writes it down before sending can send again after a
+    /// restart.
+    pub fn new(text: &str) -> Result<ExecutionKey> {
+        let valid = (1..=64).contains(&text.len())
+            && text
+                .bytes()
+                .all(|it| it.is_ascii_alphanumeric() || it == b'-' || it == b'_');
+        if valid {
+            Ok(ExecutionKey(text.to_owned()))
+        } else {
+            Err(StoreError::InvalidKey(text.to_owned()))
+        }
+    }
+
+    /// The key as stored.
+    pub fn as_str(&self) -> &str {
+        &self.0
+    }
+}
+
+impl fmt::Display for ExecutionKey {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// How many times a keyed write whose COMMIT outcome was unknown is made
+/// again (each on a new connection, after the reconnect's own backoff).
+const UNKNOWN_OUTCOME_ATTEMPTS: usize = 5;
+
 impl ExperienceStore {
     /// Stores one execution in its own transaction and returns its id (the
-    /// record's own id when it has one).
+    /// record's own id when it has one), under a new idempotency key.
     pub fn insert_execution(&mut self, execution: &Execution) -> Result<ExecutionId> {
-        self.write(|transaction| insert_execution_in(transaction, execution.clone()))
+        self.insert_execution_once(execution, &ExecutionKey::random())
+    }
+
+    /// Stores one execution under `key`, once: an execution already stored
+    /// under it is returned, not stored again (a key naming a different
+    /// execution is [`StoreError::KeyReused`]). On a server, a COMMIT
+    /// whose outcome is unknown (the connection lost while it was sent) is
+    /// followed by the same keyed write on a new connection, which finds
+    /// the row if the COMMIT landed and stores it if not. Inside a batch
+    /// nothing is retried: the batch went with the connection.
+    pub fn insert_execution_once(
+        &mut self,
+        execution: &Execution,
+        key: &ExecutionKey,
+    ) -> Result<ExecutionId> {
+        let in_batch = self.conn.in_transaction();
+        let mut attempt = 0;
+        loop {
+            attempt += 1;
+            match self.write(|transaction| insert_keyed_in(transaction, execution, key)) {
+                Err(err)
+                    if !in_batch
+                        && attempt < UNKNOWN_OUTCOME_ATTEMPTS
+                        && Db::lost_connection(&err) =>
+                {
+                    eprintln!(
+                        "{err}: the outcome of storing the execution with key {key} is unknown; writing it again, matched by its key"
+                    );
+                }
+                other => return other,
+            }
+        }
     }
 
     /// Executions matching `filter`, in id order, with their observations.
@@ -166,68 +256,7 @@ impl ExperienceStore {
         only_id: Option<ExecutionId>,
         after: Option<ExecutionId>,
     ) -> Result<Vec<Execution>> {
-        let action = filter.action.as_deref().map(str::to_ascii_lowercase);
-        let outcome = filter.outcome.map(Outcome::as_str);
-        // The casts tell PostgreSQL each parameter's type where it first
-        // meets it; to SQLite they change nothing.
-        let rows = self.conn.query(
-            "SELECT id, action, args, outcome, time, kb_version, probe FROM executions
-             WHERE (CAST(?1 AS TEXT) IS NULL OR action = ?1) AND (CAST(?2 AS TEXT) IS NULL OR outcome = ?2)
-               AND (CAST(?3 AS BIGINT) IS NULL OR id = ?3)
-               AND (CAST(?4 AS BIGINT) IS NULL OR id > ?4)
-             ORDER BY id",
-            params![action, outcome, only_id.map(|id| id.0), after.map(|id| id.0)],
-            |row| {
-                Ok((
-                    row.get::<i64>(0)?,
-                    row.get::<String>(1)?,
-                    row.get::<String>(2)?,
-                    row.get::<String>(3)?,
-                    row.get::<Option<f64>>(4)?,
-                    row.get::<Option<i64>>(5)?,
-                    row.get::<bool>(6)?,
-                ))
-            },
-        )?;
-        let mut res = Vec::new();
-        for row in rows {
-            let (id, action, args_json, outcome, time, kb_version, probe) = row;
-            let args: Vec<String> = serde_json::from_str(&args_json).map_err(|err| {
-                StoreError::InvalidData(format!(
-                    "arguments of execution {id} are not a JSON list of names: {err}"
-                ))
-            })?;
-            let outcome = outcome
-                .parse()
-                .map_err(|err| StoreError::InvalidData(format!("execution {id}: {err}")))?;
-            res.push(Execution {
-                id: Some(ExecutionId(id)),
-                action,
-                args,
-                outcome,
-                observed: self.observations(ExecutionId(id))?,
-                time,
-                kb_version: kb_version.map(KbVersionId),
-                probe,
-            });
-        }
-        Ok(res)
-    }
-
-    fn observations(&self, id: ExecutionId) -> Result<BTreeMap<GroundAtom, f64>> {
-        let rows = self.conn.query(
-            "SELECT fluent, value FROM observations WHERE execution = ?1",
-            params![id.0],
-            |row| Ok((row.get::<String>(0)?, row.get::<f64>(1)?)),
-        )?;
-        let mut res = BTreeMap::new();
-        for (fluent, value) in rows {
-            let key = fluent
-                .parse()
-                .map_err(|err| StoreError::InvalidData(format!("execution {id}: {err}")))?;
-            res.insert(key, value);
-        }
-        Ok(res)
+        query_executions_in(&self.conn, filter, only_id, after)
     }
 
     /// The training data of `action`: its successful executions as rows of
@@ -323,7 +352,46 @@ fn count_of(count: i64) -> u64 {
 }
 
 /// Inserts inside a caller's transaction (so an import is all or nothing).
-pub(super) fn insert_execution_in(transaction: &Db, execution: Execution) -> Result<ExecutionId> {
+/// Stores `execution` under `key` unless an execution is stored under it
+/// already, which is then returned if it is the same one.
+fn insert_keyed_in(
+    transaction: &Db,
+    execution: &Execution,
+    key: &ExecutionKey,
+) -> Result<ExecutionId> {
+    let stored: Option<i64> = transaction.query_opt(
+        "SELECT id FROM executions WHERE idempotency_key = ?1",
+        params![key.as_str()],
+        |row| row.get(0),
+    )?;
+    let Some(stored) = stored.map(ExecutionId) else {
+        return insert_execution_in(transaction, execution.clone(), Some(key));
+    };
+    let given = execution.clone().validated()?;
+    let found = query_executions_in(transaction, &ExecutionFilter::default(), Some(stored), None)?;
+    let same = found.first().is_some_and(|it| {
+        given.id.is_none_or(|id| id == stored)
+            && *it
+                == Execution {
+                    id: Some(stored),
+                    ..given.clone()
+                }
+    });
+    if same {
+        Ok(stored)
+    } else {
+        Err(StoreError::KeyReused {
+            key: key.to_string(),
+            id: stored,
+        })
+    }
+}
+
+pub(super) fn insert_execution_in(
+    transaction: &Db,
+    execution: Execution,
+    key: Option<&ExecutionKey>,
+) -> Result<ExecutionId> {
     let execution = execution.validated()?;
     if let Some(id) = execution.id {
         let taken: Option<i64> = transaction.query_opt(
@@ -364,8 +432,8 @@ pub(super) fn insert_execution_in(transaction: &Db, execution: Execution) -> Res
     // Serialising a list of strings cannot fail.
     let args_json = serde_json::to_string(&execution.args).unwrap_or_default();
     transaction.execute(
-        "INSERT INTO executions (id, action, args, outcome, time, kb_version, probe) \
-             VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
+        "INSERT INTO executions (id, action, args, outcome, time, kb_version, probe, idempotency_key) \
+             VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
         params![
             id,
             execution.action,
@@ -374,6 +442,7 @@ pub(super) fn insert_execution_in(transaction: &Db, execution: Execution) -> Res
             execution.time,
             execution.kb_version.map(|id| id.0),
             execution.probe,
+            key.map(ExecutionKey::as_str),
         ],
     )?;
     let id = ExecutionId(id);
@@ -384,4 +453,74 @@ pub(super) fn insert_execution_in(transaction: &Db, execution: Execution) -> Res
         )?;
     }
     Ok(id)
+}
+
+fn query_executions_in(
+    conn: &Db,
+    filter: &ExecutionFilter,
+    only_id: Option<ExecutionId>,
+    after: Option<ExecutionId>,
+) -> Result<Vec<Execution>> {
+    let action = filter.action.as_deref().map(str::to_ascii_lowercase);
+    let outcome = filter.outcome.map(Outcome::as_str);
+    // The casts tell PostgreSQL each parameter's type where it first
+    // meets it; to SQLite they change nothing.
+    let rows = conn.query(
+            "SELECT id, action, args, outcome, time, kb_version, probe FROM executions
+             WHERE (CAST(?1 AS TEXT) IS NULL OR action = ?1) AND (CAST(?2 AS TEXT) IS NULL OR outcome = ?2)
+               AND (CAST(?3 AS BIGINT) IS NULL OR id = ?3)
+               AND (CAST(?4 AS BIGINT) IS NULL OR id > ?4)
+             ORDER BY id",
+            params![action, outcome, only_id.map(|id| id.0), after.map(|id| id.0)],
+            |row| {
+                Ok((
+                    row.get::<i64>(0)?,
+                    row.get::<String>(1)?,
+                    row.get::<String>(2)?,
+                    row.get::<String>(3)?,
+                    row.get::<Option<f64>>(4)?,
+                    row.get::<Option<i64>>(5)?,
+                    row.get::<bool>(6)?,
+                ))
+            },
+        )?;
+    let mut res = Vec::new();
+    for row in rows {
+        let (id, action, args_json, outcome, time, kb_version, probe) = row;
+        let args: Vec<String> = serde_json::from_str(&args_json).map_err(|err| {
+            StoreError::InvalidData(format!(
+                "arguments of execution {id} are not a JSON list of names: {err}"
+            ))
+        })?;
+        let outcome = outcome
+            .parse()
+            .map_err(|err| StoreError::InvalidData(format!("execution {id}: {err}")))?;
+        res.push(Execution {
+            id: Some(ExecutionId(id)),
+            action,
+            args,
+            outcome,
+            observed: observations_in(conn, ExecutionId(id))?,
+            time,
+            kb_version: kb_version.map(KbVersionId),
+            probe,
+        });
+    }
+    Ok(res)
+}
+
+fn observations_in(conn: &Db, id: ExecutionId) -> Result<BTreeMap<GroundAtom, f64>> {
+    let rows = conn.query(
+        "SELECT fluent, value FROM observations WHERE execution = ?1",
+        params![id.0],
+        |row| Ok((row.get::<String>(0)?, row.get::<f64>(1)?)),
+    )?;
+    let mut res = BTreeMap::new();
+    for (fluent, value) in rows {
+        let key = fluent
+            .parse()
+            .map_err(|err| StoreError::InvalidData(format!("execution {id}: {err}")))?;
+        res.insert(key, value);
+    }
+    Ok(res)
 }

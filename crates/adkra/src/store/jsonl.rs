@@ -5,7 +5,7 @@ use std::io::{BufRead, Write};
 
 use crate::experience::{parse_json_line, to_json_line, Execution};
 
-use super::executions::insert_execution_in;
+use super::executions::{insert_execution_in, ExecutionKey};
 use super::{ExecutionFilter, ExperienceStore, Result, StoreError};
 
 impl ExperienceStore {
@@ -46,15 +46,17 @@ impl ExperienceStore {
                 column: None,
                 message,
             })?;
-            insert_execution_in(&transaction, execution).map_err(|err| match err {
-                // Store failures (disk full, locked) are not the line's fault.
-                StoreError::Sqlite(_) => err,
-                other => StoreError::Import {
-                    line: line_number,
-                    column: None,
-                    message: other.to_string(),
+            insert_execution_in(&transaction, execution, Some(&ExecutionKey::random())).map_err(
+                |err| match err {
+                    // Store failures (disk full, locked) are not the line's fault.
+                    StoreError::Sqlite(_) => err,
+                    other => StoreError::Import {
+                        line: line_number,
+                        column: None,
+                        message: other.to_string(),
+                    },
                 },
-            })?;
+            )?;
             n_imported += 1;
         }
         // Dropping the transaction on any early return above rolls it back.

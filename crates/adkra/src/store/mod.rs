@@ -62,7 +62,8 @@ pub use deletions::Deletion;
 pub use dump::{is_dump, DUMP_HEADER};
 pub use error::StoreError;
 pub use executions::{
-    ActionStats, Attribute, AttributeArg, ExecutionFilter, Stats, TrainingData, TrainingRow,
+    ActionStats, Attribute, AttributeArg, ExecutionFilter, ExecutionKey, Stats, TrainingData,
+    TrainingRow,
 };
 pub use knowledge::{AppliedRefinement, FitRecord, History, KbVersion, Refinement, RefinementSpec};
 pub use ops::{StoreOp, StoreSnapshot};

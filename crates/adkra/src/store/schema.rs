@@ -94,6 +94,13 @@ pub(crate) const MIGRATIONS: &[&str] = &[
     ALTER TABLE refinements ADD COLUMN interval_hi REAL;
     ALTER TABLE refinements ADD COLUMN noise_sd REAL;
     ALTER TABLE executions ADD COLUMN probe INTEGER NOT NULL DEFAULT 0 CHECK (probe IN (0, 1));",
+    // 6: each execution carries an idempotency key, chosen by its writer
+    // before the first attempt, so a write retried after a COMMIT whose
+    // outcome was unknown finds the row it already made instead of making
+    // a second. Executions stored before have none (NULL, which the unique
+    // index lets repeat).
+    "ALTER TABLE executions ADD COLUMN idempotency_key TEXT;
+    CREATE UNIQUE INDEX executions_by_key ON executions (idempotency_key);",
 ];
 
 /// The schema version this program writes.

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use super::test_server::{fresh_database, server_url, with_database};
 use super::*;
+use crate::experience::ExecutionId;
 
 /// The test server, or `None` (the PostgreSQL tests skip, outside CI).
 fn server() -> Option<&'static str> {
@@ -328,4 +329,31 @@ fn a_server_restarted_twice_mid_run_loses_nothing() {
     let expected: Vec<String> = (0..n_written).map(|n| format!("e{n}")).collect();
     assert_eq!(args, expected, "each execution once, in order");
     store.check_integrity().unwrap();
+}
+
+#[test]
+fn a_commit_whose_reply_is_lost_is_matched_by_its_key_not_stored_twice() {
+    if server().is_none() {
+        return;
+    }
+    let url = fresh_database();
+    let mut store = ExperienceStore::open(&url).unwrap();
+    let execution = crate::experience::parse_json_line(
+        r#"{"action": "grip", "args": ["nao", "cup", "wp2", "wp1", "grp"], "outcome": "failed", "observed": {"(dist_to wp2 wp1)": 26}}"#,
+    )
+    .unwrap();
+    db::LOSE_NEXT_COMMIT_REPLY.set(true);
+    let id = store.insert_execution(&execution).unwrap();
+    assert!(
+        !db::LOSE_NEXT_COMMIT_REPLY.get(),
+        "the COMMIT's reply was lost"
+    );
+    assert_eq!(id, ExecutionId(1));
+    // The next one is new.
+    assert_eq!(store.insert_execution(&execution).unwrap(), ExecutionId(2));
+    let n_rows: i64 = admin(&url)
+        .query_one("SELECT COUNT(*) FROM executions", &[])
+        .unwrap()
+        .get(0);
+    assert_eq!(n_rows, 2, "stored once each");
 }

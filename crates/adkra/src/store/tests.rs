@@ -19,6 +19,7 @@ on_both_back_ends!(
     export_of_file_store_survives_reopen,
     executions_filter_by_action_and_outcome,
     executions_after_an_id_are_the_newer_ones_in_order,
+    an_execution_written_twice_under_one_key_is_stored_once,
     training_data_lifts_fluents_to_parameters,
     stats_count_per_action_and_outcome,
     invalid_executions_are_refused,
@@ -375,6 +376,36 @@ fn executions_after_an_id_are_the_newer_ones_in_order() {
             ..grip(Outcome::Succeeded, 26.0, -5.0)
         }
     );
+}
+
+fn an_execution_written_twice_under_one_key_is_stored_once() {
+    let mut store = fresh_store();
+    let key = ExecutionKey::new("robot-3_0042").unwrap();
+    let first = grip(Outcome::Succeeded, 18.0, -5.0);
+    let id = store.insert_execution_once(&first, &key).unwrap();
+    // The retry of a write whose outcome the writer never learned.
+    assert_eq!(store.insert_execution_once(&first, &key).unwrap(), id);
+    // Another execution under a key already used is refused, not merged.
+    let other = grip(Outcome::Failed, 26.0, -5.0);
+    let err = store.insert_execution_once(&other, &key).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        format!("idempotency key `robot-3_0042` is execution {id}'s, which differs from the execution given; nothing stored")
+    );
+    // Every other write gets a key of its own.
+    store.insert_execution(&first).unwrap();
+    store.insert_execution(&first).unwrap();
+    let stored = store.executions(&ExecutionFilter::default()).unwrap();
+    assert_eq!(stored.len(), 3);
+    assert_ne!(ExecutionKey::random(), ExecutionKey::random());
+    for bad in ["", "has space", &"k".repeat(65), "x;DROP"] {
+        assert_eq!(
+            ExecutionKey::new(bad).unwrap_err().to_string(),
+            format!(
+                "`{bad}` is not an idempotency key: expected 1 to 64 letters, digits, `-` or `_`"
+            )
+        );
+    }
 }
 
 fn training_data_lifts_fluents_to_parameters() {
@@ -992,6 +1023,21 @@ fn old_schema_is_migrated_and_keeps_its_data() {
         })
         .unwrap();
     store.check_integrity().unwrap();
+    // The execution stored before version 6 has no key; later ones do.
+    let keys: Vec<Option<String>> = store
+        .conn
+        .query(
+            "SELECT idempotency_key FROM executions ORDER BY id",
+            db::params![],
+            |row| row.get(0),
+        )
+        .unwrap();
+    assert_eq!(keys.len(), 2);
+    assert_eq!(keys[0], None);
+    assert!(
+        keys[1].as_ref().is_some_and(|it| it.len() == 32),
+        "{keys:?}"
+    );
 }
 
 #[test]

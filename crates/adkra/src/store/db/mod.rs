@@ -28,6 +28,13 @@ pub(crate) enum Backend {
     Postgres(Box<postgres::Server>),
 }
 
+#[cfg(test)]
+thread_local! {
+    /// Set by a test: the next COMMIT on a server lands, and then the
+    /// connection is lost before the client hears of it (an outcome unknown).
+    pub(crate) static LOSE_NEXT_COMMIT_REPLY: Cell<bool> = const { Cell::new(false) };
+}
+
 /// An open connection and whether a transaction is open on it.
 pub(crate) struct Db {
     pub(crate) backend: Backend,
@@ -171,7 +178,14 @@ impl Db {
             // never sent again).
             Backend::Postgres(server) => {
                 self.server_in_transaction.set(false);
-                server.batch("COMMIT", false)
+                server.batch("COMMIT", false)?;
+                #[cfg(test)]
+                if LOSE_NEXT_COMMIT_REPLY.replace(false) {
+                    // The COMMIT landed; its reply is lost with the
+                    // connection, which is all a client then knows.
+                    return server.batch("SELECT pg_terminate_backend(pg_backend_pid())", false);
+                }
+                Ok(())
             }
         }
     }
