@@ -15,6 +15,7 @@ mod plan;
 mod serve;
 mod server_store;
 mod store;
+mod store_faults;
 mod validate_plan;
 mod verdict;
 

@@ -1,0 +1,178 @@
+//! Faults a fleet's store meets, through the binary: writers killed with
+//! SIGKILL at points spread over their run, and sessions terminated on the
+//! server while writers import. Each writer is one `experience import`
+//! process (one transaction): it either committed all its executions or
+//! none, and whatever a writer was told it stored is there exactly once.
+//! CI keeps this short (a few points); the load figures are in the note.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+use crate::{run, scratch};
+
+/// Executions per writer: enough that a kill lands inside the import.
+const N_EACH: usize = 40;
+
+/// Writer `writer_idx`'s executions: every one says in its args who wrote
+/// it and which it was.
+fn writer_file(dir: &Path, writer_idx: usize) -> std::path::PathBuf {
+    let mut text = String::new();
+    for execution_idx in 0..N_EACH {
+        text.push_str(&format!(
+            "{{\"action\": \"grip\", \"args\": [\"w{writer_idx}\", \"e{execution_idx}\"], \"outcome\": \"succeeded\", \"observed\": {{\"(n w{writer_idx})\": {execution_idx}}}}}\n"
+        ));
+    }
+    let path = dir.join(format!("w{writer_idx}.jsonl"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// How many executions of each writer the store holds, checking that no
+/// execution and no id is there twice.
+fn stored_per_writer(store: &str) -> BTreeMap<String, usize> {
+    let exported = run(&["experience", "export", store]);
+    assert_eq!(exported.code, 0, "{}", exported.stderr);
+    let mut seen = std::collections::BTreeSet::new();
+    let mut ids = std::collections::BTreeSet::new();
+    let mut res = BTreeMap::new();
+    for line in exported.stdout.lines() {
+        let value: serde_json::Value = serde_json::from_str(line).unwrap();
+        assert!(
+            ids.insert(value["id"].as_i64().unwrap()),
+            "id twice: {line}"
+        );
+        assert!(
+            seen.insert(value["args"].to_string()),
+            "stored twice: {line}"
+        );
+        *res.entry(value["args"][0].as_str().unwrap().to_owned())
+            .or_insert(0) += 1;
+    }
+    res
+}
+
+/// Writers killed with SIGKILL after 0, 5, 10, ... ms (some before they
+/// open the store, some mid-transaction, some after they finished).
+fn killed_writers_lose_and_double_nothing(store: &str, dir: &Path) {
+    const N_WRITERS: usize = 8;
+    let mut finished = Vec::new();
+    for writer_idx in 0..N_WRITERS {
+        let path = writer_file(dir, writer_idx);
+        let mut child = Command::new(env!("CARGO_BIN_EXE_pddl-refine"))
+            .args(["experience", "import", store, path.to_str().unwrap()])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(5 * writer_idx as u64));
+        let _ = child.kill();
+        let status = child.wait().unwrap();
+        if status.success() {
+            finished.push(format!("w{writer_idx}"));
+        }
+    }
+    // And one writer left alone, so the run is known to store something.
+    let last = writer_file(dir, N_WRITERS);
+    let res = run(&["experience", "import", store, last.to_str().unwrap()]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    finished.push(format!("w{N_WRITERS}"));
+    let stored = stored_per_writer(store);
+    for (writer, n_stored) in &stored {
+        assert_eq!(*n_stored, N_EACH, "{writer} stored in part");
+    }
+    for writer in &finished {
+        assert_eq!(stored.get(writer), Some(&N_EACH), "{writer} finished, lost");
+    }
+    let integrity = run(&["experience", "stats", store]);
+    assert_eq!(integrity.code, 0, "{}", integrity.stderr);
+}
+
+#[test]
+fn writers_killed_at_points_through_their_run_lose_and_double_nothing_on_sqlite() {
+    let dir = scratch("store-faults-sqlite");
+    let store = dir.join("exp.db");
+    killed_writers_lose_and_double_nothing(store.to_str().unwrap(), &dir);
+}
+
+#[test]
+fn writers_killed_at_points_through_their_run_lose_and_double_nothing_on_postgresql() {
+    let Some(url) = crate::server_store::fresh_database("killed") else {
+        return;
+    };
+    let dir = scratch("store-faults-server");
+    killed_writers_lose_and_double_nothing(&url, &dir);
+}
+
+#[test]
+fn sessions_terminated_while_writers_import_lose_and_double_nothing() {
+    let Some(url) = crate::server_store::fresh_database("terminated") else {
+        return;
+    };
+    let dir = scratch("store-faults-terminate");
+    let database = url.rsplit('/').next().unwrap().to_owned();
+    let admin_url = std::env::var("PDDL_REFINE_TEST_POSTGRES").unwrap();
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let terminator = {
+        let stop = stop.clone();
+        std::thread::spawn(move || {
+            let mut admin = postgres::Client::connect(&admin_url, postgres::NoTls).unwrap();
+            // A few rounds, not a storm: each import must get through once
+            // the terminations stop.
+            let mut n_terminated = 0;
+            for _ in 0..8 {
+                if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                    break;
+                }
+                let rows = admin
+                    .query(
+                        "SELECT pg_terminate_backend(pid) FROM pg_stat_activity \
+                         WHERE datname = $1 AND pid <> pg_backend_pid()",
+                        &[&database],
+                    )
+                    .unwrap();
+                n_terminated += rows.len();
+                std::thread::sleep(Duration::from_millis(200));
+            }
+            n_terminated
+        })
+    };
+    // A writer whose import fails (its connection went mid-transaction)
+    // stored nothing, and imports again, as a robot would.
+    const N_WRITERS: usize = 6;
+    let mut n_failed = 0;
+    for writer_idx in 0..N_WRITERS {
+        let path = writer_file(&dir, writer_idx);
+        let mut attempts = 0;
+        loop {
+            attempts += 1;
+            let res = run(&["experience", "import", &url, path.to_str().unwrap()]);
+            assert!(!res.stderr.contains(&admin_password()), "password shown");
+            if res.code == 0 {
+                break;
+            }
+            // Had it left rows, importing again would store them twice,
+            // which `stored_per_writer` refuses below.
+            n_failed += 1;
+            assert!(attempts < 50, "never got through: {}", res.stderr);
+        }
+    }
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    let n_terminated = terminator.join().unwrap();
+    assert!(n_terminated > 0, "no session was terminated");
+    let stored = stored_per_writer(&url);
+    assert_eq!(stored.len(), N_WRITERS);
+    assert!(stored.values().all(|it| *it == N_EACH), "{stored:?}");
+    eprintln!("{n_terminated} sessions terminated, {n_failed} imports failed and were made again");
+}
+
+fn admin_password() -> String {
+    let url = std::env::var("PDDL_REFINE_TEST_POSTGRES").unwrap_or_default();
+    url.split_once("://")
+        .and_then(|(_, rest)| rest.split_once('@'))
+        .and_then(|(user, _)| user.split_once(':'))
+        .map(|(_, password)| password.to_owned())
+        .filter(|it| !it.is_empty())
+        .unwrap_or_else(|| "\u{0}no password\u{0}".to_owned())
+}
