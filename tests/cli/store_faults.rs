@@ -176,3 +176,87 @@ fn admin_password() -> String {
         .filter(|it| !it.is_empty())
         .unwrap_or_else(|| "\u{0}no password\u{0}".to_owned())
 }
+
+/// Two `refine` runs on one store at once: each holds the store's write
+/// lock for its whole batch, so the second reads what the first committed
+/// and its versions follow the first's; neither is applied on a state it
+/// did not see, and the history is one chain.
+fn racing_refines_make_one_history(store: &str, dir: &Path) {
+    let corpus = crate::root().join("corpus/nao-kitchen");
+    let data = crate::root().join("crates/adkra/tests/data/distance.jsonl");
+    let res = run(&["experience", "import", store, data.to_str().unwrap()]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    let refiners: Vec<_> = (0..2)
+        .map(|idx| {
+            Command::new(env!("CARGO_BIN_EXE_pddl-refine"))
+                .arg("refine")
+                .arg(corpus.join("domain.pddl"))
+                .arg(corpus.join("faults/distance.pddl"))
+                .args(["--experience", store, "--out-dir"])
+                .arg(dir.join(format!("out{idx}")))
+                .stdout(Stdio::null())
+                .stderr(Stdio::piped())
+                .spawn()
+                .unwrap()
+        })
+        .collect();
+    for refiner in refiners {
+        let output = refiner.wait_with_output().unwrap();
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    }
+    let dump = dir.join("all.jsonl");
+    let res = run(&[
+        "experience",
+        "export",
+        store,
+        dump.to_str().unwrap(),
+        "--all",
+    ]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    let text = std::fs::read_to_string(&dump).unwrap();
+    let versions: Vec<(i64, Option<i64>, String)> = text
+        .lines()
+        .filter_map(|line| serde_json::from_str::<serde_json::Value>(line).ok())
+        .filter(|it| it["table"] == "kb_versions")
+        .map(|it| {
+            (
+                it["row"][0].as_i64().unwrap(),
+                it["row"][1].as_i64(),
+                it["row"][4].as_str().unwrap().to_owned(),
+            )
+        })
+        .collect();
+    let inputs: Vec<&(i64, Option<i64>, String)> = versions
+        .iter()
+        .filter(|(_, _, note)| note.starts_with("input knowledge"))
+        .collect();
+    assert_eq!(inputs.len(), 2, "{versions:?}");
+    // The second run started from the first's last version: one chain.
+    let (second_input, second_parent, _) = inputs[1];
+    assert_eq!(*second_parent, Some(second_input - 1), "{versions:?}");
+    let ids: Vec<i64> = versions.iter().map(|it| it.0).collect();
+    assert_eq!(ids, (1..=ids.len() as i64).collect::<Vec<_>>());
+    assert!(versions
+        .iter()
+        .all(|(id, parent, _)| parent.is_none_or(|it| it < *id)));
+}
+
+#[test]
+fn racing_refines_on_sqlite_make_one_history() {
+    let dir = scratch("store-faults-race-sqlite");
+    let store = dir.join("exp.db");
+    racing_refines_make_one_history(store.to_str().unwrap(), &dir);
+}
+
+#[test]
+fn racing_refines_on_postgresql_make_one_history() {
+    let Some(url) = crate::server_store::fresh_database("race") else {
+        return;
+    };
+    let dir = scratch("store-faults-race-server");
+    racing_refines_make_one_history(&url, &dir);
+}
