@@ -113,6 +113,13 @@ fn sessions_terminated_while_writers_import_lose_and_double_nothing() {
     let dir = scratch("store-faults-terminate");
     let database = url.rsplit('/').next().unwrap().to_owned();
     let admin_url = std::env::var("PDDL_REFINE_TEST_POSTGRES").unwrap();
+    // The store's tables first (an empty import), so every read below
+    // finds a store; a migration cut short is the opening's fault, tested
+    // at library level.
+    let empty = dir.join("empty.jsonl");
+    std::fs::write(&empty, "").unwrap();
+    let res = run(&["experience", "import", &url, empty.to_str().unwrap()]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
     let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     let terminator = {
         let stop = stop.clone();
@@ -152,9 +159,16 @@ fn sessions_terminated_while_writers_import_lose_and_double_nothing() {
             if res.code == 0 {
                 break;
             }
-            // Had it left rows, importing again would store them twice,
-            // which `stored_per_writer` refuses below.
+            // The import failed; it stored all or nothing. Nothing: import
+            // again. All: its COMMIT landed and only the reply was lost (the
+            // outcome unknown to the writer), so importing again would
+            // store it twice; a careful writer looks first, as this one.
             n_failed += 1;
+            match stored_when_readable(&url, &format!("w{writer_idx}")) {
+                0 => {}
+                N_EACH => break,
+                n_stored => panic!("w{writer_idx} stored {n_stored} of {N_EACH}"),
+            }
             assert!(attempts < 50, "never got through: {}", res.stderr);
         }
     }
@@ -165,6 +179,26 @@ fn sessions_terminated_while_writers_import_lose_and_double_nothing() {
     assert_eq!(stored.len(), N_WRITERS);
     assert!(stored.values().all(|it| *it == N_EACH), "{stored:?}");
     eprintln!("{n_terminated} sessions terminated, {n_failed} imports failed and were made again");
+}
+
+/// How many of `writer`'s executions the store holds, reading again while
+/// the server is ending sessions.
+fn stored_when_readable(store: &str, writer: &str) -> usize {
+    let mut last_error = String::new();
+    for _ in 0..50 {
+        let exported = run(&["experience", "export", store]);
+        if exported.code != 0 {
+            last_error = exported.stderr;
+            std::thread::sleep(Duration::from_millis(50));
+            continue;
+        }
+        return exported
+            .stdout
+            .lines()
+            .filter(|line| line.contains(&format!("[\"{writer}\",")))
+            .count();
+    }
+    panic!("the store stayed unreadable: {last_error}");
 }
 
 fn admin_password() -> String {
