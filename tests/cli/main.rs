@@ -3,6 +3,7 @@
 mod adkra;
 mod check;
 mod experiment;
+mod fleet;
 mod fmt;
 mod fuzz;
 mod fuzz_mutants;
@@ -14,6 +15,7 @@ mod plan;
 mod serve;
 mod server_store;
 mod store;
+mod store_faults;
 mod validate_plan;
 mod verdict;
 

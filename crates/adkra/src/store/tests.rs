@@ -18,6 +18,8 @@ on_both_back_ends!(
     jsonl_round_trip_is_byte_identical,
     export_of_file_store_survives_reopen,
     executions_filter_by_action_and_outcome,
+    executions_after_an_id_are_the_newer_ones_in_order,
+    an_execution_written_twice_under_one_key_is_stored_once,
     training_data_lifts_fluents_to_parameters,
     stats_count_per_action_and_outcome,
     invalid_executions_are_refused,
@@ -345,6 +347,65 @@ fn executions_filter_by_action_and_outcome() {
         store.execution(ExecutionId(9)).unwrap_err().to_string(),
         "no execution 9 in the experience store"
     );
+}
+
+fn executions_after_an_id_are_the_newer_ones_in_order() {
+    let mut store = fresh_store();
+    assert!(store.executions_after(None).unwrap().is_empty());
+    for distance in [18.0, 26.0, 19.0] {
+        store
+            .insert_execution(&grip(Outcome::Succeeded, distance, -5.0))
+            .unwrap();
+    }
+    let ids = |after: Option<i64>| -> Vec<i64> {
+        store
+            .executions_after(after.map(ExecutionId))
+            .unwrap()
+            .iter()
+            .map(|it| it.id.unwrap().0)
+            .collect()
+    };
+    assert_eq!(ids(None), [1, 2, 3]);
+    assert_eq!(ids(Some(1)), [2, 3]);
+    assert_eq!(ids(Some(3)), Vec::<i64>::new());
+    // What a fleet's engine reads is the execution as stored, observations too.
+    assert_eq!(
+        store.executions_after(Some(ExecutionId(1))).unwrap()[0],
+        Execution {
+            id: Some(ExecutionId(2)),
+            ..grip(Outcome::Succeeded, 26.0, -5.0)
+        }
+    );
+}
+
+fn an_execution_written_twice_under_one_key_is_stored_once() {
+    let mut store = fresh_store();
+    let key = ExecutionKey::new("robot-3_0042").unwrap();
+    let first = grip(Outcome::Succeeded, 18.0, -5.0);
+    let id = store.insert_execution_once(&first, &key).unwrap();
+    // The retry of a write whose outcome the writer never learned.
+    assert_eq!(store.insert_execution_once(&first, &key).unwrap(), id);
+    // Another execution under a key already used is refused, not merged.
+    let other = grip(Outcome::Failed, 26.0, -5.0);
+    let err = store.insert_execution_once(&other, &key).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        format!("idempotency key `robot-3_0042` is execution {id}'s, which differs from the execution given; nothing stored")
+    );
+    // Every other write gets a key of its own.
+    store.insert_execution(&first).unwrap();
+    store.insert_execution(&first).unwrap();
+    let stored = store.executions(&ExecutionFilter::default()).unwrap();
+    assert_eq!(stored.len(), 3);
+    assert_ne!(ExecutionKey::random(), ExecutionKey::random());
+    for bad in ["", "has space", &"k".repeat(65), "x;DROP"] {
+        assert_eq!(
+            ExecutionKey::new(bad).unwrap_err().to_string(),
+            format!(
+                "`{bad}` is not an idempotency key: expected 1 to 64 letters, digits, `-` or `_`"
+            )
+        );
+    }
 }
 
 fn training_data_lifts_fluents_to_parameters() {
@@ -962,6 +1023,21 @@ fn old_schema_is_migrated_and_keeps_its_data() {
         })
         .unwrap();
     store.check_integrity().unwrap();
+    // The execution stored before version 6 has no key; later ones do.
+    let keys: Vec<Option<String>> = store
+        .conn
+        .query(
+            "SELECT idempotency_key FROM executions ORDER BY id",
+            db::params![],
+            |row| row.get(0),
+        )
+        .unwrap();
+    assert_eq!(keys.len(), 2);
+    assert_eq!(keys[0], None);
+    assert!(
+        keys[1].as_ref().is_some_and(|it| it.len() == 32),
+        "{keys:?}"
+    );
 }
 
 #[test]

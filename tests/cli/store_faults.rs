@@ -1,0 +1,296 @@
+//! Faults a fleet's store meets, through the binary: writers killed with
+//! SIGKILL at points spread over their run, and sessions terminated on the
+//! server while writers import. Each writer is one `experience import`
+//! process (one transaction): it either committed all its executions or
+//! none, and whatever a writer was told it stored is there exactly once.
+//! CI keeps this short (a few points); the load figures are in the note.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+use crate::{run, scratch};
+
+/// Executions per writer: enough that a kill lands inside the import.
+const N_EACH: usize = 40;
+
+/// Writer `writer_idx`'s executions: every one says in its args who wrote
+/// it and which it was.
+fn writer_file(dir: &Path, writer_idx: usize) -> std::path::PathBuf {
+    let mut text = String::new();
+    for execution_idx in 0..N_EACH {
+        text.push_str(&format!(
+            "{{\"action\": \"grip\", \"args\": [\"w{writer_idx}\", \"e{execution_idx}\"], \"outcome\": \"succeeded\", \"observed\": {{\"(n w{writer_idx})\": {execution_idx}}}}}\n"
+        ));
+    }
+    let path = dir.join(format!("w{writer_idx}.jsonl"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// How many executions of each writer the store holds, checking that no
+/// execution and no id is there twice.
+fn stored_per_writer(store: &str) -> BTreeMap<String, usize> {
+    let exported = run(&["experience", "export", store]);
+    assert_eq!(exported.code, 0, "{}", exported.stderr);
+    let mut seen = std::collections::BTreeSet::new();
+    let mut ids = std::collections::BTreeSet::new();
+    let mut res = BTreeMap::new();
+    for line in exported.stdout.lines() {
+        let value: serde_json::Value = serde_json::from_str(line).unwrap();
+        assert!(
+            ids.insert(value["id"].as_i64().unwrap()),
+            "id twice: {line}"
+        );
+        assert!(
+            seen.insert(value["args"].to_string()),
+            "stored twice: {line}"
+        );
+        *res.entry(value["args"][0].as_str().unwrap().to_owned())
+            .or_insert(0) += 1;
+    }
+    res
+}
+
+/// Writers killed with SIGKILL after 0, 5, 10, ... ms (some before they
+/// open the store, some mid-transaction, some after they finished).
+fn killed_writers_lose_and_double_nothing(store: &str, dir: &Path) {
+    const N_WRITERS: usize = 8;
+    let mut finished = Vec::new();
+    for writer_idx in 0..N_WRITERS {
+        let path = writer_file(dir, writer_idx);
+        let mut child = Command::new(env!("CARGO_BIN_EXE_pddl-refine"))
+            .args(["experience", "import", store, path.to_str().unwrap()])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(5 * writer_idx as u64));
+        let _ = child.kill();
+        let status = child.wait().unwrap();
+        if status.success() {
+            finished.push(format!("w{writer_idx}"));
+        }
+    }
+    // And one writer left alone, so the run is known to store something.
+    let last = writer_file(dir, N_WRITERS);
+    let res = run(&["experience", "import", store, last.to_str().unwrap()]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    finished.push(format!("w{N_WRITERS}"));
+    let stored = stored_per_writer(store);
+    for (writer, n_stored) in &stored {
+        assert_eq!(*n_stored, N_EACH, "{writer} stored in part");
+    }
+    for writer in &finished {
+        assert_eq!(stored.get(writer), Some(&N_EACH), "{writer} finished, lost");
+    }
+    let integrity = run(&["experience", "stats", store]);
+    assert_eq!(integrity.code, 0, "{}", integrity.stderr);
+}
+
+#[test]
+fn writers_killed_at_points_through_their_run_lose_and_double_nothing_on_sqlite() {
+    let dir = scratch("store-faults-sqlite");
+    let store = dir.join("exp.db");
+    killed_writers_lose_and_double_nothing(store.to_str().unwrap(), &dir);
+}
+
+#[test]
+fn writers_killed_at_points_through_their_run_lose_and_double_nothing_on_postgresql() {
+    let Some(url) = crate::server_store::fresh_database("killed") else {
+        return;
+    };
+    let dir = scratch("store-faults-server");
+    killed_writers_lose_and_double_nothing(&url, &dir);
+}
+
+#[test]
+fn sessions_terminated_while_writers_import_lose_and_double_nothing() {
+    let Some(url) = crate::server_store::fresh_database("terminated") else {
+        return;
+    };
+    let dir = scratch("store-faults-terminate");
+    let database = url.rsplit('/').next().unwrap().to_owned();
+    let admin_url = std::env::var("PDDL_REFINE_TEST_POSTGRES").unwrap();
+    // The store's tables first (an empty import), so every read below
+    // finds a store; a migration cut short is the opening's fault, tested
+    // at library level.
+    let empty = dir.join("empty.jsonl");
+    std::fs::write(&empty, "").unwrap();
+    let res = run(&["experience", "import", &url, empty.to_str().unwrap()]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let terminator = {
+        let stop = stop.clone();
+        std::thread::spawn(move || {
+            let mut admin = postgres::Client::connect(&admin_url, postgres::NoTls).unwrap();
+            // A few rounds, not a storm: each import must get through once
+            // the terminations stop.
+            let mut n_terminated = 0;
+            for _ in 0..8 {
+                if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                    break;
+                }
+                let rows = admin
+                    .query(
+                        "SELECT pg_terminate_backend(pid) FROM pg_stat_activity \
+                         WHERE datname = $1 AND pid <> pg_backend_pid()",
+                        &[&database],
+                    )
+                    .unwrap();
+                n_terminated += rows.len();
+                std::thread::sleep(Duration::from_millis(200));
+            }
+            n_terminated
+        })
+    };
+    // A writer whose import fails (its connection went mid-transaction)
+    // stored nothing, and imports again, as a robot would.
+    const N_WRITERS: usize = 6;
+    let mut n_failed = 0;
+    for writer_idx in 0..N_WRITERS {
+        let path = writer_file(&dir, writer_idx);
+        let mut attempts = 0;
+        loop {
+            attempts += 1;
+            let res = run(&["experience", "import", &url, path.to_str().unwrap()]);
+            assert!(!res.stderr.contains(&admin_password()), "password shown");
+            if res.code == 0 {
+                break;
+            }
+            // The import failed; it stored all or nothing. Nothing: import
+            // again. All: its COMMIT landed and only the reply was lost (the
+            // outcome unknown to the writer), so importing again would
+            // store it twice; a careful writer looks first, as this one.
+            n_failed += 1;
+            match stored_when_readable(&url, &format!("w{writer_idx}")) {
+                0 => {}
+                N_EACH => break,
+                n_stored => panic!("w{writer_idx} stored {n_stored} of {N_EACH}"),
+            }
+            assert!(attempts < 50, "never got through: {}", res.stderr);
+        }
+    }
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    let n_terminated = terminator.join().unwrap();
+    assert!(n_terminated > 0, "no session was terminated");
+    let stored = stored_per_writer(&url);
+    assert_eq!(stored.len(), N_WRITERS);
+    assert!(stored.values().all(|it| *it == N_EACH), "{stored:?}");
+    eprintln!("{n_terminated} sessions terminated, {n_failed} imports failed and were made again");
+}
+
+/// How many of `writer`'s executions the store holds, reading again while
+/// the server is ending sessions.
+fn stored_when_readable(store: &str, writer: &str) -> usize {
+    let mut last_error = String::new();
+    for _ in 0..50 {
+        let exported = run(&["experience", "export", store]);
+        if exported.code != 0 {
+            last_error = exported.stderr;
+            std::thread::sleep(Duration::from_millis(50));
+            continue;
+        }
+        return exported
+            .stdout
+            .lines()
+            .filter(|line| line.contains(&format!("[\"{writer}\",")))
+            .count();
+    }
+    panic!("the store stayed unreadable: {last_error}");
+}
+
+fn admin_password() -> String {
+    let url = std::env::var("PDDL_REFINE_TEST_POSTGRES").unwrap_or_default();
+    url.split_once("://")
+        .and_then(|(_, rest)| rest.split_once('@'))
+        .and_then(|(user, _)| user.split_once(':'))
+        .map(|(_, password)| password.to_owned())
+        .filter(|it| !it.is_empty())
+        .unwrap_or_else(|| "\u{0}no password\u{0}".to_owned())
+}
+
+/// Two `refine` runs on one store at once: each holds the store's write
+/// lock for its whole batch, so the second reads what the first committed
+/// and its versions follow the first's; neither is applied on a state it
+/// did not see, and the history is one chain.
+fn racing_refines_make_one_history(store: &str, dir: &Path) {
+    let corpus = crate::root().join("corpus/nao-kitchen");
+    let data = crate::root().join("crates/adkra/tests/data/distance.jsonl");
+    let res = run(&["experience", "import", store, data.to_str().unwrap()]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    let refiners: Vec<_> = (0..2)
+        .map(|idx| {
+            Command::new(env!("CARGO_BIN_EXE_pddl-refine"))
+                .arg("refine")
+                .arg(corpus.join("domain.pddl"))
+                .arg(corpus.join("faults/distance.pddl"))
+                .args(["--experience", store, "--out-dir"])
+                .arg(dir.join(format!("out{idx}")))
+                .stdout(Stdio::null())
+                .stderr(Stdio::piped())
+                .spawn()
+                .unwrap()
+        })
+        .collect();
+    for refiner in refiners {
+        let output = refiner.wait_with_output().unwrap();
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    }
+    let dump = dir.join("all.jsonl");
+    let res = run(&[
+        "experience",
+        "export",
+        store,
+        dump.to_str().unwrap(),
+        "--all",
+    ]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    let text = std::fs::read_to_string(&dump).unwrap();
+    let versions: Vec<(i64, Option<i64>, String)> = text
+        .lines()
+        .filter_map(|line| serde_json::from_str::<serde_json::Value>(line).ok())
+        .filter(|it| it["table"] == "kb_versions")
+        .map(|it| {
+            (
+                it["row"][0].as_i64().unwrap(),
+                it["row"][1].as_i64(),
+                it["row"][4].as_str().unwrap().to_owned(),
+            )
+        })
+        .collect();
+    let inputs: Vec<&(i64, Option<i64>, String)> = versions
+        .iter()
+        .filter(|(_, _, note)| note.starts_with("input knowledge"))
+        .collect();
+    assert_eq!(inputs.len(), 2, "{versions:?}");
+    // The second run started from the first's last version: one chain.
+    let (second_input, second_parent, _) = inputs[1];
+    assert_eq!(*second_parent, Some(second_input - 1), "{versions:?}");
+    let ids: Vec<i64> = versions.iter().map(|it| it.0).collect();
+    assert_eq!(ids, (1..=ids.len() as i64).collect::<Vec<_>>());
+    assert!(versions
+        .iter()
+        .all(|(id, parent, _)| parent.is_none_or(|it| it < *id)));
+}
+
+#[test]
+fn racing_refines_on_sqlite_make_one_history() {
+    let dir = scratch("store-faults-race-sqlite");
+    let store = dir.join("exp.db");
+    racing_refines_make_one_history(store.to_str().unwrap(), &dir);
+}
+
+#[test]
+fn racing_refines_on_postgresql_make_one_history() {
+    let Some(url) = crate::server_store::fresh_database("race") else {
+        return;
+    };
+    let dir = scratch("store-faults-race-server");
+    racing_refines_make_one_history(&url, &dir);
+}
