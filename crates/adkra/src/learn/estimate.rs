@@ -159,6 +159,7 @@ pub fn estimate(evidence: &Evidence<'_>) -> Option<Estimate> {
     // In "upper" orientation a lower bound's readings are negated.
     let successes: Vec<f64> = evidence.successes.iter().map(|it| sign * it).collect();
     let failures: Vec<f64> = evidence.failures.iter().map(|it| sign * it).collect();
+    let (successes, failures) = nearest_to_the_edge(successes, failures);
     let all = successes.iter().chain(&failures).copied();
     let min = all.clone().fold(f64::INFINITY, f64::min);
     let max = all.fold(f64::NEG_INFINITY, f64::max);
@@ -183,29 +184,50 @@ pub fn estimate(evidence: &Evidence<'_>) -> Option<Estimate> {
     // The boundary can lie a few spreads beyond the readings at most.
     let pad = 4.0 * sds.last().copied().unwrap_or(0.0).min(span) + span * 0.05;
     let (lo, hi) = (min - pad, max + pad);
-    let mut candidates = grid(lo, hi, 200);
+    const GRID: usize = 200;
+    let score = |bounds: &[f64]| -> Vec<(f64, f64, f64)> {
+        bounds
+            .iter()
+            .map(|bound| {
+                let (ll, sd) = profile(*bound);
+                (*bound, ll, sd)
+            })
+            .collect()
+    };
+    let mut scored = score(&grid(lo, hi, GRID));
     // Between readings the step likelihood (exact readings: no floor) is
     // flat; the readings and the midpoints between neighbours are where it
-    // changes. With a floor it is smooth, and the grid with a golden-section
-    // refinement finds its peak at a fraction of the cost (a long run has
-    // a thousand readings).
+    // changes, so those near the grid's peak are scored too (all of them
+    // cost minutes over a store of a few thousand executions). With a
+    // floor it is smooth, and the grid with a golden-section refinement
+    // finds its peak at a fraction of the cost (a long run has a thousand
+    // readings).
     if floor == 0.0 {
+        let grid_best = scored
+            .iter()
+            .map(|it| it.1)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let grid_tolerance = 1e-7 * grid_best.abs().max(1.0);
+        let step = (hi - lo) / GRID as f64;
+        let top = scored
+            .iter()
+            .filter(|it| it.1 >= grid_best - grid_tolerance);
+        let window_lo = top.clone().map(|it| it.0).fold(f64::INFINITY, f64::min) - 2.0 * step;
+        let window_hi = top.map(|it| it.0).fold(f64::NEG_INFINITY, f64::max) + 2.0 * step;
         let mut sorted: Vec<f64> = successes.iter().chain(&failures).copied().collect();
         sorted.sort_by(f64::total_cmp);
-        for pair in sorted.windows(2) {
-            candidates.push((pair[0] + pair[1]) / 2.0);
-        }
-        candidates.extend(sorted.iter().copied());
+        let mut extra: Vec<f64> = sorted
+            .windows(2)
+            .map(|pair| (pair[0] + pair[1]) / 2.0)
+            .chain(sorted.iter().copied())
+            .filter(|it| (window_lo..=window_hi).contains(it))
+            .collect();
+        extra.sort_by(f64::total_cmp);
+        extra.dedup();
+        scored.extend(score(&extra));
+        scored.sort_by(|a, b| a.0.total_cmp(&b.0));
+        scored.dedup_by(|a, b| a.0 == b.0);
     }
-    candidates.sort_by(f64::total_cmp);
-    candidates.dedup();
-    let scored: Vec<(f64, f64, f64)> = candidates
-        .iter()
-        .map(|bound| {
-            let (ll, sd) = profile(*bound);
-            (*bound, ll, sd)
-        })
-        .collect();
     let best_ll = scored
         .iter()
         .map(|it| it.1)
@@ -268,6 +290,61 @@ pub fn estimate(evidence: &Evidence<'_>) -> Option<Estimate> {
         interval,
         support: 2.0 * (best_ll - null),
     })
+}
+
+/// The most readings a fit weighs: the ones nearest the edge.
+const MAX_READINGS: usize = 400;
+
+/// At most [`MAX_READINGS`] readings, those nearest the step that
+/// misclassifies the fewest (in "upper" orientation): a success far inside
+/// a boundary says nothing about where it is, and each weighs in every
+/// candidate's likelihood (a store of 4000 exact readings took minutes per
+/// execution to refine; the experiment's long run has a thousand).
+fn nearest_to_the_edge(successes: Vec<f64>, failures: Vec<f64>) -> (Vec<f64>, Vec<f64>) {
+    if successes.len() + failures.len() <= MAX_READINGS {
+        return (successes, failures);
+    }
+    let mut all: Vec<(f64, bool)> = successes
+        .iter()
+        .map(|it| (*it, true))
+        .chain(failures.iter().map(|it| (*it, false)))
+        .collect();
+    all.sort_by(|a, b| a.0.total_cmp(&b.0));
+    // Misclassified with the step just above reading `idx`: failures at or
+    // below it and successes above it.
+    let total_successes = successes.len();
+    let (mut failures_below, mut successes_below) = (0usize, 0usize);
+    let mut best = (usize::MAX, 0usize);
+    for (idx, (_, success)) in all.iter().enumerate() {
+        if *success {
+            successes_below += 1;
+        } else {
+            failures_below += 1;
+        }
+        let wrong = failures_below + (total_successes - successes_below);
+        if wrong < best.0 {
+            best = (wrong, idx);
+        }
+    }
+    let pivot = all[best.1].0;
+    all.sort_by(|a, b| (a.0 - pivot).abs().total_cmp(&(b.0 - pivot).abs()));
+    // Both sides keep their reading nearest the pivot.
+    let nearest_of = |wanted: bool| all.iter().position(|it| it.1 == wanted);
+    let keep_too: Vec<(f64, bool)> = [nearest_of(true), nearest_of(false)]
+        .into_iter()
+        .flatten()
+        .filter(|idx| *idx >= MAX_READINGS)
+        .map(|idx| all[idx])
+        .collect();
+    all.truncate(MAX_READINGS);
+    all.extend(keep_too);
+    let kept = |wanted: bool| {
+        all.iter()
+            .filter(|it| it.1 == wanted)
+            .map(|it| it.0)
+            .collect()
+    };
+    (kept(true), kept(false))
 }
 
 /// Spreads to profile over: the floor (0 included when readings are exact)
