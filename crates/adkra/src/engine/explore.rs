@@ -9,8 +9,9 @@
 use super::*;
 
 impl Adkra {
-    /// Optimistic knowledge for a probe: every fitted bound moved out to
-    /// where a plan fails with probability `risk` (see
+    /// Optimistic knowledge for a probe: every fitted bound, and every
+    /// piece of a learned limit, moved out to where a plan fails with
+    /// probability `risk` (see
     /// [`learn::explore::FittedBound::optimistic_bound`]), where that lies
     /// beyond the bound in force, and never past the input value, where
     /// the fault was. `None` when no bound moves (no fit, exact readings,
@@ -51,6 +52,12 @@ impl Adkra {
                 moved = true;
             }
         }
+        // The pieces of a learned limit, likewise (`boundary.rs`).
+        for (target, value) in self.optimistic_pieces(risk) {
+            if apply::set_bound(&mut domain, &mut problem, &target, value).is_ok() {
+                moved = true;
+            }
+        }
         moved.then_some((domain, problem))
     }
 
@@ -86,6 +93,9 @@ impl Adkra {
             survives *= 1.0 - fit.bound.failure_probability(value);
             information = information.max(fit.bound.information(value));
         }
+        let (boundary_risk, boundary_information) = self.boundary_risk(table, execution);
+        survives *= 1.0 - boundary_risk;
+        information = information.max(boundary_information);
         (1.0 - survives, information)
     }
 

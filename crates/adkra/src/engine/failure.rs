@@ -9,12 +9,13 @@ use super::point::{execution_margin, Outlier};
 use super::*;
 
 impl Adkra {
+    /// Returns the pair whose learned limit this failure refitted, if any.
     pub(super) fn on_failure(
         &mut self,
         action: ActionId,
         execution: &Execution,
         events: &mut Vec<Event>,
-    ) -> Result<(), AdkraError> {
+    ) -> Result<Option<(AttributeId, AttributeId)>, AdkraError> {
         let id = execution.id.map(|it| it.0);
         let table = self.attributes[action].clone();
         let td_rows = self.td_rows(&table);
@@ -27,7 +28,7 @@ impl Adkra {
                     table.action
                 ),
             });
-            return Ok(());
+            return Ok(None);
         }
         let failed = self.values(&table, execution);
         let resolution: Vec<f64> = table
@@ -66,6 +67,38 @@ impl Adkra {
         } else {
             None
         };
+        // The estimate learner under noise: a failure read where a learned
+        // limit accounts for it (beyond it, or within its spread) is the
+        // limit's evidence, not a bound's; it is blamed on the pair, whose
+        // limit is fitted again after this step (`refit_boundaries`).
+        if self.config.learner == LearnerKind::Estimate {
+            let explaining = self
+                .ground_lines(&table, execution)
+                .into_iter()
+                .find(|it| it.explains() && it.noisy);
+            if let Some(line) = explaining {
+                let mut reports: Vec<AnomalyReport> = anomalies
+                    .iter()
+                    .map(|it| anomaly_report(&table, it))
+                    .collect();
+                reports.push(AnomalyReport {
+                    attribute: self.attribute_ids.name(line.master_id).to_owned(),
+                    value: line.master,
+                    partner: Some((
+                        self.attribute_ids.name(line.slave_id).to_owned(),
+                        line.slave,
+                    )),
+                    score: 0.0,
+                    kind: AnomalyKind::Collective,
+                });
+                events.push(Event::Detected {
+                    execution: id,
+                    action: table.action.clone(),
+                    anomalies: reports,
+                });
+                return Ok(None);
+            }
+        }
         events.push(Event::Detected {
             execution: id,
             action: table.action.clone(),
@@ -86,7 +119,7 @@ impl Adkra {
                     kind,
                     ground,
                 };
-                return self.refine_point(&point, events);
+                return self.refine_point(&point, events).map(|()| None);
             }
             let reason = if anomalies.is_empty() {
                 "no anomaly"
@@ -98,7 +131,7 @@ impl Adkra {
                 action: table.action.clone(),
                 reason: reason.into(),
             });
-            return Ok(());
+            return Ok(None);
         };
         match chosen.kind {
             AnomalyKind::Point => {
@@ -114,7 +147,7 @@ impl Adkra {
                     kind,
                     ground,
                 };
-                self.refine_point(&point, events)
+                self.refine_point(&point, events).map(|()| None)
             }
             AnomalyKind::Collective => {
                 let (partner, partner_value) = chosen.partner.expect("collective has a partner");

@@ -36,10 +36,12 @@ use crate::error::AdkraError;
 use crate::experience::{Execution, ExecutionId, GroundAtom, KbVersionId, Outcome};
 use crate::learn::{self, BoundProblem, LineFit};
 use crate::rules::{RelationKind, RelationshipGraph};
+mod boundary;
 mod explore;
 mod failure;
 mod ledger;
 mod line;
+mod lines;
 mod pair;
 mod point;
 mod success;
@@ -297,6 +299,9 @@ pub struct Adkra {
     /// The estimate learner's latest fit per bound: what exploration
     /// reads to offer optimistic knowledge and to price a probe.
     fits: BTreeMap<BoundTarget, Fit>,
+    /// The estimate learner's piecewise limits of attribute pairs (noisy
+    /// readings).
+    boundaries: Vec<boundary::PairBoundary>,
 }
 
 /// The estimate learner's latest fit of one bound.
@@ -371,6 +376,7 @@ impl Adkra {
             ledger: snapshot.map(Ledger::new),
             sensor_noise: BTreeMap::new(),
             fits: BTreeMap::new(),
+            boundaries: Vec::new(),
         };
         for (attribute, noise) in &engine.config.sensor_noise {
             engine
@@ -470,6 +476,16 @@ impl Adkra {
         &self.reports
     }
 
+    /// The 95% interval of the latest fit behind each refined bound, by
+    /// store name (the estimate learner's; empty for the others): what
+    /// `refine --json`, `history` and the experiment's `report.json` give.
+    pub fn intervals(&self) -> BTreeMap<String, (f64, f64)> {
+        self.reports
+            .iter()
+            .filter_map(|report| Some((report.bound.clone(), report.estimate.as_ref()?.interval)))
+            .collect()
+    }
+
     /// The store's current KB version.
     pub fn kb_version(&self) -> Option<KbVersionId> {
         self.ledger.as_ref().and_then(|it| it.current)
@@ -533,17 +549,24 @@ impl Adkra {
                 self.validate_pending(action, execution, &mut events)?;
                 if self.config.learner == LearnerKind::Estimate {
                     self.reestimate(action, execution, &mut events)?;
+                    self.refit_boundaries(action, execution, None, &mut events)?;
                 } else {
                     self.drop_contradicted(action, execution, &mut events)?;
                 }
             }
             Outcome::Failed => {
                 self.experience.record(action, execution);
-                self.on_failure(action, execution, &mut events)?;
+                let refitted = self.on_failure(action, execution, &mut events)?;
+                if self.config.learner == LearnerKind::Estimate {
+                    self.refit_boundaries(action, execution, refitted, &mut events)?;
+                }
                 if execution.probe && self.config.learner == LearnerKind::Estimate {
                     self.probe_failed(action, execution, &mut events)?;
                 } else if self.config.learner == LearnerKind::Estimate {
                     self.reestimate(action, execution, &mut events)?;
+                }
+                if self.config.learner == LearnerKind::Estimate {
+                    self.blame_fitted(action, execution, &mut events);
                 }
             }
         }

@@ -54,12 +54,14 @@ struct LineChange {
 }
 
 impl Adkra {
+    /// Returns the pair when its piecewise limit was fitted (noisy
+    /// readings, the estimate learner).
     pub(super) fn refine_pair(
         &mut self,
         pair: &PairFailure<'_>,
         td_rows: &[Vec<Option<f64>>],
         events: &mut Vec<Event>,
-    ) -> Result<(), AdkraError> {
+    ) -> Result<Option<(AttributeId, AttributeId)>, AdkraError> {
         let (master, slave) = (&pair.master, &pair.slave);
         let successes: Vec<(f64, f64)> = td_rows
             .iter()
@@ -83,9 +85,34 @@ impl Adkra {
             events.push(pair.not_refined(format!(
                 "the input knowledge already excludes this failure: {conjunct}"
             )));
-            return Ok(());
+            return Ok(None);
         }
         let failures = self.failures_to_exclude(pair, &successes, earlier);
+        let boundary_pair = super::boundary::BoundaryPair {
+            master: (master.idx, master.id),
+            slave: (slave.idx, slave.id),
+        };
+        if self.noisy_pair(pair.table, &boundary_pair) {
+            // The side: the hull edge's that separates the failure, else
+            // where it lies against the successes near it.
+            let lower = learn::fit_line(&successes, &failures, pair.point())
+                .or_else(|| learn::fit_local_line(&successes, &failures, pair.point()))
+                .map_or_else(|| below_neighbours(&successes, pair.point()), |it| it.lower);
+            let changed = self.refine_boundary(
+                pair.table,
+                pair.execution,
+                &boundary_pair,
+                Some(lower),
+                events,
+            )?;
+            if !changed {
+                events.push(pair.not_refined(format!(
+                    "the limit of `{}` against `{}` does not move for this failure",
+                    slave.name, master.name
+                )));
+            }
+            return Ok(Some((master.id, slave.id)));
+        }
         let margins = (
             self.config.margin_of(&master.name),
             self.config.margin_of(&slave.name),
@@ -101,12 +128,13 @@ impl Adkra {
             Ok(line) => line,
             Err(no_line) => {
                 events.push(pair.not_refined(no_line.reason(&master.name, &slave.name)));
-                return Ok(());
+                return Ok(None);
             }
         };
         let grounding = Grounding::new(pair.table, &pair.execution.args)?;
         let replaced = self.line_replaced_by(pair, &grounding, &line.fit, &failures);
         self.adopt_line(pair, &grounding, line, replaced, events)
+            .map(|()| None)
     }
 
     /// Rule "failures stay excluded": besides the pair's earlier failures,
@@ -322,6 +350,7 @@ impl Adkra {
                 pair.slave.idx,
                 fit.lower,
                 fit.range.is_some(),
+                None,
             ),
         };
         let (Some(c0_key), Some(c1_key)) = (
@@ -442,9 +471,12 @@ impl Adkra {
     }
 
     /// The learned precondition for a pair: coefficient fluents named
-    /// `<action>_<slave function>_c0/c1`, with the parameters of the slave's
-    /// existing bound fluent on the same side (none if it has none).
-    fn new_precondition(
+    /// `<action>_<slave function>_c0/c1` (`<action>_<slave function>_<stem>_c0`
+    /// with a stem: the pieces of a piecewise limit), with the parameters
+    /// of the slave's existing bound fluent on the same side (none if it
+    /// has none).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn new_precondition(
         &self,
         table: &ActionAttributes,
         grounding: &Grounding,
@@ -452,6 +484,7 @@ impl Adkra {
         slave: AttributeIdx,
         lower: bool,
         local: bool,
+        stem: Option<&str>,
     ) -> NewPrecondition {
         let slave_expr = table.attributes[slave.0].clone();
         let slave_function = fluent_names(&slave_expr)
@@ -481,8 +514,9 @@ impl Adkra {
                 Some((key.into_owned(), table.param_types[idx].clone()))
             })
             .collect();
+        let stem = stem.map(|it| format!("{it}_")).unwrap_or_default();
         let unique = |suffix: &str| {
-            let mut name = format!("{}_{slave_function}_{suffix}", table.action);
+            let mut name = format!("{}_{slave_function}_{stem}{suffix}", table.action);
             while self.domain.function(&name).is_some() {
                 name.push('_');
             }
@@ -522,6 +556,14 @@ impl Adkra {
             init,
         }
     }
+}
+
+/// Whether `point` lies below the successes near it along the master (the
+/// side of a limit no hull edge gives).
+fn below_neighbours(successes: &[(f64, f64)], point: (f64, f64)) -> bool {
+    let near = crate::detect::nearest_successes(successes, point, 8);
+    let mean = near.iter().map(|it| it.1).sum::<f64>() / near.len().max(1) as f64;
+    point.1 < mean
 }
 
 /// The functions a condition reads.

@@ -357,6 +357,19 @@ impl Adkra {
                 continue;
             };
             let state = self.execution_state(failure);
+            // A learned relationship that excludes the failure, or nearly
+            // does, accounts for it: in the collective fault the failures
+            // at long distances are the angle's limit rising with the
+            // distance, and counted for `maxdis` they cut it 1.5 cm short
+            // of where the robot reaches (seed 4: 21.2 cm, and every task
+            // beyond refused).
+            if self
+                .ground_lines(table, failure)
+                .iter()
+                .any(|it| it.explains())
+            {
+                continue;
+            }
             let explained = table.constraints.iter().enumerate().any(|(idx, other)| {
                 if idx == constraint_idx || other.kind() == BoundKind::Equal {
                     return false;
@@ -399,6 +412,7 @@ impl Adkra {
         let td_rows = self.td_rows(&table);
         let learned_targets = self.learned_init_targets();
         let mut refits = Vec::new();
+        let mut give_backs = Vec::new();
         for (constraint_idx, constraint) in table.constraints.iter().enumerate() {
             let kind = constraint.kind();
             let Some(value) = values[constraint.attribute.0] else {
@@ -417,6 +431,12 @@ impl Adkra {
                 .collect();
             let failures = self.bound_evidence(&table, constraint_idx, &column, &ground.target);
             if failures.is_empty() {
+                // Nothing holds a fitted bound where it is any more (a
+                // learned relationship accounts for its failures): it goes
+                // back to its input value.
+                if self.fits.contains_key(&ground.target) {
+                    give_backs.push((constraint_idx, ground, attribute, value));
+                }
                 continue;
             }
             let failures = &failures;
@@ -491,6 +511,17 @@ impl Adkra {
                 execution_sd,
             });
         }
+        for (constraint_idx, ground, attribute, value) in give_backs {
+            self.give_back(
+                &table,
+                execution,
+                constraint_idx,
+                ground,
+                attribute,
+                value,
+                events,
+            )?;
+        }
         for refit in refits {
             // A failure the refit now excludes is blamed on the attribute,
             // as the detection reports it (rule "execution margin" does the
@@ -507,21 +538,91 @@ impl Adkra {
         Ok(())
     }
 
-    /// A refit as a temporary refinement (Algorithm 4): the next success
-    /// confirms it, one it excludes rejects it; a temporary refinement of
-    /// the same bound is superseded (rejected: the new fit holds its
-    /// evidence too).
-    fn apply_refit(
+    /// A fitted bound that nothing holds any more back at its input value,
+    /// as a temporary refinement (the next success confirms it; a failure
+    /// beyond it is evidence for a new fit); a temporary refinement of the
+    /// same bound is superseded.
+    #[allow(clippy::too_many_arguments)]
+    fn give_back(
         &mut self,
         table: &ActionAttributes,
         execution: &Execution,
-        refit: Refit,
+        constraint_idx: usize,
+        ground: crate::attributes::GroundBound,
+        attribute: String,
+        value: f64,
         events: &mut Vec<Event>,
     ) -> Result<(), AdkraError> {
-        let target = refit.ground.target.clone();
+        let target = ground.target.clone();
+        let Some(input_value) =
+            apply::bound_value(&self.original_domain, &self.original_problem, &target)
+        else {
+            return Ok(());
+        };
+        self.fits.remove(&target);
+        if (input_value - ground.handle_value).abs() <= f64::EPSILON * input_value.abs().max(1.0) {
+            return Ok(());
+        }
+        self.supersede_pending(&target, events);
+        let constraint = &table.constraints[constraint_idx];
+        let kind = constraint.kind();
+        let new_bound = ground.bound_value + (input_value - ground.handle_value);
+        let mut report = RefinementReport {
+            execution: execution.id.map(|it| it.0),
+            action: table.action.clone(),
+            args: execution.args.clone(),
+            attribute: attribute.clone(),
+            value,
+            kind: AnomalyKind::Point,
+            constraint: constraint.describe(&attribute),
+            bound: target.store_name(),
+            old_value: Some(ground.handle_value),
+            new_value: input_value,
+            learned_value: new_bound,
+            status: RefinementStatus::Temporary,
+            reason: format!(
+                "estimate learner, after execution {}: no failure holds the bound of `{attribute}` any more (a learned relationship accounts for them), so it goes back to its input value",
+                describe_id(execution.id)
+            ),
+            refinement: None,
+            estimate: None,
+        };
+        let spec = spec_of(&report, execution.id);
+        let mut ids = Vec::new();
+        if let Some(ledger) = &mut self.ledger {
+            let note = format!("give back {} of {}", report.bound, report.action);
+            for applied in ledger.apply_refinements(std::slice::from_ref(&spec), &note)? {
+                report.refinement = Some(applied.refinement.0);
+                ids.push(applied.refinement);
+                ledger.track(&target, applied.refinement);
+            }
+        }
+        self.knowledge.bounds.remove(&target);
+        self.rebuild()?;
+        self.pending.push(Pending {
+            action: table.id,
+            report: report.clone(),
+            refinement_ids: ids,
+            attribute: self.attribute_ids.intern(&attribute),
+            targets: vec![target],
+            learned: None,
+            check: PendingCheck::Bound {
+                kind,
+                bound: new_bound,
+                resolution: self.config.resolution_of(&attribute),
+            },
+        });
+        self.reports.push(report.clone());
+        events.push(Event::Refinement(report));
+        Ok(())
+    }
+
+    /// Rejects the temporary refinements of `target`: a newer one holds
+    /// their evidence too.
+    pub(super) fn supersede_pending(&mut self, target: &BoundTarget, events: &mut Vec<Event>) {
         let mut idx = 0;
         while idx < self.pending.len() {
-            if !self.pending[idx].targets.contains(&target) {
+            if !self.pending[idx].targets.contains(target) {
                 idx += 1;
                 continue;
             }
@@ -537,6 +638,21 @@ impl Adkra {
             self.reports.push(report.clone());
             events.push(Event::Refinement(report));
         }
+    }
+
+    /// A refit as a temporary refinement (Algorithm 4): the next success
+    /// confirms it, one it excludes rejects it; a temporary refinement of
+    /// the same bound is superseded (rejected: the new fit holds its
+    /// evidence too).
+    fn apply_refit(
+        &mut self,
+        table: &ActionAttributes,
+        execution: &Execution,
+        refit: Refit,
+        events: &mut Vec<Event>,
+    ) -> Result<(), AdkraError> {
+        let target = refit.ground.target.clone();
+        self.supersede_pending(&target, events);
         let constraint = &table.constraints[refit.constraint_idx];
         let kind = constraint.kind();
         let estimate = refit.estimate;
@@ -611,6 +727,53 @@ impl Adkra {
         self.reports.push(report.clone());
         events.push(Event::Refinement(report));
         Ok(())
+    }
+}
+
+/// A failure this likely on a fitted bound (read within one spread of its
+/// boundary, or beyond it) is that bound's evidence, and is blamed on its
+/// attribute (rule "fitted blame").
+const BLAME: f64 = 0.16;
+
+impl Adkra {
+    /// Rule "fitted blame" (the estimate learner, noisy readings): a failure
+    /// read where a fitted bound of its action gives it at least [`BLAME`]
+    /// probability
+    /// is reported as found on that bound's attribute. With noise such a
+    /// failure is read among the successes, no detector calls it an
+    /// anomaly, yet the fit counts it against the bound (noisy angle
+    /// experiment: grips read at -15 deg that failed because `goto` ended
+    /// long, which the angle's limit at 18 cm, -14.8 deg, moves with).
+    pub(super) fn blame_fitted(
+        &self,
+        action: ActionId,
+        execution: &Execution,
+        events: &mut [Event],
+    ) {
+        let table = &self.attributes[action];
+        let Ok(grounding) = Grounding::new(table, &execution.args) else {
+            return;
+        };
+        let values = self.values(table, execution);
+        let state = self.execution_state(execution);
+        for constraint in &table.constraints {
+            let Some(value) = values[constraint.attribute.0] else {
+                continue;
+            };
+            let Some(ground) = constraint.ground_bound(&table.action, &grounding, &state) else {
+                continue;
+            };
+            let Some(fit) = self.fits.get(&ground.target) else {
+                continue;
+            };
+            // Exact readings: the detectors' verdict stands alone.
+            let attribute = &table.attribute_names[constraint.attribute.0];
+            let noisy =
+                self.sensor_noise_of(attribute) > 0.0 || self.config.margin_of(attribute) > 0.0;
+            if noisy && fit.action == table.id && fit.bound.failure_probability(value) >= BLAME {
+                blame(events, execution, attribute, value);
+            }
+        }
     }
 }
 

@@ -55,6 +55,7 @@
 //! sensing), and rejected, with a revert to the last confirmed KB, by a
 //! success the refined constraint would have excluded.
 
+pub mod boundary;
 pub mod estimate;
 pub mod explore;
 mod linear;
@@ -115,13 +116,27 @@ pub struct Learned {
 /// `docs/benchmarks`; the README of this crate has the table).
 pub const PLAN_SD: f64 = 0.6;
 
-/// [`PLAN_SD`] for a learned line. A line is crossed along its normal by
-/// both attributes' execution noise at once, the master's scaled by the
-/// slope (2.6 deg/cm in the kitchen: a 0.8 cm placement error is 2 deg of
-/// angle limit), so the same number of deviations would cut a band many
-/// tasks wide along the whole line; tasks planned near a line are as few as
-/// near a bound, so it keeps fewer deviations inside.
-pub const LINE_PLAN_SD: f64 = 0.25;
+/// [`PLAN_SD`] for a learned limit of a pair (each piece of
+/// [`boundary`]). A limit is crossed by both attributes' execution noise at
+/// once, the master's scaled by the slope (2.6 deg/cm in the kitchen: a
+/// 0.8 cm placement error is 2 deg of angle limit), so the same number of
+/// deviations would cut a band many tasks wide along the whole limit. It
+/// trades refused tasks against repeat failures (seeds 1-40 with the NAO's
+/// noise, `docs/benchmarks/experiment-issue25-lines-2026-12-24.md`):
+///
+/// | `LINE_PLAN_SD` | collective F/100, over-caution | group F/100, over-caution |
+/// |---|---|---|
+/// | 0.45 | 2.88, 8.7% | 2.02, 10.4% |
+/// | 0.25 | 3.75, 4.9% | 2.50, 6.1% |
+/// | 0.15 | 4.25, 3.4% | 2.62, 5.0% |
+/// | 0.10 | 4.42, 3.2% | 2.83, 4.8% |
+///
+/// Even knowing the truth, a rule that admits a task when it succeeds
+/// more often than some rate cannot meet both of the issue's bars in the
+/// collective scenario (at 4.3% over-caution it fails 3.4 times in 100),
+/// so the choice favours the refused tasks, which no later experience can
+/// give back.
+pub const LINE_PLAN_SD: f64 = 0.1;
 
 /// The estimate learner's planning bound for a fitted boundary: inside it
 /// by [`PLAN_SD`] execution standard deviations.
