@@ -64,9 +64,10 @@ pub struct ExperimentArgs {
     pub margin_sd: f64,
     /// Exploration's risk budget (the estimate learner): at most F expected
     /// failures per 100 tasks from trying refused tasks with optimistic
-    /// bounds; 0 never explores.
-    #[arg(long, value_name = "F", default_value_t = experiment::kitchen::DEFAULT_EXPLORE_BUDGET, value_parser = parse_margin_sd)]
-    pub explore_budget: f64,
+    /// knowledge; 0 never explores [default: 1; 0 with --ros, whose nodes
+    /// do not explore].
+    #[arg(long, value_name = "F", value_parser = parse_margin_sd)]
+    pub explore_budget: Option<f64>,
     /// Run the kitchen scenarios through ROS 1: ROSPlan generates, plans
     /// (with pddl-refine) and dispatches each task, `ros nao` executes it
     /// and `ros adkra` learns (crates/ros/launch/experiment.launch starts
@@ -161,6 +162,26 @@ fn select(text: &str) -> Result<Selection, CliError> {
     Ok(res)
 }
 
+/// The exploration budget in force: the estimate learner's, in process
+/// (`ros adkra` tries no task its knowledge refuses: over ROS the run
+/// matches the in-process one at budget 0).
+fn explore_budget(args: &ExperimentArgs) -> Result<f64, CliError> {
+    if args.learner != LearnerArg::Estimate {
+        return Ok(0.0);
+    }
+    if args.ros {
+        return match args.explore_budget {
+            Some(budget) if budget > 0.0 => Err(CliError::usage(
+                "--explore-budget with --ros: the ROS nodes do not explore (`ros adkra` tries no task its knowledge refuses); explore in process, or pass --explore-budget 0",
+            )),
+            _ => Ok(0.0),
+        };
+    }
+    Ok(args
+        .explore_budget
+        .unwrap_or(experiment::kitchen::DEFAULT_EXPLORE_BUDGET))
+}
+
 pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
     let started = Instant::now();
     let selection = select(&args.scenario)?;
@@ -174,6 +195,7 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
             "--ros drives the simulated NAO of `ros nao`; --robot truth runs in process only",
         ));
     }
+    let explore_budget = explore_budget(args)?;
     let benchmark_dir = args
         .benchmarks
         .clone()
@@ -264,10 +286,7 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
                 },
                 planner: planner_config.clone(),
                 margin_sd: args.margin_sd,
-                explore_budget: match args.learner {
-                    LearnerArg::Estimate => args.explore_budget,
-                    _ => 0.0,
-                },
+                explore_budget,
             };
             let result = match &mut driver {
                 None => {
@@ -337,7 +356,7 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
         "detector": format!("{:?}", args.detector).to_ascii_lowercase(),
         "robot": format!("{:?}", args.robot).to_ascii_lowercase(),
         "margin_sd": args.margin_sd,
-        "explore_budget": args.explore_budget,
+        "explore_budget": explore_budget,
         "ros": args.ros,
     });
     // `scenarios` holds the first noise setting's kitchen rows and the

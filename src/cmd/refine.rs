@@ -53,7 +53,10 @@ pub struct Args {
     /// `paper` reproduces the paper.
     #[arg(long, value_enum)]
     pub detector: Option<Detector>,
-    /// Learner.
+    /// Learner [default: estimate, or the configuration's]; `paper`
+    /// reproduces the paper. `refine` replays stored executions and runs
+    /// none, so it cannot explore (no `--explore-budget`): a probe the
+    /// experiment recorded (`probe` in the store) is evidence here as there.
     #[arg(long, value_enum)]
     pub learner: Option<Learner>,
     /// ADKRA configuration (JSON: observed, learning_rate, resolution, margin, relationships...).

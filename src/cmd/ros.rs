@@ -144,7 +144,11 @@ pub struct AdkraArgs {
     /// Anomaly detector [default: collective, or the configuration's].
     #[arg(long, value_enum)]
     detector: Option<super::refine::Detector>,
-    /// Learner.
+    /// Learner [default: estimate, or the configuration's]; `paper`
+    /// reproduces the paper. The node does not explore: it runs the plans
+    /// ROSPlan makes with the knowledge it holds and never tries a task
+    /// that knowledge refuses (no `--explore-budget`; `experiment` explores
+    /// in process).
     #[arg(long, value_enum)]
     learner: Option<super::refine::Learner>,
     /// Functions the robot senses and writes to the knowledge base before its final feedback.

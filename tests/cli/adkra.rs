@@ -76,7 +76,7 @@ fn refine_distance_fault_writes_refined_files_next_to_the_inputs() {
     );
     assert_eq!(
         read(&dir.join("problem.refined.pddl")),
-        read(&dir.join("problem.pddl")).replace("(= (maxdis grp) 27)", "(= (maxdis grp) 23)")
+        read(&dir.join("problem.pddl")).replace("(= (maxdis grp) 27)", "(= (maxdis grp) 22.5)")
     );
     assert_eq!(
         read(&dir.join("problem.pddl")),
@@ -450,6 +450,8 @@ fn killing_a_refining_process_leaves_the_store_and_files_whole() {
         );
     }
     drop(store);
+    // The learner of the killed run (the estimate learner refits every
+    // bound at every one of the 4000 executions: minutes unoptimised).
     let rerun = run_in(
         &dir,
         &[
@@ -458,6 +460,8 @@ fn killing_a_refining_process_leaves_the_store_and_files_whole() {
             "problem.pddl",
             "--experience",
             "churn.db",
+            "--learner",
+            "safe",
             "--out-dir",
             "out",
         ],

@@ -41,8 +41,8 @@ pub enum DetectorKind {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum LearnerKind {
-    /// One learning-rate step from the outlier towards its nearest TD neighbour.
-    #[default]
+    /// One learning-rate step from the outlier towards its nearest TD
+    /// neighbour: for reproducing the paper.
     Paper,
     /// The bound is set to the hull of the successes (N-SAM spirit).
     Safe,
@@ -53,7 +53,11 @@ pub enum LearnerKind {
     /// readings' noise estimated from where they overlap), moved inside by
     /// the planned-versus-read noise; re-estimated as evidence arrives, so
     /// a success beyond it gives back what a noisy failure took
-    /// ([`crate::learn::estimate`]).
+    /// ([`crate::learn::estimate`]). The default (issue 25): noise-free it
+    /// is the version space (the middle of the gap between the last
+    /// success and the first failure); with noise it refuses far fewer
+    /// tasks the robot can do than the paper's step.
+    #[default]
     Estimate,
 }
 

@@ -29,17 +29,22 @@
 //!
 //! Algorithm 1 on a one-action domain: successes at 1..4, a failure at 7 with
 //! the bound at 9; the paper's learner moves the bound one step from the
-//! outlier, to 6.
+//! outlier, to 6 (the default learner, [`LearnerKind::Estimate`], takes the
+//! middle of the gap between the last success and the failure, 5.5).
 //!
 //! ```
 //! use adkra::experience::parse_json_line;
-//! use adkra::{Adkra, Config};
+//! use adkra::{Adkra, Config, LearnerKind};
 //! use pddl_parse::{parse_domain, parse_problem, FileId};
 //!
 //! let domain = "(define (domain d) (:functions (x) (b))
 //!   (:action act :parameters () :precondition (< (x) (b)) :effect (and)))";
 //! let problem = "(define (problem p) (:domain d) (:init (= (x) 0) (= (b) 9)) (:goal (and)))";
-//! let config = Config { observed: vec!["x".into()], ..Config::default() };
+//! let config = Config {
+//!     observed: vec!["x".into()],
+//!     learner: LearnerKind::Paper,
+//!     ..Config::default()
+//! };
 //! let mut engine = Adkra::new(
 //!     parse_domain(domain, FileId(0)).tree,
 //!     parse_problem(problem, FileId(1)).tree,

@@ -31,8 +31,9 @@ fn experience(successes: &[f64], failure: f64) -> String {
 }
 
 /// Precondition, bound in the file, successes, failure, refined bound per
-/// learner (paper, safe, version space).
-type Case = (&'static str, f64, &'static [f64], f64, [f64; 3]);
+/// learner (paper, safe, version space, estimate: noise-free the middle of
+/// the gap, as the version space).
+type Case = (&'static str, f64, &'static [f64], f64, [f64; 4]);
 
 #[test]
 fn every_operator_on_either_side() {
@@ -41,14 +42,14 @@ fn every_operator_on_either_side() {
     const UPPER: &[f64] = &[1.0, 2.0, 3.0, 4.0];
     const LOWER: &[f64] = &[6.0, 7.0, 8.0, 9.0];
     let cases: [Case; 8] = [
-        ("(< (x) (b))", 9.0, UPPER, 7.0, [6.0, 4.0, 5.5]),
-        ("(> (b) (x))", 9.0, UPPER, 7.0, [6.0, 4.0, 5.5]),
-        ("(<= (x) (b))", 9.0, UPPER, 7.0, [6.0, 4.0, 5.5]),
-        ("(>= (b) (x))", 9.0, UPPER, 7.0, [6.0, 4.0, 5.5]),
-        ("(> (x) (b))", 1.0, LOWER, 3.0, [4.0, 6.0, 4.5]),
-        ("(< (b) (x))", 1.0, LOWER, 3.0, [4.0, 6.0, 4.5]),
-        ("(>= (x) (b))", 1.0, LOWER, 3.0, [4.0, 6.0, 4.5]),
-        ("(<= (b) (x))", 1.0, LOWER, 3.0, [4.0, 6.0, 4.5]),
+        ("(< (x) (b))", 9.0, UPPER, 7.0, [6.0, 4.0, 5.5, 5.5]),
+        ("(> (b) (x))", 9.0, UPPER, 7.0, [6.0, 4.0, 5.5, 5.5]),
+        ("(<= (x) (b))", 9.0, UPPER, 7.0, [6.0, 4.0, 5.5, 5.5]),
+        ("(>= (b) (x))", 9.0, UPPER, 7.0, [6.0, 4.0, 5.5, 5.5]),
+        ("(> (x) (b))", 1.0, LOWER, 3.0, [4.0, 6.0, 4.5, 4.5]),
+        ("(< (b) (x))", 1.0, LOWER, 3.0, [4.0, 6.0, 4.5, 4.5]),
+        ("(>= (x) (b))", 1.0, LOWER, 3.0, [4.0, 6.0, 4.5, 4.5]),
+        ("(<= (b) (x))", 1.0, LOWER, 3.0, [4.0, 6.0, 4.5, 4.5]),
     ];
     for (precondition, bound, successes, failure, expected) in cases {
         let domain = domain(precondition);
@@ -58,6 +59,7 @@ fn every_operator_on_either_side() {
             LearnerKind::Paper,
             LearnerKind::Safe,
             LearnerKind::VersionSpace,
+            LearnerKind::Estimate,
         ]
         .into_iter()
         .zip(expected)
@@ -100,7 +102,10 @@ fn domain_constants_on_either_side() {
         let domain = domain(precondition);
         let problem = PROBLEM.replace("BOUND", "7");
         let jsonl = experience(&[1.0, 2.0, 3.0, 4.0], 7.0);
+        // The paper's step (the default learner takes the middle of the
+        // gap, 5.5: `learned_value_for_every_comparison_and_learner`).
         let config = Config {
+            learner: LearnerKind::Paper,
             observed: vec!["x".into()],
             ..Config::default()
         };

@@ -13,10 +13,21 @@ pub fn run_kitchen_collective(
     config: &KitchenConfig,
     on_episode: &mut dyn FnMut(Pass, usize),
 ) -> ScenarioResult {
+    run_kitchen_learner(scenario, config, adkra::LearnerKind::default(), on_episode)
+}
+
+/// [`run_kitchen_collective`] with `learner`.
+pub fn run_kitchen_learner(
+    scenario: KitchenScenario,
+    config: &KitchenConfig,
+    learner: adkra::LearnerKind,
+    on_episode: &mut dyn FnMut(Pass, usize),
+) -> ScenarioResult {
     let mut make_learner =
         |domain: &Domain, problem: &Problem| -> Result<Box<dyn Learner>, ExperimentError> {
             let config = adkra::Config {
                 detector: adkra::DetectorKind::Collective,
+                learner,
                 ..adkra::Config::default()
             };
             Ok(Box::new(AdkraLearner::new(
