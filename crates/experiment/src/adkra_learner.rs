@@ -99,11 +99,7 @@ impl Learner for AdkraLearner {
     }
 
     fn intervals(&self) -> std::collections::BTreeMap<String, (f64, f64)> {
-        self.engine
-            .reports()
-            .iter()
-            .filter_map(|report| Some((report.bound.clone(), report.estimate.as_ref()?.interval)))
-            .collect()
+        self.engine.intervals()
     }
 
     fn record(&mut self, execution: &Execution) -> Result<(), ExecError> {

@@ -1287,6 +1287,7 @@ impl Session<'_> {
                 let wire = KnowledgeWire {
                     domain: pddl_parse::print_domain(self.learner.domain()),
                     problem: pddl_parse::print_problem(self.learner.problem()),
+                    intervals: self.learner.intervals(),
                 };
                 pending.answer(serde_json::to_string(&wire).map_err(|err| err.to_string()));
             }

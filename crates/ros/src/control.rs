@@ -145,6 +145,10 @@ pub(crate) struct KnowledgeWire {
     pub domain: String,
     /// The learner's problem with the refined bounds, printed.
     pub problem: String,
+    /// The 95% interval of the estimate learner's latest fit per refined
+    /// bound (store name), as the in-process experiment reports it.
+    #[serde(default)]
+    pub intervals: std::collections::BTreeMap<String, (f64, f64)>,
 }
 
 impl From<&TaskOutcome> for OutcomeWire {

@@ -211,11 +211,14 @@ pub fn run_kitchen(
         setup: &setup,
         config,
         outcomes: Vec::new(),
+        intervals: Default::default(),
     };
     let mut result = run_passes(scenario.name(), &setup.problems, &mut runner, on_episode)?;
     if let Some(why) = stack_cannot_plan(&runner.outcomes) {
         return Err(model(why));
     }
+    // The node's fits, as the in-process learner's are read.
+    result.intervals = std::mem::take(&mut runner.intervals);
     setup.finish(&mut result, config);
     Ok(result)
 }
@@ -255,6 +258,8 @@ struct RosRunner<'a> {
     config: &'a KitchenConfig,
     /// How each task ended, in order.
     outcomes: Vec<Ended>,
+    /// The node's fitted intervals, with the refined knowledge.
+    intervals: std::collections::BTreeMap<String, (f64, f64)>,
 }
 
 impl TaskRunner for RosRunner<'_> {
@@ -307,6 +312,7 @@ impl TaskRunner for RosRunner<'_> {
         let answer = self.driver.adkra(&AdkraCommand::Knowledge).map_err(model)?;
         let wire: KnowledgeWire = serde_json::from_str(&answer)
             .map_err(|err| model(format!("the ADKRA node's knowledge: {err}")))?;
+        self.intervals = wire.intervals;
         Ok((
             kitchen::parse_domain_text(&wire.domain).map_err(model)?,
             kitchen::parse_problem_text(&wire.problem).map_err(model)?,

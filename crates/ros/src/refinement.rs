@@ -167,6 +167,12 @@ impl Learner {
         self.engine.problem()
     }
 
+    /// The 95% interval of the estimate learner's latest fit per refined
+    /// bound, by store name.
+    pub fn intervals(&self) -> std::collections::BTreeMap<String, (f64, f64)> {
+        self.engine.intervals()
+    }
+
     /// The KB version in force.
     pub fn kb_version(&self) -> Option<KbVersionId> {
         self.engine.kb_version()
