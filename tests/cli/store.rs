@@ -561,3 +561,31 @@ fn refine_into_a_directory_it_may_not_write_stores_nothing() {
     assert_eq!(history(&dir), "no KB versions\n");
     assert_eq!(leftovers(&dir.join("out"), &[]), Vec::<String>::new());
 }
+
+/// A probe (issue 25: an execution exploration tried beyond the safe
+/// knowledge) keeps its mark through `experience export` and `import`:
+/// exported as `"probe":true`, imported as a probe again, exported to the
+/// same bytes, and an ordinary execution carries no mark.
+#[test]
+fn a_probe_round_trips_through_experience_export_and_import() {
+    let dir = scratch("probe-round-trip");
+    let lines = [
+        r#"{"action": "grip", "args": ["nao", "redcup", "wp2", "wp1", "grp"], "outcome": "succeeded", "observed": {"(dist_to wp2 wp1)": 20.1, "(hwangle nao)": -2}}"#,
+        r#"{"action": "grip", "args": ["nao", "redcup", "wp2", "wp1", "grp"], "outcome": "failed", "observed": {"(dist_to wp2 wp1)": 23.4, "(hwangle nao)": -2}, "probe": true}"#,
+    ];
+    std::fs::write(dir.join("in.jsonl"), lines.join("\n") + "\n").unwrap();
+    let run = run_in(&dir, &["experience", "import", "a.db", "in.jsonl"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let first = run_in(&dir, &["experience", "export", "a.db"]);
+    assert_eq!(first.code, 0, "{}", first.stderr);
+    let exported: Vec<&str> = first.stdout.lines().collect();
+    assert_eq!(exported.len(), 2, "{}", first.stdout);
+    assert!(!exported[0].contains("probe"), "{}", exported[0]);
+    assert!(exported[1].contains(r#""probe":true"#), "{}", exported[1]);
+    std::fs::write(dir.join("out.jsonl"), &first.stdout).unwrap();
+    let run = run_in(&dir, &["experience", "import", "b.db", "out.jsonl"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let second = run_in(&dir, &["experience", "export", "b.db"]);
+    assert_eq!(second.code, 0, "{}", second.stderr);
+    assert_eq!(second.stdout, first.stdout);
+}
