@@ -113,7 +113,7 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
         warn_skipped(&skipped);
         return Err(message(format!(
             "{}: none of the {n_stored} stored executions fits the domain",
-            args.experience.display()
+            super::experience::store_name(&args.experience)
         )));
     }
     check_training_data(&args.experience, &executions, &domain)?;
@@ -310,13 +310,21 @@ pub fn open_existing(path: &Path) -> Result<ExperienceStore, CliError> {
 
 /// Refuses a store path with no file there, saying how to make one.
 pub fn require_store(path: &Path) -> Result<(), CliError> {
-    if path.exists() {
+    let name = super::experience::store_name(path);
+    let exists = if adkra::store::ServerUrl::from_store_arg(path).is_some() {
+        match ExperienceStore::open_read_only(path) {
+            Ok(_) => true,
+            Err(adkra::store::StoreError::NoStore { .. }) => false,
+            Err(err) => return Err(store_message(err)),
+        }
+    } else {
+        path.exists()
+    };
+    if exists {
         return Ok(());
     }
     Err(message(format!(
-        "{}: no experience store there; create one with `pddl-refine experience import {} FILE.jsonl`",
-        path.display(),
-        path.display()
+        "{name}: no experience store there; create one with `pddl-refine experience import {name} FILE.jsonl`"
     )))
 }
 
@@ -330,7 +338,7 @@ fn check_training_data(
     if executions.is_empty() {
         return Err(message(format!(
             "{}: the experience store holds no executions",
-            path.display()
+            super::experience::store_name(path)
         )));
     }
     let failed: std::collections::BTreeSet<&str> = executions
@@ -345,7 +353,7 @@ fn check_training_data(
         if !has_success {
             return Err(message(format!(
                 "{}: `{action}` failed but never succeeded: the training data of `{action}` is empty, so there is nothing to compare its failures with",
-                path.display()
+                super::experience::store_name(path)
             )));
         }
     }

@@ -8,46 +8,104 @@
 
 use std::ops::Deref;
 
-use rusqlite::{Connection, Savepoint, Transaction, TransactionBehavior};
-
+use super::db::Db;
 use super::{ExperienceStore, Result};
 
-/// A write transaction of its own, or a savepoint inside a batch.
-pub(crate) enum Write<'a> {
-    Transaction(Transaction<'a>),
-    Savepoint(Savepoint<'a>),
+/// A write transaction of its own, or a savepoint inside a batch. Dropped
+/// without [`Write::commit`], it is undone: the transaction rolled back,
+/// the savepoint rolled back to and released (what rusqlite's own
+/// `Transaction` and `Savepoint` do, on either back end).
+pub(crate) struct Write<'a> {
+    db: &'a Db,
+    /// The savepoint's name; `None` for a transaction of its own.
+    savepoint: Option<String>,
+    finished: bool,
 }
 
 impl Write<'_> {
-    pub(crate) fn commit(self) -> rusqlite::Result<()> {
-        match self {
-            Write::Transaction(it) => it.commit(),
-            Write::Savepoint(it) => it.commit(),
+    pub(crate) fn commit(mut self) -> Result<()> {
+        self.finished = true;
+        match &self.savepoint {
+            Some(name) => self.db.batch(&format!("RELEASE {name}")),
+            None => {
+                let res = self.db.commit();
+                if res.is_err() && self.db.in_transaction() {
+                    self.db.rollback();
+                }
+                res
+            }
+        }
+    }
+}
+
+impl Drop for Write<'_> {
+    fn drop(&mut self) {
+        if self.finished {
+            return;
+        }
+        match &self.savepoint {
+            Some(name) => {
+                let _ = self
+                    .db
+                    .batch(&format!("ROLLBACK TO {name}; RELEASE {name}"));
+            }
+            None => self.db.rollback(),
         }
     }
 }
 
 impl Deref for Write<'_> {
-    type Target = Connection;
+    type Target = Db;
 
-    fn deref(&self) -> &Connection {
-        match self {
-            Write::Transaction(it) => it,
-            Write::Savepoint(it) => it,
-        }
+    fn deref(&self) -> &Db {
+        self.db
     }
 }
 
 impl ExperienceStore {
     pub(crate) fn write_transaction(&mut self) -> Result<Write<'_>> {
-        if self.conn.is_autocommit() {
-            // IMMEDIATE takes the write lock up front, so two processes
-            // never deadlock upgrading read locks.
-            Ok(Write::Transaction(self.conn.transaction_with_behavior(
-                TransactionBehavior::Immediate,
-            )?))
+        if self.conn.in_transaction() {
+            self.savepoints += 1;
+            let name = format!("store_write_{}", self.savepoints);
+            self.conn.batch(&format!("SAVEPOINT {name}"))?;
+            Ok(Write {
+                db: &self.conn,
+                savepoint: Some(name),
+                finished: false,
+            })
         } else {
-            Ok(Write::Savepoint(self.conn.savepoint()?))
+            self.conn.begin_write()?;
+            Ok(Write {
+                db: &self.conn,
+                savepoint: None,
+                finished: false,
+            })
+        }
+    }
+
+    /// Runs `write` in a write transaction and commits it. On a server, a
+    /// connection lost before the commit was sent took the transaction with
+    /// it (the server rolled it back), so it is run again, whole, on a new
+    /// connection; a connection lost during the commit is the caller's
+    /// error, its outcome unknown. Inside a batch nothing is retried: the
+    /// batch went with the connection.
+    pub(crate) fn write<T>(&mut self, mut write: impl FnMut(&Db) -> Result<T>) -> Result<T> {
+        const ATTEMPTS: usize = 5;
+        let mut attempt = 0;
+        loop {
+            attempt += 1;
+            let retry = attempt < ATTEMPTS && !self.conn.in_transaction();
+            let transaction = match self.write_transaction() {
+                // Lost while taking the lock, before anything was written.
+                Err(err) if retry && Db::lost_connection(&err) => continue,
+                other => other?,
+            };
+            match write(&transaction) {
+                // Not retried: a commit lost on the way has an unknown outcome.
+                Ok(value) => return transaction.commit().map(|()| value),
+                Err(err) if retry && Db::lost_connection(&err) => {}
+                Err(err) => return Err(err),
+            }
         }
     }
 
@@ -56,13 +114,11 @@ impl ExperienceStore {
     /// Dropping the store (or [`ExperienceStore::rollback_batch`]) before
     /// the commit discards all of it.
     pub fn begin_batch(&mut self) -> Result<()> {
-        self.conn.execute_batch("BEGIN IMMEDIATE")?;
-        Ok(())
+        self.conn.begin_write()
     }
 
     /// Commits the batch started by [`ExperienceStore::begin_batch`].
     pub fn commit_batch(&mut self) -> Result<()> {
-        self.conn.execute_batch("COMMIT")?;
-        Ok(())
+        self.conn.commit()
     }
 }
