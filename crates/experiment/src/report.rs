@@ -196,7 +196,17 @@ pub struct ScenarioResult {
     pub true_bounds: std::collections::BTreeMap<String, f64>,
     /// The learner's latest fitted boundary interval per bound (in process).
     pub intervals: std::collections::BTreeMap<String, (f64, f64)>,
+    /// Over the learning pass's last [`TAIL`] episodes: the ones the true
+    /// robot can do, and of those the ones the knowledge then in force
+    /// refused (and exploration did not try). A long run's over-caution
+    /// where learning has settled; the repeat pass's counts the final
+    /// knowledge only.
+    pub learning_tail: Option<(usize, usize)>,
 }
+
+/// The learning pass's closing episodes [`ScenarioResult::learning_tail`]
+/// counts over.
+pub const TAIL: usize = 100;
 
 /// One probe: a refused task tried with optimistic knowledge.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -251,6 +261,7 @@ impl ScenarioResult {
             bound_trajectory: Vec::new(),
             true_bounds: std::collections::BTreeMap::new(),
             intervals: std::collections::BTreeMap::new(),
+            learning_tail: None,
         }
     }
 
@@ -294,6 +305,15 @@ impl ScenarioResult {
                 .filter(|(truth, refused)| **truth == Some(true) && **refused)
                 .count(),
         );
+        let start = feasible.len().saturating_sub(TAIL);
+        let tail = feasible[start..]
+            .iter()
+            .zip(self.learning.refused.get(start..).unwrap_or_default())
+            .filter(|(truth, _)| **truth == Some(true));
+        self.learning_tail = Some((
+            tail.clone().count(),
+            tail.filter(|(_, refused)| **refused).count(),
+        ));
     }
 
     /// The share of truly feasible episodes the refined knowledge refused.
@@ -336,6 +356,11 @@ impl ScenarioResult {
             "truly_feasible": self.truly_feasible,
             "over_cautious": self.over_cautious,
             "over_caution": self.over_caution(),
+            "learning_tail": self.learning_tail.map(|(feasible, over_cautious)| json!({
+                "episodes": self.episodes.min(TAIL),
+                "truly_feasible": feasible,
+                "over_cautious": over_cautious,
+            })),
             "bounds": self.bound_errors,
             "probes": self.probes.len(),
             "probe_failures": self.probes.iter().filter(|it| it.failed).count(),

@@ -440,6 +440,9 @@ mod tests {
         y0 + (y1 - y0) * (x - x0) / (x1 - x0)
     }
 
+    /// Successes' and failures' `(master, slave)` readings.
+    type Readings = (Vec<(f64, f64)>, Vec<(f64, f64)>);
+
     /// Tasks uniform over the box; the outcome by the true values against
     /// `truth`, the readings with noise `sd_x` (master) and `sd_y`.
     fn sample(
@@ -447,7 +450,7 @@ mod tests {
         n: usize,
         truth: impl Fn(f64) -> f64,
         (sd_x, sd_y): (f64, f64),
-    ) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+    ) -> Readings {
         let mut rng = Rng(seed);
         let (mut successes, mut failures) = (Vec::new(), Vec::new());
         for _ in 0..n {

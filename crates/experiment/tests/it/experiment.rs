@@ -169,6 +169,42 @@ fn over_caution_counts_refusals_of_feasible_episodes_only() {
     assert_eq!(result.to_json()["over_caution"], 0.5);
 }
 
+/// A long run's over-caution where learning has settled: the learning
+/// pass's last 100 episodes, refusals of feasible ones only.
+#[test]
+fn the_learning_tail_counts_the_last_hundred_episodes() {
+    use nao_exec::exec::{TaskOutcome, TaskReport};
+    let mut result = ScenarioResult::new("toy", 150);
+    // The first 50 refuse everything, then every third is refused.
+    for idx in 0..150 {
+        let outcome = if idx < 50 || idx % 3 == 0 {
+            TaskOutcome::Unsolvable
+        } else {
+            TaskOutcome::Achieved
+        };
+        result.learning.add(&TaskReport {
+            outcome,
+            records: Vec::new(),
+            plans: Vec::new(),
+        });
+        result.repeat.add(&TaskReport {
+            outcome: TaskOutcome::Achieved,
+            records: Vec::new(),
+            plans: Vec::new(),
+        });
+    }
+    // Every even episode is feasible, the odd ones impossible.
+    let truth: Vec<Option<bool>> = (0..150).map(|idx| Some(idx % 2 == 0)).collect();
+    result.set_truth(&truth);
+    // Episodes 50..150: 50 even ones, of which those divisible by 6 (from
+    // 54 to 144: 16) are refused.
+    assert_eq!(result.learning_tail, Some((50, 16)));
+    let json = result.to_json();
+    assert_eq!(json["learning_tail"]["truly_feasible"], 50);
+    assert_eq!(json["learning_tail"]["over_cautious"], 16);
+    assert_eq!(json["learning_tail"]["episodes"], 100);
+}
+
 /// Figure 18 plots failures per 10 tasks, each point at its block's last
 /// task; a short last block keeps its own length.
 #[test]

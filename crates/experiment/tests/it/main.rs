@@ -2,6 +2,7 @@
 //! kitchen, its report, and the experience store as the executor's recorder.
 
 mod experiment;
+mod explore;
 mod recorder;
 mod support;
 mod targets;
