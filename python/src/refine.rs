@@ -92,7 +92,7 @@ pub fn run(
     Ok(json!({
         "status": "refined",
         "events": events,
-        "changes": engine.changes().iter().map(change_json).collect::<Vec<_>>(),
+        "changes": engine.changes_json(),
         "kb_version": engine.kb_version().map(|it| it.0),
         "skipped": skipped.iter().map(|(id, reason)| json!({
             "execution": id.map(|it| it.0),
@@ -172,20 +172,4 @@ fn config(options: &Options) -> Result<Config, String> {
         };
     }
     Ok(config)
-}
-
-fn change_json(change: &adkra::apply::Change) -> Value {
-    match change {
-        adkra::apply::Change::Bound(bound) => json!({
-            "kind": "bound",
-            "bound": bound.target.to_string(),
-            "old": bound.old,
-            "new": bound.new,
-        }),
-        adkra::apply::Change::Precondition(new) => json!({
-            "kind": "precondition",
-            "action": new.action,
-            "precondition": new.text(),
-        }),
-    }
 }

@@ -160,7 +160,7 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     if args.json {
         let json = serde_json::json!({
             "events": events,
-            "changes": changes.iter().map(change_json).collect::<Vec<_>>(),
+            "changes": engine.changes_json(),
             "kb_version": kb_version,
             "skipped": skipped.iter().map(|(id, reason)| serde_json::json!({
                 "execution": id.map(|it| it.0),
@@ -419,22 +419,6 @@ fn probe_writable(output: &Path) -> Result<(), CliError> {
     crate::fsutil::stage(&[(&probe, b"")])
         .map(drop)
         .map_err(|err| CliError::io(output, err))
-}
-
-fn change_json(change: &adkra::apply::Change) -> serde_json::Value {
-    match change {
-        adkra::apply::Change::Bound(bound) => serde_json::json!({
-            "kind": "bound",
-            "bound": bound.target.to_string(),
-            "old": bound.old,
-            "new": bound.new,
-        }),
-        adkra::apply::Change::Precondition(new) => serde_json::json!({
-            "kind": "precondition",
-            "action": new.action,
-            "precondition": new.text(),
-        }),
-    }
 }
 
 fn text_report(

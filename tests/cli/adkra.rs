@@ -87,6 +87,43 @@ fn refine_distance_fault_writes_refined_files_next_to_the_inputs() {
     insta::assert_snapshot!("refine-distance-history", history.stdout);
 }
 
+/// The default learner's `--json` gives each changed bound the 95%
+/// interval of the fit behind it, the one `history` prints (issue 25):
+/// exact readings of the distance fault, successes up to 22 and failures
+/// from 23, put `maxdis` in the middle of the gap with an interval that
+/// holds both.
+#[test]
+fn refine_json_gives_the_estimate_interval() {
+    let dir = kitchen("refine-json-interval", "distance");
+    let run = run_in(
+        &dir,
+        &[
+            "refine",
+            "domain.pddl",
+            "problem.pddl",
+            "--experience",
+            "exp.db",
+            "--out-dir",
+            "out",
+            "--json",
+        ],
+    );
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let json: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
+    insta::assert_snapshot!(serde_json::to_string_pretty(&json["changes"]).unwrap());
+    let interval = &json["changes"][0]["interval"];
+    let (lo, hi) = (interval[0].as_f64().unwrap(), interval[1].as_f64().unwrap());
+    assert!(lo < 22.0 && 23.0 < hi, "{interval}");
+    let history = run_in(&dir, &["history", "exp.db"]);
+    assert!(
+        history
+            .stdout
+            .contains(&format!("95% interval {lo:.3} to {hi:.3}")),
+        "{}",
+        history.stdout
+    );
+}
+
 #[test]
 fn refine_json_and_out_dir() {
     let dir = kitchen("refine-json", "group");

@@ -513,6 +513,35 @@ impl Adkra {
         res
     }
 
+    /// [`Adkra::changes`] as `refine --json` and the Python module print
+    /// them: a bound change carries the 95% interval of the fit behind it
+    /// (`null` when its learner fits none), so one reading of the output
+    /// tells how sure the new value is.
+    pub fn changes_json(&self) -> Vec<serde_json::Value> {
+        let intervals = self.intervals();
+        self.changes()
+            .iter()
+            .map(|change| match change {
+                Change::Bound(bound) => {
+                    let name = bound.target.to_string();
+                    let interval = intervals.get(&name).map(|(lo, hi)| [lo, hi]);
+                    serde_json::json!({
+                        "kind": "bound",
+                        "bound": name,
+                        "old": bound.old,
+                        "new": bound.new,
+                        "interval": interval,
+                    })
+                }
+                Change::Precondition(new) => serde_json::json!({
+                    "kind": "precondition",
+                    "action": new.action,
+                    "precondition": new.text(),
+                }),
+            })
+            .collect()
+    }
+
     /// The refined files as text, rewritten from the input texts (which must
     /// be the texts the input ASTs were parsed from).
     pub fn refined_texts(
