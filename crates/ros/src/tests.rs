@@ -863,12 +863,37 @@ mod closed_loop {
             problem: kitchen::parse_problem_text(problem_text).unwrap(),
             domain_text: domain_text.to_owned(),
             problem_text: problem_text.to_owned(),
+            // The node's plumbing (store, knowledge requests, domain
+            // numbers) against the paper's step, whose values are known by
+            // hand; the default learner is checked on its own below.
             config: adkra::Config {
                 observed: vec!["dist_to".into(), "hwangle".into()],
+                learner: adkra::LearnerKind::Paper,
                 ..adkra::Config::default()
             },
             sensed: Vec::new(),
         }
+    }
+
+    /// The default learner (the estimate's) in the node: noise-free it
+    /// puts `maxdis` in the middle of the gap between the last success at
+    /// 22 and the failure at 26, and the node hands out the fit's interval,
+    /// which holds that gap (issue 25: `experiment --ros` reports it).
+    #[test]
+    fn the_default_learner_refines_to_the_gap_and_gives_its_interval() {
+        let path = store_with_successes("default-learner");
+        let mut inputs = inputs(kitchen::KB_DOMAIN, KITCHEN_P01);
+        inputs.config.learner = adkra::LearnerKind::default();
+        assert_eq!(inputs.config.learner, adkra::LearnerKind::Estimate);
+        let (mut learner, _) = Learner::new(inputs, &path).unwrap();
+        let failure = learner
+            .record(grip_execution("wp2", 26.0, -8.0, Outcome::Failed))
+            .unwrap();
+        assert!(learner.learn(&failure).unwrap().changed);
+        assert_eq!(learner.bound_assignments(), [(key("(maxdis grp)"), 24.0)]);
+        let intervals = learner.intervals();
+        let (lo, hi) = intervals["(maxdis grp)"];
+        assert!(lo < 22.0 && 26.0 < hi, "{intervals:?}");
     }
 
     /// A store holding five successful grips, 16 to 22 cm at -8 deg.
