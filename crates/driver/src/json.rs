@@ -119,20 +119,3 @@ pub fn validation(
         "diagnostics": diagnostics,
     })
 }
-
-/// One change of `refine --json`'s `changes`.
-pub fn change(change: &adkra::apply::Change) -> Value {
-    match change {
-        adkra::apply::Change::Bound(bound) => json!({
-            "kind": "bound",
-            "bound": bound.target.to_string(),
-            "old": bound.old,
-            "new": bound.new,
-        }),
-        adkra::apply::Change::Precondition(new) => json!({
-            "kind": "precondition",
-            "action": new.action,
-            "precondition": new.text(),
-        }),
-    }
-}

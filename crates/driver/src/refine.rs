@@ -172,6 +172,9 @@ pub struct Refined {
     pub executions: Vec<Execution>,
     pub events: Vec<Event>,
     pub changes: Vec<adkra::apply::Change>,
+    /// The changes as `refine --json` gives them, each bound with the
+    /// learner's interval for it (`null` where it fits none).
+    pub changes_json: Vec<Value>,
     /// The KB version the refined files are (`None` before any refinement).
     pub kb_version: Option<i64>,
     /// Executions not of this domain, with why.
@@ -258,6 +261,7 @@ pub fn run(
         executions,
         events,
         changes: engine.changes(),
+        changes_json: engine.changes_json(),
         kb_version: engine.kb_version().map(|it| it.0),
         skipped,
         texts,
@@ -271,7 +275,7 @@ impl Refined {
         let path = |it: &Path| Value::from(it.display().to_string());
         json!({
             "events": self.events,
-            "changes": self.changes.iter().map(crate::json::change).collect::<Vec<_>>(),
+            "changes": self.changes_json,
             "kb_version": self.kb_version,
             "skipped": self.skipped.iter().map(|(id, reason)| json!({
                 "execution": id.map(|it| it.0),
