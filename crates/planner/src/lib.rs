@@ -77,7 +77,7 @@ pub use heuristic::HeuristicKind;
 pub use numeric::Tolerance;
 pub use plan::{Plan, PlanStep};
 pub use search::{
-    solve, solve_task, AStar, Config, Engine, Greedy, HelpfulMode, HeuristicCosts, Lazy, Outcome,
-    Portfolio, Statistics, Status, TieBreaking, WeightedAStar,
+    solve, solve_anytime, solve_task, AStar, Config, Engine, Greedy, HelpfulMode, HeuristicCosts,
+    Lazy, Outcome, Portfolio, Statistics, Status, TieBreaking, WeightedAStar,
 };
 pub use task::{FactId, FluentId, OpId, Task};

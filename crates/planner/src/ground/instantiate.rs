@@ -667,6 +667,10 @@ impl Grounder<'_> {
         ];
         for (pre, effects, conditional, snap) in parts {
             let cond = self.raw_cond_effects(conditional);
+            // As for a compressed action: an add of a fact that is required
+            // (or never deleted) has no net effect, yet VAL counts it as a
+            // write, so the schedule must see it.
+            let touched = super::compress::touched(&effects, &Effects::default());
             for conj in self.normal_form(&pre) {
                 ops.push(RawOp {
                     action: action_idx,
@@ -675,7 +679,7 @@ impl Grounder<'_> {
                     effects: effects.clone(),
                     cond: cond.clone(),
                     duration: None,
-                    touched: Vec::new(),
+                    touched: touched.clone(),
                     snap: Some(snap.clone()),
                     at: None,
                 });

@@ -275,6 +275,9 @@ impl<K: Key> Eager<K> {
                 }
                 statistics.generated += 1;
                 let g = node.g + op.cost;
+                if limits.prunes(g) {
+                    continue;
+                }
                 let (succ_id, is_new) = registry.insert(&successor);
                 if is_new {
                     nodes.push(Node {

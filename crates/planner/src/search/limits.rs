@@ -17,6 +17,9 @@ pub struct Limits {
     cancel: Option<Arc<AtomicBool>>,
     /// When set, the search runs only in its time slices.
     turn: Option<Turn>,
+    /// Anytime search: only paths cheaper than this (operator costs
+    /// summed) are worth extending.
+    cost_bound: Option<f64>,
 }
 
 impl Limits {
@@ -29,6 +32,7 @@ impl Limits {
             memory_probe: config.memory_probe,
             cancel: config.cancel.clone(),
             turn: None,
+            cost_bound: None,
         }
     }
 
@@ -40,6 +44,7 @@ impl Limits {
             memory_probe: None,
             cancel: None,
             turn: None,
+            cost_bound: None,
         }
     }
 
@@ -62,6 +67,21 @@ impl Limits {
             deadline: Some(self.deadline.map_or(end, |it| it.min(end))),
             ..self.clone()
         }
+    }
+
+    /// The same limits, for a search that must beat a plan whose
+    /// operators cost `bound` in all.
+    pub(crate) fn with_cost_bound(&self, bound: f64) -> Limits {
+        Limits {
+            cost_bound: Some(bound),
+            ..self.clone()
+        }
+    }
+
+    /// Whether a path of cost `g` can no longer lead to a cheaper plan
+    /// than the bound (costs are non-negative).
+    pub(crate) fn prunes(&self, g: f64) -> bool {
+        self.cost_bound.is_some_and(|bound| g >= bound - 1e-9)
     }
 
     /// The same limits, polled by one of several interleaved searches.

@@ -26,6 +26,7 @@
 //! report infinity when the relaxation proves the goal unreachable, so
 //! exhausting the open lists proves unsolvability.
 
+mod anytime;
 mod eager;
 mod evaluator;
 mod interleave;
@@ -48,6 +49,7 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+pub use anytime::solve_anytime;
 pub use limits::Limits;
 pub(crate) use successors::SuccessorGenerator;
 
@@ -357,6 +359,9 @@ pub struct Statistics {
     pub evaluated: u64,
     /// Approximate bytes of search data at the end.
     pub(crate) search_bytes: usize,
+    /// Whether the snap actions' search ran (the task may need concurrent
+    /// actions), so that further searches of the same task go there too.
+    pub(crate) snap: bool,
 }
 
 /// The result of [`solve`].
@@ -404,7 +409,21 @@ pub fn solve(domain: &ast::Domain, problem: &ast::Problem, config: &Config) -> O
     };
     statistics.grounding_time = start.elapsed();
     statistics.n_instantiated = ground_stats.n_instantiated;
-    let (mut outcome, needs_concurrency) = solve_compressed(&task, config, &limits);
+    let (mut outcome, needs_concurrency, ops) = solve_compressed(&task, config, &limits);
+    let local = task.axioms.is_empty() && task.monitors.is_empty();
+    if let (Some(ops), true) = (ops, task.temporal && local) {
+        // The compressed schedule lets an action start only after every
+        // earlier one it interferes with has ended; its snap actions'
+        // schedule may start it while they still run.
+        let ground_start = Instant::now();
+        if let Ok((snap_task, _)) = ground_as(domain, problem, &limits, true) {
+            if let Some(better) = sharper(&snap_task, &task, &ops, &outcome.status, config.epsilon)
+            {
+                outcome.status = better;
+            }
+        }
+        statistics.grounding_time += ground_start.elapsed();
+    }
     outcome.statistics.grounding_time = statistics.grounding_time;
     outcome.statistics.n_instantiated = statistics.n_instantiated;
     if needs_concurrency {
@@ -426,6 +445,7 @@ fn solve_snap(
     earlier: Statistics,
 ) -> Outcome {
     let mut statistics = earlier;
+    statistics.snap = true;
     let ground_start = Instant::now();
     let grounded = ground_as(domain, problem, limits, true);
     statistics.grounding_time += ground_start.elapsed();
@@ -445,28 +465,11 @@ fn solve_snap(
     statistics.n_facts = task.n_facts();
     statistics.n_fluents = task.n_fluents();
     let search_start = Instant::now();
-    let result = temporal::search(&task, config.epsilon, limits, &mut statistics);
+    let result = temporal::search(&task, config.epsilon, 0.0, limits, &mut statistics);
     statistics.search_time += search_start.elapsed();
     let status = match result {
         temporal::TemporalResult::Plan(happenings) => {
-            let plan = temporal::to_plan(&task, &happenings);
-            let ops: Vec<OpId> = happenings.iter().map(|it| it.op).collect();
-            let cost = if task.makespan_metric {
-                let times: Vec<(f64, f64)> = plan
-                    .steps
-                    .iter()
-                    .map(|it| (it.time.unwrap_or(0.0), it.duration.unwrap_or(0.0)))
-                    .collect();
-                crate::schedule::makespan(&times)
-            } else if task.cost_model == CostModel::Unit {
-                plan.steps.len() as f64
-            } else {
-                plan_cost(&task, &ops)
-            };
-            Status::Solved {
-                plan,
-                cost: NotNan::new(cost).unwrap_or_default(),
-            }
+            snap_solved(&task, happenings, config.epsilon)
         }
         temporal::TemporalResult::NoPlan { proof: true } => Status::Unsolvable,
         temporal::TemporalResult::NoPlan { proof: false } => {
@@ -488,14 +491,83 @@ fn solve_snap(
     Outcome { status, statistics }
 }
 
+/// The plan of a path the snap search found, at its earliest times, and
+/// its cost (the makespan when the metric is `total-time`).
+fn snap_solved(task: &Task, mut happenings: Vec<temporal::Happening>, epsilon: f64) -> Status {
+    temporal::tighten(task, &mut happenings, epsilon);
+    let plan = temporal::to_plan(task, &happenings);
+    let ops: Vec<OpId> = happenings.iter().map(|it| it.op).collect();
+    let cost = if task.makespan_metric {
+        let times: Vec<(f64, f64)> = plan
+            .steps
+            .iter()
+            .map(|it| (it.time.unwrap_or(0.0), it.duration.unwrap_or(0.0)))
+            .collect();
+        crate::schedule::makespan(&times)
+    } else if task.cost_model == CostModel::Unit {
+        plan.steps.len() as f64
+    } else {
+        plan_cost(task, &ops)
+    };
+    Status::Solved {
+        plan,
+        cost: NotNan::new(cost).unwrap_or_default(),
+    }
+}
+
+/// The plan of `ops` (a plan of the compressed `task`) as snap actions of
+/// `snap_task` at their earliest times, when its makespan is below that of
+/// `status` (the compressed schedule's plan).
+fn sharper(
+    snap_task: &Task,
+    task: &Task,
+    ops: &[OpId],
+    status: &Status,
+    epsilon: f64,
+) -> Option<Status> {
+    let Status::Solved { cost, .. } = status else {
+        return None;
+    };
+    let happenings = temporal::happenings_of(snap_task, task, ops)?;
+    let times = temporal::earliest_times(snap_task, &happenings, epsilon)?;
+    let mut happenings = happenings;
+    for (happening, time) in happenings.iter_mut().zip(times) {
+        happening.time = time;
+    }
+    let plan = temporal::to_plan(snap_task, &happenings);
+    let span = |plan: &Plan| {
+        plan.steps
+            .iter()
+            .map(|it| it.time.unwrap_or(0.0) + it.duration.unwrap_or(0.0))
+            .fold(0.0, f64::max)
+    };
+    let Status::Solved { plan: old, .. } = status else {
+        return None;
+    };
+    if span(&plan) >= span(old) - 1e-9 {
+        return None;
+    }
+    let cost = if task.makespan_metric {
+        NotNan::new(span(&plan)).unwrap_or(*cost)
+    } else {
+        *cost
+    };
+    Some(Status::Solved { plan, cost })
+}
+
 /// Solves an already ground task.
 pub fn solve_task(task: &Task, config: &Config, limits: &Limits) -> Outcome {
     solve_compressed(task, config, limits).0
 }
 
-/// [`solve_task`], and whether the task may need concurrent actions that
-/// its compression cannot express (the outcome is then a refusal).
-fn solve_compressed(task: &Task, config: &Config, limits: &Limits) -> (Outcome, bool) {
+/// [`solve_task`], whether the task may need concurrent actions that its
+/// compression cannot express (the outcome is then a refusal), and the
+/// plan's operators.
+fn solve_compressed(
+    task: &Task,
+    config: &Config,
+    limits: &Limits,
+) -> (Outcome, bool, Option<Vec<OpId>>) {
     if let Some((reason, span)) = &task.required_concurrency {
         let status = Status::Error(crate::GroundError::Unsupported {
             construct: format!(
@@ -510,7 +582,7 @@ fn solve_compressed(task: &Task, config: &Config, limits: &Limits) -> (Outcome, 
             n_fluents: task.n_fluents(),
             ..Statistics::default()
         };
-        return (Outcome { status, statistics }, true);
+        return (Outcome { status, statistics }, true, None);
     }
     let search_start = Instant::now();
     let mut statistics = Statistics {
@@ -526,8 +598,13 @@ fn solve_compressed(task: &Task, config: &Config, limits: &Limits) -> (Outcome, 
     statistics.search_time = search_start.elapsed();
     let needs_concurrency =
         matches!(result, SearchResult::Unsolvable) && task.concurrency_risk.is_some();
+    let mut plan_ops = None;
     let status = match result {
-        SearchResult::Plan(ops) => solved(task, &ops, config.epsilon),
+        SearchResult::Plan(ops) => {
+            let status = solved(task, &ops, config.epsilon);
+            plan_ops = Some(ops);
+            status
+        }
         // The compression only proves that no plan without overlapping
         // actions exists.
         SearchResult::Unsolvable => match &task.concurrency_risk {
@@ -541,7 +618,7 @@ fn solve_compressed(task: &Task, config: &Config, limits: &Limits) -> (Outcome, 
         },
         SearchResult::Stopped(status) => status,
     };
-    (Outcome { status, statistics }, needs_concurrency)
+    (Outcome { status, statistics }, needs_concurrency, plan_ops)
 }
 
 /// The plan of `ops`, scheduled into a temporal plan when the task has

@@ -353,9 +353,11 @@ fn a_static_fact_held_over_all_is_no_reason_for_concurrency() {
 /// A start that adds a fact it already requires has no net effect, and
 /// when nothing deletes the fact the grounder sees it as static; yet VAL
 /// and our validator count that add as a write, so two such starts at one
-/// time interfere. The schedule must keep them apart (found by `cargo
-/// xtask fuzz` on a rovers mutant, where `plan` caught its own invalid
-/// plan and exited 7).
+/// time interfere. The schedule must keep them epsilon apart (found by
+/// `cargo xtask fuzz` on a rovers mutant, where `plan` caught its own
+/// invalid plan and exited 7; the snap actions' schedule lost that write
+/// too until their operators kept what they touch). Nothing else orders
+/// them: the second may start while the first runs.
 #[test]
 fn a_start_that_re_adds_a_required_fact_is_kept_apart_from_its_readers() {
     let domain = "(define (domain reassert)
@@ -375,8 +377,173 @@ fn a_start_that_re_adds_a_required_fact_is_kept_apart_from_its_readers() {
     let starts: Vec<f64> = plan.steps.iter().filter_map(|it| it.time).collect();
     assert_eq!(plan.steps.len(), 2, "{}", plan.to_ipc());
     assert!(
-        (starts[0] - starts[1]).abs() >= 5.0,
-        "the two starts overlap: {}",
+        (starts[0] - starts[1]).abs() >= 0.001 - 1e-9,
+        "the two starts interfere at one time: {}",
         plan.to_ipc()
     );
+    assert!(makespan(&plan) < 10.0, "{}", plan.to_ipc());
+}
+
+/// IPC-2011 match-cellar's shape: a match burns 5, mending takes 2, one
+/// hand mends one fuse at a time, and only while a match burns.
+const CELLAR: &str = "(define (domain cellar) (:requirements :typing :durative-actions)
+  (:types match fuse hand)
+  (:predicates (free ?h - hand) (unused ?m - match) (mended ?f - fuse) (light ?m - match))
+  (:durative-action light-match :parameters (?m - match)
+    :duration (= ?duration LIGHT)
+    :condition (at start (unused ?m))
+    :effect (and (at start (not (unused ?m))) (at start (light ?m)) (at end (not (light ?m)))))
+  (:durative-action mend-fuse :parameters (?f - fuse ?m - match ?h - hand)
+    :duration (= ?duration MEND)
+    :condition (and (at start (free ?h)) (over all (light ?m)))
+    :effect (and (at start (not (free ?h))) (at end (mended ?f)) (at end (free ?h)))))";
+
+fn cellar(light: u32, mend: u32, matches: usize, fuses: usize, hands: usize) -> (String, String) {
+    let domain = CELLAR
+        .replace("LIGHT", &light.to_string())
+        .replace("MEND", &mend.to_string());
+    let names = |prefix: &str, n: usize| -> Vec<String> {
+        (1..=n).map(|it| format!("{prefix}{it}")).collect()
+    };
+    let (matches, fuses, hands) = (names("m", matches), names("f", fuses), names("h", hands));
+    let problem = format!(
+        "(define (problem p) (:domain cellar)
+          (:objects {} - match {} - fuse {} - hand)
+          (:init {} {})
+          (:goal (and {})))",
+        matches.join(" "),
+        fuses.join(" "),
+        hands.join(" "),
+        matches
+            .iter()
+            .map(|it| format!("(unused {it})"))
+            .collect::<String>(),
+        hands
+            .iter()
+            .map(|it| format!("(free {it})"))
+            .collect::<String>(),
+        fuses
+            .iter()
+            .map(|it| format!("(mended {it})"))
+            .collect::<String>(),
+    );
+    (domain, problem)
+}
+
+fn makespan(plan: &planner::Plan) -> f64 {
+    plan.steps
+        .iter()
+        .map(|it| it.time.unwrap_or(0.0) + it.duration.unwrap_or(0.0))
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn a_found_order_is_scheduled_at_its_earliest_times() {
+    // Four mendings in a row need 4 * 2 + 3 epsilon, inside the burning of
+    // two matches: the second is lit while the first still burns, and the
+    // last match goes out epsilon after the last mending ends. The search
+    // applies its happenings one after the other, which burns the matches
+    // one after the other (makespan above 10).
+    let (domain, problem) = cellar(5, 2, 2, 4, 1);
+    let plan = temporal_plan(&domain, &problem);
+    assert!((makespan(&plan) - 8.005).abs() < 1e-9, "{}", plan.to_ipc());
+    let (first, _) = interval(&plan, "light-match", "m1");
+    let (second, _) = interval(&plan, "light-match", "m2");
+    let (earlier, later) = (first.min(second), first.max(second));
+    assert!(later < earlier + 5.0, "{}", plan.to_ipc());
+    // The schedule is tight: each corruption of it is rejected.
+    let (domain, problem) = parse(&domain, &problem);
+    let rejected = |edit: &dyn Fn(&mut planner::Plan)| {
+        let mut corrupted = plan.clone();
+        edit(&mut corrupted);
+        let report = planner::validate::validate(&domain, &problem, &corrupted);
+        assert!(!report.is_valid(), "{report}\n{}", corrupted.to_ipc());
+    };
+    let later_light = plan
+        .steps
+        .iter()
+        .position(|it| it.action == "light-match" && it.time == Some(later))
+        .expect("lit");
+    // The later match lit a little later: a mending it serves has started.
+    rejected(&|plan| {
+        plan.steps[later_light].time = Some(later + 1.0);
+    });
+    let mends: Vec<usize> = (0..plan.steps.len())
+        .filter(|&it| plan.steps[it].action == "mend-fuse")
+        .collect();
+    // Two mendings with one hand at once.
+    rejected(&|plan| {
+        plan.steps[mends[1]].time = plan.steps[mends[0]].time;
+    });
+    // The last mending epsilon / 2 earlier: it starts before the hand is free.
+    let last = *mends
+        .iter()
+        .max_by(|a, b| {
+            plan.steps[**a]
+                .time
+                .partial_cmp(&plan.steps[**b].time)
+                .unwrap()
+        })
+        .unwrap();
+    rejected(&|plan| {
+        let time = plan.steps[last].time.unwrap();
+        plan.steps[last].time = Some(time - 0.0006);
+    });
+}
+
+#[test]
+fn commuting_increases_keep_their_order_inside_a_numeric_invariant() {
+    // `hold` needs the charge above 0 while it runs; inside it, a charge
+    // (+2 at its end) must come before two uses (-1 each at their start).
+    // Increases and decreases commute at one time, but moved past each
+    // other the uses would drain the charge to -1 inside the holding.
+    let domain =
+        "(define (domain charge) (:requirements :typing :durative-actions :numeric-fluents)
+      (:types tool)
+      (:predicates (holding) (done) (used ?t - tool))
+      (:functions (charge))
+      (:durative-action hold :parameters ()
+        :duration (= ?duration 10)
+        :condition (over all (> (charge) 0))
+        :effect (and (at start (holding)) (at end (not (holding))) (at end (done))))
+      (:durative-action recharge :parameters ()
+        :duration (= ?duration 1)
+        :condition (at start (holding))
+        :effect (at end (increase (charge) 2)))
+      (:durative-action use :parameters (?t - tool)
+        :duration (= ?duration 1)
+        :condition (at start (holding))
+        :effect (and (at start (decrease (charge) 1)) (at end (used ?t)))))";
+    let problem = "(define (problem p) (:domain charge) (:objects t1 t2 - tool)
+      (:init (= (charge) 1)) (:goal (and (done) (used t1) (used t2))))";
+    let plan = temporal_plan(domain, problem);
+    let (_, charged) = interval(&plan, "recharge", "");
+    for tool in ["t1", "t2"] {
+        let (used, _) = interval(&plan, "use", tool);
+        assert!(used > charged, "{}", plan.to_ipc());
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+
+    /// Whatever the durations and counts, the schedule of a concurrent
+    /// plan is valid and never longer than burning the matches one after
+    /// the other.
+    #[test]
+    fn rescheduled_concurrent_plans_stay_valid(
+        light in 3u32..9,
+        mend in 1u32..4,
+        matches in 1usize..4,
+        hands in 1usize..3,
+        fuses_seed in 0usize..100,
+    ) {
+        let per_match = (light / mend).max(1) as usize - usize::from(light % mend == 0);
+        proptest::prop_assume!(per_match >= 1);
+        let fuses = 1 + fuses_seed % (per_match * matches);
+        let (domain, problem) = cellar(light, mend, matches, fuses, hands);
+        let plan = temporal_plan(&domain, &problem);
+        let serial = matches as f64 * (f64::from(light) + 0.01);
+        proptest::prop_assert!(makespan(&plan) <= serial, "{}", plan.to_ipc());
+    }
 }

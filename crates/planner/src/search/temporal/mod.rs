@@ -27,6 +27,7 @@
 //! no proof that no plan exists (only the heuristic's dead end at the
 //! initial state is).
 
+mod deorder;
 mod stn;
 
 use super::evaluator::{HelpfulMarks, HelpfulStore};
@@ -157,10 +158,13 @@ impl<'t> Snaps<'t> {
 }
 
 /// Greedy best-first search on snap actions (see the module
-/// documentation).
+/// documentation). With a `depth_weight` above 0 the key also counts the
+/// happenings so far, each as that much (weighted A* on the number of
+/// happenings, `1 / w`): the anytime searches' shorter paths.
 pub(crate) fn search(
     task: &Task,
     epsilon: f64,
+    depth_weight: f64,
     limits: &Limits,
     statistics: &mut Statistics,
 ) -> TemporalResult {
@@ -196,8 +200,8 @@ pub(crate) fn search(
     });
     node_times.push(Box::new([]));
     let mut counter: u64 = 0;
-    open[0].push(Reverse((key(h, n_running), 0, u64::MAX - counter, 0)));
-    open[1].push(Reverse((key(h, n_running), 0, u64::MAX - counter, 0)));
+    open[0].push(Reverse((key(h, n_running, 0.0), 0, u64::MAX - counter, 0)));
+    open[1].push(Reverse((key(h, n_running, 0.0), 0, u64::MAX - counter, 0)));
     let mut marks = HelpfulMarks::new(task.ops.len());
     let mut state = initial.clone();
     let mut child = initial;
@@ -308,7 +312,13 @@ pub(crate) fn search(
             };
             helpful_store.push(&helpful);
             counter += 1;
-            let entry = Reverse((key(h, n_running), depth + 1, u64::MAX - counter, child_id.0));
+            let g = depth_weight * f64::from(depth + 1);
+            let entry = Reverse((
+                key(h, n_running, g),
+                depth + 1,
+                u64::MAX - counter,
+                child_id.0,
+            ));
             // Every action must end: ends are always preferred (without
             // them match-cellar p05 times out at 20 s).
             let is_end = op.snap.as_ref().is_some_and(|it| !it.start);
@@ -322,9 +332,10 @@ pub(crate) fn search(
 }
 
 /// The open list's key: `h` plus one per running action (each must still
-/// end), as the bits of a non-negative float, which order as the floats.
-fn key(h: f64, n_running: usize) -> u64 {
-    (h + n_running as f64).max(0.0).to_bits()
+/// end), plus `g`, as the bits of a non-negative float, which order as the
+/// floats.
+fn key(h: f64, n_running: usize, g: f64) -> u64 {
+    (h + n_running as f64 + g).max(0.0).to_bits()
 }
 
 /// The nodes from the initial state's (excluded: it is no happening) to
@@ -377,6 +388,115 @@ fn times_of(
         links.push(link);
     }
     stn::extend(&links, known, epsilon, deadline)
+}
+
+/// The snap path of a sequential plan of the compressed task
+/// (`compressed` and `steps`, the steps' operators): each step's start and
+/// end in `task`, the snap actions of the same task, one right after the
+/// other, as the compression means them. `None` when some step has no
+/// applicable start or end there or an invariant fails (the plan then
+/// keeps the compressed schedule).
+pub(crate) fn happenings_of(
+    task: &Task,
+    compressed: &Task,
+    steps: &[OpId],
+) -> Option<Vec<Happening>> {
+    if task.action_names != compressed.action_names || task.object_names != compressed.object_names
+    {
+        return None;
+    }
+    let snaps = Snaps::new(task);
+    let mut by_step: FxHashMap<(u32, &[u32]), Vec<OpId>> = FxHashMap::default();
+    for (idx, op) in task.ops.iter().enumerate() {
+        if op.at.is_none() {
+            by_step
+                .entry((op.action, op.args.as_slice()))
+                .or_default()
+                .push(OpId(idx as u32));
+        }
+    }
+    let mut state = State::initial(task);
+    let mut next = state.clone();
+    let mut scratch = ApplyScratch::default();
+    let mut res = Vec::with_capacity(2 * steps.len());
+    for step in steps {
+        let step = &compressed.ops[step.0 as usize];
+        let candidates = by_step.get(&(step.action, step.args.as_slice()))?;
+        // A start (or an instantaneous action), then its end.
+        let mut running = None;
+        for phase in 0..2 {
+            if phase == 1 && running.is_none() {
+                break;
+            }
+            let found = candidates.iter().find_map(|&op_id| {
+                let op = &task.ops[op_id.0 as usize];
+                let fits = match (&op.snap, phase, running) {
+                    (None, 0, _) => true,
+                    (Some(snap), 0, _) => snap.start,
+                    (Some(snap), 1, Some(fact)) => !snap.start && snap.running == fact,
+                    _ => false,
+                };
+                if !fits || !holds(task, &op.pre, &state.bits, &state.values) {
+                    return None;
+                }
+                if !apply(task, op, &state, &mut next, &mut scratch) {
+                    return None;
+                }
+                snaps.invariants_hold(task, &next)?;
+                let (lower, upper) = match &op.snap {
+                    Some(snap) if snap.start => {
+                        let bound = |expr: &Option<crate::task::Expr>, default: f64| {
+                            expr.as_ref().map_or(default, |it| it.eval(&state.values))
+                        };
+                        let (lower, upper) =
+                            (bound(&snap.lower, 0.0), bound(&snap.upper, f64::INFINITY));
+                        if lower.is_nan() || upper.is_nan() || upper <= 0.0 || upper < lower {
+                            return None;
+                        }
+                        (lower, upper)
+                    }
+                    _ => (0.0, 0.0),
+                };
+                Some((op_id, lower, upper))
+            })?;
+            let (op_id, lower, upper) = found;
+            let op = &task.ops[op_id.0 as usize];
+            running = op.snap.as_ref().filter(|it| it.start).map(|it| it.running);
+            std::mem::swap(&mut state, &mut next);
+            res.push(Happening {
+                op: op_id,
+                time: 0.0,
+                lower,
+                upper,
+            });
+        }
+    }
+    is_goal(task, &state).then_some(res)
+}
+
+/// The earliest times of `happenings`, a valid path in its order, under
+/// the orderings it needs (`deorder`).
+pub(crate) fn earliest_times(
+    task: &Task,
+    happenings: &[Happening],
+    epsilon: f64,
+) -> Option<Vec<f64>> {
+    deorder::reschedule(task, happenings, epsilon)
+}
+
+/// `happenings` (a found path) moved to their earliest times under the
+/// orderings the path needs (`deorder`), when that shortens it; their
+/// order stays the path's.
+pub(crate) fn tighten(task: &Task, happenings: &mut [Happening], epsilon: f64) {
+    let Some(times) = earliest_times(task, happenings, epsilon) else {
+        return;
+    };
+    let last = |times: &mut dyn Iterator<Item = f64>| times.fold(0.0, f64::max);
+    if last(&mut times.iter().copied()) < last(&mut happenings.iter().map(|it| it.time)) {
+        for (happening, time) in happenings.iter_mut().zip(times) {
+            happening.time = time;
+        }
+    }
 }
 
 /// The temporal plan of `happenings`: each start paired with its end (by
