@@ -370,7 +370,16 @@ impl Grounder<'_> {
                 member
             })
             .collect();
-        let filters = static_filters(self.lifted, &action.pre, n_params);
+        let mut filters = static_filters(self.lifted, &action.pre, n_params);
+        // A static fact holds throughout or never: one a durative action
+        // needs over all or at its end prunes bindings as well as one it
+        // needs at its start (sokoban's pushes name three locations and
+        // a direction, bound only by `over all` static adjacency).
+        if let Some(temporal) = &action.temporal {
+            for cond in [&temporal.over_all, &temporal.at_end] {
+                filters.extend(static_filters(self.lifted, cond, n_params));
+            }
+        }
         let steps = plan_steps(self.lifted, &filters, &action.params, &self.static_tuples);
         // The step after which each filter becomes checkable.
         let mut by_level: Vec<Vec<&LCond>> = vec![Vec::new(); steps.len() + 1];

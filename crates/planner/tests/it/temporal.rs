@@ -547,3 +547,52 @@ proptest::proptest! {
         proptest::prop_assert!(makespan(&plan) <= serial, "{}", plan.to_ipc());
     }
 }
+
+#[test]
+fn static_over_all_conditions_bind_parameters_like_start_conditions() {
+    // Sokoban's push names three cells, bound only by the static adjacency
+    // it needs `over all`, which now binds them in the grounder's join
+    // (IPC-2011 sokoban's grounding outlasted 30 s enumerating every
+    // triple). On a corridor of 30 cells exactly the 2 * 28 adjacent
+    // triples are pushes: a filter that dropped a needed binding would
+    // leave no plan, one that kept a wrong one more pushes.
+    let domain = "(define (domain corridor) (:requirements :typing :durative-actions)
+      (:types cell)
+      (:predicates (at-player ?c - cell) (at-stone ?c - cell) (clear ?c - cell)
+                   (next ?a ?b ?c - cell))
+      (:durative-action push :parameters (?p ?from ?to - cell)
+        :duration (= ?duration 1)
+        :condition (and (at start (at-player ?p)) (at start (at-stone ?from))
+                        (at start (clear ?to)) (over all (next ?p ?from ?to)))
+        :effect (and (at start (not (at-player ?p))) (at start (not (at-stone ?from)))
+                     (at start (not (clear ?to))) (at end (at-player ?from))
+                     (at end (at-stone ?to)) (at end (clear ?p)))))";
+    let n = 30;
+    let cells: Vec<String> = (0..n).map(|it| format!("c{it}")).collect();
+    let mut init = String::from("(at-player c0) (at-stone c1)");
+    for it in 2..n {
+        init.push_str(&format!(" (clear c{it})"));
+    }
+    for it in 0..n - 2 {
+        init.push_str(&format!(" (next c{} c{} c{})", it, it + 1, it + 2));
+        init.push_str(&format!(" (next c{} c{} c{})", it + 2, it + 1, it));
+    }
+    let problem = format!(
+        "(define (problem p) (:domain corridor) (:objects {} - cell) (:init {init})
+          (:goal (at-stone c{})))",
+        cells.join(" "),
+        n - 1
+    );
+    let (domain, problem) = parse(domain, &problem);
+    let outcome = solve(&domain, &problem, &Config::default());
+    assert!(
+        matches!(outcome.status, Status::Solved { .. }),
+        "{:?}",
+        outcome.status
+    );
+    let n_instantiated = outcome.statistics.n_instantiated;
+    assert!(
+        n_instantiated <= 2 * (n - 2),
+        "{n_instantiated} instantiated"
+    );
+}
