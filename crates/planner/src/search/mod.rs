@@ -411,7 +411,12 @@ pub fn solve(domain: &ast::Domain, problem: &ast::Problem, config: &Config) -> O
     statistics.n_instantiated = ground_stats.n_instantiated;
     let (mut outcome, needs_concurrency, ops) = solve_compressed(&task, config, &limits);
     let local = task.axioms.is_empty() && task.monitors.is_empty();
-    if let (Some(ops), true) = (ops, task.temporal && local) {
+    // Grounding the snap actions costs about what grounding the
+    // compression did: not worth a plan lost to the time limit.
+    let affordable = limits
+        .deadline()
+        .is_none_or(|deadline| Instant::now() + 2 * statistics.grounding_time < deadline);
+    if let (Some(ops), true) = (ops, task.temporal && local && affordable) {
         // The compressed schedule lets an action start only after every
         // earlier one it interferes with has ended; its snap actions'
         // schedule may start it while they still run.
