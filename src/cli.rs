@@ -267,6 +267,12 @@ pub struct PlanArgs {
     /// epsilon), in seconds.
     #[arg(long, default_value_t = 0.001)]
     pub epsilon: f64,
+    /// After the first plan, keep searching for cheaper ones (lower makespan for durative
+    /// tasks, lower cost otherwise) until --timeout, as LAMA and Kairos do. Each better plan
+    /// is reported on stderr (and written to --plan-file); stdout gets the best plan only,
+    /// one block, as ROSPlan reads it.
+    #[arg(long)]
+    pub anytime: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

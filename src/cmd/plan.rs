@@ -39,7 +39,29 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
             return Ok(ExitCode::from(exit::INPUT));
         }
     };
-    let outcome = planner::solve(&domain, &problem, &config);
+    let outcome = if args.anytime {
+        let mut n_plans = 0;
+        let mut on_better = |plan: &planner::Plan, cost: f64| {
+            n_plans += 1;
+            eprintln!(
+                "; anytime: plan {n_plans} after {:.3} s, length {}, cost {cost}",
+                started.elapsed().as_secs_f64(),
+                plan.steps.len()
+            );
+            // An interrupted run keeps the best plan so far, but only one
+            // the validator accepts (the final one is checked again).
+            if let Some(path) = &args.plan_file {
+                let checked = own_check(&domain, &problem, plan, config.epsilon, None).is_ok();
+                if checked {
+                    let _ =
+                        write_atomic(path, plan_text(args.format, plan, cost, started).as_bytes());
+                }
+            }
+        };
+        planner::solve_anytime(&domain, &problem, &config, &mut on_better)
+    } else {
+        planner::solve(&domain, &problem, &config)
+    };
     let stats = &outcome.statistics;
     if stats.grounded {
         eprintln!(
@@ -62,7 +84,6 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
             stats.grounding_time.as_secs_f64()
         );
     }
-    let elapsed = started.elapsed().as_secs_f64();
     let (reason, status, code) = match outcome.status {
         Status::Solved { plan, cost } => {
             // What is left of `--timeout`, so the check keeps the limit a
@@ -76,12 +97,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
                 print_stdout(&no_plan_text(args.format, "internal-error", &reason))?;
                 return Ok(ExitCode::from(exit::INTERNAL));
             }
-            let text = match args.format {
-                FormatArg::Popf => plan.to_popf(elapsed),
-                FormatArg::Enhsp => plan.to_enhsp(),
-                FormatArg::Ipc => plan.to_ipc(),
-                FormatArg::Json => solved_json(&plan, cost.into_inner()),
-            };
+            let text = plan_text(args.format, &plan, cost.into_inner(), started);
             if let Some(path) = &args.plan_file {
                 write_atomic(path, text.as_bytes()).map_err(|err| CliError::io(path, err))?;
             }
@@ -116,6 +132,16 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
     };
     print_stdout(&no_plan_text(args.format, status, &reason))?;
     Ok(ExitCode::from(code))
+}
+
+/// `plan` in `format`; POPF's `; Time` line says how long since `started`.
+fn plan_text(format: FormatArg, plan: &planner::Plan, cost: f64, started: Instant) -> String {
+    match format {
+        FormatArg::Popf => plan.to_popf(started.elapsed().as_secs_f64()),
+        FormatArg::Enhsp => plan.to_enhsp(),
+        FormatArg::Ipc => plan.to_ipc(),
+        FormatArg::Json => solved_json(plan, cost),
+    }
 }
 
 /// The least time the validator gets to check a plan found just before

@@ -455,3 +455,82 @@ fn json_output_without_a_plan_is_an_object_with_the_same_exit_code() {
     let value: serde_json::Value = serde_json::from_str(&res.stdout).unwrap();
     assert_eq!(value["status"], "input-error", "{value}");
 }
+
+/// The `; anytime: ...` lines of stderr without their times.
+fn anytime_reports(stderr: &str) -> Vec<String> {
+    stderr
+        .lines()
+        .filter(|it| it.starts_with("; anytime: "))
+        .map(|it| {
+            let (head, rest) = it.split_once(" after ").unwrap_or((it, ""));
+            let rest = rest.split_once(" s, ").map_or(rest, |it| it.1);
+            format!("{head}, {rest}")
+        })
+        .collect()
+}
+
+#[test]
+fn anytime_reports_each_better_plan_and_prints_only_the_best() {
+    // The shortest plan drives the direct road (cost 5); the cheapest takes
+    // the detour (cost 3). The first plan is the greedy one; the restarts on
+    // the metric's costs find the detour and then prove it optimal.
+    let dir = scratch("plan-anytime");
+    let plan_file = dir.join("plan.txt");
+    let res = run(&[
+        "plan",
+        "corpus/costs/domain.pddl",
+        "corpus/costs/p01.pddl",
+        "--anytime",
+        "--timeout",
+        "60",
+        "--plan-file",
+        plan_file.to_str().unwrap(),
+    ]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    insta::assert_snapshot!(anytime_reports(&res.stderr).join("\n"), @r"
+    ; anytime: plan 1, length 1, cost 5
+    ; anytime: plan 2, length 3, cost 3
+    ");
+    // One plan block on stdout, as ROSPlan reads it.
+    insta::assert_snapshot!(without_time_line(&res.stdout), @r"
+    ; Plan found
+    0.000: (drive t1 a b)  [0.001]
+    0.001: (drive t1 b c)  [0.001]
+    0.002: (drive t1 c d)  [0.001]
+    ");
+    assert_eq!(res.stdout.matches("; Plan found").count(), 1);
+    let written = std::fs::read_to_string(&plan_file).expect("plan file");
+    assert_eq!(without_time_line(&written), without_time_line(&res.stdout));
+}
+
+#[test]
+fn anytime_on_a_concurrent_task_prints_one_valid_plan() {
+    let dir = scratch("plan-anytime-fuse");
+    let plan_file = dir.join("plan.txt");
+    let res = run(&[
+        "plan",
+        "corpus/fuse/domain.pddl",
+        "corpus/fuse/p01.pddl",
+        "--anytime",
+        "--timeout",
+        "60",
+        "--format",
+        "ipc",
+        "--plan-file",
+        plan_file.to_str().unwrap(),
+    ]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    // The first plan is already as short as the match allows: no second.
+    insta::assert_snapshot!(anytime_reports(&res.stderr).join("\n"), @"; anytime: plan 1, length 2, cost 2");
+    insta::assert_snapshot!(res.stdout, @r"
+    0.000: (light-match m1) [8.000]
+    0.001: (mend-fuse f1 m1) [5.000]
+    ");
+    let validated = run(&[
+        "validate",
+        "corpus/fuse/domain.pddl",
+        "corpus/fuse/p01.pddl",
+        plan_file.to_str().unwrap(),
+    ]);
+    assert_eq!(validated.code, 0, "{}", validated.stdout);
+}
