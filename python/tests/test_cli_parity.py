@@ -77,18 +77,28 @@ STORE_TABLES = {
 }
 
 
+# Random per stored execution (a retried write is matched by it), so two
+# imports of one file differ there and nowhere else.
+UNCOMPARED_COLUMNS = {"idempotency_key"}
+
+
 def store_contents(path: Path) -> dict:
     with sqlite3.connect(path) as connection:
+        def select(table: str, columns: str) -> str:
+            if columns == "*":
+                names = [row[1] for row in connection.execute(f"PRAGMA table_info({table})")]
+                columns = ", ".join(name for name in names if name not in UNCOMPARED_COLUMNS)
+            return f"SELECT {columns} FROM {table}"
+
         return {
-            table: sorted(connection.execute(f"SELECT {columns} FROM {table}").fetchall(), key=repr)
+            table: sorted(connection.execute(select(table, columns)).fetchall(), key=repr)
             for table, columns in STORE_TABLES.items()
         }
 
 
-# After the first 10 executions both refinements are rejected and the
-# second call learns again and confirms; after 12 the first call leaves a
-# temporary refinement, which the second confirms when it refines the same
-# inputs again, and leaves alone when it reads its own output (in place).
+# Two splits of the distance fault's executions, so the second call goes
+# on from two different stored histories (under the paper learner the
+# first call's refinements end rejected after 10 and temporary after 12).
 @pytest.mark.parametrize("split", [10, 12])
 @pytest.mark.parametrize("in_place", [True, False], ids=["in-place", "beside"])
 def test_successive_refines_store_what_the_clis_store(corpus, tmp_path, split, in_place):

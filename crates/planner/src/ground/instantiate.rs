@@ -370,7 +370,16 @@ impl Grounder<'_> {
                 member
             })
             .collect();
-        let filters = static_filters(self.lifted, &action.pre, n_params);
+        let mut filters = static_filters(self.lifted, &action.pre, n_params);
+        // A static fact holds throughout or never: one a durative action
+        // needs over all or at its end prunes bindings as well as one it
+        // needs at its start (sokoban's pushes name three locations and
+        // a direction, bound only by `over all` static adjacency).
+        if let Some(temporal) = &action.temporal {
+            for cond in [&temporal.over_all, &temporal.at_end] {
+                filters.extend(static_filters(self.lifted, cond, n_params));
+            }
+        }
         let steps = plan_steps(self.lifted, &filters, &action.params, &self.static_tuples);
         // The step after which each filter becomes checkable.
         let mut by_level: Vec<Vec<&LCond>> = vec![Vec::new(); steps.len() + 1];
@@ -667,6 +676,10 @@ impl Grounder<'_> {
         ];
         for (pre, effects, conditional, snap) in parts {
             let cond = self.raw_cond_effects(conditional);
+            // As for a compressed action: an add of a fact that is required
+            // (or never deleted) has no net effect, yet VAL counts it as a
+            // write, so the schedule must see it.
+            let touched = super::compress::touched(&effects, &Effects::default());
             for conj in self.normal_form(&pre) {
                 ops.push(RawOp {
                     action: action_idx,
@@ -675,7 +688,7 @@ impl Grounder<'_> {
                     effects: effects.clone(),
                     cond: cond.clone(),
                     duration: None,
-                    touched: Vec::new(),
+                    touched: touched.clone(),
                     snap: Some(snap.clone()),
                     at: None,
                 });
