@@ -93,6 +93,8 @@ fn counters_max_int_is_refined() {
         (LearnerKind::Paper, 6.0..8.0),
         (LearnerKind::Safe, 6.0..6.5),
         (LearnerKind::VersionSpace, 6.0..7.0),
+        // The default: noise-free, inside the gap as the version space.
+        (LearnerKind::Estimate, 6.0..7.0),
     ] {
         let config = Config {
             learner,
@@ -145,6 +147,7 @@ fn farmland_domain_constant_is_refined() {
         (LearnerKind::Paper, 1.5..=3.0),
         (LearnerKind::Safe, 3.0..=3.0),
         (LearnerKind::VersionSpace, 2.0..=3.0),
+        (LearnerKind::Estimate, 2.0..=3.0),
     ] {
         let config = Config {
             learner,
