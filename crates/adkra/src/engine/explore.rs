@@ -71,25 +71,11 @@ impl Adkra {
         let Some(table) = self.attributes.action(&execution.action) else {
             return (0.0, 0.0);
         };
-        let Ok(grounding) = Grounding::new(table, &execution.args) else {
+        if Grounding::new(table, &execution.args).is_err() {
             return (0.0, 0.0);
-        };
-        let values = self.values(table, execution);
-        let state = self.execution_state(execution);
+        }
         let (mut survives, mut information) = (1.0, 0.0f64);
-        for constraint in &table.constraints {
-            let Some(value) = values[constraint.attribute.0] else {
-                continue;
-            };
-            let Some(ground) = constraint.ground_bound(&table.action, &grounding, &state) else {
-                continue;
-            };
-            let Some(fit) = self.fits.get(&ground.target) else {
-                continue;
-            };
-            if fit.action != table.id {
-                continue;
-            }
+        for (_, value, fit) in self.fitted_readings(table, execution) {
             survives *= 1.0 - fit.bound.failure_probability(value);
             information = information.max(fit.bound.information(value));
         }

@@ -674,6 +674,31 @@ impl Adkra {
         Ok(action)
     }
 
+    /// The readings of `execution` on the fitted bounds of its own action:
+    /// each constraint's attribute, its value and the bound's fit (an
+    /// execution whose arguments do not ground the action has none).
+    fn fitted_readings<'a>(
+        &'a self,
+        table: &ActionAttributes,
+        execution: &Execution,
+    ) -> Vec<(AttributeIdx, f64, &'a Fit)> {
+        let Ok(grounding) = Grounding::new(table, &execution.args) else {
+            return Vec::new();
+        };
+        let values = self.values(table, execution);
+        let state = self.execution_state(execution);
+        table
+            .constraints
+            .iter()
+            .filter_map(|constraint| {
+                let value = values[constraint.attribute.0]?;
+                let ground = constraint.ground_bound(&table.action, &grounding, &state)?;
+                let fit = self.fits.get(&ground.target)?;
+                (fit.action == table.id).then_some((constraint.attribute, value, fit))
+            })
+            .collect()
+    }
+
     /// Attribute values of an execution: each attribute evaluated in the
     /// refined initial state overridden by the observed values; `None` for
     /// an attribute none of whose fluents was observed.

@@ -751,26 +751,12 @@ impl Adkra {
         events: &mut [Event],
     ) {
         let table = &self.attributes[action];
-        let Ok(grounding) = Grounding::new(table, &execution.args) else {
-            return;
-        };
-        let values = self.values(table, execution);
-        let state = self.execution_state(execution);
-        for constraint in &table.constraints {
-            let Some(value) = values[constraint.attribute.0] else {
-                continue;
-            };
-            let Some(ground) = constraint.ground_bound(&table.action, &grounding, &state) else {
-                continue;
-            };
-            let Some(fit) = self.fits.get(&ground.target) else {
-                continue;
-            };
+        for (attribute_idx, value, fit) in self.fitted_readings(table, execution) {
             // Exact readings: the detectors' verdict stands alone.
-            let attribute = &table.attribute_names[constraint.attribute.0];
+            let attribute = &table.attribute_names[attribute_idx.0];
             let noisy =
                 self.sensor_noise_of(attribute) > 0.0 || self.config.margin_of(attribute) > 0.0;
-            if noisy && fit.action == table.id && fit.bound.failure_probability(value) >= BLAME {
+            if noisy && fit.bound.failure_probability(value) >= BLAME {
                 blame(events, execution, attribute, value);
             }
         }

@@ -398,31 +398,10 @@ fn bisect_edge(mut outside: f64, mut inside_at: f64, inside: &dyn Fn(f64) -> boo
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fixtures::Rng;
 
     const UPPER: BoundKind = BoundKind::Upper { strict: true };
     const LOWER: BoundKind = BoundKind::Lower { strict: true };
-
-    /// A small deterministic generator (splitmix64), so fixtures need no
-    /// dependency and every seed is reproducible.
-    struct Rng(u64);
-
-    impl Rng {
-        fn next_u64(&mut self) -> u64 {
-            self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-            z ^ (z >> 31)
-        }
-        fn uniform(&mut self) -> f64 {
-            (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-        }
-        fn normal(&mut self) -> f64 {
-            let u1 = self.uniform().max(1e-300);
-            let u2 = self.uniform();
-            (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-        }
-    }
 
     /// Values uniform on `range`; outcome by the true value against
     /// `truth`; readings with noise `sd`.
