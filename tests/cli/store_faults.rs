@@ -120,6 +120,10 @@ fn sessions_terminated_while_writers_import_lose_and_double_nothing() {
     std::fs::write(&empty, "").unwrap();
     let res = run(&["experience", "import", &url, empty.to_str().unwrap()]);
     assert_eq!(res.code, 0, "{}", res.stderr);
+    // One termination that cannot miss, whatever the machine's speed: the
+    // first writer's import is held on a table lock inside its transaction
+    // and its session is ended there.
+    let mut n_terminated = terminate_an_import_mid_transaction(&url, &database, &dir);
     let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     let terminator = {
         let stop = stop.clone();
@@ -173,12 +177,56 @@ fn sessions_terminated_while_writers_import_lose_and_double_nothing() {
         }
     }
     stop.store(true, std::sync::atomic::Ordering::Relaxed);
-    let n_terminated = terminator.join().unwrap();
-    assert!(n_terminated > 0, "no session was terminated");
+    n_terminated += terminator.join().unwrap();
     let stored = stored_per_writer(&url);
     assert_eq!(stored.len(), N_WRITERS);
     assert!(stored.values().all(|it| *it == N_EACH), "{stored:?}");
     eprintln!("{n_terminated} sessions terminated, {n_failed} imports failed and were made again");
+}
+
+/// Runs one import while a table lock holds its first insert, ends its
+/// session there, and checks that it failed and stored nothing. Returns the
+/// sessions ended (one).
+fn terminate_an_import_mid_transaction(url: &str, database: &str, dir: &Path) -> usize {
+    let mut holder = postgres::Client::connect(url, postgres::NoTls).unwrap();
+    let mut lock = holder.transaction().unwrap();
+    // EXCLUSIVE lets the import read and open its transaction; its first
+    // insert waits.
+    lock.batch_execute("LOCK TABLE executions IN EXCLUSIVE MODE")
+        .unwrap();
+    let path = writer_file(dir, 99);
+    let url_for_writer = url.to_owned();
+    let writer = std::thread::spawn(move || {
+        run(&[
+            "experience",
+            "import",
+            &url_for_writer,
+            path.to_str().unwrap(),
+        ])
+    });
+    let mut admin = postgres::Client::connect(url, postgres::NoTls).unwrap();
+    let mut n_terminated = 0;
+    for _ in 0..600 {
+        let rows = admin
+            .query(
+                "SELECT pg_terminate_backend(pid) FROM pg_stat_activity \
+                 WHERE datname = $1 AND wait_event_type = 'Lock' AND pid <> pg_backend_pid()",
+                &[&database],
+            )
+            .unwrap();
+        n_terminated += rows.len();
+        if n_terminated > 0 {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    lock.rollback().unwrap();
+    let res = writer.join().unwrap();
+    assert!(n_terminated > 0, "the import never waited on the lock");
+    assert_ne!(res.code, 0, "an import whose session ended succeeded");
+    assert!(!res.stderr.contains(&admin_password()), "password shown");
+    assert_eq!(stored_when_readable(url, "w99"), 0, "stored in part");
+    n_terminated
 }
 
 /// How many of `writer`'s executions the store holds, reading again while
