@@ -322,10 +322,10 @@ def test_the_next_refine_judges_what_the_last_one_learned(tmp_path):
     second = pddl_refine.refine(domain, problem, store, learner="paper", config=config)
     [confirmed] = [it for it in second.events if it.get("status") == "confirmed"]
     assert "confirmed by the success of execution 4" in confirmed["reason"]
-    # FIXME: each call replays the stored experience from its input files and
-    # records its refinements anew, so the first call's row stays temporary
-    # beside the confirmed one (the binary does the same: test_cli_parity).
-    assert refinement_statuses(tmp_path / "exp.db") == ["temporary", "confirmed"]
+    # The second call replays what the first stored and follows its rows:
+    # the refinement is confirmed in its own row, not copied.
+    assert refinement_statuses(tmp_path / "exp.db") == ["confirmed"]
+    assert second.kb_version == first.kb_version
 
 
 def test_refine_in_place_refines_its_own_output(tmp_path):

@@ -135,5 +135,15 @@ def test_successive_refines_store_what_the_clis_store(corpus, tmp_path, split, i
         contents = store_contents(folders["ours"] / "exp.db")
         assert contents == store_contents(folders["cli"] / "exp.db"), step
         history.append(contents)
-    # The second call went on from what the first stored.
-    assert history[0]["kb_versions"] and history[1]["kb_versions"] != history[0]["kb_versions"]
+    # The second call went on from what the first stored: the first's
+    # versions are all still there (their statuses may change), none copied,
+    # and the second's new experience changed the store.
+    def lineage(contents):
+        return [(row[0], row[1], row[3]) for row in contents["kb_versions"]]
+
+    assert lineage(history[0]) and lineage(history[1])[: len(lineage(history[0]))] == lineage(history[0])
+    # Beside, the second call replays from the same inputs and follows the
+    # first's rows; in place, its inputs are the first's output: new ones.
+    n_inputs = sum(1 for row in history[1]["kb_versions"] if row[3].startswith("input knowledge"))
+    assert n_inputs == (2 if in_place else 1)
+    assert history[1] != history[0]

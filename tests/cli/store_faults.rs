@@ -260,9 +260,10 @@ fn admin_password() -> String {
 }
 
 /// Two `refine` runs on one store at once: each holds the store's write
-/// lock for its whole batch, so the second reads what the first committed
-/// and its versions follow the first's; neither is applied on a state it
-/// did not see, and the history is one chain.
+/// lock for its whole batch, so the second reads what the first committed;
+/// replaying the same experience from the same inputs, it finds all of it
+/// stored and stores nothing again. Neither is applied on a state it did
+/// not see, and the history is one run's.
 fn racing_refines_make_one_history(store: &str, dir: &Path) {
     let corpus = crate::root().join("corpus/nao-kitchen");
     let data = crate::root().join("crates/adkra/tests/data/distance.jsonl");
@@ -316,10 +317,12 @@ fn racing_refines_make_one_history(store: &str, dir: &Path) {
         .iter()
         .filter(|(_, _, note)| note.starts_with("input knowledge"))
         .collect();
-    assert_eq!(inputs.len(), 2, "{versions:?}");
-    // The second run started from the first's last version: one chain.
-    let (second_input, second_parent, _) = inputs[1];
-    assert_eq!(*second_parent, Some(second_input - 1), "{versions:?}");
+    assert_eq!(inputs.len(), 1, "{versions:?}");
+    assert!(versions.len() > 1, "{versions:?}");
+    for name in ["domain.pddl", "distance.pddl"] {
+        let read = |idx: usize| std::fs::read_to_string(dir.join(format!("out{idx}")).join(name));
+        assert_eq!(read(0).unwrap(), read(1).unwrap(), "{name}");
+    }
     let ids: Vec<i64> = versions.iter().map(|it| it.0).collect();
     assert_eq!(ids, (1..=ids.len() as i64).collect::<Vec<_>>());
     assert!(versions

@@ -217,7 +217,7 @@ pub fn run(
         )));
     }
     check_training_data(store_path, &executions, &domain)?;
-    let snapshot = store.snapshot().map_err(store_failure)?;
+    let snapshot = store.replay_snapshot().map_err(store_failure)?;
     let (mut engine, start) = Adkra::over_store(domain, problem, config, snapshot)
         .map_err(|err| Failure::Input(err.to_string()))?;
     store.commit(&start).map_err(store_failure)?;

@@ -6,6 +6,7 @@
 
 use std::collections::BTreeMap;
 
+use super::replay::StoredPath;
 use crate::attributes::BoundTarget;
 use crate::error::AdkraError;
 use crate::experience::KbVersionId;
@@ -28,6 +29,9 @@ pub(super) struct Ledger {
     pub(super) confirmed: Option<KbVersionId>,
     /// Stored refinements that set each bound, for rejecting them later.
     refinements_of: BTreeMap<BoundTarget, Vec<RefinementId>>,
+    /// What earlier runs over the same inputs stored, for a run that
+    /// replays the store: followed instead of written again.
+    stored_path: Option<StoredPath>,
     ops: Vec<StoreOp>,
 }
 
@@ -42,6 +46,7 @@ impl Ledger {
             current: None,
             confirmed: None,
             refinements_of: BTreeMap::new(),
+            stored_path: snapshot.history.map(StoredPath::new),
             ops: Vec::new(),
         }
     }
@@ -85,8 +90,21 @@ impl Ledger {
         note: &str,
         confirmed: bool,
     ) -> Result<KbVersionId, AdkraError> {
+        let canonical_bounds = canonical(bounds)?;
+        let stored = self.stored_path.as_mut().and_then(|path| {
+            path.input_version(self.current, &canonical_bounds, note)
+                .map(|it| it.id)
+        });
+        if let Some(id) = stored {
+            self.bounds.insert(id, canonical_bounds);
+            self.current = Some(id);
+            if confirmed {
+                self.confirmed = Some(id);
+            }
+            return Ok(id);
+        }
         let id = self.kb_version_id();
-        self.bounds.insert(id, canonical(bounds)?);
+        self.bounds.insert(id, canonical_bounds);
         self.ops.push(StoreOp::CreateKbVersion {
             id,
             parent: self.current.or(self.latest_at_start),
@@ -115,6 +133,13 @@ impl Ledger {
         spec: &RefinementSpec,
         status: RefinementStatus,
     ) -> RefinementId {
+        let stored = self
+            .stored_path
+            .as_mut()
+            .and_then(|path| path.recorded(spec, status));
+        if let Some(id) = stored {
+            return id;
+        }
         let id = self.refinement_id();
         self.ops.push(StoreOp::RecordRefinement {
             id,
@@ -137,6 +162,23 @@ impl Ledger {
             return Ok(Vec::new());
         };
         let mut bounds = self.bounds.get(&parent).cloned().unwrap_or_default();
+        let stored = self
+            .stored_path
+            .as_mut()
+            .and_then(|path| path.applied(parent, specs));
+        if let Some(stored) = stored {
+            let mut applied = Vec::new();
+            for ((refinement, kb_version), spec) in stored.into_iter().zip(specs) {
+                bounds.insert(canonical_bound(&spec.bound)?, spec.new_value);
+                self.bounds.insert(kb_version, bounds.clone());
+                self.current = Some(kb_version);
+                applied.push(AppliedRefinement {
+                    kb_version,
+                    refinement,
+                });
+            }
+            return Ok(applied);
+        }
         let mut parts = Vec::new();
         for spec in specs {
             bounds.insert(canonical_bound(&spec.bound)?, spec.new_value);
@@ -160,6 +202,13 @@ impl Ledger {
     }
 
     pub(super) fn set_status(&mut self, id: RefinementId, status: RefinementStatus) {
+        let changes = self
+            .stored_path
+            .as_mut()
+            .is_none_or(|path| path.changes_status(id, status));
+        if !changes {
+            return;
+        }
         self.ops.push(StoreOp::SetRefinementStatus { id, status });
     }
 
@@ -182,6 +231,18 @@ impl Ledger {
 
     /// A confirmed copy of `target`, which becomes current.
     pub(super) fn revert_to(&mut self, target: KbVersionId) -> KbVersionId {
+        let stored = self
+            .stored_path
+            .as_mut()
+            .and_then(|path| path.revert(target).map(|it| it.id));
+        if let Some(id) = stored {
+            if let Some(bounds) = self.bounds.get(&target).cloned() {
+                self.bounds.insert(id, bounds);
+            }
+            self.current = Some(id);
+            self.confirmed = Some(id);
+            return id;
+        }
         let id = self.kb_version_id();
         if let Some(bounds) = self.bounds.get(&target).cloned() {
             self.bounds.insert(id, bounds);

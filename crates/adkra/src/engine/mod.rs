@@ -44,6 +44,7 @@ mod line;
 mod lines;
 mod pair;
 mod point;
+mod replay;
 mod success;
 mod verdict;
 

@@ -638,7 +638,7 @@ fn canonical_bounds(bounds: &BTreeMap<String, f64>) -> Result<BTreeMap<String, f
     Ok(res)
 }
 
-fn canonical_spec(spec: &RefinementSpec) -> Result<RefinementSpec> {
+pub(crate) fn canonical_spec(spec: &RefinementSpec) -> Result<RefinementSpec> {
     let bound = canonical_bound(&spec.bound)?;
     if let Some(old_value) = spec.old_value {
         check_finite(format_args!("old value of `{bound}`"), old_value)?;

@@ -65,6 +65,7 @@ pub use executions::{
     ActionStats, Attribute, AttributeArg, ExecutionFilter, ExecutionKey, Stats, TrainingData,
     TrainingRow,
 };
+pub(crate) use knowledge::canonical_spec as canonical_refinement;
 pub use knowledge::{AppliedRefinement, FitRecord, History, KbVersion, Refinement, RefinementSpec};
 pub use ops::{StoreOp, StoreSnapshot};
 pub use pending::PendingRename;
@@ -150,8 +151,11 @@ pub struct ExperienceStore {
 }
 
 /// How long a write waits for another process (an executor and the CLI on
-/// the same file) to finish its transaction before giving up.
-const BUSY_TIMEOUT: Duration = Duration::from_secs(5);
+/// the same file) to finish its transaction before giving up. A `refine`
+/// holds the write lock for its whole batch, minutes on a large store, and
+/// a writer that gave up sooner would fail where waiting succeeds (the
+/// server's advisory lock waits too).
+const BUSY_TIMEOUT: Duration = Duration::from_secs(600);
 
 impl ExperienceStore {
     /// Opens the store at `path`, creating it if the file does not exist and

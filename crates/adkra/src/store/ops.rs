@@ -90,6 +90,9 @@ pub struct StoreSnapshot {
     pub(crate) next_kb_version: KbVersionId,
     /// The id the next refinement gets.
     pub(crate) next_refinement: RefinementId,
+    /// Every stored version and refinement, for a run that replays the
+    /// store from its inputs ([`ExperienceStore::replay_snapshot`]).
+    pub(crate) history: Option<super::History>,
 }
 
 impl ExperienceStore {
@@ -127,6 +130,18 @@ impl ExperienceStore {
             latest_kb_version: (latest > 0).then_some(KbVersionId(latest)),
             next_kb_version: KbVersionId(latest + 1),
             next_refinement: RefinementId(max_id("refinements")? + 1),
+            history: None,
+        })
+    }
+
+    /// The snapshot of a run that replays every stored execution from
+    /// the input knowledge (an offline `refine`): with the stored history,
+    /// so what an earlier run over the same inputs stored is followed, not
+    /// stored again, and only what changed is written.
+    pub fn replay_snapshot(&self) -> Result<StoreSnapshot> {
+        Ok(StoreSnapshot {
+            history: Some(self.history()?),
+            ..self.snapshot()?
         })
     }
 
