@@ -830,12 +830,40 @@ mod closed_loop {
         assert_eq!(record.time, Some(12.5));
     }
 
-    /// A store file of its own for one test (two connections need a file).
-    fn store_path(name: &str) -> PathBuf {
+    /// A store file of its own for one test (two connections need a
+    /// file), in a folder removed when the test ends, passed or not.
+    struct ScratchStore {
+        dir: PathBuf,
+        path: PathBuf,
+    }
+
+    impl std::ops::Deref for ScratchStore {
+        type Target = std::path::Path;
+        fn deref(&self) -> &std::path::Path {
+            &self.path
+        }
+    }
+
+    impl AsRef<std::path::Path> for ScratchStore {
+        fn as_ref(&self) -> &std::path::Path {
+            &self.path
+        }
+    }
+
+    impl Drop for ScratchStore {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.dir);
+        }
+    }
+
+    fn store_path(name: &str) -> ScratchStore {
         let dir = std::env::temp_dir().join(format!("ros-unit-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
-        dir.join("exp.db")
+        ScratchStore {
+            path: dir.join("exp.db"),
+            dir,
+        }
     }
 
     fn grip_execution(stand: &str, distance: f64, angle: f64, outcome: Outcome) -> Execution {
@@ -897,7 +925,7 @@ mod closed_loop {
     }
 
     /// A store holding five successful grips, 16 to 22 cm at -8 deg.
-    fn store_with_successes(name: &str) -> PathBuf {
+    fn store_with_successes(name: &str) -> ScratchStore {
         let path = store_path(name);
         let mut store = adkra::store::ExperienceStore::open(&path).unwrap();
         for distance in [16.0, 18.0, 19.0, 21.0, 22.0] {
