@@ -192,17 +192,24 @@ fn import(store: &Path, file: &Path, domain: Option<&Path>) -> Result<(), CliErr
         },
         None => Ok(()),
     };
-    let n_imported =
-        opened
-            .import_jsonl_checked(reader, check)
-            .map_err(|err| CliError::Message {
-                message: format!("{}: {err}; nothing imported", file.display()),
-                code: exit::INPUT,
-            })?;
-    print_stdout(&format!(
-        "imported {n_imported} executions into {}\n",
+    let imported = opened
+        .import_jsonl_checked(reader, check)
+        .map_err(|err| CliError::Message {
+            message: format!("{}: {err}; nothing imported", file.display()),
+            code: exit::INPUT,
+        })?;
+    let mut message = format!(
+        "imported {} executions into {}",
+        imported.stored,
         store_name(store)
-    ))
+    );
+    if imported.already_stored > 0 {
+        message.push_str(&format!(
+            "; {} were stored already by an earlier import of this file, and are not stored twice",
+            imported.already_stored
+        ));
+    }
+    print_stdout(&format!("{message}\n"))
 }
 
 pub use driver::refine::misfit;

@@ -589,3 +589,25 @@ fn a_probe_round_trips_through_experience_export_and_import() {
     assert_eq!(second.code, 0, "{}", second.stderr);
     assert_eq!(second.stdout, first.stdout);
 }
+
+#[test]
+fn importing_a_file_again_stores_nothing_twice_and_says_so() {
+    let dir = scratch("import-again");
+    let line = r#"{"action": "grip", "args": ["nao", "redcup", "wp1", "wp1", "grp"], "outcome": "succeeded", "observed": {"(dist_to wp1 wp1)": 10}}"#;
+    std::fs::write(dir.join("a.jsonl"), format!("{line}\n{line}\n")).unwrap();
+    // The same line in another file is another execution.
+    std::fs::write(dir.join("b.jsonl"), format!("{line}\n")).unwrap();
+    let import = |file: &str| {
+        let res = run_in(&dir, &["experience", "import", "exp.db", file]);
+        assert_eq!(res.code, 0, "{}", res.stderr);
+        res.stdout
+    };
+    assert_eq!(import("a.jsonl"), "imported 2 executions into exp.db\n");
+    assert_eq!(
+        import("a.jsonl"),
+        "imported 0 executions into exp.db; 2 were stored already by an earlier import of this file, and are not stored twice\n"
+    );
+    assert_eq!(import("b.jsonl"), "imported 1 executions into exp.db\n");
+    let exported = run_in(&dir, &["experience", "export", "exp.db"]);
+    assert_eq!(exported.stdout.lines().count(), 3, "{}", exported.stdout);
+}

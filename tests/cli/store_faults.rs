@@ -149,8 +149,10 @@ fn sessions_terminated_while_writers_import_lose_and_double_nothing() {
             n_terminated
         })
     };
-    // A writer whose import fails (its connection went mid-transaction)
-    // stored nothing, and imports again, as a robot would.
+    // A writer whose import fails imports the same file again, as a robot
+    // would, without looking first: it stored all or nothing, and when its
+    // COMMIT landed with only the reply lost (the outcome unknown to the
+    // writer) the second import finds every line stored under its key.
     const N_WRITERS: usize = 6;
     let mut n_failed = 0;
     for writer_idx in 0..N_WRITERS {
@@ -163,16 +165,7 @@ fn sessions_terminated_while_writers_import_lose_and_double_nothing() {
             if res.code == 0 {
                 break;
             }
-            // The import failed; it stored all or nothing. Nothing: import
-            // again. All: its COMMIT landed and only the reply was lost (the
-            // outcome unknown to the writer), so importing again would
-            // store it twice; a careful writer looks first, as this one.
             n_failed += 1;
-            match stored_when_readable(&url, &format!("w{writer_idx}")) {
-                0 => {}
-                N_EACH => break,
-                n_stored => panic!("w{writer_idx} stored {n_stored} of {N_EACH}"),
-            }
             assert!(attempts < 50, "never got through: {}", res.stderr);
         }
     }

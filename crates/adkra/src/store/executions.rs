@@ -169,6 +169,16 @@ impl ExecutionKey {
         }
     }
 
+    /// The key of the execution on line `line_number` of an imported file
+    /// whose lines hash to `digest`: importing the same file again (after
+    /// an import whose outcome was unknown) finds every line stored, while
+    /// an identical line of another file, or of the same file at another
+    /// line, is another execution.
+    pub(super) fn of_import_line(digest: &[u8; 16], line_number: usize) -> ExecutionKey {
+        let hex: String = digest.iter().map(|it| format!("{it:02x}")).collect();
+        ExecutionKey(format!("import-{hex}-{line_number}"))
+    }
+
     /// The key as stored.
     pub fn as_str(&self) -> &str {
         &self.0
@@ -218,7 +228,7 @@ impl ExperienceStore {
                         "{err}: the outcome of storing the execution with key {key} is unknown; writing it again, matched by its key"
                     );
                 }
-                other => return other,
+                other => return other.map(|(id, _)| id),
             }
         }
     }
@@ -353,19 +363,20 @@ fn count_of(count: i64) -> u64 {
 
 /// Inserts inside a caller's transaction (so an import is all or nothing).
 /// Stores `execution` under `key` unless an execution is stored under it
-/// already, which is then returned if it is the same one.
-fn insert_keyed_in(
+/// already, which is then returned if it is the same one; the flag says
+/// whether this call stored it.
+pub(super) fn insert_keyed_in(
     transaction: &Db,
     execution: &Execution,
     key: &ExecutionKey,
-) -> Result<ExecutionId> {
+) -> Result<(ExecutionId, bool)> {
     let stored: Option<i64> = transaction.query_opt(
         "SELECT id FROM executions WHERE idempotency_key = ?1",
         params![key.as_str()],
         |row| row.get(0),
     )?;
     let Some(stored) = stored.map(ExecutionId) else {
-        return insert_execution_in(transaction, execution.clone(), Some(key));
+        return insert_execution_in(transaction, execution.clone(), Some(key)).map(|it| (it, true));
     };
     let given = execution.clone().validated()?;
     let found = query_executions_in(transaction, &ExecutionFilter::default(), Some(stored), None)?;
@@ -378,7 +389,7 @@ fn insert_keyed_in(
                 }
     });
     if same {
-        Ok(stored)
+        Ok((stored, false))
     } else {
         Err(StoreError::KeyReused {
             key: key.to_string(),

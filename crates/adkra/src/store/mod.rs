@@ -65,6 +65,7 @@ pub use executions::{
     ActionStats, Attribute, AttributeArg, ExecutionFilter, ExecutionKey, Stats, TrainingData,
     TrainingRow,
 };
+pub use jsonl::Imported;
 pub(crate) use knowledge::canonical_spec as canonical_refinement;
 pub use knowledge::{AppliedRefinement, FitRecord, History, KbVersion, Refinement, RefinementSpec};
 pub use ops::{StoreOp, StoreSnapshot};

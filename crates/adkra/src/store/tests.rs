@@ -20,6 +20,7 @@ on_both_back_ends!(
     executions_filter_by_action_and_outcome,
     executions_after_an_id_are_the_newer_ones_in_order,
     an_execution_written_twice_under_one_key_is_stored_once,
+    a_text_imported_again_is_stored_once,
     training_data_lifts_fluents_to_parameters,
     stats_count_per_action_and_outcome,
     invalid_executions_are_refused,
@@ -376,6 +377,28 @@ fn executions_after_an_id_are_the_newer_ones_in_order() {
             ..grip(Outcome::Succeeded, 26.0, -5.0)
         }
     );
+}
+
+fn a_text_imported_again_is_stored_once() {
+    let mut store = fresh_store();
+    let line = r#"{"action": "grip", "args": ["nao", "redcup", "wp4", "wp1", "grp"], "outcome": "succeeded", "observed": {"(dist_to wp4 wp1)": 0.1}}"#;
+    // Two equal lines are two executions.
+    let text = format!("{line}\n\n{line}\n");
+    let once = store
+        .import_jsonl_checked(text.as_bytes(), |_| Ok(()))
+        .unwrap();
+    assert_eq!((once.stored, once.already_stored), (2, 0));
+    let again = store
+        .import_jsonl_checked(text.as_bytes(), |_| Ok(()))
+        .unwrap();
+    assert_eq!((again.stored, again.already_stored), (0, 2));
+    // The same line in another text is another execution.
+    assert_eq!(
+        store.import_jsonl(format!("{line}\n").as_bytes()).unwrap(),
+        1
+    );
+    let stored = store.executions(&ExecutionFilter::default()).unwrap();
+    assert_eq!(stored.len(), 3);
 }
 
 fn an_execution_written_twice_under_one_key_is_stored_once() {
