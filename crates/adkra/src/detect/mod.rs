@@ -19,6 +19,7 @@ mod paper;
 
 pub use collective::CollectiveDetector;
 pub use density::DensityDetector;
+pub(crate) use density::TdColumn;
 pub use paper::PaperDetector;
 
 /// The convex hull (counter-clockwise) of points, shared with the linear learner.
@@ -35,6 +36,8 @@ pub(crate) fn nearest_successes(
 ) -> Vec<(f64, f64)> {
     collective::nearest_successes(points, center, k)
 }
+
+use std::borrow::Cow;
 
 use serde::Serialize;
 
@@ -71,6 +74,9 @@ pub struct Anomaly {
 pub struct DetectionInput<'a> {
     /// TD rows: one per success, a value per attribute (`None`: not observed).
     pub(crate) td_rows: &'a [Vec<Option<f64>>],
+    /// The caller's columns of `td_rows`, per attribute, kept up to date as
+    /// successes arrive (empty: none; each detector then builds its own).
+    pub(crate) kept: &'a [TdColumn],
     /// The failed execution's values, per attribute.
     pub failed: &'a [Option<f64>],
     /// Resolution per attribute.
@@ -83,11 +89,16 @@ pub struct DetectionInput<'a> {
 
 impl DetectionInput<'_> {
     /// The TD values of one attribute.
-    pub fn column(&self, attribute: AttributeIdx) -> Vec<f64> {
-        self.td_rows
-            .iter()
-            .filter_map(|row| row.get(attribute.0).copied().flatten())
-            .collect()
+    pub fn column(&self, attribute: AttributeIdx) -> Cow<'_, [f64]> {
+        if let Some(kept) = self.kept.get(attribute.0) {
+            return Cow::Borrowed(kept.values());
+        }
+        Cow::Owned(
+            self.td_rows
+                .iter()
+                .filter_map(|row| row.get(attribute.0).copied().flatten())
+                .collect(),
+        )
     }
 }
 

@@ -13,6 +13,7 @@ fn detect(detector: &dyn Detector, td: &[&[f64]], failed: &[f64]) -> Vec<(usize,
     let resolution = vec![1e-6; failed.len()];
     let input = DetectionInput {
         td_rows: &td_rows,
+        kept: &[],
         failed: &failed,
         resolution: &resolution,
         noise: &[],
@@ -40,6 +41,7 @@ fn paper_resolution_makes_close_values_equal() {
     let failed = [Some(20.4)];
     let input = DetectionInput {
         td_rows: &td_rows,
+        kept: &[],
         failed: &failed,
         resolution: &[0.5],
         noise: &[],
@@ -158,6 +160,7 @@ fn no_collective_anomaly_with_an_attribute_that_is_only_noise() {
     };
     let mut input = DetectionInput {
         td_rows: &td_rows,
+        kept: &[],
         failed: &failed,
         resolution: &resolution,
         noise: &[],
@@ -198,6 +201,7 @@ fn collective_finds_a_pair_inside_the_hull_but_outside_its_neighbourhood() {
     let failed = [Some(20.8), Some(-7.8)];
     let input = DetectionInput {
         td_rows: &td_rows,
+        kept: &[],
         failed: &failed,
         resolution: &[1e-6, 1e-6],
         noise: &[1.0, 0.2],

@@ -161,8 +161,9 @@ impl Adkra {
         events: &mut Vec<Event>,
     ) -> Result<bool, AdkraError> {
         let (master, slave) = (pair.master, pair.slave);
-        let td_rows = self.td_rows(table);
-        let successes: Vec<(f64, f64)> = td_rows
+        let td = self.td_rows(table);
+        let successes: Vec<(f64, f64)> = td
+            .rows
             .iter()
             .filter_map(|row| Some((row[master.0 .0]?, row[slave.0 .0]?)))
             .collect();

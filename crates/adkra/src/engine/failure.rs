@@ -18,8 +18,8 @@ impl Adkra {
     ) -> Result<Option<(AttributeId, AttributeId)>, AdkraError> {
         let id = execution.id.map(|it| it.0);
         let table = self.attributes[action].clone();
-        let td_rows = self.td_rows(&table);
-        if td_rows.is_empty() {
+        let td = self.td_rows(&table);
+        if td.rows.is_empty() {
             events.push(Event::NotRefined {
                 execution: id,
                 action: table.action.clone(),
@@ -42,7 +42,8 @@ impl Adkra {
             .map(|it| self.sensor_noise_of(it))
             .collect();
         let input = DetectionInput {
-            td_rows: &td_rows,
+            td_rows: &td.rows,
+            kept: &td.columns,
             failed: &failed,
             resolution: &resolution,
             noise: &noise,
@@ -170,7 +171,7 @@ impl Adkra {
                     slave: end(slave),
                     score: chosen.score,
                 };
-                self.refine_pair(&pair, &td_rows, events)
+                self.refine_pair(&pair, &td.rows, events)
             }
         }
     }
@@ -567,7 +568,7 @@ pub(super) struct PointFailure<'a> {
     table: &'a ActionAttributes,
     execution: &'a Execution,
     /// The anomalous attribute's TD column.
-    column: Vec<f64>,
+    column: std::borrow::Cow<'a, [f64]>,
     anomaly: &'a Anomaly,
     constraint_idx: usize,
     kind: BoundKind,

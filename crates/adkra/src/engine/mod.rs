@@ -269,8 +269,16 @@ impl Experience {
     }
 }
 
-/// TD rows of one action and the attribute names they were computed for.
-type CachedRows = (Vec<String>, Vec<Vec<Option<f64>>>);
+/// The TD of one action: its rows, and each attribute's column kept for
+/// the density detector, for the attribute names they were computed for.
+#[derive(Debug, Clone, Default)]
+struct TdTable {
+    attribute_names: Vec<String>,
+    /// One per success, a value per attribute (`None`: not observed).
+    rows: Vec<Vec<Option<f64>>>,
+    /// Per attribute, its observed values in row order.
+    columns: Vec<detect::TdColumn>,
+}
 
 /// The ADKRA engine over one domain and problem.
 pub struct Adkra {
@@ -289,7 +297,9 @@ pub struct Adkra {
     experience: Experience,
     pending: Vec<Pending>,
     /// TD rows per action, with the attribute names they were computed for.
-    td_cache: std::cell::RefCell<BTreeMap<ActionId, CachedRows>>,
+    /// Shared, not copied, with each step that reads it: a store of many
+    /// executions reads its TD on every one.
+    td_cache: std::cell::RefCell<BTreeMap<ActionId, std::rc::Rc<TdTable>>>,
     reports: Vec<RefinementReport>,
     /// The store's picture, when the engine runs over one.
     ledger: Option<Ledger>,
@@ -723,22 +733,37 @@ impl Adkra {
             .collect()
     }
 
-    /// The TD rows of an action over its current attributes. Rows are
-    /// cached and only computed for new successes, unless the attributes
-    /// changed; refining a bound does not change an attribute's value.
-    fn td_rows(&self, table: &ActionAttributes) -> Vec<Vec<Option<f64>>> {
+    /// The TD of an action over its current attributes. Rows and columns
+    /// are cached and only computed for new successes, unless the
+    /// attributes changed; refining a bound does not change an attribute's
+    /// value.
+    fn td_rows(&self, table: &ActionAttributes) -> std::rc::Rc<TdTable> {
         let successes = self.experience.successes_of(table.id);
         let mut cache = self.td_cache.borrow_mut();
-        let entry = cache
-            .entry(table.id)
-            .or_insert_with(|| (table.attribute_names.clone(), Vec::new()));
-        if entry.0 != table.attribute_names {
-            *entry = (table.attribute_names.clone(), Vec::new());
+        let entry = cache.entry(table.id).or_default();
+        if entry.attribute_names != table.attribute_names {
+            *entry = std::rc::Rc::new(TdTable {
+                attribute_names: table.attribute_names.clone(),
+                rows: Vec::new(),
+                columns: (0..table.attribute_names.len())
+                    .map(|_| detect::TdColumn::new(&[], self.config.density_k))
+                    .collect(),
+            });
         }
-        for success in &successes[entry.1.len()..] {
-            entry.1.push(self.values(table, success));
+        if entry.rows.len() < successes.len() {
+            // Copied only if a step still holds the old one.
+            let td = std::rc::Rc::make_mut(entry);
+            for success in &successes[td.rows.len()..] {
+                let row = self.values(table, success);
+                for (column, value) in td.columns.iter_mut().zip(&row) {
+                    if let Some(value) = value {
+                        column.push(*value);
+                    }
+                }
+                td.rows.push(row);
+            }
         }
-        entry.1.clone()
+        std::rc::Rc::clone(entry)
     }
 
     fn execution_state(&self, execution: &Execution) -> State {

@@ -409,7 +409,7 @@ impl Adkra {
         let values = self.values(&table, execution);
         let grounding = Grounding::new(&table, &execution.args)?;
         let state = self.execution_state(execution);
-        let td_rows = self.td_rows(&table);
+        let td = self.td_rows(&table);
         let learned_targets = self.learned_init_targets();
         let mut refits = Vec::new();
         let mut give_backs = Vec::new();
@@ -425,11 +425,8 @@ impl Adkra {
                 continue;
             }
             let attribute = table.attribute_names[constraint.attribute.0].clone();
-            let column: Vec<f64> = td_rows
-                .iter()
-                .filter_map(|row| row.get(constraint.attribute.0).copied().flatten())
-                .collect();
-            let failures = self.bound_evidence(&table, constraint_idx, &column, &ground.target);
+            let column = td.columns[constraint.attribute.0].values();
+            let failures = self.bound_evidence(&table, constraint_idx, column, &ground.target);
             if failures.is_empty() {
                 // Nothing holds a fitted bound where it is any more (a
                 // learned relationship accounts for its failures): it goes
@@ -460,7 +457,7 @@ impl Adkra {
             }
             let Some(estimate) = learn::estimate::estimate(&learn::Evidence {
                 kind,
-                successes: &column,
+                successes: column,
                 failures,
                 noise_floor: floor,
             }) else {
@@ -471,7 +468,7 @@ impl Adkra {
             // along an attribute that only correlates with their cause,
             // as a missing relationship makes them) or one chance explains
             // is no bound to move.
-            if !estimate.is_sharp(floor, execution_sd, resolution, spread(&column))
+            if !estimate.is_sharp(floor, execution_sd, resolution, spread(column))
                 || estimate.support < learn::estimate::SIGNIFICANT_SUPPORT
             {
                 continue;
