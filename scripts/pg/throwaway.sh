@@ -8,6 +8,8 @@
 # directory is removed once that process has exited (a test binary that
 # started it); without, stop it with `pg_ctl -D DATA_DIR stop`.
 # As root, the server runs as the `postgres` user, which owns DATA_DIR.
+# THROWAWAY_SSL_DIR=DIR turns TLS on with DIR/server.crt and DIR/server.key
+# (the store's sslmode tests make them with openssl).
 set -euo pipefail
 data_dir="$1"
 port="$2"
@@ -47,12 +49,24 @@ rm -f "$pwfile"
     echo "listen_addresses = '127.0.0.1'"
     echo "unix_socket_directories = '$data_dir'"
     echo "max_connections = 200"
+    if [[ -n "${THROWAWAY_SSL_DIR:-}" ]]; then
+        echo "ssl = on"
+        echo "ssl_cert_file = 'server.crt'"
+        echo "ssl_key_file = 'server.key'"
+    fi
     if [[ "${THROWAWAY_DURABLE:-}" != 1 ]]; then
         echo "fsync = off"
         echo "synchronous_commit = off"
         echo "full_page_writes = off"
     fi
 } >>"$data_dir/postgresql.conf"
+if [[ -n "${THROWAWAY_SSL_DIR:-}" ]]; then
+    cp "$THROWAWAY_SSL_DIR/server.crt" "$THROWAWAY_SSL_DIR/server.key" "$data_dir/"
+    chmod 600 "$data_dir/server.key"
+    if [[ "$(id -u)" == 0 ]]; then
+        chown postgres "$data_dir/server.crt" "$data_dir/server.key"
+    fi
+fi
 "${as_owner[@]}" "$bin/pg_ctl" -D "$data_dir" -l "$data_dir/server.log" -w -t 60 start >>"$data_dir.log" 2>&1
 
 if [[ -n "$watch_pid" ]]; then

@@ -43,6 +43,9 @@ mod server;
 mod server_schema;
 #[cfg(test)]
 mod server_tests;
+mod server_tls;
+#[cfg(test)]
+mod server_tls_tests;
 mod server_url;
 #[cfg(test)]
 pub(crate) mod test_server;

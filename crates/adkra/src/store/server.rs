@@ -4,6 +4,7 @@
 
 use super::db::{postgres::Server, Db};
 use super::server_schema::{self, Identity};
+use super::server_tls::Connector;
 use super::server_url::ServerUrl;
 use super::{ExperienceStore, Result, StoreError};
 
@@ -41,17 +42,35 @@ pub(crate) fn open(url: &ServerUrl, access: Access) -> Result<ExperienceStore> {
 }
 
 pub(crate) fn connect(url: &ServerUrl) -> Result<Server> {
-    let config = url.config().map_err(|message| StoreError::OpenServer {
+    let (config, connector) = url.connection().map_err(|message| StoreError::OpenServer {
         url: url.redacted(),
         message,
     })?;
-    let client = config
-        .connect(postgres::NoTls)
+    let client = connector
+        .connect(&config)
         .map_err(|err| StoreError::OpenServer {
             url: url.redacted(),
-            message: scrub(&err, &config),
+            message: scrub_and_explain(&err, &config, &connector),
         })?;
-    Ok(Server::new(client, config, url.redacted()))
+    Ok(Server::new(client, config, connector, url.redacted()))
+}
+
+/// [`scrub`], and what the TLS settings tell of the failure.
+pub(crate) fn scrub_and_explain(
+    err: &postgres::Error,
+    config: &postgres::Config,
+    connector: &Connector,
+) -> String {
+    let message = scrub(err, config);
+    let host = match config.get_hosts().first() {
+        Some(postgres::config::Host::Tcp(host)) => host.clone(),
+        Some(postgres::config::Host::Unix(path)) => path.display().to_string(),
+        None => "localhost".to_owned(),
+    };
+    match connector.explain(&message, &host) {
+        Some(explanation) => format!("{message} ({explanation})"),
+        None => message,
+    }
 }
 
 /// A client error as text, with the password taken out should the server

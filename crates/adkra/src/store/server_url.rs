@@ -9,6 +9,8 @@
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
+use super::server_tls::{Connector, TlsSettings};
+
 /// A `postgres://` or `postgresql://` URL.
 #[derive(Clone, PartialEq, Eq)]
 pub struct ServerUrl {
@@ -44,8 +46,23 @@ impl ServerUrl {
     }
 
     /// The connection settings: the URL's, completed from the environment.
+    #[cfg(test)]
     pub(crate) fn config(&self) -> Result<postgres::Config, String> {
-        let mut config = postgres::Config::from_str(&self.text)
+        Ok(self.settings()?.0)
+    }
+
+    /// The connection settings and what connects with them (in the clear
+    /// or over TLS, as `sslmode` asks); reads the root certificates.
+    pub(crate) fn connection(&self) -> Result<(postgres::Config, Connector), String> {
+        let (config, tls) = self.settings()?;
+        Ok((config, tls.connector()?))
+    }
+
+    fn settings(&self) -> Result<(postgres::Config, TlsSettings), String> {
+        // The client library knows no `verify-ca`, `verify-full` nor
+        // `sslrootcert`: the TLS parameters are taken out and applied here.
+        let (without_tls, url_mode, url_root_cert) = take_tls_parameters(&self.text);
+        let mut config = postgres::Config::from_str(&without_tls)
             .map_err(|err| format!("invalid PostgreSQL URL {}: {err}", self.redacted()))?;
         let env = |name: &str| std::env::var(name).ok().filter(|it| !it.is_empty());
         let service = match env("PGSERVICE") {
@@ -101,17 +118,62 @@ impl ServerUrl {
                 config.password(password);
             }
         }
-        if let Some(mode) = from_service("sslmode") {
-            if !self.text.contains("sslmode=") {
-                let with_mode = format!("postgres://localhost/?sslmode={mode}");
-                let parsed = postgres::Config::from_str(&with_mode)
-                    .map_err(|err| format!("sslmode `{mode}` in the service file: {err}"))?;
-                config.ssl_mode(parsed.get_ssl_mode());
+        let tls =
+            TlsSettings::from_sources(url_mode.as_deref(), url_root_cert.as_deref(), &from_service)
+                .map_err(|err| format!("{}: {err}", self.redacted()))?;
+        config.ssl_mode(tls.client_mode());
+        config.application_name("pddl-refine");
+        Ok((config, tls))
+    }
+}
+
+/// The URL without its `sslmode` and `sslrootcert` parameters, and their
+/// values (percent-decoded; the last one of each counts, as libpq's).
+fn take_tls_parameters(text: &str) -> (String, Option<String>, Option<String>) {
+    let Some((head, query)) = text.split_once('?') else {
+        return (text.to_owned(), None, None);
+    };
+    let (mut mode, mut root_cert) = (None, None);
+    let mut kept = Vec::new();
+    for parameter in query.split('&') {
+        match parameter.split_once('=') {
+            Some(("sslmode", value)) => mode = Some(percent_decode(value)),
+            Some(("sslrootcert", value)) => root_cert = Some(percent_decode(value)),
+            _ => kept.push(parameter),
+        }
+    }
+    let res = if kept.is_empty() {
+        head.to_owned()
+    } else {
+        format!("{head}?{}", kept.join("&"))
+    };
+    (res, mode, root_cert)
+}
+
+/// `%XX` escapes decoded (a malformed one is kept as it is).
+fn percent_decode(text: &str) -> String {
+    let bytes = text.as_bytes();
+    let mut res = Vec::with_capacity(bytes.len());
+    let mut idx = 0;
+    while idx < bytes.len() {
+        let hex = |at: usize| {
+            bytes
+                .get(at)
+                .and_then(|it| char::from(*it).to_digit(16))
+                .map(|it| it as u8)
+        };
+        match (bytes[idx], hex(idx + 1), hex(idx + 2)) {
+            (b'%', Some(high), Some(low)) => {
+                res.push(high * 16 + low);
+                idx += 3;
+            }
+            (byte, _, _) => {
+                res.push(byte);
+                idx += 1;
             }
         }
-        config.application_name("pddl-refine");
-        Ok(config)
     }
+    String::from_utf8_lossy(&res).into_owned()
 }
 
 /// Whether a store argument names a server rather than a file.

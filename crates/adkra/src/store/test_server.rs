@@ -113,7 +113,70 @@ fn start_server() -> Option<String> {
     }
 }
 
-fn missing(reason: &str) -> Option<String> {
+/// A second throwaway cluster with TLS on, for the `sslmode` tests: its
+/// URL (on 127.0.0.1) and the PEM file of its certificate, self-signed for
+/// host `localhost` (so it is its own root certificate). Started once per
+/// test binary, stopped when the binary exits.
+pub(crate) fn tls_server() -> Option<&'static (String, PathBuf)> {
+    static SERVER: OnceLock<Option<(String, PathBuf)>> = OnceLock::new();
+    SERVER.get_or_init(start_tls_server).as_ref()
+}
+
+fn start_tls_server() -> Option<(String, PathBuf)> {
+    let dir = std::env::temp_dir().join(format!("adkra-test-pg-tls-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    if let Err(err) = std::fs::create_dir_all(&dir) {
+        return missing(&format!("cannot create {}: {err}", dir.display()));
+    }
+    let certificate = dir.join("server.crt");
+    let made = std::process::Command::new("openssl")
+        .args([
+            "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-days", "2",
+        ])
+        .args([
+            "-subj",
+            "/CN=localhost",
+            "-addext",
+            "subjectAltName=DNS:localhost",
+        ])
+        .arg("-keyout")
+        .arg(dir.join("server.key"))
+        .arg("-out")
+        .arg(&certificate)
+        .output();
+    match made {
+        Ok(output) if output.status.success() => {}
+        Ok(output) => {
+            return missing(&format!(
+                "openssl made no certificate: {}",
+                String::from_utf8_lossy(&output.stderr).trim()
+            ))
+        }
+        Err(err) => return missing(&format!("cannot run openssl: {err}")),
+    }
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/pg/throwaway.sh");
+    let port = match std::net::TcpListener::bind("127.0.0.1:0").and_then(|it| it.local_addr()) {
+        Ok(address) => address.port(),
+        Err(err) => return missing(&format!("no free loopback port: {err}")),
+    };
+    let output = std::process::Command::new("bash")
+        .arg(&script)
+        .arg(dir.join("data"))
+        .arg(port.to_string())
+        .arg(std::process::id().to_string())
+        .env("THROWAWAY_SSL_DIR", &dir)
+        .output();
+    match output {
+        Ok(output) if output.status.success() => Some((
+            String::from_utf8_lossy(&output.stdout).trim().to_owned(),
+            certificate,
+        )),
+        Ok(output) => missing(String::from_utf8_lossy(&output.stderr).trim()),
+        Err(err) => missing(&format!("cannot run {}: {err}", script.display())),
+    }
+}
+
+fn missing<T>(reason: &str) -> Option<T> {
     if std::env::var("CI").is_ok_and(|it| it == "true") {
         panic!("the store's PostgreSQL tests need a server in CI: {reason}");
     }

@@ -12,6 +12,7 @@ use std::time::{Duration, Instant};
 
 use postgres::types::{IsNull, ToSql, Type};
 
+use super::super::server_tls::Connector;
 use super::super::{Result, StoreError};
 use super::{Row, Value};
 
@@ -29,6 +30,8 @@ pub(crate) struct Server {
     /// Prepared on this connection; a new connection starts without.
     statements: RefCell<HashMap<String, postgres::Statement>>,
     config: postgres::Config,
+    /// In the clear or over TLS, as the URL's `sslmode` asks.
+    connector: Connector,
     /// The store's URL, redacted, for what is said on stderr.
     name: String,
 }
@@ -38,11 +41,17 @@ pub(crate) struct Server {
 const RECONNECT_FOR: Duration = Duration::from_secs(60);
 
 impl Server {
-    pub(crate) fn new(client: postgres::Client, config: postgres::Config, name: String) -> Server {
+    pub(crate) fn new(
+        client: postgres::Client,
+        config: postgres::Config,
+        connector: Connector,
+        name: String,
+    ) -> Server {
         Server {
             client: RefCell::new(client),
             statements: RefCell::new(HashMap::new()),
             config,
+            connector,
             name,
         }
     }
@@ -91,7 +100,7 @@ impl Server {
                 delay.as_secs_f64()
             );
             std::thread::sleep(delay);
-            match self.config.connect(postgres::NoTls) {
+            match self.connector.connect(&self.config) {
                 Ok(client) => {
                     *self.client.borrow_mut() = client;
                     self.statements.borrow_mut().clear();
