@@ -160,20 +160,63 @@ pub fn estimate(evidence: &Evidence<'_>) -> Option<Estimate> {
     let successes: Vec<f64> = evidence.successes.iter().map(|it| sign * it).collect();
     let failures: Vec<f64> = evidence.failures.iter().map(|it| sign * it).collect();
     let (successes, failures) = nearest_to_the_edge(successes, failures);
-    let all = successes.iter().chain(&failures).copied();
+    // The fit reads nothing but these readings, the floor and the side,
+    // and a store's next execution mostly leaves the readings nearest the
+    // edge as they were (a success far inside, a failure like the last):
+    // a fit already made for the very same readings is that fit.
+    let key = FitKey {
+        sign_and_floor: [sign.to_bits(), evidence.noise_floor.to_bits()],
+        successes: successes.iter().map(|it| it.to_bits()).collect(),
+        failures: failures.iter().map(|it| it.to_bits()).collect(),
+    };
+    if let Some(fit) = FITS.with(|fits| fits.borrow().get(&key).copied()) {
+        return fit;
+    }
+    let res = fit(&successes, &failures, evidence.noise_floor, sign);
+    FITS.with(|fits| {
+        let mut fits = fits.borrow_mut();
+        if fits.len() >= MAX_FITS_KEPT {
+            fits.clear();
+        }
+        fits.insert(key, res);
+    });
+    res
+}
+
+/// The readings one fit was made for, to the bit.
+#[derive(PartialEq, Eq, Hash)]
+struct FitKey {
+    sign_and_floor: [u64; 2],
+    successes: Vec<u64>,
+    failures: Vec<u64>,
+}
+
+/// How many fits are kept for [`estimate`]; then they are forgotten.
+const MAX_FITS_KEPT: usize = 256;
+
+thread_local! {
+    /// The latest fits, by the readings they weighed: a fit is a pure
+    /// function of them, so this only saves time.
+    static FITS: std::cell::RefCell<std::collections::HashMap<FitKey, Option<Estimate>>> =
+        std::cell::RefCell::new(std::collections::HashMap::new());
+}
+
+/// The fit over readings in "upper" orientation, as [`estimate`] makes it.
+fn fit(successes: &[f64], failures: &[f64], noise_floor: f64, sign: f64) -> Option<Estimate> {
+    let all = successes.iter().chain(failures).copied();
     let min = all.clone().fold(f64::INFINITY, f64::min);
     let max = all.fold(f64::NEG_INFINITY, f64::max);
     if !(min.is_finite() && max.is_finite()) {
         return None;
     }
     let span = (max - min).max(1e-9);
-    let floor = evidence.noise_floor.max(0.0);
+    let floor = noise_floor.max(0.0);
     let sds = sd_grid(floor, span);
     let profile = |bound: f64| -> (f64, f64) {
         let mut best = (f64::NEG_INFINITY, floor);
         for sd in &sds {
             for other in OTHER_CAUSES {
-                let ll = log_likelihood(&successes, &failures, bound, (*sd, other));
+                let ll = log_likelihood(successes, failures, bound, (*sd, other));
                 if ll > best.0 {
                     best = (ll, *sd);
                 }
@@ -214,7 +257,7 @@ pub fn estimate(evidence: &Evidence<'_>) -> Option<Estimate> {
             .filter(|it| it.1 >= grid_best - grid_tolerance);
         let window_lo = top.clone().map(|it| it.0).fold(f64::INFINITY, f64::min) - 2.0 * step;
         let window_hi = top.map(|it| it.0).fold(f64::NEG_INFINITY, f64::max) + 2.0 * step;
-        let mut sorted: Vec<f64> = successes.iter().chain(&failures).copied().collect();
+        let mut sorted: Vec<f64> = successes.iter().chain(failures).copied().collect();
         sorted.sort_by(f64::total_cmp);
         let mut extra: Vec<f64> = sorted
             .windows(2)
@@ -327,16 +370,31 @@ fn nearest_to_the_edge(successes: Vec<f64>, failures: Vec<f64>) -> (Vec<f64>, Ve
         }
     }
     let pivot = all[best.1].0;
-    all.sort_by(|a, b| (a.0 - pivot).abs().total_cmp(&(b.0 - pivot).abs()));
-    // Both sides keep their reading nearest the pivot.
-    let nearest_of = |wanted: bool| all.iter().position(|it| it.1 == wanted);
-    let keep_too: Vec<(f64, bool)> = [nearest_of(true), nearest_of(false)]
-        .into_iter()
-        .flatten()
-        .filter(|idx| *idx >= MAX_READINGS)
-        .map(|idx| all[idx])
+    // The readings nearest the pivot, in the order a stable sort by the
+    // distance gives (ties in the order above): selected, then only those
+    // sorted, not all of them (a store of 100,000 executions fits after
+    // each).
+    let mut by_distance: Vec<(f64, usize)> = all
+        .iter()
+        .enumerate()
+        .map(|(idx, it)| ((it.0 - pivot).abs(), idx))
         .collect();
-    all.truncate(MAX_READINGS);
+    let order = |a: &(f64, usize), b: &(f64, usize)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
+    by_distance.select_nth_unstable_by(MAX_READINGS, order);
+    let (nearest, rest) = by_distance.split_at_mut(MAX_READINGS);
+    nearest.sort_unstable_by(order);
+    // Both sides keep their reading nearest the pivot.
+    let keep_too: Vec<(f64, bool)> = [true, false]
+        .into_iter()
+        .filter(|wanted| !nearest.iter().any(|it| all[it.1].1 == *wanted))
+        .filter_map(|wanted| {
+            rest.iter()
+                .filter(|it| all[it.1].1 == wanted)
+                .min_by(|a, b| order(a, b))
+                .map(|it| all[it.1])
+        })
+        .collect();
+    let mut all: Vec<(f64, bool)> = nearest.iter().map(|it| all[it.1]).collect();
     all.extend(keep_too);
     let kept = |wanted: bool| {
         all.iter()
