@@ -32,6 +32,13 @@ pub struct Args {
     /// Executions in the store `refine` runs over.
     #[arg(long, default_value_t = 100_000)]
     refine_executions: usize,
+    /// The learner `refine` runs (`pddl-refine refine --learner`). The
+    /// default estimate learner fits a noisy threshold after nearly every
+    /// execution (some 4 million normal CDFs a fit), which at 100,000
+    /// executions takes far longer than the store; `version-space` times
+    /// the store and the detector.
+    #[arg(long, default_value = "estimate")]
+    learner: String,
     /// A PostgreSQL server (administrator's URL); default: a throwaway cluster.
     #[arg(long)]
     postgres: Option<String>,
@@ -149,8 +156,8 @@ pub fn run(args: Args) -> Result<(), TaskError> {
 
     let _ = writeln!(
         text,
-        "\n## `refine` over {} executions (the distance fault's, repeated)\n",
-        args.refine_executions
+        "\n## `refine --learner {}` over {} executions (the distance fault's, repeated)\n",
+        args.learner, args.refine_executions
     );
     let _ = writeln!(text, "| | SQLite | PostgreSQL | PostgreSQL / SQLite |");
     let _ = writeln!(text, "|---|---:|---:|---:|");
@@ -158,7 +165,7 @@ pub fn run(args: Args) -> Result<(), TaskError> {
     for backend in [Backend::Sqlite, Backend::Postgres] {
         let store = bench.fresh(backend, "refine")?;
         fill(&root, &store, args.refine_executions)?;
-        let taken = refine_seconds(&root, &ours, &out_dir, &store)?;
+        let taken = refine_seconds(&root, &ours, &out_dir, &store, &args.learner)?;
         eprintln!("refine on {}: {taken:.2} s", backend.name());
         seconds.push(taken);
     }
@@ -241,7 +248,13 @@ fn fill(root: &Path, store: &str, n: usize) -> Result<(), TaskError> {
     Ok(())
 }
 
-fn refine_seconds(root: &Path, ours: &Path, out_dir: &Path, store: &str) -> Result<f64, TaskError> {
+fn refine_seconds(
+    root: &Path,
+    ours: &Path,
+    out_dir: &Path,
+    store: &str,
+    learner: &str,
+) -> Result<f64, TaskError> {
     let corpus = root.join("corpus/nao-kitchen");
     let refined = out_dir.join(format!(
         "refined-{}",
@@ -256,6 +269,8 @@ fn refine_seconds(root: &Path, ours: &Path, out_dir: &Path, store: &str) -> Resu
         .arg(store)
         .arg("--out-dir")
         .arg(&refined)
+        .arg("--learner")
+        .arg(learner)
         .output()
         .map_err(|err| TaskError(format!("running {}: {err}", ours.display())))?;
     let taken = started.elapsed().as_secs_f64();
