@@ -462,38 +462,3 @@ fn the_estimate_learner_on_the_noisy_angle_replay_refuses_no_success() {
     );
     assert!(bound("(maxdis grp)").unwrap_or(23.0) > 18.0, "{bounds:?}");
 }
-
-/// How refine time grows with the store (the distance fault's executions,
-/// repeated): `cargo test -p adkra --release --test it -- --ignored
-/// refine_time_by_store_size --nocapture`. Not run by default.
-#[test]
-#[ignore]
-fn refine_time_by_store_size() {
-    let domain = corpus("domain.pddl");
-    let problem = corpus("faults/distance.pddl");
-    let lines: Vec<String> = data("distance.jsonl")
-        .lines()
-        .filter(|it| !it.trim().is_empty())
-        .map(str::to_owned)
-        .collect();
-    let sizes: Vec<usize> = std::env::var("REFINE_SIZES")
-        .unwrap_or_else(|_| "1000,2000,4000".to_owned())
-        .split(',')
-        .map(|it| it.parse().unwrap())
-        .collect();
-    for n in sizes {
-        let jsonl: String = lines
-            .iter()
-            .cycle()
-            .take(n)
-            .map(|it| format!("{it}\n"))
-            .collect();
-        let started = std::time::Instant::now();
-        let run = run(&domain, &problem, &jsonl, Config::default());
-        eprintln!(
-            "{n} executions: {:.2} s, {} changes",
-            started.elapsed().as_secs_f64(),
-            run.engine.changes().len()
-        );
-    }
-}
