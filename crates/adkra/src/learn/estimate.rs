@@ -122,10 +122,20 @@ pub(crate) fn normal_cdf(z: f64) -> f64 {
 }
 
 /// Log-likelihood of boundary `bound` and spread `sd` over readings in
-/// "upper" orientation (success below the boundary). `sd == 0` is a step.
-fn log_likelihood(successes: &[f64], failures: &[f64], bound: f64, (sd, other): (f64, f64)) -> f64 {
-    let p_success = |y: f64| {
-        let phi = if sd > 0.0 {
+/// "upper" orientation (success below the boundary), for each rate of
+/// [`OTHER_CAUSES`]. `sd == 0` is a step. The normal CDF of each reading
+/// does not depend on the rate, so it is computed once for all of them
+/// (into `phis`, reused between calls): a fit scores thousands of
+/// (bound, spread) pairs over hundreds of readings.
+fn log_likelihoods(
+    successes: &[f64],
+    failures: &[f64],
+    bound: f64,
+    sd: f64,
+    phis: &mut Vec<f64>,
+) -> [f64; OTHER_CAUSES.len()] {
+    let phi = |y: f64| {
+        if sd > 0.0 {
             normal_cdf((bound - y) / sd)
         } else if y < bound {
             1.0
@@ -133,17 +143,22 @@ fn log_likelihood(successes: &[f64], failures: &[f64], bound: f64, (sd, other): 
             0.0
         } else {
             0.5
-        };
-        LAPSE + (1.0 - LAPSE - other) * phi
+        }
     };
-    let mut res = 0.0;
-    for y in successes {
-        res += p_success(*y).ln();
-    }
-    for y in failures {
-        res += (1.0 - p_success(*y)).ln();
-    }
-    res
+    phis.clear();
+    phis.extend(successes.iter().chain(failures).map(|it| phi(*it)));
+    let (success_phis, failure_phis) = phis.split_at(successes.len());
+    OTHER_CAUSES.map(|other| {
+        let p_success = |phi: f64| LAPSE + (1.0 - LAPSE - other) * phi;
+        let mut res = 0.0;
+        for phi in success_phis {
+            res += p_success(*phi).ln();
+        }
+        for phi in failure_phis {
+            res += (1.0 - p_success(*phi)).ln();
+        }
+        res
+    })
 }
 
 /// Fits the boundary; `None` without readings on both sides.
@@ -212,11 +227,12 @@ fn fit(successes: &[f64], failures: &[f64], noise_floor: f64, sign: f64) -> Opti
     let span = (max - min).max(1e-9);
     let floor = noise_floor.max(0.0);
     let sds = sd_grid(floor, span);
+    let phis = std::cell::RefCell::new(Vec::with_capacity(successes.len() + failures.len()));
     let profile = |bound: f64| -> (f64, f64) {
         let mut best = (f64::NEG_INFINITY, floor);
+        let mut phis = phis.borrow_mut();
         for sd in &sds {
-            for other in OTHER_CAUSES {
-                let ll = log_likelihood(successes, failures, bound, (*sd, other));
+            for ll in log_likelihoods(successes, failures, bound, *sd, &mut phis) {
                 if ll > best.0 {
                     best = (ll, *sd);
                 }
