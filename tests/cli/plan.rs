@@ -99,6 +99,40 @@ fn unsolvable_problem_says_so_with_its_own_exit_code() {
 }
 
 #[test]
+fn a_deadline_too_early_is_proved_unsolvable_and_a_later_one_plans() {
+    // The shop closes 3 after it opens; buying takes 4 (corpus/shop).
+    let res = run(&["plan", "corpus/shop/domain.pddl", "corpus/shop/p02.pddl"]);
+    assert_eq!(res.code, 3, "{}{}", res.stdout, res.stderr);
+    assert_eq!(
+        res.stdout,
+        "; No plan found\n; reason: proved unsolvable\n\n"
+    );
+    // Open for 4.01: the purchase fits, and the plan validates.
+    let dir = scratch("plan-deadline");
+    let plan_file = dir.join("plan.txt");
+    let res = run(&[
+        "plan",
+        "corpus/shop/domain.pddl",
+        "corpus/shop/p03.pddl",
+        "--plan-file",
+        plan_file.to_str().unwrap(),
+    ]);
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    // Epsilon after the opening at 5, ending epsilon before the closing.
+    insta::assert_snapshot!(without_time_line(&res.stdout), @r"
+    ; Plan found
+    5.001: (buy)  [4.000]
+    ");
+    let validated = run(&[
+        "validate",
+        "corpus/shop/domain.pddl",
+        "corpus/shop/p03.pddl",
+        plan_file.to_str().unwrap(),
+    ]);
+    assert_eq!(validated.code, 0, "{}", validated.stdout);
+}
+
+#[test]
 fn validate_reports_the_failing_step_and_condition() {
     let dir = scratch("validate-bad");
     let plan_file = dir.join("bad.plan");

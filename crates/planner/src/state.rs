@@ -228,6 +228,31 @@ impl StateRegistry {
         self.arena.capacity() * 8 + self.table.capacity() * 4
     }
 
+    /// Whether `state` is stored (without storing it).
+    pub(crate) fn contains(&mut self, state: &State) -> bool {
+        let start = self.arena.len();
+        self.arena.extend_from_slice(&state.bits);
+        self.arena
+            .extend(state.values.iter().map(|&value| canonical_bits(value)));
+        let hash = hash_words(&self.arena[start..]);
+        let mask = self.table.len() - 1;
+        let mut slot = hash as usize & mask;
+        let stride = self.stride();
+        let found = loop {
+            let entry = self.table[slot];
+            if entry == EMPTY {
+                break false;
+            }
+            let other = entry as usize * stride;
+            if self.arena[other..other + stride] == self.arena[start..start + stride] {
+                break true;
+            }
+            slot = (slot + 1) & mask;
+        };
+        self.arena.truncate(start);
+        found
+    }
+
     /// Inserts `state`; returns its id and whether it was new.
     pub fn insert(&mut self, state: &State) -> (StateId, bool) {
         let start = self.arena.len();

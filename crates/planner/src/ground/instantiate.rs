@@ -211,7 +211,7 @@ pub(crate) fn instantiate(lifted: &LiftedTask, limits: &Limits) -> Result<RawTas
     for (action_idx, action) in lifted.actions.iter().enumerate() {
         grounder.action(action_idx as u32, action, &mut ops)?;
     }
-    if lifted.snap {
+    if lifted.snap || lifted.emit_tils {
         grounder.timed_literals(&mut ops);
     }
     let mut axioms = Vec::new();

@@ -133,6 +133,10 @@ pub(crate) struct LiftedTask {
     /// Ground durative actions as snap actions (a start and an end
     /// operator each) rather than compressed into one operator.
     pub(crate) snap: bool,
+    /// Emit the timed literals' operators (always with `snap`; with the
+    /// compression for the temporally simple path, whose sequential plan
+    /// orders them and whose schedule puts them at their times).
+    pub(crate) emit_tils: bool,
     pub goal: LCond,
     pub(crate) goal_n_vars: usize,
     /// The domain's and the problem's constraints, all of which hold.
@@ -357,6 +361,7 @@ impl LiftedTask {
             required_concurrency: durative::required_concurrency(domain),
             tils,
             snap: false,
+            emit_tils: false,
             actions,
             axioms,
             goal,

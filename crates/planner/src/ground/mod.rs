@@ -136,7 +136,7 @@ pub struct Instances {
 /// reasons a reference grounder need not model).
 pub fn instances(domain: &ast::Domain, problem: &ast::Problem) -> Result<Instances, GroundError> {
     let (lifted, raw, reached) =
-        instantiate_and_reach(domain, problem, &Limits::none(), false).map_err(unlimited)?;
+        instantiate_and_reach(domain, problem, &Limits::none(), false, false).map_err(unlimited)?;
     let name = |op: &instantiate::RawOp| {
         (
             lifted.actions[op.action as usize].name.to_ascii_lowercase(),
@@ -184,17 +184,20 @@ fn instantiate_and_reach(
     problem: &ast::Problem,
     limits: &Limits,
     snap: bool,
+    tils: bool,
 ) -> Result<(lifted::LiftedTask, instantiate::RawTask, reach::Reached), Halt> {
     let mut lifted = lifted::LiftedTask::build(domain, problem)?;
-    // Timed literals need the temporal search, which places them at their
-    // times; a compressed plan is scheduled without them.
-    if let Some(til) = lifted.tils.first().filter(|_| !snap) {
+    // Timed literals need a search that orders them and a schedule that
+    // puts them at their times: the snap actions', or the compression's
+    // scheduled on snap actions (`ground_timed`).
+    if let Some(til) = lifted.tils.first().filter(|_| !snap && !tils) {
         return Err(Halt::Error(GroundError::Unsupported {
             construct: "timed initial literals in a sequential plan".into(),
             span: til.span,
         }));
     }
     lifted.snap = snap && (lifted.temporal || !lifted.tils.is_empty());
+    lifted.emit_tils = tils;
     let raw = instantiate::instantiate(&lifted, limits)?;
     let reached = reach::reachable(&raw, limits)?;
     Ok((lifted, raw, reached))
@@ -219,7 +222,29 @@ pub(crate) fn ground_as(
     limits: &Limits,
     snap: bool,
 ) -> Result<(Task, GroundStats), Halt> {
-    let (lifted, raw, reached) = instantiate_and_reach(domain, problem, limits, snap)?;
+    ground_mode(domain, problem, limits, snap, false)
+}
+
+/// [`ground_within`] with the timed literals as operators (each requires
+/// the one before, so a sequential plan applies them in time order): the
+/// compressed task of the temporally simple path for a problem with
+/// timed literals, whose plans are scheduled on the snap actions.
+pub(crate) fn ground_timed(
+    domain: &ast::Domain,
+    problem: &ast::Problem,
+    limits: &Limits,
+) -> Result<(Task, GroundStats), Halt> {
+    ground_mode(domain, problem, limits, false, true)
+}
+
+fn ground_mode(
+    domain: &ast::Domain,
+    problem: &ast::Problem,
+    limits: &Limits,
+    snap: bool,
+    tils: bool,
+) -> Result<(Task, GroundStats), Halt> {
+    let (lifted, raw, reached) = instantiate_and_reach(domain, problem, limits, snap, tils)?;
     let n_instantiated = raw.ops.len();
     let mut task = finish::finish(&lifted, raw, &reached)?;
     relevance::prune_irrelevant(&mut task);

@@ -39,7 +39,7 @@ mod portfolio;
 mod successors;
 pub(crate) mod temporal;
 
-use crate::ground::{ground_as, ground_within, GroundError, Halt};
+use crate::ground::{ground_as, ground_timed, ground_within, GroundError, Halt};
 use crate::heuristic::HeuristicKind;
 use crate::plan::{Plan, PlanStep};
 use crate::task::{CostModel, OpId, Task};
@@ -385,14 +385,14 @@ pub fn solve(domain: &ast::Domain, problem: &ast::Problem, config: &Config) -> O
     let start = Instant::now();
     let mut statistics = Statistics::default();
     let limits = Limits::new(start, config);
-    // Timed literals happen at their times: only the temporal search
-    // places them.
+    // Timed literals happen at their times: a sequential plan orders
+    // them, the snap actions' network places them.
     if problem
         .init
         .iter()
         .any(|it| matches!(it.kind, ast::InitKind::At(..)))
     {
-        return solve_snap(domain, problem, config, &limits, statistics);
+        return solve_timed(domain, problem, config, &limits);
     }
     let (task, ground_stats) = match ground_within(domain, problem, &limits) {
         Ok(it) => it,
@@ -440,6 +440,91 @@ pub fn solve(domain: &ast::Domain, problem: &ast::Problem, config: &Config) -> O
     outcome
 }
 
+/// A problem with timed literals, planned on the temporally simple path
+/// first when nothing needs overlap: the compressed task with the
+/// literals as operators in time order is planned sequentially, and the
+/// plan is scheduled on the snap actions' network, where every literal is
+/// at its time (`temporal::happenings_of`, `earliest_times`). A plan the
+/// literals' times do not admit (a window too short for an action the
+/// sequential plan put inside it), or no sequential plan, goes to the
+/// snap actions' search, which alone decides "unsolvable".
+fn solve_timed(
+    domain: &ast::Domain,
+    problem: &ast::Problem,
+    config: &Config,
+    limits: &Limits,
+) -> Outcome {
+    let start = Instant::now();
+    let mut statistics = Statistics::default();
+    let grounded = ground_timed(domain, problem, limits);
+    statistics.grounding_time = start.elapsed();
+    let task = match grounded {
+        Ok((task, stats)) => {
+            statistics.n_instantiated = stats.n_instantiated;
+            task
+        }
+        Err(Halt::Limit(status)) => return Outcome { status, statistics },
+        // Whatever the compression refuses, the snap grounding says again
+        // or plans.
+        Err(Halt::Error(_)) => return solve_snap(domain, problem, config, limits, statistics),
+    };
+    let local = task.axioms.is_empty() && task.monitors.is_empty();
+    if task.required_concurrency.is_none() && local {
+        let search_start = Instant::now();
+        let result = config
+            .engine
+            .search(&task, config.heuristic_costs, limits, &mut statistics);
+        statistics.search_time += search_start.elapsed();
+        match result {
+            SearchResult::Plan(ops) => {
+                let ground_start = Instant::now();
+                let snap = ground_as(domain, problem, limits, true);
+                statistics.grounding_time += ground_start.elapsed();
+                match snap {
+                    Ok((snap_task, _)) => {
+                        let scheduled =
+                            temporal::happenings_of(&snap_task, &task, &ops).and_then(|mut it| {
+                                let times =
+                                    temporal::earliest_times(&snap_task, &it, config.epsilon)?;
+                                for (happening, time) in it.iter_mut().zip(times) {
+                                    happening.time = time;
+                                }
+                                Some(it)
+                            });
+                        if let Some(happenings) = scheduled {
+                            statistics.grounded = true;
+                            statistics.n_ops = snap_task.ops.len();
+                            statistics.n_facts = snap_task.n_facts();
+                            statistics.n_fluents = snap_task.n_fluents();
+                            // Further searches (`--anytime`) are the snap
+                            // actions' too.
+                            statistics.snap = true;
+                            let status = snap_solved(&snap_task, happenings, config.epsilon);
+                            return Outcome { status, statistics };
+                        }
+                    }
+                    Err(Halt::Limit(status)) => return Outcome { status, statistics },
+                    Err(Halt::Error(error)) => {
+                        return Outcome {
+                            status: Status::Error(error),
+                            statistics,
+                        }
+                    }
+                }
+            }
+            SearchResult::Stopped(status) => return Outcome { status, statistics },
+            SearchResult::Unsolvable => {}
+        }
+    }
+    drop(task);
+    solve_snap(domain, problem, config, limits, statistics)
+}
+
+/// Why a durative task with no structural reason for overlap may still
+/// need it (see `solve_compressed`).
+const DURATIVE_REASON: &str =
+    "durative actions, whose overlap may give facts no sequence of them does";
+
 /// Grounds `problem` into snap actions and plans with the temporal search
 /// (`temporal`), after `earlier` (the compression's run) found no plan.
 fn solve_snap(
@@ -455,7 +540,8 @@ fn solve_snap(
     let grounded = ground_as(domain, problem, limits, true);
     statistics.grounding_time += ground_start.elapsed();
     let task = match grounded {
-        Ok((task, _)) => task,
+        // Starts no window of the timed literals admits never happen.
+        Ok((task, _)) => temporal::prune_by_windows(&task).unwrap_or(task),
         Err(halt) => {
             return Outcome {
                 status: match halt {
@@ -482,7 +568,15 @@ fn solve_snap(
                 .required_concurrency
                 .clone()
                 .or_else(|| task.concurrency_risk.clone())
-                .unwrap_or_else(|| ("timed literals".into(), pddl_parse::Span::default()));
+                .unwrap_or_else(|| {
+                    let timed = task.ops.iter().any(|it| it.at.is_some());
+                    let reason = if timed {
+                        "timed literals"
+                    } else {
+                        DURATIVE_REASON
+                    };
+                    (reason.into(), pddl_parse::Span::default())
+                });
             Status::Error(GroundError::Unsupported {
                 construct: format!(
                     "a task that may need concurrent actions ({reason}): no plan runs them one at a time, \
@@ -601,8 +695,11 @@ fn solve_compressed(
         .engine
         .search(task, config.heuristic_costs, limits, &mut statistics);
     statistics.search_time = search_start.elapsed();
-    let needs_concurrency =
-        matches!(result, SearchResult::Unsolvable) && task.concurrency_risk.is_some();
+    // The structural test (`concurrency_risk`) misses plans that need
+    // overlap through two facts (a start that adds one, an end that
+    // deletes another, both read by a third action inside): for durative
+    // actions the compression's "no plan" is never the last word.
+    let needs_concurrency = matches!(result, SearchResult::Unsolvable) && task.temporal;
     let mut plan_ops = None;
     let status = match result {
         SearchResult::Plan(ops) => {
@@ -612,15 +709,19 @@ fn solve_compressed(
         }
         // The compression only proves that no plan without overlapping
         // actions exists.
-        SearchResult::Unsolvable => match &task.concurrency_risk {
-            Some((reason, span)) => Status::Error(crate::GroundError::Unsupported {
+        SearchResult::Unsolvable if task.temporal => {
+            let (reason, span) = task
+                .concurrency_risk
+                .clone()
+                .unwrap_or_else(|| (DURATIVE_REASON.into(), pddl_parse::Span::default()));
+            Status::Error(crate::GroundError::Unsupported {
                 construct: format!(
                     "a task that may need concurrent actions ({reason}): no plan runs them one at a time"
                 ),
-                span: *span,
-            }),
-            None => Status::Unsolvable,
-        },
+                span,
+            })
+        }
+        SearchResult::Unsolvable => Status::Unsolvable,
         SearchResult::Stopped(status) => status,
     };
     (Outcome { status, statistics }, needs_concurrency, plan_ops)

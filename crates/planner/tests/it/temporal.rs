@@ -194,21 +194,102 @@ fn timed_literals_open_and_close_a_window() {
     assert!(!report.is_valid(), "{report}");
 }
 
+/// Two shops, each open in its own window; going between places takes 2.
+const ERRANDS: &str = "(define (domain errands)
+  (:requirements :typing :durative-actions :timed-initial-literals)
+  (:types place)
+  (:predicates (at ?p - place) (open ?p - place) (bought ?p - place))
+  (:durative-action go :parameters (?from ?to - place)
+    :duration (= ?duration 2)
+    :condition (at start (at ?from))
+    :effect (and (at start (not (at ?from))) (at end (at ?to))))
+  (:durative-action buy :parameters (?p - place)
+    :duration (= ?duration 3)
+    :condition (and (over all (at ?p)) (over all (open ?p)))
+    :effect (at end (bought ?p))))";
+
 #[test]
-fn a_deadline_too_early_is_no_plan_and_no_false_proof() {
-    // The shop is open for 3 only: buying (4) cannot fit. The search's
-    // duplicate pruning ignores time, so it cannot call this unsolvable.
-    // FIXME: a temporal relaxation (windows of facts only timed literals
-    // change) would prove it; until then the verdict is "no proof".
-    let problem = "(define (problem p) (:domain shop)
-      (:init (at 5 (open)) (at 8 (not (open)))) (:goal (bought)))";
-    let (domain, problem) = parse(SHOP, problem);
-    match solve(&domain, &problem, &Config::default()).status {
+fn timed_literals_without_overlap_plan_in_their_windows() {
+    // No action needs another's interval: the compressed plan orders the
+    // literals, and the snap schedule puts every step inside its window
+    // (the second shop opens at 12, after the first has closed at 10).
+    let problem = "(define (problem p) (:domain errands) (:objects home a b - place)
+      (:init (at home) (open a) (at 10 (not (open a))) (at 12 (open b)) (at 20 (not (open b))))
+      (:goal (and (bought a) (bought b) (at b))))";
+    let plan = temporal_plan(ERRANDS, problem);
+    let (a, a_done) = interval(&plan, "buy", "a");
+    let (b, b_done) = interval(&plan, "buy", "b");
+    assert!(
+        a_done <= 10.0 && b >= 12.0 && b_done <= 20.0,
+        "{}",
+        plan.to_ipc()
+    );
+    assert!(a >= 2.0, "{}", plan.to_ipc());
+    // The second window too short (12 to 14.5): no plan buys at b.
+    let (domain, short) = parse(
+        ERRANDS,
+        &problem.replace("(at 20 (not (open b)))", "(at 14.5 (not (open b)))"),
+    );
+    assert_eq!(
+        solve(&domain, &short, &Config::default()).status,
+        Status::Unsolvable
+    );
+}
+
+#[test]
+fn a_deadline_too_early_is_proved_unsolvable_and_a_later_one_plans() {
+    // The shop is open for 3 only: buying (4) fits no window in which
+    // `open` holds (only timed literals change it), so no plan buys, and
+    // nothing else makes `bought`: a proof, not a refusal.
+    let problem = |close: &str| {
+        format!(
+            "(define (problem p) (:domain shop)
+              (:init (at 5 (open)) (at {close} (not (open)))) (:goal (bought)))"
+        )
+    };
+    let (domain, early) = parse(SHOP, &problem("8"));
+    assert_eq!(
+        solve(&domain, &early, &Config::default()).status,
+        Status::Unsolvable
+    );
+    // Open for 4.01: buying fits between the two literals, epsilon after
+    // the opening and before the closing.
+    let plan = temporal_plan(SHOP, &problem("9.01"));
+    let (start, end) = interval(&plan, "buy", "");
+    assert!(start > 5.0 && end < 9.01, "{}", plan.to_ipc());
+    // Open for exactly 4: the window admits the purchase, epsilon does
+    // not; the search finds nothing and says that this is no proof.
+    let (domain, exact) = parse(SHOP, &problem("9"));
+    match solve(&domain, &exact, &Config::default()).status {
         Status::Error(GroundError::Unsupported { construct, .. }) => {
             assert!(construct.contains("no proof"), "{construct}")
         }
         other => panic!("{other:?}"),
     }
+}
+
+#[test]
+fn overlap_needed_through_two_facts_is_no_false_proof() {
+    // `warm` adds `hot` at its start and deletes `ready` at its end; `bake`
+    // needs both at its start, which hold together only while `warm`
+    // runs. No action adds and deletes one fact, so the structure shows
+    // no need for overlap, yet the compression (one action at a time) has
+    // no plan: the snap actions' search must find the concurrent one.
+    let domain = "(define (domain oven) (:requirements :durative-actions)
+      (:predicates (hot) (ready) (baked))
+      (:durative-action warm :parameters ()
+        :duration (= ?duration 10)
+        :condition (at start (ready))
+        :effect (and (at start (hot)) (at end (not (ready)))))
+      (:durative-action bake :parameters ()
+        :duration (= ?duration 2)
+        :condition (at start (and (hot) (ready)))
+        :effect (at end (baked))))";
+    let problem = "(define (problem p) (:domain oven) (:init (ready)) (:goal (baked)))";
+    let plan = temporal_plan(domain, problem);
+    let (warm, _) = interval(&plan, "warm", "");
+    let (bake, _) = interval(&plan, "bake", "");
+    assert!(warm < bake && bake < warm + 10.0, "{}", plan.to_ipc());
 }
 
 #[test]

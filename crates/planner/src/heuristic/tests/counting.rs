@@ -22,11 +22,15 @@ const BENCHMARK_INSTANCES: [&str; 4] = [
 ];
 
 fn task_of(domain: &Path, problem: &Path) -> Task {
+    try_task_of(domain, problem).expect("grounds")
+}
+
+fn try_task_of(domain: &Path, problem: &Path) -> Result<Task, crate::GroundError> {
     let domain_text = std::fs::read_to_string(domain).expect("readable");
     let problem_text = std::fs::read_to_string(problem).expect("readable");
     let domain = parse_domain(&domain_text, FileId(0)).tree;
     let problem = parse_problem(&problem_text, FileId(1)).tree;
-    crate::ground(&domain, &problem).expect("grounds")
+    crate::ground(&domain, &problem)
 }
 
 /// The number of suffixes checked (0 when the task has no consumption
@@ -74,8 +78,16 @@ fn the_program_never_overestimates_a_remaining_plan() {
     if let Some(corpus) = corpus_problems() {
         for (domain_dir, problems) in corpus {
             for problem in problems {
-                let task = task_of(&domain_dir.join("domain.pddl"), &problem);
                 let name = problem.display().to_string();
+                // Timed literals have no sequential task (`corpus/shop`).
+                let task = match try_task_of(&domain_dir.join("domain.pddl"), &problem) {
+                    Ok(task) => task,
+                    Err(crate::GroundError::Unsupported { construct, .. }) => {
+                        eprintln!("skipping {name}: {construct}");
+                        continue;
+                    }
+                    Err(error) => panic!("{name}: {error}"),
+                };
                 if check_suffixes(&name, &task) > 0 {
                     checked.push(name);
                 }

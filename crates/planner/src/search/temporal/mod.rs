@@ -25,10 +25,16 @@
 //! Duplicate states are pruned on facts and fluents alone, as POPF does:
 //! two paths to one state may differ in time, so an exhausted search is
 //! no proof that no plan exists (only the heuristic's dead end at the
-//! initial state is).
+//! initial state is). Timed literals reach that relaxation through
+//! `windows`: starts that fit no window of the facts only timed literals
+//! change are removed before the search (a deadline too early leaves no
+//! way to the goal).
 
 mod deorder;
 mod stn;
+mod windows;
+
+pub(crate) use windows::prune as prune_by_windows;
 
 use super::evaluator::{HelpfulMarks, HelpfulStore};
 use super::{Limits, Statistics};
@@ -290,6 +296,11 @@ pub(crate) fn search(
                 lower,
                 upper,
             };
+            // A state seen before is pruned whatever its times (see the
+            // module documentation): no network to solve for it.
+            if registry.contains(&child) {
+                continue;
+            }
             let deadline = snaps.next_til(&child);
             let known = &node_times[id as usize];
             let Some(times) = times_of(task, &nodes, id, &candidate, known, epsilon, deadline)
@@ -407,8 +418,11 @@ pub(crate) fn happenings_of(
     }
     let snaps = Snaps::new(task);
     let mut by_step: FxHashMap<(u32, &[u32]), Vec<OpId>> = FxHashMap::default();
+    let mut tils: Vec<(f64, OpId)> = Vec::new();
     for (idx, op) in task.ops.iter().enumerate() {
-        if op.at.is_none() {
+        if let Some(at) = op.at {
+            tils.push((at, OpId(idx as u32)));
+        } else {
             by_step
                 .entry((op.action, op.args.as_slice()))
                 .or_default()
@@ -418,9 +432,42 @@ pub(crate) fn happenings_of(
     let mut state = State::initial(task);
     let mut next = state.clone();
     let mut scratch = ApplyScratch::default();
-    let mut res = Vec::with_capacity(2 * steps.len());
+    tils.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut res = Vec::with_capacity(2 * steps.len() + tils.len());
+    // The timed literals' operator at `time`, applied where the sequential
+    // plan has it; `false` when it is not applicable there.
+    let til = |time: f64,
+               state: &mut State,
+               next: &mut State,
+               scratch: &mut ApplyScratch,
+               res: &mut Vec<Happening>| {
+        let Some(&(_, op_id)) = tils.iter().find(|it| it.0 == time) else {
+            return false;
+        };
+        let op = &task.ops[op_id.0 as usize];
+        if !holds(task, &op.pre, &state.bits, &state.values)
+            || !apply(task, op, state, next, scratch)
+            || snaps.invariants_hold(task, next).is_none()
+        {
+            return false;
+        }
+        std::mem::swap(state, next);
+        res.push(Happening {
+            op: op_id,
+            time,
+            lower: 0.0,
+            upper: 0.0,
+        });
+        true
+    };
     for step in steps {
         let step = &compressed.ops[step.0 as usize];
+        if let Some(time) = step.at {
+            if !til(time, &mut state, &mut next, &mut scratch, &mut res) {
+                return None;
+            }
+            continue;
+        }
         let candidates = by_step.get(&(step.action, step.args.as_slice()))?;
         // A start (or an instantaneous action), then its end.
         let mut running = None;
@@ -469,6 +516,13 @@ pub(crate) fn happenings_of(
                 lower,
                 upper,
             });
+        }
+    }
+    // VAL applies the literals after the last happening too, before it
+    // checks the goal.
+    for (time, done) in snaps.tils.clone() {
+        if !state.has(done.0) && !til(time, &mut state, &mut next, &mut scratch, &mut res) {
+            return None;
         }
     }
     is_goal(task, &state).then_some(res)
