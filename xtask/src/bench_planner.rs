@@ -29,8 +29,13 @@ pub enum Set {
     /// `../shared/benchmarks/classical` (294 classical IPC tasks, 1998-2023,
     /// two problems per domain folder, STRIPS and ADL).
     Classical,
-    /// `../shared/benchmarks/temporal` (90 durative IPC tasks, 2002-2006).
+    /// `../shared/benchmarks/temporal` (90 durative IPC tasks, 2002-2006)
+    /// and `../shared/benchmarks/temporal-ipc` (the IPC-2011 temporal
+    /// track, 12 domains, 5 tasks each), one table each; Kairos runs on
+    /// them where given or fetched.
     Temporal,
+    /// `../shared/benchmarks/temporal-ipc` alone.
+    TemporalIpc,
     /// All three, one table each.
     All,
 }
@@ -41,8 +46,9 @@ impl Set {
         match self {
             Set::Numeric => &["numeric"],
             Set::Classical => &["classical"],
-            Set::Temporal => &["temporal"],
-            Set::All => &["numeric", "classical", "temporal"],
+            Set::Temporal => &["temporal", "temporal-ipc"],
+            Set::TemporalIpc => &["temporal-ipc"],
+            Set::All => &["numeric", "classical", "temporal", "temporal-ipc"],
         }
     }
 }
@@ -89,7 +95,11 @@ pub struct Args {
     /// Fast Downward's `--alias`; the column is named after it (`lama-first`).
     #[arg(long, default_value = "lama-first")]
     fd_alias: String,
-    /// Download `up-enhsp`, `up-lpg` and `up-fast-downward` with pip into
+    /// Path of Kairos's `kairos` program (wheel `kairos-planner`); runs
+    /// Kairos on the temporal sets (`--threads 1 --no-anytime`).
+    #[arg(long)]
+    kairos: Option<PathBuf>,
+    /// Download `up-enhsp`, `up-lpg`, `up-fast-downward` and `kairos-planner` with pip into
     /// target/peers/ (once) and use them where --enhsp/--lpg/--fast-downward
     /// are not given.
     #[arg(long)]
@@ -415,10 +425,15 @@ fn planners(args: &Args) -> Result<Vec<Planner>, TaskError> {
     } else {
         None
     };
+    // On durative tasks only LPG-td and Kairos are peers: ENHSP and Fast
+    // Downward plan no durative actions, so fetched they stay out (given
+    // by path they run, and fail where they must).
+    let temporal_only = args.set.names().iter().all(|it| it.starts_with("temporal"));
+    let fetched_classical = fetched.as_ref().filter(|_| !temporal_only);
     let enhsp_jar = args
         .enhsp
         .clone()
-        .or_else(|| fetched.as_ref().map(|it| it.enhsp_jar.clone()));
+        .or_else(|| fetched_classical.map(|it| it.enhsp_jar.clone()));
     if let Some(jar) = enhsp_jar {
         res.extend(peers::enhsp(&jar, &args.enhsp_planner, &args.java_heap)?);
     }
@@ -432,9 +447,19 @@ fn planners(args: &Args) -> Result<Vec<Planner>, TaskError> {
     let fd_script = args
         .fast_downward
         .clone()
-        .or_else(|| fetched.as_ref().map(|it| it.fd_script.clone()));
+        .or_else(|| fetched_classical.map(|it| it.fd_script.clone()));
     if let Some(script) = fd_script {
         res.push(peers::fast_downward(&script, &args.fd_alias)?);
+    }
+    // Kairos plans durative tasks only.
+    let temporal = args.set.names().iter().any(|it| it.starts_with("temporal"));
+    let kairos_binary = args
+        .kairos
+        .clone()
+        .or_else(|| fetched.as_ref().map(|it| it.kairos_binary.clone()))
+        .filter(|_| temporal);
+    if let Some(binary) = kairos_binary {
+        res.push(peers::kairos(&binary)?);
     }
     Ok(res)
 }

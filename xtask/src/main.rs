@@ -73,7 +73,8 @@ enum Bench {
         --fast-downward target/peers/up_fast_downward/up_fast_downward/downward/fast-downward.py\n\n\
         Every plan of every planner is checked by our validator; the tables give coverage per \
         domain and in total, side by side, with ratios ours/peer. See xtask/README.md.")]
-    Planner(bench_planner::Args),
+    // Boxed: its flags (one per peer) outweigh every other command's.
+    Planner(Box<bench_planner::Args>),
     /// `pddl-parse` beside the `pddl` crate on every benchmark and corpus file.
     Parse(parse_bench::Args),
     /// The paper's experiment over a range of seeds, against the issue's targets.
@@ -105,7 +106,7 @@ fn main() -> ExitCode {
     let res = match cli.command {
         Command::Bench {
             which: Bench::Planner(args),
-        } => bench_planner::run(args),
+        } => bench_planner::run(*args),
         Command::Bench {
             which: Bench::Parse(args),
         } => parse_bench::run(args),

@@ -1,6 +1,7 @@
 //! The planners a benchmark runs: ours (the `pddl-refine plan` release
-//! binary, or `xtask solve-one` until that command exists), ENHSP, LPG and
-//! Fast Downward (LAMA-first for classical tasks);
+//! binary, or `xtask solve-one` until that command exists), ENHSP, LPG,
+//! Fast Downward (LAMA-first for classical tasks) and Kairos (PlanSys2's
+//! temporal planner, for durative tasks);
 //! how to call each, where each leaves its plan, and fetching the peers
 //! from their PyPI wheels.
 
@@ -42,6 +43,12 @@ pub enum PlannerKind {
     /// `lpg -o D -f P -n 1 -out F`.
     Lpg {
         /// Path of the LPG-td binary.
+        binary: PathBuf,
+    },
+    /// `kairos solve D P --timeout S --threads 1 --no-anytime`, the plan
+    /// on stdout (the command `kairos-planner` 1.0.6 installs).
+    Kairos {
+        /// Path of the `kairos` binary.
         binary: PathBuf,
     },
     /// `python3 fast-downward.py --alias A --overall-time-limit S --plan-file F D P`,
@@ -143,6 +150,23 @@ impl Planner {
                 }
                 res
             }
+            PlannerKind::Kairos { binary } => {
+                // One thread and the first plan: the conditions the issue's
+                // comparison names (`--no-anytime`; Kairos would otherwise
+                // keep improving until its timeout).
+                let own_timeout = (limit.as_secs_f64() - OWN_TIMEOUT_MARGIN_S).max(0.1);
+                let mut res = Command::new(binary);
+                res.arg("solve")
+                    .arg(&instance.domain_path)
+                    .arg(&instance.problem_path)
+                    .arg("--timeout")
+                    .arg(format!("{own_timeout}"))
+                    .args(["--threads", "1", "--no-anytime"]);
+                if let Some(dir) = plan_path.parent() {
+                    res.current_dir(dir);
+                }
+                res
+            }
             PlannerKind::FastDownward { script, alias } => {
                 // Like ours, FD is asked to stop a little before the
                 // watchdog (its limit takes whole seconds), so it ends
@@ -172,13 +196,24 @@ impl Planner {
         if let Ok(text) = std::fs::read_to_string(plan_path) {
             return Some(text);
         }
-        if let PlannerKind::Enhsp { .. } = self.kind {
-            let stdout = std::fs::read_to_string(stdout_path).ok()?;
-            if stdout.contains("Found Plan") {
-                return Some(stdout);
+        match self.kind {
+            PlannerKind::Enhsp { .. } => {
+                let stdout = std::fs::read_to_string(stdout_path).ok()?;
+                stdout.contains("Found Plan").then_some(stdout)
             }
+            // Kairos prints `; makespan = ..` and the timed steps.
+            PlannerKind::Kairos { .. } => {
+                let stdout = std::fs::read_to_string(stdout_path).ok()?;
+                stdout
+                    .lines()
+                    .any(|line| {
+                        let line = line.trim_start();
+                        line.starts_with(|c: char| c.is_ascii_digit()) && line.contains(": (")
+                    })
+                    .then_some(stdout)
+            }
+            _ => None,
         }
-        None
     }
 }
 
@@ -274,6 +309,23 @@ pub fn lpg(binary: &Path) -> Result<Planner, TaskError> {
     })
 }
 
+/// Kairos, after checking the binary exists and is executable.
+pub fn kairos(binary: &Path) -> Result<Planner, TaskError> {
+    if !binary.is_file() {
+        return Err(TaskError(format!(
+            "Kairos binary not found at `{}` (use --fetch-peers to download it)",
+            binary.display()
+        )));
+    }
+    make_executable(binary)?;
+    Ok(Planner {
+        name: "kairos".to_string(),
+        kind: PlannerKind::Kairos {
+            binary: binary.to_path_buf(),
+        },
+    })
+}
+
 /// Fast Downward with `alias` (its column is the alias, `lama-first`),
 /// after checking the driver exists and `python3` is 3.8 or later (the
 /// translator's minimum).
@@ -328,9 +380,12 @@ pub struct FetchedPeers {
     pub lpg_binary: PathBuf,
     /// Fast Downward's driver `fast-downward.py`.
     pub fd_script: PathBuf,
+    /// The Kairos binary (the wheel's `kairos` script, a native program).
+    pub kairos_binary: PathBuf,
 }
 
-/// Downloads the `up-enhsp`, `up-lpg` and `up-fast-downward` wheels with
+/// Downloads the `up-enhsp`, `up-lpg`, `up-fast-downward` and
+/// `kairos-planner` (pinned: the version the issue measured) wheels with
 /// pip into `peers_dir` (unless already there), unpacks them and returns
 /// the tools' paths.
 pub fn fetch(peers_dir: &Path) -> Result<FetchedPeers, TaskError> {
@@ -339,10 +394,12 @@ pub fn fetch(peers_dir: &Path) -> Result<FetchedPeers, TaskError> {
     let enhsp_dir = peers_dir.join("up_enhsp");
     let lpg_dir = peers_dir.join("up_lpg");
     let fd_dir = peers_dir.join("up_fast_downward");
+    let kairos_dir = peers_dir.join("kairos_planner");
     for (package, dir) in [
         ("up-enhsp", &enhsp_dir),
         ("up-lpg", &lpg_dir),
         ("up-fast-downward", &fd_dir),
+        (KAIROS_PACKAGE, &kairos_dir),
     ] {
         if dir.is_dir() {
             continue;
@@ -376,15 +433,35 @@ pub fn fetch(peers_dir: &Path) -> Result<FetchedPeers, TaskError> {
             fd_dir.display()
         ))
     })?;
+    // The wheel's data folder holds the native `kairos` program, which
+    // needs no Python (the module beside it is a binding).
+    let kairos_binary = find_file(&kairos_dir, &|path| {
+        path.file_name().is_some_and(|it| it == "kairos")
+            && path
+                .parent()
+                .is_some_and(|dir| dir.file_name().is_some_and(|it| it == "scripts"))
+    })
+    .ok_or_else(|| {
+        TaskError(format!(
+            "no `kairos` program inside `{}`",
+            kairos_dir.display()
+        ))
+    })?;
+    make_executable(&kairos_binary)?;
     Ok(FetchedPeers {
         enhsp_jar,
         lpg_binary,
         fd_script,
+        kairos_binary,
     })
 }
 
+/// The Kairos release the issue's comparison used.
+const KAIROS_PACKAGE: &str = "kairos-planner==1.0.6";
+
 fn find_wheel(dir: &Path, package: &str) -> Result<Option<PathBuf>, TaskError> {
-    let prefix = format!("{}-", package.replace('-', "_"));
+    let name = package.split("==").next().unwrap_or(package);
+    let prefix = format!("{}-", name.replace('-', "_"));
     Ok(instance::sorted_entries(dir)?.into_iter().find(|it| {
         it.file_name().is_some_and(|name| {
             let name = name.to_string_lossy();

@@ -44,6 +44,10 @@ pub fn render(records: &[RunRecord], planners: &[String]) -> String {
     res.push('\n');
     res.push_str(&plan_quality(&groups, planners));
     res.push('\n');
+    if planners.iter().any(|it| it == OURS) && !peers.is_empty() {
+        res.push_str(&cost_ratios(&groups, &peers));
+        res.push('\n');
+    }
     res.push_str(&grounding(&groups));
     res.push('\n');
     res.push_str(&failures(records, planners));
@@ -424,6 +428,41 @@ fn ratio(
     };
     let (ours_median, peer_median) = (pick(&ours)?, pick(&theirs)?);
     (peer_median > 0.0).then(|| (ours_median / peer_median, common.len()))
+}
+
+/// Per peer, the median over the instances both solved of ours/peer of
+/// each instance's cost (the makespan on temporal tasks with a
+/// `total-time` metric), and how many instances: unlike the medians of
+/// the plan table, this compares each task with itself.
+fn cost_ratios(groups: &[(String, Vec<&RunRecord>)], peers: &[&String]) -> String {
+    let mut header = vec!["domain".to_string()];
+    header.extend(peers.iter().map(|it| format!("cost ours/{it}")));
+    let mut rows = Vec::new();
+    for (name, records) in groups {
+        let mut row = vec![name.clone()];
+        let ours = solved(records, OURS);
+        for peer in peers {
+            let theirs = solved(records, peer);
+            let ratios: Vec<f64> = ours
+                .iter()
+                .filter_map(|mine| {
+                    let other = theirs.iter().find(|it| key(it) == key(mine))?;
+                    let (mine, other) = (mine.cost?, other.cost?);
+                    (other > 0.0).then(|| mine / other)
+                })
+                .collect();
+            let n = ratios.len();
+            row.push(
+                median(ratios.into_iter())
+                    .map_or_else(|| "-".to_string(), |it| format!("{it:.3} ({n})")),
+            );
+        }
+        rows.push(row);
+    }
+    format!(
+        "## Cost: median of ours/peer per instance, over the instances both solved\n\n{}",
+        markdown(&header, &rows)
+    )
 }
 
 /// The median (mean of the middle two for even counts); `None` when empty.
