@@ -198,6 +198,33 @@ impl KitchenSetup {
                 error.interval = result.intervals.get(&error.bound).copied();
             }
         }
+        let Some(true_edges) = self.true_edges(config) else {
+            return;
+        };
+        if let (Some(domain), Some(problem)) = (&result.refined_domain, &result.refined_problem) {
+            result.limit_error = self.limit_error(&true_edges, domain, problem);
+        }
+        // The knowledge changes on few tasks: the error is measured again
+        // only when it did.
+        let mut last: Option<(&std::sync::Arc<Domain>, &Problem, Option<f64>)> = None;
+        let mut curve = Vec::new();
+        for (idx, (domain, problem)) in result.knowledge_trajectory.iter().enumerate() {
+            let error = match last {
+                Some((last_domain, last_problem, error))
+                    if std::sync::Arc::ptr_eq(last_domain, domain) && last_problem == problem =>
+                {
+                    error
+                }
+                _ => self
+                    .limit_error(&true_edges, domain, problem)
+                    .map(|it| it.mean_error),
+            };
+            last = Some((domain, problem, error));
+            if let Some(error) = error {
+                curve.push(((idx + 1) as f64, error));
+            }
+        }
+        result.limit_error_curve = curve;
     }
 
     /// The bounds the robot really has. The simulator's are where its arm
@@ -307,4 +334,200 @@ pub fn run_kitchen(
     let mut result = run_procedure(procedure, make_learner, store, on_episode)?;
     setup.finish(&mut result, config);
     Ok(result)
+}
+
+/// How many distances the learned limit is compared with the reach at.
+const LIMIT_GRID: usize = 15;
+
+/// The angle's limit the knowledge plans with at one distance: the least
+/// angle (to 0.01 deg, searched over -45..0) at which `admits` lets the
+/// grip through; `None` when it refuses every angle there.
+fn angle_edge(admits: &dyn Fn(f64, f64) -> bool, distance: f64) -> Option<f64> {
+    let (mut outside, mut inside) = (-45.0, -0.01);
+    if !admits(distance, inside) {
+        return None;
+    }
+    if admits(distance, outside) {
+        return Some(outside);
+    }
+    while inside - outside > 0.01 {
+        let mid = (inside + outside) / 2.0;
+        if admits(distance, mid) {
+            inside = mid;
+        } else {
+            outside = mid;
+        }
+    }
+    Some((inside + outside) / 2.0)
+}
+
+/// Whether `domain` and `problem` (the learner's knowledge) let the grip
+/// from wp2 through with the cup `distance` cm away at `angle` deg: what
+/// the planner would do with that world, as the validator judges the
+/// step. Every learned piece of a limit and every bound takes part.
+fn grip_admitted<'a>(
+    world: &'a planner::validate::World<'a>,
+    state: &planner::validate::State,
+) -> impl Fn(f64, f64) -> bool + 'a {
+    let mut base = state.clone();
+    base.remove_atom(&planner::validate::GroundAtom::new(
+        "atrobby",
+        &["nao", "wp0"],
+    ));
+    base.insert_atom(planner::validate::GroundAtom::new(
+        "atrobby",
+        &["nao", "wp2"],
+    ));
+    let step = planner::PlanStep {
+        action: "grip".into(),
+        args: ["nao", "redcup", "wp2", "wp1", "grp"]
+            .map(String::from)
+            .to_vec(),
+        time: None,
+        duration: None,
+    };
+    move |distance, angle| {
+        let mut state = base.clone();
+        state.set_value(
+            planner::validate::GroundAtom::new("dist_to", &["wp2", "wp1"]),
+            distance,
+        );
+        state.set_value(
+            planner::validate::GroundAtom::new("hwangle", &["nao"]),
+            angle,
+        );
+        world.applicable(&state, &step).is_ok()
+    }
+}
+
+impl KitchenSetup {
+    /// The distances over which the angle's limit decides in this
+    /// scenario: where the episodes' grips are read (the angle fault's 18 cm
+    /// spread by `goto`'s placement, the others' sampled range), and only
+    /// where the robot reaches the cup at some angle. `None` for the
+    /// distance fault, whose angle is fixed.
+    fn limit_range(&self) -> Option<(f64, f64)> {
+        match self.scenario {
+            KitchenScenario::Distance => None,
+            KitchenScenario::Angle => Some((16.5, 19.5)),
+            KitchenScenario::Collective | KitchenScenario::Group => {
+                Some((16.0, self.scenario.kb_bounds().maxdis - 0.5))
+            }
+        }
+    }
+
+    /// The robot's least angle at each distance of an even grid of
+    /// [`KitchenSetup::limit_range`] (`None` where it reaches the cup at
+    /// no angle).
+    fn true_edges(&self, config: &KitchenConfig) -> Option<Vec<(f64, Option<f64>)>> {
+        let (lo, hi) = self.limit_range()?;
+        let arm = NaoSim::default();
+        let truth_world = planner::validate::World::new(&self.truth_domain, &self.truths[0]);
+        let truth_state = truth_world.initial_state().ok()?;
+        let truth_model = grip_admitted(&truth_world, &truth_state);
+        let truly = |distance: f64, angle: f64| match config.robot {
+            KitchenRobot::Sim => ArmModel::grip_succeeds(&arm, distance, angle),
+            KitchenRobot::TrueModel => truth_model(distance, angle),
+        };
+        Some(
+            (0..LIMIT_GRID)
+                .map(|idx| {
+                    let distance = lo + (hi - lo) * idx as f64 / (LIMIT_GRID - 1) as f64;
+                    (distance, angle_edge(&truly, distance))
+                })
+                .collect(),
+        )
+    }
+
+    /// [`KitchenSetup::limit_error`] against this robot's own reach, for
+    /// knowledge `domain` and `problem`; `None` for the distance fault.
+    pub fn limit_error_of(
+        &self,
+        config: &KitchenConfig,
+        domain: &Domain,
+        problem: &Problem,
+    ) -> Option<crate::report::LimitError> {
+        self.limit_error(&self.true_edges(config)?, domain, problem)
+    }
+
+    /// The learned limit of the angle against the distance (every bound
+    /// and learned piece of `domain` and `problem` together) beside the
+    /// robot's reach `true_edges` ([`KitchenSetup::true_edges`]): what
+    /// decides which grips are tried once a pair's limit holds the
+    /// failures, where a single bound's error measures nothing.
+    fn limit_error(
+        &self,
+        true_edges: &[(f64, Option<f64>)],
+        domain: &Domain,
+        problem: &Problem,
+    ) -> Option<crate::report::LimitError> {
+        let (lo, hi) = self.limit_range()?;
+        let learned_world = planner::validate::World::new(domain, problem);
+        let learned_state = learned_world.initial_state().ok()?;
+        let learned = grip_admitted(&learned_world, &learned_state);
+        let mut errors = Vec::new();
+        let mut refused = 0;
+        for (distance, true_edge) in true_edges {
+            let (distance, Some(true_edge)) = (*distance, *true_edge) else {
+                continue;
+            };
+            match angle_edge(&learned, distance) {
+                Some(edge) => errors.push((distance, edge - true_edge)),
+                None => refused += 1,
+            }
+        }
+        if errors.is_empty() {
+            return None;
+        }
+        let n = errors.len() as f64;
+        Some(crate::report::LimitError {
+            limit: "(hwangle nao) against (dist_to ?waypoint1 ?waypoint2)".into(),
+            range: (lo, hi),
+            mean_error: errors.iter().map(|it| it.1.abs()).sum::<f64>() / n,
+            max_error: errors.iter().map(|it| it.1.abs()).fold(0.0, f64::max),
+            mean_signed: errors.iter().map(|it| it.1).sum::<f64>() / n,
+            refused_distances: refused,
+            points: errors,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The true model's limit is known in closed form: the angle must
+    /// exceed `-25 + 2.6 (d - 15)`. The faulty KB has no relationship, so
+    /// its limit is -25 everywhere, `2.6 (d - 15)` too optimistic; the
+    /// truth's own knowledge is the limit itself.
+    #[test]
+    fn a_limits_error_is_its_distance_from_the_true_limit_over_the_range() {
+        let config = KitchenConfig {
+            episodes: 2,
+            robot: KitchenRobot::TrueModel,
+            ..KitchenConfig::default()
+        };
+        let setup = KitchenSetup::new(KitchenScenario::Collective, &config).unwrap();
+        let kb = setup
+            .limit_error_of(&config, &setup.domain, &setup.problems[0])
+            .unwrap();
+        assert_eq!(kb.range, (16.0, 22.5));
+        assert_eq!(kb.points.len(), LIMIT_GRID);
+        // The mean of 2.6 (d - 15) over an even grid of 16..22.5.
+        let expected = 2.6 * ((16.0 + 22.5) / 2.0 - 15.0);
+        assert!((kb.mean_error - expected).abs() < 0.05, "{kb:?}");
+        assert!((kb.mean_signed + expected).abs() < 0.05, "{kb:?}");
+        assert!((kb.max_error - 2.6 * 7.5).abs() < 0.05, "{kb:?}");
+        let truth = setup
+            .limit_error_of(&config, &setup.truth_domain, &setup.truths[0])
+            .unwrap();
+        assert!(truth.max_error < 0.05, "{truth:?}");
+        assert_eq!(truth.refused_distances, 0);
+        // The distance fault's angle is fixed: no limit decides there.
+        let distance = KitchenSetup::new(KitchenScenario::Distance, &config).unwrap();
+        assert_eq!(
+            distance.limit_error_of(&config, &distance.domain, &distance.problems[0]),
+            None
+        );
+    }
 }

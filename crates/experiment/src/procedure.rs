@@ -184,6 +184,7 @@ pub fn run_procedure(
     let mut result = run_passes(&name, &problems, &mut runner, on_episode)?;
     result.probes = runner.probes;
     result.bound_trajectory = runner.trajectory;
+    result.knowledge_trajectory = runner.knowledge_trajectory;
     result.intervals = runner.learner.intervals();
     Ok(result)
 }
@@ -214,6 +215,8 @@ pub struct InProcess<'a, 's> {
     pub(crate) probes: Vec<report::ProbeRecord>,
     /// The learner's bound values after each learning-pass task.
     pub(crate) trajectory: Vec<std::collections::BTreeMap<String, f64>>,
+    /// The learner's knowledge after each learning-pass task.
+    pub(crate) knowledge_trajectory: Vec<(std::sync::Arc<Domain>, Problem)>,
 }
 
 impl<'a, 's> InProcess<'a, 's> {
@@ -244,6 +247,7 @@ impl<'a, 's> InProcess<'a, 's> {
             budget: ExploreBudget::new(settings.explore_budget),
             probes: Vec::new(),
             trajectory: Vec::new(),
+            knowledge_trajectory: Vec::new(),
         })
     }
 }
@@ -292,6 +296,12 @@ impl TaskRunner for InProcess<'_, '_> {
             self.learner.problem(),
             &self.knowledge_functions,
         ));
+        let domain = match self.knowledge_trajectory.last() {
+            Some((last, _)) if **last == *self.learner.domain() => std::sync::Arc::clone(last),
+            _ => std::sync::Arc::new(self.learner.domain().clone()),
+        };
+        self.knowledge_trajectory
+            .push((domain, self.learner.problem().clone()));
         Ok(report)
     }
 

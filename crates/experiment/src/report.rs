@@ -202,6 +202,38 @@ pub struct ScenarioResult {
     /// where learning has settled; the repeat pass's counts the final
     /// knowledge only.
     pub learning_tail: Option<(usize, usize)>,
+    /// The knowledge after each learning-pass task (in process only; a
+    /// domain shared while it does not change): what the limit's error
+    /// curve is measured on.
+    pub knowledge_trajectory: Vec<(std::sync::Arc<Domain>, Problem)>,
+    /// The refined knowledge's limit of a pair against the robot's truth
+    /// (kitchen scenarios where the angle's limit decides).
+    pub limit_error: Option<LimitError>,
+    /// [`LimitError::mean_error`] after each learning-pass task.
+    pub limit_error_curve: Vec<(f64, f64)>,
+}
+
+/// A learned limit of one attribute against another beside the robot's
+/// true one: on an even grid of the master's range, the least slave value
+/// the knowledge admits (bounds and every learned piece together) minus
+/// the true one.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LimitError {
+    /// The limit (`(hwangle nao) against (dist_to ?waypoint1 ?waypoint2)`).
+    pub limit: String,
+    /// The master's range compared over.
+    pub range: (f64, f64),
+    /// The mean `|learned - truth|` over the grid points.
+    pub mean_error: f64,
+    /// The largest.
+    pub max_error: f64,
+    /// The mean `learned - truth`: positive is cautious for a lower limit.
+    pub mean_signed: f64,
+    /// Grid points the robot can do at some value but the knowledge
+    /// refuses at every value (left out of the means).
+    pub refused_distances: usize,
+    /// `(master, learned - truth)` per grid point.
+    pub points: Vec<(f64, f64)>,
 }
 
 /// The learning pass's closing episodes [`ScenarioResult::learning_tail`]
@@ -262,6 +294,9 @@ impl ScenarioResult {
             true_bounds: std::collections::BTreeMap::new(),
             intervals: std::collections::BTreeMap::new(),
             learning_tail: None,
+            knowledge_trajectory: Vec::new(),
+            limit_error: None,
+            limit_error_curve: Vec::new(),
         }
     }
 
@@ -289,6 +324,12 @@ impl ScenarioResult {
                     .collect();
                 (bound.clone(), points)
             })
+            .chain((!self.limit_error_curve.is_empty()).then(|| {
+                (
+                    "limit of (hwangle nao) against the distance (mean)".to_owned(),
+                    self.limit_error_curve.clone(),
+                )
+            }))
             .collect()
     }
 
@@ -362,6 +403,7 @@ impl ScenarioResult {
                 "over_cautious": over_cautious,
             })),
             "bounds": self.bound_errors,
+            "limit": self.limit_error,
             "probes": self.probes.len(),
             "probe_failures": self.probes.iter().filter(|it| it.failed).count(),
             "probe_risk": self.probes.iter().map(|it| it.risk).sum::<f64>(),
