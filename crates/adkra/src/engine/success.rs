@@ -731,8 +731,9 @@ impl Adkra {
 }
 
 /// A failure this likely on a fitted bound (read within one spread of its
-/// boundary, or beyond it) is that bound's evidence, and is blamed on its
-/// attribute (rule "fitted blame").
+/// boundary, or beyond it; the readings' spread, see
+/// [`learn::explore::FittedBound::reading_failure_probability`]) is that
+/// bound's evidence, and is blamed on its attribute (rule "fitted blame").
 const BLAME: f64 = 0.16;
 
 impl Adkra {
@@ -756,7 +757,7 @@ impl Adkra {
             let attribute = &table.attribute_names[attribute_idx.0];
             let noisy =
                 self.sensor_noise_of(attribute) > 0.0 || self.config.margin_of(attribute) > 0.0;
-            if noisy && fit.bound.failure_probability(value) >= BLAME {
+            if noisy && fit.bound.reading_failure_probability(value) >= BLAME {
                 blame(events, execution, attribute, value);
             }
         }

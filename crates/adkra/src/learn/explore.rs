@@ -97,6 +97,29 @@ impl FittedBound {
         normal_cdf(beyond / spread)
     }
 
+    /// The probability that an execution *read* at `reading` failed on
+    /// this bound. Readings scatter about the boundary by the fit's own
+    /// spread (`estimate.sd`), which holds everything that blurs the
+    /// threshold along this attribute: in the noisy angle fault the angle's
+    /// limit moves with where `goto` really ended (2 to 3 deg per cm, 0.8 cm
+    /// sd), while the angle itself is read to 0.1 deg. The planned-versus-read
+    /// noise of [`FittedBound::failure_probability`] is the spread a *plan*
+    /// meets; for a reading the wider of the two is the one to judge by.
+    pub fn reading_failure_probability(&self, reading: f64) -> f64 {
+        let standard_error = self.estimate.half_width() / Z_95;
+        let reading_spread = (self.estimate.sd.powi(2) + standard_error.powi(2)).sqrt();
+        let spread = reading_spread.max(self.spread());
+        let beyond = match self.kind {
+            BoundKind::Upper { .. } => reading - self.estimate.value,
+            BoundKind::Lower { .. } => self.estimate.value - reading,
+            BoundKind::Equal => return 0.0,
+        };
+        if spread <= 0.0 {
+            return if beyond >= 0.0 { 1.0 } else { 0.0 };
+        }
+        normal_cdf(beyond / spread)
+    }
+
     /// The farthest value a probe may plan at with failure probability at
     /// most `risk` (`risk` < 0.5: inside the boundary); `None` without
     /// spread (exact readings leave nothing to explore) or for no risk.
@@ -222,6 +245,42 @@ mod tests {
             ..bound
         };
         assert!(lower.optimistic_bound(0.1).unwrap() > 23.0);
+    }
+
+    /// A soft threshold (readings scattered 1.5 deg about a boundary at
+    /// -16 deg, as a limit that moves with `goto`'s placement makes it),
+    /// read to 0.1 deg: a failure read at -15.1 deg is a 1-in-100 failure
+    /// against the planned-versus-read noise, and went unblamed (a false
+    /// negative), but one in four against the readings' own spread.
+    #[test]
+    fn a_failure_read_inside_a_soft_boundary_is_judged_by_the_readings_spread() {
+        let bound = FittedBound {
+            kind: BoundKind::Lower { strict: true },
+            estimate: Estimate {
+                value: -16.04,
+                sd: 1.5,
+                interval: (-16.8, -15.3),
+                support: 40.0,
+            },
+            execution_sd: 0.1,
+        };
+        assert!(bound.failure_probability(-15.08) < 0.05);
+        let reading = bound.reading_failure_probability(-15.08);
+        assert!((0.2..0.4).contains(&reading), "{reading}");
+        // Far inside, a failure is still no evidence against it.
+        assert!(bound.reading_failure_probability(-8.0) < 0.001);
+        // With a sharp threshold the planned spread decides, as before.
+        let sharp = FittedBound {
+            estimate: Estimate {
+                sd: 0.05,
+                ..bound.estimate
+            },
+            ..bound
+        };
+        assert!(
+            (sharp.reading_failure_probability(-15.08) - sharp.failure_probability(-15.08)).abs()
+                < 1e-12
+        );
     }
 
     #[test]
