@@ -192,8 +192,11 @@ fn import(store: &Path, file: &Path, domain: Option<&Path>) -> Result<(), CliErr
         },
         None => Ok(()),
     };
+    // The file's name keys its lines (see `import_jsonl_checked`), so the
+    // same log is known wherever the command runs from.
+    let source = std::fs::canonicalize(file).unwrap_or_else(|_| file.to_owned());
     let imported = opened
-        .import_jsonl_checked(reader, check)
+        .import_jsonl_checked(reader, &source.to_string_lossy(), check)
         .map_err(|err| CliError::Message {
             message: format!("{}: {err}; nothing imported", file.display()),
             code: exit::INPUT,

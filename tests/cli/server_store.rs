@@ -8,8 +8,9 @@ use std::process::{Command, Stdio};
 
 use crate::{root, run_in, scratch};
 
-/// The URL of a new, empty database on the test server.
-pub(crate) fn fresh_database(label: &str) -> Option<String> {
+/// The test server's URL; `None` (with a notice) outside CI when none is
+/// set, a failure in CI.
+pub(crate) fn test_server() -> Option<String> {
     let Ok(base) = std::env::var("PDDL_REFINE_TEST_POSTGRES") else {
         if std::env::var("CI").is_ok_and(|it| it == "true") {
             panic!("CI runs the store's PostgreSQL tests: set PDDL_REFINE_TEST_POSTGRES");
@@ -17,6 +18,12 @@ pub(crate) fn fresh_database(label: &str) -> Option<String> {
         eprintln!("notice: PDDL_REFINE_TEST_POSTGRES is not set; skipping");
         return None;
     };
+    Some(base)
+}
+
+/// The URL of a new, empty database on the test server.
+pub(crate) fn fresh_database(label: &str) -> Option<String> {
+    let base = test_server()?;
     let name = format!("cli_{label}_{}", std::process::id());
     let mut admin = postgres::Client::connect(&base, postgres::NoTls).expect("the test server");
     admin
@@ -132,21 +139,19 @@ fn many_writers_at_once_lose_and_duplicate_no_execution() {
             let (dir, url) = (dir.clone(), url.clone());
             std::thread::spawn(move || {
                 for chunk_start in (0..n_each).step_by(CHUNK) {
-                    let mut text = String::new();
-                    for execution_idx in chunk_start..(chunk_start + CHUNK).min(n_each) {
-                        text.push_str(&format!(
-                            "{{\"action\": \"grip\", \"args\": [\"w{writer_idx}\", \"e{execution_idx}\"], \"outcome\": \"succeeded\", \"observed\": {{\"(n w{writer_idx})\": {execution_idx}}}}}\n"
-                        ));
-                    }
-                    let path = dir.join(format!("w{writer_idx}-{chunk_start}.jsonl"));
-                    std::fs::write(&path, text).unwrap();
+                    let range = chunk_start..(chunk_start + CHUNK).min(n_each);
+                    let path = crate::store_faults::executions_file(&dir, writer_idx, range);
                     let output = Command::new(env!("CARGO_BIN_EXE_pddl-refine"))
                         .args(["experience", "import", &url, path.to_str().unwrap()])
                         .stdout(Stdio::null())
                         .stderr(Stdio::piped())
                         .output()
                         .unwrap();
-                    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+                    assert!(
+                        output.status.success(),
+                        "{}",
+                        String::from_utf8_lossy(&output.stderr)
+                    );
                 }
             })
         })

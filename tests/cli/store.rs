@@ -608,6 +608,24 @@ fn importing_a_file_again_stores_nothing_twice_and_says_so() {
         "imported 0 executions into exp.db; 2 were stored already by an earlier import of this file, and are not stored twice\n"
     );
     assert_eq!(import("b.jsonl"), "imported 1 executions into exp.db\n");
+    // A robot's log that grew since: its new line only.
+    let grown = format!("{line}\n{line}\n{}\n", line.replace("succeeded", "failed"));
+    std::fs::write(dir.join("a.jsonl"), grown).unwrap();
+    assert_eq!(
+        import("a.jsonl"),
+        "imported 1 executions into exp.db; 2 were stored already by an earlier import of this file, and are not stored twice\n"
+    );
+    // The same file named from another folder is the same file.
+    std::fs::create_dir_all(dir.join("sub")).unwrap();
+    let res = run_in(
+        &dir.join("sub"),
+        &["experience", "import", "../exp.db", "../a.jsonl"],
+    );
+    assert!(
+        res.stdout.starts_with("imported 0 executions"),
+        "{}",
+        res.stdout
+    );
     let exported = run_in(&dir, &["experience", "export", "exp.db"]);
-    assert_eq!(exported.stdout.lines().count(), 3, "{}", exported.stdout);
+    assert_eq!(exported.stdout.lines().count(), 4, "{}", exported.stdout);
 }

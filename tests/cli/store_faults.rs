@@ -18,13 +18,23 @@ const N_EACH: usize = 40;
 /// Writer `writer_idx`'s executions: every one says in its args who wrote
 /// it and which it was.
 fn writer_file(dir: &Path, writer_idx: usize) -> std::path::PathBuf {
+    executions_file(dir, writer_idx, 0..N_EACH)
+}
+
+/// A file of writer `writer_idx`'s executions numbered `range`, each saying
+/// in its args who wrote it and which it was.
+pub(crate) fn executions_file(
+    dir: &Path,
+    writer_idx: usize,
+    range: std::ops::Range<usize>,
+) -> std::path::PathBuf {
     let mut text = String::new();
-    for execution_idx in 0..N_EACH {
+    let path = dir.join(format!("w{writer_idx}-{}.jsonl", range.start));
+    for execution_idx in range {
         text.push_str(&format!(
             "{{\"action\": \"grip\", \"args\": [\"w{writer_idx}\", \"e{execution_idx}\"], \"outcome\": \"succeeded\", \"observed\": {{\"(n w{writer_idx})\": {execution_idx}}}}}\n"
         ));
     }
-    let path = dir.join(format!("w{writer_idx}.jsonl"));
     std::fs::write(&path, text).unwrap();
     path
 }
@@ -172,13 +182,14 @@ fn sessions_terminated_while_writers_import_lose_and_double_nothing() {
     stop.store(true, std::sync::atomic::Ordering::Relaxed);
     n_terminated += terminator.join().unwrap();
     let stored = stored_per_writer(&url);
-    assert_eq!(stored.len(), N_WRITERS);
+    assert_eq!(stored.len(), N_WRITERS + 1, "{stored:?}");
     assert!(stored.values().all(|it| *it == N_EACH), "{stored:?}");
     eprintln!("{n_terminated} sessions terminated, {n_failed} imports failed and were made again");
 }
 
-/// Runs one import while a table lock holds its first insert, ends its
-/// session there, and checks that it failed and stored nothing. Returns the
+/// Runs one import while a table lock holds its first insert and ends its
+/// session there: the import reconnects, says so, and imports the whole
+/// file once (the server rolled the first attempt back). Returns the
 /// sessions ended (one).
 fn terminate_an_import_mid_transaction(url: &str, database: &str, dir: &Path) -> usize {
     let mut holder = postgres::Client::connect(url, postgres::NoTls).unwrap();
@@ -213,12 +224,15 @@ fn terminate_an_import_mid_transaction(url: &str, database: &str, dir: &Path) ->
         }
         std::thread::sleep(Duration::from_millis(50));
     }
+    assert!(n_terminated > 0, "the import never waited on the lock");
+    // Nothing of the ended attempt is there, while the retry waits.
+    assert_eq!(stored_when_readable(url, "w99"), 0, "stored in part");
     lock.rollback().unwrap();
     let res = writer.join().unwrap();
-    assert!(n_terminated > 0, "the import never waited on the lock");
-    assert_ne!(res.code, 0, "an import whose session ended succeeded");
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    assert!(res.stderr.contains("connection lost"), "{}", res.stderr);
     assert!(!res.stderr.contains(&admin_password()), "password shown");
-    assert_eq!(stored_when_readable(url, "w99"), 0, "stored in part");
+    assert_eq!(stored_when_readable(url, "w99"), N_EACH, "stored in part");
     n_terminated
 }
 
@@ -243,13 +257,7 @@ fn stored_when_readable(store: &str, writer: &str) -> usize {
 }
 
 fn admin_password() -> String {
-    let url = std::env::var("PDDL_REFINE_TEST_POSTGRES").unwrap_or_default();
-    url.split_once("://")
-        .and_then(|(_, rest)| rest.split_once('@'))
-        .and_then(|(user, _)| user.split_once(':'))
-        .map(|(_, password)| password.to_owned())
-        .filter(|it| !it.is_empty())
-        .unwrap_or_else(|| "\u{0}no password\u{0}".to_owned())
+    password_of(&std::env::var("PDDL_REFINE_TEST_POSTGRES").unwrap_or_default())
 }
 
 /// Two `refine` runs on one store at once: each holds the store's write
@@ -337,4 +345,126 @@ fn racing_refines_on_postgresql_make_one_history() {
     };
     let dir = scratch("store-faults-race-server");
     racing_refines_make_one_history(&url, &dir);
+}
+
+/// A cluster of the test's own (it is stopped and started), with its data
+/// directory; it goes when the test binary exits.
+fn own_cluster(label: &str) -> Option<(String, std::path::PathBuf)> {
+    // Its server binaries are the test server's.
+    crate::server_store::test_server()?;
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let data_dir = scratch(label).join("cluster");
+    let output = Command::new("bash")
+        .arg(crate::root().join("scripts/pg/throwaway.sh"))
+        .arg(&data_dir)
+        .arg(port.to_string())
+        .arg(std::process::id().to_string())
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    Some((
+        String::from_utf8_lossy(&output.stdout).trim().to_owned(),
+        data_dir,
+    ))
+}
+
+fn pg_ctl(action: &str, data_dir: &Path) {
+    let status = Command::new("bash")
+        .arg(crate::root().join("scripts/pg/ctl.sh"))
+        .arg(action)
+        .arg(data_dir)
+        .status()
+        .unwrap();
+    assert!(status.success(), "pg_ctl {action}");
+}
+
+/// 16 writers import their executions in chunks (one `experience import`
+/// process and one transaction each) while the server is stopped and
+/// started twice: every import waits for the server, reconnects and says
+/// so, and exits 0; the store ends with every execution once.
+/// `PDDL_REFINE_LOAD_EXECUTIONS` sets the executions per writer (the
+/// issue's figure is 5000; the default keeps the suite quick).
+#[test]
+fn a_server_restarted_twice_while_sixteen_writers_import_loses_and_doubles_nothing() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    const N_WRITERS: usize = 16;
+    const CHUNK: usize = 25;
+    let n_each: usize = std::env::var("PDDL_REFINE_LOAD_EXECUTIONS")
+        .ok()
+        .and_then(|it| it.parse().ok())
+        .unwrap_or(200);
+    let Some((url, data_dir)) = own_cluster("server-restart") else {
+        return;
+    };
+    let dir = scratch("server-restart-writers");
+    let n_imports = N_WRITERS * n_each.div_ceil(CHUNK);
+    let n_done = std::sync::Arc::new(AtomicUsize::new(0));
+    let restarter = {
+        let (n_done, data_dir) = (n_done.clone(), data_dir.clone());
+        std::thread::spawn(move || {
+            // Each restart lands while imports are still to come.
+            let mut done_at_stops = Vec::new();
+            for third in 1..=2 {
+                while n_done.load(Ordering::SeqCst) < n_imports * third / 3 {
+                    std::thread::sleep(Duration::from_millis(5));
+                }
+                pg_ctl("stop", &data_dir);
+                done_at_stops.push(n_done.load(Ordering::SeqCst));
+                std::thread::sleep(Duration::from_secs(1));
+                pg_ctl("start", &data_dir);
+            }
+            done_at_stops
+        })
+    };
+    let writers: Vec<_> = (0..N_WRITERS)
+        .map(|writer_idx| {
+            let (dir, url, n_done) = (dir.clone(), url.clone(), n_done.clone());
+            std::thread::spawn(move || {
+                let mut n_reconnects = 0;
+                for chunk_start in (0..n_each).step_by(CHUNK) {
+                    let range = chunk_start..(chunk_start + CHUNK).min(n_each);
+                    let path = executions_file(&dir, writer_idx, range);
+                    let res = run(&["experience", "import", &url, path.to_str().unwrap()]);
+                    assert_eq!(res.code, 0, "{}", res.stderr);
+                    assert!(!res.stderr.contains(&password_of(&url)), "password shown");
+                    if res.stderr.contains("trying again") {
+                        n_reconnects += 1;
+                    }
+                    n_done.fetch_add(1, Ordering::SeqCst);
+                }
+                n_reconnects
+            })
+        })
+        .collect();
+    let n_reconnects: usize = writers.into_iter().map(|it| it.join().unwrap()).sum();
+    let done_at_stops = restarter.join().unwrap();
+    assert!(
+        done_at_stops.iter().all(|it| *it < n_imports),
+        "a restart came after the last import: {done_at_stops:?} of {n_imports}"
+    );
+    assert!(n_reconnects > 0, "no import met a restart");
+    let stored = stored_per_writer(&url);
+    assert_eq!(stored.len(), N_WRITERS, "{stored:?}");
+    assert!(stored.values().all(|it| *it == n_each), "{stored:?}");
+    eprintln!(
+        "{} executions by {N_WRITERS} writers, server stopped after {done_at_stops:?} of {n_imports} imports; {n_reconnects} imports reconnected",
+        N_WRITERS * n_each
+    );
+}
+
+fn password_of(url: &str) -> String {
+    url.split_once("://")
+        .and_then(|(_, rest)| rest.split_once('@'))
+        .and_then(|(user, _)| user.split_once(':'))
+        .map(|(_, password)| password.to_owned())
+        .filter(|it| !it.is_empty())
+        .unwrap_or_else(|| "\u{0}no password\u{0}".to_owned())
 }

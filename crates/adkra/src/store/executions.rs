@@ -170,10 +170,8 @@ impl ExecutionKey {
     }
 
     /// The key of the execution on line `line_number` of an imported file
-    /// whose lines hash to `digest`: importing the same file again (after
-    /// an import whose outcome was unknown) finds every line stored, while
-    /// an identical line of another file, or of the same file at another
-    /// line, is another execution.
+    /// whose lines up to that one hash to `digest` (see
+    /// [`ExperienceStore::import_jsonl_checked`]).
     pub(super) fn of_import_line(digest: &[u8; 16], line_number: usize) -> ExecutionKey {
         let hex: String = digest.iter().map(|it| format!("{it:02x}")).collect();
         ExecutionKey(format!("import-{hex}-{line_number}"))
@@ -193,7 +191,7 @@ impl fmt::Display for ExecutionKey {
 
 /// How many times a keyed write whose COMMIT outcome was unknown is made
 /// again (each on a new connection, after the reconnect's own backoff).
-const UNKNOWN_OUTCOME_ATTEMPTS: usize = 5;
+pub(super) const UNKNOWN_OUTCOME_ATTEMPTS: usize = 5;
 
 impl ExperienceStore {
     /// Stores one execution in its own transaction and returns its id (the
@@ -370,13 +368,26 @@ pub(super) fn insert_keyed_in(
     execution: &Execution,
     key: &ExecutionKey,
 ) -> Result<(ExecutionId, bool)> {
+    match find_keyed_in(transaction, execution, key)? {
+        Some(stored) => Ok((stored, false)),
+        None => insert_execution_in(transaction, execution.clone(), Some(key)).map(|it| (it, true)),
+    }
+}
+
+/// The execution stored under `key`, if any; a key naming a different
+/// execution is [`StoreError::KeyReused`].
+pub(super) fn find_keyed_in(
+    transaction: &Db,
+    execution: &Execution,
+    key: &ExecutionKey,
+) -> Result<Option<ExecutionId>> {
     let stored: Option<i64> = transaction.query_opt(
         "SELECT id FROM executions WHERE idempotency_key = ?1",
         params![key.as_str()],
         |row| row.get(0),
     )?;
     let Some(stored) = stored.map(ExecutionId) else {
-        return insert_execution_in(transaction, execution.clone(), Some(key)).map(|it| (it, true));
+        return Ok(None);
     };
     let given = execution.clone().validated()?;
     let found = query_executions_in(transaction, &ExecutionFilter::default(), Some(stored), None)?;
@@ -389,7 +400,7 @@ pub(super) fn insert_keyed_in(
                 }
     });
     if same {
-        Ok((stored, false))
+        Ok(Some(stored))
     } else {
         Err(StoreError::KeyReused {
             key: key.to_string(),

@@ -5,7 +5,8 @@ use std::io::{BufRead, Write};
 
 use crate::experience::{parse_json_line, to_json_line, Execution};
 
-use super::executions::{insert_keyed_in, ExecutionKey};
+use super::db::Db;
+use super::executions::{find_keyed_in, insert_keyed_in, ExecutionKey, UNKNOWN_OUTCOME_ATTEMPTS};
 use super::{ExecutionFilter, ExperienceStore, Result, StoreError};
 
 /// What an import did.
@@ -24,29 +25,34 @@ impl ExperienceStore {
     /// executions were stored; see [`ExperienceStore::import_jsonl_checked`]
     /// for importing the same text again.
     pub fn import_jsonl(&mut self, reader: impl BufRead) -> Result<usize> {
-        Ok(self.import_jsonl_checked(reader, |_| Ok(()))?.stored)
+        Ok(self.import_jsonl_checked(reader, "", |_| Ok(()))?.stored)
     }
 
     /// [`ExperienceStore::import_jsonl`], refusing the import at the first
     /// execution `check` rejects (with its line number and `check`'s
     /// reason): for a caller that knows the domain the executions are of.
     ///
-    /// Each line is stored under a key made of the whole text's digest and
-    /// its line number, so importing the same text again stores nothing
-    /// twice: a writer that never learned whether its import committed (the
-    /// connection lost during the COMMIT, the process killed) imports again.
+    /// Each line is stored under a key made of its number and the digest of
+    /// `source` (the file's name, for a caller that reads one) with the
+    /// text up to and including the line: importing the same file again,
+    /// or the same log after lines were appended to it, stores each line
+    /// once, while an identical line of another file, or at another line,
+    /// is another execution. (Keys made by the first keyed imports, from the
+    /// whole text's digest alone, are recognised too.) So a writer that
+    /// never learned whether its import committed (the connection lost
+    /// during the COMMIT, the process killed) imports again.
     pub fn import_jsonl_checked(
         &mut self,
         reader: impl BufRead,
+        source: &str,
         mut check: impl FnMut(&Execution) -> std::result::Result<(), String>,
     ) -> Result<Imported> {
         let lines = read_lines(reader)?;
-        let digest = digest_of(&lines);
-        let transaction = self.write_transaction()?;
-        let mut res = Imported {
-            stored: 0,
-            already_stored: 0,
-        };
+        let prefix_digests = prefix_digests(source, &lines);
+        let whole_digest = whole_file_digest(&lines);
+        // Every line is read and checked before the store is touched, so a
+        // bad line costs no transaction and a retried one parses nothing.
+        let mut executions = Vec::new();
         for (line_idx, line) in lines.iter().enumerate() {
             let line_number = line_idx + 1;
             if line.trim().is_empty() {
@@ -62,27 +68,46 @@ impl ExperienceStore {
                 column: None,
                 message,
             })?;
-            let key = ExecutionKey::of_import_line(&digest, line_number);
-            let (_, stored) = insert_keyed_in(&transaction, &execution, &key).map_err(|err| {
-                match err {
-                    // Store failures (disk full, locked) are not the line's fault.
-                    StoreError::Sqlite(_) => err,
-                    other => StoreError::Import {
-                        line: line_number,
-                        column: None,
-                        message: other.to_string(),
-                    },
+            executions.push(KeyedLine {
+                line_number,
+                key: ExecutionKey::of_import_line(&prefix_digests[line_idx], line_number),
+                whole_file_key: ExecutionKey::of_import_line(&whole_digest, line_number),
+                execution,
+            });
+        }
+        // A connection lost before the COMMIT was sent is retried by
+        // `write`; one lost during the COMMIT leaves its outcome unknown, and
+        // the keys make importing again safe: what landed is found, not
+        // stored twice. Inside a caller's batch nothing is retried.
+        let in_batch = self.conn.in_transaction();
+        let mut attempt = 0;
+        // What the attempt whose COMMIT went unanswered would have stored.
+        let mut unanswered: Option<Imported> = None;
+        loop {
+            attempt += 1;
+            let mut made = None;
+            let outcome = self.write(|transaction| {
+                let res = store_keyed(transaction, &executions)?;
+                made = Some(res);
+                Ok(res)
+            });
+            match outcome {
+                Err(err)
+                    if !in_batch
+                        && attempt < UNKNOWN_OUTCOME_ATTEMPTS
+                        && Db::lost_connection(&err) =>
+                {
+                    eprintln!(
+                        "{err}: the outcome of the import's COMMIT is unknown; importing again, each line matched by its key"
+                    );
+                    unanswered = made.or(unanswered);
                 }
-            })?;
-            if stored {
-                res.stored += 1;
-            } else {
-                res.already_stored += 1;
+                // Finding every line that attempt stored means its COMMIT
+                // landed: those lines are this import's, not an earlier one's.
+                Ok(res) if res.stored == 0 => return Ok(unanswered.unwrap_or(res)),
+                other => return other,
             }
         }
-        // Dropping the transaction on any early return above rolls it back.
-        transaction.commit()?;
-        Ok(res)
     }
 
     /// Writes every execution in id order in the canonical JSON Lines form
@@ -102,6 +127,49 @@ impl ExperienceStore {
     }
 }
 
+/// A line to import, and the keys it may be stored under.
+struct KeyedLine {
+    line_number: usize,
+    key: ExecutionKey,
+    /// The key the first keyed imports gave it (the whole file's digest):
+    /// a file imported then is found stored, not stored again.
+    whole_file_key: ExecutionKey,
+    execution: Execution,
+}
+
+/// Stores each line's execution under its key, in the caller's transaction.
+fn store_keyed(transaction: &Db, lines: &[KeyedLine]) -> Result<Imported> {
+    let mut res = Imported {
+        stored: 0,
+        already_stored: 0,
+    };
+    for line in lines {
+        let line_error = |err: StoreError| match err {
+            // Store failures (disk full, locked, the server gone) are not
+            // the line's fault.
+            StoreError::Sqlite(_) | StoreError::Server(_) => err,
+            other => StoreError::Import {
+                line: line.line_number,
+                column: None,
+                message: other.to_string(),
+            },
+        };
+        let stored_before = find_keyed_in(transaction, &line.execution, &line.whole_file_key)
+            .map_err(line_error)?
+            .is_some();
+        let stored = !stored_before
+            && insert_keyed_in(transaction, &line.execution, &line.key)
+                .map_err(line_error)?
+                .1;
+        if stored {
+            res.stored += 1;
+        } else {
+            res.already_stored += 1;
+        }
+    }
+    Ok(res)
+}
+
 fn read_lines(reader: impl BufRead) -> Result<Vec<String>> {
     reader
         .lines()
@@ -115,16 +183,39 @@ fn read_lines(reader: impl BufRead) -> Result<Vec<String>> {
         .collect()
 }
 
-/// The first 128 bits of the SHA-256 of the lines, each ended by a newline.
-fn digest_of(lines: &[String]) -> [u8; 16] {
+/// For each line, the first 128 bits of the SHA-256 of `source` (its
+/// length first, so no name runs into the text) and the lines up to and
+/// including it, each ended by a newline.
+fn prefix_digests(source: &str, lines: &[String]) -> Vec<[u8; 16]> {
+    use sha2::Digest;
+    let mut hasher = sha2::Sha256::new();
+    hasher.update((source.len() as u64).to_le_bytes());
+    hasher.update(source.as_bytes());
+    lines
+        .iter()
+        .map(|line| {
+            hasher.update(line.as_bytes());
+            hasher.update(b"\n");
+            first_128_bits(hasher.clone())
+        })
+        .collect()
+}
+
+/// The digest the first keyed imports keyed every line with: the lines
+/// alone, each ended by a newline.
+pub(super) fn whole_file_digest(lines: &[String]) -> [u8; 16] {
     use sha2::Digest;
     let mut hasher = sha2::Sha256::new();
     for line in lines {
         hasher.update(line.as_bytes());
         hasher.update(b"\n");
     }
-    let full = hasher.finalize();
+    first_128_bits(hasher)
+}
+
+fn first_128_bits(hasher: sha2::Sha256) -> [u8; 16] {
+    use sha2::Digest;
     let mut res = [0; 16];
-    res.copy_from_slice(&full[..16]);
+    res.copy_from_slice(&hasher.finalize()[..16]);
     res
 }

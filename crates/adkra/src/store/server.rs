@@ -2,7 +2,8 @@
 //! credentials, recognising the database as a store (or an empty one) and
 //! bringing its schema up to date, as [`super::schema`] does for a file.
 
-use super::db::{postgres::Server, Db};
+use super::db::postgres::{connect_patiently, connection_lost, Server};
+use super::db::Db;
 use super::server_schema::{self, Identity};
 use super::server_tls::Connector;
 use super::server_url::ServerUrl;
@@ -46,13 +47,21 @@ pub(crate) fn connect(url: &ServerUrl) -> Result<Server> {
         url: url.redacted(),
         message,
     })?;
+    let name = url.redacted();
+    // A server being restarted (refusing connections, or starting up) is
+    // waited for, as a lost connection is; a robot started before its
+    // store's server should not fail for that.
     let client = connector
         .connect(&config)
+        .or_else(|err| match connection_lost(&err) {
+            true => connect_patiently(&connector, &config, &name, "cannot reach the server", &err),
+            false => Err(err),
+        })
         .map_err(|err| StoreError::OpenServer {
             url: url.redacted(),
             message: scrub_and_explain(&err, &config, &connector),
         })?;
-    Ok(Server::new(client, config, connector, url.redacted()))
+    Ok(Server::new(client, config, connector, name))
 }
 
 /// [`scrub`], and what the TLS settings tell of the failure.

@@ -146,13 +146,16 @@ fn a_server_that_is_not_there_is_an_open_error() {
         .local_addr()
         .unwrap()
         .port();
-    let url = format!("postgres://robot:s3cret@127.0.0.1:{port}/kitchen");
+    // It is waited for (a restart), for the URL's `connect_timeout`.
+    let url = format!("postgres://robot:s3cret@127.0.0.1:{port}/kitchen?connect_timeout=1");
+    let started = std::time::Instant::now();
     let err = ExperienceStore::open(&url).err().expect("refused");
+    assert!(started.elapsed() >= std::time::Duration::from_secs(1));
     assert!(matches!(err, StoreError::OpenServer { .. }), "{err:?}");
     let message = err.to_string();
     assert!(
         message.starts_with(&format!(
-            "cannot open experience store postgres://robot:***@127.0.0.1:{port}/kitchen: "
+            "cannot open experience store postgres://robot:***@127.0.0.1:{port}/kitchen?connect_timeout=1: "
         )),
         "{message}"
     );
@@ -332,6 +335,35 @@ fn a_server_restarted_twice_mid_run_loses_nothing() {
 }
 
 #[test]
+fn a_store_opened_while_its_server_is_down_is_opened_once_it_is_back() {
+    if server().is_none() {
+        return;
+    }
+    let (url, data_dir) = own_cluster("open-down");
+    drop(ExperienceStore::open(&url).unwrap());
+    ctl("stop", &data_dir);
+    let restarter = {
+        let data_dir = data_dir.clone();
+        std::thread::spawn(move || {
+            std::thread::sleep(std::time::Duration::from_secs(2));
+            ctl("start", &data_dir);
+        })
+    };
+    let mut store = ExperienceStore::open(&url).expect("waited for the server");
+    restarter.join().unwrap();
+    store
+        .import_jsonl(
+            r#"{"action": "grip", "args": ["nao", "e0"], "outcome": "succeeded", "observed": {}}"#
+                .as_bytes(),
+        )
+        .unwrap();
+    assert_eq!(
+        store.executions(&ExecutionFilter::default()).unwrap().len(),
+        1
+    );
+}
+
+#[test]
 fn a_commit_whose_reply_is_lost_is_matched_by_its_key_not_stored_twice() {
     if server().is_none() {
         return;
@@ -356,4 +388,51 @@ fn a_commit_whose_reply_is_lost_is_matched_by_its_key_not_stored_twice() {
         .unwrap()
         .get(0);
     assert_eq!(n_rows, 2, "stored once each");
+}
+
+#[test]
+fn an_import_whose_commit_reply_is_lost_is_made_again_and_stored_once() {
+    if server().is_none() {
+        return;
+    }
+    let url = fresh_database();
+    let mut store = ExperienceStore::open(&url).unwrap();
+    let text = concat!(
+        r#"{"action": "grip", "args": ["nao", "e0"], "outcome": "succeeded", "observed": {}}"#,
+        "\n",
+        r#"{"action": "grip", "args": ["nao", "e1"], "outcome": "failed", "observed": {}}"#,
+        "\n",
+    );
+    db::LOSE_NEXT_COMMIT_REPLY.set(true);
+    let imported = store
+        .import_jsonl_checked(text.as_bytes(), "log.jsonl", |_| Ok(()))
+        .unwrap();
+    assert!(
+        !db::LOSE_NEXT_COMMIT_REPLY.get(),
+        "the COMMIT's reply was lost"
+    );
+    // The lines are this import's, though the second attempt found them.
+    assert_eq!(
+        imported,
+        crate::store::Imported {
+            stored: 2,
+            already_stored: 0
+        }
+    );
+    let n_rows: i64 = admin(&url)
+        .query_one("SELECT COUNT(*) FROM executions", &[])
+        .unwrap()
+        .get(0);
+    assert_eq!(n_rows, 2, "stored once each");
+    // A second import of the same text is an earlier import's.
+    let again = store
+        .import_jsonl_checked(text.as_bytes(), "log.jsonl", |_| Ok(()))
+        .unwrap();
+    assert_eq!(
+        again,
+        crate::store::Imported {
+            stored: 0,
+            already_stored: 2
+        }
+    );
 }

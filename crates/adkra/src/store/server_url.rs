@@ -93,6 +93,21 @@ impl ServerUrl {
                 config.port(port);
             }
         }
+        if config.get_connect_timeout().is_none() {
+            if let Some(seconds) =
+                env("PGCONNECT_TIMEOUT").or_else(|| from_service("connect_timeout"))
+            {
+                let seconds: u64 = seconds.parse().map_err(|_| {
+                    format!(
+                        "connect_timeout `{seconds}` (PGCONNECT_TIMEOUT or the service file) is not a whole number of seconds"
+                    )
+                })?;
+                // 0 is libpq's "no limit": the default wait stands.
+                if seconds > 0 {
+                    config.connect_timeout(std::time::Duration::from_secs(seconds));
+                }
+            }
+        }
         if config.get_user().is_none() {
             let user = env("PGUSER")
                 .or_else(|| from_service("user"))

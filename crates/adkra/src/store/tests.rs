@@ -21,6 +21,7 @@ on_both_back_ends!(
     executions_after_an_id_are_the_newer_ones_in_order,
     an_execution_written_twice_under_one_key_is_stored_once,
     a_text_imported_again_is_stored_once,
+    a_file_imported_under_the_first_keys_is_found_stored,
     training_data_lifts_fluents_to_parameters,
     stats_count_per_action_and_outcome,
     invalid_executions_are_refused,
@@ -382,23 +383,45 @@ fn executions_after_an_id_are_the_newer_ones_in_order() {
 fn a_text_imported_again_is_stored_once() {
     let mut store = fresh_store();
     let line = r#"{"action": "grip", "args": ["nao", "redcup", "wp4", "wp1", "grp"], "outcome": "succeeded", "observed": {"(dist_to wp4 wp1)": 0.1}}"#;
+    let other = r#"{"action": "grip", "args": ["nao", "redcup", "wp4", "wp1", "grp"], "outcome": "failed", "observed": {"(dist_to wp4 wp1)": 30}}"#;
+    let mut import = |text: &str, source: &str| {
+        let res = store
+            .import_jsonl_checked(text.as_bytes(), source, |_| Ok(()))
+            .unwrap();
+        (res.stored, res.already_stored)
+    };
     // Two equal lines are two executions.
     let text = format!("{line}\n\n{line}\n");
-    let once = store
-        .import_jsonl_checked(text.as_bytes(), |_| Ok(()))
+    assert_eq!(import(&text, "a.jsonl"), (2, 0));
+    assert_eq!(import(&text, "a.jsonl"), (0, 2));
+    // The same log, grown: its new lines only.
+    let grown = format!("{text}{other}\n");
+    assert_eq!(import(&grown, "a.jsonl"), (1, 2));
+    // The same lines in another file are other executions.
+    assert_eq!(import(&format!("{line}\n"), "b.jsonl"), (1, 0));
+    // A line changed in the middle makes it and what follows new.
+    assert_eq!(import(&format!("{other}\n\n{line}\n"), "a.jsonl"), (2, 0));
+    let stored = store.executions(&ExecutionFilter::default()).unwrap();
+    assert_eq!(stored.len(), 6);
+}
+
+fn a_file_imported_under_the_first_keys_is_found_stored() {
+    let mut store = fresh_store();
+    let line = r#"{"action": "grip", "args": ["nao", "redcup", "wp4", "wp1", "grp"], "outcome": "succeeded", "observed": {"(dist_to wp4 wp1)": 0.1}}"#;
+    let lines = vec![line.to_owned()];
+    // As the first keyed imports stored it: the whole file's digest.
+    let legacy = ExecutionKey::of_import_line(&super::jsonl::whole_file_digest(&lines), 1);
+    store
+        .insert_execution_once(&crate::experience::parse_json_line(line).unwrap(), &legacy)
         .unwrap();
-    assert_eq!((once.stored, once.already_stored), (2, 0));
-    let again = store
-        .import_jsonl_checked(text.as_bytes(), |_| Ok(()))
+    let res = store
+        .import_jsonl_checked(format!("{line}\n").as_bytes(), "a.jsonl", |_| Ok(()))
         .unwrap();
-    assert_eq!((again.stored, again.already_stored), (0, 2));
-    // The same line in another text is another execution.
+    assert_eq!((res.stored, res.already_stored), (0, 1));
     assert_eq!(
-        store.import_jsonl(format!("{line}\n").as_bytes()).unwrap(),
+        store.executions(&ExecutionFilter::default()).unwrap().len(),
         1
     );
-    let stored = store.executions(&ExecutionFilter::default()).unwrap();
-    assert_eq!(stored.len(), 3);
 }
 
 fn an_execution_written_twice_under_one_key_is_stored_once() {

@@ -36,9 +36,48 @@ pub(crate) struct Server {
     name: String,
 }
 
-/// How long a client keeps trying to reach a server that went away (a
-/// restart, a failover) before the error reaches the caller.
+/// How long a client keeps trying to reach a server that is not there (a
+/// restart, a failover) before the error reaches the caller, unless the
+/// URL's `connect_timeout` (or `PGCONNECT_TIMEOUT`) says otherwise.
 const RECONNECT_FOR: Duration = Duration::from_secs(60);
+
+/// Connects again after `cause` (`what` says what happened first), waiting
+/// 0.1 s, 0.2 s, 0.4 s ... (at most 5 s) between attempts while the server
+/// cannot be reached (refused, starting up, shutting down), for up to the
+/// configured `connect_timeout` or [`RECONNECT_FOR`]; says so on stderr.
+/// Anything else (a wrong password, a TLS failure) is returned at once.
+pub(crate) fn connect_patiently(
+    connector: &Connector,
+    config: &postgres::Config,
+    name: &str,
+    what: &str,
+    cause: &postgres::Error,
+) -> std::result::Result<postgres::Client, postgres::Error> {
+    let started = Instant::now();
+    let wait_for = config
+        .get_connect_timeout()
+        .copied()
+        .unwrap_or(RECONNECT_FOR);
+    let mut delay = Duration::from_millis(100);
+    let mut reason = super::super::error::server_message(cause);
+    let mut what = what;
+    loop {
+        eprintln!(
+            "experience store {name}: {what} ({reason}); trying again in {:.1} s",
+            delay.as_secs_f64()
+        );
+        std::thread::sleep(delay);
+        match connector.connect(config) {
+            Ok(client) => return Ok(client),
+            Err(err) if connection_lost(&err) && started.elapsed() < wait_for => {
+                reason = super::super::error::server_message(&err);
+                what = "cannot reach the server yet";
+                delay = (delay * 2).min(Duration::from_secs(5));
+            }
+            Err(err) => return Err(err),
+        }
+    }
+}
 
 impl Server {
     pub(crate) fn new(
@@ -86,35 +125,19 @@ impl Server {
         }
     }
 
-    /// Opens a new connection, waiting 0.1 s, 0.2 s, 0.4 s ... (at most 5 s)
-    /// between attempts, for up to [`RECONNECT_FOR`]; says so on stderr.
+    /// Opens a new connection, waiting as [`connect_patiently`] does.
     pub(crate) fn reconnect(&self, cause: &postgres::Error) -> Result<()> {
-        let started = Instant::now();
-        let mut delay = Duration::from_millis(100);
-        let mut reason = super::super::error::server_message(cause);
-        let mut what = "connection lost";
-        loop {
-            eprintln!(
-                "experience store {}: {what} ({reason}); reconnecting in {:.1} s",
-                self.name,
-                delay.as_secs_f64()
-            );
-            std::thread::sleep(delay);
-            match self.connector.connect(&self.config) {
-                Ok(client) => {
-                    *self.client.borrow_mut() = client;
-                    self.statements.borrow_mut().clear();
-                    eprintln!("experience store {}: reconnected", self.name);
-                    return Ok(());
-                }
-                Err(err) if started.elapsed() < RECONNECT_FOR => {
-                    reason = super::super::error::server_message(&err);
-                    what = "cannot reconnect yet";
-                    delay = (delay * 2).min(Duration::from_secs(5));
-                }
-                Err(err) => return Err(err.into()),
-            }
-        }
+        let client = connect_patiently(
+            &self.connector,
+            &self.config,
+            &self.name,
+            "connection lost",
+            cause,
+        )?;
+        *self.client.borrow_mut() = client;
+        self.statements.borrow_mut().clear();
+        eprintln!("experience store {}: reconnected", self.name);
+        Ok(())
     }
 
     pub(crate) fn execute(&self, sql: &str, params: &[Value], retry: bool) -> Result<usize> {
