@@ -216,6 +216,11 @@ codes! {
     /// Warning: an object or constant named by a PDDL keyword (`number`,
     /// `either`, `undefined`), which other tools may misread.
     ReservedName => "reserved-name",
+    /// Warning: a declared name (domain, problem, type, constant, object,
+    /// predicate, function, action) outside PDDL's grammar (a letter, then
+    /// letters, digits, `-`, `_`), such as `open-5-9.01`, which VAL's
+    /// parser cannot read.
+    NameOutsideGrammar => "name-outside-grammar",
 
     // Raised by the binary.
     /// `plan`: the planner cannot ground the task (a construct outside

@@ -42,6 +42,7 @@ mod domain;
 mod effects;
 mod env;
 mod formula;
+mod grammar;
 pub(crate) mod names;
 mod problem;
 mod requirements;
@@ -60,6 +61,7 @@ use requirements::{Declared, FeatureUse};
 pub fn check_domain(domain: &Domain) -> Vec<Diagnostic> {
     let mut res = Vec::new();
     requirements::check_flags(&domain.requirements, &mut res);
+    grammar::domain_names(domain, &mut res);
     let mut features = FeatureUse::default();
     let env = DomainEnv::build(domain, &mut res, &mut features);
     {

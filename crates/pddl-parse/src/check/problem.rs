@@ -20,6 +20,7 @@ struct UndeclaredInit<'p> {
 pub(super) fn check(env: &DomainEnv<'_>, problem: &Problem, out: &mut Vec<Diagnostic>) {
     let domain = env.domain;
     check_domain_name(problem, domain, out);
+    super::grammar::problem_names(problem, out);
     requirements::check_flags(&problem.requirements, out);
     let mut features = FeatureUse::default();
     let objects = entities(&env.types, &problem.objects, "object", out, &mut features);

@@ -801,3 +801,24 @@ fn an_effect_that_changes_an_equality_is_an_error() {
         vec!["error equality-in-effect `(= ?x ?y)`"]
     );
 }
+
+#[test]
+fn names_outside_the_grammar_are_warned_where_declared() {
+    let problem_text = "(define (problem open-5-9.01) (:domain meter) (:objects a.1 b - box)
+(:init (= (weight a.1) 1) (= (limit) 3) (= (counter) 0) (= (price b) 2))
+(:goal (done b)))";
+    let res = check_problem(&domain(METER), &problem(problem_text));
+    let warned: Vec<(&str, usize)> = res
+        .iter()
+        .filter(|it| it.code == Code::NameOutsideGrammar)
+        .map(|it| {
+            let span = it.primary.span;
+            (
+                &problem_text[span.start as usize..span.end as usize],
+                span.start as usize,
+            )
+        })
+        .collect();
+    // Declared names only: `a.1` where `:init` reads it is not warned again.
+    assert_eq!(warned, [("open-5-9.01", 17), ("a.1", 56)]);
+}
