@@ -28,6 +28,10 @@ pub struct Args {
     /// `off`, `nao` or `both` (as `pddl-refine experiment --noise`).
     #[arg(long, default_value = "both")]
     noise: String,
+    /// Scenarios (as `pddl-refine experiment --scenario`: `all`, or a
+    /// comma-separated list such as `distance,angle`).
+    #[arg(long, default_value = "all")]
+    scenario: String,
     /// Episodes per scenario.
     #[arg(long, default_value_t = 100)]
     episodes: usize,
@@ -171,8 +175,14 @@ pub fn run(args: Args) -> Result<(), TaskError> {
     collected.sort_by_key(|it| it.seed);
 
     let mut text = format!(
-        "# `pddl-refine experiment --scenario all --episodes {}` over seeds {}\n\n",
-        args.episodes, args.seeds
+        "# `pddl-refine experiment --scenario {} --episodes {}{}` over seeds {}\n\n",
+        args.scenario,
+        args.episodes,
+        args.extra
+            .iter()
+            .map(|it| format!(" {it}"))
+            .collect::<String>(),
+        args.seeds
     );
     text.push_str(&render(&collected));
     let _ = writeln!(
@@ -192,7 +202,7 @@ fn run_seed(ours: &Path, out_dir: &Path, seed: u64, args: &Args) -> Result<SeedR
     let dir = out_dir.join(format!("seed-{seed}"));
     let output = Command::new(ours)
         .arg("experiment")
-        .args(["--scenario", "all"])
+        .args(["--scenario", &args.scenario])
         .args(["--episodes", &args.episodes.to_string()])
         .args(["--seed", &seed.to_string()])
         .args(["--noise", &args.noise])
