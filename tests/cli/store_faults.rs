@@ -63,10 +63,14 @@ fn stored_per_writer(store: &str) -> BTreeMap<String, usize> {
     res
 }
 
-/// Writers killed with SIGKILL after 0, 5, 10, ... ms (some before they
-/// open the store, some mid-transaction, some after they finished).
+/// 20 writers killed with SIGKILL after 0, 5, 10, ... 95 ms and a few
+/// more, different each run (some before they open the store, some
+/// mid-transaction, some after they finished).
 fn killed_writers_lose_and_double_nothing(store: &str, dir: &Path) {
-    const N_WRITERS: usize = 8;
+    const N_WRITERS: usize = 20;
+    let jitter_ms = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |it| it.subsec_nanos() % 5);
     let mut finished = Vec::new();
     for writer_idx in 0..N_WRITERS {
         let path = writer_file(dir, writer_idx);
@@ -76,13 +80,19 @@ fn killed_writers_lose_and_double_nothing(store: &str, dir: &Path) {
             .stderr(Stdio::null())
             .spawn()
             .unwrap();
-        std::thread::sleep(Duration::from_millis(5 * writer_idx as u64));
+        std::thread::sleep(Duration::from_millis(
+            5 * writer_idx as u64 + u64::from(jitter_ms),
+        ));
         let _ = child.kill();
         let status = child.wait().unwrap();
         if status.success() {
             finished.push(format!("w{writer_idx}"));
         }
     }
+    eprintln!(
+        "{} of {N_WRITERS} killed writers had finished (kill points +{jitter_ms} ms)",
+        finished.len()
+    );
     // And one writer left alone, so the run is known to store something.
     let last = writer_file(dir, N_WRITERS);
     let res = run(&["experience", "import", store, last.to_str().unwrap()]);
