@@ -63,15 +63,24 @@ fn stored_per_writer(store: &str) -> BTreeMap<String, usize> {
     res
 }
 
-/// 20 writers killed with SIGKILL after 0, 5, 10, ... 95 ms and a few
-/// more, different each run (some before they open the store, some
-/// mid-transaction, some after they finished).
+/// 20 writers killed with SIGKILL at points spread over an import's run
+/// on this machine (from its start to a little after one uncontested
+/// import took), shifted a little each run: some before they open the
+/// store, some mid-transaction, some after they finished.
 fn killed_writers_lose_and_double_nothing(store: &str, dir: &Path) {
     const N_WRITERS: usize = 20;
-    let jitter_ms = std::time::SystemTime::now()
+    // One writer left alone first, so the run is known to store something
+    // and the kill points fit the machine's speed.
+    let first = writer_file(dir, N_WRITERS);
+    let started = std::time::Instant::now();
+    let res = run(&["experience", "import", store, first.to_str().unwrap()]);
+    let one_import = started.elapsed();
+    assert_eq!(res.code, 0, "{}", res.stderr);
+    let mut finished = vec![format!("w{N_WRITERS}")];
+    let shift = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |it| it.subsec_nanos() % 5);
-    let mut finished = Vec::new();
+        .map_or(0.0, |it| f64::from(it.subsec_nanos() % 1000) / 1000.0);
+    let mut n_finished_before_kill = 0;
     for writer_idx in 0..N_WRITERS {
         let path = writer_file(dir, writer_idx);
         let mut child = Command::new(env!("CARGO_BIN_EXE_pddl-refine"))
@@ -80,24 +89,19 @@ fn killed_writers_lose_and_double_nothing(store: &str, dir: &Path) {
             .stderr(Stdio::null())
             .spawn()
             .unwrap();
-        std::thread::sleep(Duration::from_millis(
-            5 * writer_idx as u64 + u64::from(jitter_ms),
-        ));
+        let point = (writer_idx as f64 + shift) / N_WRITERS as f64 * 1.2;
+        std::thread::sleep(one_import.mul_f64(point));
         let _ = child.kill();
         let status = child.wait().unwrap();
         if status.success() {
             finished.push(format!("w{writer_idx}"));
+            n_finished_before_kill += 1;
         }
     }
     eprintln!(
-        "{} of {N_WRITERS} killed writers had finished (kill points +{jitter_ms} ms)",
-        finished.len()
+        "{n_finished_before_kill} of {N_WRITERS} killed writers had finished (one import: {:.0} ms)",
+        one_import.as_secs_f64() * 1000.0
     );
-    // And one writer left alone, so the run is known to store something.
-    let last = writer_file(dir, N_WRITERS);
-    let res = run(&["experience", "import", store, last.to_str().unwrap()]);
-    assert_eq!(res.code, 0, "{}", res.stderr);
-    finished.push(format!("w{N_WRITERS}"));
     let stored = stored_per_writer(store);
     for (writer, n_stored) in &stored {
         assert_eq!(*n_stored, N_EACH, "{writer} stored in part");
