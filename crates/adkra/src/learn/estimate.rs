@@ -123,16 +123,15 @@ pub(crate) fn normal_cdf(z: f64) -> f64 {
 
 /// Log-likelihood of boundary `bound` and spread `sd` over readings in
 /// "upper" orientation (success below the boundary), for each rate of
-/// [`OTHER_CAUSES`]. `sd == 0` is a step. The normal CDF of each reading
-/// does not depend on the rate, so it is computed once for all of them
-/// (into `phis`, reused between calls): a fit scores thousands of
-/// (bound, spread) pairs over hundreds of readings.
+/// [`OTHER_CAUSES`]. `sd == 0` is a step. The fit's reference: each
+/// reading's term computed and summed in turn ([`Readings::log_likelihoods`]
+/// gives the same sums to the bit, faster).
+#[cfg(test)]
 fn log_likelihoods(
     successes: &[f64],
     failures: &[f64],
     bound: f64,
     sd: f64,
-    phis: &mut Vec<f64>,
 ) -> [f64; OTHER_CAUSES.len()] {
     let phi = |y: f64| {
         if sd > 0.0 {
@@ -145,8 +144,11 @@ fn log_likelihoods(
             0.5
         }
     };
-    phis.clear();
-    phis.extend(successes.iter().chain(failures).map(|it| phi(*it)));
+    let phis: Vec<f64> = successes
+        .iter()
+        .chain(failures)
+        .map(|it| phi(*it))
+        .collect();
     let (success_phis, failure_phis) = phis.split_at(successes.len());
     OTHER_CAUSES.map(|other| {
         let p_success = |phi: f64| LAPSE + (1.0 - LAPSE - other) * phi;
@@ -159,6 +161,143 @@ fn log_likelihoods(
         }
         res
     })
+}
+
+/// Beyond this many spreads from the boundary a reading's terms are those
+/// of a step: the normal CDF's tail there is below 1e-22, which rounds
+/// away both in `1 - tail` and in `LAPSE + c * tail` (half an ulp of
+/// `LAPSE` is 8.7e-19), so the terms are the same to the bit.
+const STEP_BEYOND: f64 = 10.0;
+
+/// The log-likelihood terms of one reading for each rate of
+/// [`OTHER_CAUSES`]: as a success and as a failure.
+type Terms = [f64; OTHER_CAUSES.len()];
+
+/// The readings of one fit by distinct value, for the log-likelihood of
+/// many (bound, spread) pairs: each distinct value's terms (a normal CDF
+/// and a logarithm per rate) are computed once per pair and then summed
+/// in the readings' own order, successes first, exactly as a term per
+/// reading would be (the same sums to the bit: the terms are the same
+/// numbers and the additions the same, in the same order). A store's
+/// readings repeat (a sensor's resolution, an attribute that is a
+/// constant of the problem), and a fit scores thousands of pairs over
+/// hundreds of readings: this, and the step's terms beyond
+/// [`STEP_BEYOND`] spreads, took the cost from the transcendental
+/// functions to the additions.
+struct Readings {
+    /// The distinct values (by bits), in order of first appearance.
+    values: Vec<f64>,
+    /// Whether each distinct value is read by a success, by a failure.
+    in_successes: Vec<bool>,
+    in_failures: Vec<bool>,
+    /// Each success's and failure's distinct value, in input order.
+    successes: Vec<u32>,
+    failures: Vec<u32>,
+    /// The terms of phi = 1 and phi = 0 (success, failure).
+    one: (Terms, Terms),
+    zero: (Terms, Terms),
+    /// Per distinct value, its terms for the pair last scored (reused).
+    success_terms: Vec<Terms>,
+    failure_terms: Vec<Terms>,
+}
+
+impl Readings {
+    fn new(successes: &[f64], failures: &[f64]) -> Readings {
+        let mut index = std::collections::HashMap::with_hasher(BitsHasher);
+        let mut values = Vec::new();
+        let mut of = |value: f64| -> u32 {
+            *index.entry(value.to_bits()).or_insert_with(|| {
+                values.push(value);
+                (values.len() - 1) as u32
+            })
+        };
+        let success_idx: Vec<u32> = successes.iter().map(|it| of(*it)).collect();
+        let failure_idx: Vec<u32> = failures.iter().map(|it| of(*it)).collect();
+        let mut in_successes = vec![false; values.len()];
+        let mut in_failures = vec![false; values.len()];
+        for idx in &success_idx {
+            in_successes[*idx as usize] = true;
+        }
+        for idx in &failure_idx {
+            in_failures[*idx as usize] = true;
+        }
+        let n = values.len();
+        Readings {
+            values,
+            in_successes,
+            in_failures,
+            successes: success_idx,
+            failures: failure_idx,
+            one: (success_terms(1.0), failure_terms(1.0)),
+            zero: (success_terms(0.0), failure_terms(0.0)),
+            success_terms: vec![[0.0; OTHER_CAUSES.len()]; n],
+            failure_terms: vec![[0.0; OTHER_CAUSES.len()]; n],
+        }
+    }
+
+    /// What the reference `log_likelihoods` gives for these readings.
+    fn log_likelihoods(&mut self, bound: f64, sd: f64) -> Terms {
+        for (idx, y) in self.values.iter().enumerate() {
+            // The reference's phi, but for the tails that round to a step.
+            let phi = if sd > 0.0 {
+                let z = (bound - y) / sd;
+                if z > STEP_BEYOND {
+                    1.0
+                } else if z < -STEP_BEYOND {
+                    0.0
+                } else {
+                    normal_cdf(z)
+                }
+            } else if *y < bound {
+                1.0
+            } else if *y > bound {
+                0.0
+            } else {
+                0.5
+            };
+            let constant = if phi == 1.0 {
+                Some(self.one)
+            } else if phi == 0.0 {
+                Some(self.zero)
+            } else {
+                None
+            };
+            if self.in_successes[idx] {
+                self.success_terms[idx] = constant.map_or_else(|| success_terms(phi), |it| it.0);
+            }
+            if self.in_failures[idx] {
+                self.failure_terms[idx] = constant.map_or_else(|| failure_terms(phi), |it| it.1);
+            }
+        }
+        let mut res = [0.0; OTHER_CAUSES.len()];
+        for idx in &self.successes {
+            let terms = &self.success_terms[*idx as usize];
+            for (sum, term) in res.iter_mut().zip(terms) {
+                *sum += *term;
+            }
+        }
+        for idx in &self.failures {
+            let terms = &self.failure_terms[*idx as usize];
+            for (sum, term) in res.iter_mut().zip(terms) {
+                *sum += *term;
+            }
+        }
+        res
+    }
+}
+
+/// The probability of a success where the boundary's CDF is `phi`, with
+/// the other causes' rate `other`.
+fn p_success(phi: f64, other: f64) -> f64 {
+    LAPSE + (1.0 - LAPSE - other) * phi
+}
+
+fn success_terms(phi: f64) -> Terms {
+    OTHER_CAUSES.map(|other| p_success(phi, other).ln())
+}
+
+fn failure_terms(phi: f64) -> Terms {
+    OTHER_CAUSES.map(|other| (1.0 - p_success(phi, other)).ln())
 }
 
 /// Fits the boundary; `None` without readings on both sides.
@@ -227,12 +366,30 @@ fn fit(successes: &[f64], failures: &[f64], noise_floor: f64, sign: f64) -> Opti
     let span = (max - min).max(1e-9);
     let floor = noise_floor.max(0.0);
     let sds = sd_grid(floor, span);
-    let phis = std::cell::RefCell::new(Vec::with_capacity(successes.len() + failures.len()));
+    let readings = std::cell::RefCell::new(Readings::new(successes, failures));
+    fit_with(successes, failures, floor, sign, &sds, |bound, sd| {
+        readings.borrow_mut().log_likelihoods(bound, sd)
+    })
+}
+
+/// [`fit`] with the log-likelihood `log_likelihoods(bound, sd)` of the
+/// readings (one per rate of [`OTHER_CAUSES`]), over the spreads `sds`.
+fn fit_with(
+    successes: &[f64],
+    failures: &[f64],
+    floor: f64,
+    sign: f64,
+    sds: &[f64],
+    log_likelihoods: impl Fn(f64, f64) -> Terms,
+) -> Option<Estimate> {
+    let all = successes.iter().chain(failures).copied();
+    let min = all.clone().fold(f64::INFINITY, f64::min);
+    let max = all.fold(f64::NEG_INFINITY, f64::max);
+    let span = (max - min).max(1e-9);
     let profile = |bound: f64| -> (f64, f64) {
         let mut best = (f64::NEG_INFINITY, floor);
-        let mut phis = phis.borrow_mut();
-        for sd in &sds {
-            for ll in log_likelihoods(successes, failures, bound, *sd, &mut phis) {
+        for sd in sds {
+            for ll in log_likelihoods(bound, *sd) {
                 if ll > best.0 {
                     best = (ll, *sd);
                 }
@@ -359,7 +516,155 @@ const MAX_READINGS: usize = 400;
 /// a boundary says nothing about where it is, and each weighs in every
 /// candidate's likelihood (a store of 4000 exact readings took minutes per
 /// execution to refine; the experiment's long run has a thousand).
+///
+/// The readings are taken by distinct value: a store's readings repeat (a
+/// sensor's resolution, an attribute that is a constant of the problem),
+/// and sorting each of a hundred thousand readings after every execution
+/// cost more than the fits. The readings chosen, and their order, are
+/// those of [`nearest_to_the_edge_by_reading`], which sorts them all.
 fn nearest_to_the_edge(successes: Vec<f64>, failures: Vec<f64>) -> (Vec<f64>, Vec<f64>) {
+    if successes.len() + failures.len() <= MAX_READINGS {
+        return (successes, failures);
+    }
+    // Each distinct value (by bits, as the total order tells them apart)
+    // with its successes and failures, in the total order. In the order of
+    // the readings sorted stably (successes first, as they are chained
+    // first), a value's readings are contiguous: its successes, then its
+    // failures.
+    let mut counts: std::collections::HashMap<u64, (usize, usize), BitsHasher> =
+        std::collections::HashMap::with_capacity_and_hasher(64, BitsHasher);
+    for it in &successes {
+        counts.entry(it.to_bits()).or_default().0 += 1;
+    }
+    for it in &failures {
+        counts.entry(it.to_bits()).or_default().1 += 1;
+    }
+    let mut groups: Vec<Group> = counts
+        .into_iter()
+        .map(|(bits, (n_successes, n_failures))| Group {
+            value: f64::from_bits(bits),
+            start: 0,
+            n_successes,
+            n_failures,
+        })
+        .collect();
+    groups.sort_unstable_by(|a, b| a.value.total_cmp(&b.value));
+    let mut start = 0;
+    for group in &mut groups {
+        group.start = start;
+        start += group.n_successes + group.n_failures;
+    }
+    // The step that misclassifies fewest, as a scan over every reading
+    // finds it: within a value, the count falls over its successes and
+    // rises over its failures, so its least is after its last success (or
+    // at its first failure), and the first value whose least is below
+    // every earlier one's holds the pivot.
+    let total_successes = successes.len();
+    let (mut failures_below, mut successes_below) = (0usize, 0usize);
+    let mut best = (usize::MAX, 0.0);
+    for group in &groups {
+        let wrong = if group.n_successes > 0 {
+            failures_below + (total_successes - successes_below - group.n_successes)
+        } else {
+            failures_below + 1 + (total_successes - successes_below)
+        };
+        if wrong < best.0 {
+            best = (wrong, group.value);
+        }
+        successes_below += group.n_successes;
+        failures_below += group.n_failures;
+    }
+    let pivot = best.1;
+    // Nearest first, ties in the sorted order: by value, as the readings
+    // of one value share their distance and are contiguous.
+    let distance = |group: &Group| (group.value - pivot).abs();
+    groups.sort_unstable_by(|a, b| {
+        distance(a)
+            .total_cmp(&distance(b))
+            .then(a.start.cmp(&b.start))
+    });
+    let (mut kept_successes, mut kept_failures) = (Vec::new(), Vec::new());
+    let mut left = MAX_READINGS;
+    // Where the first [`MAX_READINGS`] readings end: the group and how
+    // many of its readings are taken (its successes first).
+    let mut cut = (groups.len(), 0);
+    for (idx, group) in groups.iter().enumerate() {
+        let size = group.n_successes + group.n_failures;
+        let taken = size.min(left);
+        let taken_successes = taken.min(group.n_successes);
+        kept_successes.extend(std::iter::repeat_n(group.value, taken_successes));
+        kept_failures.extend(std::iter::repeat_n(group.value, taken - taken_successes));
+        left -= taken;
+        if left == 0 {
+            cut = (idx, taken);
+            break;
+        }
+    }
+    // Both sides keep their reading nearest the pivot.
+    let rest = groups[cut.0..].iter().enumerate().map(|(idx, group)| {
+        let taken = if idx == 0 { cut.1 } else { 0 };
+        let successes_left = group.n_successes.saturating_sub(taken);
+        let failures_left = (group.n_successes + group.n_failures - taken).min(group.n_failures);
+        (group.value, successes_left, failures_left)
+    });
+    if kept_successes.is_empty() {
+        if let Some(it) = rest.clone().find(|it| it.1 > 0) {
+            kept_successes.push(it.0);
+        }
+    }
+    if kept_failures.is_empty() {
+        if let Some(it) = rest.clone().find(|it| it.2 > 0) {
+            kept_failures.push(it.0);
+        }
+    }
+    (kept_successes, kept_failures)
+}
+
+/// A hasher for a reading's bits: a multiply and a shift, not SipHash
+/// (which took a third of a long refine's time); the keys are readings,
+/// not an adversary's.
+#[derive(Clone, Copy, Default)]
+struct BitsHasher;
+
+impl std::hash::BuildHasher for BitsHasher {
+    type Hasher = BitsHash;
+    fn build_hasher(&self) -> BitsHash {
+        BitsHash(0)
+    }
+}
+
+#[derive(Clone, Copy)]
+struct BitsHash(u64);
+
+impl std::hash::Hasher for BitsHash {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for byte in bytes {
+            self.write_u64(u64::from(*byte));
+        }
+    }
+    fn write_u64(&mut self, value: u64) {
+        // Fibonacci hashing; the high bits carry every bit of the value.
+        let mixed = (self.0.rotate_left(5) ^ value).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+        self.0 = mixed ^ (mixed >> 29);
+    }
+}
+
+/// The readings of one distinct value, for [`nearest_to_the_edge`].
+struct Group {
+    value: f64,
+    /// Its first reading's place in the readings sorted (stably).
+    start: usize,
+    n_successes: usize,
+    n_failures: usize,
+}
+
+/// What [`nearest_to_the_edge`] chooses, a reading at a time: the
+/// reference it is tested against.
+#[cfg(test)]
+fn nearest_to_the_edge_by_reading(successes: Vec<f64>, failures: Vec<f64>) -> (Vec<f64>, Vec<f64>) {
     if successes.len() + failures.len() <= MAX_READINGS {
         return (successes, failures);
     }
@@ -473,6 +778,148 @@ fn bisect_edge(mut outside: f64, mut inside_at: f64, inside: &dyn Fn(f64) -> boo
 mod tests {
     use super::*;
     use crate::fixtures::Rng;
+    use proptest::prelude::*;
+
+    /// The fit as it was made before [`Readings`]: a term per reading.
+    fn reference_fit(
+        successes: &[f64],
+        failures: &[f64],
+        noise_floor: f64,
+        sign: f64,
+    ) -> Option<Estimate> {
+        let all = successes.iter().chain(failures).copied();
+        let min = all.clone().fold(f64::INFINITY, f64::min);
+        let max = all.fold(f64::NEG_INFINITY, f64::max);
+        if !(min.is_finite() && max.is_finite()) {
+            return None;
+        }
+        let floor = noise_floor.max(0.0);
+        let sds = sd_grid(floor, (max - min).max(1e-9));
+        fit_with(successes, failures, floor, sign, &sds, |bound, sd| {
+            log_likelihoods(successes, failures, bound, sd)
+        })
+    }
+
+    fn bits(it: &Option<Estimate>) -> Option<[u64; 5]> {
+        it.map(|it| {
+            [
+                it.value.to_bits(),
+                it.sd.to_bits(),
+                it.interval.0.to_bits(),
+                it.interval.1.to_bits(),
+                it.support.to_bits(),
+            ]
+        })
+    }
+
+    /// Readings on a coarse lattice (so values repeat, as a store's do) or
+    /// anywhere, with the outcome by a noisy threshold.
+    fn readings() -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> {
+        (
+            proptest::collection::vec((0.0f64..30.0, any::<bool>()), 2..120),
+            prop_oneof![Just(0.0), Just(0.5), Just(2.0)],
+            any::<bool>(),
+        )
+            .prop_map(|(raw, resolution, flip)| {
+                let (mut successes, mut failures) = (Vec::new(), Vec::new());
+                for (value, noise) in raw {
+                    let value = if resolution > 0.0 {
+                        (value / resolution).round() * resolution
+                    } else {
+                        value
+                    };
+                    // Mostly a threshold at 20, some outcomes flipped.
+                    let success = (value < 20.0) != (noise && flip);
+                    if success {
+                        successes.push(value);
+                    } else {
+                        failures.push(value);
+                    }
+                }
+                (successes, failures)
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// The fit over distinct values gives what a term per reading
+        /// gives, to the bit.
+        #[test]
+        fn the_fast_fit_is_the_reference_fit(
+            (successes, failures) in readings(),
+            floor in prop_oneof![Just(0.0), Just(0.05), 0.0f64..2.0],
+            upper in any::<bool>(),
+        ) {
+            let sign = if upper { 1.0 } else { -1.0 };
+            let successes: Vec<f64> = successes.iter().map(|it| sign * it).collect();
+            let failures: Vec<f64> = failures.iter().map(|it| sign * it).collect();
+            let fast = fit(&successes, &failures, floor, sign);
+            let reference = reference_fit(&successes, &failures, floor, sign);
+            prop_assert_eq!(bits(&fast), bits(&reference));
+        }
+
+        /// Each (bound, spread) pair's log-likelihoods, to the bit,
+        /// including bounds far beyond the readings (the step's tails).
+        #[test]
+        fn the_fast_log_likelihoods_are_the_reference(
+            (successes, failures) in readings(),
+            bound in -40.0f64..70.0,
+            sd in prop_oneof![Just(0.0), 1e-4f64..0.01, 0.01f64..20.0],
+        ) {
+            let mut fast = Readings::new(&successes, &failures);
+            let got = fast.log_likelihoods(bound, sd).map(f64::to_bits);
+            let expected = log_likelihoods(&successes, &failures, bound, sd).map(f64::to_bits);
+            prop_assert_eq!(got, expected);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// The readings chosen by distinct value are those chosen one
+        /// reading at a time, in the same order, to the bit.
+        #[test]
+        fn the_readings_chosen_by_value_are_those_chosen_by_reading(
+            raw in proptest::collection::vec(
+                (prop_oneof![0u32..40, 0u32..4000], any::<bool>(), any::<bool>()),
+                300..1500,
+            ),
+            resolution in prop_oneof![Just(1.0), Just(0.25), Just(1e-3)],
+            threshold in 0.0f64..40.0,
+        ) {
+            let (mut successes, mut failures) = (Vec::new(), Vec::new());
+            for (step, noise, negative_zero) in raw {
+                let value = if step == 0 && negative_zero {
+                    -0.0
+                } else {
+                    f64::from(step) * resolution
+                };
+                if (value < threshold) != noise {
+                    successes.push(value);
+                } else {
+                    failures.push(value);
+                }
+            }
+            let bits = |(successes, failures): (Vec<f64>, Vec<f64>)| {
+                let of = |it: Vec<f64>| it.into_iter().map(f64::to_bits).collect::<Vec<_>>();
+                (of(successes), of(failures))
+            };
+            prop_assert_eq!(
+                bits(nearest_to_the_edge(successes.clone(), failures.clone())),
+                bits(nearest_to_the_edge_by_reading(successes, failures))
+            );
+        }
+    }
+
+    #[test]
+    fn beyond_the_step_limit_a_readings_terms_are_the_steps() {
+        for z in [10.0 + 1e-12, 10.5, 12.0, 20.0, 38.0, 40.0, 1e3] {
+            assert_eq!(normal_cdf(z), 1.0, "{z}");
+            assert_eq!(success_terms(normal_cdf(-z)), success_terms(0.0), "{z}");
+            assert_eq!(failure_terms(normal_cdf(-z)), failure_terms(0.0), "{z}");
+        }
+    }
 
     const UPPER: BoundKind = BoundKind::Upper { strict: true };
     const LOWER: BoundKind = BoundKind::Lower { strict: true };
