@@ -290,8 +290,25 @@ impl Refined {
     /// detected and refined, the refined knowledge and the files written.
     pub fn text_report(&self, outputs: Option<&Outputs>) -> String {
         let mut res = String::new();
+        // By id, the first execution of each, and the executions detected:
+        // a search of all per event made the report quadratic in the
+        // store's size (a tenth of a long refine's time at 32,000).
+        let mut by_id = std::collections::HashMap::new();
+        for execution in &self.executions {
+            by_id
+                .entry(execution.id.map(|it| it.0))
+                .or_insert(execution);
+        }
+        let detected: std::collections::HashSet<Option<i64>> = self
+            .events
+            .iter()
+            .filter_map(|it| match it {
+                Event::Detected { execution, .. } => Some(*execution),
+                _ => None,
+            })
+            .collect();
         let describe = |id: Option<i64>| {
-            let execution = self.executions.iter().find(|it| it.id.map(|it| it.0) == id);
+            let execution = by_id.get(&id);
             match execution {
                 Some(execution) => format!(
                     "execution {} ({} {})",
@@ -326,10 +343,7 @@ impl Refined {
                 Event::NotRefined {
                     execution, reason, ..
                 } if reason != "no anomaly" => {
-                    let detected = self.events.iter().any(|it| {
-                        matches!(it, Event::Detected { execution: detected, .. } if detected == execution)
-                    });
-                    if !detected {
+                    if !detected.contains(execution) {
                         let _ = writeln!(res, "{} failed", describe(*execution));
                     }
                     let _ = writeln!(res, "  not refined: {reason}");
