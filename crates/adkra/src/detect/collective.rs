@@ -50,16 +50,14 @@ fn range_anomalies(input: &DetectionInput<'_>, res: &mut Vec<Anomaly>) {
         if res.iter().any(|it| it.attribute.0 == idx) {
             continue;
         }
-        let column = input.column(AttributeIdx(idx));
-        if column.is_empty() {
+        let Some((min, max)) = input.range(AttributeIdx(idx)) else {
             continue;
-        }
-        let min = column.iter().copied().fold(f64::INFINITY, f64::min);
-        let max = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        };
         let gap = (min - value).max(value - max);
         let resolution = input.resolution[idx];
         if gap > resolution {
-            let scale = spread(&column).max(resolution).max(f64::MIN_POSITIVE);
+            // `spread` of the column.
+            let scale = (max - min).max(resolution).max(f64::MIN_POSITIVE);
             res.push(Anomaly {
                 attribute: AttributeIdx(idx),
                 value,

@@ -100,6 +100,31 @@ impl DetectionInput<'_> {
                 .collect(),
         )
     }
+
+    /// The least and greatest TD value of one attribute (`None`: no
+    /// values), as folding [`DetectionInput::column`] with `f64::min` and
+    /// `f64::max` gives them, but from the kept column's sorted members
+    /// when there is one: a scan of every success per failure made a long
+    /// refine quadratic.
+    pub(crate) fn range(&self, attribute: AttributeIdx) -> Option<(f64, f64)> {
+        if let Some(kept) = self.kept.get(attribute.0) {
+            if kept.len() == 0 {
+                return None;
+            }
+            // Only NaNs: the folds' starting values.
+            return Some((
+                kept.min().unwrap_or(f64::INFINITY),
+                kept.max().unwrap_or(f64::NEG_INFINITY),
+            ));
+        }
+        let column = self.column(attribute);
+        (!column.is_empty()).then(|| {
+            (
+                column.iter().copied().fold(f64::INFINITY, f64::min),
+                column.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            )
+        })
+    }
 }
 
 /// An anomaly detector.

@@ -186,9 +186,9 @@ impl Adkra {
         input: &DetectionInput<'_>,
         anomaly: &Anomaly,
     ) -> Option<(usize, BoundKind, crate::attributes::GroundBound)> {
-        let column = input.column(anomaly.attribute);
         let resolution = input.resolution[anomaly.attribute.0];
-        let outlier = Outlier::beyond(&column, anomaly.value, resolution)?;
+        let outlier =
+            Outlier::beyond_range(input.range(anomaly.attribute), anomaly.value, resolution)?;
         // A learned line's coefficient is no bound of the attribute alone:
         // moving its offset by a threshold fitted to the slave's readings
         // ignores the master, and cut successes elsewhere on the line
@@ -218,7 +218,7 @@ impl Adkra {
         let noise = self.noise_margin(table, anomaly.attribute);
         let against = (*kind, anomaly.value, ground.bound_value);
         outlier
-            .is_evidence(&column, resolution, noise, against)
+            .is_evidence(&input.column(anomaly.attribute), resolution, noise, against)
             .then_some(best)?
     }
 

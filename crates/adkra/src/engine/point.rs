@@ -35,12 +35,26 @@ pub(super) struct Outlier {
 impl Outlier {
     /// Where `value` lies against the readings `column`; `None` when it is
     /// within `resolution` of their range.
+    #[cfg(test)]
     pub(super) fn beyond(column: &[f64], value: f64, resolution: f64) -> Option<Outlier> {
-        let min = column.iter().copied().fold(f64::INFINITY, f64::min);
-        let max = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        if column.is_empty() {
-            None
-        } else if value > max + resolution {
+        let range = (!column.is_empty()).then(|| {
+            (
+                column.iter().copied().fold(f64::INFINITY, f64::min),
+                column.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            )
+        });
+        Outlier::beyond_range(range, value, resolution)
+    }
+
+    /// [`Outlier::beyond`] for readings whose least and greatest are
+    /// `range` (`None`: no readings).
+    pub(super) fn beyond_range(
+        range: Option<(f64, f64)>,
+        value: f64,
+        resolution: f64,
+    ) -> Option<Outlier> {
+        let (min, max) = range?;
+        if value > max + resolution {
             Some(Outlier {
                 upper: true,
                 gap: value - max,
