@@ -34,9 +34,9 @@ pub struct Args {
     refine_executions: usize,
     /// The learner `refine` runs (`pddl-refine refine --learner`). The
     /// default estimate learner fits a noisy threshold after nearly every
-    /// execution (some 4 million normal CDFs a fit), which at 100,000
-    /// executions takes far longer than the store; `version-space` times
-    /// the store and the detector.
+    /// execution (27 CPU s at 100,000 executions on SQLite,
+    /// docs/benchmarks/store-refine-estimate-2026-12-25.md);
+    /// `version-space` times the store and the detector.
     #[arg(long, default_value = "estimate")]
     learner: String,
     /// A PostgreSQL server (administrator's URL); default: a throwaway cluster.
