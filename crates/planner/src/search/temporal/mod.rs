@@ -11,7 +11,13 @@
 //!   state of the path is one state of that interval), and
 //! - the simple temporal network of its path is consistent (`stn`):
 //!   happenings in path order, `epsilon` apart, ends within their
-//!   duration bounds read at the start, timed literals at their times.
+//!   duration bounds read at the start, timed literals at their times,
+//!   and every running action with an upper bound on its duration can
+//!   still end (its end right after the last happening is consistent).
+//!
+//! The search is lazy, as Fast Downward's lazy greedy search: successors
+//! are queued with their parent's value and built, checked and evaluated
+//! only when popped.
 //!
 //! The heuristic is the relaxed heuristic of the snap task (starts and
 //! ends are operators, so a relaxed plan counts both), plus one per
@@ -36,7 +42,7 @@ mod windows;
 
 pub(crate) use windows::prune as prune_by_windows;
 
-use super::evaluator::{HelpfulMarks, HelpfulStore};
+use super::evaluator::HelpfulMarks;
 use super::{Limits, Statistics};
 use crate::fxhash::FxHashMap;
 use crate::heuristic::{Heuristic, HeuristicKind};
@@ -163,10 +169,17 @@ impl<'t> Snaps<'t> {
     }
 }
 
-/// Greedy best-first search on snap actions (see the module
-/// documentation). With a `depth_weight` above 0 the key also counts the
-/// happenings so far, each as that much (weighted A* on the number of
-/// happenings, `1 / w`): the anytime searches' shorter paths.
+/// Lazy greedy best-first search on snap actions (see the module
+/// documentation), as Fast Downward's lazy search: an open entry is a
+/// parent and an operator, keyed by the parent's value; the successor is
+/// built, checked (invariants, duplicates, its path's network) and
+/// evaluated only when the entry is popped. Most successors of a state
+/// are never popped, and the relaxed heuristic, the search's main cost,
+/// runs once per expanded state instead of once per generated one
+/// (turn-and-open p02: 27k generated, 3.8k expanded). With a
+/// `depth_weight` above 0 the key also counts the happenings so far, each
+/// as that much (weighted A* on the number of happenings, `1 / w`): the
+/// anytime searches' shorter paths.
 pub(crate) fn search(
     task: &Task,
     epsilon: f64,
@@ -176,16 +189,17 @@ pub(crate) fn search(
 ) -> TemporalResult {
     let snaps = Snaps::new(task);
     let mut heuristic = Heuristic::new(task, HeuristicKind::Hmrp, true);
-    let mut helpful_store = HelpfulStore::default();
     let mut helpful = Vec::new();
     let mut registry = StateRegistry::new(task);
     let mut nodes: Vec<TNode> = Vec::new();
     // The earliest times of each node's path (its network's solution).
     let mut node_times: Vec<Box<[f64]>> = Vec::new();
     let mut n_times: usize = 0;
+    // The open entries' (parent, operator) pairs.
+    let mut pending: Vec<(u32, u32)> = Vec::new();
     // Two lists, as POPF and Fast Downward keep them: every successor, and
-    // those reached by a helpful operator (or by ending an action), popped
-    // in turn.
+    // those reached by a helpful operator of the parent (or by ending an
+    // action), popped in turn.
     let mut open: [BinaryHeap<Reverse<Entry>>; 2] = Default::default();
     let mut turn = 0;
     let initial = State::initial(task);
@@ -195,7 +209,6 @@ pub(crate) fn search(
     let Some(h) = heuristic.evaluate(task, &initial, Some(&mut helpful)) else {
         return TemporalResult::NoPlan { proof: true };
     };
-    helpful_store.push(&helpful);
     statistics.evaluated += 1;
     registry.insert(&initial);
     nodes.push(TNode {
@@ -206,140 +219,155 @@ pub(crate) fn search(
     });
     node_times.push(Box::new([]));
     let mut counter: u64 = 0;
-    open[0].push(Reverse((key(h, n_running, 0.0), 0, u64::MAX - counter, 0)));
-    open[1].push(Reverse((key(h, n_running, 0.0), 0, u64::MAX - counter, 0)));
     let mut marks = HelpfulMarks::new(task.ops.len());
     let mut state = initial.clone();
-    let mut child = initial;
+    let mut child = initial.clone();
     let mut scratch = ApplyScratch::default();
     let mut applicable = Vec::new();
     let generator = super::SuccessorGenerator::new(task);
-    let mut closed = vec![false; 1];
+    // The node to expand next, evaluated: its id, key and depth.
+    let mut current = Some((0u32, key(h, n_running, 0.0), 0u32));
     loop {
+        if let Some((id, node_key, depth)) = current.take() {
+            if statistics.expanded % EXPANSIONS_PER_POLL == 0 {
+                let bytes = registry.bytes()
+                    + nodes.capacity() * size_of::<TNode>()
+                    + node_times.capacity() * size_of::<Box<[f64]>>()
+                    + n_times * size_of::<f64>()
+                    + pending.capacity() * size_of::<(u32, u32)>()
+                    + (open[0].len() + open[1].len()) * size_of::<Entry>();
+                if let Some(status) = limits.check(bytes) {
+                    return TemporalResult::Stopped(status);
+                }
+            }
+            statistics.expanded += 1;
+            registry.get_into(crate::state::StateId(id), &mut state);
+            if is_done(task, &snaps, &state) {
+                return TemporalResult::Plan(plan_of(&nodes, &node_times, id));
+            }
+            marks.next_state();
+            for op in &helpful {
+                marks.mark(op.0);
+            }
+            generator.applicable(task, &state, &mut applicable);
+            for &op_id in &applicable {
+                counter += 1;
+                let entry = Reverse((
+                    node_key,
+                    depth + 1,
+                    u64::MAX - counter,
+                    pending.len() as u32,
+                ));
+                pending.push((id, op_id.0));
+                // Every action must end: ends are always preferred (without
+                // them match-cellar p05 times out at 20 s).
+                let op = &task.ops[op_id.0 as usize];
+                let is_end = op.snap.as_ref().is_some_and(|it| !it.start);
+                if is_end || marks.is_marked(op_id.0) {
+                    open[1].push(entry);
+                }
+                open[0].push(entry);
+            }
+            continue;
+        }
         turn = 1 - turn;
         let popped = match open[turn].pop() {
             Some(it) => Some(it),
             None => open[1 - turn].pop(),
         };
-        let Some(Reverse((_, depth, _, id))) = popped else {
+        let Some(Reverse((_, depth, _, entry))) = popped else {
             break;
         };
-        if std::mem::replace(&mut closed[id as usize], true) {
+        let (id, op_idx) = pending[entry as usize];
+        registry.get_into(crate::state::StateId(id), &mut state);
+        let op = &task.ops[op_idx as usize];
+        if !apply(task, op, &state, &mut child, &mut scratch) {
             continue;
         }
-        if statistics.expanded % EXPANSIONS_PER_POLL == 0 {
-            let bytes = registry.bytes()
-                + nodes.capacity() * size_of::<TNode>()
-                + node_times.capacity() * size_of::<Box<[f64]>>()
-                + n_times * size_of::<f64>();
-            if let Some(status) = limits.check(bytes) {
-                return TemporalResult::Stopped(status);
-            }
+        statistics.generated += 1;
+        // A state seen before is pruned whatever its times (see the
+        // module documentation): no network to solve for it. An entry in
+        // both lists meets its own state the second time.
+        if registry.contains(&child) {
+            continue;
         }
-        statistics.expanded += 1;
-        registry.get_into(crate::state::StateId(id), &mut state);
-        // VAL applies every timed literal before it checks the goal.
-        if is_goal(task, &state)
-            && snaps.running(&state).next().is_none()
-            && snaps.next_til(&state).is_none()
-        {
-            let path = path_to(&nodes, id);
-            let times = &node_times[id as usize];
-            return TemporalResult::Plan(
-                path.iter()
-                    .zip(times.iter().copied())
-                    .map(|(node, time)| {
-                        let node = &nodes[*node as usize];
-                        Happening {
-                            op: OpId(node.op),
-                            time,
-                            lower: node.lower,
-                            upper: node.upper,
-                        }
-                    })
-                    .collect(),
-            );
-        }
-        marks.next_state();
-        for &op in helpful_store.of(id) {
-            marks.mark(op);
-        }
-        generator.applicable(task, &state, &mut applicable);
-        for &op_id in &applicable {
-            let op = &task.ops[op_id.0 as usize];
-            if !apply(task, op, &state, &mut child, &mut scratch) {
-                continue;
-            }
-            statistics.generated += 1;
-            let Some(n_running) = snaps.invariants_hold(task, &child) else {
-                continue;
-            };
-            let (lower, upper) = match &op.snap {
-                Some(snap) if snap.start => {
-                    let bound = |expr: &Option<crate::task::Expr>, default: f64| {
-                        expr.as_ref().map_or(default, |it| it.eval(&state.values))
-                    };
-                    let (lower, upper) =
-                        (bound(&snap.lower, 0.0), bound(&snap.upper, f64::INFINITY));
-                    // An undefined bound makes the start inapplicable; PDDL
-                    // 2.1 durations are positive.
-                    if lower.is_nan() || upper.is_nan() || upper <= 0.0 || upper < lower {
-                        continue;
-                    }
-                    (lower, upper)
+        let Some(n_running) = snaps.invariants_hold(task, &child) else {
+            continue;
+        };
+        let (lower, upper) = match &op.snap {
+            Some(snap) if snap.start => {
+                let bound = |expr: &Option<crate::task::Expr>, default: f64| {
+                    expr.as_ref().map_or(default, |it| it.eval(&state.values))
+                };
+                let (lower, upper) = (bound(&snap.lower, 0.0), bound(&snap.upper, f64::INFINITY));
+                // An undefined bound makes the start inapplicable; PDDL
+                // 2.1 durations are positive.
+                if lower.is_nan() || upper.is_nan() || upper <= 0.0 || upper < lower {
+                    continue;
                 }
-                _ => (0.0, 0.0),
-            };
-            let candidate = TNode {
-                parent: id,
-                op: op_id.0,
-                lower,
-                upper,
-            };
-            // A state seen before is pruned whatever its times (see the
-            // module documentation): no network to solve for it.
-            if registry.contains(&child) {
-                continue;
+                (lower, upper)
             }
-            let deadline = snaps.next_til(&child);
-            let known = &node_times[id as usize];
-            let Some(times) = times_of(task, &nodes, id, &candidate, known, epsilon, deadline)
-            else {
-                continue;
-            };
-            let (child_id, new) = registry.insert(&child);
-            if !new {
-                continue;
-            }
-            debug_assert_eq!(child_id.0 as usize, nodes.len());
-            nodes.push(candidate);
-            closed.push(false);
-            n_times += times.len();
-            node_times.push(times.into_boxed_slice());
+            _ => (0.0, 0.0),
+        };
+        let candidate = TNode {
+            parent: id,
+            op: op_idx,
+            lower,
+            upper,
+        };
+        let deadline = snaps.next_til(&child);
+        let known = &node_times[id as usize];
+        let Some(times) = times_of(task, &nodes, id, &candidate, known, epsilon, deadline) else {
+            continue;
+        };
+        let (child_id, new) = registry.insert(&child);
+        if !new {
+            continue;
+        }
+        debug_assert_eq!(child_id.0 as usize, nodes.len());
+        nodes.push(candidate);
+        n_times += times.len();
+        node_times.push(times.into_boxed_slice());
+        // A goal needs no value: it is returned when expanded, first.
+        let h = if is_done(task, &snaps, &child) {
+            helpful.clear();
+            0.0
+        } else {
             statistics.evaluated += 1;
             let Some(h) = heuristic.evaluate(task, &child, Some(&mut helpful)) else {
-                helpful_store.push_dead_end();
                 continue;
             };
-            helpful_store.push(&helpful);
-            counter += 1;
-            let g = depth_weight * f64::from(depth + 1);
-            let entry = Reverse((
-                key(h, n_running, g),
-                depth + 1,
-                u64::MAX - counter,
-                child_id.0,
-            ));
-            // Every action must end: ends are always preferred (without
-            // them match-cellar p05 times out at 20 s).
-            let is_end = op.snap.as_ref().is_some_and(|it| !it.start);
-            if is_end || marks.is_marked(op_id.0) {
-                open[1].push(entry);
-            }
-            open[0].push(entry);
-        }
+            h
+        };
+        let g = depth_weight * f64::from(depth);
+        current = Some((child_id.0, key(h, n_running, g), depth));
     }
     TemporalResult::NoPlan { proof: false }
+}
+
+/// Whether `state` is a goal of the snap search: the task's goal with
+/// nothing running and every timed literal applied (VAL applies every
+/// timed literal before it checks the goal).
+fn is_done(task: &Task, snaps: &Snaps<'_>, state: &State) -> bool {
+    is_goal(task, state) && snaps.running(state).next().is_none() && snaps.next_til(state).is_none()
+}
+
+/// The happenings of the path to node `last`, at their times.
+fn plan_of(nodes: &[TNode], node_times: &[Box<[f64]>], last: u32) -> Vec<Happening> {
+    let path = path_to(nodes, last);
+    let times = &node_times[last as usize];
+    path.iter()
+        .zip(times.iter().copied())
+        .map(|(node, time)| {
+            let node = &nodes[*node as usize];
+            Happening {
+                op: OpId(node.op),
+                time,
+                lower: node.lower,
+                upper: node.upper,
+            }
+        })
+        .collect()
 }
 
 /// The open list's key: `h` plus one per running action (each must still
@@ -398,7 +426,33 @@ fn times_of(
         }
         links.push(link);
     }
-    stn::extend(&links, known, epsilon, deadline)
+    let times = stn::extend(&links, known, epsilon, deadline)?;
+    // Every running action with an upper bound on its duration must still
+    // be able to end. Its end right after the last happening is the
+    // earliest it can come in any extension of the path, and an extension
+    // only adds constraints, so when that network is inconsistent, so is
+    // every path through this state (a fixed-duration kiln firing that
+    // nothing can end in time any more). A start that is the last
+    // happening can always end right after it.
+    for &start in open_starts.values() {
+        let Some(&start_node_idx) = path.get(start) else {
+            continue;
+        };
+        let start_node = &nodes[start_node_idx as usize];
+        if start_node.upper.is_infinite() {
+            continue;
+        }
+        links.push(stn::Link {
+            partner: Some((start, start_node.lower, start_node.upper)),
+            fixed: None,
+        });
+        let can_end = stn::extend(&links, &times, epsilon, None).is_some();
+        links.pop();
+        if !can_end {
+            return None;
+        }
+    }
+    Some(times)
 }
 
 /// The snap path of a sequential plan of the compressed task
@@ -594,4 +648,49 @@ pub(crate) fn to_plan(task: &Task, happenings: &[Happening]) -> Plan {
     }
     steps.sort_by(|a, b| a.time.unwrap_or(0.0).total_cmp(&b.time.unwrap_or(0.0)));
     Plan { steps }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pddl_parse::{parse_domain, parse_problem, FileId};
+
+    const FUSE: &str = include_str!("../../../../../corpus/fuse/domain.pddl");
+
+    /// The snap search's plan for `problem` (of the fuse domain), checked
+    /// by the validator; panics when there is none or it is invalid.
+    fn check_plans(problem: &str) -> Plan {
+        let domain = parse_domain(FUSE, FileId(0)).tree;
+        let problem = parse_problem(problem, FileId(1)).tree;
+        let limits = Limits::none();
+        let Ok((task, _)) = crate::ground::ground_as(&domain, &problem, &limits, true) else {
+            panic!("grounding failed");
+        };
+        let mut statistics = Statistics::default();
+        let TemporalResult::Plan(happenings) = search(&task, 0.001, 0.0, &limits, &mut statistics)
+        else {
+            panic!("no plan");
+        };
+        let plan = to_plan(&task, &happenings);
+        let report = crate::validate::validate(&domain, &problem, &plan);
+        assert!(report.is_valid(), "{report}\n{}", plan.to_ipc());
+        plan
+    }
+
+    #[test]
+    fn the_lazy_search_mends_a_fuse_while_the_match_burns() {
+        let problem = include_str!("../../../../../corpus/fuse/p01.pddl");
+        let plan = check_plans(problem);
+        assert_eq!(plan.steps.len(), 2, "{}", plan.to_ipc());
+    }
+
+    #[test]
+    fn the_lazy_search_plans_many_overlapping_pairs() {
+        let problem = "(define (problem p) (:domain fuse)
+          (:objects m1 m2 m3 - match f1 f2 f3 - fuse)
+          (:init (unused m1) (unused m2) (unused m3) (handfree))
+          (:goal (and (mended f1) (mended f2) (mended f3))))";
+        let plan = check_plans(problem);
+        assert_eq!(plan.steps.len(), 6, "{}", plan.to_ipc());
+    }
 }
