@@ -216,13 +216,12 @@ fn unprivileged_binary(dir: &Path) -> Option<PathBuf> {
     }
     let copy = COPY.get_or_init(|| {
         use std::os::unix::fs::PermissionsExt;
-        let bin_dir = std::env::temp_dir().join(format!(
-            "pddl-refine-cli-unprivileged-bin-{}",
-            std::process::id()
-        ));
-        let _ = std::fs::remove_dir_all(&bin_dir);
-        std::fs::create_dir_all(&bin_dir).ok()?;
-        std::fs::set_permissions(&bin_dir, std::fs::Permissions::from_mode(0o755)).ok()?;
+        // In the run's scratch folder, which the next run sweeps away (a
+        // folder of its own was left behind by every run: 265 MB each).
+        let bin_dir = crate::scratch("unprivileged-bin");
+        for dir in [bin_dir.parent()?, &bin_dir] {
+            std::fs::set_permissions(dir, std::fs::Permissions::from_mode(0o755)).ok()?;
+        }
         let copy = bin_dir.join("pddl-refine");
         std::fs::copy(env!("CARGO_BIN_EXE_pddl-refine"), &copy).ok()?;
         std::fs::set_permissions(&copy, std::fs::Permissions::from_mode(0o755)).ok()?;
