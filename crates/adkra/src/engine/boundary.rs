@@ -381,6 +381,7 @@ impl Adkra {
             sd: state.fit.sd,
             interval: state.fit.interval(middle),
             support: state.fit.support,
+            other_causes: f64::NAN,
         };
         RefinementReport {
             execution: execution.id.map(|it| it.0),

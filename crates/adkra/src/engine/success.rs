@@ -730,7 +730,10 @@ impl Adkra {
 /// A failure this likely on a fitted bound (read within one spread of its
 /// boundary, or beyond it; the readings' spread, see
 /// [`learn::explore::FittedBound::reading_failure_probability`]) is that
-/// bound's evidence, and is blamed on its attribute (rule "fitted blame").
+/// bound's evidence, and is blamed on its attribute (rule "fitted blame"),
+/// and so is a less likely one where the fit finds few failures of other
+/// causes, so that the bound is still the likelier cause
+/// ([`learn::Estimate::blame_threshold`]).
 const BLAME: f64 = 0.16;
 
 impl Adkra {
@@ -754,7 +757,8 @@ impl Adkra {
             let attribute = &table.attribute_names[attribute_idx.0];
             let noisy =
                 self.sensor_noise_of(attribute) > 0.0 || self.config.margin_of(attribute) > 0.0;
-            if noisy && fit.bound.reading_failure_probability(value) >= BLAME {
+            let threshold = BLAME.min(fit.bound.estimate.blame_threshold());
+            if noisy && fit.bound.reading_failure_probability(value) >= threshold {
                 blame(events, execution, attribute, value);
             }
         }

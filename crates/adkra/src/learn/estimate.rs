@@ -66,6 +66,12 @@ pub struct Estimate {
     /// (chi-square with 2 degrees of freedom when the attribute has nothing
     /// to do with the outcomes).
     pub support: f64,
+    /// The fitted rate of failures with another cause where the bound
+    /// admits (one of the rates the fit profiles over): what a failure
+    /// read inside the boundary is weighed against before it is blamed
+    /// on the bound.
+    #[serde(skip)]
+    pub other_causes: f64,
 }
 
 /// The support a fit needs before a bound the detector never blamed is
@@ -75,6 +81,15 @@ pub struct Estimate {
 pub const SIGNIFICANT_SUPPORT: f64 = 13.815_510_557_964_274;
 
 impl Estimate {
+    /// The probability of failure on this bound (the boundary's own share of
+    /// the fitted failure model) above which a failure with that probability
+    /// is more likely the bound's doing than another cause's: the fit's
+    /// failures are `other + (1 - LAPSE - other) p`, so the bound is the
+    /// likelier cause where `(1 - LAPSE - other) p >= other`.
+    pub fn blame_threshold(&self) -> f64 {
+        self.other_causes / (1.0 - LAPSE - self.other_causes)
+    }
+
     /// Whether the fitted spread is what the sensors make of a sharp
     /// threshold: readings scatter about the value that decided the
     /// outcome by the sensing noise (`noise_floor`, a standard deviation),
@@ -386,16 +401,22 @@ fn fit_with(
     let min = all.clone().fold(f64::INFINITY, f64::min);
     let max = all.fold(f64::NEG_INFINITY, f64::max);
     let span = (max - min).max(1e-9);
-    let profile = |bound: f64| -> (f64, f64) {
-        let mut best = (f64::NEG_INFINITY, floor);
+    // The best log-likelihood at `bound` over the spreads and the other
+    // causes' rates, with the spread and the rate that give it.
+    let profile_with_rate = |bound: f64| -> (f64, f64, f64) {
+        let mut best = (f64::NEG_INFINITY, floor, LAPSE);
         for sd in sds {
-            for ll in log_likelihoods(bound, *sd) {
+            for (ll, other) in log_likelihoods(bound, *sd).into_iter().zip(OTHER_CAUSES) {
                 if ll > best.0 {
-                    best = (ll, *sd);
+                    best = (ll, *sd, other);
                 }
             }
         }
         best
+    };
+    let profile = |bound: f64| -> (f64, f64) {
+        let (ll, sd, _) = profile_with_rate(bound);
+        (ll, sd)
     };
     // The boundary can lie a few spreads beyond the readings at most.
     let pad = 4.0 * sds.last().copied().unwrap_or(0.0).min(span) + span * 0.05;
@@ -476,9 +497,9 @@ fn fit_with(
         let right = scored[(idx + 1).min(scored.len() - 1)].0;
         value = golden_max(left, right, |it| profile(it).0);
     }
-    let (best_ll, sd) = {
-        let (ll, sd) = profile(value);
-        (ll.max(best_ll), sd)
+    let (best_ll, sd, other_causes) = {
+        let (ll, sd, other) = profile_with_rate(value);
+        (ll.max(best_ll), sd, other)
     };
     let inside = |bound: f64| 2.0 * (best_ll - profile(bound).0) <= CHI2_95;
     let left_out = scored
@@ -505,6 +526,7 @@ fn fit_with(
         sd,
         interval,
         support: 2.0 * (best_ll - null),
+        other_causes,
     })
 }
 

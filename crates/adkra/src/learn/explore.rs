@@ -218,6 +218,7 @@ mod tests {
                 sd: 0.5,
                 interval: (22.0, 24.0),
                 support: 50.0,
+                other_causes: 0.01,
             },
             execution_sd: 0.8,
         }
@@ -261,6 +262,7 @@ mod tests {
                 sd: 1.5,
                 interval: (-16.8, -15.3),
                 support: 40.0,
+                other_causes: 0.01,
             },
             execution_sd: 0.1,
         };
@@ -291,6 +293,7 @@ mod tests {
                 sd: 0.0,
                 interval: (23.0, 23.0),
                 support: 50.0,
+                other_causes: 0.01,
             },
             execution_sd: 0.0,
             ..fitted()
