@@ -1010,6 +1010,38 @@ mod tests {
     }
 
     #[test]
+    fn failures_of_other_causes_raise_the_rate_a_blame_is_weighed_against() {
+        let clean = Evidence {
+            kind: UPPER,
+            successes: &[16.0, 17.0, 18.0, 19.0, 20.0, 21.0, 22.0],
+            failures: &[24.0, 25.0],
+            noise_floor: 0.0,
+        };
+        let clean = estimate(&clean).unwrap();
+        assert_eq!(clean.other_causes, LAPSE);
+        // Half the failures read far inside: another cause is common.
+        let mixed = Evidence {
+            kind: UPPER,
+            successes: &[16.0, 16.5, 17.0, 18.0, 18.5, 19.0, 20.0, 21.0, 22.0],
+            failures: &[16.2, 17.5, 19.5, 21.5, 24.0, 25.0, 26.0, 27.0],
+            noise_floor: 0.0,
+        };
+        let mixed = estimate(&mixed).unwrap();
+        assert!(mixed.other_causes > LAPSE, "{mixed:?}");
+        // The bound is the likelier cause where its share of the failure
+        // model outweighs the other causes': a lower bar for the clean fit.
+        assert!((clean.blame_threshold() - 0.01 / 0.98).abs() < 1e-12);
+        assert!(mixed.blame_threshold() > clean.blame_threshold());
+        let posterior = |it: &Estimate, p: f64| {
+            let bound = (1.0 - LAPSE - it.other_causes) * p;
+            bound / (bound + it.other_causes)
+        };
+        for it in [&clean, &mixed] {
+            assert!((posterior(it, it.blame_threshold()) - 0.5).abs() < 1e-12);
+        }
+    }
+
+    #[test]
     fn no_evidence_on_one_side_is_no_estimate() {
         let one_sided = Evidence {
             kind: UPPER,
