@@ -149,14 +149,8 @@ fn a_fleet_shares_a_postgresql_store() {
         out.to_str().unwrap(),
     ]);
     assert_eq!(res.code, 0, "{}", res.stderr);
-    let password = url
-        .split_once("://")
-        .and_then(|(_, rest)| rest.split_once('@'))
-        .and_then(|(user, _)| user.split_once(':'))
-        .map(|(_, password)| password.to_owned());
-    if let Some(password) = password.filter(|it| !it.is_empty()) {
-        assert!(!res.stdout.contains(&password) && !res.stderr.contains(&password));
-    }
+    let password = crate::server_store::password_of(&url);
+    assert!(!res.stdout.contains(&password) && !res.stderr.contains(&password));
     let report = report(&out);
     let learning = learning(&report);
     assert_eq!(learning["fleet"], learning["single"], "{learning}");

@@ -21,6 +21,17 @@ pub(crate) fn test_server() -> Option<String> {
     Some(base)
 }
 
+/// The password in a PostgreSQL URL, or a text no output holds when it
+/// has none (so checking that output does not show it is always safe).
+pub(crate) fn password_of(url: &str) -> String {
+    url.split_once("://")
+        .and_then(|(_, rest)| rest.split_once('@'))
+        .and_then(|(user, _)| user.split_once(':'))
+        .map(|(_, password)| password.to_owned())
+        .filter(|it| !it.is_empty())
+        .unwrap_or_else(|| "\u{0}no password\u{0}".to_owned())
+}
+
 /// The URL of a new, empty database on the test server.
 pub(crate) fn fresh_database(label: &str) -> Option<String> {
     let base = test_server()?;

@@ -10,6 +10,7 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::Duration;
 
+use crate::server_store::password_of;
 use crate::{run, scratch};
 
 /// Executions per writer: enough that a kill lands inside the import.
@@ -472,13 +473,4 @@ fn a_server_restarted_twice_while_sixteen_writers_import_loses_and_doubles_nothi
         "{} executions by {N_WRITERS} writers, server stopped after {done_at_stops:?} of {n_imports} imports; {n_reconnects} imports reconnected",
         N_WRITERS * n_each
     );
-}
-
-fn password_of(url: &str) -> String {
-    url.split_once("://")
-        .and_then(|(_, rest)| rest.split_once('@'))
-        .and_then(|(user, _)| user.split_once(':'))
-        .map(|(_, password)| password.to_owned())
-        .filter(|it| !it.is_empty())
-        .unwrap_or_else(|| "\u{0}no password\u{0}".to_owned())
 }

@@ -230,31 +230,35 @@ impl StateRegistry {
 
     /// Whether `state` is stored (without storing it).
     pub(crate) fn contains(&mut self, state: &State) -> bool {
-        let start = self.arena.len();
-        self.arena.extend_from_slice(&state.bits);
-        self.arena
-            .extend(state.values.iter().map(|&value| canonical_bits(value)));
-        let hash = hash_words(&self.arena[start..]);
-        let mask = self.table.len() - 1;
-        let mut slot = hash as usize & mask;
-        let stride = self.stride();
-        let found = loop {
-            let entry = self.table[slot];
-            if entry == EMPTY {
-                break false;
-            }
-            let other = entry as usize * stride;
-            if self.arena[other..other + stride] == self.arena[start..start + stride] {
-                break true;
-            }
-            slot = (slot + 1) & mask;
-        };
+        let (start, found) = self.probe(state);
         self.arena.truncate(start);
-        found
+        found.is_ok()
     }
 
     /// Inserts `state`; returns its id and whether it was new.
     pub fn insert(&mut self, state: &State) -> (StateId, bool) {
+        let (start, found) = self.probe(state);
+        let slot = match found {
+            Ok(entry) => {
+                self.arena.truncate(start);
+                return (StateId(entry), false);
+            }
+            Err(slot) => slot,
+        };
+        let id = self.len;
+        self.table[slot] = id;
+        self.len += 1;
+        if self.len as usize * 2 > self.table.len() {
+            self.grow();
+        }
+        (StateId(id), true)
+    }
+
+    /// Appends `state`'s words to the arena (at the returned start) and
+    /// looks them up: `Ok` with the id of the equal stored state, or `Err`
+    /// with the empty slot a new one goes in. The caller keeps or
+    /// truncates the appended words.
+    fn probe(&mut self, state: &State) -> (usize, Result<u32, usize>) {
         let start = self.arena.len();
         self.arena.extend_from_slice(&state.bits);
         self.arena
@@ -266,22 +270,14 @@ impl StateRegistry {
         loop {
             let entry = self.table[slot];
             if entry == EMPTY {
-                break;
+                return (start, Err(slot));
             }
             let other = entry as usize * stride;
             if self.arena[other..other + stride] == self.arena[start..start + stride] {
-                self.arena.truncate(start);
-                return (StateId(entry), false);
+                return (start, Ok(entry));
             }
             slot = (slot + 1) & mask;
         }
-        let id = self.len;
-        self.table[slot] = id;
-        self.len += 1;
-        if self.len as usize * 2 > self.table.len() {
-            self.grow();
-        }
-        (StateId(id), true)
     }
 
     fn grow(&mut self) {

@@ -85,10 +85,15 @@ impl FittedBound {
     /// The probability that a task planned at `planned` fails on this
     /// bound.
     pub fn failure_probability(&self, planned: f64) -> f64 {
-        let spread = self.spread();
+        self.probability_beyond(planned, self.spread())
+    }
+
+    /// The probability that `value`, blurred by `spread`, is beyond the
+    /// boundary (a step without spread).
+    fn probability_beyond(&self, value: f64, spread: f64) -> f64 {
         let beyond = match self.kind {
-            BoundKind::Upper { .. } => planned - self.estimate.value,
-            BoundKind::Lower { .. } => self.estimate.value - planned,
+            BoundKind::Upper { .. } => value - self.estimate.value,
+            BoundKind::Lower { .. } => self.estimate.value - value,
             BoundKind::Equal => return 0.0,
         };
         if spread <= 0.0 {
@@ -108,16 +113,7 @@ impl FittedBound {
     pub fn reading_failure_probability(&self, reading: f64) -> f64 {
         let standard_error = self.estimate.half_width() / Z_95;
         let reading_spread = (self.estimate.sd.powi(2) + standard_error.powi(2)).sqrt();
-        let spread = reading_spread.max(self.spread());
-        let beyond = match self.kind {
-            BoundKind::Upper { .. } => reading - self.estimate.value,
-            BoundKind::Lower { .. } => self.estimate.value - reading,
-            BoundKind::Equal => return 0.0,
-        };
-        if spread <= 0.0 {
-            return if beyond >= 0.0 { 1.0 } else { 0.0 };
-        }
-        normal_cdf(beyond / spread)
+        self.probability_beyond(reading, reading_spread.max(self.spread()))
     }
 
     /// The farthest value a probe may plan at with failure probability at

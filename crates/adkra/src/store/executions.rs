@@ -191,7 +191,7 @@ impl fmt::Display for ExecutionKey {
 
 /// How many times a keyed write whose COMMIT outcome was unknown is made
 /// again (each on a new connection, after the reconnect's own backoff).
-pub(super) const UNKNOWN_OUTCOME_ATTEMPTS: usize = 5;
+const UNKNOWN_OUTCOME_ATTEMPTS: usize = 5;
 
 impl ExperienceStore {
     /// Stores one execution in its own transaction and returns its id (the
@@ -212,21 +212,48 @@ impl ExperienceStore {
         execution: &Execution,
         key: &ExecutionKey,
     ) -> Result<ExecutionId> {
+        let unknown = format!(
+            "the outcome of storing the execution with key {key} is unknown; writing it again, matched by its key"
+        );
+        let ((id, _), _) = self.write_keyed(&unknown, |transaction| {
+            insert_keyed_in(transaction, execution, key)
+        })?;
+        Ok(id)
+    }
+
+    /// Runs the keyed `write` in its own transaction (see
+    /// [`ExperienceStore::write`]); when the COMMIT's outcome is unknown it
+    /// says `unknown` on stderr and makes the write again on a new
+    /// connection, where the keys find whatever landed. Returns the value
+    /// and, if an earlier attempt's COMMIT went unanswered, what that
+    /// attempt computed. Inside a batch nothing is retried: the batch went
+    /// with the connection.
+    pub(super) fn write_keyed<T: Clone>(
+        &mut self,
+        unknown: &str,
+        mut write: impl FnMut(&Db) -> Result<T>,
+    ) -> Result<(T, Option<T>)> {
         let in_batch = self.conn.in_transaction();
         let mut attempt = 0;
+        let mut unanswered = None;
         loop {
             attempt += 1;
-            match self.write(|transaction| insert_keyed_in(transaction, execution, key)) {
+            let mut made = None;
+            let outcome = self.write(|transaction| {
+                let value = write(transaction)?;
+                made = Some(value.clone());
+                Ok(value)
+            });
+            match outcome {
                 Err(err)
                     if !in_batch
                         && attempt < UNKNOWN_OUTCOME_ATTEMPTS
                         && Db::lost_connection(&err) =>
                 {
-                    eprintln!(
-                        "{err}: the outcome of storing the execution with key {key} is unknown; writing it again, matched by its key"
-                    );
+                    eprintln!("{err}: {unknown}");
+                    unanswered = made.or(unanswered);
                 }
-                other => return other.map(|(id, _)| id),
+                other => return other.map(|value| (value, unanswered)),
             }
         }
     }

@@ -6,7 +6,7 @@ use std::io::{BufRead, Write};
 use crate::experience::{parse_json_line, to_json_line, Execution};
 
 use super::db::Db;
-use super::executions::{find_keyed_in, insert_keyed_in, ExecutionKey, UNKNOWN_OUTCOME_ATTEMPTS};
+use super::executions::{find_keyed_in, insert_keyed_in, ExecutionKey};
 use super::{ExecutionFilter, ExperienceStore, Result, StoreError};
 
 /// What an import did.
@@ -75,38 +75,18 @@ impl ExperienceStore {
                 execution,
             });
         }
-        // A connection lost before the COMMIT was sent is retried by
-        // `write`; one lost during the COMMIT leaves its outcome unknown, and
-        // the keys make importing again safe: what landed is found, not
-        // stored twice. Inside a caller's batch nothing is retried.
-        let in_batch = self.conn.in_transaction();
-        let mut attempt = 0;
-        // What the attempt whose COMMIT went unanswered would have stored.
-        let mut unanswered: Option<Imported> = None;
-        loop {
-            attempt += 1;
-            let mut made = None;
-            let outcome = self.write(|transaction| {
-                let res = store_keyed(transaction, &executions)?;
-                made = Some(res);
-                Ok(res)
-            });
-            match outcome {
-                Err(err)
-                    if !in_batch
-                        && attempt < UNKNOWN_OUTCOME_ATTEMPTS
-                        && Db::lost_connection(&err) =>
-                {
-                    eprintln!(
-                        "{err}: the outcome of the import's COMMIT is unknown; importing again, each line matched by its key"
-                    );
-                    unanswered = made.or(unanswered);
-                }
-                // Finding every line that attempt stored means its COMMIT
-                // landed: those lines are this import's, not an earlier one's.
-                Ok(res) if res.stored == 0 => return Ok(unanswered.unwrap_or(res)),
-                other => return other,
-            }
+        // A connection lost before the COMMIT was sent is retried; one lost
+        // during the COMMIT leaves its outcome unknown, and the keys make
+        // importing again safe: what landed is found, not stored twice.
+        let (res, unanswered) = self.write_keyed(
+            "the outcome of the import's COMMIT is unknown; importing again, each line matched by its key",
+            |transaction| store_keyed(transaction, &executions),
+        )?;
+        // Finding every line the unanswered attempt stored means its COMMIT
+        // landed: those lines are this import's, not an earlier one's.
+        match unanswered {
+            Some(unanswered) if res.stored == 0 => Ok(unanswered),
+            _ => Ok(res),
         }
     }
 

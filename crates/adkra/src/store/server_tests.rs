@@ -17,6 +17,14 @@ fn admin(url: &Path) -> postgres::Client {
     postgres::Client::connect(url.to_str().unwrap(), postgres::NoTls).unwrap()
 }
 
+/// The rows of `executions`, counted on the server.
+fn n_executions(url: &Path) -> i64 {
+    admin(url)
+        .query_one("SELECT COUNT(*) FROM executions", &[])
+        .unwrap()
+        .get(0)
+}
+
 #[test]
 fn a_database_of_another_application_is_refused_and_left_alone() {
     if server().is_none() {
@@ -383,11 +391,7 @@ fn a_commit_whose_reply_is_lost_is_matched_by_its_key_not_stored_twice() {
     assert_eq!(id, ExecutionId(1));
     // The next one is new.
     assert_eq!(store.insert_execution(&execution).unwrap(), ExecutionId(2));
-    let n_rows: i64 = admin(&url)
-        .query_one("SELECT COUNT(*) FROM executions", &[])
-        .unwrap()
-        .get(0);
-    assert_eq!(n_rows, 2, "stored once each");
+    assert_eq!(n_executions(&url), 2, "stored once each");
 }
 
 #[test]
@@ -419,11 +423,7 @@ fn an_import_whose_commit_reply_is_lost_is_made_again_and_stored_once() {
             already_stored: 0
         }
     );
-    let n_rows: i64 = admin(&url)
-        .query_one("SELECT COUNT(*) FROM executions", &[])
-        .unwrap()
-        .get(0);
-    assert_eq!(n_rows, 2, "stored once each");
+    assert_eq!(n_executions(&url), 2, "stored once each");
     // A second import of the same text is an earlier import's.
     let again = store
         .import_jsonl_checked(text.as_bytes(), "log.jsonl", |_| Ok(()))
