@@ -77,5 +77,5 @@ pub mod store;
 pub use config::{Config, DetectorKind, LearnerKind};
 pub use engine::{Adkra, Event, RefinementReport, Step};
 pub use error::AdkraError;
-pub use learn::explore::ExploreBudget;
+pub use learn::explore::{ExploreBudget, PREFERRED_RISK};
 pub use learn::Estimate;

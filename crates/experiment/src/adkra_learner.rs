@@ -125,6 +125,10 @@ impl Learner for AdkraLearner {
         self.engine.probe_knowledge(risk)
     }
 
+    fn preferred_knowledge(&self) -> Option<(Domain, Problem)> {
+        self.engine.preferred_knowledge(adkra::PREFERRED_RISK)
+    }
+
     fn probe_risk(&self, step: &Execution) -> (f64, f64) {
         self.engine.probe_risk(step)
     }

@@ -46,6 +46,13 @@ pub trait Learner {
     fn probe_knowledge(&self, _risk: f64) -> Option<(Domain, Problem)> {
         None
     }
+    /// Knowledge to plan with first, every fitted bound drawn in to where
+    /// a plan fails with probability [`adkra::PREFERRED_RISK`]
+    /// ([`nao_exec::exec::Knowledge::preferred`]); `None` when no bound is
+    /// fitted (the default).
+    fn preferred_knowledge(&self) -> Option<(Domain, Problem)> {
+        None
+    }
     /// Exploration: a planned step's failure probability and how much its
     /// outcome would tell (`(0, 0)` by default).
     fn probe_risk(&self, _step: &Execution) -> (f64, f64) {
@@ -86,6 +93,7 @@ pub struct EpisodeKnowledge<'l> {
     episode: Problem,
     knowledge: KnowledgeFunctions,
     problem: Problem,
+    preferred: Option<(Domain, Problem)>,
 }
 
 /// Which `:init` functions are knowledge (as opposed to the world).
@@ -130,13 +138,26 @@ impl<'l> EpisodeKnowledge<'l> {
         knowledge: KnowledgeFunctions,
     ) -> EpisodeKnowledge<'l> {
         let problem = transplant_knowledge(learner.problem(), &episode, &knowledge);
+        let preferred = preferred_for(&*learner, &episode, &knowledge);
         EpisodeKnowledge {
             learner,
             episode,
             knowledge,
             problem,
+            preferred,
         }
     }
+}
+
+/// The learner's preferred knowledge for `episode`.
+pub fn preferred_for(
+    learner: &dyn Learner,
+    episode: &Problem,
+    knowledge: &KnowledgeFunctions,
+) -> Option<(Domain, Problem)> {
+    learner
+        .preferred_knowledge()
+        .map(|(domain, problem)| (domain, transplant_knowledge(&problem, episode, knowledge)))
 }
 
 impl Knowledge for EpisodeKnowledge<'_> {
@@ -153,8 +174,15 @@ impl Knowledge for EpisodeKnowledge<'_> {
         if learning.changed {
             self.problem =
                 transplant_knowledge(self.learner.problem(), &self.episode, &self.knowledge);
+            self.preferred = preferred_for(&*self.learner, &self.episode, &self.knowledge);
         }
         Ok(learning)
+    }
+
+    fn preferred(&self) -> Option<(&Domain, &Problem)> {
+        self.preferred
+            .as_ref()
+            .map(|(domain, problem)| (domain, problem))
     }
 }
 

@@ -7,7 +7,8 @@ use std::collections::BTreeSet;
 
 use adkra::store::ExperienceStore;
 use nao_exec::exec::{
-    Backend, Executor, ExecutorConfig, Recorder, StaticKnowledge, TaskOutcome, TaskReport,
+    Backend, Executor, ExecutorConfig, Preferring, Recorder, StaticKnowledge, TaskOutcome,
+    TaskReport,
 };
 use pddl_parse::{Domain, Problem};
 
@@ -277,10 +278,17 @@ impl TaskRunner for InProcess<'_, '_> {
                 problem.clone(),
                 self.knowledge_functions.clone(),
             )),
-            Pass::Repeat => executor.run_task(&mut StaticKnowledge {
-                domain: self.learner.domain().clone(),
-                problem: learner::transplant_knowledge(
-                    self.learner.problem(),
+            Pass::Repeat => executor.run_task(&mut Preferring {
+                knowledge: StaticKnowledge {
+                    domain: self.learner.domain().clone(),
+                    problem: learner::transplant_knowledge(
+                        self.learner.problem(),
+                        problem,
+                        &self.knowledge_functions,
+                    ),
+                },
+                preferred: learner::preferred_for(
+                    &*self.learner,
                     problem,
                     &self.knowledge_functions,
                 ),

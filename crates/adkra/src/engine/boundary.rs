@@ -760,10 +760,16 @@ impl Adkra {
         (1.0 - survives, information)
     }
 
-    /// The optimistic coefficients of every limit's pieces, where they lie
-    /// beyond the planned ones: `(target, value)` pairs for
-    /// [`Adkra::probe_knowledge`].
-    pub(super) fn optimistic_pieces(&self, risk: f64) -> Vec<(BoundTarget, f64)> {
+    /// The coefficients of every limit's pieces where a plan fails with
+    /// probability `risk`, where they lie `toward` the outside (a probe) or
+    /// the inside (preferred knowledge) of the planned ones: `(target,
+    /// value)` pairs for [`Adkra::probe_knowledge`] and
+    /// [`Adkra::preferred_knowledge`].
+    pub(super) fn pieces_at_risk(
+        &self,
+        risk: f64,
+        toward: super::explore::Toward,
+    ) -> Vec<(BoundTarget, f64)> {
         let mut res = Vec::new();
         for it in &self.boundaries {
             for (idx, c0_term) in it.pieces.iter().enumerate() {
@@ -780,7 +786,11 @@ impl Adkra {
                 };
                 let (planned, _) = it.planned(idx);
                 let outward = if it.lower { c0 < planned } else { c0 > planned };
-                if !outward {
+                let wanted = match toward {
+                    super::explore::Toward::Outside => outward,
+                    super::explore::Toward::Inside => !outward && c0 != planned,
+                };
+                if !wanted {
                     continue;
                 }
                 // The coefficients are ground per the action's arguments;

@@ -8,6 +8,14 @@
 
 use super::*;
 
+/// Which way [`Adkra::knowledge_at_risk`] moves a bound: out for a probe,
+/// in for the knowledge preferred when it has a plan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Toward {
+    Outside,
+    Inside,
+}
+
 impl Adkra {
     /// Optimistic knowledge for a probe: every fitted bound, and every
     /// piece of a learned limit, moved out to where a plan fails with
@@ -17,6 +25,21 @@ impl Adkra {
     /// the fault was. `None` when no bound moves (no fit, exact readings,
     /// or the safe bound is already as far out).
     pub fn probe_knowledge(&self, risk: f64) -> Option<(ast::Domain, ast::Problem)> {
+        self.knowledge_at_risk(risk, Toward::Outside)
+    }
+
+    /// Knowledge to plan with first, when it has a plan: every fitted
+    /// bound, and every piece of a learned limit, moved in to where a plan
+    /// fails with probability `risk`, where that lies inside the bound in
+    /// force. Among the plans the safe knowledge admits it prefers those
+    /// with room for the execution noise (a waypoint well inside the reach
+    /// over one at its edge) and refuses nothing the safe knowledge admits,
+    /// because the caller falls back to that. `None` when no bound moves.
+    pub fn preferred_knowledge(&self, risk: f64) -> Option<(ast::Domain, ast::Problem)> {
+        self.knowledge_at_risk(risk, Toward::Inside)
+    }
+
+    fn knowledge_at_risk(&self, risk: f64, toward: Toward) -> Option<(ast::Domain, ast::Problem)> {
         let mut domain = self.domain.clone();
         let mut problem = self.problem.clone();
         let mut moved = false;
@@ -24,28 +47,33 @@ impl Adkra {
             let Some(current) = apply::bound_value(&self.domain, &self.problem, target) else {
                 continue;
             };
-            let Some(optimistic) = fit.bound.optimistic_bound(risk) else {
+            let Some(at_risk) = fit.bound.optimistic_bound(risk) else {
                 continue;
             };
             let upper = matches!(fit.bound.kind, BoundKind::Upper { .. });
             let input = apply::bound_value(&self.original_domain, &self.original_problem, target)
                 .map(|it| it - fit.handle_offset);
-            let optimistic = match input {
-                Some(input) if upper => optimistic.min(input),
-                Some(input) => optimistic.max(input),
-                None => optimistic,
+            let at_risk = match input {
+                Some(input) if upper => at_risk.min(input),
+                Some(input) => at_risk.max(input),
+                None => at_risk,
             };
-            let beyond = if upper {
-                optimistic > current - fit.handle_offset
+            let outside = if upper {
+                at_risk > current - fit.handle_offset
             } else {
-                optimistic < current - fit.handle_offset
+                at_risk < current - fit.handle_offset
             };
-            if beyond
+            let inside = at_risk != current - fit.handle_offset && !outside;
+            let wanted = match toward {
+                Toward::Outside => outside,
+                Toward::Inside => inside,
+            };
+            if wanted
                 && apply::set_bound(
                     &mut domain,
                     &mut problem,
                     target,
-                    optimistic + fit.handle_offset,
+                    at_risk + fit.handle_offset,
                 )
                 .is_ok()
             {
@@ -53,7 +81,7 @@ impl Adkra {
             }
         }
         // The pieces of a learned limit, likewise (`boundary.rs`).
-        for (target, value) in self.optimistic_pieces(risk) {
+        for (target, value) in self.pieces_at_risk(risk, toward) {
             if apply::set_bound(&mut domain, &mut problem, &target, value).is_ok() {
                 moved = true;
             }

@@ -63,6 +63,14 @@ impl ExploreBudget {
     }
 }
 
+/// The failure probability the knowledge preferred for planning leaves
+/// a plan ([`crate::Adkra::preferred_knowledge`]): about two spreads inside
+/// each fitted boundary. Among the plans the safe knowledge admits, the
+/// loop runs one with that much room when there is one (in the distance
+/// fault, the waypoint well inside the reach rather than the one at its
+/// edge), which costs no refused task.
+pub const PREFERRED_RISK: f64 = 0.08;
+
 /// A fitted bound as exploration sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FittedBound {

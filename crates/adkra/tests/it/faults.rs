@@ -462,3 +462,82 @@ fn the_estimate_learner_on_the_noisy_angle_replay_refuses_no_success() {
     );
     assert!(bound("(maxdis grp)").unwrap_or(23.0) > 18.0, "{bounds:?}");
 }
+
+/// A noisy distance fault: grips planned from 16 to 26.5 cm, placed with
+/// `goto`'s error (0.8 cm sd) and read with the sensor's (0.25 cm sd); a
+/// grip succeeds when the robot really is within 23 cm.
+fn noisy_distance_experience() -> String {
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut normal = move || {
+        // Irwin-Hall with 12 uniforms: close enough to a normal here.
+        (0..12)
+            .map(|_| {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                (state >> 11) as f64 / (1u64 << 53) as f64
+            })
+            .sum::<f64>()
+            - 6.0
+    };
+    (0..120)
+        .map(|idx| {
+            let planned = 16.0 + (idx as f64 * 7.31) % 10.5;
+            let actual = planned + 0.8 * normal();
+            let reading = actual + 0.25 * normal();
+            let outcome = if actual <= 23.0 {
+                "succeeded"
+            } else {
+                "failed"
+            };
+            grip_line((reading * 100.0).round() / 100.0, -2.0, outcome)
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The estimate learner's preferred knowledge draws a fitted bound in
+/// from the safe one (room for the execution noise), and a probe's
+/// knowledge moves it out; neither is the bound in force.
+#[test]
+fn preferred_knowledge_lies_inside_the_safe_bound_and_probes_outside() {
+    let mut config = noisy_kitchen_config();
+    config.learner = LearnerKind::Estimate;
+    config.sensor_noise.insert("dist_to".into(), 0.5);
+    config.sensor_noise.insert("hwangle".into(), 0.2);
+    let run = run(
+        &corpus("domain.pddl"),
+        &corpus("faults/distance.pddl"),
+        &noisy_distance_experience(),
+        config,
+    );
+    let maxdis = |problem: &pddl_parse::Problem| {
+        problem
+            .init
+            .iter()
+            .find_map(|element| match &element.kind {
+                pddl_parse::ast::InitKind::Assign(term, expr) if term.function.is("maxdis") => {
+                    match &expr.kind {
+                        pddl_parse::ast::NumExprKind::Number(number) => Some(number.value),
+                        _ => None,
+                    }
+                }
+                _ => None,
+            })
+            .unwrap()
+    };
+    let safe = run.engine.kb_bounds()["(maxdis grp)"];
+    assert!((21.0..23.0).contains(&safe), "safe bound {safe}");
+    let (_, preferred) = run
+        .engine
+        .preferred_knowledge(adkra::PREFERRED_RISK)
+        .unwrap();
+    let (_, probe) = run.engine.probe_knowledge(0.3).unwrap();
+    let (preferred, probe) = (maxdis(&preferred), maxdis(&probe));
+    assert!(
+        preferred < safe - 0.2 && probe > safe,
+        "preferred {preferred}, safe {safe}, probe {probe}"
+    );
+    // A risk the safe bound already meets moves nothing inward.
+    assert!(run.engine.preferred_knowledge(0.45).is_none());
+}

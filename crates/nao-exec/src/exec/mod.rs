@@ -100,6 +100,41 @@ pub trait Knowledge {
     fn problem(&self) -> &Problem;
     /// Learns from one stored execution.
     fn observe(&mut self, execution: &Execution) -> Result<Learning, ExecError>;
+    /// Knowledge to plan with first (bounds drawn in from the ones in
+    /// force, leaving room for the execution noise): its plan is dispatched
+    /// when it is also valid under the knowledge in force, and otherwise
+    /// the loop plans with that, so it changes which plan runs, never
+    /// whether one does. `None` (the default): plan with the knowledge in
+    /// force only.
+    fn preferred(&self) -> Option<(&Domain, &Problem)> {
+        None
+    }
+}
+
+/// Knowledge with preferred knowledge beside it ([`Knowledge::preferred`]).
+#[derive(Debug, Clone)]
+pub struct Preferring<K> {
+    /// The knowledge in force.
+    pub knowledge: K,
+    /// The knowledge to plan with first.
+    pub preferred: Option<(Domain, Problem)>,
+}
+
+impl<K: Knowledge> Knowledge for Preferring<K> {
+    fn domain(&self) -> &Domain {
+        self.knowledge.domain()
+    }
+    fn problem(&self) -> &Problem {
+        self.knowledge.problem()
+    }
+    fn observe(&mut self, execution: &Execution) -> Result<Learning, ExecError> {
+        self.knowledge.observe(execution)
+    }
+    fn preferred(&self) -> Option<(&Domain, &Problem)> {
+        self.preferred
+            .as_ref()
+            .map(|(domain, problem)| (domain, problem))
+    }
 }
 
 /// Knowledge that never changes: the run without ADKRA.
@@ -252,20 +287,10 @@ impl<'a> Executor<'a> {
         let mut n_failures = 0;
         let mut n_unknown = 0;
         loop {
-            let problem = problem_at_state(knowledge.domain(), knowledge.problem(), &achieved);
-            let outcome = planner::solve(knowledge.domain(), &problem, &self.config.planner);
-            let plan = match outcome.status {
-                Status::Solved { plan, .. } => plan,
-                Status::Unsolvable => {
-                    report.outcome = TaskOutcome::Unsolvable;
-                    return Ok(report);
-                }
-                Status::Error(error) => {
-                    report.outcome = TaskOutcome::PlannerStopped(error.to_string());
-                    return Ok(report);
-                }
-                other => {
-                    report.outcome = TaskOutcome::PlannerStopped(format!("{other:?}"));
+            let plan = match self.plan(knowledge, &achieved) {
+                Ok(plan) => plan,
+                Err(outcome) => {
+                    report.outcome = outcome;
                     return Ok(report);
                 }
             };
@@ -313,6 +338,32 @@ impl<'a> Executor<'a> {
                     }
                 }
             }
+        }
+    }
+
+    /// A plan from the state `achieved` reached: the preferred knowledge's
+    /// when it has one that the knowledge in force also admits, otherwise
+    /// the knowledge in force's, or how the task ends without one.
+    fn plan(&self, knowledge: &dyn Knowledge, achieved: &[PlanStep]) -> Result<Plan, TaskOutcome> {
+        let problem = problem_at_state(knowledge.domain(), knowledge.problem(), achieved);
+        if let Some((domain, preferred)) = knowledge.preferred() {
+            let preferred = problem_at_state(domain, preferred, achieved);
+            if let Status::Solved { plan, .. } =
+                planner::solve(domain, &preferred, &self.config.planner).status
+            {
+                // Learning may have moved the knowledge in force since the
+                // preferred knowledge was drawn; a plan it no longer admits
+                // is not run.
+                if planner::validate::validate(knowledge.domain(), &problem, &plan).is_valid() {
+                    return Ok(plan);
+                }
+            }
+        }
+        match planner::solve(knowledge.domain(), &problem, &self.config.planner).status {
+            Status::Solved { plan, .. } => Ok(plan),
+            Status::Unsolvable => Err(TaskOutcome::Unsolvable),
+            Status::Error(error) => Err(TaskOutcome::PlannerStopped(error.to_string())),
+            other => Err(TaskOutcome::PlannerStopped(format!("{other:?}"))),
         }
     }
 

@@ -4,7 +4,7 @@ use std::collections::VecDeque;
 
 use nao_exec::exec::{
     ActionDispatch, ActionFeedback, Backend, BackendError, ExecError, Executor, ExecutorConfig,
-    FeedbackStatus, Knowledge, Learning, StaticKnowledge, TaskOutcome,
+    FeedbackStatus, Knowledge, Learning, Preferring, StaticKnowledge, TaskOutcome,
 };
 use pddl_parse::{Domain, Problem};
 use planner::trace::{Execution, Outcome};
@@ -179,4 +179,54 @@ fn an_unsolvable_task_dispatches_nothing() {
     let report = executor.run_task(&mut knowledge).unwrap();
     assert_eq!(report.outcome, TaskOutcome::Unsolvable);
     assert!(backend.log.is_empty());
+}
+
+/// The waypoint the task's `goto` went to.
+fn goto_target(knowledge: &mut dyn Knowledge) -> String {
+    let mut backend = scripted(&[]);
+    let mut executor = Executor::new(&mut backend, None, ExecutorConfig::default());
+    let report = executor.run_task(knowledge).unwrap();
+    assert_eq!(report.outcome, TaskOutcome::Achieved);
+    assert_eq!(report.plans.len(), 1);
+    let goto = backend.log.iter().find(|it| it.name == "goto").unwrap();
+    goto.parameter("to").unwrap().to_owned()
+}
+
+/// p01 with `(maxdis grp)` at `maxdis`: wp2 (25 cm) and wp4 (20 cm) both
+/// within reach at 27.
+fn kitchen(maxdis: f64) -> StaticKnowledge {
+    let mut problem = problem_at("p01.pddl");
+    set_init(&mut problem, "maxdis", &["grp"], maxdis);
+    StaticKnowledge {
+        domain: domain_at("domain.pddl"),
+        problem,
+    }
+}
+
+fn preferring(in_force: f64, preferred: f64) -> Preferring<StaticKnowledge> {
+    let preferred = kitchen(preferred);
+    Preferring {
+        knowledge: kitchen(in_force),
+        preferred: Some((preferred.domain, preferred.problem)),
+    }
+}
+
+#[test]
+fn the_preferred_knowledge_chooses_among_the_plans_in_force() {
+    // Without a preference the planner goes to the waypoint at the edge.
+    assert_eq!(goto_target(&mut kitchen(27.0)), "wp2");
+    assert_eq!(goto_target(&mut preferring(27.0, 22.0)), "wp4");
+}
+
+#[test]
+fn without_a_preferred_plan_the_knowledge_in_force_plans() {
+    // No waypoint is within 10 cm: the task is not refused for it.
+    assert_eq!(goto_target(&mut preferring(27.0, 10.0)), "wp2");
+}
+
+#[test]
+fn a_preferred_plan_the_knowledge_in_force_rejects_is_not_run() {
+    // Stale preferred knowledge (looser than what was learned since) plans
+    // wp2, which maxdis 23 forbids.
+    assert_eq!(goto_target(&mut preferring(23.0, 27.0)), "wp4");
 }
