@@ -788,7 +788,9 @@ impl Adkra {
                 let outward = if it.lower { c0 < planned } else { c0 > planned };
                 let wanted = match toward {
                     super::explore::Toward::Outside => outward,
-                    super::explore::Toward::Inside => !outward && c0 != planned,
+                    super::explore::Toward::Inside => {
+                        it.spread(idx) > 0.0 && !outward && c0 != planned
+                    }
                 };
                 if !wanted {
                     continue;

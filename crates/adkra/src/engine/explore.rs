@@ -34,7 +34,8 @@ impl Adkra {
     /// force. Among the plans the safe knowledge admits it prefers those
     /// with room for the execution noise (a waypoint well inside the reach
     /// over one at its edge) and refuses nothing the safe knowledge admits,
-    /// because the caller falls back to that. `None` when no bound moves.
+    /// because the caller falls back to that. Only bounds with execution
+    /// noise move. `None` when no bound moves.
     pub fn preferred_knowledge(&self, risk: f64) -> Option<(ast::Domain, ast::Problem)> {
         self.knowledge_at_risk(risk, Toward::Inside)
     }
@@ -63,7 +64,11 @@ impl Adkra {
             } else {
                 at_risk < current - fit.handle_offset
             };
-            let inside = at_risk != current - fit.handle_offset && !outside;
+            // Exact execution leaves a plan at the bound nothing to fail
+            // on; drawing in would only keep the learning away from the
+            // boundary's interval.
+            let noisy = fit.bound.execution_sd > 0.0;
+            let inside = noisy && at_risk != current - fit.handle_offset && !outside;
             let wanted = match toward {
                 Toward::Outside => outside,
                 Toward::Inside => inside,

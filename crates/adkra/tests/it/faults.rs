@@ -541,3 +541,26 @@ fn preferred_knowledge_lies_inside_the_safe_bound_and_probes_outside() {
     // A risk the safe bound already meets moves nothing inward.
     assert!(run.engine.preferred_knowledge(0.45).is_none());
 }
+
+/// With exact readings a plan at the bound has no noise to fail on: no
+/// preferred knowledge, so the learning is as without it (the noise-free
+/// experiment's distance seed 25 refused a feasible task when it was
+/// drawn in by the boundary's interval alone).
+#[test]
+fn exact_readings_have_no_preferred_knowledge() {
+    let config = Config {
+        learner: LearnerKind::Estimate,
+        ..Config::default()
+    };
+    let run = run(
+        &corpus("domain.pddl"),
+        &corpus("faults/distance.pddl"),
+        &data("distance.jsonl"),
+        config,
+    );
+    assert!(run.engine.kb_bounds()["(maxdis grp)"] < 27.0);
+    assert!(run
+        .engine
+        .preferred_knowledge(adkra::PREFERRED_RISK)
+        .is_none());
+}
