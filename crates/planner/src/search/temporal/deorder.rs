@@ -34,13 +34,13 @@
 
 use super::Happening;
 use crate::fxhash::FxHashMap;
-use crate::task::{Conjunction, Effects, FactId, Task};
+use crate::task::{Conjunction, Effects, FactId, Operator, Task};
 use pddl_parse::ast::AssignOp;
 
 /// How a happening touches an item (a fact, a fluent, or an `over all`
 /// condition's pseudo-item).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Access {
+pub(super) enum Access {
     Read,
     /// A fact added, or a fluent changed by `increase`/`decrease`: writes
     /// of the same kind commute.
@@ -52,7 +52,7 @@ enum Access {
     Other,
 }
 
-fn conflict(earlier: Access, later: Access) -> bool {
+pub(super) fn conflict(earlier: Access, later: Access) -> bool {
     use Access::*;
     !matches!(
         (earlier, later),
@@ -61,22 +61,30 @@ fn conflict(earlier: Access, later: Access) -> bool {
 }
 
 /// Items are numbered facts first, then fluents, then pseudo-items.
-struct Footprints {
-    n_facts: usize,
-    n_fluents: usize,
+pub(super) struct Footprints {
+    pub n_facts: usize,
+    pub n_fluents: usize,
     /// Per happening: `(item, access)`, one entry per item.
     of: Vec<Vec<(u32, Access)>>,
 }
 
 impl Footprints {
-    fn fluent(&self, fluent: u32) -> u32 {
+    pub(super) fn new(task: &Task) -> Footprints {
+        Footprints {
+            n_facts: task.n_facts(),
+            n_fluents: task.n_fluents(),
+            of: Vec::new(),
+        }
+    }
+
+    pub(super) fn fluent(&self, fluent: u32) -> u32 {
         (self.n_facts as u32) + fluent
     }
 
     /// Records `access` to `item`; two different accesses of one item by
     /// one happening (a read and a write, an add and a delete) join as
     /// `Other`: a fact read and deleted conflicts with another delete too.
-    fn touch(list: &mut Vec<(u32, Access)>, item: u32, access: Access) {
+    pub(super) fn touch(list: &mut Vec<(u32, Access)>, item: u32, access: Access) {
         match list.iter_mut().find(|it| it.0 == item) {
             Some(entry) if entry.1 != access => entry.1 = Access::Other,
             Some(_) => {}
@@ -84,7 +92,12 @@ impl Footprints {
         }
     }
 
-    fn read_conjunction(&self, task: &Task, conj: &Conjunction, list: &mut Vec<(u32, Access)>) {
+    pub(super) fn read_conjunction(
+        &self,
+        task: &Task,
+        conj: &Conjunction,
+        list: &mut Vec<(u32, Access)>,
+    ) {
         for fact in conj.pos.iter().chain(&conj.neg) {
             Self::touch(list, fact.0, Access::Read);
         }
@@ -124,6 +137,56 @@ impl Footprints {
             Self::touch(list, self.fluent(effect.target.0), access);
         }
     }
+
+    /// What a happening of `op` reads and writes of facts and fluents,
+    /// with `invariant` the `over all` condition of its action (read by
+    /// its start and its end), pseudo-items aside.
+    pub(super) fn of_op(
+        &self,
+        task: &Task,
+        op: &Operator,
+        invariant: &[Conjunction],
+        list: &mut Vec<(u32, Access)>,
+    ) {
+        self.read_conjunction(task, &op.pre, list);
+        for cond in &op.cond_effects {
+            for conj in &cond.condition {
+                self.read_conjunction(task, conj, list);
+            }
+        }
+        // Commuting writes commute only when they do not read the state
+        // they change: a conditional effect fires depending on its
+        // condition, which is read (above) before it is written.
+        self.write_effects(&op.effects, list);
+        // Written with no net effect (see `Operator::touched`): a write
+        // of unknown direction.
+        let net = |fact: &FactId| op.effects.add.contains(fact) || op.effects.del.contains(fact);
+        for fact in op.touched.iter().filter(|it| !net(it)) {
+            Self::touch(list, fact.0, Access::Other);
+        }
+        for cond in &op.cond_effects {
+            self.write_effects(&cond.effects, list);
+        }
+        if let Some(snap) = op.snap.as_ref().filter(|it| it.start) {
+            let mut fluents = Vec::new();
+            for bound in [&snap.lower, &snap.upper].into_iter().flatten() {
+                bound.fluents(&mut fluents);
+            }
+            for fluent in fluents {
+                Self::touch(list, self.fluent(fluent.0), Access::Read);
+            }
+        }
+        for conj in invariant {
+            self.read_conjunction(task, conj, list);
+        }
+    }
+}
+
+/// Whether an `over all` condition depends on how writes of different
+/// items interleave (a disjunction, or a numeric condition): then its
+/// writers keep their path order among themselves (a pseudo-item).
+pub(super) fn is_complex(invariant: &[Conjunction]) -> bool {
+    invariant.len() > 1 || invariant.iter().any(|it| !it.num.is_empty())
 }
 
 /// The earliest times of `happenings` (a path the search found, in its
@@ -135,11 +198,7 @@ pub(crate) fn reschedule(task: &Task, happenings: &[Happening], epsilon: f64) ->
         return None;
     }
     let n = happenings.len();
-    let mut footprints = Footprints {
-        n_facts: task.n_facts(),
-        n_fluents: task.n_fluents(),
-        of: Vec::with_capacity(n),
-    };
+    let mut footprints = Footprints::new(task);
     // Each end's start (path index), and the duration bounds.
     let mut partner: Vec<Option<usize>> = vec![None; n];
     let mut open_starts: FxHashMap<FactId, usize> = FxHashMap::default();
@@ -151,52 +210,25 @@ pub(crate) fn reschedule(task: &Task, happenings: &[Happening], epsilon: f64) ->
     for (idx, happening) in happenings.iter().enumerate() {
         let op = &task.ops[happening.op.0 as usize];
         let mut list = Vec::new();
-        footprints.read_conjunction(task, &op.pre, &mut list);
-        for cond in &op.cond_effects {
-            for conj in &cond.condition {
-                footprints.read_conjunction(task, conj, &mut list);
-            }
-        }
-        // Commuting writes commute only when they do not read the state
-        // they change: a conditional effect fires depending on its
-        // condition, which is read (above) before it is written.
-        footprints.write_effects(&op.effects, &mut list);
-        // Written with no net effect (see `Operator::touched`): a write
-        // of unknown direction.
-        let net = |fact: &FactId| op.effects.add.contains(fact) || op.effects.del.contains(fact);
-        for fact in op.touched.iter().filter(|it| !net(it)) {
-            Footprints::touch(&mut list, fact.0, Access::Other);
-        }
-        for cond in &op.cond_effects {
-            footprints.write_effects(&cond.effects, &mut list);
-        }
         if let Some(snap) = &op.snap {
             let invariant_start = if snap.start {
                 open_starts.insert(snap.running, idx);
-                let mut fluents = Vec::new();
-                for bound in [&snap.lower, &snap.upper].into_iter().flatten() {
-                    bound.fluents(&mut fluents);
-                }
-                for fluent in fluents {
-                    Footprints::touch(&mut list, footprints.fluent(fluent.0), Access::Read);
-                }
                 Some(idx)
             } else {
                 let start = open_starts.remove(&snap.running);
                 partner[idx] = start;
                 start
             };
-            if let Some(start) = invariant_start {
+            let invariant = invariant_start.map_or(&[][..], |start| {
                 let start_op = &task.ops[happenings[start].op.0 as usize];
-                let invariant = start_op
+                start_op
                     .snap
                     .as_ref()
-                    .map_or(&[][..], |it| it.invariant.as_slice());
-                for conj in invariant {
-                    footprints.read_conjunction(task, conj, &mut list);
-                }
-                let complex = invariant.len() > 1 || invariant.iter().any(|it| !it.num.is_empty());
-                if complex {
+                    .map_or(&[][..], |it| it.invariant.as_slice())
+            });
+            footprints.of_op(task, op, invariant, &mut list);
+            if let Some(start) = invariant_start {
+                if is_complex(invariant) {
                     let next = n_plain + pseudo_of_start.len() as u32;
                     let pseudo = *pseudo_of_start.entry(start).or_insert(next);
                     Footprints::touch(&mut list, pseudo, Access::Other);
@@ -211,6 +243,8 @@ pub(crate) fn reschedule(task: &Task, happenings: &[Happening], epsilon: f64) ->
                     }
                 }
             }
+        } else {
+            footprints.of_op(task, op, &[], &mut list);
         }
         footprints.of.push(list);
     }

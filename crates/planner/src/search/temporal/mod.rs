@@ -37,6 +37,7 @@
 //! way to the goal).
 
 mod deorder;
+mod order;
 mod stn;
 mod windows;
 
@@ -98,9 +99,9 @@ type Entry = (u64, u32, u64, u32);
 struct Snaps<'t> {
     /// Per fact: the invariant of the action it is the running fact of.
     invariant: Vec<Option<&'t [Conjunction]>>,
-    /// The timed literals' operators by time: their time and the fact
-    /// their operator adds to say it has happened.
-    tils: Vec<(f64, FactId)>,
+    /// The timed literals' operators by time: their time, the fact
+    /// their operator adds to say it has happened, and the operator.
+    tils: Vec<(f64, FactId, OpId)>,
 }
 
 impl<'t> Snaps<'t> {
@@ -113,22 +114,23 @@ impl<'t> Snaps<'t> {
                 }
             }
         }
-        let mut tils: Vec<(f64, FactId)> = task
+        let mut tils: Vec<(f64, FactId, OpId)> = task
             .ops
             .iter()
-            .filter_map(|op| Some((op.at?, *op.effects.add.last()?)))
+            .enumerate()
+            .filter_map(|(idx, op)| Some((op.at?, *op.effects.add.last()?, OpId(idx as u32))))
             .collect();
         tils.sort_by(|a, b| a.0.total_cmp(&b.0));
         Snaps { invariant, tils }
     }
 
-    /// The time of the first timed literal that has not happened in
+    /// The operator of the first timed literal that has not happened in
     /// `state`.
-    fn next_til(&self, state: &State) -> Option<f64> {
+    fn next_til(&self, state: &State) -> Option<OpId> {
         self.tils
             .iter()
-            .find(|(_, done)| !state.has(done.0))
-            .map(|it| it.0)
+            .find(|it| !state.has(it.1 .0))
+            .map(|it| it.2)
     }
 
     /// The running facts true in `state`.
@@ -195,6 +197,11 @@ pub(crate) fn search(
     // The earliest times of each node's path (its network's solution).
     let mut node_times: Vec<Box<[f64]>> = Vec::new();
     let mut n_times: usize = 0;
+    // Each node's happening's predecessors in its path (`order`).
+    let mut order = order::Order::new(task, &snaps.invariant);
+    let mut node_preds: Vec<Box<[u32]>> = Vec::new();
+    let mut preds = Vec::new();
+    let mut path_ops = Vec::new();
     // The open entries' (parent, operator) pairs.
     let mut pending: Vec<(u32, u32)> = Vec::new();
     // Two lists, as POPF and Fast Downward keep them: every successor, and
@@ -218,6 +225,7 @@ pub(crate) fn search(
         upper: 0.0,
     });
     node_times.push(Box::new([]));
+    node_preds.push(Box::new([]));
     let mut counter: u64 = 0;
     let mut marks = HelpfulMarks::new(task.ops.len());
     let mut state = initial.clone();
@@ -233,7 +241,8 @@ pub(crate) fn search(
                 let bytes = registry.bytes()
                     + nodes.capacity() * size_of::<TNode>()
                     + node_times.capacity() * size_of::<Box<[f64]>>()
-                    + n_times * size_of::<f64>()
+                    + n_times * (size_of::<f64>() + size_of::<u32>())
+                    + node_preds.capacity() * size_of::<Box<[u32]>>()
                     + pending.capacity() * size_of::<(u32, u32)>()
                     + (open[0].len() + open[1].len()) * size_of::<Entry>();
                 if let Some(status) = limits.check(bytes) {
@@ -315,9 +324,21 @@ pub(crate) fn search(
             lower,
             upper,
         };
-        let deadline = snaps.next_til(&child);
-        let known = &node_times[id as usize];
-        let Some(times) = times_of(task, &nodes, id, &candidate, known, epsilon, deadline) else {
+        let path = path_to(&nodes, id);
+        path_ops.clear();
+        path_ops.extend(path.iter().map(|it| nodes[*it as usize].op));
+        order.predecessors(&path_ops, op_idx, &mut preds);
+        path_ops.push(op_idx);
+        let extension = Extension {
+            path: &path,
+            path_ops: &path_ops,
+            node: &candidate,
+            preds: &preds,
+            known: &node_times[id as usize],
+            next_til: snaps.next_til(&child),
+        };
+        let Some(times) = times_of(task, &nodes, &node_preds, &extension, epsilon, &mut order)
+        else {
             continue;
         };
         let (child_id, new) = registry.insert(&child);
@@ -326,6 +347,7 @@ pub(crate) fn search(
         }
         debug_assert_eq!(child_id.0 as usize, nodes.len());
         nodes.push(candidate);
+        node_preds.push(preds.as_slice().into());
         n_times += times.len();
         node_times.push(times.into_boxed_slice());
         // A goal needs no value: it is returned when expanded, first.
@@ -390,29 +412,45 @@ fn path_to(nodes: &[TNode], last: u32) -> Vec<u32> {
     path
 }
 
-/// The earliest times of the happenings of the path to `parent` followed
-/// by `extra`, from the parent path's times `known`, or `None` when the
-/// network is inconsistent.
+/// A successor's path: the parent's path and one happening more.
+struct Extension<'a> {
+    /// The parent's path's nodes.
+    path: &'a [u32],
+    /// The operators of the path's happenings and the new one's.
+    path_ops: &'a [u32],
+    node: &'a TNode,
+    /// The new happening's predecessors (`order`).
+    preds: &'a [u32],
+    /// The parent path's earliest times.
+    known: &'a [f64],
+    /// The first timed literal not in the path.
+    next_til: Option<OpId>,
+}
+
+/// The earliest times of the happenings of `extension`, or `None` when
+/// its network is inconsistent or no extension of it can be: the next
+/// timed literal happens at its time anyway, and every running action
+/// with an upper bound on its duration must still be able to end.
 fn times_of(
     task: &Task,
     nodes: &[TNode],
-    parent: u32,
-    extra: &TNode,
-    known: &[f64],
+    node_preds: &[Box<[u32]>],
+    extension: &Extension<'_>,
     epsilon: f64,
-    deadline: Option<f64>,
+    order: &mut order::Order,
 ) -> Option<Vec<f64>> {
-    let path = path_to(nodes, parent);
-    let mut links = Vec::with_capacity(path.len() + 1);
+    let path = extension.path;
+    let mut links = Vec::with_capacity(path.len() + 2);
     let mut open_starts: FxHashMap<FactId, usize> = FxHashMap::default();
     let all = path
         .iter()
-        .map(|it| &nodes[*it as usize])
-        .chain(std::iter::once(extra))
+        .map(|it| (&nodes[*it as usize], &*node_preds[*it as usize]))
+        .chain(std::iter::once((extension.node, extension.preds)))
         .enumerate();
-    for (idx, node) in all {
+    for (idx, (node, preds)) in all {
         let op = &task.ops[node.op as usize];
         let mut link = stn::Link {
+            preds,
             partner: None,
             fixed: op.at,
         };
@@ -426,15 +464,31 @@ fn times_of(
         }
         links.push(link);
     }
-    let times = stn::extend(&links, known, epsilon, deadline)?;
-    // Every running action with an upper bound on its duration must still
-    // be able to end. Its end right after the last happening is the
-    // earliest it can come in any extension of the path, and an extension
-    // only adds constraints, so when that network is inconsistent, so is
-    // every path through this state (a fixed-duration kiln firing that
-    // nothing can end in time any more). A start that is the last
-    // happening can always end right after it.
-    for &start in open_starts.values() {
+    let times = stn::extend(&links, extension.known, epsilon)?;
+    // Happenings every extension of the path has: a timed literal not yet
+    // in the path happens at its time whatever the path says, after every
+    // happening of the path it interferes with; and every running action
+    // with an upper bound on its duration must still end. Such an end
+    // appended now is the earliest it can come in any extension, and an
+    // extension only adds constraints, so when that network is
+    // inconsistent, so is every path through this state (a fixed-duration
+    // kiln firing that nothing can end in time any more). A start that is
+    // the last happening can always end right after it.
+    let mut probes: Vec<(Vec<u32>, stn::Link<'static>)> = Vec::new();
+    if let Some(til) = extension.next_til {
+        let mut preds = Vec::new();
+        order.predecessors(extension.path_ops, til.0, &mut preds);
+        let fixed = task.ops[til.0 as usize].at;
+        probes.push((
+            preds,
+            stn::Link {
+                preds: &[],
+                partner: None,
+                fixed,
+            },
+        ));
+    }
+    for (&running, &start) in &open_starts {
         let Some(&start_node_idx) = path.get(start) else {
             continue;
         };
@@ -442,13 +496,23 @@ fn times_of(
         if start_node.upper.is_infinite() {
             continue;
         }
-        links.push(stn::Link {
-            partner: Some((start, start_node.lower, start_node.upper)),
-            fixed: None,
-        });
-        let can_end = stn::extend(&links, &times, epsilon, None).is_some();
+        let mut preds = Vec::new();
+        order.end_predecessors(extension.path_ops, running, start, &mut preds);
+        let partner = Some((start, start_node.lower, start_node.upper));
+        probes.push((
+            preds,
+            stn::Link {
+                preds: &[],
+                partner,
+                fixed: None,
+            },
+        ));
+    }
+    for (preds, probe) in &probes {
+        links.push(stn::Link { preds, ..*probe });
+        let consistent = stn::extend(&links, &times, epsilon).is_some();
         links.pop();
-        if !can_end {
+        if !consistent {
             return None;
         }
     }
@@ -574,7 +638,7 @@ pub(crate) fn happenings_of(
     }
     // VAL applies the literals after the last happening too, before it
     // checks the goal.
-    for (time, done) in snaps.tils.clone() {
+    for (time, done, _) in snaps.tils.clone() {
         if !state.has(done.0) && !til(time, &mut state, &mut next, &mut scratch, &mut res) {
             return None;
         }
@@ -657,10 +721,33 @@ mod tests {
 
     const FUSE: &str = include_str!("../../../../../corpus/fuse/domain.pddl");
 
-    /// The snap search's plan for `problem` (of the fuse domain), checked
-    /// by the validator; panics when there is none or it is invalid.
-    fn check_plans(problem: &str) -> Plan {
-        let domain = parse_domain(FUSE, FileId(0)).tree;
+    /// Two robots hold a doorknob each for exactly 1 while a door is open
+    /// for 1.0025: both holds must start at least `epsilon` after the door
+    /// opens and end `epsilon` before it closes. Held one after the other
+    /// by `epsilon` (a total order of happenings), they need 1.003; left
+    /// unordered, as nothing relates them, they start together.
+    const WINDOW: &str = "(define (domain window)
+      (:requirements :typing :durative-actions)
+      (:types robot)
+      (:predicates (closed) (open) (free ?r - robot) (held ?r - robot) (hand))
+      (:durative-action open-door :parameters ()
+        :duration (= ?duration 1.0025)
+        :condition (at start (closed))
+        :effect (and (at start (not (closed))) (at start (open)) (at end (not (open)))))
+      (:durative-action hold :parameters (?r - robot)
+        :duration (= ?duration 1)
+        :condition (and (at start (free ?r)) (over all (open)))
+        :effect (and (at start (not (free ?r))) (at end (held ?r))))
+      (:durative-action hold-by-hand :parameters (?r - robot)
+        :duration (= ?duration 1)
+        :condition (and (at start (free ?r)) (at start (hand)) (over all (open)))
+        :effect (and (at start (not (free ?r))) (at start (not (hand)))
+                     (at end (hand)) (at end (held ?r)))))";
+
+    /// The snap search's plan for `problem` of `domain`, checked by the
+    /// validator; panics when there is none or it is invalid.
+    fn check_plans_of(domain: &str, problem: &str) -> Plan {
+        let domain = parse_domain(domain, FileId(0)).tree;
         let problem = parse_problem(problem, FileId(1)).tree;
         let limits = Limits::none();
         let Ok((task, _)) = crate::ground::ground_as(&domain, &problem, &limits, true) else {
@@ -675,6 +762,48 @@ mod tests {
         let report = crate::validate::validate(&domain, &problem, &plan);
         assert!(report.is_valid(), "{report}\n{}", plan.to_ipc());
         plan
+    }
+
+    fn check_plans(problem: &str) -> Plan {
+        check_plans_of(FUSE, problem)
+    }
+
+    /// The plan's steps of `action`: their start times.
+    fn starts(plan: &Plan, action: &str) -> Vec<f64> {
+        let steps = plan.steps.iter().filter(|it| it.action == action);
+        steps.map(|it| it.time.unwrap_or(0.0)).collect()
+    }
+
+    #[test]
+    fn unrelated_happenings_are_left_unordered() {
+        let problem = "(define (problem p) (:domain window)
+          (:objects r1 r2 - robot)
+          (:init (closed) (free r1) (free r2))
+          (:goal (and (held r1) (held r2))))";
+        let plan = check_plans_of(WINDOW, problem);
+        let holds = starts(&plan, "hold");
+        assert_eq!(holds.len(), 2, "{}", plan.to_ipc());
+        assert!((holds[0] - holds[1]).abs() < 1e-9, "{}", plan.to_ipc());
+    }
+
+    #[test]
+    fn interfering_happenings_stay_ordered() {
+        // One hand for both holds, and a door open long enough for both
+        // one after the other: the second starts after the first ends.
+        let domain = WINDOW.replace("1.0025", "2.5");
+        let problem = "(define (problem p) (:domain window)
+          (:objects r1 r2 - robot)
+          (:init (closed) (free r1) (free r2) (hand))
+          (:goal (and (held r1) (held r2))))";
+        let domain = domain.replace("(at start (free ?r)) (over all (open)))\n        :effect (and (at start (not (free ?r))) (at end (held ?r))))", "(at start (free ?r)) (at start (closed)) (over all (open)))\n        :effect (and (at start (not (free ?r))) (at end (held ?r))))");
+        let plan = check_plans_of(&domain, problem);
+        let holds = starts(&plan, "hold-by-hand");
+        assert_eq!(holds.len(), 2, "{}", plan.to_ipc());
+        assert!(
+            (holds[0] - holds[1]).abs() >= 1.0 + 0.001 - 1e-9,
+            "{}",
+            plan.to_ipc()
+        );
     }
 
     #[test]
