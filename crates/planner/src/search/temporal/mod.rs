@@ -725,18 +725,24 @@ mod tests {
     /// for 1.0025: both holds must start at least `epsilon` after the door
     /// opens and end `epsilon` before it closes. Held one after the other
     /// by `epsilon` (a total order of happenings), they need 1.003; left
-    /// unordered, as nothing relates them, they start together.
+    /// unordered, as nothing relates them, they start together. A long
+    /// door (2.5) and one hand for both make them interfere.
     const WINDOW: &str = "(define (domain window)
       (:requirements :typing :durative-actions)
       (:types robot)
-      (:predicates (closed) (open) (free ?r - robot) (held ?r - robot) (hand))
+      (:predicates (closed) (short) (long) (open) (idle ?r - robot) (free ?r - robot)
+                   (held ?r - robot) (hand))
       (:durative-action open-door :parameters ()
         :duration (= ?duration 1.0025)
-        :condition (at start (closed))
+        :condition (and (at start (closed)) (at start (short)))
+        :effect (and (at start (not (closed))) (at start (open)) (at end (not (open)))))
+      (:durative-action open-long-door :parameters ()
+        :duration (= ?duration 2.5)
+        :condition (and (at start (closed)) (at start (long)))
         :effect (and (at start (not (closed))) (at start (open)) (at end (not (open)))))
       (:durative-action hold :parameters (?r - robot)
         :duration (= ?duration 1)
-        :condition (and (at start (free ?r)) (over all (open)))
+        :condition (and (at start (free ?r)) (at start (idle ?r)) (over all (open)))
         :effect (and (at start (not (free ?r))) (at end (held ?r))))
       (:durative-action hold-by-hand :parameters (?r - robot)
         :duration (= ?duration 1)
@@ -778,7 +784,7 @@ mod tests {
     fn unrelated_happenings_are_left_unordered() {
         let problem = "(define (problem p) (:domain window)
           (:objects r1 r2 - robot)
-          (:init (closed) (free r1) (free r2))
+          (:init (closed) (short) (idle r1) (idle r2) (free r1) (free r2))
           (:goal (and (held r1) (held r2))))";
         let plan = check_plans_of(WINDOW, problem);
         let holds = starts(&plan, "hold");
@@ -790,20 +796,15 @@ mod tests {
     fn interfering_happenings_stay_ordered() {
         // One hand for both holds, and a door open long enough for both
         // one after the other: the second starts after the first ends.
-        let domain = WINDOW.replace("1.0025", "2.5");
         let problem = "(define (problem p) (:domain window)
           (:objects r1 r2 - robot)
-          (:init (closed) (free r1) (free r2) (hand))
+          (:init (closed) (long) (free r1) (free r2) (hand))
           (:goal (and (held r1) (held r2))))";
-        let domain = domain.replace("(at start (free ?r)) (over all (open)))\n        :effect (and (at start (not (free ?r))) (at end (held ?r))))", "(at start (free ?r)) (at start (closed)) (over all (open)))\n        :effect (and (at start (not (free ?r))) (at end (held ?r))))");
-        let plan = check_plans_of(&domain, problem);
+        let plan = check_plans_of(WINDOW, problem);
         let holds = starts(&plan, "hold-by-hand");
         assert_eq!(holds.len(), 2, "{}", plan.to_ipc());
-        assert!(
-            (holds[0] - holds[1]).abs() >= 1.0 + 0.001 - 1e-9,
-            "{}",
-            plan.to_ipc()
-        );
+        let apart = (holds[0] - holds[1]).abs();
+        assert!(apart >= 1.0 + 0.001 - 1e-9, "{}", plan.to_ipc());
     }
 
     #[test]
