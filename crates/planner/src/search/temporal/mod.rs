@@ -1,6 +1,6 @@
 //! Temporal planning with snap actions, for durative tasks whose actions
-//! may have to overlap (POPF's and OPTIC's forward search, on a total
-//! order of happenings): every durative action is a start and an end
+//! may have to overlap (POPF's and OPTIC's forward search, with POPF's
+//! partial order of happenings): every durative action is a start and an end
 //! operator (`task::Snap`) linked by its running fact. A state is the
 //! facts and fluents plus the running facts of the actions started and
 //! not yet ended; its successors are the applicable starts, ends,
@@ -10,10 +10,11 @@
 //!   (the invariants hold on the open interval of each action, and each
 //!   state of the path is one state of that interval), and
 //! - the simple temporal network of its path is consistent (`stn`):
-//!   happenings in path order, `epsilon` apart, ends within their
-//!   duration bounds read at the start, timed literals at their times,
-//!   and every running action with an upper bound on its duration can
-//!   still end (its end right after the last happening is consistent).
+//!   each happening `epsilon` after the earlier ones it interferes with
+//!   (`order`), ends within their duration bounds read at the start,
+//!   timed literals at their times, and every running action with an
+//!   upper bound on its duration can still end (its end appended now is
+//!   consistent).
 //!
 //! The search is lazy, as Fast Downward's lazy greedy search: successors
 //! are queued with their parent's value and built, checked and evaluated
@@ -24,9 +25,9 @@
 //! running action (each must still end). The goal is the task's goal with
 //! nothing running and every timed literal applied (VAL applies them all,
 //! those after the plan's last happening too, before it checks the goal);
-//! a path whose last happening is not `epsilon` before the next timed
-//! literal it has not applied is inconsistent, since that literal happens
-//! anyway.
+//! a path is inconsistent when the next timed literal it has not applied
+//! cannot come `epsilon` after the path's happenings it interferes with,
+//! since that literal happens anyway.
 //!
 //! Duplicate states are pruned on facts and fluents alone, as POPF does:
 //! two paths to one state may differ in time, so an exhausted search is
