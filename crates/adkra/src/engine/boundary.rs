@@ -785,14 +785,8 @@ impl Adkra {
                     continue;
                 };
                 let (planned, _) = it.planned(idx);
-                let outward = if it.lower { c0 < planned } else { c0 > planned };
-                let wanted = match toward {
-                    super::explore::Toward::Outside => outward,
-                    super::explore::Toward::Inside => {
-                        it.spread(idx) > 0.0 && !outward && c0 != planned
-                    }
-                };
-                if !wanted {
+                let outward = if it.lower { planned - c0 } else { c0 - planned };
+                if !toward.takes(outward, it.spread(idx) > 0.0) {
                     continue;
                 }
                 // The coefficients are ground per the action's arguments;

@@ -16,6 +16,19 @@ pub(super) enum Toward {
     Inside,
 }
 
+impl Toward {
+    /// Whether a move by `outward` (positive: beyond the bound in force)
+    /// goes this way. Exact execution leaves a plan at the bound nothing
+    /// to fail on (`noisy` false), so nothing is drawn in there: that would
+    /// only keep the learning away from the boundary's interval.
+    pub(super) fn takes(self, outward: f64, noisy: bool) -> bool {
+        match self {
+            Toward::Outside => outward > 0.0,
+            Toward::Inside => noisy && outward < 0.0,
+        }
+    }
+}
+
 impl Adkra {
     /// Optimistic knowledge for a probe: every fitted bound, and every
     /// piece of a learned limit, moved out to where a plan fails with
@@ -59,21 +72,9 @@ impl Adkra {
                 Some(input) => at_risk.max(input),
                 None => at_risk,
             };
-            let outside = if upper {
-                at_risk > current - fit.handle_offset
-            } else {
-                at_risk < current - fit.handle_offset
-            };
-            // Exact execution leaves a plan at the bound nothing to fail
-            // on; drawing in would only keep the learning away from the
-            // boundary's interval.
-            let noisy = fit.bound.execution_sd > 0.0;
-            let inside = noisy && at_risk != current - fit.handle_offset && !outside;
-            let wanted = match toward {
-                Toward::Outside => outside,
-                Toward::Inside => inside,
-            };
-            if wanted
+            let shift = at_risk - (current - fit.handle_offset);
+            let outward = if upper { shift } else { -shift };
+            if toward.takes(outward, fit.bound.execution_sd > 0.0)
                 && apply::set_bound(
                     &mut domain,
                     &mut problem,
