@@ -48,8 +48,8 @@ pub trait Learner {
     }
     /// Knowledge to plan with first, every fitted bound drawn in to where
     /// a plan fails with probability [`adkra::PREFERRED_RISK`]
-    /// ([`nao_exec::exec::Knowledge::preferred`]); `None` when no bound is
-    /// fitted (the default).
+    /// ([`nao_exec::exec::Knowledge::preferred`]); `None` when no bound
+    /// moves (no fit, exact execution) and by default.
     fn preferred_knowledge(&self) -> Option<(Domain, Problem)> {
         None
     }
