@@ -69,6 +69,13 @@ pub struct ExperimentArgs {
     /// do not explore].
     #[arg(long, value_name = "F", value_parser = parse_margin_sd)]
     pub explore_budget: Option<f64>,
+    /// How many times the robot walks again when the reading it takes on
+    /// arriving puts it where the knowledge in force forbids the grip; 0
+    /// grips from wherever the walk ended, as the paper's robot [default:
+    /// 2; 0 with --learner paper, and with --ros, whose dispatcher does not
+    /// check readings].
+    #[arg(long, value_name = "N")]
+    pub reapproach: Option<usize>,
     /// Run the kitchen scenarios through ROS 1: ROSPlan generates, plans
     /// (with pddl-refine) and dispatches each task, `ros nao` executes it
     /// and `ros adkra` learns (crates/ros/launch/experiment.launch starts
@@ -195,6 +202,24 @@ fn explore_budget(args: &ExperimentArgs) -> Result<f64, CliError> {
         .unwrap_or(experiment::kitchen::DEFAULT_EXPLORE_BUDGET))
 }
 
+/// How many walks a grip from a forbidden place is worth: ours by default,
+/// none for the paper's robot and over ROS (ROSPlan's dispatcher sends the
+/// plan as it is).
+fn reapproaches(args: &ExperimentArgs) -> Result<usize, CliError> {
+    if args.ros {
+        return match args.reapproach {
+            Some(count) if count > 0 => Err(CliError::usage(
+                "--reapproach with --ros: ROSPlan's dispatcher does not check the robot's readings before a step; re-approach in process, or pass --reapproach 0",
+            )),
+            _ => Ok(0),
+        };
+    }
+    Ok(args.reapproach.unwrap_or(match args.learner {
+        LearnerArg::Paper => 0,
+        _ => experiment::kitchen::DEFAULT_REAPPROACHES,
+    }))
+}
+
 pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
     let started = Instant::now();
     let selection = select(&args.scenario)?;
@@ -223,6 +248,7 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
         ));
     }
     let explore_budget = explore_budget(args)?;
+    let reapproaches = reapproaches(args)?;
     let benchmark_dir = args
         .benchmarks
         .clone()
@@ -319,6 +345,7 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
                 planner: planner_config.clone(),
                 margin_sd: args.margin_sd,
                 explore_budget,
+                reapproaches,
             };
             let result = match &mut driver {
                 None => {
@@ -404,6 +431,7 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
         "robot": format!("{:?}", args.robot).to_ascii_lowercase(),
         "margin_sd": args.margin_sd,
         "explore_budget": explore_budget,
+        "reapproach": reapproaches,
         "ros": args.ros,
     });
     // `scenarios` holds the first noise setting's kitchen rows and the

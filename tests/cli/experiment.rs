@@ -167,3 +167,45 @@ fn the_summary_names_each_column_once_and_aligns_the_counts_under_it() {
         }
     }
 }
+
+#[test]
+fn reapproaching_is_ours_by_default_not_the_papers_nor_over_ros() {
+    let res = run(&[
+        "experiment",
+        "--ros",
+        "--reapproach",
+        "1",
+        "--out",
+        "/nonexistent",
+    ]);
+    assert_eq!(res.code, 2, "{}", res.stderr);
+    assert!(
+        res.stderr.contains("--reapproach with --ros"),
+        "{}",
+        res.stderr
+    );
+    let dir = scratch("experiment-reapproach");
+    for (learner, expected) in [("estimate", 2), ("paper", 0)] {
+        let out = dir.join(learner);
+        let res = run(&[
+            "experiment",
+            "--scenario",
+            "distance",
+            "--episodes",
+            "5",
+            "--noise",
+            "nao",
+            "--learner",
+            learner,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(res.code, 0, "{}", res.stderr);
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap())
+                .unwrap();
+        assert_eq!(report["settings"]["reapproach"], expected, "{report}");
+        let row = &report["scenarios"][0];
+        assert!(row["reapproaches_repeat"].is_u64(), "{row}");
+    }
+}

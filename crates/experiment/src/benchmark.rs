@@ -127,6 +127,7 @@ pub fn run_benchmark(
         noise_margins: Vec::new(),
         sensor_noise: Vec::new(),
         explore_budget: 0.0,
+        reapproaches: 0,
     };
     let mut result = run_procedure(procedure, make_learner, store, on_episode)?;
     result.set_truth(&verdicts);

@@ -122,6 +122,7 @@ pub fn run_kitchen_fleet(
                 noise_margins: setup.noise_margins.clone(),
                 sensor_noise: setup.sensor_noise.clone(),
                 explore_budget: config.explore_budget,
+                reapproaches: config.reapproaches,
             },
             Box::new(learner),
             &mut **factory,
@@ -195,6 +196,7 @@ pub fn run_kitchen_alone(
             noise_margins: setup.noise_margins.clone(),
             sensor_noise: setup.sensor_noise.clone(),
             explore_budget: config.explore_budget,
+            reapproaches: config.reapproaches,
         };
         let mut make_learner = |domain: &pddl_parse::Domain,
                                 problem: &Problem|

@@ -75,6 +75,13 @@ pub const DEFAULT_MARGIN_SD: f64 = 2.0;
 /// tasks (see the experiment README for the measurements behind it).
 pub const DEFAULT_EXPLORE_BUDGET: f64 = 1.0;
 
+/// How many times the robot walks again, by default, when the reading it
+/// takes on arrival puts it where the knowledge in force forbids the grip.
+/// Each walk ends with a fresh placement error, so two walks turn most
+/// grips from a bad place into grips from a good one; see the experiment
+/// README for the measurements.
+pub const DEFAULT_REAPPROACHES: usize = 2;
+
 /// The noise margins of the simulated NAO's readings, `sd` standard
 /// deviations (`NoiseLevels::nao_v5`): the distance estimate scatters by up
 /// to 0.6 cm in the grip range (README, Sensors) and `goto` ends within

@@ -44,6 +44,11 @@ pub struct KitchenConfig {
     /// Exploration's risk budget, expected probe failures per 100 tasks
     /// (0: never; [`kitchen::DEFAULT_EXPLORE_BUDGET`]).
     pub explore_budget: f64,
+    /// How many times a walk is repeated when the robot, looking at the cup
+    /// as it arrives, reads a place the knowledge in force forbids gripping
+    /// from (0: the paper's robot, which does not look before it grips;
+    /// [`kitchen::DEFAULT_REAPPROACHES`]).
+    pub reapproaches: usize,
 }
 
 impl Default for KitchenConfig {
@@ -56,6 +61,7 @@ impl Default for KitchenConfig {
             planner: planner::Config::default(),
             margin_sd: kitchen::DEFAULT_MARGIN_SD,
             explore_budget: 0.0,
+            reapproaches: 0,
         }
     }
 }
@@ -136,12 +142,20 @@ impl KitchenSetup {
         pass: Pass,
         index: usize,
     ) -> Result<NaoBackend<NaoSim>, ExperimentError> {
-        simulated_nao(
+        let robot = simulated_nao(
             &self.domain,
             &self.problems[index],
             config.noise,
             pass.noise_seed(config.seed, index),
-        )
+        )?;
+        // Looking on arrival draws on the noise stream, so a run that never
+        // re-approaches does not look: its readings stay those of the
+        // robot without the check.
+        Ok(if config.reapproaches > 0 {
+            robot.sensing_on_arrival()
+        } else {
+            robot
+        })
     }
 
     /// The robot of episode `index` of `pass`: the simulated NAO or the
@@ -330,6 +344,7 @@ pub fn run_kitchen(
         noise_margins: setup.noise_margins.clone(),
         sensor_noise: setup.sensor_noise.clone(),
         explore_budget: config.explore_budget,
+        reapproaches: config.reapproaches,
     };
     let mut result = run_procedure(procedure, make_learner, store, on_episode)?;
     setup.finish(&mut result, config);

@@ -93,6 +93,8 @@ pub struct Procedure<'a> {
     /// Exploration's risk budget: at most this many expected probe
     /// failures per 100 tasks of the learning pass (0: never).
     pub explore_budget: f64,
+    /// [`ExecutorConfig::max_reapproaches`] of every task.
+    pub reapproaches: usize,
 }
 
 /// Runs one task of the procedure: the in-process loop ([`InProcess`]), or
@@ -161,6 +163,7 @@ pub fn run_procedure(
         noise_margins,
         sensor_noise,
         explore_budget,
+        reapproaches,
     } = procedure;
     let Some(first) = problems.first() else {
         return Err(ExperimentError::Model("no episodes".into()));
@@ -177,6 +180,7 @@ pub fn run_procedure(
             noise_margins,
             sensor_noise,
             explore_budget,
+            reapproaches,
         },
         learner,
         robot,
@@ -199,6 +203,7 @@ pub(crate) struct RobotSettings {
     pub(crate) noise_margins: Vec<(String, f64)>,
     pub(crate) sensor_noise: Vec<(String, f64)>,
     pub(crate) explore_budget: f64,
+    pub(crate) reapproaches: usize,
 }
 
 /// The procedure's tasks run by [`Executor::run_task`] on a robot from the
@@ -244,6 +249,7 @@ impl<'a, 's> InProcess<'a, 's> {
                 planner: settings.planner,
                 max_replans: 0,
                 max_unknown: 3,
+                max_reapproaches: settings.reapproaches,
             },
             budget: ExploreBudget::new(settings.explore_budget),
             probes: Vec::new(),

@@ -25,6 +25,8 @@ pub struct PassResult {
     pub failed: Vec<bool>,
     /// Per episode, whether the knowledge in force had no plan.
     pub refused: Vec<bool>,
+    /// Steps dispatched again because of what the robot sensed.
+    pub reapproaches: usize,
 }
 
 impl PassResult {
@@ -37,6 +39,7 @@ impl PassResult {
         self.stopped += usize::from(matches!(report.outcome, TaskOutcome::PlannerStopped(_)));
         self.failed.push(failed);
         self.refused.push(report.outcome == TaskOutcome::Unsolvable);
+        self.reapproaches += report.reapproaches;
     }
 
     /// Failures per block of `size` consecutive episodes (the last block
@@ -382,6 +385,8 @@ impl ScenarioResult {
             "failures_without": self.without.failures,
             "failures_learning": self.learning.failures,
             "failures_repeat": self.repeat.failures,
+            "reapproaches_learning": self.learning.reapproaches,
+            "reapproaches_repeat": self.repeat.reapproaches,
             "obs": metrics.obs,
             "tp": metrics.tp,
             "fn": metrics.fn_,

@@ -188,6 +188,8 @@ impl TaskWire {
                 })
                 .collect(),
             plans: Vec::new(),
+            // ROSPlan's dispatcher sends each plan as it is.
+            reapproaches: 0,
         }
     }
 }

@@ -158,6 +158,7 @@ fn over_caution_counts_refusals_of_feasible_episodes_only() {
             outcome,
             records: Vec::new(),
             plans: Vec::new(),
+            reapproaches: 0,
         });
     }
     result.set_truth(&[Some(true), Some(false), Some(true), None]);
@@ -186,11 +187,13 @@ fn the_learning_tail_counts_the_last_hundred_episodes() {
             outcome,
             records: Vec::new(),
             plans: Vec::new(),
+            reapproaches: 0,
         });
         result.repeat.add(&TaskReport {
             outcome: TaskOutcome::Achieved,
             records: Vec::new(),
             plans: Vec::new(),
+            reapproaches: 0,
         });
     }
     // Every even episode is feasible, the odd ones impossible.

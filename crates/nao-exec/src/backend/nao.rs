@@ -131,6 +131,8 @@ pub struct NaoBackend<A> {
     /// True distance to the table after the last walk.
     robot_distance_cm: f64,
     holding: bool,
+    /// Whether a walk ends by looking at the cup and reporting the reading.
+    senses_on_arrival: bool,
 }
 
 impl<A: ArmModel> NaoBackend<A> {
@@ -147,7 +149,17 @@ impl<A: ArmModel> NaoBackend<A> {
             robot_distance_cm,
             world,
             holding: false,
+            senses_on_arrival: false,
         }
+    }
+
+    /// The robot looks at the cup when a walk ends and reports what it
+    /// reads in the walk's feedback, as `grip` does, so the dispatcher can
+    /// check the next step against where the robot really stands
+    /// ([`crate::exec::ExecutorConfig::max_reapproaches`]).
+    pub fn sensing_on_arrival(mut self) -> NaoBackend<A> {
+        self.senses_on_arrival = true;
+        self
     }
 
     /// A new task in another world, keeping the arm (and its noise stream).
@@ -178,9 +190,47 @@ impl<A: ArmModel> NaoBackend<A> {
                 self.robot_distance_cm = self.arm.place(*nominal);
                 self.robot_waypoint = target.to_owned();
             }
-            None => feedback.status = FeedbackStatus::Failed,
+            None => {
+                feedback.status = FeedbackStatus::Failed;
+                return Ok(feedback);
+            }
+        }
+        if self.senses_on_arrival {
+            let robot = dispatch
+                .parameter("r")
+                .or_else(|| dispatch.parameters.first().map(|it| it.value.as_str()))
+                .ok_or_else(|| BackendError::Protocol("goto without a robot".into()))?
+                .to_owned();
+            let place = self.world.cup_waypoint.clone();
+            self.look(&robot, target, &place, &mut feedback)?;
         }
         Ok(feedback)
+    }
+
+    /// Looks at the cup from where the robot stands and adds the readings
+    /// of `(dist_to stand place)` and `(hwangle robot)` to `feedback`;
+    /// their keys.
+    fn look(
+        &mut self,
+        robot: &str,
+        stand: &str,
+        place: &str,
+        feedback: &mut ActionFeedback,
+    ) -> Result<(GroundAtom, GroundAtom), BackendError> {
+        let (sensed_distance, sensed_angle) = self
+            .arm
+            .sense(self.robot_distance_cm, self.world.cup_angle_deg);
+        let key = |name: &str, args: &[&str]| {
+            GroundAtom::checked(name, args)
+                .map_err(|error| BackendError::Protocol(error.to_string()))
+        };
+        let distance_key = key("dist_to", &[stand, place])?;
+        let angle_key = key("hwangle", &[robot])?;
+        feedback
+            .observed
+            .insert(distance_key.clone(), sensed_distance);
+        feedback.observed.insert(angle_key.clone(), sensed_angle);
+        Ok((distance_key, angle_key))
     }
 
     fn grip(&mut self, dispatch: &ActionDispatch) -> Result<ActionFeedback, BackendError> {
@@ -205,19 +255,8 @@ impl<A: ArmModel> NaoBackend<A> {
         {
             return Ok(feedback);
         }
-        let angle = self.world.cup_angle_deg;
-        let (sensed_distance, sensed_angle) = self.arm.sense(self.robot_distance_cm, angle);
-        let key = |name: &str, args: &[&str]| {
-            GroundAtom::checked(name, args)
-                .map_err(|error| BackendError::Protocol(error.to_string()))
-        };
-        let distance_key = key("dist_to", &[&stand, &place])?;
-        let angle_key = key("hwangle", &[&robot])?;
-        feedback
-            .observed
-            .insert(distance_key.clone(), sensed_distance);
-        feedback.observed.insert(angle_key.clone(), sensed_angle);
-        let verdict = grip_verdict(&self.arm, self.robot_distance_cm, angle);
+        let (distance_key, angle_key) = self.look(&robot, &stand, &place, &mut feedback)?;
+        let verdict = grip_verdict(&self.arm, self.robot_distance_cm, self.world.cup_angle_deg);
         if verdict.success {
             feedback.status = FeedbackStatus::Achieved;
             self.holding = true;

@@ -11,6 +11,13 @@
 //!   reached (bounded by ExecutorConfig::max_replans)
 //! ```
 //!
+//! A robot may report what it sensed when an action ends (a walk that
+//! looks at its target on arrival). When that reading makes the knowledge
+//! in force reject the plan's next step, the step that sensed it is
+//! dispatched again, up to [`ExecutorConfig::max_reapproaches`] times: a
+//! walk that ended too far away walks again rather than gripping from
+//! there.
+//!
 //! The loop knows nothing about robots: [`Backend`] hides whether the step
 //! runs on the simulated NAO, on a hidden true model, or on a robot across
 //! a socket. It knows nothing about ADKRA either: [`Knowledge`] is the
@@ -22,7 +29,7 @@
 mod messages;
 mod state;
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::time::{SystemTime, UNIX_EPOCH};
 
 use pddl_parse::ast::{self, Domain, Problem};
@@ -189,6 +196,13 @@ pub struct ExecutorConfig {
     /// How many actions with unknown outcome (robot lost mid-action) a task
     /// tolerates; each is retried after a replan.
     pub max_unknown: usize,
+    /// How many times an achieved step is dispatched again because what
+    /// the robot sensed when it ended makes the knowledge in force reject
+    /// the next step (0: never, as ROSPlan's dispatchers and the paper's
+    /// procedure). Once spent, the next step is dispatched all the same:
+    /// the knowledge may be the one that is wrong, and only an execution
+    /// can tell.
+    pub max_reapproaches: usize,
 }
 
 impl Default for ExecutorConfig {
@@ -197,6 +211,7 @@ impl Default for ExecutorConfig {
             planner: planner::Config::default(),
             max_replans: 3,
             max_unknown: 5,
+            max_reapproaches: 0,
         }
     }
 }
@@ -236,6 +251,9 @@ pub struct TaskReport {
     pub records: Vec<ExecutionRecord>,
     /// The plans made (the first, then one per replan).
     pub plans: Vec<Plan>,
+    /// Steps dispatched again because of what the robot sensed
+    /// ([`ExecutorConfig::max_reapproaches`]).
+    pub reapproaches: usize,
 }
 
 impl TaskReport {
@@ -279,6 +297,7 @@ impl<'a> Executor<'a> {
             outcome: TaskOutcome::GaveUp,
             records: Vec::new(),
             plans: Vec::new(),
+            reapproaches: 0,
         };
         // Steps achieved so far: the believed state is the knowledge's
         // initial state advanced by them (refined bounds are static, so
@@ -298,14 +317,18 @@ impl<'a> Executor<'a> {
             self.next_plan_id += 1;
             report.plans.push(plan.clone());
             let mut interrupted = None;
-            for step in &plan.steps {
-                let dispatch = self.make_dispatch(knowledge.domain(), plan_id, step)?;
-                let feedback = self.backend.dispatch(&dispatch)?;
-                let record = self.record(knowledge, dispatch, feedback)?;
-                let status = record.feedback.status;
-                report.records.push(record);
+            let mut steps = plan.steps.iter().peekable();
+            while let Some(step) = steps.next() {
+                let mut status = self.dispatch_step(knowledge, plan_id, step, &mut report)?;
+                if status == FeedbackStatus::Achieved {
+                    achieved.push(step.clone());
+                    if let Some(next) = steps.peek() {
+                        status =
+                            self.reapproach(knowledge, plan_id, &achieved, next, &mut report)?;
+                    }
+                }
                 match status {
-                    FeedbackStatus::Achieved => achieved.push(step.clone()),
+                    FeedbackStatus::Achieved => {}
                     FeedbackStatus::Failed | FeedbackStatus::Enabled => {
                         interrupted = Some(FeedbackStatus::Failed);
                         break;
@@ -339,6 +362,53 @@ impl<'a> Executor<'a> {
                 }
             }
         }
+    }
+
+    /// Dispatches one step, records it and returns how it ended.
+    fn dispatch_step(
+        &mut self,
+        knowledge: &mut dyn Knowledge,
+        plan_id: u64,
+        step: &PlanStep,
+        report: &mut TaskReport,
+    ) -> Result<FeedbackStatus, ExecError> {
+        let dispatch = self.make_dispatch(knowledge.domain(), plan_id, step)?;
+        let feedback = self.backend.dispatch(&dispatch)?;
+        let record = self.record(knowledge, dispatch, feedback)?;
+        let status = record.feedback.status;
+        report.records.push(record);
+        Ok(status)
+    }
+
+    /// Dispatches the last achieved step again while what the robot sensed
+    /// as it ended makes the knowledge in force reject `next` (at most
+    /// [`ExecutorConfig::max_reapproaches`] times); how the last dispatch
+    /// of it ended.
+    fn reapproach(
+        &mut self,
+        knowledge: &mut dyn Knowledge,
+        plan_id: u64,
+        achieved: &[PlanStep],
+        next: &PlanStep,
+        report: &mut TaskReport,
+    ) -> Result<FeedbackStatus, ExecError> {
+        let Some(step) = achieved.last() else {
+            return Ok(FeedbackStatus::Achieved);
+        };
+        for _ in 0..self.config.max_reapproaches {
+            let Some(last) = report.records.last() else {
+                break;
+            };
+            if !sensing_rejects(knowledge, achieved, &last.feedback.observed, next) {
+                break;
+            }
+            report.reapproaches += 1;
+            let status = self.dispatch_step(knowledge, plan_id, step, report)?;
+            if status != FeedbackStatus::Achieved {
+                return Ok(status);
+            }
+        }
+        Ok(FeedbackStatus::Achieved)
     }
 
     /// A plan from the state `achieved` reached: the preferred knowledge's
@@ -432,6 +502,35 @@ impl<'a> Executor<'a> {
             learning,
         })
     }
+}
+
+/// Whether `next` applies in the state `achieved` reached but not once the
+/// fluents the robot just sensed take their sensed values: the plan
+/// assumed a situation the robot did not end up in. A step the believed
+/// state already rejects is not the sensing's doing, and another dispatch
+/// of the previous step would not change that.
+fn sensing_rejects(
+    knowledge: &dyn Knowledge,
+    achieved: &[PlanStep],
+    sensed: &BTreeMap<GroundAtom, f64>,
+    next: &PlanStep,
+) -> bool {
+    if sensed.is_empty() {
+        return false;
+    }
+    let problem = problem_at_state(knowledge.domain(), knowledge.problem(), achieved);
+    let world = planner::validate::World::new(knowledge.domain(), &problem);
+    let Ok(believed) = world.initial_state() else {
+        return false;
+    };
+    if world.applicable(&believed, next).is_err() {
+        return false;
+    }
+    let mut situation = believed;
+    for (fluent, value) in sensed {
+        situation.set_value(fluent.clone(), *value);
+    }
+    world.applicable(&situation, next).is_err()
 }
 
 /// A parameter's dispatch key: its name without `?`, lower case.

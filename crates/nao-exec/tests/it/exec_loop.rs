@@ -7,9 +7,9 @@ use nao_exec::exec::{
     FeedbackStatus, Knowledge, Learning, Preferring, StaticKnowledge, TaskOutcome,
 };
 use pddl_parse::{Domain, Problem};
-use planner::trace::{Execution, Outcome};
+use planner::trace::{Execution, GroundAtom, Outcome};
 
-use crate::support::{domain_at, problem_at, set_init, Recorded};
+use crate::support::{domain_at, kitchen, problem_at, set_init, Recorded};
 
 /// Answers dispatches from a script of statuses, logging what it got.
 struct Scripted {
@@ -192,17 +192,6 @@ fn goto_target(knowledge: &mut dyn Knowledge) -> String {
     goto.parameter("to").unwrap().to_owned()
 }
 
-/// p01 with `(maxdis grp)` at `maxdis`: wp2 (25 cm) and wp4 (20 cm) both
-/// within reach at 27.
-fn kitchen(maxdis: f64) -> StaticKnowledge {
-    let mut problem = problem_at("p01.pddl");
-    set_init(&mut problem, "maxdis", &["grp"], maxdis);
-    StaticKnowledge {
-        domain: domain_at("domain.pddl"),
-        problem,
-    }
-}
-
 fn preferring(in_force: f64, preferred: f64) -> Preferring<StaticKnowledge> {
     let preferred = kitchen(preferred);
     Preferring {
@@ -229,4 +218,81 @@ fn a_preferred_plan_the_knowledge_in_force_rejects_is_not_run() {
     // Stale preferred knowledge (looser than what was learned since) plans
     // wp2, which maxdis 23 forbids.
     assert_eq!(goto_target(&mut preferring(23.0, 27.0)), "wp4");
+}
+
+/// Achieves everything; each walk reports the next distance of `arrivals`
+/// as its reading of `(dist_to <to> wp1)` (none once they run out).
+struct Arriving {
+    arrivals: VecDeque<f64>,
+    log: Vec<ActionDispatch>,
+}
+
+impl Backend for Arriving {
+    fn dispatch(&mut self, dispatch: &ActionDispatch) -> Result<ActionFeedback, BackendError> {
+        self.log.push(dispatch.clone());
+        let mut feedback = ActionFeedback::new(dispatch.action_id, FeedbackStatus::Achieved);
+        if dispatch.name == "goto" {
+            if let Some(distance) = self.arrivals.pop_front() {
+                let stand = dispatch.parameter("to").unwrap();
+                let key = GroundAtom::checked("dist_to", &[stand, "wp1"]).unwrap();
+                feedback.observed.insert(key, distance);
+            }
+        }
+        Ok(feedback)
+    }
+}
+
+/// The actions dispatched for p01 under maxdis 27 (the plan walks to wp2,
+/// 25 cm) when the walks read `arrivals`, with `reapproaches` allowed; and
+/// how many re-approaches the report counts.
+fn dispatched_on_arrival(arrivals: &[f64], reapproaches: usize) -> (Vec<String>, usize) {
+    let mut backend = Arriving {
+        arrivals: arrivals.iter().copied().collect(),
+        log: Vec::new(),
+    };
+    let config = ExecutorConfig {
+        max_reapproaches: reapproaches,
+        ..ExecutorConfig::default()
+    };
+    let mut knowledge = kitchen(27.0);
+    let report = Executor::new(&mut backend, None, config)
+        .run_task(&mut knowledge)
+        .unwrap();
+    assert_eq!(report.outcome, TaskOutcome::Achieved);
+    assert_eq!(report.records.len(), backend.log.len());
+    let names = backend
+        .log
+        .iter()
+        .map(|it| format!("{} {}", it.name, it.parameter("to").unwrap_or("")))
+        .collect();
+    (names, report.reapproaches)
+}
+
+#[test]
+fn a_walk_read_beyond_the_bound_is_walked_again_before_the_grip() {
+    // 27.4 cm read on arrival: maxdis 27 forbids the grip from there.
+    let (names, reapproaches) = dispatched_on_arrival(&[27.4, 25.6], 2);
+    assert_eq!(names, ["goto wp2", "goto wp2", "grip "]);
+    assert_eq!(reapproaches, 1);
+}
+
+#[test]
+fn a_walk_read_inside_the_bound_is_not_repeated() {
+    let (names, reapproaches) = dispatched_on_arrival(&[26.9], 2);
+    assert_eq!(names, ["goto wp2", "grip "]);
+    assert_eq!(reapproaches, 0);
+}
+
+#[test]
+fn once_the_reapproaches_are_spent_the_grip_is_dispatched_all_the_same() {
+    let (names, reapproaches) = dispatched_on_arrival(&[28.0, 27.5, 27.2, 25.0], 2);
+    assert_eq!(names, ["goto wp2", "goto wp2", "goto wp2", "grip "]);
+    assert_eq!(reapproaches, 2);
+}
+
+#[test]
+fn without_reapproaches_the_reading_is_not_acted_on() {
+    let (names, reapproaches) = dispatched_on_arrival(&[28.0], 0);
+    assert_eq!(names, ["goto wp2", "grip "]);
+    assert_eq!(reapproaches, 0);
 }

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use nao_exec::exec::{RecordError, Recorder};
+use nao_exec::exec::{RecordError, Recorder, StaticKnowledge};
 use pddl_parse::{parse_domain, parse_problem, Domain, FileId, Problem};
 use planner::trace::{Execution, ExecutionId};
 
@@ -22,6 +22,17 @@ pub fn problem_at(path: &str) -> Problem {
     let parse = parse_problem(&text, FileId(1));
     assert!(!parse.has_errors(), "{path}: {:?}", parse.diagnostics);
     parse.tree
+}
+
+/// p01 with `(maxdis grp)` at `maxdis`: wp2 (25 cm) and wp4 (20 cm) both
+/// within reach at 27, only wp4 at the true 23.
+pub fn kitchen(maxdis: f64) -> StaticKnowledge {
+    let mut problem = problem_at("p01.pddl");
+    set_init(&mut problem, "maxdis", &["grp"], maxdis);
+    StaticKnowledge {
+        domain: domain_at("domain.pddl"),
+        problem,
+    }
 }
 
 /// Sets the value of an `:init` fluent such as `(maxdis grp)`.
