@@ -74,6 +74,34 @@ pub struct ScenarioRow {
     /// Episodes the true robot can do.
     #[serde(default)]
     pub truly_feasible: Option<usize>,
+    /// The pooled table's counts (absent from older reports: 0).
+    #[serde(flatten)]
+    pub counts: PoolCounts,
+}
+
+/// The counts of one row that add up over seeds.
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct PoolCounts {
+    /// Episodes per pass.
+    #[serde(default)]
+    pub episodes: usize,
+    /// Table 1 counts of the learning pass.
+    #[serde(default)]
+    pub tp: u64,
+    #[serde(default)]
+    pub fp: u64,
+    #[serde(default, rename = "fn")]
+    pub fn_: u64,
+    /// Probes taken, and the ones that failed.
+    #[serde(default)]
+    pub probes: usize,
+    #[serde(default)]
+    pub probe_failures: usize,
+    /// Walks repeated because of the reading on arrival, per pass.
+    #[serde(default)]
+    pub reapproaches_learning: usize,
+    #[serde(default)]
+    pub reapproaches_repeat: usize,
 }
 
 #[derive(Debug, Deserialize)]
@@ -277,6 +305,10 @@ fn percent(value: Option<f64>) -> String {
     value.map_or_else(|| "-".to_string(), |it| format!("{:.0}", 100.0 * it))
 }
 
+fn percent_1(value: Option<f64>) -> String {
+    value.map_or_else(|| "-".to_string(), |it| format!("{:.1}%", 100.0 * it))
+}
+
 /// Both tables (noise-free, noisy) as markdown.
 pub fn render(results: &[SeedResult]) -> String {
     let mut res = String::new();
@@ -307,10 +339,101 @@ pub fn render(results: &[SeedResult]) -> String {
             100.0 * bars.precision,
             100.0 * bars.over_caution
         );
+        res.push_str(&pooled_table(results, bars, pick));
+        res.push('\n');
         res.push_str(&seed_table(results, bars, pick));
         res.push('\n');
     }
     res
+}
+
+/// Every seed's episodes of a scenario as one run: the bars are
+/// rates, which one seed's 100 episodes measure too coarsely.
+fn pooled_table(
+    results: &[SeedResult],
+    bars: Bars,
+    pick: fn(&SeedResult) -> &Vec<ScenarioRow>,
+) -> String {
+    let header: Vec<String> = [
+        "pooled",
+        "seeds",
+        "over-caution",
+        "repeat F/100",
+        "with probe F",
+        "precision",
+        "TPR",
+        "learning F/100",
+        "probes (failed)",
+        "re-approaches/100 learning, repeat",
+        "bars",
+    ]
+    .into_iter()
+    .map(str::to_owned)
+    .collect();
+    let mut names: Vec<&str> = Vec::new();
+    for row in results.iter().flat_map(|it| pick(it).iter()) {
+        if !names.contains(&row.name.as_str()) {
+            names.push(&row.name);
+        }
+    }
+    let rows = names
+        .iter()
+        .map(|name| {
+            let of_name: Vec<&ScenarioRow> = results
+                .iter()
+                .flat_map(|it| pick(it).iter())
+                .filter(|row| row.name == *name)
+                .collect();
+            pooled_row(name, &of_name, bars)
+        })
+        .collect::<Vec<_>>();
+    format!(
+        "Pooled over the seeds: over-caution = refused feasible / feasible; failures and re-approaches per 100 tasks of the pass; precision and TPR from the summed learning-pass counts. Bars: over-caution <= {:.0}%, repeat failures with probe failures <= {} per 100, precision and TPR >= {:.0}%.\n\n{}",
+        100.0 * bars.over_caution,
+        bars.repeat,
+        100.0 * bars.precision,
+        table::markdown(&header, &rows)
+    )
+}
+
+fn pooled_row(name: &str, rows: &[&ScenarioRow], bars: Bars) -> Vec<String> {
+    let sum = |field: fn(&ScenarioRow) -> usize| rows.iter().map(|it| field(it)).sum::<usize>();
+    let tasks = sum(|it| it.counts.episodes).max(1) as f64;
+    let per_100 = |count: usize| 100.0 * count as f64 / tasks;
+    let refused = sum(|it| it.over_cautious.unwrap_or(0));
+    let feasible = sum(|it| it.truly_feasible.unwrap_or(0));
+    let caution = (feasible > 0).then(|| refused as f64 / feasible as f64);
+    let repeat = sum(|it| it.failures_repeat);
+    let probe_failures = sum(|it| it.counts.probe_failures);
+    let (tp, fp, fn_) = rows.iter().fold((0, 0, 0), |(tp, fp, fn_), it| {
+        (tp + it.counts.tp, fp + it.counts.fp, fn_ + it.counts.fn_)
+    });
+    let rate = |num: u64, den: u64| (den > 0).then(|| num as f64 / den as f64);
+    let precision = rate(tp, tp + fp);
+    let tpr = rate(tp, tp + fn_);
+    let met = caution.is_some_and(|it| it <= bars.over_caution + 1e-9)
+        && per_100(repeat + probe_failures) <= bars.repeat as f64 + 1e-9
+        && rate_met(precision, bars.precision)
+        && bars.tpr.is_none_or(|bar| rate_met(tpr, bar));
+    vec![
+        name.to_owned(),
+        rows.len().to_string(),
+        caution.map_or("?".into(), |it| {
+            format!("{:.2}% ({refused}/{feasible})", 100.0 * it)
+        }),
+        format!("{:.2}", per_100(repeat)),
+        format!("{:.2}", per_100(repeat + probe_failures)),
+        percent_1(precision),
+        percent_1(tpr),
+        format!("{:.2}", per_100(sum(|it| it.failures_learning))),
+        format!("{} ({probe_failures})", sum(|it| it.counts.probes)),
+        format!(
+            "{:.1}, {:.1}",
+            per_100(sum(|it| it.counts.reapproaches_learning)),
+            per_100(sum(|it| it.counts.reapproaches_repeat))
+        ),
+        if met { "met" } else { "**NOT MET**" }.to_owned(),
+    ]
 }
 
 fn seed_table(
@@ -432,7 +555,45 @@ mod tests {
             truly_impossible: Some(5),
             over_cautious: Some(0),
             truly_feasible: Some(95),
+            counts: PoolCounts {
+                episodes: 100,
+                tp: 3,
+                fp: 0,
+                fn_: 0,
+                probes: 1,
+                probe_failures: 1,
+                reapproaches_learning: 2,
+                reapproaches_repeat: 1,
+            },
         }
+    }
+
+    #[test]
+    fn the_pooled_table_sums_the_seeds_before_dividing() {
+        let mut feasible = row("distance", 2, Some(1.0));
+        feasible.over_cautious = Some(4);
+        feasible.truly_feasible = Some(50);
+        let results = vec![
+            SeedResult {
+                seed: 1,
+                exact: Vec::new(),
+                noisy: vec![row("distance", 3, Some(1.0))],
+            },
+            SeedResult {
+                seed: 2,
+                exact: Vec::new(),
+                noisy: vec![feasible],
+            },
+        ];
+        let text = render(&results);
+        // 4 refused of 145 feasible; (3 + 2) repeat failures and 2 probe
+        // failures in 200 tasks.
+        assert!(
+            text.contains(
+                "| distance | 2 | 2.76% (4/145) | 2.50 | 3.50 | 100.0% | 100.0% | 3.00 | 2 (2) | 2.0, 1.0 | **NOT MET** |"
+            ),
+            "{text}"
+        );
     }
 
     #[test]
