@@ -404,6 +404,8 @@ impl<'a> Executor<'a> {
             }
             report.reapproaches += 1;
             let status = self.dispatch_step(knowledge, plan_id, step, report)?;
+            // The first dispatch did achieve the step, so a replan after
+            // this one's failure starts from the state it reached.
             if status != FeedbackStatus::Achieved {
                 return Ok(status);
             }
