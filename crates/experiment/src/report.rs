@@ -541,6 +541,25 @@ pub fn summary_table(results: &[ScenarioResult], targets: &[Target]) -> String {
             it.repeat.unsolvable
         );
     }
+    let walked: Vec<String> = results
+        .iter()
+        .filter(|it| {
+            it.without.reapproaches + it.learning.reapproaches + it.repeat.reapproaches > 0
+        })
+        .map(|it| {
+            format!(
+                "{} {}/{}/{}",
+                it.name, it.without.reapproaches, it.learning.reapproaches, it.repeat.reapproaches
+            )
+        })
+        .collect();
+    if !walked.is_empty() {
+        let _ = writeln!(
+            res,
+            "walks repeated because the reading on arrival forbade the grip (without/learning/repeat): {}",
+            walked.join(", ")
+        );
+    }
     res.push('\n');
     let _ = writeln!(
         res,

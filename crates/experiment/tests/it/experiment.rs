@@ -223,3 +223,29 @@ fn figure_points_are_failures_per_block_of_ten() {
         "a pass that never ran has no points"
     );
 }
+
+/// The summary names the walks repeated on the reading at arrival, per
+/// pass, and says nothing of them when there were none.
+#[test]
+fn the_summary_counts_repeated_walks_only_when_there_were_some() {
+    use experiment::report::summary_table;
+    use nao_exec::exec::{TaskOutcome, TaskReport};
+    let report = |reapproaches| TaskReport {
+        outcome: TaskOutcome::Achieved,
+        records: Vec::new(),
+        plans: Vec::new(),
+        reapproaches,
+    };
+    let mut result = ScenarioResult::new("toy", 2);
+    for walks in [0, 0] {
+        result.learning.add(&report(walks));
+    }
+    assert!(!summary_table(&[result.clone()], &[]).contains("walks repeated"));
+    result.learning.add(&report(2));
+    result.repeat.add(&report(1));
+    let text = summary_table(&[result], &[]);
+    assert!(
+        text.contains("(without/learning/repeat): toy 0/2/1"),
+        "{text}"
+    );
+}
