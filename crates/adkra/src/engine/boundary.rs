@@ -732,6 +732,36 @@ impl Adkra {
         Ok(())
     }
 
+    /// A failure that a learned limit, fitted again with it, accounts for
+    /// is reported as found on the pair, as the detection reports one the
+    /// limit accounted for before (`on_failure`): the detection weighs the
+    /// limit as it stood, and where its readings are few a limit can lie
+    /// wrong by more than its spread until the failure itself moves it
+    /// (noisy angle experiment, seed 11: a grip read at 19.4 cm, -11.8
+    /// deg, 2.5 deg inside an end piece the few readings there had left
+    /// flat, where the arm's reach rises 2.5 deg/cm; fitted again with it
+    /// the piece rose and the reading lay within its spread).
+    pub(super) fn blame_refitted_limits(
+        &self,
+        action: ActionId,
+        execution: &Execution,
+        events: &mut [Event],
+    ) {
+        let table = &self.attributes[action];
+        let accounting = self
+            .ground_lines(table, execution)
+            .into_iter()
+            .find(|it| it.explains() && it.noisy);
+        if let Some(line) = accounting {
+            blame_pair(
+                events,
+                execution,
+                (self.attribute_ids.name(line.master_id), line.master),
+                (self.attribute_ids.name(line.slave_id), line.slave),
+            );
+        }
+    }
+
     /// The limits' share of a planned step's risk: the probability it
     /// fails on one, and the most its outcome would tell about one.
     pub(super) fn boundary_risk(
@@ -811,5 +841,39 @@ fn target_is_c0(target: &BoundTarget) -> bool {
     match target {
         BoundTarget::InitFluent(key) => key.name().ends_with("_c0"),
         BoundTarget::DomainNumber { .. } => false,
+    }
+}
+
+/// Adds the pair `(master, slave)` to the detection reported for the failed
+/// `execution`, as a collective anomaly, unless it is reported already.
+fn blame_pair(
+    events: &mut [Event],
+    execution: &Execution,
+    (master, master_value): (&str, f64),
+    (slave, slave_value): (&str, f64),
+) {
+    let id = execution.id.map(|it| it.0);
+    let detected = events.iter_mut().rev().find_map(|event| match event {
+        Event::Detected {
+            execution,
+            anomalies,
+            ..
+        } if *execution == id => Some(anomalies),
+        _ => None,
+    });
+    let Some(anomalies) = detected else {
+        return;
+    };
+    let reported = anomalies.iter().any(|it| {
+        it.attribute == master && it.partner.as_ref().is_some_and(|(name, _)| name == slave)
+    });
+    if !reported {
+        anomalies.push(AnomalyReport {
+            attribute: master.to_owned(),
+            value: master_value,
+            partner: Some((slave.to_owned(), slave_value)),
+            score: 0.0,
+            kind: AnomalyKind::Collective,
+        });
     }
 }

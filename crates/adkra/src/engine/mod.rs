@@ -607,6 +607,7 @@ impl Adkra {
                 }
                 if self.config.learner == LearnerKind::Estimate {
                     self.blame_fitted(action, execution, &mut events);
+                    self.blame_refitted_limits(action, execution, &mut events);
                 }
             }
         }

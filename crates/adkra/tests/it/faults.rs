@@ -564,3 +564,46 @@ fn exact_readings_have_no_preferred_knowledge() {
         .preferred_knowledge(adkra::PREFERRED_RISK)
         .is_none());
 }
+
+/// The noisy angle experiment's seed 11, its first 100 grips as the
+/// robot's history and the next 26 learned from: the last, a grip read at
+/// 19.4 cm and -11.8 deg, failed 2.5 deg inside the learned limit's end
+/// piece, which the few readings there had left flat where the arm's reach
+/// rises. The detection sees no anomaly, but fitted again with that
+/// failure the limit accounts for it, so the failure is found on the pair.
+#[test]
+fn a_failure_the_refitted_limit_accounts_for_is_found_on_the_pair() {
+    let (domain, problem) = crate::parse(&corpus("domain.pddl"), &corpus("faults/angle.pddl"));
+    let mut config = noisy_kitchen_config();
+    config.learner = LearnerKind::Estimate;
+    config.sensor_noise.insert("dist_to".into(), 1.0);
+    config.sensor_noise.insert("hwangle".into(), 0.2);
+    let mut store = adkra::store::ExperienceStore::open_in_memory().unwrap();
+    store
+        .import_jsonl(data("angle-noisy-seed11.jsonl").as_bytes())
+        .unwrap();
+    let executions = store
+        .executions(&adkra::store::ExecutionFilter::default())
+        .unwrap();
+    let (mut engine, start) =
+        adkra::Adkra::over_store(domain, problem, config, store.snapshot().unwrap()).unwrap();
+    store.commit(&start).unwrap();
+    let (history, learned) = executions.split_at(100);
+    for execution in history {
+        engine.record(execution).unwrap();
+    }
+    let mut events = Vec::new();
+    for execution in learned {
+        let step = engine.observe(execution).unwrap();
+        store.commit(&step.ops).unwrap();
+        events.extend(step.events);
+    }
+    let found = adkra::metrics::found_per_failure(&events, adkra::metrics::Found::Detected);
+    let (_, last) = found.last().expect("failures");
+    let pair: std::collections::BTreeSet<String> = [
+        "(dist_to ?waypoint1 ?waypoint2)".to_owned(),
+        "(hwangle ?r)".to_owned(),
+    ]
+    .into();
+    assert_eq!(*last, pair, "{found:?}");
+}
