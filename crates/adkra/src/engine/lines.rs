@@ -12,7 +12,12 @@ pub(super) struct GroundLine {
     pub(super) master: f64,
     pub(super) slave: f64,
     /// The planned-versus-read standard deviation across the line, along
-    /// the slave: `sqrt((c1 sd_master)^2 + sd_slave^2)`.
+    /// the slave: `sqrt((c1 sd_master)^2 + sd_slave^2)`; for a piece of a
+    /// fitted limit, with the limit's own standard error at the master
+    /// value added, as planning weighs a step's risk on it
+    /// (`PairBoundary::outcome_spread`): where a limit's readings are few
+    /// it is known no better than that, and a failure read that close to
+    /// it may be its doing.
     pub(super) spread: f64,
     /// The tightest bound of the slave on the line's other side (for a
     /// lower line, its least upper bound), as it stands.
@@ -112,7 +117,10 @@ impl Adkra {
                     },
                     master,
                     slave,
-                    spread: ((c1 * sd(learned.master)).powi(2) + sd(learned.slave).powi(2)).sqrt(),
+                    spread: self.boundary_of(&precondition.c0).map_or_else(
+                        || ((c1 * sd(learned.master)).powi(2) + sd(learned.slave).powi(2)).sqrt(),
+                        |it| it.outcome_spread(master),
+                    ),
                     room,
                     master_id: learned.master,
                     slave_id: learned.slave,
@@ -123,5 +131,10 @@ impl Adkra {
                 })
             })
             .collect()
+    }
+
+    /// The fitted limit a learned line is a piece of.
+    fn boundary_of(&self, c0: &ast::FluentTerm) -> Option<&boundary::PairBoundary> {
+        self.boundaries.iter().find(|it| it.pieces.contains(c0))
     }
 }

@@ -565,23 +565,17 @@ fn exact_readings_have_no_preferred_knowledge() {
         .is_none());
 }
 
-/// The noisy angle experiment's seed 11, its first 100 grips as the
-/// robot's history and the next 26 learned from: the last, a grip read at
-/// 19.4 cm and -11.8 deg, failed 2.5 deg inside the learned limit's end
-/// piece, which the few readings there had left flat where the arm's reach
-/// rises. The detection sees no anomaly, but fitted again with that
-/// failure the limit accounts for it, so the failure is found on the pair.
-#[test]
-fn a_failure_the_refitted_limit_accounts_for_is_found_on_the_pair() {
+/// The noisy angle experiment's `jsonl` replayed with the estimate
+/// learner, its first 100 grips as the robot's history and the rest
+/// learned from: what each failure learned from was found on.
+fn found_after_history(jsonl: &str) -> Vec<(Option<i64>, std::collections::BTreeSet<String>)> {
     let (domain, problem) = crate::parse(&corpus("domain.pddl"), &corpus("faults/angle.pddl"));
     let mut config = noisy_kitchen_config();
     config.learner = LearnerKind::Estimate;
     config.sensor_noise.insert("dist_to".into(), 1.0);
     config.sensor_noise.insert("hwangle".into(), 0.2);
     let mut store = adkra::store::ExperienceStore::open_in_memory().unwrap();
-    store
-        .import_jsonl(data("angle-noisy-seed11.jsonl").as_bytes())
-        .unwrap();
+    store.import_jsonl(jsonl.as_bytes()).unwrap();
     let executions = store
         .executions(&adkra::store::ExecutionFilter::default())
         .unwrap();
@@ -598,12 +592,37 @@ fn a_failure_the_refitted_limit_accounts_for_is_found_on_the_pair() {
         store.commit(&step.ops).unwrap();
         events.extend(step.events);
     }
-    let found = adkra::metrics::found_per_failure(&events, adkra::metrics::Found::Detected);
-    let (_, last) = found.last().expect("failures");
-    let pair: std::collections::BTreeSet<String> = [
+    adkra::metrics::found_per_failure(&events, adkra::metrics::Found::Detected)
+}
+
+/// The pair a learned limit of the kitchen's grip blames.
+fn the_pair() -> std::collections::BTreeSet<String> {
+    [
         "(dist_to ?waypoint1 ?waypoint2)".to_owned(),
         "(hwangle ?r)".to_owned(),
     ]
-    .into();
-    assert_eq!(*last, pair, "{found:?}");
+    .into()
+}
+
+/// Seed 11: the last failure, a grip read at 19.4 cm and -11.8 deg, failed
+/// 2.5 deg inside the learned limit's end piece, which the few readings
+/// there had left flat where the arm's reach rises. The detection sees no
+/// anomaly, but fitted again with that failure the limit accounts for it,
+/// so the failure is found on the pair.
+#[test]
+fn a_failure_the_refitted_limit_accounts_for_is_found_on_the_pair() {
+    let found = found_after_history(&data("angle-noisy-seed11.jsonl"));
+    let (_, last) = found.last().expect("failures");
+    assert_eq!(*last, the_pair(), "{found:?}");
+}
+
+/// Seed 40: the last failure, a grip read at 17.4 cm and -15.2 deg, lies
+/// inside the learned limit by more than the execution noise across it but
+/// within the limit's own uncertainty there, which planning weighs its
+/// risk with: the limit accounts for it.
+#[test]
+fn a_failure_within_the_limits_uncertainty_is_found_on_the_pair() {
+    let found = found_after_history(&data("angle-noisy-seed40.jsonl"));
+    let (_, last) = found.last().expect("failures");
+    assert_eq!(*last, the_pair(), "{found:?}");
 }
