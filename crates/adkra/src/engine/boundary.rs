@@ -852,16 +852,7 @@ fn blame_pair(
     (master, master_value): (&str, f64),
     (slave, slave_value): (&str, f64),
 ) {
-    let id = execution.id.map(|it| it.0);
-    let detected = events.iter_mut().rev().find_map(|event| match event {
-        Event::Detected {
-            execution,
-            anomalies,
-            ..
-        } if *execution == id => Some(anomalies),
-        _ => None,
-    });
-    let Some(anomalies) = detected else {
+    let Some(anomalies) = super::success::reported_anomalies(events, execution) else {
         return;
     };
     let reported = anomalies.iter().any(|it| {

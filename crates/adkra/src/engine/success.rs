@@ -776,18 +776,26 @@ pub(super) fn spread(column: &[f64]) -> f64 {
     }
 }
 
-/// Adds `attribute` to the detection reported for the failed `execution`.
-fn blame(events: &mut [Event], execution: &Execution, attribute: &str, value: f64) {
+/// The anomalies of the detection reported for the failed `execution`,
+/// the latest if there are several.
+pub(super) fn reported_anomalies<'a>(
+    events: &'a mut [Event],
+    execution: &Execution,
+) -> Option<&'a mut Vec<AnomalyReport>> {
     let id = execution.id.map(|it| it.0);
-    let detected = events.iter_mut().rev().find_map(|event| match event {
+    events.iter_mut().rev().find_map(|event| match event {
         Event::Detected {
             execution,
             anomalies,
             ..
         } if *execution == id => Some(anomalies),
         _ => None,
-    });
-    if let Some(anomalies) = detected {
+    })
+}
+
+/// Adds `attribute` to the detection reported for the failed `execution`.
+fn blame(events: &mut [Event], execution: &Execution, attribute: &str, value: f64) {
+    if let Some(anomalies) = reported_anomalies(events, execution) {
         if !anomalies.iter().any(|it| it.attribute == attribute) {
             anomalies.push(AnomalyReport {
                 attribute: attribute.to_owned(),
