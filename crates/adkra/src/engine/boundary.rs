@@ -747,18 +747,8 @@ impl Adkra {
         execution: &Execution,
         events: &mut [Event],
     ) {
-        let table = &self.attributes[action];
-        let accounting = self
-            .ground_lines(table, execution)
-            .into_iter()
-            .find(|it| it.explains() && it.noisy);
-        if let Some(line) = accounting {
-            blame_pair(
-                events,
-                execution,
-                (self.attribute_ids.name(line.master_id), line.master),
-                (self.attribute_ids.name(line.slave_id), line.slave),
-            );
+        if let Some(line) = self.explaining_limit(&self.attributes[action], execution) {
+            blame_pair(events, execution, self.pair_anomaly(&line));
         }
     }
 
@@ -844,27 +834,17 @@ fn target_is_c0(target: &BoundTarget) -> bool {
     }
 }
 
-/// Adds the pair `(master, slave)` to the detection reported for the failed
-/// `execution`, as a collective anomaly, unless it is reported already.
-fn blame_pair(
-    events: &mut [Event],
-    execution: &Execution,
-    (master, master_value): (&str, f64),
-    (slave, slave_value): (&str, f64),
-) {
+/// Adds the collective anomaly `pair` to the detection reported for the
+/// failed `execution`, unless that pair is reported already.
+fn blame_pair(events: &mut [Event], execution: &Execution, pair: AnomalyReport) {
     let Some(anomalies) = super::success::reported_anomalies(events, execution) else {
         return;
     };
+    let partner = pair.partner.as_ref().map(|(name, _)| name);
     let reported = anomalies.iter().any(|it| {
-        it.attribute == master && it.partner.as_ref().is_some_and(|(name, _)| name == slave)
+        it.attribute == pair.attribute && it.partner.as_ref().map(|(name, _)| name) == partner
     });
     if !reported {
-        anomalies.push(AnomalyReport {
-            attribute: master.to_owned(),
-            value: master_value,
-            partner: Some((slave.to_owned(), slave_value)),
-            score: 0.0,
-            kind: AnomalyKind::Collective,
-        });
+        anomalies.push(pair);
     }
 }

@@ -73,25 +73,12 @@ impl Adkra {
         // limit's evidence, not a bound's; it is blamed on the pair, whose
         // limit is fitted again after this step (`refit_boundaries`).
         if self.config.learner == LearnerKind::Estimate {
-            let explaining = self
-                .ground_lines(&table, execution)
-                .into_iter()
-                .find(|it| it.explains() && it.noisy);
-            if let Some(line) = explaining {
+            if let Some(line) = self.explaining_limit(&table, execution) {
                 let mut reports: Vec<AnomalyReport> = anomalies
                     .iter()
                     .map(|it| anomaly_report(&table, it))
                     .collect();
-                reports.push(AnomalyReport {
-                    attribute: self.attribute_ids.name(line.master_id).to_owned(),
-                    value: line.master,
-                    partner: Some((
-                        self.attribute_ids.name(line.slave_id).to_owned(),
-                        line.slave,
-                    )),
-                    score: 0.0,
-                    kind: AnomalyKind::Collective,
-                });
+                reports.push(self.pair_anomaly(&line));
                 events.push(Event::Detected {
                     execution: id,
                     action: table.action.clone(),

@@ -133,6 +133,32 @@ impl Adkra {
             .collect()
     }
 
+    /// The noisy learned line (a piece of a fitted limit) that accounts
+    /// for the failed `execution`, if one does.
+    pub(super) fn explaining_limit(
+        &self,
+        table: &ActionAttributes,
+        execution: &Execution,
+    ) -> Option<GroundLine> {
+        self.ground_lines(table, execution)
+            .into_iter()
+            .find(|it| it.explains() && it.noisy)
+    }
+
+    /// The collective anomaly on `line`'s pair, as a detection reports it.
+    pub(super) fn pair_anomaly(&self, line: &GroundLine) -> AnomalyReport {
+        AnomalyReport {
+            attribute: self.attribute_ids.name(line.master_id).to_owned(),
+            value: line.master,
+            partner: Some((
+                self.attribute_ids.name(line.slave_id).to_owned(),
+                line.slave,
+            )),
+            score: 0.0,
+            kind: AnomalyKind::Collective,
+        }
+    }
+
     /// The fitted limit a learned line is a piece of.
     fn boundary_of(&self, c0: &ast::FluentTerm) -> Option<&boundary::PairBoundary> {
         self.boundaries.iter().find(|it| it.pieces.contains(c0))
