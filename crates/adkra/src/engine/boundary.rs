@@ -27,6 +27,10 @@ const END_REACH: f64 = 10.0;
 /// it and refits it.
 const NEAR: f64 = 3.0;
 
+/// The least probability a new limit must give a failure it is written
+/// for, as a line's `explains` does within one spread (about one in six).
+const ACCOUNTS: f64 = 0.16;
+
 /// Moves of a piece smaller than this share of its spread are churn.
 const CHURN: f64 = 0.05;
 
@@ -129,6 +133,15 @@ impl PairBoundary {
     }
 }
 
+/// A limit fitted and not yet written ([`Adkra::fit_limit`]).
+struct FittedLimit {
+    /// The index of the pair's limit it refits, if it has one.
+    existing: Option<usize>,
+    /// The master's and the slave's names.
+    names: (String, String),
+    state: PairBoundary,
+}
+
 /// One end of a pair, for [`Adkra::refine_boundary`].
 #[derive(Debug, Clone)]
 pub(super) struct BoundaryPair {
@@ -160,6 +173,21 @@ impl Adkra {
         lower: Option<bool>,
         events: &mut Vec<Event>,
     ) -> Result<bool, AdkraError> {
+        let Some(fitted) = self.fit_limit(table, pair, lower) else {
+            return Ok(false);
+        };
+        self.adopt_limit(table, execution, pair, fitted, events)
+    }
+
+    /// The pair's limit fitted to every reading of it, not yet written:
+    /// `None` when the readings are too few, or a new limit (of side
+    /// `lower`; without a side no new one) is not significant.
+    fn fit_limit(
+        &self,
+        table: &ActionAttributes,
+        pair: &BoundaryPair,
+        lower: Option<bool>,
+    ) -> Option<FittedLimit> {
         let (master, slave) = (pair.master, pair.slave);
         let td = self.td_rows(table);
         let successes: Vec<(f64, f64)> = td
@@ -169,12 +197,9 @@ impl Adkra {
             .collect();
         let failures = self.pair_evidence(table, pair);
         if successes.len() < 3 || failures.is_empty() {
-            return Ok(false);
+            return None;
         }
-        let existing = self
-            .boundaries
-            .iter()
-            .position(|it| it.action == table.id && it.master == master.1 && it.slave == slave.1);
+        let existing = self.limit_of(table.id, pair);
         let names = (
             table.attribute_names[master.0 .0].clone(),
             table.attribute_names[slave.0 .0].clone(),
@@ -193,16 +218,14 @@ impl Adkra {
                 (it.lower, it.knots.clone(), it.fit.values.clone(), slope)
             }
             None => {
-                let Some(lower) = lower else {
-                    return Ok(false);
-                };
+                let lower = lower?;
                 let xs = successes.iter().map(|it| it.0);
                 let (lo, hi) = (
                     xs.clone().fold(f64::INFINITY, f64::min),
                     xs.fold(f64::NEG_INFINITY, f64::max),
                 );
                 if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
-                    return Ok(false);
+                    return None;
                 }
                 let n = successes.len() + failures.len();
                 let pieces = (n / READINGS_PER_PIECE).clamp(1, MAX_PIECES);
@@ -212,29 +235,48 @@ impl Adkra {
                 (lower, knots, start, slope)
             }
         };
-        let Some(fit) = boundary::fit_boundary(&BoundaryData {
+        let fit = boundary::fit_boundary(&BoundaryData {
             successes: &successes,
             failures: &failures,
             lower,
             knots: &knots,
             floor: floor_of(slope),
             start: &start,
-        }) else {
-            return Ok(false);
-        };
+        })?;
         if existing.is_none() && fit.support < learn::estimate::SIGNIFICANT_SUPPORT {
-            return Ok(false);
+            return None;
         }
-        let mut state = PairBoundary {
-            action: table.id,
-            master: master.1,
-            slave: slave.1,
-            lower,
-            knots,
-            pieces: Vec::new(),
-            fit,
-            execution_sd,
-        };
+        Some(FittedLimit {
+            existing,
+            names,
+            state: PairBoundary {
+                action: table.id,
+                master: master.1,
+                slave: slave.1,
+                lower,
+                knots,
+                pieces: Vec::new(),
+                fit,
+                execution_sd,
+            },
+        })
+    }
+
+    /// Writes a fitted limit: a new one's pieces, or an existing one's
+    /// moves. Returns whether the knowledge changed.
+    fn adopt_limit(
+        &mut self,
+        table: &ActionAttributes,
+        execution: &Execution,
+        pair: &BoundaryPair,
+        fitted: FittedLimit,
+        events: &mut Vec<Event>,
+    ) -> Result<bool, AdkraError> {
+        let FittedLimit {
+            existing,
+            names,
+            mut state,
+        } = fitted;
         let grounding = Grounding::new(table, &execution.args)?;
         let present = existing.is_some_and(|idx| {
             let pieces = &self.boundaries[idx].pieces;
@@ -260,6 +302,113 @@ impl Adkra {
             None => self.boundaries.push(state),
         }
         Ok(changed)
+    }
+
+    /// The index of the pair's limit, if it has one.
+    fn limit_of(&self, action: ActionId, pair: &BoundaryPair) -> Option<usize> {
+        self.boundaries.iter().position(|it| {
+            it.action == action && it.master == pair.master.1 && it.slave == pair.slave.1
+        })
+    }
+
+    /// Rule "contradicted bound" (the estimate learner, noisy readings): a
+    /// failure read inside a bound the learner placed on an attribute,
+    /// which neither a detector nor a limit accounts for, says the
+    /// attribute's limit is not one value: it moves with another
+    /// attribute. The limit of the bound's attribute against its master is
+    /// fitted on the bound's side, and written if it accounts for the
+    /// failure (where it is then blamed, `blame_refitted_limits`). In the
+    /// noisy angle experiment the arm's reach rises 2.5 deg/cm past 19 cm,
+    /// and grips read up to 5 deg inside the learned `minhwangle` there
+    /// failed before any collective anomaly had made a limit (15 of the
+    /// learning passes' 116 failures over seeds 1-40 were found on
+    /// nothing). Returns the pair whose limit it wrote.
+    pub(super) fn limit_contradicted_bound(
+        &mut self,
+        table: &ActionAttributes,
+        execution: &Execution,
+        events: &mut Vec<Event>,
+    ) -> Result<Option<(AttributeId, AttributeId)>, AdkraError> {
+        let values = self.values(table, execution);
+        let graph = self.graph(table)?;
+        for (slave, lower) in self.contradicted_bounds(table, execution, &values) {
+            for master in (0..table.attribute_names.len()).map(AttributeIdx) {
+                if master == slave
+                    || values[master.0].is_none()
+                    || graph.orient(master, slave) != (master, slave)
+                {
+                    continue;
+                }
+                let pair = BoundaryPair {
+                    master: (
+                        master,
+                        self.attribute_ids.intern(&table.attribute_names[master.0]),
+                    ),
+                    slave: (
+                        slave,
+                        self.attribute_ids.intern(&table.attribute_names[slave.0]),
+                    ),
+                };
+                if !self.noisy_pair(table, &pair) || self.limit_of(table.id, &pair).is_some() {
+                    continue;
+                }
+                let Some(fitted) = self.fit_limit(table, &pair, Some(lower)) else {
+                    continue;
+                };
+                let (Some(x), Some(y)) = (values[master.0], values[slave.0]) else {
+                    continue;
+                };
+                // Past the limit's spread the failure is not its doing,
+                // and nothing grounds writing it now.
+                if fitted.state.failure_probability(x, y) < ACCOUNTS {
+                    continue;
+                }
+                if self.adopt_limit(table, execution, &pair, fitted, events)? {
+                    return Ok(Some((pair.master.1, pair.slave.1)));
+                }
+            }
+        }
+        Ok(None)
+    }
+
+    /// The attributes whose learned (noisy) bound the failed `execution`
+    /// was read inside, with the bound's side (`true`: a lower bound).
+    fn contradicted_bounds(
+        &self,
+        table: &ActionAttributes,
+        execution: &Execution,
+        values: &[Option<f64>],
+    ) -> Vec<(AttributeIdx, bool)> {
+        let Ok(grounding) = Grounding::new(table, &execution.args) else {
+            return Vec::new();
+        };
+        let state = self.execution_state(execution);
+        let line_targets = self.learned_init_targets();
+        let mut res = Vec::new();
+        for constraint in &table.constraints {
+            let lower = match constraint.kind() {
+                BoundKind::Lower { .. } => true,
+                BoundKind::Upper { .. } => false,
+                BoundKind::Equal => continue,
+            };
+            let name = &table.attribute_names[constraint.attribute.0];
+            let noisy = self.sensor_noise_of(name) > 0.0 || self.config.margin_of(name) > 0.0;
+            let (Some(value), Some(ground)) = (
+                values[constraint.attribute.0],
+                constraint.ground_bound(&table.action, &grounding, &state),
+            ) else {
+                continue;
+            };
+            if noisy
+                && self.knowledge.bounds.contains_key(&ground.target)
+                && !line_targets.contains(&ground.target)
+                && learn::planner_admits(constraint.kind(), value, ground.bound_value)
+                && !res.contains(&(constraint.attribute, lower))
+            {
+                res.push((constraint.attribute, lower));
+            }
+        }
+        res
     }
 
     /// The limit's value at each knot to start from: just beyond the

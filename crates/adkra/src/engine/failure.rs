@@ -109,6 +109,11 @@ impl Adkra {
                 };
                 return self.refine_point(&point, events).map(|()| None);
             }
+            if self.config.learner == LearnerKind::Estimate && anomalies.is_empty() {
+                if let Some(pair) = self.limit_contradicted_bound(&table, execution, events)? {
+                    return Ok(Some(pair));
+                }
+            }
             let reason = if anomalies.is_empty() {
                 "no anomaly"
             } else {

@@ -626,3 +626,19 @@ fn a_failure_within_the_limits_uncertainty_is_found_on_the_pair() {
     let (_, last) = found.last().expect("failures");
     assert_eq!(*last, the_pair(), "{found:?}");
 }
+
+/// Seed 15: the grip read at 19.4 cm and -11.1 deg (the history's 111th)
+/// failed 5 deg inside the learned `minhwangle` before the pair had a
+/// limit; the arm's reach rises there. No detector calls it an anomaly,
+/// and as a point it is far beyond the bound's spread: the limit of the
+/// angle against the distance, fitted with it, accounts for it, so it is
+/// written and the failure is found on the pair.
+#[test]
+fn a_failure_inside_a_learned_bound_is_found_on_the_limit_it_fits() {
+    let found = found_after_history(&data("angle-noisy-seed15.jsonl"));
+    let (_, at_19_cm) = found
+        .iter()
+        .find(|(execution, _)| *execution == Some(111))
+        .expect("the grip at 19.4 cm is learned from");
+    assert_eq!(*at_19_cm, the_pair(), "{found:?}");
+}
