@@ -463,7 +463,9 @@ pub fn kitchen_targets(results: &[ScenarioResult], noise: bool) -> Vec<Target> {
     };
     res.push(Target {
         name: format!("{label}: repeat-pass failures <= {repeat_bar}/100 {scope}"),
-        met: verdict(&|it| it.repeat.failures <= repeat_bar),
+        // Per 100 tasks of the pass: a long run's few failures are a low
+        // rate, not a count over the bar.
+        met: verdict(&|it| 100 * it.repeat.failures <= repeat_bar * it.episodes),
         detail: summary(&|it| format!("{}/{}", it.repeat.failures, it.episodes)),
     });
     res.push(Target {

@@ -141,6 +141,31 @@ fn targets_have_a_verdict_only_when_all_four_scenarios_ran() {
         .all(|it| it.met.is_none() && it.name.contains("1 of 4")));
 }
 
+/// The repeat bar is a rate: 14 failures in 1,000 tasks are 1.4 per 100,
+/// under the noisy bar of 3, and 4 in 100 are over it.
+#[test]
+fn the_repeat_target_is_failures_per_hundred_tasks() {
+    let scenario = |episodes: usize, failures: usize| {
+        let mut result = ScenarioResult::new("toy", episodes);
+        result.repeat.failures = failures;
+        result
+    };
+    let verdict = |results: Vec<ScenarioResult>| {
+        kitchen_targets(&results, true)
+            .into_iter()
+            .find(|it| it.name.contains("repeat-pass"))
+            .and_then(|it| it.met)
+    };
+    let long = || (0..4).map(|_| scenario(1000, 14)).collect::<Vec<_>>();
+    assert_eq!(verdict(long()), Some(true));
+    let mut over = long();
+    over[3] = scenario(100, 4);
+    assert_eq!(verdict(over), Some(false));
+    let mut at_the_bar = long();
+    at_the_bar[0] = scenario(100, 3);
+    assert_eq!(verdict(at_the_bar), Some(true));
+}
+
 /// Over-caution counts the repeat pass's refusals of episodes the true
 /// robot can do, and only those: a refusal of an impossible episode is
 /// right, and an undecided truth is neither.
