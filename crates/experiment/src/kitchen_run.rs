@@ -208,8 +208,11 @@ impl KitchenSetup {
         .collect();
         if let (Some(domain), Some(problem)) = (&result.refined_domain, &result.refined_problem) {
             result.bound_errors = bound_errors(domain, problem, &truth);
+            let limit_holds = crate::report::holds_limit(problem);
             for error in &mut result.bound_errors {
                 error.interval = result.intervals.get(&error.bound).copied();
+                error.limit_holds =
+                    limit_holds && crate::report::bound_of_limit_slave(&error.bound);
             }
         }
         let Some(true_edges) = self.true_edges(config) else {
@@ -300,6 +303,7 @@ fn bound_errors(
             truth,
             error: (learned - truth).abs(),
             interval: None,
+            limit_holds: false,
         })
     })
     .collect()

@@ -272,6 +272,29 @@ pub struct BoundError {
     /// room), when it fitted one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub interval: Option<(f64, f64)>,
+    /// Whether the refined knowledge holds a learned limit of this bound's
+    /// attribute (the angle against the distance): the limit decides where
+    /// the bound would, so the bound may be given back to its input value,
+    /// and what measures the learning is `limit`'s error.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub limit_holds: bool,
+}
+
+/// Whether a bound is of the attribute a learned limit of the kitchen's
+/// grip bounds (the angle).
+pub(crate) fn bound_of_limit_slave(bound: &str) -> bool {
+    bound.contains("hwangle")
+}
+
+/// Whether a learned problem holds a limit of the grip's angle against
+/// the distance: its pieces' coefficients are among the fluents.
+pub(crate) fn holds_limit(problem: &Problem) -> bool {
+    problem.init.iter().any(|element| match &element.kind {
+        pddl_parse::ast::InitKind::Assign(term, _) => {
+            term.function.key().starts_with("grip_hwangle_")
+        }
+        _ => false,
+    })
 }
 
 impl ScenarioResult {
@@ -317,15 +340,32 @@ impl ScenarioResult {
                     .any(|it| it.get(*bound) != first.get(*bound))
             })
             .map(|(bound, truth)| {
+                // Once a limit of the angle holds, the angle's bound decides
+                // nothing it does not (it may be given back to the input's
+                // value); the limit's own curve goes on from there.
+                let superseded = bound_of_limit_slave(bound);
+                let limit_at = |idx: usize| {
+                    superseded
+                        && self
+                            .knowledge_trajectory
+                            .get(idx)
+                            .is_some_and(|(_, problem)| holds_limit(problem))
+                };
                 let points = self
                     .bound_trajectory
                     .iter()
                     .enumerate()
+                    .filter(|(idx, _)| !limit_at(*idx))
                     .filter_map(|(idx, values)| {
                         Some(((idx + 1) as f64, (values.get(bound)? - truth).abs()))
                     })
                     .collect();
-                (bound.clone(), points)
+                let label = if (0..self.bound_trajectory.len()).any(limit_at) {
+                    format!("{bound} until a limit holds")
+                } else {
+                    bound.clone()
+                };
+                (label, points)
             })
             .chain((!self.limit_error_curve.is_empty()).then(|| {
                 (

@@ -274,3 +274,57 @@ fn the_summary_counts_repeated_walks_only_when_there_were_some() {
         "{text}"
     );
 }
+
+/// Once a learned limit of the angle holds, the angle's point bound
+/// decides nothing the limit does not and may be given back to the
+/// input's value: its curve stops there (the limit's goes on), while the
+/// distance's bound is drawn throughout.
+#[test]
+fn the_angles_bound_is_drawn_until_a_limit_of_the_angle_holds() {
+    use experiment::kitchen::{parse_domain_text, parse_problem_text};
+    let domain = std::sync::Arc::new(
+        parse_domain_text(include_str!("../../../../corpus/nao-kitchen/domain.pddl")).unwrap(),
+    );
+    let problem = |limit: bool| {
+        let piece = if limit {
+            "(= (grip_hwangle_p1_c0 nao) -40)"
+        } else {
+            ""
+        };
+        parse_problem_text(&format!(
+            "(define (problem p) (:domain NAO) (:objects nao - robot) \
+             (:init (= (minhwangle nao) -20) {piece}) (:goal (and)))"
+        ))
+        .unwrap()
+    };
+    let mut result = ScenarioResult::new("toy", 4);
+    result.true_bounds = [
+        ("(minhwangle nao)".to_owned(), -15.0),
+        ("(maxdis grp)".to_owned(), 23.0),
+    ]
+    .into();
+    for (minhwangle, maxdis, limit) in [
+        (-29.0, 25.0, false),
+        (-16.0, 24.0, false),
+        (-29.0, 23.5, true),
+        (-29.0, 23.2, true),
+    ] {
+        result.bound_trajectory.push(
+            [
+                ("(minhwangle nao)".to_owned(), minhwangle),
+                ("(maxdis grp)".to_owned(), maxdis),
+            ]
+            .into(),
+        );
+        result
+            .knowledge_trajectory
+            .push((std::sync::Arc::clone(&domain), problem(limit)));
+    }
+    let curves: std::collections::BTreeMap<String, Vec<(f64, f64)>> =
+        result.bound_error_curves().into_iter().collect();
+    assert_eq!(
+        curves["(minhwangle nao) until a limit holds"],
+        vec![(1.0, 14.0), (2.0, 1.0)]
+    );
+    assert_eq!(curves["(maxdis grp)"].len(), 4);
+}
