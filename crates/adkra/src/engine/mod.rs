@@ -607,6 +607,15 @@ impl Adkra {
                 }
                 if self.config.learner == LearnerKind::Estimate {
                     self.blame_fitted(action, execution, &mut events);
+                    // Rule "contradicted bound" again, on the bounds as this
+                    // failure left them: one it moved (from its input
+                    // value) may still not account for it.
+                    if success::reported_anomalies(&mut events, execution)
+                        .is_some_and(|it| it.is_empty())
+                    {
+                        let table = self.attributes[action].clone();
+                        self.limit_contradicted_bound(&table, execution, &mut events)?;
+                    }
                     self.blame_refitted_limits(action, execution, &mut events);
                 }
             }

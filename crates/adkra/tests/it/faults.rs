@@ -565,11 +565,17 @@ fn exact_readings_have_no_preferred_knowledge() {
         .is_none());
 }
 
-/// The noisy angle experiment's `jsonl` replayed with the estimate
-/// learner, its first 100 grips as the robot's history and the rest
-/// learned from: what each failure learned from was found on.
-fn found_after_history(jsonl: &str) -> Vec<(Option<i64>, std::collections::BTreeSet<String>)> {
-    let (domain, problem) = crate::parse(&corpus("domain.pddl"), &corpus("faults/angle.pddl"));
+/// A noisy experiment's `jsonl` (of the kitchen `fault`) replayed with the
+/// estimate learner, its first 100 grips as the robot's history and the
+/// rest learned from: what each failure learned from was found on.
+fn found_after_history(
+    fault: &str,
+    jsonl: &str,
+) -> Vec<(Option<i64>, std::collections::BTreeSet<String>)> {
+    let (domain, problem) = crate::parse(
+        &corpus("domain.pddl"),
+        &corpus(&format!("faults/{fault}.pddl")),
+    );
     let mut config = noisy_kitchen_config();
     config.learner = LearnerKind::Estimate;
     config.sensor_noise.insert("dist_to".into(), 1.0);
@@ -611,7 +617,7 @@ fn the_pair() -> std::collections::BTreeSet<String> {
 /// so the failure is found on the pair.
 #[test]
 fn a_failure_the_refitted_limit_accounts_for_is_found_on_the_pair() {
-    let found = found_after_history(&data("angle-noisy-seed11.jsonl"));
+    let found = found_after_history("angle", &data("angle-noisy-seed11.jsonl"));
     let (_, last) = found.last().expect("failures");
     assert_eq!(*last, the_pair(), "{found:?}");
 }
@@ -622,7 +628,7 @@ fn a_failure_the_refitted_limit_accounts_for_is_found_on_the_pair() {
 /// risk with: the limit accounts for it.
 #[test]
 fn a_failure_within_the_limits_uncertainty_is_found_on_the_pair() {
-    let found = found_after_history(&data("angle-noisy-seed40.jsonl"));
+    let found = found_after_history("angle", &data("angle-noisy-seed40.jsonl"));
     let (_, last) = found.last().expect("failures");
     assert_eq!(*last, the_pair(), "{found:?}");
 }
@@ -635,10 +641,26 @@ fn a_failure_within_the_limits_uncertainty_is_found_on_the_pair() {
 /// written and the failure is found on the pair.
 #[test]
 fn a_failure_inside_a_learned_bound_is_found_on_the_limit_it_fits() {
-    let found = found_after_history(&data("angle-noisy-seed15.jsonl"));
+    let found = found_after_history("angle", &data("angle-noisy-seed15.jsonl"));
     let (_, at_19_cm) = found
         .iter()
         .find(|(execution, _)| *execution == Some(111))
         .expect("the grip at 19.4 cm is learned from");
     assert_eq!(*at_19_cm, the_pair(), "{found:?}");
+}
+
+/// Collective seed 34: the first grip learned from, read at 21.0 cm and
+/// -6.9 deg, failed where the arm's reach has risen with the distance.
+/// With it the estimate moves `minhwangle` from the input's -25 to -16,
+/// and the failure still lies 9 deg inside: the bound as this failure
+/// left it does not account for it, so the limit is fitted, and the
+/// failure is found on the pair.
+#[test]
+fn a_failure_inside_the_bound_it_moved_is_found_on_the_limit_it_fits() {
+    let found = found_after_history("collective", &data("collective-noisy-seed34.jsonl"));
+    let (_, first) = found
+        .iter()
+        .find(|(execution, _)| *execution == Some(101))
+        .expect("the grip at 21 cm is learned from");
+    assert_eq!(*first, the_pair(), "{found:?}");
 }
