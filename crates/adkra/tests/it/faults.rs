@@ -601,6 +601,18 @@ fn found_after_history(
     adkra::metrics::found_per_failure(&events, adkra::metrics::Found::Detected)
 }
 
+/// What the failed grip `execution` (its line in the replayed `file`) was
+/// found on ([`found_after_history`]).
+fn found_on(fault: &str, file: &str, execution: i64) -> std::collections::BTreeSet<String> {
+    let found = found_after_history(fault, &data(file));
+    found
+        .iter()
+        .find(|(id, _)| *id == Some(execution))
+        .unwrap_or_else(|| panic!("grip {execution} is no failure learned from: {found:?}"))
+        .1
+        .clone()
+}
+
 /// The pair a learned limit of the kitchen's grip blames.
 fn the_pair() -> std::collections::BTreeSet<String> {
     [
@@ -641,12 +653,10 @@ fn a_failure_within_the_limits_uncertainty_is_found_on_the_pair() {
 /// written and the failure is found on the pair.
 #[test]
 fn a_failure_inside_a_learned_bound_is_found_on_the_limit_it_fits() {
-    let found = found_after_history("angle", &data("angle-noisy-seed15.jsonl"));
-    let (_, at_19_cm) = found
-        .iter()
-        .find(|(execution, _)| *execution == Some(111))
-        .expect("the grip at 19.4 cm is learned from");
-    assert_eq!(*at_19_cm, the_pair(), "{found:?}");
+    assert_eq!(
+        found_on("angle", "angle-noisy-seed15.jsonl", 111),
+        the_pair()
+    );
 }
 
 /// Collective seed 34: the first grip learned from, read at 21.0 cm and
@@ -657,10 +667,8 @@ fn a_failure_inside_a_learned_bound_is_found_on_the_limit_it_fits() {
 /// failure is found on the pair.
 #[test]
 fn a_failure_inside_the_bound_it_moved_is_found_on_the_limit_it_fits() {
-    let found = found_after_history("collective", &data("collective-noisy-seed34.jsonl"));
-    let (_, first) = found
-        .iter()
-        .find(|(execution, _)| *execution == Some(101))
-        .expect("the grip at 21 cm is learned from");
-    assert_eq!(*first, the_pair(), "{found:?}");
+    assert_eq!(
+        found_on("collective", "collective-noisy-seed34.jsonl", 101),
+        the_pair()
+    );
 }
