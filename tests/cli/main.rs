@@ -12,6 +12,7 @@ mod limits;
 mod not_utf8;
 mod parse_wild;
 mod plan;
+mod refine_kinds;
 mod serve;
 mod server_store;
 mod store;
