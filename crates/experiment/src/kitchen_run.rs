@@ -211,8 +211,7 @@ impl KitchenSetup {
             let limit_holds = crate::report::holds_limit(problem);
             for error in &mut result.bound_errors {
                 error.interval = result.intervals.get(&error.bound).copied();
-                error.limit_holds =
-                    limit_holds && crate::report::bound_of_limit_slave(&error.bound);
+                error.limit_holds = limit_holds && crate::report::superseded_by_limit(&error.bound);
             }
         }
         let Some(true_edges) = self.true_edges(config) else {

@@ -272,18 +272,19 @@ pub struct BoundError {
     /// room), when it fitted one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub interval: Option<(f64, f64)>,
-    /// Whether the refined knowledge holds a learned limit of this bound's
-    /// attribute (the angle against the distance): the limit decides where
-    /// the bound would, so the bound may be given back to its input value,
-    /// and what measures the learning is `limit`'s error.
+    /// Whether the refined knowledge holds a learned limit (the angle
+    /// against the distance) that decides where this bound would: the
+    /// bound may be given back to its input value, and what measures the
+    /// learning is `limit`'s error.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub limit_holds: bool,
 }
 
-/// Whether a bound is of the attribute a learned limit of the kitchen's
-/// grip bounds (the angle).
-pub(crate) fn bound_of_limit_slave(bound: &str) -> bool {
-    bound.contains("hwangle")
+/// Whether a learned limit of the kitchen's grip decides where `bound`
+/// would: the limit is the angle's least value at each distance (the
+/// arm's reach), so it supersedes the angle's lower bound, not its upper.
+pub(crate) fn superseded_by_limit(bound: &str) -> bool {
+    bound == "(minhwangle nao)"
 }
 
 /// Whether a learned problem holds a limit of the grip's angle against
@@ -343,7 +344,7 @@ impl ScenarioResult {
                 // Once a limit of the angle holds, the angle's bound decides
                 // nothing it does not (it may be given back to the input's
                 // value); the limit's own curve goes on from there.
-                let superseded = bound_of_limit_slave(bound);
+                let superseded = superseded_by_limit(bound);
                 let limit_at = |idx: usize| {
                     superseded
                         && self

@@ -275,10 +275,10 @@ fn the_summary_counts_repeated_walks_only_when_there_were_some() {
     );
 }
 
-/// Once a learned limit of the angle holds, the angle's point bound
+/// Once a learned limit of the angle holds, the angle's lower bound
 /// decides nothing the limit does not and may be given back to the
 /// input's value: its curve stops there (the limit's goes on), while the
-/// distance's bound is drawn throughout.
+/// distance's bound and the angle's upper one are drawn throughout.
 #[test]
 fn the_angles_bound_is_drawn_until_a_limit_of_the_angle_holds() {
     use experiment::kitchen::{parse_domain_text, parse_problem_text};
@@ -301,18 +301,20 @@ fn the_angles_bound_is_drawn_until_a_limit_of_the_angle_holds() {
     result.true_bounds = [
         ("(minhwangle nao)".to_owned(), -15.0),
         ("(maxdis grp)".to_owned(), 23.0),
+        ("(maxhwangle nao)".to_owned(), 0.0),
     ]
     .into();
-    for (minhwangle, maxdis, limit) in [
-        (-29.0, 25.0, false),
-        (-16.0, 24.0, false),
-        (-29.0, 23.5, true),
-        (-29.0, 23.2, true),
+    for (minhwangle, maxdis, maxhwangle, limit) in [
+        (-29.0, 25.0, 2.0, false),
+        (-16.0, 24.0, 1.0, false),
+        (-29.0, 23.5, 1.0, true),
+        (-29.0, 23.2, 0.5, true),
     ] {
         result.bound_trajectory.push(
             [
                 ("(minhwangle nao)".to_owned(), minhwangle),
                 ("(maxdis grp)".to_owned(), maxdis),
+                ("(maxhwangle nao)".to_owned(), maxhwangle),
             ]
             .into(),
         );
@@ -327,4 +329,7 @@ fn the_angles_bound_is_drawn_until_a_limit_of_the_angle_holds() {
         vec![(1.0, 14.0), (2.0, 1.0)]
     );
     assert_eq!(curves["(maxdis grp)"].len(), 4);
+    // The limit is the angle's least value: its greatest is still the
+    // bound's to say.
+    assert_eq!(curves["(maxhwangle nao)"].len(), 4);
 }
