@@ -484,13 +484,18 @@ impl KitchenSetup {
         let learned_state = learned_world.initial_state().ok()?;
         let learned = grip_admitted(&learned_world, &learned_state);
         let mut errors = Vec::new();
+        let (mut learned_edges, mut true_points) = (Vec::new(), Vec::new());
         let mut refused = 0;
         for (distance, true_edge) in true_edges {
             let (distance, Some(true_edge)) = (*distance, *true_edge) else {
                 continue;
             };
             match angle_edge(&learned, distance) {
-                Some(edge) => errors.push((distance, edge - true_edge)),
+                Some(edge) => {
+                    errors.push((distance, edge - true_edge));
+                    learned_edges.push((distance, edge));
+                    true_points.push((distance, true_edge));
+                }
                 None => refused += 1,
             }
         }
@@ -498,6 +503,10 @@ impl KitchenSetup {
             return None;
         }
         let n = errors.len() as f64;
+        let learned_line = least_squares_line(&learned_edges);
+        let true_line = least_squares_line(&true_points);
+        let middle = (lo + hi) / 2.0;
+        let at = |(c0, c1): (f64, f64), x: f64| c0 + c1 * x;
         Some(crate::report::LimitError {
             limit: "(hwangle nao) against (dist_to ?waypoint1 ?waypoint2)".into(),
             range: (lo, hi),
@@ -506,8 +515,28 @@ impl KitchenSetup {
             mean_signed: errors.iter().map(|it| it.1).sum::<f64>() / n,
             refused_distances: refused,
             points: errors,
+            learned_line,
+            true_line,
+            slope_error: learned_line.1 - true_line.1,
+            angle_error_deg: (learned_line.1.atan() - true_line.1.atan()).to_degrees(),
+            offset_error: at(learned_line, middle) - at(true_line, middle),
         })
     }
+}
+
+/// The least-squares line `y = c0 + c1 x` through `points` (`c1` = 0 when
+/// they share one `x`): `(c0, c1)`.
+fn least_squares_line(points: &[(f64, f64)]) -> (f64, f64) {
+    let n = points.len().max(1) as f64;
+    let mean_x = points.iter().map(|it| it.0).sum::<f64>() / n;
+    let mean_y = points.iter().map(|it| it.1).sum::<f64>() / n;
+    let sxx: f64 = points.iter().map(|it| (it.0 - mean_x).powi(2)).sum();
+    let sxy: f64 = points
+        .iter()
+        .map(|it| (it.0 - mean_x) * (it.1 - mean_y))
+        .sum();
+    let c1 = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+    (mean_y - c1 * mean_x, c1)
 }
 
 #[cfg(test)]
@@ -536,10 +565,18 @@ mod tests {
         assert!((kb.mean_error - expected).abs() < 0.05, "{kb:?}");
         assert!((kb.mean_signed + expected).abs() < 0.05, "{kb:?}");
         assert!((kb.max_error - 2.6 * 7.5).abs() < 0.05, "{kb:?}");
+        // As lines: the KB's is flat at -25, the truth's rises 2.6 deg/cm
+        // (69 deg in the plane), 11.05 deg above it at 19.25 cm.
+        assert!(kb.learned_line.1.abs() < 1e-9, "{kb:?}");
+        assert!((kb.true_line.1 - 2.6).abs() < 0.01, "{kb:?}");
+        assert!((kb.slope_error + 2.6).abs() < 0.01, "{kb:?}");
+        assert!((kb.angle_error_deg + 2.6f64.atan().to_degrees()).abs() < 0.1);
+        assert!((kb.offset_error + 2.6 * 4.25).abs() < 0.05, "{kb:?}");
         let truth = setup
             .limit_error_of(&config, &setup.truth_domain, &setup.truths[0])
             .unwrap();
         assert!(truth.max_error < 0.05, "{truth:?}");
+        assert!(truth.slope_error.abs() < 0.01 && truth.offset_error.abs() < 0.05);
         assert_eq!(truth.refused_distances, 0);
         // The distance fault's angle is fixed: no limit decides there.
         let distance = KitchenSetup::new(KitchenScenario::Distance, &config).unwrap();

@@ -237,6 +237,19 @@ pub struct LimitError {
     pub refused_distances: usize,
     /// `(master, learned - truth)` per grid point.
     pub points: Vec<(f64, f64)>,
+    /// The least-squares line through the learned limit over the grid,
+    /// `(c0, c1)` of `slave = c0 + c1 master`: a piecewise limit as one
+    /// line, to compare with a line's parameters.
+    pub learned_line: (f64, f64),
+    /// The same through the true limit.
+    pub true_line: (f64, f64),
+    /// `c1` learned minus true (slave units per master unit).
+    pub slope_error: f64,
+    /// The two lines' directions apart in the (master, slave) plane, in
+    /// degrees.
+    pub angle_error_deg: f64,
+    /// Learned minus true at the middle of the range.
+    pub offset_error: f64,
 }
 
 /// The learning pass's closing episodes [`ScenarioResult::learning_tail`]
