@@ -158,7 +158,7 @@ impl Adkra {
         }
         [pair.master.0, pair.slave.0].iter().any(|idx| {
             let name = &table.attribute_names[idx.0];
-            self.sensor_noise_of(name) > 0.0 || self.config.margin_of(name) > 0.0
+            self.noisy_attribute(name)
         })
     }
 
@@ -392,7 +392,7 @@ impl Adkra {
                 BoundKind::Equal => continue,
             };
             let name = &table.attribute_names[constraint.attribute.0];
-            let noisy = self.sensor_noise_of(name) > 0.0 || self.config.margin_of(name) > 0.0;
+            let noisy = self.noisy_attribute(name);
             let (Some(value), Some(ground)) = (
                 values[constraint.attribute.0],
                 constraint.ground_bound(&table.action, &grounding, &state),

@@ -126,7 +126,7 @@ impl Adkra {
                     slave_id: learned.slave,
                     noisy: [learned.master, learned.slave].iter().any(|id| {
                         let name = self.attribute_ids.name(*id);
-                        self.sensor_noise_of(name) > 0.0 || self.config.margin_of(name) > 0.0
+                        self.noisy_attribute(name)
                     }),
                 })
             })

@@ -467,6 +467,13 @@ impl Adkra {
             .unwrap_or(0.0)
     }
 
+    /// Whether `attribute` is read with noise: a sensor noise or an
+    /// execution margin is configured for it (the rules that weigh noise
+    /// apply only then).
+    pub(super) fn noisy_attribute(&self, attribute: &str) -> bool {
+        self.sensor_noise_of(attribute) > 0.0 || self.config.margin_of(attribute) > 0.0
+    }
+
     /// The refined domain.
     pub fn domain(&self) -> &ast::Domain {
         &self.domain

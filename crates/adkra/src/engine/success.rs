@@ -755,8 +755,7 @@ impl Adkra {
         for (attribute_idx, value, fit) in self.fitted_readings(table, execution) {
             // Exact readings: the detectors' verdict stands alone.
             let attribute = &table.attribute_names[attribute_idx.0];
-            let noisy =
-                self.sensor_noise_of(attribute) > 0.0 || self.config.margin_of(attribute) > 0.0;
+            let noisy = self.noisy_attribute(attribute);
             let threshold = BLAME.min(fit.bound.estimate.blame_threshold());
             if noisy && fit.bound.reading_failure_probability(value) >= threshold {
                 blame(events, execution, attribute, value);
