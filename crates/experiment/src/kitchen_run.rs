@@ -483,28 +483,27 @@ impl KitchenSetup {
         let learned_world = planner::validate::World::new(domain, problem);
         let learned_state = learned_world.initial_state().ok()?;
         let learned = grip_admitted(&learned_world, &learned_state);
-        let mut errors = Vec::new();
-        let (mut learned_edges, mut true_points) = (Vec::new(), Vec::new());
+        // (distance, learned edge, true edge) where both exist.
+        let mut edges = Vec::new();
         let mut refused = 0;
         for (distance, true_edge) in true_edges {
             let (distance, Some(true_edge)) = (*distance, *true_edge) else {
                 continue;
             };
             match angle_edge(&learned, distance) {
-                Some(edge) => {
-                    errors.push((distance, edge - true_edge));
-                    learned_edges.push((distance, edge));
-                    true_points.push((distance, true_edge));
-                }
+                Some(edge) => edges.push((distance, edge, true_edge)),
                 None => refused += 1,
             }
         }
-        if errors.is_empty() {
+        if edges.is_empty() {
             return None;
         }
+        let errors: Vec<(f64, f64)> = edges.iter().map(|it| (it.0, it.1 - it.2)).collect();
         let n = errors.len() as f64;
-        let learned_line = least_squares_line(&learned_edges);
-        let true_line = least_squares_line(&true_points);
+        let line_of = |pick: fn(&(f64, f64, f64)) -> f64| {
+            least_squares_line(&edges.iter().map(|it| (it.0, pick(it))).collect::<Vec<_>>())
+        };
+        let (learned_line, true_line) = (line_of(|it| it.1), line_of(|it| it.2));
         let middle = (lo + hi) / 2.0;
         let at = |(c0, c1): (f64, f64), x: f64| c0 + c1 * x;
         Some(crate::report::LimitError {
